@@ -1,0 +1,39 @@
+# oneaxis: fixed-point single-axis INS aided by GPS velocity.
+#
+# One tree, two kinds of build:
+#   host   (ONEAXIS_TARGET=host)    firmware core + drivers + Linux/replay HALs + tools + tests
+#   target (ONEAXIS_TARGET=cortex-m3 | cortex-m0)  firmware core + drivers (+ the STM32F2 image on M3)
+# Pick one with `cmake --preset <name>`; see CMakePresets.json.
+cmake_minimum_required(VERSION 3.25)
+project(oneaxis VERSION 0.1.0 LANGUAGES C)
+
+set(ONEAXIS_TARGET "host" CACHE STRING "host, cortex-m3 or cortex-m0")
+set_property(CACHE ONEAXIS_TARGET PROPERTY STRINGS host cortex-m3 cortex-m0)
+option(ONEAXIS_TESTS "Build the host test suite" ON)
+option(ONEAXIS_SANITIZE "Build host code with ASan and UBSan" OFF)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Warnings that every line of firmware/ and drivers/ must pass, host and target alike.
+set(ONEAXIS_FIRMWARE_WARNINGS -Wall -Wextra -Wconversion -Wshadow -Wdouble-promotion
+    -Wundef -Wstrict-prototypes -Wmissing-prototypes -Werror)
+
+if(ONEAXIS_SANITIZE AND ONEAXIS_TARGET STREQUAL "host")
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(firmware)
+add_subdirectory(drivers)
+add_subdirectory(hal)
+
+if(ONEAXIS_TARGET STREQUAL "host")
+  add_subdirectory(tools)
+  if(ONEAXIS_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+  endif()
+endif()

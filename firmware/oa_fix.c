@@ -1,0 +1,351 @@
+/*
+ * oa_fix.c - saturating Q31.32 arithmetic and portable 128-bit helpers.
+ *
+ * No __int128 (absent on 32-bit ARM), no libc, no float. Each loop below is bounded by a
+ * constant (64 or 128 steps).
+ */
+#include "oa_fix.h"
+
+/* ---- private helpers ---- */
+
+static oa_q32_t sat_flag(bool negative, uint32_t *flags)
+{
+    if (flags != 0) {
+        *flags |= OA_FIX_SATURATED;
+    }
+    return negative ? OA_Q32_MIN : OA_Q32_MAX;
+}
+
+/* Unsigned 64x64 -> 128 from 32-bit limbs (what UMULL gives on Cortex-M3). */
+static void umul64(uint64_t a, uint64_t b, uint64_t *hi, uint64_t *lo)
+{
+    uint64_t a_lo = a & 0xFFFFFFFFu, a_hi = a >> 32;
+    uint64_t b_lo = b & 0xFFFFFFFFu, b_hi = b >> 32;
+    uint64_t p0 = a_lo * b_lo;
+    uint64_t p1 = a_lo * b_hi;
+    uint64_t p2 = a_hi * b_lo;
+    uint64_t p3 = a_hi * b_hi;
+    uint64_t mid = (p0 >> 32) + (p1 & 0xFFFFFFFFu) + (p2 & 0xFFFFFFFFu);
+    *lo = (p0 & 0xFFFFFFFFu) | (mid << 32);
+    *hi = p3 + (p1 >> 32) + (p2 >> 32) + (mid >> 32);
+}
+
+static uint64_t uabs64(int64_t v)
+{
+    return v < 0 ? (uint64_t)0 - (uint64_t)v : (uint64_t)v;
+}
+
+/* |a| of a 128-bit value as unsigned halves. */
+static void uabs128(oa_i128_t a, uint64_t *hi, uint64_t *lo)
+{
+    if (oa_i128_is_neg(a)) {
+        a = oa_i128_neg(a);
+    }
+    *hi = (uint64_t)a.hi;
+    *lo = a.lo;
+}
+
+/* Signed int64 from a magnitude and a sign, saturating. */
+static int64_t from_mag(bool negative, uint64_t hi, uint64_t mag, uint32_t *flags)
+{
+    if (hi != 0 || mag > (uint64_t)INT64_MAX) {
+        return sat_flag(negative, flags);
+    }
+    return negative ? -(int64_t)mag : (int64_t)mag;
+}
+
+/* ---- Q32 operations ---- */
+
+oa_q32_t oa_q32_add(oa_q32_t a, oa_q32_t b, uint32_t *flags)
+{
+    if (b > 0 && a > OA_Q32_MAX - b) {
+        return sat_flag(false, flags);
+    }
+    if (b < 0 && a < OA_Q32_MIN - b) {
+        return sat_flag(true, flags);
+    }
+    return a + b;
+}
+
+oa_q32_t oa_q32_neg(oa_q32_t a, uint32_t *flags)
+{
+    if (a < OA_Q32_MIN) {
+        return sat_flag(false, flags);
+    }
+    return -a;
+}
+
+oa_q32_t oa_q32_sub(oa_q32_t a, oa_q32_t b, uint32_t *flags)
+{
+    return oa_q32_add(a, oa_q32_neg(b, flags), flags);
+}
+
+oa_q32_t oa_q32_mul(oa_q32_t a, oa_q32_t b, uint32_t *flags)
+{
+    return oa_i128_shr_round(oa_i128_mul64(a, b), OA_Q32_FRAC, flags);
+}
+
+oa_q32_t oa_q32_div(oa_q32_t a, oa_q32_t b, uint32_t *flags)
+{
+    oa_i128_t num;
+    num.hi = a >> 32; /* a << 32 as 128 bits */
+    num.lo = (uint64_t)a << 32;
+    return oa_i128_div64(num, b, flags);
+}
+
+oa_q32_t oa_q32_mul_int(oa_q32_t a, int64_t k, uint32_t *flags)
+{
+    return oa_i128_to_i64(oa_i128_mul64(a, k), flags);
+}
+
+oa_q32_t oa_q32_div_int(oa_q32_t a, int64_t k, uint32_t *flags)
+{
+    return oa_i128_div64(oa_i128_from_i64(a), k, flags);
+}
+
+oa_q32_t oa_q32_abs(oa_q32_t a)
+{
+    return a < 0 ? -a : a; /* a >= OA_Q32_MIN by construction of every operation */
+}
+
+oa_q32_t oa_q32_clamp(oa_q32_t a, oa_q32_t lo, oa_q32_t hi, uint32_t *flags)
+{
+    if (a < lo || a > hi) {
+        if (flags != 0) {
+            *flags |= OA_FIX_SATURATED;
+        }
+        return a < lo ? lo : hi;
+    }
+    return a;
+}
+
+static int64_t pow10_i64(uint8_t scale)
+{
+    int64_t p = 1;
+    for (uint8_t i = 0; i < scale && i < 18u; i++) {
+        p *= 10;
+    }
+    return p;
+}
+
+oa_q32_t oa_q32_from_decimal(int64_t value, uint8_t scale, uint32_t *flags)
+{
+    if (scale > 18u) {
+        return sat_flag(value < 0, flags);
+    }
+    oa_i128_t num = oa_i128_mul64(value, OA_Q32_ONE);
+    return oa_i128_div64(num, pow10_i64(scale), flags);
+}
+
+int64_t oa_q32_to_decimal(oa_q32_t a, uint8_t scale, uint32_t *flags)
+{
+    if (scale > 9u) {
+        return sat_flag(a < 0, flags);
+    }
+    return oa_i128_shr_round(oa_i128_mul64(a, pow10_i64(scale)), OA_Q32_FRAC, flags);
+}
+
+int32_t oa_q32_to_q(oa_q32_t a, unsigned frac_bits, uint32_t *flags)
+{
+    if (frac_bits > OA_Q32_FRAC) {
+        frac_bits = OA_Q32_FRAC;
+    }
+    int64_t v = oa_i128_shr_round(oa_i128_from_i64(a), OA_Q32_FRAC - frac_bits, flags);
+    if (v > INT32_MAX || v < -INT32_MAX) {
+        if (flags != 0) {
+            *flags |= OA_FIX_SATURATED;
+        }
+        return v > 0 ? INT32_MAX : -INT32_MAX;
+    }
+    return (int32_t)v;
+}
+
+uint32_t oa_isqrt64(uint64_t v)
+{
+    uint64_t root = 0;
+    uint64_t bit = (uint64_t)1 << 62;
+    while (bit > v) {
+        bit >>= 2;
+    }
+    while (bit != 0) { /* at most 32 iterations */
+        if (v >= root + bit) {
+            v -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
+    }
+    return (uint32_t)root;
+}
+
+oa_q32_t oa_q32_sqrt(oa_q32_t a, uint32_t *flags)
+{
+    if (a < 0) {
+        if (flags != 0) {
+            *flags |= OA_FIX_SATURATED;
+        }
+        return 0;
+    }
+    /* result = sqrt(a * 2^32). Below 1.0 the radicand fits 64 bits and isqrt64 is exact;
+     * above, isqrt64(a) << 16 is within 2^-16 relative and two Newton steps on the
+     * 128-bit radicand bring it to the last bit. */
+    if (a < OA_Q32_ONE) {
+        return (oa_q32_t)oa_isqrt64((uint64_t)a << 32);
+    }
+    oa_i128_t radicand;
+    radicand.hi = a >> 32;
+    radicand.lo = (uint64_t)a << 32;
+    int64_t r = (int64_t)((uint64_t)oa_isqrt64((uint64_t)a) << 16);
+    for (unsigned i = 0; i < 2u; i++) {
+        int64_t q = oa_i128_div64(radicand, r, flags);
+        r = (int64_t)(((uint64_t)r + (uint64_t)q + 1u) >> 1);
+    }
+    return r;
+}
+
+/* ---- 128-bit ---- */
+
+oa_i128_t oa_i128_from_i64(int64_t v)
+{
+    oa_i128_t r;
+    r.lo = (uint64_t)v;
+    r.hi = v < 0 ? -1 : 0;
+    return r;
+}
+
+bool oa_i128_is_neg(oa_i128_t a)
+{
+    return a.hi < 0;
+}
+
+oa_i128_t oa_i128_add(oa_i128_t a, oa_i128_t b)
+{
+    oa_i128_t r;
+    r.lo = a.lo + b.lo;
+    uint64_t carry = r.lo < a.lo ? 1u : 0u;
+    r.hi = (int64_t)((uint64_t)a.hi + (uint64_t)b.hi + carry);
+    return r;
+}
+
+oa_i128_t oa_i128_neg(oa_i128_t a)
+{
+    oa_i128_t r;
+    r.lo = ~a.lo + 1u;
+    r.hi = (int64_t)(~(uint64_t)a.hi + (r.lo == 0 ? 1u : 0u));
+    return r;
+}
+
+oa_i128_t oa_i128_sub(oa_i128_t a, oa_i128_t b)
+{
+    return oa_i128_add(a, oa_i128_neg(b));
+}
+
+int oa_i128_cmp(oa_i128_t a, oa_i128_t b)
+{
+    if (a.hi != b.hi) {
+        return a.hi < b.hi ? -1 : 1;
+    }
+    if (a.lo != b.lo) {
+        return a.lo < b.lo ? -1 : 1;
+    }
+    return 0;
+}
+
+oa_i128_t oa_i128_mul64(int64_t a, int64_t b)
+{
+    uint64_t hi, lo;
+    umul64(uabs64(a), uabs64(b), &hi, &lo);
+    oa_i128_t r;
+    r.lo = lo;
+    r.hi = (int64_t)hi;
+    if ((a < 0) != (b < 0)) {
+        r = oa_i128_neg(r);
+    }
+    return r;
+}
+
+int64_t oa_i128_to_i64(oa_i128_t a, uint32_t *flags)
+{
+    bool neg = oa_i128_is_neg(a);
+    uint64_t hi, lo;
+    uabs128(a, &hi, &lo);
+    return from_mag(neg, hi, lo, flags);
+}
+
+int64_t oa_i128_shr_round(oa_i128_t a, unsigned shift, uint32_t *flags)
+{
+    bool neg = oa_i128_is_neg(a);
+    uint64_t hi, lo;
+    uabs128(a, &hi, &lo);
+    if (shift == 0u) {
+        return from_mag(neg, hi, lo, flags);
+    }
+    if (shift > 127u) {
+        return 0;
+    }
+    /* add half an LSB of the result, then shift the magnitude: ties away from zero */
+    uint64_t half_hi = 0, half_lo = 0;
+    if (shift - 1u < 64u) {
+        half_lo = (uint64_t)1 << (shift - 1u);
+    } else {
+        half_hi = (uint64_t)1 << (shift - 1u - 64u);
+    }
+    uint64_t new_lo = lo + half_lo;
+    hi = hi + half_hi + (new_lo < lo ? 1u : 0u);
+    lo = new_lo;
+    uint64_t r_hi, r_lo;
+    if (shift < 64u) {
+        r_lo = (lo >> shift) | (hi << (64u - shift));
+        r_hi = hi >> shift;
+    } else if (shift == 64u) {
+        r_lo = hi;
+        r_hi = 0;
+    } else {
+        r_lo = hi >> (shift - 64u);
+        r_hi = 0;
+    }
+    return from_mag(neg, r_hi, r_lo, flags);
+}
+
+int64_t oa_i128_div64(oa_i128_t a, int64_t d, uint32_t *flags)
+{
+    bool neg_a = oa_i128_is_neg(a);
+    if (d == 0) {
+        if (flags != 0) {
+            *flags |= OA_FIX_DIV_ZERO | OA_FIX_SATURATED;
+        }
+        return neg_a ? OA_Q32_MIN : OA_Q32_MAX;
+    }
+    bool neg = neg_a != (d < 0);
+    uint64_t n_hi, n_lo;
+    uabs128(a, &n_hi, &n_lo);
+    uint64_t div = uabs64(d);
+    /* quotient >= 2^64 cannot fit: saturate early */
+    if (n_hi >= div) {
+        return sat_flag(neg, flags);
+    }
+    /* restoring division of a 128-bit magnitude by a 64-bit divisor: 64 steps, since
+     * n_hi < div guarantees a 64-bit quotient */
+    uint64_t rem = n_hi;
+    uint64_t q = 0;
+    for (unsigned i = 0; i < 64u; i++) {
+        uint64_t top = rem >> 63;
+        rem = (rem << 1) | (n_lo >> 63);
+        n_lo <<= 1;
+        q <<= 1;
+        if (top != 0u || rem >= div) {
+            rem -= div;
+            q |= 1u;
+        }
+    }
+    /* round to nearest, ties away from zero: remainder >= div/2 */
+    uint64_t half_up = div - rem; /* rem >= div - rem  <=>  2*rem >= div, without overflow */
+    if (rem >= half_up) {
+        if (q == UINT64_MAX) {
+            return sat_flag(neg, flags);
+        }
+        q++;
+    }
+    return from_mag(neg, 0, q, flags);
+}

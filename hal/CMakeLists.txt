@@ -1,0 +1,12 @@
+# hal/ knows no algorithm: it moves bytes, samples and frames between a board and the core.
+if(ONEAXIS_TARGET STREQUAL "host")
+  foreach(dir replay linux)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+      add_subdirectory(${dir})
+    endif()
+  endforeach()
+elseif(ONEAXIS_TARGET STREQUAL "cortex-m3")
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stm32f2/CMakeLists.txt)
+    add_subdirectory(stm32f2)
+  endif()
+endif()

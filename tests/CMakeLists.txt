@@ -1,0 +1,25 @@
+# Host test suite. Unit tests mirror firmware/ and drivers/: tests/unit/test_<module>.c.
+# Other suites (reference, conformance, replay, qemu, vm, fuzz, static) live in their own
+# folders with their own CMakeLists.txt and are picked up here.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+
+set(ONEAXIS_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared CACHE PATH "The shared/ folder with real data")
+set(ONEAXIS_SHARED_DATA ${ONEAXIS_SHARED_DIR}/data)
+
+file(GLOB ONEAXIS_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c)
+foreach(src ${ONEAXIS_UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE oa_drivers oa_core PkgConfig::CMOCKA)
+  target_compile_options(${name} PRIVATE -Wall -Wextra -Werror)
+  add_test(NAME unit.${name} COMMAND ${name})
+  set_tests_properties(unit.${name} PROPERTIES LABELS unit)
+endforeach()
+
+file(GLOB ONEAXIS_TEST_SUITES CONFIGURE_DEPENDS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${ONEAXIS_TEST_SUITES})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# tools/deps.sh - install the Debian packages oneaxis needs that this machine lacks.
+#
+# Usage: tools/deps.sh [build|test|all]   (default: all)
+# Says what it installs; installs nothing that is already there. Needs root or sudo and
+# Debian's package archive. Everything else the suite needs (the CAN test kernel, the
+# gpio-sim source) is fetched from the same archive by the tests and cached in build/.
+set -euo pipefail
+
+want=${1:-all}
+build_pkgs=(cmake gcc g++ make pkg-config git gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi)
+test_pkgs=(libcmocka-dev libeigen3-dev libgpiod-dev can-utils busybox-static cpio socat kmod
+  qemu-system-arm qemu-system-x86 python3 python3-numpy python3-matplotlib python3-canmatrix
+  python3-can python3-nmea2 gpsd-clients clang libclang-rt-14-dev gcovr cppcheck clang-tidy valgrind)
+
+case "$want" in
+  build) pkgs=("${build_pkgs[@]}") ;;
+  test|all) pkgs=("${build_pkgs[@]}" "${test_pkgs[@]}") ;;
+  *) echo "usage: tools/deps.sh [build|test|all]" >&2; exit 2 ;;
+esac
+
+missing=()
+for p in "${pkgs[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "deps: all ${#pkgs[@]} Debian packages present"
+  exit 0
+fi
+
+echo "deps: installing ${#missing[@]} missing Debian package(s): ${missing[*]}"
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "deps: not root and no sudo; install them by hand: apt-get install ${missing[*]}" >&2; exit 1; }
+  sudo="sudo"
+fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "deps: installed ${missing[*]}"
