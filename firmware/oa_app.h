@@ -27,6 +27,8 @@
 #include "oa_err.h"
 #include "oa_solution.h"
 
+struct oa_gps_obs; /* oa_align.h: one GPS epoch's velocity observation */
+
 /* A CAN frame as the encoders produce it and a HAL sends it. */
 typedef struct {
     uint32_t id;      /* 11-bit standard or 29-bit extended identifier */
@@ -46,6 +48,9 @@ typedef struct {
     int (*can_send)(void *ctx, const oa_can_frame_t *frame);
     /* status LED on/off */
     void (*set_led)(void *ctx, int on);
+    /* every solution, once per processed sample (host tools and tests; NULL on a board).
+     * gps is the GPS observation applied at this sample, or NULL. */
+    void (*on_solution)(void *ctx, const oa_solution_t *sol, const struct oa_gps_obs *gps);
 } oa_app_hal_t;
 
 #endif /* OA_APP_H */
