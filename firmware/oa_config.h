@@ -62,4 +62,54 @@
 #define OA_DELAY_BUFFER_SAMPLES 64
 #endif
 
+/* Batch LS: observations kept (a window of N s holds N*rate + 1 epochs, both ends). */
+#ifndef OA_LS_EPOCHS_MAX
+#define OA_LS_EPOCHS_MAX (OA_LS_WINDOW_MAX_S * OA_GPS_RATE_HZ + 1)
+#endif
+
+/* Batch LS: longest span of one solve, ticks; older observations are left out. Bounds the
+ * integer moments (sum of k^4 < 2^46) so every product of the solver fits in 128 bits. */
+#ifndef OA_LS_SPAN_MAX_TICKS
+#define OA_LS_SPAN_MAX_TICKS 1023
+#endif
+
+/* Batch LS: iteration bound and convergence threshold |x_hat| <= eps, Q32 LSBs (thesis 3.1.2). */
+#ifndef OA_LS_MAX_ITERATIONS
+#define OA_LS_MAX_ITERATIONS 8
+#endif
+#ifndef OA_LS_EPSILON_Q32
+#define OA_LS_EPSILON_Q32 4
+#endif
+
+/* RLS: forgetting factor lambda, parts per million (0.99: a memory of ~100 epochs, so a tilt step is tracked within a minute or two). */
+#ifndef OA_RLS_LAMBDA_PPM
+#define OA_RLS_LAMBDA_PPM 990000
+#endif
+
+/* RLS: GPS velocity 1 sigma, mm/s (r = sigma^2, default (0.05 m/s)^2). */
+#ifndef OA_RLS_GPS_SIGMA_MMPS
+#define OA_RLS_GPS_SIGMA_MMPS 50
+#endif
+
+/* RLS: initial 1 sigma of speed (mm/s) and bias (mm/s^2). */
+#ifndef OA_RLS_INIT_SPEED_SIGMA_MMPS
+#define OA_RLS_INIT_SPEED_SIGMA_MMPS 1000
+#endif
+#ifndef OA_RLS_INIT_BIAS_SIGMA_MMPS2
+#define OA_RLS_INIT_BIAS_SIGMA_MMPS2 1000
+#endif
+
+/* Navigation defaults: velocity-difference limit (mm/s) and bias nudge gain (per mille, 1/s). */
+#ifndef OA_NAV_LIMIT_MMPS
+#define OA_NAV_LIMIT_MMPS 1000
+#endif
+#ifndef OA_NAV_NUDGE_GAIN_PERMILLE
+#define OA_NAV_NUDGE_GAIN_PERMILLE 150
+#endif
+
+/* Navigation: bias 1 sigma above which BIAS_UNCONVERGED stays set, mm/s^2. */
+#ifndef OA_NAV_BIAS_SIGMA_MAX_MMPS2
+#define OA_NAV_BIAS_SIGMA_MAX_MMPS2 100
+#endif
+
 #endif /* OA_CONFIG_H */

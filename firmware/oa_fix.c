@@ -349,3 +349,94 @@ int64_t oa_i128_div64(oa_i128_t a, int64_t d, uint32_t *flags)
     }
     return from_mag(neg, 0, q, flags);
 }
+
+/* Unsigned 128-bit helpers on (hi, lo) pairs for the long division below. */
+static bool u128_ge(uint64_t a_hi, uint64_t a_lo, uint64_t b_hi, uint64_t b_lo)
+{
+    return a_hi != b_hi ? a_hi > b_hi : a_lo >= b_lo;
+}
+
+static void u128_sub(uint64_t *a_hi, uint64_t *a_lo, uint64_t b_hi, uint64_t b_lo)
+{
+    uint64_t borrow = *a_lo < b_lo ? 1u : 0u;
+    *a_lo -= b_lo;
+    *a_hi = *a_hi - b_hi - borrow;
+}
+
+oa_i128_t oa_i128_mul_i64(oa_i128_t a, int64_t b, uint32_t *flags)
+{
+    bool neg = oa_i128_is_neg(a) != (b < 0);
+    uint64_t a_hi, a_lo;
+    uabs128(a, &a_hi, &a_lo);
+    uint64_t mb = uabs64(b);
+    uint64_t lo_hi, lo_lo, hi_hi, hi_lo;
+    umul64(a_lo, mb, &lo_hi, &lo_lo);
+    umul64(a_hi, mb, &hi_hi, &hi_lo);
+    uint64_t r_hi = lo_hi + hi_lo;
+    oa_i128_t r;
+    /* the magnitude must stay below 2^127: no carry out, nothing in hi_hi */
+    if (hi_hi != 0u || r_hi < lo_hi || (r_hi >> 63) != 0u) {
+        if (flags != 0) {
+            *flags |= OA_FIX_SATURATED;
+        }
+        r.hi = neg ? INT64_MIN : INT64_MAX;
+        r.lo = neg ? 0u : UINT64_MAX;
+        return r;
+    }
+    r.hi = (int64_t)r_hi;
+    r.lo = lo_lo;
+    return neg ? oa_i128_neg(r) : r;
+}
+
+int64_t oa_i128_div128(oa_i128_t a, oa_i128_t d, uint32_t *flags)
+{
+    bool neg_a = oa_i128_is_neg(a);
+    if (d.hi == 0 && d.lo == 0u) {
+        if (flags != 0) {
+            *flags |= OA_FIX_DIV_ZERO | OA_FIX_SATURATED;
+        }
+        return neg_a ? OA_Q32_MIN : OA_Q32_MAX;
+    }
+    bool neg = neg_a != oa_i128_is_neg(d);
+    uint64_t n_hi, n_lo, d_hi, d_lo;
+    uabs128(a, &n_hi, &n_lo);
+    uabs128(d, &d_hi, &d_lo);
+    /* restoring division, 128 steps; rem < d <= 2^127 so rem << 1 never overflows */
+    uint64_t r_hi = 0, r_lo = 0, q_hi = 0, q_lo = 0;
+    for (unsigned i = 0; i < 128u; i++) {
+        r_hi = (r_hi << 1) | (r_lo >> 63);
+        r_lo = (r_lo << 1) | (n_hi >> 63);
+        n_hi = (n_hi << 1) | (n_lo >> 63);
+        n_lo <<= 1;
+        q_hi = (q_hi << 1) | (q_lo >> 63);
+        q_lo <<= 1;
+        if (u128_ge(r_hi, r_lo, d_hi, d_lo)) {
+            u128_sub(&r_hi, &r_lo, d_hi, d_lo);
+            q_lo |= 1u;
+        }
+    }
+    /* round: 2*rem >= d  <=>  rem >= d - rem */
+    uint64_t h_hi = d_hi, h_lo = d_lo;
+    u128_sub(&h_hi, &h_lo, r_hi, r_lo);
+    if (u128_ge(r_hi, r_lo, h_hi, h_lo)) {
+        q_lo++;
+        if (q_lo == 0u) {
+            q_hi++;
+        }
+    }
+    return from_mag(neg, q_hi, q_lo, flags);
+}
+
+unsigned oa_i128_bit_length(oa_i128_t a)
+{
+    uint64_t hi, lo;
+    uabs128(a, &hi, &lo);
+    unsigned bits = 0;
+    uint64_t top = hi != 0u ? hi : lo;
+    unsigned base = hi != 0u ? 64u : 0u;
+    for (unsigned i = 0; i < 64u && top != 0u; i++) {
+        bits++;
+        top >>= 1;
+    }
+    return bits == 0u ? 0u : base + bits;
+}

@@ -117,4 +117,15 @@ int64_t oa_i128_div64(oa_i128_t a, int64_t d, uint32_t *flags);
 /* Saturate a to int64. */
 int64_t oa_i128_to_i64(oa_i128_t a, uint32_t *flags);
 
+/* a * b, 128 x 64 -> 128 bits; a result beyond +-2^127 saturates and flags (the LS solver
+ * keeps its products below 2^120 by construction, so this is a guard, not a mode). */
+oa_i128_t oa_i128_mul_i64(oa_i128_t a, int64_t b, uint32_t *flags);
+
+/* a / d for a 128-bit divisor, rounded to nearest (ties away from zero), saturated to
+ * int64; d == 0 flags OA_FIX_DIV_ZERO. Bounded: one 128-step shift-subtract loop. */
+int64_t oa_i128_div128(oa_i128_t a, oa_i128_t d, uint32_t *flags);
+
+/* Bits needed for |a| (0 for a == 0, 128 for -2^127): picks the shifts that keep products in range. */
+unsigned oa_i128_bit_length(oa_i128_t a);
+
 #endif /* OA_FIX_H */

@@ -1,0 +1,363 @@
+/*
+ * oa_nav.c - speed and distance from corrected acceleration, corrected by delayed GPS
+ * speeds through the strategies of oa_nav.h.
+ */
+#include "oa_nav.h"
+
+#include <string.h>
+
+static const char *const strategy_names[OA_STRATEGY_COUNT] = {
+    "window", "open-loop", "limit", "limit-nudge", "limit-relearn", "rls"};
+
+void oa_nav_default_config(oa_nav_config_t *cfg)
+{
+    uint32_t flags = 0;
+    oa_rls_config_t rls;
+    oa_rls_default_config(&rls);
+    cfg->strategy = OA_STRATEGY_WINDOW;
+    cfg->sample_rate_hz = OA_SAMPLE_RATE_HZ;
+    cfg->window_s = OA_LS_WINDOW_DEFAULT_S;
+    cfg->limit_mps = oa_q32_from_decimal(OA_NAV_LIMIT_MMPS, 3, &flags);
+    cfg->nudge_gain = oa_q32_from_decimal(OA_NAV_NUDGE_GAIN_PERMILLE, 3, &flags);
+    cfg->bias_rate_state = 0;
+    cfg->rls_lambda = rls.lambda;
+    cfg->gps_sigma_mps = rls.gps_sigma_mps;
+    cfg->gps_rate_hz = OA_GPS_RATE_HZ;
+    cfg->bias_sigma_max_mps2 = oa_q32_from_decimal(OA_NAV_BIAS_SIGMA_MAX_MMPS2, 3, &flags);
+}
+
+oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
+{
+    if ((unsigned)cfg->strategy >= OA_STRATEGY_COUNT || cfg->sample_rate_hz == 0u ||
+        cfg->sample_rate_hz > 100u || cfg->window_s == 0u || cfg->window_s > OA_LS_WINDOW_MAX_S ||
+        cfg->gps_rate_hz == 0u || cfg->gps_rate_hz > cfg->sample_rate_hz ||
+        cfg->limit_mps <= 0 || cfg->nudge_gain < 0 ||
+        cfg->bias_rate_state > 1u || cfg->bias_sigma_max_mps2 <= 0) {
+        return OA_ERR_INVAL;
+    }
+    /* the LS ring must hold a whole window plus its shared boundary epoch */
+    if ((unsigned)cfg->window_s * cfg->gps_rate_hz + 1u > OA_LS_EPOCHS_MAX) {
+        return OA_ERR_INVAL;
+    }
+    memset(nav, 0, sizeof(*nav));
+    nav->cfg = *cfg;
+    oa_ls_config_t ls_cfg;
+    oa_ls_default_config(&ls_cfg);
+    ls_cfg.states = cfg->bias_rate_state != 0u ? 3u : 2u;
+    ls_cfg.sample_rate_hz = cfg->sample_rate_hz;
+    oa_err_t err = oa_ls_init(&nav->ls, &ls_cfg);
+    if (err != OA_OK) {
+        return err;
+    }
+    oa_rls_config_t rls_cfg;
+    oa_rls_default_config(&rls_cfg);
+    rls_cfg.sample_rate_hz = cfg->sample_rate_hz;
+    rls_cfg.lambda = cfg->rls_lambda;
+    rls_cfg.gps_sigma_mps = cfg->gps_sigma_mps;
+    err = oa_rls_init(&nav->rls, &rls_cfg);
+    if (err != OA_OK) {
+        return err;
+    }
+    nav->speed_sigma_mps = 0;
+    nav->bias_sigma_mps2 = 0;
+    return OA_OK;
+}
+
+static oa_nav_hist_t *hist_at(oa_nav_t *nav, uint32_t tick)
+{
+    return &nav->hist[tick % OA_DELAY_BUFFER_SAMPLES];
+}
+
+/* b(t) = b + bdot (t - t_b)/rate; exactly b with the 2-state model. */
+static oa_q32_t bias_at(oa_nav_t *nav, uint32_t tick)
+{
+    if (nav->bias_rate_mps3 == 0) {
+        return nav->bias_mps2;
+    }
+    int64_t k = (int64_t)tick - (int64_t)nav->bias_ref_tick;
+    oa_q32_t drift = oa_q32_div_int(oa_q32_mul_int(nav->bias_rate_mps3, k, &nav->fix_flags),
+                                    nav->cfg.sample_rate_hz, &nav->fix_flags);
+    return oa_q32_add(nav->bias_mps2, drift, &nav->fix_flags);
+}
+
+/* One tick of integration from (speed, distance) with sample a taken at `tick`. */
+static void integrate(oa_nav_t *nav, uint32_t tick, oa_q32_t accel_mps2, oa_q32_t *speed,
+                      oa_q32_t *distance, oa_q32_t *accel_corr)
+{
+    const int64_t rate = nav->cfg.sample_rate_hz;
+    oa_q32_t corrected = oa_q32_sub(accel_mps2, bias_at(nav, tick), &nav->fix_flags);
+    oa_q32_t next = oa_q32_add(*speed, oa_q32_div_int(corrected, rate, &nav->fix_flags), &nav->fix_flags);
+    oa_q32_t mean2 = oa_q32_add(*speed, next, &nav->fix_flags);
+    *distance = oa_q32_add(*distance, oa_q32_div_int(mean2, 2 * rate, &nav->fix_flags), &nav->fix_flags);
+    *speed = next;
+    *accel_corr = corrected;
+}
+
+void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2)
+{
+    if (nav->tick == UINT32_MAX) {
+        nav->fix_flags |= OA_FIX_SATURATED; /* 13.6 years at 10 Hz: hold, never wrap */
+        return;
+    }
+    const int64_t rate = nav->cfg.sample_rate_hz;
+    uint32_t t = nav->tick;
+    hist_at(nav, t)->accel_mps2 = accel_mps2;
+    integrate(nav, t, accel_mps2, &nav->speed_mps, &nav->distance_m, &nav->accel_corr_mps2);
+    nav->accel_sum = oa_q32_add(nav->accel_sum, accel_mps2, &nav->fix_flags);
+    nav->tick = t + 1u;
+    oa_nav_hist_t *h = hist_at(nav, nav->tick);
+    h->speed_mps = nav->speed_mps;
+    h->distance_m = nav->distance_m;
+    h->accel_sum = nav->accel_sum;
+    h->accel_mps2 = 0;
+    /* coasting: the speed error grows with the bias error, the distance error with both */
+    nav->speed_sigma_mps = oa_q32_add(nav->speed_sigma_mps, oa_q32_div_int(nav->bias_sigma_mps2, rate, &nav->fix_flags),
+                                      &nav->fix_flags);
+    nav->distance_sigma_m = oa_q32_add(nav->distance_sigma_m,
+                                       oa_q32_div_int(nav->speed_sigma_mps, rate, &nav->fix_flags), &nav->fix_flags);
+}
+
+/* Speed at obs_tick := speed; re-integrate the buffer forward to now with the current bias. */
+static void reseed(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t speed_mps)
+{
+    oa_nav_hist_t *h = hist_at(nav, obs_tick);
+    oa_q32_t speed = speed_mps;
+    oa_q32_t distance = h->distance_m;
+    oa_q32_t corr = nav->accel_corr_mps2;
+    h->speed_mps = speed;
+    for (uint32_t t = obs_tick; t < nav->tick; t++) {
+        integrate(nav, t, hist_at(nav, t)->accel_mps2, &speed, &distance, &corr);
+        oa_nav_hist_t *next = hist_at(nav, t + 1u);
+        next->speed_mps = speed;
+        next->distance_m = distance;
+    }
+    if (obs_tick < nav->tick) {
+        nav->accel_corr_mps2 = corr;
+    }
+    nav->speed_mps = speed;
+    nav->distance_m = distance;
+}
+
+/* Sigmas of a solve: a-posteriori sigma floored at the GPS sigma, times the variance gains. */
+static void ls_sigmas(oa_nav_t *nav, const oa_ls_result_t *res)
+{
+    uint32_t *fl = &nav->fix_flags;
+    oa_q32_t sigma = nav->cfg.gps_sigma_mps;
+    if (res->residual_var > 0) {
+        oa_q32_t post = oa_q32_sqrt(res->residual_var, fl);
+        sigma = post > sigma ? post : sigma;
+    }
+    oa_q32_t speed0 = oa_q32_mul(sigma, oa_q32_sqrt(res->speed_var_gain, fl), fl);
+    nav->bias_sigma_mps2 = oa_q32_mul(sigma, oa_q32_sqrt(res->bias_var_gain, fl), fl);
+    int64_t age = (int64_t)nav->tick - (int64_t)res->ref_tick;
+    nav->speed_sigma_mps = oa_q32_add(speed0, oa_q32_div_int(oa_q32_mul_int(nav->bias_sigma_mps2, age, fl),
+                                                             nav->cfg.sample_rate_hz, fl), fl);
+}
+
+/* Take speed and bias from a solve: speed at obs_tick from the LS model, bias from LS. */
+static void apply_ls(oa_nav_t *nav, const oa_ls_result_t *res, uint32_t obs_tick, oa_q32_t accel_sum,
+                     oa_q32_t bias_mps2, oa_q32_t bias_rate_mps3)
+{
+    oa_q32_t speed = oa_ls_speed_at(res, nav->cfg.sample_rate_hz, obs_tick, accel_sum, &nav->fix_flags);
+    nav->bias_mps2 = bias_mps2;
+    nav->bias_rate_mps3 = bias_rate_mps3;
+    nav->bias_ref_tick = res->ref_tick;
+    nav->have_bias = true;
+    reseed(nav, obs_tick, speed);
+    ls_sigmas(nav, res);
+}
+
+/* A window solve over the last window (W*rate+1 epochs); false when the LS refused it. */
+static bool solve_window(oa_nav_t *nav, oa_ls_result_t *res)
+{
+    uint8_t epochs = (uint8_t)(nav->cfg.window_s * nav->cfg.gps_rate_hz + 1u);
+    if (oa_ls_solve(&nav->ls, epochs, res) != OA_OK) {
+        nav->ls_failures++;
+        return false;
+    }
+    return true;
+}
+
+/* Learning phase of open-loop and the limit family: the first two window biases. */
+static void learn_bias(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t accel_sum)
+{
+    oa_ls_result_t res;
+    if (!solve_window(nav, &res)) {
+        return;
+    }
+    if (nav->biases_learned == 0u) {
+        nav->first_bias_mps2 = res.bias_mps2;
+        nav->first_bias_rate_mps3 = res.bias_rate_mps3;
+        apply_ls(nav, &res, obs_tick, accel_sum, res.bias_mps2, res.bias_rate_mps3);
+        nav->biases_learned = 1;
+        return;
+    }
+    /* mean of the two, halving the sum so nothing can overflow */
+    oa_q32_t bias = oa_q32_div_int(oa_q32_add(nav->first_bias_mps2, res.bias_mps2, &nav->fix_flags), 2,
+                                   &nav->fix_flags);
+    oa_q32_t rate = oa_q32_div_int(oa_q32_add(nav->first_bias_rate_mps3, res.bias_rate_mps3, &nav->fix_flags), 2,
+                                   &nav->fix_flags);
+    apply_ls(nav, &res, obs_tick, accel_sum, bias, rate);
+    nav->biases_learned = 2;
+}
+
+/* Re-seed from the GPS speed itself (limit breaches). */
+static void reseed_from_gps(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t gps_speed_mps)
+{
+    reseed(nav, obs_tick, gps_speed_mps);
+    nav->speed_sigma_mps = nav->cfg.gps_sigma_mps;
+}
+
+oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
+{
+    nav->status_epoch = 0;
+    if (obs_tick > nav->tick) {
+        nav->rejected_future++;
+        nav->status_epoch = OA_STATUS_GPS_REJECTED;
+        return OA_ERR_RANGE;
+    }
+    if (nav->tick - obs_tick >= OA_DELAY_BUFFER_SAMPLES) {
+        nav->rejected_old++;
+        nav->status_epoch = OA_STATUS_GPS_REJECTED;
+        return OA_ERR_RANGE;
+    }
+    if (nav->have_gps && obs_tick <= nav->last_obs_tick) {
+        nav->rejected_order++;
+        nav->status_epoch = OA_STATUS_GPS_REJECTED;
+        return OA_ERR_INVAL;
+    }
+    const oa_nav_hist_t *h = hist_at(nav, obs_tick);
+    const oa_q32_t accel_sum = h->accel_sum;
+    const oa_q32_t ins_speed = h->speed_mps;
+    if (oa_ls_add(&nav->ls, obs_tick, gps_speed_mps, accel_sum) != OA_OK) {
+        nav->rejected_order++;
+        nav->status_epoch = OA_STATUS_GPS_REJECTED;
+        return OA_ERR_INVAL;
+    }
+    const bool first = !nav->have_gps;
+    nav->have_gps = true;
+    nav->last_obs_tick = obs_tick;
+    nav->last_gps_tick = nav->tick;
+    nav->gps_speed_mps = gps_speed_mps;
+    nav->epochs++;
+
+    if (nav->cfg.strategy == OA_STRATEGY_RLS) {
+        (void)oa_rls_update(&nav->rls, obs_tick, accel_sum, gps_speed_mps);
+        nav->bias_mps2 = nav->rls.bias_mps2;
+        nav->bias_rate_mps3 = 0;
+        nav->bias_ref_tick = obs_tick;
+        nav->have_bias = nav->rls.updates >= 2u;
+        reseed(nav, obs_tick, nav->rls.speed_mps);
+        nav->speed_sigma_mps = oa_rls_speed_sigma(&nav->rls);
+        nav->bias_sigma_mps2 = oa_rls_bias_sigma(&nav->rls);
+        if (nav->rls.cov_reinit) {
+            nav->sticky |= OA_STATUS_COV_REINIT;
+        }
+        return OA_OK;
+    }
+
+    if (first) {
+        /* initial alignment: the speed starts from the first GPS speed */
+        reseed_from_gps(nav, obs_tick, gps_speed_mps);
+        nav->epochs_since_solve = 0;
+        return OA_OK;
+    }
+    const uint16_t window_epochs = (uint16_t)(nav->cfg.window_s * nav->cfg.gps_rate_hz);
+    const bool learning = nav->cfg.strategy != OA_STRATEGY_WINDOW && nav->biases_learned < 2u;
+    if (nav->cfg.strategy == OA_STRATEGY_WINDOW || learning) {
+        nav->epochs_since_solve++;
+        if (nav->epochs_since_solve < window_epochs) {
+            return OA_OK;
+        }
+        nav->epochs_since_solve = 0;
+        if (learning) {
+            learn_bias(nav, obs_tick, accel_sum);
+        } else {
+            oa_ls_result_t res;
+            if (solve_window(nav, &res)) {
+                apply_ls(nav, &res, obs_tick, accel_sum, res.bias_mps2, res.bias_rate_mps3);
+            }
+        }
+        return OA_OK;
+    }
+    if (nav->cfg.strategy == OA_STRATEGY_OPEN_LOOP) {
+        return OA_OK;
+    }
+    /* the limit family: act only on a breach */
+    oa_q32_t diff = oa_q32_sub(ins_speed, gps_speed_mps, &nav->fix_flags);
+    if (oa_q32_abs(diff) <= nav->cfg.limit_mps) {
+        return OA_OK;
+    }
+    nav->resets++;
+    nav->status_epoch |= OA_STATUS_RESET;
+    if (nav->cfg.strategy == OA_STRATEGY_LIMIT_RELEARN) {
+        oa_ls_result_t res;
+        if (solve_window(nav, &res)) {
+            apply_ls(nav, &res, obs_tick, accel_sum, res.bias_mps2, res.bias_rate_mps3);
+            return OA_OK;
+        }
+    } else if (nav->cfg.strategy == OA_STRATEGY_LIMIT_NUDGE) {
+        /* thesis (4.3.1): the INS ran fast, so the bias is larger than assumed */
+        nav->bias_mps2 = oa_q32_add(nav->bias_mps2, oa_q32_mul(nav->cfg.nudge_gain, diff, &nav->fix_flags),
+                                    &nav->fix_flags);
+    }
+    reseed_from_gps(nav, obs_tick, gps_speed_mps);
+    return OA_OK;
+}
+
+void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out)
+{
+    const uint32_t coast_ticks = 2u * nav->cfg.sample_rate_hz / nav->cfg.gps_rate_hz;
+    uint32_t status = nav->status_epoch | nav->sticky;
+    if (nav->have_gps && nav->tick - nav->last_gps_tick <= coast_ticks) {
+        status |= OA_STATUS_GPS_VALID;
+    } else {
+        status |= OA_STATUS_COASTING;
+    }
+    if (!nav->have_bias || nav->bias_sigma_mps2 > nav->cfg.bias_sigma_max_mps2) {
+        status |= OA_STATUS_BIAS_UNCONVERGED;
+    }
+    if ((nav->fix_flags | nav->ls.fix_flags | nav->rls.fix_flags) != 0u) {
+        status |= OA_STATUS_SATURATED;
+    }
+    out->tick = nav->tick;
+    out->utc_ms = UINT32_MAX;
+    out->speed_mps = nav->speed_mps;
+    out->distance_m = nav->distance_m;
+    out->accel_mps2 = nav->accel_corr_mps2;
+    out->bias_mps2 = nav->bias_mps2;
+    out->bias_rate_mps3 = nav->bias_rate_mps3;
+    out->speed_sigma_mps = nav->speed_sigma_mps;
+    out->distance_sigma_m = nav->distance_sigma_m;
+    out->gps_speed_mps = nav->gps_speed_mps;
+    out->resets = nav->resets;
+    out->epochs = nav->epochs;
+    out->status = status;
+}
+
+void oa_nav_clear_flags(oa_nav_t *nav)
+{
+    nav->sticky = 0;
+    nav->fix_flags = 0;
+    nav->ls.fix_flags = 0;
+    nav->rls.fix_flags = 0;
+}
+
+const char *oa_nav_strategy_name(oa_strategy_t s)
+{
+    return (unsigned)s < OA_STRATEGY_COUNT ? strategy_names[s] : "?";
+}
+
+oa_err_t oa_nav_strategy_from_name(const char *name, oa_strategy_t *out)
+{
+    if (name == NULL) {
+        return OA_ERR_INVAL;
+    }
+    for (unsigned i = 0; i < OA_STRATEGY_COUNT; i++) {
+        if (strcmp(name, strategy_names[i]) == 0) {
+            *out = (oa_strategy_t)i;
+            return OA_OK;
+        }
+    }
+    return OA_ERR_INVAL;
+}

@@ -1,0 +1,139 @@
+/*
+ * oa_nav.h - navigation: integrate corrected acceleration to speed and distance, and
+ * correct them from delayed GPS speeds with one of six strategies (thesis 4.4).
+ *
+ * Time is the sample tick: after n calls of oa_nav_sample the state is at tick n. Per
+ * sample (dt = 1/rate):
+ *     speed(t+1)    = speed(t) + (a_t - b(t)) dt          (rectangle: a_t held over the tick)
+ *     distance(t+1) = distance(t) + (speed(t) + speed(t+1)) dt / 2      (trapezoid)
+ * with b(t) = b + bdot (t - t_b)/rate (bdot = 0 with the 2-state model).
+ *
+ * A bounded delay buffer keeps, for the last OA_DELAY_BUFFER_SAMPLES ticks, the INS speed,
+ * distance, A(t) = sum of measured accelerations, and each sample. A GPS speed valid at a
+ * past tick is compared with the INS history at that tick; a correction re-seeds the speed
+ * at that tick and re-integrates the buffer forward to now with the new bias, so speed and
+ * distance since the observation carry the correction (distance before it stays).
+ *
+ * Strategies (names as on the command line):
+ *   window        LS every N epochs over the last N s (N*rate+1 epochs) -> speed and bias
+ *   open-loop     bias = mean of the first two window biases, then dead reckoning only
+ *   limit         as open-loop, then at each epoch |V_ins(t_obs) - GPS| > L re-seeds from GPS
+ *   limit-nudge   as limit, and at a breach bias += k (V_ins - V_gps)
+ *   limit-relearn as limit, and at a breach LS over the last window re-seeds speed and bias
+ *   rls           recursive LS with forgetting at every epoch (oa_rls)
+ * Every strategy seeds the speed from the first GPS epoch (not counted as a reset).
+ */
+#ifndef OA_NAV_H
+#define OA_NAV_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "oa_config.h"
+#include "oa_err.h"
+#include "oa_fix.h"
+#include "oa_ls.h"
+#include "oa_rls.h"
+#include "oa_solution.h"
+
+typedef enum {
+    OA_STRATEGY_WINDOW,
+    OA_STRATEGY_OPEN_LOOP,
+    OA_STRATEGY_LIMIT,
+    OA_STRATEGY_LIMIT_NUDGE,
+    OA_STRATEGY_LIMIT_RELEARN,
+    OA_STRATEGY_RLS
+} oa_strategy_t;
+
+/* Number of strategies (for loops over all of them). */
+#define OA_STRATEGY_COUNT 6
+
+/* Run-time settings. */
+typedef struct {
+    oa_strategy_t strategy;
+    uint8_t sample_rate_hz;   /* accelerometer samples per second, 1..100 */
+    uint8_t window_s;         /* LS window, s, 1..OA_LS_WINDOW_MAX_S */
+    oa_q32_t limit_mps;       /* velocity-difference limit L, m/s, > 0 */
+    oa_q32_t nudge_gain;      /* k, 1/s, >= 0 */
+    uint8_t bias_rate_state;  /* 1: estimate bdot too (3-state LS; window strategies only) */
+    oa_q32_t rls_lambda;      /* RLS forgetting factor, (0.5, 1] */
+    oa_q32_t gps_sigma_mps;   /* GPS speed 1 sigma, m/s: RLS r, and the floor of LS sigmas */
+    uint8_t gps_rate_hz;      /* GPS epochs per second, 1..sample_rate_hz */
+    oa_q32_t bias_sigma_max_mps2; /* BIAS_UNCONVERGED while the bias sigma is above this */
+} oa_nav_config_t;
+
+/* One tick of INS history. */
+typedef struct {
+    oa_q32_t speed_mps;    /* speed at this tick */
+    oa_q32_t distance_m;   /* distance at this tick */
+    oa_q32_t accel_sum;    /* A(tick): sum of measured accelerations before this tick */
+    oa_q32_t accel_mps2;   /* the measured sample taken at this tick (valid once integrated) */
+} oa_nav_hist_t;
+
+/* The caller-owned navigator. */
+typedef struct {
+    oa_nav_config_t cfg;
+    oa_ls_t ls;
+    oa_rls_t rls;
+    oa_nav_hist_t hist[OA_DELAY_BUFFER_SAMPLES];
+    uint32_t tick;               /* samples integrated */
+    oa_q32_t speed_mps;
+    oa_q32_t distance_m;
+    oa_q32_t accel_sum;          /* A(tick) */
+    oa_q32_t accel_corr_mps2;    /* corrected acceleration of the last sample */
+    oa_q32_t bias_mps2;          /* b at bias_ref_tick */
+    oa_q32_t bias_rate_mps3;
+    uint32_t bias_ref_tick;      /* t_b */
+    oa_q32_t first_bias_mps2;    /* learning phase: the first window's bias and rate */
+    oa_q32_t first_bias_rate_mps3;
+    uint8_t biases_learned;      /* 0, 1, 2 window biases seen (open-loop and limit family) */
+    bool have_bias;
+    bool have_gps;
+    uint32_t last_obs_tick;
+    uint32_t last_gps_tick;      /* tick (now) when the last GPS speed was used */
+    oa_q32_t gps_speed_mps;
+    uint16_t epochs_since_solve;
+    oa_q32_t speed_sigma_mps;
+    oa_q32_t distance_sigma_m;
+    oa_q32_t bias_sigma_mps2;
+    uint32_t resets;
+    uint32_t epochs;
+    uint32_t status_epoch;       /* RESET / GPS_REJECTED of the last epoch */
+    uint32_t sticky;             /* SATURATED / COV_REINIT until oa_nav_clear_flags */
+    uint32_t fix_flags;          /* OA_FIX_* raised by the navigator itself */
+    uint32_t rejected_old;       /* GPS speeds older than the delay buffer */
+    uint32_t rejected_future;    /* GPS speeds valid after the current tick */
+    uint32_t rejected_order;     /* GPS speeds not after the previous one */
+    uint32_t ls_failures;        /* LS solves that returned an error (singular, range) */
+} oa_nav_t;
+
+/* Thesis baseline: window, 3 s, limit 1 m/s, gain 0.15/s, 2 states, OA_SAMPLE_RATE_HZ,
+ * RLS lambda and GPS sigma from oa_config.h. */
+void oa_nav_default_config(oa_nav_config_t *cfg);
+
+/* Check cfg and start at tick 0 with speed, distance and bias 0. OA_ERR_INVAL for a value
+ * out of range (unknown strategy, window 0 or > OA_LS_WINDOW_MAX_S, rate, limit <= 0, ...). */
+oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg);
+
+/* Integrate one measured acceleration sample (m/s^2, bias included); advances the tick. */
+void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2);
+
+/* Use a GPS speed valid at obs_tick (<= current tick). Older than the delay buffer:
+ * OA_ERR_RANGE (rejected_old); after the current tick: OA_ERR_RANGE (rejected_future); not
+ * after the previous observation: OA_ERR_INVAL (rejected_order). A rejected speed changes
+ * nothing but the counter and OA_STATUS_GPS_REJECTED. */
+oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick);
+
+/* The current solution (utc_ms is left UINT32_MAX: the app knows the time of day). */
+void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out);
+
+/* Clear the sticky flags (SATURATED, COV_REINIT) once an output has reported them. */
+void oa_nav_clear_flags(oa_nav_t *nav);
+
+/* "window", "open-loop", "limit", "limit-nudge", "limit-relearn", "rls"; "?" if unknown. */
+const char *oa_nav_strategy_name(oa_strategy_t s);
+
+/* The strategy of a name as above; OA_ERR_INVAL (and *out untouched) if unknown. */
+oa_err_t oa_nav_strategy_from_name(const char *name, oa_strategy_t *out);
+
+#endif /* OA_NAV_H */

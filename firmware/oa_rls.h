@@ -1,0 +1,77 @@
+/*
+ * oa_rls.h - recursive least squares with exponential forgetting for [speed, bias].
+ *
+ * State x = [V(t_obs), b]: V is the speed at the tick of the last observation, b the
+ * accelerometer bias (measured = true + b). Between observations, with the known input
+ * dA = A(k) - A(k_prev) (sum of measured accelerations) and dt = (k - k_prev)/rate:
+ *     V <- V + (dA - b*(k - k_prev))/rate,   P <- F P F^T / lambda,   F = [[1, -dt], [0, 1]]
+ * then the GPS speed z (H = [1, 0], variance r) updates x and P in Joseph form.
+ *
+ * Covariance format: Q16.48 in int64 (range +-32768, resolution 3.6e-15). Why not Q32:
+ * at steady state with lambda = 0.99 the bias variance is ~3e-8 (m/s^2)^2, which Q32
+ * (2.3e-10) would hold to 7 bits only. Only P00, P01, P11 are stored, so P is symmetric
+ * by construction; after each step the diagonal is floored, det = P00 P11 - P01^2 is
+ * checked exactly in 128 bits, and P01 is shrunk (bounded) until det > 0. If that or a
+ * saturation fails, P is re-initialised, `reinits` counts it and `cov_reinit` is set.
+ */
+#ifndef OA_RLS_H
+#define OA_RLS_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "oa_config.h"
+#include "oa_err.h"
+#include "oa_fix.h"
+
+/* Fraction bits of the covariance entries. */
+#define OA_RLS_COV_FRAC 48
+
+/* Filter settings. */
+typedef struct {
+    uint8_t sample_rate_hz;         /* ticks per second, 1..100 */
+    oa_q32_t lambda;                /* forgetting factor, (0.5, 1] */
+    oa_q32_t gps_sigma_mps;         /* GPS speed 1 sigma, m/s (r = sigma^2), > 0 */
+    oa_q32_t init_speed_sigma_mps;  /* initial speed 1 sigma, m/s, > 0 */
+    oa_q32_t init_bias_sigma_mps2;  /* initial bias 1 sigma, m/s^2, > 0 */
+} oa_rls_config_t;
+
+/* The caller-owned filter. P entries are Q16.48. */
+typedef struct {
+    oa_rls_config_t cfg;
+    bool started;            /* first observation seen */
+    uint32_t tick;           /* tick of the last observation */
+    oa_q32_t accel_sum;      /* A(tick) of the last observation */
+    oa_q32_t speed_mps;      /* V at tick, m/s */
+    oa_q32_t bias_mps2;      /* b, m/s^2 */
+    int64_t p00, p01, p11;   /* covariance, Q16.48: (m/s)^2, m^2/s^3, (m/s^2)^2 */
+    int64_t r_cov;           /* GPS variance, Q16.48 */
+    int64_t inv_lambda;      /* 1/lambda, Q16.48 */
+    uint32_t updates;        /* observations used */
+    uint32_t reinits;        /* covariance re-initialisations */
+    uint32_t det_repairs;    /* steps where P01 had to be shrunk to keep det > 0 */
+    uint32_t rejected_order; /* observations refused: tick not after the last one */
+    uint32_t fix_flags;      /* OA_FIX_* raised, sticky */
+    bool cov_reinit;         /* the last update re-initialised P */
+} oa_rls_t;
+
+/* Fill cfg: OA_SAMPLE_RATE_HZ, lambda OA_RLS_LAMBDA_PPM, sigmas from oa_config.h. */
+void oa_rls_default_config(oa_rls_config_t *cfg);
+
+/* Check cfg and reset rls (no observation yet). OA_ERR_INVAL for a value out of range. */
+oa_err_t oa_rls_init(oa_rls_t *rls, const oa_rls_config_t *cfg);
+
+/* Use one GPS speed valid at `tick`, with A(tick). The first call sets V = z, b = 0 and the
+ * initial P. A tick not after the last one: OA_ERR_INVAL, counted in rejected_order. */
+oa_err_t oa_rls_update(oa_rls_t *rls, uint32_t tick, oa_q32_t accel_sum, oa_q32_t gps_speed_mps);
+
+/* sqrt(P00), m/s (Q32). */
+oa_q32_t oa_rls_speed_sigma(const oa_rls_t *rls);
+
+/* sqrt(P11), m/s^2 (Q32). */
+oa_q32_t oa_rls_bias_sigma(const oa_rls_t *rls);
+
+/* true when P is symmetric positive definite: P00 > 0, P11 > 0, P00 P11 - P01^2 > 0 (exact). */
+bool oa_rls_cov_valid(const oa_rls_t *rls);
+
+#endif /* OA_RLS_H */
