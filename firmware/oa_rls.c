@@ -1,44 +1,44 @@
 /*
- * oa_rls.c - recursive LS with forgetting; covariance in Q16.48 (see oa_rls.h).
+ * oa_rls.c - recursive LS with forgetting; covariance in Q8.56 (see oa_rls.h).
  */
 #include "oa_rls.h"
 
 #include <string.h>
 
-#define Q48_ONE ((int64_t)1 << OA_RLS_COV_FRAC)
+#define QCOV_ONE ((int64_t)1 << OA_RLS_COV_FRAC)
 /* Floors: (0.1 mm/s)^2 and (1 um/s^2)^2, far below anything the filter reaches in use, so
  * they only stop rounding from driving a diagonal to zero. */
-#define P00_FLOOR ((int64_t)2814750)  /* 1e-8 * 2^48 */
-#define P11_FLOOR ((int64_t)281)      /* 1e-12 * 2^48 */
+#define P00_FLOOR ((int64_t)720575940) /* 1e-8 * 2^56 */
+#define P11_FLOOR ((int64_t)72058)     /* 1e-12 * 2^56 */
 /* P01 shrink steps allowed before giving up and re-initialising. */
 #define DET_REPAIR_STEPS 16u
 
-static int64_t q48_mul(int64_t a, int64_t b, uint32_t *flags)
+static int64_t qcov_mul(int64_t a, int64_t b, uint32_t *flags)
 {
     return oa_i128_shr_round(oa_i128_mul64(a, b), OA_RLS_COV_FRAC, flags);
 }
 
-static int64_t q48_div(int64_t a, int64_t b, uint32_t *flags)
+static int64_t qcov_div(int64_t a, int64_t b, uint32_t *flags)
 {
-    return oa_i128_div64(oa_i128_mul64(a, Q48_ONE), b, flags);
+    return oa_i128_div64(oa_i128_mul64(a, QCOV_ONE), b, flags);
 }
 
-/* Q32 -> Q48 square of a sigma: sigma^2 in Q48. */
-static int64_t q48_square_of_q32(oa_q32_t sigma, uint32_t *flags)
+/* sigma (Q32) squared into the covariance format. */
+static int64_t qcov_square_of_q32(oa_q32_t sigma, uint32_t *flags)
 {
     return oa_i128_shr_round(oa_i128_mul64(sigma, sigma), 2u * OA_Q32_FRAC - OA_RLS_COV_FRAC, flags);
 }
 
-/* sqrt of a Q48 variance as a Q32 sigma: sqrt(x 2^-48) 2^32 = sqrt(x 2^16). */
-static oa_q32_t q48_sqrt_to_q32(int64_t var)
+/* sqrt of a Q8.56 variance as a Q32 sigma: sqrt(x 2^-56) 2^32 = sqrt(x 2^8). */
+static oa_q32_t qcov_sqrt_to_q32(int64_t var)
 {
     if (var <= 0) {
         return 0;
     }
-    if (var < ((int64_t)1 << 47)) {
-        return (oa_q32_t)oa_isqrt64((uint64_t)var << 16);
+    if (var < ((int64_t)1 << 55)) {
+        return (oa_q32_t)oa_isqrt64((uint64_t)var << 8);
     }
-    return (oa_q32_t)oa_isqrt64((uint64_t)var) << 8;
+    return (oa_q32_t)oa_isqrt64((uint64_t)var) << 4;
 }
 
 void oa_rls_default_config(oa_rls_config_t *cfg)
@@ -53,15 +53,15 @@ void oa_rls_default_config(oa_rls_config_t *cfg)
 
 static void cov_init(oa_rls_t *rls, uint32_t *flags)
 {
-    rls->p00 = q48_square_of_q32(rls->cfg.init_speed_sigma_mps, flags);
+    rls->p00 = qcov_square_of_q32(rls->cfg.init_speed_sigma_mps, flags);
     rls->p01 = 0;
-    rls->p11 = q48_square_of_q32(rls->cfg.init_bias_sigma_mps2, flags);
+    rls->p11 = qcov_square_of_q32(rls->cfg.init_bias_sigma_mps2, flags);
 }
 
 oa_err_t oa_rls_init(oa_rls_t *rls, const oa_rls_config_t *cfg)
 {
-    /* sigmas up to 100 keep sigma^2 inside the Q16.48 range */
-    const oa_q32_t sigma_max = OA_Q32_FROM_INT(100);
+    /* sigmas up to 8 keep sigma^2 (and the first propagation) inside the Q8.56 range */
+    const oa_q32_t sigma_max = OA_Q32_FROM_INT(8);
     if (cfg->sample_rate_hz == 0u || cfg->sample_rate_hz > 100u || cfg->lambda <= OA_Q32_ONE / 2 ||
         cfg->lambda > OA_Q32_ONE || cfg->gps_sigma_mps <= 0 || cfg->gps_sigma_mps > sigma_max ||
         cfg->init_speed_sigma_mps <= 0 || cfg->init_speed_sigma_mps > sigma_max ||
@@ -71,12 +71,12 @@ oa_err_t oa_rls_init(oa_rls_t *rls, const oa_rls_config_t *cfg)
     memset(rls, 0, sizeof(*rls));
     rls->cfg = *cfg;
     uint32_t flags = 0;
-    rls->r_cov = q48_square_of_q32(cfg->gps_sigma_mps, &flags);
+    rls->r_cov = qcov_square_of_q32(cfg->gps_sigma_mps, &flags);
     if (rls->r_cov <= 0) {
-        return OA_ERR_INVAL; /* sigma so small that sigma^2 rounds to 0 in Q48 */
+        return OA_ERR_INVAL; /* sigma so small that sigma^2 rounds to 0 in Q8.56 */
     }
-    /* 1/lambda = 2^80 / lambda_q32, in Q48 */
-    rls->inv_lambda = oa_i128_div64(oa_i128_mul64((int64_t)1 << 40, (int64_t)1 << 40), cfg->lambda, &flags);
+    /* 1/lambda = 2^88 / lambda_q32, in Q56 */
+    rls->inv_lambda = oa_i128_div64(oa_i128_mul64((int64_t)1 << 44, (int64_t)1 << 44), cfg->lambda, &flags);
     cov_init(rls, &flags);
     rls->fix_flags = flags;
     return OA_OK;
@@ -140,35 +140,36 @@ oa_err_t oa_rls_update(oa_rls_t *rls, uint32_t tick, oa_q32_t accel_sum, oa_q32_
     rls->tick = tick;
     rls->accel_sum = accel_sum;
 
-    /* P <- F P F^T / lambda */
-    int64_t dt = oa_i128_div64(oa_i128_mul64(dk, Q48_ONE), rate, &flags);
-    int64_t dt_p11 = q48_mul(dt, rls->p11, &flags);
-    int64_t p00 = oa_q32_add(oa_q32_sub(rls->p00, oa_q32_mul_int(q48_mul(dt, rls->p01, &flags), 2, &flags), &flags),
-                             q48_mul(dt, dt_p11, &flags), &flags);
-    int64_t p01 = oa_q32_sub(rls->p01, dt_p11, &flags);
+    /* P <- F P F^T / lambda, with dt = dk/rate kept as the integer pair (one rounding each):
+     * P00 + (dk^2 P11 - 2 dk rate P01)/rate^2,  P01 - dk P11/rate */
+    oa_i128_t n00 = oa_i128_mul64(rls->p00, rate * rate);
+    n00 = oa_i128_sub(n00, oa_i128_mul64(rls->p01, 2 * dk * rate));
+    n00 = oa_i128_add(n00, oa_i128_mul_i64(oa_i128_mul64(rls->p11, dk), dk, &flags));
+    int64_t p00 = oa_i128_div64(n00, rate * rate, &flags);
+    int64_t p01 = oa_q32_sub(rls->p01, oa_i128_div64(oa_i128_mul64(rls->p11, dk), rate, &flags), &flags);
     int64_t p11 = rls->p11;
-    p00 = q48_mul(p00, rls->inv_lambda, &flags);
-    p01 = q48_mul(p01, rls->inv_lambda, &flags);
-    p11 = q48_mul(p11, rls->inv_lambda, &flags);
+    p00 = qcov_mul(p00, rls->inv_lambda, &flags);
+    p01 = qcov_mul(p01, rls->inv_lambda, &flags);
+    p11 = qcov_mul(p11, rls->inv_lambda, &flags);
 
     /* update with H = [1, 0]: gains, state, then P in Joseph form */
     int64_t s = oa_q32_add(p00, rls->r_cov, &flags);
-    int64_t k0 = q48_div(p00, s, &flags);
-    int64_t k1 = q48_div(p01, s, &flags);
+    int64_t k0 = qcov_div(p00, s, &flags);
+    int64_t k1 = qcov_div(p01, s, &flags);
     oa_q32_t innovation = oa_q32_sub(gps_speed_mps, rls->speed_mps, &flags);
-    rls->speed_mps = oa_q32_add(rls->speed_mps, q48_mul(k0, innovation, &flags), &flags);
-    rls->bias_mps2 = oa_q32_add(rls->bias_mps2, q48_mul(k1, innovation, &flags), &flags);
+    rls->speed_mps = oa_q32_add(rls->speed_mps, qcov_mul(k0, innovation, &flags), &flags);
+    rls->bias_mps2 = oa_q32_add(rls->bias_mps2, qcov_mul(k1, innovation, &flags), &flags);
 
-    int64_t one_minus_k0 = Q48_ONE - k0;
-    int64_t n00 = oa_q32_add(q48_mul(q48_mul(one_minus_k0, one_minus_k0, &flags), p00, &flags),
-                             q48_mul(q48_mul(k0, k0, &flags), rls->r_cov, &flags), &flags);
-    int64_t n01 = oa_q32_add(q48_mul(one_minus_k0, oa_q32_sub(p01, q48_mul(k1, p00, &flags), &flags), &flags),
-                             q48_mul(q48_mul(k0, k1, &flags), rls->r_cov, &flags), &flags);
-    int64_t n11 = oa_q32_add(oa_q32_sub(p11, oa_q32_mul_int(q48_mul(k1, p01, &flags), 2, &flags), &flags),
-                             q48_mul(k1, q48_mul(k1, s, &flags), &flags), &flags);
-    rls->p00 = n00;
-    rls->p01 = n01;
-    rls->p11 = n11;
+    int64_t one_minus_k0 = QCOV_ONE - k0;
+    int64_t j00 = oa_q32_add(qcov_mul(qcov_mul(one_minus_k0, one_minus_k0, &flags), p00, &flags),
+                             qcov_mul(qcov_mul(k0, k0, &flags), rls->r_cov, &flags), &flags);
+    int64_t j01 = oa_q32_add(qcov_mul(one_minus_k0, oa_q32_sub(p01, qcov_mul(k1, p00, &flags), &flags), &flags),
+                             qcov_mul(qcov_mul(k0, k1, &flags), rls->r_cov, &flags), &flags);
+    int64_t j11 = oa_q32_add(oa_q32_sub(p11, oa_q32_mul_int(qcov_mul(k1, p01, &flags), 2, &flags), &flags),
+                             qcov_mul(k1, qcov_mul(k1, s, &flags), &flags), &flags);
+    rls->p00 = j00;
+    rls->p01 = j01;
+    rls->p11 = j11;
     rls->updates++;
 
     if ((flags & OA_FIX_SATURATED) != 0u || !cov_repair(rls)) {
@@ -182,10 +183,10 @@ oa_err_t oa_rls_update(oa_rls_t *rls, uint32_t tick, oa_q32_t accel_sum, oa_q32_
 
 oa_q32_t oa_rls_speed_sigma(const oa_rls_t *rls)
 {
-    return q48_sqrt_to_q32(rls->p00);
+    return qcov_sqrt_to_q32(rls->p00);
 }
 
 oa_q32_t oa_rls_bias_sigma(const oa_rls_t *rls)
 {
-    return q48_sqrt_to_q32(rls->p11);
+    return qcov_sqrt_to_q32(rls->p11);
 }

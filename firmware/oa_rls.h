@@ -7,9 +7,13 @@
  *     V <- V + (dA - b*(k - k_prev))/rate,   P <- F P F^T / lambda,   F = [[1, -dt], [0, 1]]
  * then the GPS speed z (H = [1, 0], variance r) updates x and P in Joseph form.
  *
- * Covariance format: Q16.48 in int64 (range +-32768, resolution 3.6e-15). Why not Q32:
- * at steady state with lambda = 0.99 the bias variance is ~3e-8 (m/s^2)^2, which Q32
- * (2.3e-10) would hold to 7 bits only. Only P00, P01, P11 are stored, so P is symmetric
+ * Covariance format: Q8.56 in int64 (range +-128, resolution 1.4e-17). Why not Q32: at
+ * steady state with lambda = 0.99 the bias variance is ~2.5e-9 (m/s^2)^2, which Q32
+ * (2.3e-10) would hold to 3 bits and Q16.48 to 20 bits; the bias is a sum of gains times
+ * innovations, so the gains' relative error shows up in it directly (Q16.48 gave 5e-8
+ * m/s^2 against the double reference at lambda 0.99, Q8.56 gives 1e-10). The price is the
+ * range: a speed variance above 128 (m/s)^2 (an outage of minutes) saturates, and P is
+ * re-initialised as below. Only P00, P01, P11 are stored, so P is symmetric
  * by construction; after each step the diagonal is floored, det = P00 P11 - P01^2 is
  * checked exactly in 128 bits, and P01 is shrunk (bounded) until det > 0. If that or a
  * saturation fails, P is re-initialised, `reinits` counts it and `cov_reinit` is set.
@@ -25,18 +29,18 @@
 #include "oa_fix.h"
 
 /* Fraction bits of the covariance entries. */
-#define OA_RLS_COV_FRAC 48
+#define OA_RLS_COV_FRAC 56
 
 /* Filter settings. */
 typedef struct {
     uint8_t sample_rate_hz;         /* ticks per second, 1..100 */
     oa_q32_t lambda;                /* forgetting factor, (0.5, 1] */
-    oa_q32_t gps_sigma_mps;         /* GPS speed 1 sigma, m/s (r = sigma^2), > 0 */
-    oa_q32_t init_speed_sigma_mps;  /* initial speed 1 sigma, m/s, > 0 */
-    oa_q32_t init_bias_sigma_mps2;  /* initial bias 1 sigma, m/s^2, > 0 */
+    oa_q32_t gps_sigma_mps;         /* GPS speed 1 sigma, m/s (r = sigma^2), (0, 8] */
+    oa_q32_t init_speed_sigma_mps;  /* initial speed 1 sigma, m/s, (0, 8] */
+    oa_q32_t init_bias_sigma_mps2;  /* initial bias 1 sigma, m/s^2, (0, 8] */
 } oa_rls_config_t;
 
-/* The caller-owned filter. P entries are Q16.48. */
+/* The caller-owned filter. P entries are Q8.56. */
 typedef struct {
     oa_rls_config_t cfg;
     bool started;            /* first observation seen */
@@ -44,9 +48,9 @@ typedef struct {
     oa_q32_t accel_sum;      /* A(tick) of the last observation */
     oa_q32_t speed_mps;      /* V at tick, m/s */
     oa_q32_t bias_mps2;      /* b, m/s^2 */
-    int64_t p00, p01, p11;   /* covariance, Q16.48: (m/s)^2, m^2/s^3, (m/s^2)^2 */
-    int64_t r_cov;           /* GPS variance, Q16.48 */
-    int64_t inv_lambda;      /* 1/lambda, Q16.48 */
+    int64_t p00, p01, p11;   /* covariance, Q8.56: (m/s)^2, m^2/s^3, (m/s^2)^2 */
+    int64_t r_cov;           /* GPS variance, Q8.56 */
+    int64_t inv_lambda;      /* 1/lambda, Q8.56 */
     uint32_t updates;        /* observations used */
     uint32_t reinits;        /* covariance re-initialisations */
     uint32_t det_repairs;    /* steps where P01 had to be shrunk to keep det > 0 */
