@@ -154,6 +154,97 @@ static void test_clamp_abs(void **state)
     assert_int_equal(oa_q32_mul_int(OA_Q32_ONE, 3, &flags), 3 * OA_Q32_ONE);
 }
 
+/* Host oracle: gcc's __int128 (the firmware cannot use it; the test can). */
+static __int128 to_native(oa_i128_t a)
+{
+    return (__int128)(((unsigned __int128)(uint64_t)a.hi << 64) | a.lo);
+}
+
+static oa_i128_t from_native(__int128 v)
+{
+    oa_i128_t r;
+    r.lo = (uint64_t)v;
+    r.hi = (int64_t)(v >> 64);
+    return r;
+}
+
+/* Rounded a / d, ties away from zero, as the oracle. */
+static __int128 native_div_round(__int128 a, __int128 d)
+{
+    int neg = (a < 0) != (d < 0);
+    unsigned __int128 ua = a < 0 ? (unsigned __int128)(-a) : (unsigned __int128)a;
+    unsigned __int128 ud = d < 0 ? (unsigned __int128)(-d) : (unsigned __int128)d;
+    unsigned __int128 q = ua / ud, r = ua % ud;
+    if (r >= ud - r) {
+        q++;
+    }
+    return neg ? -(__int128)q : (__int128)q;
+}
+
+static void test_i128_mul_i64(void **state)
+{
+    (void)state;
+    uint32_t flags = 0;
+    uint64_t x = 0x9E3779B97F4A7C15ull;
+    for (int i = 0; i < 2000; i++) {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        __int128 a = (__int128)(int64_t)x * (int64_t)(x >> 9); /* up to ~2^118 */
+        int64_t b = (int64_t)(x >> 54) - 512;                  /* small multiplier, either sign */
+        oa_i128_t r = oa_i128_mul_i64(from_native(a), b, &flags);
+        assert_true(to_native(r) == a * b);
+    }
+    assert_int_equal(flags, 0);
+    /* 2^126 * 4 does not fit: saturates with the right sign and flags */
+    oa_i128_t big = from_native((__int128)1 << 126);
+    oa_i128_t s = oa_i128_mul_i64(big, -4, &flags);
+    assert_true(oa_i128_is_neg(s));
+    assert_true(flags & OA_FIX_SATURATED);
+}
+
+static void test_i128_div128(void **state)
+{
+    (void)state;
+    uint32_t flags = 0;
+    uint64_t x = 0xD1B54A32D192ED03ull;
+    for (int i = 0; i < 2000; i++) {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        __int128 d = (__int128)(int64_t)x * (int64_t)((x >> 30) | 1u); /* up to ~2^97 */
+        __int128 q = (__int128)(int64_t)(x * 0x2545F4914F6CDD1Dull) >> 3; /* |q| < 2^60 */
+        __int128 a = d * (q >> 40) + (d >> 3);                          /* a / d near q>>40 */
+        if (d == 0) {
+            continue;
+        }
+        int64_t got = oa_i128_div128(from_native(a), from_native(d), &flags);
+        assert_true((__int128)got == native_div_round(a, d));
+    }
+    assert_int_equal(flags, 0);
+    /* ties: 7 / 2 -> 4, -7 / 2 -> -4 */
+    assert_int_equal(oa_i128_div128(oa_i128_from_i64(7), oa_i128_from_i64(2), &flags), 4);
+    assert_int_equal(oa_i128_div128(oa_i128_from_i64(-7), oa_i128_from_i64(2), &flags), -4);
+    assert_int_equal(flags, 0);
+    /* quotient beyond int64 saturates; zero divisor flags DIV_ZERO */
+    assert_int_equal(oa_i128_div128(from_native((__int128)1 << 100), oa_i128_from_i64(3), &flags), INT64_MAX);
+    assert_true(flags & OA_FIX_SATURATED);
+    flags = 0;
+    assert_int_equal(oa_i128_div128(oa_i128_from_i64(-1), oa_i128_from_i64(0), &flags), OA_Q32_MIN);
+    assert_true(flags & OA_FIX_DIV_ZERO);
+}
+
+static void test_i128_bit_length(void **state)
+{
+    (void)state;
+    assert_int_equal(oa_i128_bit_length(oa_i128_from_i64(0)), 0);
+    assert_int_equal(oa_i128_bit_length(oa_i128_from_i64(1)), 1);
+    assert_int_equal(oa_i128_bit_length(oa_i128_from_i64(-1)), 1);
+    assert_int_equal(oa_i128_bit_length(oa_i128_from_i64(255)), 8);
+    assert_int_equal(oa_i128_bit_length(oa_i128_from_i64(INT64_MIN)), 64);
+    assert_int_equal(oa_i128_bit_length(from_native((__int128)1 << 100)), 101);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -164,6 +255,9 @@ int main(void)
         cmocka_unit_test(test_sqrt),
         cmocka_unit_test(test_i128),
         cmocka_unit_test(test_clamp_abs),
+        cmocka_unit_test(test_i128_mul_i64),
+        cmocka_unit_test(test_i128_div128),
+        cmocka_unit_test(test_i128_bit_length),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
