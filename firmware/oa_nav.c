@@ -68,16 +68,24 @@ static oa_nav_hist_t *hist_at(oa_nav_t *nav, uint32_t tick)
     return &nav->hist[tick % OA_DELAY_BUFFER_SAMPLES];
 }
 
-/* b(t) = b + bdot (t - t_b)/rate; exactly b with the 2-state model. */
-static oa_q32_t bias_at(oa_nav_t *nav, uint32_t tick)
+/* The bias at (2 * half_ticks) / 2 ticks after t_b: b + bdot (half_ticks / 2) / rate;
+ * exactly b with the 2-state model. */
+static oa_q32_t bias_at_half(const oa_nav_t *nav, int64_t half_ticks, uint32_t *flags)
 {
     if (nav->bias_rate_mps3 == 0) {
         return nav->bias_mps2;
     }
+    oa_q32_t drift = oa_q32_div_int(oa_q32_mul_int(nav->bias_rate_mps3, half_ticks, flags),
+                                    2 * (int64_t)nav->cfg.sample_rate_hz, flags);
+    return oa_q32_add(nav->bias_mps2, drift, flags);
+}
+
+/* The bias integrated over sample t: b at the middle of its tick, t + 1/2. Summed over
+ * k samples this gives b k + bdot k^2 / (2 rate), the LS model's dt^2/2 term, exactly. */
+static oa_q32_t bias_of_sample(oa_nav_t *nav, uint32_t tick)
+{
     int64_t k = (int64_t)tick - (int64_t)nav->bias_ref_tick;
-    oa_q32_t drift = oa_q32_div_int(oa_q32_mul_int(nav->bias_rate_mps3, k, &nav->fix_flags),
-                                    nav->cfg.sample_rate_hz, &nav->fix_flags);
-    return oa_q32_add(nav->bias_mps2, drift, &nav->fix_flags);
+    return bias_at_half(nav, 2 * k + 1, &nav->fix_flags);
 }
 
 /* One tick of integration from (speed, distance) with sample a taken at `tick`. */
@@ -85,7 +93,7 @@ static void integrate(oa_nav_t *nav, uint32_t tick, oa_q32_t accel_mps2, oa_q32_
                       oa_q32_t *distance, oa_q32_t *accel_corr)
 {
     const int64_t rate = nav->cfg.sample_rate_hz;
-    oa_q32_t corrected = oa_q32_sub(accel_mps2, bias_at(nav, tick), &nav->fix_flags);
+    oa_q32_t corrected = oa_q32_sub(accel_mps2, bias_of_sample(nav, tick), &nav->fix_flags);
     oa_q32_t next = oa_q32_add(*speed, oa_q32_div_int(corrected, rate, &nav->fix_flags), &nav->fix_flags);
     oa_q32_t mean2 = oa_q32_add(*speed, next, &nav->fix_flags);
     *distance = oa_q32_add(*distance, oa_q32_div_int(mean2, 2 * rate, &nav->fix_flags), &nav->fix_flags);
@@ -325,7 +333,8 @@ void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out)
     out->speed_mps = nav->speed_mps;
     out->distance_m = nav->distance_m;
     out->accel_mps2 = nav->accel_corr_mps2;
-    out->bias_mps2 = nav->bias_mps2;
+    uint32_t flags = 0; /* a saturation here is reported by the next sample's integration */
+    out->bias_mps2 = bias_at_half(nav, 2 * ((int64_t)nav->tick - (int64_t)nav->bias_ref_tick), &flags);
     out->bias_rate_mps3 = nav->bias_rate_mps3;
     out->speed_sigma_mps = nav->speed_sigma_mps;
     out->distance_sigma_m = nav->distance_sigma_m;

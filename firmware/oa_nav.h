@@ -6,7 +6,9 @@
  * sample (dt = 1/rate):
  *     speed(t+1)    = speed(t) + (a_t - b(t)) dt          (rectangle: a_t held over the tick)
  *     distance(t+1) = distance(t) + (speed(t) + speed(t+1)) dt / 2      (trapezoid)
- * with b(t) = b + bdot (t - t_b)/rate (bdot = 0 with the 2-state model).
+ * with b(t) = b + bdot (t + 1/2 - t_b)/rate (bdot = 0 with the 2-state model): the bias of
+ * a sample is taken at the middle of its tick, so k samples sum to b k + bdot k^2/(2 rate),
+ * exactly the dt^2/2 term of the 3-state LS model. The solution reports b at the tick.
  *
  * A bounded delay buffer keeps, for the last OA_DELAY_BUFFER_SAMPLES ticks, the INS speed,
  * distance, A(t) = sum of measured accelerations, and each sample. A GPS speed valid at a

@@ -54,15 +54,21 @@ Nav::Nav(const Config &cfg) : cfg_(cfg)
         cfg.rls_init_bias_sigma * cfg.rls_init_bias_sigma;
 }
 
-double Nav::bias_at(uint32_t tick) const
+double Nav::bias_at(double tick) const
 {
-    return bias_ + bias_rate_ * ((double)tick - (double)bias_tick_) / cfg_.rate_hz;
+    return bias_ + bias_rate_ * (tick - (double)bias_tick_) / cfg_.rate_hz;
+}
+
+double Nav::bias() const
+{
+    return bias_at(static_cast<double>(tick_));
 }
 
 void Nav::sample(double accel)
 {
     haccel_.push_back(accel);
-    const double v1 = speed_ + (accel - bias_at(tick_)) / cfg_.rate_hz;
+    // a sample's bias is the one at the middle of its interval (docs/estimation.md)
+    const double v1 = speed_ + (accel - bias_at(tick_ + 0.5)) / cfg_.rate_hz;
     distance_ += (speed_ + v1) / (2.0 * cfg_.rate_hz);
     speed_ = v1;
     asum_ += accel;
@@ -77,7 +83,7 @@ void Nav::reseed(uint32_t tick, double speed)
     double v = speed, d = hdist_[tick];
     hspeed_[tick] = v;
     for (uint32_t t = tick; t < tick_; t++) {
-        const double v1 = v + (haccel_[t] - bias_at(t)) / cfg_.rate_hz;
+        const double v1 = v + (haccel_[t] - bias_at(t + 0.5)) / cfg_.rate_hz;
         d += (v + v1) / (2.0 * cfg_.rate_hz);
         v = v1;
         hspeed_[t + 1] = v;

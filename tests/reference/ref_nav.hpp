@@ -50,12 +50,12 @@ public:
     void gps(double speed, uint32_t obs_tick);
     double speed() const { return speed_; }
     double distance() const { return distance_; }
-    double bias() const { return bias_; }
+    double bias() const;
     double bias_rate() const { return bias_rate_; }
     unsigned resets() const { return resets_; }
 
 private:
-    double bias_at(uint32_t tick) const;
+    double bias_at(double tick) const;
     void reseed(uint32_t tick, double speed);
     void apply(const LsSolution &s, uint32_t tick, double bias, double bias_rate);
     bool solve_last_window(LsSolution &s) const;
