@@ -54,8 +54,8 @@ static void run(unsigned samples, oa_q32_t accel, oa_q32_t bias, int gps)
     uint32_t flags = 0;
     for (unsigned i = 0; i < samples; i++) {
         assert_true(sim.tick < MAX_TICKS);
-        oa_nav_sample(&nav, accel + bias);
-        sim.true_speed[sim.tick + 1] = sim.true_speed[sim.tick] + oa_q32_div_int(accel, RATE, &flags);
+        oa_nav_sample(&nav, oa_q32_add(accel, bias, &flags));
+        sim.true_speed[sim.tick + 1] = oa_q32_add(sim.true_speed[sim.tick], oa_q32_div_int(accel, RATE, &flags), &flags);
         sim.tick++;
         if (gps && sim.tick % RATE == 0 && sim.tick >= LATENCY) {
             uint32_t obs = sim.tick - LATENCY;
