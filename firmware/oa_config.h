@@ -81,9 +81,9 @@
 #define OA_LS_EPSILON_Q32 4
 #endif
 
-/* RLS: forgetting factor lambda, parts per million (0.9: a memory of ~10 epochs, so a 2.5 m/s^2 tilt step is tracked within seconds; docs/estimation.md compares 0.5-0.99). */
+/* RLS: forgetting factor lambda, parts per million (0.8: a memory of ~5 epochs, so a 2.5 m/s^2 tilt step is tracked within seconds; docs/estimation.md compares 0.5-0.99). */
 #ifndef OA_RLS_LAMBDA_PPM
-#define OA_RLS_LAMBDA_PPM 900000
+#define OA_RLS_LAMBDA_PPM 800000
 #endif
 
 /* RLS: GPS velocity 1 sigma, mm/s (r = sigma^2, default (0.05 m/s)^2). */

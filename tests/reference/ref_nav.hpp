@@ -22,7 +22,7 @@ struct Config {
     double limit_mps = 1.0;
     double nudge_gain = 0.15;
     bool bias_rate_state = false;
-    double rls_lambda = 0.9;
+    double rls_lambda = 0.8;
     double gps_sigma = 0.05;
     double rls_init_speed_sigma = 1.0;
     double rls_init_bias_sigma = 1.0;

@@ -32,7 +32,7 @@ struct Deviation {
     double final_distance = 0;
 };
 
-Deviation run(const scenario::Input &in, oa_strategy_t strategy, bool three_state)
+Deviation run(const scenario::Input &in, oa_strategy_t strategy, bool three_state, int64_t lambda_ppm = 0)
 {
     oa_accel_config_t acfg;
     oa_accel_default_config(&acfg);
@@ -45,6 +45,10 @@ Deviation run(const scenario::Input &in, oa_strategy_t strategy, bool three_stat
     oa_nav_default_config(&cfg);
     cfg.strategy = strategy;
     cfg.bias_rate_state = three_state ? 1 : 0;
+    uint32_t cfg_flags = 0;
+    if (lambda_ppm != 0) {
+        cfg.rls_lambda = oa_q32_from_decimal(lambda_ppm, 6, &cfg_flags);
+    }
     static oa_nav_t nav; // large (delay buffer, LS ring): keep it off the stack
     if (oa_nav_init(&nav, &cfg) != OA_OK) {
         std::fprintf(stderr, "oa_nav_init failed\n");
@@ -58,7 +62,7 @@ Deviation run(const scenario::Input &in, oa_strategy_t strategy, bool three_stat
     rcfg.limit_mps = 1.0;
     rcfg.nudge_gain = 0.15;
     rcfg.bias_rate_state = three_state;
-    rcfg.rls_lambda = 0.9;
+    rcfg.rls_lambda = lambda_ppm != 0 ? static_cast<double>(lambda_ppm) / 1e6 : 0.8;
     rcfg.gps_sigma = 0.05;
     ref::Nav rnav(rcfg);
 
@@ -140,6 +144,15 @@ int main()
                     "distance_m=%.3e\n",
                     name, d.speed, d.bias, d.bias_rate, d.distance);
         ok = check("3-state", name, d, 1e-4) && ok;
+    }
+    // The RLS forgetting factor against this scenario's tilt steps (a printed figure, not a
+    // check; the deviation bounds still apply to each).
+    for (int64_t ppm : {500001, 700000, 800000, 900000, 990000}) {
+        const Deviation d = run(in, OA_STRATEGY_RLS, false, ppm);
+        std::printf("reference-rls-lambda lambda=%.6f speed_rss_vs_truth_mps=%.3f deviation_speed_mps=%.3e "
+                    "deviation_bias_mps2=%.3e deviation_distance_m=%.3e\n",
+                    static_cast<double>(ppm) / 1e6, d.speed_rss, d.speed, d.bias, d.distance);
+        ok = check("rls-lambda", "rls", d, 0.0) && ok;
     }
     std::printf("%s\n", ok ? "reference: PASS" : "reference: FAIL");
     return ok ? 0 : 1;

@@ -127,7 +127,7 @@ static void ten_hours(int64_t lambda_ppm)
     assert_int_equal(rls.det_repairs, 0);
     assert_int_equal(rls.updates, 36000);
     assert_int_equal(rls.fix_flags, 0);
-    /* even lambda 0.9 (~10 epochs of memory) keeps the bias within 0.05 m/s^2 of the truth */
+    /* even the default short memory keeps the bias within 0.05 m/s^2 of the truth */
     assert_true(worst_bias_err_last_hour < 0.05);
     printf("rls-10h lambda=0.%06lld epochs=36000 reinits=%u det_repairs=%u p11_min=%.3e worst_bias_err_last_hour=%.3e "
            "speed_sigma=%.3e bias_sigma=%.3e\n",
