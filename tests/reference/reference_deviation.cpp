@@ -154,6 +154,16 @@ int main()
                     static_cast<double>(ppm) / 1e6, d.speed_rss, d.speed, d.bias, d.distance);
         ok = check("rls-lambda", "rls", d, 0.0) && ok;
     }
+    // The same hour without the tilt steps: the steady-state side of the lambda trade-off.
+    scenario::Params steady = params;
+    steady.tilt_step = 0.0;
+    const scenario::Input in_steady = scenario::generate(steady);
+    for (int64_t ppm : {500001, 800000, 990000}) {
+        const Deviation d = run(in_steady, OA_STRATEGY_RLS, false, ppm);
+        std::printf("reference-rls-lambda-steady lambda=%.6f speed_rss_vs_truth_mps=%.3f deviation_speed_mps=%.3e\n",
+                    static_cast<double>(ppm) / 1e6, d.speed_rss, d.speed);
+        ok = check("rls-lambda-steady", "rls", d, 0.0) && ok;
+    }
     std::printf("%s\n", ok ? "reference: PASS" : "reference: FAIL");
     return ok ? 0 : 1;
 }
