@@ -24,7 +24,18 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "oa_accel.h"
+#include "oa_align.h"
+#include "oa_can.h"
+#include "oa_config.h"
 #include "oa_err.h"
+#include "oa_line.h"
+#include "oa_nav.h"
+#include "oa_nmea.h"
+#include "oa_record.h"
+#include "oa_ring.h"
+#include "oa_sampler.h"
+#include "oa_sentence.h"
 #include "oa_solution.h"
 
 struct oa_gps_obs; /* oa_align.h: one GPS epoch's velocity observation */
@@ -52,5 +63,108 @@ typedef struct {
      * gps is the GPS observation applied at this sample, or NULL. */
     void (*on_solution)(void *ctx, const oa_solution_t *sol, const struct oa_gps_obs *gps);
 } oa_app_hal_t;
+
+
+
+/* Everything configurable at run time, with defaults from oa_app_default_config. */
+typedef struct {
+    oa_app_hal_t hal;
+    oa_nav_config_t nav;        /* strategy, window, limit, gain, ... */
+    oa_accel_config_t accel;    /* ADC and accelerometer part */
+    oa_sampler_config_t sampler;
+    oa_line_config_t line;      /* max line length, checksum policy (buffer is the app's own) */
+    oa_nmea_config_t nmea;
+    oa_align_config_t align;    /* receiver latency */
+    oa_sentence_config_t sentence; /* serial output rate */
+    oa_can_config_t can;        /* base id, J1939 */
+    uint8_t serial_enabled;     /* 1: send the $POAX sentence (default 1) */
+    uint8_t can_enabled;        /* 1: send CAN frames (default 1) */
+    uint8_t record_raw;         /* 1: stream raw input records on serial_write (default 0) */
+    uint8_t receiver_setup;     /* 1: oa_app_start sends the Garmin set-up sentences (default 1) */
+} oa_app_config_t;
+
+/* What the app counted: input it refused and outputs that failed. Never reset. */
+typedef struct {
+    uint32_t uart_overruns;     /* bytes dropped: byte ring full, or a UART hardware overrun */
+    uint32_t adc_overruns;      /* samples dropped: sample ring full */
+    uint32_t lines_rejected;    /* lines the line reader discarded (all reasons, AIS excluded) */
+    uint32_t sentences_rejected;/* checked lines the parser refused (unsupported types excluded) */
+    uint32_t sentences_ignored; /* well-formed sentences of a type the core does not use */
+    uint32_t epochs;            /* GPS epochs closed */
+    uint32_t epochs_no_fix;     /* epochs without a valid fix or a speed: not used */
+    uint32_t gps_rejected;      /* GPS speeds the navigator refused */
+    uint32_t pps_marks;         /* PPS edges seen */
+    uint32_t samples;           /* samples processed */
+    uint32_t can_send_failures; /* can_send calls that failed (frame dropped, never re-sent) */
+    uint32_t record_failures;   /* raw records that could not be encoded */
+} oa_app_counters_t;
+
+/* The application. Caller-owned; every buffer is inside, nothing is allocated. */
+typedef struct {
+    oa_app_config_t cfg;
+    /* interrupt side: rings and a PPS count, nothing else is touched from an ISR */
+    oa_ring_t uart_ring;
+    oa_ring_t adc_ring;
+    volatile uint32_t uart_hw_overruns;
+    volatile uint32_t pps_count;
+    uint8_t uart_buf[OA_UART_RING_SIZE];
+    oa_sampler_record_t adc_buf[OA_ADC_RING_SIZE];
+    /* main-loop side */
+    uint32_t pps_seen;
+    char line_buf[OA_NMEA_LINE_MAX + 1];
+    oa_line_t line;
+    oa_nmea_t nmea;
+    oa_align_t align;
+    oa_accel_t accel;
+    oa_sampler_t sampler;
+    oa_nav_t nav;
+    oa_sentence_t sentence;
+    oa_can_t can;
+    oa_record_t record;
+    oa_gps_obs_t last_obs;      /* the last epoch closed (for the time of day) */
+    uint8_t have_obs;
+    uint8_t obs_pending;        /* an epoch was applied since the last sample's solution */
+    oa_solution_t solution;     /* the last sample's solution */
+    oa_app_counters_t counters;
+    char out_buf[OA_APP_OUT_BUF_SIZE];
+} oa_app_t;
+
+/* Defaults: the thesis baseline (window LS every 3 s, 2 s latency, 10 Hz output). */
+void oa_app_default_config(oa_app_config_t *cfg);
+
+/* Check cfg and initialise every module. Returns the first module's error (OA_ERR_INVAL). */
+oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg);
+
+/* Start-up output: the receiver set-up sentences (gps_write), the ready sentence
+ * ($POAXR, serial_write) and, with record_raw, the log header. Call once the UARTs are on. */
+void oa_app_start(oa_app_t *app);
+
+/* ISR: an ADC conversion finished (or a HIL record arrived); index is the sample index the
+ * board's timer assigned. Pushes into the sample ring; a full ring counts an overrun. */
+void oa_app_isr_adc(oa_app_t *app, uint16_t code, uint32_t index);
+
+/* ISR: one byte from the GPS UART. Pushes into the byte ring; a full ring counts an overrun. */
+void oa_app_isr_uart_rx(oa_app_t *app, uint8_t byte);
+
+/* ISR: the UART hardware reported an overrun (bytes lost before they reached the ring). */
+void oa_app_isr_uart_overrun(oa_app_t *app);
+
+/* ISR: a PPS edge (the GPS epoch mark, where the board has one). */
+void oa_app_isr_pps(oa_app_t *app);
+
+/* Main loop step: drain every received byte (lines -> sentences -> epochs -> GPS updates),
+ * then take at most one sample (navigation and outputs). Bounded work: at most
+ * OA_UART_RING_SIZE bytes and one sample. Returns the number of bytes and samples
+ * processed (0: idle, the board may sleep until the next interrupt). */
+uint32_t oa_app_poll(oa_app_t *app);
+
+/* End of input (a replay's last record): close the open GPS epoch and apply it. */
+void oa_app_flush(oa_app_t *app);
+
+/* The last sample's solution. */
+const oa_solution_t *oa_app_solution(const oa_app_t *app);
+
+/* The app's counters (the modules' own counters stay in their handles). */
+const oa_app_counters_t *oa_app_counters(const oa_app_t *app);
 
 #endif /* OA_APP_H */

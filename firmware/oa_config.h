@@ -62,4 +62,9 @@
 #define OA_DELAY_BUFFER_SAMPLES 64
 #endif
 
+/* The app's output scratch buffer, bytes: one $POAX sentence or one raw record line. */
+#ifndef OA_APP_OUT_BUF_SIZE
+#define OA_APP_OUT_BUF_SIZE 192
+#endif
+
 #endif /* OA_CONFIG_H */
