@@ -62,4 +62,32 @@
 #define OA_DELAY_BUFFER_SAMPLES 64
 #endif
 
+/* Output sentence ($POAX) rate, Hz, 1..OA_SAMPLE_RATE_HZ (docs/output.md). */
+#ifndef OA_SENTENCE_RATE_HZ
+#define OA_SENTENCE_RATE_HZ 10
+#endif
+
+/* Decimals of the sentence's distance field, 1..3 (2: centimetres). */
+#ifndef OA_SENTENCE_DISTANCE_DECIMALS
+#define OA_SENTENCE_DISTANCE_DECIMALS 2
+#endif
+
+/* First 11-bit CAN identifier of the output messages; they use base .. base+4. */
+#ifndef OA_CAN_BASE_ID
+#define OA_CAN_BASE_ID 0x300
+#endif
+
+/* Send J1939 PGN 65256 (Vehicle Direction/Speed) as well (0: off). */
+#ifndef OA_CAN_J1939_ENABLE
+#define OA_CAN_J1939_ENABLE 0
+#endif
+
+/* J1939 source address of this node (0..253) and the priority of its PGN 65256 frame. */
+#ifndef OA_CAN_J1939_SOURCE_ADDRESS
+#define OA_CAN_J1939_SOURCE_ADDRESS 0x80
+#endif
+#ifndef OA_CAN_J1939_PRIORITY
+#define OA_CAN_J1939_PRIORITY 6
+#endif
+
 #endif /* OA_CONFIG_H */

@@ -1,0 +1,64 @@
+/*
+ * oa_sentence.h - the serial output sentence, a proprietary NMEA 0183 sentence:
+ *
+ *   $POAX,hhmmss.ss,speed,distance,bias,speed_sigma,status,resets*hh<CR><LF>
+ *
+ * "P" marks a proprietary sentence, "OAX" is the manufacturer code (oneaxis); the fields
+ * are docs/output.md's. Formatting is integer-only (no printf on the board): every number
+ * is rounded to nearest (ties away from zero) from its Q31.32 value and clamped to its
+ * field width; a clamp sets OA_STATUS_SATURATED in the sentence's status field and counts,
+ * so a consumer never reads a wrapped or silently truncated number. The widest sentence is
+ * OA_SENTENCE_MAX_LEN (79) characters, inside NMEA's 82.
+ */
+#ifndef OA_SENTENCE_H
+#define OA_SENTENCE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "oa_config.h"
+#include "oa_err.h"
+#include "oa_solution.h"
+
+/* Longest sentence this encoder writes, "$" to LF inclusive (every field at its widest). */
+#define OA_SENTENCE_MAX_LEN 79u
+
+/* Buffer a caller must pass to oa_sentence_encode: the sentence plus a terminating NUL. */
+#define OA_SENTENCE_BUF_SIZE (OA_SENTENCE_MAX_LEN + 1u)
+
+/* Run-time options. */
+typedef struct {
+    uint8_t rate_hz;           /* sentences per second, 1..OA_SAMPLE_RATE_HZ */
+    uint8_t distance_decimals; /* decimals of the distance field, 1..3 */
+} oa_sentence_config_t;
+
+/* The encoder: caller-owned, filled by oa_sentence_init. */
+typedef struct {
+    oa_sentence_config_t cfg;
+    uint32_t sentences;      /* sentences written */
+    uint32_t clamped_fields; /* fields clamped to their width (each also flagged in status) */
+    uint32_t bad_utc;        /* utc_ms values that were neither unknown nor a time of day */
+    uint32_t rejected_calls; /* encode calls refused: NULL argument or buffer too small */
+} oa_sentence_t;
+
+/* Fill cfg with the defaults of oa_config.h (10 Hz, 2 distance decimals). */
+void oa_sentence_default_config(oa_sentence_config_t *cfg);
+
+/* Check cfg and reset enc's counters. OA_ERR_INVAL for a rate outside 1..OA_SAMPLE_RATE_HZ,
+ * decimals outside 1..3, or a NULL argument (enc is then left untouched). */
+oa_err_t oa_sentence_init(oa_sentence_t *enc, const oa_sentence_config_t *cfg);
+
+/* true when the sample with index tick should carry a sentence at the configured rate.
+ * Spreads rate_hz sentences evenly over each OA_SAMPLE_RATE_HZ ticks (tick 0 always). */
+bool oa_sentence_due(const oa_sentence_t *enc, uint32_t tick);
+
+/* Write sol's sentence into buf (cap >= OA_SENTENCE_BUF_SIZE), NUL-terminated. Returns its
+ * length in bytes without the NUL (what serial_write sends), or 0 when refused (a NULL
+ * argument or cap too small; counted in rejected_calls, buf untouched). */
+size_t oa_sentence_encode(oa_sentence_t *enc, const oa_solution_t *sol, char *buf, size_t cap);
+
+/* The NMEA checksum: XOR of the bytes strictly between '$' and '*' (data, len bytes). */
+uint8_t oa_sentence_checksum(const char *data, size_t len);
+
+#endif /* OA_SENTENCE_H */
