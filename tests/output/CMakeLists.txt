@@ -1,0 +1,40 @@
+# Output encoders checked with the ecosystem's own decoders (label "output"):
+#   gen_outputs runs the real encoders (firmware/oa_can.c, oa_sentence.c) over a deterministic
+#   sequence and writes a candump -L log, $POAX sentences and the inputs it gave them;
+#   can_decode.py decodes the log with canmatrix and docs/can/oneaxis.dbc, nmea_check.py parses
+#   the sentences with pynmea2, and both compare every value with the input.
+# Debian's python3 (/usr/bin/python3) has canmatrix, python-can and pynmea2 (tools/deps.sh);
+# a missing module fails the test.
+set(OA_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/data)
+set(OA_PY /usr/bin/python3)
+set(OA_DBC ${CMAKE_SOURCE_DIR}/docs/can/oneaxis.dbc)
+
+add_executable(gen_outputs gen_outputs.c)
+target_link_libraries(gen_outputs PRIVATE oa_core)
+target_compile_options(gen_outputs PRIVATE -Wall -Wextra -Werror)
+
+add_test(NAME output.generate COMMAND ${CMAKE_COMMAND} -E make_directory ${OA_OUT_DIR})
+add_test(NAME output.gen_outputs COMMAND gen_outputs ${OA_OUT_DIR} 60)
+set_tests_properties(output.gen_outputs PROPERTIES DEPENDS output.generate FIXTURES_SETUP output_data
+  PASS_REGULAR_EXPRESSION "gen_outputs: ticks=[0-9]+ frames=[0-9]+")
+set_tests_properties(output.generate PROPERTIES FIXTURES_SETUP output_data)
+
+add_test(NAME output.can_decode
+  COMMAND ${OA_PY} ${CMAKE_CURRENT_SOURCE_DIR}/can_decode.py --dbc ${OA_DBC}
+          ${OA_OUT_DIR}/frames.log --expect ${OA_OUT_DIR}/frames.jsonl)
+add_test(NAME output.can_decode_log_only
+  COMMAND ${OA_PY} ${CMAKE_CURRENT_SOURCE_DIR}/can_decode.py --dbc ${OA_DBC} ${OA_OUT_DIR}/frames.log)
+add_test(NAME output.detects_faults
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_faults.sh ${OA_PY} ${CMAKE_CURRENT_SOURCE_DIR}/can_decode.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/nmea_check.py
+          ${OA_DBC} ${OA_OUT_DIR})
+add_test(NAME output.candump_format
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_candump.sh ${OA_OUT_DIR})
+add_test(NAME output.nmea_pynmea2
+  COMMAND ${OA_PY} ${CMAKE_CURRENT_SOURCE_DIR}/nmea_check.py ${OA_OUT_DIR}/sentences.nmea
+          --expect ${OA_OUT_DIR}/sentences.jsonl)
+set_tests_properties(output.can_decode output.can_decode_log_only output.detects_faults
+  output.candump_format output.nmea_pynmea2 PROPERTIES FIXTURES_REQUIRED output_data)
+
+set_tests_properties(output.generate output.gen_outputs output.can_decode output.can_decode_log_only
+  output.detects_faults output.candump_format output.nmea_pynmea2 PROPERTIES LABELS output)
