@@ -110,6 +110,8 @@
 /* Navigation: bias 1 sigma above which BIAS_UNCONVERGED stays set, mm/s^2. */
 #ifndef OA_NAV_BIAS_SIGMA_MAX_MMPS2
 #define OA_NAV_BIAS_SIGMA_MAX_MMPS2 100
+#endif
+
 /* Output sentence ($POAX) rate, Hz, 1..OA_SAMPLE_RATE_HZ (docs/output.md). */
 #ifndef OA_SENTENCE_RATE_HZ
 #define OA_SENTENCE_RATE_HZ 10
