@@ -6,8 +6,6 @@
 
 #include <string.h>
 
-#include "oa_garmin.h"
-
 /* ---- private helpers ---- */
 
 static void serial_out(oa_app_t *app, const char *data, size_t len)
@@ -203,6 +201,7 @@ void oa_app_default_config(oa_app_config_t *cfg)
     oa_align_default_config(&cfg->align);
     oa_sentence_default_config(&cfg->sentence);
     oa_can_default_config(&cfg->can);
+    oa_garmin_default_config(&cfg->garmin);
     cfg->serial_enabled = 1;
     cfg->can_enabled = 1;
     cfg->record_raw = 0;
@@ -253,34 +252,17 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
 
 void oa_app_start(oa_app_t *app)
 {
-    if (app->cfg.receiver_setup != 0u && app->cfg.hal.gps_write != NULL) {
-        for (unsigned i = 0; i < oa_garmin_setup_count(); i++) {
-            size_t len = oa_garmin_setup_sentence(i, app->out_buf, sizeof app->out_buf);
-            if (len > 0u) {
-                app->cfg.hal.gps_write(app->cfg.hal.ctx, (const uint8_t *)app->out_buf, len);
-            }
-        }
+    size_t len = 0;
+    if (app->cfg.receiver_setup != 0u && app->cfg.hal.gps_write != NULL &&
+        oa_garmin_setup(&app->cfg.garmin, app->out_buf, sizeof app->out_buf, &len) == OA_OK) {
+        app->cfg.hal.gps_write(app->cfg.hal.ctx, (const uint8_t *)app->out_buf, len);
     }
-    static const char ready_body[] = "POAXR,READY,1";
-    uint8_t sum = oa_sentence_checksum(ready_body, sizeof ready_body - 1u);
-    static const char hex[] = "0123456789ABCDEF";
-    size_t n = 0;
-    app->out_buf[n++] = '$';
-    memcpy(&app->out_buf[n], ready_body, sizeof ready_body - 1u);
-    n += sizeof ready_body - 1u;
-    app->out_buf[n++] = '*';
-    app->out_buf[n++] = hex[sum >> 4];
-    app->out_buf[n++] = hex[sum & 0x0Fu];
-    app->out_buf[n++] = '\r';
-    app->out_buf[n++] = '\n';
-    if (app->cfg.record_raw != 0u) {
-        size_t len = 0;
-        char header[32];
-        if (oa_record_header(&app->record, header, sizeof header, &len) == OA_OK) {
-            serial_out(app, header, len);
-        }
-    } else {
-        serial_out(app, app->out_buf, n);
+    /* the ready line tells a bench (or QEMU's harness) that the UARTs are live */
+    if (oa_garmin_sentence("POAXR,READY,1", app->out_buf, sizeof app->out_buf, &len) == OA_OK) {
+        serial_out(app, app->out_buf, len);
+    }
+    if (app->cfg.record_raw != 0u && oa_record_header(&app->record, app->out_buf, sizeof app->out_buf, &len) == OA_OK) {
+        serial_out(app, app->out_buf, len);
     }
 }
 

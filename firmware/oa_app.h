@@ -29,6 +29,7 @@
 #include "oa_can.h"
 #include "oa_config.h"
 #include "oa_err.h"
+#include "oa_garmin.h"
 #include "oa_line.h"
 #include "oa_nav.h"
 #include "oa_nmea.h"
@@ -77,6 +78,7 @@ typedef struct {
     oa_align_config_t align;    /* receiver latency */
     oa_sentence_config_t sentence; /* serial output rate */
     oa_can_config_t can;        /* base id, J1939 */
+    oa_garmin_config_t garmin;  /* receiver set-up sentences */
     uint8_t serial_enabled;     /* 1: send the $POAX sentence (default 1) */
     uint8_t can_enabled;        /* 1: send CAN frames (default 1) */
     uint8_t record_raw;         /* 1: stream raw input records on serial_write (default 0) */
@@ -136,7 +138,8 @@ void oa_app_default_config(oa_app_config_t *cfg);
 oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg);
 
 /* Start-up output: the receiver set-up sentences (gps_write), the ready sentence
- * ($POAXR, serial_write) and, with record_raw, the log header. Call once the UARTs are on. */
+ * ($POAXR,READY, serial_write) and, with record_raw, the log header after it. Call once the
+ * UARTs are on. */
 void oa_app_start(oa_app_t *app);
 
 /* ISR: an ADC conversion finished (or a HIL record arrived); index is the sample index the

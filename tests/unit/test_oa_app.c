@@ -1,0 +1,269 @@
+/* Unit tests for oa_app: the whole data path from ISR entry points to HAL callbacks. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "oa_app.h"
+
+typedef struct {
+    char serial[65536];
+    size_t serial_len;
+    char gps[512];
+    size_t gps_len;
+    uint32_t frames;
+    uint32_t frames_by_offset[8];
+    int can_fail;
+    uint32_t solutions;
+    uint32_t solutions_with_gps;
+    oa_solution_t last;
+} capture_t;
+
+static void cap_serial(void *ctx, const uint8_t *data, size_t len)
+{
+    capture_t *c = ctx;
+    if (c->serial_len + len < sizeof c->serial) {
+        memcpy(&c->serial[c->serial_len], data, len);
+        c->serial_len += len;
+        c->serial[c->serial_len] = '\0';
+    }
+}
+
+static void cap_gps(void *ctx, const uint8_t *data, size_t len)
+{
+    capture_t *c = ctx;
+    if (c->gps_len + len < sizeof c->gps) {
+        memcpy(&c->gps[c->gps_len], data, len);
+        c->gps_len += len;
+        c->gps[c->gps_len] = '\0';
+    }
+}
+
+static int cap_can(void *ctx, const oa_can_frame_t *frame)
+{
+    capture_t *c = ctx;
+    if (c->can_fail) {
+        return OA_ERR_IO;
+    }
+    c->frames++;
+    if (!frame->extended && frame->id >= 0x300u && frame->id < 0x308u) {
+        c->frames_by_offset[frame->id - 0x300u]++;
+    }
+    return OA_OK;
+}
+
+static void cap_solution(void *ctx, const oa_solution_t *sol, const struct oa_gps_obs *gps)
+{
+    capture_t *c = ctx;
+    c->solutions++;
+    c->solutions_with_gps += gps != NULL ? 1u : 0u;
+    c->last = *sol;
+}
+
+static capture_t cap;
+static oa_app_t app;
+
+static void init_app(oa_strategy_t strategy)
+{
+    memset(&cap, 0, sizeof cap);
+    oa_app_config_t cfg;
+    oa_app_default_config(&cfg);
+    cfg.hal.ctx = &cap;
+    cfg.hal.serial_write = cap_serial;
+    cfg.hal.gps_write = cap_gps;
+    cfg.hal.can_send = cap_can;
+    cfg.hal.on_solution = cap_solution;
+    cfg.nav.strategy = strategy;
+    assert_int_equal(oa_app_init(&app, &cfg), OA_OK);
+}
+
+static void feed_text(const char *text)
+{
+    for (const char *p = text; *p != '\0'; p++) {
+        oa_app_isr_uart_rx(&app, (uint8_t)*p);
+    }
+    while (oa_app_poll(&app) != 0u) {
+    }
+}
+
+static void feed_sentence(const char *body)
+{
+    uint8_t sum = 0;
+    for (const char *p = body; *p != '\0'; p++) {
+        sum ^= (uint8_t)*p;
+    }
+    char line[128];
+    snprintf(line, sizeof line, "$%s*%02X\r\n", body, sum);
+    feed_text(line);
+}
+
+static void feed_sample(uint16_t code, uint32_t index)
+{
+    oa_app_isr_adc(&app, code, index);
+    while (oa_app_poll(&app) != 0u) {
+    }
+}
+
+/* One GPS second of the Garmin pair GGA + PGRMV, speed split 3:4 east/north. */
+static void feed_epoch(uint32_t second, int speed_cmps)
+{
+    char body[100];
+    uint32_t hh = (second / 3600u) % 24u, mm = (second / 60u) % 60u, ss = second % 60u;
+    snprintf(body, sizeof body, "GPGGA,%02u%02u%02u,2259.000,N,12013.000,E,1,08,0.9,12.0,M,18.0,M,,",
+             (unsigned)hh, (unsigned)mm, (unsigned)ss);
+    feed_sentence(body);
+    int east = speed_cmps * 3 / 5, north = speed_cmps * 4 / 5;
+    snprintf(body, sizeof body, "PGRMV,%d.%02d,%d.%02d,0.00", east / 100, east % 100, north / 100, north % 100);
+    feed_sentence(body);
+}
+
+static void test_start_sends_setup_and_ready(void **state)
+{
+    (void)state;
+    init_app(OA_STRATEGY_WINDOW);
+    oa_app_start(&app);
+    assert_non_null(strstr(cap.gps, "$PGRMO,PGRMV,1*"));
+    assert_non_null(strstr(cap.gps, "$PGRMO,GPGGA,1*"));
+    assert_non_null(strstr(cap.serial, "$POAXR,READY,1*"));
+}
+
+/* Constant 10 m/s with a constant accelerometer offset: the window LS must learn the bias
+ * the code stands for, and speed must follow GPS. */
+static void test_constant_speed_learns_bias(void **state)
+{
+    (void)state;
+    init_app(OA_STRATEGY_WINDOW);
+    oa_accel_t acc;
+    oa_accel_config_t acfg;
+    oa_accel_default_config(&acfg);
+    assert_int_equal(oa_accel_init(&acc, &acfg), OA_OK);
+    const uint16_t code = 2152; /* about +0.5 m/s^2 */
+    uint32_t flags = 0;
+    oa_q32_t bias = oa_accel_mps2(&acc, code, &flags);
+
+    uint32_t index = 0;
+    for (uint32_t s = 0; s < 30; s++) {
+        feed_epoch(43200u + s, 1000);
+        for (int k = 0; k < 10; k++) {
+            feed_sample(code, index++);
+        }
+    }
+    const oa_app_counters_t *ctr = oa_app_counters(&app);
+    assert_int_equal(ctr->samples, 300);
+    assert_true(ctr->epochs >= 28);
+    assert_int_equal(ctr->lines_rejected, 0);
+    assert_int_equal(ctr->sentences_rejected, 0);
+    const oa_solution_t *sol = oa_app_solution(&app);
+    oa_q32_t bias_err = oa_q32_abs(sol->bias_mps2 - bias);
+    oa_q32_t speed_err = oa_q32_abs(sol->speed_mps - OA_Q32_FROM_INT(10));
+    assert_true(bias_err < OA_Q32_ONE / 1000);  /* 1 mm/s^2 */
+    assert_true(speed_err < OA_Q32_ONE / 100);  /* 1 cm/s */
+    assert_true(sol->status & OA_STATUS_GPS_VALID);
+    assert_int_equal(cap.solutions, 300);
+    assert_true(cap.solutions_with_gps >= 25);
+    /* time of day follows the last fix: 12:00:29 and a bit */
+    assert_true(sol->utc_ms >= 43229000u && sol->utc_ms < 43231000u);
+    /* CAN: motion and distance every sample, estimator/aiding/diag once a second */
+    assert_int_equal(cap.frames_by_offset[0], 300);
+    assert_int_equal(cap.frames_by_offset[1], 300);
+    assert_int_equal(cap.frames_by_offset[2], 30);
+    assert_int_equal(cap.frames_by_offset[4], 30);
+    /* serial: one $POAX sentence per sample at the default 10 Hz */
+    uint32_t sentences = 0;
+    for (const char *p = cap.serial; (p = strstr(p, "$POAX,")) != NULL; p++) {
+        sentences++;
+    }
+    assert_int_equal(sentences, 300);
+}
+
+static void test_bad_input_is_counted_and_nothing_lost(void **state)
+{
+    (void)state;
+    init_app(OA_STRATEGY_RLS);
+    uint32_t index = 0;
+    feed_epoch(100, 500);
+    feed_sample(2048, index++);
+    feed_text("$GPGGA,garbage*00\r\n");            /* bad checksum */
+    feed_text("\x01\x02\xff$GPVTG,,T,,M,1.0,N,1.8,K*4C\r\n"); /* noise then a line */
+    feed_sentence("GPGSV,3,1,12,01,02,003,04");      /* a type the core does not use */
+    feed_sample(2048, index++);
+    const oa_app_counters_t *ctr = oa_app_counters(&app);
+    assert_true(ctr->lines_rejected >= 1);
+    assert_int_equal(ctr->sentences_ignored, 1);
+    /* a gap of 3 samples: time stays continuous (the sampler fills it), counted */
+    index += 3;
+    feed_sample(2048, index++);
+    assert_int_equal(ctr->samples, 6);
+    /* a duplicate is dropped */
+    feed_sample(2048, index - 1);
+    assert_int_equal(ctr->samples, 6);
+    /* the byte ring overflows: counted, and the bytes that fitted are still there */
+    for (uint32_t i = 0; i < OA_UART_RING_SIZE + 10u; i++) {
+        oa_app_isr_uart_rx(&app, 'x');
+    }
+    while (oa_app_poll(&app) != 0u) {
+    }
+    assert_int_equal(ctr->uart_overruns, 10);
+    oa_app_isr_uart_overrun(&app);
+    (void)oa_app_poll(&app);
+    assert_int_equal(ctr->uart_overruns, 11);
+    /* the sample ring overflows */
+    for (uint32_t i = 0; i < OA_ADC_RING_SIZE + 2u; i++) {
+        oa_app_isr_adc(&app, 2048, index++);
+    }
+    while (oa_app_poll(&app) != 0u) {
+    }
+    assert_int_equal(ctr->adc_overruns, 2);
+}
+
+static void test_can_failure_counted(void **state)
+{
+    (void)state;
+    init_app(OA_STRATEGY_WINDOW);
+    cap.can_fail = 1;
+    feed_sample(2048, 0);
+    assert_true(oa_app_counters(&app)->can_send_failures >= 2);
+    cap.can_fail = 0;
+    feed_sample(2048, 1);
+    assert_int_equal(cap.frames_by_offset[0], 1);
+}
+
+static void test_pps_closes_epoch(void **state)
+{
+    (void)state;
+    init_app(OA_STRATEGY_WINDOW);
+    feed_epoch(200, 800);
+    assert_int_equal(oa_app_counters(&app)->epochs, 0);
+    oa_app_isr_pps(&app);
+    (void)oa_app_poll(&app);
+    assert_int_equal(oa_app_counters(&app)->pps_marks, 1);
+    assert_int_equal(oa_app_counters(&app)->epochs, 1);
+}
+
+static void test_invalid_config(void **state)
+{
+    (void)state;
+    oa_app_config_t cfg;
+    oa_app_default_config(&cfg);
+    cfg.nav.window_s = 0;
+    assert_int_equal(oa_app_init(&app, &cfg), OA_ERR_INVAL);
+    oa_app_default_config(&cfg);
+    cfg.line.max_len = OA_NMEA_LINE_MAX + 1;
+    assert_int_equal(oa_app_init(&app, &cfg), OA_ERR_INVAL);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_start_sends_setup_and_ready),
+        cmocka_unit_test(test_constant_speed_learns_bias),
+        cmocka_unit_test(test_bad_input_is_counted_and_nothing_lost),
+        cmocka_unit_test(test_can_failure_counted),
+        cmocka_unit_test(test_pps_closes_epoch),
+        cmocka_unit_test(test_invalid_config),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
