@@ -39,6 +39,16 @@
 #define OA_NMEA_ALLOW_NO_CHECKSUM 0
 #endif
 
+/* Longest numeric NMEA field, digits including leading zeros (10^15 fits int64 with room). */
+#ifndef OA_NMEA_FIELD_DIGITS_MAX
+#define OA_NMEA_FIELD_DIGITS_MAX 15
+#endif
+
+/* Consecutive ADC codes at a rail (0 or full scale) before the sampler calls the sensor stuck. */
+#ifndef OA_SAMPLER_STUCK_SAMPLES
+#define OA_SAMPLER_STUCK_SAMPLES 10
+#endif
+
 /* ISR-to-main ring sizes, elements; powers of two. */
 #ifndef OA_UART_RING_SIZE
 #define OA_UART_RING_SIZE 1024

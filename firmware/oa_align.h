@@ -1,0 +1,105 @@
+/*
+ * oa_align.h - GPS epochs from parsed sentences: what one UTC second of NMEA said, and the
+ * sample tick at which its velocity was valid.
+ *
+ * An epoch opens with the first time-carrying sentence (GGA, RMC) of a new UTC second and
+ * collects every sentence until the next one opens (or a PPS mark, oa_align_pps, closes it);
+ * untimed sentences (VTG, GSA, PGRMV, PGRME) join the open epoch. Closing hands out one
+ * oa_gps_obs_t. The speed comes from PGRMV sqrt(E^2+N^2) if the epoch had one, else RMC,
+ * else VTG. receive_tick is the tick stamped on the epoch's first sentence (docs/timing.md:
+ * the number of samples processed before its LF); obs_tick = receive_tick - latency, the
+ * sample at which the velocity was true. No integration and no INS history here: the nav's
+ * delay buffer looks obs_tick up.
+ * UTC is ms of day and rolls over at midnight; a backward step of more than half a day is
+ * that rollover (the epoch count keeps rising), a smaller one is a stale or reordered
+ * sentence: counted (time_backwards) and ignored.
+ */
+#ifndef OA_ALIGN_H
+#define OA_ALIGN_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "oa_config.h"
+#include "oa_err.h"
+#include "oa_fix.h"
+#include "oa_nmea.h"
+
+/* Bits of oa_gps_obs_t.have. */
+enum {
+    OA_OBS_HAVE_SPEED = 1u << 0,  /* speed_mps */
+    OA_OBS_HAVE_VEL_UP = 1u << 1, /* vel_up_mps (PGRMV) */
+    OA_OBS_HAVE_COURSE = 1u << 2, /* course_deg */
+    OA_OBS_HAVE_POS = 1u << 3,    /* lat_ndeg, lon_ndeg */
+    OA_OBS_HAVE_ALT = 1u << 4,    /* alt_m */
+    OA_OBS_HAVE_FIX = 1u << 5,    /* a GGA quality or RMC status was seen (fix_valid means something) */
+    OA_OBS_SPEED_PGRMV = 1u << 6, /* speed_mps came from PGRMV */
+    OA_OBS_SPEED_RMC = 1u << 7    /* speed_mps came from RMC (neither bit: from VTG) */
+};
+
+/* One GPS epoch's observation (the app and the nav use this name). */
+typedef struct oa_gps_obs {
+    uint32_t utc_ms;        /* UTC ms of day of the fix */
+    uint32_t receive_tick;  /* sample index when the epoch's first sentence completed */
+    uint32_t obs_tick;      /* receive_tick - latency (in ticks, rounded), the time the velocity is valid; 0 floor */
+    oa_q32_t speed_mps;     /* horizontal speed: PGRMV sqrt(E^2+N^2), else RMC, else VTG */
+    oa_q32_t vel_up_mps;    /* PGRMV up, if present */
+    oa_q32_t course_deg;    /* RMC/VTG course, if present */
+    int64_t lat_ndeg, lon_ndeg; /* nano-degrees, north/east positive (GGA, else RMC) */
+    oa_q32_t alt_m;         /* GGA altitude above MSL */
+    uint8_t fix_valid;      /* GGA quality > 0 and/or RMC status A (no sentence saying invalid) */
+    uint8_t have;           /* OA_OBS_HAVE_* / OA_OBS_SPEED_* */
+    uint32_t epoch;         /* epochs closed before this one: monotonic, across midnight */
+    uint32_t flags;         /* OA_FIX_* raised while converting this epoch's numbers */
+} oa_gps_obs_t;
+
+/* Timing of the alignment. */
+typedef struct {
+    uint32_t latency_ms;     /* receiver velocity latency (default OA_GPS_LATENCY_MS) */
+    uint32_t sample_rate_hz; /* ticks per second (default OA_SAMPLE_RATE_HZ), 1..1000 */
+} oa_align_config_t;
+
+/* Counters since init. */
+typedef struct {
+    uint32_t epochs;         /* epochs closed */
+    uint32_t sentences;      /* sentences merged into an epoch */
+    uint32_t time_backwards; /* timed sentences older than the open epoch: ignored */
+    uint32_t orphans;        /* untimed sentences with no epoch open (start-up, after PPS): ignored */
+    uint32_t late_after_pps; /* timed sentences of a second a PPS had already closed: ignored */
+    uint32_t midnights;      /* UTC day rollovers */
+    uint32_t pps;            /* PPS marks */
+} oa_align_counters_t;
+
+/* The aligner: caller-owned, filled by oa_align_init. Fields are private. */
+typedef struct {
+    uint32_t latency_ticks;
+    bool open;
+    bool have_last;          /* a second has been seen (last_second valid) */
+    uint32_t last_second;    /* UTC second of day of the open / last closed epoch */
+    uint8_t speed_rank;      /* 0 none, 1 VTG, 2 RMC, 3 PGRMV */
+    bool gga_said_invalid, rmc_said_invalid, any_said_valid;
+    oa_gps_obs_t cur;
+    oa_align_counters_t counters;
+} oa_align_t;
+
+/* Defaults: OA_GPS_LATENCY_MS, OA_SAMPLE_RATE_HZ. */
+void oa_align_default_config(oa_align_config_t *cfg);
+
+/* Check cfg and reset. OA_ERR_INVAL: rate outside 1..1000 or latency above 60 s. */
+oa_err_t oa_align_init(oa_align_t *align, const oa_align_config_t *cfg);
+
+/* Add one parsed sentence completed at tick. Returns 1 when it closed the previous epoch
+ * (written to *closed), 0 when merged or ignored-and-counted, OA_ERR_RANGE when its time
+ * went backwards (counted), OA_ERR_EMPTY for an untimed sentence with no epoch open. */
+int oa_align_sentence(oa_align_t *align, const oa_nmea_sentence_t *s, uint32_t tick, oa_gps_obs_t *closed);
+
+/* A PPS edge at tick: close the open epoch now. Returns 1 with *closed, 0 if none was open. */
+int oa_align_pps(oa_align_t *align, uint32_t tick, oa_gps_obs_t *closed);
+
+/* Close the open epoch without a successor (end of a log). Returns 1 with *closed, else 0. */
+int oa_align_flush(oa_align_t *align, oa_gps_obs_t *closed);
+
+/* The counters. */
+const oa_align_counters_t *oa_align_counters(const oa_align_t *align);
+
+#endif /* OA_ALIGN_H */

@@ -1,0 +1,500 @@
+/*
+ * oa_nmea.c - NMEA sentence parsers (integer only).
+ */
+#include "oa_nmea.h"
+
+#include <string.h>
+
+static const char *const type_names[OA_NMEA_TYPE_COUNT] = {
+    "none", "GGA", "RMC", "VTG", "GSA", "PGRMV", "PGRME",
+};
+
+static const char *const reject_names[OA_NMEA_REJ_COUNT] = {
+    "none", "unsupported", "bad_address", "too_few_fields", "too_many_digits",
+    "field_syntax", "out_of_range",
+};
+
+/* Fields needed before a sentence counts as complete (not truncated). */
+enum {
+    GGA_MIN_FIELDS = 12,
+    RMC_MIN_FIELDS = 9,
+    VTG_MIN_FIELDS = 4,
+    GSA_MIN_FIELDS = 17,
+    PGRMV_MIN_FIELDS = 3,
+    PGRME_MIN_FIELDS = 6,
+    MAX_FIELDS = 40 /* bounds the field walk; a 96-byte line has at most 47 commas */
+};
+
+static const int64_t pow10_tab[19] = {
+    1LL, 10LL, 100LL, 1000LL, 10000LL, 100000LL, 1000000LL, 10000000LL, 100000000LL,
+    1000000000LL, 10000000000LL, 100000000000LL, 1000000000000LL, 10000000000000LL,
+    100000000000000LL, 1000000000000000LL, 10000000000000000LL, 100000000000000000LL,
+    1000000000000000000LL,
+};
+
+/* The fields of one sentence, split once: start and length of each (after the address). */
+typedef struct {
+    const char *start[MAX_FIELDS];
+    uint8_t len[MAX_FIELDS];
+    uint8_t count;
+} fields_t;
+
+typedef struct {
+    uint8_t max_digits;
+    oa_nmea_reject_t reject;
+    uint8_t field;
+} ctx_t;
+
+static void count(uint32_t *counter)
+{
+    if (*counter != UINT32_MAX) {
+        (*counter)++;
+    }
+}
+
+static bool fail(ctx_t *c, oa_nmea_reject_t reason, uint8_t field)
+{
+    if (c->reject == OA_NMEA_REJ_NONE) {
+        c->reject = reason;
+        c->field = field;
+    }
+    return false;
+}
+
+static bool is_digit(char ch)
+{
+    return ch >= '0' && ch <= '9';
+}
+
+/* A decimal field: [sign] digits [. digits]; empty is absent. */
+static bool parse_dec(ctx_t *c, const fields_t *f, uint8_t i, bool allow_sign, oa_nmea_dec_t *out)
+{
+    memset(out, 0, sizeof *out);
+    if (i >= f->count || f->len[i] == 0u) {
+        return true;
+    }
+    const char *p = f->start[i];
+    uint8_t n = f->len[i];
+    uint8_t k = 0;
+    bool negative = false;
+    if (p[0] == '-' || p[0] == '+') {
+        if (!allow_sign) {
+            return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
+        }
+        negative = p[0] == '-';
+        k = 1;
+    }
+    int64_t value = 0;
+    uint8_t digits = 0;
+    uint8_t scale = 0;
+    bool dot = false;
+    for (; k < n; k++) {
+        char ch = p[k];
+        if (ch == '.' && !dot) {
+            dot = true;
+        } else if (is_digit(ch)) {
+            if (digits >= c->max_digits) {
+                /* stop before the accumulator could grow past 10^18 */
+                return fail(c, OA_NMEA_REJ_TOO_MANY_DIGITS, (uint8_t)(i + 1u));
+            }
+            digits++;
+            value = value * 10 + (ch - '0');
+            if (dot) {
+                scale++;
+            }
+        } else {
+            return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
+        }
+    }
+    if (digits == 0u) {
+        return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
+    }
+    out->value = negative ? -value : value;
+    out->scale = scale;
+    out->present = true;
+    return true;
+}
+
+/* A non-negative integer field (no fraction), bounded by max; -1 when absent. */
+static bool parse_int(ctx_t *c, const fields_t *f, uint8_t i, int64_t max, int16_t *out)
+{
+    oa_nmea_dec_t d;
+    *out = -1;
+    if (!parse_dec(c, f, i, false, &d)) {
+        return false;
+    }
+    if (!d.present) {
+        return true;
+    }
+    if (d.scale != 0u) {
+        return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
+    }
+    if (d.value > max) {
+        return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
+    }
+    *out = (int16_t)d.value;
+    return true;
+}
+
+/* A one-character field from an allowed set; 0 when absent. */
+static bool parse_char(ctx_t *c, const fields_t *f, uint8_t i, const char *allowed, char *out)
+{
+    *out = 0;
+    if (i >= f->count || f->len[i] == 0u) {
+        return true;
+    }
+    if (f->len[i] != 1u || strchr(allowed, f->start[i][0]) == NULL) {
+        return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
+    }
+    *out = f->start[i][0];
+    return true;
+}
+
+/* hhmmss[.s...] -> ms of day. */
+static bool parse_time(ctx_t *c, const fields_t *f, uint8_t i, oa_nmea_time_t *out)
+{
+    oa_nmea_dec_t d;
+    memset(out, 0, sizeof *out);
+    if (!parse_dec(c, f, i, false, &d)) {
+        return false;
+    }
+    if (!d.present) {
+        return true;
+    }
+    int64_t whole = d.value / pow10_tab[d.scale];
+    int64_t frac = d.value % pow10_tab[d.scale];
+    uint8_t int_digits = (uint8_t)(f->len[i] - (d.scale > 0u ? d.scale + 1u : 0u));
+    if (int_digits != 6u) {
+        return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
+    }
+    int64_t hh = whole / 10000;
+    int64_t mm = (whole / 100) % 100;
+    int64_t ss = whole % 100;
+    if (hh > 23 || mm > 59 || ss > 60) {
+        return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
+    }
+    /* sub-ms digits dropped: rounding could carry into the next second */
+    int64_t ms = d.scale <= 3u ? frac * pow10_tab[3u - d.scale] : frac / pow10_tab[d.scale - 3u];
+    out->ms = (uint32_t)(((hh * 60 + mm) * 60 + ss) * 1000 + ms);
+    out->present = true;
+    return true;
+}
+
+/* ddmmyy. */
+static bool parse_date(ctx_t *c, const fields_t *f, uint8_t i, oa_nmea_date_t *out)
+{
+    oa_nmea_dec_t d;
+    memset(out, 0, sizeof *out);
+    if (!parse_dec(c, f, i, false, &d)) {
+        return false;
+    }
+    if (!d.present) {
+        return true;
+    }
+    if (d.scale != 0u || f->len[i] != 6u) {
+        return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
+    }
+    int64_t day = d.value / 10000;
+    int64_t month = (d.value / 100) % 100;
+    int64_t yy = d.value % 100;
+    if (day < 1 || day > 31 || month < 1 || month > 12) {
+        return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
+    }
+    out->day = (uint8_t)day;
+    out->month = (uint8_t)month;
+    out->year = (uint16_t)(yy >= 80 ? 1900 + yy : 2000 + yy);
+    out->present = true;
+    return true;
+}
+
+/* (d)ddmm.mmmm + hemisphere -> nano-degrees. */
+static bool parse_angle(ctx_t *c, const fields_t *f, uint8_t i, int64_t max_deg, char pos, char neg,
+                        oa_nmea_angle_t *out)
+{
+    oa_nmea_dec_t d;
+    char hemi = 0;
+    const char allowed[3] = {pos, neg, '\0'};
+    memset(out, 0, sizeof *out);
+    if (!parse_dec(c, f, i, false, &d) || !parse_char(c, f, (uint8_t)(i + 1u), allowed, &hemi)) {
+        return false;
+    }
+    if (!d.present) {
+        return true; /* an orphan hemisphere letter on an empty coordinate says nothing */
+    }
+    if (hemi == 0) {
+        return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 2u));
+    }
+    int64_t unit = pow10_tab[d.scale];
+    int64_t deg = d.value / (100 * unit);
+    int64_t min_scaled = d.value - deg * 100 * unit; /* minutes * 10^scale */
+    if (min_scaled >= 60 * unit || deg > max_deg || (deg == max_deg && min_scaled != 0)) {
+        return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
+    }
+    uint32_t flags = 0;
+    /* minutes * 1e9 / 60 needs more than 64 bits at 15 digits: 128-bit, one rounding */
+    int64_t frac_ndeg = oa_i128_div64(oa_i128_mul64(min_scaled, 1000000000LL), 60 * unit, &flags);
+    int64_t ndeg = deg * 1000000000LL + frac_ndeg;
+    out->ndeg = hemi == neg ? -ndeg : ndeg;
+    out->present = true;
+    return true;
+}
+
+static bool parse_gga(ctx_t *c, const fields_t *f, oa_nmea_gga_t *g)
+{
+    return parse_time(c, f, 0, &g->time) && parse_angle(c, f, 1, 90, 'N', 'S', &g->lat) &&
+           parse_angle(c, f, 3, 180, 'E', 'W', &g->lon) && parse_int(c, f, 5, 9, &g->quality) &&
+           parse_int(c, f, 6, 255, &g->satellites) && parse_dec(c, f, 7, false, &g->hdop) &&
+           parse_dec(c, f, 8, true, &g->alt_m) && parse_dec(c, f, 10, true, &g->geoid_sep_m);
+}
+
+static bool parse_rmc(ctx_t *c, const fields_t *f, oa_nmea_rmc_t *r)
+{
+    char magvar_dir = 0;
+    bool ok = parse_time(c, f, 0, &r->time) && parse_char(c, f, 1, "AV", &r->status) &&
+              parse_angle(c, f, 2, 90, 'N', 'S', &r->lat) && parse_angle(c, f, 4, 180, 'E', 'W', &r->lon) &&
+              parse_dec(c, f, 6, false, &r->speed_kn) && parse_dec(c, f, 7, false, &r->course_deg) &&
+              parse_date(c, f, 8, &r->date) && parse_dec(c, f, 9, false, &r->magvar_deg) &&
+              parse_char(c, f, 10, "EW", &magvar_dir) && parse_char(c, f, 11, "ADEFMNPRSV", &r->mode);
+    if (ok && magvar_dir == 'W') {
+        r->magvar_deg.value = -r->magvar_deg.value;
+    }
+    return ok;
+}
+
+static bool parse_vtg(ctx_t *c, const fields_t *f, oa_nmea_vtg_t *v)
+{
+    /* NMEA 2.x: course,T,course,M,speed,N,speed,K[,mode]; NMEA 1.5: course,course,speed,speed */
+    bool tagged = f->count > 1u && f->len[1] == 1u && f->start[1][0] == 'T';
+    if (!tagged) {
+        return parse_dec(c, f, 0, false, &v->course_true_deg) && parse_dec(c, f, 1, false, &v->course_mag_deg) &&
+               parse_dec(c, f, 2, false, &v->speed_kn) && parse_dec(c, f, 3, false, &v->speed_kmh);
+    }
+    if (f->count < 8u) {
+        return fail(c, OA_NMEA_REJ_TOO_FEW_FIELDS, f->count);
+    }
+    char tag = 0;
+    return parse_dec(c, f, 0, false, &v->course_true_deg) && parse_dec(c, f, 2, false, &v->course_mag_deg) &&
+           parse_char(c, f, 3, "M", &tag) && parse_dec(c, f, 4, false, &v->speed_kn) &&
+           parse_char(c, f, 5, "N", &tag) && parse_dec(c, f, 6, false, &v->speed_kmh) &&
+           parse_char(c, f, 7, "K", &tag) && parse_char(c, f, 8, "ADEFMNPRSV", &v->mode);
+}
+
+static bool parse_gsa(ctx_t *c, const fields_t *f, oa_nmea_gsa_t *g)
+{
+    if (!parse_char(c, f, 0, "AM", &g->selection) || !parse_int(c, f, 1, 3, &g->fix_mode)) {
+        return false;
+    }
+    g->satellites = 0;
+    for (uint8_t i = 2; i < 14u; i++) {
+        int16_t prn;
+        if (!parse_int(c, f, i, 999, &prn)) {
+            return false;
+        }
+        if (prn >= 0) {
+            g->satellites++;
+        }
+    }
+    return parse_dec(c, f, 14, false, &g->pdop) && parse_dec(c, f, 15, false, &g->hdop) &&
+           parse_dec(c, f, 16, false, &g->vdop);
+}
+
+static bool parse_pgrmv(ctx_t *c, const fields_t *f, oa_nmea_pgrmv_t *v)
+{
+    return parse_dec(c, f, 0, true, &v->east_mps) && parse_dec(c, f, 1, true, &v->north_mps) &&
+           parse_dec(c, f, 2, true, &v->up_mps);
+}
+
+static bool parse_pgrme(ctx_t *c, const fields_t *f, oa_nmea_pgrme_t *e)
+{
+    char unit = 0;
+    return parse_dec(c, f, 0, false, &e->hpe_m) && parse_char(c, f, 1, "M", &unit) &&
+           parse_dec(c, f, 2, false, &e->vpe_m) && parse_char(c, f, 3, "M", &unit) &&
+           parse_dec(c, f, 4, false, &e->epe_m) && parse_char(c, f, 5, "M", &unit);
+}
+
+static bool is_address_char(char ch)
+{
+    return (ch >= 'A' && ch <= 'Z') || is_digit(ch);
+}
+
+/* Identify the sentence from its address field; fills out->type and out->talker. */
+static bool parse_address(ctx_t *c, const char *addr, size_t n, oa_nmea_sentence_t *out)
+{
+    for (size_t k = 0; k < n; k++) {
+        if (!is_address_char(addr[k])) {
+            return fail(c, OA_NMEA_REJ_BAD_ADDRESS, 0);
+        }
+    }
+    if (n >= 1u && addr[0] == 'P') {
+        out->talker[0] = 'P';
+        if (n == 5u && memcmp(addr, "PGRMV", 5) == 0) {
+            out->type = OA_NMEA_PGRMV;
+        } else if (n == 5u && memcmp(addr, "PGRME", 5) == 0) {
+            out->type = OA_NMEA_PGRME;
+        } else if (n < 4u) {
+            return fail(c, OA_NMEA_REJ_BAD_ADDRESS, 0);
+        } else {
+            return fail(c, OA_NMEA_REJ_UNSUPPORTED, 0);
+        }
+        return true;
+    }
+    if (n != 5u) {
+        return fail(c, OA_NMEA_REJ_BAD_ADDRESS, 0);
+    }
+    out->talker[0] = addr[0];
+    out->talker[1] = addr[1];
+    static const struct {
+        char id[4];
+        oa_nmea_type_t type;
+    } ids[] = {{"GGA", OA_NMEA_GGA}, {"RMC", OA_NMEA_RMC}, {"VTG", OA_NMEA_VTG}, {"GSA", OA_NMEA_GSA}};
+    for (size_t k = 0; k < sizeof ids / sizeof ids[0]; k++) {
+        if (memcmp(addr + 2, ids[k].id, 3) == 0) {
+            out->type = ids[k].type;
+            return true;
+        }
+    }
+    return fail(c, OA_NMEA_REJ_UNSUPPORTED, 0);
+}
+
+void oa_nmea_default_config(oa_nmea_config_t *cfg)
+{
+    cfg->max_digits = OA_NMEA_FIELD_DIGITS_MAX;
+}
+
+oa_err_t oa_nmea_init(oa_nmea_t *parser, const oa_nmea_config_t *cfg)
+{
+    if (parser == NULL || cfg == NULL || cfg->max_digits < 1u || cfg->max_digits > 15u) {
+        return OA_ERR_INVAL;
+    }
+    memset(parser, 0, sizeof *parser);
+    parser->max_digits = cfg->max_digits;
+    return OA_OK;
+}
+
+oa_err_t oa_nmea_parse(oa_nmea_t *parser, const char *sentence, size_t len, oa_nmea_sentence_t *out)
+{
+    ctx_t c = {parser->max_digits, OA_NMEA_REJ_NONE, 0};
+    fields_t f;
+    memset(out, 0, sizeof *out);
+    f.count = 0;
+
+    size_t end = 0;
+    while (end < len && sentence[end] != '*' && sentence[end] != '\0') {
+        end++;
+    }
+    size_t addr_end = 1;
+    while (addr_end < end && sentence[addr_end] != ',') {
+        addr_end++;
+    }
+    bool ok;
+    if (len < 2u || sentence[0] != '$') {
+        ok = fail(&c, OA_NMEA_REJ_BAD_ADDRESS, 0);
+    } else {
+        ok = parse_address(&c, sentence + 1, addr_end - 1u, out);
+    }
+    if (ok) {
+        size_t pos = addr_end;
+        while (pos < end) { /* pos sits on a ',' */
+            size_t start = pos + 1u;
+            size_t stop = start;
+            while (stop < end && sentence[stop] != ',') {
+                stop++;
+            }
+            if (f.count >= MAX_FIELDS || stop - start > 255u) {
+                ok = fail(&c, OA_NMEA_REJ_FIELD_SYNTAX, f.count);
+                break;
+            }
+            f.start[f.count] = sentence + start;
+            f.len[f.count] = (uint8_t)(stop - start);
+            f.count++;
+            pos = stop;
+        }
+    }
+    if (ok) {
+        static const uint8_t min_fields[OA_NMEA_TYPE_COUNT] = {
+            0, GGA_MIN_FIELDS, RMC_MIN_FIELDS, VTG_MIN_FIELDS, GSA_MIN_FIELDS, PGRMV_MIN_FIELDS, PGRME_MIN_FIELDS,
+        };
+        if (f.count < min_fields[out->type]) {
+            ok = fail(&c, OA_NMEA_REJ_TOO_FEW_FIELDS, f.count);
+        }
+    }
+    if (ok) {
+        switch (out->type) {
+        case OA_NMEA_GGA: ok = parse_gga(&c, &f, &out->u.gga); break;
+        case OA_NMEA_RMC: ok = parse_rmc(&c, &f, &out->u.rmc); break;
+        case OA_NMEA_VTG: ok = parse_vtg(&c, &f, &out->u.vtg); break;
+        case OA_NMEA_GSA: ok = parse_gsa(&c, &f, &out->u.gsa); break;
+        case OA_NMEA_PGRMV: ok = parse_pgrmv(&c, &f, &out->u.pgrmv); break;
+        case OA_NMEA_PGRME: ok = parse_pgrme(&c, &f, &out->u.pgrme); break;
+        default: ok = fail(&c, OA_NMEA_REJ_UNSUPPORTED, 0); break;
+        }
+    }
+    parser->last_reject = c.reject;
+    parser->last_field = c.field;
+    if (!ok) {
+        count(&parser->counters.rejected[c.reject]);
+        memset(out, 0, sizeof *out);
+        return c.reject == OA_NMEA_REJ_UNSUPPORTED ? OA_ERR_UNSUPPORTED : OA_ERR_SYNTAX;
+    }
+    count(&parser->counters.parsed[out->type]);
+    return OA_OK;
+}
+
+oa_nmea_reject_t oa_nmea_last_reject(const oa_nmea_t *parser, uint8_t *field)
+{
+    if (field != NULL) {
+        *field = parser->last_field;
+    }
+    return parser->last_reject;
+}
+
+const oa_nmea_counters_t *oa_nmea_counters(const oa_nmea_t *parser)
+{
+    return &parser->counters;
+}
+
+const char *oa_nmea_type_name(oa_nmea_type_t type)
+{
+    return (unsigned)type < (unsigned)OA_NMEA_TYPE_COUNT ? type_names[type] : "unknown";
+}
+
+const char *oa_nmea_reject_name(oa_nmea_reject_t reason)
+{
+    return (unsigned)reason < (unsigned)OA_NMEA_REJ_COUNT ? reject_names[reason] : "unknown";
+}
+
+oa_q32_t oa_nmea_dec_q32(oa_nmea_dec_t d, uint32_t *flags)
+{
+    if (!d.present) {
+        return 0;
+    }
+    return oa_q32_from_decimal(d.value, d.scale, flags);
+}
+
+oa_q32_t oa_nmea_knots_to_mps_q32(oa_nmea_dec_t knots, uint32_t *flags)
+{
+    if (!knots.present) {
+        return 0;
+    }
+    /* 1852/3600 = 463/900; value <= 10^15 so value * 463 fits int64, and the Q32 scaling
+     * goes through 128 bits so the only rounding is the final division */
+    oa_i128_t num = oa_i128_mul64(knots.value * 463, OA_Q32_ONE);
+    return oa_i128_div64(num, 900 * pow10_tab[knots.scale], flags);
+}
+
+oa_q32_t oa_nmea_kmh_to_mps_q32(oa_nmea_dec_t kmh, uint32_t *flags)
+{
+    if (!kmh.present) {
+        return 0;
+    }
+    oa_i128_t num = oa_i128_mul64(kmh.value * 10, OA_Q32_ONE);
+    return oa_i128_div64(num, 36 * pow10_tab[kmh.scale], flags);
+}
+
+oa_q32_t oa_nmea_pgrmv_speed_q32(const oa_nmea_pgrmv_t *v, uint32_t *flags)
+{
+    oa_q32_t east = oa_nmea_dec_q32(v->east_mps, flags);
+    oa_q32_t north = oa_nmea_dec_q32(v->north_mps, flags);
+    oa_q32_t sq = oa_q32_add(oa_q32_mul(east, east, flags), oa_q32_mul(north, north, flags), flags);
+    return oa_q32_sqrt(sq, flags);
+}
