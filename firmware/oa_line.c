@@ -150,6 +150,9 @@ oa_line_event_t oa_line_feed(oa_line_t *r, uint8_t byte)
         if (byte == (uint8_t)'\n') {
             return finish(r, byte);
         }
+        if (byte == (uint8_t)'\r') {
+            return OA_LINE_MORE; /* "\r\r\n" (telit-pls83-w): still one line end */
+        }
         return reject(r, OA_LINE_REJ_BARE_CR, byte);
     default:
         break;

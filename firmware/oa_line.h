@@ -1,7 +1,7 @@
 /*
  * oa_line.h - NMEA 0183 line reader: one byte in, at most one complete sentence out.
  *
- * A sentence starts at '$', ends at LF (a CR just before the LF is allowed, not needed),
+ * A sentence starts at '$', ends at LF (CRs just before the LF are allowed, not needed),
  * holds only printable ASCII (0x20..0x7E), is at most max_len bytes from '$' to the last
  * checksum digit, and carries "*hh" whose XOR checksum matches (hex digits of either case).
  * Anything else discards the line being read, counts one rejection under its reason, and
@@ -29,7 +29,7 @@ typedef enum {
     OA_LINE_REJ_MISSING_CHECKSUM, /* no '*' before the LF (and not allowed by config) */
     OA_LINE_REJ_NO_DOLLAR,        /* bytes between lines that do not start with '$' (one per run) */
     OA_LINE_REJ_TRUNCATED,        /* a '$' arrived before the LF of the line being read */
-    OA_LINE_REJ_BARE_CR,          /* a CR not followed by LF (CR-only line ends) */
+    OA_LINE_REJ_BARE_CR,          /* a CR followed by something else than CR or LF (CR-only line ends) */
     OA_LINE_REJ_AIS,              /* a '!' line (AIS), skipped: not an error */
     OA_LINE_REJ_COUNT
 } oa_line_reject_t;

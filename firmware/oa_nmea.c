@@ -43,6 +43,7 @@ typedef struct {
     uint8_t max_digits;
     oa_nmea_reject_t reject;
     uint8_t field;
+    uint8_t lenient; /* unused fields made absent */
 } ctx_t;
 
 static void count(uint32_t *counter)
@@ -247,18 +248,42 @@ static bool parse_gga(ctx_t *c, const fields_t *f, oa_nmea_gga_t *g)
            parse_dec(c, f, 8, true, &g->alt_m) && parse_dec(c, f, 10, true, &g->geoid_sep_m);
 }
 
+/* A field the observation never uses (magnetic variation, mode): a receiver quirk there
+ * (motorola-t805 writes "0,N", saab-r4 drops the E/W) must not cost the sentence, so a bad
+ * one is made absent and counted in lenient_fields instead. */
+static void parse_unused_char(ctx_t *c, const fields_t *f, uint8_t i, const char *allowed, char *out)
+{
+    ctx_t probe = {c->max_digits, OA_NMEA_REJ_NONE, 0, 0};
+    if (!parse_char(&probe, f, i, allowed, out)) {
+        *out = 0;
+        c->lenient++;
+    }
+}
+
 static bool parse_rmc(ctx_t *c, const fields_t *f, oa_nmea_rmc_t *r)
 {
     char magvar_dir = 0;
     bool ok = parse_time(c, f, 0, &r->time) && parse_char(c, f, 1, "AV", &r->status) &&
               parse_angle(c, f, 2, 90, 'N', 'S', &r->lat) && parse_angle(c, f, 4, 180, 'E', 'W', &r->lon) &&
               parse_dec(c, f, 6, false, &r->speed_kn) && parse_dec(c, f, 7, false, &r->course_deg) &&
-              parse_date(c, f, 8, &r->date) && parse_dec(c, f, 9, false, &r->magvar_deg) &&
-              parse_char(c, f, 10, "EW", &magvar_dir) && parse_char(c, f, 11, "ADEFMNPRSV", &r->mode);
-    if (ok && magvar_dir == 'W') {
+              parse_date(c, f, 8, &r->date);
+    if (!ok) {
+        return false;
+    }
+    ctx_t probe = {c->max_digits, OA_NMEA_REJ_NONE, 0, 0};
+    if (!parse_dec(&probe, f, 9, false, &r->magvar_deg)) {
+        memset(&r->magvar_deg, 0, sizeof r->magvar_deg);
+        c->lenient++;
+    }
+    parse_unused_char(c, f, 10, "EW", &magvar_dir);
+    parse_unused_char(c, f, 11, "ADEFMNPRSV", &r->mode);
+    if (magvar_dir == 0) {
+        r->magvar_deg.present = false; /* a variation without its direction has no sign */
+        r->magvar_deg.value = 0;
+    } else if (magvar_dir == 'W') {
         r->magvar_deg.value = -r->magvar_deg.value;
     }
-    return ok;
+    return true;
 }
 
 static bool parse_vtg(ctx_t *c, const fields_t *f, oa_nmea_vtg_t *v)
@@ -276,7 +301,7 @@ static bool parse_vtg(ctx_t *c, const fields_t *f, oa_nmea_vtg_t *v)
     return parse_dec(c, f, 0, false, &v->course_true_deg) && parse_dec(c, f, 2, false, &v->course_mag_deg) &&
            parse_char(c, f, 3, "M", &tag) && parse_dec(c, f, 4, false, &v->speed_kn) &&
            parse_char(c, f, 5, "N", &tag) && parse_dec(c, f, 6, false, &v->speed_kmh) &&
-           parse_char(c, f, 7, "K", &tag) && parse_char(c, f, 8, "ADEFMNPRSV", &v->mode);
+           parse_char(c, f, 7, "K", &tag) && (parse_unused_char(c, f, 8, "ADEFMNPRSV", &v->mode), true);
 }
 
 static bool parse_gsa(ctx_t *c, const fields_t *f, oa_nmea_gsa_t *g)
@@ -320,26 +345,28 @@ static bool is_address_char(char ch)
 /* Identify the sentence from its address field; fills out->type and out->talker. */
 static bool parse_address(ctx_t *c, const char *addr, size_t n, oa_nmea_sentence_t *out)
 {
-    for (size_t k = 0; k < n; k++) {
-        if (!is_address_char(addr[k])) {
-            return fail(c, OA_NMEA_REJ_BAD_ADDRESS, 0);
-        }
-    }
     if (n >= 1u && addr[0] == 'P') {
+        /* proprietary: the maker decides the rest ("$PSRFTXTVersion GSW3..."), we need two */
         out->talker[0] = 'P';
         if (n == 5u && memcmp(addr, "PGRMV", 5) == 0) {
             out->type = OA_NMEA_PGRMV;
         } else if (n == 5u && memcmp(addr, "PGRME", 5) == 0) {
             out->type = OA_NMEA_PGRME;
-        } else if (n < 4u) {
-            return fail(c, OA_NMEA_REJ_BAD_ADDRESS, 0);
         } else {
             return fail(c, OA_NMEA_REJ_UNSUPPORTED, 0);
         }
         return true;
     }
-    if (n != 5u) {
+    if (n == 0u) {
         return fail(c, OA_NMEA_REJ_BAD_ADDRESS, 0);
+    }
+    for (size_t k = 0; k < n; k++) {
+        if (!is_address_char(addr[k])) {
+            return fail(c, OA_NMEA_REJ_BAD_ADDRESS, 0);
+        }
+    }
+    if (n != 5u) {
+        return fail(c, OA_NMEA_REJ_UNSUPPORTED, 0); /* vendor ids like $LOG108, $SNRSTAT */
     }
     out->talker[0] = addr[0];
     out->talker[1] = addr[1];
@@ -373,7 +400,7 @@ oa_err_t oa_nmea_init(oa_nmea_t *parser, const oa_nmea_config_t *cfg)
 
 oa_err_t oa_nmea_parse(oa_nmea_t *parser, const char *sentence, size_t len, oa_nmea_sentence_t *out)
 {
-    ctx_t c = {parser->max_digits, OA_NMEA_REJ_NONE, 0};
+    ctx_t c = {parser->max_digits, OA_NMEA_REJ_NONE, 0, 0};
     fields_t f;
     memset(out, 0, sizeof *out);
     f.count = 0;
@@ -437,6 +464,9 @@ oa_err_t oa_nmea_parse(oa_nmea_t *parser, const char *sentence, size_t len, oa_n
         return c.reject == OA_NMEA_REJ_UNSUPPORTED ? OA_ERR_UNSUPPORTED : OA_ERR_SYNTAX;
     }
     count(&parser->counters.parsed[out->type]);
+    for (uint8_t k = 0; k < c.lenient; k++) {
+        count(&parser->counters.lenient_fields);
+    }
     return OA_OK;
 }
 

@@ -132,8 +132,8 @@ typedef struct {
 /* Why a sentence was not parsed; each has its own counter. */
 typedef enum {
     OA_NMEA_REJ_NONE = 0,
-    OA_NMEA_REJ_UNSUPPORTED,     /* a sentence type we do not handle (GSV, ZDA, ...) */
-    OA_NMEA_REJ_BAD_ADDRESS,     /* not "$" + 5 upper-case letters/digits, or "$P..." too short */
+    OA_NMEA_REJ_UNSUPPORTED,     /* a type we do not handle (GSV, ZDA, $PSRF..., $LOG108) */
+    OA_NMEA_REJ_BAD_ADDRESS,     /* an empty address or one with a character outside A-Z 0-9 */
     OA_NMEA_REJ_TOO_FEW_FIELDS,  /* truncated: fewer fields than the sentence type needs */
     OA_NMEA_REJ_TOO_MANY_DIGITS, /* a numeric field longer than max_digits */
     OA_NMEA_REJ_FIELD_SYNTAX,    /* a character that does not belong in the field */
@@ -150,6 +150,9 @@ typedef struct {
 typedef struct {
     uint32_t parsed[OA_NMEA_TYPE_COUNT];   /* by type (index OA_NMEA_NONE unused) */
     uint32_t rejected[OA_NMEA_REJ_COUNT];  /* by reason */
+    uint32_t lenient_fields; /* malformed fields the observation never uses (RMC magnetic
+                              * variation, mode letters), made absent instead of costing
+                              * the sentence */
 } oa_nmea_counters_t;
 
 /* The parser: caller-owned, filled by oa_nmea_init. Fields are private. */

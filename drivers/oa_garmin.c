@@ -1,0 +1,100 @@
+/*
+ * oa_garmin.c - Garmin receiver set-up sentences.
+ */
+#include "oa_garmin.h"
+
+#include <string.h>
+
+static const char hex_digits[] = "0123456789ABCDEF";
+
+void oa_garmin_default_config(oa_garmin_config_t *cfg)
+{
+    cfg->disable_all_first = true;
+    cfg->enable_gga = true;
+    cfg->enable_pgrmv = true;
+    cfg->enable_rmc = false;
+    cfg->enable_pgrme = false;
+    cfg->output_period_s = 1;
+}
+
+oa_err_t oa_garmin_sentence(const char *body, char *buf, size_t size, size_t *len)
+{
+    size_t body_len = strlen(body);
+    size_t need = body_len + 6u; /* '$' body '*' h h CR LF */
+    *len = need;
+    if (buf == NULL || need + 1u > size) {
+        return OA_ERR_FULL;
+    }
+    uint8_t sum = 0;
+    for (size_t i = 0; i < body_len; i++) {
+        sum ^= (uint8_t)body[i];
+    }
+    buf[0] = '$';
+    memcpy(buf + 1, body, body_len);
+    buf[body_len + 1u] = '*';
+    buf[body_len + 2u] = hex_digits[sum >> 4];
+    buf[body_len + 3u] = hex_digits[sum & 0x0Fu];
+    buf[body_len + 4u] = '\r';
+    buf[body_len + 5u] = '\n';
+    buf[need] = '\0';
+    return OA_OK;
+}
+
+oa_err_t oa_garmin_setup(const oa_garmin_config_t *cfg, char *buf, size_t size, size_t *len)
+{
+    if (cfg->output_period_s > 900u) {
+        *len = 0;
+        return OA_ERR_INVAL;
+    }
+    const char *bodies[6];
+    size_t n = 0;
+    if (cfg->disable_all_first) {
+        bodies[n++] = "PGRMO,,2";
+    }
+    if (cfg->enable_gga) {
+        bodies[n++] = "PGRMO,GPGGA,1";
+    }
+    if (cfg->enable_rmc) {
+        bodies[n++] = "PGRMO,GPRMC,1";
+    }
+    if (cfg->enable_pgrmv) {
+        bodies[n++] = "PGRMO,PGRMV,1";
+    }
+    if (cfg->enable_pgrme) {
+        bodies[n++] = "PGRMO,PGRME,1";
+    }
+    char period[16];
+    if (cfg->output_period_s != 0u) {
+        /* "PGRMC1," + up to three digits, written without libc formatting */
+        memcpy(period, "PGRMC1,", 7);
+        size_t k = 7;
+        uint16_t v = cfg->output_period_s;
+        if (v >= 100u) {
+            period[k++] = (char)('0' + v / 100u);
+        }
+        if (v >= 10u) {
+            period[k++] = (char)('0' + (v / 10u) % 10u);
+        }
+        period[k++] = (char)('0' + v % 10u);
+        period[k] = '\0';
+        bodies[n++] = period;
+    }
+    size_t used = 0;
+    oa_err_t result = OA_OK;
+    for (size_t i = 0; i < n; i++) {
+        size_t one = 0;
+        if (result == OA_OK && oa_garmin_sentence(bodies[i], buf == NULL ? NULL : buf + used,
+                                                  size > used ? size - used : 0u, &one) == OA_OK) {
+            used += one;
+        } else {
+            if (result == OA_OK && buf != NULL && size > used) {
+                buf[used] = '\0'; /* whole sentences only */
+            }
+            result = OA_ERR_FULL;
+            (void)oa_garmin_sentence(bodies[i], NULL, 0, &one);
+            used += one;
+        }
+    }
+    *len = used;
+    return result;
+}

@@ -1,0 +1,14 @@
+# Conformance on real receivers' logs: the firmware's line reader and parsers (through
+# `oneaxis nmea --json`) against gpsd's regression output and GENIVI's converted drives.
+# A missing Python module or data folder is a failure, not a skip.
+add_test(NAME conformance.gpsd
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/gpsd_compare.py $<TARGET_FILE:oneaxis>
+          ${ONEAXIS_SHARED_DATA}/gpsd 96)
+add_test(NAME conformance.genivi
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/genivi_compare.py $<TARGET_FILE:oneaxis>
+          ${ONEAXIS_SHARED_DATA}/genivi-nmea)
+add_test(NAME conformance.garmin_setup_pynmea2
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/garmin_pynmea2.py $<TARGET_FILE:garmin_setup_dump>)
+add_executable(garmin_setup_dump ${CMAKE_CURRENT_SOURCE_DIR}/garmin_setup_dump.c)
+target_link_libraries(garmin_setup_dump PRIVATE oa_drivers oa_core)
+set_tests_properties(conformance.gpsd conformance.genivi conformance.garmin_setup_pynmea2 PROPERTIES LABELS conformance TIMEOUT 120)
