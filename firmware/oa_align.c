@@ -185,12 +185,17 @@ int oa_align_sentence(oa_align_t *al, const oa_nmea_sentence_t *s, uint32_t tick
         merge(al, s);
         return 0;
     }
-    if (al->have_last && second < al->last_second) {
-        if (al->last_second - second <= SECONDS_PER_DAY / 2u) {
+    if (al->have_last) {
+        /* the step forward on the 24 h clock: under half a day is time moving on (through
+         * midnight when the second number fell), more is a step back */
+        uint32_t ahead = (second + SECONDS_PER_DAY - al->last_second) % SECONDS_PER_DAY;
+        if (ahead > SECONDS_PER_DAY / 2u) {
             count(&al->counters.time_backwards);
             return OA_ERR_RANGE;
         }
-        count(&al->counters.midnights);
+        if (second < al->last_second) {
+            count(&al->counters.midnights);
+        }
     }
     int result = close_epoch(al, closed);
     open_epoch(al, utc_ms, tick);

@@ -10,8 +10,9 @@
  * the number of samples processed before its LF); obs_tick = receive_tick - latency, the
  * sample at which the velocity was true. No integration and no INS history here: the nav's
  * delay buffer looks obs_tick up.
- * UTC is ms of day and rolls over at midnight; a backward step of more than half a day is
- * that rollover (the epoch count keeps rising), a smaller one is a stale or reordered
+ * UTC is ms of day and rolls over at midnight: a second within half a day ahead of the
+ * last one (on the 24 h clock) is time moving on, through midnight if its number is
+ * smaller (the epoch count keeps rising); anything else is a stale or reordered
  * sentence: counted (time_backwards) and ignored.
  */
 #ifndef OA_ALIGN_H
