@@ -1,0 +1,378 @@
+/* Unit tests of oa_can: frame packing, CRC-8 SAE J1850, rolling counters, J1939 PGN 65256.
+ * The bit reader below is the test's own (Intel order, as docs/can/oneaxis.dbc says); the
+ * DBC itself is checked against the packer by tests/output with canmatrix. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "oa_can.h"
+#include "oa_fix.h"
+
+static oa_q32_t dec(int64_t value, uint8_t scale)
+{
+    uint32_t flags = 0;
+    return oa_q32_from_decimal(value, scale, &flags);
+}
+
+static uint64_t bits(const oa_can_frame_t *f, unsigned start, unsigned size)
+{
+    uint64_t v = 0;
+    for (unsigned i = 0; i < size; i++) {
+        unsigned bit = start + i;
+        v |= (uint64_t)((f->data[bit / 8u] >> (bit % 8u)) & 1u) << i;
+    }
+    return v;
+}
+
+static int64_t sbits(const oa_can_frame_t *f, unsigned start, unsigned size)
+{
+    uint64_t v = bits(f, start, size);
+    if ((v >> (size - 1u)) & 1u) {
+        return (int64_t)v - ((int64_t)1 << size);
+    }
+    return (int64_t)v;
+}
+
+static unsigned saturated(const oa_can_frame_t *f)
+{
+    return (unsigned)bits(f, 48, 1);
+}
+
+static unsigned counter(const oa_can_frame_t *f)
+{
+    return (unsigned)bits(f, 52, 4);
+}
+
+static oa_can_t make_can(bool j1939)
+{
+    oa_can_config_t cfg;
+    oa_can_default_config(&cfg);
+    cfg.j1939 = j1939;
+    oa_can_t can;
+    assert_int_equal(oa_can_init(&can, &cfg), OA_OK);
+    return can;
+}
+
+static oa_solution_t zero_solution(void)
+{
+    oa_solution_t sol;
+    memset(&sol, 0, sizeof sol);
+    return sol;
+}
+
+/* A packed 11-bit frame: 8 bytes, CRC over bytes 0..6, reserved bits zero. */
+static void assert_wellformed(const oa_can_frame_t *f, uint32_t id)
+{
+    assert_int_equal(f->id, id);
+    assert_int_equal(f->extended, 0);
+    assert_int_equal(f->dlc, 8);
+    assert_int_equal(f->data[7], oa_can_crc8_j1850(f->data, 7));
+    assert_true(oa_can_crc_ok(f));
+    assert_int_equal(bits(f, 49, 3), 0);
+}
+
+static void test_crc8_j1850_check_values(void **state)
+{
+    (void)state;
+    /* the catalogue check value ("123456789") and AUTOSAR's CRC-8 SAE J1850 examples */
+    assert_int_equal(oa_can_crc8_j1850((const uint8_t *)"123456789", 9), 0x4B);
+    static const struct {
+        uint8_t data[9];
+        size_t len;
+        uint8_t crc;
+    } v[] = {
+        {{0x00, 0x00, 0x00, 0x00}, 4, 0x59},
+        {{0xF2, 0x01, 0x83}, 3, 0x37},
+        {{0x0F, 0xAA, 0x00, 0x55}, 4, 0x79},
+        {{0x00, 0xFF, 0x55, 0x11}, 4, 0xB8},
+        {{0x33, 0x22, 0x55, 0xAA, 0xBB, 0xCC, 0xDD, 0xEE, 0xFF}, 9, 0xCB},
+        {{0x92, 0x6B, 0x55}, 3, 0x8C},
+        {{0xFF, 0xFF, 0xFF, 0xFF}, 4, 0x74},
+    };
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
+        assert_int_equal(oa_can_crc8_j1850(v[i].data, v[i].len), v[i].crc);
+    }
+}
+
+static void test_config(void **state)
+{
+    (void)state;
+    oa_can_config_t cfg;
+    oa_can_default_config(&cfg);
+    assert_int_equal(cfg.base_id, OA_CAN_BASE_ID);
+    assert_int_equal(cfg.j1939_priority, 6);
+    oa_can_t can;
+    cfg.base_id = 0x7FB; /* 0x7FB..0x7FF: the last that fits */
+    assert_int_equal(oa_can_init(&can, &cfg), OA_OK);
+    assert_int_equal(oa_can_id(&can, OA_CAN_MSG_DIAG), 0x7FF);
+    cfg.base_id = 0x7FC;
+    assert_int_equal(oa_can_init(&can, &cfg), OA_ERR_INVAL);
+    oa_can_default_config(&cfg);
+    cfg.j1939_source_address = 254; /* the J1939 null address */
+    assert_int_equal(oa_can_init(&can, &cfg), OA_ERR_INVAL);
+    oa_can_default_config(&cfg);
+    cfg.j1939_priority = 8;
+    assert_int_equal(oa_can_init(&can, &cfg), OA_ERR_INVAL);
+    assert_int_equal(oa_can_init(NULL, &cfg), OA_ERR_INVAL);
+    can = make_can(false);
+    for (unsigned m = 0; m < OA_CAN_MSG_COUNT; m++) {
+        assert_int_equal(oa_can_id(&can, (oa_can_msg_t)m), OA_CAN_BASE_ID + m);
+    }
+    assert_int_equal(oa_can_id(&can, OA_CAN_MSG_COUNT), 0);
+}
+
+static void test_counter_wraps_and_is_per_message(void **state)
+{
+    (void)state;
+    oa_can_t can = make_can(false);
+    oa_solution_t sol = zero_solution();
+    oa_can_frame_t f;
+    for (unsigned i = 0; i < 33u; i++) {
+        assert_int_equal(oa_can_pack_motion(&can, &sol, &f), OA_OK);
+        assert_wellformed(&f, OA_CAN_BASE_ID);
+        assert_int_equal(counter(&f), i % 16u); /* ..., 14, 15, 0, 1, ... */
+    }
+    /* the other messages have their own counters, untouched by 33 motion frames */
+    assert_int_equal(oa_can_pack_distance(&can, &sol, &f), OA_OK);
+    assert_int_equal(counter(&f), 0);
+    assert_int_equal(oa_can_pack_distance(&can, &sol, &f), OA_OK);
+    assert_int_equal(counter(&f), 1);
+    assert_int_equal(can.frames_packed, 35);
+    /* a refused call packs nothing and does not advance */
+    assert_int_equal(oa_can_pack_distance(&can, NULL, &f), OA_ERR_INVAL);
+    assert_int_equal(oa_can_pack_distance(&can, &sol, NULL), OA_ERR_INVAL);
+    assert_int_equal(can.rejected_calls, 2);
+    assert_int_equal(oa_can_pack_distance(&can, &sol, &f), OA_OK);
+    assert_int_equal(counter(&f), 2);
+}
+
+static void test_crc_detects_corruption(void **state)
+{
+    (void)state;
+    oa_can_t can = make_can(false);
+    oa_solution_t sol = zero_solution();
+    sol.speed_mps = dec(12345, 3);
+    oa_can_frame_t f;
+    assert_int_equal(oa_can_pack_motion(&can, &sol, &f), OA_OK);
+    for (unsigned byte = 0; byte < 8u; byte++) {
+        oa_can_frame_t g = f;
+        g.data[byte] ^= 0x10u;
+        assert_false(oa_can_crc_ok(&g));
+    }
+    assert_false(oa_can_crc_ok(NULL));
+}
+
+static void test_motion_signals(void **state)
+{
+    (void)state;
+    oa_can_t can = make_can(false);
+    oa_solution_t sol = zero_solution();
+    oa_can_frame_t f;
+
+    sol.speed_mps = dec(-1500, 3); /* negative speed: two's complement */
+    sol.accel_mps2 = dec(2500, 3);
+    sol.status = OA_STATUS_GPS_VALID | OA_STATUS_RESET;
+    assert_int_equal(oa_can_pack_motion(&can, &sol, &f), OA_OK);
+    assert_wellformed(&f, 0x300);
+    assert_int_equal(sbits(&f, 0, 24), -1500);
+    assert_int_equal(f.data[0], 0x24); /* -1500 = 0xFFFA24, little-endian */
+    assert_int_equal(f.data[1], 0xFA);
+    assert_int_equal(f.data[2], 0xFF);
+    assert_int_equal(sbits(&f, 24, 16), 2500);
+    assert_int_equal(bits(&f, 40, 8), OA_STATUS_GPS_VALID | OA_STATUS_RESET);
+    assert_int_equal(saturated(&f), 0);
+
+    /* exactly at both ends: no saturation */
+    sol.speed_mps = dec(8388607, 3);
+    sol.accel_mps2 = dec(-32768, 3);
+    assert_int_equal(oa_can_pack_motion(&can, &sol, &f), OA_OK);
+    assert_int_equal(sbits(&f, 0, 24), 8388607);
+    assert_int_equal(sbits(&f, 24, 16), -32768);
+    assert_int_equal(saturated(&f), 0);
+    assert_int_equal(bits(&f, 40, 8) & OA_STATUS_SATURATED, 0);
+
+    /* one LSB past: clamped, Saturated bit and status bit 3 */
+    sol.speed_mps = dec(8388608, 3);
+    assert_int_equal(oa_can_pack_motion(&can, &sol, &f), OA_OK);
+    assert_int_equal(sbits(&f, 0, 24), 8388607);
+    assert_int_equal(saturated(&f), 1);
+    assert_int_equal(bits(&f, 40, 8) & OA_STATUS_SATURATED, OA_STATUS_SATURATED);
+    sol.speed_mps = OA_Q32_MIN;
+    sol.accel_mps2 = OA_Q32_MAX;
+    assert_int_equal(oa_can_pack_motion(&can, &sol, &f), OA_OK);
+    assert_int_equal(sbits(&f, 0, 24), -8388608);
+    assert_int_equal(sbits(&f, 24, 16), 32767);
+    assert_int_equal(saturated(&f), 1);
+    assert_int_equal(can.saturated_frames, 2);
+
+    /* a status bit above bit 7 cannot travel: flagged, not dropped silently */
+    sol = zero_solution();
+    sol.status = 1u << 9;
+    assert_int_equal(oa_can_pack_motion(&can, &sol, &f), OA_OK);
+    assert_int_equal(saturated(&f), 1);
+    assert_int_equal(bits(&f, 40, 8), OA_STATUS_SATURATED);
+}
+
+static void test_distance_signals(void **state)
+{
+    (void)state;
+    oa_can_t can = make_can(false);
+    oa_solution_t sol = zero_solution();
+    oa_can_frame_t f;
+    /* 10 h at 100 m/s is 3.6e6 m: well inside int32 at 0.01 m */
+    sol.distance_m = OA_Q32_FROM_INT(3600000);
+    sol.distance_sigma_m = dec(65535, 2);
+    assert_int_equal(oa_can_pack_distance(&can, &sol, &f), OA_OK);
+    assert_wellformed(&f, 0x301);
+    assert_int_equal(sbits(&f, 0, 32), 360000000);
+    assert_int_equal(bits(&f, 32, 16), 65535);
+    assert_int_equal(saturated(&f), 0);
+    sol.distance_m = dec(-12345, 2); /* reversing past the start */
+    sol.distance_sigma_m = dec(-1, 2); /* impossible negative sigma: clamps to 0 */
+    assert_int_equal(oa_can_pack_distance(&can, &sol, &f), OA_OK);
+    assert_int_equal(sbits(&f, 0, 32), -12345);
+    assert_int_equal(bits(&f, 32, 16), 0);
+    assert_int_equal(saturated(&f), 1);
+    sol = zero_solution();
+    sol.distance_m = dec(2147483648, 2);
+    assert_int_equal(oa_can_pack_distance(&can, &sol, &f), OA_OK);
+    assert_int_equal(sbits(&f, 0, 32), 2147483647);
+    assert_int_equal(saturated(&f), 1);
+    sol.distance_m = dec(-2147483648, 2);
+    sol.distance_sigma_m = dec(65536, 2);
+    assert_int_equal(oa_can_pack_distance(&can, &sol, &f), OA_OK);
+    assert_int_equal(sbits(&f, 0, 32), -2147483648LL);
+    assert_int_equal(bits(&f, 32, 16), 65535);
+    assert_int_equal(saturated(&f), 1);
+}
+
+static void test_estimator_and_aiding_signals(void **state)
+{
+    (void)state;
+    oa_can_t can = make_can(false);
+    oa_solution_t sol = zero_solution();
+    oa_can_frame_t f;
+    sol.bias_mps2 = dec(-25400, 4); /* the thesis' 15 deg tilt: -2.54 m/s^2 */
+    sol.speed_sigma_mps = dec(30, 3);
+    sol.resets = 4095;
+    assert_int_equal(oa_can_pack_estimator(&can, &sol, &f), OA_OK);
+    assert_wellformed(&f, 0x302);
+    assert_int_equal(sbits(&f, 0, 20), -25400);
+    assert_int_equal(bits(&f, 20, 16), 30);
+    assert_int_equal(bits(&f, 36, 12), 4095);
+    assert_int_equal(saturated(&f), 0);
+    sol.resets = 4096;
+    sol.bias_mps2 = dec(524288, 4);
+    assert_int_equal(oa_can_pack_estimator(&can, &sol, &f), OA_OK);
+    assert_int_equal(bits(&f, 36, 12), 4095); /* saturates, never wraps to 0 */
+    assert_int_equal(sbits(&f, 0, 20), 524287);
+    assert_int_equal(saturated(&f), 1);
+
+    sol = zero_solution();
+    sol.gps_speed_mps = dec(-524288, 3);
+    sol.epochs = 36000;
+    sol.bias_rate_mps3 = dec(-118, 4); /* thesis ultralight: -0.01176 m/s^3 */
+    assert_int_equal(oa_can_pack_aiding(&can, &sol, &f), OA_OK);
+    assert_wellformed(&f, 0x303);
+    assert_int_equal(sbits(&f, 0, 20), -524288);
+    assert_int_equal(bits(&f, 20, 16), 36000);
+    assert_int_equal(sbits(&f, 36, 12), -118);
+    assert_int_equal(saturated(&f), 0);
+    sol.epochs = 65536;
+    sol.bias_rate_mps3 = dec(2048, 4);
+    assert_int_equal(oa_can_pack_aiding(&can, &sol, &f), OA_OK);
+    assert_int_equal(bits(&f, 20, 16), 65535);
+    assert_int_equal(sbits(&f, 36, 12), 2047);
+    assert_int_equal(saturated(&f), 1);
+}
+
+static void test_diag_counters_saturate(void **state)
+{
+    (void)state;
+    oa_can_t can = make_can(false);
+    oa_can_diag_t d = {65535u, 255u, 3u, 4u, 5u};
+    oa_can_frame_t f;
+    assert_int_equal(oa_can_pack_diag(&can, &d, &f), OA_OK);
+    assert_wellformed(&f, 0x304);
+    assert_int_equal(bits(&f, 0, 16), 65535);
+    assert_int_equal(bits(&f, 16, 8), 255);
+    assert_int_equal(bits(&f, 24, 8), 3);
+    assert_int_equal(bits(&f, 32, 8), 4);
+    assert_int_equal(bits(&f, 40, 8), 5);
+    assert_int_equal(saturated(&f), 0);
+    d.rejected_lines = 70000u;
+    d.gps_rejected = 256u;
+    assert_int_equal(oa_can_pack_diag(&can, &d, &f), OA_OK);
+    assert_int_equal(bits(&f, 0, 16), 65535);
+    assert_int_equal(bits(&f, 40, 8), 255);
+    assert_int_equal(saturated(&f), 1);
+    assert_int_equal(oa_can_pack_diag(&can, NULL, &f), OA_ERR_INVAL);
+}
+
+static void test_j1939_vds(void **state)
+{
+    (void)state;
+    oa_can_t can = make_can(true);
+    oa_solution_t sol = zero_solution();
+    oa_can_frame_t f;
+    sol.speed_mps = oa_q32_div_int(OA_Q32_FROM_INT(1000), 36, NULL); /* 100 km/h */
+    assert_int_equal(oa_can_pack_j1939_vds(&can, &sol, &f), OA_OK);
+    /* priority 6, PGN 65256 = 0xFEE8, source address 0x80 */
+    assert_int_equal(f.id, 0x18FEE880u);
+    assert_int_equal(f.id, (6u << 26) | (65256u << 8) | 0x80u);
+    assert_int_equal(f.extended, 1);
+    assert_int_equal(f.dlc, 8);
+    assert_int_equal(bits(&f, 0, 16), 0xFFFF);  /* SPN 165 bearing: not available */
+    assert_int_equal(bits(&f, 16, 16), 25600);  /* SPN 517: 100 km/h * 256 */
+    assert_int_equal(bits(&f, 32, 16), 0xFFFF); /* SPN 583 pitch */
+    assert_int_equal(bits(&f, 48, 16), 0xFFFF); /* SPN 580 altitude */
+    /* reversing: the J1939 speed is a magnitude */
+    sol.speed_mps = -sol.speed_mps;
+    assert_int_equal(oa_can_pack_j1939_vds(&can, &sol, &f), OA_OK);
+    assert_int_equal(bits(&f, 16, 16), 25600);
+    /* 5 * 2^22 / 2^32 m/s is exactly 4.5 raw units: the tie rounds away from zero */
+    sol.speed_mps = (oa_q32_t)5 << 22;
+    assert_int_equal(oa_can_pack_j1939_vds(&can, &sol, &f), OA_OK);
+    assert_int_equal(bits(&f, 16, 16), 5);
+    /* above 250.996 km/h: the highest valid value, never an error or NA code */
+    sol.speed_mps = OA_Q32_FROM_INT(70);
+    assert_int_equal(oa_can_pack_j1939_vds(&can, &sol, &f), OA_OK);
+    assert_int_equal(bits(&f, 16, 16), OA_CAN_J1939_SPEED_MAX_RAW);
+    assert_int_equal(can.saturated_frames, 1);
+    sol.speed_mps = OA_Q32_MAX;
+    assert_int_equal(oa_can_pack_j1939_vds(&can, &sol, &f), OA_OK);
+    assert_int_equal(bits(&f, 16, 16), OA_CAN_J1939_SPEED_MAX_RAW);
+
+    oa_can_config_t cfg;
+    oa_can_default_config(&cfg);
+    cfg.j1939 = true;
+    cfg.j1939_source_address = 0x1C;
+    cfg.j1939_priority = 3;
+    assert_int_equal(oa_can_init(&can, &cfg), OA_OK);
+    assert_int_equal(oa_can_pack_j1939_vds(&can, &sol, &f), OA_OK);
+    assert_int_equal(f.id, 0x0CFEE81Cu);
+
+    can = make_can(false);
+    assert_int_equal(oa_can_pack_j1939_vds(&can, &sol, &f), OA_ERR_UNSUPPORTED);
+    assert_int_equal(can.rejected_calls, 1);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_crc8_j1850_check_values),
+        cmocka_unit_test(test_config),
+        cmocka_unit_test(test_counter_wraps_and_is_per_message),
+        cmocka_unit_test(test_crc_detects_corruption),
+        cmocka_unit_test(test_motion_signals),
+        cmocka_unit_test(test_distance_signals),
+        cmocka_unit_test(test_estimator_and_aiding_signals),
+        cmocka_unit_test(test_diag_counters_saturate),
+        cmocka_unit_test(test_j1939_vds),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

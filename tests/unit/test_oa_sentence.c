@@ -1,0 +1,289 @@
+/* Unit tests of oa_sentence: the $POAX serial output sentence. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "oa_fix.h"
+#include "oa_sentence.h"
+
+static oa_q32_t dec(int64_t value, uint8_t scale)
+{
+    uint32_t flags = 0;
+    return oa_q32_from_decimal(value, scale, &flags);
+}
+
+static oa_sentence_t make_encoder(uint8_t distance_decimals)
+{
+    oa_sentence_config_t cfg;
+    oa_sentence_default_config(&cfg);
+    cfg.distance_decimals = distance_decimals;
+    oa_sentence_t enc;
+    assert_int_equal(oa_sentence_init(&enc, &cfg), OA_OK);
+    return enc;
+}
+
+static oa_solution_t base_solution(void)
+{
+    oa_solution_t sol;
+    memset(&sol, 0, sizeof sol);
+    sol.utc_ms = 45296789u; /* 12:34:56.789 */
+    sol.speed_mps = dec(12345, 3);
+    sol.distance_m = dec(98765, 2);
+    sol.bias_mps2 = dec(-1234, 4);
+    sol.speed_sigma_mps = dec(50, 3);
+    sol.status = OA_STATUS_GPS_VALID | OA_STATUS_BIAS_UNCONVERGED;
+    sol.resets = 2;
+    sol.epochs = 7;
+    return sol;
+}
+
+/* The checksum computed here from the characters between '$' and '*', as two hex digits. */
+static void assert_checksum_valid(const char *s, size_t len)
+{
+    assert_true(len >= 6u);
+    assert_int_equal(s[0], '$');
+    assert_int_equal(s[len - 2u], '\r');
+    assert_int_equal(s[len - 1u], '\n');
+    assert_int_equal(s[len - 5u], '*');
+    unsigned sum = 0;
+    for (size_t i = 1; i < len - 5u; i++) {
+        assert_true(s[i] != '*' && s[i] != '$');
+        sum ^= (unsigned char)s[i];
+    }
+    char hex[3];
+    snprintf(hex, sizeof hex, "%02X", sum);
+    assert_memory_equal(&s[len - 4u], hex, 2);
+}
+
+/* The body between "$POAX," and "*": what the fields say. */
+static void assert_body(const char *s, size_t len, const char *body)
+{
+    assert_true(len > 11u);
+    assert_memory_equal(s, "$POAX,", 6);
+    size_t body_len = len - 6u - 5u;
+    assert_int_equal(body_len, strlen(body));
+    assert_memory_equal(s + 6, body, body_len);
+}
+
+static size_t encode(oa_sentence_t *enc, const oa_solution_t *sol, char *buf)
+{
+    size_t len = oa_sentence_encode(enc, sol, buf, OA_SENTENCE_BUF_SIZE);
+    assert_true(len > 0u);
+    assert_int_equal(strlen(buf), len);
+    assert_checksum_valid(buf, len);
+    return len;
+}
+
+static void test_config_defaults_and_rejections(void **state)
+{
+    (void)state;
+    oa_sentence_config_t cfg;
+    oa_sentence_default_config(&cfg);
+    assert_int_equal(cfg.rate_hz, OA_SENTENCE_RATE_HZ);
+    assert_int_equal(cfg.distance_decimals, OA_SENTENCE_DISTANCE_DECIMALS);
+    oa_sentence_t enc;
+    const uint8_t bad_rates[] = {0, OA_SAMPLE_RATE_HZ + 1};
+    for (size_t i = 0; i < sizeof bad_rates; i++) {
+        oa_sentence_config_t c = cfg;
+        c.rate_hz = bad_rates[i];
+        assert_int_equal(oa_sentence_init(&enc, &c), OA_ERR_INVAL);
+    }
+    const uint8_t bad_decimals[] = {0, 4};
+    for (size_t i = 0; i < sizeof bad_decimals; i++) {
+        oa_sentence_config_t c = cfg;
+        c.distance_decimals = bad_decimals[i];
+        assert_int_equal(oa_sentence_init(&enc, &c), OA_ERR_INVAL);
+    }
+    assert_int_equal(oa_sentence_init(NULL, &cfg), OA_ERR_INVAL);
+    assert_int_equal(oa_sentence_init(&enc, NULL), OA_ERR_INVAL);
+}
+
+static void test_typical_sentence(void **state)
+{
+    (void)state;
+    oa_sentence_t enc = make_encoder(2);
+    oa_solution_t sol = base_solution();
+    char buf[OA_SENTENCE_BUF_SIZE];
+    size_t len = encode(&enc, &sol, buf);
+    assert_body(buf, len, "123456.78,12.345,987.65,-0.1234,0.050,05,2");
+    assert_int_equal(enc.sentences, 1);
+    assert_int_equal(enc.clamped_fields, 0);
+}
+
+static void test_widest_sentence_fits_nmea(void **state)
+{
+    (void)state;
+    oa_sentence_t enc = make_encoder(3);
+    oa_solution_t sol;
+    memset(&sol, 0, sizeof sol);
+    sol.utc_ms = 86399999u;
+    sol.speed_mps = OA_Q32_MIN;
+    sol.distance_m = OA_Q32_MIN;
+    sol.bias_mps2 = OA_Q32_MIN;
+    sol.speed_sigma_mps = OA_Q32_MAX;
+    sol.status = UINT32_MAX;
+    sol.resets = UINT32_MAX;
+    sol.epochs = 1;
+    char buf[OA_SENTENCE_BUF_SIZE];
+    size_t len = encode(&enc, &sol, buf);
+    assert_body(buf, len, "235959.99,-999.999,-9999999.999,-99.9999,999.999,FFFFFFFF,4294967295");
+    assert_int_equal(len, OA_SENTENCE_MAX_LEN);
+    assert_true(len <= 82u);
+    assert_int_equal(enc.clamped_fields, 4);
+}
+
+static void test_rounding_half_away_and_no_negative_zero(void **state)
+{
+    (void)state;
+    oa_sentence_t enc = make_encoder(1);
+    oa_solution_t sol = base_solution();
+    char buf[OA_SENTENCE_BUF_SIZE];
+    /* 1/16 = 0.0625 is exact in Q32: at 3 decimals it is a true tie */
+    sol.speed_mps = OA_Q32_ONE / 16;
+    sol.distance_m = dec(-4, 2);        /* rounds to zero at 1 decimal: printed unsigned */
+    sol.bias_mps2 = -(OA_Q32_ONE / 16); /* exact at 4 decimals: -0.0625 */
+    sol.speed_sigma_mps = dec(12346, 4);
+    size_t len = encode(&enc, &sol, buf);
+    assert_body(buf, len, "123456.78,0.063,0.0,-0.0625,1.235,05,2");
+    sol.speed_mps = -(OA_Q32_ONE / 16);
+    sol.distance_m = dec(-6, 2);
+    sol.speed_sigma_mps = dec(12344, 4);
+    len = encode(&enc, &sol, buf);
+    assert_body(buf, len, "123456.78,-0.063,-0.1,-0.0625,1.234,05,2");
+    sol.speed_mps = -1; /* -2^-32 m/s rounds to zero, printed without a sign */
+    len = encode(&enc, &sol, buf);
+    assert_body(buf, len, "123456.78,0.000,-0.1,-0.0625,1.234,05,2");
+    assert_int_equal(enc.clamped_fields, 0);
+}
+
+static void test_saturation_flags_and_counts(void **state)
+{
+    (void)state;
+    oa_sentence_t enc = make_encoder(2);
+    oa_solution_t sol = base_solution();
+    char buf[OA_SENTENCE_BUF_SIZE];
+    sol.speed_mps = dec(1000000, 3); /* 1000.000 m/s: one past the field */
+    size_t len = encode(&enc, &sol, buf);
+    assert_body(buf, len, "123456.78,999.999,987.65,-0.1234,0.050,0D,2");
+    assert_int_equal(enc.clamped_fields, 1);
+    sol.speed_mps = dec(999999, 3); /* exactly the limit: no flag */
+    len = encode(&enc, &sol, buf);
+    assert_body(buf, len, "123456.78,999.999,987.65,-0.1234,0.050,05,2");
+    sol.speed_sigma_mps = dec(-1, 3); /* a negative sigma is impossible: clamp to 0, flag */
+    sol.distance_m = dec(1000000000, 2);
+    len = encode(&enc, &sol, buf);
+    assert_body(buf, len, "123456.78,999.999,9999999.99,-0.1234,0.000,0D,2");
+    assert_int_equal(enc.clamped_fields, 3);
+}
+
+static void test_unknown_fields_are_empty(void **state)
+{
+    (void)state;
+    oa_sentence_t enc = make_encoder(2);
+    oa_solution_t sol = base_solution();
+    char buf[OA_SENTENCE_BUF_SIZE];
+    sol.utc_ms = UINT32_MAX;
+    sol.epochs = 0;
+    size_t len = encode(&enc, &sol, buf);
+    assert_body(buf, len, ",12.345,987.65,,,05,2");
+    assert_int_equal(enc.bad_utc, 0);
+    sol.utc_ms = 86400000u; /* not a time of day: empty and counted */
+    len = encode(&enc, &sol, buf);
+    assert_body(buf, len, ",12.345,987.65,,,05,2");
+    assert_int_equal(enc.bad_utc, 1);
+    sol.utc_ms = 0;
+    len = encode(&enc, &sol, buf);
+    assert_body(buf, len, "000000.00,12.345,987.65,,,05,2");
+}
+
+static void test_distance_decimals(void **state)
+{
+    (void)state;
+    const char *want[] = {"123456.78,12.345,1234.6,-0.1234,0.050,05,2",
+                          "123456.78,12.345,1234.57,-0.1234,0.050,05,2",
+                          "123456.78,12.345,1234.567,-0.1234,0.050,05,2"};
+    for (uint8_t d = 1; d <= 3; d++) {
+        oa_sentence_t enc = make_encoder(d);
+        oa_solution_t sol = base_solution();
+        sol.distance_m = dec(1234567, 3);
+        char buf[OA_SENTENCE_BUF_SIZE];
+        size_t len = encode(&enc, &sol, buf);
+        assert_body(buf, len, want[d - 1u]);
+    }
+}
+
+static void test_refused_calls_are_counted(void **state)
+{
+    (void)state;
+    oa_sentence_t enc = make_encoder(2);
+    oa_solution_t sol = base_solution();
+    char buf[OA_SENTENCE_BUF_SIZE];
+    memset(buf, 'x', sizeof buf);
+    assert_int_equal(oa_sentence_encode(&enc, &sol, buf, OA_SENTENCE_BUF_SIZE - 1u), 0);
+    assert_int_equal(buf[0], 'x');
+    assert_int_equal(oa_sentence_encode(&enc, NULL, buf, sizeof buf), 0);
+    assert_int_equal(oa_sentence_encode(&enc, &sol, NULL, sizeof buf), 0);
+    assert_int_equal(enc.rejected_calls, 3);
+    assert_int_equal(enc.sentences, 0);
+    assert_int_equal(oa_sentence_encode(NULL, &sol, buf, sizeof buf), 0);
+}
+
+static void test_checksum_of_a_published_sentence(void **state)
+{
+    (void)state;
+    /* the NMEA 0183 example GGA sentence, checksum 47 */
+    const char *gga = "GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,";
+    assert_int_equal(oa_sentence_checksum(gga, strlen(gga)), 0x47);
+    assert_int_equal(oa_sentence_checksum(NULL, 3), 0);
+}
+
+static void test_rate_schedule(void **state)
+{
+    (void)state;
+    for (uint8_t rate = 1; rate <= OA_SAMPLE_RATE_HZ; rate++) {
+        oa_sentence_config_t cfg;
+        oa_sentence_default_config(&cfg);
+        cfg.rate_hz = rate;
+        oa_sentence_t enc;
+        assert_int_equal(oa_sentence_init(&enc, &cfg), OA_OK);
+        unsigned due = 0;
+        for (uint32_t tick = 0; tick < 10u * OA_SAMPLE_RATE_HZ; tick++) {
+            due += oa_sentence_due(&enc, tick) ? 1u : 0u;
+        }
+        assert_int_equal(due, 10u * rate); /* exactly rate per second over 10 s */
+        assert_true(oa_sentence_due(&enc, 0));
+        /* no overflow far into a run: tick near UINT32_MAX still follows the pattern */
+        unsigned late = 0;
+        const uint32_t late_start = (UINT32_MAX / OA_SAMPLE_RATE_HZ - 1u) * OA_SAMPLE_RATE_HZ;
+        for (uint32_t tick = late_start; tick < late_start + OA_SAMPLE_RATE_HZ; tick++) {
+            late += oa_sentence_due(&enc, tick) ? 1u : 0u;
+        }
+        assert_int_equal(late, rate);
+    }
+    oa_sentence_t enc = make_encoder(2);
+    assert_true(oa_sentence_due(&enc, 7)); /* default 10 Hz: every sample */
+    assert_false(oa_sentence_due(NULL, 0));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_config_defaults_and_rejections),
+        cmocka_unit_test(test_typical_sentence),
+        cmocka_unit_test(test_widest_sentence_fits_nmea),
+        cmocka_unit_test(test_rounding_half_away_and_no_negative_zero),
+        cmocka_unit_test(test_saturation_flags_and_counts),
+        cmocka_unit_test(test_unknown_fields_are_empty),
+        cmocka_unit_test(test_distance_decimals),
+        cmocka_unit_test(test_refused_calls_are_counted),
+        cmocka_unit_test(test_checksum_of_a_published_sentence),
+        cmocka_unit_test(test_rate_schedule),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
