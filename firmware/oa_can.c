@@ -258,7 +258,8 @@ uint8_t oa_can_crc8_j1850(const uint8_t *data, size_t len)
     for (size_t i = 0; i < len; i++) {
         crc ^= data[i];
         for (unsigned b = 0; b < 8u; b++) {
-            crc = (crc & 0x80u) != 0u ? (uint8_t)((crc << 1) ^ 0x1Du) : (uint8_t)(crc << 1);
+            unsigned shifted = (unsigned)crc << 1;
+            crc = (uint8_t)(((crc & 0x80u) != 0u ? shifted ^ 0x1Du : shifted) & 0xFFu);
         }
     }
     return (uint8_t)(crc ^ 0xFFu);

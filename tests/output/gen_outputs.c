@@ -40,7 +40,7 @@ static uint64_t rng_next(void)
 /* A Q32 of log-uniform magnitude (2^-32 .. 2^31) and random sign. */
 static oa_q32_t rng_q32(void)
 {
-    unsigned shift = (unsigned)(rng_next() % 64u);
+    unsigned shift = (unsigned)(rng_next() % 63u); /* 1 + shift <= 63 */
     int64_t mag = (int64_t)(rng_next() >> (1u + shift));
     return (rng_next() & 1u) != 0u ? -mag : mag;
 }
