@@ -9,7 +9,6 @@
  */
 #include "oa_can.h"
 
-#include <string.h>
 
 #include "oa_fix.h"
 
@@ -85,7 +84,7 @@ static bool begin(oa_can_t *can, const void *input, oa_can_frame_t *frame, packe
         can->rejected_calls++;
         return false;
     }
-    memset(frame, 0, sizeof *frame);
+    *frame = (oa_can_frame_t){0};
     frame->dlc = 8;
     p->frame = frame;
     p->saturated = false;
@@ -128,7 +127,7 @@ oa_err_t oa_can_init(oa_can_t *can, const oa_can_config_t *cfg)
         cfg->j1939_source_address > J1939_SA_MAX || cfg->j1939_priority > J1939_PRIORITY_MAX) {
         return OA_ERR_INVAL;
     }
-    memset(can, 0, sizeof *can);
+    *can = (oa_can_t){0};
     can->cfg = *cfg;
     return OA_OK;
 }

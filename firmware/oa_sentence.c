@@ -97,19 +97,16 @@ static int64_t to_field(oa_sentence_t *enc, oa_q32_t q, uint8_t decimals, int64_
     return v;
 }
 
+/* Upper-case hex, at least two digits (status fits 8 bits today, 32 tomorrow). */
 static void put_hex(writer_t *w, uint32_t v)
 {
     static const char hex[] = "0123456789ABCDEF";
-    unsigned shift = 28u;
-    while (shift > 4u && ((v >> shift) & 0xFu) == 0u) { /* at least two digits */
-        shift -= 4u;
+    unsigned digits = 8u;
+    while (digits > 2u && ((v >> (4u * (digits - 1u))) & 0xFu) == 0u) {
+        digits--;
     }
-    for (;;) {
-        put_char(w, hex[(v >> shift) & 0xFu]);
-        if (shift == 0u) {
-            break;
-        }
-        shift -= 4u;
+    for (unsigned i = digits; i > 0u; i--) {
+        put_char(w, hex[(v >> (4u * (i - 1u))) & 0xFu]);
     }
 }
 
@@ -201,12 +198,11 @@ size_t oa_sentence_encode(oa_sentence_t *enc, const oa_solution_t *sol, char *bu
 
     /* Bias and its sigma mean nothing before the first GPS epoch: empty, not 0. */
     put_char(&w, ',');
-    int64_t bias = 0;
     int64_t sigma = 0;
     if (sol->epochs != 0u) {
-        bias = to_field(enc, sol->bias_mps2, BIAS_DECIMALS, -BIAS_LIMIT, BIAS_LIMIT, &status);
+        put_fixed(&w, to_field(enc, sol->bias_mps2, BIAS_DECIMALS, -BIAS_LIMIT, BIAS_LIMIT, &status),
+                  BIAS_DECIMALS);
         sigma = to_field(enc, sol->speed_sigma_mps, SIGMA_DECIMALS, 0, SIGMA_LIMIT, &status);
-        put_fixed(&w, bias, BIAS_DECIMALS);
     }
     put_char(&w, ',');
     if (sol->epochs != 0u) {
