@@ -7,7 +7,7 @@ dir=$1
 command -v log2asc >/dev/null || { echo "check_candump: log2asc (can-utils) missing: tools/deps.sh" >&2; exit 1; }
 log=$dir/frames.log
 asc=$dir/frames.asc
-log2asc -I "$log" vcan0 >"$asc" || true # log2asc exits 1 at end of input; the comparison below decides
+log2asc -I "$log" vcan0 >"$asc" || { echo "candump-format: FAIL: log2asc rejected $log" >&2; exit 1; }
 # candump -L "(t) vcan0 ID#HEX"  ->  "ID DLC B0 B1 ..." ; ASC "t 1 ID[x] Rx d DLC B0 ..." -> same
 want=$(awk '{ split($3, a, "#"); id = a[1]; if (length(id) == 8) id = id "x"; sub(/^0+/, "", id);
               d = a[2]; n = length(d) / 2; s = id " " n; for (i = 0; i < n; i++) s = s " " substr(d, 2 * i + 1, 2); print s }' "$log")
