@@ -1,0 +1,102 @@
+/*
+ * cmd_simulate.c - `oneaxis simulate`: a drive with known truth, in the log format.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "lib_args.h"
+#include "lib_sim.h"
+
+int oa_cmd_simulate(int argc, char **argv);
+
+static const char usage[] =
+    "oneaxis simulate --scenario car-level|car-tilt|car-highway|ultralight [--seconds S] [--seed N] "
+    "[--outage FROM:TO]... [--no-truth] -o FILE";
+
+int oa_cmd_simulate(int argc, char **argv)
+{
+    const char *scenario = NULL, *outfile = NULL;
+    double seconds = 0.0;
+    uint64_t seed = 1;
+    int have_seed = 0, no_truth = 0;
+    oa_sim_interval_t outages[OA_SIM_MAX_OUTAGES];
+    int n_outages = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            printf("usage: %s\n", usage);
+            return 0;
+        } else if (strcmp(a, "--scenario") == 0) {
+            if ((scenario = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
+                return 2;
+            }
+        } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
+            if ((outfile = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
+                return 2;
+            }
+        } else if (strcmp(a, "--seconds") == 0) {
+            if ((v = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
+                return 2;
+            }
+            if (oa_arg_double(v, &seconds) != 0 || seconds < 1.0 || seconds > 86400.0) {
+                return oa_arg_fail("simulate", usage, "--seconds wants a number of seconds 1..86400, not '%s'", v);
+            }
+        } else if (strcmp(a, "--seed") == 0) {
+            if ((v = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
+                return 2;
+            }
+            if (oa_arg_u64(v, &seed) != 0) {
+                return oa_arg_fail("simulate", usage, "--seed wants an unsigned integer, not '%s'", v);
+            }
+            have_seed = 1;
+        } else if (strcmp(a, "--outage") == 0) {
+            if ((v = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
+                return 2;
+            }
+            if (n_outages >= OA_SIM_MAX_OUTAGES) {
+                return oa_arg_fail("simulate", usage, "at most %d --outage intervals", OA_SIM_MAX_OUTAGES);
+            }
+            if (oa_arg_interval(v, &outages[n_outages].from_s, &outages[n_outages].to_s) != 0) {
+                return oa_arg_fail("simulate", usage, "--outage wants FROM:TO seconds with FROM < TO, not '%s'", v);
+            }
+            n_outages++;
+        } else if (strcmp(a, "--no-truth") == 0) {
+            no_truth = 1;
+        } else {
+            return oa_arg_fail("simulate", usage, "unknown option '%s'", a);
+        }
+    }
+    if (scenario == NULL) {
+        return oa_arg_fail("simulate", usage, "--scenario is required");
+    }
+    if (outfile == NULL) {
+        return oa_arg_fail("simulate", usage, "-o FILE is required ('-' for standard output)");
+    }
+    oa_sim_options_t opt;
+    if (oa_sim_default_options(&opt, scenario) != 0) {
+        return oa_arg_fail("simulate", usage, "unknown scenario '%s'", scenario);
+    }
+    if (seconds > 0.0) {
+        opt.seconds = seconds;
+    }
+    if (have_seed) {
+        opt.seed = seed;
+    }
+    opt.write_truth = !no_truth;
+    memcpy(opt.outages, outages, sizeof outages);
+    opt.n_outages = n_outages;
+    FILE *out = strcmp(outfile, "-") == 0 ? stdout : fopen(outfile, "w");
+    if (out == NULL) {
+        perror(outfile);
+        return 1;
+    }
+    int rc = oa_sim_write(&opt, out);
+    if (out != stdout && fclose(out) != 0) {
+        rc = -1;
+    }
+    if (rc != 0) {
+        fprintf(stderr, "oneaxis simulate: %s: write error\n", outfile);
+        return 1;
+    }
+    return 0;
+}

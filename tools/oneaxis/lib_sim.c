@@ -1,0 +1,364 @@
+/*
+ * lib_sim.c - drive scenarios after the thesis (thesis-notes.md, docs/thesis-reproduction.md)
+ * and the sensor models that turn their truth into ADC codes and NMEA lines.
+ *
+ * Truth is integrated at 1 kHz from a target acceleration smoothed by a first-order lag
+ * (a car cannot change its acceleration at once); the accelerometer is sampled
+ * instantaneously at 10 Hz with no anti-alias filter (like the thesis' DAQCard), so engine
+ * vibration aliases into the band, as it does on the real board.
+ */
+#include "lib_sim.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define SIM_G 9.80665
+#define SIM_PI 3.14159265358979323846
+#define SIM_RATE_HZ 10
+#define SIM_SUBSTEPS 100 /* truth steps per sample: 1 kHz */
+
+const char *const oa_sim_scenarios[] = {"car-level", "car-tilt", "car-highway", "ultralight", NULL};
+
+/* ---- PRNG: xoshiro256** seeded by splitmix64 (no libc rand: same stream everywhere) ---- */
+typedef struct {
+    uint64_t s[4];
+    int have_spare;
+    double spare;
+} sim_rng_t;
+
+static uint64_t splitmix64(uint64_t *x)
+{
+    uint64_t z = (*x += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+}
+
+static uint64_t rotl(uint64_t x, int k)
+{
+    return (x << k) | (x >> (64 - k));
+}
+
+static uint64_t rng_next(sim_rng_t *r)
+{
+    uint64_t result = rotl(r->s[1] * 5u, 7) * 9u;
+    uint64_t t = r->s[1] << 17;
+    r->s[2] ^= r->s[0];
+    r->s[3] ^= r->s[1];
+    r->s[1] ^= r->s[2];
+    r->s[0] ^= r->s[3];
+    r->s[2] ^= t;
+    r->s[3] = rotl(r->s[3], 45);
+    return result;
+}
+
+static void rng_seed(sim_rng_t *r, uint64_t seed)
+{
+    for (int i = 0; i < 4; i++) {
+        r->s[i] = splitmix64(&seed);
+    }
+    r->have_spare = 0;
+}
+
+/* uniform in (0, 1) */
+static double rng_uniform(sim_rng_t *r)
+{
+    return ((double)(rng_next(r) >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+}
+
+static double rng_gauss(sim_rng_t *r)
+{
+    if (r->have_spare) {
+        r->have_spare = 0;
+        return r->spare;
+    }
+    double u1 = rng_uniform(r), u2 = rng_uniform(r);
+    double m = sqrt(-2.0 * log(u1));
+    r->spare = m * sin(2.0 * SIM_PI * u2);
+    r->have_spare = 1;
+    return m * cos(2.0 * SIM_PI * u2);
+}
+
+/* ---- scenarios ---- */
+typedef struct {
+    double from_s, to_s, accel_mps2;
+} accel_seg_t;
+
+typedef struct {
+    const char *name;
+    double seconds;
+    double v0_mps;
+    const accel_seg_t *segs;
+    int nsegs;
+    double periodic_amp_mps2; /* beyond the last segment: a gentle sine, period 60 s */
+    double lat_deg, lon_deg, alt_m, course_deg;
+    int airborne;
+} scenario_t;
+
+/* Stationary in neutral, N->D at 12 s, then a town drive (thesis 4.4: 86 s). */
+static const accel_seg_t car_segs[] = {
+    {14, 24, 1.2}, {40, 46, 0.8}, {62, 72, -0.9}, {78, 84, 0.5},
+};
+/* Highway: away from rest after the gear change, speed changes of a few m/s. */
+static const accel_seg_t highway_segs[] = {
+    {14, 34, 1.25}, {60, 70, 0.3}, {110, 120, -0.4}, {150, 158, 0.5},
+    {200, 210, -0.3}, {250, 260, 0.4}, {320, 330, -0.5}, {370, 385, -1.0},
+};
+
+static const scenario_t scenarios[] = {
+    {"car-level", 86, 0, car_segs, 4, 0.3, 22.996667, 120.218333, 40, 63.0, 0},
+    {"car-tilt", 86, 0, car_segs, 4, 0.3, 22.996667, 120.218333, 40, 63.0, 0},
+    {"car-highway", 400, 0, highway_segs, 8, 0.3, 22.996667, 120.218333, 40, 63.0, 0},
+    {"ultralight", 180, 22, NULL, 0, 0, 23.095000, 120.207000, 300, 270.0, 1},
+};
+
+static const scenario_t *find_scenario(const char *name)
+{
+    for (size_t i = 0; i < sizeof scenarios / sizeof scenarios[0]; i++) {
+        if (strcmp(scenarios[i].name, name) == 0) {
+            return &scenarios[i];
+        }
+    }
+    return NULL;
+}
+
+static double target_accel(const scenario_t *sc, double t)
+{
+    if (sc->nsegs == 0) {
+        return 0.0;
+    }
+    for (int i = 0; i < sc->nsegs; i++) {
+        if (t >= sc->segs[i].from_s && t < sc->segs[i].to_s) {
+            return sc->segs[i].accel_mps2;
+        }
+    }
+    if (t > sc->segs[sc->nsegs - 1].to_s + 10.0) {
+        return sc->periodic_amp_mps2 * sin(2.0 * SIM_PI * (t - sc->segs[sc->nsegs - 1].to_s - 10.0) / 60.0);
+    }
+    return 0.0;
+}
+
+/* Electrical bias plus tilt, m/s^2 (measured = true * cos(tilt) + g sin(tilt) + bias). */
+static double sensor_bias(const scenario_t *sc, const oa_sim_options_t *opt, double t)
+{
+    if (strcmp(sc->name, "ultralight") == 0) {
+        /* Table 4.4: slope about -0.008 m/s^3 around the flight's mean of -5.04 */
+        return -5.04 - 0.008 * (t - opt->seconds / 2.0);
+    }
+    double engine = t < 12.0 ? -0.10 : -0.20; /* N->D at 12 s shifts the bias (thesis 4.4) */
+    if (strcmp(sc->name, "car-tilt") == 0) {
+        /* electrical part chosen so the total is Table 4.3's 2.74 with the 15 deg tilt */
+        return t < 12.0 ? 0.10 : 0.20;
+    }
+    return engine;
+}
+
+static double tilt_rad(const scenario_t *sc, double t)
+{
+    if (strcmp(sc->name, "car-tilt") == 0) {
+        return 15.0 * SIM_PI / 180.0;
+    }
+    if (strcmp(sc->name, "car-highway") == 0 && ((t >= 90 && t < 170) || (t >= 220 && t < 300))) {
+        return 15.0 * SIM_PI / 180.0;
+    }
+    return 0.0;
+}
+
+/* Vibration seen by the sensor at time t, m/s^2: engine order plus broadband. */
+static double vibration(const scenario_t *sc, sim_rng_t *rng, double t, double speed)
+{
+    if (sc->airborne) {
+        /* two-stroke at ~5500 rpm through the airframe: 26.3 Hz aliases to 3.7 Hz */
+        return 0.6 * sin(2.0 * SIM_PI * 26.3 * t) + 0.25 * rng_gauss(rng);
+    }
+    double engine_hz = t < 12.0 ? 25.0 : 28.0 + speed * 0.9;
+    double amp = t < 12.0 ? 0.03 : 0.08;
+    return amp * sin(2.0 * SIM_PI * engine_hz * t) + (t < 12.0 ? 0.02 : 0.06) * rng_gauss(rng);
+}
+
+int oa_sim_default_options(oa_sim_options_t *opt, const char *scenario)
+{
+    const scenario_t *sc = find_scenario(scenario);
+    memset(opt, 0, sizeof *opt);
+    if (sc == NULL) {
+        return -1;
+    }
+    opt->scenario = sc->name;
+    opt->seconds = sc->seconds;
+    opt->seed = 1;
+    opt->accel_noise_mps2 = 0.02;
+    opt->gps_vel_noise_mps = 0.03;
+    opt->gps_latency_s = 2.0;
+    opt->asf_true = 3.92;
+    opt->write_truth = 1;
+    return 0;
+}
+
+/* ---- NMEA ---- */
+unsigned oa_sim_nmea_checksum(const char *body)
+{
+    unsigned c = 0;
+    for (; *body != '\0' && *body != '*'; body++) {
+        c ^= (unsigned char)*body;
+    }
+    return c;
+}
+
+void oa_sim_nmea_finish(char *sentence, size_t cap)
+{
+    size_t n = strlen(sentence);
+    snprintf(sentence + n, cap - n, "*%02X", oa_sim_nmea_checksum(sentence + 1));
+}
+
+static void fmt_latlon(char *buf, size_t cap, double deg, int lon)
+{
+    double a = fabs(deg);
+    int d = (int)a;
+    double m = (a - d) * 60.0;
+    if (m >= 59.99995) { /* rounding must not print 60.0000 minutes */
+        d++;
+        m = 0.0;
+    }
+    snprintf(buf, cap, lon ? "%03d%07.4f,%c" : "%02d%07.4f,%c", d, m, lon ? (deg < 0 ? 'W' : 'E') : (deg < 0 ? 'S' : 'N'));
+}
+
+typedef struct {
+    double t, speed, dist, accel;
+} truth_t;
+
+static int in_outage(const oa_sim_options_t *opt, double t)
+{
+    for (int i = 0; i < opt->n_outages; i++) {
+        if (t >= opt->outages[i].from_s && t < opt->outages[i].to_s) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static void write_epoch(const scenario_t *sc, const oa_sim_options_t *opt, sim_rng_t *rng, FILE *out,
+                        double fix_t, const truth_t *tr, double rx_t)
+{
+    char s[128], lat[24], lon[24];
+    int valid = !in_outage(opt, rx_t);
+    double utc = 3.0 * 3600.0 + 20.0 * 60.0 + fix_t; /* 03:20:00 UTC start */
+    int hh = (int)(utc / 3600.0), mm = (int)(fmod(utc, 3600.0) / 60.0), ss = (int)fmod(utc, 60.0);
+    double course = sc->course_deg * SIM_PI / 180.0;
+    double north_m = tr->dist * cos(course), east_m = tr->dist * sin(course);
+    double latd = sc->lat_deg + north_m / 111132.0;
+    double lond = sc->lon_deg + east_m / (111320.0 * cos(sc->lat_deg * SIM_PI / 180.0));
+    double ve = tr->speed * sin(course) + opt->gps_vel_noise_mps * rng_gauss(rng);
+    double vn = tr->speed * cos(course) + opt->gps_vel_noise_mps * rng_gauss(rng);
+    double vu = opt->gps_vel_noise_mps * 1.5 * rng_gauss(rng);
+    double pos_noise_m = 2.0 * rng_gauss(rng);
+    latd += pos_noise_m / 111132.0;
+    double gspeed = sqrt(ve * ve + vn * vn);
+    double gcourse = fmod(atan2(ve, vn) * 180.0 / SIM_PI + 360.0, 360.0);
+    double alt = sc->alt_m + 1.5 * rng_gauss(rng);
+    fmt_latlon(lat, sizeof lat, latd, 0);
+    fmt_latlon(lon, sizeof lon, lond, 1);
+    uint64_t t_us = (uint64_t)llround(rx_t * 1e6);
+    /* a Garmin GPS 25 sends GGA, RMC, then PGRMV, a few ms apart at 38400 baud */
+    if (valid) {
+        snprintf(s, sizeof s, "$GPGGA,%02d%02d%02d,%s,%s,1,%02d,1.1,%.1f,M,18.3,M,,", hh, mm, ss, lat, lon,
+                 7 + (int)(rng_next(rng) % 3u), alt);
+    } else {
+        snprintf(s, sizeof s, "$GPGGA,%02d%02d%02d,,,,,0,00,,,M,,M,,", hh, mm, ss);
+    }
+    oa_sim_nmea_finish(s, sizeof s);
+    fprintf(out, "%llu N %s\n", (unsigned long long)t_us, s);
+    if (valid) {
+        snprintf(s, sizeof s, "$GPRMC,%02d%02d%02d,A,%s,%s,%05.1f,%05.1f,140502,003.1,W", hh, mm, ss, lat, lon,
+                 gspeed / 0.514444, gcourse);
+    } else {
+        snprintf(s, sizeof s, "$GPRMC,%02d%02d%02d,V,,,,,,,140502,003.1,W", hh, mm, ss);
+    }
+    oa_sim_nmea_finish(s, sizeof s);
+    fprintf(out, "%llu N %s\n", (unsigned long long)(t_us + 8000u), s);
+    if (valid) {
+        snprintf(s, sizeof s, "$PGRMV,%.1f,%.1f,%.1f", ve, vn, vu);
+        oa_sim_nmea_finish(s, sizeof s);
+        fprintf(out, "%llu N %s\n", (unsigned long long)(t_us + 14000u), s);
+    }
+}
+
+int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
+{
+    const scenario_t *sc = find_scenario(opt->scenario);
+    if (sc == NULL || opt->seconds <= 0.0) {
+        return -1;
+    }
+    sim_rng_t rng, gps_rng;
+    rng_seed(&rng, opt->seed);
+    rng_seed(&gps_rng, opt->seed ^ 0x6a09e667f3bcc908ull); /* GPS noise independent of sample count */
+    const double dt = 1.0 / SIM_RATE_HZ, h = dt / SIM_SUBSTEPS;
+    const uint32_t nsamples = (uint32_t)llround(opt->seconds * SIM_RATE_HZ);
+    const double tau_s = sc->airborne ? 2.0 : 0.6;
+
+    fprintf(out, "#oneaxis-log 1\n");
+    fprintf(out, "# simulated by oneaxis simulate (tools/oneaxis/lib_sim.c)\n");
+    fprintf(out, "0 M scenario %s\n0 M seed %llu\n0 M seconds %g\n0 M sample_rate_hz %d\n", sc->name,
+            (unsigned long long)opt->seed, opt->seconds, SIM_RATE_HZ);
+    fprintf(out, "0 M gps_latency_ms %ld\n0 M accel adc_bits=12 vref_v=5 zero_g_v=2.5 asf=%.4f\n",
+            lround(opt->gps_latency_s * 1000.0), opt->asf_true);
+    for (int i = 0; i < opt->n_outages; i++) {
+        fprintf(out, "0 M outage %llu %llu\n", (unsigned long long)llround(opt->outages[i].from_s * 1e6),
+                (unsigned long long)llround(opt->outages[i].to_s * 1e6));
+    }
+
+    double v = sc->v0_mps, d = 0.0, a = 0.0, gust = 0.0;
+    /* the receiver's fixes, pending until their sentences are received latency later */
+    int next_fix = 0;
+    int pending = 0;
+    truth_t fixes[8];
+    for (uint32_t i = 0; i < nsamples; i++) {
+        double t = i * dt;
+        /* a fix's sentences arrive latency after it, just before the sample of that time */
+        while (pending > 0 && fixes[0].t + opt->gps_latency_s - 0.05 <= t) {
+            write_epoch(sc, opt, &gps_rng, out, fixes[0].t, &fixes[0], fixes[0].t + opt->gps_latency_s - 0.05);
+            memmove(fixes, fixes + 1, (size_t)(pending - 1) * sizeof fixes[0]);
+            pending--;
+        }
+        if (next_fix == (int)i / SIM_RATE_HZ && i % SIM_RATE_HZ == 0 && pending < 8) {
+            fixes[pending].t = t;
+            fixes[pending].speed = v;
+            fixes[pending].dist = d;
+            fixes[pending].accel = a;
+            pending++;
+            next_fix++;
+        }
+        double tilt = tilt_rad(sc, t);
+        double bias = sensor_bias(sc, opt, t) + SIM_G * sin(tilt);
+        double meas = a * cos(tilt) + SIM_G * sin(tilt) + sensor_bias(sc, opt, t) + vibration(sc, &rng, t, v) +
+                      opt->accel_noise_mps2 * rng_gauss(&rng);
+        double volts = meas / opt->asf_true + 2.5;
+        double codef = floor(volts / 5.0 * 4096.0 + 0.5);
+        unsigned code = codef < 0 ? 0u : codef > 4095 ? 4095u : (unsigned)codef;
+        uint64_t t_us = (uint64_t)i * (1000000u / SIM_RATE_HZ);
+        fprintf(out, "%llu A %u %u\n", (unsigned long long)t_us, (unsigned)i, code);
+        if (opt->write_truth) {
+            fprintf(out, "%llu T %.4f %.4f %.4f\n", (unsigned long long)t_us, v, d, bias);
+        }
+        /* truth to the next sample */
+        for (int k = 0; k < SIM_SUBSTEPS; k++) {
+            double tk = t + k * h;
+            double target = target_accel(sc, tk);
+            if (sc->airborne) {
+                /* gusts: an Ornstein-Uhlenbeck acceleration, airspeed held by the pilot */
+                gust += -gust / 3.0 * h + 0.25 * sqrt(2.0 / 3.0) * sqrt(h) * rng_gauss(&rng);
+                target = gust - 0.05 * (v - sc->v0_mps);
+            }
+            a += (target - a) * (h / tau_s);
+            if (v <= 0.0 && a < 0.0) {
+                a = 0.0; /* a car at rest does not roll back */
+            }
+            d += v * h + 0.5 * a * h * h;
+            v += a * h;
+            if (v < 0.0) {
+                v = 0.0;
+            }
+        }
+    }
+    return ferror(out) ? -1 : 0;
+}

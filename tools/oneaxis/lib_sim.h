@@ -1,0 +1,48 @@
+/*
+ * lib_sim.h - the drive simulator: a known truth (speed, distance, bias) and what the
+ * board's sensors would have made of it, written in the log format (docs/log-format.md).
+ * Host code; deterministic for a seed (its own PRNG, never rand()).
+ */
+#ifndef LIB_SIM_H
+#define LIB_SIM_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#define OA_SIM_MAX_OUTAGES 8
+
+typedef struct {
+    double from_s;
+    double to_s;
+} oa_sim_interval_t;
+
+/* Everything a run depends on; oa_sim_default_options() fills the scenario's defaults. */
+typedef struct {
+    const char *scenario;     /* car-level, car-tilt, car-highway, ultralight */
+    double seconds;           /* length of the drive */
+    uint64_t seed;
+    oa_sim_interval_t outages[OA_SIM_MAX_OUTAGES]; /* receiver reports no fix (receive time) */
+    int n_outages;
+    double accel_noise_mps2;  /* white noise of the sensor, 1 sigma */
+    double gps_vel_noise_mps; /* per-axis velocity noise of the receiver, 1 sigma */
+    double gps_latency_s;     /* velocity in a sentence received at t is the truth at t - latency */
+    double asf_true;          /* the part's true scale factor, m/s^2 per volt (3.92 nominal) */
+    int write_truth;          /* T records */
+} oa_sim_options_t;
+
+/* The scenario names, NULL-terminated, for usage text and the tables. */
+extern const char *const oa_sim_scenarios[];
+
+/* Defaults for a scenario: 0, or -1 for an unknown name. */
+int oa_sim_default_options(oa_sim_options_t *opt, const char *scenario);
+
+/* Write the whole log to out. 0, or -1 on a write error. */
+int oa_sim_write(const oa_sim_options_t *opt, FILE *out);
+
+/* NMEA checksum of the characters between '$' and '*' (exposed for the importers). */
+unsigned oa_sim_nmea_checksum(const char *body);
+
+/* Append "*hh" to a sentence "$...". */
+void oa_sim_nmea_finish(char *sentence, size_t cap);
+
+#endif /* LIB_SIM_H */
