@@ -1,0 +1,118 @@
+/* Unit tests for oa_record: exact lines of the log format, whole-or-nothing writes, rejections. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "oa_record.h"
+
+static void init10(oa_record_t *rec)
+{
+    oa_record_config_t cfg;
+    oa_record_default_config(&cfg);
+    assert_int_equal(cfg.sample_rate_hz, OA_SAMPLE_RATE_HZ);
+    cfg.sample_rate_hz = 10;
+    assert_int_equal(oa_record_init(rec, &cfg), OA_OK);
+}
+
+static void test_config_range(void **state)
+{
+    (void)state;
+    oa_record_t rec;
+    oa_record_config_t cfg = {0};
+    assert_int_equal(oa_record_init(&rec, &cfg), OA_ERR_INVAL);
+    cfg.sample_rate_hz = 1000001u;
+    assert_int_equal(oa_record_init(&rec, &cfg), OA_ERR_INVAL);
+    cfg.sample_rate_hz = 1000000u;
+    assert_int_equal(oa_record_init(&rec, &cfg), OA_OK);
+    assert_int_equal(rec.sample_period_us, 1);
+}
+
+static void test_header_and_adc_lines(void **state)
+{
+    (void)state;
+    oa_record_t rec;
+    char buf[OA_RECORD_LINE_MAX];
+    size_t len = 0;
+    init10(&rec);
+    assert_int_equal(oa_record_header(&rec, buf, sizeof buf, &len), OA_OK);
+    assert_int_equal(len, strlen("#oneaxis-log 1\n"));
+    assert_memory_equal(buf, "#oneaxis-log 1\n", len);
+    assert_int_equal(oa_record_adc(&rec, 0, 2048, buf, sizeof buf, &len), OA_OK);
+    assert_int_equal(len, strlen("0 A 0 2048\n"));
+    assert_memory_equal(buf, "0 A 0 2048\n", len);
+    /* the largest index and code: the time stamp needs more than 32 bits */
+    assert_int_equal(oa_record_adc(&rec, UINT32_MAX, UINT16_MAX, buf, sizeof buf, &len), OA_OK);
+    const char *want = "429496729500000 A 4294967295 65535\n";
+    assert_int_equal(len, strlen(want));
+    assert_memory_equal(buf, want, len);
+    assert_int_equal(rec.lines_written, 3);
+}
+
+static void test_nmea_line(void **state)
+{
+    (void)state;
+    oa_record_t rec;
+    char buf[OA_RECORD_LINE_MAX];
+    size_t len = 0;
+    const char *gga = "$GPGGA,032000,2259.8008,N,12013.1000,E,1,08,1.1,39.7,M,18.3,M,,*70";
+    init10(&rec);
+    assert_int_equal(oa_record_nmea(&rec, 20, gga, strlen(gga), buf, sizeof buf, &len), OA_OK);
+    assert_int_equal(len, strlen("2000000 N ") + strlen(gga) + 1);
+    assert_memory_equal(buf, "2000000 N ", 10);
+    assert_memory_equal(buf + 10, gga, strlen(gga));
+    assert_int_equal(buf[len - 1], '\n');
+}
+
+static void test_whole_line_or_nothing(void **state)
+{
+    (void)state;
+    oa_record_t rec;
+    char buf[16];
+    size_t len = 99;
+    init10(&rec);
+    memset(buf, 'x', sizeof buf);
+    /* "12345600000 A 123456 4095\n" is 26 bytes: does not fit in 16 */
+    assert_int_equal(oa_record_adc(&rec, 123456, 4095, buf, sizeof buf, &len), OA_ERR_FULL);
+    assert_int_equal(len, 0);
+    assert_int_equal(rec.rejected_no_room, 1);
+    for (size_t i = 0; i < sizeof buf; i++) {
+        assert_int_equal(buf[i], 'x');
+    }
+    assert_int_equal(rec.lines_written, 0);
+}
+
+static void test_bad_nmea_rejected_and_counted(void **state)
+{
+    (void)state;
+    oa_record_t rec;
+    char buf[OA_RECORD_LINE_MAX];
+    char longline[OA_NMEA_LINE_MAX + 2];
+    size_t len = 0;
+    init10(&rec);
+    assert_int_equal(oa_record_nmea(&rec, 1, "", 0, buf, sizeof buf, &len), OA_ERR_SYNTAX);
+    assert_int_equal(oa_record_nmea(&rec, 1, "$GP\nGGA", 7, buf, sizeof buf, &len), OA_ERR_SYNTAX);
+    assert_int_equal(oa_record_nmea(&rec, 1, "$GP\x80", 4, buf, sizeof buf, &len), OA_ERR_SYNTAX);
+    memset(longline, 'A', sizeof longline);
+    assert_int_equal(oa_record_nmea(&rec, 1, longline, OA_NMEA_LINE_MAX + 1u, buf, sizeof buf, &len),
+                     OA_ERR_SYNTAX);
+    assert_int_equal(rec.rejected_bad_line, 4);
+    assert_int_equal(rec.lines_written, 0);
+    /* the longest accepted line fits OA_RECORD_LINE_MAX with the largest time stamp */
+    assert_int_equal(oa_record_nmea(&rec, UINT32_MAX, longline, OA_NMEA_LINE_MAX, buf, sizeof buf, &len), OA_OK);
+    assert_true(len <= OA_RECORD_LINE_MAX);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_config_range),
+        cmocka_unit_test(test_header_and_adc_lines),
+        cmocka_unit_test(test_nmea_line),
+        cmocka_unit_test(test_whole_line_or_nothing),
+        cmocka_unit_test(test_bad_nmea_rejected_and_counted),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
