@@ -1,0 +1,222 @@
+/*
+ * cmd_replay.c - `oneaxis replay FILE`: a log through the firmware core on the replay
+ * board, with a summary of the figures of merit (docs/replay.md).
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "lib_args.h"
+#include "lib_replay.h"
+
+int oa_cmd_replay(int argc, char **argv);
+
+static const char usage[] =
+    "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] "
+    "[--limit MPS] [--gain K] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
+    "[--nmea-out FILE] [--candump FILE] [--record FILE]";
+
+static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_result_t *r)
+{
+    const oa_fom_result_t *f = &r->fom;
+    printf("{\"file\": \"");
+    for (const char *p = path; *p; p++) {
+        if (*p == '"' || *p == '\\') {
+            putchar('\\');
+        }
+        putchar(*p);
+    }
+    printf("\", \"strategy\": \"%s\", \"samples\": %u, \"epochs\": %u, \"v_rss_mps\": %.4f, \"pos_rss_m\": %.4f, "
+           "\"resets\": %u, \"bias_mean\": %.4f, \"bias_rms\": %.4f",
+           o->strategy ? o->strategy : "default", f->samples, f->epochs, f->v_rss_mps, f->pos_rss_m, f->resets,
+           f->bias_mean, f->bias_rms);
+    if (f->have_truth || f->have_ref) {
+        printf(", \"reference\": \"%s\", \"v_err_rms_mps\": %.4f, \"v_err_max_mps\": %.4f, \"pos_err_max_m\": %.4f",
+               f->have_truth ? "truth" : "ref", f->v_err_rms_mps, f->v_err_max_mps, f->pos_err_max_m);
+        if (f->have_outage) {
+            printf(", \"outage_v_err_max_mps\": %.4f, \"outage_pos_err_max_m\": %.4f, \"outage_v_err_rms_mps\": %.4f",
+                   f->outage_v_err_max_mps, f->outage_pos_err_max_m, f->outage_v_err_rms_mps);
+        }
+    }
+    printf(", \"nmea_lines\": %u, \"nmea_dropped\": %u, \"gyro_records\": %u, \"rejected_records\": %u, "
+           "\"can_frames\": %u, \"serial_bytes\": %llu, \"log_s\": %.1f, \"wall_s\": %.6f}\n",
+           r->stats.nmea_lines, r->stats.nmea_dropped, r->stats.gyro_records, r->rejected_total, r->can_frames,
+           (unsigned long long)r->serial_bytes, r->log_s, r->wall_s);
+}
+
+static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_result_t *r)
+{
+    const oa_fom_result_t *f = &r->fom;
+    printf("replay %s  (strategy %s)\n", path, o->strategy ? o->strategy : "default");
+    printf("  %-28s %u (%.1f s of log)\n", "samples", f->samples, r->log_s);
+    printf("  %-28s %u applied, %u NMEA lines, %u dropped by outages\n", "GPS epochs", f->epochs,
+           r->stats.nmea_lines, r->stats.nmea_dropped);
+    printf("  %-28s %.3f m/s\n", "velocity RSS vs GPS", f->v_rss_mps);
+    printf("  %-28s %.3f m\n", "position RSS vs GPS", f->pos_rss_m);
+    printf("  %-28s %u\n", "resets", f->resets);
+    printf("  %-28s %.3f m/s^2 mean, %.3f RMS\n", "bias", f->bias_mean, f->bias_rms);
+    if (f->have_truth || f->have_ref) {
+        const char *against = f->have_truth ? "truth" : "reference";
+        printf("  %-28s RMS %.3f, max %.3f m/s (vs %s)\n", "speed error", f->v_err_rms_mps, f->v_err_max_mps,
+               against);
+        printf("  %-28s max %.2f m (vs %s)\n", "distance error", f->pos_err_max_m, against);
+        if (f->have_outage) {
+            printf("  %-28s speed RMS %.3f, max %.3f m/s; distance growth max %.2f m\n", "in GPS outages",
+                   f->outage_v_err_rms_mps, f->outage_v_err_max_mps, f->outage_pos_err_max_m);
+        }
+    }
+    if (r->rejected_total > 0) {
+        printf("  %-28s %u (malformed %u, unknown type %u, time backwards %u, truncated %u)\n",
+               "skipped records (--lenient)", r->rejected_total, r->rejects.malformed, r->rejects.unknown_type,
+               r->rejects.time_backwards, r->rejects.truncated);
+    }
+    if (r->stats.gyro_records > 0) {
+        printf("  %-28s %u (read; the core has no gyro input yet)\n", "gyro records", r->stats.gyro_records);
+    }
+    printf("  %-28s %u CAN frames, %llu serial bytes\n", "outputs", r->can_frames,
+           (unsigned long long)r->serial_bytes);
+    printf("  %-28s %.3f s (%.0fx real time)\n", "replay took", r->wall_s,
+           r->wall_s > 0 ? r->log_s / r->wall_s : 0.0);
+}
+
+static FILE *open_out(const char *path, const char *what)
+{
+    FILE *f = fopen(path, "w");
+    if (f == NULL) {
+        fprintf(stderr, "oneaxis replay: cannot write %s '%s': ", what, path);
+        perror(NULL);
+    }
+    return f;
+}
+
+int oa_cmd_replay(int argc, char **argv)
+{
+    oa_run_opts_t o;
+    const char *path = NULL, *csv = NULL, *nmea_out = NULL, *candump = NULL, *record = NULL, *v;
+    int json = 0, quiet = 0;
+    oa_run_default_opts(&o);
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            printf("usage: %s\n", usage);
+            return 0;
+        } else if (strcmp(a, "--json") == 0) {
+            json = 1;
+        } else if (strcmp(a, "--quiet") == 0) {
+            quiet = 1;
+        } else if (strcmp(a, "--lenient") == 0) {
+            o.lenient = 1;
+        } else if (strcmp(a, "--strategy") == 0 || strcmp(a, "--window") == 0 || strcmp(a, "--limit") == 0 ||
+                   strcmp(a, "--gain") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
+                   strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0) {
+            if ((v = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
+                return 2;
+            }
+            if (strcmp(a, "--strategy") == 0) {
+                static const char *const names[] = {"window", "open-loop", "limit", "limit-nudge", "limit-relearn",
+                                                    "rls"};
+                int ok = 0;
+                for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
+                    ok |= strcmp(v, names[k]) == 0;
+                }
+                if (!ok) {
+                    return oa_arg_fail("replay", usage, "unknown strategy '%s' (one of %s)", v, oa_run_strategies);
+                }
+                o.strategy = v;
+            } else if (strcmp(a, "--window") == 0) {
+                if (oa_arg_double(v, &o.window_s) != 0 || o.window_s < 1.0 || o.window_s > 60.0) {
+                    return oa_arg_fail("replay", usage, "--window wants seconds 1..60, not '%s'", v);
+                }
+                o.have_window = 1;
+            } else if (strcmp(a, "--limit") == 0) {
+                if (oa_arg_double(v, &o.limit_mps) != 0 || o.limit_mps <= 0.0 || o.limit_mps > 100.0) {
+                    return oa_arg_fail("replay", usage, "--limit wants m/s in (0, 100], not '%s'", v);
+                }
+                o.have_limit = 1;
+            } else if (strcmp(a, "--gain") == 0) {
+                if (oa_arg_double(v, &o.gain) != 0 || o.gain < 0.0 || o.gain > 1.0) {
+                    return oa_arg_fail("replay", usage, "--gain wants a number in [0, 1], not '%s'", v);
+                }
+                o.have_gain = 1;
+            } else if (strcmp(a, "--outage") == 0) {
+                double from, to;
+                if (o.n_outages >= OA_RUN_MAX_OUTAGES) {
+                    return oa_arg_fail("replay", usage, "at most %d --outage intervals", OA_RUN_MAX_OUTAGES);
+                }
+                if (oa_arg_interval(v, &from, &to) != 0) {
+                    return oa_arg_fail("replay", usage, "--outage wants FROM:TO seconds with FROM < TO, not '%s'", v);
+                }
+                o.outages[o.n_outages].from_us = (uint64_t)(from * 1e6 + 0.5);
+                o.outages[o.n_outages].to_us = (uint64_t)(to * 1e6 + 0.5);
+                o.n_outages++;
+            } else if (strcmp(a, "--csv") == 0) {
+                csv = v;
+            } else if (strcmp(a, "--nmea-out") == 0) {
+                nmea_out = v;
+            } else if (strcmp(a, "--candump") == 0) {
+                candump = v;
+            } else {
+                record = v;
+            }
+        } else if (a[0] == '-' && a[1] != '\0') {
+            return oa_arg_fail("replay", usage, "unknown option '%s'", a);
+        } else if (path == NULL) {
+            path = a;
+        } else {
+            return oa_arg_fail("replay", usage, "one log file only ('%s' and '%s')", path, a);
+        }
+    }
+    if (path == NULL) {
+        return oa_arg_fail("replay", usage, "no log file given");
+    }
+    o.progress = !quiet;
+    int rc = 0;
+    if (nmea_out && (o.nmea_out = open_out(nmea_out, "--nmea-out")) == NULL) {
+        return 1;
+    }
+    if (candump && (o.candump = open_out(candump, "--candump")) == NULL) {
+        rc = 1;
+    }
+    if (rc == 0 && record && (o.record_out = open_out(record, "--record")) == NULL) {
+        rc = 1;
+    }
+    oa_fom_t fom;
+    oa_run_result_t res;
+    char err[400];
+    int run_rc = OA_RUN_OK;
+    if (rc == 0) {
+        run_rc = oa_run_replay_file(path, &o, &res, csv ? &fom : NULL, err, sizeof err);
+        if (run_rc != OA_RUN_OK) {
+            /* no summary: a partial replay must not look like a whole one */
+            fprintf(stderr, "oneaxis replay: %s\n", err);
+            if (run_rc == OA_RUN_BAD_OPTION) {
+                fprintf(stderr, "usage: %s\n", usage);
+            }
+            rc = run_rc == OA_RUN_BAD_OPTION ? 2 : 1;
+        }
+    }
+    if (rc == 0 && csv) {
+        FILE *f = open_out(csv, "--csv");
+        if (f == NULL || oa_fom_write_csv(&fom, f) != 0 || fclose(f) != 0) {
+            fprintf(stderr, "oneaxis replay: write error on '%s'\n", csv);
+            rc = 1;
+        }
+    }
+    if (csv && run_rc == OA_RUN_OK) {
+        oa_fom_free(&fom);
+    }
+    FILE *outs[3] = {o.nmea_out, o.candump, o.record_out};
+    for (int k = 0; k < 3; k++) {
+        if (outs[k] != NULL && fclose(outs[k]) != 0) {
+            fprintf(stderr, "oneaxis replay: write error on an output file\n");
+            rc = rc ? rc : 1;
+        }
+    }
+    if (rc == 0) {
+        if (json) {
+            print_json(path, &o, &res);
+        } else {
+            print_table(path, &o, &res);
+        }
+    }
+    return rc;
+}

@@ -1,0 +1,359 @@
+/*
+ * lib_replay.c - a replay: the log reader and virtual clock of hal/replay driving oa_app's
+ * interrupt entry points and main loop, the HAL callbacks writing the core's outputs, and
+ * the solution callback feeding the figures of merit.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "lib_replay.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "oa_record.h"
+#if ONEAXIS_HAVE_OA_APP
+#include "oa_align.h"
+#include "oa_nav.h"
+#endif
+
+const char oa_run_strategies[] = "window|open-loop|limit|limit-nudge|limit-relearn|rls";
+
+void oa_run_default_opts(oa_run_opts_t *o)
+{
+    memset(o, 0, sizeof *o);
+    o->can_ifname = "vcan0";
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+typedef struct {
+    const oa_run_opts_t *opts;
+    oa_fom_t *fom;
+    oa_run_result_t *res;
+    uint64_t adc_t_us;       /* time of the sample being processed */
+    double sample_rate_hz;
+    double started;
+    int bar_shown;
+    int tty;
+    int bad_meta;
+    uint32_t adc_count;      /* samples handed to the core so far: an NMEA line's receive tick */
+    oa_record_t rec;         /* firmware/oa_record: the raw-record copy of the inputs */
+#if ONEAXIS_HAVE_OA_APP
+    oa_app_t *app;
+#endif
+} run_ctx_t;
+
+static void progress(void *vctx, size_t done, size_t total)
+{
+    run_ctx_t *c = vctx;
+    if (!c->tty || total == 0) {
+        return;
+    }
+    /* only a replay that takes a while gets a bar; a fast one stays silent */
+    if (!c->bar_shown && now_s() - c->started < 1.0) {
+        return;
+    }
+    c->bar_shown = 1;
+    int pct = (int)((double)done * 100.0 / (double)total);
+    int fill = pct * 40 / 100;
+    fprintf(stderr, "\rreplay [%.*s%*s] %3d%%", fill, "########################################", 40 - fill, "", pct);
+    fflush(stderr);
+}
+
+/* M records the replay understands: outage intervals and the sample rate. */
+static void observe_meta(run_ctx_t *c, const oa_replay_rec_t *r)
+{
+    if (r->text_len == 6 && memcmp(r->text, "outage", 6) == 0) {
+        unsigned long long from, to;
+        if (sscanf(r->value, "%llu %llu", &from, &to) == 2 && from < to) {
+            oa_fom_add_outage(c->fom, from, to);
+        } else {
+            c->bad_meta++;
+        }
+    } else if (r->text_len == 14 && memcmp(r->text, "sample_rate_hz", 14) == 0) {
+        double hz = atof(r->value);
+        if (hz > 0.0) {
+            c->sample_rate_hz = hz;
+            c->fom->sample_rate_hz = hz;
+        }
+    }
+}
+
+/* The inputs as the board's raw-record output would send them (same encoder). */
+static void record_input(run_ctx_t *c, const oa_replay_rec_t *r)
+{
+    char line[OA_RECORD_LINE_MAX];
+    size_t len = 0;
+    oa_err_t e = OA_OK;
+    if (r->type == OA_REC_ADC) {
+        e = oa_record_adc(&c->rec, r->index, r->code, line, sizeof line, &len);
+    } else if (r->type == OA_REC_NMEA &&
+               !oa_replay_in_intervals(c->opts->outages, c->opts->n_outages, r->t_us)) {
+        e = oa_record_nmea(&c->rec, c->adc_count, r->text, r->text_len, line, sizeof line, &len);
+    }
+    if (e == OA_OK && len > 0) {
+        fwrite(line, 1, len, c->opts->record_out);
+    }
+}
+
+static void observe(void *vctx, const oa_replay_rec_t *r)
+{
+    run_ctx_t *c = vctx;
+    if (c->opts->record_out != NULL) {
+        record_input(c, r);
+    }
+    switch (r->type) {
+    case OA_REC_ADC:
+        c->adc_t_us = r->t_us;
+        c->adc_count++;
+        break;
+    case OA_REC_TRUTH:
+        oa_fom_add_truth(c->fom, r->t_us, r->speed_mps, r->distance_m, r->bias_mps2);
+        break;
+    case OA_REC_REF:
+        oa_fom_add_ref(c->fom, r->t_us, r->speed_mps);
+        break;
+    case OA_REC_META:
+        observe_meta(c, r);
+        break;
+    default:
+        break;
+    }
+}
+
+#if ONEAXIS_HAVE_OA_APP
+static double q32_to_double(int64_t q)
+{
+    return (double)q / 4294967296.0;
+}
+
+/* ---- the core's side: entry points and HAL callbacks ---- */
+static void sink_adc(void *vctx, uint16_t code, uint32_t index)
+{
+    run_ctx_t *c = vctx;
+    oa_app_isr_adc(c->app, code, index);
+}
+
+static void sink_uart(void *vctx, uint8_t byte)
+{
+    run_ctx_t *c = vctx;
+    oa_app_isr_uart_rx(c->app, byte);
+}
+
+static uint32_t sink_poll(void *vctx)
+{
+    run_ctx_t *c = vctx;
+    return oa_app_poll(c->app);
+}
+
+static void hal_serial(void *vctx, const uint8_t *data, size_t len)
+{
+    run_ctx_t *c = vctx;
+    c->res->serial_bytes += len;
+    if (c->opts->nmea_out != NULL) {
+        fwrite(data, 1, len, c->opts->nmea_out);
+    }
+}
+
+static int hal_can(void *vctx, const oa_can_frame_t *f)
+{
+    run_ctx_t *c = vctx;
+    c->res->can_frames++;
+    if (c->opts->candump != NULL) {
+        FILE *o = c->opts->candump;
+        fprintf(o, "(%llu.%06llu) %s ", (unsigned long long)(c->adc_t_us / 1000000u),
+                (unsigned long long)(c->adc_t_us % 1000000u), c->opts->can_ifname);
+        fprintf(o, f->extended ? "%08X#" : "%03X#", (unsigned)f->id);
+        for (unsigned i = 0; i < f->dlc && i < 8u; i++) {
+            fprintf(o, "%02X", f->data[i]);
+        }
+        fputc('\n', o);
+    }
+    if (c->opts->can_sink != NULL) {
+        int rc = c->opts->can_sink(c->opts->can_sink_ctx, f, c->adc_t_us);
+        if (rc != 0) {
+            c->res->can_failures++;
+            return rc;
+        }
+    }
+    return 0;
+}
+
+static void hal_solution(void *vctx, const oa_solution_t *sol, const struct oa_gps_obs *gps)
+{
+    run_ctx_t *c = vctx;
+    oa_fom_sample_t s;
+    s.t_us = c->adc_t_us;
+    s.tick = sol->tick;
+    s.speed_mps = q32_to_double(sol->speed_mps);
+    s.distance_m = q32_to_double(sol->distance_m);
+    s.bias_mps2 = q32_to_double(sol->bias_mps2);
+    s.gps_speed_mps = gps != NULL ? q32_to_double(gps->speed_mps) : NAN;
+    s.resets = sol->resets;
+    s.epochs = sol->epochs;
+    s.status = sol->status;
+    s.bias_valid = (sol->status & OA_STATUS_BIAS_UNCONVERGED) == 0u;
+    oa_fom_add_sample(c->fom, &s);
+    if (gps != NULL) {
+        oa_fom_add_epoch(c->fom, gps->obs_tick, s.gps_speed_mps);
+    }
+}
+
+static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errcap)
+{
+    const oa_run_opts_t *o = c->opts;
+    oa_app_default_config(cfg);
+    if (o->strategy != NULL) {
+        int s = (int)oa_nav_strategy_from_name(o->strategy);
+        if (s < 0) {
+            snprintf(err, errcap, "unknown strategy '%s' (%s)", o->strategy, oa_run_strategies);
+            return OA_RUN_BAD_OPTION;
+        }
+        cfg->nav.strategy = (oa_nav_strategy_t)s;
+    }
+    if (o->have_window) {
+        if (o->window_s < 1.0 || o->window_s > OA_LS_WINDOW_MAX_S) {
+            snprintf(err, errcap, "--window must be 1..%d s", OA_LS_WINDOW_MAX_S);
+            return OA_RUN_BAD_OPTION;
+        }
+        cfg->nav.window_s = (uint8_t)lround(o->window_s);
+    }
+    if (o->have_limit) {
+        if (o->limit_mps <= 0.0 || o->limit_mps > 100.0) {
+            snprintf(err, errcap, "--limit must be in (0, 100] m/s");
+            return OA_RUN_BAD_OPTION;
+        }
+        cfg->nav.limit_mps = (oa_q32_t)llround(o->limit_mps * 4294967296.0);
+    }
+    if (o->have_gain) {
+        if (o->gain < 0.0 || o->gain > 1.0) {
+            snprintf(err, errcap, "--gain must be in [0, 1]");
+            return OA_RUN_BAD_OPTION;
+        }
+        cfg->nav.nudge_gain = (oa_q32_t)llround(o->gain * 4294967296.0);
+    }
+    cfg->hal.ctx = c;
+    cfg->hal.serial_write = hal_serial;
+    cfg->hal.can_send = hal_can;
+    cfg->hal.on_solution = hal_solution;
+    return OA_RUN_OK;
+}
+#endif /* ONEAXIS_HAVE_OA_APP */
+
+static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *res, oa_fom_t *fom_out, char *err,
+               size_t errcap)
+{
+    oa_fom_t local;
+    oa_fom_t *fom = fom_out ? fom_out : &local;
+    run_ctx_t c;
+    int rc = OA_RUN_OK;
+    memset(res, 0, sizeof *res);
+    memset(&c, 0, sizeof c);
+    oa_fom_init(fom, 10.0);
+    c.opts = o;
+    c.fom = fom;
+    c.res = res;
+    c.sample_rate_hz = 10.0;
+    c.tty = o->progress && isatty(2);
+    for (size_t i = 0; i < o->n_outages; i++) {
+        oa_fom_add_outage(fom, o->outages[i].from_us, o->outages[i].to_us);
+    }
+    if (o->record_out != NULL) {
+        oa_record_config_t rc_cfg;
+        char hdr[32];
+        size_t hlen = 0;
+        oa_record_default_config(&rc_cfg);
+        oa_record_init(&c.rec, &rc_cfg);
+        if (oa_record_header(&c.rec, hdr, sizeof hdr, &hlen) == OA_OK) {
+            fwrite(hdr, 1, hlen, o->record_out);
+        }
+    }
+#if ONEAXIS_HAVE_OA_APP
+    oa_app_config_t cfg;
+    rc = setup_core(&c, &cfg, err, errcap);
+    if (rc != OA_RUN_OK) {
+        goto out;
+    }
+    c.app = calloc(1, sizeof *c.app);
+    if (c.app == NULL || oa_app_init(c.app, &cfg) != OA_OK) {
+        snprintf(err, errcap, "the core refused its configuration");
+        rc = OA_RUN_BAD_OPTION;
+        goto out;
+    }
+    oa_replay_sink_t sink = {&c, sink_adc, sink_uart, sink_poll, observe};
+    oa_replay_config_t rcfg;
+    oa_replay_default_config(&rcfg);
+    rcfg.outages = o->outages;
+    rcfg.n_outages = o->n_outages;
+    rcfg.progress = progress;
+    rcfg.progress_ctx = &c;
+    c.started = now_s();
+    oa_app_start(c.app);
+    int r = oa_replay_run(log, &rcfg, &sink, &res->stats);
+    res->wall_s = now_s() - c.started;
+    if (c.bar_shown) {
+        fprintf(stderr, "\r%60s\r", "");
+    }
+    res->rejects = log->rejects;
+    res->rejected_total = oa_replay_log_rejected(log);
+    res->log_s = (double)res->stats.last_t_us / 1e6;
+    if (r != 0) {
+        snprintf(err, errcap, "%s", log->error);
+        rc = OA_RUN_LOG_ERROR;
+        goto out;
+    }
+    oa_fom_finish(fom, &res->fom);
+#else
+    (void)observe;
+    (void)progress;
+    (void)log;
+    snprintf(err, errcap, "this build has no firmware core to replay through (firmware/oa_app.c is missing)");
+    rc = OA_RUN_NO_CORE;
+    goto out;
+#endif
+out:
+#if ONEAXIS_HAVE_OA_APP
+    free(c.app);
+#endif
+    if (fom_out == NULL) {
+        oa_fom_free(&local);
+    }
+    return rc;
+}
+
+int oa_run_replay_file(const char *path, const oa_run_opts_t *o, oa_run_result_t *res, oa_fom_t *fom, char *err,
+                       size_t errcap)
+{
+    oa_replay_log_t log;
+    if (oa_replay_log_open(&log, path, o->lenient) != 0) {
+        snprintf(err, errcap, "%s", log.error);
+        oa_replay_log_close(&log);
+        memset(res, 0, sizeof *res);
+        return OA_RUN_LOG_ERROR;
+    }
+    int rc = run(&log, o, res, fom, err, errcap);
+    oa_replay_log_close(&log);
+    return rc;
+}
+
+int oa_run_replay_mem(const char *name, const char *data, size_t len, const oa_run_opts_t *o, oa_run_result_t *res,
+                      oa_fom_t *fom, char *err, size_t errcap)
+{
+    oa_replay_log_t log;
+    if (oa_replay_log_open_mem(&log, name, data, len, o->lenient) != 0) {
+        snprintf(err, errcap, "%s", log.error);
+        oa_replay_log_close(&log);
+        memset(res, 0, sizeof *res);
+        return OA_RUN_LOG_ERROR;
+    }
+    int rc = run(&log, o, res, fom, err, errcap);
+    oa_replay_log_close(&log);
+    return rc;
+}

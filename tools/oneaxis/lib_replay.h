@@ -1,0 +1,70 @@
+/*
+ * lib_replay.h - one replay of a log through the firmware core (oa_app) on the replay
+ * board (hal/replay), with the figures of merit collected from the per-sample solution
+ * callback. Shared by `oneaxis replay`, `oneaxis tables` and the tests: there is no
+ * second pipeline.
+ */
+#ifndef LIB_REPLAY_H
+#define LIB_REPLAY_H
+
+#include <stdio.h>
+
+#include "lib_fom.h"
+#include "oa_app.h"
+#include "oa_replay.h"
+
+#define OA_RUN_MAX_OUTAGES 8
+
+typedef struct {
+    const char *strategy;     /* NULL: the core's default */
+    int have_window, have_limit, have_gain;
+    double window_s, limit_mps, gain;
+    oa_replay_interval_t outages[OA_RUN_MAX_OUTAGES]; /* GPS ignored in these (bytes dropped) */
+    size_t n_outages;
+    int lenient;
+    int progress;             /* a progress bar on stderr if it is a terminal and the run is long */
+    FILE *nmea_out;           /* the core's serial output bytes, or NULL */
+    FILE *candump;            /* CAN frames in `candump -L` format, or NULL */
+    const char *can_ifname;   /* the interface name written in candump lines (default vcan0) */
+    /* A live CAN sink (hal/linux's --can IFACE): called for every frame as well, with the
+     * replay time stamp, when set; return OA_OK or a negative oa_err_t. */
+    int (*can_sink)(void *ctx, const oa_can_frame_t *frame, uint64_t t_us);
+    void *can_sink_ctx;
+    /* A raw-record copy of the core's inputs (firmware/oa_record), or NULL. */
+    FILE *record_out;
+} oa_run_opts_t;
+
+typedef struct {
+    oa_fom_result_t fom;
+    oa_replay_stats_t stats;
+    oa_replay_log_rejects_t rejects;
+    uint32_t rejected_total;
+    uint32_t can_frames, can_failures;
+    uint64_t serial_bytes;
+    double wall_s;             /* host time the replay took */
+    double log_s;              /* the log's own length */
+} oa_run_result_t;
+
+/* Outcome codes. */
+enum {
+    OA_RUN_OK = 0,
+    OA_RUN_LOG_ERROR = 1,     /* err: "FILE:LINE: problem" */
+    OA_RUN_BAD_OPTION = 2,    /* err: which option and why */
+    OA_RUN_NO_CORE = 3        /* this build has no oa_app to replay through */
+};
+
+void oa_run_default_opts(oa_run_opts_t *o);
+
+/* Replay the file at path. fom, when not NULL, receives the per-sample data (caller frees
+ * with oa_fom_free) for CSV output. Returns an OA_RUN_* code; err gets one line. */
+int oa_run_replay_file(const char *path, const oa_run_opts_t *o, oa_run_result_t *res, oa_fom_t *fom, char *err,
+                       size_t errcap);
+
+/* Same for a log in memory; name is used in messages. */
+int oa_run_replay_mem(const char *name, const char *data, size_t len, const oa_run_opts_t *o, oa_run_result_t *res,
+                      oa_fom_t *fom, char *err, size_t errcap);
+
+/* The strategy names the core knows, for usage text. */
+extern const char oa_run_strategies[];
+
+#endif /* LIB_REPLAY_H */
