@@ -195,16 +195,18 @@ void oa_fom_finish(const oa_fom_t *f, oa_fom_result_t *r)
     }
 
     /* bias: mean and spread about it over the samples with an estimate */
-    double bsum = 0, bsq = 0;
+    double bsum = 0, bsq = 0, rsum = 0;
     size_t nb = 0;
     for (size_t i = start; i < f->n_samples; i++) {
         if (f->samples[i].bias_valid) {
             bsum += f->samples[i].bias_mps2;
+            rsum += f->samples[i].bias_rate_mps3;
             nb++;
         }
     }
     if (nb > 0) {
         r->bias_mean = bsum / (double)nb;
+        r->bias_rate_mean = rsum / (double)nb;
         for (size_t i = start; i < f->n_samples; i++) {
             if (f->samples[i].bias_valid) {
                 double d = f->samples[i].bias_mps2 - r->bias_mean;

@@ -20,7 +20,7 @@
 typedef struct {
     uint64_t t_us;
     uint32_t tick;
-    double speed_mps, distance_m, bias_mps2;
+    double speed_mps, distance_m, bias_mps2, bias_rate_mps3;
     double gps_speed_mps;  /* NaN when no epoch was applied at this sample */
     uint32_t resets, epochs, status;
     int bias_valid;
@@ -58,6 +58,7 @@ typedef struct {
 typedef struct {
     uint32_t samples, epochs, resets;
     double v_rss_mps, pos_rss_m, bias_mean, bias_rms;
+    double bias_rate_mean;             /* m/s^3, over the samples with a bias estimate */
     int have_truth, have_ref;          /* the error figures below are against truth, else the reference */
     double v_err_rms_mps, v_err_max_mps, pos_err_max_m;
     int have_outage;                   /* samples inside an outage interval were compared */

@@ -195,6 +195,7 @@ static void hal_solution(void *vctx, const oa_solution_t *sol, const struct oa_g
     s.speed_mps = q32_to_double(sol->speed_mps);
     s.distance_m = q32_to_double(sol->distance_m);
     s.bias_mps2 = q32_to_double(sol->bias_mps2);
+    s.bias_rate_mps3 = q32_to_double(sol->bias_rate_mps3);
     s.gps_speed_mps = gps != NULL ? q32_to_double(gps->speed_mps) : NAN;
     s.resets = sol->resets;
     s.epochs = sol->epochs;
@@ -210,14 +211,14 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
 {
     const oa_run_opts_t *o = c->opts;
     oa_app_default_config(cfg);
-    if (o->strategy != NULL) {
-        int s = (int)oa_nav_strategy_from_name(o->strategy);
-        if (s < 0) {
-            snprintf(err, errcap, "unknown strategy '%s' (%s)", o->strategy, oa_run_strategies);
-            return OA_RUN_BAD_OPTION;
-        }
-        cfg->nav.strategy = (oa_nav_strategy_t)s;
+    if (o->strategy != NULL && oa_nav_strategy_from_name(o->strategy, &cfg->nav.strategy) != OA_OK) {
+        snprintf(err, errcap, "unknown strategy '%s' (%s)", o->strategy, oa_run_strategies);
+        return OA_RUN_BAD_OPTION;
     }
+    if (o->have_asf) {
+        cfg->accel.asf_umps2_per_v = (int32_t)lround(o->asf * 1e6);
+    }
+    cfg->nav.bias_rate_state = o->three_state ? 1u : 0u;
     if (o->have_window) {
         if (o->window_s < 1.0 || o->window_s > OA_LS_WINDOW_MAX_S) {
             snprintf(err, errcap, "--window must be 1..%d s", OA_LS_WINDOW_MAX_S);

@@ -19,6 +19,9 @@ typedef struct {
     const char *strategy;     /* NULL: the core's default */
     int have_window, have_limit, have_gain;
     double window_s, limit_mps, gain;
+    int have_asf;             /* the core's scale factor (Table 4.1 sweep), m/s^2 per volt */
+    double asf;
+    int three_state;          /* estimate the bias rate too (Table 4.4) */
     oa_replay_interval_t outages[OA_RUN_MAX_OUTAGES]; /* GPS ignored in these (bytes dropped) */
     size_t n_outages;
     int lenient;

@@ -110,7 +110,7 @@ static const scenario_t scenarios[] = {
     {"car-level", 86, 0, car_segs, 4, 0.3, 22.996667, 120.218333, 40, 63.0, 0},
     {"car-tilt", 86, 0, car_segs, 4, 0.3, 22.996667, 120.218333, 40, 63.0, 0},
     {"car-highway", 400, 0, highway_segs, 8, 0.3, 22.996667, 120.218333, 40, 63.0, 0},
-    {"ultralight", 180, 22, NULL, 0, 0, 23.095000, 120.207000, 300, 270.0, 1},
+    {"ultralight", 120, 22, NULL, 0, 0, 23.095000, 120.207000, 300, 270.0, 1},
 };
 
 static const scenario_t *find_scenario(const char *name)

@@ -1,0 +1,248 @@
+/*
+ * cmd_tables.c - `oneaxis tables`: the thesis' tables and strategy results reproduced on
+ * simulated drives, each beside the thesis' own figure (docs/thesis-reproduction.md).
+ *
+ * The table is data: one row per run (scenario, seed, strategy and settings, the thesis'
+ * figures). Adding a row is adding a line to `rows`; each run simulates the drive into
+ * memory and replays it through the core exactly as `oneaxis replay` does.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "lib_args.h"
+#include "lib_replay.h"
+#include "lib_sim.h"
+
+int oa_cmd_tables(int argc, char **argv);
+
+static const char usage[] = "oneaxis tables [--markdown] [--only TEXT]";
+
+enum { COL_V = 1, COL_POS = 2, COL_RESETS = 4, COL_BIAS = 8, COL_SLOPE = 16, COL_TRUTH = 32 };
+
+typedef struct {
+    const char *section; /* rows with the same section print as one table */
+    unsigned cols;
+    const char *label;
+    const char *scenario;
+    double seconds;      /* 0: the scenario's length */
+    uint64_t seed;
+    const char *strategy;
+    double window_s, limit_mps, gain, asf; /* 0: the core's default */
+    int three_state;
+    /* the thesis' figures, NAN where it gives none */
+    double v_rss, pos_rss, resets, bias_mean, bias_rms, slope;
+} row_t;
+
+#define N NAN
+#define T41 "Table 4.1  scale factor vs velocity RSS (car-level, open-loop, 3 s LS, first 50 s)"
+#define T42 "Table 4.2  LS window vs velocity RSS (car-level, open-loop, first 50 s; runs C0227/C02272 = seeds 1/2)"
+#define T43 "Table 4.3  bias mean and RMS per run (window 3 s, 86 s)"
+#define T44 "Table 4.4  bias slope vs window, 3-state LS (ultralight)"
+#define S44 "4.4  car, window 3 s and open loop (car-level)"
+#define S441 "4.4.1-4.4.2  car, limit and limit + nudge 0.15 (car-level)"
+#define S443 "4.4.3  car with tilt steps 90-170 s and 220-300 s (car-highway, limit 1 m/s)"
+#define S45 "4.5  ultralight, window 3 s"
+#define S451 "4.5.1-4.5.3  ultralight, limit, limit + nudge, limit + LS"
+
+static const row_t rows[] = {
+    {T41, COL_V, "Asf 3.60", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.60, 0, 0.90, N, N, N, N, N},
+    {T41, COL_V, "Asf 3.70", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.70, 0, 0.79, N, N, N, N, N},
+    {T41, COL_V, "Asf 3.80", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.80, 0, 0.73, N, N, N, N, N},
+    {T41, COL_V, "Asf 3.88", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.88, 0, 0.73, N, N, N, N, N},
+    {T41, COL_V, "Asf 3.92", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.92, 0, 0.74, N, N, N, N, N},
+    {T41, COL_V, "Asf 4.00", "car-level", 50, 1, "open-loop", 3, 0, 0, 4.00, 0, 0.79, N, N, N, N, N},
+    {T41, COL_V, "Asf 4.10", "car-level", 50, 1, "open-loop", 3, 0, 0, 4.10, 0, 0.90, N, N, N, N, N},
+    {T42, COL_V, "3 s, seed 1", "car-level", 50, 1, "open-loop", 3, 0, 0, 0, 0, 0.74, N, N, N, N, N},
+    {T42, COL_V, "5 s, seed 1", "car-level", 50, 1, "open-loop", 5, 0, 0, 0, 0, 1.57, N, N, N, N, N},
+    {T42, COL_V, "10 s, seed 1", "car-level", 50, 1, "open-loop", 10, 0, 0, 0, 0, 1.25, N, N, N, N, N},
+    {T42, COL_V, "3 s, seed 2", "car-level", 50, 2, "open-loop", 3, 0, 0, 0, 0, 1.14, N, N, N, N, N},
+    {T42, COL_V, "5 s, seed 2", "car-level", 50, 2, "open-loop", 5, 0, 0, 0, 0, 0.84, N, N, N, N, N},
+    {T42, COL_V, "10 s, seed 2", "car-level", 50, 2, "open-loop", 10, 0, 0, 0, 0, 0.66, N, N, N, N, N},
+    {T43, COL_BIAS | COL_TRUTH, "level, seed 1 (C0227)", "car-level", 0, 1, "window", 3, 0, 0, 0, 0, N, N, N, -0.23, 0.24, N},
+    {T43, COL_BIAS | COL_TRUTH, "level, seed 2 (C02272)", "car-level", 0, 2, "window", 3, 0, 0, 0, 0, N, N, N, -0.18, 0.16, N},
+    {T43, COL_BIAS | COL_TRUTH, "tilt 15, seed 1 (C02273)", "car-tilt", 0, 1, "window", 3, 0, 0, 0, 0, N, N, N, 2.74, 0.24, N},
+    {T43, COL_BIAS | COL_TRUTH, "tilt 15, seed 2 (C02274)", "car-tilt", 0, 2, "window", 3, 0, 0, 0, 0, N, N, N, 2.78, 0.16, N},
+    {T44, COL_SLOPE, "3 s", "ultralight", 0, 1, "window", 3, 0, 0, 0, 1, N, N, N, N, N, 0.0784},
+    {T44, COL_SLOPE, "5 s", "ultralight", 0, 1, "window", 5, 0, 0, 0, 1, N, N, N, N, N, -0.0392},
+    {T44, COL_SLOPE, "10 s", "ultralight", 0, 1, "window", 10, 0, 0, 0, 1, N, N, N, N, N, -0.00784},
+    {T44, COL_SLOPE, "20 s", "ultralight", 0, 1, "window", 20, 0, 0, 0, 1, N, N, N, N, N, -0.01176},
+    {T44, COL_SLOPE, "30 s", "ultralight", 0, 1, "window", 30, 0, 0, 0, 1, N, N, N, N, N, -0.00392},
+    {T44, COL_SLOPE, "40 s", "ultralight", 0, 1, "window", 40, 0, 0, 0, 1, N, N, N, N, N, -0.01176},
+    {S44, COL_V | COL_POS | COL_TRUTH, "window 3 s", "car-level", 0, 1, "window", 3, 0, 0, 0, 0, 0.12, 0.07, N, N, N, N},
+    {S44, COL_V | COL_POS | COL_TRUTH, "open loop (1-51 s: 0.82)", "car-level", 0, 1, "open-loop", 3, 0, 0, 0, 0, 2.14, N, N, N, N, N},
+    {S441, COL_V | COL_POS | COL_RESETS | COL_TRUTH, "limit 1 m/s", "car-level", 0, 1, "limit", 3, 1, 0, 0, 0, 0.61, 2.81, 7, N, N, N},
+    {S441, COL_V | COL_POS | COL_RESETS | COL_TRUTH, "limit 2 m/s", "car-level", 0, 1, "limit", 3, 2, 0, 0, 0, 1.00, 8.58, 2, N, N, N},
+    {S441, COL_V | COL_POS | COL_RESETS | COL_TRUTH, "limit 3 m/s", "car-level", 0, 1, "limit", 3, 3, 0, 0, 0, 1.20, 13.86, 1, N, N, N},
+    {S441, COL_V | COL_POS | COL_RESETS | COL_TRUTH, "nudge, limit 1 m/s", "car-level", 0, 1, "limit-nudge", 3, 1, 0.15, 0, 0, 0.67, 3.58, 9, N, N, N},
+    {S441, COL_V | COL_POS | COL_RESETS | COL_TRUTH, "nudge, limit 2 m/s", "car-level", 0, 1, "limit-nudge", 3, 2, 0.15, 0, 0, 1.11, 4.50, 4, N, N, N},
+    {S441, COL_V | COL_POS | COL_RESETS | COL_TRUTH, "nudge, limit 3 m/s", "car-level", 0, 1, "limit-nudge", 3, 3, 0.15, 0, 0, 1.35, 12.83, 2, N, N, N},
+    {S443, COL_V | COL_POS | COL_RESETS | COL_TRUTH, "limit + nudge", "car-highway", 0, 1, "limit-nudge", 3, 1, 0.15, 0, 0, 0.95, 6.8, 8, N, N, N},
+    {S443, COL_V | COL_POS | COL_RESETS | COL_TRUTH, "limit + LS re-estimate", "car-highway", 0, 1, "limit-relearn", 3, 1, 0, 0, 0, 0.74, 6.5, 1, N, N, N},
+    {S45, COL_V | COL_POS | COL_BIAS | COL_TRUTH, "window 3 s", "ultralight", 0, 1, "window", 3, 0, 0, 0, 0, 0.10, 0.06, N, -5.04, 0.31, N},
+    {S451, COL_V | COL_POS | COL_RESETS | COL_TRUTH, "limit 1 m/s", "ultralight", 0, 1, "limit", 3, 1, 0, 0, 0, 0.7, 12.34, 9, N, N, N},
+    {S451, COL_V | COL_POS | COL_RESETS | COL_TRUTH, "limit 2 m/s", "ultralight", 0, 1, "limit", 3, 2, 0, 0, 0, 1.1, 20.76, N, N, N, N},
+    {S451, COL_V | COL_POS | COL_RESETS | COL_TRUTH, "limit 3 m/s", "ultralight", 0, 1, "limit", 3, 3, 0, 0, 0, 1.8, 37.19, N, N, N, N},
+    {S451, COL_V | COL_POS | COL_RESETS | COL_TRUTH, "nudge, limit 1 m/s", "ultralight", 0, 1, "limit-nudge", 3, 1, 0.15, 0, 0, 0.53, 6.32, 2, N, N, N},
+    {S451, COL_V | COL_POS | COL_RESETS | COL_TRUTH, "nudge, limit 2 m/s", "ultralight", 0, 1, "limit-nudge", 3, 2, 0.15, 0, 0, 0.75, 9.63, 2, N, N, N},
+    {S451, COL_V | COL_POS | COL_RESETS | COL_TRUTH, "nudge, limit 3 m/s", "ultralight", 0, 1, "limit-nudge", 3, 3, 0.15, 0, 0, 1.09, 10.14, 3, N, N, N},
+    {S451, COL_V | COL_POS | COL_RESETS | COL_TRUTH, "limit 1 m/s + LS", "ultralight", 0, 1, "limit-relearn", 3, 1, 0, 0, 0, 0.57, 3.45, 4, N, N, N},
+};
+#undef N
+
+/* Simulate the row's drive into memory and replay it. */
+static int run_row(const row_t *row, oa_run_result_t *res, char *err, size_t errcap)
+{
+    oa_sim_options_t so;
+    if (oa_sim_default_options(&so, row->scenario) != 0) {
+        snprintf(err, errcap, "unknown scenario '%s'", row->scenario);
+        return -1;
+    }
+    if (row->seconds > 0) {
+        so.seconds = row->seconds;
+    }
+    so.seed = row->seed;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *mem = open_memstream(&buf, &len);
+    if (mem == NULL || oa_sim_write(&so, mem) != 0 || fclose(mem) != 0) {
+        snprintf(err, errcap, "simulation failed");
+        free(buf);
+        return -1;
+    }
+    oa_run_opts_t o;
+    oa_run_default_opts(&o);
+    o.strategy = row->strategy;
+    if (row->window_s > 0) {
+        o.have_window = 1, o.window_s = row->window_s;
+    }
+    if (row->limit_mps > 0) {
+        o.have_limit = 1, o.limit_mps = row->limit_mps;
+    }
+    if (row->gain > 0) {
+        o.have_gain = 1, o.gain = row->gain;
+    }
+    if (row->asf > 0) {
+        o.have_asf = 1, o.asf = row->asf;
+    }
+    o.three_state = row->three_state;
+    int rc = oa_run_replay_mem(row->scenario, buf, len, &o, res, NULL, err, errcap);
+    free(buf);
+    return rc == OA_RUN_OK ? 0 : -1;
+}
+
+static void cell(char *out, size_t cap, double ours, double thesis, const char *fmt)
+{
+    char a[32], b[32];
+    snprintf(a, sizeof a, fmt, ours);
+    if (isnan(thesis)) {
+        snprintf(b, sizeof b, "-");
+    } else {
+        snprintf(b, sizeof b, fmt, thesis);
+    }
+    snprintf(out, cap, "%s / %s", a, b);
+}
+
+static void header(const row_t *row, int md)
+{
+    printf("\n%s%s\n", md ? "#### " : "", row->section);
+    if (md) {
+        printf("\n| run |");
+    } else {
+        printf("  %-26s", "run (ours / thesis)");
+    }
+    const char *names[] = {"v RSS m/s", "pos RSS m", "resets", "bias mean", "bias RMS", "bias slope m/s^3",
+                           "v err vs truth RMS m/s"};
+    unsigned masks[] = {COL_V, COL_POS, COL_RESETS, COL_BIAS, COL_BIAS, COL_SLOPE, COL_TRUTH};
+    for (int k = 0; k < 7; k++) {
+        if (row->cols & masks[k]) {
+            printf(md ? " %s |" : " %-18s", names[k]);
+        }
+    }
+    printf("\n");
+    if (md) {
+        printf("|---|");
+        for (int k = 0; k < 7; k++) {
+            if (row->cols & masks[k]) {
+                printf("---|");
+            }
+        }
+        printf("\n");
+    }
+}
+
+int oa_cmd_tables(int argc, char **argv)
+{
+    int md = 0;
+    const char *only = NULL;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            printf("usage: %s\n", usage);
+            return 0;
+        } else if (strcmp(argv[i], "--markdown") == 0) {
+            md = 1;
+        } else if (strcmp(argv[i], "--only") == 0) {
+            if ((only = oa_arg_value(argc, argv, &i, "tables", usage)) == NULL) {
+                return 2;
+            }
+        } else {
+            return oa_arg_fail("tables", usage, "unknown option '%s'", argv[i]);
+        }
+    }
+    const char *last = NULL;
+    int failures = 0, ran = 0;
+    for (size_t r = 0; r < sizeof rows / sizeof rows[0]; r++) {
+        const row_t *row = &rows[r];
+        if (only != NULL && strstr(row->section, only) == NULL && strstr(row->label, only) == NULL) {
+            continue;
+        }
+        if (last == NULL || strcmp(last, row->section) != 0) {
+            header(row, md);
+            last = row->section;
+        }
+        oa_run_result_t res;
+        char err[400];
+        if (run_row(row, &res, err, sizeof err) != 0) {
+            fprintf(stderr, "oneaxis tables: %s: %s\n", row->label, err);
+            failures++;
+            continue;
+        }
+        ran++;
+        const oa_fom_result_t *f = &res.fom;
+        char c[64];
+        printf(md ? "| %s |" : "  %-26s", row->label);
+        if (row->cols & COL_V) {
+            cell(c, sizeof c, f->v_rss_mps, row->v_rss, "%.2f");
+            printf(md ? " %s |" : " %-18s", c);
+        }
+        if (row->cols & COL_POS) {
+            cell(c, sizeof c, f->pos_rss_m, row->pos_rss, "%.2f");
+            printf(md ? " %s |" : " %-18s", c);
+        }
+        if (row->cols & COL_RESETS) {
+            cell(c, sizeof c, (double)f->resets, row->resets, "%.0f");
+            printf(md ? " %s |" : " %-18s", c);
+        }
+        if (row->cols & COL_BIAS) {
+            cell(c, sizeof c, f->bias_mean, row->bias_mean, "%.2f");
+            printf(md ? " %s |" : " %-18s", c);
+            cell(c, sizeof c, f->bias_rms, row->bias_rms, "%.2f");
+            printf(md ? " %s |" : " %-18s", c);
+        }
+        if (row->cols & COL_SLOPE) {
+            cell(c, sizeof c, f->bias_rate_mean, row->slope, "%.4f");
+            printf(md ? " %s |" : " %-18s", c);
+        }
+        if (row->cols & COL_TRUTH) {
+            snprintf(c, sizeof c, "%.2f", f->v_err_rms_mps);
+            printf(md ? " %s |" : " %-18s", c);
+        }
+        printf("\n");
+    }
+    if (ran == 0 && failures == 0) {
+        return oa_arg_fail("tables", usage, "no row matches '%s'", only ? only : "");
+    }
+    return failures ? 1 : 0;
+}
