@@ -178,11 +178,13 @@ static int import_comma(const char *dir, double latency_ms, const char *outpath)
     size_t j = 0;
     uint32_t index = 0;
     double t_end = at.data[at.rows - 1] - t0;
-    for (double bin = 0.0; bin + 0.1 <= t_end + 1e-9; bin += 0.1) {
+    /* bin edges by multiplication, not by summing 0.1: no drift over a long log */
+    for (uint32_t k = 0; (k + 1) * 0.1 <= t_end + 1e-9; k++) {
+        double bin = k * 0.1;
         double sum = 0;
         int n = 0;
-        while (j < at.rows && at.data[j] - t0 < bin + 0.1) {
-            if (at.data[j] - t0 >= bin) {
+        while (j < at.rows && at.data[j] - t0 < bin + 0.1 - 1e-9) {
+            if (at.data[j] - t0 >= bin - 1e-9) {
                 sum += av.data[j * av.cols + 0];
                 n++;
             }
@@ -371,11 +373,12 @@ static int import_nmea_csv(const char *nmea, const char *csv, int volts, int utc
     /* accelerometer: the mean of each 0.1 s bin, or the interpolated value if a bin is empty */
     size_t j = 0;
     uint32_t index = 0;
-    for (double bin = ct[0]; bin + 0.1 <= ct[n - 1] + 1e-9; bin += 0.1, index++) {
+    for (; ct[0] + (index + 1) * 0.1 <= ct[n - 1] + 1e-9; index++) {
+        double bin = ct[0] + index * 0.1;
         double sum = 0;
         int cnt = 0;
-        while (j < n && ct[j] < bin + 0.1) {
-            if (ct[j] >= bin) {
+        while (j < n && ct[j] < bin + 0.1 - 1e-9) {
+            if (ct[j] >= bin - 1e-9) {
                 sum += cv[j];
                 cnt++;
             }

@@ -1,0 +1,399 @@
+#!/usr/bin/python3
+"""End-to-end checks of the log format, simulator, importers and replays (docs/replay.md).
+
+Each check is one ctest (replay.<name>). They run the real `oneaxis` binary and check its
+output with independent tools: pynmea2 for every NMEA line, numpy for the comma2k19 arrays,
+python-can's candump reader for the CAN log. Figures are printed; asserts are on structure,
+on agreement between two computations, and on loose physical bounds.
+"""
+import argparse
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pynmea2
+
+ASF, VREF, ZERO_G = 3.92, 5.0, 2.5
+
+
+def run(cli, *args, check=True):
+    p = subprocess.run([cli, *args], capture_output=True, text=True)
+    if check and p.returncode != 0:
+        sys.exit(f"FAIL: oneaxis {' '.join(args)} -> {p.returncode}\n{p.stderr}")
+    return p
+
+
+def read_log(path):
+    """Records of a log as (t_us, type, rest)."""
+    recs = []
+    with open(path) as f:
+        first = f.readline()
+        assert first == "#oneaxis-log 1\n", first
+        for line in f:
+            if line.startswith("#"):
+                continue
+            t, typ, rest = line.rstrip("\n").split(" ", 2) if line.count(" ") >= 2 else (*line.split(" "), "")
+            recs.append((int(t), typ, rest))
+    return recs
+
+
+def code_to_accel(code):
+    return (code * VREF / 4096.0 - ZERO_G) * ASF
+
+
+def expect(cond, msg):
+    if not cond:
+        sys.exit("FAIL: " + msg)
+
+
+# ---------------------------------------------------------------- simulator
+def simulate_deterministic(a):
+    p1, p2, p3 = (os.path.join(a.work, f"det{i}.log") for i in range(3))
+    run(a.cli, "simulate", "--scenario", "car-level", "--seed", "7", "-o", p1)
+    run(a.cli, "simulate", "--scenario", "car-level", "--seed", "7", "-o", p2)
+    run(a.cli, "simulate", "--scenario", "car-level", "--seed", "8", "-o", p3)
+    b1, b2, b3 = (open(p, "rb").read() for p in (p1, p2, p3))
+    expect(b1 == b2, "same seed gave different logs")
+    expect(b1 != b3, "different seeds gave the same log")
+    recs = read_log(p1)
+    n_a = sum(1 for r in recs if r[1] == "A")
+    expect(n_a == 860, f"car-level should have 86 s x 10 Hz = 860 samples, has {n_a}")
+    short = os.path.join(a.work, "short.log")
+    run(a.cli, "simulate", "--scenario", "ultralight", "--seconds", "20", "-o", short)
+    n_a = sum(1 for r in read_log(short) if r[1] == "A")
+    expect(n_a == 200, f"--seconds 20 gave {n_a} samples")
+    print(f"deterministic: seed 7 twice identical ({len(b1)} bytes), seed 8 differs; 860 and 200 samples")
+
+
+def simulate_nmea(a):
+    path = os.path.join(a.work, "nmea.log")
+    run(a.cli, "simulate", "--scenario", "car-highway", "--outage", "100:130", "-o", path)
+    recs = read_log(path)
+    truth = [(t, float(r.split()[0])) for t, typ, r in recs if typ == "T"]
+    tt = np.array([t for t, _ in truth]) / 1e6
+    tv = np.array([v for _, v in truth])
+    counts, errs, lens = {}, [], []
+    outage_fix = 0
+    for t, typ, line in recs:
+        if typ != "N":
+            continue
+        msg = pynmea2.parse(line, check=True)  # raises on a bad checksum
+        lens.append(len(line) + 2)
+        counts[msg.sentence_type] = counts.get(msg.sentence_type, 0) + 1
+        in_outage = 100e6 <= t < 130e6
+        if msg.sentence_type == "GGA":
+            expect((msg.gps_qual == 0) == in_outage, f"GGA at {t} us: quality {msg.gps_qual}, outage {in_outage}")
+            outage_fix += in_outage
+        if msg.sentence_type == "RMC":
+            expect((msg.status == "V") == in_outage, f"RMC at {t} us: status {msg.status}")
+        if getattr(msg, "manufacturer", "") == "GRM" and msg.data[0] == "V":  # PGRMV: east, north, up
+            expect(not in_outage, f"PGRMV inside the outage at {t} us")
+            e, n = float(msg.data[1]), float(msg.data[2])
+            # the velocity in a sentence received at t is the truth about 2 s earlier
+            fix_t = round((t / 1e6 + 0.05) - 2.0)
+            ref = float(np.interp(fix_t, tt, tv))
+            errs.append(math.hypot(e, n) - ref)
+    errs = np.array(errs)
+    print(f"sentences {counts}, line length {min(lens)}..{max(lens)} bytes incl. CR LF, "
+          f"PGRMV speed - truth(t - 2 s): mean {errs.mean():+.3f} sd {errs.std():.3f} m/s, outage epochs {outage_fix}")
+    expect(max(lens) <= 82, "an NMEA line is longer than 82 characters")
+    expect(min(lens) > 20, "suspiciously short sentences")
+    expect(abs(errs.mean()) < 0.02 and errs.std() < 0.08, "PGRMV speed does not match truth 2 s earlier")
+    expect(outage_fix == 30, f"expected 30 no-fix epochs in 100:130, got {outage_fix}")
+
+
+def simulate_physics(a):
+    """ADC codes decode to truth accel + bias within the noise; bias shifts where the scenario says."""
+    out = []
+    for scen, seconds in (("car-level", 86), ("car-tilt", 86), ("car-highway", 400), ("ultralight", 120)):
+        path = os.path.join(a.work, f"phys_{scen}.log")
+        run(a.cli, "simulate", "--scenario", scen, "-o", path)
+        recs = read_log(path)
+        codes = np.array([int(r.split()[1]) for _, typ, r in recs if typ == "A"], dtype=float)
+        T = np.array([[float(x) for x in r.split()] for _, typ, r in recs if typ == "T"])
+        expect(len(codes) == len(T) == seconds * 10, f"{scen}: {len(codes)} samples, {len(T)} truth records")
+        speed, dist, bias = T[:, 0], T[:, 1], T[:, 2]
+        # truth distance is the integral of truth speed
+        d_int = np.concatenate([[0], np.cumsum((speed[1:] + speed[:-1]) / 2 * 0.1)])
+        expect(np.max(np.abs(d_int - dist)) < 0.05 + 1e-4 * dist.max(), f"{scen}: distance != integral of speed")
+        # measured - bias, integrated over 0.1 s, is the change of speed (up to the tilt's cos)
+        meas = code_to_accel(codes)
+        dv = np.diff(speed)
+        tilt = np.where(bias > 1.0, math.cos(math.radians(15)), 1.0)[:-1]
+        resid = (meas[:-1] - bias[:-1]) * 0.1 - dv * tilt
+        out.append(f"{scen}: bias {bias.min():+.3f}..{bias.max():+.3f}, accel residual mean "
+                   f"{resid.mean() / 0.1:+.4f} sd {resid.std() / 0.1:.3f} m/s^2")
+        expect(abs(resid.mean() / 0.1) < 0.03, f"{scen}: decoded acceleration biased")
+        if scen == "car-level":
+            expect(abs(bias[0] + 0.10) < 1e-9 and abs(bias[200] + 0.20) < 1e-9, "N->D bias shift missing")
+        if scen == "car-tilt":
+            expect(abs(bias[200] - 2.74) < 0.01, "tilt bias is not 2.74 after the gear change")
+        if scen == "car-highway":
+            expect(bias[1000] > 2.0 and bias[1800] < 0 and bias[2500] > 2.0 and bias[3500] < 0, "tilt steps missing")
+        if scen == "ultralight":
+            slope = np.polyfit(np.arange(len(bias)) * 0.1, bias, 1)[0]
+            expect(abs(slope + 0.008) < 1e-6 and abs(bias.mean() + 5.04) < 0.01, "ultralight bias model")
+    print("\n".join(out))
+
+
+# ---------------------------------------------------------------- importers
+def import_comma2k19(a):
+    seg = os.path.join(a.data, "comma2k19-rav4")
+    path = os.path.join(a.work, "comma.log")
+    run(a.cli, "import", "comma2k19", seg, "-o", path)
+    recs = read_log(path)
+    pl = os.path.join(seg, "processed_log")
+    at = np.load(os.path.join(pl, "IMU/accelerometer/t"))
+    av = np.load(os.path.join(pl, "IMU/accelerometer/value"))[:, 0]
+    gt = np.load(os.path.join(pl, "GNSS/live_gnss_ublox/t"))
+    gv = np.load(os.path.join(pl, "GNSS/live_gnss_ublox/value"))
+    ct = np.load(os.path.join(pl, "CAN/speed/t"))
+    t0 = min(at[0], gt[0])
+    A = [(t, *map(int, r.split())) for t, typ, r in recs if typ == "A"]
+    # each code is the 0.1 s bin mean of the forward axis, quantised by the 12-bit ADC
+    worst = 0.0
+    for t, idx, code in A:
+        lo, hi = t / 1e6 - 0.1, t / 1e6
+        sel = (at - t0 >= lo - 1e-9) & (at - t0 < hi - 1e-9)
+        worst = max(worst, abs(code_to_accel(code) - av[sel].mean()))
+    lsb = VREF / 4096 * ASF
+    expect(worst <= lsb / 2 + 1e-9, f"decoded code differs from the bin mean by {worst:.4f} m/s^2")
+    speeds = []
+    for t, typ, line in recs:
+        if typ == "N":
+            msg = pynmea2.parse(line, check=True)
+            if getattr(msg, "manufacturer", "") == "GRM" and msg.data[0] == "V":
+                speeds.append((t, math.hypot(float(msg.data[1]), float(msg.data[2]))))
+    # every PGRMV speed is a u-blox speed of that receive time
+    for t, s in speeds:
+        i = int(np.argmin(np.abs(gt - t0 - (t - 4000) / 1e6)))
+        expect(abs(gv[i, 2] - s) < 0.011, f"PGRMV speed {s} vs u-blox {gv[i, 2]}")
+    n_r = sum(1 for r in recs if r[1] == "R")
+    expect(n_r == len(ct), f"{n_r} R records for {len(ct)} CAN speeds")
+    expect(len(speeds) in (59, 60, 61), f"{len(speeds)} GPS epochs in a minute")
+    print(f"comma2k19: {len(A)} samples (worst code vs bin mean {worst:.4f} m/s^2, LSB {lsb:.4f}), "
+          f"{len(speeds)} GPS epochs, {n_r} CAN speeds")
+
+
+def import_nmea_csv(a):
+    nmea = os.path.join(a.data, "gpsd", "garmin15x.log")
+    csv = os.path.join(a.work, "accel.csv")
+    n_rows, rate = 60 * 50, 50.0
+    with open(csv, "w") as f:
+        f.write("time_s,accel_mps2\n")
+        for i in range(n_rows):
+            t = i / rate
+            f.write(f"{t:.4f},{0.5 * math.sin(0.3 * t) - 0.2:.5f}\n")
+    path = os.path.join(a.work, "nmea_csv.log")
+    p = run(a.cli, "import", "nmea-csv", "--nmea", nmea, "--accel", csv, "-o", path)
+    print(p.stderr.strip())
+    recs = read_log(path)
+    A = [int(r.split()[1]) for _, typ, r in recs if typ == "A"]
+    expect(abs(len(A) - 599) <= 1, f"{len(A)} samples from 60 s of CSV")
+    # bin means of the synthetic signal, decoded back
+    for k in (0, 100, 400):
+        ts = np.arange(k * 5, k * 5 + 5) / rate
+        want = np.mean(0.5 * np.sin(0.3 * ts) - 0.2)
+        expect(abs(code_to_accel(A[k]) - want) < 0.003, f"sample {k}: {code_to_accel(A[k])} vs {want}")
+    N = [(t, line) for t, typ, line in recs if typ == "N"]
+    src = [l.strip() for l in open(nmea, errors="replace") if l.startswith("$")]
+    expect(len(N) > 50 and all(line in src for _, line in N), "N records are not the file's lines verbatim")
+    ts = [t for t, _ in N]
+    expect(ts == sorted(ts), "N records out of order")
+    print(f"nmea-csv: {len(A)} samples, {len(N)} of {len(src)} sentences kept verbatim")
+
+
+def cli_errors(a):
+    cases = [
+        (("replay",), 2, "no log file given"),
+        (("replay", "x.log", "--strategy", "fastest"), 2, "unknown strategy 'fastest'"),
+        (("replay", "x.log", "--window", "0"), 2, "--window wants seconds"),
+        (("replay", "x.log", "--outage", "30:10"), 2, "--outage wants FROM:TO"),
+        (("replay", "x.log", "--bogus"), 2, "unknown option '--bogus'"),
+        (("replay", "/nonexistent/drive.log"), 1, "/nonexistent/drive.log: No such file"),
+        (("simulate", "--scenario", "submarine", "-o", "/dev/null"), 2, "unknown scenario 'submarine'"),
+        (("simulate", "--scenario", "car-level"), 2, "-o FILE is required"),
+        (("import", "comma2k19", "/nonexistent", "-o", "/dev/null"), 1, "/nonexistent/processed_log"),
+        (("import", "gpx", "-o", "x"), 2, "unknown importer 'gpx'"),
+        (("tables", "--wat"), 2, "unknown option '--wat'"),
+    ]
+    for args, rc, text in cases:
+        p = run(a.cli, *args, check=False)
+        expect(p.returncode == rc, f"oneaxis {' '.join(args)}: exit {p.returncode}, want {rc}\n{p.stderr}")
+        expect(text in p.stderr, f"oneaxis {' '.join(args)}: stderr lacks '{text}': {p.stderr!r}")
+        expect(p.stdout == "", f"oneaxis {' '.join(args)}: printed to stdout: {p.stdout!r}")
+        if rc == 2:
+            expect("usage:" in p.stderr, f"oneaxis {' '.join(args)}: no usage hint")
+        print(f"exit {rc}: oneaxis {' '.join(args)}: {p.stderr.splitlines()[0]}")
+
+
+# ---------------------------------------------------------------- replays through the core
+KEYS = ["samples", "epochs", "v_rss_mps", "pos_rss_m", "resets", "bias_mean", "bias_rms"]
+TRUTH_KEYS = ["v_err_rms_mps", "v_err_max_mps", "pos_err_max_m"]
+OUTAGE_KEYS = ["outage_v_err_max_mps", "outage_pos_err_max_m", "outage_v_err_rms_mps"]
+
+
+def replay_json(a, path, *opts):
+    p = run(a.cli, "replay", path, "--json", "--quiet", *opts)
+    return json.loads(p.stdout)
+
+
+def sim(a, name, scen, *opts):
+    path = os.path.join(a.work, name)
+    run(a.cli, "simulate", "--scenario", scen, *opts, "-o", path)
+    return path
+
+
+def show(label, j):
+    keys = [k for k in KEYS + TRUTH_KEYS + OUTAGE_KEYS if k in j]
+    print(label + ": " + ", ".join(f"{k} {j[k]}" for k in keys))
+
+
+def car_highway(a):
+    path = sim(a, "highway.log", "car-highway")
+    j = replay_json(a, path)
+    show("car-highway default", j)
+    for k in KEYS + TRUTH_KEYS:
+        expect(k in j, f"JSON lacks {k}")
+    expect(j["samples"] == 4000, f"samples {j['samples']}")
+    expect(380 <= j["epochs"] <= 400, f"epochs {j['epochs']}")
+    expect(j["v_err_rms_mps"] < 1.0, "speed error against truth above 1 m/s RMS")
+    table = run(a.cli, "replay", path, "--quiet").stdout
+    expect("velocity RSS vs GPS" in table and "speed error" in table, "summary table incomplete")
+
+
+def strategies(a):
+    path = sim(a, "strat.log", "car-level")
+    for s in ["window", "open-loop", "limit", "limit-nudge", "limit-relearn", "rls"]:
+        j = replay_json(a, path, "--strategy", s)
+        show(s, j)
+        expect(j["strategy"] == s and j["samples"] == 860, f"{s}: wrong run")
+        expect(math.isfinite(j["v_rss_mps"]) and j["v_err_max_mps"] < 10, f"{s}: diverged")
+
+
+def outage(a):
+    path = sim(a, "outage.log", "car-highway")
+    j0 = replay_json(a, path)
+    j = replay_json(a, path, "--outage", "200:260")
+    show("no outage", j0)
+    show("--outage 200:260", j)
+    for k in OUTAGE_KEYS:
+        expect(k in j, f"JSON lacks {k}")
+    expect(j["nmea_dropped"] >= 170, f"only {j['nmea_dropped']} lines dropped in 60 s")
+    expect(j["epochs"] < j0["epochs"] - 50, "the outage did not remove epochs")
+    expect("outage_v_err_max_mps" not in j0, "outage figures without an outage")
+    # an outage in the log itself (simulated receiver without fix) gives the same kind of figures
+    path2 = sim(a, "outage2.log", "car-highway", "--outage", "200:260")
+    j2 = replay_json(a, path2)
+    show("simulated outage 200:260", j2)
+    expect("outage_v_err_max_mps" in j2, "log outage not evaluated")
+
+
+def bad_input(a):
+    good = sim(a, "good.log", "car-level", "--seconds", "20")
+    lines = open(good).read().splitlines(keepends=True)
+    idx = next(i for i, l in enumerate(lines) if " A 50 " in l)
+    cases = {
+        "malformed": (lambda L: L[:idx] + ["5000000 A 50 notanumber\n"] + L[idx + 1:], "malformed A record", idx + 1),
+        "unknown": (lambda L: L[:idx] + ["5000000 Z 1 2\n"] + L[idx:], "unknown record type 'Z'", idx + 1),
+        "backwards": (lambda L: L[:idx] + ["100 A 999 2048\n"] + L[idx:], "time goes backwards", idx + 1),
+        "truncated": (lambda L: L[:-1] + [L[-1].rstrip("\n")], "truncated last line", len(lines)),
+    }
+    for name, (mutate, problem, lineno) in cases.items():
+        path = os.path.join(a.work, f"bad_{name}.log")
+        with open(path, "w") as f:
+            f.writelines(mutate(list(lines)))
+        p = run(a.cli, "replay", path, "--quiet", check=False)
+        expect(p.returncode == 1, f"{name}: exit {p.returncode}")
+        expect(f"{path}:{lineno}: " in p.stderr and problem in p.stderr, f"{name}: stderr {p.stderr!r}")
+        expect(p.stdout == "", f"{name}: a summary was printed for a partial replay")
+        pj = run(a.cli, "replay", path, "--quiet", "--json", check=False)
+        expect(pj.returncode == 1 and pj.stdout == "", f"{name}: --json printed a partial summary")
+        j = replay_json(a, path, "--lenient")
+        expect(j["rejected_records"] == 1, f"{name}: lenient counted {j['rejected_records']}")
+        t = run(a.cli, "replay", path, "--lenient", "--quiet").stdout
+        expect("skipped records (--lenient)" in t, f"{name}: lenient summary does not say what was skipped")
+        print(f"{name}: {p.stderr.strip()}  | --lenient: 1 skipped, {j['samples']} samples")
+
+
+def record_roundtrip(a):
+    src = sim(a, "rt_src.log", "car-highway", "--seconds", "200", "--outage", "120:140")
+    rec = os.path.join(a.work, "rt_rec.log")
+    c1, c2 = os.path.join(a.work, "rt1.csv"), os.path.join(a.work, "rt2.csv")
+    j1 = replay_json(a, src, "--record", rec, "--csv", c1, "--outage", "60:70")
+    j2 = replay_json(a, rec, "--csv", c2)
+    for k in ["samples", "epochs", "v_rss_mps", "pos_rss_m", "resets", "bias_mean", "bias_rms", "can_frames",
+              "serial_bytes"]:
+        expect(j1[k] == j2[k], f"{k}: {j1[k]} from the original, {j2[k]} from the recording")
+    cols = lambda p: [l.split(",")[1:9] for l in open(p)]
+    expect(cols(c1) == cols(c2), "per-sample solutions differ between the original and the recording")
+    show("original", j1)
+    show("recording", j2)
+    print(f"recording {os.path.getsize(rec)} bytes; per-sample solutions identical over {j1['samples']} samples")
+
+
+def outputs(a):
+    import can
+    path = sim(a, "out.log", "car-level")
+    dump, ser = os.path.join(a.work, "out.candump"), os.path.join(a.work, "out.nmea")
+    j = replay_json(a, path, "--candump", dump, "--nmea-out", ser)
+    pat = re.compile(r"^\(\d+\.\d{6}\) vcan0 ([0-9A-F]{3}|[0-9A-F]{8})#([0-9A-F]{2}){0,8}$")
+    lines = open(dump).read().splitlines()
+    expect(all(pat.match(l) for l in lines), "a candump line is not in candump -L format")
+    frames = list(can.CanutilsLogReader(dump))
+    expect(len(frames) == j["can_frames"] == len(lines), f"{len(frames)} frames read, {j['can_frames']} sent")
+    expect(os.path.getsize(ser) == j["serial_bytes"], "serial bytes written != counted")
+    print(f"{len(frames)} CAN frames (python-can reads them all), {j['serial_bytes']} serial bytes")
+
+
+def _comma(a, label, *opts):
+    seg = os.path.join(a.data, "comma2k19-rav4")
+    path = os.path.join(a.work, "comma_replay.log")
+    run(a.cli, "import", "comma2k19", seg, "-o", path)
+    j = replay_json(a, path, *opts)
+    show(label, j)
+    expect(j.get("reference") == "ref", "CAN speed not used as the reference")
+    for k in TRUTH_KEYS:
+        expect(k in j, f"JSON lacks {k}")
+    expect(j["v_err_rms_mps"] < 3.0, "speed error against CAN above 3 m/s RMS")
+    return j
+
+
+def comma2k19(a):
+    _comma(a, "comma2k19, GPS throughout")
+
+
+def comma2k19_outage(a):
+    j = _comma(a, "comma2k19, GPS outage over the last 20 s", "--outage", "40.5:100")
+    for k in OUTAGE_KEYS:
+        expect(k in j, f"JSON lacks {k}")
+
+
+def bench_1h(a):
+    path = sim(a, "bench.log", "car-highway", "--seconds", "3600", "--no-truth")
+    best = None
+    for _ in range(3):
+        j = replay_json(a, path)
+        best = j if best is None or j["wall_s"] < best["wall_s"] else best
+    print(f"bench: {best['samples']} samples, {best['epochs']} epochs, {best['log_s']:.0f} s of log replayed in "
+          f"{best['wall_s'] * 1000:.1f} ms (best of 3) = {best['log_s'] / best['wall_s']:.0f}x real time "
+          f"[{os.path.basename(os.path.dirname(os.path.dirname(os.path.dirname(a.cli))))} build]")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--cli", required=True)
+    ap.add_argument("--data", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("check")
+    a = ap.parse_args()
+    os.makedirs(a.work, exist_ok=True)
+    globals()[a.check](a)
+
+
+if __name__ == "__main__":
+    main()

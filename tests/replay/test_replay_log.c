@@ -1,0 +1,243 @@
+/*
+ * test_replay_log.c - the log reader and virtual clock of hal/replay on bad and good input,
+ * and the firmware/oa_record encoder read back by the reader (the field-recording path).
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "oa_record.h"
+#include "oa_replay.h"
+#include "oa_replay_log.h"
+
+/* Read all records of text; returns the count or -1 at the first error. */
+static int read_all(const char *text, int lenient, oa_replay_log_t *log)
+{
+    if (oa_replay_log_open_mem(log, "mem.log", text, strlen(text), lenient) != 0) {
+        return -1;
+    }
+    oa_replay_rec_t rec;
+    int n = 0, rc;
+    while ((rc = oa_replay_log_next(log, &rec)) == 1) {
+        n++;
+    }
+    return rc < 0 ? -1 : n;
+}
+
+static void expect_error(const char *text, const char *where, const char *what)
+{
+    oa_replay_log_t log;
+    assert_int_equal(read_all(text, 0, &log), -1);
+    if (strstr(log.error, where) == NULL || strstr(log.error, what) == NULL) {
+        fail_msg("error '%s' lacks '%s' or '%s'", log.error, where, what);
+    }
+    oa_replay_log_close(&log);
+}
+
+static void test_header_required(void **state)
+{
+    (void)state;
+    expect_error("0 A 0 2048\n", "mem.log:1:", "first line must be '#oneaxis-log 1'");
+    expect_error("#oneaxis-log 2\n0 A 0 1\n", "mem.log:1:", "version 2");
+}
+
+static void test_each_record_type(void **state)
+{
+    (void)state;
+    const char *text = "#oneaxis-log 1\n# comment\n0 M scenario car-level\n0 A 0 2048\n0 G 0 0102a0ff\n"
+                       "0 T 1.5 0.25 -0.2\n5 R 1.4\n10 N $GPGGA,1*00\n10 U 24470d0a\n";
+    oa_replay_log_t log;
+    oa_replay_rec_t rec;
+    assert_int_equal(oa_replay_log_open_mem(&log, "mem.log", text, strlen(text), 0), 0);
+    assert_int_equal(oa_replay_log_next(&log, &rec), 1);
+    assert_int_equal(rec.type, OA_REC_META);
+    assert_int_equal(rec.text_len, 8);
+    assert_memory_equal(rec.text, "scenario", 8);
+    assert_string_equal(rec.value, "car-level");
+    assert_int_equal(oa_replay_log_next(&log, &rec), 1);
+    assert_int_equal(rec.type, OA_REC_ADC);
+    assert_int_equal(rec.code, 2048);
+    assert_int_equal(oa_replay_log_next(&log, &rec), 1);
+    assert_int_equal(rec.type, OA_REC_GYRO);
+    assert_int_equal(rec.nbytes, 4);
+    assert_int_equal(rec.bytes[3], 0xff);
+    assert_int_equal(oa_replay_log_next(&log, &rec), 1);
+    assert_int_equal(rec.type, OA_REC_TRUTH);
+    assert_true(rec.speed_mps == 1.5 && rec.distance_m == 0.25 && rec.bias_mps2 == -0.2);
+    assert_int_equal(oa_replay_log_next(&log, &rec), 1);
+    assert_int_equal(rec.type, OA_REC_REF);
+    assert_int_equal(rec.t_us, 5);
+    assert_int_equal(oa_replay_log_next(&log, &rec), 1);
+    assert_int_equal(rec.type, OA_REC_NMEA);
+    assert_int_equal(rec.line, 8);
+    assert_int_equal(rec.text_len, strlen("$GPGGA,1*00"));
+    assert_int_equal(oa_replay_log_next(&log, &rec), 1);
+    assert_int_equal(rec.type, OA_REC_UART);
+    assert_int_equal(rec.nbytes, 4);
+    assert_int_equal(rec.bytes[0], '$');
+    assert_int_equal(oa_replay_log_next(&log, &rec), 0);
+    oa_replay_log_close(&log);
+}
+
+static void test_bad_records_named_by_line(void **state)
+{
+    (void)state;
+    expect_error("#oneaxis-log 1\n0 A 0 2048\n100 A 1 99999\n", "mem.log:3:", "malformed A record");
+    expect_error("#oneaxis-log 1\n0 A 0\n", "mem.log:2:", "malformed A record");
+    expect_error("#oneaxis-log 1\nabc A 0 1\n", "mem.log:2:", "malformed record");
+    expect_error("#oneaxis-log 1\n0 G 0 0102\n", "mem.log:2:", "malformed G record");
+    expect_error("#oneaxis-log 1\n0 T 1.0 nope 0\n", "mem.log:2:", "malformed T record");
+    expect_error("#oneaxis-log 1\n0 U 2\n", "mem.log:2:", "malformed U record");
+    expect_error("#oneaxis-log 1\n0 N $GP\tGGA\n", "mem.log:2:", "not printable");
+    expect_error("#oneaxis-log 1\n0 A 0 1\n0 Q whatever\n", "mem.log:3:", "unknown record type 'Q'");
+    expect_error("#oneaxis-log 1\n200 A 0 1\n100 A 1 1\n", "mem.log:3:", "time goes backwards");
+    expect_error("#oneaxis-log 1\n0 A 0 1\n100 A 1 1", "mem.log:3:", "truncated last line");
+}
+
+static void test_lenient_counts_and_keeps_the_rest(void **state)
+{
+    (void)state;
+    const char *text = "#oneaxis-log 1\n0 A 0 1\n100 A 1 x\n200 Q z\n300 A 2 3\n250 A 3 3\n400 A 4 5\n500 A 5";
+    oa_replay_log_t log;
+    assert_int_equal(read_all(text, 1, &log), 3);
+    assert_int_equal(log.rejects.malformed, 1);
+    assert_int_equal(log.rejects.unknown_type, 1);
+    assert_int_equal(log.rejects.time_backwards, 1);
+    assert_int_equal(log.rejects.truncated, 1);
+    assert_int_equal(oa_replay_log_rejected(&log), 4);
+    oa_replay_log_close(&log);
+}
+
+static void test_missing_file(void **state)
+{
+    (void)state;
+    oa_replay_log_t log;
+    assert_int_equal(oa_replay_log_open(&log, "/nonexistent/x.log", 0), -1);
+    assert_non_null(strstr(log.error, "/nonexistent/x.log: No such file"));
+    oa_replay_log_close(&log);
+}
+
+/* ---- the clock: order of events and outages ---- */
+typedef struct {
+    char trace[512];
+    size_t n;
+    uint32_t pending;
+} trace_t;
+
+static void t_adc(void *ctx, uint16_t code, uint32_t index)
+{
+    trace_t *t = ctx;
+    (void)code;
+    t->n += (size_t)snprintf(t->trace + t->n, sizeof t->trace - t->n, "A%u ", (unsigned)index);
+    t->pending = 2;
+}
+
+static void t_uart(void *ctx, uint8_t b)
+{
+    trace_t *t = ctx;
+    if (b == '\n') {
+        t->n += (size_t)snprintf(t->trace + t->n, sizeof t->trace - t->n, "LF ");
+    }
+    t->pending = 1;
+}
+
+static uint32_t t_poll(void *ctx)
+{
+    trace_t *t = ctx;
+    if (t->pending > 0) {
+        t->pending--;
+        return 1;
+    }
+    return 0;
+}
+
+static void test_clock_order_and_outage(void **state)
+{
+    (void)state;
+    const char *text = "#oneaxis-log 1\n0 A 0 1\n0 T 0 0 0\n50 N $A\n100 A 1 1\n150 N $B\n200 A 2 1\n250 U 0a\n";
+    oa_replay_log_t log;
+    trace_t tr = {{0}, 0, 0};
+    oa_replay_sink_t sink = {&tr, t_adc, t_uart, t_poll, NULL};
+    oa_replay_config_t cfg;
+    oa_replay_stats_t st;
+    oa_replay_interval_t out = {120, 180};
+    oa_replay_default_config(&cfg);
+    cfg.outages = &out;
+    cfg.n_outages = 1;
+    assert_int_equal(oa_replay_log_open_mem(&log, "mem.log", text, strlen(text), 0), 0);
+    assert_int_equal(oa_replay_run(&log, &cfg, &sink, &st), 0);
+    assert_string_equal(tr.trace, "A0 LF A1 A2 LF ");
+    assert_int_equal(st.adc_samples, 3);
+    assert_int_equal(st.nmea_lines, 2);
+    assert_int_equal(st.nmea_dropped, 1);
+    assert_int_equal(st.truth_records, 1);
+    /* every event drained: A -> 2 busy polls + 1 idle; lines and U -> 1 busy + 1 idle */
+    assert_int_equal(st.polls, 3 * 3 + 2 * 2);
+    assert_int_equal(st.poll_limit_hits, 0);
+    oa_replay_log_close(&log);
+}
+
+/* ---- firmware/oa_record output read back by the reader ---- */
+static void test_record_roundtrip(void **state)
+{
+    (void)state;
+    oa_record_t rec;
+    oa_record_config_t cfg;
+    char buf[4096], line[OA_RECORD_LINE_MAX];
+    size_t len = 0, n;
+    oa_record_default_config(&cfg);
+    assert_int_equal(oa_record_init(&rec, &cfg), OA_OK);
+    assert_int_equal(oa_record_header(&rec, line, sizeof line, &n), OA_OK);
+    memcpy(buf + len, line, n), len += n;
+    const char *gga = "$GPGGA,032000,2259.8008,N,12013.1000,E,1,08,1.1,39.7,M,18.3,M,,*70";
+    for (uint32_t i = 0; i < 30; i++) {
+        if (i == 20) { /* a line whose LF came after 20 samples */
+            assert_int_equal(oa_record_nmea(&rec, 20, gga, strlen(gga), line, sizeof line, &n), OA_OK);
+            memcpy(buf + len, line, n), len += n;
+        }
+        assert_int_equal(oa_record_adc(&rec, i, (uint16_t)(2000 + i), line, sizeof line, &n), OA_OK);
+        memcpy(buf + len, line, n), len += n;
+    }
+    oa_replay_log_t log;
+    oa_replay_rec_t r;
+    assert_int_equal(oa_replay_log_open_mem(&log, "rec.log", buf, len, 0), 0);
+    uint32_t adc = 0;
+    int seen_nmea = 0;
+    while (oa_replay_log_next(&log, &r) == 1) {
+        if (r.type == OA_REC_ADC) {
+            assert_int_equal(r.index, adc);
+            assert_int_equal(r.code, 2000 + adc);
+            assert_int_equal(r.t_us, (uint64_t)adc * (1000000u / OA_SAMPLE_RATE_HZ));
+            adc++;
+        } else {
+            assert_int_equal(r.type, OA_REC_NMEA);
+            assert_int_equal(adc, 20); /* before sample 20, after sample 19: the same receive tick */
+            assert_int_equal(r.text_len, strlen(gga));
+            assert_memory_equal(r.text, gga, r.text_len);
+            seen_nmea = 1;
+        }
+    }
+    assert_int_equal(adc, 30);
+    assert_true(seen_nmea);
+    assert_int_equal(oa_replay_log_rejected(&log), 0);
+    oa_replay_log_close(&log);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_header_required),
+        cmocka_unit_test(test_each_record_type),
+        cmocka_unit_test(test_bad_records_named_by_line),
+        cmocka_unit_test(test_lenient_counts_and_keeps_the_rest),
+        cmocka_unit_test(test_missing_file),
+        cmocka_unit_test(test_clock_order_and_outage),
+        cmocka_unit_test(test_record_roundtrip),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
