@@ -248,6 +248,21 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
 }
 #endif /* ONEAXIS_HAVE_OA_APP */
 
+#if ONEAXIS_HAVE_OA_APP
+/* "0 M gps_latency_ms N" among the log's leading metadata, or -1. */
+static long log_latency_ms(const oa_replay_log_t *log)
+{
+    static const char key[] = "\n0 M gps_latency_ms ";
+    size_t scan = log->len < 8192 ? log->len : 8192;
+    for (size_t i = log->pos > 0 ? log->pos - 1 : 0; i + sizeof key < scan; i++) {
+        if (memcmp(log->buf + i, key, sizeof key - 1) == 0) {
+            return strtol(log->buf + i + sizeof key - 1, NULL, 10);
+        }
+    }
+    return -1;
+}
+#endif
+
 static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *res, oa_fom_t *fom_out, char *err,
                size_t errcap)
 {
@@ -281,6 +296,12 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     rc = setup_core(&c, &cfg, err, errcap);
     if (rc != OA_RUN_OK) {
         goto out;
+    }
+    /* a log may say what latency its receiver has (imported logs do): the core is told,
+     * as a board would be configured for its receiver */
+    long latency_ms = log_latency_ms(log);
+    if (latency_ms >= 0) {
+        cfg.gps_latency_ms = (uint32_t)latency_ms;
     }
     c.app = calloc(1, sizeof *c.app);
     if (c.app == NULL || oa_app_init(c.app, &cfg) != OA_OK) {
