@@ -1,0 +1,21 @@
+# VM tests (label vm): boot Debian's 6.1 kernel (which has SocketCAN; this machine's has not)
+# in QEMU with vcan and an out-of-tree gpio-sim, run hal/linux and oneaxis against them, and
+# judge the serial console on the host. One boot (vm.boot) serves every check after it.
+set(ONEAXIS_VM_CACHE ${CMAKE_BINARY_DIR}/vm-cache CACHE PATH "Kernel .debs, unpacked tree and gpio-sim module")
+set(ONEAXIS_VM_OUT ${CMAKE_CURRENT_BINARY_DIR})
+
+add_executable(oa_vm_probe oa_vm_probe.c)
+target_link_libraries(oa_vm_probe PRIVATE oa_hal_linux)
+target_compile_options(oa_vm_probe PRIVATE -Wall -Wextra -Werror)
+target_compile_definitions(oa_vm_probe PRIVATE _GNU_SOURCE)
+
+set(vm_bins $<TARGET_FILE:oa_vm_probe> $<TARGET_FILE:oneaxis>)
+add_test(NAME vm.boot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-vm.sh ${ONEAXIS_VM_CACHE} ${ONEAXIS_VM_OUT} ${vm_bins})
+set_tests_properties(vm.boot PROPERTIES LABELS vm FIXTURES_SETUP vm TIMEOUT 400 RESOURCE_LOCK vm)
+
+set(vm_checks can.tools can.hal.send can.hal.errors can.hal.downup can.hal.absent gpio.pps gpio.led)
+foreach(check ${vm_checks})
+  add_test(NAME vm.${check} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_vm.py
+           ${ONEAXIS_VM_OUT}/console.txt ${check})
+  set_tests_properties(vm.${check} PROPERTIES LABELS vm FIXTURES_REQUIRED vm)
+endforeach()

@@ -1,0 +1,156 @@
+#!/usr/bin/python3
+"""check_vm.py CONSOLE SECTION - judge one section of the VM's serial console.
+
+run-vm.sh leaves the console with every in-guest test between
+  @@OA-BEGIN name@@ ... @@OA-END name rc=N@@
+Each check below reads its section's key=value lines and candump -L captures (parsed with
+python-can's CanutilsLogReader, the real candump log reader) and fails with the reason.
+"""
+import os
+import re
+import sys
+import tempfile
+
+import can
+
+
+def section(console, name):
+    text = open(console, encoding="utf-8", errors="replace").read()
+    m = re.search(r"@@OA-BEGIN %s@@\n(.*?)@@OA-END %s rc=(-?\d+)@@" % (re.escape(name), re.escape(name)),
+                  text, re.S)
+    if not m:
+        sys.exit("FAIL: section %s not in %s (did the VM boot? see vm.boot)" % (name, console))
+    # Kernel messages can land between lines; they start with "[  t.tttttt]".
+    lines = [l for l in m.group(1).splitlines() if not re.match(r"^\[\s*\d+\.\d+\]", l)]
+    return lines, int(m.group(2))
+
+
+def keyvals(lines):
+    kv = {}
+    for line in lines:
+        for k, v in re.findall(r"(\w+)=(\S*)", line):
+            kv.setdefault(k, v)
+    return kv
+
+
+def frames(lines):
+    """candump -L lines among lines, through python-can's reader."""
+    dump = [l for l in lines if re.match(r"^\(\d+\.\d+\) \w+ [0-9A-F]+#", l)]
+    with tempfile.NamedTemporaryFile("w", suffix=".log", delete=False) as f:
+        f.write("\n".join(dump) + ("\n" if dump else ""))
+        path = f.name
+    try:
+        return list(can.CanutilsLogReader(path))
+    finally:
+        os.unlink(path)
+
+
+def after(lines, marker):
+    return lines[lines.index(marker) + 1:] if marker in lines else []
+
+
+def need(cond, why):
+    if not cond:
+        sys.exit("FAIL: " + why)
+
+
+def index_of(msg):
+    d = bytes(msg.data)
+    idx = int.from_bytes(d[0:4], "little")
+    need(int.from_bytes(d[4:8], "little") == (~idx & 0xFFFFFFFF), "payload check word wrong in %r" % msg)
+    return idx
+
+
+def check_can_tools(lines, rc):
+    got = [(m.arbitration_id, m.is_extended_id, bytes(m.data).hex()) for m in frames(lines)]
+    need(got == [(0x123, False, "deadbeef"), (0x1F334455, True, "1122334455667788")],
+         "cansend->candump round trip gave %r" % got)
+    return "cansend -> vcan0 -> candump: 2 frames as sent"
+
+
+def check_can_hal_send(lines, rc):
+    kv = keyvals(lines)
+    need(rc == 0 and kv.get("sent") == "200" and kv.get("failures") == "0", "probe: %r rc=%d" % (kv, rc))
+    msgs = frames(after(lines, "--- candump"))
+    need(len(msgs) == 200, "candump saw %d frames, the HAL sent 200" % len(msgs))
+    need(all(m.arbitration_id == 0x18FEF100 and m.is_extended_id and m.dlc == 8 for m in msgs),
+         "wrong id/format among %r" % msgs[:3])
+    idx = [index_of(m) for m in msgs]
+    need(idx == list(range(200)), "frames out of order or missing: %r" % idx[:10])
+    return "oa_linux_can_send: 200 extended frames 0x18FEF100, in order, payload intact"
+
+
+def check_can_hal_errors(lines, rc):
+    kv = keyvals([l for l in lines if l.startswith("sent=")])
+    need(rc == 0 and kv.get("error_frames") == "3" and kv.get("bus_off") == "1",
+         "error frames: %r rc=%d" % (kv, rc))
+    text = "\n".join(lines)
+    need("vcan0 is bus-off" in text and "vcan0 restarted after bus-off" in text,
+         "bus-off / restart messages naming vcan0 missing")
+    return "3 injected error frames counted, bus-off reported and cleared, naming vcan0"
+
+
+def check_can_hal_downup(lines, rc):
+    kv = keyvals([l for l in lines if "=" in l and not l.startswith("last_error")])
+    sent, failures = int(kv["sent"]), int(kv["failures"])
+    first, last, resumed = int(kv["first_fail"]), int(kv["last_fail"]), int(kv["resumed_at"])
+    need(failures > 0 and sent + failures == 100, "sent %d + failed %d != 100" % (sent, failures))
+    need(kv["down_events"] == "1" and resumed == last + 1 and last - first + 1 == failures,
+         "failures not one contiguous run followed by recovery: %r" % kv)
+    err = "\n".join(after(lines, "--- stderr"))
+    need("can: vcan0: Network is down" in err and "can: vcan0 is back" in err,
+         "down/back messages naming vcan0 missing: %r" % err)
+    msgs = frames(after(lines, "--- candump after up"))
+    idx = [index_of(m) for m in msgs]
+    need(len(idx) > 0 and idx == list(range(idx[0], 100)) and idx[0] >= resumed,
+         "frames after the link came back not contiguous up to the last: %r" % idx)
+    return "link down mid-stream: %d frames failed (one message), resumed at frame %d, %d seen by candump after up" % (
+        failures, resumed, len(idx))
+
+
+def check_can_hal_absent(lines, rc):
+    kv = keyvals(lines)
+    text = "\n".join(lines)
+    need(kv.get("open_rc") == "-9" and kv.get("send_rc") == "-9" and kv.get("failures") == "1",
+         "absent interface: %r" % kv)
+    need("interface vcan9 does not exist" in text, "message does not name vcan9")
+    return "absent vcan9: OA_ERR_IO, message names it, the send is counted as a failure"
+
+
+def check_gpio_pps(lines, rc):
+    kv = keyvals([l for l in lines if l.startswith("rising_edges")])
+    edges = [dict(re.findall(r"(\w+)=(\S+)", l)) for l in lines if l.startswith("edge=")]
+    need(rc == 0 and kv.get("rising_edges") == "5" and kv.get("in_window") == "5" and len(edges) == 5,
+         "PPS: %r rc=%d" % (kv, rc))
+    for e in edges:
+        ts, lo, hi = int(e["ts_ns"]), int(e["before_ns"]), int(e["after_ns"])
+        need(lo <= ts <= hi, "edge %s timestamp %d outside [%d, %d]" % (e["edge"], ts, lo, hi))
+    need(not any("unexpected_event" in l for l in lines), "a falling edge was reported")
+    return "5 rising edges via gpio-sim, each kernel timestamp inside its injection window; no falling edges"
+
+
+def check_gpio_led(lines, rc):
+    pairs = re.findall(r"led_set=(\d) sim_value=(\d)", "\n".join(lines))
+    need(rc == 0 and len(pairs) == 4 and all(a == b for a, b in pairs), "LED read-back: %r" % pairs)
+    return "LED line set 1,0,1,0 and read back from gpio-sim's value file"
+
+
+CHECKS = {
+    "can.tools": check_can_tools,
+    "can.hal.send": check_can_hal_send,
+    "can.hal.errors": check_can_hal_errors,
+    "can.hal.downup": check_can_hal_downup,
+    "can.hal.absent": check_can_hal_absent,
+    "gpio.pps": check_gpio_pps,
+    "gpio.led": check_gpio_led,
+}
+
+
+def main():
+    console, name = sys.argv[1], sys.argv[2]
+    lines, rc = section(console, name)
+    print("vm.%s: %s" % (name, CHECKS[name](lines, rc)))
+
+
+if __name__ == "__main__":
+    main()
