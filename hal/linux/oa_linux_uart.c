@@ -161,8 +161,14 @@ int oa_linux_uart_read(oa_linux_uart_t *uart, uint8_t *buf, size_t cap)
         if (n < 0 && errno == EAGAIN) {
             return 0;
         }
-        /* EOF on a tty in raw non-blocking mode only comes from a hang-up (pty master gone);
-         * EIO/ENXIO/ENODEV from an unplugged adapter. */
+        if (n == 0) {
+            /* With VMIN = VTIME = 0 an empty read is "no data"; only poll tells a hang-up. */
+            struct pollfd pfd = {.fd = uart->fd, .events = POLLIN, .revents = 0};
+            if (poll(&pfd, 1, 0) <= 0 || !(pfd.revents & (POLLHUP | POLLERR | POLLNVAL))) {
+                return 0;
+            }
+        }
+        /* A hang-up, or EIO/ENXIO/ENODEV: the adapter was unplugged, the pty master closed. */
         uart_lost(uart, n == 0 ? "hang-up" : strerror(errno));
         return OA_ERR_IO;
     }

@@ -1,0 +1,509 @@
+/*
+ * cmd_run.c - `oneaxis run`: the firmware core live on a Linux board (hal/linux).
+ *
+ *   timerfd at OA_SAMPLE_RATE_HZ -> read the IIO channel -> oa_app_isr_adc
+ *   UART bytes                   -> oa_app_isr_uart_rx
+ *   PPS rising edges (libgpiod)  -> oa_app_isr_pps
+ *   oa_app_poll in the loop; serial output to stdout or --nmea-out, CAN frames to --can,
+ *   the status LED to --led, a raw record of the inputs to --record (docs/log-format.md).
+ *
+ * One thread, one poll(2) over every descriptor, so the order in which the core sees bytes
+ * and samples is the order the kernel delivered them, as the board's interrupts would.
+ * Nothing the core already accepted is lost when an interface goes away: the HAL counts and
+ * retries, and the summary on exit says how much.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "oa_config.h"
+#include "oa_linux_can.h"
+#include "oa_linux_gpio.h"
+#include "oa_linux_iio.h"
+#include "oa_linux_timer.h"
+#include "oa_linux_uart.h"
+
+#if ONEAXIS_HAVE_OA_APP
+#include "oa_app.h"
+#endif
+#if __has_include("oa_record.h")
+#include "oa_record.h"
+#define RUN_HAVE_RECORD 1
+#else
+#define RUN_HAVE_RECORD 0
+#endif
+
+int oa_cmd_run(int argc, char **argv);
+
+static const char run_usage[] =
+    "usage: oneaxis run --uart DEV [--baud N] --adc IIO_PATH [--can IFACE] [--pps CHIP:LINE]\n"
+    "                   [--led CHIP:LINE] [--record FILE] [--nmea-out FILE] [--seconds S]\n"
+    "\n"
+    "  --uart DEV        GPS receiver's serial port (raw 8N1)\n"
+    "  --baud N          its rate (default 4800)\n"
+    "  --adc IIO_PATH    the accelerometer channel, e.g. /sys/bus/iio/devices/iio:device0/in_voltage0_raw\n"
+    "  --can IFACE       send the CAN frames on this SocketCAN interface (absent/down: counted, retried)\n"
+    "  --pps CHIP:LINE   GPS PPS as a GPIO input (rising edges, kernel-timestamped)\n"
+    "  --led CHIP:LINE   status LED as a GPIO output\n"
+    "  --record FILE     raw record of every input received (replayable: oneaxis replay FILE)\n"
+    "  --nmea-out FILE   the core's serial output (default: stdout)\n"
+    "  --seconds S       stop after S seconds (default: run until SIGINT/SIGTERM)\n";
+
+static volatile sig_atomic_t run_stop;
+
+static void run_on_signal(int sig)
+{
+    (void)sig;
+    run_stop = 1;
+}
+
+typedef struct {
+    const char *uart_path;
+    uint32_t baud;
+    const char *adc_path;
+    const char *can_ifname;
+    const char *pps_spec;
+    const char *led_spec;
+    const char *record_path;
+    const char *nmea_out_path;
+    double seconds;
+} run_opts_t;
+
+/* Everything the loop owns, so the HAL callbacks reach it through one ctx. */
+typedef struct {
+    oa_linux_uart_t uart;
+    oa_linux_iio_t iio;
+    oa_linux_timer_t timer;
+    oa_linux_can_t can;
+    oa_linux_gpio_t pps;
+    oa_linux_gpio_t led;
+    int have_can, have_pps, have_led;
+    FILE *out;
+    FILE *record;
+    uint32_t samples;      /* ADC samples handed to the core (its clock) */
+    uint32_t adc_failures; /* timer ticks with no usable conversion (see iio counters) */
+    uint32_t pps_edges;
+    uint32_t serial_bytes;
+    uint32_t can_frames;
+    uint32_t record_failures;
+    char line[OA_NMEA_LINE_MAX + 2]; /* one NMEA line being received, for the record */
+    size_t line_len;
+    int line_overflow;
+#if RUN_HAVE_RECORD
+    oa_record_t rec;
+#endif
+} run_ctx_t;
+
+static int parse_opts(int argc, char **argv, run_opts_t *o)
+{
+    memset(o, 0, sizeof *o);
+    o->baud = 4800;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            fputs(run_usage, stdout);
+            return 1;
+        }
+        if (i + 1 >= argc) {
+            fprintf(stderr, "oneaxis run: %s needs a value (or is unknown)\n%s", a, run_usage);
+            return -1;
+        }
+        const char *v = argv[++i];
+        if (strcmp(a, "--uart") == 0) {
+            o->uart_path = v;
+        } else if (strcmp(a, "--baud") == 0) {
+            char *end = NULL;
+            unsigned long b = strtoul(v, &end, 10);
+            if (*end != '\0' || oa_linux_uart_speed((uint32_t)b) == 0) {
+                fprintf(stderr, "oneaxis run: --baud %s is not a standard rate (1200..921600)\n", v);
+                return -1;
+            }
+            o->baud = (uint32_t)b;
+        } else if (strcmp(a, "--adc") == 0) {
+            o->adc_path = v;
+        } else if (strcmp(a, "--can") == 0) {
+            o->can_ifname = v;
+        } else if (strcmp(a, "--pps") == 0) {
+            o->pps_spec = v;
+        } else if (strcmp(a, "--led") == 0) {
+            o->led_spec = v;
+        } else if (strcmp(a, "--record") == 0) {
+            o->record_path = v;
+        } else if (strcmp(a, "--nmea-out") == 0) {
+            o->nmea_out_path = v;
+        } else if (strcmp(a, "--seconds") == 0) {
+            char *end = NULL;
+            o->seconds = strtod(v, &end);
+            if (*end != '\0' || !(o->seconds > 0.0)) {
+                fprintf(stderr, "oneaxis run: --seconds %s must be a positive number\n", v);
+                return -1;
+            }
+        } else {
+            fprintf(stderr, "oneaxis run: unknown option %s\n%s", a, run_usage);
+            return -1;
+        }
+    }
+    if (o->uart_path == NULL || o->adc_path == NULL) {
+        fprintf(stderr, "oneaxis run: --uart and --adc are required\n%s", run_usage);
+        return -1;
+    }
+#if !RUN_HAVE_RECORD
+    if (o->record_path != NULL) {
+        fprintf(stderr, "oneaxis run: --record needs firmware/oa_record, which this build lacks\n");
+        return -1;
+    }
+#endif
+    return 0;
+}
+
+static __attribute__((unused)) double mono_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* ---- HAL callbacks the core calls ---- */
+static void run_serial_write(void *vctx, const uint8_t *data, size_t len)
+{
+    run_ctx_t *c = vctx;
+    c->serial_bytes += (uint32_t)len;
+    fwrite(data, 1, len, c->out);
+    fflush(c->out);
+}
+
+static void run_gps_write(void *vctx, const uint8_t *data, size_t len)
+{
+    run_ctx_t *c = vctx;
+    oa_linux_uart_write(&c->uart, data, len);
+}
+
+static int run_can_send(void *vctx, const oa_can_frame_t *frame)
+{
+    run_ctx_t *c = vctx;
+    c->can_frames++;
+    return oa_linux_can_send(&c->can, frame);
+}
+
+static void run_set_led(void *vctx, int on)
+{
+    run_ctx_t *c = vctx;
+    oa_linux_gpio_set(&c->led, on);
+}
+
+/* ---- the raw record: inputs exactly as received ---- */
+static __attribute__((unused)) void record_write(run_ctx_t *c, const char *buf, size_t len)
+{
+    if (fwrite(buf, 1, len, c->record) != len) {
+        c->record_failures++;
+    }
+}
+
+static void record_adc(run_ctx_t *c, uint32_t index, uint16_t code)
+{
+#if RUN_HAVE_RECORD
+    char buf[OA_RECORD_LINE_MAX];
+    size_t len = 0;
+    if (c->record != NULL && oa_record_adc(&c->rec, index, code, buf, sizeof buf, &len) == OA_OK) {
+        record_write(c, buf, len);
+    }
+#else
+    (void)c;
+    (void)index;
+    (void)code;
+#endif
+}
+
+/* The record keeps whole NMEA lines, stamped like the core stamps them: with the number
+ * of samples taken before the LF arrived. */
+static void record_byte(run_ctx_t *c, uint8_t byte)
+{
+    if (c->record == NULL) {
+        return;
+    }
+    if (byte == '\n') {
+        size_t len = c->line_len;
+        if (len > 0 && c->line[len - 1] == '\r') {
+            len--;
+        }
+#if RUN_HAVE_RECORD
+        char buf[OA_RECORD_LINE_MAX];
+        size_t out = 0;
+        if (!c->line_overflow && len > 0 &&
+            oa_record_nmea(&c->rec, c->samples, c->line, len, buf, sizeof buf, &out) == OA_OK) {
+            record_write(c, buf, out);
+        } else if (len > 0 || c->line_overflow) {
+            c->record_failures++;
+        }
+#endif
+        c->line_len = 0;
+        c->line_overflow = 0;
+        return;
+    }
+    if (c->line_len < sizeof c->line) {
+        c->line[c->line_len++] = (char)byte;
+    } else {
+        c->line_overflow = 1;
+    }
+}
+
+static int open_all(run_ctx_t *c, const run_opts_t *o)
+{
+    char err[224];
+    oa_linux_uart_config_t ucfg;
+    oa_linux_uart_default_config(&ucfg);
+    ucfg.baud = o->baud;
+    if (oa_linux_uart_open(&c->uart, o->uart_path, &ucfg, err, sizeof err) != OA_OK) {
+        fprintf(stderr, "oneaxis run: %s\n", err);
+        return -1;
+    }
+    oa_linux_iio_config_t icfg;
+    oa_linux_iio_default_config(&icfg);
+    if (oa_linux_iio_open(&c->iio, o->adc_path, &icfg, err, sizeof err) != OA_OK) {
+        fprintf(stderr, "oneaxis run: %s\n", err);
+        return -1;
+    }
+    oa_linux_timer_config_t tcfg;
+    oa_linux_timer_default_config(&tcfg);
+    if (oa_linux_timer_open(&c->timer, &tcfg, err, sizeof err) != OA_OK) {
+        fprintf(stderr, "oneaxis run: %s\n", err);
+        return -1;
+    }
+    if (o->can_ifname != NULL) {
+        oa_err_t rc = oa_linux_can_open(&c->can, o->can_ifname, err, sizeof err);
+        if (rc == OA_ERR_INVAL) {
+            fprintf(stderr, "oneaxis run: %s\n", err);
+            return -1;
+        }
+        if (rc != OA_OK) {
+            /* Not fatal: the core runs and counts, frames flow once the interface exists. */
+            fprintf(stderr, "oneaxis: %s; running without it, retrying\n", err);
+        }
+        c->have_can = 1;
+    }
+    oa_linux_gpio_config_t gcfg;
+    oa_linux_gpio_default_config(&gcfg);
+    if (o->pps_spec != NULL) {
+        gcfg.consumer = "oneaxis-pps";
+        if (oa_linux_gpio_open_pps(&c->pps, o->pps_spec, &gcfg, err, sizeof err) != OA_OK) {
+            fprintf(stderr, "oneaxis run: %s\n", err);
+            return -1;
+        }
+        c->have_pps = 1;
+    }
+    if (o->led_spec != NULL) {
+        gcfg.consumer = "oneaxis-led";
+        if (oa_linux_gpio_open_led(&c->led, o->led_spec, &gcfg, err, sizeof err) != OA_OK) {
+            fprintf(stderr, "oneaxis run: %s\n", err);
+            return -1;
+        }
+        c->have_led = 1;
+    }
+    c->out = stdout;
+    if (o->nmea_out_path != NULL && (c->out = fopen(o->nmea_out_path, "w")) == NULL) {
+        fprintf(stderr, "oneaxis run: cannot write --nmea-out %s (%s)\n", o->nmea_out_path, strerror(errno));
+        return -1;
+    }
+    if (o->record_path != NULL) {
+        if ((c->record = fopen(o->record_path, "w")) == NULL) {
+            fprintf(stderr, "oneaxis run: cannot write --record %s (%s)\n", o->record_path, strerror(errno));
+            return -1;
+        }
+#if RUN_HAVE_RECORD
+        oa_record_config_t rcfg;
+        oa_record_default_config(&rcfg);
+        oa_record_init(&c->rec, &rcfg);
+        char hdr[32];
+        size_t hlen = 0;
+        if (oa_record_header(&c->rec, hdr, sizeof hdr, &hlen) == OA_OK) {
+            record_write(c, hdr, hlen);
+        }
+#endif
+    }
+    return 0;
+}
+
+static void close_all(run_ctx_t *c)
+{
+    oa_linux_uart_close(&c->uart);
+    oa_linux_iio_close(&c->iio);
+    oa_linux_timer_close(&c->timer);
+    if (c->have_can) {
+        oa_linux_can_close(&c->can);
+    }
+    if (c->have_pps) {
+        oa_linux_gpio_close(&c->pps);
+    }
+    if (c->have_led) {
+        oa_linux_gpio_close(&c->led);
+    }
+    if (c->out != NULL && c->out != stdout) {
+        fclose(c->out);
+    }
+    if (c->record != NULL) {
+        fclose(c->record);
+    }
+}
+
+/* The summary on stderr: one line per interface, key=value, what scripts and the VM test read. */
+static void print_summary(const run_ctx_t *c, double wall_s)
+{
+    fprintf(stderr, "run: wall_s=%.1f samples=%u missed_ticks=%llu adc_failures=%u serial_bytes=%u\n", wall_s,
+            c->samples, (unsigned long long)c->timer.missed, c->adc_failures, c->serial_bytes);
+    fprintf(stderr, "run: adc path=%s reads=%u read_failures=%u rejected=%u scale_nv=%lld\n", c->iio.path,
+            c->iio.count.reads, c->iio.count.read_failures, c->iio.count.rejected, (long long)c->iio.scale_nv);
+    fprintf(stderr, "run: uart path=%s rx_bytes=%u tx_bytes=%u tx_failures=%u vanished=%u reopens=%u\n",
+            c->uart.path[0] ? c->uart.path : "-", c->uart.count.rx_bytes, c->uart.count.tx_bytes,
+            c->uart.count.tx_failures, c->uart.count.vanished, c->uart.count.reopens);
+    if (c->have_can) {
+        fprintf(stderr,
+                "run: can ifname=%s frames=%u sent=%u enobufs_backoffs=%u failures=%u error_frames=%u bus_off=%u "
+                "down_events=%u reopens=%u\n",
+                c->can.ifname, c->can_frames, c->can.count.sent, c->can.count.enobufs_backoffs,
+                c->can.count.failures, c->can.count.error_frames, c->can.count.bus_off, c->can.count.down_events,
+                c->can.count.reopens);
+    }
+    if (c->have_pps) {
+        fprintf(stderr, "run: pps line=%s edges=%u other_events=%u read_failures=%u\n", c->pps.spec, c->pps_edges,
+                c->pps.count.other_events, c->pps.count.read_failures);
+    }
+    if (c->have_led) {
+        fprintf(stderr, "run: led line=%s state=%d set_failures=%u\n", c->led.spec, c->led.led_state,
+                c->led.count.set_failures);
+    }
+    if (c->record != NULL) {
+        fprintf(stderr, "run: record failures=%u\n", c->record_failures);
+    }
+}
+
+#if ONEAXIS_HAVE_OA_APP
+/* Drain the core: poll until it reports no more work, bounded so a stuck core cannot hang
+ * the loop (the next tick polls again). */
+static void run_poll_core(oa_app_t *app)
+{
+    for (int i = 0; i < 256 && oa_app_poll(app) != 0; i++) {
+    }
+}
+
+static int run_loop(run_ctx_t *c, const run_opts_t *o)
+{
+    oa_app_config_t cfg;
+    oa_app_default_config(&cfg);
+    cfg.hal.ctx = c;
+    cfg.hal.serial_write = run_serial_write;
+    cfg.hal.gps_write = run_gps_write;
+    cfg.hal.can_send = c->have_can ? run_can_send : NULL;
+    cfg.hal.set_led = c->have_led ? run_set_led : NULL;
+    oa_app_t *app = calloc(1, sizeof *app);
+    if (app == NULL || oa_app_init(app, &cfg) != OA_OK) {
+        fprintf(stderr, "oneaxis run: the core refused its configuration\n");
+        free(app);
+        return 1;
+    }
+    oa_app_start(app);
+    double start = mono_s();
+    while (!run_stop && (o->seconds <= 0.0 || mono_s() - start < o->seconds)) {
+        struct pollfd pfd[4];
+        int n = 0;
+        pfd[n++] = (struct pollfd){.fd = oa_linux_timer_fd(&c->timer), .events = POLLIN, .revents = 0};
+        int uart_slot = -1, pps_slot = -1, can_slot = -1;
+        if (oa_linux_uart_fd(&c->uart) >= 0) {
+            uart_slot = n;
+            pfd[n++] = (struct pollfd){.fd = oa_linux_uart_fd(&c->uart), .events = POLLIN, .revents = 0};
+        }
+        if (c->have_pps) {
+            pps_slot = n;
+            pfd[n++] = (struct pollfd){.fd = oa_linux_gpio_fd(&c->pps), .events = POLLIN, .revents = 0};
+        }
+        if (c->have_can && oa_linux_can_fd(&c->can) >= 0) {
+            can_slot = n;
+            pfd[n++] = (struct pollfd){.fd = oa_linux_can_fd(&c->can), .events = POLLIN, .revents = 0};
+        }
+        /* 100 ms at most, so a vanished UART is retried even when nothing else happens. */
+        int ready = poll(pfd, (nfds_t)n, 100);
+        if (ready < 0) {
+            continue; /* EINTR: the signal handler set run_stop */
+        }
+        if (uart_slot < 0 || pfd[uart_slot].revents != 0) {
+            uint8_t buf[256];
+            int got = oa_linux_uart_read(&c->uart, buf, sizeof buf);
+            for (int i = 0; i < got; i++) {
+                oa_app_isr_uart_rx(app, buf[i]);
+                record_byte(c, buf[i]);
+            }
+            /* Bytes before the next sample: the core's timing rule (oa_app.h). */
+            run_poll_core(app);
+        }
+        if (pps_slot >= 0 && pfd[pps_slot].revents != 0) {
+            uint64_t ts_ns = 0;
+            while (oa_linux_gpio_read_edge(&c->pps, &ts_ns) == 1) {
+                c->pps_edges++;
+                oa_app_isr_pps(app);
+            }
+        }
+        if (can_slot >= 0 && pfd[can_slot].revents != 0) {
+            oa_linux_can_poll(&c->can);
+        }
+        if (pfd[0].revents & POLLIN) {
+            uint64_t ticks = oa_linux_timer_read(&c->timer);
+            if (ticks > 0) {
+                uint16_t code = 0;
+                if (oa_linux_iio_read(&c->iio, &code) == OA_OK) {
+                    oa_app_isr_adc(app, code, c->samples);
+                    record_adc(c, c->samples, code);
+                    c->samples++;
+                } else {
+                    c->adc_failures++;
+                }
+            }
+        }
+        run_poll_core(app);
+    }
+    run_poll_core(app);
+    print_summary(c, mono_s() - start);
+    free(app);
+    return 0;
+}
+#else
+static int run_loop(run_ctx_t *c, const run_opts_t *o)
+{
+    (void)o;
+    (void)run_serial_write;
+    (void)run_gps_write;
+    (void)run_can_send;
+    (void)run_set_led;
+    (void)record_byte;
+    (void)record_adc;
+    print_summary(c, 0.0);
+    fprintf(stderr, "oneaxis run: this build has no firmware core to run (firmware/oa_app.c is missing)\n");
+    return 1;
+}
+#endif
+
+int oa_cmd_run(int argc, char **argv)
+{
+    run_opts_t o;
+    int p = parse_opts(argc, argv, &o);
+    if (p != 0) {
+        return p > 0 ? 0 : 2;
+    }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = run_on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    signal(SIGPIPE, SIG_IGN);
+    static run_ctx_t c;
+    memset(&c, 0, sizeof c);
+    int rc = 1;
+    if (open_all(&c, &o) == 0) {
+        rc = run_loop(&c, &o);
+    }
+    close_all(&c);
+    return rc;
+}
