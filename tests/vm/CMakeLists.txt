@@ -9,9 +9,18 @@ target_link_libraries(oa_vm_probe PRIVATE oa_hal_linux)
 target_compile_options(oa_vm_probe PRIVATE -Wall -Wextra -Werror)
 target_compile_definitions(oa_vm_probe PRIVATE _GNU_SOURCE)
 
+# Inputs for the guest, made fresh on the host each run: the real encoders' frames.
+set(vm_data ${ONEAXIS_VM_OUT}/data)
+add_test(NAME vm.data COMMAND ${CMAKE_COMMAND} -E make_directory ${vm_data})
+set(vm_requires vm_data)
+set_tests_properties(vm.data PROPERTIES LABELS vm FIXTURES_SETUP vm_data)
+add_test(NAME vm.data.encoders COMMAND gen_outputs ${vm_data} 60)
+set_tests_properties(vm.data.encoders PROPERTIES LABELS vm DEPENDS vm.data FIXTURES_SETUP vm_data)
+
 set(vm_bins $<TARGET_FILE:oa_vm_probe> $<TARGET_FILE:oneaxis>)
 add_test(NAME vm.boot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-vm.sh ${ONEAXIS_VM_CACHE} ${ONEAXIS_VM_OUT} ${vm_bins})
-set_tests_properties(vm.boot PROPERTIES LABELS vm FIXTURES_SETUP vm TIMEOUT 400 RESOURCE_LOCK vm)
+set_tests_properties(vm.boot PROPERTIES LABELS vm FIXTURES_SETUP vm FIXTURES_REQUIRED vm_data
+  TIMEOUT 400 RESOURCE_LOCK vm ENVIRONMENT "ONEAXIS_VM_DATA=${vm_data}")
 
 set(vm_checks can.tools can.hal.send can.hal.errors can.hal.downup can.hal.absent gpio.pps gpio.led)
 foreach(check ${vm_checks})
@@ -19,3 +28,8 @@ foreach(check ${vm_checks})
            ${ONEAXIS_VM_OUT}/console.txt ${check})
   set_tests_properties(vm.${check} PROPERTIES LABELS vm FIXTURES_REQUIRED vm)
 endforeach()
+
+add_test(NAME vm.can.encoded COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_vm.py
+         ${ONEAXIS_VM_OUT}/console.txt can.encoded ${vm_data}/frames.log ${vm_data}/frames.jsonl
+         ${CMAKE_SOURCE_DIR}/docs/can/oneaxis.dbc ${CMAKE_SOURCE_DIR}/tests/output/can_decode.py)
+set_tests_properties(vm.can.encoded PROPERTIES LABELS vm FIXTURES_REQUIRED vm)

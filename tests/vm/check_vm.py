@@ -8,6 +8,7 @@ python-can's CanutilsLogReader, the real candump log reader) and fails with the 
 """
 import os
 import re
+import subprocess
 import sys
 import tempfile
 
@@ -135,6 +136,30 @@ def check_gpio_led(lines, rc):
     return "LED line set 1,0,1,0 and read back from gpio-sim's value file"
 
 
+def check_can_encoded(lines, rc, frames_log, expect, dbc, decoder):
+    kv = keyvals([l for l in lines if l.startswith("log_frames") or l.startswith("sent=")])
+    capture = [l for l in after(lines, "--- candump") if re.match(r"^\(\d+\.\d+\) vcan0 ", l)]
+    played = [l.split(" ", 1)[1] for l in open(frames_log).read().splitlines() if l.startswith("(")]
+    need(rc == 0 and kv.get("sent") == str(len(played)) and kv.get("failures") == "0",
+         "HAL sent %s of %d frames (rc=%d)" % (kv.get("sent"), len(played), rc))
+    got = [l.split(" ", 1)[1] for l in capture]
+    need(len(got) == len(played), "candump captured %d frames, the HAL sent %d" % (len(got), len(played)))
+    first_diff = next((i for i, (a, b) in enumerate(zip(got, played)) if a != b), None)
+    need(first_diff is None, "frame %s differs: %r vs %r" % (first_diff, got[first_diff] if first_diff is not None else "",
+                                                        played[first_diff] if first_diff is not None else ""))
+    with tempfile.NamedTemporaryFile("w", suffix=".log", delete=False) as f:
+        f.write("\n".join(capture) + "\n")
+        path = f.name
+    try:
+        res = subprocess.run([sys.executable, decoder, "--dbc", dbc, path, "--expect", expect],
+                             capture_output=True, text=True)
+    finally:
+        os.unlink(path)
+    summary = (res.stdout.strip().splitlines() or [""])[-1]
+    need(res.returncode == 0, "DBC decode of the VM capture failed: %s %s" % (res.stdout, res.stderr))
+    return "%d encoder frames through oa_linux_can and vcan0, byte-identical; %s" % (len(got), summary)
+
+
 CHECKS = {
     "can.tools": check_can_tools,
     "can.hal.send": check_can_hal_send,
@@ -143,13 +168,14 @@ CHECKS = {
     "can.hal.absent": check_can_hal_absent,
     "gpio.pps": check_gpio_pps,
     "gpio.led": check_gpio_led,
+    "can.encoded": check_can_encoded,
 }
 
 
 def main():
-    console, name = sys.argv[1], sys.argv[2]
+    console, name, extra = sys.argv[1], sys.argv[2], sys.argv[3:]
     lines, rc = section(console, name)
-    print("vm.%s: %s" % (name, CHECKS[name](lines, rc)))
+    print("vm.%s: %s" % (name, CHECKS[name](lines, rc, *extra)))
 
 
 if __name__ == "__main__":

@@ -92,6 +92,21 @@ can_hal_down_up() {
     return $rc
 }
 
+# Frames of the real encoders (tests/output's gen_outputs, staged in /data) through the HAL
+# and the kernel; the host decodes the capture with the DBC.
+can_encoded() {
+    candump -L vcan0 > /tmp/enc.log &
+    dump=$!
+    wait_socket $dump
+    oa_vm_probe can-play vcan0 /data/frames.log 1000
+    rc=$?
+    sleep 0.5
+    kill $dump; wait $dump 2>/dev/null
+    echo "--- candump"
+    cat /tmp/enc.log
+    return $rc
+}
+
 can_absent() {
     oa_vm_probe can-open vcan9
 }
@@ -127,6 +142,7 @@ section can.hal.send can_hal_send
 section can.hal.errors can_hal_errors
 section can.hal.downup can_hal_down_up
 section can.hal.absent can_absent
+[ -f /data/frames.log ] && section can.encoded can_encoded
 section gpio.setup gpio_setup
 section gpio.pps gpio_pps
 section gpio.led gpio_led

@@ -6,6 +6,8 @@
  *                                             (the VM takes the link down and up meanwhile)
  *   oa_vm_probe can-errors IFACE WANT SECONDS read error frames until WANT arrived
  *   oa_vm_probe can-open IFACE               open only (absent interface: message + rc)
+ *   oa_vm_probe can-play IFACE LOG GAP_US     send every frame of a candump -L log through the
+ *                                             HAL, pausing GAP_US whenever the time stamp moves
  *   oa_vm_probe gpio-pps CHIP:LINE PULL N     inject N edges by writing gpio-sim's pull file,
  *                                             check each event's kernel timestamp lies between
  *                                             the clock read before and after the write
@@ -129,6 +131,65 @@ static int cmd_can_open(const char *ifname)
     return 0;
 }
 
+/* One candump -L line: "(sec.usec) iface ID#HEX". */
+static int parse_candump(const char *line, char *stamp, size_t stamplen, oa_can_frame_t *f)
+{
+    const char *close_paren = strchr(line, ')');
+    const char *space = close_paren ? strchr(close_paren + 2, ' ') : NULL;
+    const char *hash = space ? strchr(space, '#') : NULL;
+    if (line[0] != '(' || close_paren == NULL || space == NULL || hash == NULL) {
+        return -1;
+    }
+    snprintf(stamp, stamplen, "%.*s", (int)(close_paren - line), line);
+    memset(f, 0, sizeof *f);
+    f->id = (uint32_t)strtoul(space + 1, NULL, 16);
+    f->extended = (hash - space - 1) == 8;
+    const char *p = hash + 1;
+    while (f->dlc < 8 && p[0] && p[1] && p[0] != '\n') {
+        char byte[3] = {p[0], p[1], 0};
+        f->data[f->dlc++] = (uint8_t)strtoul(byte, NULL, 16);
+        p += 2;
+    }
+    return 0;
+}
+
+static int cmd_can_play(const char *ifname, const char *log_path, uint32_t gap_us)
+{
+    FILE *in = fopen(log_path, "r");
+    if (in == NULL) {
+        printf("error=cannot read %s\n", log_path);
+        return 1;
+    }
+    oa_linux_can_t can;
+    char err[160];
+    if (oa_linux_can_open(&can, ifname, err, sizeof err) != OA_OK) {
+        printf("open_error=%s\n", err);
+        fclose(in);
+        return 1;
+    }
+    char line[128], stamp[40], prev[40] = "";
+    uint32_t frames = 0, bad = 0;
+    while (fgets(line, sizeof line, in) != NULL) {
+        oa_can_frame_t f;
+        if (parse_candump(line, stamp, sizeof stamp, &f) != 0) {
+            bad++;
+            continue;
+        }
+        if (prev[0] && strcmp(prev, stamp) != 0 && gap_us > 0) {
+            struct timespec ts = {.tv_sec = 0, .tv_nsec = (long)gap_us * 1000L};
+            nanosleep(&ts, NULL);
+        }
+        memcpy(prev, stamp, sizeof prev);
+        frames++;
+        oa_linux_can_send(&can, &f);
+    }
+    fclose(in);
+    printf("log_frames=%u bad_lines=%u\n", frames, bad);
+    print_can_counters(&can);
+    oa_linux_can_close(&can);
+    return can.count.sent == frames && bad == 0 ? 0 : 1;
+}
+
 static int write_text(const char *path, const char *text)
 {
     int fd = open(path, O_WRONLY);
@@ -244,6 +305,9 @@ int main(int argc, char **argv)
     }
     if (argc >= 3 && strcmp(argv[1], "can-open") == 0) {
         return cmd_can_open(argv[2]);
+    }
+    if (argc >= 5 && strcmp(argv[1], "can-play") == 0) {
+        return cmd_can_play(argv[2], argv[3], (uint32_t)strtoul(argv[4], NULL, 0));
     }
     if (argc >= 5 && strcmp(argv[1], "gpio-pps") == 0) {
         return cmd_gpio_pps(argv[2], argv[3], (uint32_t)strtoul(argv[4], NULL, 0));

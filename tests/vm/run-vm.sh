@@ -70,7 +70,13 @@ echo gpio-sim-oot.ko >> "$stage/mod/order"
 cp "$here/init.sh" "$stage/init"
 chmod +x "$stage/init"
 cp "$here/guest-tests.sh" "$stage/guest-tests.sh"
-[ -n "${ONEAXIS_VM_EXTRA:-}" ] && cp -r "$ONEAXIS_VM_EXTRA"/. "$stage/"
+# Test inputs made on the host (ONEAXIS_VM_DATA, a directory) appear as /data.
+if [ -n "${ONEAXIS_VM_DATA:-}" ]; then
+    mkdir -p "$stage/data"
+    cp -r "$ONEAXIS_VM_DATA"/. "$stage/data/"
+fi
+# A debugging hook: files of ONEAXIS_VM_EXTRA land in /, /guest-extra.sh runs last.
+if [ -n "${ONEAXIS_VM_EXTRA:-}" ]; then cp -r "$ONEAXIS_VM_EXTRA"/. "$stage/"; fi
 
 (cd "$stage" && find . -print0 | cpio --null -o -H newc --quiet) | gzip -1 > "$out/initramfs.cpio.gz"
 echo "run-vm: initramfs $(du -h "$out/initramfs.cpio.gz" | cut -f1), kernel $KVER"
