@@ -182,10 +182,12 @@ int oa_linux_can_send(void *ctx, const oa_can_frame_t *frame)
             continue;
         }
         if ((e == ENOBUFS || e == EAGAIN) && attempt < can->cfg.enobufs_retries) {
-            /* A full queue drains at the bus rate: wait a little for room, then retry. */
+            /* A full queue drains at the bus rate: wait a little for room, then retry.
+             * EAGAIN (socket buffer full) is signalled by POLLOUT; ENOBUFS (the device's
+             * queue full) is not - the socket looks writable - so that one simply sleeps. */
             can->count.enobufs_backoffs++;
             struct pollfd pfd = {.fd = can->fd, .events = POLLOUT, .revents = 0};
-            (void)poll(&pfd, 1, (int)can->cfg.enobufs_wait_ms);
+            (void)poll(&pfd, e == EAGAIN ? 1u : 0u, (int)can->cfg.enobufs_wait_ms);
             continue;
         }
         can->count.failures++;

@@ -118,6 +118,17 @@ def check_can_hal_absent(lines, rc):
     return "absent vcan9: OA_ERR_IO, message names it, the send is counted as a failure"
 
 
+def check_can_hal_enobufs(lines, rc):
+    kv = keyvals([l for l in lines if l.startswith("sent=")])
+    sent, failures, backoffs = int(kv["sent"]), int(kv["failures"]), int(kv["enobufs_backoffs"])
+    need(sent + failures == 100 and backoffs > 0, "no ENOBUFS back-off seen: %r" % kv)
+    idx = [index_of(m) for m in frames(after(lines, "--- candump"))]
+    need(len(idx) == sent and idx == sorted(idx), "candump saw %d frames (in order: %s), the HAL sent %d" % (
+        len(idx), idx == sorted(idx), sent))
+    return "device queue full (tbf): %d ENOBUFS back-offs, %d sent, %d failed, all sent frames on the bus in order" % (
+        backoffs, sent, failures)
+
+
 def check_gpio_pps(lines, rc):
     kv = keyvals([l for l in lines if l.startswith("rising_edges")])
     edges = [dict(re.findall(r"(\w+)=(\S+)", l)) for l in lines if l.startswith("edge=")]
@@ -166,6 +177,7 @@ CHECKS = {
     "can.hal.errors": check_can_hal_errors,
     "can.hal.downup": check_can_hal_downup,
     "can.hal.absent": check_can_hal_absent,
+    "can.hal.enobufs": check_can_hal_enobufs,
     "gpio.pps": check_gpio_pps,
     "gpio.led": check_gpio_led,
     "can.encoded": check_can_encoded,

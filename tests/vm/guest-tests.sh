@@ -107,6 +107,23 @@ can_encoded() {
     return $rc
 }
 
+# A device queue that fills (tbf qdisc at 8 kbit/s, ~60 frames/s) makes the kernel answer
+# ENOBUFS, as a busy real bus does: the HAL backs off and retries instead of dropping.
+can_hal_enobufs() {
+    $IP link add dev vcan1 type vcan && $IP link set up vcan1 &&
+        /usr/sbin/tc qdisc add dev vcan1 root tbf rate 8kbit burst 200 limit 300 || return 1
+    candump -L vcan1 > /tmp/nobufs.log &
+    dump=$!
+    wait_socket $dump
+    oa_vm_probe can-send vcan1 100 123
+    rc=$?
+    sleep 0.5
+    kill $dump; wait $dump 2>/dev/null
+    echo "--- candump"
+    cat /tmp/nobufs.log
+    return $rc
+}
+
 can_absent() {
     oa_vm_probe can-open vcan9
 }
@@ -142,6 +159,7 @@ section can.hal.send can_hal_send
 section can.hal.errors can_hal_errors
 section can.hal.downup can_hal_down_up
 section can.hal.absent can_absent
+section can.hal.enobufs can_hal_enobufs
 [ -f /data/frames.log ] && section can.encoded can_encoded
 section gpio.setup gpio_setup
 section gpio.pps gpio_pps

@@ -13,7 +13,7 @@ shift 2
 KVER=${ONEAXIS_VM_KVER:-6.1.0-47-amd64}
 
 missing=()
-for t in qemu-system-x86_64 busybox candump cansend canplayer ip socat cpio gzip apt-get dpkg-deb make ldd timeout awk; do
+for t in qemu-system-x86_64 busybox candump cansend canplayer ip tc socat cpio gzip apt-get dpkg-deb make ldd timeout awk; do
     command -v "$t" >/dev/null 2>&1 || missing+=("$t")
 done
 [ -e /bin/busybox ] && file_static=$(ldd /bin/busybox 2>&1 || true) || file_static=""
@@ -53,12 +53,13 @@ copy_bin() { # file [dest-dir]
 cp /bin/busybox "$stage/bin/busybox"
 for t in candump cansend canplayer socat; do copy_bin "$(command -v $t)" usr/bin; done
 copy_bin "$(command -v ip)" sbin
+copy_bin "$(command -v tc)" usr/sbin
 for b in "$@"; do copy_bin "$b" usr/bin; done
 # The dynamic loader is where binaries look for it.
 mkdir -p "$stage/lib64"
 cp -L /lib64/ld-linux-x86-64.so.2 "$stage/lib64/"
 
-order=(fs/configfs/configfs.ko net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko)
+order=(fs/configfs/configfs.ko net/sched/sch_tbf.ko net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko)
 : > "$stage/mod/order"
 for m in "${order[@]}"; do
     cp "$mods/$m" "$stage/mod/"
