@@ -1,0 +1,59 @@
+# hal/stm32f2: the STM32F205RF image (Cortex-M3), built when ONEAXIS_TARGET is cortex-m3.
+#
+#   oneaxis.elf      samples from ADC1 at 10 Hz (TIM2); the production image
+#   oneaxis-hil.elf  samples from recorded ADC codes on USART3 (HIL bench, QEMU test)
+#
+# Both run on hardware and under QEMU netduino2 (a run-time probe skips bxCAN, IWDG and
+# GPIO there). After each link the footprint is printed: arm-none-eabi-size per module
+# and for the image, and the worst-case stack from the -fstack-usage/-fcallgraph-info files
+# (tools/stack_depth.py here).
+enable_language(ASM)
+
+set(STM32_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(STM32_BOARD_SOURCES
+  ${STM32_DIR}/startup.c ${STM32_DIR}/stm32_board.c ${STM32_DIR}/stm32_usart.c
+  ${STM32_DIR}/stm32_tim.c ${STM32_DIR}/stm32_adc.c ${STM32_DIR}/stm32_iwdg.c
+  ${STM32_DIR}/stm32_bxcan.c ${STM32_DIR}/bxcan_timing.c ${STM32_DIR}/hil_feed.c)
+
+# Until firmware/oa_app.c lands, the image runs tests/qemu/stand_in (same API).
+set(STM32_APP_SOURCES)
+set(STM32_APP_DEFS)
+set(STM32_APP_INCLUDES)
+if(NOT EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
+  set(STM32_APP_SOURCES ${CMAKE_SOURCE_DIR}/tests/qemu/stand_in/oa_app_stand_in.c)
+  set(STM32_APP_DEFS ONEAXIS_STAND_IN_APP=1)
+  set(STM32_APP_INCLUDES ${CMAKE_SOURCE_DIR}/tests/qemu/stand_in)
+  message(STATUS "stm32f2: firmware/oa_app.c not found, linking the stand-in app")
+endif()
+
+set(STM32_LDSCRIPT ${STM32_DIR}/stm32f205rf.ld)
+set(STM32_STACK_SIZE 2048 CACHE STRING "Main stack bytes of the STM32 image")
+
+find_package(Python3 COMPONENTS Interpreter)
+set(STM32_PYTHON /usr/bin/python3)
+
+foreach(variant oneaxis oneaxis-hil)
+  add_executable(${variant}.elf ${STM32_DIR}/main.c ${STM32_BOARD_SOURCES} ${STM32_APP_SOURCES})
+  target_include_directories(${variant}.elf PRIVATE ${STM32_DIR} ${STM32_APP_INCLUDES})
+  target_link_libraries(${variant}.elf PRIVATE oa_drivers oa_core)
+  target_compile_options(${variant}.elf PRIVATE ${ONEAXIS_FIRMWARE_WARNINGS} -ffreestanding
+    -fcallgraph-info=su)
+  target_compile_definitions(${variant}.elf PRIVATE ${STM32_APP_DEFS})
+  if(variant STREQUAL "oneaxis-hil")
+    target_compile_definitions(${variant}.elf PRIVATE OA_BOARD_HIL=1)
+  endif()
+  target_link_options(${variant}.elf PRIVATE -T${STM32_LDSCRIPT} -nostartfiles --specs=nano.specs
+    --specs=nosys.specs -Wl,--defsym=OA_STACK_SIZE=${STM32_STACK_SIZE}
+    -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${variant}.map -Wl,--print-memory-usage)
+  set_target_properties(${variant}.elf PROPERTIES LINK_DEPENDS ${STM32_LDSCRIPT})
+  add_custom_command(TARGET ${variant}.elf POST_BUILD
+    COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${variant}.elf> ${CMAKE_CURRENT_BINARY_DIR}/${variant}.bin
+    COMMAND ${STM32_PYTHON} ${STM32_DIR}/tools/footprint.py --size arm-none-eabi-size
+      --elf $<TARGET_FILE:${variant}.elf> --objdir ${CMAKE_BINARY_DIR}
+      --out ${CMAKE_CURRENT_BINARY_DIR}/${variant}.footprint.txt
+    VERBATIM)
+endforeach()
+
+# Call graphs of the core too, so the worst-case stack covers every frame.
+target_compile_options(oa_core PRIVATE -fcallgraph-info=su)
+target_compile_options(oa_drivers PRIVATE -fcallgraph-info=su)

@@ -1,0 +1,373 @@
+/*
+ * main.c - the STM32F205 image: bring the board up, wire the app's HAL callbacks to the
+ * peripherals, feed its interrupt entry points, and run its poll loop.
+ *
+ * Two builds of this file:
+ *   oneaxis.elf      samples from ADC1, started by the 10 Hz TIM2 tick;
+ *   oneaxis-hil.elf  (OA_BOARD_HIL=1) samples from recorded ADC codes on USART3 (hil_feed.h),
+ *                    through the same oa_app_isr_adc entry, in lockstep with the host.
+ * Both answer "E" on USART3 with a "#END" status line; under the emulator they then
+ * exit QEMU through semihosting (status 0 when no counter shows a loss, else 1).
+ */
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "board.h"
+#include "hil_feed.h"
+#include "stm32_adc.h"
+#include "stm32_board.h"
+#include "stm32_bxcan.h"
+#include "stm32_iwdg.h"
+#include "stm32_tim.h"
+#include "stm32_usart.h"
+#include "stm32f2_regs.h"
+
+#include "oa_app.h"
+#ifdef ONEAXIS_STAND_IN_APP
+#include "oa_app_stand_in.h"
+#endif
+
+#ifndef OA_BOARD_HIL
+#define OA_BOARD_HIL 0
+#endif
+
+/* USART3 receive ring (HIL records / bench commands): ISR producer, main-loop consumer. */
+#define HIL_RING_SIZE 256u
+
+static oa_app_t app;
+static board_status_t board;
+static stm32_usart_port_t gps_port, out_port, hil_port;
+static stm32_adc_port_t adc_port;
+static stm32_bxcan_port_t can_port;
+static hil_feed_t hil;
+
+static volatile uint32_t hil_head, hil_tail;
+static uint8_t hil_ring[HIL_RING_SIZE];
+static uint32_t hil_ring_overruns;
+
+static volatile uint32_t tick_count;      /* TIM2 updates */
+static volatile uint32_t adc_samples;     /* samples handed to the app (ADC or HIL) */
+static volatile uint64_t emu_time_cycles; /* TIM5 counts accumulated at each tick */
+static uint32_t tim5_last;
+static uint32_t can_failures;
+/* Bumped by every handler: the main loop sleeps only if none ran since its last pass. */
+static volatile uint32_t irq_events;
+
+/* Cost hook: TIM5 counts (= instructions under -icount shift=0) per poll that did work. */
+static uint32_t poll_cost_max, poll_cost_last;
+static uint64_t poll_cost_total;
+static uint32_t poll_work_calls;
+
+/* --- interrupt handlers: only move data into a ring --- */
+
+void stm32_tim2_irq(void);
+void stm32_usart1_irq(void);
+void stm32_usart3_irq(void);
+
+void stm32_tim2_irq(void)
+{
+    irq_events++;
+    if (!stm32_tim_ack_update(STM32_TIM2)) {
+        return;
+    }
+    tick_count++;
+    uint32_t now = stm32_tim_count(STM32_TIM5);
+    emu_time_cycles += (uint32_t)(now - tim5_last);
+    tim5_last = now;
+#if !OA_BOARD_HIL
+    uint16_t code = 0u;
+    if (stm32_adc_tick(&adc_port, &code)) {
+        oa_app_isr_adc(&app, code, adc_samples);
+        adc_samples++;
+    }
+#endif
+}
+
+void stm32_usart1_irq(void)
+{
+    irq_events++;
+    stm32_usart_rx_irq(&gps_port);
+}
+
+void stm32_usart3_irq(void)
+{
+    irq_events++;
+    stm32_usart_rx_irq(&hil_port);
+}
+
+static void gps_sink(void *ctx, uint8_t byte)
+{
+    oa_app_isr_uart_rx((oa_app_t *)ctx, byte);
+}
+
+static void hil_sink(void *ctx, uint8_t byte)
+{
+    (void)ctx;
+    uint32_t head = hil_head;
+    if (head - hil_tail >= HIL_RING_SIZE) {
+        hil_ring_overruns++;
+        return;
+    }
+    hil_ring[head % HIL_RING_SIZE] = byte;
+    hil_head = head + 1u;
+}
+
+/* --- the app's HAL callbacks --- */
+
+static void hal_serial_write(void *ctx, const uint8_t *data, size_t len)
+{
+    (void)ctx;
+    stm32_usart_write(&out_port, data, len);
+}
+
+static void hal_gps_write(void *ctx, const uint8_t *data, size_t len)
+{
+    (void)ctx;
+    stm32_usart_write(&gps_port, data, len);
+}
+
+static int hal_can_send(void *ctx, const oa_can_frame_t *frame)
+{
+    (void)ctx;
+    int err = stm32_bxcan_send(&can_port, frame);
+    if (err != OA_OK) {
+        can_failures++;
+    }
+    return err;
+}
+
+static void hal_set_led(void *ctx, int on)
+{
+    (void)ctx;
+    board_set_led(on != 0);
+}
+
+/* --- status lines on USART3 --- */
+
+static char *put_str(char *out, const char *text)
+{
+    for (uint32_t i = 0; i < 32u && text[i] != '\0'; i++) {
+        *out++ = text[i];
+    }
+    return out;
+}
+
+static char *put_u64(char *out, uint64_t value)
+{
+    char digits[20];
+    uint32_t n = 0;
+    do {
+        digits[n++] = (char)('0' + (uint32_t)(value % 10u));
+        value /= 10u;
+    } while (value != 0u && n < 20u);
+    while (n > 0u) {
+        *out++ = digits[--n];
+    }
+    return out;
+}
+
+static char *put_field(char *out, const char *name, uint64_t value)
+{
+    *out++ = ' ';
+    out = put_str(out, name);
+    *out++ = '=';
+    return put_u64(out, value);
+}
+
+static void hil_line(const char *text)
+{
+    stm32_usart_puts(&hil_port, text);
+}
+
+static uint32_t loss_count(void)
+{
+    return gps_port.rx_overruns + hil_port.rx_overruns + hil_ring_overruns + hil.rejected +
+           out_port.tx_timeouts + gps_port.tx_timeouts + stm32_stray_irqs;
+}
+
+static void report_and_stop(void)
+{
+    char line[400];
+    char *p = put_str(line, "#END");
+    p = put_field(p, "samples", adc_samples);
+    p = put_field(p, "ticks", tick_count);
+    p = put_field(p, "emu_ns", emu_time_cycles);
+    p = put_field(p, "gps_rx", gps_port.rx_bytes);
+    p = put_field(p, "out_tx", out_port.tx_bytes);
+    p = put_field(p, "hil_records", hil.records);
+    p = put_field(p, "hil_rejected", hil.rejected);
+    p = put_field(p, "overruns", gps_port.rx_overruns + hil_port.rx_overruns + hil_ring_overruns);
+    p = put_field(p, "tx_timeouts", out_port.tx_timeouts + gps_port.tx_timeouts);
+    p = put_field(p, "adc_missed", adc_port.missed);
+    p = put_field(p, "can_failures", can_failures);
+    p = put_field(p, "stray_irqs", stm32_stray_irqs);
+    p = put_field(p, "stack_used", board_stack_high_water());
+    p = put_field(p, "stack_size", board_stack_size());
+    p = put_field(p, "poll_cost_max", poll_cost_max);
+    p = put_field(p, "poll_cost_total", poll_cost_total);
+    p = put_field(p, "poll_work_calls", poll_work_calls);
+    p = put_field(p, "emulator", board.emulator ? 1u : 0u);
+    *p++ = '\n';
+    *p = '\0';
+    hil_line(line);
+    board_fault_stop(loss_count() == 0u ? 0u : 1u);
+}
+
+/* One poll, timed with TIM5 when it did work. */
+static int poll_once(void)
+{
+    uint32_t start = stm32_tim_count(STM32_TIM5);
+    int work = oa_app_poll(&app);
+    if (work > 0) {
+        poll_cost_last = stm32_tim_count(STM32_TIM5) - start;
+        poll_cost_total += poll_cost_last;
+        poll_work_calls++;
+        if (poll_cost_last > poll_cost_max) {
+            poll_cost_max = poll_cost_last;
+        }
+    }
+    return work;
+}
+
+static void poll_until_idle(void)
+{
+    for (uint32_t i = 0; i < 64u && poll_once() > 0; i++) {
+    }
+}
+
+/* The HIL sample waiting for its preceding GPS bytes, if any. */
+static bool hil_pending;
+static hil_feed_record_t hil_record;
+
+#if OA_BOARD_HIL
+static void hil_ack(uint32_t index)
+{
+    char line[24];
+    char *p = put_str(line, "A ");
+    p = put_u64(p, index);
+    *p++ = '\n';
+    *p = '\0';
+    hil_line(line);
+}
+#endif
+
+/* Drain USART3 records; in the HIL image, release a sample once the GPS UART has
+ * received every byte that precedes it in the log, then process it and acknowledge. */
+static bool hil_service(void)
+{
+    bool busy = false;
+    while (!hil_pending && hil_tail != hil_head) {
+        uint8_t byte = hil_ring[hil_tail % HIL_RING_SIZE];
+        hil_tail = hil_tail + 1u;
+        busy = true;
+        hil_feed_kind_t kind = hil_feed_push(&hil, byte, &hil_record);
+        if (kind == HIL_FEED_END) {
+            poll_until_idle();
+            report_and_stop();
+        }
+        if (kind == HIL_FEED_SAMPLE) {
+#if OA_BOARD_HIL
+            hil_pending = true;
+#else
+            hil.rejected++; /* the ADC image takes no recorded samples */
+#endif
+        }
+    }
+#if OA_BOARD_HIL
+    if (hil_pending && gps_port.rx_bytes >= hil_record.gps_bytes) {
+        poll_until_idle(); /* every byte before the sample is processed before it */
+        uint32_t index = adc_samples;
+        oa_app_isr_adc(&app, hil_record.code, index);
+        adc_samples = index + 1u;
+        poll_until_idle();
+        hil_pending = false;
+        hil_ack(index);
+        busy = true;
+    }
+#endif
+    return busy;
+}
+
+int main(void)
+{
+    board_init(&board);
+    stm32_tim_start_free(STM32_TIM5);
+    tim5_last = stm32_tim_count(STM32_TIM5);
+
+    oa_app_config_t cfg;
+    oa_app_default_config(&cfg);
+    cfg.hal.ctx = &app;
+    cfg.hal.serial_write = hal_serial_write;
+    cfg.hal.gps_write = hal_gps_write;
+    cfg.hal.can_send = board.emulator ? NULL : hal_can_send; /* no bxCAN model in QEMU */
+    cfg.hal.set_led = hal_set_led;
+    if (oa_app_init(&app, &cfg) != OA_OK) {
+        board_fault_stop(2u);
+    }
+    hil_feed_config_t hcfg;
+    hil_feed_default_config(&hcfg);
+    (void)hil_feed_init(&hil, &hcfg);
+
+    stm32_usart_config_t ucfg;
+    stm32_usart_default_config(&ucfg);
+    ucfg.pclk_hz = board.apb1_hz;
+    ucfg.baud = BOARD_OUT_BAUD;
+    stm32_usart_init(&out_port, STM32_USART2, &ucfg);
+    ucfg.baud = BOARD_HIL_BAUD;
+    ucfg.irq = STM32_IRQ_USART3;
+    ucfg.irq_priority = BOARD_PRIO_USART_HIL;
+    ucfg.sink = hil_sink;
+    ucfg.sink_ctx = NULL;
+    stm32_usart_init(&hil_port, STM32_USART3, &ucfg);
+    ucfg.pclk_hz = board.apb2_hz;
+    ucfg.baud = BOARD_GPS_BAUD;
+    ucfg.irq = STM32_IRQ_USART1;
+    ucfg.irq_priority = BOARD_PRIO_USART_GPS;
+    ucfg.sink = gps_sink;
+    ucfg.sink_ctx = &app;
+    stm32_usart_init(&gps_port, STM32_USART1, &ucfg);
+
+    if (!board.emulator) {
+        bxcan_timing_config_t ccfg;
+        bxcan_timing_default_config(&ccfg);
+        ccfg.clock_hz = board.apb1_hz;
+        ccfg.bitrate = BOARD_CAN_BITRATE;
+        (void)stm32_bxcan_init(&can_port, &ccfg); /* not ready: sends fail and are counted */
+        stm32_iwdg_start();
+    }
+#if !OA_BOARD_HIL
+    stm32_adc_config_t acfg;
+    stm32_adc_default_config(&acfg);
+    stm32_adc_init(&adc_port, &acfg, board.emulator);
+#endif
+    oa_app_start(&app);
+
+    stm32_tim_config_t tcfg;
+    stm32_tim_default_config(&tcfg);
+    tcfg.timer_hz = board.apb1_timer_hz;
+    tcfg.rate_hz = OA_SAMPLE_RATE_HZ;
+    tcfg.emulator = board.emulator;
+    (void)stm32_tim_start_periodic(STM32_TIM2, &tcfg);
+
+    hil_line(OA_BOARD_HIL ? "#HIL READY\n" : "#ADC READY\n");
+
+    for (;;) {
+        uint32_t events_seen = irq_events;
+        bool busy = hil_service();
+        if (poll_once() > 0) {
+            busy = true;
+        }
+        if (!board.emulator) {
+            stm32_iwdg_kick();
+        }
+        if (!busy) {
+            /* Mask, re-check, sleep: an interrupt between the check and WFI still wakes it. */
+            __asm volatile("cpsid i" ::: "memory");
+            if (irq_events == events_seen) {
+                __asm volatile("wfi");
+            }
+            __asm volatile("cpsie i" ::: "memory");
+        }
+    }
+}
