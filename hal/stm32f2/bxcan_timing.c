@@ -8,6 +8,9 @@
 #define BXCAN_BRP_MAX 1024u
 #define BXCAN_TS1_MAX 16u
 #define BXCAN_TS2_MAX 8u
+/* The hardware allows TS2 = 1, but then SJW is 1 quantum too: too little re-synchronisation
+ * for a bus of cheap oscillators, so (as the Linux kernel's algorithm) TS2 >= 2. */
+#define BXCAN_TS2_MIN 2u
 #define BXCAN_SJW_MAX 4u
 #define BXCAN_TQ_MIN 8u  /* below 8 quanta the sample point cannot be placed usefully */
 #define BXCAN_TQ_MAX 25u /* 1 + 16 + 8 */
@@ -30,7 +33,10 @@ oa_err_t bxcan_timing_compute(const bxcan_timing_config_t *cfg, bxcan_timing_t *
         cfg->sample_point_permille < 500u || cfg->sample_point_permille > 950u) {
         return OA_ERR_INVAL;
     }
-    uint32_t best_err = UINT32_MAX;
+    /* Sample-point error of a candidate as the exact fraction err_num / tq (permille):
+     * compared by cross-multiplying, so no rounding decides between two candidates. */
+    uint32_t best_num = UINT32_MAX;
+    uint32_t best_tq = 1u;
     for (uint32_t tq = BXCAN_TQ_MAX; tq >= BXCAN_TQ_MIN; tq--) {
         uint64_t per_bit = (uint64_t)cfg->bitrate * tq;
         if (cfg->clock_hz % per_bit != 0u) {
@@ -40,33 +46,28 @@ oa_err_t bxcan_timing_compute(const bxcan_timing_config_t *cfg, bxcan_timing_t *
         if (brp < 1u || brp > BXCAN_BRP_MAX) {
             continue;
         }
-        /* Sample after 1 + TS1 quanta: TS1 = round(tq * sp) - 1, clamped to the ranges. */
-        uint32_t sync_ts1 = (tq * cfg->sample_point_permille + 500u) / 1000u;
-        uint32_t ts1 = sync_ts1 - 1u;
-        uint32_t ts2 = tq - 1u - ts1;
-        if (ts2 < 1u) {
-            ts2 = 1u;
-            ts1 = tq - 2u;
-        }
-        if (ts2 > BXCAN_TS2_MAX) {
-            ts2 = BXCAN_TS2_MAX;
-            ts1 = tq - 1u - ts2;
-        }
-        if (ts1 < 1u || ts1 > BXCAN_TS1_MAX) {
-            continue;
-        }
-        uint32_t sp = ((1u + ts1) * 1000u + tq / 2u) / tq;
-        uint32_t err = bxcan_abs_diff(sp, cfg->sample_point_permille);
-        if (err < best_err) { /* strict: ties keep the larger tq found first */
-            best_err = err;
-            timing->brp = (uint16_t)brp;
-            timing->ts1 = (uint8_t)ts1;
-            timing->ts2 = (uint8_t)ts2;
-            timing->sjw = (uint8_t)(ts2 < BXCAN_SJW_MAX ? ts2 : BXCAN_SJW_MAX);
-            timing->sample_point_permille = (uint16_t)sp;
+        for (uint32_t ts2 = BXCAN_TS2_MIN; ts2 <= BXCAN_TS2_MAX; ts2++) {
+            if (tq < ts2 + 2u) {
+                break;
+            }
+            uint32_t ts1 = tq - 1u - ts2;
+            if (ts1 > BXCAN_TS1_MAX) {
+                continue;
+            }
+            uint32_t num = bxcan_abs_diff((1u + ts1) * 1000u, (uint32_t)cfg->sample_point_permille * tq);
+            /* strict: on a tie the larger tq (found first) stays */
+            if ((uint64_t)num * best_tq < (uint64_t)best_num * tq) {
+                best_num = num;
+                best_tq = tq;
+                timing->brp = (uint16_t)brp;
+                timing->ts1 = (uint8_t)ts1;
+                timing->ts2 = (uint8_t)ts2;
+                timing->sjw = (uint8_t)(ts2 < BXCAN_SJW_MAX ? ts2 : BXCAN_SJW_MAX);
+                timing->sample_point_permille = (uint16_t)(((1u + ts1) * 1000u + tq / 2u) / tq);
+            }
         }
     }
-    if (best_err == UINT32_MAX) {
+    if (best_num == UINT32_MAX) {
         return OA_ERR_INVAL;
     }
     timing->btr = ((uint32_t)(timing->sjw - 1u) << 24) | ((uint32_t)(timing->ts2 - 1u) << 20) |

@@ -44,7 +44,7 @@ typedef struct {
 void bxcan_timing_default_config(bxcan_timing_config_t *cfg);
 
 /* The exact timing (no bit-rate error) whose sample point is nearest the wanted one, ties
- * to more quanta per bit (finer re-synchronisation); SJW = min(4, TS2).
+ * to more quanta per bit (finer re-synchronisation); TS2 >= 2 and SJW = min(4, TS2).
  * OA_ERR_INVAL when no BRP/TS1/TS2 gives the rate exactly or cfg is out of range. */
 oa_err_t bxcan_timing_compute(const bxcan_timing_config_t *cfg, bxcan_timing_t *timing);
 

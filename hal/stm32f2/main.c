@@ -188,7 +188,7 @@ static uint32_t loss_count(void)
 
 static void report_and_stop(void)
 {
-    char line[400];
+    char line[STM32_USART_PUTS_MAX];
     char *p = put_str(line, "#END");
     p = put_field(p, "samples", adc_samples);
     p = put_field(p, "ticks", tick_count);
@@ -348,7 +348,11 @@ int main(void)
     tcfg.timer_hz = board.apb1_timer_hz;
     tcfg.rate_hz = OA_SAMPLE_RATE_HZ;
     tcfg.emulator = board.emulator;
+#if !OA_BOARD_HIL
     (void)stm32_tim_start_periodic(STM32_TIM2, &tcfg);
+#else
+    (void)tcfg; /* the HIL feed is the sample clock */
+#endif
 
     hil_line(OA_BOARD_HIL ? "#HIL READY\n" : "#ADC READY\n");
 

@@ -56,7 +56,7 @@ void stm32_usart_write(stm32_usart_port_t *port, const uint8_t *data, size_t len
 void stm32_usart_puts(stm32_usart_port_t *port, const char *text)
 {
     size_t len = 0u;
-    while (len < 256u && text[len] != '\0') {
+    while (len < STM32_USART_PUTS_MAX && text[len] != '\0') {
         len++;
     }
     stm32_usart_write(port, (const uint8_t *)text, len);

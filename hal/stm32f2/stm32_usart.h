@@ -46,7 +46,10 @@ void stm32_usart_init(stm32_usart_port_t *port, stm32_usart_t *regs, const stm32
 /* Write len bytes, waiting for TXE at most BOARD_TX_TIMEOUT_LOOPS polls per byte. */
 void stm32_usart_write(stm32_usart_port_t *port, const uint8_t *data, size_t len);
 
-/* Write a NUL-terminated string. */
+/* Longest string stm32_usart_puts writes (a status line). */
+#define STM32_USART_PUTS_MAX 512u
+
+/* Write a NUL-terminated string (at most STM32_USART_PUTS_MAX bytes). */
 void stm32_usart_puts(stm32_usart_port_t *port, const char *text);
 
 /* Interrupt body: move the received byte (if any) to the sink, count overruns. */

@@ -26,9 +26,10 @@ RAM_SECTIONS = (".data", ".bss", ".stack")
 HANDLERS = ("stm32_tim2_irq", "stm32_usart3_irq", "stm32_usart1_irq")
 FAULT = "stm32_fault_handler"
 EXCEPTION_FRAME = 32
-# Indirect calls: the function-pointer targets the image installs (HAL callbacks, sinks).
-INDIRECT_TARGETS = ("hal_serial_write", "hal_gps_write", "hal_can_send", "hal_set_led",
-                    "gps_sink", "hil_sink")
+# Indirect calls: the function pointers the image installs. The USART receive path calls
+# only the byte sinks; every other indirect call is the app calling a HAL callback.
+INDIRECT_TARGETS = {"stm32_usart_rx_irq": ("gps_sink", "hil_sink")}
+INDIRECT_DEFAULT = ("hal_serial_write", "hal_gps_write", "hal_can_send", "hal_set_led")
 
 
 def section_sizes(size_tool, elf):
@@ -117,7 +118,8 @@ def worst_path(nodes, edges, root):
         out = set(edges.get(name, ()))
         if any(c.startswith("__indirect_call") for c in out):
             out = {c for c in out if not c.startswith("__indirect_call")}
-            out |= {n for n in nodes if n.rsplit(":", 1)[-1] in INDIRECT_TARGETS}
+            targets = INDIRECT_TARGETS.get(name.rsplit(":", 1)[-1], INDIRECT_DEFAULT)
+            out |= {n for n in nodes if n.rsplit(":", 1)[-1] in targets}
         return out
 
     def visit(name, stack):

@@ -1,0 +1,44 @@
+# QEMU image tests (label qemu): the STM32F205 image on Debian's qemu-system-arm
+# (-M netduino2, -icount shift=0,sleep=off, semihosting exit), run from the host tree.
+#
+#   qemu.image              cross-build build/cortex-m3 (cmake --workflow --preset cortex-m3)
+#   qemu.footprint          both images within the budget of docs/firmware.md
+#   qemu.hil.<scenario>     oneaxis-hil.elf fed a simulated drive in lockstep; its serial
+#                           output must equal the host run's, sentence for sentence
+#   qemu.adc                oneaxis.elf sampling the emulated ADC at 10 Hz, end to end
+find_program(QEMU_SYSTEM_ARM qemu-system-arm REQUIRED)
+find_program(ARM_NONE_EABI_GCC arm-none-eabi-gcc REQUIRED)
+
+set(QEMU_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(QEMU_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
+set(QEMU_ELF_DIR ${CMAKE_SOURCE_DIR}/build/cortex-m3/hal/stm32f2)
+
+# The host twin of the image: same app, same core, host compiler.
+if(NOT EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
+  add_executable(qemu_host_ref host_ref.c stand_in/oa_app_stand_in.c)
+  target_include_directories(qemu_host_ref PRIVATE ${QEMU_DIR}/stand_in)
+  target_link_libraries(qemu_host_ref PRIVATE oa_drivers oa_core)
+  target_compile_options(qemu_host_ref PRIVATE ${ONEAXIS_FIRMWARE_WARNINGS})
+  set(QEMU_HOST_REF $<TARGET_FILE:qemu_host_ref>)
+endif()
+
+add_test(NAME qemu.image
+  COMMAND sh -c "cmake --workflow --preset cortex-m3 > build/cortex-m3.qemu-image.log 2>&1 || { cat build/cortex-m3.qemu-image.log; exit 1; }"
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(qemu.image PROPERTIES LABELS qemu FIXTURES_SETUP qemu_image
+  RESOURCE_LOCK cross-cortex-m3 TIMEOUT 300)
+
+add_test(NAME qemu.footprint COMMAND ${QEMU_DIR}/check_footprint.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(qemu.footprint PROPERTIES LABELS "qemu;footprint" FIXTURES_REQUIRED qemu_image
+  RESOURCE_LOCK cross-cortex-m3 TIMEOUT 60)
+
+foreach(scenario car-level car-highway)
+  add_test(NAME qemu.hil.${scenario}
+    COMMAND ${QEMU_DIR}/run_hil_scenario.sh ${scenario} ${QEMU_ELF_DIR}/oneaxis-hil.elf ${QEMU_HOST_REF} ${QEMU_WORK})
+  set_tests_properties(qemu.hil.${scenario} PROPERTIES LABELS qemu FIXTURES_REQUIRED qemu_image TIMEOUT 120)
+endforeach()
+
+add_test(NAME qemu.adc
+  COMMAND /usr/bin/python3 ${QEMU_DIR}/qemu_run.py --elf ${QEMU_ELF_DIR}/oneaxis.elf --mode adc
+    --samples 600 --out ${QEMU_WORK}/adc.qemu.out --timeout 60 --counter-codes)
+set_tests_properties(qemu.adc PROPERTIES LABELS qemu FIXTURES_REQUIRED qemu_image TIMEOUT 90)

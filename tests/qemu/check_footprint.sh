@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Fail when an STM32 image exceeds the budget stated in docs/firmware.md (the line
+# "Budget: **flash N bytes, RAM M bytes**"); print the footprint of both images and the
+# size of the Cortex-M0 core beside them.
+# Usage: check_footprint.sh SOURCE_DIR
+set -euo pipefail
+src=$1
+doc=$src/docs/firmware.md
+budget=$(grep -oE 'Budget: \*\*flash [0-9]+ bytes, RAM [0-9]+ bytes\*\*' "$doc" | head -1) ||
+  { echo "footprint: no budget line in $doc"; exit 1; }
+flash=$(echo "$budget" | sed -E 's/.*flash ([0-9]+) bytes.*/\1/')
+ram=$(echo "$budget" | sed -E 's/.*RAM ([0-9]+) bytes.*/\1/')
+echo "footprint: budget from docs/firmware.md: flash $flash bytes, RAM $ram bytes"
+status=0
+for img in oneaxis oneaxis-hil; do
+  elf=$src/build/cortex-m3/hal/stm32f2/$img.elf
+  [ -f "$elf" ] || { echo "footprint: $elf not built"; exit 1; }
+  /usr/bin/python3 "$src/hal/stm32f2/tools/footprint.py" --elf "$elf" --objdir "$src/build/cortex-m3" \
+    --budget-flash "$flash" --budget-ram "$ram" || status=1
+done
+for cpu in cortex-m3 cortex-m0; do
+  [ -d "$src/build/$cpu" ] || { echo "footprint: build/$cpu not built (cross.$cpu.core builds it)"; continue; }
+  libs=$(find "$src/build/$cpu" -name 'liboa_core.a' -o -name 'liboa_drivers.a' | sort)
+  if [ -n "$libs" ]; then
+    arm-none-eabi-size -t $libs | tail -1 | awk -v p="$cpu" '{print "footprint: "p" core+drivers (all objects, before gc): text="$1" data="$2" bss="$3}'
+  fi
+done
+exit $status

@@ -1,0 +1,211 @@
+#!/usr/bin/python3
+"""Run the STM32 image on QEMU netduino2 and talk to it over TCP chardevs.
+
+  -serial 0 -> USART1 (GPS receiver: NMEA bytes in)
+  -serial 1 -> USART2 (output sentences: captured to --out)
+  -serial 2 -> USART3 (HIL sample feed and status lines, hal/stm32f2/hil_feed.h)
+
+Modes:
+  hil  feed an event file (A <code> / N <sentence>) in lockstep: the NMEA bytes that follow
+       sample k go out only after the board acknowledged k ("A k"), and each sample record
+       carries the count of GPS bytes before it, so the board sees exactly the host's order.
+  adc  the image samples its (emulated) ADC; wait for --samples output lines, then stop it
+       and check the sample rate against the emulated clock.
+Both end with "E" and read the board's "#END ..." line; QEMU then exits through
+semihosting with the board's status. Every run is under a timeout.
+"""
+import argparse
+import os
+import socket
+import subprocess
+import sys
+import threading
+import time
+
+WINDOW = 8  # sample records in flight (the board's USART3 ring holds 256 bytes)
+
+
+class Capture(threading.Thread):
+    def __init__(self, conn):
+        super().__init__(daemon=True)
+        self.conn, self.data, self.lock = conn, bytearray(), threading.Lock()
+
+    def run(self):
+        while True:
+            try:
+                chunk = self.conn.recv(65536)
+            except OSError:
+                return
+            if not chunk:
+                return
+            with self.lock:
+                self.data += chunk
+
+    def lines(self):
+        with self.lock:
+            return self.data.count(b"\n")
+
+
+class LineReader:
+    def __init__(self, conn):
+        self.conn, self.buf = conn, b""
+
+    def readline(self, deadline):
+        while b"\n" not in self.buf:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                raise TimeoutError("no line from USART3 (got %r)" % self.buf[-80:])
+            self.conn.settimeout(left)
+            chunk = self.conn.recv(4096)
+            if not chunk:
+                raise EOFError("USART3 closed (QEMU exited?) after %r" % self.buf[-80:])
+            self.buf += chunk
+        line, self.buf = self.buf.split(b"\n", 1)
+        return line.decode("ascii", "replace").strip()
+
+
+def parse_end(line):
+    fields = {}
+    for item in line.split()[1:]:
+        k, _, v = item.partition("=")
+        fields[k] = int(v)
+    return fields
+
+
+def check_adc(args, fields, output):
+    """The ADC path ran at the sample rate, end to end: one conversion per TIM2 tick
+    (the first tick only starts one), as many samples as the emulated clock allows, and
+    every sample reached the output."""
+    ticks, samples, emu_s = fields["ticks"], fields["samples"], fields["emu_ns"] / 1e9
+    rate = ticks / emu_s if emu_s > 0 else 0.0
+    print("qemu: adc: %d TIM2 ticks in %.3f s emulated = %.4f Hz; %d samples converted and processed"
+          % (ticks, emu_s, rate, samples))
+    ok = True
+    if samples < args.samples or samples != ticks - 1:
+        print("qemu: FAIL: samples %d, ticks %d (want samples = ticks - 1 >= %d)" % (samples, ticks, args.samples))
+        ok = False
+    if abs(rate - args.rate_hz) > args.rate_hz * 0.01:
+        print("qemu: FAIL: tick rate %.4f Hz, want %.1f Hz +-1%%" % (rate, args.rate_hz))
+        ok = False
+    if args.counter_codes:
+        codes = [int(s.split(b",")[2]) for s in output.split(b"\r\n") if s.startswith(b"$OASIS,")]
+        steps = {(b - a) % 4096 for a, b in zip(codes, codes[1:])}
+        print("qemu: adc: %d sample sentences, code steps %s (QEMU's ADC counts +7 per conversion)"
+              % (len(codes), sorted(steps)))
+        if len(codes) < samples or steps != {7}:
+            print("qemu: FAIL: output does not carry every converted sample")
+            ok = False
+    return 0 if ok else 1
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--qemu", default="qemu-system-arm")
+    ap.add_argument("--elf", required=True)
+    ap.add_argument("--mode", choices=("hil", "adc"), required=True)
+    ap.add_argument("--events")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--samples", type=int, default=600)
+    ap.add_argument("--timeout", type=float, default=60.0)
+    ap.add_argument("--rate-hz", type=float, default=10.0, help="adc mode: the expected sample rate")
+    ap.add_argument("--counter-codes", action="store_true",
+                    help="adc mode: check $OASIS codes step by QEMU's +7 counter (stand-in app)")
+    args = ap.parse_args()
+    deadline = time.monotonic() + args.timeout
+
+    listeners, ports = [], []
+    for _ in range(3):
+        s = socket.socket()
+        s.bind(("127.0.0.1", 0))
+        s.listen(1)
+        listeners.append(s)
+        ports.append(s.getsockname()[1])
+    cmd = ["timeout", "%d" % int(args.timeout + 5), args.qemu, "-M", "netduino2", "-nographic",
+           "-monitor", "none", "-icount", "shift=0,sleep=off",
+           "-semihosting-config", "enable=on,target=native", "-kernel", args.elf]
+    for p in ports:
+        cmd += ["-serial", "tcp:127.0.0.1:%d,nodelay=on" % p]  # no Nagle: lockstep is latency-bound
+    qemu = subprocess.Popen(cmd, stdin=subprocess.DEVNULL)
+    conns = []
+    try:
+        for s in listeners:
+            s.settimeout(max(1.0, deadline - time.monotonic()))
+            conn = s.accept()[0]
+            conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+            conns.append(conn)
+        gps, out, hil = conns
+        capture = Capture(out)
+        capture.start()
+        reader = LineReader(hil)
+        ready = reader.readline(deadline)
+        want = "#HIL READY" if args.mode == "hil" else "#ADC READY"
+        if ready != want:
+            raise RuntimeError("expected %r, got %r" % (want, ready))
+        t0 = time.monotonic()
+        sent_samples = acked = gps_bytes = 0
+
+        def wait_ack():
+            nonlocal acked
+            line = reader.readline(deadline)
+            if line != "A %d" % acked:
+                raise RuntimeError("expected ack %d, got %r" % (acked, line))
+            acked += 1
+
+        if args.mode == "hil":
+            with open(args.events) as f:
+                for ev in f:
+                    ev = ev.rstrip("\n")
+                    if ev.startswith("A "):
+                        while sent_samples - acked >= WINDOW:
+                            wait_ack()
+                        hil.sendall(b"S %d %d\n" % (int(ev[2:]), gps_bytes))
+                        sent_samples += 1
+                    elif ev.startswith("N "):
+                        while acked < sent_samples:  # lockstep: bytes after sample k follow its ack
+                            wait_ack()
+                        data = ev[2:].encode("ascii") + b"\r\n"
+                        gps.sendall(data)
+                        gps_bytes += len(data)
+            while acked < sent_samples:
+                wait_ack()
+        else:
+            while capture.lines() < args.samples + 1:
+                if time.monotonic() > deadline:
+                    raise TimeoutError("only %d output lines" % capture.lines())
+                time.sleep(0.01)
+        hil.sendall(b"E\n")
+        end = reader.readline(deadline)
+        if not end.startswith("#END"):
+            raise RuntimeError("expected #END, got %r" % end)
+        status = qemu.wait(timeout=max(1.0, deadline - time.monotonic()))
+        wall = time.monotonic() - t0
+        capture.join(timeout=2.0)
+        os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+        with open(args.out, "wb") as f:
+            f.write(bytes(capture.data))
+        fields = parse_end(end)
+        print(end)
+        print("qemu: mode=%s exit=%d wall=%.2fs samples_sent=%d gps_bytes=%d out_bytes=%d"
+              % (args.mode, status, wall, sent_samples, gps_bytes, len(capture.data)))
+        if status != 0:
+            print("qemu: FAIL: board exit status %d (a loss counter is non-zero)" % status)
+            return 1
+        if args.mode == "hil" and (fields["samples"] != sent_samples or fields["gps_rx"] != gps_bytes):
+            print("qemu: FAIL: board took %d samples / %d GPS bytes, host sent %d / %d"
+                  % (fields["samples"], fields["gps_rx"], sent_samples, gps_bytes))
+            return 1
+        if args.mode == "adc":
+            return check_adc(args, fields, bytes(capture.data))
+        return 0
+    finally:
+        for c in conns:
+            c.close()
+        for s in listeners:
+            s.close()
+        if qemu.poll() is None:
+            qemu.kill()
+            qemu.wait()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
