@@ -27,7 +27,14 @@ if(NOT EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
 endif()
 
 set(STM32_LDSCRIPT ${STM32_DIR}/stm32f205rf.ld)
-set(STM32_STACK_SIZE 2048 CACHE STRING "Main stack bytes of the STM32 image")
+# Main stack (MSP, interrupts nest on it): at least the worst case the footprint script
+# computes from the call graphs (it fails the build's check otherwise).
+set(STM32_STACK_SIZE 2880 CACHE STRING "Main stack bytes of the STM32 image")
+
+# Board-level core options (oa_config.h): the GPS byte ring holds 256 bytes = 267 ms at
+# 9600 baud, far more than the main loop's longest pass (an LS solve, ~1 ms at 120 MHz);
+# the default 1024 would not leave the 8 KB RAM budget room for the stack.
+target_compile_definitions(oa_core PUBLIC OA_UART_RING_SIZE=256)
 
 find_package(Python3 COMPONENTS Interpreter)
 set(STM32_PYTHON /usr/bin/python3)
@@ -50,7 +57,7 @@ foreach(variant oneaxis oneaxis-hil)
     COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${variant}.elf> ${CMAKE_CURRENT_BINARY_DIR}/${variant}.bin
     COMMAND ${STM32_PYTHON} ${STM32_DIR}/tools/footprint.py --size arm-none-eabi-size
       --elf $<TARGET_FILE:${variant}.elf> --objdir ${CMAKE_BINARY_DIR}
-      --out ${CMAKE_CURRENT_BINARY_DIR}/${variant}.footprint.txt
+      --out ${CMAKE_CURRENT_BINARY_DIR}/${variant}.footprint.txt --check-stack
     VERBATIM)
 endforeach()
 

@@ -2,8 +2,8 @@
  * stm32f205rf.ld - STM32F205RF: 768 KB flash at 0x08000000, 128 KB SRAM at 0x20000000
  * (SRAM1 112 KB + SRAM2 16 KB, contiguous).
  *
- * Layout: vectors, code and constants in flash; .data (copied from flash), .bss, then a
- * fixed main stack (MSP, shared with interrupts) in RAM. Nothing is allocated at run
+ * Layout: vectors, code and constants in flash; in RAM a fixed main stack (MSP, shared
+ * with interrupts) at the bottom, then .data (copied from flash) and .bss. Nothing is allocated at run
  * time (no heap section), so `arm-none-eabi-size` of the image is the whole RAM use,
  * stack included. The stack size is a link-time symbol so the footprint check and the
  * high-water report read the same number.
@@ -34,6 +34,16 @@ SECTIONS
 
   .ARM.exidx : { *(.ARM.exidx* .gnu.linkonce.armexidx.*) } > FLASH
 
+  /* The stack first, at the bottom of RAM: an overflow runs off 0x20000000 and faults
+   * instead of silently overwriting .bss. */
+  .stack (NOLOAD) : ALIGN(8)
+  {
+    _sstack = .;
+    . = . + OA_STACK_SIZE;
+    . = ALIGN(8);
+    _estack = .;
+  } > RAM
+
   _sidata = LOADADDR(.data);
   .data : ALIGN(4)
   {
@@ -49,14 +59,6 @@ SECTIONS
     *(.bss .bss.* COMMON)
     . = ALIGN(4);
     _ebss = .;
-  } > RAM
-
-  .stack (NOLOAD) : ALIGN(8)
-  {
-    _sstack = .;
-    . = . + OA_STACK_SIZE;
-    . = ALIGN(8);
-    _estack = .;
   } > RAM
 
   /DISCARD/ : { *(.ARM.attributes) *(.comment) *(.note*) }

@@ -16,7 +16,7 @@ for img in oneaxis oneaxis-hil; do
   elf=$src/build/cortex-m3/hal/stm32f2/$img.elf
   [ -f "$elf" ] || { echo "footprint: $elf not built"; exit 1; }
   /usr/bin/python3 "$src/hal/stm32f2/tools/footprint.py" --elf "$elf" --objdir "$src/build/cortex-m3" \
-    --budget-flash "$flash" --budget-ram "$ram" || status=1
+    --budget-flash "$flash" --budget-ram "$ram" --check-stack || status=1
 done
 for cpu in cortex-m3 cortex-m0; do
   [ -d "$src/build/$cpu" ] || { echo "footprint: build/$cpu not built (cross.$cpu.core builds it)"; continue; }

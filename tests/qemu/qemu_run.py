@@ -41,9 +41,9 @@ class Capture(threading.Thread):
             with self.lock:
                 self.data += chunk
 
-    def lines(self):
+    def count(self, prefix):
         with self.lock:
-            return self.data.count(b"\n")
+            return self.data.count(b"\n" + prefix)
 
 
 class LineReader:
@@ -88,7 +88,7 @@ def check_adc(args, fields, output):
         print("qemu: FAIL: tick rate %.4f Hz, want %.1f Hz +-1%%" % (rate, args.rate_hz))
         ok = False
     if args.counter_codes:
-        codes = [int(s.split(b",")[2]) for s in output.split(b"\r\n") if s.startswith(b"$OASIS,")]
+        codes = [int(s.split(b",")[2]) for s in output.split(b"\r\n") if s.startswith(args.sample_prefix.encode())]
         steps = {(b - a) % 4096 for a, b in zip(codes, codes[1:])}
         print("qemu: adc: %d sample sentences, code steps %s (QEMU's ADC counts +7 per conversion)"
               % (len(codes), sorted(steps)))
@@ -106,6 +106,8 @@ def main():
     ap.add_argument("--events")
     ap.add_argument("--out", required=True)
     ap.add_argument("--samples", type=int, default=600)
+    ap.add_argument("--sample-prefix", default="$OASIS,",
+                    help="adc mode: the output sentence written once per sample")
     ap.add_argument("--timeout", type=float, default=60.0)
     ap.add_argument("--rate-hz", type=float, default=10.0, help="adc mode: the expected sample rate")
     ap.add_argument("--counter-codes", action="store_true",
@@ -169,9 +171,10 @@ def main():
             while acked < sent_samples:
                 wait_ack()
         else:
-            while capture.lines() < args.samples + 1:
+            prefix = args.sample_prefix.encode()
+            while capture.count(prefix) < args.samples:
                 if time.monotonic() > deadline:
-                    raise TimeoutError("only %d output lines" % capture.lines())
+                    raise TimeoutError("only %d %s sentences" % (capture.count(prefix), args.sample_prefix))
                 time.sleep(0.01)
         hil.sendall(b"E\n")
         end = reader.readline(deadline)

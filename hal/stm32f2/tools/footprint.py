@@ -157,9 +157,11 @@ def main():
     ap.add_argument("--out")
     ap.add_argument("--budget-flash", type=int)
     ap.add_argument("--budget-ram", type=int)
+    ap.add_argument("--check-stack", action="store_true", help="fail when the worst case exceeds .stack")
     args = ap.parse_args()
 
     lines = []
+    worst = None
     sizes = section_sizes(args.size, args.elf)
     flash = sum(sizes.get(s, 0) for s in FLASH_SECTIONS)
     ram = sum(sizes.get(s, 0) for s in RAM_SECTIONS)
@@ -185,7 +187,9 @@ def main():
             lines.append("%s: stack %-18s %5d bytes%s: %s%s" % (
                 name, root, depth, " +%d frame" % frame if frame else "", " > ".join(p.rsplit("/", 1)[-1] for p in path),
                 ("  [" + "; ".join(notes) + "]") if notes else ""))
-        lines.append("%s: worst-case stack=%d bytes (main + nested %s)" % (name, total, " + ".join(HANDLERS)))
+        lines.append("%s: worst-case stack=%d bytes of %d (main + nested %s)" % (
+            name, total, sizes.get(".stack", 0), " + ".join(HANDLERS)))
+        worst = total
     else:
         lines.append("%s: no .ci call graphs under %s" % (name, args.objdir))
 
@@ -195,6 +199,9 @@ def main():
         with open(args.out, "w") as f:
             f.write(text)
     status = 0
+    if args.check_stack and (worst is None or worst > sizes.get(".stack", 0)):
+        print("%s: FAIL worst-case stack %s > .stack %d" % (name, worst, sizes.get(".stack", 0)))
+        status = 1
     if args.budget_flash is not None and flash > args.budget_flash:
         print("%s: FAIL flash %d > budget %d" % (name, flash, args.budget_flash))
         status = 1

@@ -4,9 +4,14 @@
  *
  * It exists so the board image and its QEMU test can be built and compared with the host
  * before the real app is merged; hal/stm32f2 and tests/qemu use it only while
- * firmware/oa_app.c does not exist. Output, one line each (NMEA-style checksum):
- *   $OASIL,<samples>,<len>,<xor>*hh      a received GPS line, stamped at its LF
- *   $OASIS,<tick>,<code>,<accel>,<speed>,<dist>,<flags>*hh   every sample, Q32 as 16 hex
+ * firmware/oa_app.c does not exist. It runs the real estimator chain: drivers/oa_accel
+ * (code -> m/s^2), firmware/oa_nav (window LS, delay buffer) fed with the speed of each
+ * valid $PGRMV (stamped at its LF, valid OA_GPS_LATENCY_MS earlier), firmware/oa_sentence.
+ * Output, one line each (NMEA checksum):
+ *   $OASIL,<samples>,<len>,<xor>,<gps_err>*hh  a received GPS line, stamped at its LF
+ *   $OASIS,<tick>,<code>,<speed>,<dist>,<bias>,<speed_sigma>,<status>*hh  every sample,
+ *                                   the solution at full precision (Q32 as 16 hex digits)
+ *   $POAX,...                       oa_sentence at 1 Hz
  */
 #ifndef OA_APP_STAND_IN_H
 #define OA_APP_STAND_IN_H
@@ -16,6 +21,8 @@
 #include "oa_accel.h"
 #include "oa_app.h"
 #include "oa_config.h"
+#include "oa_nav.h"
+#include "oa_sentence.h"
 
 typedef struct {
     oa_app_hal_t hal;
@@ -34,6 +41,11 @@ typedef struct {
     uint32_t line_overlong; /* lines longer than OA_NMEA_LINE_MAX (counted, dropped) */
     uint32_t line_len;
     uint8_t line_xor;
+    char line[OA_NMEA_LINE_MAX];
+    oa_nav_t nav;
+    oa_sentence_t sentence;
+    uint32_t gps_used;      /* $PGRMV speeds handed to oa_nav */
+    uint32_t gps_rejected;  /* $PGRMV lines refused (syntax, checksum, or by oa_nav) */
     uint32_t samples;
     uint32_t lines;
     oa_q32_t speed_mps;
