@@ -7,3 +7,6 @@ target_compile_options(oa_drivers PRIVATE ${ONEAXIS_FIRMWARE_WARNINGS})
 if(NOT ONEAXIS_TARGET STREQUAL "host")
   target_compile_options(oa_drivers PRIVATE -ffreestanding)
 endif()
+# The app (firmware/oa_app.c) composes the core with the parts it was built for: the two
+# static libraries reference each other, which CMake resolves by repeating them at link.
+target_link_libraries(oa_core PUBLIC oa_drivers)

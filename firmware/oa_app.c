@@ -37,7 +37,7 @@ static void record_nmea(oa_app_t *app, const char *line, size_t len)
     }
 }
 
-static void record_adc(oa_app_t *app, const oa_sampler_record_t *rec)
+static void record_adc(oa_app_t *app, const oa_adc_record_t *rec)
 {
     size_t out_len = 0;
     if (oa_record_adc(&app->record, rec->index, rec->code, app->out_buf, sizeof app->out_buf, &out_len) == OA_OK) {
@@ -146,7 +146,7 @@ static void send_outputs(oa_app_t *app, uint32_t tick)
             oa_can_diag_t diag;
             diag.rejected_lines = app->counters.lines_rejected + app->counters.sentences_rejected;
             diag.ring_overruns = app->counters.uart_overruns + app->counters.adc_overruns;
-            diag.sample_gaps = oa_sampler_counters(&app->sampler)->gaps;
+            diag.sample_gaps = oa_sampler_counters(&app->sampler)->missing;
             diag.can_send_failures = app->counters.can_send_failures;
             diag.gps_rejected = app->counters.gps_rejected;
             can_out(app, oa_can_pack_estimator(&app->can, sol, &frame), &frame);
@@ -156,36 +156,67 @@ static void send_outputs(oa_app_t *app, uint32_t tick)
     }
 }
 
+/* Integrate one sample and emit its outputs. */
+static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
+{
+    uint32_t tick = app->counters.samples;
+    oa_nav_sample(&app->nav, accel_mps2);
+    app->counters.samples++;
+    oa_nav_solution(&app->nav, &app->solution);
+    app->solution.utc_ms = utc_of_tick(app, tick);
+    if (sample_flags != 0u) {
+        app->solution.status |= OA_STATUS_INPUT_FAULT;
+    }
+    send_outputs(app, tick);
+    oa_nav_clear_flags(&app->nav);
+    if (app->cfg.hal.on_solution != NULL) {
+        app->cfg.hal.on_solution(app->cfg.hal.ctx, &app->solution, app->obs_pending ? &app->last_obs : NULL);
+    }
+    app->obs_pending = 0;
+}
+
 static uint32_t take_sample(oa_app_t *app)
 {
-    oa_sampler_record_t rec;
+    oa_adc_record_t rec;
     if (oa_ring_pop(&app->adc_ring, &rec) != OA_OK) {
         return 0;
     }
     if (app->cfg.record_raw != 0u) {
         record_adc(app, &rec);
     }
-    oa_q32_t accel_mps2 = 0;
-    uint32_t steps = oa_sampler_take(&app->sampler, &rec, &accel_mps2);
-    /* a gap is filled by repeating the last good sample, so time stays continuous; a
-     * duplicate (steps == 0) is dropped. Both are counted by the sampler. */
-    for (uint32_t i = 0; i < steps; i++) {
-        uint32_t tick = app->counters.samples;
-        oa_nav_sample(&app->nav, accel_mps2);
-        app->counters.samples++;
-        oa_nav_solution(&app->nav, &app->solution);
-        app->solution.utc_ms = utc_of_tick(app, tick);
-        if (oa_sampler_fault(&app->sampler)) {
-            app->solution.status |= OA_STATUS_INPUT_FAULT;
-        }
-        send_outputs(app, tick);
-        oa_nav_clear_flags(&app->nav);
-        if (app->cfg.hal.on_solution != NULL) {
-            app->cfg.hal.on_solution(app->cfg.hal.ctx, &app->solution, app->obs_pending ? &app->last_obs : NULL);
-        }
-        app->obs_pending = 0;
+    oa_sample_t sample;
+    if (oa_sampler_take(&app->sampler, &rec, &sample) != OA_OK) {
+        return 1; /* a duplicate: dropped and counted by the sampler */
     }
+    /* Missing samples are held at the last good acceleration so the time line stays
+     * continuous (the GPS stamps count samples); a longer gap than OA_APP_GAP_FILL_MAX is
+     * counted but not filled, so one poll stays bounded. */
+    uint32_t fill = sample.missing < OA_APP_GAP_FILL_MAX ? sample.missing : OA_APP_GAP_FILL_MAX;
+    for (uint32_t i = 0; i < fill; i++) {
+        step(app, app->last_accel_mps2, OA_SAMPLE_GAP);
+    }
+    app->last_accel_mps2 = sample.accel_mps2;
+    step(app, sample.accel_mps2, sample.flags);
     return 1;
+}
+
+static oa_q32_t accel_to_mps2(const void *part, uint16_t code, uint32_t *flags)
+{
+    return oa_accel_mps2((const oa_accel_t *)part, code, flags);
+}
+
+static int accel_at_rail(const void *part, uint16_t code)
+{
+    return oa_accel_at_rail((const oa_accel_t *)part, code);
+}
+
+static oa_err_t init_sampler(oa_app_t *app)
+{
+    oa_sampler_config_t cfg = app->cfg.sampler;
+    cfg.part = &app->accel;
+    cfg.to_mps2 = accel_to_mps2;
+    cfg.at_rail = accel_at_rail;
+    return oa_sampler_init(&app->sampler, &cfg);
 }
 
 /* ---- public ---- */
@@ -239,7 +270,7 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     align.sample_rate_hz = cfg->nav.sample_rate_hz;
     if ((err = oa_line_init(&app->line, &line)) != OA_OK || (err = oa_nmea_init(&app->nmea, &cfg->nmea)) != OA_OK ||
         (err = oa_align_init(&app->align, &align)) != OA_OK || (err = oa_accel_init(&app->accel, &cfg->accel)) != OA_OK ||
-        (err = oa_sampler_init(&app->sampler, &cfg->sampler, &app->accel)) != OA_OK ||
+        (err = init_sampler(app)) != OA_OK ||
         (err = oa_nav_init(&app->nav, &cfg->nav)) != OA_OK ||
         (err = oa_sentence_init(&app->sentence, &cfg->sentence)) != OA_OK ||
         (err = oa_can_init(&app->can, &cfg->can)) != OA_OK || (err = oa_record_init(&app->record, &rec)) != OA_OK) {
@@ -268,7 +299,7 @@ void oa_app_start(oa_app_t *app)
 
 void oa_app_isr_adc(oa_app_t *app, uint16_t code, uint32_t index)
 {
-    oa_sampler_record_t rec;
+    oa_adc_record_t rec;
     rec.index = index;
     rec.code = code;
     (void)oa_ring_push(&app->adc_ring, &rec); /* a full ring counts its own overrun */

@@ -41,13 +41,6 @@
 
 struct oa_gps_obs; /* oa_align.h: one GPS epoch's velocity observation */
 
-/* A CAN frame as the encoders produce it and a HAL sends it. */
-typedef struct {
-    uint32_t id;      /* 11-bit standard or 29-bit extended identifier */
-    uint8_t extended; /* 1 for a 29-bit identifier (J1939) */
-    uint8_t dlc;      /* 0..8 */
-    uint8_t data[8];
-} oa_can_frame_t;
 
 /* How the core reaches the outside. Any callback may be NULL (that output is off). */
 typedef struct {
@@ -72,7 +65,7 @@ typedef struct {
     oa_app_hal_t hal;
     oa_nav_config_t nav;        /* strategy, window, limit, gain, ... */
     oa_accel_config_t accel;    /* ADC and accelerometer part */
-    oa_sampler_config_t sampler;
+    oa_sampler_config_t sampler; /* stuck-at-rail policy (the converter is the app's accel) */
     oa_line_config_t line;      /* max line length, checksum policy (buffer is the app's own) */
     oa_nmea_config_t nmea;
     oa_align_config_t align;    /* receiver latency */
@@ -110,7 +103,7 @@ typedef struct {
     volatile uint32_t uart_hw_overruns;
     volatile uint32_t pps_count;
     uint8_t uart_buf[OA_UART_RING_SIZE];
-    oa_sampler_record_t adc_buf[OA_ADC_RING_SIZE];
+    oa_adc_record_t adc_buf[OA_ADC_RING_SIZE];
     /* main-loop side */
     uint32_t pps_seen;
     char line_buf[OA_NMEA_LINE_MAX + 1];
@@ -123,6 +116,7 @@ typedef struct {
     oa_sentence_t sentence;
     oa_can_t can;
     oa_record_t record;
+    oa_q32_t last_accel_mps2;   /* held through a sample gap */
     oa_gps_obs_t last_obs;      /* the last epoch closed (for the time of day) */
     uint8_t have_obs;
     uint8_t obs_pending;        /* an epoch was applied since the last sample's solution */

@@ -28,10 +28,17 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "oa_app.h"
 #include "oa_config.h"
 #include "oa_err.h"
 #include "oa_solution.h"
+
+/* A CAN frame as the encoders produce it and a HAL sends it. */
+typedef struct {
+    uint32_t id;      /* 11-bit standard or 29-bit extended identifier */
+    uint8_t extended; /* 1 for a 29-bit identifier (J1939) */
+    uint8_t dlc;      /* 0..8 */
+    uint8_t data[8];
+} oa_can_frame_t;
 
 /* The 11-bit messages, by offset from the base identifier. */
 typedef enum {

@@ -155,4 +155,9 @@
 #define OA_APP_OUT_BUF_SIZE 192
 #endif
 
+/* Longest sample gap the app fills by holding the last acceleration, samples (10 s). */
+#ifndef OA_APP_GAP_FILL_MAX
+#define OA_APP_GAP_FILL_MAX 100
+#endif
+
 #endif /* OA_CONFIG_H */

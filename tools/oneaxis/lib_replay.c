@@ -301,7 +301,7 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
      * as a board would be configured for its receiver */
     long latency_ms = log_latency_ms(log);
     if (latency_ms >= 0) {
-        cfg.gps_latency_ms = (uint32_t)latency_ms;
+        cfg.align.latency_ms = (uint32_t)latency_ms;
     }
     c.app = calloc(1, sizeof *c.app);
     if (c.app == NULL || oa_app_init(c.app, &cfg) != OA_OK) {
