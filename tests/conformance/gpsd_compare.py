@@ -110,16 +110,17 @@ def main():
     line_max = int(sys.argv[3]) if len(sys.argv) > 3 else 96
     detail_file = open(sys.argv[4], "w") if len(sys.argv) > 4 else None
     logs = sorted(f for f in os.listdir(data) if f.endswith(".log"))
-    totals = {"logs": 0, "lines": 0, "sentences": 0, "compared": 0, "mismatches": 0}
+    totals = {"logs": 0, "lines": 0, "sentences": 0, "compared": 0, "mismatches": 0, "unexplained": 0}
     reasons_total, classes, examples = {}, {}, {}
-    print("%-34s %7s %7s %-44s %6s %5s" % ("log", "lines", "accept", "rejected by reason", "TPVcmp", "mism"))
+    print("%-34s %6s %6s %-44s %6s %5s %5s" % ("log", "lines", "accept", "rejected by reason", "TPVcmp", "expl", "unexp"))
     for log in logs:
         by_raw, cnt = our_sentences(oneaxis, os.path.join(data, log))
         rej = {k: v for k, v in cnt["line_rejected"].items() if v}
-        prej = {"parse:" + k: v for k, v in cnt["parse_rejected"].items() if v and k != "unsupported"}
+        prej = {("parse:" if k != "lenient_fields" else "") + k: v
+                for k, v in cnt["parse_rejected"].items() if v and k != "unsupported"}
         for k, v in list(rej.items()) + list(prej.items()):
             reasons_total[k] = reasons_total.get(k, 0) + v
-        compared = mism = 0
+        compared = mism = unexp = 0
         last = None
         chk = os.path.join(data, log + ".chk")
         if os.path.exists(chk):
@@ -151,6 +152,7 @@ def main():
                         else:
                             cls = "ours:rejected"
                         mism += 1
+                        unexp += cls not in EXPLAINED
                         classes[cls] = classes.get(cls, 0) + 1
                         examples.setdefault(cls, []).append("%s: %s (%s)" % (log, last, why))
                         if detail_file:
@@ -158,6 +160,7 @@ def main():
                         continue
                     for q, cls, detail in compare(ours, rep, last, kind):
                         mism += 1
+                        unexp += cls not in EXPLAINED
                         classes[cls] = classes.get(cls, 0) + 1
                         if detail_file:
                             detail_file.write("%s\t%s\t%s\t%s\t%s\n" % (cls, log, q, detail, last))
@@ -168,11 +171,13 @@ def main():
         totals["sentences"] += cnt["sentences"]
         totals["compared"] += compared
         totals["mismatches"] += mism
+        totals["unexplained"] += unexp
         rtext = " ".join("%s=%d" % kv for kv in sorted(list(rej.items()) + list(prej.items()))) or "-"
-        print("%-34s %7d %7d %-44s %6d %5d" % (log, cnt["lines"], cnt["sentences"], rtext, compared, mism))
-    print("TOTAL logs=%d lines=%d accepted=%d rejected: %s TPV compared=%d mismatches=%d" % (
+        print("%-34s %6d %6d %-44s %6d %5d %5d" % (log, cnt["lines"], cnt["sentences"], rtext, compared, mism - unexp, unexp))
+    print("TOTAL logs=%d lines=%d accepted=%d rejected: %s TPV compared=%d mismatches=%d (all classes below)" % (
         totals["logs"], totals["lines"], totals["sentences"],
         " ".join("%s=%d" % kv for kv in sorted(reasons_total.items())) or "-", totals["compared"], totals["mismatches"]))
+    print("TOTAL explained mismatches=%d unexplained mismatches=%d" % (totals["mismatches"] - totals["unexplained"], totals["unexplained"]))
     bad = 0
     for cls in sorted(classes):
         note = EXPLAINED.get(cls, "UNEXPLAINED: a disagreement of our parser")
