@@ -116,8 +116,9 @@ def main():
     for log in logs:
         by_raw, cnt = our_sentences(oneaxis, os.path.join(data, log))
         rej = {k: v for k, v in cnt["line_rejected"].items() if v}
-        prej = {("parse:" if k != "lenient_fields" else "") + k: v
-                for k, v in cnt["parse_rejected"].items() if v and k != "unsupported"}
+        prej = {"parse:" + k: v for k, v in cnt["parse_rejected"].items() if v and k != "unsupported"}
+        if cnt["lenient_fields"]:
+            prej["lenient_fields"] = cnt["lenient_fields"]
         for k, v in list(rej.items()) + list(prej.items()):
             reasons_total[k] = reasons_total.get(k, 0) + v
         compared = mism = unexp = 0

@@ -457,8 +457,11 @@ int oa_cmd_nmea(int argc, char **argv)
     for (int r = 1; r < OA_NMEA_REJ_COUNT; r++) {
         kv_group_item(&p, oa_nmea_reject_name((oa_nmea_reject_t)r), nc->rejected[r]);
     }
-    kv_group_item(&p, "lenient_fields", nc->lenient_fields);
     kv_group_end(&p);
+    if (!p.json) {
+        fputs("\n ", p.out);
+    }
+    kv_u(&p, "lenient_fields", nc->lenient_fields);
     kv_group_begin(&p, "align");
     kv_group_item(&p, "epochs", ac->epochs);
     kv_group_item(&p, "sentences", ac->sentences);
