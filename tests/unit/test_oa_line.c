@@ -266,6 +266,46 @@ static void test_split_anywhere(void **state)
     }
 }
 
+/* A UART overrun: the ISR ring (32 bytes) fills while the main loop is busy, the bytes
+ * that do not fit are dropped and counted by the ring; the sentence they belonged to
+ * fails its checksum and is counted by the reader; the reader resumes at the next '$'. */
+static void test_uart_overrun(void **state)
+{
+    (void)state;
+    uint8_t ring_buf[32];
+    oa_ring_t ring;
+    oa_ring_config_t rcfg = {ring_buf, 1, 32};
+    assert_int_equal(oa_ring_init(&ring, &rcfg), OA_OK);
+    setup_reader(false);
+    const char *first = GOOD1 "\r\n";
+    /* the ISR gets all of GOOD1 while the main loop drains nothing */
+    for (const char *c = first; *c != '\0'; c++) {
+        (void)oa_ring_push(&ring, c);
+    }
+    size_t dropped = strlen(first) - 32u;
+    assert_int_equal(oa_ring_overruns(&ring), dropped);
+    uint8_t b;
+    while (oa_ring_pop(&ring, &b) == OA_OK) {
+        feed(&b, 1);
+    }
+    /* the line is incomplete (its tail was lost): the next '$' discards it */
+    for (const char *c = GOOD2 "\r\n"; *c != '\0'; c++) {
+        assert_int_equal(oa_ring_push(&ring, c), OA_OK);
+        assert_int_equal(oa_ring_pop(&ring, &b), OA_OK);
+        feed(&b, 1);
+    }
+    assert_int_equal(ngot, 1);
+    assert_string_equal(got[0], GOOD2);
+    const oa_line_counters_t *c = oa_line_counters(&reader);
+    assert_int_equal(c->rejected[OA_LINE_REJ_TRUNCATED], 1);
+    for (int r = 1; r < OA_LINE_REJ_COUNT; r++) {
+        if (r != OA_LINE_REJ_TRUNCATED) {
+            assert_int_equal(c->rejected[r], 0);
+        }
+    }
+    assert_int_equal(oa_ring_overruns(&ring), dropped); /* nothing more lost */
+}
+
 static void test_reject_names(void **state)
 {
     (void)state;
@@ -291,6 +331,7 @@ int main(void)
         cmocka_unit_test(test_cr_only_line_ends),
         cmocka_unit_test(test_ais_lines_skipped),
         cmocka_unit_test(test_split_anywhere),
+        cmocka_unit_test(test_uart_overrun),
         cmocka_unit_test(test_reject_names),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
