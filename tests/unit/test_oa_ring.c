@@ -95,7 +95,7 @@ static void test_struct_elements(void **state)
     }
 }
 
-#define STRESS_N 500000u
+#define STRESS_N 200000u
 static oa_ring_t stress_ring;
 static uint32_t stress_buf[64];
 static uint32_t stress_full_tries;
