@@ -61,7 +61,7 @@ def main():
     fig, ax = plt.subplots(figsize=(10, 4.5))
     gt = [x for x, g in zip(t, first["gps_speed_mps"]) if not math.isnan(g)]
     gv = [g for g in first["gps_speed_mps"] if not math.isnan(g)]
-    ax.plot(gt, gv, ".", ms=3, color="black", label="GPS (applied epochs)")
+    ax.plot(gt, gv, ".", ms=3, color="black", label="GPS (at its time of validity)")
     if ref_key:
         ax.plot(t, first[ref_key], color="0.6", lw=1, label=ref_name)
     for label, c in runs:

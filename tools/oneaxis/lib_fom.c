@@ -304,13 +304,27 @@ static void put_opt(FILE *out, double v)
 int oa_fom_write_csv(const oa_fom_t *f, FILE *out)
 {
     size_t hint = 0;
+    /* GPS speeds at their time of validity (obs tick), not at the later sample that applied them */
+    double *gps = malloc((f->n_samples + 1) * sizeof *gps);
+    if (gps == NULL) {
+        return -1;
+    }
+    for (size_t i = 0; i < f->n_samples; i++) {
+        gps[i] = NAN;
+    }
+    for (size_t e = 0; e < f->n_epochs; e++) {
+        const oa_fom_sample_t *s = sample_at_tick(f, f->epochs[e].tick);
+        if (s != NULL) {
+            gps[s - f->samples] = f->epochs[e].gps_speed_mps;
+        }
+    }
     fprintf(out, "t_s,tick,speed_mps,distance_m,bias_mps2,gps_speed_mps,resets,epochs,status,"
                  "truth_speed_mps,truth_distance_m,truth_bias_mps2,ref_speed_mps\n");
     for (size_t i = 0; i < f->n_samples; i++) {
         const oa_fom_sample_t *s = &f->samples[i];
         fprintf(out, "%.3f,%u,%.4f,%.3f,%.5f", (double)s->t_us / 1e6, (unsigned)s->tick, s->speed_mps,
                 s->distance_m, s->bias_mps2);
-        put_opt(out, s->gps_speed_mps);
+        put_opt(out, gps[i]);
         fprintf(out, ",%u,%u,%u", (unsigned)s->resets, (unsigned)s->epochs, (unsigned)s->status);
         const oa_fom_truth_t *t = f->n_truth ? truth_at(f, s->t_us, &hint) : NULL;
         put_opt(out, t ? t->speed_mps : NAN);
@@ -319,5 +333,6 @@ int oa_fom_write_csv(const oa_fom_t *f, FILE *out)
         put_opt(out, f->n_ref > 1 ? oa_fom_ref_speed_at(f, s->t_us) : NAN);
         fputc('\n', out);
     }
+    free(gps);
     return ferror(out) ? -1 : 0;
 }

@@ -78,7 +78,8 @@ void oa_fom_add_sample(oa_fom_t *f, const oa_fom_sample_t *s);
 void oa_fom_add_epoch(oa_fom_t *f, uint32_t obs_tick, double gps_speed_mps);
 /* Compute the figures. */
 void oa_fom_finish(const oa_fom_t *f, oa_fom_result_t *r);
-/* One CSV row per sample (header first): the columns tools/plot_replay.py reads. */
+/* One CSV row per sample (header first): the columns tools/plot_replay.py reads. gps_speed_mps
+ * is the GPS speed valid at that sample (its epoch's obs tick), empty elsewhere. */
 int oa_fom_write_csv(const oa_fom_t *f, FILE *out);
 /* The truth (or interpolated reference) speed at t_us; NaN when there is none. */
 double oa_fom_ref_speed_at(const oa_fom_t *f, uint64_t t_us);
