@@ -288,7 +288,7 @@ def outage(a):
     for k in OUTAGE_KEYS:
         expect(k in j, f"JSON lacks {k}")
     expect(j["nmea_dropped"] >= 115, f"only {j['nmea_dropped']} lines dropped in 40 s")
-    expect(j["epochs"] < j0["epochs"] - 50, "the outage did not remove epochs")
+    expect(j["epochs"] <= j0["epochs"] - 35, "the outage did not remove the epochs of 40 s")
     expect("outage_v_err_max_mps" not in j0, "outage figures without an outage")
     # an outage in the log itself (simulated receiver without fix) gives the same kind of figures
     path2 = sim(a, "outage2.log", "car-highway", "--outage", "320:360")

@@ -37,6 +37,7 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
                    f->outage_v_err_max_mps, f->outage_pos_err_max_m, f->outage_v_err_rms_mps);
         }
     }
+    printf(", \"eval_from_s\": %.1f", f->eval_from_s);
     printf(", \"nmea_lines\": %u, \"nmea_dropped\": %u, \"gyro_records\": %u, \"rejected_records\": %u, "
            "\"can_frames\": %u, \"serial_bytes\": %llu, \"log_s\": %.1f, \"wall_s\": %.6f}\n",
            r->stats.nmea_lines, r->stats.nmea_dropped, r->stats.gyro_records, r->rejected_total, r->can_frames,
@@ -50,6 +51,7 @@ static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_r
     printf("  %-28s %u (%.1f s of log)\n", "samples", f->samples, r->log_s);
     printf("  %-28s %u applied, %u NMEA lines, %u dropped by outages\n", "GPS epochs", f->epochs,
            r->stats.nmea_lines, r->stats.nmea_dropped);
+    printf("  %-28s from %.1f s (first GPS epoch applied and bias estimated)\n", "figures", f->eval_from_s);
     printf("  %-28s %.3f m/s\n", "velocity RSS vs GPS", f->v_rss_mps);
     printf("  %-28s %.3f m\n", "position RSS vs GPS", f->pos_rss_m);
     printf("  %-28s %u\n", "resets", f->resets);

@@ -128,6 +128,10 @@ static int run_row(const row_t *row, oa_run_result_t *res, char *err, size_t err
         o.have_asf = 1, o.asf = row->asf;
     }
     o.three_state = row->three_state;
+    /* thesis 4.4: the car analysis starts after the N->D gear change at 12 s */
+    if (strncmp(row->scenario, "car-", 4) == 0) {
+        o.eval_from_s = 12.0;
+    }
     int rc = oa_run_replay_mem(row->scenario, buf, len, &o, res, NULL, err, errcap);
     free(buf);
     return rc == OA_RUN_OK ? 0 : -1;

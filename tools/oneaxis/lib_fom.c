@@ -156,15 +156,17 @@ void oa_fom_finish(const oa_fom_t *f, oa_fom_result_t *r)
     r->resets = f->samples[f->n_samples - 1].resets;
     r->duration_s = (double)(f->samples[f->n_samples - 1].t_us - f->samples[0].t_us) / 1e6;
 
-    /* start: the first sample at which an epoch had been applied */
+    /* start: the core has a speed (an epoch applied) and a bias, and the caller's start */
     size_t start = 0;
-    while (start < f->n_samples && f->samples[start].epochs == 0) {
+    while (start < f->n_samples && (f->samples[start].epochs == 0 || !f->samples[start].bias_valid ||
+                                    f->samples[start].t_us < f->eval_from_us)) {
         start++;
     }
     if (start == f->n_samples) {
         return;
     }
-    r->first_epoch_s = (double)f->samples[start].t_us / 1e6;
+    r->eval_from_s = (double)f->samples[start].t_us / 1e6;
+    const uint32_t start_tick = f->samples[start].tick;
 
     /* against GPS, at each epoch's time of validity */
     double sv = 0, sp = 0, gps_dist = 0, prev_speed = 0;
@@ -173,7 +175,7 @@ void oa_fom_finish(const oa_fom_t *f, oa_fom_result_t *r)
     uint32_t prev_tick = 0;
     for (size_t e = 0; e < f->n_epochs; e++) {
         const oa_fom_sample_t *s = sample_at_tick(f, f->epochs[e].tick);
-        if (s == NULL) {
+        if (s == NULL || s->tick < start_tick) {
             continue;
         }
         double g = f->epochs[e].gps_speed_mps;

@@ -6,7 +6,10 @@
  * position RSS compares INS distance with the GPS speed integrated over the epochs.
  * "RMS" = spread about the mean. With truth (T records) or a reference speed (R records,
  * e.g. CAN) the errors against it are computed too, and restricted to GPS outages.
- * Every figure starts at the first applied GPS epoch: before it the core has no speed.
+ * Every figure starts at the first sample at which the core has applied a GPS epoch and has
+ * a bias estimate (no OA_STATUS_BIAS_UNCONVERGED), or at eval_from_us if that is later:
+ * before it the core has no speed, or is still learning the bias (thesis 4.4 likewise starts
+ * its car analysis after the gear change).
  */
 #ifndef LIB_FOM_H
 #define LIB_FOM_H
@@ -53,6 +56,7 @@ typedef struct {
     uint64_t outage_from_us[OA_FOM_MAX_OUTAGES], outage_to_us[OA_FOM_MAX_OUTAGES];
     size_t n_outages;
     double sample_rate_hz;
+    uint64_t eval_from_us;
 } oa_fom_t;
 
 typedef struct {
@@ -63,7 +67,7 @@ typedef struct {
     double v_err_rms_mps, v_err_max_mps, pos_err_max_m;
     int have_outage;                   /* samples inside an outage interval were compared */
     double outage_v_err_max_mps, outage_pos_err_max_m, outage_v_err_rms_mps;
-    double first_epoch_s, duration_s;
+    double eval_from_s, duration_s;  /* where the figures start; the replayed length */
 } oa_fom_result_t;
 
 void oa_fom_init(oa_fom_t *f, double sample_rate_hz);

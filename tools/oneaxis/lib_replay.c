@@ -281,6 +281,7 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     for (size_t i = 0; i < o->n_outages; i++) {
         oa_fom_add_outage(fom, o->outages[i].from_us, o->outages[i].to_us);
     }
+    fom->eval_from_us = (uint64_t)(o->eval_from_s * 1e6);
     if (o->record_out != NULL) {
         oa_record_config_t rc_cfg;
         char hdr[32];
