@@ -215,7 +215,7 @@ int oa_cmd_tables(int argc, char **argv)
         }
         ran++;
         const oa_fom_result_t *f = &res.fom;
-        char c[64];
+        char c[80];
         printf(md ? "| %s |" : "  %-26s", row->label);
         if (row->cols & COL_V) {
             cell(c, sizeof c, f->v_rss_mps, row->v_rss, "%.2f");
