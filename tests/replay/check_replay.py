@@ -66,6 +66,17 @@ def simulate_deterministic(a):
     run(a.cli, "simulate", "--scenario", "ultralight", "--seconds", "20", "-o", short)
     n_a = sum(1 for r in read_log(short) if r[1] == "A")
     expect(n_a == 200, f"--seconds 20 gave {n_a} samples")
+    # gyro records: fixed length, valid check byte, the tilt steps visible; A records unchanged
+    g = os.path.join(a.work, "gyro.log")
+    ng = os.path.join(a.work, "nogyro.log")
+    run(a.cli, "simulate", "--scenario", "car-highway", "--gyro", "-o", g)
+    run(a.cli, "simulate", "--scenario", "car-highway", "-o", ng)
+    rg, rn = read_log(g), read_log(ng)
+    expect([r for r in rg if r[1] != "G"] == rn, "--gyro changed the other records")
+    G = [(t, bytes.fromhex(r.split()[1])) for t, typ, r in rg if typ == "G"]
+    expect(len(G) == 4000 and all(len(b) == 4 and b[3] == b[0] ^ b[1] ^ b[2] for _, b in G), "bad G records")
+    rate = {t: int.from_bytes(b[:2], "big", signed=True) / 100.0 for t, b in G}
+    expect(rate[89900000] > 100 and rate[169900000] < -100 and abs(rate[50000000]) < 0.2, "tilt steps not in the gyro")
     print(f"deterministic: seed 7 twice identical ({len(b1)} bytes), seed 8 differs; 860 and 200 samples")
 
 

@@ -11,14 +11,14 @@ int oa_cmd_simulate(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis simulate --scenario car-level|car-tilt|car-highway|ultralight [--seconds S] [--seed N] "
-    "[--outage FROM:TO]... [--no-truth] -o FILE";
+    "[--outage FROM:TO]... [--no-truth] [--gyro] -o FILE";
 
 int oa_cmd_simulate(int argc, char **argv)
 {
     const char *scenario = NULL, *outfile = NULL;
     double seconds = 0.0;
     uint64_t seed = 1;
-    int have_seed = 0, no_truth = 0;
+    int have_seed = 0, no_truth = 0, gyro = 0;
     oa_sim_interval_t outages[OA_SIM_MAX_OUTAGES];
     int n_outages = 0;
     for (int i = 1; i < argc; i++) {
@@ -62,6 +62,8 @@ int oa_cmd_simulate(int argc, char **argv)
             n_outages++;
         } else if (strcmp(a, "--no-truth") == 0) {
             no_truth = 1;
+        } else if (strcmp(a, "--gyro") == 0) {
+            gyro = 1;
         } else {
             return oa_arg_fail("simulate", usage, "unknown option '%s'", a);
         }
@@ -83,6 +85,7 @@ int oa_cmd_simulate(int argc, char **argv)
         opt.seed = seed;
     }
     opt.write_truth = !no_truth;
+    opt.write_gyro = gyro;
     memcpy(opt.outages, outages, sizeof outages);
     opt.n_outages = n_outages;
     FILE *out = strcmp(outfile, "-") == 0 ? stdout : fopen(outfile, "w");

@@ -289,8 +289,9 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
     if (sc == NULL || opt->seconds <= 0.0) {
         return -1;
     }
-    sim_rng_t rng, gps_rng;
+    sim_rng_t rng, gps_rng, gyro_rng;
     rng_seed(&rng, opt->seed);
+    rng_seed(&gyro_rng, opt->seed ^ 0xbb67ae8584caa73bull); /* the A records do not depend on --gyro */
     rng_seed(&gps_rng, opt->seed ^ 0x6a09e667f3bcc908ull); /* GPS noise independent of sample count */
     const double dt = 1.0 / SIM_RATE_HZ, h = dt / SIM_SUBSTEPS;
     const uint32_t nsamples = (uint32_t)llround(opt->seconds * SIM_RATE_HZ);
@@ -336,6 +337,17 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
         double codef = floor(volts / 5.0 * 4096.0 + 0.5);
         unsigned code = codef < 0 ? 0u : codef > 4095 ? 4095u : (unsigned)codef;
         uint64_t t_us = (uint64_t)i * (1000000u / SIM_RATE_HZ);
+        if (opt->write_gyro) {
+            /* the thesis' Andrew gyro, read before each sample: int16 big-endian pitch rate in
+             * 0.01 deg/s, a status byte (0 = ok), an XOR check of the three bytes before it */
+            double rate_dps = (tilt_rad(sc, t + dt) - tilt) * 180.0 / SIM_PI / dt + 0.025 * rng_gauss(&gyro_rng);
+            long raw = lround(rate_dps * 100.0);
+            raw = raw > 32767 ? 32767 : raw < -32768 ? -32768 : raw;
+            unsigned u = (unsigned)(raw & 0xffff);
+            unsigned b0 = u >> 8, b1 = u & 0xffu, b2 = 0;
+            fprintf(out, "%llu G %u %02X%02X%02X%02X\n", (unsigned long long)t_us, (unsigned)i, b0, b1, b2,
+                    b0 ^ b1 ^ b2);
+        }
         fprintf(out, "%llu A %u %u\n", (unsigned long long)t_us, (unsigned)i, code);
         if (opt->write_truth) {
             fprintf(out, "%llu T %.4f %.4f %.4f\n", (unsigned long long)t_us, v, d, bias);

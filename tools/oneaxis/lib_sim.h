@@ -28,6 +28,7 @@ typedef struct {
     double gps_latency_s;     /* velocity in a sentence received at t is the truth at t - latency */
     double asf_true;          /* the part's true scale factor, m/s^2 per volt (3.92 nominal) */
     int write_truth;          /* T records */
+    int write_gyro;           /* G records: the pitch-rate gyro's record before each sample */
 } oa_sim_options_t;
 
 /* The scenario names, NULL-terminated, for usage text and the tables. */
