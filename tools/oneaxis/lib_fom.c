@@ -156,15 +156,17 @@ void oa_fom_finish(const oa_fom_t *f, oa_fom_result_t *r)
     r->resets = f->samples[f->n_samples - 1].resets;
     r->duration_s = (double)(f->samples[f->n_samples - 1].t_us - f->samples[0].t_us) / 1e6;
 
-    /* start: the first sample at which an epoch had been applied */
+    /* start: the core has a speed (an epoch applied) and a bias, and the caller's start */
     size_t start = 0;
-    while (start < f->n_samples && f->samples[start].epochs == 0) {
+    while (start < f->n_samples && (f->samples[start].epochs == 0 || !f->samples[start].bias_valid ||
+                                    f->samples[start].t_us < f->eval_from_us)) {
         start++;
     }
     if (start == f->n_samples) {
         return;
     }
-    r->first_epoch_s = (double)f->samples[start].t_us / 1e6;
+    r->eval_from_s = (double)f->samples[start].t_us / 1e6;
+    const uint32_t start_tick = f->samples[start].tick;
 
     /* against GPS, at each epoch's time of validity */
     double sv = 0, sp = 0, gps_dist = 0, prev_speed = 0;
@@ -173,7 +175,7 @@ void oa_fom_finish(const oa_fom_t *f, oa_fom_result_t *r)
     uint32_t prev_tick = 0;
     for (size_t e = 0; e < f->n_epochs; e++) {
         const oa_fom_sample_t *s = sample_at_tick(f, f->epochs[e].tick);
-        if (s == NULL) {
+        if (s == NULL || s->tick < start_tick) {
             continue;
         }
         double g = f->epochs[e].gps_speed_mps;
@@ -304,13 +306,27 @@ static void put_opt(FILE *out, double v)
 int oa_fom_write_csv(const oa_fom_t *f, FILE *out)
 {
     size_t hint = 0;
+    /* GPS speeds at their time of validity (obs tick), not at the later sample that applied them */
+    double *gps = malloc((f->n_samples + 1) * sizeof *gps);
+    if (gps == NULL) {
+        return -1;
+    }
+    for (size_t i = 0; i < f->n_samples; i++) {
+        gps[i] = NAN;
+    }
+    for (size_t e = 0; e < f->n_epochs; e++) {
+        const oa_fom_sample_t *s = sample_at_tick(f, f->epochs[e].tick);
+        if (s != NULL) {
+            gps[s - f->samples] = f->epochs[e].gps_speed_mps;
+        }
+    }
     fprintf(out, "t_s,tick,speed_mps,distance_m,bias_mps2,gps_speed_mps,resets,epochs,status,"
                  "truth_speed_mps,truth_distance_m,truth_bias_mps2,ref_speed_mps\n");
     for (size_t i = 0; i < f->n_samples; i++) {
         const oa_fom_sample_t *s = &f->samples[i];
         fprintf(out, "%.3f,%u,%.4f,%.3f,%.5f", (double)s->t_us / 1e6, (unsigned)s->tick, s->speed_mps,
                 s->distance_m, s->bias_mps2);
-        put_opt(out, s->gps_speed_mps);
+        put_opt(out, gps[i]);
         fprintf(out, ",%u,%u,%u", (unsigned)s->resets, (unsigned)s->epochs, (unsigned)s->status);
         const oa_fom_truth_t *t = f->n_truth ? truth_at(f, s->t_us, &hint) : NULL;
         put_opt(out, t ? t->speed_mps : NAN);
@@ -319,5 +335,6 @@ int oa_fom_write_csv(const oa_fom_t *f, FILE *out)
         put_opt(out, f->n_ref > 1 ? oa_fom_ref_speed_at(f, s->t_us) : NAN);
         fputc('\n', out);
     }
+    free(gps);
     return ferror(out) ? -1 : 0;
 }
