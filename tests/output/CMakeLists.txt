@@ -19,6 +19,18 @@ set_tests_properties(output.gen_outputs PROPERTIES DEPENDS output.generate FIXTU
   PASS_REGULAR_EXPRESSION "gen_outputs: ticks=[0-9]+ frames=[0-9]+")
 set_tests_properties(output.generate PROPERTIES FIXTURES_SETUP output_data)
 
+# the same with a non-default base identifier and J1939 source address
+set(OA_OUT_CUSTOM ${CMAKE_CURRENT_BINARY_DIR}/data-custom)
+add_test(NAME output.gen_outputs_custom
+  COMMAND sh -c "mkdir -p '${OA_OUT_CUSTOM}' && '$<TARGET_FILE:gen_outputs>' '${OA_OUT_CUSTOM}' 10 0x120 0x1C")
+set_tests_properties(output.gen_outputs_custom PROPERTIES FIXTURES_SETUP output_custom
+  PASS_REGULAR_EXPRESSION "gen_outputs: ticks=[0-9]+ frames=[0-9]+")
+add_test(NAME output.can_decode_custom
+  COMMAND ${OA_PY} ${CMAKE_CURRENT_SOURCE_DIR}/can_decode.py --dbc ${OA_DBC} --base-id 0x120
+          ${OA_OUT_CUSTOM}/frames.log --expect ${OA_OUT_CUSTOM}/frames.jsonl)
+set_tests_properties(output.can_decode_custom PROPERTIES FIXTURES_REQUIRED output_custom
+  PASS_REGULAR_EXPRESSION "ids=120,121,122,123,124,18FEE81C counter_gaps=0 crc_errors=0 mismatches=0")
+
 add_test(NAME output.can_decode
   COMMAND ${OA_PY} ${CMAKE_CURRENT_SOURCE_DIR}/can_decode.py --dbc ${OA_DBC}
           ${OA_OUT_DIR}/frames.log --expect ${OA_OUT_DIR}/frames.jsonl)
@@ -36,5 +48,6 @@ add_test(NAME output.nmea_pynmea2
 set_tests_properties(output.can_decode output.can_decode_log_only output.detects_faults
   output.candump_format output.nmea_pynmea2 PROPERTIES FIXTURES_REQUIRED output_data)
 
-set_tests_properties(output.generate output.gen_outputs output.can_decode output.can_decode_log_only
+set_tests_properties(output.generate output.gen_outputs output.gen_outputs_custom output.can_decode_custom
+  output.can_decode output.can_decode_log_only
   output.detects_faults output.candump_format output.nmea_pynmea2 PROPERTIES LABELS output)

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """can_decode.py - decode a candump -L log with docs/can/oneaxis.dbc (canmatrix) and check it.
 
-    can_decode.py --dbc docs/can/oneaxis.dbc LOG [--expect frames.jsonl]
+    can_decode.py --dbc docs/can/oneaxis.dbc LOG [--expect frames.jsonl] [--base-id 0x300] [--ignore-unknown]
 
 LOG is read with python-can's CanutilsLogReader (the candump -L format:
 "(1700000000.000000) vcan0 300#0102030405060708"); every frame is decoded by canmatrix from
@@ -39,6 +39,7 @@ Q32 = 1 << 32
 J1939_PGN_VDS = 65256
 J1939_SPEED_MAX_RAW = 0xFAFF  # J1939-71 SPN 517: 250.996 km/h, above it are error/NA codes
 TAIL = ("Saturated", "Counter", "CRC")
+DBC_BASE_ID = 0x300  # OA_CAN_BASE_ID, the base docs/can/oneaxis.dbc is written for
 
 
 def crc8_j1850(data):
@@ -70,8 +71,12 @@ def load_dbc(path):
 
 def find_frame(db, arb_id, extended):
     frame = db.frame_by_id(canmatrix.ArbitrationId(arb_id, extended=extended))
-    if frame is None and extended:
-        frame = db.frame_by_pgn(canmatrix.ArbitrationId(arb_id, extended=True).pgn)
+    if frame is None and extended:  # J1939: same PGN from another source address
+        pgn = canmatrix.ArbitrationId(arb_id, extended=True).pgn
+        # (CanMatrix.frame_by_pgn raises on the 11-bit frames of a mixed DBC)
+        for candidate in db.frames:
+            if candidate.arbitration_id.extended and candidate.arbitration_id.pgn == pgn:
+                return candidate
     return frame
 
 
@@ -81,7 +86,10 @@ def main():
     ap.add_argument("--dbc", required=True)
     ap.add_argument("--expect")
     ap.add_argument("--j1939-dbc", default=os.path.join(os.path.dirname(canmatrix.__file__), "j1939.dbc"))
-    ap.add_argument("-v", "--verbose", action="store_true")
+    ap.add_argument("--base-id", type=lambda v: int(v, 0), default=DBC_BASE_ID,
+                    help="the board's base identifier when not the DBC's 0x300 (11-bit ids are shifted back)")
+    ap.add_argument("--ignore-unknown", action="store_true",
+                    help="count identifiers the DBC does not define, but do not fail on them (a shared bus)")
     args = ap.parse_args()
 
     db = load_dbc(args.dbc)
@@ -115,7 +123,8 @@ def main():
         counts["frames"] += 1
         data = bytes(msg.data)
         where = "frame %d id %X" % (index, msg.arbitration_id)
-        frame = find_frame(db, msg.arbitration_id, msg.is_extended_id)
+        dbc_id = msg.arbitration_id if msg.is_extended_id else msg.arbitration_id - args.base_id + DBC_BASE_ID
+        frame = find_frame(db, dbc_id, msg.is_extended_id) if 0 <= dbc_id else None
         if frame is None:
             problem("unknown_ids", where + ": not in the DBC")
             continue
@@ -161,7 +170,7 @@ def main():
         if expected is None or index >= len(expected):
             continue
         exp = expected[index]
-        if exp["id"] != msg.arbitration_id or bool(exp["extended"]) != msg.is_extended_id:
+        if exp["id"] not in (msg.arbitration_id, dbc_id) or bool(exp["extended"]) != msg.is_extended_id:
             problem("mismatches", "%s: expectations are for id %X" % (where, exp["id"]))
             continue
         saturated = False
@@ -215,7 +224,10 @@ def main():
               counts["frames"], ",".join(sorted(ids)), counts["counter_gaps"], counts["crc_errors"],
               counts["mismatches"], counts["unknown_ids"], counts["range_errors"], counts["saturated_frames"],
               counts["checked_signals"], "" if expected is not None else " (no expectations: consistency only)"))
-    bad = sum(counts[k] for k in ("counter_gaps", "crc_errors", "mismatches", "unknown_ids", "range_errors"))
+    failing = ["counter_gaps", "crc_errors", "mismatches", "range_errors"]
+    if not args.ignore_unknown:
+        failing.append("unknown_ids")
+    bad = sum(counts[k] for k in failing)
     return 0 if counts["frames"] > 0 and bad == 0 else 1
 
 

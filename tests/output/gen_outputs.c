@@ -13,7 +13,8 @@
  * each, then pseudo-random seconds whose magnitudes span 2^-32 .. 2^31 (log-uniform), so
  * each signal is seen in range, at its ends and saturated, positive and negative.
  *
- * Usage: gen_outputs OUTDIR [random_seconds]
+ * Usage: gen_outputs OUTDIR [random_seconds [base_id [j1939_source_address]]]
+ * (defaults: 60 s, the oa_config.h base and address)
  */
 #include <inttypes.h>
 #include <stdio.h>
@@ -128,7 +129,7 @@ static int check(oa_err_t err, const char *what)
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        fprintf(stderr, "usage: gen_outputs OUTDIR [random_seconds]\n");
+        fprintf(stderr, "usage: gen_outputs OUTDIR [random_seconds [base_id [j1939_source_address]]]\n");
         return 2;
     }
     unsigned random_seconds = argc > 2 ? (unsigned)strtoul(argv[2], NULL, 10) : 60u;
@@ -148,6 +149,12 @@ int main(int argc, char **argv)
     oa_can_config_t ccfg;
     oa_can_default_config(&ccfg);
     ccfg.j1939 = true;
+    if (argc > 3) {
+        ccfg.base_id = (uint16_t)strtoul(argv[3], NULL, 0);
+    }
+    if (argc > 4) {
+        ccfg.j1939_source_address = (uint8_t)strtoul(argv[4], NULL, 0);
+    }
     oa_can_t can;
     check(oa_can_init(&can, &ccfg), "oa_can_init");
 
