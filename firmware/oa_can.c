@@ -28,6 +28,14 @@ typedef struct {
     bool saturated;
 } packer_t;
 
+/* Counters stop at UINT32_MAX rather than wrap back to small numbers. */
+static void count_one(uint32_t *counter)
+{
+    if (*counter < UINT32_MAX) {
+        (*counter)++;
+    }
+}
+
 static void put_bits(uint8_t *data, unsigned start, unsigned size, uint64_t raw)
 {
     for (unsigned i = 0; i < size && i < 64u; i++) {
@@ -81,7 +89,7 @@ static bool begin(oa_can_t *can, const void *input, oa_can_frame_t *frame, packe
         return false;
     }
     if (input == NULL || frame == NULL) {
-        can->rejected_calls++;
+        count_one(&can->rejected_calls);
         return false;
     }
     *frame = (oa_can_frame_t){0};
@@ -101,9 +109,9 @@ static void finish(oa_can_t *can, oa_can_msg_t msg, packer_t *p)
     put_bits(frame->data, COUNTER_BIT, COUNTER_SIZE, can->counter[msg]);
     can->counter[msg] = (uint8_t)((can->counter[msg] + 1u) & 0x0Fu);
     frame->data[CRC_BYTE] = oa_can_crc8_j1850(frame->data, CRC_BYTE);
-    can->frames_packed++;
+    count_one(&can->frames_packed);
     if (p->saturated) {
-        can->saturated_frames++;
+        count_one(&can->saturated_frames);
     }
 }
 
@@ -219,7 +227,7 @@ oa_err_t oa_can_pack_j1939_vds(oa_can_t *can, const oa_solution_t *sol, oa_can_f
         return OA_ERR_INVAL;
     }
     if (!can->cfg.j1939) {
-        can->rejected_calls++;
+        count_one(&can->rejected_calls);
         return OA_ERR_UNSUPPORTED;
     }
     packer_t p;
@@ -241,9 +249,9 @@ oa_err_t oa_can_pack_j1939_vds(oa_can_t *can, const oa_solution_t *sol, oa_can_f
     put_bits(frame->data, 16u, 16u, (uint64_t)raw);             /* SPN 517 nav. speed */
     put_bits(frame->data, 32u, 16u, OA_CAN_J1939_NOT_AVAILABLE); /* SPN 583 pitch */
     put_bits(frame->data, 48u, 16u, OA_CAN_J1939_NOT_AVAILABLE); /* SPN 580 altitude */
-    can->frames_packed++;
+    count_one(&can->frames_packed);
     if (p.saturated) {
-        can->saturated_frames++;
+        count_one(&can->saturated_frames);
     }
     return OA_OK;
 }

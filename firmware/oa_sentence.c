@@ -27,6 +27,14 @@ typedef struct {
     size_t len;
 } writer_t;
 
+/* Counters stop at UINT32_MAX rather than wrap back to small numbers. */
+static void count_one(uint32_t *counter)
+{
+    if (*counter < UINT32_MAX) {
+        (*counter)++;
+    }
+}
+
 static void put_char(writer_t *w, char c)
 {
     if (w->len + 1u < w->cap) { /* always keep room for the NUL */
@@ -92,7 +100,7 @@ static int64_t to_field(oa_sentence_t *enc, oa_q32_t q, uint8_t decimals, int64_
             v = v > hi ? hi : lo;
         }
         *status |= OA_STATUS_SATURATED;
-        enc->clamped_fields++;
+        count_one(&enc->clamped_fields);
     }
     return v;
 }
@@ -164,7 +172,7 @@ size_t oa_sentence_encode(oa_sentence_t *enc, const oa_solution_t *sol, char *bu
         return 0;
     }
     if (sol == NULL || buf == NULL || cap < OA_SENTENCE_BUF_SIZE) {
-        enc->rejected_calls++;
+        count_one(&enc->rejected_calls);
         return 0;
     }
     writer_t w = {buf, cap, 0};
@@ -177,24 +185,26 @@ size_t oa_sentence_encode(oa_sentence_t *enc, const oa_solution_t *sol, char *bu
     /* UTC: truncated to 0.01 s, so 23:59:59.995 never prints as 24:00:00.00. */
     put_char(&w, ',');
     if (sol->utc_ms < MS_PER_DAY) {
-        uint32_t s = sol->utc_ms / 1000u;
-        put_uint(&w, s / 3600u, 2u);
-        put_uint(&w, (s / 60u) % 60u, 2u);
-        put_uint(&w, s % 60u, 2u);
+        uint32_t utc_s = sol->utc_ms / 1000u;
+        put_uint(&w, utc_s / 3600u, 2u);
+        put_uint(&w, (utc_s / 60u) % 60u, 2u);
+        put_uint(&w, utc_s % 60u, 2u);
         put_char(&w, '.');
         put_uint(&w, (sol->utc_ms % 1000u) / 10u, 2u);
     } else if (sol->utc_ms != UINT32_MAX) {
-        enc->bad_utc++; /* not a time of day: left empty, as unknown */
+        count_one(&enc->bad_utc); /* not a time of day: left empty, as unknown */
     }
 
     put_char(&w, ',');
     put_fixed(&w, to_field(enc, sol->speed_mps, SPEED_DECIMALS, -SPEED_LIMIT, SPEED_LIMIT, &status),
               SPEED_DECIMALS);
 
-    uint8_t dd = enc->cfg.distance_decimals;
-    int64_t dist_limit = DISTANCE_INT_LIMIT * (int64_t)pow10_u64(dd) + ((int64_t)pow10_u64(dd) - 1);
+    uint8_t distance_decimals = enc->cfg.distance_decimals;
+    int64_t distance_unit = (int64_t)pow10_u64(distance_decimals);
+    int64_t distance_limit = DISTANCE_INT_LIMIT * distance_unit + (distance_unit - 1);
     put_char(&w, ',');
-    put_fixed(&w, to_field(enc, sol->distance_m, dd, -dist_limit, dist_limit, &status), dd);
+    put_fixed(&w, to_field(enc, sol->distance_m, distance_decimals, -distance_limit, distance_limit, &status),
+              distance_decimals);
 
     /* Bias and its sigma mean nothing before the first GPS epoch: empty, not 0. */
     put_char(&w, ',');
@@ -222,6 +232,6 @@ size_t oa_sentence_encode(oa_sentence_t *enc, const oa_solution_t *sol, char *bu
     put_char(&w, '\r');
     put_char(&w, '\n');
     buf[w.len] = '\0';
-    enc->sentences++;
+    count_one(&enc->sentences);
     return w.len;
 }

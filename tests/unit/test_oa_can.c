@@ -148,6 +148,11 @@ static void test_counter_wraps_and_is_per_message(void **state)
     assert_int_equal(can.rejected_calls, 2);
     assert_int_equal(oa_can_pack_distance(&can, &sol, &f), OA_OK);
     assert_int_equal(counter(&f), 2);
+    /* the statistics stop at their maximum; the rolling counter still rolls */
+    can.frames_packed = UINT32_MAX;
+    assert_int_equal(oa_can_pack_distance(&can, &sol, &f), OA_OK);
+    assert_int_equal(can.frames_packed, UINT32_MAX);
+    assert_int_equal(counter(&f), 3);
 }
 
 static void test_crc_detects_corruption(void **state)

@@ -232,6 +232,13 @@ static void test_refused_calls_are_counted(void **state)
     assert_int_equal(enc.rejected_calls, 3);
     assert_int_equal(enc.sentences, 0);
     assert_int_equal(oa_sentence_encode(NULL, &sol, buf, sizeof buf), 0);
+    /* counters stop at their maximum instead of wrapping to 0 */
+    enc.sentences = UINT32_MAX;
+    enc.rejected_calls = UINT32_MAX;
+    assert_true(oa_sentence_encode(&enc, &sol, buf, sizeof buf) > 0u);
+    assert_int_equal(oa_sentence_encode(&enc, &sol, buf, 1), 0);
+    assert_int_equal(enc.sentences, UINT32_MAX);
+    assert_int_equal(enc.rejected_calls, UINT32_MAX);
 }
 
 static void test_checksum_of_a_published_sentence(void **state)
