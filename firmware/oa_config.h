@@ -39,6 +39,16 @@
 #define OA_NMEA_ALLOW_NO_CHECKSUM 0
 #endif
 
+/* Longest numeric NMEA field, digits including leading zeros (10^15 fits int64 with room). */
+#ifndef OA_NMEA_FIELD_DIGITS_MAX
+#define OA_NMEA_FIELD_DIGITS_MAX 15
+#endif
+
+/* Consecutive ADC codes at a rail (0 or full scale) before the sampler calls the sensor stuck. */
+#ifndef OA_SAMPLER_STUCK_SAMPLES
+#define OA_SAMPLER_STUCK_SAMPLES 10
+#endif
+
 /* ISR-to-main ring sizes, elements; powers of two. */
 #ifndef OA_UART_RING_SIZE
 #define OA_UART_RING_SIZE 1024
@@ -81,9 +91,9 @@
 #define OA_LS_EPSILON_Q32 4
 #endif
 
-/* RLS: forgetting factor lambda, parts per million (0.99: a memory of ~100 epochs, so a tilt step is tracked within a minute or two). */
+/* RLS: forgetting factor lambda, parts per million (0.9: a memory of ~10 epochs, so a 2.5 m/s^2 tilt step is tracked within seconds; docs/estimation.md compares 0.5-0.99). */
 #ifndef OA_RLS_LAMBDA_PPM
-#define OA_RLS_LAMBDA_PPM 990000
+#define OA_RLS_LAMBDA_PPM 900000
 #endif
 
 /* RLS: GPS velocity 1 sigma, mm/s (r = sigma^2, default (0.05 m/s)^2). */
