@@ -8,12 +8,15 @@ py=$1 decoder=$2 nmea=$3 dbc=$4 dir=$5
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 status=0
+# the first 1000 frames (about 30 s of boundary values) are enough to show each fault, and quick
+head -n 1000 "$dir/frames.log" >"$tmp/frames.log"
+head -n 1000 "$dir/frames.jsonl" >"$tmp/frames.jsonl"
 
 # drop the 3rd OA_Motion frame; flip the first data nibble of the 2nd OA_Distance frame
 awk '/ 300#/ { m++; if (m == 3) next }
      / 301#/ { d++; if (d == 2) { split($3, a, "#"); c = substr(a[2], 1, 1); c = (c == "0") ? "1" : "0";
                                    $3 = a[1] "#" c substr(a[2], 2) } }
-     { print }' "$dir/frames.log" >"$tmp/tampered.log"
+     { print }' "$tmp/frames.log" >"$tmp/tampered.log"
 out=$("$py" "$decoder" --dbc "$dbc" "$tmp/tampered.log" 2>/dev/null) && rc=0 || rc=$?
 echo "tampered log: $out (exit $rc)"
 if [ $rc -eq 0 ] || ! grep -q 'counter_gaps=1 crc_errors=1 ' <<<"$out"; then
@@ -27,7 +30,7 @@ if cmp -s "$dbc" "$tmp/drifted.dbc"; then
   echo "check_faults: FAIL: could not alter Motion_Speed in $dbc"
   status=1
 fi
-out=$("$py" "$decoder" --dbc "$tmp/drifted.dbc" "$dir/frames.log" --expect "$dir/frames.jsonl" 2>/dev/null) && rc=0 || rc=$?
+out=$("$py" "$decoder" --dbc "$tmp/drifted.dbc" "$tmp/frames.log" --expect "$tmp/frames.jsonl" 2>/dev/null) && rc=0 || rc=$?
 echo "drifted DBC: $out (exit $rc)"
 if [ $rc -eq 0 ] || grep -q ' mismatches=0 ' <<<"$out"; then
   echo "check_faults: FAIL: a changed factor must give mismatches"
