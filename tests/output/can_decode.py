@@ -133,6 +133,11 @@ def main():
             problem("mismatches", "%s: dlc %d, DBC says %d" % (where, len(data), frame.size))
             continue
         decoded = frame.decode(data)
+        if dbc_id == msg.arbitration_id and frame.arbitration_id.id == dbc_id:
+            # the database-level API users call must give the same (see docs/output.md, VFrameFormat)
+            via_db = db.decode(canmatrix.ArbitrationId(dbc_id, extended=msg.is_extended_id), data)
+            if {k: v.raw_value for k, v in via_db.items()} != {k: v.raw_value for k, v in decoded.items()}:
+                problem("mismatches", where + ": CanMatrix.decode disagrees with Frame.decode")
         for name, value in decoded.items():
             sig = value.signal
             if msg.is_extended_id and sig.size == 16 and value.raw_value >= 0xFE00:
