@@ -2,18 +2,54 @@
  * cmd_replay.c - `oneaxis replay FILE`: a log through the firmware core on the replay
  * board, with a summary of the figures of merit (docs/replay.md).
  */
+#define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 
 #include "lib_args.h"
 #include "lib_replay.h"
+#include "oa_linux_can.h"
 
 int oa_cmd_replay(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] "
     "[--limit MPS] [--gain K] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
-    "[--nmea-out FILE] [--candump FILE] [--record FILE]";
+    "[--nmea-out FILE] [--candump FILE] [--record FILE] [--can IFACE [--realtime]]";
+
+/* --can: every frame also goes out on a SocketCAN interface (hal/linux); with --realtime
+ * paced to the log's own time stamps, so a bus sees the board's timing. */
+typedef struct {
+    oa_linux_can_t can;
+    int realtime;
+    int started;
+    uint64_t first_t_us;
+    struct timespec start;
+} replay_can_t;
+
+static int replay_can_sink(void *ctx, const oa_can_frame_t *frame, uint64_t t_us)
+{
+    replay_can_t *c = ctx;
+    if (c->realtime) {
+        if (!c->started) {
+            c->started = 1;
+            c->first_t_us = t_us;
+            clock_gettime(CLOCK_MONOTONIC, &c->start);
+        }
+        uint64_t off_ns = (t_us - c->first_t_us) * 1000u;
+        struct timespec due = c->start;
+        due.tv_sec += (time_t)(off_ns / 1000000000u);
+        due.tv_nsec += (long)(off_ns % 1000000000u);
+        if (due.tv_nsec >= 1000000000L) {
+            due.tv_sec++;
+            due.tv_nsec -= 1000000000L;
+        }
+        while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &due, NULL) != 0) {
+        }
+    }
+    return oa_linux_can_send(&c->can, frame);
+}
 
 static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_result_t *r)
 {
@@ -91,8 +127,9 @@ static FILE *open_out(const char *path, const char *what)
 int oa_cmd_replay(int argc, char **argv)
 {
     oa_run_opts_t o;
-    const char *path = NULL, *csv = NULL, *nmea_out = NULL, *candump = NULL, *record = NULL, *v;
-    int json = 0, quiet = 0;
+    const char *path = NULL, *csv = NULL, *nmea_out = NULL, *candump = NULL, *record = NULL, *can_if = NULL, *v;
+    int json = 0, quiet = 0, realtime = 0;
+    static replay_can_t live;
     oa_run_default_opts(&o);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -105,6 +142,12 @@ int oa_cmd_replay(int argc, char **argv)
             quiet = 1;
         } else if (strcmp(a, "--lenient") == 0) {
             o.lenient = 1;
+        } else if (strcmp(a, "--realtime") == 0) {
+            realtime = 1;
+        } else if (strcmp(a, "--can") == 0) {
+            if ((can_if = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
+                return 2;
+            }
         } else if (strcmp(a, "--strategy") == 0 || strcmp(a, "--window") == 0 || strcmp(a, "--limit") == 0 ||
                    strcmp(a, "--gain") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
                    strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0) {
@@ -168,6 +211,24 @@ int oa_cmd_replay(int argc, char **argv)
     if (path == NULL) {
         return oa_arg_fail("replay", usage, "no log file given");
     }
+    if (realtime && can_if == NULL) {
+        return oa_arg_fail("replay", usage, "--realtime paces --can; give --can IFACE");
+    }
+    if (can_if != NULL) {
+        char cerr[160];
+        oa_err_t e = oa_linux_can_open(&live.can, can_if, cerr, sizeof cerr);
+        if (e == OA_ERR_INVAL) {
+            return oa_arg_fail("replay", usage, "%s", cerr);
+        }
+        if (e != OA_OK) {
+            /* Not fatal: frames are counted as failures until the interface appears. */
+            fprintf(stderr, "oneaxis: %s; replaying without it, retrying\n", cerr);
+        }
+        live.realtime = realtime;
+        o.can_ifname = can_if;
+        o.can_sink = replay_can_sink;
+        o.can_sink_ctx = &live;
+    }
     o.progress = !quiet;
     int rc = 0;
     if (nmea_out && (o.nmea_out = open_out(nmea_out, "--nmea-out")) == NULL) {
@@ -210,6 +271,13 @@ int oa_cmd_replay(int argc, char **argv)
             fprintf(stderr, "oneaxis replay: write error on an output file\n");
             rc = rc ? rc : 1;
         }
+    }
+    if (can_if != NULL) {
+        fprintf(stderr, "replay: can ifname=%s sent=%u enobufs_backoffs=%u failures=%u error_frames=%u bus_off=%u "
+                "down_events=%u reopens=%u\n", live.can.ifname, live.can.count.sent, live.can.count.enobufs_backoffs,
+                live.can.count.failures, live.can.count.error_frames, live.can.count.bus_off,
+                live.can.count.down_events, live.can.count.reopens);
+        oa_linux_can_close(&live.can);
     }
     if (rc == 0) {
         if (json) {
