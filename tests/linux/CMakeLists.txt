@@ -9,3 +9,19 @@ target_compile_definitions(test_oa_linux_hal PRIVATE _GNU_SOURCE)
 target_compile_options(test_oa_linux_hal PRIVATE -Wall -Wextra -Werror)
 add_test(NAME linux.hal COMMAND test_oa_linux_hal)
 set_tests_properties(linux.hal PROPERTIES LABELS linux)
+
+# `oneaxis run` refuses bad options with a message that names the problem.
+set(run_cmd $<TARGET_FILE:oneaxis> run)
+add_test(NAME linux.run.needs_uart_adc COMMAND ${run_cmd} --baud 4800)
+set_tests_properties(linux.run.needs_uart_adc PROPERTIES PASS_REGULAR_EXPRESSION "--uart and --adc are required")
+add_test(NAME linux.run.bad_baud COMMAND ${run_cmd} --uart /dev/null --adc /dev/null --baud 12345)
+set_tests_properties(linux.run.bad_baud PROPERTIES PASS_REGULAR_EXPRESSION "--baud 12345 is not a standard rate")
+add_test(NAME linux.run.absent_uart COMMAND ${run_cmd} --uart /dev/oneaxis-no-such-tty --adc /dev/null)
+set_tests_properties(linux.run.absent_uart PROPERTIES
+  PASS_REGULAR_EXPRESSION "uart: cannot open /dev/oneaxis-no-such-tty \\(No such file or directory\\)")
+add_test(NAME linux.run.bad_pps COMMAND ${run_cmd} --uart /dev/ptmx --adc /dev/null --pps gpiochip0)
+set_tests_properties(linux.run.bad_pps PROPERTIES PASS_REGULAR_EXPRESSION "gpio: bad line 'gpiochip0' \\(want CHIP:LINE")
+add_test(NAME linux.replay.realtime_needs_can COMMAND $<TARGET_FILE:oneaxis> replay x.log --realtime)
+set_tests_properties(linux.replay.realtime_needs_can PROPERTIES PASS_REGULAR_EXPRESSION "--realtime paces --can")
+set_tests_properties(linux.run.needs_uart_adc linux.run.bad_baud linux.run.absent_uart linux.run.bad_pps
+  linux.replay.realtime_needs_can PROPERTIES LABELS linux)

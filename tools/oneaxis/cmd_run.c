@@ -464,7 +464,15 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
         }
         run_poll_core(app);
     }
+    /* The open GPS epoch is closed and applied, as at the end of a replay. */
+    oa_app_flush(app);
     run_poll_core(app);
+    const oa_app_counters_t *k = oa_app_counters(app);
+    fprintf(stderr,
+            "run: core samples=%u epochs=%u pps_marks=%u uart_overruns=%u adc_overruns=%u lines_rejected=%u "
+            "sentences_rejected=%u can_send_failures=%u\n",
+            k->samples, k->epochs, k->pps_marks, k->uart_overruns, k->adc_overruns, k->lines_rejected,
+            k->sentences_rejected, k->can_send_failures);
     print_summary(c, mono_s() - start);
     free(app);
     return 0;
