@@ -17,6 +17,20 @@ set_tests_properties(vm.data PROPERTIES LABELS vm FIXTURES_SETUP vm_data)
 add_test(NAME vm.data.encoders COMMAND gen_outputs ${vm_data} 60)
 set_tests_properties(vm.data.encoders PROPERTIES LABELS vm DEPENDS vm.data FIXTURES_SETUP vm_data)
 
+# With the firmware core: a simulated drive for `oneaxis replay --can` and, as NMEA
+# blocks, for the GPS feeder of `oneaxis run` (guest-core.sh).
+set(vm_core_checks)
+if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
+  add_test(NAME vm.data.sim COMMAND $<TARGET_FILE:oneaxis> simulate --scenario car-level --seconds 60
+           -o ${vm_data}/sim.log)
+  add_test(NAME vm.data.sim3 COMMAND $<TARGET_FILE:oneaxis> simulate --scenario car-level --seconds 3
+           -o ${vm_data}/sim3.log)
+  add_test(NAME vm.data.feed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make-feed.sh ${vm_data}/sim.log ${vm_data}/gps.feed)
+  set_tests_properties(vm.data.sim vm.data.sim3 PROPERTIES LABELS vm DEPENDS vm.data FIXTURES_SETUP vm_data)
+  set_tests_properties(vm.data.feed PROPERTIES LABELS vm DEPENDS vm.data.sim FIXTURES_SETUP vm_data)
+  set(vm_core_checks replay.can replay.realtime run.live)
+endif()
+
 set(vm_bins $<TARGET_FILE:oa_vm_probe> $<TARGET_FILE:oneaxis>)
 add_test(NAME vm.boot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-vm.sh ${ONEAXIS_VM_CACHE} ${ONEAXIS_VM_OUT} ${vm_bins})
 set_tests_properties(vm.boot PROPERTIES LABELS vm FIXTURES_SETUP vm FIXTURES_REQUIRED vm_data
@@ -34,3 +48,11 @@ add_test(NAME vm.can.encoded COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR
          ${ONEAXIS_VM_OUT}/console.txt can.encoded ${vm_data}/frames.log ${vm_data}/frames.jsonl
          ${CMAKE_SOURCE_DIR}/docs/can/oneaxis.dbc ${CMAKE_SOURCE_DIR}/tests/output/can_decode.py)
 set_tests_properties(vm.can.encoded PROPERTIES LABELS vm FIXTURES_REQUIRED vm)
+
+foreach(check ${vm_core_checks})
+  add_test(NAME vm.${check} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_vm.py
+           ${ONEAXIS_VM_OUT}/console.txt ${check} $<TARGET_FILE:oneaxis>
+           ${CMAKE_SOURCE_DIR}/docs/can/oneaxis.dbc ${CMAKE_SOURCE_DIR}/tests/output/can_decode.py
+           ${CMAKE_SOURCE_DIR}/tests/output/nmea_check.py)
+  set_tests_properties(vm.${check} PROPERTIES LABELS vm FIXTURES_REQUIRED vm)
+endforeach()

@@ -6,6 +6,7 @@ run-vm.sh leaves the console with every in-guest test between
 Each check below reads its section's key=value lines and candump -L captures (parsed with
 python-can's CanutilsLogReader, the real candump log reader) and fails with the reason.
 """
+import json
 import os
 import re
 import subprocess
@@ -171,6 +172,119 @@ def check_can_encoded(lines, rc, frames_log, expect, dbc, decoder):
     return "%d encoder frames through oa_linux_can and vcan0, byte-identical; %s" % (len(got), summary)
 
 
+def between(lines, start, stop=None):
+    out = after(lines, start)
+    return out[:out.index(stop)] if stop in out else out
+
+
+def dump_lines(lines):
+    return [l for l in lines if re.match(r"^\(\d+\.\d+\) \w+ [0-9A-F]+#", l)]
+
+
+def strip_time(lines):
+    return [l.split(" ", 1)[1] for l in lines]
+
+
+def stamps(lines):
+    return [float(l[1:l.index(")")]) for l in lines]
+
+
+def decode(decoder, dbc, dump):
+    with tempfile.NamedTemporaryFile("w", suffix=".log", delete=False) as f:
+        f.write("\n".join(dump) + "\n")
+        path = f.name
+    try:
+        res = subprocess.run([sys.executable, decoder, "--dbc", dbc, path], capture_output=True, text=True)
+    finally:
+        os.unlink(path)
+    summary = (res.stdout.strip().splitlines() or [""])[-1]
+    need(res.returncode == 0, "DBC decode failed: %s %s" % (res.stdout[-2000:], res.stderr[-2000:]))
+    return summary
+
+
+def check_replay_can(lines, rc, oneaxis, dbc, decoder, nmea_check):
+    need(rc == 0, "oneaxis replay --can failed rc=%d: %s" % (rc, "\n".join(between(lines, "--- stderr", "--- expected"))))
+    js = json.loads(lines[0])
+    expected = dump_lines(between(lines, "--- expected", "--- candump"))
+    capture = dump_lines(after(lines, "--- candump"))
+    kv = keyvals([l for l in lines if l.startswith("replay: can")])
+    need(js["can_frames"] == len(expected) > 0, "replay counted %s frames, its --candump has %d" % (
+        js["can_frames"], len(expected)))
+    need(kv.get("sent") == str(len(expected)) and kv.get("failures") == "0", "HAL counters %r" % kv)
+    need(strip_time(capture) == strip_time(expected), "capture (%d frames) differs from the replay's own --candump (%d)"
+         % (len(capture), len(expected)))
+    return "%d frames: vcan0 capture identical to the replay's own --candump; %s" % (
+        len(capture), decode(decoder, dbc, capture))
+
+
+def check_replay_realtime(lines, rc, oneaxis, dbc, decoder, nmea_check):
+    need(rc == 0, "oneaxis replay --realtime failed rc=%d" % rc)
+    expected = dump_lines(between(lines, "--- expected", "--- candump"))
+    capture = dump_lines(after(lines, "--- candump"))
+    need(len(expected) > 0 and strip_time(capture) == strip_time(expected), "capture differs from --candump")
+    want = stamps(expected)[-1] - stamps(expected)[0]
+    got = stamps(capture)[-1] - stamps(capture)[0]
+    # clock_nanosleep(TIMER_ABSTIME) never wakes early: a lower bound, not a timing assert.
+    need(got >= want - 1e-3, "paced frames spanned %.3f s on the bus, the log %.3f s" % (got, want))
+    return "%d frames paced: log span %.3f s, bus span %.3f s (lag %.1f ms)" % (
+        len(capture), want, got, (got - want) * 1e3)
+
+
+def run_summary(lines):
+    """The "run: [NAME] k=v ..." summary lines, by NAME ("main" for the first, unnamed one)."""
+    info = {}
+    for l in lines:
+        if not l.startswith("run: "):
+            continue
+        first = l.split()[1]
+        key = "main" if "=" in first else first
+        info.setdefault(key, {}).update(dict(re.findall(r"(\w+)=(\S*)", l)))
+    return info
+
+
+def check_run_live(lines, rc, oneaxis, dbc, decoder, nmea_check):
+    err = between(lines, "--- stderr", "--- nmea")
+    need(rc == 0, "oneaxis run failed rc=%d: %s" % (rc, "\n".join(err)))
+    s = run_summary(err)
+    pulses = int(keyvals([l for l in lines if l.startswith("pulses=")])["pulses"])
+    need(s["uart"]["vanished"] == "1" and s["uart"]["reopens"] == "1", "uart: %r" % s["uart"])
+    text = "\n".join(err)
+    need("uart: /tmp/gps vanished" in text and "uart: /tmp/gps is back" in text, "uart messages missing")
+    need(s["pps"]["edges"] == str(pulses) and s["core"]["pps_marks"] == str(pulses),
+         "%d PPS pulses, run saw %s, core %s" % (pulses, s["pps"]["edges"], s["core"]["pps_marks"]))
+    samples = int(s["main"]["samples"])
+    need(samples > 0 and s["core"]["samples"] == str(samples) and s["adc"]["rejected"] == "0",
+         "samples: run %d core %s" % (samples, s["core"]["samples"]))
+    need(s["adc"]["scale_nv"] == "1220703", "IIO scale %r" % s["adc"]["scale_nv"])
+    need(s["led"]["set_failures"] == "0", "LED %r" % s["led"])
+    capture = dump_lines(after(lines, "--- candump"))
+    need(s["can"]["sent"] == str(len(capture)) and len(capture) > 0 and s["can"]["failures"] == "0",
+         "run sent %s frames, candump saw %d" % (s["can"]["sent"], len(capture)))
+    can_summary = decode(decoder, dbc, capture)
+    nmea = [l for l in between(lines, "--- nmea", "--- record") if l.startswith("$")]
+    need(len(nmea) > 0, "no serial output")
+    with tempfile.TemporaryDirectory() as d:
+        # The console turned CRLF into LF; the sentences are put back as the core wrote them.
+        sent = os.path.join(d, "run.nmea")
+        open(sent, "w", newline="").write("".join(l + "\r\n" for l in nmea))
+        res = subprocess.run([sys.executable, nmea_check, sent], capture_output=True, text=True)
+        need(res.returncode == 0, "serial output: %s %s" % (res.stdout, res.stderr))
+        nmea_summary = res.stdout.strip().splitlines()[-1]
+        rec = os.path.join(d, "run.rec")
+        open(rec, "w").write("\n".join(between(lines, "--- record", "--- candump")) + "\n")
+        out = os.path.join(d, "replayed.log")
+        res = subprocess.run([oneaxis, "replay", rec, "--quiet", "--candump", out], capture_output=True, text=True)
+        need(res.returncode == 0, "the record does not replay: %s" % res.stderr)
+        replayed = [l for l in open(out).read().splitlines() if l]
+    need(strip_time(replayed) == strip_time(capture),
+         "the record replays to %d frames, the live run sent %d (first difference at %s)" % (
+             len(replayed), len(capture),
+             next((i for i, (a, b) in enumerate(zip(strip_time(replayed), strip_time(capture))) if a != b), "-")))
+    return ("%d samples, %d PPS edges, UART vanished and came back, %d CAN frames (%s), %d sentences (%s); "
+            "the --record replays on the host to the same %d frames") % (
+        samples, pulses, len(capture), can_summary, len(nmea), nmea_summary, len(replayed))
+
+
 CHECKS = {
     "can.tools": check_can_tools,
     "can.hal.send": check_can_hal_send,
@@ -181,6 +295,9 @@ CHECKS = {
     "gpio.pps": check_gpio_pps,
     "gpio.led": check_gpio_led,
     "can.encoded": check_can_encoded,
+    "replay.can": check_replay_can,
+    "replay.realtime": check_replay_realtime,
+    "run.live": check_run_live,
 }
 
 

@@ -164,4 +164,5 @@ section can.hal.enobufs can_hal_enobufs
 section gpio.setup gpio_setup
 section gpio.pps gpio_pps
 section gpio.led gpio_led
+[ -f /data/sim.log ] && . /guest-core.sh
 [ -f /guest-extra.sh ] && . /guest-extra.sh

@@ -70,7 +70,7 @@ echo gpio-sim-oot.ko >> "$stage/mod/order"
 
 cp "$here/init.sh" "$stage/init"
 chmod +x "$stage/init"
-cp "$here/guest-tests.sh" "$stage/guest-tests.sh"
+cp "$here/guest-tests.sh" "$here/guest-core.sh" "$stage/"
 # Test inputs made on the host (ONEAXIS_VM_DATA, a directory) appear as /data.
 if [ -n "${ONEAXIS_VM_DATA:-}" ]; then
     mkdir -p "$stage/data"
