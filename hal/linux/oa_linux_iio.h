@@ -48,6 +48,7 @@ oa_err_t oa_linux_iio_read(oa_linux_iio_t *iio, uint16_t *code);
 /* Parse an IIO fixed-point decimal ("0.805664062", "-3", "2.5") into nano-units. */
 oa_err_t oa_linux_iio_parse_nano(const char *text, int64_t *nano);
 
+/* Close the channel; counters stay readable. */
 void oa_linux_iio_close(oa_linux_iio_t *iio);
 
 #endif /* OA_LINUX_IIO_H */

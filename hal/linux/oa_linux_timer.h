@@ -40,6 +40,7 @@ int oa_linux_timer_fd(const oa_linux_timer_t *timer);
 /* Periods elapsed since the last read, without blocking (0 if none yet). */
 uint64_t oa_linux_timer_read(oa_linux_timer_t *timer);
 
+/* Disarm and close the timer; ticks and missed stay readable. */
 void oa_linux_timer_close(oa_linux_timer_t *timer);
 
 #endif /* OA_LINUX_TIMER_H */

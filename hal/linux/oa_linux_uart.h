@@ -60,6 +60,7 @@ int oa_linux_uart_fd(const oa_linux_uart_t *uart);
 /* termios speed constant for a rate, or 0 if unsupported (exposed for option checking). */
 uint32_t oa_linux_uart_speed(uint32_t baud);
 
+/* Close the port and stop re-opening it; counters stay readable. */
 void oa_linux_uart_close(oa_linux_uart_t *uart);
 
 #endif /* OA_LINUX_UART_H */
