@@ -21,6 +21,13 @@ fetch() { # package version
         apt-get download -q "$1=$2" >/dev/null || { echo "fetch: FAILED to download $1=$2" >&2; exit 1; }
     fi
 }
+# A fresh machine may never have run apt-get update: its lists then lack the kernel.
+if ! apt-cache show "linux-image-$KVER-unsigned=$KPKG" >/dev/null 2>&1; then
+    if [ -z "$(ls "${cache}/debs/linux-image-"*.deb 2>/dev/null)" ]; then
+        echo "fetch: linux-image-$KVER-unsigned=$KPKG not in the package lists; apt-get update"
+        if [ "$(id -u)" -eq 0 ]; then apt-get update -qq; else sudo apt-get update -qq; fi
+    fi
+fi
 kbuild_ver=$(apt-cache madison linux-kbuild-6.1 | awk '{print $3}' | sort -V | \
     awk -v want="$KPKG" '{ if (system("dpkg --compare-versions " $1 " ge " want) == 0) { print; exit } }')
 [ -n "$kbuild_ver" ] || { echo "fetch: no linux-kbuild-6.1 >= $KPKG in the archive" >&2; exit 1; }
