@@ -28,9 +28,13 @@ if ! apt-cache show "linux-image-$KVER-unsigned=$KPKG" >/dev/null 2>&1; then
         if [ "$(id -u)" -eq 0 ]; then apt-get update -qq; else sudo apt-get update -qq; fi
     fi
 fi
-kbuild_ver=$(apt-cache madison linux-kbuild-6.1 | awk '{print $3}' | sort -V | \
-    awk -v want="$KPKG" '{ if (system("dpkg --compare-versions " $1 " ge " want) == 0) { print; exit } }')
-[ -n "$kbuild_ver" ] || { echo "fetch: no linux-kbuild-6.1 >= $KPKG in the archive" >&2; exit 1; }
+kbuild_ver=cached
+if [ -z "$(ls linux-kbuild-6.1_*.deb 2>/dev/null)" ]; then
+    # The headers want linux-kbuild-6.1 >= their version; take the oldest such in the archive.
+    kbuild_ver=$(apt-cache madison linux-kbuild-6.1 | awk '{print $3}' | sort -V | \
+        awk -v want="$KPKG" '{ if (system("dpkg --compare-versions " $1 " ge " want) == 0) { print; exit } }')
+    [ -n "$kbuild_ver" ] || { echo "fetch: no linux-kbuild-6.1 >= $KPKG in the archive" >&2; exit 1; }
+fi
 
 fetch "linux-image-$KVER-unsigned" "$KPKG"
 fetch "linux-headers-$KVER" "$KPKG"
