@@ -29,7 +29,7 @@ endif()
 set(STM32_LDSCRIPT ${STM32_DIR}/stm32f205rf.ld)
 # Main stack (MSP, interrupts nest on it): at least the worst case the footprint script
 # computes from the call graphs (it fails the build's check otherwise).
-set(STM32_STACK_SIZE 2880 CACHE STRING "Main stack bytes of the STM32 image")
+set(STM32_STACK_SIZE 2560 CACHE STRING "Main stack bytes of the STM32 image")
 
 # Board-level core options (oa_config.h): the GPS byte ring holds 256 bytes = 267 ms at
 # 9600 baud, far more than the main loop's longest pass (an LS solve, ~1 ms at 120 MHz);

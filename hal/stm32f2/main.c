@@ -186,7 +186,8 @@ static uint32_t loss_count(void)
            out_port.tx_timeouts + gps_port.tx_timeouts + stm32_stray_irqs;
 }
 
-static void report_and_stop(void)
+/* Not inlined: its 512-byte line buffer must not sit in main's frame for the whole run. */
+__attribute__((noinline)) static void report_and_stop(void)
 {
     char line[STM32_USART_PUTS_MAX];
     char *p = put_str(line, "#END");

@@ -149,6 +149,40 @@ def worst_path(nodes, edges, root):
     return depth, path, sorted(notes)
 
 
+def library_frames(objdump, elf, names):
+    """{function: bytes} pushed or reserved by each linked libc/libgcc function, from its
+    disassembly (they carry no .ci): push/stmdb register count x 4 plus sub sp, #imm."""
+    out = subprocess.run([objdump, "-d", "--no-show-raw-insn", elf], check=True, capture_output=True,
+                         text=True).stdout
+    frames, current = {}, None
+    for line in out.splitlines():
+        m = re.match(r"^[0-9a-f]+ <([^>]+)>:$", line)
+        if m:
+            current = m.group(1) if m.group(1) in names else None
+            continue
+        if current is None:
+            continue
+        m = re.search(r"\t(push(?:\.w)?|stmdb(?:\.w)?)\t(?:sp!, )?\{([^}]*)\}", line)
+        if m and (m.group(1).startswith("push") or "sp!" in line):
+            frames[current] = frames.get(current, 0) + 4 * len(m.group(2).split(","))
+        m = re.search(r"\tsub(?:\.w|w)?\tsp, (?:sp, )?#(\d+)", line)
+        if m:
+            frames[current] = frames.get(current, 0) + int(m.group(1))
+    return frames
+
+
+def functions_without_graph(nm, elf, nodes):
+    """Functions in the image that no .ci file describes (libc/libgcc helpers)."""
+    out = subprocess.run([nm, elf], check=True, capture_output=True, text=True).stdout
+    known = {n.rsplit(":", 1)[-1] for n, info in nodes.items() if info is not None}
+    names = set()
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 3 and parts[1] in "Tt" and parts[2] not in known and not parts[2].startswith("$"):
+            names.add(parts[2])
+    return names
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--elf", required=True)
@@ -178,8 +212,15 @@ def main():
     lines.append("%s: flash=%d ram=%d (stack %d included)" % (name, flash, ram, sizes.get(".stack", 0)))
 
     nodes, edges = parse_ci(args.objdir)
+    libs = library_frames(args.size.replace("size", "objdump"), args.elf,
+                          functions_without_graph(args.size.replace("size", "nm"), args.elf, nodes))
+    # Library helpers are leaves or call one another (__aeabi_ldivmod -> __udivmoddi4): their
+    # frames summed bound any chain of them, added once on top of the deepest C chain.
+    lib_allowance = sum(libs.values())
+    lines.append("%s: library frames (no call graph; summed as an allowance of %d bytes): %s" % (
+        name, lib_allowance, " ".join("%s=%d" % kv for kv in sorted(libs.items())) or "none"))
     if nodes:
-        total = 0
+        total = lib_allowance
         for root in ("main",) + HANDLERS:
             depth, path, notes = worst_path(nodes, edges, root)
             frame = 0 if root == "main" else EXCEPTION_FRAME
@@ -187,7 +228,7 @@ def main():
             lines.append("%s: stack %-18s %5d bytes%s: %s%s" % (
                 name, root, depth, " +%d frame" % frame if frame else "", " > ".join(p.rsplit("/", 1)[-1] for p in path),
                 ("  [" + "; ".join(notes) + "]") if notes else ""))
-        lines.append("%s: worst-case stack=%d bytes of %d (main + nested %s)" % (
+        lines.append("%s: worst-case stack=%d bytes of %d (main + nested %s + library allowance)" % (
             name, total, sizes.get(".stack", 0), " + ".join(HANDLERS)))
         worst = total
     else:
