@@ -1,19 +1,21 @@
 /*
  * host_ref.c - the host side of the QEMU comparison: runs the same app as the image over
- * an event file (gen_scenario.py) and writes the serial output bytes, as
- * `oneaxis replay LOG --nmea-out FILE` will once it lands.
+ * a oneaxis log (docs/log-format.md v1: A, N and U records; others skipped) and writes the
+ * serial output bytes, as `oneaxis replay LOG --nmea-out FILE` does.
  *
- * Order of calls, as on the board in lockstep: each NMEA sentence's bytes into
- * oa_app_isr_uart_rx (then poll to idle), each sample into oa_app_isr_adc with its index
- * (then poll to idle).
- * Usage: host_ref EVENTS OUT
+ * Order of calls, as on the board in lockstep: each N line's bytes + CR LF (or a U
+ * record's raw bytes) into oa_app_isr_uart_rx, each A sample into oa_app_isr_adc with its
+ * index; poll to idle after each record.
+ * Usage: host_ref LOG OUT
  */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "oa_app.h"
+#ifdef ONEAXIS_STAND_IN_APP
 #include "oa_app_stand_in.h"
+#endif
 
 static void write_out(void *ctx, const uint8_t *data, size_t len)
 {
@@ -48,31 +50,53 @@ int main(int argc, char **argv)
         return 1;
     }
     oa_app_start(&app);
-    char line[256];
-    uint32_t index = 0;
+    char line[1024];
+    uint32_t samples = 0;
     unsigned long lines = 0;
+    unsigned long lineno = 0;
     while (fgets(line, sizeof(line), in) != NULL) {
+        lineno++;
         size_t len = strcspn(line, "\r\n");
         line[len] = '\0';
-        if (line[0] == 'A' && line[1] == ' ') {
-            oa_app_isr_adc(&app, (uint16_t)strtoul(line + 2, NULL, 10), index++);
-            poll_idle(&app);
-        } else if (line[0] == 'N' && line[1] == ' ') {
-            for (size_t i = 2; i < len; i++) {
-                oa_app_isr_uart_rx(&app, (uint8_t)line[i]);
+        if (len == 0 || line[0] == '#') {
+            continue;
+        }
+        char *type = strchr(line, ' ');
+        if (type == NULL || type[1] == '\0' || type[2] != ' ') {
+            fprintf(stderr, "host_ref: %s:%lu: not a log record: %s\n", argv[1], lineno, line);
+            return 1;
+        }
+        char *fields = type + 3;
+        if (type[1] == 'A') {
+            char *end = NULL;
+            unsigned long index = strtoul(fields, &end, 10);
+            unsigned long code = strtoul(end, NULL, 10);
+            oa_app_isr_adc(&app, (uint16_t)code, (uint32_t)index);
+            samples++;
+        } else if (type[1] == 'N') {
+            for (char *c = fields; *c != '\0'; c++) {
+                oa_app_isr_uart_rx(&app, (uint8_t)*c);
             }
             oa_app_isr_uart_rx(&app, '\r');
             oa_app_isr_uart_rx(&app, '\n');
-            poll_idle(&app);
             lines++;
-        } else if (len > 0) {
-            fprintf(stderr, "host_ref: bad event line: %s\n", line);
-            return 1;
+        } else if (type[1] == 'U') {
+            for (char *c = fields; c[0] != '\0' && c[1] != '\0'; c += 2) {
+                char pair[3] = {c[0], c[1], '\0'};
+                oa_app_isr_uart_rx(&app, (uint8_t)strtoul(pair, NULL, 16));
+            }
+        } else {
+            continue; /* T, R, M, G: evaluation data, never fed to the core */
         }
+        poll_idle(&app);
     }
     fclose(in);
     fclose(out);
-    printf("host_ref: %u samples, %lu NMEA lines, overruns uart=%u adc=%u\n", (unsigned)index, lines,
-           (unsigned)app.uart_overruns, (unsigned)app.adc_overruns);
+    printf("host_ref: %u samples, %lu NMEA lines\n", (unsigned)samples, lines);
+#ifdef ONEAXIS_STAND_IN_APP
+    printf("host_ref: overruns uart=%u adc=%u\n", (unsigned)app.uart_overruns, (unsigned)app.adc_overruns);
     return (app.uart_overruns | app.adc_overruns) != 0 ? 1 : 0;
+#else
+    return 0;
+#endif
 }

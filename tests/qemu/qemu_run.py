@@ -6,7 +6,7 @@
   -serial 2 -> USART3 (HIL sample feed and status lines, hal/stm32f2/hil_feed.h)
 
 Modes:
-  hil  feed an event file (A <code> / N <sentence>) in lockstep: the NMEA bytes that follow
+  hil  feed a oneaxis log (docs/log-format.md v1: A samples, N lines, U raw bytes) in lockstep: the NMEA bytes that follow
        sample k go out only after the board acknowledged k ("A k"), and each sample record
        carries the count of GPS bytes before it, so the board sees exactly the host's order.
   adc  the image samples its (emulated) ADC; wait for --samples output lines, then stop it
@@ -62,6 +62,28 @@ class LineReader:
             self.buf += chunk
         line, self.buf = self.buf.split(b"\n", 1)
         return line.decode("ascii", "replace").strip()
+
+
+def log_records(path):
+    """(kind, payload) in file order: ("A", code) or ("B", GPS bytes) from N and U records."""
+    with open(path, "rb") as f:
+        header = f.readline().rstrip(b"\r\n")
+        if header != b"#oneaxis-log 1":
+            raise ValueError("%s: not a oneaxis log v1 (first line %r)" % (path, header))
+        for n, raw in enumerate(f, 2):
+            line = raw.rstrip(b"\r\n")
+            if not line or line.startswith(b"#"):
+                continue
+            parts = line.split(b" ", 2)
+            if len(parts) < 3:
+                raise ValueError("%s:%d: not a log record" % (path, n))
+            kind = parts[1]
+            if kind == b"A":
+                yield "A", int(parts[2].split(b" ")[1])
+            elif kind == b"N":
+                yield "B", parts[2] + b"\r\n"
+            elif kind == b"U":
+                yield "B", bytes.fromhex(parts[2].decode())
 
 
 def parse_end(line):
@@ -154,20 +176,17 @@ def main():
             acked += 1
 
         if args.mode == "hil":
-            with open(args.events) as f:
-                for ev in f:
-                    ev = ev.rstrip("\n")
-                    if ev.startswith("A "):
-                        while sent_samples - acked >= WINDOW:
-                            wait_ack()
-                        hil.sendall(b"S %d %d\n" % (int(ev[2:]), gps_bytes))
-                        sent_samples += 1
-                    elif ev.startswith("N "):
-                        while acked < sent_samples:  # lockstep: bytes after sample k follow its ack
-                            wait_ack()
-                        data = ev[2:].encode("ascii") + b"\r\n"
-                        gps.sendall(data)
-                        gps_bytes += len(data)
+            for kind, payload in log_records(args.events):
+                if kind == "A":
+                    while sent_samples - acked >= WINDOW:
+                        wait_ack()
+                    hil.sendall(b"S %d %d\n" % (payload, gps_bytes))
+                    sent_samples += 1
+                else:
+                    while acked < sent_samples:  # lockstep: bytes after sample k follow its ack
+                        wait_ack()
+                    gps.sendall(payload)
+                    gps_bytes += len(payload)
             while acked < sent_samples:
                 wait_ack()
         else:

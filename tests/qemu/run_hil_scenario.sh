@@ -6,10 +6,10 @@ set -euo pipefail
 scenario=$1 elf=$2 host_ref=$3 work=$4
 here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$work"
-events=$work/$scenario.events
+events=$work/$scenario.log
 /usr/bin/python3 "$here/gen_scenario.py" --scenario "$scenario" --out "$events"
 "$host_ref" "$events" "$work/$scenario.host.out"
 /usr/bin/python3 "$here/qemu_run.py" --elf "$elf" --mode hil --events "$events" \
   --out "$work/$scenario.qemu.out" --timeout 90
 /usr/bin/python3 "$here/compare_outputs.py" "$work/$scenario.host.out" "$work/$scenario.qemu.out" \
-  --min-sentences "$(grep -c '^A ' "$events")"
+  --min-sentences "$(grep -c '^[0-9]* A ' "$events")"
