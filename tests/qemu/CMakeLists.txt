@@ -13,14 +13,28 @@ set(QEMU_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(QEMU_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(QEMU_ELF_DIR ${CMAKE_SOURCE_DIR}/build/cortex-m3/hal/stm32f2)
 
-# The host twin of the image: same app, same core, host compiler.
-if(NOT EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
-  add_executable(qemu_host_ref host_ref.c stand_in/oa_app_stand_in.c)
-  target_include_directories(qemu_host_ref PRIVATE ${QEMU_DIR}/stand_in)
-  target_compile_definitions(qemu_host_ref PRIVATE ONEAXIS_STAND_IN_APP=1)
+# The host twin of the image: same app, same core, host compiler. With the real app and
+# the replay tool on the branch, `oneaxis simulate` + `oneaxis replay --nmea-out`; before
+# that, gen_scenario.py + host_ref over the stand-in app the image then links.
+if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c AND EXISTS ${CMAKE_SOURCE_DIR}/tools/oneaxis/cmd_replay.c
+   AND EXISTS ${CMAKE_SOURCE_DIR}/tools/oneaxis/cmd_simulate.c)
+  set(QEMU_HOST_MODE oneaxis)
+  set(QEMU_HOST_TOOL $<TARGET_FILE:oneaxis>)
+  set(QEMU_SAMPLE_ARGS --sample-prefix $POAX,)
+else()
+  add_executable(qemu_host_ref host_ref.c)
+  if(NOT EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
+    target_sources(qemu_host_ref PRIVATE stand_in/oa_app_stand_in.c)
+    target_include_directories(qemu_host_ref PRIVATE ${QEMU_DIR}/stand_in)
+    target_compile_definitions(qemu_host_ref PRIVATE ONEAXIS_STAND_IN_APP=1)
+    set(QEMU_SAMPLE_ARGS --counter-codes)
+  else()
+    set(QEMU_SAMPLE_ARGS --sample-prefix $POAX,)
+  endif()
   target_link_libraries(qemu_host_ref PRIVATE oa_drivers oa_core)
   target_compile_options(qemu_host_ref PRIVATE ${ONEAXIS_FIRMWARE_WARNINGS})
-  set(QEMU_HOST_REF $<TARGET_FILE:qemu_host_ref>)
+  set(QEMU_HOST_MODE stand-in)
+  set(QEMU_HOST_TOOL $<TARGET_FILE:qemu_host_ref>)
 endif()
 
 add_test(NAME qemu.image
@@ -35,11 +49,12 @@ set_tests_properties(qemu.footprint PROPERTIES LABELS "qemu;footprint" FIXTURES_
 
 foreach(scenario car-level car-highway)
   add_test(NAME qemu.hil.${scenario}
-    COMMAND ${QEMU_DIR}/run_hil_scenario.sh ${scenario} ${QEMU_ELF_DIR}/oneaxis-hil.elf ${QEMU_HOST_REF} ${QEMU_WORK})
+    COMMAND ${QEMU_DIR}/run_hil_scenario.sh ${scenario} ${QEMU_ELF_DIR}/oneaxis-hil.elf ${QEMU_WORK}
+      ${QEMU_HOST_MODE} ${QEMU_HOST_TOOL})
   set_tests_properties(qemu.hil.${scenario} PROPERTIES LABELS qemu FIXTURES_REQUIRED qemu_image TIMEOUT 120)
 endforeach()
 
 add_test(NAME qemu.adc
   COMMAND /usr/bin/python3 ${QEMU_DIR}/qemu_run.py --elf ${QEMU_ELF_DIR}/oneaxis.elf --mode adc
-    --samples 600 --out ${QEMU_WORK}/adc.qemu.out --timeout 60 --counter-codes)
+    --samples 600 --out ${QEMU_WORK}/adc.qemu.out --timeout 60 ${QEMU_SAMPLE_ARGS})
 set_tests_properties(qemu.adc PROPERTIES LABELS qemu FIXTURES_REQUIRED qemu_image TIMEOUT 90)
