@@ -39,6 +39,16 @@
 #define OA_NMEA_ALLOW_NO_CHECKSUM 0
 #endif
 
+/* Longest numeric NMEA field, digits including leading zeros (10^15 fits int64 with room). */
+#ifndef OA_NMEA_FIELD_DIGITS_MAX
+#define OA_NMEA_FIELD_DIGITS_MAX 15
+#endif
+
+/* Consecutive ADC codes at a rail (0 or full scale) before the sampler calls the sensor stuck. */
+#ifndef OA_SAMPLER_STUCK_SAMPLES
+#define OA_SAMPLER_STUCK_SAMPLES 10
+#endif
+
 /* ISR-to-main ring sizes, elements; powers of two. */
 #ifndef OA_UART_RING_SIZE
 #define OA_UART_RING_SIZE 1024
@@ -110,6 +120,44 @@
 /* Navigation: bias 1 sigma above which BIAS_UNCONVERGED stays set, mm/s^2. */
 #ifndef OA_NAV_BIAS_SIGMA_MAX_MMPS2
 #define OA_NAV_BIAS_SIGMA_MAX_MMPS2 100
+#endif
+
+/* Output sentence ($POAX) rate, Hz, 1..OA_SAMPLE_RATE_HZ (docs/output.md). */
+#ifndef OA_SENTENCE_RATE_HZ
+#define OA_SENTENCE_RATE_HZ 10
+#endif
+
+/* Decimals of the sentence's distance field, 1..3 (2: centimetres). */
+#ifndef OA_SENTENCE_DISTANCE_DECIMALS
+#define OA_SENTENCE_DISTANCE_DECIMALS 2
+#endif
+
+/* First 11-bit CAN identifier of the output messages; they use base .. base+4. */
+#ifndef OA_CAN_BASE_ID
+#define OA_CAN_BASE_ID 0x300
+#endif
+
+/* Send J1939 PGN 65256 (Vehicle Direction/Speed) as well (0: off). */
+#ifndef OA_CAN_J1939_ENABLE
+#define OA_CAN_J1939_ENABLE 0
+#endif
+
+/* J1939 source address of this node (0..253) and the priority of its PGN 65256 frame. */
+#ifndef OA_CAN_J1939_SOURCE_ADDRESS
+#define OA_CAN_J1939_SOURCE_ADDRESS 0x80
+#endif
+#ifndef OA_CAN_J1939_PRIORITY
+#define OA_CAN_J1939_PRIORITY 6
+#endif
+
+/* The app's output scratch buffer, bytes: one $POAX sentence or one raw record line. */
+#ifndef OA_APP_OUT_BUF_SIZE
+#define OA_APP_OUT_BUF_SIZE 192
+#endif
+
+/* Longest sample gap the app fills by holding the last acceleration, samples (10 s). */
+#ifndef OA_APP_GAP_FILL_MAX
+#define OA_APP_GAP_FILL_MAX 100
 #endif
 
 #endif /* OA_CONFIG_H */
