@@ -4,6 +4,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_executable(reference_deviation reference_deviation.cpp ref_nav.cpp scenario.cpp)
 set_target_properties(reference_deviation PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 target_link_libraries(reference_deviation PRIVATE oa_core oa_drivers Eigen3::Eigen)
-target_compile_options(reference_deviation PRIVATE -Wall -Wextra -Werror)
+# Eigen at -O0 dominates the run time; the reference is a tool here, not the code under test
+target_compile_options(reference_deviation PRIVATE -Wall -Wextra -Werror -O2)
 add_test(NAME reference.deviation COMMAND reference_deviation)
 set_tests_properties(reference.deviation PROPERTIES LABELS reference TIMEOUT 120)

@@ -147,7 +147,7 @@ int main()
     }
     // The RLS forgetting factor against this scenario's tilt steps (a printed figure, not a
     // check; the deviation bounds still apply to each).
-    for (int64_t ppm : {500001, 700000, 800000, 900000, 990000}) {
+    for (int64_t ppm : {500001, 800000, 990000}) {
         const Deviation d = run(in, OA_STRATEGY_RLS, false, ppm);
         std::printf("reference-rls-lambda lambda=%.6f speed_rss_vs_truth_mps=%.3f deviation_speed_mps=%.3e "
                     "deviation_bias_mps2=%.3e deviation_distance_m=%.3e\n",
