@@ -35,8 +35,10 @@ oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
         cfg->bias_rate_state > 1u || cfg->bias_sigma_max_mps2 <= 0) {
         return OA_ERR_INVAL;
     }
-    /* the LS ring must hold a whole window plus its shared boundary epoch */
-    if ((unsigned)cfg->window_s * cfg->gps_rate_hz + 1u > OA_LS_EPOCHS_MAX) {
+    /* the LS ring must hold a whole window plus its shared boundary epoch, and the window's
+     * span must fit the solver's exact-integer bound */
+    if ((unsigned)cfg->window_s * cfg->gps_rate_hz + 1u > OA_LS_EPOCHS_MAX ||
+        (unsigned)cfg->window_s * cfg->sample_rate_hz > OA_LS_SPAN_MAX_TICKS) {
         return OA_ERR_INVAL;
     }
     memset(nav, 0, sizeof(*nav));

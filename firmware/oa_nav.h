@@ -114,7 +114,8 @@ typedef struct {
 void oa_nav_default_config(oa_nav_config_t *cfg);
 
 /* Check cfg and start at tick 0 with speed, distance and bias 0. OA_ERR_INVAL for a value
- * out of range (unknown strategy, window 0 or > OA_LS_WINDOW_MAX_S, rate, limit <= 0, ...). */
+ * out of range (unknown strategy, window 0 or > OA_LS_WINDOW_MAX_S, a window longer than
+ * OA_LS_SPAN_MAX_TICKS samples, rate, limit <= 0, ...). */
 oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg);
 
 /* Integrate one measured acceleration sample (m/s^2, bias included); advances the tick. */

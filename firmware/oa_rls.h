@@ -11,7 +11,7 @@
  * steady state with lambda = 0.99 the bias variance is ~2.5e-9 (m/s^2)^2, which Q32
  * (2.3e-10) would hold to 3 bits and Q16.48 to 20 bits; the bias is a sum of gains times
  * innovations, so the gains' relative error shows up in it directly (Q16.48 gave 5e-8
- * m/s^2 against the double reference at lambda 0.99, Q8.56 gives 1e-10). The price is the
+ * m/s^2 against the tests/reference model at lambda 0.99, Q8.56 gives 1e-10). The price is the
  * range: a speed variance above 128 (m/s)^2 (an outage of minutes) saturates, and P is
  * re-initialised as below. Only P00, P01, P11 are stored, so P is symmetric
  * by construction; after each step the diagonal is floored, det = P00 P11 - P01^2 is

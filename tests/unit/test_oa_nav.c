@@ -121,6 +121,10 @@ static void test_init_rejects_bad_config(void **state)
     bad.rls_lambda = OA_Q32_ONE * 2;
     assert_int_equal(oa_nav_init(&nav, &bad), OA_ERR_INVAL);
     bad = good;
+    bad.sample_rate_hz = 100; /* 60 s at 100 Hz spans 6000 ticks: past the LS bound */
+    bad.window_s = OA_LS_WINDOW_MAX_S;
+    assert_int_equal(oa_nav_init(&nav, &bad), OA_ERR_INVAL);
+    bad = good;
     bad.window_s = OA_LS_WINDOW_MAX_S;
     assert_int_equal(oa_nav_init(&nav, &bad), OA_OK);
 }
