@@ -156,6 +156,9 @@ static void test_edges_of_q_ranges(void **state)
         assert_int_equal(res.speed_mps, speeds[i]);
         assert_int_equal(res.bias_mps2, biases[i]);
         assert_int_equal(res.bias_rate_mps3, 2 * RATE * 999);
+        /* N of the first step passes 2^126 / adj here: the scaled steps still converge */
+        assert_true(res.converged);
+        assert_true(res.iterations > 2);
     }
 }
 
