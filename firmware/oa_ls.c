@@ -106,6 +106,22 @@ static oa_q32_t model(const oa_q32_t *w, unsigned p, int64_t k, uint32_t *flags)
     return v;
 }
 
+/* k' of the j-th (oldest first) of the n newest observations. Recomputed rather than
+ * stored: the solve then needs no per-epoch arrays on the stack (a board has 2.5 KB). */
+static int64_t offset(const oa_ls_t *ls, const oa_ls_obs_t *first, unsigned n, unsigned j)
+{
+    return (int64_t)(newest(ls, n - 1u - j)->tick - first->tick);
+}
+
+/* y' = rate z - (A - A_0) of the j-th of the n newest observations, exact. */
+static oa_q32_t scaled_obs(const oa_ls_t *ls, const oa_ls_obs_t *first, unsigned n, unsigned j, int64_t rate,
+                           uint32_t *flags)
+{
+    const oa_ls_obs_t *o = newest(ls, n - 1u - j);
+    return oa_q32_sub(oa_q32_mul_int(o->gps_speed_mps, rate, flags),
+                      oa_q32_sub(o->accel_sum, first->accel_sum, flags), flags);
+}
+
 oa_err_t oa_ls_solve(oa_ls_t *ls, uint8_t epochs, oa_ls_result_t *out)
 {
     const unsigned p = ls->cfg.states;
@@ -123,15 +139,9 @@ oa_err_t oa_ls_solve(oa_ls_t *ls, uint8_t epochs, oa_ls_result_t *out)
     }
     uint32_t flags = 0;
     const oa_ls_obs_t *first = newest(ls, n - 1u);
-    int64_t kk[OA_LS_EPOCHS_MAX];
-    oa_q32_t y[OA_LS_EPOCHS_MAX];
     int64_t mom[2 * LS_STATES_MAX - 1] = {0};
     for (unsigned j = 0; j < n; j++) {
-        const oa_ls_obs_t *o = newest(ls, n - 1u - j);
-        int64_t k = (int64_t)(o->tick - first->tick);
-        kk[j] = k;
-        y[j] = oa_q32_sub(oa_q32_mul_int(o->gps_speed_mps, rate, &flags),
-                          oa_q32_sub(o->accel_sum, first->accel_sum, &flags), &flags);
+        int64_t k = offset(ls, first, n, j);
         int64_t kp = 1;
         for (unsigned a = 0; a < 2u * p - 1u; a++) {
             mom[a] += kp;
@@ -163,11 +173,12 @@ oa_err_t oa_ls_solve(oa_ls_t *ls, uint8_t epochs, oa_ls_result_t *out)
             nvec[a] = oa_i128_from_i64(0);
         }
         for (unsigned j = 0; j < n; j++) {
-            oa_q32_t r = oa_q32_sub(y[j], model(w, p, kk[j], &flags), &flags);
+            int64_t k = offset(ls, first, n, j);
+            oa_q32_t r = oa_q32_sub(scaled_obs(ls, first, n, j, rate, &flags), model(w, p, k, &flags), &flags);
             int64_t kp = 1;
             for (unsigned a = 0; a < p; a++) {
                 nvec[a] = oa_i128_add(nvec[a], oa_i128_mul64(r, kp));
-                kp *= kk[j];
+                kp *= k;
             }
         }
         /* scale N down so that adj * N (p terms) stays below 2^126 */
@@ -209,7 +220,8 @@ oa_err_t oa_ls_solve(oa_ls_t *ls, uint8_t epochs, oa_ls_result_t *out)
     /* a-posteriori variance of one GPS speed from the residuals (y' is rate * m/s) */
     oa_i128_t rss = oa_i128_from_i64(0);
     for (unsigned j = 0; j < n; j++) {
-        oa_q32_t r = oa_q32_sub(y[j], model(w, p, kk[j], &flags), &flags);
+        oa_q32_t r = oa_q32_sub(scaled_obs(ls, first, n, j, rate, &flags),
+                                model(w, p, offset(ls, first, n, j), &flags), &flags);
         rss = oa_i128_add(rss, oa_i128_mul64(r, r));
     }
     oa_q32_t residual_var = -1;

@@ -118,13 +118,23 @@ void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2)
     oa_nav_hist_t *h = hist_at(nav, nav->tick);
     h->speed_mps = nav->speed_mps;
     h->distance_m = nav->distance_m;
-    h->accel_sum = nav->accel_sum;
     h->accel_mps2 = 0;
     /* coasting: the speed error grows with the bias error, the distance error with both */
     nav->speed_sigma_mps = oa_q32_add(nav->speed_sigma_mps, oa_q32_div_int(nav->bias_sigma_mps2, rate, &nav->fix_flags),
                                       &nav->fix_flags);
     nav->distance_sigma_m = oa_q32_add(nav->distance_sigma_m,
                                        oa_q32_div_int(nav->speed_sigma_mps, rate, &nav->fix_flags), &nav->fix_flags);
+}
+
+/* A(tick) for a tick still in the buffer: A(now) minus the samples since (bounded by the
+ * buffer; sums of Q32 integers, so exactly the value A had at that tick). */
+static oa_q32_t accel_sum_at(oa_nav_t *nav, uint32_t tick)
+{
+    oa_q32_t sum = nav->accel_sum;
+    for (uint32_t t = tick; t < nav->tick; t++) {
+        sum = oa_q32_sub(sum, hist_at(nav, t)->accel_mps2, &nav->fix_flags);
+    }
+    return sum;
 }
 
 /* Speed at obs_tick := speed; re-integrate the buffer forward to now with the current bias. */
@@ -236,9 +246,8 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
         nav->status_epoch = OA_STATUS_GPS_REJECTED;
         return OA_ERR_INVAL;
     }
-    const oa_nav_hist_t *h = hist_at(nav, obs_tick);
-    const oa_q32_t accel_sum = h->accel_sum;
-    const oa_q32_t ins_speed = h->speed_mps;
+    const oa_q32_t accel_sum = accel_sum_at(nav, obs_tick);
+    const oa_q32_t ins_speed = hist_at(nav, obs_tick)->speed_mps;
     if (oa_ls_add(&nav->ls, obs_tick, gps_speed_mps, accel_sum) != OA_OK) {
         nav->rejected_order++;
         nav->status_epoch = OA_STATUS_GPS_REJECTED;

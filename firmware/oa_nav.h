@@ -11,7 +11,8 @@
  * exactly the dt^2/2 term of the 3-state LS model. The solution reports b at the tick.
  *
  * A bounded delay buffer keeps, for the last OA_DELAY_BUFFER_SAMPLES ticks, the INS speed,
- * distance, A(t) = sum of measured accelerations, and each sample. A GPS speed valid at a
+ * distance and each measured sample; A(t), the sum of measured accelerations before t, is
+ * A(now) minus the samples since t (exact integer sums). A GPS speed valid at a
  * past tick is compared with the INS history at that tick; a correction re-seeds the speed
  * at that tick and re-integrates the buffer forward to now with the new bias, so speed and
  * distance since the observation carry the correction (distance before it stays).
@@ -64,11 +65,10 @@ typedef struct {
     oa_q32_t bias_sigma_max_mps2; /* BIAS_UNCONVERGED while the bias sigma is above this */
 } oa_nav_config_t;
 
-/* One tick of INS history. */
+/* One tick of INS history. A(tick) is not stored: A(now) minus the samples since is exact. */
 typedef struct {
     oa_q32_t speed_mps;    /* speed at this tick */
     oa_q32_t distance_m;   /* distance at this tick */
-    oa_q32_t accel_sum;    /* A(tick): sum of measured accelerations before this tick */
     oa_q32_t accel_mps2;   /* the measured sample taken at this tick (valid once integrated) */
 } oa_nav_hist_t;
 
