@@ -48,6 +48,17 @@ add_test(NAME output.nmea_pynmea2
 set_tests_properties(output.can_decode output.can_decode_log_only output.detects_faults
   output.candump_format output.nmea_pynmea2 PROPERTIES FIXTURES_REQUIRED output_data)
 
+# The whole app's outputs on real data, once firmware/oa_app.c is in the tree (the replay
+# tool has no core to run without it; tests/replay gates its replays the same way).
+if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
+  add_test(NAME output.app_real_data
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_app_outputs.sh $<TARGET_FILE:oneaxis> ${ONEAXIS_SHARED_DATA}
+            ${CMAKE_CURRENT_BINARY_DIR}/app ${OA_PY} ${CMAKE_CURRENT_SOURCE_DIR}/can_decode.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/nmea_check.py ${OA_DBC})
+  set_tests_properties(output.app_real_data PROPERTIES LABELS output
+    PASS_REGULAR_EXPRESSION "can-decode frames=[1-9][0-9]* ids=[0-9A-F,]+ counter_gaps=0 crc_errors=0 mismatches=0")
+endif()
+
 set_tests_properties(output.generate output.gen_outputs output.gen_outputs_custom output.can_decode_custom
   output.can_decode output.can_decode_log_only
   output.detects_faults output.candump_format output.nmea_pynmea2 PROPERTIES LABELS output)

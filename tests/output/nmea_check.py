@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """nmea_check.py - parse $POAX sentences with pynmea2 and compare them with their inputs.
 
-    nmea_check.py SENTENCES [--expect sentences.jsonl]
+    nmea_check.py SENTENCES [--expect sentences.jsonl] [--poax-only]
 
 Every line must end in CRLF, be at most 82 characters, and parse with
 pynmea2.parse(line, check=True) (checksum verified by pynmea2) as a proprietary sentence
@@ -86,20 +86,29 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("sentences")
     ap.add_argument("--expect")
+    ap.add_argument("--poax-only", action="store_true",
+                    help="check the $POAX lines of a serial stream that carries other lines too (counted)")
     args = ap.parse_args()
     with open(args.sentences, "rb") as f:
-        raw = f.read().decode("ascii")
-    lines = raw.split("\r\n")
-    if lines and lines[-1] == "":
-        lines.pop()
-    else:
-        lines.append("")  # the last line lacked CRLF: let it fail below
+        raw = f.read().decode("ascii", errors="replace")
+    pieces = raw.split("\n")
+    unterminated = pieces.pop() != ""  # text after the last LF: a line without its CRLF
+    lines, crlf = [], []
+    other_lines = 0
+    for piece in pieces:
+        line = piece[:-1] if piece.endswith("\r") else piece
+        if args.poax_only and not line.startswith("$POAX"):
+            other_lines += 1
+            continue
+        lines.append(line)
+        crlf.append(piece.endswith("\r"))
     expected = None
     if args.expect:
         with open(args.expect) as f:
             expected = [json.loads(line) for line in f if line.strip()]
 
-    counts = dict(sentences=0, checksum_errors=0, mismatches=0, empty_utc=0, empty_bias=0, saturated=0)
+    counts = dict(sentences=0, checksum_errors=0, mismatches=0, empty_utc=0, empty_bias=0, saturated=0,
+                  other_lines=other_lines)
     max_len = 0
     problems = []
 
@@ -108,13 +117,15 @@ def main():
         if len(problems) < 20:
             problems.append(msg)
 
+    if unterminated:
+        problem("mismatches", "the stream ends inside a line (no CRLF)")
     if expected is not None and len(expected) != len(lines):
         problem("mismatches", "%d sentences, %d expectations" % (len(lines), len(expected)))
     for i, line in enumerate(lines):
         counts["sentences"] += 1
         max_len = max(max_len, len(line) + 2)
-        if "\n" in line or len(line) + 2 > NMEA_MAX:
-            problem("mismatches", "sentence %d: %d characters with CRLF (or no CRLF)" % (i, len(line) + 2))
+        if not crlf[i] or len(line) + 2 > NMEA_MAX:
+            problem("mismatches", "sentence %d: %d characters with CRLF, CRLF %s" % (i, len(line) + 2, crlf[i]))
         try:
             msg = pynmea2.parse(line, check=True)
         except pynmea2.ChecksumError as exc:
@@ -148,9 +159,11 @@ def main():
                 problem("mismatches", "sentence %d: pynmea2 time %s, expected %d ms" % (i, t, ms))
     for p in problems:
         print("nmea-check: " + p, file=sys.stderr)
-    print("nmea-check sentences=%d checksum_errors=%d mismatches=%d max_len=%d empty_utc=%d empty_bias=%d saturated=%d%s" % (
+    print("nmea-check sentences=%d checksum_errors=%d mismatches=%d max_len=%d empty_utc=%d empty_bias=%d saturated=%d%s%s" % (
         counts["sentences"], counts["checksum_errors"], counts["mismatches"], max_len, counts["empty_utc"],
-        counts["empty_bias"], counts["saturated"], "" if expected is not None else " (no expectations)"))
+        counts["empty_bias"], counts["saturated"],
+        " other_lines=%d" % other_lines if args.poax_only else "",
+        "" if expected is not None else " (no expectations)"))
     return 0 if counts["sentences"] > 0 and counts["checksum_errors"] == 0 and counts["mismatches"] == 0 else 1
 
 
