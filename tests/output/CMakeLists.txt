@@ -29,7 +29,8 @@ add_test(NAME output.can_decode_custom
   COMMAND ${OA_PY} ${CMAKE_CURRENT_SOURCE_DIR}/can_decode.py --dbc ${OA_DBC} --base-id 0x120
           ${OA_OUT_CUSTOM}/frames.log --expect ${OA_OUT_CUSTOM}/frames.jsonl)
 set_tests_properties(output.can_decode_custom PROPERTIES FIXTURES_REQUIRED output_custom
-  PASS_REGULAR_EXPRESSION "ids=120,121,122,123,124,18FEE81C counter_gaps=0 crc_errors=0 mismatches=0")
+  PASS_REGULAR_EXPRESSION "ids=120,121,122,123,124,18FEE81C counter_gaps=0 crc_errors=0 mismatches=0 unknown_ids=0 range_errors=0 ")
+# (a PASS_REGULAR_EXPRESSION replaces the exit-status check, so it names every problem count)
 
 add_test(NAME output.can_decode
   COMMAND ${OA_PY} ${CMAKE_CURRENT_SOURCE_DIR}/can_decode.py --dbc ${OA_DBC}
@@ -55,8 +56,7 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_app_outputs.sh $<TARGET_FILE:oneaxis> ${ONEAXIS_SHARED_DATA}
             ${CMAKE_CURRENT_BINARY_DIR}/app ${OA_PY} ${CMAKE_CURRENT_SOURCE_DIR}/can_decode.py
             ${CMAKE_CURRENT_SOURCE_DIR}/nmea_check.py ${OA_DBC})
-  set_tests_properties(output.app_real_data PROPERTIES LABELS output
-    PASS_REGULAR_EXPRESSION "can-decode frames=[1-9][0-9]* ids=[0-9A-F,]+ counter_gaps=0 crc_errors=0 mismatches=0")
+  set_tests_properties(output.app_real_data PROPERTIES LABELS output)
 endif()
 
 set_tests_properties(output.generate output.gen_outputs output.gen_outputs_custom output.can_decode_custom
