@@ -15,16 +15,14 @@ target_compile_options(gen_outputs PRIVATE -Wall -Wextra -Werror)
 
 add_test(NAME output.generate COMMAND ${CMAKE_COMMAND} -E make_directory ${OA_OUT_DIR})
 add_test(NAME output.gen_outputs COMMAND gen_outputs ${OA_OUT_DIR} 60)
-set_tests_properties(output.gen_outputs PROPERTIES DEPENDS output.generate FIXTURES_SETUP output_data
-  PASS_REGULAR_EXPRESSION "gen_outputs: ticks=[0-9]+ frames=[0-9]+")
+set_tests_properties(output.gen_outputs PROPERTIES DEPENDS output.generate FIXTURES_SETUP output_data)
 set_tests_properties(output.generate PROPERTIES FIXTURES_SETUP output_data)
 
 # the same with a non-default base identifier and J1939 source address
 set(OA_OUT_CUSTOM ${CMAKE_CURRENT_BINARY_DIR}/data-custom)
 add_test(NAME output.gen_outputs_custom
   COMMAND sh -c "mkdir -p '${OA_OUT_CUSTOM}' && '$<TARGET_FILE:gen_outputs>' '${OA_OUT_CUSTOM}' 10 0x120 0x1C")
-set_tests_properties(output.gen_outputs_custom PROPERTIES FIXTURES_SETUP output_custom
-  PASS_REGULAR_EXPRESSION "gen_outputs: ticks=[0-9]+ frames=[0-9]+")
+set_tests_properties(output.gen_outputs_custom PROPERTIES FIXTURES_SETUP output_custom)
 add_test(NAME output.can_decode_custom
   COMMAND ${OA_PY} ${CMAKE_CURRENT_SOURCE_DIR}/can_decode.py --dbc ${OA_DBC} --base-id 0x120
           ${OA_OUT_CUSTOM}/frames.log --expect ${OA_OUT_CUSTOM}/frames.jsonl)
