@@ -52,8 +52,7 @@ set_tests_properties(output.can_decode output.can_decode_log_only output.detects
 if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
   add_test(NAME output.app_real_data
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_app_outputs.sh $<TARGET_FILE:oneaxis> ${ONEAXIS_SHARED_DATA}
-            ${CMAKE_CURRENT_BINARY_DIR}/app ${OA_PY} ${CMAKE_CURRENT_SOURCE_DIR}/can_decode.py
-            ${CMAKE_CURRENT_SOURCE_DIR}/nmea_check.py ${OA_DBC})
+            ${CMAKE_CURRENT_BINARY_DIR}/app ${OA_PY} ${CMAKE_CURRENT_SOURCE_DIR} ${OA_DBC})
   set_tests_properties(output.app_real_data PROPERTIES LABELS output)
 endif()
 

@@ -87,7 +87,8 @@ def main():
     ap.add_argument("sentences")
     ap.add_argument("--expect")
     ap.add_argument("--poax-only", action="store_true",
-                    help="check the $POAX lines of a serial stream that carries other lines too (counted)")
+                    help="check the $POAX data sentences of a serial stream that carries other lines too "
+                         "(counted; other $ sentences must still pass pynmea2's checksum)")
     args = ap.parse_args()
     with open(args.sentences, "rb") as f:
         raw = f.read().decode("ascii", errors="replace")
@@ -95,10 +96,13 @@ def main():
     unterminated = pieces.pop() != ""  # text after the last LF: a line without its CRLF
     lines, crlf = [], []
     other_lines = 0
+    other_sentences = []
     for piece in pieces:
         line = piece[:-1] if piece.endswith("\r") else piece
-        if args.poax_only and not line.startswith("$POAX"):
+        if args.poax_only and not line.startswith("$POAX,"):
             other_lines += 1
+            if line.startswith("$"):
+                other_sentences.append(line)  # another sentence: its checksum is still checked
             continue
         lines.append(line)
         crlf.append(piece.endswith("\r"))
@@ -157,6 +161,13 @@ def main():
             t = msg.timestamp
             if (t.hour * 3600 + t.minute * 60 + t.second) * 1000 + (t.microsecond + 500) // 1000 != ms:
                 problem("mismatches", "sentence %d: pynmea2 time %s, expected %d ms" % (i, t, ms))
+    for line in other_sentences:
+        try:
+            pynmea2.parse(line, check=True)
+        except pynmea2.ChecksumError as exc:
+            problem("checksum_errors", "other sentence %r: %s" % (line, exc))
+        except pynmea2.ParseError as exc:
+            problem("mismatches", "other sentence %r: pynmea2: %s" % (line, exc))
     for p in problems:
         print("nmea-check: " + p, file=sys.stderr)
     print("nmea-check sentences=%d checksum_errors=%d mismatches=%d max_len=%d empty_utc=%d empty_bias=%d saturated=%d%s%s" % (
