@@ -6,7 +6,10 @@
  * position RSS compares INS distance with the GPS speed integrated over the epochs.
  * "RMS" = spread about the mean. With truth (T records) or a reference speed (R records,
  * e.g. CAN) the errors against it are computed too, and restricted to GPS outages.
- * Every figure starts at the first applied GPS epoch: before it the core has no speed.
+ * Every figure starts at the first sample at which the core has applied a GPS epoch and has
+ * a bias estimate (no OA_STATUS_BIAS_UNCONVERGED), or at eval_from_us if that is later:
+ * before it the core has no speed, or is still learning the bias (thesis 4.4 likewise starts
+ * its car analysis after the gear change).
  */
 #ifndef LIB_FOM_H
 #define LIB_FOM_H
@@ -53,6 +56,7 @@ typedef struct {
     uint64_t outage_from_us[OA_FOM_MAX_OUTAGES], outage_to_us[OA_FOM_MAX_OUTAGES];
     size_t n_outages;
     double sample_rate_hz;
+    uint64_t eval_from_us;
 } oa_fom_t;
 
 typedef struct {
@@ -63,7 +67,7 @@ typedef struct {
     double v_err_rms_mps, v_err_max_mps, pos_err_max_m;
     int have_outage;                   /* samples inside an outage interval were compared */
     double outage_v_err_max_mps, outage_pos_err_max_m, outage_v_err_rms_mps;
-    double first_epoch_s, duration_s;
+    double eval_from_s, duration_s;  /* where the figures start; the replayed length */
 } oa_fom_result_t;
 
 void oa_fom_init(oa_fom_t *f, double sample_rate_hz);
@@ -78,7 +82,8 @@ void oa_fom_add_sample(oa_fom_t *f, const oa_fom_sample_t *s);
 void oa_fom_add_epoch(oa_fom_t *f, uint32_t obs_tick, double gps_speed_mps);
 /* Compute the figures. */
 void oa_fom_finish(const oa_fom_t *f, oa_fom_result_t *r);
-/* One CSV row per sample (header first): the columns tools/plot_replay.py reads. */
+/* One CSV row per sample (header first): the columns tools/plot_replay.py reads. gps_speed_mps
+ * is the GPS speed valid at that sample (its epoch's obs tick), empty elsewhere. */
 int oa_fom_write_csv(const oa_fom_t *f, FILE *out);
 /* The truth (or interpolated reference) speed at t_us; NaN when there is none. */
 double oa_fom_ref_speed_at(const oa_fom_t *f, uint64_t t_us);
