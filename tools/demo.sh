@@ -7,12 +7,7 @@
 # rest (the build packages, and python3-matplotlib for the plots).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tools/deps.sh build
-if ! /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
-  echo "demo: installing python3-matplotlib for the plots"
-  sudo=""; [ "$(id -u)" -ne 0 ] && sudo=sudo
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends python3-matplotlib >/dev/null
-fi
+tools/deps.sh demo
 cmake --preset host-release >/dev/null
 cmake --build --preset host-release -j2 >/dev/null
 cli=build/host-release/tools/oneaxis/oneaxis

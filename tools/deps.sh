@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # tools/deps.sh - install the Debian packages oneaxis needs that this machine lacks.
 #
-# Usage: tools/deps.sh [build|test|all]   (default: all)
+# Usage: tools/deps.sh [build|demo|test|all]   (default: all)
 # Says what it installs; installs nothing that is already there. Needs root or sudo and
 # Debian's package archive. Everything else the suite needs (the CAN test kernel, the
 # gpio-sim source) is fetched from the same archive by the tests and cached in build/.
@@ -15,8 +15,9 @@ test_pkgs=(libcmocka-dev libeigen3-dev libgpiod-dev can-utils busybox-static cpi
 
 case "$want" in
   build) pkgs=("${build_pkgs[@]}") ;;
+  demo) pkgs=("${build_pkgs[@]}" python3 python3-numpy python3-matplotlib) ;;
   test|all) pkgs=("${build_pkgs[@]}" "${test_pkgs[@]}") ;;
-  *) echo "usage: tools/deps.sh [build|test|all]" >&2; exit 2 ;;
+  *) echo "usage: tools/deps.sh [build|demo|test|all]" >&2; exit 2 ;;
 esac
 
 missing=()
