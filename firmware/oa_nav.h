@@ -58,7 +58,7 @@ typedef struct {
     uint8_t window_s;         /* LS window, s, 1..OA_LS_WINDOW_MAX_S */
     oa_q32_t limit_mps;       /* velocity-difference limit L, m/s, > 0 */
     oa_q32_t nudge_gain;      /* k, 1/s, >= 0 */
-    uint8_t bias_rate_state;  /* 1: estimate bdot too (3-state LS; window strategies only) */
+    uint8_t bias_rate_state;  /* 1: estimate bdot too (3-state LS, every LS-based strategy; rls ignores it) */
     oa_q32_t rls_lambda;      /* RLS forgetting factor, (0.5, 1] */
     oa_q32_t gps_sigma_mps;   /* GPS speed 1 sigma, m/s: RLS r, and the floor of LS sigmas */
     uint8_t gps_rate_hz;      /* GPS epochs per second, 1..sample_rate_hz */
