@@ -344,8 +344,11 @@ void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out)
     out->speed_mps = nav->speed_mps;
     out->distance_m = nav->distance_m;
     out->accel_mps2 = nav->accel_corr_mps2;
-    uint32_t flags = 0; /* a saturation here is reported by the next sample's integration */
+    uint32_t flags = 0;
     out->bias_mps2 = bias_at_half(nav, 2 * ((int64_t)nav->tick - (int64_t)nav->bias_ref_tick), &flags);
+    if (flags != 0u) {
+        status |= OA_STATUS_SATURATED; /* const nav: report it here, it cannot be stored */
+    }
     out->bias_rate_mps3 = nav->bias_rate_mps3;
     out->speed_sigma_mps = nav->speed_sigma_mps;
     out->distance_sigma_m = nav->distance_sigma_m;
