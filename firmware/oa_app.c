@@ -58,7 +58,15 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
         app->counters.epochs_no_fix++;
         return;
     }
-    if (oa_nav_gps(&app->nav, obs->speed_mps, obs->obs_tick) != OA_OK) {
+    oa_q32_t speed_mps = obs->speed_mps;
+    if (app->cfg.grade.source != OA_GRADE_OFF) {
+        /* the grade first, so the LS sums of this epoch already see the hill taken out */
+        if (oa_grade_epoch(&app->grade, obs) == OA_OK) {
+            oa_nav_grade(&app->nav, oa_grade_accel_mps2(&app->grade, &app->grade.flags), obs->obs_tick);
+        }
+        speed_mps = oa_grade_speed_3d(&app->grade, obs, &app->grade.flags);
+    }
+    if (oa_nav_gps(&app->nav, speed_mps, obs->obs_tick) != OA_OK) {
         app->counters.gps_rejected++;
         return;
     }
@@ -167,6 +175,10 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
     if (sample_flags != 0u) {
         app->solution.status |= OA_STATUS_INPUT_FAULT;
     }
+    if (app->grade.flags != 0u) {
+        app->solution.status |= OA_STATUS_SATURATED; /* flag, never hide: reported once */
+        app->grade.flags = 0;
+    }
     send_outputs(app, tick);
     oa_nav_clear_flags(&app->nav);
     if (app->cfg.hal.on_solution != NULL) {
@@ -233,6 +245,7 @@ void oa_app_default_config(oa_app_config_t *cfg)
     oa_sentence_default_config(&cfg->sentence);
     oa_can_default_config(&cfg->can);
     oa_garmin_default_config(&cfg->garmin);
+    oa_grade_default_config(&cfg->grade);
     cfg->serial_enabled = 1;
     cfg->can_enabled = 1;
     cfg->record_raw = 0;
@@ -271,7 +284,7 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     if ((err = oa_line_init(&app->line, &line)) != OA_OK || (err = oa_nmea_init(&app->nmea, &cfg->nmea)) != OA_OK ||
         (err = oa_align_init(&app->align, &align)) != OA_OK || (err = oa_accel_init(&app->accel, &cfg->accel)) != OA_OK ||
         (err = init_sampler(app)) != OA_OK ||
-        (err = oa_nav_init(&app->nav, &cfg->nav)) != OA_OK ||
+        (err = oa_nav_init(&app->nav, &cfg->nav)) != OA_OK || (err = oa_grade_init(&app->grade, &cfg->grade)) != OA_OK ||
         (err = oa_sentence_init(&app->sentence, &cfg->sentence)) != OA_OK ||
         (err = oa_can_init(&app->can, &cfg->can)) != OA_OK || (err = oa_record_init(&app->record, &rec)) != OA_OK) {
         return err;

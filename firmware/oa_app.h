@@ -30,6 +30,7 @@
 #include "oa_config.h"
 #include "oa_err.h"
 #include "oa_garmin.h"
+#include "oa_grade.h"
 #include "oa_line.h"
 #include "oa_nav.h"
 #include "oa_nmea.h"
@@ -72,6 +73,7 @@ typedef struct {
     oa_sentence_config_t sentence; /* serial output rate */
     oa_can_config_t can;        /* base id, J1939 */
     oa_garmin_config_t garmin;  /* receiver set-up sentences */
+    oa_grade_config_t grade;    /* road grade from GPS (source OFF by default: the thesis' path) */
     uint8_t serial_enabled;     /* 1: send the $POAX sentence (default 1) */
     uint8_t can_enabled;        /* 1: send CAN frames (default 1) */
     uint8_t record_raw;         /* 1: stream raw input records on serial_write (default 0) */
@@ -113,6 +115,7 @@ typedef struct {
     oa_accel_t accel;
     oa_sampler_t sampler;
     oa_nav_t nav;
+    oa_grade_t grade;
     oa_sentence_t sentence;
     oa_can_t can;
     oa_record_t record;

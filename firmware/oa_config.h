@@ -160,4 +160,23 @@
 #define OA_APP_GAP_FILL_MAX 100
 #endif
 
+/* Road grade from GPS (oa_grade): standard gravity in micro-m/s^2, the smoother's shift
+ * (gain 2^-shift per epoch), the 3-D speed below which the grade is held (mm/s), the
+ * steepest plausible grade as sin x 1000, and the longest epoch gap for an altitude rate. */
+#ifndef OA_GRAVITY_UMPS2
+#define OA_GRAVITY_UMPS2 9806650
+#endif
+#ifndef OA_GRADE_SMOOTHING_SHIFT
+#define OA_GRADE_SMOOTHING_SHIFT 2
+#endif
+#ifndef OA_GRADE_MIN_SPEED_MMPS
+#define OA_GRADE_MIN_SPEED_MMPS 2000
+#endif
+#ifndef OA_GRADE_MAX_SIN_PERMILLE
+#define OA_GRADE_MAX_SIN_PERMILLE 300
+#endif
+#ifndef OA_GRADE_MAX_ALT_GAP_MS
+#define OA_GRADE_MAX_ALT_GAP_MS 2500
+#endif
+
 #endif /* OA_CONFIG_H */

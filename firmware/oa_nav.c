@@ -111,6 +111,9 @@ void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2)
     }
     const int64_t rate = nav->cfg.sample_rate_hz;
     uint32_t t = nav->tick;
+    if (nav->grade_accel_mps2 != 0) {
+        accel_mps2 = oa_q32_sub(accel_mps2, nav->grade_accel_mps2, &nav->fix_flags);
+    }
     hist_at(nav, t)->accel_mps2 = accel_mps2;
     integrate(nav, t, accel_mps2, &nav->speed_mps, &nav->distance_m, &nav->accel_corr_mps2);
     nav->accel_sum = oa_q32_add(nav->accel_sum, accel_mps2, &nav->fix_flags);
@@ -322,6 +325,23 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
     }
     reseed_from_gps(nav, obs_tick, gps_speed_mps);
     return OA_OK;
+}
+
+void oa_nav_grade(oa_nav_t *nav, oa_q32_t grade_accel_mps2, uint32_t obs_tick)
+{
+    oa_q32_t delta = oa_q32_sub(grade_accel_mps2, nav->grade_accel_mps2, &nav->fix_flags);
+    nav->grade_accel_mps2 = grade_accel_mps2;
+    if (delta == 0 || obs_tick >= nav->tick || nav->tick - obs_tick >= OA_DELAY_BUFFER_SAMPLES) {
+        return;
+    }
+    /* every buffered sample since obs_tick carries the previous term (each call re-corrects
+     * from its own obs_tick on, and obs ticks rise): move them all by the difference */
+    for (uint32_t t = obs_tick; t < nav->tick; t++) {
+        oa_nav_hist_t *h = hist_at(nav, t);
+        h->accel_mps2 = oa_q32_sub(h->accel_mps2, delta, &nav->fix_flags);
+        nav->accel_sum = oa_q32_sub(nav->accel_sum, delta, &nav->fix_flags);
+    }
+    reseed(nav, obs_tick, hist_at(nav, obs_tick)->speed_mps);
 }
 
 void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out)

@@ -107,6 +107,7 @@ typedef struct {
     uint32_t rejected_future;    /* GPS speeds valid after the current tick */
     uint32_t rejected_order;     /* GPS speeds not after the previous one */
     uint32_t ls_failures;        /* LS solves that returned an error (singular, range) */
+    oa_q32_t grade_accel_mps2;   /* g sin(grade) taken out of every sample (oa_nav_grade); 0 = off */
 } oa_nav_t;
 
 /* Thesis baseline: window, 3 s, limit 1 m/s, gain 0.15/s, 2 states, OA_SAMPLE_RATE_HZ,
@@ -126,6 +127,14 @@ void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2);
  * after the previous observation: OA_ERR_INVAL (rejected_order). A rejected speed changes
  * nothing but the counter and OA_STATUS_GPS_REJECTED. */
 oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick);
+
+/* A new gravity-along-the-road term (oa_grade: g sin(grade), m/s^2), valid from obs_tick
+ * on: subtracted from every later sample, and from the buffered samples since obs_tick
+ * (which were integrated with the previous term), whose speeds and distances are then
+ * re-integrated, so the LS sums and the INS history see the corrected acceleration. Never
+ * called, the navigator is the thesis' (term 0). obs_tick outside the buffer or after now
+ * only sets the term for later samples. */
+void oa_nav_grade(oa_nav_t *nav, oa_q32_t grade_accel_mps2, uint32_t obs_tick);
 
 /* The current solution (utc_ms is left UINT32_MAX: the app knows the time of day). */
 void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out);

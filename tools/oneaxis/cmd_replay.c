@@ -15,7 +15,7 @@ int oa_cmd_replay(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] "
-    "[--limit MPS] [--gain K] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
+    "[--limit MPS] [--gain K] [--grade off|auto|up|alt] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
     "[--nmea-out FILE] [--candump FILE] [--record FILE] [--can IFACE [--realtime]]";
 
 /* --can: every frame also goes out on a SocketCAN interface (hal/linux); with --realtime
@@ -73,6 +73,7 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
                    f->outage_v_err_max_mps, f->outage_pos_err_max_m, f->outage_v_err_rms_mps);
         }
     }
+    printf(", \"grade\": \"%s\"", o->grade ? o->grade : "off");
     printf(", \"eval_from_s\": %.1f", f->eval_from_s);
     printf(", \"nmea_lines\": %u, \"nmea_dropped\": %u, \"gyro_records\": %u, \"rejected_records\": %u, "
            "\"can_frames\": %u, \"serial_bytes\": %llu, \"log_s\": %.1f, \"wall_s\": %.6f}\n",
@@ -151,7 +152,7 @@ int oa_cmd_replay(int argc, char **argv)
                 return 2;
             }
         } else if (strcmp(a, "--strategy") == 0 || strcmp(a, "--window") == 0 || strcmp(a, "--limit") == 0 ||
-                   strcmp(a, "--gain") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
+                   strcmp(a, "--gain") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
                    strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0) {
             if ((v = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
                 return 2;
@@ -167,6 +168,11 @@ int oa_cmd_replay(int argc, char **argv)
                     return oa_arg_fail("replay", usage, "unknown strategy '%s' (one of %s)", v, oa_run_strategies);
                 }
                 o.strategy = v;
+            } else if (strcmp(a, "--grade") == 0) {
+                if (strcmp(v, "off") != 0 && strcmp(v, "auto") != 0 && strcmp(v, "up") != 0 && strcmp(v, "alt") != 0) {
+                    return oa_arg_fail("replay", usage, "--grade wants off|auto|up|alt, not '%s'", v);
+                }
+                o.grade = v;
             } else if (strcmp(a, "--window") == 0) {
                 if (oa_arg_double(v, &o.window_s) != 0 || o.window_s < 1.0 || o.window_s > 60.0) {
                     return oa_arg_fail("replay", usage, "--window wants seconds 1..60, not '%s'", v);

@@ -219,6 +219,10 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
         cfg->accel.asf_umps2_per_v = (int32_t)lround(o->asf * 1e6);
     }
     cfg->nav.bias_rate_state = o->three_state ? 1u : 0u;
+    if (o->grade != NULL && oa_grade_source_from_name(o->grade, &cfg->grade.source) != OA_OK) {
+        snprintf(err, errcap, "unknown grade source '%s' (off|auto|up|alt)", o->grade);
+        return OA_RUN_BAD_OPTION;
+    }
     if (o->have_window) {
         if (o->window_s < 1.0 || o->window_s > OA_LS_WINDOW_MAX_S) {
             snprintf(err, errcap, "--window must be 1..%d s", OA_LS_WINDOW_MAX_S);

@@ -22,6 +22,7 @@ typedef struct {
     int have_asf;             /* the core's scale factor (Table 4.1 sweep), m/s^2 per volt */
     double asf;
     int three_state;          /* estimate the bias rate too (Table 4.4) */
+    const char *grade;        /* road grade source: NULL/"off", "auto", "up", "alt" (oa_grade) */
     double eval_from_s;       /* figures from this time on (0: from the first applied epoch) */
     oa_replay_interval_t outages[OA_RUN_MAX_OUTAGES]; /* GPS ignored in these (bytes dropped) */
     size_t n_outages;
