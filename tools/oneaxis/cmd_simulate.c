@@ -10,7 +10,7 @@
 int oa_cmd_simulate(int argc, char **argv);
 
 static const char usage[] =
-    "oneaxis simulate --scenario car-level|car-tilt|car-highway|ultralight [--seconds S] [--seed N] "
+    "oneaxis simulate --scenario car-level|car-tilt|car-highway|car-hilly|ultralight [--seconds S] [--seed N] "
     "[--outage FROM:TO]... [--no-truth] [--gyro] -o FILE";
 
 int oa_cmd_simulate(int argc, char **argv)

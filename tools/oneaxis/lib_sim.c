@@ -18,7 +18,7 @@
 #define SIM_RATE_HZ 10
 #define SIM_SUBSTEPS 100 /* truth steps per sample: 1 kHz */
 
-const char *const oa_sim_scenarios[] = {"car-level", "car-tilt", "car-highway", "ultralight", NULL};
+const char *const oa_sim_scenarios[] = {"car-level", "car-tilt", "car-highway", "car-hilly", "ultralight", NULL};
 
 /* ---- PRNG: xoshiro256** seeded by splitmix64 (no libc rand: same stream everywhere) ---- */
 typedef struct {
@@ -110,6 +110,7 @@ static const scenario_t scenarios[] = {
     {"car-level", 86, 0, car_segs, 4, 0.3, 22.996667, 120.218333, 40, 63.0, 0},
     {"car-tilt", 86, 0, car_segs, 4, 0.3, 22.996667, 120.218333, 40, 63.0, 0},
     {"car-highway", 400, 0, highway_segs, 8, 0.3, 22.996667, 120.218333, 40, 63.0, 0},
+    {"car-hilly", 400, 0, highway_segs, 8, 0.3, 22.996667, 120.218333, 40, 63.0, 0},
     {"ultralight", 120, 22, NULL, 0, 0, 23.095000, 120.207000, 300, 270.0, 1},
 };
 
@@ -161,6 +162,17 @@ static double tilt_rad(const scenario_t *sc, double t)
     }
     if (strcmp(sc->name, "car-highway") == 0 && ((t >= 90 && t < 170) || (t >= 220 && t < 300))) {
         return 15.0 * SIM_PI / 180.0;
+    }
+    return 0.0;
+}
+
+/* Road grade, rad, positive uphill (car-hilly: rolling hills of 3 degrees, 90 s apart,
+ * from 20 s on). The car climbs along the road: the sensor reads a + g sin(grade) and the
+ * GPS sees v cos(grade) horizontally and v sin(grade) up. */
+static double grade_rad(const scenario_t *sc, double t)
+{
+    if (strcmp(sc->name, "car-hilly") == 0 && t >= 20.0) {
+        return 3.0 * SIM_PI / 180.0 * sin(2.0 * SIM_PI * (t - 20.0) / 90.0);
     }
     return 0.0;
 }
@@ -248,9 +260,10 @@ static void write_epoch(const scenario_t *sc, const oa_sim_options_t *opt, sim_r
     double north_m = tr->dist * cos(course), east_m = tr->dist * sin(course);
     double latd = sc->lat_deg + north_m / 111132.0;
     double lond = sc->lon_deg + east_m / (111320.0 * cos(sc->lat_deg * SIM_PI / 180.0));
-    double ve = tr->speed * sin(course) + opt->gps_vel_noise_mps * rng_gauss(rng);
-    double vn = tr->speed * cos(course) + opt->gps_vel_noise_mps * rng_gauss(rng);
-    double vu = opt->gps_vel_noise_mps * 1.5 * rng_gauss(rng);
+    double horiz = tr->speed * cos(grade_rad(sc, fix_t));
+    double ve = horiz * sin(course) + opt->gps_vel_noise_mps * rng_gauss(rng);
+    double vn = horiz * cos(course) + opt->gps_vel_noise_mps * rng_gauss(rng);
+    double vu = tr->speed * sin(grade_rad(sc, fix_t)) + opt->gps_vel_noise_mps * 1.5 * rng_gauss(rng);
     double pos_noise_m = 2.0 * rng_gauss(rng);
     latd += pos_noise_m / 111132.0;
     double gspeed = sqrt(ve * ve + vn * vn);
@@ -331,7 +344,8 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
         }
         double tilt = tilt_rad(sc, t);
         double bias = sensor_bias(sc, opt, t) + SIM_G * sin(tilt);
-        double meas = a * cos(tilt) + SIM_G * sin(tilt) + sensor_bias(sc, opt, t) + vibration(sc, &rng, t, v) +
+        double meas = a * cos(tilt) + SIM_G * sin(tilt) + SIM_G * sin(grade_rad(sc, t)) + sensor_bias(sc, opt, t) +
+                      vibration(sc, &rng, t, v) +
                       opt->accel_noise_mps2 * rng_gauss(&rng);
         double volts = meas / opt->asf_true + 2.5;
         double codef = floor(volts / 5.0 * 4096.0 + 0.5);
@@ -340,7 +354,8 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
         if (opt->write_gyro) {
             /* the thesis' Andrew gyro, read before each sample: int16 big-endian pitch rate in
              * 0.01 deg/s, a status byte (0 = ok), an XOR check of the three bytes before it */
-            double rate_dps = (tilt_rad(sc, t + dt) - tilt) * 180.0 / SIM_PI / dt + 0.025 * rng_gauss(&gyro_rng);
+            double pitch_step = tilt_rad(sc, t + dt) - tilt + grade_rad(sc, t + dt) - grade_rad(sc, t);
+            double rate_dps = pitch_step * 180.0 / SIM_PI / dt + 0.025 * rng_gauss(&gyro_rng);
             long raw = lround(rate_dps * 100.0);
             raw = raw > 32767 ? 32767 : raw < -32768 ? -32768 : raw;
             unsigned u = (unsigned)(raw & 0xffff);

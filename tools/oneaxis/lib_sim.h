@@ -18,7 +18,7 @@ typedef struct {
 
 /* Everything a run depends on; oa_sim_default_options() fills the scenario's defaults. */
 typedef struct {
-    const char *scenario;     /* car-level, car-tilt, car-highway, ultralight */
+    const char *scenario;     /* car-level, car-tilt, car-highway, car-hilly, ultralight */
     double seconds;           /* length of the drive */
     uint64_t seed;
     oa_sim_interval_t outages[OA_SIM_MAX_OUTAGES]; /* receiver reports no fix (receive time) */
