@@ -94,6 +94,9 @@ static void fmt_scaled(char *buf, size_t n, int64_t value, unsigned scale)
 {
     uint64_t mag = value < 0 ? (uint64_t)0 - (uint64_t)value : (uint64_t)value;
     uint64_t unit = 1;
+    if (scale > 18u) {
+        scale = 18u; /* the parsers never make more than 15 fraction digits */
+    }
     for (unsigned i = 0; i < scale; i++) {
         unit *= 10u;
     }
