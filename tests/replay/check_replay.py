@@ -349,6 +349,15 @@ def record_roundtrip(a):
     show("original", j1)
     show("recording", j2)
     print(f"recording {os.path.getsize(rec)} bytes; per-sample solutions identical over {j1['samples']} samples")
+    # the board's own raw-record output (oa_app record_raw through serial_write)
+    raw, c3, c4 = os.path.join(a.work, "rt_raw.log"), os.path.join(a.work, "rt3.csv"), os.path.join(a.work, "rt4.csv")
+    j3 = replay_json(a, src, "--record-raw", raw, "--csv", c3, "--outage", "60:70")
+    j4 = replay_json(a, raw, "--csv", c4)
+    for k in ["samples", "epochs", "v_rss_mps", "pos_rss_m", "resets", "bias_mean", "bias_rms", "can_frames"]:
+        expect(j3[k] == j4[k] == j1[k], f"{k}: {j3[k]} original, {j4[k]} from the core's recording")
+    expect(cols(c3) == cols(c4) == cols(c1), "per-sample solutions differ with the core's own recording")
+    print(f"core raw-record output {os.path.getsize(raw)} bytes ({j3['serial_bytes']} serial bytes): "
+          f"replays to identical solutions")
 
 
 def outputs(a):

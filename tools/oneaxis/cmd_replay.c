@@ -16,7 +16,7 @@ int oa_cmd_replay(int argc, char **argv);
 static const char usage[] =
     "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] "
     "[--limit MPS] [--gain K] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
-    "[--nmea-out FILE] [--candump FILE] [--record FILE] [--can IFACE [--realtime]]";
+    "[--nmea-out FILE] [--candump FILE] [--record FILE] [--record-raw FILE] [--can IFACE [--realtime]]";
 
 /* --can: every frame also goes out on a SocketCAN interface (hal/linux); with --realtime
  * paced to the log's own time stamps, so a bus sees the board's timing. */
@@ -130,6 +130,7 @@ int oa_cmd_replay(int argc, char **argv)
 {
     oa_run_opts_t o;
     const char *path = NULL, *csv = NULL, *nmea_out = NULL, *candump = NULL, *record = NULL, *can_if = NULL, *v;
+    const char *record_raw = NULL;
     int json = 0, quiet = 0, realtime = 0;
     static replay_can_t live;
     oa_run_default_opts(&o);
@@ -152,7 +153,8 @@ int oa_cmd_replay(int argc, char **argv)
             }
         } else if (strcmp(a, "--strategy") == 0 || strcmp(a, "--window") == 0 || strcmp(a, "--limit") == 0 ||
                    strcmp(a, "--gain") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
-                   strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0) {
+                   strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0 ||
+                   strcmp(a, "--record-raw") == 0) {
             if ((v = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
                 return 2;
             }
@@ -199,6 +201,8 @@ int oa_cmd_replay(int argc, char **argv)
                 nmea_out = v;
             } else if (strcmp(a, "--candump") == 0) {
                 candump = v;
+            } else if (strcmp(a, "--record-raw") == 0) {
+                record_raw = v;
             } else {
                 record = v;
             }
@@ -212,6 +216,14 @@ int oa_cmd_replay(int argc, char **argv)
     }
     if (path == NULL) {
         return oa_arg_fail("replay", usage, "no log file given");
+    }
+    if (record_raw != NULL) {
+        /* the core's own raw-record output: it goes out on the serial line, so that is the file */
+        if (nmea_out != NULL) {
+            return oa_arg_fail("replay", usage, "--record-raw and --nmea-out both want the serial output");
+        }
+        nmea_out = record_raw;
+        o.core_record_raw = 1;
     }
     if (realtime && can_if == NULL) {
         return oa_arg_fail("replay", usage, "--realtime paces --can; give --can IFACE");

@@ -43,6 +43,7 @@ typedef struct {
     int bar_shown;
     int tty;
     int bad_meta;
+    int seen_record_header;  /* --record-raw: the core's header line has gone out */
     uint32_t adc_count;      /* samples handed to the core so far: an NMEA line's receive tick */
     oa_record_t rec;         /* firmware/oa_record: the raw-record copy of the inputs */
 #if ONEAXIS_HAVE_OA_APP
@@ -157,6 +158,14 @@ static void hal_serial(void *vctx, const uint8_t *data, size_t len)
 {
     run_ctx_t *c = vctx;
     c->res->serial_bytes += len;
+    if (c->opts->core_record_raw && !c->seen_record_header) {
+        /* a capture of the recording starts at its header; what the board said before it
+         * (the ready line) is not part of the log */
+        if (len < 13 || memcmp(data, "#oneaxis-log ", 13) != 0) {
+            return;
+        }
+        c->seen_record_header = 1;
+    }
     if (c->opts->nmea_out != NULL) {
         fwrite(data, 1, len, c->opts->nmea_out);
     }
@@ -239,6 +248,10 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
             return OA_RUN_BAD_OPTION;
         }
         cfg->nav.nudge_gain = (oa_q32_t)llround(o->gain * 4294967296.0);
+    }
+    if (o->core_record_raw) {
+        cfg->record_raw = 1;
+        cfg->serial_enabled = 0; /* the serial line carries the recording alone */
     }
     cfg->hal.ctx = c;
     cfg->hal.serial_write = hal_serial;

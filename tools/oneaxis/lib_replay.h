@@ -34,8 +34,11 @@ typedef struct {
      * replay time stamp, when set; return OA_OK or a negative oa_err_t. */
     int (*can_sink)(void *ctx, const oa_can_frame_t *frame, uint64_t t_us);
     void *can_sink_ctx;
-    /* A raw-record copy of the core's inputs (firmware/oa_record), or NULL. */
+    /* A raw-record copy of the core's inputs made here with firmware/oa_record, or NULL. */
     FILE *record_out;
+    /* 1: the core itself streams raw records (oa_app record_raw) instead of its sentences;
+     * they arrive through serial_write, i.e. in nmea_out. */
+    int core_record_raw;
 } oa_run_opts_t;
 
 typedef struct {
