@@ -139,15 +139,23 @@ def simulate_physics(a):
         out.append(f"{scen}: bias {bias.min():+.3f}..{bias.max():+.3f}, accel residual mean "
                    f"{resid.mean() / 0.1:+.4f} sd {resid.std() / 0.1:.3f} m/s^2")
         expect(abs(resid.mean() / 0.1) < 0.03, f"{scen}: decoded acceleration biased")
+        # in gear the bias wanders (Gauss-Markov, sigma 0.10 m/s^2, 15 s) about its level
+        wander = bias[120:] - np.where(bias[120:] > 1.0, 2.538 + (0.20 if scen == "car-tilt" else -0.20),
+                                       -0.20)
         if scen == "car-level":
-            expect(abs(bias[0] + 0.10) < 1e-9 and abs(bias[200] + 0.20) < 1e-9, "N->D bias shift missing")
+            expect(np.all(np.abs(bias[:120] + 0.10) < 1e-9), "the bias in neutral is not -0.10")
+            expect(abs(bias[120:].mean() + 0.20) < 0.12, "the bias in gear is not about -0.20")
         if scen == "car-tilt":
-            expect(abs(bias[200] - 2.74) < 0.01, "tilt bias is not 2.74 after the gear change")
+            expect(abs(bias[120:].mean() - 2.74) < 0.12, "tilt bias is not about 2.74 after the gear change")
         if scen == "car-highway":
-            expect(bias[1000] > 2.0 and bias[1800] < 0 and bias[2500] > 2.0 and bias[3500] < 0, "tilt steps missing")
+            expect(bias[1000] > 2.0 and bias[1800] < 0.5 and bias[2500] > 2.0 and bias[3500] < 0.5, "tilt steps missing")
+        if scen != "ultralight":
+            expect(0.02 < wander.std() < 0.25, f"{scen}: bias wander sd {wander.std():.3f}")
+            out[-1] += f", wander sd {wander.std():.3f}"
         if scen == "ultralight":
             slope = np.polyfit(np.arange(len(bias)) * 0.1, bias, 1)[0]
-            expect(abs(slope + 0.008) < 1e-6 and abs(bias.mean() + 5.04) < 0.01, "ultralight bias model")
+            out[-1] += f", slope {slope:+.4f} m/s^3"
+            expect(abs(slope + 0.008) < 0.01 and abs(bias.mean() + 5.04) < 0.3, "ultralight bias model")
     print("\n".join(out))
 
 

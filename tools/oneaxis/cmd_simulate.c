@@ -10,13 +10,13 @@
 int oa_cmd_simulate(int argc, char **argv);
 
 static const char usage[] =
-    "oneaxis simulate --scenario car-level|car-tilt|car-highway|ultralight [--seconds S] [--seed N] "
+    "oneaxis simulate --scenario car-level|car-tilt|car-highway|ultralight [--seconds S] [--skip S] [--seed N] "
     "[--outage FROM:TO]... [--no-truth] [--gyro] -o FILE";
 
 int oa_cmd_simulate(int argc, char **argv)
 {
     const char *scenario = NULL, *outfile = NULL;
-    double seconds = 0.0;
+    double seconds = 0.0, skip = 0.0;
     uint64_t seed = 1;
     int have_seed = 0, no_truth = 0, gyro = 0;
     oa_sim_interval_t outages[OA_SIM_MAX_OUTAGES];
@@ -40,6 +40,13 @@ int oa_cmd_simulate(int argc, char **argv)
             }
             if (oa_arg_double(v, &seconds) != 0 || seconds < 1.0 || seconds > 86400.0) {
                 return oa_arg_fail("simulate", usage, "--seconds wants a number of seconds 1..86400, not '%s'", v);
+            }
+        } else if (strcmp(a, "--skip") == 0) {
+            if ((v = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
+                return 2;
+            }
+            if (oa_arg_double(v, &skip) != 0 || skip < 0.0 || skip > 86400.0) {
+                return oa_arg_fail("simulate", usage, "--skip wants seconds 0..86400, not '%s'", v);
             }
         } else if (strcmp(a, "--seed") == 0) {
             if ((v = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
@@ -86,6 +93,7 @@ int oa_cmd_simulate(int argc, char **argv)
     }
     opt.write_truth = !no_truth;
     opt.write_gyro = gyro;
+    opt.skip_s = skip;
     memcpy(opt.outages, outages, sizeof outages);
     opt.n_outages = n_outages;
     FILE *out = strcmp(outfile, "-") == 0 ? stdout : fopen(outfile, "w");

@@ -37,12 +37,12 @@ typedef struct {
 } row_t;
 
 #define N NAN
-#define T41 "Table 4.1  scale factor vs velocity RSS (car-level, open-loop, 3 s LS, first 50 s)"
-#define T42 "Table 4.2  LS window vs velocity RSS (car-level, open-loop, first 50 s; runs C0227/C02272 = seeds 1/2)"
-#define T43 "Table 4.3  bias mean and RMS per run (window 3 s, 86 s)"
+#define T41 "Table 4.1  scale factor vs velocity RSS (car-level from 12 s, open-loop, 3 s LS, 50 s)"
+#define T42 "Table 4.2  LS window vs velocity RSS (car-level from 12 s, open-loop, 50 s; C0227/C02272 = seeds 1/2)"
+#define T43 "Table 4.3  bias mean and RMS per run (window 3 s, 12-86 s)"
 #define T44 "Table 4.4  bias slope vs window, 3-state LS (ultralight)"
-#define S44 "4.4  car, window 3 s and open loop (car-level)"
-#define S441 "4.4.1-4.4.2  car, limit and limit + nudge 0.15 (car-level)"
+#define S44 "4.4  car, window 3 s and open loop (car-level, 12-86 s)"
+#define S441 "4.4.1-4.4.2  car, limit and limit + nudge 0.15 (car-level, 12-86 s)"
 #define S443 "4.4.3  car with tilt steps 90-170 s and 220-300 s (car-highway, limit 1 m/s)"
 #define S45 "4.5  ultralight, window 3 s"
 #define S451 "4.5.1-4.5.3  ultralight, limit, limit + nudge, limit + LS"
@@ -100,6 +100,12 @@ static int run_row(const row_t *row, oa_run_result_t *res, char *err, size_t err
         snprintf(err, errcap, "unknown scenario '%s'", row->scenario);
         return -1;
     }
+    /* thesis 4.4: the car analysis starts after the N->D gear change at 12 s, so the town
+     * drives are cut there (the open-loop bias is then learned in gear, as the thesis' -0.18) */
+    if (strcmp(row->scenario, "car-level") == 0 || strcmp(row->scenario, "car-tilt") == 0) {
+        so.skip_s = 12.0;
+        so.seconds -= 12.0;
+    }
     if (row->seconds > 0) {
         so.seconds = row->seconds;
     }
@@ -128,8 +134,9 @@ static int run_row(const row_t *row, oa_run_result_t *res, char *err, size_t err
         o.have_asf = 1, o.asf = row->asf;
     }
     o.three_state = row->three_state;
-    /* thesis 4.4: the car analysis starts after the N->D gear change at 12 s */
-    if (strncmp(row->scenario, "car-", 4) == 0) {
+    /* the highway drive is not cut (its tilt steps are at drive time); its figures start
+     * after the gear change too */
+    if (strcmp(row->scenario, "car-highway") == 0) {
         o.eval_from_s = 12.0;
     }
     int rc = oa_run_replay_mem(row->scenario, buf, len, &o, res, NULL, err, errcap);

@@ -229,6 +229,7 @@ typedef struct {
 
 static int in_outage(const oa_sim_options_t *opt, double t)
 {
+    t -= opt->skip_s; /* intervals are in log time */
     for (int i = 0; i < opt->n_outages; i++) {
         if (t >= opt->outages[i].from_s && t < opt->outages[i].to_s) {
             return 1;
@@ -240,6 +241,15 @@ static int in_outage(const oa_sim_options_t *opt, double t)
 static void write_epoch(const scenario_t *sc, const oa_sim_options_t *opt, sim_rng_t *rng, FILE *out,
                         double fix_t, const truth_t *tr, double rx_t)
 {
+    if (rx_t < opt->skip_s) {
+        /* before the log starts: the receiver's noise stream still advances, so a cut log
+         * carries the same sentences as the whole one */
+        for (int k = 0; k < 5; k++) {
+            (void)rng_gauss(rng);
+        }
+        (void)rng_next(rng);
+        return;
+    }
     char s[128], lat[24], lon[24];
     int valid = !in_outage(opt, rx_t);
     double utc = 3.0 * 3600.0 + 20.0 * 60.0 + fix_t; /* 03:20:00 UTC start */
@@ -258,7 +268,7 @@ static void write_epoch(const scenario_t *sc, const oa_sim_options_t *opt, sim_r
     double alt = sc->alt_m + 1.5 * rng_gauss(rng);
     fmt_latlon(lat, sizeof lat, latd, 0);
     fmt_latlon(lon, sizeof lon, lond, 1);
-    uint64_t t_us = (uint64_t)llround(rx_t * 1e6);
+    uint64_t t_us = (uint64_t)llround((rx_t - opt->skip_s) * 1e6);
     /* a Garmin GPS 25 sends GGA, RMC, then PGRMV, a few ms apart at 38400 baud */
     if (valid) {
         snprintf(s, sizeof s, "$GPGGA,%02d%02d%02d,%s,%s,1,%02d,1.1,%.1f,M,18.3,M,,", hh, mm, ss, lat, lon,
@@ -289,18 +299,23 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
     if (sc == NULL || opt->seconds <= 0.0) {
         return -1;
     }
-    sim_rng_t rng, gps_rng, gyro_rng;
+    sim_rng_t rng, gps_rng, gyro_rng, bias_rng;
+    rng_seed(&bias_rng, opt->seed ^ 0x3c6ef372fe94f82bull);
+    double wander = 0.0;
+    const double wander_sigma = sc->airborne ? 0.15 : 0.10, wander_tau_s = sc->airborne ? 10.0 : 15.0;
     rng_seed(&rng, opt->seed);
     rng_seed(&gyro_rng, opt->seed ^ 0xbb67ae8584caa73bull); /* the A records do not depend on --gyro */
     rng_seed(&gps_rng, opt->seed ^ 0x6a09e667f3bcc908ull); /* GPS noise independent of sample count */
     const double dt = 1.0 / SIM_RATE_HZ, h = dt / SIM_SUBSTEPS;
-    const uint32_t nsamples = (uint32_t)llround(opt->seconds * SIM_RATE_HZ);
+    const uint32_t skip_n = (uint32_t)llround(opt->skip_s * SIM_RATE_HZ);
+    const uint32_t nsamples = skip_n + (uint32_t)llround(opt->seconds * SIM_RATE_HZ);
+    double d_skip = 0.0; /* truth distance at the log's start */
     const double tau_s = sc->airborne ? 2.0 : 0.6;
 
     fprintf(out, "#oneaxis-log 1\n");
     fprintf(out, "# simulated by oneaxis simulate (tools/oneaxis/lib_sim.c)\n");
-    fprintf(out, "0 M scenario %s\n0 M seed %llu\n0 M seconds %g\n0 M sample_rate_hz %d\n", sc->name,
-            (unsigned long long)opt->seed, opt->seconds, SIM_RATE_HZ);
+    fprintf(out, "0 M scenario %s\n0 M seed %llu\n0 M seconds %g\n0 M skip_s %g\n0 M sample_rate_hz %d\n", sc->name,
+            (unsigned long long)opt->seed, opt->seconds, opt->skip_s, SIM_RATE_HZ);
     fprintf(out, "0 M gps_latency_ms %ld\n0 M accel adc_bits=12 vref_v=5 zero_g_v=2.5 asf=%.4f\n",
             lround(opt->gps_latency_s * 1000.0), opt->asf_true);
     for (int i = 0; i < opt->n_outages; i++) {
@@ -330,13 +345,25 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
             next_fix++;
         }
         double tilt = tilt_rad(sc, t);
-        double bias = sensor_bias(sc, opt, t) + SIM_G * sin(tilt);
-        double meas = a * cos(tilt) + SIM_G * sin(tilt) + sensor_bias(sc, opt, t) + vibration(sc, &rng, t, v) +
+        /* vibration rectification: with the engine in gear the bias wanders (first-order
+         * Gauss-Markov), which is what makes the thesis' window estimates scatter (Table 4.3
+         * RMS 0.16-0.24) and its open-loop runs drift (4.4: 0.82 then 2.14 m/s) */
+        if (t >= 12.0 || sc->airborne) {
+            wander += -wander * dt / wander_tau_s + wander_sigma * sqrt(2.0 * dt / wander_tau_s) * rng_gauss(&bias_rng);
+        }
+        double electrical = sensor_bias(sc, opt, t) + wander;
+        double bias = electrical + SIM_G * sin(tilt);
+        double meas = a * cos(tilt) + SIM_G * sin(tilt) + electrical + vibration(sc, &rng, t, v) +
                       opt->accel_noise_mps2 * rng_gauss(&rng);
         double volts = meas / opt->asf_true + 2.5;
         double codef = floor(volts / 5.0 * 4096.0 + 0.5);
         unsigned code = codef < 0 ? 0u : codef > 4095 ? 4095u : (unsigned)codef;
-        uint64_t t_us = (uint64_t)i * (1000000u / SIM_RATE_HZ);
+        if (i == skip_n) {
+            d_skip = d;
+        }
+        const int logged = i >= skip_n;
+        const uint32_t li = i - (logged ? skip_n : 0u);
+        uint64_t t_us = (uint64_t)li * (1000000u / SIM_RATE_HZ);
         if (opt->write_gyro) {
             /* the thesis' Andrew gyro, read before each sample: int16 big-endian pitch rate in
              * 0.01 deg/s, a status byte (0 = ok), an XOR check of the three bytes before it */
@@ -345,12 +372,16 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
             raw = raw > 32767 ? 32767 : raw < -32768 ? -32768 : raw;
             unsigned u = (unsigned)(raw & 0xffff);
             unsigned b0 = u >> 8, b1 = u & 0xffu, b2 = 0;
-            fprintf(out, "%llu G %u %02X%02X%02X%02X\n", (unsigned long long)t_us, (unsigned)i, b0, b1, b2,
-                    b0 ^ b1 ^ b2);
+            if (logged) {
+                fprintf(out, "%llu G %u %02X%02X%02X%02X\n", (unsigned long long)t_us, (unsigned)li, b0, b1, b2,
+                        b0 ^ b1 ^ b2);
+            }
         }
-        fprintf(out, "%llu A %u %u\n", (unsigned long long)t_us, (unsigned)i, code);
-        if (opt->write_truth) {
-            fprintf(out, "%llu T %.4f %.4f %.4f\n", (unsigned long long)t_us, v, d, bias);
+        if (logged) {
+            fprintf(out, "%llu A %u %u\n", (unsigned long long)t_us, (unsigned)li, code);
+            if (opt->write_truth) {
+                fprintf(out, "%llu T %.4f %.4f %.4f\n", (unsigned long long)t_us, v, d - d_skip, bias);
+            }
         }
         /* truth to the next sample */
         for (int k = 0; k < SIM_SUBSTEPS; k++) {

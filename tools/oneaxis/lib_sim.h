@@ -19,9 +19,10 @@ typedef struct {
 /* Everything a run depends on; oa_sim_default_options() fills the scenario's defaults. */
 typedef struct {
     const char *scenario;     /* car-level, car-tilt, car-highway, ultralight */
-    double seconds;           /* length of the drive */
+    double seconds;           /* length of the log */
+    double skip_s;            /* the log starts this far into the drive (thesis 4.4: after the gear change) */
     uint64_t seed;
-    oa_sim_interval_t outages[OA_SIM_MAX_OUTAGES]; /* receiver reports no fix (receive time) */
+    oa_sim_interval_t outages[OA_SIM_MAX_OUTAGES]; /* receiver reports no fix (receive time, log time) */
     int n_outages;
     double accel_noise_mps2;  /* white noise of the sensor, 1 sigma */
     double gps_vel_noise_mps; /* per-axis velocity noise of the receiver, 1 sigma */
