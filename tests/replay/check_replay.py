@@ -410,10 +410,12 @@ def bench_1h(a):
     best = None
     for _ in range(3):
         j = replay_json(a, path)
-        best = j if best is None or j["wall_s"] < best["wall_s"] else best
+        best = j if best is None or j["cpu_s"] < best["cpu_s"] else best
+    build = os.path.basename(os.path.dirname(os.path.dirname(os.path.dirname(a.cli))))
     print(f"bench: {best['samples']} samples, {best['epochs']} epochs, {best['log_s']:.0f} s of log replayed in "
-          f"{best['wall_s'] * 1000:.1f} ms (best of 3) = {best['log_s'] / best['wall_s']:.0f}x real time "
-          f"[{os.path.basename(os.path.dirname(os.path.dirname(os.path.dirname(a.cli))))} build]")
+          f"{best['cpu_s'] * 1000:.1f} ms CPU ({best['wall_s'] * 1000:.1f} ms wall), best of 3 = "
+          f"{best['log_s'] / best['cpu_s']:.0f}x real time on CPU time [{build} build; "
+          f"the figure to quote is tools/bench_replay.sh on host-release]")
 
 
 def main():

@@ -75,9 +75,9 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
     }
     printf(", \"eval_from_s\": %.1f", f->eval_from_s);
     printf(", \"nmea_lines\": %u, \"nmea_dropped\": %u, \"gyro_records\": %u, \"rejected_records\": %u, "
-           "\"can_frames\": %u, \"serial_bytes\": %llu, \"log_s\": %.1f, \"wall_s\": %.6f}\n",
+           "\"can_frames\": %u, \"serial_bytes\": %llu, \"log_s\": %.1f, \"wall_s\": %.6f, \"cpu_s\": %.6f}\n",
            r->stats.nmea_lines, r->stats.nmea_dropped, r->stats.gyro_records, r->rejected_total, r->can_frames,
-           (unsigned long long)r->serial_bytes, r->log_s, r->wall_s);
+           (unsigned long long)r->serial_bytes, r->log_s, r->wall_s, r->cpu_s);
 }
 
 static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_result_t *r)
@@ -112,8 +112,8 @@ static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_r
     }
     printf("  %-28s %u CAN frames, %llu serial bytes\n", "outputs", r->can_frames,
            (unsigned long long)r->serial_bytes);
-    printf("  %-28s %.3f s (%.0fx real time)\n", "replay took", r->wall_s,
-           r->wall_s > 0 ? r->log_s / r->wall_s : 0.0);
+    printf("  %-28s %.3f s wall, %.3f s CPU (%.0fx real time on CPU time)\n", "replay took", r->wall_s, r->cpu_s,
+           r->cpu_s > 0 ? r->log_s / r->cpu_s : 0.0);
 }
 
 static FILE *open_out(const char *path, const char *what)

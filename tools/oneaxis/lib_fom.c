@@ -38,6 +38,11 @@ void oa_fom_free(oa_fom_t *f)
     memset(f, 0, sizeof *f);
 }
 
+void oa_fom_reserve(oa_fom_t *f, size_t samples)
+{
+    f->samples = grow(f->samples, &f->cap_samples, samples, sizeof *f->samples);
+}
+
 void oa_fom_add_outage(oa_fom_t *f, uint64_t from_us, uint64_t to_us)
 {
     if (f->n_outages < OA_FOM_MAX_OUTAGES) {

@@ -72,6 +72,8 @@ typedef struct {
 
 void oa_fom_init(oa_fom_t *f, double sample_rate_hz);
 void oa_fom_free(oa_fom_t *f);
+/* Room for this many samples up front (a guess from the log size), so collecting never reallocates. */
+void oa_fom_reserve(oa_fom_t *f, size_t samples);
 /* An outage interval for the outage figures (from the log's M records or --outage). */
 void oa_fom_add_outage(oa_fom_t *f, uint64_t from_us, uint64_t to_us);
 void oa_fom_add_truth(oa_fom_t *f, uint64_t t_us, double speed, double dist, double bias);

@@ -33,6 +33,14 @@ static double now_s(void)
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
+/* CPU time of this process: on a shared, loaded machine it is what the replay cost */
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
 typedef struct {
     const oa_run_opts_t *opts;
     oa_fom_t *fom;
@@ -295,6 +303,7 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
         oa_fom_add_outage(fom, o->outages[i].from_us, o->outages[i].to_us);
     }
     fom->eval_from_us = (uint64_t)(o->eval_from_s * 1e6);
+    oa_fom_reserve(fom, log->len / 14u + 16u); /* an A record is at least 14 bytes with its LF */
     if (o->record_out != NULL) {
         oa_record_config_t rc_cfg;
         char hdr[32];
@@ -331,9 +340,11 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     rcfg.progress = progress;
     rcfg.progress_ctx = &c;
     c.started = now_s();
+    double cpu0 = cpu_s();
     oa_app_start(c.app);
     int r = oa_replay_run(log, &rcfg, &sink, &res->stats);
     res->wall_s = now_s() - c.started;
+    res->cpu_s = cpu_s() - cpu0;
     if (c.bar_shown) {
         fprintf(stderr, "\r%60s\r", "");
     }

@@ -49,6 +49,7 @@ typedef struct {
     uint32_t can_frames, can_failures;
     uint64_t serial_bytes;
     double wall_s;             /* host time the replay took */
+    double cpu_s;              /* CPU time it took (the benchmark figure on a shared machine) */
     double log_s;              /* the log's own length */
 } oa_run_result_t;
 
