@@ -224,6 +224,17 @@ def import_nmea_csv(a):
     ts = [t for t, _ in N]
     expect(ts == sorted(ts), "N records out of order")
     print(f"nmea-csv: {len(A)} samples, {len(N)} of {len(src)} sentences kept verbatim")
+    # binary noise inside a line is kept as raw bytes (a U record), not dropped
+    noisy = os.path.join(a.work, "noisy.nmea")
+    raw = open(nmea, "rb").read().split(b"\n")
+    k = next(i for i, l in enumerate(raw) if l.startswith(b"$PGRMV"))
+    raw[k] = raw[k][:10] + b"\x01\xfe" + raw[k][10:]
+    open(noisy, "wb").write(b"\n".join(raw))
+    path2 = os.path.join(a.work, "noisy.log")
+    run(a.cli, "import", "nmea-csv", "--nmea", noisy, "--accel", csv, "-o", path2)
+    U = [bytes.fromhex(r) for _, typ, r in read_log(path2) if typ == "U"]
+    expect(len(U) == 1 and U[0] == raw[k].rstrip(b"\r") + b"\r\n", f"noisy line not kept as raw bytes: {U}")
+    print(f"a line with binary noise became one U record of {len(U[0])} bytes")
 
 
 def cli_errors(a):

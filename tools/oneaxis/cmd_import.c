@@ -327,7 +327,7 @@ static int import_nmea_csv(const char *nmea, const char *csv, int volts, int utc
     lines_t l = {0};
     /* NMEA: each line at its epoch's UTC plus the receive delay, 1 ms apart within it */
     double utc0 = NAN, epoch_utc = NAN, prev_utc = NAN, day = 0;
-    unsigned within = 0, skipped_nmea = 0, kept = 0;
+    unsigned within = 0, skipped_nmea = 0, kept = 0, raw_lines = 0;
     lineno = 0;
     while (fgets(buf, sizeof buf, fn)) {
         lineno++;
@@ -356,8 +356,8 @@ static int import_nmea_csv(const char *nmea, const char *csv, int volts, int utc
             }
             epoch_utc = prev_utc = u;
         }
-        if (isnan(epoch_utc) || !printable) {
-            skipped_nmea++; /* before the first time-stamped sentence, or binary noise */
+        if (isnan(epoch_utc)) {
+            skipped_nmea++; /* before the first time-stamped sentence */
             continue;
         }
         double t_csv = utc_time ? epoch_utc : epoch_utc - utc0;
@@ -366,7 +366,20 @@ static int import_nmea_csv(const char *nmea, const char *csv, int volts, int utc
             skipped_nmea++;
             continue;
         }
-        add_line(&l, (uint64_t)llround(t * 1e6), "N %s", buf);
+        if (printable) {
+            add_line(&l, (uint64_t)llround(t * 1e6), "N %s", buf);
+        } else {
+            /* binary noise in a line: kept as the raw bytes it was (U record), so the core's
+             * line reader meets it as the board's would */
+            char hex[2 * 110 + 1];
+            size_t n = strlen(buf), k = 0;
+            for (size_t b = 0; b < n && b < 108; b++) {
+                k += (size_t)snprintf(hex + k, sizeof hex - k, "%02x", (unsigned char)buf[b]);
+            }
+            snprintf(hex + k, sizeof hex - k, "0d0a");
+            add_line(&l, (uint64_t)llround(t * 1e6), "U %s", hex);
+            raw_lines++;
+        }
         kept++;
     }
     fclose(fn);
@@ -398,8 +411,10 @@ static int import_nmea_csv(const char *nmea, const char *csv, int volts, int utc
     }
     char hdr[256];
     snprintf(hdr, sizeof hdr, "imported by oneaxis import nmea-csv: %u NMEA lines, %u samples", kept, index);
-    fprintf(stderr, "oneaxis import: %u NMEA lines (%u skipped), %u samples from %zu CSV rows (%u skipped)\n", kept,
-            skipped_nmea, index, n, skipped_csv);
+    fprintf(stderr,
+            "oneaxis import: %u NMEA lines (%u of them as raw U bytes: not printable; %u skipped), %u samples from "
+            "%zu CSV rows (%u skipped)\n",
+            kept, raw_lines, skipped_nmea, index, n, skipped_csv);
     free(ct);
     free(cv);
     if (kept == 0) {
