@@ -247,7 +247,9 @@ def cli_errors(a):
         (("replay", "/nonexistent/drive.log"), 1, "/nonexistent/drive.log: No such file"),
         (("simulate", "--scenario", "submarine", "-o", "/dev/null"), 2, "unknown scenario 'submarine'"),
         (("simulate", "--scenario", "car-level"), 2, "-o FILE is required"),
-        (("import", "comma2k19", "/nonexistent", "-o", "/dev/null"), 1, "/nonexistent/processed_log"),
+        (("import", "comma2k19", "/nonexistent", "-o", "/dev/null"), 1, "/nonexistent/processed_log: No such file"),
+        (("import", "nmea-csv", "--nmea", "/nonexistent.nmea", "--accel", "x.csv", "-o", "/dev/null"), 1,
+         "/nonexistent.nmea: No such file"),
         (("import", "gpx", "-o", "x"), 2, "unknown importer 'gpx'"),
         (("tables", "--wat"), 2, "unknown option '--wat'"),
     ]
@@ -256,8 +258,9 @@ def cli_errors(a):
         expect(p.returncode == rc, f"oneaxis {' '.join(args)}: exit {p.returncode}, want {rc}\n{p.stderr}")
         expect(text in p.stderr, f"oneaxis {' '.join(args)}: stderr lacks '{text}': {p.stderr!r}")
         expect(p.stdout == "", f"oneaxis {' '.join(args)}: printed to stdout: {p.stdout!r}")
-        if rc == 2:
-            expect("usage:" in p.stderr, f"oneaxis {' '.join(args)}: no usage hint")
+        expect("usage:" in p.stderr, f"oneaxis {' '.join(args)}: no usage hint")
+        expect(len([l for l in p.stderr.splitlines() if not l.startswith(("usage:", "       "))]) == 1,
+               f"oneaxis {' '.join(args)}: more than one line of complaint: {p.stderr!r}")
         print(f"exit {rc}: oneaxis {' '.join(args)}: {p.stderr.splitlines()[0]}")
 
 

@@ -10,6 +10,7 @@
  * sees exactly what the board's ADC would have delivered.
  */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -116,6 +117,13 @@ static int write_lines(lines_t *l, const char *header_comment, const char *outpa
 static int load_stream(const char *dir, const char *stream, oa_npy_t *t, oa_npy_t *v)
 {
     char path[1024], err[1200];
+    FILE *probe = fopen(dir, "r");
+    if (probe == NULL) {
+        fprintf(stderr, "oneaxis import: %s: %s (the comma2k19 segment folder has processed_log/)\nusage: %s\n", dir,
+                strerror(errno), usage);
+        return -1;
+    }
+    fclose(probe);
     snprintf(path, sizeof path, "%s/%s/t", dir, stream);
     if (oa_npy_load(path, t, err, sizeof err) != 0) {
         fprintf(stderr, "oneaxis import: %s\n", err);
@@ -277,12 +285,12 @@ static int import_nmea_csv(const char *nmea, const char *csv, int volts, int utc
 {
     FILE *fn = fopen(nmea, "r");
     if (fn == NULL) {
-        fprintf(stderr, "oneaxis import: cannot read '%s'\n", nmea);
+        fprintf(stderr, "oneaxis import: %s: %s\nusage: %s\n", nmea, strerror(errno), usage);
         return 1;
     }
     FILE *fc = fopen(csv, "r");
     if (fc == NULL) {
-        fprintf(stderr, "oneaxis import: cannot read '%s'\n", csv);
+        fprintf(stderr, "oneaxis import: %s: %s\nusage: %s\n", csv, strerror(errno), usage);
         fclose(fn);
         return 1;
     }

@@ -3,6 +3,7 @@
  * board, with a summary of the figures of merit (docs/replay.md).
  */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
@@ -217,6 +218,13 @@ int oa_cmd_replay(int argc, char **argv)
     if (path == NULL) {
         return oa_arg_fail("replay", usage, "no log file given");
     }
+    FILE *probe = fopen(path, "rb");
+    if (probe == NULL) {
+        /* a missing file is a usage slip as often as not: say so, with the hint */
+        fprintf(stderr, "oneaxis replay: %s: %s\nusage: %s\n", path, strerror(errno), usage);
+        return 1;
+    }
+    fclose(probe);
     if (record_raw != NULL) {
         /* the core's own raw-record output: it goes out on the serial line, so that is the file */
         if (nmea_out != NULL) {
