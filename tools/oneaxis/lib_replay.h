@@ -34,8 +34,11 @@ typedef struct {
      * replay time stamp, when set; return OA_OK or a negative oa_err_t. */
     int (*can_sink)(void *ctx, const oa_can_frame_t *frame, uint64_t t_us);
     void *can_sink_ctx;
-    /* A raw-record copy of the core's inputs (firmware/oa_record), or NULL. */
+    /* A raw-record copy of the core's inputs made here with firmware/oa_record, or NULL. */
     FILE *record_out;
+    /* 1: the core itself streams raw records (oa_app record_raw) instead of its sentences;
+     * they arrive through serial_write, i.e. in nmea_out. */
+    int core_record_raw;
 } oa_run_opts_t;
 
 typedef struct {
@@ -46,6 +49,7 @@ typedef struct {
     uint32_t can_frames, can_failures;
     uint64_t serial_bytes;
     double wall_s;             /* host time the replay took */
+    double cpu_s;              /* CPU time it took (the benchmark figure on a shared machine) */
     double log_s;              /* the log's own length */
 } oa_run_result_t;
 
