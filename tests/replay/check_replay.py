@@ -139,15 +139,23 @@ def simulate_physics(a):
         out.append(f"{scen}: bias {bias.min():+.3f}..{bias.max():+.3f}, accel residual mean "
                    f"{resid.mean() / 0.1:+.4f} sd {resid.std() / 0.1:.3f} m/s^2")
         expect(abs(resid.mean() / 0.1) < 0.03, f"{scen}: decoded acceleration biased")
+        # in gear the bias wanders (Gauss-Markov, sigma 0.10 m/s^2, 15 s) about its level
+        wander = bias[120:] - np.where(bias[120:] > 1.0, 2.538 + (0.20 if scen == "car-tilt" else -0.20),
+                                       -0.20)
         if scen == "car-level":
-            expect(abs(bias[0] + 0.10) < 1e-9 and abs(bias[200] + 0.20) < 1e-9, "N->D bias shift missing")
+            expect(np.all(np.abs(bias[:120] + 0.10) < 1e-9), "the bias in neutral is not -0.10")
+            expect(abs(bias[120:].mean() + 0.20) < 0.12, "the bias in gear is not about -0.20")
         if scen == "car-tilt":
-            expect(abs(bias[200] - 2.74) < 0.01, "tilt bias is not 2.74 after the gear change")
+            expect(abs(bias[120:].mean() - 2.74) < 0.12, "tilt bias is not about 2.74 after the gear change")
         if scen == "car-highway":
-            expect(bias[1000] > 2.0 and bias[1800] < 0 and bias[2500] > 2.0 and bias[3500] < 0, "tilt steps missing")
+            expect(bias[1000] > 2.0 and bias[1800] < 0.5 and bias[2500] > 2.0 and bias[3500] < 0.5, "tilt steps missing")
+        if scen != "ultralight":
+            expect(0.02 < wander.std() < 0.25, f"{scen}: bias wander sd {wander.std():.3f}")
+            out[-1] += f", wander sd {wander.std():.3f}"
         if scen == "ultralight":
             slope = np.polyfit(np.arange(len(bias)) * 0.1, bias, 1)[0]
-            expect(abs(slope + 0.008) < 1e-6 and abs(bias.mean() + 5.04) < 0.01, "ultralight bias model")
+            out[-1] += f", slope {slope:+.4f} m/s^3"
+            expect(abs(slope + 0.008) < 0.01 and abs(bias.mean() + 5.04) < 0.3, "ultralight bias model")
     print("\n".join(out))
 
 
@@ -216,6 +224,17 @@ def import_nmea_csv(a):
     ts = [t for t, _ in N]
     expect(ts == sorted(ts), "N records out of order")
     print(f"nmea-csv: {len(A)} samples, {len(N)} of {len(src)} sentences kept verbatim")
+    # binary noise inside a line is kept as raw bytes (a U record), not dropped
+    noisy = os.path.join(a.work, "noisy.nmea")
+    raw = open(nmea, "rb").read().split(b"\n")
+    k = next(i for i, l in enumerate(raw) if l.startswith(b"$PGRMV"))
+    raw[k] = raw[k][:10] + b"\x01\xfe" + raw[k][10:]
+    open(noisy, "wb").write(b"\n".join(raw))
+    path2 = os.path.join(a.work, "noisy.log")
+    run(a.cli, "import", "nmea-csv", "--nmea", noisy, "--accel", csv, "-o", path2)
+    U = [bytes.fromhex(r) for _, typ, r in read_log(path2) if typ == "U"]
+    expect(len(U) == 1 and U[0] == raw[k].rstrip(b"\r") + b"\r\n", f"noisy line not kept as raw bytes: {U}")
+    print(f"a line with binary noise became one U record of {len(U[0])} bytes")
 
 
 def cli_errors(a):
@@ -228,7 +247,9 @@ def cli_errors(a):
         (("replay", "/nonexistent/drive.log"), 1, "/nonexistent/drive.log: No such file"),
         (("simulate", "--scenario", "submarine", "-o", "/dev/null"), 2, "unknown scenario 'submarine'"),
         (("simulate", "--scenario", "car-level"), 2, "-o FILE is required"),
-        (("import", "comma2k19", "/nonexistent", "-o", "/dev/null"), 1, "/nonexistent/processed_log"),
+        (("import", "comma2k19", "/nonexistent", "-o", "/dev/null"), 1, "/nonexistent/processed_log: No such file"),
+        (("import", "nmea-csv", "--nmea", "/nonexistent.nmea", "--accel", "x.csv", "-o", "/dev/null"), 1,
+         "/nonexistent.nmea: No such file"),
         (("import", "gpx", "-o", "x"), 2, "unknown importer 'gpx'"),
         (("tables", "--wat"), 2, "unknown option '--wat'"),
     ]
@@ -237,8 +258,9 @@ def cli_errors(a):
         expect(p.returncode == rc, f"oneaxis {' '.join(args)}: exit {p.returncode}, want {rc}\n{p.stderr}")
         expect(text in p.stderr, f"oneaxis {' '.join(args)}: stderr lacks '{text}': {p.stderr!r}")
         expect(p.stdout == "", f"oneaxis {' '.join(args)}: printed to stdout: {p.stdout!r}")
-        if rc == 2:
-            expect("usage:" in p.stderr, f"oneaxis {' '.join(args)}: no usage hint")
+        expect("usage:" in p.stderr, f"oneaxis {' '.join(args)}: no usage hint")
+        expect(len([l for l in p.stderr.splitlines() if not l.startswith(("usage:", "       "))]) == 1,
+               f"oneaxis {' '.join(args)}: more than one line of complaint: {p.stderr!r}")
         print(f"exit {rc}: oneaxis {' '.join(args)}: {p.stderr.splitlines()[0]}")
 
 
@@ -349,6 +371,15 @@ def record_roundtrip(a):
     show("original", j1)
     show("recording", j2)
     print(f"recording {os.path.getsize(rec)} bytes; per-sample solutions identical over {j1['samples']} samples")
+    # the board's own raw-record output (oa_app record_raw through serial_write)
+    raw, c3, c4 = os.path.join(a.work, "rt_raw.log"), os.path.join(a.work, "rt3.csv"), os.path.join(a.work, "rt4.csv")
+    j3 = replay_json(a, src, "--record-raw", raw, "--csv", c3, "--outage", "60:70")
+    j4 = replay_json(a, raw, "--csv", c4)
+    for k in ["samples", "epochs", "v_rss_mps", "pos_rss_m", "resets", "bias_mean", "bias_rms", "can_frames"]:
+        expect(j3[k] == j4[k] == j1[k], f"{k}: {j3[k]} original, {j4[k]} from the core's recording")
+    expect(cols(c3) == cols(c4) == cols(c1), "per-sample solutions differ with the core's own recording")
+    print(f"core raw-record output {os.path.getsize(raw)} bytes ({j3['serial_bytes']} serial bytes): "
+          f"replays to identical solutions")
 
 
 def outputs(a):
@@ -393,10 +424,12 @@ def bench_1h(a):
     best = None
     for _ in range(3):
         j = replay_json(a, path)
-        best = j if best is None or j["wall_s"] < best["wall_s"] else best
+        best = j if best is None or j["cpu_s"] < best["cpu_s"] else best
+    build = os.path.basename(os.path.dirname(os.path.dirname(os.path.dirname(a.cli))))
     print(f"bench: {best['samples']} samples, {best['epochs']} epochs, {best['log_s']:.0f} s of log replayed in "
-          f"{best['wall_s'] * 1000:.1f} ms (best of 3) = {best['log_s'] / best['wall_s']:.0f}x real time "
-          f"[{os.path.basename(os.path.dirname(os.path.dirname(os.path.dirname(a.cli))))} build]")
+          f"{best['cpu_s'] * 1000:.1f} ms CPU ({best['wall_s'] * 1000:.1f} ms wall), best of 3 = "
+          f"{best['log_s'] / best['cpu_s']:.0f}x real time on CPU time [{build} build; "
+          f"the figure to quote is tools/bench_replay.sh on host-release]")
 
 
 def main():

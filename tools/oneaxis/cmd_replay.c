@@ -3,6 +3,7 @@
  * board, with a summary of the figures of merit (docs/replay.md).
  */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
@@ -16,7 +17,7 @@ int oa_cmd_replay(int argc, char **argv);
 static const char usage[] =
     "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] "
     "[--limit MPS] [--gain K] [--grade off|auto|up|alt] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
-    "[--nmea-out FILE] [--candump FILE] [--record FILE] [--can IFACE [--realtime]]";
+    "[--nmea-out FILE] [--candump FILE] [--record FILE] [--record-raw FILE] [--can IFACE [--realtime]]";
 
 /* --can: every frame also goes out on a SocketCAN interface (hal/linux); with --realtime
  * paced to the log's own time stamps, so a bus sees the board's timing. */
@@ -76,9 +77,9 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
     printf(", \"grade\": \"%s\"", o->grade ? o->grade : "off");
     printf(", \"eval_from_s\": %.1f", f->eval_from_s);
     printf(", \"nmea_lines\": %u, \"nmea_dropped\": %u, \"gyro_records\": %u, \"rejected_records\": %u, "
-           "\"can_frames\": %u, \"serial_bytes\": %llu, \"log_s\": %.1f, \"wall_s\": %.6f}\n",
+           "\"can_frames\": %u, \"serial_bytes\": %llu, \"log_s\": %.1f, \"wall_s\": %.6f, \"cpu_s\": %.6f}\n",
            r->stats.nmea_lines, r->stats.nmea_dropped, r->stats.gyro_records, r->rejected_total, r->can_frames,
-           (unsigned long long)r->serial_bytes, r->log_s, r->wall_s);
+           (unsigned long long)r->serial_bytes, r->log_s, r->wall_s, r->cpu_s);
 }
 
 static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_result_t *r)
@@ -113,8 +114,8 @@ static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_r
     }
     printf("  %-28s %u CAN frames, %llu serial bytes\n", "outputs", r->can_frames,
            (unsigned long long)r->serial_bytes);
-    printf("  %-28s %.3f s (%.0fx real time)\n", "replay took", r->wall_s,
-           r->wall_s > 0 ? r->log_s / r->wall_s : 0.0);
+    printf("  %-28s %.3f s wall, %.3f s CPU (%.0fx real time on CPU time)\n", "replay took", r->wall_s, r->cpu_s,
+           r->cpu_s > 0 ? r->log_s / r->cpu_s : 0.0);
 }
 
 static FILE *open_out(const char *path, const char *what)
@@ -131,6 +132,7 @@ int oa_cmd_replay(int argc, char **argv)
 {
     oa_run_opts_t o;
     const char *path = NULL, *csv = NULL, *nmea_out = NULL, *candump = NULL, *record = NULL, *can_if = NULL, *v;
+    const char *record_raw = NULL;
     int json = 0, quiet = 0, realtime = 0;
     static replay_can_t live;
     oa_run_default_opts(&o);
@@ -153,7 +155,8 @@ int oa_cmd_replay(int argc, char **argv)
             }
         } else if (strcmp(a, "--strategy") == 0 || strcmp(a, "--window") == 0 || strcmp(a, "--limit") == 0 ||
                    strcmp(a, "--gain") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
-                   strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0) {
+                   strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0 ||
+                   strcmp(a, "--record-raw") == 0) {
             if ((v = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
                 return 2;
             }
@@ -205,6 +208,8 @@ int oa_cmd_replay(int argc, char **argv)
                 nmea_out = v;
             } else if (strcmp(a, "--candump") == 0) {
                 candump = v;
+            } else if (strcmp(a, "--record-raw") == 0) {
+                record_raw = v;
             } else {
                 record = v;
             }
@@ -218,6 +223,21 @@ int oa_cmd_replay(int argc, char **argv)
     }
     if (path == NULL) {
         return oa_arg_fail("replay", usage, "no log file given");
+    }
+    FILE *probe = fopen(path, "rb");
+    if (probe == NULL) {
+        /* a missing file is a usage slip as often as not: say so, with the hint */
+        fprintf(stderr, "oneaxis replay: %s: %s\nusage: %s\n", path, strerror(errno), usage);
+        return 1;
+    }
+    fclose(probe);
+    if (record_raw != NULL) {
+        /* the core's own raw-record output: it goes out on the serial line, so that is the file */
+        if (nmea_out != NULL) {
+            return oa_arg_fail("replay", usage, "--record-raw and --nmea-out both want the serial output");
+        }
+        nmea_out = record_raw;
+        o.core_record_raw = 1;
     }
     if (realtime && can_if == NULL) {
         return oa_arg_fail("replay", usage, "--realtime paces --can; give --can IFACE");
