@@ -20,7 +20,7 @@ int oa_cmd_tables(int argc, char **argv);
 
 static const char usage[] = "oneaxis tables [--markdown] [--only TEXT]";
 
-enum { COL_V = 1, COL_POS = 2, COL_RESETS = 4, COL_BIAS = 8, COL_SLOPE = 16, COL_TRUTH = 32 };
+enum { COL_V = 1, COL_POS = 2, COL_RESETS = 4, COL_BIAS = 8, COL_SLOPE = 16, COL_TRUTH = 32, COL_OUTAGE = 64 };
 
 typedef struct {
     const char *section; /* rows with the same section print as one table */
@@ -36,6 +36,17 @@ typedef struct {
     double v_rss, pos_rss, resets, bias_mean, bias_rms, slope;
 } row_t;
 
+/* Beyond the thesis (issue 9): the features a row switches on besides its strategy. */
+typedef struct {
+    const char *grade;                 /* replay --grade source, NULL: off */
+    double outage_from_s, outage_to_s; /* a GPS outage of the simulated receiver, 0 0: none */
+} extras_t;
+
+typedef struct {
+    row_t row;
+    extras_t x;
+} beyond_row_t;
+
 #define N NAN
 #define T41 "Table 4.1  scale factor vs velocity RSS (car-level from 12 s, open-loop, 3 s LS, 50 s)"
 #define T42 "Table 4.2  LS window vs velocity RSS (car-level from 12 s, open-loop, 50 s; C0227/C02272 = seeds 1/2)"
@@ -46,6 +57,10 @@ typedef struct {
 #define S443 "4.4.3  car with tilt steps 90-170 s and 220-300 s (car-highway, limit 1 m/s)"
 #define S45 "4.5  ultralight, window 3 s"
 #define S451 "4.5.1-4.5.3  ultralight, limit, limit + nudge, limit + LS"
+#define B1 "beyond 1  road grade from GPS (car-hilly: 3 deg hills; no thesis figure)"
+#define B1O "beyond 1  road grade, GPS outage 310-370 s (car-hilly / car-highway)"
+#define BROW(sec, lab, scen, strat, gr, from, to)                                                                \
+    {{sec, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {gr, from, to}}
 
 static const row_t rows[] = {
     {T41, COL_V, "Asf 3.60", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.60, 0, 0.90, N, N, N, N, N},
@@ -90,10 +105,25 @@ static const row_t rows[] = {
     {S451, COL_V | COL_POS | COL_RESETS | COL_TRUTH, "nudge, limit 3 m/s", "ultralight", 0, 1, "limit-nudge", 3, 3, 0.15, 0, 0, 1.09, 10.14, 3, N, N, N},
     {S451, COL_V | COL_POS | COL_RESETS | COL_TRUTH, "limit 1 m/s + LS", "ultralight", 0, 1, "limit-relearn", 3, 1, 0, 0, 0, 0.57, 3.45, 4, N, N, N},
 };
+
+static const beyond_row_t beyond_rows[] = {
+    BROW(B1, "window", "car-hilly", "window", NULL, 0, 0),
+    BROW(B1, "window + grade", "car-hilly", "window", "up", 0, 0),
+    BROW(B1, "rls", "car-hilly", "rls", NULL, 0, 0),
+    BROW(B1, "rls + grade", "car-hilly", "rls", "up", 0, 0),
+    BROW(B1, "limit-relearn", "car-hilly", "limit-relearn", NULL, 0, 0),
+    BROW(B1, "limit-relearn + grade", "car-hilly", "limit-relearn", "up", 0, 0),
+    BROW(B1O, "hilly window", "car-hilly", "window", NULL, 310, 370),
+    BROW(B1O, "hilly window + grade", "car-hilly", "window", "up", 310, 370),
+    BROW(B1O, "hilly limit-relearn", "car-hilly", "limit-relearn", NULL, 310, 370),
+    BROW(B1O, "hilly limit-relearn + grade", "car-hilly", "limit-relearn", "up", 310, 370),
+    BROW(B1O, "highway window", "car-highway", "window", NULL, 310, 370),
+    BROW(B1O, "highway window + grade", "car-highway", "window", "up", 310, 370),
+};
 #undef N
 
 /* Simulate the row's drive into memory and replay it. */
-static int run_row(const row_t *row, oa_run_result_t *res, char *err, size_t errcap)
+static int run_row(const row_t *row, const extras_t *x, oa_run_result_t *res, char *err, size_t errcap)
 {
     oa_sim_options_t so;
     if (oa_sim_default_options(&so, row->scenario) != 0) {
@@ -110,6 +140,11 @@ static int run_row(const row_t *row, oa_run_result_t *res, char *err, size_t err
         so.seconds = row->seconds;
     }
     so.seed = row->seed;
+    if (x->outage_to_s > x->outage_from_s) {
+        so.outages[0].from_s = x->outage_from_s;
+        so.outages[0].to_s = x->outage_to_s;
+        so.n_outages = 1;
+    }
     char *buf = NULL;
     size_t len = 0;
     FILE *mem = open_memstream(&buf, &len);
@@ -134,9 +169,10 @@ static int run_row(const row_t *row, oa_run_result_t *res, char *err, size_t err
         o.have_asf = 1, o.asf = row->asf;
     }
     o.three_state = row->three_state;
+    o.grade = x->grade;
     /* the highway drive is not cut (its tilt steps are at drive time); its figures start
      * after the gear change too */
-    if (strcmp(row->scenario, "car-highway") == 0) {
+    if (strcmp(row->scenario, "car-highway") == 0 || strcmp(row->scenario, "car-hilly") == 0) {
         o.eval_from_s = 12.0;
     }
     int rc = oa_run_replay_mem(row->scenario, buf, len, &o, res, NULL, err, errcap);
@@ -165,9 +201,10 @@ static void header(const row_t *row, int md)
         printf("  %-26s", "run (ours / thesis)");
     }
     const char *names[] = {"v RSS m/s", "pos RSS m", "resets", "bias mean", "bias RMS", "bias slope m/s^3",
-                           "v err vs truth RMS m/s"};
-    unsigned masks[] = {COL_V, COL_POS, COL_RESETS, COL_BIAS, COL_BIAS, COL_SLOPE, COL_TRUTH};
-    for (int k = 0; k < 7; k++) {
+                           "v err vs truth RMS m/s", "v err max m/s", "outage v max m/s", "outage dist max m"};
+    unsigned masks[] = {COL_V, COL_POS, COL_RESETS, COL_BIAS, COL_BIAS, COL_SLOPE, COL_TRUTH, COL_OUTAGE, COL_OUTAGE,
+                        COL_OUTAGE};
+    for (int k = 0; k < 10; k++) {
         if (row->cols & masks[k]) {
             printf(md ? " %s |" : " %-18s", names[k]);
         }
@@ -175,7 +212,7 @@ static void header(const row_t *row, int md)
     printf("\n");
     if (md) {
         printf("|---|");
-        for (int k = 0; k < 7; k++) {
+        for (int k = 0; k < 10; k++) {
             if (row->cols & masks[k]) {
                 printf("---|");
             }
@@ -204,8 +241,11 @@ int oa_cmd_tables(int argc, char **argv)
     }
     const char *last = NULL;
     int failures = 0, ran = 0;
-    for (size_t r = 0; r < sizeof rows / sizeof rows[0]; r++) {
-        const row_t *row = &rows[r];
+    static const extras_t none = {NULL, 0, 0};
+    const size_t n_thesis = sizeof rows / sizeof rows[0];
+    for (size_t r = 0; r < n_thesis + sizeof beyond_rows / sizeof beyond_rows[0]; r++) {
+        const row_t *row = r < n_thesis ? &rows[r] : &beyond_rows[r - n_thesis].row;
+        const extras_t *x = r < n_thesis ? &none : &beyond_rows[r - n_thesis].x;
         if (only != NULL && strstr(row->section, only) == NULL && strstr(row->label, only) == NULL) {
             continue;
         }
@@ -215,7 +255,7 @@ int oa_cmd_tables(int argc, char **argv)
         }
         oa_run_result_t res;
         char err[400];
-        if (run_row(row, &res, err, sizeof err) != 0) {
+        if (run_row(row, x, &res, err, sizeof err) != 0) {
             fprintf(stderr, "oneaxis tables: %s: %s\n", row->label, err);
             failures++;
             continue;
@@ -248,6 +288,19 @@ int oa_cmd_tables(int argc, char **argv)
         }
         if (row->cols & COL_TRUTH) {
             snprintf(c, sizeof c, "%.2f", f->v_err_rms_mps);
+            printf(md ? " %s |" : " %-18s", c);
+        }
+        if (row->cols & COL_OUTAGE) {
+            snprintf(c, sizeof c, "%.2f", f->v_err_max_mps);
+            printf(md ? " %s |" : " %-18s", c);
+            if (f->have_outage) {
+                snprintf(c, sizeof c, "%.2f", f->outage_v_err_max_mps);
+                printf(md ? " %s |" : " %-18s", c);
+                snprintf(c, sizeof c, "%.1f", f->outage_pos_err_max_m);
+            } else {
+                snprintf(c, sizeof c, "-");
+                printf(md ? " %s |" : " %-18s", c);
+            }
             printf(md ? " %s |" : " %-18s", c);
         }
         printf("\n");
