@@ -1,0 +1,103 @@
+#!/usr/bin/python3
+"""Issue 9 targets, measured: each case is simulated (or imported from the real comma2k19
+minute), replayed through the firmware core with `oneaxis replay --json`, and printed as
+    target name=... value=... goal=... met=yes|no [detail]
+"ours" is the best of the six thesis strategies with the beyond-the-thesis features this
+build has switched on (road grade from GPS); the thesis' own figure is the best of the six
+without them, from the same run. The test asserts only that every case ran and printed:
+the figures are measurements, not timed or tuned asserts."""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+STRATEGIES = ["window", "open-loop", "limit", "limit-nudge", "limit-relearn", "rls"]
+printed = []
+
+
+def run(*args):
+    p = subprocess.run(args, capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"FAIL: {' '.join(args)}: exit {p.returncode}\n{p.stderr}")
+    return p.stdout
+
+
+def replay(a, path, *opts):
+    j = json.loads(run(a.cli, "replay", path, "--json", "--quiet", *opts))
+    return j
+
+
+def sim(a, name, scen, *opts):
+    path = os.path.join(a.work, name)
+    run(a.cli, "simulate", "--scenario", scen, *opts, "-o", path)
+    return path
+
+
+def best(a, path, key, grade, *opts):
+    """(value, strategy) minimising key over the six strategies."""
+    out = []
+    for s in STRATEGIES:
+        j = replay(a, path, "--strategy", s, "--grade", grade, *opts)
+        if key not in j:
+            sys.exit(f"FAIL: replay of {path} with {s} has no '{key}': {j}")
+        out.append((j[key], s))
+    return min(out)
+
+
+def target(name, value, goal, met, detail=""):
+    line = f"target name={name} value={value} goal={goal} met={'yes' if met else 'no'}"
+    if detail:
+        line += f" {detail}"
+    print(line, flush=True)
+    printed.append(name)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--cli", required=True)
+    ap.add_argument("--data", required=True)
+    ap.add_argument("--work", required=True)
+    a = ap.parse_args()
+    os.makedirs(a.work, exist_ok=True)
+
+    hw = sim(a, "highway.log", "car-highway")
+    v, s = best(a, hw, "v_err_rms_mps", "auto")
+    target("car_highway_gps_speed_rms", f"{v:.3f}", "<=0.05", v <= 0.05, f"strategy={s} grade=auto")
+
+    hwo = sim(a, "highway_outage.log", "car-highway", "--outage", "310:370")
+    v, s = best(a, hwo, "outage_v_err_max_mps", "auto")
+    target("car_highway_outage60_speed_max", f"{v:.3f}", "<=0.35", v <= 0.35, f"strategy={s} grade=auto")
+    d, s = best(a, hwo, "outage_pos_err_max_m", "auto")
+    target("car_highway_outage60_distance_max", f"{d:.2f}", "<=10", d <= 10.0, f"strategy={s} grade=auto")
+
+    hil = sim(a, "hilly_outage.log", "car-hilly", "--outage", "310:370")
+    on, s_on = best(a, hil, "outage_v_err_max_mps", "auto")
+    off, s_off = best(a, hil, "outage_v_err_max_mps", "off")
+    # no gyro pitch compensation in this build: "with" is the grade held from GPS
+    target("car_hilly_outage60_speed_max_grade_held", f"{on:.3f}", "report", True, f"strategy={s_on}")
+    target("car_hilly_outage60_speed_max_no_grade", f"{off:.3f}", "report", True, f"strategy={s_off}")
+    hg, s_hg = best(a, sim(a, "hilly.log", "car-hilly"), "v_err_rms_mps", "auto")
+    hn, s_hn = best(a, os.path.join(a.work, "hilly.log"), "v_err_rms_mps", "off")
+    target("car_hilly_gps_speed_rms_grade", f"{hg:.3f}", f"<{hn:.3f}(no grade, {s_hn})", hg < hn, f"strategy={s_hg}")
+
+    ul = sim(a, "ultralight_outage.log", "ultralight", "--outage", "60:90")
+    v, s = best(a, ul, "outage_v_err_max_mps", "auto")
+    target("ultralight_outage30_speed_max", f"{v:.3f}", "<=0.5", v <= 0.5, f"strategy={s} grade=auto")
+
+    comma = os.path.join(a.work, "comma.log")
+    run(a.cli, "import", "comma2k19", os.path.join(a.data, "comma2k19-rav4"), "-o", comma)
+    ours, s_ours = best(a, comma, "outage_v_err_max_mps", "alt", "--outage", "40.5:100")
+    thesis, s_th = best(a, comma, "outage_v_err_max_mps", "off", "--outage", "40.5:100")
+    target("comma2k19_outage20_speed_max_vs_can", f"{ours:.3f}", f"<{thesis:.3f}(best thesis, {s_th})",
+           ours < thesis, f"strategy={s_ours} grade=alt")
+
+    # not built yet in this branch: printed as not met, never as a pass
+    target("sigma_coverage_1sigma", "none", "0.60..0.75", False, "(speed sigma calibration not implemented)")
+    target("sigma_coverage_2sigma", "none", ">=0.93", False, "(speed sigma calibration not implemented)")
+
+    print(f"targets printed: {len(printed)}")
+
+
+if __name__ == "__main__":
+    main()
