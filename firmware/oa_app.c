@@ -59,16 +59,18 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
         return;
     }
     oa_q32_t speed_mps = obs->speed_mps;
-    if (app->cfg.grade.source != OA_GRADE_OFF) {
-        /* the grade first, so the LS sums of this epoch already see the hill taken out */
-        if (oa_grade_epoch(&app->grade, obs) == OA_OK) {
-            oa_nav_grade(&app->nav, oa_grade_accel_mps2(&app->grade, &app->grade.flags), obs->obs_tick);
-        }
+    const bool grade_on = app->cfg.grade.source != OA_GRADE_OFF;
+    if (grade_on) {
         speed_mps = oa_grade_speed_3d(&app->grade, obs, &app->grade.flags);
     }
     if (oa_nav_gps(&app->nav, speed_mps, obs->obs_tick) != OA_OK) {
         app->counters.gps_rejected++;
         return;
+    }
+    /* the grade only from an epoch the navigator took (a gated spike must not tilt the
+     * road); this epoch's LS sum ends before obs_tick, so doing it after is the same */
+    if (grade_on && oa_grade_epoch(&app->grade, obs) == OA_OK) {
+        oa_nav_grade(&app->nav, oa_grade_accel_mps2(&app->grade, &app->grade.flags), obs->obs_tick);
     }
     app->obs_pending = 1;
 }

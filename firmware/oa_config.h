@@ -179,4 +179,15 @@
 #define OA_GRADE_MAX_ALT_GAP_MS 2500
 #endif
 
+/* Innovation gate (oa_nav, off by default): a GPS speed whose difference from the INS speed
+ * at its tick passes gate_sigmas x sqrt(speed sigma^2 + GPS sigma^2), and the floor (mm/s),
+ * is rejected; after OA_NAV_GATE_MAX_REJECTS in a row the next one is taken, so a real
+ * change the estimator missed cannot lock GPS out. */
+#ifndef OA_NAV_GATE_FLOOR_MMPS
+#define OA_NAV_GATE_FLOOR_MMPS 2000
+#endif
+#ifndef OA_NAV_GATE_MAX_REJECTS
+#define OA_NAV_GATE_MAX_REJECTS 1
+#endif
+
 #endif /* OA_CONFIG_H */

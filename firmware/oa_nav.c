@@ -24,6 +24,9 @@ void oa_nav_default_config(oa_nav_config_t *cfg)
     cfg->gps_sigma_mps = rls.gps_sigma_mps;
     cfg->gps_rate_hz = OA_GPS_RATE_HZ;
     cfg->bias_sigma_max_mps2 = oa_q32_from_decimal(OA_NAV_BIAS_SIGMA_MAX_MMPS2, 3, &flags);
+    cfg->gate_sigmas = 0;
+    cfg->gate_floor_mps = oa_q32_from_decimal(OA_NAV_GATE_FLOOR_MMPS, 3, &flags);
+    cfg->gate_max_rejects = OA_NAV_GATE_MAX_REJECTS;
 }
 
 oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
@@ -32,7 +35,8 @@ oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
         cfg->sample_rate_hz > 100u || cfg->window_s == 0u || cfg->window_s > OA_LS_WINDOW_MAX_S ||
         cfg->gps_rate_hz == 0u || cfg->gps_rate_hz > cfg->sample_rate_hz ||
         cfg->limit_mps <= 0 || cfg->nudge_gain < 0 ||
-        cfg->bias_rate_state > 1u || cfg->bias_sigma_max_mps2 <= 0) {
+        cfg->bias_rate_state > 1u || cfg->bias_sigma_max_mps2 <= 0 || cfg->gate_sigmas > 20u ||
+        cfg->gate_floor_mps <= 0 || cfg->gate_max_rejects == 0u) {
         return OA_ERR_INVAL;
     }
     /* the LS ring must hold a whole window plus its shared boundary epoch, and the window's
@@ -231,6 +235,20 @@ static void reseed_from_gps(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t gps_speed
     nav->speed_sigma_mps = nav->cfg.gps_sigma_mps;
 }
 
+/* The innovation test: |GPS - INS| within max(k sqrt(sigma_v^2 + sigma_gps^2), floor). */
+static bool gate_passes(oa_nav_t *nav, oa_q32_t gps_speed_mps, oa_q32_t ins_speed_mps)
+{
+    uint32_t *fl = &nav->fix_flags;
+    oa_q32_t innovation = oa_q32_abs(oa_q32_sub(gps_speed_mps, ins_speed_mps, fl));
+    oa_q32_t var = oa_q32_add(oa_q32_mul(nav->speed_sigma_mps, nav->speed_sigma_mps, fl),
+                              oa_q32_mul(nav->cfg.gps_sigma_mps, nav->cfg.gps_sigma_mps, fl), fl);
+    oa_q32_t width = oa_q32_mul_int(oa_q32_sqrt(var, fl), nav->cfg.gate_sigmas, fl);
+    if (width < nav->cfg.gate_floor_mps) {
+        width = nav->cfg.gate_floor_mps;
+    }
+    return innovation <= width;
+}
+
 oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
 {
     nav->status_epoch = 0;
@@ -251,6 +269,16 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
     }
     const oa_q32_t accel_sum = accel_sum_at(nav, obs_tick);
     const oa_q32_t ins_speed = hist_at(nav, obs_tick)->speed_mps;
+    if (nav->cfg.gate_sigmas != 0u && nav->have_gps && !gate_passes(nav, gps_speed_mps, ins_speed)) {
+        if (nav->gate_run < nav->cfg.gate_max_rejects) {
+            nav->gate_run++;
+            nav->rejected_gate++;
+            nav->status_epoch = OA_STATUS_GPS_REJECTED;
+            return OA_ERR_RANGE;
+        }
+        nav->gate_overrides++; /* a persistent disagreement is the INS that is wrong */
+    }
+    nav->gate_run = 0;
     if (oa_ls_add(&nav->ls, obs_tick, gps_speed_mps, accel_sum) != OA_OK) {
         nav->rejected_order++;
         nav->status_epoch = OA_STATUS_GPS_REJECTED;

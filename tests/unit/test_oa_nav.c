@@ -352,6 +352,94 @@ static void test_edges_of_q_ranges(void **state)
     }
 }
 
+/* The innovation gate: a 20 m/s spike is rejected and counted, the solution is as if it
+ * never came; a lasting step is taken after gate_max_rejects; a bad gate config refused. */
+static void gate_start(uint8_t sigmas)
+{
+    oa_nav_config_t cfg;
+    oa_nav_default_config(&cfg);
+    cfg.gate_sigmas = sigmas;
+    assert_int_equal(oa_nav_init(&nav, &cfg), OA_OK);
+    memset(&sim, 0, sizeof(sim));
+    sim.true_speed[0] = mm(15000);
+}
+
+static oa_err_t gps_at(oa_q32_t offset)
+{
+    uint32_t obs = sim.tick - LATENCY;
+    return oa_nav_gps(&nav, sim.true_speed[obs] + offset, obs);
+}
+
+static void samples_only(unsigned n, oa_q32_t bias)
+{
+    for (unsigned i = 0; i < n; i++) {
+        oa_nav_sample(&nav, bias);
+        sim.true_speed[sim.tick + 1] = sim.true_speed[sim.tick];
+        sim.tick++;
+    }
+}
+
+static void test_gate_rejects_spike(void **state)
+{
+    (void)state;
+    gate_start(5);
+    run(300, 0, mm(-200), 1);
+    oa_solution_t before = solution();
+    samples_only(RATE, mm(-200));
+    assert_int_equal(gps_at(mm(20000)), OA_ERR_RANGE);
+    assert_int_equal(nav.rejected_gate, 1);
+    assert_true(solution().status & OA_STATUS_GPS_REJECTED);
+    /* the next good epoch is taken; the spike left no trace in the speed */
+    samples_only(RATE, mm(-200));
+    assert_int_equal(gps_at(0), OA_OK);
+    oa_solution_t after = solution();
+    assert_true(fabs(q32d(after.speed_mps) - 15.0) < 0.01);
+    assert_int_equal(after.epochs, before.epochs + 1);
+    assert_int_equal(nav.gate_overrides, 0);
+}
+
+static void test_gate_off_takes_spike(void **state)
+{
+    (void)state;
+    gate_start(0);
+    run(300, 0, mm(-200), 1);
+    samples_only(RATE, mm(-200));
+    assert_int_equal(gps_at(mm(20000)), OA_OK);
+    assert_int_equal(nav.rejected_gate, 0);
+}
+
+static void test_gate_takes_lasting_step(void **state)
+{
+    (void)state;
+    gate_start(5);
+    run(300, 0, mm(-200), 1);
+    /* the receiver is right and the INS is 5 m/s off: after gate_max_rejects it is taken */
+    for (unsigned k = 0; k < nav.cfg.gate_max_rejects; k++) {
+        samples_only(RATE, mm(-200));
+        assert_int_equal(gps_at(mm(5000)), OA_ERR_RANGE);
+    }
+    samples_only(RATE, mm(-200));
+    assert_int_equal(gps_at(mm(5000)), OA_OK);
+    assert_int_equal(nav.gate_overrides, 1);
+    assert_int_equal(nav.rejected_gate, nav.cfg.gate_max_rejects);
+}
+
+static void test_gate_bad_config(void **state)
+{
+    (void)state;
+    oa_nav_config_t cfg;
+    oa_nav_default_config(&cfg);
+    assert_int_equal(cfg.gate_sigmas, 0);
+    cfg.gate_sigmas = 21;
+    assert_int_equal(oa_nav_init(&nav, &cfg), OA_ERR_INVAL);
+    oa_nav_default_config(&cfg);
+    cfg.gate_floor_mps = 0;
+    assert_int_equal(oa_nav_init(&nav, &cfg), OA_ERR_INVAL);
+    oa_nav_default_config(&cfg);
+    cfg.gate_max_rejects = 0;
+    assert_int_equal(oa_nav_init(&nav, &cfg), OA_ERR_INVAL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -370,6 +458,10 @@ int main(void)
         cmocka_unit_test(test_three_state_window_learns_rate),
         cmocka_unit_test(test_saturation_is_flagged_until_cleared),
         cmocka_unit_test(test_edges_of_q_ranges),
+        cmocka_unit_test(test_gate_rejects_spike),
+        cmocka_unit_test(test_gate_off_takes_spike),
+        cmocka_unit_test(test_gate_takes_lasting_step),
+        cmocka_unit_test(test_gate_bad_config),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -16,7 +16,7 @@ int oa_cmd_replay(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] "
-    "[--limit MPS] [--gain K] [--grade off|auto|up|alt] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
+    "[--limit MPS] [--gain K] [--grade off|auto|up|alt] [--gate K] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
     "[--nmea-out FILE] [--candump FILE] [--record FILE] [--record-raw FILE] [--can IFACE [--realtime]]";
 
 /* --can: every frame also goes out on a SocketCAN interface (hal/linux); with --realtime
@@ -74,7 +74,8 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
                    f->outage_v_err_max_mps, f->outage_pos_err_max_m, f->outage_v_err_rms_mps);
         }
     }
-    printf(", \"grade\": \"%s\"", o->grade ? o->grade : "off");
+    printf(", \"grade\": \"%s\", \"gate_sigmas\": %.0f, \"gate_rejected\": %u, \"gate_overrides\": %u",
+           o->grade ? o->grade : "off", o->gate_sigmas, r->gate_rejected, r->gate_overrides);
     printf(", \"eval_from_s\": %.1f", f->eval_from_s);
     printf(", \"nmea_lines\": %u, \"nmea_dropped\": %u, \"gyro_records\": %u, \"rejected_records\": %u, "
            "\"can_frames\": %u, \"serial_bytes\": %llu, \"log_s\": %.1f, \"wall_s\": %.6f, \"cpu_s\": %.6f}\n",
@@ -93,6 +94,10 @@ static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_r
     printf("  %-28s %.3f m/s\n", "velocity RSS vs GPS", f->v_rss_mps);
     printf("  %-28s %.3f m\n", "position RSS vs GPS", f->pos_rss_m);
     printf("  %-28s %u\n", "resets", f->resets);
+    if (o->gate_sigmas > 0) {
+        printf("  %-28s %u rejected by the %.0f-sigma gate, %u taken after a run\n", "innovation gate",
+               r->gate_rejected, o->gate_sigmas, r->gate_overrides);
+    }
     printf("  %-28s %.3f m/s^2 mean, %.3f RMS\n", "bias", f->bias_mean, f->bias_rms);
     if (f->have_truth || f->have_ref) {
         const char *against = f->have_truth ? "truth" : "reference";
@@ -154,7 +159,7 @@ int oa_cmd_replay(int argc, char **argv)
                 return 2;
             }
         } else if (strcmp(a, "--strategy") == 0 || strcmp(a, "--window") == 0 || strcmp(a, "--limit") == 0 ||
-                   strcmp(a, "--gain") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
+                   strcmp(a, "--gain") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
                    strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0 ||
                    strcmp(a, "--record-raw") == 0) {
             if ((v = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
@@ -171,6 +176,10 @@ int oa_cmd_replay(int argc, char **argv)
                     return oa_arg_fail("replay", usage, "unknown strategy '%s' (one of %s)", v, oa_run_strategies);
                 }
                 o.strategy = v;
+            } else if (strcmp(a, "--gate") == 0) {
+                if (oa_arg_double(v, &o.gate_sigmas) != 0 || o.gate_sigmas < 1.0 || o.gate_sigmas > 20.0) {
+                    return oa_arg_fail("replay", usage, "--gate wants sigmas 1..20, not '%s'", v);
+                }
             } else if (strcmp(a, "--grade") == 0) {
                 if (strcmp(v, "off") != 0 && strcmp(v, "auto") != 0 && strcmp(v, "up") != 0 && strcmp(v, "alt") != 0) {
                     return oa_arg_fail("replay", usage, "--grade wants off|auto|up|alt, not '%s'", v);

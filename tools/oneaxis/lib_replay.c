@@ -236,6 +236,11 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
         cfg->accel.asf_umps2_per_v = (int32_t)lround(o->asf * 1e6);
     }
     cfg->nav.bias_rate_state = o->three_state ? 1u : 0u;
+    if (o->gate_sigmas < 0.0 || o->gate_sigmas > 20.0) {
+        snprintf(err, errcap, "--gate must be 0..20 sigmas");
+        return OA_RUN_BAD_OPTION;
+    }
+    cfg->nav.gate_sigmas = (uint8_t)lround(o->gate_sigmas);
     if (o->grade != NULL && oa_grade_source_from_name(o->grade, &cfg->grade.source) != OA_OK) {
         snprintf(err, errcap, "unknown grade source '%s' (off|auto|up|alt)", o->grade);
         return OA_RUN_BAD_OPTION;
@@ -353,6 +358,8 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
         fprintf(stderr, "\r%60s\r", "");
     }
     res->rejects = log->rejects;
+    res->gate_rejected = c.app->nav.rejected_gate;
+    res->gate_overrides = c.app->nav.gate_overrides;
     res->rejected_total = oa_replay_log_rejected(log);
     res->log_s = (double)res->stats.last_t_us / 1e6;
     if (r != 0) {

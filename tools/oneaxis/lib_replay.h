@@ -23,6 +23,7 @@ typedef struct {
     double asf;
     int three_state;          /* estimate the bias rate too (Table 4.4) */
     const char *grade;        /* road grade source: NULL/"off", "auto", "up", "alt" (oa_grade) */
+    double gate_sigmas;       /* innovation gate width in sigmas, 0: off */
     double eval_from_s;       /* figures from this time on (0: from the first applied epoch) */
     oa_replay_interval_t outages[OA_RUN_MAX_OUTAGES]; /* GPS ignored in these (bytes dropped) */
     size_t n_outages;
@@ -52,6 +53,8 @@ typedef struct {
     double wall_s;             /* host time the replay took */
     double cpu_s;              /* CPU time it took (the benchmark figure on a shared machine) */
     double log_s;              /* the log's own length */
+    uint32_t gate_rejected;    /* GPS speeds the navigator's innovation gate refused */
+    uint32_t gate_overrides;   /* gated speeds taken after a run of rejections */
 } oa_run_result_t;
 
 /* Outcome codes. */
