@@ -270,13 +270,24 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
     const oa_q32_t accel_sum = accel_sum_at(nav, obs_tick);
     const oa_q32_t ins_speed = hist_at(nav, obs_tick)->speed_mps;
     if (nav->cfg.gate_sigmas != 0u && nav->have_gps && !gate_passes(nav, gps_speed_mps, ins_speed)) {
+        /* a lasting disagreement is the INS that is wrong: after gate_max_rejects in a row
+         * whose GPS speeds agree with each other (within the floor, one epoch apart) the next
+         * agreeing one is taken; an isolated spike never agrees with its neighbours, so it
+         * cannot be the one taken, and a diverging INS cannot lock GPS out */
+        bool agrees = nav->gate_run > 0u &&
+                      oa_q32_abs(oa_q32_sub(gps_speed_mps, nav->gate_gps_mps, &nav->fix_flags)) <=
+                          nav->cfg.gate_floor_mps;
+        if (!agrees) {
+            nav->gate_run = 0;
+        }
         if (nav->gate_run < nav->cfg.gate_max_rejects) {
             nav->gate_run++;
+            nav->gate_gps_mps = gps_speed_mps;
             nav->rejected_gate++;
             nav->status_epoch = OA_STATUS_GPS_REJECTED;
             return OA_ERR_RANGE;
         }
-        nav->gate_overrides++; /* a persistent disagreement is the INS that is wrong */
+        nav->gate_overrides++;
     }
     nav->gate_run = 0;
     if (oa_ls_add(&nav->ls, obs_tick, gps_speed_mps, accel_sum) != OA_OK) {

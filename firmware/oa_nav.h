@@ -65,7 +65,7 @@ typedef struct {
     oa_q32_t bias_sigma_max_mps2; /* BIAS_UNCONVERGED while the bias sigma is above this */
     uint8_t gate_sigmas;      /* innovation gate, sigmas (0: off, the thesis' path), 0..20 */
     oa_q32_t gate_floor_mps;  /* the gate is never narrower than this, m/s, > 0 */
-    uint8_t gate_max_rejects; /* after this many gated in a row the next is taken, 1..255 */
+    uint8_t gate_max_rejects; /* after this many agreeing gated in a row the next is taken, 1..255 */
 } oa_nav_config_t;
 
 /* One tick of INS history. A(tick) is not stored: A(now) minus the samples since is exact. */
@@ -112,7 +112,8 @@ typedef struct {
     uint32_t ls_failures;        /* LS solves that returned an error (singular, range) */
     uint32_t rejected_gate;      /* GPS speeds outside the innovation gate */
     uint32_t gate_overrides;     /* gated speeds taken after gate_max_rejects in a row */
-    uint8_t gate_run;            /* gated in a row so far */
+    uint8_t gate_run;            /* gated in a row so far, agreeing with each other */
+    oa_q32_t gate_gps_mps;       /* the last gated GPS speed */
     oa_q32_t grade_accel_mps2;   /* g sin(grade) taken out of every sample (oa_nav_grade); 0 = off */
 } oa_nav_t;
 
@@ -132,8 +133,8 @@ void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2);
  * OA_ERR_RANGE (rejected_old); after the current tick: OA_ERR_RANGE (rejected_future); not
  * after the previous observation: OA_ERR_INVAL (rejected_order); with the gate on, an
  * innovation |GPS - INS(obs_tick)| above max(gate_sigmas sqrt(speed_sigma^2 + gps_sigma^2),
- * gate_floor_mps): OA_ERR_RANGE (rejected_gate), unless gate_max_rejects were gated just
- * before it (then it is taken: gate_overrides). A rejected speed changes nothing but the
+ * gate_floor_mps): OA_ERR_RANGE (rejected_gate), unless gate_max_rejects gated just before
+ * it (their GPS speeds) agree with it within gate_floor_mps (then it is taken: gate_overrides). A rejected speed changes nothing but the
  * counter and OA_STATUS_GPS_REJECTED. */
 oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick);
 

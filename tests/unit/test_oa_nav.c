@@ -424,6 +424,25 @@ static void test_gate_takes_lasting_step(void **state)
     assert_int_equal(nav.rejected_gate, nav.cfg.gate_max_rejects);
 }
 
+static void test_gate_never_takes_a_spike_by_override(void **state)
+{
+    (void)state;
+    gate_start(5);
+    run(300, 0, mm(-200), 1);
+    /* the INS is off (a good speed gated), then a spike: it does not agree, so not taken */
+    samples_only(RATE, mm(-200));
+    assert_int_equal(gps_at(mm(5000)), OA_ERR_RANGE);
+    samples_only(RATE, mm(-200));
+    assert_int_equal(gps_at(mm(25000)), OA_ERR_RANGE);
+    assert_int_equal(nav.gate_overrides, 0);
+    /* two agreeing ones again: the second is taken */
+    samples_only(RATE, mm(-200));
+    assert_int_equal(gps_at(mm(5000)), OA_ERR_RANGE);
+    samples_only(RATE, mm(-200));
+    assert_int_equal(gps_at(mm(5000)), OA_OK);
+    assert_int_equal(nav.gate_overrides, 1);
+}
+
 static void test_gate_bad_config(void **state)
 {
     (void)state;
@@ -461,6 +480,7 @@ int main(void)
         cmocka_unit_test(test_gate_rejects_spike),
         cmocka_unit_test(test_gate_off_takes_spike),
         cmocka_unit_test(test_gate_takes_lasting_step),
+        cmocka_unit_test(test_gate_never_takes_a_spike_by_override),
         cmocka_unit_test(test_gate_bad_config),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
