@@ -11,14 +11,14 @@ int oa_cmd_simulate(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis simulate --scenario car-level|car-tilt|car-highway|car-hilly|ultralight [--seconds S] [--skip S] [--seed N] "
-    "[--outage FROM:TO]... [--no-truth] [--gyro] -o FILE";
+    "[--outage FROM:TO]... [--no-truth] [--gyro] [--spikes N] -o FILE";
 
 int oa_cmd_simulate(int argc, char **argv)
 {
     const char *scenario = NULL, *outfile = NULL;
     double seconds = 0.0, skip = 0.0;
     uint64_t seed = 1;
-    int have_seed = 0, no_truth = 0, gyro = 0;
+    int have_seed = 0, no_truth = 0, gyro = 0, spike_every = 0;
     oa_sim_interval_t outages[OA_SIM_MAX_OUTAGES];
     int n_outages = 0;
     for (int i = 1; i < argc; i++) {
@@ -71,6 +71,15 @@ int oa_cmd_simulate(int argc, char **argv)
             no_truth = 1;
         } else if (strcmp(a, "--gyro") == 0) {
             gyro = 1;
+        } else if (strcmp(a, "--spikes") == 0) {
+            uint64_t every = 0;
+            if ((v = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
+                return 2;
+            }
+            if (oa_arg_u64(v, &every) != 0 || every < 2 || every > 3600) {
+                return oa_arg_fail("simulate", usage, "--spikes wants every N-th fix, 2..3600, not '%s'", v);
+            }
+            spike_every = (int)every;
         } else {
             return oa_arg_fail("simulate", usage, "unknown option '%s'", a);
         }
@@ -93,6 +102,7 @@ int oa_cmd_simulate(int argc, char **argv)
     }
     opt.write_truth = !no_truth;
     opt.write_gyro = gyro;
+    opt.gps_spike_every = spike_every;
     opt.skip_s = skip;
     memcpy(opt.outages, outages, sizeof outages);
     opt.n_outages = n_outages;

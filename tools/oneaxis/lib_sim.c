@@ -275,6 +275,19 @@ static void write_epoch(const scenario_t *sc, const oa_sim_options_t *opt, sim_r
     double vn = horiz * cos(course) + opt->gps_vel_noise_mps * rng_gauss(rng);
     double vu = tr->speed * sin(grade_rad(sc, fix_t)) + opt->gps_vel_noise_mps * 1.5 * rng_gauss(rng);
     double pos_noise_m = 2.0 * rng_gauss(rng);
+    long fix_index = lround(fix_t);
+    if (opt->gps_spike_every > 0 && fix_t >= 20.0 && fix_index % opt->gps_spike_every == 0) {
+        /* a multipath velocity spike: the horizontal speed 20 m/s too high, course kept
+         * (no extra random draws, so the rest of the log is the spike-free one) */
+        double hs = sqrt(ve * ve + vn * vn);
+        if (hs > 0.5) {
+            ve *= (hs + 20.0) / hs;
+            vn *= (hs + 20.0) / hs;
+        } else {
+            ve += 20.0 * sin(course);
+            vn += 20.0 * cos(course);
+        }
+    }
     latd += pos_noise_m / 111132.0;
     double gspeed = sqrt(ve * ve + vn * vn);
     double gcourse = fmod(atan2(ve, vn) * 180.0 / SIM_PI + 360.0, 360.0);

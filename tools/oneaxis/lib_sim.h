@@ -30,6 +30,7 @@ typedef struct {
     double asf_true;          /* the part's true scale factor, m/s^2 per volt (3.92 nominal) */
     int write_truth;          /* T records */
     int write_gyro;           /* G records: the pitch-rate gyro's record before each sample */
+    int gps_spike_every;      /* every Nth fix (from 20 s) reports 20 m/s too fast (multipath); 0: none */
 } oa_sim_options_t;
 
 /* The scenario names, NULL-terminated, for usage text and the tables. */
