@@ -81,6 +81,14 @@ def main():
     hn, s_hn = best(a, os.path.join(a.work, "hilly.log"), "v_err_rms_mps", "off")
     target("car_hilly_gps_speed_rms_grade", f"{hg:.3f}", f"<{hn:.3f}(no grade, {s_hn})", hg < hn, f"strategy={s_hg}")
 
+    sp = sim(a, "level_spikes.log", "car-level", "--spikes", "10")
+    gated = [replay(a, sp, "--strategy", st, "--gate", "5") for st in STRATEGIES]
+    plain = [replay(a, sp, "--strategy", st) for st in STRATEGIES]
+    g_best = min((j["v_err_rms_mps"], j["strategy"], j["gate_rejected"]) for j in gated)
+    p_best = min((j["v_err_rms_mps"], j["strategy"]) for j in plain)
+    target("car_level_spikes_speed_rms_gate", f"{g_best[0]:.3f}", f"<{p_best[0]:.3f}(no gate, {p_best[1]})",
+           g_best[0] < p_best[0], f"strategy={g_best[1]} gate_rejected={g_best[2]}")
+
     ul = sim(a, "ultralight_outage.log", "ultralight", "--outage", "60:90")
     v, s = best(a, ul, "outage_v_err_max_mps", "auto")
     target("ultralight_outage30_speed_max", f"{v:.3f}", "<=0.5", v <= 0.5, f"strategy={s} grade=auto")

@@ -40,6 +40,8 @@ typedef struct {
 typedef struct {
     const char *grade;                 /* replay --grade source, NULL: off */
     double outage_from_s, outage_to_s; /* a GPS outage of the simulated receiver, 0 0: none */
+    double gate_sigmas;                /* replay --gate, 0: off */
+    int spike_every;                   /* simulate --spikes, 0: none */
 } extras_t;
 
 typedef struct {
@@ -60,7 +62,10 @@ typedef struct {
 #define B1 "beyond 1  road grade from GPS (car-hilly: 3 deg hills; no thesis figure)"
 #define B1O "beyond 1  road grade, GPS outage 310-370 s (car-hilly / car-highway)"
 #define BROW(sec, lab, scen, strat, gr, from, to)                                                                \
-    {{sec, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {gr, from, to}}
+    {{sec, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {gr, from, to, 0, 0}}
+#define B2 "beyond 2  innovation gate, 5 sigma (car-level with a 20 m/s multipath spike every 10th fix)"
+#define GROW(lab, strat, gate)                                                                                   \
+    {{B2, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, 0, 0, gate, 10}}
 
 static const row_t rows[] = {
     {T41, COL_V, "Asf 3.60", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.60, 0, 0.90, N, N, N, N, N},
@@ -119,6 +124,12 @@ static const beyond_row_t beyond_rows[] = {
     BROW(B1O, "hilly limit-relearn + grade", "car-hilly", "limit-relearn", "up", 310, 370),
     BROW(B1O, "highway window", "car-highway", "window", NULL, 310, 370),
     BROW(B1O, "highway window + grade", "car-highway", "window", "up", 310, 370),
+    GROW("window", "window", 0),
+    GROW("window + gate", "window", 5),
+    GROW("limit-relearn", "limit-relearn", 0),
+    GROW("limit-relearn + gate", "limit-relearn", 5),
+    GROW("rls", "rls", 0),
+    GROW("rls + gate", "rls", 5),
 };
 #undef N
 
@@ -140,6 +151,7 @@ static int run_row(const row_t *row, const extras_t *x, oa_run_result_t *res, ch
         so.seconds = row->seconds;
     }
     so.seed = row->seed;
+    so.gps_spike_every = x->spike_every;
     if (x->outage_to_s > x->outage_from_s) {
         so.outages[0].from_s = x->outage_from_s;
         so.outages[0].to_s = x->outage_to_s;
@@ -170,6 +182,7 @@ static int run_row(const row_t *row, const extras_t *x, oa_run_result_t *res, ch
     }
     o.three_state = row->three_state;
     o.grade = x->grade;
+    o.gate_sigmas = x->gate_sigmas;
     /* the highway drive is not cut (its tilt steps are at drive time); its figures start
      * after the gear change too */
     if (strcmp(row->scenario, "car-highway") == 0 || strcmp(row->scenario, "car-hilly") == 0) {
@@ -241,7 +254,7 @@ int oa_cmd_tables(int argc, char **argv)
     }
     const char *last = NULL;
     int failures = 0, ran = 0;
-    static const extras_t none = {NULL, 0, 0};
+    static const extras_t none = {NULL, 0, 0, 0, 0};
     const size_t n_thesis = sizeof rows / sizeof rows[0];
     for (size_t r = 0; r < n_thesis + sizeof beyond_rows / sizeof beyond_rows[0]; r++) {
         const row_t *row = r < n_thesis ? &rows[r] : &beyond_rows[r - n_thesis].row;
