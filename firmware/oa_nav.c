@@ -27,6 +27,7 @@ void oa_nav_default_config(oa_nav_config_t *cfg)
     cfg->gate_sigmas = 0;
     cfg->gate_floor_mps = oa_q32_from_decimal(OA_NAV_GATE_FLOOR_MMPS, 3, &flags);
     cfg->gate_max_rejects = OA_NAV_GATE_MAX_REJECTS;
+    cfg->accel_noise_mps2 = 0;
 }
 
 oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
@@ -36,7 +37,7 @@ oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
         cfg->gps_rate_hz == 0u || cfg->gps_rate_hz > cfg->sample_rate_hz ||
         cfg->limit_mps <= 0 || cfg->nudge_gain < 0 ||
         cfg->bias_rate_state > 1u || cfg->bias_sigma_max_mps2 <= 0 || cfg->gate_sigmas > 20u ||
-        cfg->gate_floor_mps <= 0 || cfg->gate_max_rejects == 0u) {
+        cfg->gate_floor_mps <= 0 || cfg->gate_max_rejects == 0u || cfg->accel_noise_mps2 < 0) {
         return OA_ERR_INVAL;
     }
     /* the LS ring must hold a whole window plus its shared boundary epoch, and the window's
@@ -107,6 +108,29 @@ static void integrate(oa_nav_t *nav, uint32_t tick, oa_q32_t accel_mps2, oa_q32_
     *accel_corr = corrected;
 }
 
+/* The sigma model's speed sigma for the current coast ticks (oa_nav.h). */
+static oa_q32_t model_sigma(oa_nav_t *nav)
+{
+    uint32_t *fl = &nav->fix_flags;
+    const int64_t rate = nav->cfg.sample_rate_hz;
+    oa_q32_t coast_s = oa_q32_div_int(OA_Q32_FROM_INT(nav->coast_ticks), rate, fl);
+    oa_q32_t drift = oa_q32_mul(nav->bias_sigma_mps2, coast_s, fl);
+    oa_q32_t noise = oa_q32_div_int(nav->cfg.accel_noise_mps2, rate, fl); /* per tick, m/s */
+    oa_q32_t var = oa_q32_mul(nav->sigma0_mps, nav->sigma0_mps, fl);
+    var = oa_q32_add(var, oa_q32_mul(drift, drift, fl), fl);
+    var = oa_q32_add(var, oa_q32_mul_int(oa_q32_mul(noise, noise, fl), nav->coast_ticks, fl), fl);
+    return oa_q32_sqrt(var, fl);
+}
+
+/* A correction of 1 sigma sigma0, valid age_ticks ago: the speed sigma from it. linear is the
+ * thesis' path (sigma0 + bias_sigma age), used when the sigma model is off. */
+static void set_speed_sigma(oa_nav_t *nav, oa_q32_t sigma0, int64_t age_ticks, oa_q32_t linear)
+{
+    nav->sigma0_mps = sigma0;
+    nav->coast_ticks = age_ticks > 0 ? (uint32_t)age_ticks : 0u;
+    nav->speed_sigma_mps = nav->cfg.accel_noise_mps2 > 0 ? model_sigma(nav) : linear;
+}
+
 void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2)
 {
     if (nav->tick == UINT32_MAX) {
@@ -127,8 +151,15 @@ void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2)
     h->distance_m = nav->distance_m;
     h->accel_mps2 = 0;
     /* coasting: the speed error grows with the bias error, the distance error with both */
-    nav->speed_sigma_mps = oa_q32_add(nav->speed_sigma_mps, oa_q32_div_int(nav->bias_sigma_mps2, rate, &nav->fix_flags),
-                                      &nav->fix_flags);
+    if (nav->cfg.accel_noise_mps2 > 0) {
+        if (nav->coast_ticks < UINT32_MAX) {
+            nav->coast_ticks++;
+        }
+        nav->speed_sigma_mps = model_sigma(nav);
+    } else {
+        nav->speed_sigma_mps = oa_q32_add(nav->speed_sigma_mps,
+                                          oa_q32_div_int(nav->bias_sigma_mps2, rate, &nav->fix_flags), &nav->fix_flags);
+    }
     nav->distance_sigma_m = oa_q32_add(nav->distance_sigma_m,
                                        oa_q32_div_int(nav->speed_sigma_mps, rate, &nav->fix_flags), &nav->fix_flags);
 }
@@ -177,8 +208,9 @@ static void ls_sigmas(oa_nav_t *nav, const oa_ls_result_t *res)
     oa_q32_t speed0 = oa_q32_mul(sigma, oa_q32_sqrt(res->speed_var_gain, fl), fl);
     nav->bias_sigma_mps2 = oa_q32_mul(sigma, oa_q32_sqrt(res->bias_var_gain, fl), fl);
     int64_t age = (int64_t)nav->tick - (int64_t)res->ref_tick;
-    nav->speed_sigma_mps = oa_q32_add(speed0, oa_q32_div_int(oa_q32_mul_int(nav->bias_sigma_mps2, age, fl),
-                                                             nav->cfg.sample_rate_hz, fl), fl);
+    set_speed_sigma(nav, speed0, age,
+                    oa_q32_add(speed0, oa_q32_div_int(oa_q32_mul_int(nav->bias_sigma_mps2, age, fl),
+                                                      nav->cfg.sample_rate_hz, fl), fl));
 }
 
 /* Take speed and bias from a solve: speed at obs_tick from the LS model, bias from LS. */
@@ -232,7 +264,7 @@ static void learn_bias(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t accel_sum)
 static void reseed_from_gps(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t gps_speed_mps)
 {
     reseed(nav, obs_tick, gps_speed_mps);
-    nav->speed_sigma_mps = nav->cfg.gps_sigma_mps;
+    set_speed_sigma(nav, nav->cfg.gps_sigma_mps, (int64_t)nav->tick - (int64_t)obs_tick, nav->cfg.gps_sigma_mps);
 }
 
 /* The innovation test: |GPS - INS| within max(k sqrt(sigma_v^2 + sigma_gps^2), floor). */
@@ -309,8 +341,9 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
         nav->bias_ref_tick = obs_tick;
         nav->have_bias = nav->rls.updates >= 2u;
         reseed(nav, obs_tick, nav->rls.speed_mps);
-        nav->speed_sigma_mps = oa_rls_speed_sigma(&nav->rls);
         nav->bias_sigma_mps2 = oa_rls_bias_sigma(&nav->rls);
+        oa_q32_t rls_sigma = oa_rls_speed_sigma(&nav->rls);
+        set_speed_sigma(nav, rls_sigma, (int64_t)nav->tick - (int64_t)obs_tick, rls_sigma);
         if (nav->rls.cov_reinit) {
             nav->sticky |= OA_STATUS_COV_REINIT;
         }

@@ -66,6 +66,8 @@ typedef struct {
     uint8_t gate_sigmas;      /* innovation gate, sigmas (0: off, the thesis' path), 0..20 */
     oa_q32_t gate_floor_mps;  /* the gate is never narrower than this, m/s, > 0 */
     uint8_t gate_max_rejects; /* after this many agreeing gated in a row the next is taken, 1..255 */
+    oa_q32_t accel_noise_mps2; /* sigma model: white noise per sample, m/s^2 (0: the linear
+                                * sigma0 + bias_sigma t of the thesis' path), >= 0 */
 } oa_nav_config_t;
 
 /* One tick of INS history. A(tick) is not stored: A(now) minus the samples since is exact. */
@@ -114,6 +116,8 @@ typedef struct {
     uint32_t gate_overrides;     /* gated speeds taken after gate_max_rejects in a row */
     uint8_t gate_run;            /* gated in a row so far, agreeing with each other */
     oa_q32_t gate_gps_mps;       /* the last gated GPS speed */
+    oa_q32_t sigma0_mps;         /* speed sigma at the last correction (sigma model) */
+    uint32_t coast_ticks;        /* ticks since the tick that correction was valid at */
     oa_q32_t grade_accel_mps2;   /* g sin(grade) taken out of every sample (oa_nav_grade); 0 = off */
 } oa_nav_t;
 
@@ -145,6 +149,11 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick);
  * called, the navigator is the thesis' (term 0). obs_tick outside the buffer or after now
  * only sets the term for later samples. */
 void oa_nav_grade(oa_nav_t *nav, oa_q32_t grade_accel_mps2, uint32_t obs_tick);
+
+/* Speed sigma (sigma model on, accel_noise_mps2 > 0): after a correction of 1 sigma s0 valid
+ * k ticks ago, sigma^2 = s0^2 + (bias_sigma k/rate)^2 + accel_noise^2 k/rate^2 (the bias error
+ * grows the speed error linearly, the sample noise as a random walk); the distance sigma
+ * integrates the speed sigma. */
 
 /* The current solution (utc_ms is left UINT32_MAX: the app knows the time of day). */
 void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out);

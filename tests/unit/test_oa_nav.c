@@ -443,6 +443,31 @@ static void test_gate_never_takes_a_spike_by_override(void **state)
     assert_int_equal(nav.gate_overrides, 1);
 }
 
+/* The sigma model: after the last correction the speed sigma is
+ * sqrt(s0^2 + (sigma_b t)^2 + noise^2 k / rate^2), recomputed here from the nav's own s0,
+ * sigma_b and coast ticks; off (0), the thesis' linear growth is kept. */
+static void test_sigma_model_grows_as_rss(void **state)
+{
+    (void)state;
+    oa_nav_config_t cfg;
+    oa_nav_default_config(&cfg);
+    cfg.accel_noise_mps2 = mm(250);
+    assert_int_equal(oa_nav_init(&nav, &cfg), OA_OK);
+    memset(&sim, 0, sizeof(sim));
+    sim.true_speed[0] = mm(10000);
+    run(200, 0, mm(-200), 1);
+    double s0 = q32d(nav.sigma0_mps), sb = q32d(nav.bias_sigma_mps2);
+    uint32_t k0 = nav.coast_ticks;
+    samples_only(600, mm(-200)); /* 60 s without GPS */
+    double k = (double)(k0 + 600u), t = k / RATE, noise = 0.25 / RATE;
+    double expect = sqrt(s0 * s0 + (sb * t) * (sb * t) + noise * noise * k);
+    assert_true(fabs(q32d(solution().speed_sigma_mps) - expect) < 1e-6);
+    assert_true(q32d(solution().speed_sigma_mps) > s0);
+    oa_nav_config_t bad = cfg;
+    bad.accel_noise_mps2 = -1;
+    assert_int_equal(oa_nav_init(&nav, &bad), OA_ERR_INVAL);
+}
+
 static void test_gate_bad_config(void **state)
 {
     (void)state;
@@ -482,6 +507,7 @@ int main(void)
         cmocka_unit_test(test_gate_takes_lasting_step),
         cmocka_unit_test(test_gate_never_takes_a_spike_by_override),
         cmocka_unit_test(test_gate_bad_config),
+        cmocka_unit_test(test_sigma_model_grows_as_rss),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -16,7 +16,7 @@ int oa_cmd_replay(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] "
-    "[--limit MPS] [--gain K] [--grade off|auto|up|alt] [--gate K] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
+    "[--limit MPS] [--gain K] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
     "[--nmea-out FILE] [--candump FILE] [--record FILE] [--record-raw FILE] [--can IFACE [--realtime]]";
 
 /* --can: every frame also goes out on a SocketCAN interface (hal/linux); with --realtime
@@ -69,6 +69,7 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
     if (f->have_truth || f->have_ref) {
         printf(", \"reference\": \"%s\", \"v_err_rms_mps\": %.4f, \"v_err_max_mps\": %.4f, \"pos_err_max_m\": %.4f",
                f->have_truth ? "truth" : "ref", f->v_err_rms_mps, f->v_err_max_mps, f->pos_err_max_m);
+        printf(", \"sigma1_cover\": %.4f, \"sigma2_cover\": %.4f", f->sigma1_cover, f->sigma2_cover);
         if (f->have_outage) {
             printf(", \"outage_v_err_max_mps\": %.4f, \"outage_pos_err_max_m\": %.4f, \"outage_v_err_rms_mps\": %.4f",
                    f->outage_v_err_max_mps, f->outage_pos_err_max_m, f->outage_v_err_rms_mps);
@@ -159,7 +160,7 @@ int oa_cmd_replay(int argc, char **argv)
                 return 2;
             }
         } else if (strcmp(a, "--strategy") == 0 || strcmp(a, "--window") == 0 || strcmp(a, "--limit") == 0 ||
-                   strcmp(a, "--gain") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
+                   strcmp(a, "--gain") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--sigma-noise") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
                    strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0 ||
                    strcmp(a, "--record-raw") == 0) {
             if ((v = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
@@ -176,6 +177,10 @@ int oa_cmd_replay(int argc, char **argv)
                     return oa_arg_fail("replay", usage, "unknown strategy '%s' (one of %s)", v, oa_run_strategies);
                 }
                 o.strategy = v;
+            } else if (strcmp(a, "--sigma-noise") == 0) {
+                if (oa_arg_double(v, &o.sigma_noise_mps2) != 0 || o.sigma_noise_mps2 <= 0.0 || o.sigma_noise_mps2 > 10.0) {
+                    return oa_arg_fail("replay", usage, "--sigma-noise wants m/s^2 in (0, 10], not '%s'", v);
+                }
             } else if (strcmp(a, "--gate") == 0) {
                 if (oa_arg_double(v, &o.gate_sigmas) != 0 || o.gate_sigmas < 1.0 || o.gate_sigmas > 20.0) {
                     return oa_arg_fail("replay", usage, "--gate wants sigmas 1..20, not '%s'", v);

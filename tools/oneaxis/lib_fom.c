@@ -232,7 +232,7 @@ void oa_fom_finish(const oa_fom_t *f, oa_fom_result_t *r)
     double ve2 = 0, ref_dist = 0, ref0 = 0, ov2 = 0, prev_ref = NAN;
     double outage_err0[OA_FOM_MAX_OUTAGES];
     int outage_started[OA_FOM_MAX_OUTAGES] = {0};
-    size_t ne = 0, no = 0, hint = 0;
+    size_t ne = 0, no = 0, hint = 0, n_in1 = 0, n_in2 = 0;
     double ins0 = f->samples[start].distance_m;
     int have0 = 0;
     uint64_t prev_t = 0;
@@ -267,6 +267,8 @@ void oa_fom_finish(const oa_fom_t *f, oa_fom_result_t *r)
         double dp = (s->distance_m - ins0) - (ref_d - ref0);
         ve2 += dv * dv;
         ne++;
+        n_in1 += fabs(dv) <= s->speed_sigma_mps;
+        n_in2 += fabs(dv) <= 2.0 * s->speed_sigma_mps;
         if (fabs(dv) > r->v_err_max_mps) {
             r->v_err_max_mps = fabs(dv);
         }
@@ -293,6 +295,8 @@ void oa_fom_finish(const oa_fom_t *f, oa_fom_result_t *r)
     }
     if (ne > 0) {
         r->v_err_rms_mps = sqrt(ve2 / (double)ne);
+        r->sigma1_cover = (double)n_in1 / (double)ne;
+        r->sigma2_cover = (double)n_in2 / (double)ne;
     }
     if (no > 0) {
         r->outage_v_err_rms_mps = sqrt(ov2 / (double)no);

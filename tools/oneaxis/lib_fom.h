@@ -25,6 +25,7 @@ typedef struct {
     uint32_t tick;
     double speed_mps, distance_m, bias_mps2, bias_rate_mps3;
     double gps_speed_mps;  /* NaN when no epoch was applied at this sample */
+    double speed_sigma_mps; /* the core's 1 sigma of speed (oa_solution_t), 0 if none */
     uint32_t resets, epochs, status;
     int bias_valid;
 } oa_fom_sample_t;
@@ -68,6 +69,9 @@ typedef struct {
     int have_outage;                   /* samples inside an outage interval were compared */
     double outage_v_err_max_mps, outage_pos_err_max_m, outage_v_err_rms_mps;
     double eval_from_s, duration_s;  /* where the figures start; the replayed length */
+    /* sigma calibration against truth or reference: the fraction of compared samples whose
+     * |speed error| is within 1 and 2 of the core's speed sigmas */
+    double sigma1_cover, sigma2_cover;
 } oa_fom_result_t;
 
 void oa_fom_init(oa_fom_t *f, double sample_rate_hz);

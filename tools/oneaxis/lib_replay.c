@@ -214,6 +214,7 @@ static void hal_solution(void *vctx, const oa_solution_t *sol, const struct oa_g
     s.bias_mps2 = q32_to_double(sol->bias_mps2);
     s.bias_rate_mps3 = q32_to_double(sol->bias_rate_mps3);
     s.gps_speed_mps = gps != NULL ? q32_to_double(gps->speed_mps) : NAN;
+    s.speed_sigma_mps = q32_to_double(sol->speed_sigma_mps);
     s.resets = sol->resets;
     s.epochs = sol->epochs;
     s.status = sol->status;
@@ -241,6 +242,11 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
         return OA_RUN_BAD_OPTION;
     }
     cfg->nav.gate_sigmas = (uint8_t)lround(o->gate_sigmas);
+    if (o->sigma_noise_mps2 < 0.0 || o->sigma_noise_mps2 > 10.0) {
+        snprintf(err, errcap, "--sigma-noise must be 0..10 m/s^2");
+        return OA_RUN_BAD_OPTION;
+    }
+    cfg->nav.accel_noise_mps2 = (oa_q32_t)llround(o->sigma_noise_mps2 * 4294967296.0);
     if (o->grade != NULL && oa_grade_source_from_name(o->grade, &cfg->grade.source) != OA_OK) {
         snprintf(err, errcap, "unknown grade source '%s' (off|auto|up|alt)", o->grade);
         return OA_RUN_BAD_OPTION;

@@ -24,6 +24,7 @@ typedef struct {
     int three_state;          /* estimate the bias rate too (Table 4.4) */
     const char *grade;        /* road grade source: NULL/"off", "auto", "up", "alt" (oa_grade) */
     double gate_sigmas;       /* innovation gate width in sigmas, 0: off */
+    double sigma_noise_mps2;  /* speed sigma model: sample white noise, m/s^2; 0: the linear model */
     double eval_from_s;       /* figures from this time on (0: from the first applied epoch) */
     oa_replay_interval_t outages[OA_RUN_MAX_OUTAGES]; /* GPS ignored in these (bytes dropped) */
     size_t n_outages;
