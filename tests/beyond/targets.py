@@ -100,9 +100,15 @@ def main():
     target("comma2k19_outage20_speed_max_vs_can", f"{ours:.3f}", f"<{thesis:.3f}(best thesis, {s_th})",
            ours < thesis, f"strategy={s_ours} grade=alt")
 
-    # not built yet in this branch: printed as not met, never as a pass
-    target("sigma_coverage_1sigma", "none", "0.60..0.75", False, "(speed sigma calibration not implemented)")
-    target("sigma_coverage_2sigma", "none", ">=0.93", False, "(speed sigma calibration not implemented)")
+    # sigma calibration: car-level and car-hilly (window 3 s, grade, sigma model 0.25 m/s^2)
+    cov = [replay(a, p, "--grade", "auto", "--sigma-noise", "0.25")
+           for p in (sim(a, "level.log", "car-level"), os.path.join(a.work, "hilly.log"))]
+    c1 = [j["sigma1_cover"] for j in cov]
+    c2 = [j["sigma2_cover"] for j in cov]
+    target("sigma_coverage_1sigma", f"{min(c1):.3f}..{max(c1):.3f}", "0.60..0.75",
+           all(0.60 <= c <= 0.75 for c in c1), "runs=car-level,car-hilly")
+    target("sigma_coverage_2sigma", f"{min(c2):.3f}", ">=0.93", all(c >= 0.93 for c in c2),
+           "runs=car-level,car-hilly")
 
     print(f"targets printed: {len(printed)}")
 

@@ -20,7 +20,7 @@ int oa_cmd_tables(int argc, char **argv);
 
 static const char usage[] = "oneaxis tables [--markdown] [--only TEXT]";
 
-enum { COL_V = 1, COL_POS = 2, COL_RESETS = 4, COL_BIAS = 8, COL_SLOPE = 16, COL_TRUTH = 32, COL_OUTAGE = 64 };
+enum { COL_V = 1, COL_POS = 2, COL_RESETS = 4, COL_BIAS = 8, COL_SLOPE = 16, COL_TRUTH = 32, COL_OUTAGE = 64, COL_SIGMA = 128 };
 
 typedef struct {
     const char *section; /* rows with the same section print as one table */
@@ -42,6 +42,7 @@ typedef struct {
     double outage_from_s, outage_to_s; /* a GPS outage of the simulated receiver, 0 0: none */
     double gate_sigmas;                /* replay --gate, 0: off */
     int spike_every;                   /* simulate --spikes, 0: none */
+    double sigma_noise_mps2;           /* replay --sigma-noise, 0: the linear sigma */
 } extras_t;
 
 typedef struct {
@@ -62,10 +63,13 @@ typedef struct {
 #define B1 "beyond 1  road grade from GPS (car-hilly: 3 deg hills; no thesis figure)"
 #define B1O "beyond 1  road grade, GPS outage 310-370 s (car-hilly / car-highway)"
 #define BROW(sec, lab, scen, strat, gr, from, to)                                                                \
-    {{sec, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {gr, from, to, 0, 0}}
+    {{sec, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {gr, from, to, 0, 0, 0}}
 #define B2 "beyond 2  innovation gate, 5 sigma (car-level with a 20 m/s multipath spike every 10th fix)"
 #define GROW(lab, strat, gate)                                                                                   \
-    {{B2, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, 0, 0, gate, 10}}
+    {{B2, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, 0, 0, gate, 10, 0}}
+#define B3 "beyond 3  speed sigma calibration: fraction of samples with |error| <= 1 / 2 sigma (goal 0.60-0.75 / >= 0.93)"
+#define SROW(lab, scen, strat, noise, from, to)                                                                  \
+    {{B3, COL_TRUTH | COL_SIGMA, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {"auto", from, to, 0, 0, noise}}
 
 static const row_t rows[] = {
     {T41, COL_V, "Asf 3.60", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.60, 0, 0.90, N, N, N, N, N},
@@ -130,6 +134,12 @@ static const beyond_row_t beyond_rows[] = {
     GROW("limit-relearn + gate", "limit-relearn", 5),
     GROW("rls", "rls", 0),
     GROW("rls + gate", "rls", 5),
+    SROW("car-level, linear sigma", "car-level", "window", 0, 0, 0),
+    SROW("car-level, model 0.25", "car-level", "window", 0.25, 0, 0),
+    SROW("car-hilly, linear sigma", "car-hilly", "window", 0, 0, 0),
+    SROW("car-hilly, model 0.25", "car-hilly", "window", 0.25, 0, 0),
+    SROW("car-hilly rls, model 0.25", "car-hilly", "rls", 0.25, 0, 0),
+    SROW("ultralight 60-90 s out, model 0.25", "ultralight", "window", 0.25, 60, 90),
 };
 #undef N
 
@@ -183,6 +193,7 @@ static int run_row(const row_t *row, const extras_t *x, oa_run_result_t *res, ch
     o.three_state = row->three_state;
     o.grade = x->grade;
     o.gate_sigmas = x->gate_sigmas;
+    o.sigma_noise_mps2 = x->sigma_noise_mps2;
     /* the highway drive is not cut (its tilt steps are at drive time); its figures start
      * after the gear change too */
     if (strcmp(row->scenario, "car-highway") == 0 || strcmp(row->scenario, "car-hilly") == 0) {
@@ -214,10 +225,11 @@ static void header(const row_t *row, int md)
         printf("  %-26s", "run (ours / thesis)");
     }
     const char *names[] = {"v RSS m/s", "pos RSS m", "resets", "bias mean", "bias RMS", "bias slope m/s^3",
-                           "v err vs truth RMS m/s", "v err max m/s", "outage v max m/s", "outage dist max m"};
+                           "v err vs truth RMS m/s", "v err max m/s", "outage v max m/s", "outage dist max m",
+                           "within 1 sigma", "within 2 sigma"};
     unsigned masks[] = {COL_V, COL_POS, COL_RESETS, COL_BIAS, COL_BIAS, COL_SLOPE, COL_TRUTH, COL_OUTAGE, COL_OUTAGE,
-                        COL_OUTAGE};
-    for (int k = 0; k < 10; k++) {
+                        COL_OUTAGE, COL_SIGMA, COL_SIGMA};
+    for (int k = 0; k < 12; k++) {
         if (row->cols & masks[k]) {
             printf(md ? " %s |" : " %-18s", names[k]);
         }
@@ -225,7 +237,7 @@ static void header(const row_t *row, int md)
     printf("\n");
     if (md) {
         printf("|---|");
-        for (int k = 0; k < 10; k++) {
+        for (int k = 0; k < 12; k++) {
             if (row->cols & masks[k]) {
                 printf("---|");
             }
@@ -254,7 +266,7 @@ int oa_cmd_tables(int argc, char **argv)
     }
     const char *last = NULL;
     int failures = 0, ran = 0;
-    static const extras_t none = {NULL, 0, 0, 0, 0};
+    static const extras_t none = {NULL, 0, 0, 0, 0, 0};
     const size_t n_thesis = sizeof rows / sizeof rows[0];
     for (size_t r = 0; r < n_thesis + sizeof beyond_rows / sizeof beyond_rows[0]; r++) {
         const row_t *row = r < n_thesis ? &rows[r] : &beyond_rows[r - n_thesis].row;
@@ -314,6 +326,12 @@ int oa_cmd_tables(int argc, char **argv)
                 snprintf(c, sizeof c, "-");
                 printf(md ? " %s |" : " %-18s", c);
             }
+            printf(md ? " %s |" : " %-18s", c);
+        }
+        if (row->cols & COL_SIGMA) {
+            snprintf(c, sizeof c, "%.3f", f->sigma1_cover);
+            printf(md ? " %s |" : " %-18s", c);
+            snprintf(c, sizeof c, "%.3f", f->sigma2_cover);
             printf(md ? " %s |" : " %-18s", c);
         }
         printf("\n");
