@@ -16,9 +16,13 @@ set(QEMU_ELF_DIR ${CMAKE_SOURCE_DIR}/build/cortex-m3/hal/stm32f2)
 # The host twin of the image: same app, same core, host compiler. With the real app and
 # the replay tool on the branch, `oneaxis simulate` + `oneaxis replay --nmea-out`; before
 # that, gen_scenario.py + host_ref over the stand-in app the image then links.
-if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c AND EXISTS ${CMAKE_SOURCE_DIR}/tools/oneaxis/cmd_replay.c
-   AND EXISTS ${CMAKE_SOURCE_DIR}/tools/oneaxis/cmd_simulate.c)
-  set(QEMU_HOST_MODE oneaxis)
+if(EXISTS ${CMAKE_SOURCE_DIR}/tools/oneaxis/cmd_simulate.c)
+  set(QEMU_SIMULATOR $<TARGET_FILE:oneaxis>)
+else()
+  set(QEMU_SIMULATOR gen)
+endif()
+if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c AND EXISTS ${CMAKE_SOURCE_DIR}/tools/oneaxis/cmd_replay.c)
+  set(QEMU_HOST_MODE replay)
   set(QEMU_HOST_TOOL $<TARGET_FILE:oneaxis>)
   set(QEMU_SAMPLE_ARGS --sample-prefix $POAX,)
 else()
@@ -33,7 +37,7 @@ else()
   endif()
   target_link_libraries(qemu_host_ref PRIVATE oa_drivers oa_core)
   target_compile_options(qemu_host_ref PRIVATE ${ONEAXIS_FIRMWARE_WARNINGS})
-  set(QEMU_HOST_MODE stand-in)
+  set(QEMU_HOST_MODE host-ref)
   set(QEMU_HOST_TOOL $<TARGET_FILE:qemu_host_ref>)
 endif()
 
@@ -50,7 +54,7 @@ set_tests_properties(qemu.footprint PROPERTIES LABELS "qemu;footprint" FIXTURES_
 foreach(scenario car-level car-highway)
   add_test(NAME qemu.hil.${scenario}
     COMMAND ${QEMU_DIR}/run_hil_scenario.sh ${scenario} ${QEMU_ELF_DIR}/oneaxis-hil.elf ${QEMU_WORK}
-      ${QEMU_HOST_MODE} ${QEMU_HOST_TOOL})
+      ${QEMU_SIMULATOR} ${QEMU_HOST_MODE} ${QEMU_HOST_TOOL})
   set_tests_properties(qemu.hil.${scenario} PROPERTIES LABELS qemu FIXTURES_REQUIRED qemu_image TIMEOUT 120)
 endforeach()
 

@@ -2,22 +2,25 @@
 # One HIL comparison: simulate SCENARIO as a oneaxis log, run it through the host build of
 # the app and through oneaxis-hil.elf on QEMU netduino2 (lockstep feed), compare outputs.
 #
-# Usage: run_hil_scenario.sh SCENARIO HIL_ELF WORKDIR oneaxis ONEAXIS_TOOL
-#        run_hil_scenario.sh SCENARIO HIL_ELF WORKDIR stand-in HOST_REF
-# "oneaxis": `oneaxis simulate` writes the log and `oneaxis replay --nmea-out` is the host
-# run (once firmware/oa_app.c and both commands exist); "stand-in": gen_scenario.py and
-# host_ref (the stand-in app of tests/qemu/stand_in).
+# Usage: run_hil_scenario.sh SCENARIO HIL_ELF WORKDIR SIMULATOR HOST_MODE HOST_TOOL
+#   SIMULATOR  the oneaxis tool (`oneaxis simulate --scenario S --seconds 120 -o LOG`),
+#              or "gen" for tests/qemu/gen_scenario.py
+#   HOST_MODE  "replay": HOST_TOOL is oneaxis (`oneaxis replay LOG --nmea-out FILE`);
+#              "host-ref": HOST_TOOL is host_ref (the stand-in app on the host)
 set -euo pipefail
-scenario=$1 elf=$2 work=$3 mode=$4 tool=$5
+scenario=$1 elf=$2 work=$3 sim=$4 mode=$5 tool=$6
 here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$work"
 log=$work/$scenario.log
 host_out=$work/$scenario.host.out
-if [ "$mode" = oneaxis ]; then
-  "$tool" simulate --scenario "$scenario" --seconds 120 -o "$log"
+if [ "$sim" = gen ]; then
+  /usr/bin/python3 "$here/gen_scenario.py" --scenario "$scenario" --out "$log"
+else
+  "$sim" simulate --scenario "$scenario" --seconds 120 -o "$log"
+fi
+if [ "$mode" = replay ]; then
   "$tool" replay "$log" --quiet --nmea-out "$host_out"
 else
-  /usr/bin/python3 "$here/gen_scenario.py" --scenario "$scenario" --out "$log"
   "$tool" "$log" "$host_out"
 fi
 /usr/bin/python3 "$here/qemu_run.py" --elf "$elf" --mode hil --events "$log" \
