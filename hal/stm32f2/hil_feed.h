@@ -8,8 +8,8 @@
  *                           the board holds the sample until it has received exactly those
  *                           (the app stamps a line with the samples processed before it);
  *   "E"                     end of the log: report and stop.
- * Board -> host: "#HIL READY" once the UARTs are on, "A <index>" after sample <index> has
- * been processed, "#END ..." last. docs/firmware.md has the full protocol.
+ * Board -> host: "#HIL READY" once the UARTs are on, "A <index> <cost>" after sample <index>
+ * has been processed (<cost>: TIM5 counts of that step), "#END ..." last. docs/firmware.md has the full protocol.
  *
  * Board-independent (no register access): the parser is compiled into host tests too.
  */

@@ -54,10 +54,15 @@ static uint32_t can_failures;
 /* Bumped by every handler: the main loop sleeps only if none ran since its last pass. */
 static volatile uint32_t irq_events;
 
-/* Cost hook: TIM5 counts (= instructions under -icount shift=0) per poll that did work. */
+/* Cost hook: TIM5 counts (= instructions under -icount shift=0) per poll that did work, and
+ * in the HIL image per sample step: the polls right after a sample is pushed, when every
+ * byte before it is already processed, no GPS byte comes before the ack and USART3 is held
+ * off, so that figure is the sample's own cost, the same on every run. */
 static uint32_t poll_cost_max, poll_cost_last;
 static uint64_t poll_cost_total;
 static uint32_t poll_work_calls;
+static uint32_t sample_cost_max;
+static uint64_t sample_cost_total;
 
 /* --- interrupt handlers: only move data into a ring --- */
 
@@ -208,6 +213,8 @@ __attribute__((noinline)) static void report_and_stop(void)
     p = put_field(p, "poll_cost_max", poll_cost_max);
     p = put_field(p, "poll_cost_total", poll_cost_total);
     p = put_field(p, "poll_work_calls", poll_work_calls);
+    p = put_field(p, "sample_cost_max", sample_cost_max);
+    p = put_field(p, "sample_cost_total", sample_cost_total);
     p = put_field(p, "emulator", board.emulator ? 1u : 0u);
     *p++ = '\n';
     *p = '\0';
@@ -231,10 +238,14 @@ static int poll_once(void)
     return work;
 }
 
-static void poll_until_idle(void)
+/* Poll until idle (bounded); returns the TIM5 counts the working polls took. */
+static uint32_t poll_until_idle(void)
 {
+    uint32_t cost = 0u;
     for (uint32_t i = 0; i < 64u && poll_once() > 0; i++) {
+        cost += poll_cost_last;
     }
+    return cost;
 }
 
 /* The HIL sample waiting for its preceding GPS bytes, if any. */
@@ -242,11 +253,13 @@ static bool hil_pending;
 static hil_feed_record_t hil_record;
 
 #if OA_BOARD_HIL
-static void hil_ack(uint32_t index)
+static void hil_ack(uint32_t index, uint32_t cost)
 {
-    char line[24];
+    char line[32];
     char *p = put_str(line, "A ");
     p = put_u64(p, index);
+    *p++ = ' ';
+    p = put_u64(p, cost);
     *p++ = '\n';
     *p = '\0';
     hil_line(line);
@@ -277,13 +290,22 @@ static bool hil_service(void)
     }
 #if OA_BOARD_HIL
     if (hil_pending && gps_port.rx_bytes >= hil_record.gps_bytes) {
-        poll_until_idle(); /* every byte before the sample is processed before it */
+        (void)poll_until_idle(); /* every byte before the sample is processed before it */
         uint32_t index = adc_samples;
         oa_app_isr_adc(&app, hil_record.code, index);
         adc_samples = index + 1u;
-        poll_until_idle();
+        /* The host's next records would interrupt the timed step: hold USART3 off for it
+         * (under QEMU the bytes wait in the socket; on hardware the step, ~0.1 ms, is
+         * shorter than two characters at 115200 baud, and an overrun would be counted). */
+        STM32_NVIC_ICER[STM32_IRQ_USART3 >> 5] = 1u << (STM32_IRQ_USART3 & 31u);
+        uint32_t cost = poll_until_idle();
+        STM32_NVIC_ISER[STM32_IRQ_USART3 >> 5] = 1u << (STM32_IRQ_USART3 & 31u);
+        sample_cost_total += cost;
+        if (cost > sample_cost_max) {
+            sample_cost_max = cost;
+        }
         hil_pending = false;
-        hil_ack(index);
+        hil_ack(index, cost);
         busy = true;
     }
 #endif

@@ -122,6 +122,7 @@ typedef struct {
 
 /* Cortex-M3 core: NVIC set-enable and priority registers, SCB. */
 #define STM32_NVIC_ISER ((STM32_REG *)0xE000E100u)
+#define STM32_NVIC_ICER ((STM32_REG *)0xE000E180u)
 #define STM32_NVIC_IPR ((volatile uint8_t *)0xE000E400u)
 #define STM32_SCB_VTOR (*(STM32_REG *)0xE000ED08u)
 #define STM32_SCB_AIRCR (*(STM32_REG *)0xE000ED0Cu)

@@ -131,6 +131,7 @@ def main():
     ap.add_argument("--sample-prefix", default="$OASIS,",
                     help="adc mode: the output sentence written once per sample")
     ap.add_argument("--timeout", type=float, default=60.0)
+    ap.add_argument("--costs", help="hil mode: write 'index cost' per sample (TIM5 counts = instructions)")
     ap.add_argument("--rate-hz", type=float, default=10.0, help="adc mode: the expected sample rate")
     ap.add_argument("--counter-codes", action="store_true",
                     help="adc mode: check $OASIS codes step by QEMU's +7 counter (stand-in app)")
@@ -168,11 +169,15 @@ def main():
         t0 = time.monotonic()
         sent_samples = acked = gps_bytes = 0
 
+        costs = []
+
         def wait_ack():
             nonlocal acked
             line = reader.readline(deadline)
-            if line != "A %d" % acked:
+            parts = line.split()
+            if len(parts) != 3 or parts[0] != "A" or parts[1] != str(acked):
                 raise RuntimeError("expected ack %d, got %r" % (acked, line))
+            costs.append(int(parts[2]))
             acked += 1
 
         if args.mode == "hil":
@@ -212,6 +217,13 @@ def main():
         if status != 0:
             print("qemu: FAIL: board exit status %d (a loss counter is non-zero)" % status)
             return 1
+        if costs:
+            ordered = sorted(costs)
+            print("qemu: sample step cost (TIM5 counts = instructions): min=%d median=%d max=%d mean=%.0f over %d samples"
+                  % (ordered[0], ordered[len(ordered) // 2], ordered[-1], sum(costs) / len(costs), len(costs)))
+            if args.costs:
+                with open(args.costs, "w") as f:
+                    f.writelines("%d %d\n" % kv for kv in enumerate(costs))
         if args.mode == "hil" and (fields["samples"] != sent_samples or fields["gps_rx"] != gps_bytes):
             print("qemu: FAIL: board took %d samples / %d GPS bytes, host sent %d / %d"
                   % (fields["samples"], fields["gps_rx"], sent_samples, gps_bytes))

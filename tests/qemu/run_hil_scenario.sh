@@ -24,6 +24,6 @@ else
   "$tool" "$log" "$host_out"
 fi
 /usr/bin/python3 "$here/qemu_run.py" --elf "$elf" --mode hil --events "$log" \
-  --out "$work/$scenario.qemu.out" --timeout 90
+  --out "$work/$scenario.qemu.out" --costs "$work/$scenario.costs" --timeout 90
 /usr/bin/python3 "$here/compare_outputs.py" "$host_out" "$work/$scenario.qemu.out" \
   --min-sentences "$(grep -c '^[0-9]* A ' "$log")"
