@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Fail when an STM32 image exceeds the budget stated in docs/firmware.md (the line
-# "Budget: **flash N bytes, RAM M bytes**"); print the footprint of both images and the
-# size of the Cortex-M0 core beside them.
+# "Budget: **flash N bytes, RAM M bytes**"), when its computed worst-case stack exceeds its
+# stack, or when it links a float helper or the heap; print the footprint of both images
+# and the size of the Cortex-M0 core beside them.
 # Usage: check_footprint.sh SOURCE_DIR
 set -euo pipefail
 src=$1
@@ -15,6 +16,14 @@ status=0
 for img in oneaxis oneaxis-hil; do
   elf=$src/build/cortex-m3/hal/stm32f2/$img.elf
   [ -f "$elf" ] || { echo "footprint: $elf not built"; exit 1; }
+  # The whole image, board code included, is integer-only and heap-free.
+  bad=$(arm-none-eabi-nm "$elf" | awk '{print $NF}' | grep -E '^(__aeabi_[fd]|__aeabi_[fd]2|__.*[sd]f[0-9]?i?$|malloc$|calloc$|realloc$|free$|_malloc_r$|_free_r$|_sbrk$)' || true)
+  if [ -n "$bad" ]; then
+    echo "footprint: FAIL: $img.elf links float or heap symbols: $bad"
+    status=1
+  else
+    echo "footprint: $img.elf: no float helper, no heap symbol"
+  fi
   /usr/bin/python3 "$src/hal/stm32f2/tools/footprint.py" --elf "$elf" --objdir "$src/build/cortex-m3" \
     --budget-flash "$flash" --budget-ram "$ram" --check-stack || status=1
 done
