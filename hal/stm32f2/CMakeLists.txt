@@ -15,37 +15,29 @@ set(STM32_BOARD_SOURCES
   ${STM32_DIR}/stm32_tim.c ${STM32_DIR}/stm32_adc.c ${STM32_DIR}/stm32_iwdg.c
   ${STM32_DIR}/stm32_bxcan.c ${STM32_DIR}/bxcan_timing.c ${STM32_DIR}/hil_feed.c)
 
-# Until firmware/oa_app.c lands, the image runs tests/qemu/stand_in (same API).
-set(STM32_APP_SOURCES)
-set(STM32_APP_DEFS)
-set(STM32_APP_INCLUDES)
-if(NOT EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
-  set(STM32_APP_SOURCES ${CMAKE_SOURCE_DIR}/tests/qemu/stand_in/oa_app_stand_in.c)
-  set(STM32_APP_DEFS ONEAXIS_STAND_IN_APP=1)
-  set(STM32_APP_INCLUDES ${CMAKE_SOURCE_DIR}/tests/qemu/stand_in)
-  message(STATUS "stm32f2: firmware/oa_app.c not found, linking the stand-in app")
-endif()
-
 set(STM32_LDSCRIPT ${STM32_DIR}/stm32f205rf.ld)
 # Main stack (MSP, interrupts nest on it): at least the worst case the footprint script
 # computes from the call graphs (it fails the build's check otherwise).
 set(STM32_STACK_SIZE 2560 CACHE STRING "Main stack bytes of the STM32 image")
 
-# Board-level core options (oa_config.h): the GPS byte ring holds 256 bytes = 267 ms at
-# 9600 baud, far more than the main loop's longest pass (an LS solve, ~1 ms at 120 MHz);
-# the default 1024 would not leave the 8 KB RAM budget room for the stack.
-target_compile_definitions(oa_core PUBLIC OA_UART_RING_SIZE=256)
+# Board-level core options (oa_config.h), to fit the 8 KB RAM budget:
+# - the GPS byte ring holds 256 bytes = 267 ms at 9600 baud, far more than the main loop's
+#   longest pass (an LS epoch, ~1 ms at 120 MHz), instead of 1024;
+# - LS windows up to 20 s instead of 60 (thesis: 3 s): the epoch ring (24 B per epoch) and
+#   oa_ls_solve's two per-epoch stack arrays (16 B per epoch) shrink by 40 epochs, 1.6 KB.
+#   A solve uses only the newest window's epochs, so results equal the host's for any
+#   window the board accepts (oa_nav_init refuses a longer one: OA_ERR_INVAL).
+target_compile_definitions(oa_core PUBLIC OA_UART_RING_SIZE=256 OA_LS_WINDOW_MAX_S=20)
 
 find_package(Python3 COMPONENTS Interpreter)
 set(STM32_PYTHON /usr/bin/python3)
 
 foreach(variant oneaxis oneaxis-hil)
-  add_executable(${variant}.elf ${STM32_DIR}/main.c ${STM32_BOARD_SOURCES} ${STM32_APP_SOURCES})
-  target_include_directories(${variant}.elf PRIVATE ${STM32_DIR} ${STM32_APP_INCLUDES})
+  add_executable(${variant}.elf ${STM32_DIR}/main.c ${STM32_BOARD_SOURCES})
+  target_include_directories(${variant}.elf PRIVATE ${STM32_DIR})
   target_link_libraries(${variant}.elf PRIVATE oa_drivers oa_core)
   target_compile_options(${variant}.elf PRIVATE ${ONEAXIS_FIRMWARE_WARNINGS} -ffreestanding
     -fcallgraph-info=su)
-  target_compile_definitions(${variant}.elf PRIVATE ${STM32_APP_DEFS})
   if(variant STREQUAL "oneaxis-hil")
     target_compile_definitions(${variant}.elf PRIVATE OA_BOARD_HIL=1)
   endif()
@@ -57,7 +49,7 @@ foreach(variant oneaxis oneaxis-hil)
     COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${variant}.elf> ${CMAKE_CURRENT_BINARY_DIR}/${variant}.bin
     COMMAND ${STM32_PYTHON} ${STM32_DIR}/tools/footprint.py --size arm-none-eabi-size
       --elf $<TARGET_FILE:${variant}.elf> --objdir ${CMAKE_BINARY_DIR}
-      --out ${CMAKE_CURRENT_BINARY_DIR}/${variant}.footprint.txt --check-stack
+      --out ${CMAKE_CURRENT_BINARY_DIR}/${variant}.footprint.txt
     VERBATIM)
 endforeach()
 

@@ -24,9 +24,6 @@
 #include "stm32f2_regs.h"
 
 #include "oa_app.h"
-#ifdef ONEAXIS_STAND_IN_APP
-#include "oa_app_stand_in.h"
-#endif
 
 #ifndef OA_BOARD_HIL
 #define OA_BOARD_HIL 0
@@ -92,7 +89,11 @@ void stm32_tim2_irq(void)
 void stm32_usart1_irq(void)
 {
     irq_events++;
+    uint32_t overruns = gps_port.rx_overruns;
     stm32_usart_rx_irq(&gps_port);
+    if (gps_port.rx_overruns != overruns) {
+        oa_app_isr_uart_overrun(&app); /* bytes lost in hardware: the app counts them too */
+    }
 }
 
 void stm32_usart3_irq(void)
@@ -187,8 +188,9 @@ static void hil_line(const char *text)
 
 static uint32_t loss_count(void)
 {
+    const oa_app_counters_t *c = oa_app_counters(&app);
     return gps_port.rx_overruns + hil_port.rx_overruns + hil_ring_overruns + hil.rejected +
-           out_port.tx_timeouts + gps_port.tx_timeouts + stm32_stray_irqs;
+           out_port.tx_timeouts + gps_port.tx_timeouts + stm32_stray_irqs + c->uart_overruns + c->adc_overruns;
 }
 
 /* Not inlined: its 512-byte line buffer must not sit in main's frame for the whole run. */
@@ -208,6 +210,12 @@ __attribute__((noinline)) static void report_and_stop(void)
     p = put_field(p, "adc_missed", adc_port.missed);
     p = put_field(p, "can_failures", can_failures);
     p = put_field(p, "stray_irqs", stm32_stray_irqs);
+    const oa_app_counters_t *counters = oa_app_counters(&app);
+    p = put_field(p, "app_samples", counters->samples);
+    p = put_field(p, "app_epochs", counters->epochs);
+    p = put_field(p, "app_uart_overruns", counters->uart_overruns);
+    p = put_field(p, "app_adc_overruns", counters->adc_overruns);
+    p = put_field(p, "app_lines_rejected", counters->lines_rejected);
     p = put_field(p, "stack_used", board_stack_high_water());
     p = put_field(p, "stack_size", board_stack_size());
     p = put_field(p, "poll_cost_max", poll_cost_max);
@@ -223,11 +231,11 @@ __attribute__((noinline)) static void report_and_stop(void)
 }
 
 /* One poll, timed with TIM5 when it did work. */
-static int poll_once(void)
+static uint32_t poll_once(void)
 {
     uint32_t start = stm32_tim_count(STM32_TIM5);
-    int work = oa_app_poll(&app);
-    if (work > 0) {
+    uint32_t work = oa_app_poll(&app);
+    if (work > 0u) {
         poll_cost_last = stm32_tim_count(STM32_TIM5) - start;
         poll_cost_total += poll_cost_last;
         poll_work_calls++;
@@ -242,7 +250,7 @@ static int poll_once(void)
 static uint32_t poll_until_idle(void)
 {
     uint32_t cost = 0u;
-    for (uint32_t i = 0; i < 64u && poll_once() > 0; i++) {
+    for (uint32_t i = 0; i < 64u && poll_once() > 0u; i++) {
         cost += poll_cost_last;
     }
     return cost;
@@ -253,13 +261,36 @@ static bool hil_pending;
 static hil_feed_record_t hil_record;
 
 #if OA_BOARD_HIL
+static char *put_hex64(char *out, uint64_t value)
+{
+    static const char hex[] = "0123456789abcdef";
+    for (int shift = 60; shift >= 0; shift -= 4) {
+        *out++ = hex[(value >> (unsigned)shift) & 15u];
+    }
+    return out;
+}
+
+/* "A <index> <cost> <tick> <speed> <distance> <bias> <bias_rate> <speed_sigma>
+ * <distance_sigma> <status>": the solution after the sample at full precision (Q32 as 16
+ * hex digits), for the host to compare with its own run of the same log. */
 static void hil_ack(uint32_t index, uint32_t cost)
 {
-    char line[32];
+    const oa_solution_t *sol = oa_app_solution(&app);
+    char line[200];
     char *p = put_str(line, "A ");
     p = put_u64(p, index);
     *p++ = ' ';
     p = put_u64(p, cost);
+    *p++ = ' ';
+    p = put_u64(p, sol->tick);
+    const oa_q32_t values[] = {sol->speed_mps,       sol->distance_m,      sol->bias_mps2,
+                               sol->bias_rate_mps3,  sol->speed_sigma_mps, sol->distance_sigma_m};
+    for (size_t i = 0; i < sizeof(values) / sizeof(values[0]); i++) {
+        *p++ = ' ';
+        p = put_hex64(p, (uint64_t)values[i]);
+    }
+    *p++ = ' ';
+    p = put_u64(p, sol->status);
     *p++ = '\n';
     *p = '\0';
     hil_line(line);
@@ -382,7 +413,7 @@ int main(void)
     for (;;) {
         uint32_t events_seen = irq_events;
         bool busy = hil_service();
-        if (poll_once() > 0) {
+        if (poll_once() > 0u) {
             busy = true;
         }
         if (!board.emulator) {

@@ -47,7 +47,7 @@ void stm32_usart_init(stm32_usart_port_t *port, stm32_usart_t *regs, const stm32
 void stm32_usart_write(stm32_usart_port_t *port, const uint8_t *data, size_t len);
 
 /* Longest string stm32_usart_puts writes (a status line). */
-#define STM32_USART_PUTS_MAX 512u
+#define STM32_USART_PUTS_MAX 640u
 
 /* Write a NUL-terminated string (at most STM32_USART_PUTS_MAX bytes). */
 void stm32_usart_puts(stm32_usart_port_t *port, const char *text);

@@ -4,7 +4,8 @@
 #   qemu.image              cross-build build/cortex-m3 (cmake --workflow --preset cortex-m3)
 #   qemu.footprint          both images within the budget of docs/firmware.md
 #   qemu.hil.<scenario>     oneaxis-hil.elf fed a simulated drive in lockstep; its serial
-#                           output must equal the host run's, sentence for sentence
+#                           output must equal `oneaxis replay`'s, sentence for sentence, and
+#                           its solution after every sample the host's, value for value
 #   qemu.adc                oneaxis.elf sampling the emulated ADC at 10 Hz, end to end
 find_program(QEMU_SYSTEM_ARM qemu-system-arm REQUIRED)
 find_program(ARM_NONE_EABI_GCC arm-none-eabi-gcc REQUIRED)
@@ -13,33 +14,12 @@ set(QEMU_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(QEMU_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(QEMU_ELF_DIR ${CMAKE_SOURCE_DIR}/build/cortex-m3/hal/stm32f2)
 
-# The host twin of the image: same app, same core, host compiler. With the real app and
-# the replay tool on the branch, `oneaxis simulate` + `oneaxis replay --nmea-out`; before
-# that, gen_scenario.py + host_ref over the stand-in app the image then links.
-if(EXISTS ${CMAKE_SOURCE_DIR}/tools/oneaxis/cmd_simulate.c)
-  set(QEMU_SIMULATOR $<TARGET_FILE:oneaxis>)
-else()
-  set(QEMU_SIMULATOR gen)
-endif()
-if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c AND EXISTS ${CMAKE_SOURCE_DIR}/tools/oneaxis/cmd_replay.c)
-  set(QEMU_HOST_MODE replay)
-  set(QEMU_HOST_TOOL $<TARGET_FILE:oneaxis>)
-  set(QEMU_SAMPLE_ARGS --sample-prefix $POAX,)
-else()
-  add_executable(qemu_host_ref host_ref.c)
-  if(NOT EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
-    target_sources(qemu_host_ref PRIVATE stand_in/oa_app_stand_in.c)
-    target_include_directories(qemu_host_ref PRIVATE ${QEMU_DIR}/stand_in)
-    target_compile_definitions(qemu_host_ref PRIVATE ONEAXIS_STAND_IN_APP=1)
-    set(QEMU_SAMPLE_ARGS --counter-codes)
-  else()
-    set(QEMU_SAMPLE_ARGS --sample-prefix $POAX,)
-  endif()
-  target_link_libraries(qemu_host_ref PRIVATE oa_drivers oa_core)
-  target_compile_options(qemu_host_ref PRIVATE ${ONEAXIS_FIRMWARE_WARNINGS})
-  set(QEMU_HOST_MODE host-ref)
-  set(QEMU_HOST_TOOL $<TARGET_FILE:qemu_host_ref>)
-endif()
+# The host side: `oneaxis simulate` writes the log, `oneaxis replay --nmea-out` is the host
+# run of the serial output; host_ref (same calls as the replay) adds the full-precision
+# solution after every sample, which the HIL image reports in its acks.
+add_executable(qemu_host_ref host_ref.c)
+target_link_libraries(qemu_host_ref PRIVATE oa_drivers oa_core)
+target_compile_options(qemu_host_ref PRIVATE -Wall -Wextra -Werror)
 
 add_test(NAME qemu.image
   COMMAND sh -c "cmake --workflow --preset cortex-m3 > build/cortex-m3.qemu-image.log 2>&1 || { cat build/cortex-m3.qemu-image.log; exit 1; }"
@@ -54,11 +34,11 @@ set_tests_properties(qemu.footprint PROPERTIES LABELS "qemu;footprint" FIXTURES_
 foreach(scenario car-level car-highway)
   add_test(NAME qemu.hil.${scenario}
     COMMAND ${QEMU_DIR}/run_hil_scenario.sh ${scenario} ${QEMU_ELF_DIR}/oneaxis-hil.elf ${QEMU_WORK}
-      ${QEMU_SIMULATOR} ${QEMU_HOST_MODE} ${QEMU_HOST_TOOL})
+      $<TARGET_FILE:oneaxis> $<TARGET_FILE:qemu_host_ref>)
   set_tests_properties(qemu.hil.${scenario} PROPERTIES LABELS qemu FIXTURES_REQUIRED qemu_image TIMEOUT 120)
 endforeach()
 
 add_test(NAME qemu.adc
   COMMAND /usr/bin/python3 ${QEMU_DIR}/qemu_run.py --elf ${QEMU_ELF_DIR}/oneaxis.elf --mode adc
-    --samples 600 --out ${QEMU_WORK}/adc.qemu.out --timeout 60 ${QEMU_SAMPLE_ARGS})
+    --samples 600 --out ${QEMU_WORK}/adc.qemu.out --timeout 60)
 set_tests_properties(qemu.adc PROPERTIES LABELS qemu FIXTURES_REQUIRED qemu_image TIMEOUT 90)

@@ -109,14 +109,16 @@ def check_adc(args, fields, output):
     if abs(rate - args.rate_hz) > args.rate_hz * 0.01:
         print("qemu: FAIL: tick rate %.4f Hz, want %.1f Hz +-1%%" % (rate, args.rate_hz))
         ok = False
-    if args.counter_codes:
-        codes = [int(s.split(b",")[2]) for s in output.split(b"\r\n") if s.startswith(args.sample_prefix.encode())]
-        steps = {(b - a) % 4096 for a, b in zip(codes, codes[1:])}
-        print("qemu: adc: %d sample sentences, code steps %s (QEMU's ADC counts +7 per conversion)"
-              % (len(codes), sorted(steps)))
-        if len(codes) < samples or steps != {7}:
-            print("qemu: FAIL: output does not carry every converted sample")
-            ok = False
+    app_samples = fields.get("app_samples", -1)
+    print("qemu: adc: the app processed %d of them" % app_samples)
+    if not samples - 1 <= app_samples <= samples:
+        print("qemu: FAIL: the app processed %d samples of %d converted" % (app_samples, samples))
+        ok = False
+    sentences = output.count(b"\n" + args.sample_prefix.encode())
+    print("qemu: adc: %d %s sentences for %d samples" % (sentences, args.sample_prefix, samples))
+    if sentences < args.samples or sentences > samples:
+        print("qemu: FAIL: the output does not follow the samples")
+        ok = False
     return 0 if ok else 1
 
 
@@ -128,13 +130,13 @@ def main():
     ap.add_argument("--events")
     ap.add_argument("--out", required=True)
     ap.add_argument("--samples", type=int, default=600)
-    ap.add_argument("--sample-prefix", default="$OASIS,",
+    ap.add_argument("--sample-prefix", default="$POAX,",
                     help="adc mode: the output sentence written once per sample")
     ap.add_argument("--timeout", type=float, default=60.0)
     ap.add_argument("--costs", help="hil mode: write 'index cost' per sample (TIM5 counts = instructions)")
+    ap.add_argument("--solutions", help="hil mode: write the board's full-precision solution after each sample")
     ap.add_argument("--rate-hz", type=float, default=10.0, help="adc mode: the expected sample rate")
-    ap.add_argument("--counter-codes", action="store_true",
-                    help="adc mode: check $OASIS codes step by QEMU's +7 counter (stand-in app)")
+
     args = ap.parse_args()
     deadline = time.monotonic() + args.timeout
 
@@ -169,15 +171,16 @@ def main():
         t0 = time.monotonic()
         sent_samples = acked = gps_bytes = 0
 
-        costs = []
+        costs, solutions = [], []
 
         def wait_ack():
             nonlocal acked
             line = reader.readline(deadline)
             parts = line.split()
-            if len(parts) != 3 or parts[0] != "A" or parts[1] != str(acked):
+            if len(parts) < 3 or parts[0] != "A" or parts[1] != str(acked):
                 raise RuntimeError("expected ack %d, got %r" % (acked, line))
             costs.append(int(parts[2]))
+            solutions.append(" ".join([parts[1]] + parts[3:]))
             acked += 1
 
         if args.mode == "hil":
@@ -224,6 +227,9 @@ def main():
             if args.costs:
                 with open(args.costs, "w") as f:
                     f.writelines("%d %d\n" % kv for kv in enumerate(costs))
+            if args.solutions:
+                with open(args.solutions, "w") as f:
+                    f.writelines(s + "\n" for s in solutions)
         if args.mode == "hil" and (fields["samples"] != sent_samples or fields["gps_rx"] != gps_bytes):
             print("qemu: FAIL: board took %d samples / %d GPS bytes, host sent %d / %d"
                   % (fields["samples"], fields["gps_rx"], sent_samples, gps_bytes))
