@@ -13,7 +13,7 @@
 
 #include <stdint.h>
 
-#include "oa_app.h"
+#include "oa_can.h"
 #include "oa_err.h"
 
 typedef struct {
