@@ -193,7 +193,7 @@ static uint32_t loss_count(void)
            out_port.tx_timeouts + gps_port.tx_timeouts + stm32_stray_irqs + c->uart_overruns + c->adc_overruns;
 }
 
-/* Not inlined: its 512-byte line buffer must not sit in main's frame for the whole run. */
+/* Not inlined: its status-line buffer must not sit in main's frame for the whole run. */
 __attribute__((noinline)) static void report_and_stop(void)
 {
     char line[STM32_USART_PUTS_MAX];
