@@ -33,6 +33,14 @@ static double now_s(void)
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
+/* CPU time of this process: on a shared, loaded machine it is what the replay cost */
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
 typedef struct {
     const oa_run_opts_t *opts;
     oa_fom_t *fom;
@@ -43,6 +51,7 @@ typedef struct {
     int bar_shown;
     int tty;
     int bad_meta;
+    int seen_record_header;  /* --record-raw: the core's header line has gone out */
     uint32_t adc_count;      /* samples handed to the core so far: an NMEA line's receive tick */
     oa_record_t rec;         /* firmware/oa_record: the raw-record copy of the inputs */
 #if ONEAXIS_HAVE_OA_APP
@@ -157,6 +166,14 @@ static void hal_serial(void *vctx, const uint8_t *data, size_t len)
 {
     run_ctx_t *c = vctx;
     c->res->serial_bytes += len;
+    if (c->opts->core_record_raw && !c->seen_record_header) {
+        /* a capture of the recording starts at its header; what the board said before it
+         * (the ready line) is not part of the log */
+        if (len < 13 || memcmp(data, "#oneaxis-log ", 13) != 0) {
+            return;
+        }
+        c->seen_record_header = 1;
+    }
     if (c->opts->nmea_out != NULL) {
         fwrite(data, 1, len, c->opts->nmea_out);
     }
@@ -240,6 +257,10 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
         }
         cfg->nav.nudge_gain = (oa_q32_t)llround(o->gain * 4294967296.0);
     }
+    if (o->core_record_raw) {
+        cfg->record_raw = 1;
+        cfg->serial_enabled = 0; /* the serial line carries the recording alone */
+    }
     cfg->hal.ctx = c;
     cfg->hal.serial_write = hal_serial;
     cfg->hal.can_send = hal_can;
@@ -282,6 +303,7 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
         oa_fom_add_outage(fom, o->outages[i].from_us, o->outages[i].to_us);
     }
     fom->eval_from_us = (uint64_t)(o->eval_from_s * 1e6);
+    oa_fom_reserve(fom, log->len / 14u + 16u); /* an A record is at least 14 bytes with its LF */
     if (o->record_out != NULL) {
         oa_record_config_t rc_cfg;
         char hdr[32];
@@ -318,9 +340,11 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     rcfg.progress = progress;
     rcfg.progress_ctx = &c;
     c.started = now_s();
+    double cpu0 = cpu_s();
     oa_app_start(c.app);
     int r = oa_replay_run(log, &rcfg, &sink, &res->stats);
     res->wall_s = now_s() - c.started;
+    res->cpu_s = cpu_s() - cpu0;
     if (c.bar_shown) {
         fprintf(stderr, "\r%60s\r", "");
     }
