@@ -135,6 +135,9 @@ def main():
     ap.add_argument("--timeout", type=float, default=60.0)
     ap.add_argument("--costs", help="hil mode: write 'index cost' per sample (TIM5 counts = instructions)")
     ap.add_argument("--solutions", help="hil mode: write the board's full-precision solution after each sample")
+    ap.add_argument("--inject-bad", type=int, default=0, metavar="N",
+                    help="hil mode: send N malformed records among the samples; the board must count each "
+                         "(hil_rejected), lose nothing else, and exit with status 1")
     ap.add_argument("--rate-hz", type=float, default=10.0, help="adc mode: the expected sample rate")
 
     args = ap.parse_args()
@@ -184,7 +187,11 @@ def main():
             acked += 1
 
         if args.mode == "hil":
+            bad_left = args.inject_bad
             for kind, payload in log_records(args.events):
+                if kind == "A" and bad_left > 0 and sent_samples % 7 == 3:
+                    hil.sendall((b"S 99999 0\n", b"X\n", b"S 12\n")[bad_left % 3])
+                    bad_left -= 1
                 if kind == "A":
                     while sent_samples - acked >= WINDOW:
                         wait_ack()
@@ -217,7 +224,13 @@ def main():
         print(end)
         print("qemu: mode=%s exit=%d wall=%.2fs samples_sent=%d gps_bytes=%d out_bytes=%d"
               % (args.mode, status, wall, sent_samples, gps_bytes, len(capture.data)))
-        if status != 0:
+        if args.inject_bad:
+            if status != 1 or fields["hil_rejected"] != args.inject_bad:
+                print("qemu: FAIL: %d bad records sent, board counted %d and exited %d (want the count and 1)"
+                      % (args.inject_bad, fields["hil_rejected"], status))
+                return 1
+            print("qemu: %d bad records counted (hil_rejected), exit status 1 as it must" % args.inject_bad)
+        elif status != 0:
             print("qemu: FAIL: board exit status %d (a loss counter is non-zero)" % status)
             return 1
         if costs:
