@@ -33,8 +33,9 @@ static void board_clock_init(board_status_t *status)
     if (!status->hse_ready) {
         return; /* stay on the 16 MHz HSI: slower, but the clock the peripherals know */
     }
-    rcc->PLLCFGR = BOARD_PLL_M | (BOARD_PLL_N << 6) | (((BOARD_PLL_P / 2u) - 1u) << 16) |
-                   RCC_PLLCFGR_SRC_HSE | (BOARD_PLL_Q << 24);
+    /* RM0033 wants the reserved bits kept at their reset values (bit 29 resets to 1). */
+    rcc->PLLCFGR = (rcc->PLLCFGR & RCC_PLLCFGR_RESERVED) | BOARD_PLL_M | (BOARD_PLL_N << 6) |
+                   (((BOARD_PLL_P / 2u) - 1u) << 16) | RCC_PLLCFGR_SRC_HSE | (BOARD_PLL_Q << 24);
     rcc->CR |= RCC_CR_PLLON;
     if (!board_wait_set(&rcc->CR, RCC_CR_PLLRDY, RCC_CR_PLLRDY)) {
         return;
