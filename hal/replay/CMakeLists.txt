@@ -3,11 +3,5 @@
 # interrupt entry points and main loop). Host only; knows no algorithm.
 add_library(oa_hal_replay STATIC oa_replay_log.c oa_replay.c)
 target_include_directories(oa_hal_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
-  # the tool replays through the core only once the app loop exists
-  target_compile_definitions(oa_hal_replay PUBLIC ONEAXIS_HAVE_OA_APP=1)
-else()
-  target_compile_definitions(oa_hal_replay PUBLIC ONEAXIS_HAVE_OA_APP=0)
-endif()
 target_compile_options(oa_hal_replay PRIVATE -Wall -Wextra -Wconversion -Wshadow -Wstrict-prototypes
   -Wmissing-prototypes -Werror)

@@ -16,13 +16,12 @@ foreach(t simulate_deterministic simulate_nmea simulate_physics import_comma2k19
   list(APPEND ONEAXIS_REPLAY_TESTS replay.${t})
 endforeach()
 
-if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
-  foreach(t car_highway strategies outage bad_input record_roundtrip outputs comma2k19 comma2k19_outage)
-    add_test(NAME replay.${t} COMMAND ${CHECK} ${t})
-    list(APPEND ONEAXIS_REPLAY_TESTS replay.${t})
-  endforeach()
-  # printed benchmark, not a timed assert
-  add_test(NAME replay.bench_1h COMMAND ${CHECK} bench_1h)
-  list(APPEND ONEAXIS_REPLAY_TESTS replay.bench_1h)
-endif()
+# whole replays through the core
+foreach(t car_highway strategies outage bad_input record_roundtrip outputs comma2k19 comma2k19_outage)
+  add_test(NAME replay.${t} COMMAND ${CHECK} ${t})
+  list(APPEND ONEAXIS_REPLAY_TESTS replay.${t})
+endforeach()
+# printed benchmark, not a timed assert
+add_test(NAME replay.bench_1h COMMAND ${CHECK} bench_1h)
+list(APPEND ONEAXIS_REPLAY_TESTS replay.bench_1h)
 set_tests_properties(${ONEAXIS_REPLAY_TESTS} PROPERTIES LABELS replay)

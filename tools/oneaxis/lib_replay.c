@@ -12,11 +12,9 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "oa_record.h"
-#if ONEAXIS_HAVE_OA_APP
 #include "oa_align.h"
 #include "oa_nav.h"
-#endif
+#include "oa_record.h"
 
 const char oa_run_strategies[] = "window|open-loop|limit|limit-nudge|limit-relearn|rls";
 
@@ -54,9 +52,7 @@ typedef struct {
     int seen_record_header;  /* --record-raw: the core's header line has gone out */
     uint32_t adc_count;      /* samples handed to the core so far: an NMEA line's receive tick */
     oa_record_t rec;         /* firmware/oa_record: the raw-record copy of the inputs */
-#if ONEAXIS_HAVE_OA_APP
     oa_app_t *app;
-#endif
 } run_ctx_t;
 
 static void progress(void *vctx, size_t done, size_t total)
@@ -137,7 +133,6 @@ static void observe(void *vctx, const oa_replay_rec_t *r)
     }
 }
 
-#if ONEAXIS_HAVE_OA_APP
 static double q32_to_double(int64_t q)
 {
     return (double)q / 4294967296.0;
@@ -267,9 +262,7 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
     cfg->hal.on_solution = hal_solution;
     return OA_RUN_OK;
 }
-#endif /* ONEAXIS_HAVE_OA_APP */
 
-#if ONEAXIS_HAVE_OA_APP
 /* "0 M gps_latency_ms N" among the log's leading metadata, or -1. */
 static long log_latency_ms(const oa_replay_log_t *log)
 {
@@ -282,7 +275,6 @@ static long log_latency_ms(const oa_replay_log_t *log)
     }
     return -1;
 }
-#endif
 
 static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *res, oa_fom_t *fom_out, char *err,
                size_t errcap)
@@ -314,7 +306,6 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
             fwrite(hdr, 1, hlen, o->record_out);
         }
     }
-#if ONEAXIS_HAVE_OA_APP
     oa_app_config_t cfg;
     rc = setup_core(&c, &cfg, err, errcap);
     if (rc != OA_RUN_OK) {
@@ -357,18 +348,8 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
         goto out;
     }
     oa_fom_finish(fom, &res->fom);
-#else
-    (void)observe;
-    (void)progress;
-    (void)log;
-    snprintf(err, errcap, "this build has no firmware core to replay through (firmware/oa_app.c is missing)");
-    rc = OA_RUN_NO_CORE;
-    goto out;
-#endif
 out:
-#if ONEAXIS_HAVE_OA_APP
     free(c.app);
-#endif
     if (fom_out == NULL) {
         oa_fom_free(&local);
     }

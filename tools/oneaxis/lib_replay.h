@@ -57,8 +57,7 @@ typedef struct {
 enum {
     OA_RUN_OK = 0,
     OA_RUN_LOG_ERROR = 1,     /* err: "FILE:LINE: problem" */
-    OA_RUN_BAD_OPTION = 2,    /* err: which option and why */
-    OA_RUN_NO_CORE = 3        /* this build has no oa_app to replay through */
+    OA_RUN_BAD_OPTION = 2     /* err: which option and why */
 };
 
 void oa_run_default_opts(oa_run_opts_t *o);
