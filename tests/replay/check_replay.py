@@ -414,7 +414,7 @@ def comma2k19(a):
 
 
 def comma2k19_outage(a):
-    j = _comma(a, "comma2k19, GPS outage over the last 20 s", "--outage", "40.5:100")
+    j = _comma(a, "comma2k19, GPS outage over the last 20 s", "--outage", "40:100")
     for k in OUTAGE_KEYS:
         expect(k in j, f"JSON lacks {k}")
 
