@@ -393,11 +393,15 @@ def outputs(a):
     frames = list(can.CanutilsLogReader(dump))
     expect(len(frames) == j["can_frames"] == len(lines), f"{len(frames)} frames read, {j['can_frames']} sent")
     expect(os.path.getsize(ser) == j["serial_bytes"], "serial bytes written != counted")
+    sentences = open(ser, newline="").read().split("\r\n")
+    expect(sentences[-1] == "", "serial output does not end in CR LF")
+    for line in sentences[:-1]:
+        pynmea2.parse(line, check=True)  # every sentence the core wrote has a valid checksum
     # can-utils' own reader of candump -L logs
     asc = subprocess.run(["log2asc", "-I", dump, "vcan0"], capture_output=True, text=True)
     rx = [l for l in asc.stdout.splitlines() if " Rx " in l]
     expect(asc.returncode == 0 and len(rx) == len(lines), f"log2asc read {len(rx)} of {len(lines)} frames")
-    print(f"{len(frames)} CAN frames (python-can and can-utils' log2asc read them all), {j['serial_bytes']} serial bytes")
+    print(f"{len(frames)} CAN frames (python-can and can-utils' log2asc read them all), {j['serial_bytes']} serial bytes = {len(sentences) - 1} sentences pynmea2 parses")
 
 
 def _comma(a, label, *opts):
