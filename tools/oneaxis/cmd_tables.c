@@ -49,11 +49,17 @@ typedef struct {
 
 static const row_t rows[] = {
     {T41, COL_V, "Asf 3.60", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.60, 0, 0.90, N, N, N, N, N},
+    {T41, COL_V, "Asf 3.65", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.65, 0, 0.84, N, N, N, N, N},
     {T41, COL_V, "Asf 3.70", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.70, 0, 0.79, N, N, N, N, N},
+    {T41, COL_V, "Asf 3.75", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.75, 0, 0.75, N, N, N, N, N},
     {T41, COL_V, "Asf 3.80", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.80, 0, 0.73, N, N, N, N, N},
+    {T41, COL_V, "Asf 3.85", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.85, 0, 0.73, N, N, N, N, N},
     {T41, COL_V, "Asf 3.88", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.88, 0, 0.73, N, N, N, N, N},
+    {T41, COL_V, "Asf 3.90", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.90, 0, 0.74, N, N, N, N, N},
     {T41, COL_V, "Asf 3.92", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.92, 0, 0.74, N, N, N, N, N},
+    {T41, COL_V, "Asf 3.94", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.94, 0, 0.75, N, N, N, N, N},
     {T41, COL_V, "Asf 4.00", "car-level", 50, 1, "open-loop", 3, 0, 0, 4.00, 0, 0.79, N, N, N, N, N},
+    {T41, COL_V, "Asf 4.05", "car-level", 50, 1, "open-loop", 3, 0, 0, 4.05, 0, 0.85, N, N, N, N, N},
     {T41, COL_V, "Asf 4.10", "car-level", 50, 1, "open-loop", 3, 0, 0, 4.10, 0, 0.90, N, N, N, N, N},
     {T42, COL_V, "3 s, seed 1", "car-level", 50, 1, "open-loop", 3, 0, 0, 0, 0, 0.74, N, N, N, N, N},
     {T42, COL_V, "5 s, seed 1", "car-level", 50, 1, "open-loop", 5, 0, 0, 0, 0, 1.57, N, N, N, N, N},
