@@ -234,7 +234,13 @@ def import_nmea_csv(a):
     run(a.cli, "import", "nmea-csv", "--nmea", noisy, "--accel", csv, "-o", path2)
     U = [bytes.fromhex(r) for _, typ, r in read_log(path2) if typ == "U"]
     expect(len(U) == 1 and U[0] == raw[k].rstrip(b"\r") + b"\r\n", f"noisy line not kept as raw bytes: {U}")
-    print(f"a line with binary noise became one U record of {len(U[0])} bytes")
+    # the core's line reader meets the noise and counts it; the other lines are used
+    j = replay_json(a, path2)
+    j0 = replay_json(a, path)
+    expect(j["core"]["lines_rejected"] == 1 and j0["core"]["lines_rejected"] == 0, f"core counters {j['core']}")
+    expect(j["core"]["epochs"] == j0["core"]["epochs"], "the noisy line cost an epoch")
+    print(f"a line with binary noise became one U record of {len(U[0])} bytes; the core rejected and counted "
+          f"that line only ({j['core']['epochs']} epochs either way)")
 
 
 def cli_errors(a):

@@ -75,6 +75,11 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
         }
     }
     printf(", \"eval_from_s\": %.1f", f->eval_from_s);
+    printf(", \"core\": {\"samples\": %u, \"epochs\": %u, \"epochs_no_fix\": %u, \"gps_rejected\": %u, "
+           "\"lines_rejected\": %u, \"sentences_rejected\": %u, \"sentences_ignored\": %u, \"uart_overruns\": %u, "
+           "\"adc_overruns\": %u}",
+           r->core.samples, r->core.epochs, r->core.epochs_no_fix, r->core.gps_rejected, r->core.lines_rejected,
+           r->core.sentences_rejected, r->core.sentences_ignored, r->core.uart_overruns, r->core.adc_overruns);
     printf(", \"nmea_lines\": %u, \"nmea_dropped\": %u, \"gyro_records\": %u, \"rejected_records\": %u, "
            "\"can_frames\": %u, \"serial_bytes\": %llu, \"log_s\": %.1f, \"wall_s\": %.6f, \"cpu_s\": %.6f}\n",
            r->stats.nmea_lines, r->stats.nmea_dropped, r->stats.gyro_records, r->rejected_total, r->can_frames,
@@ -111,6 +116,10 @@ static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_r
     if (r->stats.gyro_records > 0) {
         printf("  %-28s %u (read; the core has no gyro input yet)\n", "gyro records", r->stats.gyro_records);
     }
+    printf("  %-28s %u epochs closed (%u without fix), %u GPS speeds refused, %u lines and %u sentences "
+           "rejected, %u ignored, overruns %u UART / %u ADC\n",
+           "core counted", r->core.epochs, r->core.epochs_no_fix, r->core.gps_rejected, r->core.lines_rejected,
+           r->core.sentences_rejected, r->core.sentences_ignored, r->core.uart_overruns, r->core.adc_overruns);
     printf("  %-28s %u CAN frames, %llu serial bytes\n", "outputs", r->can_frames,
            (unsigned long long)r->serial_bytes);
     printf("  %-28s %.3f s wall, %.3f s CPU (%.0fx real time on CPU time)\n", "replay took", r->wall_s, r->cpu_s,

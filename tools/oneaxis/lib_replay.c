@@ -334,6 +334,13 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     double cpu0 = cpu_s();
     oa_app_start(c.app);
     int r = oa_replay_run(log, &rcfg, &sink, &res->stats);
+    if (r == 0) {
+        /* end of input: the open epoch is closed and applied, as at the end of a board's log */
+        oa_app_flush(c.app);
+        while (oa_app_poll(c.app) != 0u) {
+        }
+    }
+    res->core = *oa_app_counters(c.app);
     res->wall_s = now_s() - c.started;
     res->cpu_s = cpu_s() - cpu0;
     if (c.bar_shown) {

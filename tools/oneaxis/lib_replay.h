@@ -47,6 +47,7 @@ typedef struct {
     oa_replay_log_rejects_t rejects;
     uint32_t rejected_total;
     uint32_t can_frames, can_failures;
+    oa_app_counters_t core;    /* what the core itself counted (rejected lines, GPS speeds, overruns) */
     uint64_t serial_bytes;
     double wall_s;             /* host time the replay took */
     double cpu_s;              /* CPU time it took (the benchmark figure on a shared machine) */
