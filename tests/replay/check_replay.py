@@ -361,6 +361,16 @@ def bad_input(a):
         t = run(a.cli, "replay", path, "--lenient", "--quiet").stdout
         expect("skipped records (--lenient)" in t, f"{name}: lenient summary does not say what was skipped")
         print(f"{name}: {p.stderr.strip()}  | --lenient: 1 skipped, {j['samples']} samples")
+    # metadata the core cannot follow is an error; an outage record it cannot read is counted
+    rate = os.path.join(a.work, "bad_rate.log")
+    open(rate, "w").writelines([lines[0], "0 M sample_rate_hz 500\n"] + lines[1:])
+    p = run(a.cli, "replay", rate, "--quiet", check=False)
+    expect(p.returncode == 1 and "sample_rate_hz 500 is outside" in p.stderr and p.stdout == "", p.stderr)
+    meta = os.path.join(a.work, "bad_meta.log")
+    open(meta, "w").writelines([lines[0], "0 M outage 5000000 soon\n"] + lines[1:])
+    j = replay_json(a, meta)
+    expect(j["bad_meta"] == 1 and "outage_v_err_max_mps" not in j, f"bad M outage: {j['bad_meta']}")
+    print(f"sample rate 500 Hz: {p.stderr.strip()} | unreadable M outage: counted (bad_meta 1)")
 
 
 def record_roundtrip(a):

@@ -81,8 +81,8 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
            r->core.samples, r->core.epochs, r->core.epochs_no_fix, r->core.gps_rejected, r->core.lines_rejected,
            r->core.sentences_rejected, r->core.sentences_ignored, r->core.uart_overruns, r->core.adc_overruns);
     printf(", \"nmea_lines\": %u, \"nmea_dropped\": %u, \"gyro_records\": %u, \"rejected_records\": %u, "
-           "\"can_frames\": %u, \"serial_bytes\": %llu, \"log_s\": %.1f, \"wall_s\": %.6f, \"cpu_s\": %.6f}\n",
-           r->stats.nmea_lines, r->stats.nmea_dropped, r->stats.gyro_records, r->rejected_total, r->can_frames,
+           "\"bad_meta\": %u, \"can_frames\": %u, \"serial_bytes\": %llu, \"log_s\": %.1f, \"wall_s\": %.6f, \"cpu_s\": %.6f}\n",
+           r->stats.nmea_lines, r->stats.nmea_dropped, r->stats.gyro_records, r->rejected_total, r->bad_meta, r->can_frames,
            (unsigned long long)r->serial_bytes, r->log_s, r->wall_s, r->cpu_s);
 }
 
@@ -112,6 +112,9 @@ static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_r
         printf("  %-28s %u (malformed %u, unknown type %u, time backwards %u, truncated %u)\n",
                "skipped records (--lenient)", r->rejected_total, r->rejects.malformed, r->rejects.unknown_type,
                r->rejects.time_backwards, r->rejects.truncated);
+    }
+    if (r->bad_meta > 0) {
+        printf("  %-28s %u (not evaluated as outages)\n", "unreadable M outage records", r->bad_meta);
     }
     if (r->stats.gyro_records > 0) {
         printf("  %-28s %u (read; the core has no gyro input yet)\n", "gyro records", r->stats.gyro_records);
@@ -274,9 +277,10 @@ int oa_cmd_replay(int argc, char **argv)
     oa_fom_t fom;
     oa_run_result_t res;
     char err[400];
-    int run_rc = OA_RUN_OK;
+    int run_rc = OA_RUN_OK, fom_live = 0;
     if (rc == 0) {
         run_rc = oa_run_replay_file(path, &o, &res, csv ? &fom : NULL, err, sizeof err);
+        fom_live = csv != NULL;
         if (run_rc != OA_RUN_OK) {
             /* no summary: a partial replay must not look like a whole one */
             fprintf(stderr, "oneaxis replay: %s\n", err);
@@ -293,7 +297,7 @@ int oa_cmd_replay(int argc, char **argv)
             rc = 1;
         }
     }
-    if (csv && run_rc == OA_RUN_OK) {
+    if (fom_live) {
         oa_fom_free(&fom);
     }
     FILE *outs[3] = {o.nmea_out, o.candump, o.record_out};

@@ -44,11 +44,9 @@ typedef struct {
     oa_fom_t *fom;
     oa_run_result_t *res;
     uint64_t adc_t_us;       /* time of the sample being processed */
-    double sample_rate_hz;
     double started;
     int bar_shown;
     int tty;
-    int bad_meta;
     int seen_record_header;  /* --record-raw: the core's header line has gone out */
     uint32_t adc_count;      /* samples handed to the core so far: an NMEA line's receive tick */
     oa_record_t rec;         /* firmware/oa_record: the raw-record copy of the inputs */
@@ -72,7 +70,7 @@ static void progress(void *vctx, size_t done, size_t total)
     fflush(stderr);
 }
 
-/* M records the replay understands: outage intervals and the sample rate. */
+/* M records the replay reads while it runs: outage intervals (the others are read up front). */
 static void observe_meta(run_ctx_t *c, const oa_replay_rec_t *r)
 {
     if (r->text_len == 6 && memcmp(r->text, "outage", 6) == 0) {
@@ -80,13 +78,7 @@ static void observe_meta(run_ctx_t *c, const oa_replay_rec_t *r)
         if (sscanf(r->value, "%llu %llu", &from, &to) == 2 && from < to) {
             oa_fom_add_outage(c->fom, from, to);
         } else {
-            c->bad_meta++;
-        }
-    } else if (r->text_len == 14 && memcmp(r->text, "sample_rate_hz", 14) == 0) {
-        double hz = atof(r->value);
-        if (hz > 0.0) {
-            c->sample_rate_hz = hz;
-            c->fom->sample_rate_hz = hz;
+            c->res->bad_meta++; /* an outage we cannot read is reported, not guessed */
         }
     }
 }
@@ -263,14 +255,15 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
     return OA_RUN_OK;
 }
 
-/* "0 M gps_latency_ms N" among the log's leading metadata, or -1. */
-static long log_latency_ms(const oa_replay_log_t *log)
+/* The number of a leading "0 M <key> N" metadata record, or -1. */
+static long log_meta_number(const oa_replay_log_t *log, const char *key)
 {
-    static const char key[] = "\n0 M gps_latency_ms ";
+    char pat[64];
+    int n = snprintf(pat, sizeof pat, "\n0 M %s ", key);
     size_t scan = log->len < 8192 ? log->len : 8192;
-    for (size_t i = log->pos > 0 ? log->pos - 1 : 0; i + sizeof key < scan; i++) {
-        if (memcmp(log->buf + i, key, sizeof key - 1) == 0) {
-            return strtol(log->buf + i + sizeof key - 1, NULL, 10);
+    for (size_t i = log->pos > 0 ? log->pos - 1 : 0; n > 0 && i + (size_t)n < scan; i++) {
+        if (memcmp(log->buf + i, pat, (size_t)n) == 0) {
+            return strtol(log->buf + i + n, NULL, 10);
         }
     }
     return -1;
@@ -289,7 +282,6 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     c.opts = o;
     c.fom = fom;
     c.res = res;
-    c.sample_rate_hz = 10.0;
     c.tty = o->progress && isatty(2);
     for (size_t i = 0; i < o->n_outages; i++) {
         oa_fom_add_outage(fom, o->outages[i].from_us, o->outages[i].to_us);
@@ -311,11 +303,20 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     if (rc != OA_RUN_OK) {
         goto out;
     }
-    /* a log may say what latency its receiver has (imported logs do): the core is told,
-     * as a board would be configured for its receiver */
-    long latency_ms = log_latency_ms(log);
+    /* a log may say what latency its receiver has (imported logs do) and its sample rate:
+     * the core is told, as a board would be configured for its receiver and ADC timer */
+    long latency_ms = log_meta_number(log, "gps_latency_ms");
     if (latency_ms >= 0) {
         cfg.align.latency_ms = (uint32_t)latency_ms;
+    }
+    long rate_hz = log_meta_number(log, "sample_rate_hz");
+    if (rate_hz > 0 && rate_hz <= 100) {
+        cfg.nav.sample_rate_hz = (uint8_t)rate_hz;
+        fom->sample_rate_hz = (double)rate_hz;
+    } else if (rate_hz != -1) {
+        snprintf(err, errcap, "%s: sample_rate_hz %ld is outside the core's 1..100 Hz", log->path, rate_hz);
+        rc = OA_RUN_LOG_ERROR;
+        goto out;
     }
     c.app = calloc(1, sizeof *c.app);
     if (c.app == NULL || oa_app_init(c.app, &cfg) != OA_OK) {
@@ -369,6 +370,9 @@ int oa_run_replay_file(const char *path, const oa_run_opts_t *o, oa_run_result_t
     oa_replay_log_t log;
     if (oa_replay_log_open(&log, path, o->lenient) != 0) {
         snprintf(err, errcap, "%s", log.error);
+        if (fom != NULL) {
+            oa_fom_init(fom, 10.0);
+        }
         oa_replay_log_close(&log);
         memset(res, 0, sizeof *res);
         return OA_RUN_LOG_ERROR;
@@ -384,6 +388,9 @@ int oa_run_replay_mem(const char *name, const char *data, size_t len, const oa_r
     oa_replay_log_t log;
     if (oa_replay_log_open_mem(&log, name, data, len, o->lenient) != 0) {
         snprintf(err, errcap, "%s", log.error);
+        if (fom != NULL) {
+            oa_fom_init(fom, 10.0);
+        }
         oa_replay_log_close(&log);
         memset(res, 0, sizeof *res);
         return OA_RUN_LOG_ERROR;

@@ -46,6 +46,7 @@ typedef struct {
     oa_replay_stats_t stats;
     oa_replay_log_rejects_t rejects;
     uint32_t rejected_total;
+    uint32_t bad_meta;         /* M outage records that could not be read (the interval is not evaluated) */
     uint32_t can_frames, can_failures;
     oa_app_counters_t core;    /* what the core itself counted (rejected lines, GPS speeds, overruns) */
     uint64_t serial_bytes;
@@ -64,7 +65,7 @@ enum {
 void oa_run_default_opts(oa_run_opts_t *o);
 
 /* Replay the file at path. fom, when not NULL, receives the per-sample data (caller frees
- * with oa_fom_free) for CSV output. Returns an OA_RUN_* code; err gets one line. */
+ * with oa_fom_free, whatever the outcome) for CSV output. Returns an OA_RUN_* code; err gets one line. */
 int oa_run_replay_file(const char *path, const oa_run_opts_t *o, oa_run_result_t *res, oa_fom_t *fom, char *err,
                        size_t errcap);
 
