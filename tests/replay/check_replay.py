@@ -234,7 +234,13 @@ def import_nmea_csv(a):
     run(a.cli, "import", "nmea-csv", "--nmea", noisy, "--accel", csv, "-o", path2)
     U = [bytes.fromhex(r) for _, typ, r in read_log(path2) if typ == "U"]
     expect(len(U) == 1 and U[0] == raw[k].rstrip(b"\r") + b"\r\n", f"noisy line not kept as raw bytes: {U}")
-    print(f"a line with binary noise became one U record of {len(U[0])} bytes")
+    # the core's line reader meets the noise and counts it; the other lines are used
+    j = replay_json(a, path2)
+    j0 = replay_json(a, path)
+    expect(j["core"]["lines_rejected"] == 1 and j0["core"]["lines_rejected"] == 0, f"core counters {j['core']}")
+    expect(j["core"]["epochs"] == j0["core"]["epochs"], "the noisy line cost an epoch")
+    print(f"a line with binary noise became one U record of {len(U[0])} bytes; the core rejected and counted "
+          f"that line only ({j['core']['epochs']} epochs either way)")
 
 
 def cli_errors(a):
@@ -355,6 +361,16 @@ def bad_input(a):
         t = run(a.cli, "replay", path, "--lenient", "--quiet").stdout
         expect("skipped records (--lenient)" in t, f"{name}: lenient summary does not say what was skipped")
         print(f"{name}: {p.stderr.strip()}  | --lenient: 1 skipped, {j['samples']} samples")
+    # metadata the core cannot follow is an error; an outage record it cannot read is counted
+    rate = os.path.join(a.work, "bad_rate.log")
+    open(rate, "w").writelines([lines[0], "0 M sample_rate_hz 500\n"] + lines[1:])
+    p = run(a.cli, "replay", rate, "--quiet", check=False)
+    expect(p.returncode == 1 and "sample_rate_hz 500 is outside" in p.stderr and p.stdout == "", p.stderr)
+    meta = os.path.join(a.work, "bad_meta.log")
+    open(meta, "w").writelines([lines[0], "0 M outage 5000000 soon\n"] + lines[1:])
+    j = replay_json(a, meta)
+    expect(j["bad_meta"] == 1 and "outage_v_err_max_mps" not in j, f"bad M outage: {j['bad_meta']}")
+    print(f"sample rate 500 Hz: {p.stderr.strip()} | unreadable M outage: counted (bad_meta 1)")
 
 
 def record_roundtrip(a):
@@ -393,7 +409,15 @@ def outputs(a):
     frames = list(can.CanutilsLogReader(dump))
     expect(len(frames) == j["can_frames"] == len(lines), f"{len(frames)} frames read, {j['can_frames']} sent")
     expect(os.path.getsize(ser) == j["serial_bytes"], "serial bytes written != counted")
-    print(f"{len(frames)} CAN frames (python-can reads them all), {j['serial_bytes']} serial bytes")
+    sentences = open(ser, newline="").read().split("\r\n")
+    expect(sentences[-1] == "", "serial output does not end in CR LF")
+    for line in sentences[:-1]:
+        pynmea2.parse(line, check=True)  # every sentence the core wrote has a valid checksum
+    # can-utils' own reader of candump -L logs
+    asc = subprocess.run(["log2asc", "-I", dump, "vcan0"], capture_output=True, text=True)
+    rx = [l for l in asc.stdout.splitlines() if " Rx " in l]
+    expect(asc.returncode == 0 and len(rx) == len(lines), f"log2asc read {len(rx)} of {len(lines)} frames")
+    print(f"{len(frames)} CAN frames (python-can and can-utils' log2asc read them all), {j['serial_bytes']} serial bytes = {len(sentences) - 1} sentences pynmea2 parses")
 
 
 def _comma(a, label, *opts):
@@ -414,7 +438,7 @@ def comma2k19(a):
 
 
 def comma2k19_outage(a):
-    j = _comma(a, "comma2k19, GPS outage over the last 20 s", "--outage", "40.5:100")
+    j = _comma(a, "comma2k19, GPS outage over the last 20 s", "--outage", "40:100")
     for k in OUTAGE_KEYS:
         expect(k in j, f"JSON lacks {k}")
 
