@@ -25,3 +25,11 @@ add_test(NAME linux.replay.realtime_needs_can COMMAND $<TARGET_FILE:oneaxis> rep
 set_tests_properties(linux.replay.realtime_needs_can PROPERTIES PASS_REGULAR_EXPRESSION "--realtime paces --can")
 set_tests_properties(linux.run.needs_uart_adc linux.run.bad_baud linux.run.absent_uart linux.run.bad_pps
   linux.replay.realtime_needs_can PROPERTIES LABELS linux)
+
+# The live loop end to end on this machine (pty + IIO file tree + timerfd), and its record
+# replayed to the same output. Needs the firmware core.
+if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
+  add_test(NAME linux.run.pty_record_replays COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_pty.sh
+           $<TARGET_FILE:oneaxis> ${CMAKE_CURRENT_BINARY_DIR}/run_pty)
+  set_tests_properties(linux.run.pty_record_replays PROPERTIES LABELS linux TIMEOUT 60)
+endif()
