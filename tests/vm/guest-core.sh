@@ -38,7 +38,7 @@ replay_realtime() {
 }
 
 # oneaxis run live: IIO from a file tree, the GPS over a socat pty pair, PPS and LED on
-# gpio-sim, CAN on vcan0. Mid-run the pty vanishes for a second and comes back.
+# gpio-sim, CAN on vcan0. Mid-run (third epoch) the pty vanishes for a second and comes back.
 start_socat() {
     socat pty,raw,echo=0,link=/tmp/gps pty,raw,echo=0,link=/tmp/gpsfeed 2>/tmp/socat.err &
     SOCAT=$!
@@ -59,7 +59,7 @@ run_live() {
     dump=$!
     wait_socket $dump
     oneaxis run --uart /tmp/gps --baud 4800 --adc $iio/in_voltage0_raw --can vcan0 \
-        --pps "$CHIP:3" --led "$CHIP:5" --record /tmp/run.rec --nmea-out /tmp/run.nmea --seconds 12 \
+        --pps "$CHIP:3" --led "$CHIP:5" --record /tmp/run.rec --nmea-out /tmp/run.nmea --seconds 60 \
         2> /tmp/run.err &
     run=$!
     sleep 1
@@ -68,8 +68,8 @@ run_live() {
     while IFS= read -r line; do
         if [ -z "$line" ]; then
             epoch=$((epoch+1))
-            [ $epoch -ge 10 ] && break
-            if [ $epoch -eq 5 ]; then
+            [ $epoch -ge 6 ] && break
+            if [ $epoch -eq 3 ]; then
                 exec 3>&-
                 kill $SOCAT; wait $SOCAT 2>/dev/null
                 echo "pty gone at epoch $epoch"
@@ -87,6 +87,9 @@ run_live() {
         printf '%s\r\n' "$line" >&3
     done < /data/gps.feed
     echo "pulses=$pulses"
+    # SIGTERM is how a service manager stops it: clean exit, summary printed, files closed.
+    sleep 0.5
+    kill -TERM $run
     wait $run; rc=$?
     sleep 0.3
     kill $dump; wait $dump 2>/dev/null

@@ -84,7 +84,7 @@ echo "run-vm: initramfs $(du -h "$out/initramfs.cpio.gz" | cut -f1), kernel $KVE
 
 start=$(date +%s.%N)
 rc=0
-timeout 150 qemu-system-x86_64 -accel tcg -m 512 -smp 1 -nographic -no-reboot \
+timeout 240 qemu-system-x86_64 -accel tcg -m 512 -smp 1 -nographic -no-reboot \
     -kernel "$kroot/boot/vmlinuz-$KVER" -initrd "$out/initramfs.cpio.gz" \
     -append "console=ttyS0 loglevel=1 panic=-1 quiet" </dev/null > "$out/console.log" 2>&1 || rc=$?
 end=$(date +%s.%N)
