@@ -22,7 +22,7 @@ struct Config {
     double limit_mps = 1.0;
     double nudge_gain = 0.15;
     bool bias_rate_state = false;
-    double rls_lambda = 0.9;
+    double rls_lambda = 0.8;
     double gps_sigma = 0.05;
     double rls_init_speed_sigma = 1.0;
     double rls_init_bias_sigma = 1.0;
@@ -50,12 +50,12 @@ public:
     void gps(double speed, uint32_t obs_tick);
     double speed() const { return speed_; }
     double distance() const { return distance_; }
-    double bias() const { return bias_; }
+    double bias() const;
     double bias_rate() const { return bias_rate_; }
     unsigned resets() const { return resets_; }
 
 private:
-    double bias_at(uint32_t tick) const;
+    double bias_at(double tick) const;
     void reseed(uint32_t tick, double speed);
     void apply(const LsSolution &s, uint32_t tick, double bias, double bias_rate);
     bool solve_last_window(LsSolution &s) const;

@@ -94,6 +94,9 @@ static void fmt_scaled(char *buf, size_t n, int64_t value, unsigned scale)
 {
     uint64_t mag = value < 0 ? (uint64_t)0 - (uint64_t)value : (uint64_t)value;
     uint64_t unit = 1;
+    if (scale > 18u) {
+        scale = 18u; /* the parser never gives more (max_digits <= 15); keeps the format bounded */
+    }
     for (unsigned i = 0; i < scale; i++) {
         unit *= 10u;
     }
@@ -457,8 +460,11 @@ int oa_cmd_nmea(int argc, char **argv)
     for (int r = 1; r < OA_NMEA_REJ_COUNT; r++) {
         kv_group_item(&p, oa_nmea_reject_name((oa_nmea_reject_t)r), nc->rejected[r]);
     }
-    kv_group_item(&p, "lenient_fields", nc->lenient_fields);
     kv_group_end(&p);
+    if (!p.json) {
+        fputs("\n ", p.out);
+    }
+    kv_u(&p, "lenient_fields", nc->lenient_fields);
     kv_group_begin(&p, "align");
     kv_group_item(&p, "epochs", ac->epochs);
     kv_group_item(&p, "sentences", ac->sentences);

@@ -128,6 +128,10 @@ static int run_row(const row_t *row, oa_run_result_t *res, char *err, size_t err
         o.have_asf = 1, o.asf = row->asf;
     }
     o.three_state = row->three_state;
+    /* thesis 4.4: the car analysis starts after the N->D gear change at 12 s */
+    if (strncmp(row->scenario, "car-", 4) == 0) {
+        o.eval_from_s = 12.0;
+    }
     int rc = oa_run_replay_mem(row->scenario, buf, len, &o, res, NULL, err, errcap);
     free(buf);
     return rc == OA_RUN_OK ? 0 : -1;
@@ -211,7 +215,7 @@ int oa_cmd_tables(int argc, char **argv)
         }
         ran++;
         const oa_fom_result_t *f = &res.fom;
-        char c[64];
+        char c[80];
         printf(md ? "| %s |" : "  %-26s", row->label);
         if (row->cols & COL_V) {
             cell(c, sizeof c, f->v_rss_mps, row->v_rss, "%.2f");
