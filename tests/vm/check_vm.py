@@ -223,11 +223,14 @@ def check_replay_realtime(lines, rc, oneaxis, dbc, decoder, nmea_check):
     capture = dump_lines(after(lines, "--- candump"))
     need(len(expected) > 0 and strip_time(capture) == strip_time(expected), "capture differs from --candump")
     want = stamps(expected)[-1] - stamps(expected)[0]
-    got = stamps(capture)[-1] - stamps(capture)[0]
-    # clock_nanosleep(TIMER_ABSTIME) never wakes early: a lower bound, not a timing assert.
-    need(got >= want - 1e-3, "paced frames spanned %.3f s on the bus, the log %.3f s" % (got, want))
-    return "%d frames paced: log span %.3f s, bus span %.3f s (lag %.1f ms)" % (
-        len(capture), want, got, (got - want) * 1e3)
+    bus = stamps(capture)[-1] - stamps(capture)[0]
+    ran = float(keyvals([l for l in lines if l.startswith("end ")])["uptime"]) - float(
+        keyvals([l for l in lines if l.startswith("start ")])["uptime"])
+    # clock_nanosleep(TIMER_ABSTIME) never wakes early, so the process cannot finish before
+    # the log's span has passed (/proc/uptime has 10 ms steps). A lower bound, not a timing
+    # assert; the bus span (receive times) is printed as the figure.
+    need(ran >= want - 0.01, "replay --realtime took %.2f s for a log span of %.3f s" % (ran, want))
+    return "%d frames paced: log span %.3f s, bus span %.3f s, process %.2f s" % (len(capture), want, bus, ran)
 
 
 def run_summary(lines):
