@@ -36,7 +36,7 @@ add_test(NAME vm.boot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-vm.sh ${ONEAXIS_VM
 set_tests_properties(vm.boot PROPERTIES LABELS vm FIXTURES_SETUP vm FIXTURES_REQUIRED vm_data
   TIMEOUT 400 RESOURCE_LOCK vm ENVIRONMENT "ONEAXIS_VM_DATA=${vm_data}")
 
-set(vm_checks can.tools can.hal.send can.hal.errors can.hal.downup can.hal.absent can.hal.enobufs
+set(vm_checks can.tools can.hal.send can.hal.errors can.hal.downup can.hal.absent can.hal.appears can.hal.enobufs
   gpio.pps gpio.led)
 foreach(check ${vm_checks})
   add_test(NAME vm.${check} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_vm.py

@@ -124,6 +124,29 @@ can_hal_enobufs() {
     return $rc
 }
 
+# The interface does not exist when sending starts, appears, is deleted, and is created
+# again: each time the HAL re-opens it by name and sending resumes.
+can_hal_appears() {
+    oa_vm_probe can-stream vcan2 100 20 > /tmp/appear.out 2> /tmp/appear.err &
+    probe=$!
+    sleep 0.3
+    $IP link add dev vcan2 type vcan && $IP link set up vcan2 && echo "vcan2 created"
+    sleep 0.5
+    $IP link del dev vcan2 && echo "vcan2 deleted"
+    sleep 0.3
+    $IP link add dev vcan2 type vcan && $IP link set up vcan2 && echo "vcan2 created again"
+    candump -L vcan2 > /tmp/appear.log &
+    dump=$!
+    wait_socket $dump
+    wait $probe; rc=$?
+    sleep 0.2
+    kill $dump; wait $dump 2>/dev/null
+    cat /tmp/appear.out
+    echo "--- stderr"; cat /tmp/appear.err
+    echo "--- candump after"; cat /tmp/appear.log
+    return $rc
+}
+
 can_absent() {
     oa_vm_probe can-open vcan9
 }
@@ -159,6 +182,7 @@ section can.hal.send can_hal_send
 section can.hal.errors can_hal_errors
 section can.hal.downup can_hal_down_up
 section can.hal.absent can_absent
+section can.hal.appears can_hal_appears
 section can.hal.enobufs can_hal_enobufs
 [ -f /data/frames.log ] && section can.encoded can_encoded
 section gpio.setup gpio_setup

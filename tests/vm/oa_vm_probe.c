@@ -66,9 +66,13 @@ static int cmd_can_send(const char *ifname, uint32_t n, uint32_t id, uint32_t pe
 {
     oa_linux_can_t can;
     char err[160];
-    if (oa_linux_can_open(&can, ifname, err, sizeof err) != OA_OK) {
+    oa_err_t open_rc = oa_linux_can_open(&can, ifname, err, sizeof err);
+    if (open_rc != OA_OK) {
+        /* An absent interface is not fatal: the HAL re-opens it by name once it appears. */
         printf("open_error=%s\n", err);
-        return 1;
+        if (open_rc != OA_ERR_IO || period_ms == 0) {
+            return 1;
+        }
     }
     uint32_t first_fail = 0, last_fail = 0, fails = 0, resumed = 0;
     for (uint32_t i = 0; i < n; i++) {
