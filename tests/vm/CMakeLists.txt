@@ -1,7 +1,8 @@
 # VM tests (label vm): boot Debian's 6.1 kernel (which has SocketCAN; this machine's has not)
 # in QEMU with vcan and an out-of-tree gpio-sim, run hal/linux and oneaxis against them, and
 # judge the serial console on the host. One boot (vm.boot) serves every check after it.
-set(ONEAXIS_VM_CACHE ${CMAKE_BINARY_DIR}/vm-cache CACHE PATH "Kernel .debs, unpacked tree and gpio-sim module")
+# Shared by every preset's build tree (the .debs are 210 MB).
+set(ONEAXIS_VM_CACHE ${CMAKE_SOURCE_DIR}/build/vm-cache CACHE PATH "Kernel .debs, unpacked tree and gpio-sim module")
 set(ONEAXIS_VM_OUT ${CMAKE_CURRENT_BINARY_DIR})
 
 add_executable(oa_vm_probe oa_vm_probe.c)

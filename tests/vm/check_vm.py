@@ -113,13 +113,13 @@ def check_can_hal_downup(lines, rc):
 def check_can_hal_appears(lines, rc):
     kv = keyvals([l for l in lines if l.startswith("sent=") or l.startswith("first_fail")])
     sent, failures, reopens = int(kv["sent"]), int(kv["failures"]), int(kv["reopens"])
-    need(sent + failures == 100 and sent > 0 and failures > 0, "sent %d + failed %d" % (sent, failures))
+    need(sent + failures == 150 and sent > 0 and failures > 0, "sent %d + failed %d" % (sent, failures))
     need(reopens >= 2 and int(kv["down_events"]) >= 2, "absent -> created -> deleted -> created: %r" % kv)
     text = "\n".join(lines)
     need("interface vcan2 does not exist" in text and "can: vcan2 is back" in text and "vcan2: No such device" in text,
          "messages naming vcan2 missing")
     idx = [index_of(m) for m in frames(after(lines, "--- candump after"))]
-    need(len(idx) > 0 and idx == list(range(idx[0], 100)), "frames after re-creation not contiguous: %r" % idx)
+    need(len(idx) > 0 and idx == list(range(idx[0], 150)), "frames after re-creation not contiguous: %r" % idx)
     return "vcan2 absent at start, created, deleted, re-created: %d re-opens, %d sent, %d failed, %d seen after" % (
         reopens, sent, failures, len(idx))
 

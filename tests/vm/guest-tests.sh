@@ -127,7 +127,7 @@ can_hal_enobufs() {
 # The interface does not exist when sending starts, appears, is deleted, and is created
 # again: each time the HAL re-opens it by name and sending resumes.
 can_hal_appears() {
-    oa_vm_probe can-stream vcan2 100 20 > /tmp/appear.out 2> /tmp/appear.err &
+    oa_vm_probe can-stream vcan2 150 20 > /tmp/appear.out 2> /tmp/appear.err &
     probe=$!
     sleep 0.3
     $IP link add dev vcan2 type vcan && $IP link set up vcan2 && echo "vcan2 created"
