@@ -1,7 +1,8 @@
 # VM tests (label vm): boot Debian's 6.1 kernel (which has SocketCAN; this machine's has not)
 # in QEMU with vcan and an out-of-tree gpio-sim, run hal/linux and oneaxis against them, and
 # judge the serial console on the host. One boot (vm.boot) serves every check after it.
-set(ONEAXIS_VM_CACHE ${CMAKE_BINARY_DIR}/vm-cache CACHE PATH "Kernel .debs, unpacked tree and gpio-sim module")
+# Shared by every preset's build tree (the .debs are 210 MB).
+set(ONEAXIS_VM_CACHE ${CMAKE_SOURCE_DIR}/build/vm-cache CACHE PATH "Kernel .debs, unpacked tree and gpio-sim module")
 set(ONEAXIS_VM_OUT ${CMAKE_CURRENT_BINARY_DIR})
 
 add_executable(oa_vm_probe oa_vm_probe.c)
@@ -36,7 +37,7 @@ add_test(NAME vm.boot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-vm.sh ${ONEAXIS_VM
 set_tests_properties(vm.boot PROPERTIES LABELS vm FIXTURES_SETUP vm FIXTURES_REQUIRED vm_data
   TIMEOUT 400 RESOURCE_LOCK vm ENVIRONMENT "ONEAXIS_VM_DATA=${vm_data}")
 
-set(vm_checks can.tools can.hal.send can.hal.errors can.hal.downup can.hal.absent can.hal.enobufs
+set(vm_checks can.tools can.hal.send can.hal.errors can.hal.downup can.hal.absent can.hal.appears can.hal.enobufs
   gpio.pps gpio.led)
 foreach(check ${vm_checks})
   add_test(NAME vm.${check} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_vm.py
