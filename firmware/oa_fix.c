@@ -325,18 +325,27 @@ int64_t oa_i128_div64(oa_i128_t a, int64_t d, uint32_t *flags)
     if (n_hi >= div) {
         return sat_flag(neg, flags);
     }
-    /* restoring division of a 128-bit magnitude by a 64-bit divisor: 64 steps, since
-     * n_hi < div guarantees a 64-bit quotient */
-    uint64_t rem = n_hi;
-    uint64_t q = 0;
-    for (unsigned i = 0; i < 64u; i++) {
-        uint64_t top = rem >> 63;
-        rem = (rem << 1) | (n_lo >> 63);
-        n_lo <<= 1;
-        q <<= 1;
-        if (top != 0u || rem >= div) {
-            rem -= div;
-            q |= 1u;
+    /* n_hi < div guarantees a 64-bit quotient */
+    uint64_t rem;
+    uint64_t q;
+    if (n_hi == 0u) {
+        /* the common case (a Q32 value over an integer): one native 64-bit division
+         * (__aeabi_uldivmod on Cortex-M) instead of 64 shift-subtract steps */
+        q = n_lo / div;
+        rem = n_lo % div;
+    } else {
+        /* restoring division of the 128-bit magnitude: 64 steps */
+        rem = n_hi;
+        q = 0;
+        for (unsigned i = 0; i < 64u; i++) {
+            uint64_t top = rem >> 63;
+            rem = (rem << 1) | (n_lo >> 63);
+            n_lo <<= 1;
+            q <<= 1;
+            if (top != 0u || rem >= div) {
+                rem -= div;
+                q |= 1u;
+            }
         }
     }
     /* round to nearest, ties away from zero: remainder >= div/2 */
