@@ -48,11 +48,19 @@ static void put_uint(writer_t *w, uint64_t v, unsigned min_digits)
 {
     char digits[20];
     unsigned n = 0;
-    do {
+    /* 64-bit division is a library call on Cortex-M; every field of the sentence fits
+     * 32 bits, where the hardware divides (M3) or the compiler multiplies by 1/10 */
+    while (v > UINT32_MAX && n < sizeof digits) {
         digits[n] = (char)('0' + (char)(v % 10u));
         v /= 10u;
         n++;
-    } while (v != 0u && n < sizeof digits);
+    }
+    uint32_t v32 = (uint32_t)v;
+    do {
+        digits[n] = (char)('0' + (char)(v32 % 10u));
+        v32 /= 10u;
+        n++;
+    } while (v32 != 0u && n < sizeof digits);
     while (n < min_digits && n < sizeof digits) {
         digits[n] = '0';
         n++;
