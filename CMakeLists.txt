@@ -29,6 +29,10 @@ endif()
 add_subdirectory(firmware)
 add_subdirectory(drivers)
 add_subdirectory(hal)
+# The Cortex-M3 cost bench image (oneaxis bench, docs/performance.md).
+if(ONEAXIS_TARGET STREQUAL "cortex-m3" AND EXISTS ${CMAKE_SOURCE_DIR}/tools/bench/stm32/CMakeLists.txt)
+  add_subdirectory(tools/bench/stm32)
+endif()
 
 if(ONEAXIS_TARGET STREQUAL "host")
   add_subdirectory(tools)
