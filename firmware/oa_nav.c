@@ -35,8 +35,10 @@ oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
         cfg->bias_rate_state > 1u || cfg->bias_sigma_max_mps2 <= 0) {
         return OA_ERR_INVAL;
     }
-    /* the LS ring must hold a whole window plus its shared boundary epoch */
-    if ((unsigned)cfg->window_s * cfg->gps_rate_hz + 1u > OA_LS_EPOCHS_MAX) {
+    /* the LS ring must hold a whole window plus its shared boundary epoch, and the window's
+     * span must fit the solver's exact-integer bound */
+    if ((unsigned)cfg->window_s * cfg->gps_rate_hz + 1u > OA_LS_EPOCHS_MAX ||
+        (unsigned)cfg->window_s * cfg->sample_rate_hz > OA_LS_SPAN_MAX_TICKS) {
         return OA_ERR_INVAL;
     }
     memset(nav, 0, sizeof(*nav));
@@ -116,13 +118,23 @@ void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2)
     oa_nav_hist_t *h = hist_at(nav, nav->tick);
     h->speed_mps = nav->speed_mps;
     h->distance_m = nav->distance_m;
-    h->accel_sum = nav->accel_sum;
     h->accel_mps2 = 0;
     /* coasting: the speed error grows with the bias error, the distance error with both */
     nav->speed_sigma_mps = oa_q32_add(nav->speed_sigma_mps, oa_q32_div_int(nav->bias_sigma_mps2, rate, &nav->fix_flags),
                                       &nav->fix_flags);
     nav->distance_sigma_m = oa_q32_add(nav->distance_sigma_m,
                                        oa_q32_div_int(nav->speed_sigma_mps, rate, &nav->fix_flags), &nav->fix_flags);
+}
+
+/* A(tick) for a tick still in the buffer: A(now) minus the samples since (bounded by the
+ * buffer; sums of Q32 integers, so exactly the value A had at that tick). */
+static oa_q32_t accel_sum_at(oa_nav_t *nav, uint32_t tick)
+{
+    oa_q32_t sum = nav->accel_sum;
+    for (uint32_t t = tick; t < nav->tick; t++) {
+        sum = oa_q32_sub(sum, hist_at(nav, t)->accel_mps2, &nav->fix_flags);
+    }
+    return sum;
 }
 
 /* Speed at obs_tick := speed; re-integrate the buffer forward to now with the current bias. */
@@ -234,9 +246,8 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
         nav->status_epoch = OA_STATUS_GPS_REJECTED;
         return OA_ERR_INVAL;
     }
-    const oa_nav_hist_t *h = hist_at(nav, obs_tick);
-    const oa_q32_t accel_sum = h->accel_sum;
-    const oa_q32_t ins_speed = h->speed_mps;
+    const oa_q32_t accel_sum = accel_sum_at(nav, obs_tick);
+    const oa_q32_t ins_speed = hist_at(nav, obs_tick)->speed_mps;
     if (oa_ls_add(&nav->ls, obs_tick, gps_speed_mps, accel_sum) != OA_OK) {
         nav->rejected_order++;
         nav->status_epoch = OA_STATUS_GPS_REJECTED;
@@ -333,8 +344,11 @@ void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out)
     out->speed_mps = nav->speed_mps;
     out->distance_m = nav->distance_m;
     out->accel_mps2 = nav->accel_corr_mps2;
-    uint32_t flags = 0; /* a saturation here is reported by the next sample's integration */
+    uint32_t flags = 0;
     out->bias_mps2 = bias_at_half(nav, 2 * ((int64_t)nav->tick - (int64_t)nav->bias_ref_tick), &flags);
+    if (flags != 0u) {
+        status |= OA_STATUS_SATURATED; /* const nav: report it here, it cannot be stored */
+    }
     out->bias_rate_mps3 = nav->bias_rate_mps3;
     out->speed_sigma_mps = nav->speed_sigma_mps;
     out->distance_sigma_m = nav->distance_sigma_m;

@@ -11,7 +11,8 @@
  * exactly the dt^2/2 term of the 3-state LS model. The solution reports b at the tick.
  *
  * A bounded delay buffer keeps, for the last OA_DELAY_BUFFER_SAMPLES ticks, the INS speed,
- * distance, A(t) = sum of measured accelerations, and each sample. A GPS speed valid at a
+ * distance and each measured sample; A(t), the sum of measured accelerations before t, is
+ * A(now) minus the samples since t (exact integer sums). A GPS speed valid at a
  * past tick is compared with the INS history at that tick; a correction re-seeds the speed
  * at that tick and re-integrates the buffer forward to now with the new bias, so speed and
  * distance since the observation carry the correction (distance before it stays).
@@ -57,18 +58,17 @@ typedef struct {
     uint8_t window_s;         /* LS window, s, 1..OA_LS_WINDOW_MAX_S */
     oa_q32_t limit_mps;       /* velocity-difference limit L, m/s, > 0 */
     oa_q32_t nudge_gain;      /* k, 1/s, >= 0 */
-    uint8_t bias_rate_state;  /* 1: estimate bdot too (3-state LS; window strategies only) */
+    uint8_t bias_rate_state;  /* 1: estimate bdot too (3-state LS, every LS-based strategy; rls ignores it) */
     oa_q32_t rls_lambda;      /* RLS forgetting factor, (0.5, 1] */
     oa_q32_t gps_sigma_mps;   /* GPS speed 1 sigma, m/s: RLS r, and the floor of LS sigmas */
     uint8_t gps_rate_hz;      /* GPS epochs per second, 1..sample_rate_hz */
     oa_q32_t bias_sigma_max_mps2; /* BIAS_UNCONVERGED while the bias sigma is above this */
 } oa_nav_config_t;
 
-/* One tick of INS history. */
+/* One tick of INS history. A(tick) is not stored: A(now) minus the samples since is exact. */
 typedef struct {
     oa_q32_t speed_mps;    /* speed at this tick */
     oa_q32_t distance_m;   /* distance at this tick */
-    oa_q32_t accel_sum;    /* A(tick): sum of measured accelerations before this tick */
     oa_q32_t accel_mps2;   /* the measured sample taken at this tick (valid once integrated) */
 } oa_nav_hist_t;
 
@@ -114,7 +114,8 @@ typedef struct {
 void oa_nav_default_config(oa_nav_config_t *cfg);
 
 /* Check cfg and start at tick 0 with speed, distance and bias 0. OA_ERR_INVAL for a value
- * out of range (unknown strategy, window 0 or > OA_LS_WINDOW_MAX_S, rate, limit <= 0, ...). */
+ * out of range (unknown strategy, window 0 or > OA_LS_WINDOW_MAX_S, a window longer than
+ * OA_LS_SPAN_MAX_TICKS samples, rate, limit <= 0, ...). */
 oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg);
 
 /* Integrate one measured acceleration sample (m/s^2, bias included); advances the tick. */
