@@ -117,10 +117,11 @@ def m3_cost(args, host, work, fig, seconds):
     t0 = time.perf_counter()
     r = run(qemu_cmd(elf), cwd=work, timeout=QEMU_TIMEOUT_S + 10)
     wall = time.perf_counter() - t0
+    text = r.stdout + r.stderr  # QEMU writes semihosting SYS_WRITE0 to stderr when it is not a tty
     with open(os.path.join(work, "bench.qemu.out"), "w") as f:
-        f.write(r.stdout)
+        f.write(text)
     head, end, samples, epochs = None, None, [], []
-    for line in r.stdout.splitlines():
+    for line in text.splitlines():
         if "#BENCH" in line:
             head = dict(kv.split("=") for kv in line[line.index("#BENCH"):].split()[1:])
         elif line.startswith("#END"):
@@ -293,8 +294,13 @@ def footprint(args, host, work, fig, seconds):
     how_hil = ("stack_used of oneaxis-hil.elf's #END line (stack painted 0xC0FFEE55 at reset) after a %d s "
                "car-highway drive on QEMU (tests/qemu/qemu_run.py --mode hil)" % seconds)
     fig.add("fp.stack.measured", "Footprint", "measured stack high-water mark", int(end["stack_used"]), "B", how_hil)
-    fig.add("fp.image.poll_cost_max", "Footprint", "production image: longest oa_app_poll (TIM5 hook)",
-            int(end["poll_cost_max"]), "instr", how_hil.replace("stack_used", "poll_cost_max"))
+    how_cost = ("the image's own TIM5 hook (hal/stm32f2/main.c), from the same #END line: a cross-check of the "
+                "bench image's figures on the production code path")
+    fig.add("fp.image.poll_cost_max", "Footprint", "production HIL image: longest oa_app_poll",
+            int(end["poll_cost_max"]), "instr", how_cost)
+    if "sample_cost_max" in end:
+        fig.add("fp.image.sample_cost_max", "Footprint", "production HIL image: longest sample step",
+                int(end["sample_cost_max"]), "instr", how_cost)
 
 
 # ---------------------------------------------------------------- 3. Host throughput
@@ -457,7 +463,8 @@ def fixed_vs_double(args, host, work, fig, seconds, reps):
 def machine_info():
     def first(cmd):
         try:
-            return subprocess.run(cmd, capture_output=True, text=True).stdout.splitlines()[0].strip()
+            r = subprocess.run(cmd, capture_output=True, text=True)
+            return (r.stdout + r.stderr).splitlines()[0].strip()
         except (OSError, IndexError):
             return "not found"
     model = "unknown"
