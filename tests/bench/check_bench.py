@@ -20,7 +20,7 @@ REQUIRED = [
     "m3.load_16mhz.mean", "m3.load_16mhz.max", "m3.load_120mhz.mean", "m3.load_120mhz.max",
     "fp.image.flash", "fp.image.ram", "fp.core_linked.m3.flash", "fp.core_all.m3.flash", "fp.core_all.m0.flash",
     "fp.core_ram.m3", "fp.core_ram.m0", "fp.stack.worst", "fp.stack.measured", "fp.image.poll_cost_max",
-    "host.replay.wall_s", "host.replay.x_realtime", "host.callgrind.total_instr",
+    "host.replay.wall_s", "host.replay.x_realtime", "host.replay.cpu_s", "host.replay.x_realtime_wall", "host.callgrind.total_instr",
     "host.callgrind.poll_instr_per_sample",
     "nmea.gpsd.ours_MBps", "nmea.gpsd.gpsd_MBps", "nmea.gpsd.ratio", "nmea.gpsd.ours_inproc_MBps",
     "nmea.genivi.ours_MBps", "nmea.genivi.gpsd_MBps", "nmea.genivi.ratio",

@@ -6,17 +6,18 @@
 //
 // For each strategy both loops do what reference_deviation's loop does, one side at a
 // time: every sample integrated, every GPS epoch applied when it is received, the solution
-// read after every sample. Each loop is timed REPS times (steady_clock); the median is
-// printed. One line per strategy:
+// read after every sample. Each loop is timed REPS times; the median is
+// printed. The clock is the thread's CPU time (CLOCK_THREAD_CPUTIME_ID): on a shared machine
+// wall time would count other processes' turns. One line per strategy:
 //   fixed-vs-double strategy=<s> samples=<n> reps=<r> fixed_ns_per_sample=<x>
-//     double_ns_per_sample=<y> double_over_fixed=<y/x> final_speed_diff_mps=<d>
+//     double_ns_per_sample=<y> fixed_over_double=<x/y> final_speed_diff_mps=<d>
 // (the last figure shows both loops ran the same drive; the accuracy bounds are
 // reference_deviation's job).
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <vector>
 
 extern "C" {
@@ -28,6 +29,13 @@ extern "C" {
 #include "scenario.hpp"
 
 namespace {
+
+double cpu_ns()
+{
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) * 1e9 + static_cast<double>(ts.tv_nsec);
+}
 
 double median(std::vector<double> v)
 {
@@ -48,7 +56,7 @@ double run_fixed(const scenario::Input &in, oa_strategy_t strategy, double &fina
         std::fprintf(stderr, "fixed_vs_double: init failed\n");
         std::exit(2);
     }
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = cpu_ns();
     size_t next_gps = 0;
     oa_solution_t sol{};
     for (size_t i = 0; i < in.codes.size(); i++) {
@@ -60,9 +68,9 @@ double run_fixed(const scenario::Input &in, oa_strategy_t strategy, double &fina
         }
         oa_nav_solution(&nav, &sol);
     }
-    const auto t1 = std::chrono::steady_clock::now();
+    const double t1 = cpu_ns();
     final_speed = static_cast<double>(sol.speed_mps) / 4294967296.0;
-    return std::chrono::duration<double, std::nano>(t1 - t0).count();
+    return t1 - t0;
 }
 
 double run_double(const scenario::Input &in, oa_strategy_t strategy, double &final_speed)
@@ -75,7 +83,7 @@ double run_double(const scenario::Input &in, oa_strategy_t strategy, double &fin
     rcfg.nudge_gain = 0.15;
     rcfg.rls_lambda = 0.8;
     rcfg.gps_sigma = 0.05;
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = cpu_ns();
     ref::Nav rnav(rcfg);
     size_t next_gps = 0;
     for (size_t i = 0; i < in.codes.size(); i++) {
@@ -85,9 +93,9 @@ double run_double(const scenario::Input &in, oa_strategy_t strategy, double &fin
             rnav.gps(static_cast<double>(g.speed_mmps) / 1000.0, g.obs_tick);
         }
     }
-    const auto t1 = std::chrono::steady_clock::now();
+    const double t1 = cpu_ns();
     final_speed = rnav.speed();
-    return std::chrono::duration<double, std::nano>(t1 - t0).count();
+    return t1 - t0;
 }
 
 }  // namespace
@@ -118,8 +126,8 @@ int main(int argc, char **argv)
         }
         const double f = median(tf) / n, d = median(td) / n;
         std::printf("fixed-vs-double strategy=%s samples=%zu reps=%d fixed_ns_per_sample=%.1f "
-                    "double_ns_per_sample=%.1f double_over_fixed=%.2f final_speed_diff_mps=%.2e\n",
-                    oa_nav_strategy_name(strategy), in.codes.size(), reps, f, d, d / f, std::fabs(vf - vd));
+                    "double_ns_per_sample=%.1f fixed_over_double=%.2f final_speed_diff_mps=%.2e\n",
+                    oa_nav_strategy_name(strategy), in.codes.size(), reps, f, d, f / d, std::fabs(vf - vd));
     }
     return 0;
 }

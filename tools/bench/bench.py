@@ -26,6 +26,7 @@ import json
 import os
 import platform
 import re
+import resource
 import shutil
 import statistics
 import subprocess
@@ -70,9 +71,19 @@ class Figures:
         return {r["key"]: r for r in self.rows}
 
 
-def pct(values, q):
-    s = sorted(values)
-    return s[min(len(s) - 1, int(q * len(s)))]
+def timed(cmd, stdin=None):
+    """Run cmd; return (wall s, CPU s of the child: user + sys, CompletedProcess). On a machine
+    shared with other jobs the CPU time is the steadier figure; both are printed."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    r = subprocess.run(cmd, stdin=stdin, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if r.returncode != 0:
+        raise BenchError("%s failed (exit %d): %s" % (" ".join(cmd), r.returncode,
+                                                      r.stderr.decode(errors="replace")[-1000:]))
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu, r
 
 
 # ---------------------------------------------------------------- builds
@@ -308,16 +319,23 @@ def footprint(args, host, work, fig, seconds):
 def host_throughput(args, host, work, fig, seconds, runs):
     log = os.path.join(work, "host-drive.log")
     run([host["oneaxis"], "simulate", "--scenario", "car-highway", "--seconds", str(seconds), "-o", log])
-    walls = []
+    walls, cpus = [], []
     for _ in range(runs):
-        t0 = time.perf_counter()
-        run([host["oneaxis"], "replay", log, "--quiet"])
-        walls.append(time.perf_counter() - t0)
-    med = statistics.median(walls)
-    how = ("wall clock of `oneaxis replay` (process, log read included) on a car-highway %d s log, median of %d "
-           "run(s); %s" % (seconds, runs, host["host_build"]))
-    fig.add("host.replay.wall_s", "Host throughput", "replay of the simulated drive, wall", round(med, 3), "s", how)
-    fig.add("host.replay.x_realtime", "Host throughput", "replay speed", round(seconds / med), "x real time", how)
+        wall, cpu, _ = timed([host["oneaxis"], "replay", log, "--quiet"])
+        walls.append(wall)
+        cpus.append(cpu)
+    med, med_cpu = statistics.median(walls), statistics.median(cpus)
+    how = ("`oneaxis replay LOG --quiet` (whole process, log read included) on `oneaxis simulate --scenario "
+           "car-highway --seconds %d`, median of %d run(s), CPU = user + sys of the child (getrusage); %s" %
+           (seconds, runs, host["host_build"]))
+    fig.add("host.replay.cpu_s", "Host throughput", "replay of the simulated drive, CPU time", round(med_cpu, 3), "s",
+            how)
+    fig.add("host.replay.x_realtime", "Host throughput", "replay speed (CPU time)",
+            round(seconds / max(med_cpu, 1e-3)), "x real time", how)
+    fig.add("host.replay.wall_s", "Host throughput", "replay of the simulated drive, wall clock", round(med, 3), "s",
+            how)
+    fig.add("host.replay.x_realtime_wall", "Host throughput", "replay speed (wall clock)", round(seconds / med),
+            "x real time", how)
     cg = os.path.join(work, "callgrind.out")
     r = run(["valgrind", "--tool=callgrind", "--callgrind-out-file=%s" % cg, host["oneaxis"], "replay", log,
              "--quiet"])
@@ -372,16 +390,14 @@ def strip_comments(paths, out):
 
 
 def timed_stdin(cmd, path, runs):
-    walls, last = [], None
+    """Median CPU time (user + sys) of cmd fed path on stdin, and its last stdout."""
+    cpus, last = [], None
     for _ in range(runs):
         with open(path, "rb") as f:
-            t0 = time.perf_counter()
-            r = subprocess.run(cmd, stdin=f, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-            walls.append(time.perf_counter() - t0)
-        if r.returncode != 0:
-            raise BenchError("%s failed: %s" % (" ".join(cmd), r.stderr.decode(errors="replace")[-500:]))
+            _, cpu, r = timed(cmd, stdin=f)
+        cpus.append(cpu)
         last = r.stdout
-    return statistics.median(walls), last
+    return statistics.median(cpus), last
 
 
 def nmea_vs_gpsd(args, host, work, fig, runs):
@@ -399,15 +415,15 @@ def nmea_vs_gpsd(args, host, work, fig, runs):
             raise BenchError("oneaxis bench --parse-stdin: unexpected output %r" % out[:200])
         gpsd_wall, gout = timed_stdin(["gpsdecode"], blob, runs)
         reports = gout.count(b'"class":"TPV"')
-        how = ("%d files of %s/, '#' lines stripped, %d bytes, %d lines fed on stdin to both processes; wall clock, "
-               "median of %d run(s); ours: `oneaxis bench --parse-stdin` (oa_line + oa_nmea), gpsd: `gpsdecode` "
+        how = ("%d files of %s/, '#' lines stripped, %d bytes, %d lines fed on stdin to both processes; CPU time "
+               "(user + sys, getrusage), median of %d run(s); ours: `oneaxis bench --parse-stdin` (oa_line + oa_nmea), gpsd: `gpsdecode` "
                "(JSON out, %d TPV)" % (len(paths), name, size, int(m.group(2)), runs, reports))
         key = name.replace("-nmea", "")
         fig.add("nmea.%s.ours_MBps" % key, "NMEA vs gpsd", "%s: our reader+parsers (process)" % name,
                 round(size / ours_wall / 1e6, 2), "MB/s", how)
         fig.add("nmea.%s.ours_inproc_MBps" % key, "NMEA vs gpsd", "%s: our reader+parsers (parse loop only)" % name,
                 round(size / (int(m.group(4)) / 1e9) / 1e6, 2), "MB/s", how.split(";")[0] + "; clock_gettime around "
-                "the byte loop")
+                "the byte loop (CLOCK_PROCESS_CPUTIME_ID)")
         fig.add("nmea.%s.gpsd_MBps" % key, "NMEA vs gpsd", "%s: gpsdecode (process)" % name,
                 round(size / gpsd_wall / 1e6, 2), "MB/s", how)
         fig.add("nmea.%s.ratio" % key, "NMEA vs gpsd", "%s: ours / gpsdecode" % name, round(gpsd_wall / ours_wall, 2),
@@ -423,19 +439,19 @@ def fixed_vs_double(args, host, work, fig, seconds, reps):
     with open(os.path.join(work, "fixed_vs_double.txt"), "w") as f:
         f.write(out)
     how = ("tests/bench/fixed_vs_double.cpp: oa_nav (Q32) vs ref::Nav (double, tests/reference/ref_nav.cpp) on "
-           "scenario::generate, %d s, median of %d, ns per sample (steady_clock); %s" % (seconds, reps,
+           "scenario::generate, %d s, median of %d, CPU ns per sample (CLOCK_THREAD_CPUTIME_ID); %s" % (seconds, reps,
                                                                                    host["host_build"]))
     n = 0
     for line in out.splitlines():
         m = re.match(r"fixed-vs-double strategy=(\S+) .*fixed_ns_per_sample=([\d.]+) double_ns_per_sample=([\d.]+) "
-                     r"double_over_fixed=([\d.]+)", line)
+                     r"fixed_over_double=([\d.]+)", line)
         if m:
             s = m.group(1)
             fig.add("fxd.%s.fixed_ns" % s, "Fixed vs double", "%s: fixed core per sample" % s, float(m.group(2)),
                     "ns", how)
             fig.add("fxd.%s.double_ns" % s, "Fixed vs double", "%s: double reference per sample" % s,
                     float(m.group(3)), "ns", how)
-            fig.add("fxd.%s.ratio" % s, "Fixed vs double", "%s: double time / fixed time" % s, float(m.group(4)),
+            fig.add("fxd.%s.ratio" % s, "Fixed vs double", "%s: fixed time / double time" % s, float(m.group(4)),
                     "x", how)
             n += 1
     if n == 0:

@@ -11,7 +11,7 @@
  *   oneaxis bench --parse-stdin
  * reads all of stdin, feeds it byte by byte through oa_line (line reader) and oa_nmea
  * (parsers), the firmware's NMEA input path, and prints one line:
- *   parse-stdin bytes=<n> lines=<n> parsed=<n> ignored=<n> rejected=<n> ns=<parse time>
+ *   parse-stdin bytes=<n> lines=<n> parsed=<n> ignored=<n> rejected=<n> ns=<CPU time of the loop>
  * (the bench feeds the same bytes to gpsdecode and times both processes).
  */
 #define _POSIX_C_SOURCE 200809L
@@ -83,7 +83,7 @@ static int parse_stdin(void)
     }
     unsigned long lines = 0, parsed = 0, ignored = 0, rejected = 0;
     struct timespec t0, t1;
-    clock_gettime(CLOCK_MONOTONIC, &t0);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t0);
     for (size_t i = 0; i < len; i++) {
         if (oa_line_feed(&reader, data[i]) == OA_LINE_SENTENCE) {
             size_t slen = 0;
@@ -99,7 +99,7 @@ static int parse_stdin(void)
             }
         }
     }
-    clock_gettime(CLOCK_MONOTONIC, &t1);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t1);
     long long ns = (long long)(t1.tv_sec - t0.tv_sec) * 1000000000LL + (t1.tv_nsec - t0.tv_nsec);
     printf("parse-stdin bytes=%zu lines=%lu parsed=%lu ignored=%lu rejected=%lu ns=%lld\n", len, lines, parsed,
            ignored, rejected, ns);
