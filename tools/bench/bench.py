@@ -230,14 +230,25 @@ def parse_footprint(text, image):
     return res
 
 
+def board_defines(src):
+    """The -D options the board build compiles the core with (hal/stm32f2/CMakeLists.txt sets
+    them on oa_core), read from build/cortex-m3's compile_commands.json, not restated here."""
+    with open(os.path.join(src, "build", "cortex-m3", "compile_commands.json")) as f:
+        for entry in json.load(f):
+            if entry["file"].endswith(os.path.join("firmware", "oa_app.c")):
+                cmd = entry.get("command") or " ".join(entry.get("arguments", []))
+                return [t for t in cmd.split() if t.startswith("-D")]
+    raise BenchError("build/cortex-m3/compile_commands.json has no firmware/oa_app.c")
+
+
 def sizeof_app(src, work, cpu):
     """sizeof(oa_app_t) as the target compiler lays it out: a probe object's symbol size."""
     probe = os.path.join(work, "sizeof_probe.c")
     with open(probe, "w") as f:
         f.write('#include "oa_app.h"\nchar oa_bench_sizeof_app[sizeof(oa_app_t)];\n')
     obj = os.path.join(work, "sizeof_probe_%s.o" % cpu)
-    run(["arm-none-eabi-gcc", "-mcpu=%s" % cpu, "-mthumb", "-Os", "-DOA_UART_RING_SIZE=256", "-I",
-         os.path.join(src, "firmware"), "-I", os.path.join(src, "drivers"), "-c", probe, "-o", obj])
+    run(["arm-none-eabi-gcc", "-mcpu=%s" % cpu, "-mthumb", "-Os"] + board_defines(src) +
+        ["-I", os.path.join(src, "firmware"), "-I", os.path.join(src, "drivers"), "-c", probe, "-o", obj])
     out = run(["arm-none-eabi-nm", "-S", obj]).stdout
     for line in out.splitlines():
         p = line.split()
@@ -284,8 +295,8 @@ def footprint(args, host, work, fig, seconds):
         app = sizeof_app(src, work, cpu)
         fig.add("fp.core_ram.%s" % short, "Footprint", "core RAM (%s): the oa_app_t handle + static data" %
                 short.upper(), app + data + bss, "B",
-                "sizeof(oa_app_t) from arm-none-eabi-gcc -mcpu=%s (nm -S of a probe object, OA_UART_RING_SIZE=256 as "
-                "the board) + the libraries' .data/.bss" % cpu, "<= 1024", app + data + bss <= 1024)
+                "sizeof(oa_app_t) from arm-none-eabi-gcc -mcpu=%s (nm -S of a probe object) with the board's core "
+                "options (%s, from build/cortex-m3) + the libraries' .data/.bss" % (cpu, " ".join(board_defines(src))), "<= 1024", app + data + bss <= 1024)
     fig.add("fp.stack.worst", "Footprint", "worst-case stack (call graphs, nested IRQs)", img["stack_worst"], "B",
             "footprint.py: -fstack-usage + -fcallgraph-info=su, deepest chain from main + each handler + exception "
             "frames, of .stack=%d" % img["stack_size"])
