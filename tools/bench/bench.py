@@ -507,6 +507,8 @@ def machine_info():
 
 
 def fmt_value(v):
+    if isinstance(v, float) and abs(v) >= 100:
+        v = int(round(v))
     if isinstance(v, float):
         return ("%.3g" % v) if abs(v) < 0.01 and v != 0 else ("%.2f" % v).rstrip("0").rstrip(".")
     if isinstance(v, int):
