@@ -34,8 +34,11 @@ typedef struct {
      * replay time stamp, when set; return OA_OK or a negative oa_err_t. */
     int (*can_sink)(void *ctx, const oa_can_frame_t *frame, uint64_t t_us);
     void *can_sink_ctx;
-    /* A raw-record copy of the core's inputs (firmware/oa_record), or NULL. */
+    /* A raw-record copy of the core's inputs made here with firmware/oa_record, or NULL. */
     FILE *record_out;
+    /* 1: the core itself streams raw records (oa_app record_raw) instead of its sentences;
+     * they arrive through serial_write, i.e. in nmea_out. */
+    int core_record_raw;
 } oa_run_opts_t;
 
 typedef struct {
@@ -43,9 +46,12 @@ typedef struct {
     oa_replay_stats_t stats;
     oa_replay_log_rejects_t rejects;
     uint32_t rejected_total;
+    uint32_t bad_meta;         /* M outage records that could not be read (the interval is not evaluated) */
     uint32_t can_frames, can_failures;
+    oa_app_counters_t core;    /* what the core itself counted (rejected lines, GPS speeds, overruns) */
     uint64_t serial_bytes;
     double wall_s;             /* host time the replay took */
+    double cpu_s;              /* CPU time it took (the benchmark figure on a shared machine) */
     double log_s;              /* the log's own length */
 } oa_run_result_t;
 
@@ -53,14 +59,13 @@ typedef struct {
 enum {
     OA_RUN_OK = 0,
     OA_RUN_LOG_ERROR = 1,     /* err: "FILE:LINE: problem" */
-    OA_RUN_BAD_OPTION = 2,    /* err: which option and why */
-    OA_RUN_NO_CORE = 3        /* this build has no oa_app to replay through */
+    OA_RUN_BAD_OPTION = 2     /* err: which option and why */
 };
 
 void oa_run_default_opts(oa_run_opts_t *o);
 
 /* Replay the file at path. fom, when not NULL, receives the per-sample data (caller frees
- * with oa_fom_free) for CSV output. Returns an OA_RUN_* code; err gets one line. */
+ * with oa_fom_free, whatever the outcome) for CSV output. Returns an OA_RUN_* code; err gets one line. */
 int oa_run_replay_file(const char *path, const oa_run_opts_t *o, oa_run_result_t *res, oa_fom_t *fom, char *err,
                        size_t errcap);
 
