@@ -29,6 +29,8 @@ STRATEGIES = ["window", "open-loop", "limit", "limit-nudge", "limit-relearn", "r
 for s in STRATEGIES:
     REQUIRED += ["fxd.%s.fixed_ns" % s, "fxd.%s.double_ns" % s, "fxd.%s.ratio" % s,
                  "fxd.%s.dev_speed" % s, "fxd.%s.dev_bias" % s, "fxd.%s.dev_distance" % s]
+for s in ("window", "limit-relearn"):
+    REQUIRED += ["fxd.3state.%s.dev_%s" % (s, k) for k in ("speed", "bias", "bias_rate", "distance")]
 MACHINE = ["nproc", "cpu", "kernel", "gcc", "arm-none-eabi-gcc", "qemu", "valgrind", "gpsdecode"]
 
 

@@ -481,6 +481,14 @@ def fixed_vs_double(args, host, work, fig, seconds, reps):
                 fig.add("fxd.%s.dev_%s" % (s, k), "Fixed vs double", "%s: max deviation %s" % (s, k),
                         float(m.group(2 + i)), u, how_ref)
             lines += 1
+        m = re.match(r"reference-deviation-3state strategy=(\S+) speed_mps=(\S+) bias_mps2=(\S+) "
+                     r"bias_rate_mps3=(\S+) distance_m=(\S+)", line)
+        if m:
+            s = m.group(1)
+            for i, (k, u) in enumerate((("speed", "m/s"), ("bias", "m/s^2"), ("bias_rate", "m/s^3"),
+                                        ("distance", "m"))):
+                fig.add("fxd.3state.%s.dev_%s" % (s, k), "Fixed vs double", "%s, 3-state: max deviation %s" % (s, k),
+                        float(m.group(2 + i)), u, how_ref)
     if lines == 0 or r.returncode != 0:
         raise BenchError("reference_deviation failed (exit %d):\n%s" % (r.returncode, r.stdout[-2000:]))
 
