@@ -105,7 +105,7 @@ typedef struct {
 
 static void put_str(line_out_t *o, const char *s)
 {
-    for (uint32_t i = 0; s[i] != '\0' && o->len < LINE_OUT_MAX - 2u && i < 64u; i++) {
+    for (uint32_t i = 0; i < 64u && s[i] != '\0' && o->len < LINE_OUT_MAX - 2u; i++) {
         o->text[o->len++] = s[i];
     }
 }
