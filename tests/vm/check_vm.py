@@ -110,6 +110,20 @@ def check_can_hal_downup(lines, rc):
         failures, resumed, len(idx))
 
 
+def check_can_hal_appears(lines, rc):
+    kv = keyvals([l for l in lines if l.startswith("sent=") or l.startswith("first_fail")])
+    sent, failures, reopens = int(kv["sent"]), int(kv["failures"]), int(kv["reopens"])
+    need(sent + failures == 150 and sent > 0 and failures > 0, "sent %d + failed %d" % (sent, failures))
+    need(reopens >= 2 and int(kv["down_events"]) >= 2, "absent -> created -> deleted -> created: %r" % kv)
+    text = "\n".join(lines)
+    need("interface vcan2 does not exist" in text and "can: vcan2 is back" in text and "vcan2: No such device" in text,
+         "messages naming vcan2 missing")
+    idx = [index_of(m) for m in frames(after(lines, "--- candump after"))]
+    need(len(idx) > 0 and idx == list(range(idx[0], 150)), "frames after re-creation not contiguous: %r" % idx)
+    return "vcan2 absent at start, created, deleted, re-created: %d re-opens, %d sent, %d failed, %d seen after" % (
+        reopens, sent, failures, len(idx))
+
+
 def check_can_hal_absent(lines, rc):
     kv = keyvals(lines)
     text = "\n".join(lines)
@@ -223,11 +237,14 @@ def check_replay_realtime(lines, rc, oneaxis, dbc, decoder, nmea_check):
     capture = dump_lines(after(lines, "--- candump"))
     need(len(expected) > 0 and strip_time(capture) == strip_time(expected), "capture differs from --candump")
     want = stamps(expected)[-1] - stamps(expected)[0]
-    got = stamps(capture)[-1] - stamps(capture)[0]
-    # clock_nanosleep(TIMER_ABSTIME) never wakes early: a lower bound, not a timing assert.
-    need(got >= want - 1e-3, "paced frames spanned %.3f s on the bus, the log %.3f s" % (got, want))
-    return "%d frames paced: log span %.3f s, bus span %.3f s (lag %.1f ms)" % (
-        len(capture), want, got, (got - want) * 1e3)
+    bus = stamps(capture)[-1] - stamps(capture)[0]
+    ran = float(keyvals([l for l in lines if l.startswith("end ")])["uptime"]) - float(
+        keyvals([l for l in lines if l.startswith("start ")])["uptime"])
+    # clock_nanosleep(TIMER_ABSTIME) never wakes early, so the process cannot finish before
+    # the log's span has passed (/proc/uptime has 10 ms steps). A lower bound, not a timing
+    # assert; the bus span (receive times) is printed as the figure.
+    need(ran >= want - 0.01, "replay --realtime took %.2f s for a log span of %.3f s" % (ran, want))
+    return "%d frames paced: log span %.3f s, bus span %.3f s, process %.2f s" % (len(capture), want, bus, ran)
 
 
 def run_summary(lines):
@@ -261,8 +278,10 @@ def check_run_live(lines, rc, oneaxis, dbc, decoder, nmea_check):
     need(s["can"]["sent"] == str(len(capture)) and len(capture) > 0 and s["can"]["failures"] == "0",
          "run sent %s frames, candump saw %d" % (s["can"]["sent"], len(capture)))
     can_summary = decode(decoder, dbc, capture)
-    nmea = [l for l in between(lines, "--- nmea", "--- record") if l.startswith("$")]
-    need(len(nmea) > 0, "no serial output")
+    serial = [l for l in between(lines, "--- nmea", "--- record") if l.startswith("$")]
+    need(serial and serial[0].startswith("$POAXR,READY"), "no ready sentence first: %r" % serial[:1])
+    nmea = [l for l in serial if l.startswith("$POAX,")]
+    need(len(nmea) > 0 and len(nmea) == len(serial) - 1, "serial output other than one ready and $POAX sentences")
     with tempfile.TemporaryDirectory() as d:
         # The console turned CRLF into LF; the sentences are put back as the core wrote them.
         sent = os.path.join(d, "run.nmea")
@@ -273,16 +292,24 @@ def check_run_live(lines, rc, oneaxis, dbc, decoder, nmea_check):
         rec = os.path.join(d, "run.rec")
         open(rec, "w").write("\n".join(between(lines, "--- record", "--- candump")) + "\n")
         out = os.path.join(d, "replayed.log")
-        res = subprocess.run([oneaxis, "replay", rec, "--quiet", "--candump", out], capture_output=True, text=True)
+        res = subprocess.run([oneaxis, "replay", rec, "--quiet", "--json", "--candump", out],
+                             capture_output=True, text=True)
         need(res.returncode == 0, "the record does not replay: %s" % res.stderr)
+        js = json.loads(res.stdout)
         replayed = [l for l in open(out).read().splitlines() if l]
-    need(strip_time(replayed) == strip_time(capture),
-         "the record replays to %d frames, the live run sent %d (first difference at %s)" % (
-             len(replayed), len(capture),
-             next((i for i, (a, b) in enumerate(zip(strip_time(replayed), strip_time(capture))) if a != b), "-")))
+    rec_lines = between(lines, "--- record", "--- candump")
+    n_records = sum(1 for l in rec_lines if " N " in l)
+    # The log format has no PPS record, so the replay closes epochs without the PPS marks the
+    # live core had: it must see every input and make as many frames, not the same values.
+    need(js["samples"] == samples and js["nmea_lines"] == n_records and js["can_frames"] == len(capture),
+         "record replay: %d samples, %d NMEA lines, %d frames; live: %d samples, %d lines recorded, %d frames" % (
+             js["samples"], js["nmea_lines"], js["can_frames"], samples, n_records, len(capture)))
+    same = next((i for i, (a, b) in enumerate(zip(strip_time(replayed), strip_time(capture))) if a != b), len(capture))
     return ("%d samples, %d PPS edges, UART vanished and came back, %d CAN frames (%s), %d sentences (%s); "
-            "the --record replays on the host to the same %d frames") % (
-        samples, pulses, len(capture), can_summary, len(nmea), nmea_summary, len(replayed))
+            "the --record replays on the host: %d samples, %d NMEA lines, %d frames (identical up to frame %d; "
+            "the record has no PPS marks)") % (
+        samples, pulses, len(capture), can_summary, len(nmea), nmea_summary, js["samples"], js["nmea_lines"],
+        len(replayed), same)
 
 
 CHECKS = {
@@ -291,6 +318,7 @@ CHECKS = {
     "can.hal.errors": check_can_hal_errors,
     "can.hal.downup": check_can_hal_downup,
     "can.hal.absent": check_can_hal_absent,
+    "can.hal.appears": check_can_hal_appears,
     "can.hal.enobufs": check_can_hal_enobufs,
     "gpio.pps": check_gpio_pps,
     "gpio.led": check_gpio_led,

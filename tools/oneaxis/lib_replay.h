@@ -49,7 +49,9 @@ typedef struct {
     oa_replay_stats_t stats;
     oa_replay_log_rejects_t rejects;
     uint32_t rejected_total;
+    uint32_t bad_meta;         /* M outage records that could not be read (the interval is not evaluated) */
     uint32_t can_frames, can_failures;
+    oa_app_counters_t core;    /* what the core itself counted (rejected lines, GPS speeds, overruns) */
     uint64_t serial_bytes;
     double wall_s;             /* host time the replay took */
     double cpu_s;              /* CPU time it took (the benchmark figure on a shared machine) */
@@ -62,14 +64,13 @@ typedef struct {
 enum {
     OA_RUN_OK = 0,
     OA_RUN_LOG_ERROR = 1,     /* err: "FILE:LINE: problem" */
-    OA_RUN_BAD_OPTION = 2,    /* err: which option and why */
-    OA_RUN_NO_CORE = 3        /* this build has no oa_app to replay through */
+    OA_RUN_BAD_OPTION = 2     /* err: which option and why */
 };
 
 void oa_run_default_opts(oa_run_opts_t *o);
 
 /* Replay the file at path. fom, when not NULL, receives the per-sample data (caller frees
- * with oa_fom_free) for CSV output. Returns an OA_RUN_* code; err gets one line. */
+ * with oa_fom_free, whatever the outcome) for CSV output. Returns an OA_RUN_* code; err gets one line. */
 int oa_run_replay_file(const char *path, const oa_run_opts_t *o, oa_run_result_t *res, oa_fom_t *fom, char *err,
                        size_t errcap);
 
