@@ -59,7 +59,7 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
         return;
     }
     oa_q32_t speed_mps = obs->speed_mps;
-    const bool grade_on = app->cfg.grade.source != OA_GRADE_OFF;
+    const bool grade_on = app->cfg.grade.source != OA_GRADE_OFF && app->cfg.gyro_pitch == 0u;
     if (grade_on) {
         speed_mps = oa_grade_speed_3d(&app->grade, obs, &app->grade.flags);
     }
@@ -166,6 +166,54 @@ static void send_outputs(oa_app_t *app, uint32_t tick)
     }
 }
 
+/* sin(x) ~ x - x^3/6 for the small pitch angles of a road vehicle: the error is below
+ * x^5/120, 1.0e-5 at 15 deg (0.0001 m/s^2 after times g). */
+static oa_q32_t small_sin(oa_q32_t x, uint32_t *flags)
+{
+    oa_q32_t x3 = oa_q32_mul(oa_q32_mul(x, x, flags), x, flags);
+    return oa_q32_sub(x, oa_q32_div_int(x3, 6, flags), flags);
+}
+
+/* The gyro record of sample `index` (drop older ones; the newer stay for their sample),
+ * integrated into the pitch, and g sin(pitch) handed to the navigator for this sample on. */
+static void gyro_step(oa_app_t *app, uint32_t index)
+{
+    uint32_t *fl = &app->grade.flags;
+    bool have = false;
+    /* one record of look-ahead: a record for a later sample waits in gyro_next */
+    for (uint32_t n = 0; n <= OA_GYRO_RING_SIZE; n++) {
+        if (app->have_gyro_next == 0u) {
+            if (oa_ring_pop(&app->gyro_ring, &app->gyro_next) != OA_OK) {
+                break;
+            }
+            app->have_gyro_next = 1;
+        }
+        if (app->gyro_next.index > index) {
+            break;
+        }
+        app->have_gyro_next = 0;
+        if (app->gyro_next.index < index) {
+            app->counters.gyro_stale++;
+            continue;
+        }
+        oa_q32_t rate;
+        if (oa_gyro_decode(&app->gyro, app->gyro_next.bytes, &rate, fl) == OA_OK) {
+            app->gyro_rate_rad_s = rate;
+            have = true;
+        }
+    }
+    if (app->cfg.gyro_pitch == 0u) {
+        return; /* records drained so the ring never overruns, nothing else */
+    }
+    if (!have) {
+        app->counters.gyro_missing++;
+    }
+    app->pitch_rad = oa_q32_add(app->pitch_rad, oa_q32_div_int(app->gyro_rate_rad_s, app->cfg.nav.sample_rate_hz, fl),
+                                fl);
+    oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, fl);
+    oa_nav_grade(&app->nav, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), app->nav.tick);
+}
+
 /* Integrate one sample and emit its outputs. */
 static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
 {
@@ -210,6 +258,7 @@ static uint32_t take_sample(oa_app_t *app)
         step(app, app->last_accel_mps2, OA_SAMPLE_GAP);
     }
     app->last_accel_mps2 = sample.accel_mps2;
+    gyro_step(app, rec.index);
     step(app, sample.accel_mps2, sample.flags);
     return 1;
 }
@@ -248,6 +297,8 @@ void oa_app_default_config(oa_app_config_t *cfg)
     oa_can_default_config(&cfg->can);
     oa_garmin_default_config(&cfg->garmin);
     oa_grade_default_config(&cfg->grade);
+    oa_gyro_default_config(&cfg->gyro);
+    cfg->gyro_pitch = 0;
     cfg->serial_enabled = 1;
     cfg->can_enabled = 1;
     cfg->record_raw = 0;
@@ -270,6 +321,15 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     ring.elem_size = sizeof app->adc_buf[0];
     ring.capacity = OA_ADC_RING_SIZE;
     if ((err = oa_ring_init(&app->adc_ring, &ring)) != OA_OK) {
+        return err;
+    }
+    ring.buffer = app->gyro_buf;
+    ring.elem_size = sizeof app->gyro_buf[0];
+    ring.capacity = OA_GYRO_RING_SIZE;
+    if ((err = oa_ring_init(&app->gyro_ring, &ring)) != OA_OK) {
+        return err;
+    }
+    if ((err = oa_gyro_init(&app->gyro, &cfg->gyro)) != OA_OK) {
         return err;
     }
     oa_line_config_t line = cfg->line;
@@ -333,6 +393,14 @@ void oa_app_isr_uart_overrun(oa_app_t *app)
 void oa_app_isr_pps(oa_app_t *app)
 {
     app->pps_count++;
+}
+
+void oa_app_isr_gyro(oa_app_t *app, const uint8_t rec[OA_GYRO_RECORD_BYTES], uint32_t index)
+{
+    oa_gyro_record_t r;
+    r.index = index;
+    memcpy(r.bytes, rec, sizeof r.bytes);
+    (void)oa_ring_push(&app->gyro_ring, &r);
 }
 
 uint32_t oa_app_poll(oa_app_t *app)

@@ -31,6 +31,7 @@
 #include "oa_err.h"
 #include "oa_garmin.h"
 #include "oa_grade.h"
+#include "oa_gyro.h"
 #include "oa_line.h"
 #include "oa_nav.h"
 #include "oa_nmea.h"
@@ -41,6 +42,12 @@
 #include "oa_solution.h"
 
 struct oa_gps_obs; /* oa_align.h: one GPS epoch's velocity observation */
+
+/* One gyro record as its interrupt received it, with the sample index it belongs to. */
+typedef struct {
+    uint32_t index;
+    uint8_t bytes[OA_GYRO_RECORD_BYTES];
+} oa_gyro_record_t;
 
 
 /* How the core reaches the outside. Any callback may be NULL (that output is off). */
@@ -74,6 +81,9 @@ typedef struct {
     oa_can_config_t can;        /* base id, J1939 */
     oa_garmin_config_t garmin;  /* receiver set-up sentences */
     oa_grade_config_t grade;    /* road grade from GPS (source OFF by default: the thesis' path) */
+    oa_gyro_config_t gyro;      /* the pitch-rate gyro part */
+    uint8_t gyro_pitch;         /* 1: integrate the gyro's pitch and take g sin(pitch) out of
+                                 * every sample (replaces the GPS grade while on; default 0) */
     uint8_t serial_enabled;     /* 1: send the $POAX sentence (default 1) */
     uint8_t can_enabled;        /* 1: send CAN frames (default 1) */
     uint8_t record_raw;         /* 1: stream raw input records on serial_write (default 0) */
@@ -90,6 +100,8 @@ typedef struct {
     uint32_t epochs;            /* GPS epochs closed */
     uint32_t epochs_no_fix;     /* epochs without a valid fix or a speed: not used */
     uint32_t gps_rejected;      /* GPS speeds the navigator refused */
+    uint32_t gyro_missing;      /* samples with no good gyro record (gyro_pitch on): rate held */
+    uint32_t gyro_stale;        /* gyro records for a sample already taken: dropped */
     uint32_t pps_marks;         /* PPS edges seen */
     uint32_t samples;           /* samples processed */
     uint32_t can_send_failures; /* can_send calls that failed (frame dropped, never re-sent) */
@@ -116,6 +128,13 @@ typedef struct {
     oa_sampler_t sampler;
     oa_nav_t nav;
     oa_grade_t grade;
+    oa_gyro_t gyro;
+    oa_ring_t gyro_ring;
+    oa_gyro_record_t gyro_buf[OA_GYRO_RING_SIZE];
+    oa_gyro_record_t gyro_next; /* a record popped ahead of its sample */
+    uint8_t have_gyro_next;
+    oa_q32_t gyro_rate_rad_s;   /* the last good rate (held over a missing or bad record) */
+    oa_q32_t pitch_rad;         /* integrated pitch since start, positive nose up */
     oa_sentence_t sentence;
     oa_can_t can;
     oa_record_t record;
@@ -151,6 +170,10 @@ void oa_app_isr_uart_overrun(oa_app_t *app);
 
 /* ISR: a PPS edge (the GPS epoch mark, where the board has one). */
 void oa_app_isr_pps(oa_app_t *app);
+
+/* Gyro record interrupt: the part's 4-byte record read before sample `index` (ring only;
+ * a full ring counts its own overrun). */
+void oa_app_isr_gyro(oa_app_t *app, const uint8_t rec[OA_GYRO_RECORD_BYTES], uint32_t index);
 
 /* Main loop step: drain every received byte (lines -> sentences -> epochs -> GPS updates),
  * then take at most one sample (navigation and outputs). Bounded work: at most

@@ -190,4 +190,9 @@
 #define OA_NAV_GATE_MAX_REJECTS 1
 #endif
 
+/* Gyro records waiting for their sample (one per sample; a few samples of slack). */
+#ifndef OA_GYRO_RING_SIZE
+#define OA_GYRO_RING_SIZE 16
+#endif
+
 #endif /* OA_CONFIG_H */

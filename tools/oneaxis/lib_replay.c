@@ -120,6 +120,14 @@ static void observe(void *vctx, const oa_replay_rec_t *r)
     case OA_REC_META:
         observe_meta(c, r);
         break;
+#if ONEAXIS_HAVE_OA_APP
+    case OA_REC_GYRO:
+        /* the gyro's record interrupt, just before its sample's ADC interrupt */
+        if (c->app != NULL && r->nbytes == OA_GYRO_RECORD_BYTES) {
+            oa_app_isr_gyro(c->app, r->bytes, r->index);
+        }
+        break;
+#endif
     default:
         break;
     }
@@ -229,6 +237,7 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
         return OA_RUN_BAD_OPTION;
     }
     cfg->nav.gate_sigmas = (uint8_t)lround(o->gate_sigmas);
+    cfg->gyro_pitch = o->gyro ? 1u : 0u;
     if (o->sigma_noise_mps2 < 0.0 || o->sigma_noise_mps2 > 10.0) {
         snprintf(err, errcap, "--sigma-noise must be 0..10 m/s^2");
         return OA_RUN_BAD_OPTION;
@@ -365,6 +374,7 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     res->rejects = log->rejects;
     res->gate_rejected = c.app->nav.rejected_gate;
     res->gate_overrides = c.app->nav.gate_overrides;
+    res->gyro_used = c.app->gyro.counters.records;
     res->rejected_total = oa_replay_log_rejected(log);
     res->log_s = (double)res->stats.last_t_us / 1e6;
     if (r != 0) {

@@ -25,6 +25,7 @@ typedef struct {
     const char *grade;        /* road grade source: NULL/"off", "auto", "up", "alt" (oa_grade) */
     double gate_sigmas;       /* innovation gate width in sigmas, 0: off */
     double sigma_noise_mps2;  /* speed sigma model: sample white noise, m/s^2; 0: the linear model */
+    int gyro;                 /* pitch from the log's G records taken out of the acceleration */
     double eval_from_s;       /* figures from this time on (0: from the first applied epoch) */
     oa_replay_interval_t outages[OA_RUN_MAX_OUTAGES]; /* GPS ignored in these (bytes dropped) */
     size_t n_outages;
@@ -58,6 +59,7 @@ typedef struct {
     double log_s;              /* the log's own length */
     uint32_t gate_rejected;    /* GPS speeds the navigator's innovation gate refused */
     uint32_t gate_overrides;   /* gated speeds taken after a run of rejections */
+    uint32_t gyro_used;        /* gyro records the core decoded */
 } oa_run_result_t;
 
 /* Outcome codes. */
