@@ -2,9 +2,9 @@
 """Issue 9 targets, measured: each case is simulated (or imported from the real comma2k19
 minute), replayed through the firmware core with `oneaxis replay --json`, and printed as
     target name=... value=... goal=... met=yes|no [detail]
-"ours" is the best of the six thesis strategies with the beyond-the-thesis features this
-build has switched on (road grade from GPS); the thesis' own figure is the best of the six
-without them, from the same run. The test asserts only that every case ran and printed:
+"ours" is the best of the six thesis strategies with the beyond-the-thesis features switched
+on (gyro pitch compensation where the log has G records, else road grade from GPS); the
+thesis' own figure is the best of the six without them, from the same run. The test asserts only that every case ran and printed:
 the figures are measurements, not timed or tuned asserts."""
 import argparse
 import json
@@ -61,22 +61,25 @@ def main():
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
 
-    hw = sim(a, "highway.log", "car-highway")
-    v, s = best(a, hw, "v_err_rms_mps", "auto")
-    target("car_highway_gps_speed_rms", f"{v:.3f}", "<=0.05", v <= 0.05, f"strategy={s} grade=auto")
+    hw = sim(a, "highway.log", "car-highway", "--gyro")
+    v, s = best(a, hw, "v_err_rms_mps", "off", "--gyro")
+    target("car_highway_gps_speed_rms", f"{v:.3f}", "<=0.05", v <= 0.05, f"strategy={s} gyro")
+    vt, st = best(a, hw, "v_err_rms_mps", "off")
+    target("car_highway_gps_speed_rms_thesis", f"{vt:.3f}", "report", True, f"strategy={st} (no gyro)")
 
-    hwo = sim(a, "highway_outage.log", "car-highway", "--outage", "310:370")
-    v, s = best(a, hwo, "outage_v_err_max_mps", "auto")
-    target("car_highway_outage60_speed_max", f"{v:.3f}", "<=0.35", v <= 0.35, f"strategy={s} grade=auto")
-    d, s = best(a, hwo, "outage_pos_err_max_m", "auto")
-    target("car_highway_outage60_distance_max", f"{d:.2f}", "<=10", d <= 10.0, f"strategy={s} grade=auto")
+    hwo = sim(a, "highway_outage.log", "car-highway", "--gyro", "--outage", "310:370")
+    v, s = best(a, hwo, "outage_v_err_max_mps", "off", "--gyro")
+    target("car_highway_outage60_speed_max", f"{v:.3f}", "<=0.35", v <= 0.35, f"strategy={s} gyro")
+    d, s = best(a, hwo, "outage_pos_err_max_m", "off", "--gyro")
+    target("car_highway_outage60_distance_max", f"{d:.2f}", "<=10", d <= 10.0, f"strategy={s} gyro")
 
-    hil = sim(a, "hilly_outage.log", "car-hilly", "--outage", "310:370")
-    on, s_on = best(a, hil, "outage_v_err_max_mps", "auto")
+    hil = sim(a, "hilly_outage.log", "car-hilly", "--gyro", "--outage", "310:370")
+    on, s_on = best(a, hil, "outage_v_err_max_mps", "off", "--gyro")
+    held, s_held = best(a, hil, "outage_v_err_max_mps", "auto")
     off, s_off = best(a, hil, "outage_v_err_max_mps", "off")
-    # no gyro pitch compensation in this build: "with" is the grade held from GPS
-    target("car_hilly_outage60_speed_max_grade_held", f"{on:.3f}", "report", True, f"strategy={s_on}")
-    target("car_hilly_outage60_speed_max_no_grade", f"{off:.3f}", "report", True, f"strategy={s_off}")
+    target("car_hilly_outage60_speed_max_pitch_comp", f"{on:.3f}", "report", True, f"strategy={s_on} gyro")
+    target("car_hilly_outage60_speed_max_grade_held", f"{held:.3f}", "report", True, f"strategy={s_held} grade=auto")
+    target("car_hilly_outage60_speed_max_none", f"{off:.3f}", "report", True, f"strategy={s_off}")
     hg, s_hg = best(a, sim(a, "hilly.log", "car-hilly"), "v_err_rms_mps", "auto")
     hn, s_hn = best(a, os.path.join(a.work, "hilly.log"), "v_err_rms_mps", "off")
     target("car_hilly_gps_speed_rms_grade", f"{hg:.3f}", f"<{hn:.3f}(no grade, {s_hn})", hg < hn, f"strategy={s_hg}")
@@ -89,9 +92,9 @@ def main():
     target("car_level_spikes_speed_rms_gate", f"{g_best[0]:.3f}", f"<{p_best[0]:.3f}(no gate, {p_best[1]})",
            g_best[0] < p_best[0], f"strategy={g_best[1]} gate_rejected={g_best[2]}")
 
-    ul = sim(a, "ultralight_outage.log", "ultralight", "--outage", "60:90")
-    v, s = best(a, ul, "outage_v_err_max_mps", "auto")
-    target("ultralight_outage30_speed_max", f"{v:.3f}", "<=0.5", v <= 0.5, f"strategy={s} grade=auto")
+    ul = sim(a, "ultralight_outage.log", "ultralight", "--gyro", "--outage", "60:90")
+    v, s = best(a, ul, "outage_v_err_max_mps", "off", "--gyro")
+    target("ultralight_outage30_speed_max", f"{v:.3f}", "<=0.5", v <= 0.5, f"strategy={s} gyro")
 
     comma = os.path.join(a.work, "comma.log")
     run(a.cli, "import", "comma2k19", os.path.join(a.data, "comma2k19-rav4"), "-o", comma)

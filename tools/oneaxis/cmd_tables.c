@@ -43,6 +43,7 @@ typedef struct {
     double gate_sigmas;                /* replay --gate, 0: off */
     int spike_every;                   /* simulate --spikes, 0: none */
     double sigma_noise_mps2;           /* replay --sigma-noise, 0: the linear sigma */
+    int gyro;                          /* simulate --gyro and replay --gyro */
 } extras_t;
 
 typedef struct {
@@ -63,13 +64,16 @@ typedef struct {
 #define B1 "beyond 1  road grade from GPS (car-hilly: 3 deg hills; no thesis figure)"
 #define B1O "beyond 1  road grade, GPS outage 310-370 s (car-hilly / car-highway)"
 #define BROW(sec, lab, scen, strat, gr, from, to)                                                                \
-    {{sec, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {gr, from, to, 0, 0, 0}}
+    {{sec, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {gr, from, to, 0, 0, 0, 0}}
 #define B2 "beyond 2  innovation gate, 5 sigma (car-level with a 20 m/s multipath spike every 10th fix)"
 #define GROW(lab, strat, gate)                                                                                   \
-    {{B2, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, 0, 0, gate, 10, 0}}
+    {{B2, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, 0, 0, gate, 10, 0, 0}}
 #define B3 "beyond 3  speed sigma calibration: fraction of samples with |error| <= 1 / 2 sigma (goal 0.60-0.75 / >= 0.93)"
 #define SROW(lab, scen, strat, noise, from, to)                                                                  \
-    {{B3, COL_TRUTH | COL_SIGMA, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {"auto", from, to, 0, 0, noise}}
+    {{B3, COL_TRUTH | COL_SIGMA, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {"auto", from, to, 0, 0, noise, 0}}
+#define B5 "beyond 5  gyro pitch compensation (--gyro; the car-highway tilt steps and the car-hilly grade seen by the gyro)"
+#define YROW(lab, scen, strat, gy, from, to)                                                                     \
+    {{B5, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, from, to, 0, 0, 0, gy}}
 
 static const row_t rows[] = {
     {T41, COL_V, "Asf 3.60", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.60, 0, 0.90, N, N, N, N, N},
@@ -146,6 +150,16 @@ static const beyond_row_t beyond_rows[] = {
     SROW("car-hilly, model 0.25", "car-hilly", "window", 0.25, 0, 0),
     SROW("car-hilly rls, model 0.25", "car-hilly", "rls", 0.25, 0, 0),
     SROW("ultralight 60-90 s out, model 0.25", "ultralight", "window", 0.25, 60, 90),
+    YROW("highway window", "car-highway", "window", 0, 0, 0),
+    YROW("highway window + gyro", "car-highway", "window", 1, 0, 0),
+    YROW("highway rls", "car-highway", "rls", 0, 0, 0),
+    YROW("highway rls + gyro", "car-highway", "rls", 1, 0, 0),
+    YROW("highway 310-370 out, window", "car-highway", "window", 0, 310, 370),
+    YROW("highway 310-370 out, window + gyro", "car-highway", "window", 1, 310, 370),
+    YROW("hilly 310-370 out, window", "car-hilly", "window", 0, 310, 370),
+    YROW("hilly 310-370 out, window + gyro", "car-hilly", "window", 1, 310, 370),
+    YROW("hilly 310-370 out, rls", "car-hilly", "rls", 0, 310, 370),
+    YROW("hilly 310-370 out, rls + gyro", "car-hilly", "rls", 1, 310, 370),
 };
 #undef N
 
@@ -168,6 +182,7 @@ static int run_row(const row_t *row, const extras_t *x, oa_run_result_t *res, ch
     }
     so.seed = row->seed;
     so.gps_spike_every = x->spike_every;
+    so.write_gyro = x->gyro;
     if (x->outage_to_s > x->outage_from_s) {
         so.outages[0].from_s = x->outage_from_s;
         so.outages[0].to_s = x->outage_to_s;
@@ -200,6 +215,7 @@ static int run_row(const row_t *row, const extras_t *x, oa_run_result_t *res, ch
     o.grade = x->grade;
     o.gate_sigmas = x->gate_sigmas;
     o.sigma_noise_mps2 = x->sigma_noise_mps2;
+    o.gyro = x->gyro;
     /* the highway drive is not cut (its tilt steps are at drive time); its figures start
      * after the gear change too */
     if (strcmp(row->scenario, "car-highway") == 0 || strcmp(row->scenario, "car-hilly") == 0) {
@@ -272,7 +288,7 @@ int oa_cmd_tables(int argc, char **argv)
     }
     const char *last = NULL;
     int failures = 0, ran = 0;
-    static const extras_t none = {NULL, 0, 0, 0, 0, 0};
+    static const extras_t none = {NULL, 0, 0, 0, 0, 0, 0};
     const size_t n_thesis = sizeof rows / sizeof rows[0];
     for (size_t r = 0; r < n_thesis + sizeof beyond_rows / sizeof beyond_rows[0]; r++) {
         const row_t *row = r < n_thesis ? &rows[r] : &beyond_rows[r - n_thesis].row;
