@@ -174,6 +174,10 @@ static int import_comma(const char *dir, double latency_ms, const char *outpath)
         fprintf(stderr, "oneaxis import: %s: unexpected array shapes\n", pl);
         return 1;
     }
+    /* the IMU's gyro, sampled with the accelerometer: its pitch rate (about the device's
+     * right axis, positive nose up) becomes the G record of each sample (docs/log-format.md) */
+    oa_npy_t yt, yv;
+    int have_gyro = load_stream(pl, "IMU/gyro", &yt, &yv) == 0 && yt.rows == at.rows && yv.cols >= 2;
     lines_t l = {0};
     double t0 = at.data[0] < gt.data[0] ? at.data[0] : gt.data[0];
     add_line(&l, 0, "M source comma2k19 %s", dir);
@@ -189,17 +193,26 @@ static int import_comma(const char *dir, double latency_ms, const char *outpath)
     /* bin edges by multiplication, not by summing 0.1: no drift over a long log */
     for (uint32_t k = 0; (k + 1) * 0.1 <= t_end + 1e-9; k++) {
         double bin = k * 0.1;
-        double sum = 0;
+        double sum = 0, sum_pitch = 0;
         int n = 0;
         while (j < at.rows && at.data[j] - t0 < bin + 0.1 - 1e-9) {
             if (at.data[j] - t0 >= bin - 1e-9) {
                 sum += av.data[j * av.cols + 0];
+                if (have_gyro) {
+                    sum_pitch += yv.data[j * yv.cols + 1];
+                }
                 n++;
             }
             j++;
         }
         if (n == 0) {
             continue; /* a gap in the IMU stream stays a gap: the core sees a missing index */
+        }
+        if (have_gyro) {
+            long raw = lround(sum_pitch / n * 180.0 / 3.14159265358979323846 * 100.0);
+            raw = raw > 32767 ? 32767 : raw < -32768 ? -32768 : raw;
+            unsigned u = (unsigned)(raw & 0xffff), b0 = u >> 8, b1 = u & 0xffu;
+            add_line(&l, (uint64_t)llround((bin + 0.1) * 1e6), "G %u %02X%02X00%02X", (unsigned)index, b0, b1, b0 ^ b1);
         }
         add_line(&l, (uint64_t)llround((bin + 0.1) * 1e6), "A %u %u", (unsigned)index, accel_code(sum / n));
         index = (uint32_t)llround((bin + 0.1) * RATE_HZ);
@@ -247,6 +260,9 @@ static int import_comma(const char *dir, double latency_ms, const char *outpath)
     fprintf(stderr, "oneaxis import: %u samples (10 Hz from %zu IMU rows), %u GPS epochs, %zu CAN speeds\n", index,
             at.rows, epochs, ct.rows);
     oa_npy_free(&at), oa_npy_free(&av), oa_npy_free(&gt), oa_npy_free(&gv), oa_npy_free(&ct), oa_npy_free(&cv);
+    if (have_gyro) {
+        oa_npy_free(&yt), oa_npy_free(&yv);
+    }
     return write_lines(&l, "imported by oneaxis import comma2k19", outpath);
 }
 
