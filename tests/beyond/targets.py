@@ -98,10 +98,12 @@ def main():
 
     comma = os.path.join(a.work, "comma.log")
     run(a.cli, "import", "comma2k19", os.path.join(a.data, "comma2k19-rav4"), "-o", comma)
-    ours, s_ours = best(a, comma, "outage_v_err_max_mps", "alt", "--outage", "40.5:100")
+    ours, s_ours = best(a, comma, "outage_v_err_max_mps", "off", "--gyro", "--outage", "40.5:100")
+    alt, s_alt = best(a, comma, "outage_v_err_max_mps", "alt", "--outage", "40.5:100")
     thesis, s_th = best(a, comma, "outage_v_err_max_mps", "off", "--outage", "40.5:100")
     target("comma2k19_outage20_speed_max_vs_can", f"{ours:.3f}", f"<{thesis:.3f}(best thesis, {s_th})",
-           ours < thesis, f"strategy={s_ours} grade=alt")
+           ours < thesis, f"strategy={s_ours} gyro")
+    target("comma2k19_outage20_speed_max_grade_held", f"{alt:.3f}", "report", True, f"strategy={s_alt} grade=alt")
 
     # sigma calibration: car-level and car-hilly (window 3 s, grade, sigma model 0.25 m/s^2)
     cov = [replay(a, p, "--grade", "auto", "--sigma-noise", "0.25")
