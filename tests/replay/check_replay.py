@@ -456,6 +456,44 @@ def bench_1h(a):
           f"the figure to quote is tools/bench_replay.sh on host-release]")
 
 
+def _on_tty(cmd):
+    """Run cmd with stderr on a pseudo-terminal; returns (exit code, what the terminal got)."""
+    import pty
+    import select
+    master, slave = pty.openpty()
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=slave)
+    os.close(slave)
+    got = b""
+    while True:
+        ready, _, _ = select.select([master], [], [], 0.2)
+        if ready:
+            try:
+                chunk = os.read(master, 65536)
+            except OSError:
+                break
+            if not chunk:
+                break
+            got += chunk
+        elif p.poll() is not None:
+            break
+    os.close(master)
+    return p.wait(), got.decode(errors="replace")
+
+
+def progress_bar(a):
+    """The bar is drawn on a terminal, and not with --quiet or on a pipe. The bar waits for a
+    replay to have run 1 s; ONEAXIS_PROGRESS_AFTER_S=0 takes the wait out so a short log will do."""
+    path = sim(a, "bar.log", "car-highway", "--seconds", "3600", "--no-truth")
+    os.environ["ONEAXIS_PROGRESS_AFTER_S"] = "0"
+    rc, tty = _on_tty([a.cli, "replay", path])
+    expect(rc == 0 and "replay [" in tty and "100%" in tty, f"no progress bar on a terminal: {tty[-200:]!r}")
+    rc, quiet = _on_tty([a.cli, "replay", path, "--quiet"])
+    expect(rc == 0 and "replay [" not in quiet, "--quiet drew a bar")
+    piped = run(a.cli, "replay", path)
+    expect("replay [" not in piped.stderr, "a bar on a pipe")
+    print(f"progress bar on a terminal ({tty.count('%')} updates), none with --quiet or on a pipe")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--cli", required=True)

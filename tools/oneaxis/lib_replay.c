@@ -46,6 +46,7 @@ typedef struct {
     uint64_t adc_t_us;       /* time of the sample being processed */
     double started;
     int bar_shown;
+    double bar_after_s;      /* wall time before the bar appears (ONEAXIS_PROGRESS_AFTER_S, default 1) */
     int tty;
     int seen_record_header;  /* --record-raw: the core's header line has gone out */
     uint32_t adc_count;      /* samples handed to the core so far: an NMEA line's receive tick */
@@ -60,7 +61,7 @@ static void progress(void *vctx, size_t done, size_t total)
         return;
     }
     /* only a replay that takes a while gets a bar; a fast one stays silent */
-    if (!c->bar_shown && now_s() - c->started < 1.0) {
+    if (!c->bar_shown && now_s() - c->started < c->bar_after_s) {
         return;
     }
     c->bar_shown = 1;
@@ -283,6 +284,8 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     c.fom = fom;
     c.res = res;
     c.tty = o->progress && isatty(2);
+    const char *after = getenv("ONEAXIS_PROGRESS_AFTER_S");
+    c.bar_after_s = after != NULL ? atof(after) : 1.0;
     for (size_t i = 0; i < o->n_outages; i++) {
         oa_fom_add_outage(fom, o->outages[i].from_us, o->outages[i].to_us);
     }
