@@ -18,7 +18,7 @@ import can
 
 def section(console, name):
     text = open(console, encoding="utf-8", errors="replace").read()
-    m = re.search(r"@@OA-BEGIN %s@@\n(.*?)@@OA-END %s rc=(-?\d+)@@" % (re.escape(name), re.escape(name)),
+    m = re.search(r"@@OA-BEGIN %s@@\n(.*?)@@OA-END %s rc=(-?\d+)[^@\n]*@@" % (re.escape(name), re.escape(name)),
                   text, re.S)
     if not m:
         sys.exit("FAIL: section %s not in %s (did the VM boot? see vm.boot)" % (name, console))

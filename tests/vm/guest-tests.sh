@@ -19,7 +19,8 @@ section() { # name command...
     name=$1; shift
     echo "@@OA-BEGIN $name@@"
     "$@" 2>&1
-    echo "@@OA-END $name rc=$?@@"
+    rc=$?
+    echo "@@OA-END $name rc=$rc uptime=$(cut -d' ' -f1 /proc/uptime)@@"
 }
 
 modules() { lsmod; ls /sys/class/net; }
@@ -95,10 +96,10 @@ can_hal_down_up() {
 # Frames of the real encoders (tests/output's gen_outputs, staged in /data) through the HAL
 # and the kernel; the host decodes the capture with the DBC.
 can_encoded() {
-    candump -L vcan0 > /tmp/enc.log &
+    candump -L -r 8000000 vcan0 > /tmp/enc.log &
     dump=$!
     wait_socket $dump
-    oa_vm_probe can-play vcan0 /data/frames.log 1000
+    oa_vm_probe can-play vcan0 /data/frames.log 0
     rc=$?
     sleep 0.5
     kill $dump; wait $dump 2>/dev/null
