@@ -3,6 +3,7 @@
  * board, with a summary of the figures of merit (docs/replay.md).
  */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
@@ -16,7 +17,7 @@ int oa_cmd_replay(int argc, char **argv);
 static const char usage[] =
     "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] "
     "[--limit MPS] [--gain K] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
-    "[--nmea-out FILE] [--candump FILE] [--record FILE] [--can IFACE [--realtime]]";
+    "[--nmea-out FILE] [--candump FILE] [--record FILE] [--record-raw FILE] [--can IFACE [--realtime]]";
 
 /* --can: every frame also goes out on a SocketCAN interface (hal/linux); with --realtime
  * paced to the log's own time stamps, so a bus sees the board's timing. */
@@ -74,10 +75,15 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
         }
     }
     printf(", \"eval_from_s\": %.1f", f->eval_from_s);
+    printf(", \"core\": {\"samples\": %u, \"epochs\": %u, \"epochs_no_fix\": %u, \"gps_rejected\": %u, "
+           "\"lines_rejected\": %u, \"sentences_rejected\": %u, \"sentences_ignored\": %u, \"uart_overruns\": %u, "
+           "\"adc_overruns\": %u}",
+           r->core.samples, r->core.epochs, r->core.epochs_no_fix, r->core.gps_rejected, r->core.lines_rejected,
+           r->core.sentences_rejected, r->core.sentences_ignored, r->core.uart_overruns, r->core.adc_overruns);
     printf(", \"nmea_lines\": %u, \"nmea_dropped\": %u, \"gyro_records\": %u, \"rejected_records\": %u, "
-           "\"can_frames\": %u, \"serial_bytes\": %llu, \"log_s\": %.1f, \"wall_s\": %.6f}\n",
-           r->stats.nmea_lines, r->stats.nmea_dropped, r->stats.gyro_records, r->rejected_total, r->can_frames,
-           (unsigned long long)r->serial_bytes, r->log_s, r->wall_s);
+           "\"bad_meta\": %u, \"can_frames\": %u, \"serial_bytes\": %llu, \"log_s\": %.1f, \"wall_s\": %.6f, \"cpu_s\": %.6f}\n",
+           r->stats.nmea_lines, r->stats.nmea_dropped, r->stats.gyro_records, r->rejected_total, r->bad_meta, r->can_frames,
+           (unsigned long long)r->serial_bytes, r->log_s, r->wall_s, r->cpu_s);
 }
 
 static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_result_t *r)
@@ -107,13 +113,20 @@ static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_r
                "skipped records (--lenient)", r->rejected_total, r->rejects.malformed, r->rejects.unknown_type,
                r->rejects.time_backwards, r->rejects.truncated);
     }
+    if (r->bad_meta > 0) {
+        printf("  %-28s %u (not evaluated as outages)\n", "unreadable M outage records", r->bad_meta);
+    }
     if (r->stats.gyro_records > 0) {
         printf("  %-28s %u (read; the core has no gyro input yet)\n", "gyro records", r->stats.gyro_records);
     }
+    printf("  %-28s %u epochs closed (%u without fix), %u GPS speeds refused, %u lines and %u sentences "
+           "rejected, %u ignored, overruns %u UART / %u ADC\n",
+           "core counted", r->core.epochs, r->core.epochs_no_fix, r->core.gps_rejected, r->core.lines_rejected,
+           r->core.sentences_rejected, r->core.sentences_ignored, r->core.uart_overruns, r->core.adc_overruns);
     printf("  %-28s %u CAN frames, %llu serial bytes\n", "outputs", r->can_frames,
            (unsigned long long)r->serial_bytes);
-    printf("  %-28s %.3f s (%.0fx real time)\n", "replay took", r->wall_s,
-           r->wall_s > 0 ? r->log_s / r->wall_s : 0.0);
+    printf("  %-28s %.3f s wall, %.3f s CPU (%.0fx real time on CPU time)\n", "replay took", r->wall_s, r->cpu_s,
+           r->cpu_s > 0 ? r->log_s / r->cpu_s : 0.0);
 }
 
 static FILE *open_out(const char *path, const char *what)
@@ -130,6 +143,7 @@ int oa_cmd_replay(int argc, char **argv)
 {
     oa_run_opts_t o;
     const char *path = NULL, *csv = NULL, *nmea_out = NULL, *candump = NULL, *record = NULL, *can_if = NULL, *v;
+    const char *record_raw = NULL;
     int json = 0, quiet = 0, realtime = 0;
     static replay_can_t live;
     oa_run_default_opts(&o);
@@ -152,7 +166,8 @@ int oa_cmd_replay(int argc, char **argv)
             }
         } else if (strcmp(a, "--strategy") == 0 || strcmp(a, "--window") == 0 || strcmp(a, "--limit") == 0 ||
                    strcmp(a, "--gain") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
-                   strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0) {
+                   strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0 ||
+                   strcmp(a, "--record-raw") == 0) {
             if ((v = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
                 return 2;
             }
@@ -199,6 +214,8 @@ int oa_cmd_replay(int argc, char **argv)
                 nmea_out = v;
             } else if (strcmp(a, "--candump") == 0) {
                 candump = v;
+            } else if (strcmp(a, "--record-raw") == 0) {
+                record_raw = v;
             } else {
                 record = v;
             }
@@ -212,6 +229,21 @@ int oa_cmd_replay(int argc, char **argv)
     }
     if (path == NULL) {
         return oa_arg_fail("replay", usage, "no log file given");
+    }
+    FILE *probe = fopen(path, "rb");
+    if (probe == NULL) {
+        /* a missing file is a usage slip as often as not: say so, with the hint */
+        fprintf(stderr, "oneaxis replay: %s: %s\nusage: %s\n", path, strerror(errno), usage);
+        return 1;
+    }
+    fclose(probe);
+    if (record_raw != NULL) {
+        /* the core's own raw-record output: it goes out on the serial line, so that is the file */
+        if (nmea_out != NULL) {
+            return oa_arg_fail("replay", usage, "--record-raw and --nmea-out both want the serial output");
+        }
+        nmea_out = record_raw;
+        o.core_record_raw = 1;
     }
     if (realtime && can_if == NULL) {
         return oa_arg_fail("replay", usage, "--realtime paces --can; give --can IFACE");
@@ -245,9 +277,10 @@ int oa_cmd_replay(int argc, char **argv)
     oa_fom_t fom;
     oa_run_result_t res;
     char err[400];
-    int run_rc = OA_RUN_OK;
+    int run_rc = OA_RUN_OK, fom_live = 0;
     if (rc == 0) {
         run_rc = oa_run_replay_file(path, &o, &res, csv ? &fom : NULL, err, sizeof err);
+        fom_live = csv != NULL;
         if (run_rc != OA_RUN_OK) {
             /* no summary: a partial replay must not look like a whole one */
             fprintf(stderr, "oneaxis replay: %s\n", err);
@@ -264,7 +297,7 @@ int oa_cmd_replay(int argc, char **argv)
             rc = 1;
         }
     }
-    if (csv && run_rc == OA_RUN_OK) {
+    if (fom_live) {
         oa_fom_free(&fom);
     }
     FILE *outs[3] = {o.nmea_out, o.candump, o.record_out};

@@ -12,11 +12,9 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "oa_record.h"
-#if ONEAXIS_HAVE_OA_APP
 #include "oa_align.h"
 #include "oa_nav.h"
-#endif
+#include "oa_record.h"
 
 const char oa_run_strategies[] = "window|open-loop|limit|limit-nudge|limit-relearn|rls";
 
@@ -33,21 +31,26 @@ static double now_s(void)
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
+/* CPU time of this process: on a shared, loaded machine it is what the replay cost */
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
 typedef struct {
     const oa_run_opts_t *opts;
     oa_fom_t *fom;
     oa_run_result_t *res;
     uint64_t adc_t_us;       /* time of the sample being processed */
-    double sample_rate_hz;
     double started;
     int bar_shown;
     int tty;
-    int bad_meta;
+    int seen_record_header;  /* --record-raw: the core's header line has gone out */
     uint32_t adc_count;      /* samples handed to the core so far: an NMEA line's receive tick */
     oa_record_t rec;         /* firmware/oa_record: the raw-record copy of the inputs */
-#if ONEAXIS_HAVE_OA_APP
     oa_app_t *app;
-#endif
 } run_ctx_t;
 
 static void progress(void *vctx, size_t done, size_t total)
@@ -67,7 +70,7 @@ static void progress(void *vctx, size_t done, size_t total)
     fflush(stderr);
 }
 
-/* M records the replay understands: outage intervals and the sample rate. */
+/* M records the replay reads while it runs: outage intervals (the others are read up front). */
 static void observe_meta(run_ctx_t *c, const oa_replay_rec_t *r)
 {
     if (r->text_len == 6 && memcmp(r->text, "outage", 6) == 0) {
@@ -75,13 +78,7 @@ static void observe_meta(run_ctx_t *c, const oa_replay_rec_t *r)
         if (sscanf(r->value, "%llu %llu", &from, &to) == 2 && from < to) {
             oa_fom_add_outage(c->fom, from, to);
         } else {
-            c->bad_meta++;
-        }
-    } else if (r->text_len == 14 && memcmp(r->text, "sample_rate_hz", 14) == 0) {
-        double hz = atof(r->value);
-        if (hz > 0.0) {
-            c->sample_rate_hz = hz;
-            c->fom->sample_rate_hz = hz;
+            c->res->bad_meta++; /* an outage we cannot read is reported, not guessed */
         }
     }
 }
@@ -128,7 +125,6 @@ static void observe(void *vctx, const oa_replay_rec_t *r)
     }
 }
 
-#if ONEAXIS_HAVE_OA_APP
 static double q32_to_double(int64_t q)
 {
     return (double)q / 4294967296.0;
@@ -157,6 +153,14 @@ static void hal_serial(void *vctx, const uint8_t *data, size_t len)
 {
     run_ctx_t *c = vctx;
     c->res->serial_bytes += len;
+    if (c->opts->core_record_raw && !c->seen_record_header) {
+        /* a capture of the recording starts at its header; what the board said before it
+         * (the ready line) is not part of the log */
+        if (len < 13 || memcmp(data, "#oneaxis-log ", 13) != 0) {
+            return;
+        }
+        c->seen_record_header = 1;
+    }
     if (c->opts->nmea_out != NULL) {
         fwrite(data, 1, len, c->opts->nmea_out);
     }
@@ -240,28 +244,30 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
         }
         cfg->nav.nudge_gain = (oa_q32_t)llround(o->gain * 4294967296.0);
     }
+    if (o->core_record_raw) {
+        cfg->record_raw = 1;
+        cfg->serial_enabled = 0; /* the serial line carries the recording alone */
+    }
     cfg->hal.ctx = c;
     cfg->hal.serial_write = hal_serial;
     cfg->hal.can_send = hal_can;
     cfg->hal.on_solution = hal_solution;
     return OA_RUN_OK;
 }
-#endif /* ONEAXIS_HAVE_OA_APP */
 
-#if ONEAXIS_HAVE_OA_APP
-/* "0 M gps_latency_ms N" among the log's leading metadata, or -1. */
-static long log_latency_ms(const oa_replay_log_t *log)
+/* The number of a leading "0 M <key> N" metadata record, or -1. */
+static long log_meta_number(const oa_replay_log_t *log, const char *key)
 {
-    static const char key[] = "\n0 M gps_latency_ms ";
+    char pat[64];
+    int n = snprintf(pat, sizeof pat, "\n0 M %s ", key);
     size_t scan = log->len < 8192 ? log->len : 8192;
-    for (size_t i = log->pos > 0 ? log->pos - 1 : 0; i + sizeof key < scan; i++) {
-        if (memcmp(log->buf + i, key, sizeof key - 1) == 0) {
-            return strtol(log->buf + i + sizeof key - 1, NULL, 10);
+    for (size_t i = log->pos > 0 ? log->pos - 1 : 0; n > 0 && i + (size_t)n < scan; i++) {
+        if (memcmp(log->buf + i, pat, (size_t)n) == 0) {
+            return strtol(log->buf + i + n, NULL, 10);
         }
     }
     return -1;
 }
-#endif
 
 static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *res, oa_fom_t *fom_out, char *err,
                size_t errcap)
@@ -276,12 +282,12 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     c.opts = o;
     c.fom = fom;
     c.res = res;
-    c.sample_rate_hz = 10.0;
     c.tty = o->progress && isatty(2);
     for (size_t i = 0; i < o->n_outages; i++) {
         oa_fom_add_outage(fom, o->outages[i].from_us, o->outages[i].to_us);
     }
     fom->eval_from_us = (uint64_t)(o->eval_from_s * 1e6);
+    oa_fom_reserve(fom, log->len / 14u + 16u); /* an A record is at least 14 bytes with its LF */
     if (o->record_out != NULL) {
         oa_record_config_t rc_cfg;
         char hdr[32];
@@ -292,17 +298,25 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
             fwrite(hdr, 1, hlen, o->record_out);
         }
     }
-#if ONEAXIS_HAVE_OA_APP
     oa_app_config_t cfg;
     rc = setup_core(&c, &cfg, err, errcap);
     if (rc != OA_RUN_OK) {
         goto out;
     }
-    /* a log may say what latency its receiver has (imported logs do): the core is told,
-     * as a board would be configured for its receiver */
-    long latency_ms = log_latency_ms(log);
+    /* a log may say what latency its receiver has (imported logs do) and its sample rate:
+     * the core is told, as a board would be configured for its receiver and ADC timer */
+    long latency_ms = log_meta_number(log, "gps_latency_ms");
     if (latency_ms >= 0) {
         cfg.align.latency_ms = (uint32_t)latency_ms;
+    }
+    long rate_hz = log_meta_number(log, "sample_rate_hz");
+    if (rate_hz > 0 && rate_hz <= 100) {
+        cfg.nav.sample_rate_hz = (uint8_t)rate_hz;
+        fom->sample_rate_hz = (double)rate_hz;
+    } else if (rate_hz != -1) {
+        snprintf(err, errcap, "%s: sample_rate_hz %ld is outside the core's 1..100 Hz", log->path, rate_hz);
+        rc = OA_RUN_LOG_ERROR;
+        goto out;
     }
     c.app = calloc(1, sizeof *c.app);
     if (c.app == NULL || oa_app_init(c.app, &cfg) != OA_OK) {
@@ -318,9 +332,18 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     rcfg.progress = progress;
     rcfg.progress_ctx = &c;
     c.started = now_s();
+    double cpu0 = cpu_s();
     oa_app_start(c.app);
     int r = oa_replay_run(log, &rcfg, &sink, &res->stats);
+    if (r == 0) {
+        /* end of input: the open epoch is closed and applied, as at the end of a board's log */
+        oa_app_flush(c.app);
+        while (oa_app_poll(c.app) != 0u) {
+        }
+    }
+    res->core = *oa_app_counters(c.app);
     res->wall_s = now_s() - c.started;
+    res->cpu_s = cpu_s() - cpu0;
     if (c.bar_shown) {
         fprintf(stderr, "\r%60s\r", "");
     }
@@ -333,18 +356,8 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
         goto out;
     }
     oa_fom_finish(fom, &res->fom);
-#else
-    (void)observe;
-    (void)progress;
-    (void)log;
-    snprintf(err, errcap, "this build has no firmware core to replay through (firmware/oa_app.c is missing)");
-    rc = OA_RUN_NO_CORE;
-    goto out;
-#endif
 out:
-#if ONEAXIS_HAVE_OA_APP
     free(c.app);
-#endif
     if (fom_out == NULL) {
         oa_fom_free(&local);
     }
@@ -357,6 +370,9 @@ int oa_run_replay_file(const char *path, const oa_run_opts_t *o, oa_run_result_t
     oa_replay_log_t log;
     if (oa_replay_log_open(&log, path, o->lenient) != 0) {
         snprintf(err, errcap, "%s", log.error);
+        if (fom != NULL) {
+            oa_fom_init(fom, 10.0);
+        }
         oa_replay_log_close(&log);
         memset(res, 0, sizeof *res);
         return OA_RUN_LOG_ERROR;
@@ -372,6 +388,9 @@ int oa_run_replay_mem(const char *name, const char *data, size_t len, const oa_r
     oa_replay_log_t log;
     if (oa_replay_log_open_mem(&log, name, data, len, o->lenient) != 0) {
         snprintf(err, errcap, "%s", log.error);
+        if (fom != NULL) {
+            oa_fom_init(fom, 10.0);
+        }
         oa_replay_log_close(&log);
         memset(res, 0, sizeof *res);
         return OA_RUN_LOG_ERROR;
