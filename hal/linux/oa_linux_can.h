@@ -13,7 +13,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "oa_app.h"
+#include "oa_can.h" /* oa_can_frame_t */
 #include "oa_err.h"
 
 /* How hard a send tries before it counts a failure. */

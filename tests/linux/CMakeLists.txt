@@ -21,7 +21,7 @@ set_tests_properties(linux.run.absent_uart PROPERTIES
   PASS_REGULAR_EXPRESSION "uart: cannot open /dev/oneaxis-no-such-tty \\(No such file or directory\\)")
 add_test(NAME linux.run.bad_pps COMMAND ${run_cmd} --uart /dev/ptmx --adc /dev/null --pps gpiochip0)
 set_tests_properties(linux.run.bad_pps PROPERTIES PASS_REGULAR_EXPRESSION "gpio: bad line 'gpiochip0' \\(want CHIP:LINE")
-add_test(NAME linux.replay.realtime_needs_can COMMAND $<TARGET_FILE:oneaxis> replay x.log --realtime)
+add_test(NAME linux.replay.realtime_needs_can COMMAND $<TARGET_FILE:oneaxis> replay /dev/null --realtime)
 set_tests_properties(linux.replay.realtime_needs_can PROPERTIES PASS_REGULAR_EXPRESSION "--realtime paces --can")
 set_tests_properties(linux.run.needs_uart_adc linux.run.bad_baud linux.run.absent_uart linux.run.bad_pps
   linux.replay.realtime_needs_can PROPERTIES LABELS linux)
