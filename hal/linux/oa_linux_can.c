@@ -178,7 +178,7 @@ int oa_linux_can_send(void *ctx, const oa_can_frame_t *frame)
             return OA_OK;
         }
         int e = (n < 0) ? errno : EIO;
-        if (e == EINTR) {
+        if (e == EINTR && attempt < can->cfg.enobufs_retries + 8u) {
             continue;
         }
         if ((e == ENOBUFS || e == EAGAIN) && attempt < can->cfg.enobufs_retries) {

@@ -149,16 +149,16 @@ int oa_linux_uart_read(oa_linux_uart_t *uart, uint8_t *buf, size_t cap)
             return OA_ERR_IO;
         }
     }
-    for (;;) {
+    for (int tries = 0;; tries++) {
         ssize_t n = read(uart->fd, buf, cap);
         if (n > 0) {
             uart->count.rx_bytes += (uint32_t)n;
             return (int)n;
         }
-        if (n < 0 && errno == EINTR) {
+        if (n < 0 && errno == EINTR && tries < 8) {
             continue;
         }
-        if (n < 0 && errno == EAGAIN) {
+        if (n < 0 && (errno == EAGAIN || errno == EINTR)) {
             return 0;
         }
         if (n == 0) {

@@ -46,7 +46,7 @@ static int replay_can_sink(void *ctx, const oa_can_frame_t *frame, uint64_t t_us
             due.tv_sec++;
             due.tv_nsec -= 1000000000L;
         }
-        while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &due, NULL) != 0) {
+        while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &due, NULL) == EINTR) {
         }
     }
     return oa_linux_can_send(&c->can, frame);
