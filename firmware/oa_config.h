@@ -195,4 +195,17 @@
 #define OA_GYRO_RING_SIZE 16
 #endif
 
+/* Zero-velocity updates (oa_nav, off by default): stationary when the samples of the last
+ * second spread by at most this much (mm/s^2, 1 sigma) and the last GPS speed (or, coasting,
+ * the INS speed) is at most OA_NAV_ZUPT_SPEED_MMPS; the speed is then 0 with this sigma. */
+#ifndef OA_NAV_ZUPT_ACCEL_SIGMA_MMPS2
+#define OA_NAV_ZUPT_ACCEL_SIGMA_MMPS2 50
+#endif
+#ifndef OA_NAV_ZUPT_SPEED_MMPS
+#define OA_NAV_ZUPT_SPEED_MMPS 300
+#endif
+#ifndef OA_NAV_ZUPT_SIGMA_MMPS
+#define OA_NAV_ZUPT_SIGMA_MMPS 20
+#endif
+
 #endif /* OA_CONFIG_H */

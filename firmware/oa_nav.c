@@ -28,6 +28,10 @@ void oa_nav_default_config(oa_nav_config_t *cfg)
     cfg->gate_floor_mps = oa_q32_from_decimal(OA_NAV_GATE_FLOOR_MMPS, 3, &flags);
     cfg->gate_max_rejects = OA_NAV_GATE_MAX_REJECTS;
     cfg->accel_noise_mps2 = 0;
+    cfg->zupt = 0;
+    cfg->zupt_accel_sigma_mps2 = oa_q32_from_decimal(OA_NAV_ZUPT_ACCEL_SIGMA_MMPS2, 3, &flags);
+    cfg->zupt_speed_mps = oa_q32_from_decimal(OA_NAV_ZUPT_SPEED_MMPS, 3, &flags);
+    cfg->zupt_sigma_mps = oa_q32_from_decimal(OA_NAV_ZUPT_SIGMA_MMPS, 3, &flags);
 }
 
 oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
@@ -37,7 +41,8 @@ oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
         cfg->gps_rate_hz == 0u || cfg->gps_rate_hz > cfg->sample_rate_hz ||
         cfg->limit_mps <= 0 || cfg->nudge_gain < 0 ||
         cfg->bias_rate_state > 1u || cfg->bias_sigma_max_mps2 <= 0 || cfg->gate_sigmas > 20u ||
-        cfg->gate_floor_mps <= 0 || cfg->gate_max_rejects == 0u || cfg->accel_noise_mps2 < 0) {
+        cfg->gate_floor_mps <= 0 || cfg->gate_max_rejects == 0u || cfg->accel_noise_mps2 < 0 ||
+        cfg->zupt > 1u || cfg->zupt_accel_sigma_mps2 <= 0 || cfg->zupt_speed_mps <= 0 || cfg->zupt_sigma_mps <= 0) {
         return OA_ERR_INVAL;
     }
     /* the LS ring must hold a whole window plus its shared boundary epoch, and the window's
@@ -131,6 +136,35 @@ static void set_speed_sigma(oa_nav_t *nav, oa_q32_t sigma0, int64_t age_ticks, o
     nav->speed_sigma_mps = nav->cfg.accel_noise_mps2 > 0 ? model_sigma(nav) : linear;
 }
 
+/* Stationary by the zero-velocity test of oa_nav.h (the last second of samples in the
+ * delay buffer: at most 100, bounded). */
+static bool stationary(oa_nav_t *nav)
+{
+    uint32_t *fl = &nav->fix_flags;
+    const uint32_t n = nav->cfg.sample_rate_hz;
+    if (nav->tick < n || !nav->have_gps) {
+        return false; /* before any GPS the INS speed is only its initial 0: no evidence */
+    }
+    oa_q32_t slow_ref = nav->have_gps && (nav->tick - nav->last_gps_tick) <= 2u * n / nav->cfg.gps_rate_hz
+                            ? nav->gps_speed_mps
+                            : nav->speed_mps;
+    if (oa_q32_abs(slow_ref) > nav->cfg.zupt_speed_mps) {
+        return false;
+    }
+    oa_q32_t sum = 0;
+    for (uint32_t t = nav->tick - n; t < nav->tick; t++) {
+        sum = oa_q32_add(sum, hist_at(nav, t)->accel_mps2, fl);
+    }
+    oa_q32_t mean = oa_q32_div_int(sum, (int64_t)n, fl);
+    oa_q32_t var = 0;
+    for (uint32_t t = nav->tick - n; t < nav->tick; t++) {
+        oa_q32_t d = oa_q32_sub(hist_at(nav, t)->accel_mps2, mean, fl);
+        var = oa_q32_add(var, oa_q32_mul(d, d, fl), fl);
+    }
+    var = oa_q32_div_int(var, (int64_t)n, fl);
+    return var <= oa_q32_mul(nav->cfg.zupt_accel_sigma_mps2, nav->cfg.zupt_accel_sigma_mps2, fl);
+}
+
 void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2)
 {
     if (nav->tick == UINT32_MAX) {
@@ -162,6 +196,12 @@ void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2)
     }
     nav->distance_sigma_m = oa_q32_add(nav->distance_sigma_m,
                                        oa_q32_div_int(nav->speed_sigma_mps, rate, &nav->fix_flags), &nav->fix_flags);
+    if (nav->cfg.zupt != 0u && stationary(nav)) {
+        nav->speed_mps = 0;
+        h->speed_mps = 0;
+        set_speed_sigma(nav, nav->cfg.zupt_sigma_mps, 0, nav->cfg.zupt_sigma_mps);
+        nav->zupt_updates++;
+    }
 }
 
 /* A(tick) for a tick still in the buffer: A(now) minus the samples since (bounded by the

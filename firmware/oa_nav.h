@@ -68,6 +68,10 @@ typedef struct {
     uint8_t gate_max_rejects; /* after this many agreeing gated in a row the next is taken, 1..255 */
     oa_q32_t accel_noise_mps2; /* sigma model: white noise per sample, m/s^2 (0: the linear
                                 * sigma0 + bias_sigma t of the thesis' path), >= 0 */
+    uint8_t zupt;             /* 1: zero-velocity updates (default 0) */
+    oa_q32_t zupt_accel_sigma_mps2; /* stationary: sample spread over the last second <= this, > 0 */
+    oa_q32_t zupt_speed_mps;  /* ... and GPS (coasting: INS) speed <= this, > 0 */
+    oa_q32_t zupt_sigma_mps;  /* speed sigma after a zero-velocity update, > 0 */
 } oa_nav_config_t;
 
 /* One tick of INS history. A(tick) is not stored: A(now) minus the samples since is exact. */
@@ -118,6 +122,7 @@ typedef struct {
     oa_q32_t gate_gps_mps;       /* the last gated GPS speed */
     oa_q32_t sigma0_mps;         /* speed sigma at the last correction (sigma model) */
     uint32_t coast_ticks;        /* ticks since the tick that correction was valid at */
+    uint32_t zupt_updates;       /* samples at which the speed was set to 0 (stationary) */
     oa_q32_t grade_accel_mps2;   /* g sin(grade) taken out of every sample (oa_nav_grade); 0 = off */
 } oa_nav_t;
 
@@ -149,6 +154,13 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick);
  * called, the navigator is the thesis' (term 0). obs_tick outside the buffer or after now
  * only sets the term for later samples. */
 void oa_nav_grade(oa_nav_t *nav, oa_q32_t grade_accel_mps2, uint32_t obs_tick);
+
+/* Zero-velocity update (zupt = 1): after each sample, when the last second's samples
+ * (sample_rate_hz of them) spread by at most zupt_accel_sigma_mps2 and the vehicle is slow
+ * (the last GPS speed, or while coasting the INS speed, at most zupt_speed_mps), the speed
+ * is an observation of 0 with zupt_sigma_mps: speed := 0 at this tick (the distance stays),
+ * the speed sigma := zupt_sigma_mps; counted in zupt_updates. Also works through an outage;
+ * not before the first GPS speed (a quiet sensor at a steady speed looks the same). */
 
 /* Speed sigma (sigma model on, accel_noise_mps2 > 0): after a correction of 1 sigma s0 valid
  * k ticks ago, sigma^2 = s0^2 + (bias_sigma k/rate)^2 + accel_noise^2 k/rate^2 (the bias error

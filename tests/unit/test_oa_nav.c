@@ -468,6 +468,55 @@ static void test_sigma_model_grows_as_rss(void **state)
     assert_int_equal(oa_nav_init(&nav, &bad), OA_ERR_INVAL);
 }
 
+/* Zero-velocity updates: at rest with a quiet sensor the speed is held at 0 through an
+ * outage (without, the bias error integrates); a vibrating or moving vehicle is not held. */
+static void zupt_start(uint8_t on)
+{
+    oa_nav_config_t cfg;
+    oa_nav_default_config(&cfg);
+    cfg.zupt = on;
+    assert_int_equal(oa_nav_init(&nav, &cfg), OA_OK);
+    memset(&sim, 0, sizeof(sim));
+}
+
+static void test_zupt_holds_rest(void **state)
+{
+    (void)state;
+    double end_speed[2];
+    for (uint8_t on = 0; on < 2; on++) {
+        zupt_start(on);
+        run(100, 0, mm(-200), 1);                /* at rest, bias learnt */
+        samples_only(200, mm(-250));             /* the bias moved by 0.05, GPS out */
+        end_speed[on] = q32d(solution().speed_mps);
+    }
+    assert_true(fabs(end_speed[0] + 1.0) < 0.02); /* -0.05 m/s^2 for 20 s */
+    assert_true(end_speed[1] == 0.0);
+    assert_true(nav.zupt_updates > 0);
+    assert_true(q32d(solution().speed_sigma_mps) <= 0.02 + 1e-9);
+}
+
+static void test_zupt_not_when_moving_or_vibrating(void **state)
+{
+    (void)state;
+    zupt_start(1);
+    sim.true_speed[0] = mm(10000);
+    run(100, 0, mm(-200), 1);                    /* 10 m/s, quiet: GPS says moving */
+    assert_int_equal(nav.zupt_updates, 0);
+    zupt_start(1);
+    uint32_t flags = 0;
+    for (unsigned i = 0; i < 100; i++) {          /* at rest, but +-0.2 m/s^2 vibration */
+        oa_nav_sample(&nav, oa_q32_add(mm(-200), (i % 2u) ? mm(200) : mm(-200), &flags));
+    }
+    assert_int_equal(nav.zupt_updates, 0);
+    oa_nav_config_t cfg;
+    oa_nav_default_config(&cfg);
+    cfg.zupt = 2;
+    assert_int_equal(oa_nav_init(&nav, &cfg), OA_ERR_INVAL);
+    oa_nav_default_config(&cfg);
+    cfg.zupt_speed_mps = 0;
+    assert_int_equal(oa_nav_init(&nav, &cfg), OA_ERR_INVAL);
+}
+
 static void test_gate_bad_config(void **state)
 {
     (void)state;
@@ -508,6 +557,8 @@ int main(void)
         cmocka_unit_test(test_gate_never_takes_a_spike_by_override),
         cmocka_unit_test(test_gate_bad_config),
         cmocka_unit_test(test_sigma_model_grows_as_rss),
+        cmocka_unit_test(test_zupt_holds_rest),
+        cmocka_unit_test(test_zupt_not_when_moving_or_vibrating),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

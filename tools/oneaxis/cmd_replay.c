@@ -16,7 +16,7 @@ int oa_cmd_replay(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] "
-    "[--limit MPS] [--gain K] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--gyro] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
+    "[--limit MPS] [--gain K] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--gyro] [--zupt] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
     "[--nmea-out FILE] [--candump FILE] [--record FILE] [--record-raw FILE] [--can IFACE [--realtime]]";
 
 /* --can: every frame also goes out on a SocketCAN interface (hal/linux); with --realtime
@@ -75,9 +75,9 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
                    f->outage_v_err_max_mps, f->outage_pos_err_max_m, f->outage_v_err_rms_mps);
         }
     }
-    printf(", \"grade\": \"%s\", \"gate_sigmas\": %.0f, \"gate_rejected\": %u, \"gate_overrides\": %u, \"gyro\": %s, \"gyro_used\": %u",
+    printf(", \"grade\": \"%s\", \"gate_sigmas\": %.0f, \"gate_rejected\": %u, \"gate_overrides\": %u, \"gyro\": %s, \"gyro_used\": %u, \"zupt_updates\": %u",
            o->grade ? o->grade : "off", o->gate_sigmas, r->gate_rejected, r->gate_overrides, o->gyro ? "true" : "false",
-           r->gyro_used);
+           r->gyro_used, r->zupt_updates);
     printf(", \"eval_from_s\": %.1f", f->eval_from_s);
     printf(", \"core\": {\"samples\": %u, \"epochs\": %u, \"epochs_no_fix\": %u, \"gps_rejected\": %u, "
            "\"lines_rejected\": %u, \"sentences_rejected\": %u, \"sentences_ignored\": %u, \"uart_overruns\": %u, "
@@ -169,6 +169,8 @@ int oa_cmd_replay(int argc, char **argv)
             o.lenient = 1;
         } else if (strcmp(a, "--gyro") == 0) {
             o.gyro = 1;
+        } else if (strcmp(a, "--zupt") == 0) {
+            o.zupt = 1;
         } else if (strcmp(a, "--realtime") == 0) {
             realtime = 1;
         } else if (strcmp(a, "--can") == 0) {

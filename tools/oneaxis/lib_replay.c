@@ -239,6 +239,7 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
     }
     cfg->nav.gate_sigmas = (uint8_t)lround(o->gate_sigmas);
     cfg->gyro_pitch = o->gyro ? 1u : 0u;
+    cfg->nav.zupt = o->zupt ? 1u : 0u;
     if (o->sigma_noise_mps2 < 0.0 || o->sigma_noise_mps2 > 10.0) {
         snprintf(err, errcap, "--sigma-noise must be 0..10 m/s^2");
         return OA_RUN_BAD_OPTION;
@@ -378,6 +379,7 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     res->gate_rejected = c.app->nav.rejected_gate;
     res->gate_overrides = c.app->nav.gate_overrides;
     res->gyro_used = c.app->gyro.counters.records;
+    res->zupt_updates = c.app->nav.zupt_updates;
     res->rejected_total = oa_replay_log_rejected(log);
     res->log_s = (double)res->stats.last_t_us / 1e6;
     if (r != 0) {
