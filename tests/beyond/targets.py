@@ -92,6 +92,12 @@ def main():
     target("car_level_spikes_speed_rms_gate", f"{g_best[0]:.3f}", f"<{p_best[0]:.3f}(no gate, {p_best[1]})",
            g_best[0] < p_best[0], f"strategy={g_best[1]} gate_rejected={g_best[2]}")
 
+    rest = sim(a, "level_rest_outage.log", "car-level", "--outage", "6:14")
+    z = min((replay(a, rest, "--strategy", st, "--zupt")["outage_v_err_max_mps"], st) for st in STRATEGIES)
+    nz = min((replay(a, rest, "--strategy", st)["outage_v_err_max_mps"], st) for st in STRATEGIES)
+    target("car_level_rest_outage_speed_max_zupt", f"{z[0]:.3f}", f"<{nz[0]:.3f}(no zupt, {nz[1]})", z[0] < nz[0],
+           f"strategy={z[1]}")
+
     ul = sim(a, "ultralight_outage.log", "ultralight", "--gyro", "--outage", "60:90")
     v, s = best(a, ul, "outage_v_err_max_mps", "off", "--gyro")
     target("ultralight_outage30_speed_max", f"{v:.3f}", "<=0.5", v <= 0.5, f"strategy={s} gyro")

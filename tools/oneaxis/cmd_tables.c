@@ -44,6 +44,8 @@ typedef struct {
     int spike_every;                   /* simulate --spikes, 0: none */
     double sigma_noise_mps2;           /* replay --sigma-noise, 0: the linear sigma */
     int gyro;                          /* simulate --gyro and replay --gyro */
+    int zupt;                          /* replay --zupt */
+    double skip_s;                     /* 0: car-level/car-tilt not cut at the gear change; -1: cut (default) */
 } extras_t;
 
 typedef struct {
@@ -64,16 +66,20 @@ typedef struct {
 #define B1 "beyond 1  road grade from GPS (car-hilly: 3 deg hills; no thesis figure)"
 #define B1O "beyond 1  road grade, GPS outage 310-370 s (car-hilly / car-highway)"
 #define BROW(sec, lab, scen, strat, gr, from, to)                                                                \
-    {{sec, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {gr, from, to, 0, 0, 0, 0}}
+    {{sec, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {gr, from, to, 0, 0, 0, 0, 0, -1}}
 #define B2 "beyond 2  innovation gate, 5 sigma (car-level with a 20 m/s multipath spike every 10th fix)"
 #define GROW(lab, strat, gate)                                                                                   \
-    {{B2, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, 0, 0, gate, 10, 0, 0}}
+    {{B2, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, 0, 0, gate, 10, 0, 0, 0, -1}}
 #define B3 "beyond 3  speed sigma calibration: fraction of samples with |error| <= 1 / 2 sigma (goal 0.60-0.75 / >= 0.93)"
 #define SROW(lab, scen, strat, noise, from, to)                                                                  \
-    {{B3, COL_TRUTH | COL_SIGMA, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {"auto", from, to, 0, 0, noise, 0}}
+    {{B3, COL_TRUTH | COL_SIGMA, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {"auto", from, to, 0, 0, noise, 0, 0, -1}}
 #define B5 "beyond 5  gyro pitch compensation (--gyro; the car-highway tilt steps and the car-hilly grade seen by the gyro)"
 #define YROW(lab, scen, strat, gy, from, to)                                                                     \
-    {{B5, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, from, to, 0, 0, 0, gy}}
+    {{B5, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, from, to, 0, 0, 0, gy, 0, -1}}
+#define B4 "beyond 4  zero-velocity updates (car-level not cut: at rest until 14 s, GPS out 6-14 s)"
+#define ZROW(lab, strat, z)                                                                                      \
+    {{B4, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N},                \
+     {NULL, 6, 14, 0, 0, 0, 0, z, 0}}
 
 static const row_t rows[] = {
     {T41, COL_V, "Asf 3.60", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.60, 0, 0.90, N, N, N, N, N},
@@ -150,6 +156,10 @@ static const beyond_row_t beyond_rows[] = {
     SROW("car-hilly, model 0.25", "car-hilly", "window", 0.25, 0, 0),
     SROW("car-hilly rls, model 0.25", "car-hilly", "rls", 0.25, 0, 0),
     SROW("ultralight 60-90 s out, model 0.25", "ultralight", "window", 0.25, 60, 90),
+    ZROW("window", "window", 0),
+    ZROW("window + zupt", "window", 1),
+    ZROW("rls", "rls", 0),
+    ZROW("rls + zupt", "rls", 1),
     YROW("highway window", "car-highway", "window", 0, 0, 0),
     YROW("highway window + gyro", "car-highway", "window", 1, 0, 0),
     YROW("highway rls", "car-highway", "rls", 0, 0, 0),
@@ -173,7 +183,7 @@ static int run_row(const row_t *row, const extras_t *x, oa_run_result_t *res, ch
     }
     /* thesis 4.4: the car analysis starts after the N->D gear change at 12 s, so the town
      * drives are cut there (the open-loop bias is then learned in gear, as the thesis' -0.18) */
-    if (strcmp(row->scenario, "car-level") == 0 || strcmp(row->scenario, "car-tilt") == 0) {
+    if ((strcmp(row->scenario, "car-level") == 0 || strcmp(row->scenario, "car-tilt") == 0) && x->skip_s < 0) {
         so.skip_s = 12.0;
         so.seconds -= 12.0;
     }
@@ -216,6 +226,7 @@ static int run_row(const row_t *row, const extras_t *x, oa_run_result_t *res, ch
     o.gate_sigmas = x->gate_sigmas;
     o.sigma_noise_mps2 = x->sigma_noise_mps2;
     o.gyro = x->gyro;
+    o.zupt = x->zupt;
     /* the highway drive is not cut (its tilt steps are at drive time); its figures start
      * after the gear change too */
     if (strcmp(row->scenario, "car-highway") == 0 || strcmp(row->scenario, "car-hilly") == 0) {
@@ -288,7 +299,7 @@ int oa_cmd_tables(int argc, char **argv)
     }
     const char *last = NULL;
     int failures = 0, ran = 0;
-    static const extras_t none = {NULL, 0, 0, 0, 0, 0, 0};
+    static const extras_t none = {NULL, 0, 0, 0, 0, 0, 0, 0, -1};
     const size_t n_thesis = sizeof rows / sizeof rows[0];
     for (size_t r = 0; r < n_thesis + sizeof beyond_rows / sizeof beyond_rows[0]; r++) {
         const row_t *row = r < n_thesis ? &rows[r] : &beyond_rows[r - n_thesis].row;
