@@ -221,3 +221,8 @@ const oa_align_counters_t *oa_align_counters(const oa_align_t *align)
 {
     return &align->counters;
 }
+
+void oa_align_set_latency_ticks(oa_align_t *align, uint32_t latency_ticks)
+{
+    align->latency_ticks = latency_ticks;
+}

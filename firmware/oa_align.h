@@ -100,6 +100,9 @@ int oa_align_pps(oa_align_t *align, uint32_t tick, oa_gps_obs_t *closed);
 /* Close the open epoch without a successor (end of a log). Returns 1 with *closed, else 0. */
 int oa_align_flush(oa_align_t *align, oa_gps_obs_t *closed);
 
+/* Use a new latency (ticks) for the epochs closed from now on (oa_latency's estimate). */
+void oa_align_set_latency_ticks(oa_align_t *align, uint32_t latency_ticks);
+
 /* The counters. */
 const oa_align_counters_t *oa_align_counters(const oa_align_t *align);
 

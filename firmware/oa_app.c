@@ -58,6 +58,15 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
         app->counters.epochs_no_fix++;
         return;
     }
+    if (app->cfg.latency_est != 0u) {
+        bool done = false;
+        (void)oa_latency_epoch(&app->latency, &app->nav, obs->receive_tick, obs->speed_mps);
+        uint8_t ticks = oa_latency_ticks(&app->latency, &done);
+        if (done && app->cfg.latency_est == 2u && app->latency_applied == 0u) {
+            oa_align_set_latency_ticks(&app->align, ticks); /* from the next epoch on */
+            app->latency_applied = 1;
+        }
+    }
     oa_q32_t speed_mps = obs->speed_mps;
     const bool grade_on = app->cfg.grade.source != OA_GRADE_OFF && app->cfg.gyro_pitch == 0u;
     if (grade_on) {
@@ -298,6 +307,8 @@ void oa_app_default_config(oa_app_config_t *cfg)
     oa_garmin_default_config(&cfg->garmin);
     oa_grade_default_config(&cfg->grade);
     oa_gyro_default_config(&cfg->gyro);
+    oa_latency_default_config(&cfg->latency);
+    cfg->latency_est = 0;
     cfg->gyro_pitch = 0;
     cfg->serial_enabled = 1;
     cfg->can_enabled = 1;
@@ -330,6 +341,12 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
         return err;
     }
     if ((err = oa_gyro_init(&app->gyro, &cfg->gyro)) != OA_OK) {
+        return err;
+    }
+    if (cfg->latency_est > 2u) {
+        return OA_ERR_INVAL;
+    }
+    if ((err = oa_latency_init(&app->latency, &cfg->latency)) != OA_OK) {
         return err;
     }
     oa_line_config_t line = cfg->line;

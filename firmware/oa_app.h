@@ -32,6 +32,7 @@
 #include "oa_garmin.h"
 #include "oa_grade.h"
 #include "oa_gyro.h"
+#include "oa_latency.h"
 #include "oa_line.h"
 #include "oa_nav.h"
 #include "oa_nmea.h"
@@ -82,6 +83,9 @@ typedef struct {
     oa_garmin_config_t garmin;  /* receiver set-up sentences */
     oa_grade_config_t grade;    /* road grade from GPS (source OFF by default: the thesis' path) */
     oa_gyro_config_t gyro;      /* the pitch-rate gyro part */
+    oa_latency_config_t latency;
+    uint8_t latency_est;        /* 0: off; 1: estimate the GPS latency (oa_latency) and report it;
+                                 * 2: and, once frozen, use it for the epochs after (default 0) */
     uint8_t gyro_pitch;         /* 1: integrate the gyro's pitch and take g sin(pitch) out of
                                  * every sample (replaces the GPS grade while on; default 0) */
     uint8_t serial_enabled;     /* 1: send the $POAX sentence (default 1) */
@@ -128,6 +132,8 @@ typedef struct {
     oa_sampler_t sampler;
     oa_nav_t nav;
     oa_grade_t grade;
+    oa_latency_t latency;
+    uint8_t latency_applied;    /* the frozen estimate was handed to the aligner */
     oa_gyro_t gyro;
     oa_ring_t gyro_ring;
     oa_gyro_record_t gyro_buf[OA_GYRO_RING_SIZE];

@@ -456,6 +456,20 @@ void oa_nav_grade(oa_nav_t *nav, oa_q32_t grade_accel_mps2, uint32_t obs_tick)
     reseed(nav, obs_tick, hist_at(nav, obs_tick)->speed_mps);
 }
 
+oa_err_t oa_nav_accel_sum(const oa_nav_t *nav, uint32_t from_tick, uint32_t to_tick, oa_q32_t *sum)
+{
+    if (from_tick > to_tick || to_tick > nav->tick || nav->tick - from_tick >= OA_DELAY_BUFFER_SAMPLES) {
+        return OA_ERR_RANGE;
+    }
+    uint32_t flags = 0;
+    oa_q32_t s = 0;
+    for (uint32_t t = from_tick; t < to_tick; t++) {
+        s = oa_q32_add(s, nav->hist[t % OA_DELAY_BUFFER_SAMPLES].accel_mps2, &flags);
+    }
+    *sum = s;
+    return flags == 0u ? OA_OK : OA_ERR_RANGE;
+}
+
 void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out)
 {
     const uint32_t coast_ticks = 2u * nav->cfg.sample_rate_hz / nav->cfg.gps_rate_hz;

@@ -167,6 +167,11 @@ void oa_nav_grade(oa_nav_t *nav, oa_q32_t grade_accel_mps2, uint32_t obs_tick);
  * grows the speed error linearly, the sample noise as a random walk); the distance sigma
  * integrates the speed sigma. */
 
+/* *sum := the sum of the (grade-corrected) samples taken at ticks [from_tick, to_tick), m/s^2
+ * (bounded by the delay buffer). OA_ERR_RANGE if from > to, to is after now, or from is no
+ * longer buffered. */
+oa_err_t oa_nav_accel_sum(const oa_nav_t *nav, uint32_t from_tick, uint32_t to_tick, oa_q32_t *sum);
+
 /* The current solution (utc_ms is left UINT32_MAX: the app knows the time of day). */
 void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out);
 

@@ -16,7 +16,7 @@ int oa_cmd_replay(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] "
-    "[--limit MPS] [--gain K] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--gyro] [--zupt] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
+    "[--limit MPS] [--gain K] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--gyro] [--zupt] [--latency-est report|use] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
     "[--nmea-out FILE] [--candump FILE] [--record FILE] [--record-raw FILE] [--can IFACE [--realtime]]";
 
 /* --can: every frame also goes out on a SocketCAN interface (hal/linux); with --realtime
@@ -78,6 +78,14 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
     printf(", \"grade\": \"%s\", \"gate_sigmas\": %.0f, \"gate_rejected\": %u, \"gate_overrides\": %u, \"gyro\": %s, \"gyro_used\": %u, \"zupt_updates\": %u",
            o->grade ? o->grade : "off", o->gate_sigmas, r->gate_rejected, r->gate_overrides, o->gyro ? "true" : "false",
            r->gyro_used, r->zupt_updates);
+    if (o->latency_est != 0) {
+        if (r->latency_est_s >= 0) {
+            printf(", \"latency_est_s\": %.1f, \"latency_est_frozen\": %s", r->latency_est_s,
+                   r->latency_est_done ? "true" : "false");
+        } else {
+            printf(", \"latency_est_s\": null");
+        }
+    }
     printf(", \"eval_from_s\": %.1f", f->eval_from_s);
     printf(", \"core\": {\"samples\": %u, \"epochs\": %u, \"epochs_no_fix\": %u, \"gps_rejected\": %u, "
            "\"lines_rejected\": %u, \"sentences_rejected\": %u, \"sentences_ignored\": %u, \"uart_overruns\": %u, "
@@ -178,7 +186,7 @@ int oa_cmd_replay(int argc, char **argv)
                 return 2;
             }
         } else if (strcmp(a, "--strategy") == 0 || strcmp(a, "--window") == 0 || strcmp(a, "--limit") == 0 ||
-                   strcmp(a, "--gain") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--sigma-noise") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
+                   strcmp(a, "--gain") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--latency-est") == 0 || strcmp(a, "--sigma-noise") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
                    strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0 ||
                    strcmp(a, "--record-raw") == 0) {
             if ((v = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
@@ -199,6 +207,11 @@ int oa_cmd_replay(int argc, char **argv)
                 if (oa_arg_double(v, &o.sigma_noise_mps2) != 0 || o.sigma_noise_mps2 <= 0.0 || o.sigma_noise_mps2 > 10.0) {
                     return oa_arg_fail("replay", usage, "--sigma-noise wants m/s^2 in (0, 10], not '%s'", v);
                 }
+            } else if (strcmp(a, "--latency-est") == 0) {
+                if (strcmp(v, "report") != 0 && strcmp(v, "use") != 0) {
+                    return oa_arg_fail("replay", usage, "--latency-est wants report|use, not '%s'", v);
+                }
+                o.latency_est = strcmp(v, "use") == 0 ? 2 : 1;
             } else if (strcmp(a, "--gate") == 0) {
                 if (oa_arg_double(v, &o.gate_sigmas) != 0 || o.gate_sigmas < 1.0 || o.gate_sigmas > 20.0) {
                     return oa_arg_fail("replay", usage, "--gate wants sigmas 1..20, not '%s'", v);

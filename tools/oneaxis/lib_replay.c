@@ -240,6 +240,7 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
     cfg->nav.gate_sigmas = (uint8_t)lround(o->gate_sigmas);
     cfg->gyro_pitch = o->gyro ? 1u : 0u;
     cfg->nav.zupt = o->zupt ? 1u : 0u;
+    cfg->latency_est = (uint8_t)o->latency_est;
     if (o->sigma_noise_mps2 < 0.0 || o->sigma_noise_mps2 > 10.0) {
         snprintf(err, errcap, "--sigma-noise must be 0..10 m/s^2");
         return OA_RUN_BAD_OPTION;
@@ -380,6 +381,12 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     res->gate_overrides = c.app->nav.gate_overrides;
     res->gyro_used = c.app->gyro.counters.records;
     res->zupt_updates = c.app->nav.zupt_updates;
+    res->latency_est_s = -1.0;
+    if (o->latency_est != 0 && c.app->latency.pairs >= 2u) {
+        bool done = false;
+        res->latency_est_s = (double)oa_latency_ticks(&c.app->latency, &done) / (double)cfg.nav.sample_rate_hz;
+        res->latency_est_done = done;
+    }
     res->rejected_total = oa_replay_log_rejected(log);
     res->log_s = (double)res->stats.last_t_us / 1e6;
     if (r != 0) {

@@ -27,6 +27,7 @@ typedef struct {
     double sigma_noise_mps2;  /* speed sigma model: sample white noise, m/s^2; 0: the linear model */
     int gyro;                 /* pitch from the log's G records taken out of the acceleration */
     int zupt;                 /* zero-velocity updates */
+    int latency_est;          /* 0 off, 1 estimate the GPS latency and report it, 2 and use it */
     double eval_from_s;       /* figures from this time on (0: from the first applied epoch) */
     oa_replay_interval_t outages[OA_RUN_MAX_OUTAGES]; /* GPS ignored in these (bytes dropped) */
     size_t n_outages;
@@ -62,6 +63,8 @@ typedef struct {
     uint32_t gate_overrides;   /* gated speeds taken after a run of rejections */
     uint32_t gyro_used;        /* gyro records the core decoded */
     uint32_t zupt_updates;     /* samples the core held at zero speed */
+    double latency_est_s;      /* the core's latency estimate (latency_est), -1 if none */
+    int latency_est_done;
 } oa_run_result_t;
 
 /* Outcome codes. */

@@ -1,0 +1,91 @@
+/*
+ * oa_latency.c - velocity latency by the smallest residual variance over candidate lags.
+ */
+#include "oa_latency.h"
+
+#include <string.h>
+
+void oa_latency_default_config(oa_latency_config_t *cfg)
+{
+    cfg->max_lag_ticks = 40;
+    cfg->epochs = 60;
+    cfg->max_gap_ticks = 15;
+}
+
+oa_err_t oa_latency_init(oa_latency_t *lat, const oa_latency_config_t *cfg)
+{
+    if (cfg->max_lag_ticks >= OA_LATENCY_LAGS_MAX || cfg->epochs < 2u || cfg->max_gap_ticks == 0u) {
+        return OA_ERR_INVAL;
+    }
+    memset(lat, 0, sizeof *lat);
+    lat->cfg = *cfg;
+    return OA_OK;
+}
+
+/* The lag whose residuals spread least: n var = sumsq - sum^2 / n. */
+static uint8_t best_lag(oa_latency_t *lat)
+{
+    uint8_t best = 0;
+    oa_q32_t best_var = OA_Q32_MAX;
+    for (uint8_t lag = 0; lag <= lat->cfg.max_lag_ticks; lag++) {
+        oa_q32_t mean_sq = oa_q32_div_int(oa_q32_mul(lat->sum[lag], lat->sum[lag], &lat->flags), lat->pairs, &lat->flags);
+        oa_q32_t var = oa_q32_sub(lat->sumsq[lag], mean_sq, &lat->flags);
+        if (var < best_var) {
+            best_var = var;
+            best = lag;
+        }
+    }
+    return best;
+}
+
+oa_err_t oa_latency_epoch(oa_latency_t *lat, const oa_nav_t *nav, uint32_t receive_tick, oa_q32_t speed_mps)
+{
+    if (lat->done) {
+        return OA_ERR_EMPTY;
+    }
+    const bool had = lat->have_prev;
+    const uint32_t prev_tick = lat->prev_tick;
+    const oa_q32_t prev_speed = lat->prev_speed_mps;
+    lat->have_prev = true;
+    lat->prev_tick = receive_tick;
+    lat->prev_speed_mps = speed_mps;
+    if (!had) {
+        return OA_ERR_EMPTY;
+    }
+    if (receive_tick <= prev_tick || receive_tick - prev_tick > lat->cfg.max_gap_ticks ||
+        prev_tick < lat->cfg.max_lag_ticks) {
+        lat->skipped++;
+        return OA_ERR_RANGE;
+    }
+    const oa_q32_t dv = oa_q32_sub(speed_mps, prev_speed, &lat->flags);
+    oa_q32_t resid[OA_LATENCY_LAGS_MAX];
+    for (uint8_t lag = 0; lag <= lat->cfg.max_lag_ticks; lag++) {
+        oa_q32_t sum_a;
+        if (oa_nav_accel_sum(nav, prev_tick - lag, receive_tick - lag, &sum_a) != OA_OK) {
+            lat->skipped++;
+            return OA_ERR_RANGE; /* nothing accumulated for this pair */
+        }
+        oa_q32_t da = oa_q32_div_int(sum_a, nav->cfg.sample_rate_hz, &lat->flags);
+        resid[lag] = oa_q32_sub(dv, da, &lat->flags);
+    }
+    for (uint8_t lag = 0; lag <= lat->cfg.max_lag_ticks; lag++) {
+        lat->sum[lag] = oa_q32_add(lat->sum[lag], resid[lag], &lat->flags);
+        lat->sumsq[lag] = oa_q32_add(lat->sumsq[lag], oa_q32_mul(resid[lag], resid[lag], &lat->flags), &lat->flags);
+    }
+    lat->pairs++;
+    if (lat->pairs >= 2u) {
+        lat->best_ticks = best_lag(lat);
+    }
+    if (lat->pairs >= lat->cfg.epochs) {
+        lat->done = true;
+    }
+    return OA_OK;
+}
+
+uint8_t oa_latency_ticks(const oa_latency_t *lat, bool *done)
+{
+    if (done != NULL) {
+        *done = lat->done;
+    }
+    return lat->best_ticks;
+}
