@@ -98,6 +98,10 @@ def main():
     target("car_level_rest_outage_speed_max_zupt", f"{z[0]:.3f}", f"<{nz[0]:.3f}(no zupt, {nz[1]})", z[0] < nz[0],
            f"strategy={z[1]}")
 
+    lat = replay(a, os.path.join(a.work, "highway.log"), "--latency-est", "use")
+    target("latency_est_car_highway", f"{lat['latency_est_s']:.1f}", "2.0(simulated)",
+           abs(lat["latency_est_s"] - 2.0) <= 0.15, f"frozen={lat['latency_est_frozen']}")
+
     ul = sim(a, "ultralight_outage.log", "ultralight", "--gyro", "--outage", "60:90")
     v, s = best(a, ul, "outage_v_err_max_mps", "off", "--gyro")
     target("ultralight_outage30_speed_max", f"{v:.3f}", "<=0.5", v <= 0.5, f"strategy={s} gyro")
@@ -109,6 +113,8 @@ def main():
     thesis, s_th = best(a, comma, "outage_v_err_max_mps", "off", "--outage", "40.5:100")
     target("comma2k19_outage20_speed_max_vs_can", f"{ours:.3f}", f"<{thesis:.3f}(best thesis, {s_th})",
            ours < thesis, f"strategy={s_ours} gyro")
+    cl = replay(a, comma, "--latency-est", "report")
+    target("latency_est_comma2k19", f"{cl['latency_est_s']}", "report", True, f"frozen={cl['latency_est_frozen']}")
     target("comma2k19_outage20_speed_max_grade_held", f"{alt:.3f}", "report", True, f"strategy={s_alt} grade=alt")
 
     # sigma calibration: car-level and car-hilly (window 3 s, grade, sigma model 0.25 m/s^2)

@@ -20,7 +20,7 @@ int oa_cmd_tables(int argc, char **argv);
 
 static const char usage[] = "oneaxis tables [--markdown] [--only TEXT]";
 
-enum { COL_V = 1, COL_POS = 2, COL_RESETS = 4, COL_BIAS = 8, COL_SLOPE = 16, COL_TRUTH = 32, COL_OUTAGE = 64, COL_SIGMA = 128 };
+enum { COL_V = 1, COL_POS = 2, COL_RESETS = 4, COL_BIAS = 8, COL_SLOPE = 16, COL_TRUTH = 32, COL_OUTAGE = 64, COL_SIGMA = 128, COL_LATENCY = 256 };
 
 typedef struct {
     const char *section; /* rows with the same section print as one table */
@@ -46,6 +46,7 @@ typedef struct {
     int gyro;                          /* simulate --gyro and replay --gyro */
     int zupt;                          /* replay --zupt */
     double skip_s;                     /* 0: car-level/car-tilt not cut at the gear change; -1: cut (default) */
+    int latency_est;                   /* replay --latency-est: 0 off, 1 report, 2 use */
 } extras_t;
 
 typedef struct {
@@ -66,20 +67,24 @@ typedef struct {
 #define B1 "beyond 1  road grade from GPS (car-hilly: 3 deg hills; no thesis figure)"
 #define B1O "beyond 1  road grade, GPS outage 310-370 s (car-hilly / car-highway)"
 #define BROW(sec, lab, scen, strat, gr, from, to)                                                                \
-    {{sec, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {gr, from, to, 0, 0, 0, 0, 0, -1}}
+    {{sec, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {gr, from, to, 0, 0, 0, 0, 0, -1, 0}}
 #define B2 "beyond 2  innovation gate, 5 sigma (car-level with a 20 m/s multipath spike every 10th fix)"
 #define GROW(lab, strat, gate)                                                                                   \
-    {{B2, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, 0, 0, gate, 10, 0, 0, 0, -1}}
+    {{B2, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, 0, 0, gate, 10, 0, 0, 0, -1, 0}}
 #define B3 "beyond 3  speed sigma calibration: fraction of samples with |error| <= 1 / 2 sigma (goal 0.60-0.75 / >= 0.93)"
 #define SROW(lab, scen, strat, noise, from, to)                                                                  \
-    {{B3, COL_TRUTH | COL_SIGMA, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {"auto", from, to, 0, 0, noise, 0, 0, -1}}
+    {{B3, COL_TRUTH | COL_SIGMA, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {"auto", from, to, 0, 0, noise, 0, 0, -1, 0}}
+#define B6 "beyond 6  GPS latency estimated (simulated receiver: 2.0 s; the core assumed 2.0 s before)"
+#define LROW(lab, scen, strat, mode)                                                                             \
+    {{B6, COL_TRUTH | COL_LATENCY, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N},                     \
+     {NULL, 0, 0, 0, 0, 0, 0, 0, -1, mode}}
 #define B5 "beyond 5  gyro pitch compensation (--gyro; the car-highway tilt steps and the car-hilly grade seen by the gyro)"
 #define YROW(lab, scen, strat, gy, from, to)                                                                     \
-    {{B5, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, from, to, 0, 0, 0, gy, 0, -1}}
+    {{B5, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, from, to, 0, 0, 0, gy, 0, -1, 0}}
 #define B4 "beyond 4  zero-velocity updates (car-level not cut: at rest until 14 s, GPS out 6-14 s)"
 #define ZROW(lab, strat, z)                                                                                      \
     {{B4, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N},                \
-     {NULL, 6, 14, 0, 0, 0, 0, z, 0}}
+     {NULL, 6, 14, 0, 0, 0, 0, z, 0, 0}}
 
 static const row_t rows[] = {
     {T41, COL_V, "Asf 3.60", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.60, 0, 0.90, N, N, N, N, N},
@@ -170,6 +175,12 @@ static const beyond_row_t beyond_rows[] = {
     YROW("hilly 310-370 out, window + gyro", "car-hilly", "window", 1, 310, 370),
     YROW("hilly 310-370 out, rls", "car-hilly", "rls", 0, 310, 370),
     YROW("hilly 310-370 out, rls + gyro", "car-hilly", "rls", 1, 310, 370),
+    LROW("car-level, assumed", "car-level", "window", 1),
+    LROW("car-level, estimate used", "car-level", "window", 2),
+    LROW("car-highway, assumed", "car-highway", "window", 1),
+    LROW("car-highway, estimate used", "car-highway", "window", 2),
+    LROW("ultralight, assumed", "ultralight", "window", 1),
+    LROW("ultralight, estimate used", "ultralight", "window", 2),
 };
 #undef N
 
@@ -227,6 +238,7 @@ static int run_row(const row_t *row, const extras_t *x, oa_run_result_t *res, ch
     o.sigma_noise_mps2 = x->sigma_noise_mps2;
     o.gyro = x->gyro;
     o.zupt = x->zupt;
+    o.latency_est = x->latency_est;
     /* the highway drive is not cut (its tilt steps are at drive time); its figures start
      * after the gear change too */
     if (strcmp(row->scenario, "car-highway") == 0 || strcmp(row->scenario, "car-hilly") == 0) {
@@ -259,10 +271,10 @@ static void header(const row_t *row, int md)
     }
     const char *names[] = {"v RSS m/s", "pos RSS m", "resets", "bias mean", "bias RMS", "bias slope m/s^3",
                            "v err vs truth RMS m/s", "v err max m/s", "outage v max m/s", "outage dist max m",
-                           "within 1 sigma", "within 2 sigma"};
+                           "within 1 sigma", "within 2 sigma", "latency est s"};
     unsigned masks[] = {COL_V, COL_POS, COL_RESETS, COL_BIAS, COL_BIAS, COL_SLOPE, COL_TRUTH, COL_OUTAGE, COL_OUTAGE,
-                        COL_OUTAGE, COL_SIGMA, COL_SIGMA};
-    for (int k = 0; k < 12; k++) {
+                        COL_OUTAGE, COL_SIGMA, COL_SIGMA, COL_LATENCY};
+    for (int k = 0; k < 13; k++) {
         if (row->cols & masks[k]) {
             printf(md ? " %s |" : " %-18s", names[k]);
         }
@@ -270,7 +282,7 @@ static void header(const row_t *row, int md)
     printf("\n");
     if (md) {
         printf("|---|");
-        for (int k = 0; k < 12; k++) {
+        for (int k = 0; k < 13; k++) {
             if (row->cols & masks[k]) {
                 printf("---|");
             }
@@ -299,7 +311,7 @@ int oa_cmd_tables(int argc, char **argv)
     }
     const char *last = NULL;
     int failures = 0, ran = 0;
-    static const extras_t none = {NULL, 0, 0, 0, 0, 0, 0, 0, -1};
+    static const extras_t none = {NULL, 0, 0, 0, 0, 0, 0, 0, -1, 0};
     const size_t n_thesis = sizeof rows / sizeof rows[0];
     for (size_t r = 0; r < n_thesis + sizeof beyond_rows / sizeof beyond_rows[0]; r++) {
         const row_t *row = r < n_thesis ? &rows[r] : &beyond_rows[r - n_thesis].row;
@@ -365,6 +377,10 @@ int oa_cmd_tables(int argc, char **argv)
             snprintf(c, sizeof c, "%.3f", f->sigma1_cover);
             printf(md ? " %s |" : " %-18s", c);
             snprintf(c, sizeof c, "%.3f", f->sigma2_cover);
+            printf(md ? " %s |" : " %-18s", c);
+        }
+        if (row->cols & COL_LATENCY) {
+            snprintf(c, sizeof c, "%.1f", res.latency_est_s);
             printf(md ? " %s |" : " %-18s", c);
         }
         printf("\n");
