@@ -36,6 +36,9 @@ OA_CMD_DECL(bench)
 #ifdef ONEAXIS_HAVE_CMD_RUN
 OA_CMD_DECL(run)
 #endif
+#ifdef ONEAXIS_HAVE_CMD_FAULT
+OA_CMD_DECL(fault)
+#endif
 
 static int cmd_version(int argc, char **argv)
 {
@@ -66,6 +69,9 @@ static const struct oa_cmd commands[] = {
 #endif
 #ifdef ONEAXIS_HAVE_CMD_RUN
     {"run", oa_cmd_run, "run the core live on a Linux board: --uart DEV --adc IIO_PATH [--can IFACE] ..."},
+#endif
+#ifdef ONEAXIS_HAVE_CMD_FAULT
+    {"fault", oa_cmd_fault, "inject faults into a log: --kind KIND[:AT[:SECONDS]] ... IN OUT"},
 #endif
     {"version", cmd_version, "print the version"},
 };
