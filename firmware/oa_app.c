@@ -164,9 +164,15 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
     app->counters.samples++;
     oa_nav_solution(&app->nav, &app->solution);
     app->solution.utc_ms = utc_of_tick(app, tick);
-    if (sample_flags != 0u) {
+    /* oa_solution.h: INPUT_FAULT also when an input counter rose since the last solution
+     * (rejected lines or sentences, ring overruns, duplicate samples) */
+    uint32_t input_faults = app->counters.lines_rejected + app->counters.sentences_rejected +
+                            app->counters.uart_overruns + app->counters.adc_overruns +
+                            oa_sampler_counters(&app->sampler)->duplicates;
+    if (sample_flags != 0u || input_faults != app->input_faults_seen) {
         app->solution.status |= OA_STATUS_INPUT_FAULT;
     }
+    app->input_faults_seen = input_faults;
     send_outputs(app, tick);
     oa_nav_clear_flags(&app->nav);
     if (app->cfg.hal.on_solution != NULL) {

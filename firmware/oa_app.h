@@ -122,6 +122,7 @@ typedef struct {
     uint8_t obs_pending;        /* an epoch was applied since the last sample's solution */
     oa_solution_t solution;     /* the last sample's solution */
     oa_app_counters_t counters;
+    uint32_t input_faults_seen; /* sum of the input counters at the last solution (wraps: only compared) */
     char out_buf[OA_APP_OUT_BUF_SIZE];
 } oa_app_t;
 
