@@ -603,7 +603,9 @@ void oa_fault_apply(oa_fault_log_t *log, const oa_fault_t *fault_in, uint64_t se
         case OA_FAULT_CORRUPT:
         case OA_FAULT_DROP_LF:
         case OA_FAULT_OVERRUN:
-            if (uart && in_window(r.t_us, f.at_s, f.seconds)) {
+            /* an overrun's --seconds is the burst length in bytes at 4800 baud, not a window */
+            if (uart && (f.kind == OA_FAULT_OVERRUN ? (double)r.t_us / 1e6 >= f.at_s && overrun_left > 0
+                                                    : in_window(r.t_us, f.at_s, f.seconds))) {
                 unsigned char bytes[FAULT_U_MAX + 4];
                 unsigned char kept[FAULT_U_MAX + 4];
                 size_t n = wire_bytes(&r, bytes, sizeof bytes), k = 0;

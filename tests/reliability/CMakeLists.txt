@@ -1,0 +1,53 @@
+# Fault scenarios through the whole core (label "reliability"), issue 8. docs/reliability.md.
+#   reliability.simulate     the clean car-highway drive (fixture, cached in the build tree)
+#   reliability.<scenario>   oneaxis fault + replay --json --csv --nmea-out --candump, checked by
+#                            scenarios.py: speed error bound, status flags in CSV/$POAX/CAN,
+#                            recovery seconds, 10 Hz outputs, CAN counters (tests/output/can_decode.py)
+#   reliability.fault_log    the injected sentences read back with pynmea2 (check_fault_log.py)
+#   reliability.fault_cli    bad options/files, same seed same bytes
+#   reliability.asan         oneaxis built with ASan+UBSan in its own tree, every scenario run on it
+# Debian's python3 has pynmea2, canmatrix and python-can (tools/deps.sh); missing ones fail.
+set(OA_REL_PY /usr/bin/python3)
+set(OA_REL_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
+set(OA_REL_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/scenarios.py)
+set(OA_REL_CLEAN ${OA_REL_WORK}/car-highway.log)
+
+add_test(NAME reliability.simulate
+  COMMAND sh -c "mkdir -p '${OA_REL_WORK}' && '$<TARGET_FILE:oneaxis>' simulate --scenario car-highway --seed 1 -o '${OA_REL_CLEAN}'")
+set_tests_properties(reliability.simulate PROPERTIES FIXTURES_SETUP reliability_clean LABELS reliability)
+
+execute_process(COMMAND ${OA_REL_PY} ${OA_REL_SCRIPT} --list OUTPUT_VARIABLE oa_rel_names
+                RESULT_VARIABLE oa_rel_rc OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT oa_rel_rc EQUAL 0)
+  message(FATAL_ERROR "tests/reliability/scenarios.py --list failed (needs /usr/bin/python3 with pynmea2: tools/deps.sh)")
+endif()
+string(REPLACE "\n" ";" oa_rel_names "${oa_rel_names}")
+foreach(name ${oa_rel_names})
+  add_test(NAME reliability.${name}
+    COMMAND ${OA_REL_PY} ${OA_REL_SCRIPT} --oneaxis $<TARGET_FILE:oneaxis> --work ${OA_REL_WORK} --scenario ${name})
+  set_tests_properties(reliability.${name} PROPERTIES FIXTURES_REQUIRED reliability_clean LABELS reliability
+    TIMEOUT 120 PASS_REGULAR_EXPRESSION "reliability: 1 passed, 0 failed")
+endforeach()
+
+add_test(NAME reliability.fault_log
+  COMMAND ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_fault_log.py --oneaxis $<TARGET_FILE:oneaxis>
+          --work ${OA_REL_WORK}/fault-log ${OA_REL_CLEAN})
+add_test(NAME reliability.fault_cli
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.sh $<TARGET_FILE:oneaxis> ${OA_REL_CLEAN} ${OA_REL_WORK}/cli)
+set_tests_properties(reliability.fault_log reliability.fault_cli PROPERTIES FIXTURES_REQUIRED reliability_clean
+  LABELS reliability)
+
+# The scenarios under ASan + UBSan: the tool and the core rebuilt with the sanitizers in a
+# tree of their own (in the host-asan preset every test already runs sanitized).
+if(NOT ONEAXIS_SANITIZE)
+  set(OA_REL_ASAN ${CMAKE_CURRENT_BINARY_DIR}/asan-build)
+  add_test(NAME reliability.asan
+    COMMAND sh -c "set -e
+      '${CMAKE_COMMAND}' -S '${CMAKE_SOURCE_DIR}' -B '${OA_REL_ASAN}' -DCMAKE_BUILD_TYPE=Debug -DONEAXIS_TARGET=host \
+        -DONEAXIS_TESTS=OFF -DONEAXIS_SANITIZE=ON -DONEAXIS_SHARED_DIR='${ONEAXIS_SHARED_DIR}' >'${OA_REL_ASAN}.log'
+      '${CMAKE_COMMAND}' --build '${OA_REL_ASAN}' --target oneaxis -j2 >>'${OA_REL_ASAN}.log'
+      ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+        '${OA_REL_PY}' '${OA_REL_SCRIPT}' --oneaxis '${OA_REL_ASAN}/tools/oneaxis/oneaxis' --work '${OA_REL_WORK}/asan'")
+  set_tests_properties(reliability.asan PROPERTIES LABELS "reliability;asan" TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "reliability: [0-9]+ passed, 0 failed")
+endif()

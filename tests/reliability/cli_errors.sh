@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# `oneaxis fault` on bad options and files: exit 2 with one line and a usage hint for an
+# option, exit 1 for a file, nothing on stdout; and the same seed gives the same bytes.
+# Usage: cli_errors.sh ONEAXIS CLEAN_LOG WORKDIR
+set -euo pipefail
+bin=$1 clean=$2 work=$3
+mkdir -p "$work"
+fail=0 n=0
+expect() { # CODE PATTERN ARGS...
+  local code=$1 pat=$2; shift 2
+  n=$((n + 1))
+  set +e
+  "$bin" fault "$@" >"$work/out" 2>"$work/err"
+  local rc=$?
+  set -e
+  if [ $rc -ne "$code" ] || [ -s "$work/out" ] || ! grep -q -- "$pat" "$work/err"; then
+    echo "FAIL: oneaxis fault $*: exit $rc (want $code), stderr: $(head -2 "$work/err")"
+    fail=$((fail + 1))
+  fi
+}
+expect 2 "--kind is required" "$clean" "$work/x.log"
+expect 2 "known KIND" --kind nosuch "$clean" "$work/x.log"
+expect 2 "known KIND" --kind outage:abc "$clean" "$work/x.log"
+expect 2 "known KIND" --kind outage:10:0 "$clean" "$work/x.log"
+expect 2 "IN and OUT are required" --kind outage "$clean"
+expect 2 "unknown option" --kind outage --bogus "$clean" "$work/x.log"
+expect 2 "seconds > 0" --kind outage --seconds -1 "$clean" "$work/x.log"
+expect 2 "unsigned integer" --kind corrupt --seed x "$clean" "$work/x.log"
+expect 1 "No such file" --kind outage "$work/missing.log" "$work/x.log"
+printf 'not a log\n' >"$work/bad.log"
+expect 1 "not a oneaxis log" --kind outage "$work/bad.log" "$work/x.log"
+# deterministic: same seed same bytes, another seed other bytes
+"$bin" fault --kind corrupt --seed 3 "$clean" "$work/a.log" 2>/dev/null
+"$bin" fault --kind corrupt --seed 3 "$clean" "$work/b.log" 2>/dev/null
+"$bin" fault --kind corrupt --seed 4 "$clean" "$work/c.log" 2>/dev/null
+n=$((n + 2))
+cmp -s "$work/a.log" "$work/b.log" || { echo "FAIL: same seed, different output"; fail=$((fail + 1)); }
+! cmp -s "$work/a.log" "$work/c.log" || { echo "FAIL: other seed, same output"; fail=$((fail + 1)); }
+echo "fault-cli: $n checks, $fail failed"
+[ $fail -eq 0 ]
