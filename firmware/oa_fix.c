@@ -232,7 +232,7 @@ oa_i128_t oa_i128_neg(oa_i128_t a)
 {
     oa_i128_t r;
     r.lo = ~a.lo + 1u;
-    r.hi = (int64_t)(~(uint64_t)a.hi + (r.lo == 0 ? 1u : 0u));
+    r.hi = (int64_t)(~(uint64_t)a.hi + (a.lo == 0u ? 1u : 0u)); /* the low word carries iff it was 0 */
     return r;
 }
 
