@@ -198,6 +198,8 @@ static uint32_t take_sample(oa_app_t *app)
      * continuous (the GPS stamps count samples); a longer gap than OA_APP_GAP_FILL_MAX is
      * counted but not filled, so one poll stays bounded. */
     uint32_t fill = sample.missing < OA_APP_GAP_FILL_MAX ? sample.missing : OA_APP_GAP_FILL_MAX;
+    /* cppcheck-suppress knownConditionTrueFalse ; sample.missing is set by oa_sampler_take
+     * (another unit), which cppcheck does not follow: it is > 0 after every gap */
     for (uint32_t i = 0; i < fill; i++) {
         step(app, app->last_accel_mps2, OA_SAMPLE_GAP);
     }
