@@ -33,7 +33,7 @@ static void can_say(oa_linux_can_t *can, const char *fmt, ...)
     vsnprintf(can->last_error, sizeof can->last_error, fmt, ap);
     va_end(ap);
     if (!can->cfg.quiet) {
-        fprintf(stderr, "oneaxis: %s\n", can->last_error);
+        (void)fprintf(stderr, "oneaxis: %s\n", can->last_error);
     }
 }
 

@@ -27,7 +27,7 @@ static void uart_say(oa_linux_uart_t *uart, const char *fmt, ...)
     vsnprintf(uart->last_error, sizeof uart->last_error, fmt, ap);
     va_end(ap);
     if (!uart->cfg.quiet) {
-        fprintf(stderr, "oneaxis: %s\n", uart->last_error);
+        (void)fprintf(stderr, "oneaxis: %s\n", uart->last_error);
     }
 }
 

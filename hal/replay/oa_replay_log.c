@@ -159,7 +159,7 @@ int oa_replay_log_open(oa_replay_log_t *log, const char *path, int lenient)
         }
     }
     int read_error = ferror(f);
-    fclose(f);
+    (void)fclose(f); /* read-only: nothing to lose, ferror above said how the read went */
     if (buf == NULL || read_error) {
         free(buf);
         snprintf(log->error, sizeof log->error, "%s: %s", path, buf == NULL ? "out of memory" : "read error");
