@@ -147,8 +147,8 @@ static void hal_set_led(void *ctx, int on)
 
 static char *put_str(char *out, const char *text)
 {
-    for (uint32_t i = 0; i < 32u && text[i] != '\0'; i++) {
-        *out++ = text[i];
+    for (uint32_t i = 0; i < 32u && *text != '\0'; i++) {
+        *out++ = *text++;
     }
     return out;
 }
@@ -216,11 +216,11 @@ __attribute__((noinline)) static void report_and_stop(void)
 }
 
 /* One poll, timed with TIM5 when it did work. */
-static int poll_once(void)
+static uint32_t poll_once(void)
 {
     uint32_t start = stm32_tim_count(STM32_TIM5);
-    int work = oa_app_poll(&app);
-    if (work > 0) {
+    uint32_t work = oa_app_poll(&app);
+    if (work > 0u) {
         poll_cost_last = stm32_tim_count(STM32_TIM5) - start;
         poll_cost_total += poll_cost_last;
         poll_work_calls++;
