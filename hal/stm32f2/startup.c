@@ -12,7 +12,8 @@
 #include "stm32_board.h"
 #include "stm32f2_regs.h"
 
-extern uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _sstack, _estack;
+/* the names the linker script (stm32f205rf.ld) defines: reserved on purpose */
+extern uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _sstack, _estack; // NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp)
 
 int main(void);
 void stm32_reset_handler(void);
@@ -45,9 +46,12 @@ void stm32_fault_handler(void)
 void stm32_reset_handler(void)
 {
     const uint32_t *src = &_sidata;
+    /* cppcheck-suppress comparePointers ; _sdata.._edata bound one section (the linker
+     * script), the one object this loop walks */
     for (uint32_t *dst = &_sdata; dst < &_edata;) {
         *dst++ = *src++;
     }
+    /* cppcheck-suppress comparePointers ; _sbss.._ebss: one section, as above */
     for (uint32_t *dst = &_sbss; dst < &_ebss;) {
         *dst++ = 0u;
     }
@@ -70,6 +74,7 @@ uint32_t board_stack_size(void)
 uint32_t board_stack_high_water(void)
 {
     const uint32_t *word = &_sstack;
+    /* cppcheck-suppress comparePointers ; _sstack.._estack: the stack region, as above */
     while (word < &_estack && *word == STACK_PAINT) {
         word++;
     }
