@@ -15,7 +15,7 @@ static bool board_probe_emulator(void)
     return (STM32_RCC->CR & RCC_CR_HSIRDY) == 0u;
 }
 
-static bool board_wait_set(volatile uint32_t *reg, uint32_t mask, uint32_t value)
+static bool board_wait_set(const volatile uint32_t *reg, uint32_t mask, uint32_t value)
 {
     for (uint32_t i = 0; i < BOARD_READY_TIMEOUT_LOOPS; i++) {
         if ((*reg & mask) == value) {
@@ -33,6 +33,7 @@ static void board_clock_init(board_status_t *status)
     if (!status->hse_ready) {
         return; /* stay on the 16 MHz HSI: slower, but the clock the peripherals know */
     }
+    /* cppcheck-suppress badBitmaskCheck ; PLLP is 0 for /2, written out so every PLL field is visible */
     rcc->PLLCFGR = BOARD_PLL_M | (BOARD_PLL_N << 6) | (((BOARD_PLL_P / 2u) - 1u) << 16) |
                    RCC_PLLCFGR_SRC_HSE | (BOARD_PLL_Q << 24);
     rcc->CR |= RCC_CR_PLLON;
