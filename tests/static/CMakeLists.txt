@@ -1,0 +1,14 @@
+# Static checks (label "static"): cppcheck and clang-tidy clean on firmware/, drivers/, hal/;
+# the STM32 image heap-free; the integer-only / libc house rules. tests/static/static_checks.sh.
+set(oa_static ${CMAKE_CURRENT_SOURCE_DIR}/static_checks.sh)
+add_test(NAME static.cppcheck COMMAND ${oa_static} cppcheck ${CMAKE_SOURCE_DIR})
+add_test(NAME static.clang_tidy COMMAND ${oa_static} tidy-host ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+add_test(NAME static.clang_tidy_stm32 COMMAND ${oa_static} tidy-stm32 ${CMAKE_SOURCE_DIR})
+add_test(NAME static.image_no_heap COMMAND ${oa_static} image-heap ${CMAKE_SOURCE_DIR})
+add_test(NAME static.house_rules COMMAND ${oa_static} house-rules ${CMAKE_SOURCE_DIR})
+set_tests_properties(static.cppcheck static.clang_tidy static.clang_tidy_stm32 static.image_no_heap
+  static.house_rules PROPERTIES LABELS static TIMEOUT 300)
+# the image is the cross build's: never built by two tests at once, and after cross.cortex-m3.core
+set_tests_properties(static.image_no_heap PROPERTIES RESOURCE_LOCK cross-cortex-m3 DEPENDS cross.cortex-m3.core)
+# clang-tidy is the long one: it takes both cores (run-clang-tidy -j 2)
+set_tests_properties(static.clang_tidy PROPERTIES PROCESSORS 2)
