@@ -113,6 +113,17 @@ static int check_header(oa_replay_log_t *log)
     return 0;
 }
 
+/* A log that fails its header check is not open: nothing for the caller to close. */
+static int open_checked(oa_replay_log_t *log)
+{
+    if (check_header(log) != 0) {
+        free(log->buf);
+        log->buf = NULL;
+        return -1;
+    }
+    return 0;
+}
+
 int oa_replay_log_open_mem(oa_replay_log_t *log, const char *name, const char *data, size_t len, int lenient)
 {
     memset(log, 0, sizeof *log);
@@ -126,7 +137,7 @@ int oa_replay_log_open_mem(oa_replay_log_t *log, const char *name, const char *d
     memcpy(log->buf, data, len);
     log->buf[len] = '\0';
     log->len = len;
-    return check_header(log);
+    return open_checked(log);
 }
 
 int oa_replay_log_open(oa_replay_log_t *log, const char *path, int lenient)
@@ -168,7 +179,7 @@ int oa_replay_log_open(oa_replay_log_t *log, const char *path, int lenient)
     buf[len] = '\0';
     log->buf = buf;
     log->len = len;
-    return check_header(log);
+    return open_checked(log);
 }
 
 /* Parse one record line (NUL-terminated, no '#'). 0, or -1 with the reject counter chosen. */
