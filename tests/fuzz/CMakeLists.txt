@@ -20,3 +20,31 @@ set(scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch-corpus)
 add_test(NAME fuzz.nmea.smoke
   COMMAND sh -c "mkdir -p '${scratch}' && exec '${fuzz_bin}' -runs=300000 -max_total_time=30 -max_len=512 -print_final_stats=1 '${scratch}' '${CMAKE_CURRENT_SOURCE_DIR}/corpus'")
 set_tests_properties(fuzz.nmea.smoke PROPERTIES LABELS fuzz TIMEOUT 90)
+
+# ---- fuzz_log and fuzz_estimator (reliability, docs/reliability.md) ----
+# fuzz_log: the replay log reader + virtual clock driving the whole core (hal/replay, oa_app);
+# fuzz_estimator: sample/epoch programs into oa_app (oa_nav and every encoder). Both assert
+# the output invariants of fuzz_outputs.h. Seeds in corpus-log/ and corpus-estimator/; new
+# inputs go to scratch corpora in the build tree. fuzz.<name>.smoke: <= 30 s each.
+file(GLOB oa_fuzz_core CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/firmware/*.c ${CMAKE_SOURCE_DIR}/drivers/*.c)
+file(GLOB oa_fuzz_core_h CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/firmware/*.h ${CMAKE_SOURCE_DIR}/drivers/*.h)
+set(oa_fuzz_replay ${CMAKE_SOURCE_DIR}/hal/replay/oa_replay_log.c ${CMAKE_SOURCE_DIR}/hal/replay/oa_replay.c)
+foreach(name log estimator)
+  set(src ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.c ${oa_fuzz_core})
+  if(name STREQUAL "log")
+    list(APPEND src ${oa_fuzz_replay})
+  endif()
+  set(bin ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${name})
+  add_custom_command(OUTPUT ${bin}
+    COMMAND ${ONEAXIS_CLANG} -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined
+            -fno-sanitize-recover=undefined -I${CMAKE_SOURCE_DIR}/firmware -I${CMAKE_SOURCE_DIR}/drivers
+            -I${CMAKE_SOURCE_DIR}/hal/replay -I${CMAKE_CURRENT_SOURCE_DIR} ${src} -lm -o ${bin}
+    DEPENDS ${src} ${oa_fuzz_core_h} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_outputs.h
+            ${CMAKE_SOURCE_DIR}/hal/replay/oa_replay_log.h ${CMAKE_SOURCE_DIR}/hal/replay/oa_replay.h
+    COMMENT "clang libFuzzer: fuzz_${name}")
+  add_custom_target(fuzz_${name} ALL DEPENDS ${bin})
+  set(scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch-${name})
+  add_test(NAME fuzz.${name}.smoke
+    COMMAND sh -c "mkdir -p '${scratch}' && exec '${bin}' -runs=200000 -max_total_time=30 -max_len=4096 -print_final_stats=1 '${scratch}' '${CMAKE_CURRENT_SOURCE_DIR}/corpus-${name}'")
+  set_tests_properties(fuzz.${name}.smoke PROPERTIES LABELS fuzz TIMEOUT 90)
+endforeach()
