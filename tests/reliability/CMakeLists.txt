@@ -51,3 +51,13 @@ if(NOT ONEAXIS_SANITIZE)
   set_tests_properties(reliability.asan PROPERTIES LABELS "reliability;asan" TIMEOUT 300
     PASS_REGULAR_EXPRESSION "reliability: [0-9]+ passed, 0 failed")
 endif()
+
+# `oneaxis simulate --fault K` is `oneaxis simulate` then `oneaxis fault --kind K`, byte for byte
+add_test(NAME reliability.simulate_fault
+  COMMAND sh -c "set -e; b='$<TARGET_FILE:oneaxis>'; d='${OA_REL_WORK}/simfault'; mkdir -p \"$d\"
+    \"$b\" simulate --scenario car-level --fault corrupt --fault adc-gap:30:2 -o \"$d/a.log\"
+    \"$b\" simulate --scenario car-level -o \"$d/b.log\"
+    \"$b\" fault --kind corrupt --kind adc-gap:30:2 \"$d/b.log\" \"$d/c.log\" 2>/dev/null
+    cmp \"$d/a.log\" \"$d/c.log\" && echo 'simulate --fault: identical to simulate | fault'")
+set_tests_properties(reliability.simulate_fault PROPERTIES LABELS reliability
+  PASS_REGULAR_EXPRESSION "identical to simulate")

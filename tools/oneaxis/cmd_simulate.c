@@ -5,19 +5,27 @@
 #include <string.h>
 
 #include "lib_args.h"
+#include "lib_fault.h"
 #include "lib_sim.h"
 
 int oa_cmd_simulate(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis simulate --scenario car-level|car-tilt|car-highway|ultralight [--seconds S] [--skip S] [--seed N] "
-    "[--outage FROM:TO]... [--no-truth] [--gyro] -o FILE";
+    "[--outage FROM:TO]... [--no-truth] [--gyro] [--fault KIND[:AT[:SECONDS]]]... -o FILE";
+
+static int sim_write(void *opt, FILE *f)
+{
+    return oa_sim_write(opt, f);
+}
 
 int oa_cmd_simulate(int argc, char **argv)
 {
     const char *scenario = NULL, *outfile = NULL;
     double seconds = 0.0, skip = 0.0;
     uint64_t seed = 1;
+    oa_fault_t faults[16];
+    int n_faults = 0;
     int have_seed = 0, no_truth = 0, gyro = 0;
     oa_sim_interval_t outages[OA_SIM_MAX_OUTAGES];
     int n_outages = 0;
@@ -71,6 +79,14 @@ int oa_cmd_simulate(int argc, char **argv)
             no_truth = 1;
         } else if (strcmp(a, "--gyro") == 0) {
             gyro = 1;
+        } else if (strcmp(a, "--fault") == 0) { /* lib_fault.h, docs/reliability.md */
+            if ((v = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
+                return 2;
+            }
+            if (n_faults >= 16 || oa_fault_parse(v, &faults[n_faults]) != 0) {
+                return oa_arg_fail("simulate", usage, "--fault wants KIND[:AT[:SECONDS]] (oneaxis fault --list), at most 16, not '%s'", v);
+            }
+            n_faults++;
         } else {
             return oa_arg_fail("simulate", usage, "unknown option '%s'", a);
         }
@@ -101,7 +117,7 @@ int oa_cmd_simulate(int argc, char **argv)
         perror(outfile);
         return 1;
     }
-    int rc = oa_sim_write(&opt, out);
+    int rc = n_faults > 0 ? oa_fault_filter(sim_write, &opt, faults, n_faults, opt.seed, out) : oa_sim_write(&opt, out);
     if (out != stdout && fclose(out) != 0) {
         rc = -1;
     }

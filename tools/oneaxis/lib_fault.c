@@ -678,3 +678,32 @@ void oa_fault_apply(oa_fault_log_t *log, const oa_fault_t *fault_in, uint64_t se
     free(log->recs);
     *log = next;
 }
+
+int oa_fault_filter(int (*write)(void *ctx, FILE *f), void *ctx, const oa_fault_t *faults, int n_faults,
+                    uint64_t seed, FILE *out)
+{
+    char *buf = NULL;
+    size_t size = 0;
+    FILE *mem = open_memstream(&buf, &size);
+    if (mem == NULL) {
+        return -1;
+    }
+    int rc = write(ctx, mem);
+    if (fclose(mem) != 0 || rc != 0) {
+        free(buf);
+        return -1;
+    }
+    oa_fault_log_t *log = oa_fault_log_parse(buf, size, "(simulated)");
+    free(buf);
+    if (log == NULL) {
+        return -1;
+    }
+    oa_fault_stats_t stats;
+    memset(&stats, 0, sizeof stats);
+    for (int k = 0; k < n_faults; k++) {
+        oa_fault_apply(log, &faults[k], seed + (uint64_t)k, &stats);
+    }
+    rc = oa_fault_log_write(log, out, &stats);
+    oa_fault_log_free(log);
+    return rc;
+}

@@ -75,4 +75,10 @@ char *oa_fault_log_text(const oa_fault_log_t *log, size_t *len);
 
 void oa_fault_log_free(oa_fault_log_t *log);
 
+/* A log producer with faults applied on its way out: write(ctx, f) writes a whole log to a
+ * memory stream, the faults are applied in order (seed, seed+1, ...), the result goes to out
+ * (`oneaxis simulate --fault`). 0, or -1 on a write or parse error (message on stderr). */
+int oa_fault_filter(int (*write)(void *ctx, FILE *f), void *ctx, const oa_fault_t *faults, int n_faults,
+                    uint64_t seed, FILE *out);
+
 #endif /* LIB_FAULT_H */
