@@ -262,7 +262,7 @@ def check(args, clean, name, kinds, gps_window, flag, flag_window):
             problems.append("no recovery within %g s after %g s" % (RECOVER_MAX_S, gps_window[1]))
         rec = "%.1f" % s if s is not None else "never"
     row = dict(name=name, kinds=" ".join(kinds), err_max=err_max, bound=bound_max, margin=margin_min, flags=flags_ok,
-               raised="|".join(FLAG_NAMES[b] for b in FLAG_NAMES if raised & b), recover=rec, samples=n,
+               raised="+".join(FLAG_NAMES[b] for b in FLAG_NAMES if raised & b), recover=rec, samples=n,
                poax=len(poax), frames=fig["can_frames"], epochs=fig["epochs"], nmea=fig["nmea_lines"],
                ok=not problems, problems=problems)
     return row
