@@ -1,26 +1,24 @@
 #!/usr/bin/env bash
-# One HIL comparison: simulate SCENARIO as a oneaxis log, run it through the host build of
-# the app and through oneaxis-hil.elf on QEMU netduino2 (lockstep feed), compare outputs.
-#
-# Usage: run_hil_scenario.sh SCENARIO HIL_ELF WORKDIR oneaxis ONEAXIS_TOOL
-#        run_hil_scenario.sh SCENARIO HIL_ELF WORKDIR stand-in HOST_REF
-# "oneaxis": `oneaxis simulate` writes the log and `oneaxis replay --nmea-out` is the host
-# run (once firmware/oa_app.c and both commands exist); "stand-in": gen_scenario.py and
-# host_ref (the stand-in app of tests/qemu/stand_in).
+# One HIL comparison: `oneaxis simulate` a SCENARIO as a oneaxis log, run it on the host
+# (`oneaxis replay LOG --nmea-out`, and host_ref for the full-precision solutions) and on
+# oneaxis-hil.elf under QEMU netduino2 (lockstep feed), and compare: every serial sentence,
+# every per-sample solution value.
+# Usage: run_hil_scenario.sh SCENARIO HIL_ELF WORKDIR ONEAXIS HOST_REF [SECONDS [BAD_RECORDS]]
+# With BAD_RECORDS > 0, that many malformed HIL records are mixed into the feed: the board
+# must count them, exit 1, and still produce exactly the host's results.
 set -euo pipefail
-scenario=$1 elf=$2 work=$3 mode=$4 tool=$5
+scenario=$1 elf=$2 work=$3 oneaxis=$4 host_ref=$5 seconds=${6:-120} bad=${7:-0}
 here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$work"
-log=$work/$scenario.log
-host_out=$work/$scenario.host.out
-if [ "$mode" = oneaxis ]; then
-  "$tool" simulate --scenario "$scenario" --seconds 120 -o "$log"
-  "$tool" replay "$log" --quiet --nmea-out "$host_out"
-else
-  /usr/bin/python3 "$here/gen_scenario.py" --scenario "$scenario" --out "$log"
-  "$tool" "$log" "$host_out"
-fi
+name=$scenario
+[ "$bad" = 0 ] || name=$scenario-bad$bad
+log=$work/$name.log
+"$oneaxis" simulate --scenario "$scenario" --seconds "$seconds" -o "$log"
+"$oneaxis" replay "$log" --quiet --nmea-out "$work/$name.replay.out"
+"$host_ref" "$log" "$work/$name.host.sol" "$work/$name.host_ref.out"
+# host_ref must be the replay (same calls, same output) for its solutions to stand for it
+cmp "$work/$name.replay.out" "$work/$name.host_ref.out"
 /usr/bin/python3 "$here/qemu_run.py" --elf "$elf" --mode hil --events "$log" \
-  --out "$work/$scenario.qemu.out" --timeout 90
-/usr/bin/python3 "$here/compare_outputs.py" "$host_out" "$work/$scenario.qemu.out" \
-  --min-sentences "$(grep -c '^[0-9]* A ' "$log")"
+  --out "$work/$name.qemu.out" --costs "$work/$name.costs" --solutions "$work/$name.qemu.sol" --inject-bad "$bad" --timeout 90
+/usr/bin/python3 "$here/compare_outputs.py" "$work/$name.replay.out" "$work/$name.qemu.out" \
+  --min-sentences "$(grep -c '^[0-9]* A ' "$log")" --solutions "$work/$name.host.sol" "$work/$name.qemu.sol"
