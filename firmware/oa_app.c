@@ -231,9 +231,15 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
     app->counters.samples++;
     oa_nav_solution(&app->nav, &app->solution);
     app->solution.utc_ms = utc_of_tick(app, tick);
-    if (sample_flags != 0u) {
+    /* oa_solution.h: INPUT_FAULT also when an input counter rose since the last solution
+     * (rejected lines or sentences, ring overruns, duplicate samples) */
+    uint32_t input_faults = app->counters.lines_rejected + app->counters.sentences_rejected +
+                            app->counters.uart_overruns + app->counters.adc_overruns +
+                            oa_sampler_counters(&app->sampler)->duplicates;
+    if (sample_flags != 0u || input_faults != app->input_faults_seen) {
         app->solution.status |= OA_STATUS_INPUT_FAULT;
     }
+    app->input_faults_seen = input_faults;
     if (app->grade.flags != 0u) {
         app->solution.status |= OA_STATUS_SATURATED; /* flag, never hide: reported once */
         app->grade.flags = 0;
@@ -263,6 +269,8 @@ static uint32_t take_sample(oa_app_t *app)
      * continuous (the GPS stamps count samples); a longer gap than OA_APP_GAP_FILL_MAX is
      * counted but not filled, so one poll stays bounded. */
     uint32_t fill = sample.missing < OA_APP_GAP_FILL_MAX ? sample.missing : OA_APP_GAP_FILL_MAX;
+    /* cppcheck-suppress knownConditionTrueFalse ; sample.missing is set by oa_sampler_take
+     * (another unit), which cppcheck does not follow: it is > 0 after every gap */
     for (uint32_t i = 0; i < fill; i++) {
         step(app, app->last_accel_mps2, OA_SAMPLE_GAP);
     }

@@ -153,8 +153,8 @@ static void hal_set_led(void *ctx, int on)
 
 static char *put_str(char *out, const char *text)
 {
-    for (uint32_t i = 0; i < 32u && text[i] != '\0'; i++) {
-        *out++ = text[i];
+    for (uint32_t i = 0; i < 32u && *text != '\0'; i++) {
+        *out++ = *text++;
     }
     return out;
 }
