@@ -192,7 +192,7 @@
 
 /* Gyro records waiting for their sample (one per sample; a few samples of slack). */
 #ifndef OA_GYRO_RING_SIZE
-#define OA_GYRO_RING_SIZE 16
+#define OA_GYRO_RING_SIZE 8
 #endif
 
 /* Zero-velocity updates (oa_nav, off by default): stationary when the samples of the last

@@ -22,14 +22,25 @@ oa_err_t oa_latency_init(oa_latency_t *lat, const oa_latency_config_t *cfg)
     return OA_OK;
 }
 
-/* The lag whose residuals spread least: n var = sumsq - sum^2 / n. */
-static uint8_t best_lag(oa_latency_t *lat)
+/* A Q16 accumulator plus a Q32 value, saturating (flagged) at the int32 range. */
+static int32_t add_q16(int32_t acc, oa_q32_t v, uint32_t *flags)
+{
+    int64_t sum = (int64_t)acc + oa_q32_to_q(v, 16, flags);
+    if (sum > INT32_MAX || sum < -INT32_MAX) {
+        *flags |= OA_FIX_SATURATED;
+        return sum > 0 ? INT32_MAX : -INT32_MAX;
+    }
+    return (int32_t)sum;
+}
+
+/* The lag whose residuals spread least: n var = sumsq - sum^2 / n (Q16, in int64). */
+static uint8_t best_lag(const oa_latency_t *lat)
 {
     uint8_t best = 0;
-    oa_q32_t best_var = OA_Q32_MAX;
+    int64_t best_var = INT64_MAX;
     for (uint8_t lag = 0; lag <= lat->cfg.max_lag_ticks; lag++) {
-        oa_q32_t mean_sq = oa_q32_div_int(oa_q32_mul(lat->sum[lag], lat->sum[lag], &lat->flags), lat->pairs, &lat->flags);
-        oa_q32_t var = oa_q32_sub(lat->sumsq[lag], mean_sq, &lat->flags);
+        int64_t s = lat->sum[lag];
+        int64_t var = (int64_t)lat->sumsq[lag] * 65536 - s * s / (int64_t)lat->pairs; /* Q32 */
         if (var < best_var) {
             best_var = var;
             best = lag;
@@ -58,19 +69,17 @@ oa_err_t oa_latency_epoch(oa_latency_t *lat, const oa_nav_t *nav, uint32_t recei
         return OA_ERR_RANGE;
     }
     const oa_q32_t dv = oa_q32_sub(speed_mps, prev_speed, &lat->flags);
-    oa_q32_t resid[OA_LATENCY_LAGS_MAX];
-    for (uint8_t lag = 0; lag <= lat->cfg.max_lag_ticks; lag++) {
-        oa_q32_t sum_a;
-        if (oa_nav_accel_sum(nav, prev_tick - lag, receive_tick - lag, &sum_a) != OA_OK) {
-            lat->skipped++;
-            return OA_ERR_RANGE; /* nothing accumulated for this pair */
-        }
-        oa_q32_t da = oa_q32_div_int(sum_a, nav->cfg.sample_rate_hz, &lat->flags);
-        resid[lag] = oa_q32_sub(dv, da, &lat->flags);
+    oa_q32_t probe;
+    if (oa_nav_accel_sum(nav, prev_tick - lat->cfg.max_lag_ticks, receive_tick, &probe) != OA_OK) {
+        lat->skipped++;
+        return OA_ERR_RANGE; /* the oldest lag's samples are gone: nothing accumulated */
     }
     for (uint8_t lag = 0; lag <= lat->cfg.max_lag_ticks; lag++) {
-        lat->sum[lag] = oa_q32_add(lat->sum[lag], resid[lag], &lat->flags);
-        lat->sumsq[lag] = oa_q32_add(lat->sumsq[lag], oa_q32_mul(resid[lag], resid[lag], &lat->flags), &lat->flags);
+        oa_q32_t sum_a = 0;
+        (void)oa_nav_accel_sum(nav, prev_tick - lag, receive_tick - lag, &sum_a); /* in range: checked above */
+        oa_q32_t resid = oa_q32_sub(dv, oa_q32_div_int(sum_a, nav->cfg.sample_rate_hz, &lat->flags), &lat->flags);
+        lat->sum[lag] = add_q16(lat->sum[lag], resid, &lat->flags);
+        lat->sumsq[lag] = add_q16(lat->sumsq[lag], oa_q32_mul(resid, resid, &lat->flags), &lat->flags);
     }
     lat->pairs++;
     if (lat->pairs >= 2u) {

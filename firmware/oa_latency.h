@@ -31,8 +31,9 @@ typedef struct {
 /* The estimator: caller-owned, filled by oa_latency_init. */
 typedef struct {
     oa_latency_config_t cfg;
-    oa_q32_t sum[OA_LATENCY_LAGS_MAX];   /* residuals, m/s */
-    oa_q32_t sumsq[OA_LATENCY_LAGS_MAX]; /* squared residuals, m^2/s^2 */
+    /* Q16 (RAM: the board keeps 41 lags of both in 328 bytes); saturating, flagged */
+    int32_t sum[OA_LATENCY_LAGS_MAX];    /* residuals, m/s */
+    int32_t sumsq[OA_LATENCY_LAGS_MAX];  /* squared residuals, m^2/s^2 */
     uint16_t pairs;
     bool have_prev;
     uint32_t prev_tick;

@@ -63,15 +63,15 @@ typedef struct {
     oa_q32_t gps_sigma_mps;   /* GPS speed 1 sigma, m/s: RLS r, and the floor of LS sigmas */
     uint8_t gps_rate_hz;      /* GPS epochs per second, 1..sample_rate_hz */
     oa_q32_t bias_sigma_max_mps2; /* BIAS_UNCONVERGED while the bias sigma is above this */
-    uint8_t gate_sigmas;      /* innovation gate, sigmas (0: off, the thesis' path), 0..20 */
     oa_q32_t gate_floor_mps;  /* the gate is never narrower than this, m/s, > 0 */
-    uint8_t gate_max_rejects; /* after this many agreeing gated in a row the next is taken, 1..255 */
     oa_q32_t accel_noise_mps2; /* sigma model: white noise per sample, m/s^2 (0: the linear
                                 * sigma0 + bias_sigma t of the thesis' path), >= 0 */
-    uint8_t zupt;             /* 1: zero-velocity updates (default 0) */
     oa_q32_t zupt_accel_sigma_mps2; /* stationary: sample spread over the last second <= this, > 0 */
     oa_q32_t zupt_speed_mps;  /* ... and GPS (coasting: INS) speed <= this, > 0 */
     oa_q32_t zupt_sigma_mps;  /* speed sigma after a zero-velocity update, > 0 */
+    uint8_t gate_sigmas;      /* innovation gate, sigmas (0: off, the thesis' path), 0..20 */
+    uint8_t gate_max_rejects; /* after this many agreeing gated in a row the next is taken, 1..255 */
+    uint8_t zupt;             /* 1: zero-velocity updates (default 0) */
 } oa_nav_config_t;
 
 /* One tick of INS history. A(tick) is not stored: A(now) minus the samples since is exact. */
