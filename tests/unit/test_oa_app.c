@@ -5,6 +5,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
+#include <math.h>
 #include <cmocka.h>
 
 #include "oa_app.h"
@@ -255,6 +256,53 @@ static void test_invalid_config(void **state)
     assert_int_equal(oa_app_init(&app, &cfg), OA_ERR_INVAL);
 }
 
+/* Gyro pitch compensation: 1 deg/s for 10 s is a 10 deg pitch; the navigator takes
+ * g sin(10 deg) out of the samples (small-angle sine: within 1e-4 m/s^2); a bad record is
+ * counted and the rate held; off, the records are drained and nothing is taken out. */
+static void gyro_rec(uint8_t rec[4], int16_t raw)
+{
+    uint16_t u = (uint16_t)raw;
+    rec[0] = (uint8_t)(u >> 8);
+    rec[1] = (uint8_t)(u & 0xffu);
+    rec[2] = 0;
+    rec[3] = (uint8_t)(rec[0] ^ rec[1] ^ rec[2]);
+}
+
+static void test_gyro_pitch(void **state)
+{
+    (void)state;
+    for (int on = 0; on < 2; on++) {
+        memset(&cap, 0, sizeof cap);
+        oa_app_config_t cfg;
+        oa_app_default_config(&cfg);
+        cfg.hal.ctx = &cap;
+        cfg.hal.on_solution = cap_solution;
+        cfg.gyro_pitch = (uint8_t)on;
+        assert_int_equal(oa_app_init(&app, &cfg), OA_OK);
+        for (uint32_t i = 0; i < 100; i++) {
+            uint8_t rec[4];
+            gyro_rec(rec, 100); /* 1.00 deg/s */
+            if (i == 50) {
+                rec[3] ^= 0xffu; /* a corrupted record: rate held */
+            }
+            oa_app_isr_gyro(&app, rec, i);
+            feed_sample(2048, i);
+        }
+        double pitch = (double)app.pitch_rad / 4294967296.0;
+        double grade = (double)app.nav.grade_accel_mps2 / 4294967296.0;
+        if (on) {
+            assert_true(fabs(pitch - 10.0 * 3.14159265358979323846 / 180.0) < 1e-6);
+            assert_true(fabs(grade - 9.80665 * sin(pitch)) < 1e-4);
+            assert_int_equal(app.gyro.counters.bad_check, 1);
+            assert_int_equal(app.counters.gyro_missing, 1);
+        } else {
+            assert_int_equal(app.pitch_rad, 0);
+            assert_int_equal(app.nav.grade_accel_mps2, 0);
+            assert_int_equal(oa_ring_overruns(&app.gyro_ring), 0);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -264,6 +312,7 @@ int main(void)
         cmocka_unit_test(test_can_failure_counted),
         cmocka_unit_test(test_pps_closes_epoch),
         cmocka_unit_test(test_invalid_config),
+        cmocka_unit_test(test_gyro_pitch),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
