@@ -240,6 +240,7 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
         app->solution.status |= OA_STATUS_INPUT_FAULT;
     }
     app->input_faults_seen = input_faults;
+
     if (app->grade.flags != 0u) {
         app->solution.status |= OA_STATUS_SATURATED; /* flag, never hide: reported once */
         app->grade.flags = 0;
@@ -316,6 +317,7 @@ void oa_app_default_config(oa_app_config_t *cfg)
     oa_grade_default_config(&cfg->grade);
     oa_gyro_default_config(&cfg->gyro);
     oa_latency_default_config(&cfg->latency);
+
     cfg->latency_est = 0;
     cfg->gyro_pitch = 0;
     cfg->serial_enabled = 1;
@@ -357,6 +359,7 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     if ((err = oa_latency_init(&app->latency, &cfg->latency)) != OA_OK) {
         return err;
     }
+
     oa_line_config_t line = cfg->line;
     line.buffer = app->line_buf;
     line.buffer_size = sizeof app->line_buf;

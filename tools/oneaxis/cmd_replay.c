@@ -16,7 +16,7 @@ int oa_cmd_replay(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] "
-    "[--limit MPS] [--gain K] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--gyro] [--zupt] [--latency-est report|use] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
+    "[--limit MPS] [--gain K] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--gyro] [--zupt] [--latency-est report|use] [--dead-reckon] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
     "[--nmea-out FILE] [--candump FILE] [--record FILE] [--record-raw FILE] [--can IFACE [--realtime]]";
 
 /* --can: every frame also goes out on a SocketCAN interface (hal/linux); with --realtime
@@ -78,6 +78,10 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
     printf(", \"grade\": \"%s\", \"gate_sigmas\": %.0f, \"gate_rejected\": %u, \"gate_overrides\": %u, \"gyro\": %s, \"gyro_used\": %u, \"zupt_updates\": %u",
            o->grade ? o->grade : "off", o->gate_sigmas, r->gate_rejected, r->gate_overrides, o->gyro ? "true" : "false",
            r->gyro_used, r->zupt_updates);
+    if (r->have_dr_check) {
+        printf(", \"outage_dr_pos_err_max_m\": %.2f, \"outage_dr_sigma_at_max_m\": %.2f, \"outage_dr_within_2sigma\": %.3f",
+               r->dr_err_max_m, r->dr_sigma_at_max_m, r->dr_within_2sigma);
+    }
     if (o->latency_est != 0) {
         if (r->latency_est_s >= 0) {
             printf(", \"latency_est_s\": %.1f, \"latency_est_frozen\": %s", r->latency_est_s,
@@ -179,6 +183,8 @@ int oa_cmd_replay(int argc, char **argv)
             o.gyro = 1;
         } else if (strcmp(a, "--zupt") == 0) {
             o.zupt = 1;
+        } else if (strcmp(a, "--dead-reckon") == 0) {
+            o.dead_reckon = 1;
         } else if (strcmp(a, "--realtime") == 0) {
             realtime = 1;
         } else if (strcmp(a, "--can") == 0) {

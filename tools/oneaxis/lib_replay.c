@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "oa_align.h"
+#include "oa_dr.h"
 #include "oa_nav.h"
 #include "oa_record.h"
 
@@ -51,6 +52,14 @@ typedef struct {
     int seen_record_header;  /* --record-raw: the core's header line has gone out */
     uint32_t adc_count;      /* samples handed to the core so far: an NMEA line's receive tick */
     oa_record_t rec;         /* firmware/oa_record: the raw-record copy of the inputs */
+    int have_origin;         /* "M origin LAT LON COURSE" (simulated drives) */
+    double origin_lat, origin_lon, origin_course;
+    uint32_t dr_compared, dr_within2;
+#if ONEAXIS_HAVE_OA_APP
+    /* the dead reckoner (firmware/oa_dr) run beside the core on its solutions: the board's
+     * flash budget has no room for it inside oa_app yet */
+    oa_dr_t dr;
+#endif
     oa_app_t *app;
 } run_ctx_t;
 
@@ -81,6 +90,11 @@ static void observe_meta(run_ctx_t *c, const oa_replay_rec_t *r)
         } else {
             c->res->bad_meta++; /* an outage we cannot read is reported, not guessed */
         }
+    } else if (r->text_len == 6 && memcmp(r->text, "origin", 6) == 0) {
+        c->have_origin = sscanf(r->value, "%lf %lf %lf", &c->origin_lat, &c->origin_lon, &c->origin_course) == 3;
+        if (!c->have_origin) {
+            c->res->bad_meta++;
+        }
     }
 }
 
@@ -101,6 +115,39 @@ static void record_input(run_ctx_t *c, const oa_replay_rec_t *r)
     }
 }
 
+#if ONEAXIS_HAVE_OA_APP
+/* The dead-reckoned position of the sample just processed against the truth of the same
+ * sample (the figures' pairing): the simulator's fix geometry, a straight drive from its
+ * origin along its course, on the same local sphere. Only inside outages. */
+static void check_dr(run_ctx_t *c, const oa_replay_rec_t *r)
+{
+    if (!c->opts->dead_reckon || !c->have_origin || c->app == NULL || !c->dr.have_course) {
+        return;
+    }
+    int in = 0;
+    for (size_t k = 0; k < c->fom->n_outages; k++) {
+        in |= r->t_us >= c->fom->outage_from_us[k] && r->t_us < c->fom->outage_to_us[k];
+    }
+    if (!in) {
+        return;
+    }
+    const double rad = 3.14159265358979323846 / 180.0;
+    double north = r->distance_m * cos(c->origin_course * rad), east = r->distance_m * sin(c->origin_course * rad);
+    double lat = c->origin_lat + north / 111132.0;
+    double lon = c->origin_lon + east / (111320.0 * cos(c->origin_lat * rad));
+    double dn = ((double)c->dr.lat_ndeg * 1e-9 - lat) * 111132.0;
+    double de = ((double)c->dr.lon_ndeg * 1e-9 - lon) * 111320.0 * cos(c->origin_lat * rad);
+    double err = sqrt(dn * dn + de * de), sigma = (double)c->dr.sigma_m / 4294967296.0;
+    c->res->have_dr_check = 1;
+    if (err > c->res->dr_err_max_m) {
+        c->res->dr_err_max_m = err;
+        c->res->dr_sigma_at_max_m = sigma;
+    }
+    c->dr_compared++;
+    c->dr_within2 += err <= 2.0 * sigma;
+}
+#endif
+
 static void observe(void *vctx, const oa_replay_rec_t *r)
 {
     run_ctx_t *c = vctx;
@@ -114,6 +161,9 @@ static void observe(void *vctx, const oa_replay_rec_t *r)
         break;
     case OA_REC_TRUTH:
         oa_fom_add_truth(c->fom, r->t_us, r->speed_mps, r->distance_m, r->bias_mps2);
+#if ONEAXIS_HAVE_OA_APP
+        check_dr(c, r);
+#endif
         break;
     case OA_REC_REF:
         oa_fom_add_ref(c->fom, r->t_us, r->speed_mps);
@@ -216,6 +266,13 @@ static void hal_solution(void *vctx, const oa_solution_t *sol, const struct oa_g
     s.status = sol->status;
     s.bias_valid = (sol->status & OA_STATUS_BIAS_UNCONVERGED) == 0u;
     oa_fom_add_sample(c->fom, &s);
+    if (c->opts->dead_reckon) {
+        if (gps != NULL) {
+            const oa_nav_hist_t *h = &c->app->nav.hist[gps->obs_tick % OA_DELAY_BUFFER_SAMPLES];
+            (void)oa_dr_fix(&c->dr, gps, h->distance_m, sol->distance_sigma_m);
+        }
+        (void)oa_dr_update(&c->dr, sol->distance_m, sol->distance_sigma_m);
+    }
     if (gps != NULL) {
         oa_fom_add_epoch(c->fom, gps->obs_tick, s.gps_speed_mps);
     }
@@ -241,6 +298,9 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
     cfg->gyro_pitch = o->gyro ? 1u : 0u;
     cfg->nav.zupt = o->zupt ? 1u : 0u;
     cfg->latency_est = (uint8_t)o->latency_est;
+    oa_dr_config_t dr_cfg;
+    oa_dr_default_config(&dr_cfg);
+    (void)oa_dr_init(&c->dr, &dr_cfg);
     if (o->sigma_noise_mps2 < 0.0 || o->sigma_noise_mps2 > 10.0) {
         snprintf(err, errcap, "--sigma-noise must be 0..10 m/s^2");
         return OA_RUN_BAD_OPTION;
@@ -381,6 +441,9 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     res->gate_overrides = c.app->nav.gate_overrides;
     res->gyro_used = c.app->gyro.counters.records;
     res->zupt_updates = c.app->nav.zupt_updates;
+    if (c.dr_compared > 0) {
+        res->dr_within_2sigma = (double)c.dr_within2 / (double)c.dr_compared;
+    }
     res->latency_est_s = -1.0;
     if (o->latency_est != 0 && c.app->latency.pairs >= 2u) {
         bool done = false;

@@ -28,6 +28,7 @@ typedef struct {
     int gyro;                 /* pitch from the log's G records taken out of the acceleration */
     int zupt;                 /* zero-velocity updates */
     int latency_est;          /* 0 off, 1 estimate the GPS latency and report it, 2 and use it */
+    int dead_reckon;          /* a dead-reckoned position (oa_dr), checked against "M origin" truth */
     double eval_from_s;       /* figures from this time on (0: from the first applied epoch) */
     oa_replay_interval_t outages[OA_RUN_MAX_OUTAGES]; /* GPS ignored in these (bytes dropped) */
     size_t n_outages;
@@ -65,6 +66,10 @@ typedef struct {
     uint32_t zupt_updates;     /* samples the core held at zero speed */
     double latency_est_s;      /* the core's latency estimate (latency_est), -1 if none */
     int latency_est_done;
+    int have_dr_check;         /* truth positions were compared in outages */
+    double dr_err_max_m;       /* max |DR position - truth| in outages */
+    double dr_sigma_at_max_m;  /* the core's position sigma at that sample */
+    double dr_within_2sigma;   /* fraction of compared samples with error <= 2 sigma */
 } oa_run_result_t;
 
 /* Outcome codes. */

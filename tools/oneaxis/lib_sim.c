@@ -344,6 +344,8 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
             (unsigned long long)opt->seed, opt->seconds, opt->skip_s, SIM_RATE_HZ);
     fprintf(out, "0 M gps_latency_ms %ld\n0 M accel adc_bits=12 vref_v=5 zero_g_v=2.5 asf=%.4f\n",
             lround(opt->gps_latency_s * 1000.0), opt->asf_true);
+    /* where the drive starts and its (constant) course: truth positions for oa_dr's check */
+    fprintf(out, "0 M origin %.6f %.6f %.1f\n", sc->lat_deg, sc->lon_deg, sc->course_deg);
     for (int i = 0; i < opt->n_outages; i++) {
         fprintf(out, "0 M outage %llu %llu\n", (unsigned long long)llround(opt->outages[i].from_s * 1e6),
                 (unsigned long long)llround(opt->outages[i].to_s * 1e6));

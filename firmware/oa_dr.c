@@ -1,0 +1,99 @@
+/*
+ * oa_dr.c - dead-reckoned latitude/longitude from the last fix, course and INS distance.
+ */
+#include "oa_dr.h"
+
+#include <string.h>
+
+void oa_dr_default_config(oa_dr_config_t *cfg)
+{
+    cfg->fix_sigma_m = OA_Q32_FROM_INT(3);
+    cfg->course_sigma_deg = OA_Q32_ONE;
+    cfg->min_course_speed_mps = OA_Q32_FROM_INT(2);
+}
+
+oa_err_t oa_dr_init(oa_dr_t *dr, const oa_dr_config_t *cfg)
+{
+    if (cfg->fix_sigma_m <= 0 || cfg->course_sigma_deg < 0 || cfg->min_course_speed_mps <= 0) {
+        return OA_ERR_INVAL;
+    }
+    memset(dr, 0, sizeof *dr);
+    dr->cfg = *cfg;
+    return OA_OK;
+}
+
+oa_q32_t oa_dr_sin_deg(oa_q32_t deg, uint32_t *flags)
+{
+    /* reduce to (-180, 180] in degrees (exact), then to [-90, 90] by sin(180 - x) = sin(x) */
+    const oa_q32_t full = OA_Q32_FROM_INT(360), half = OA_Q32_FROM_INT(180), quarter = OA_Q32_FROM_INT(90);
+    oa_q32_t d = deg % full;
+    if (d > half) {
+        d -= full;
+    } else if (d <= -half) {
+        d += full;
+    }
+    if (d > quarter) {
+        d = half - d;
+    } else if (d < -quarter) {
+        d = -half - d;
+    }
+    oa_q32_t x = oa_q32_mul(d, oa_q32_from_decimal(17453292520LL, 12, flags), flags); /* rad */
+    oa_q32_t x2 = oa_q32_mul(x, x, flags);
+    /* x (1 - x^2/6 (1 - x^2/20 (1 - x^2/42 (1 - x^2/72)))), Horner */
+    oa_q32_t t = oa_q32_sub(OA_Q32_ONE, oa_q32_div_int(x2, 72, flags), flags);
+    t = oa_q32_sub(OA_Q32_ONE, oa_q32_div_int(oa_q32_mul(x2, t, flags), 42, flags), flags);
+    t = oa_q32_sub(OA_Q32_ONE, oa_q32_div_int(oa_q32_mul(x2, t, flags), 20, flags), flags);
+    t = oa_q32_sub(OA_Q32_ONE, oa_q32_div_int(oa_q32_mul(x2, t, flags), 6, flags), flags);
+    return oa_q32_mul(x, t, flags);
+}
+
+oa_err_t oa_dr_fix(oa_dr_t *dr, const oa_gps_obs_t *obs, oa_q32_t distance_at_obs_m, oa_q32_t distance_sigma_m)
+{
+    if (obs->fix_valid == 0u || (obs->have & OA_OBS_HAVE_POS) == 0u) {
+        return OA_ERR_EMPTY;
+    }
+    dr->fix_lat_ndeg = obs->lat_ndeg;
+    dr->fix_lon_ndeg = obs->lon_ndeg;
+    dr->fix_distance_m = distance_at_obs_m;
+    dr->fix_distance_sigma_m = distance_sigma_m;
+    dr->lat_ndeg = obs->lat_ndeg;
+    dr->lon_ndeg = obs->lon_ndeg;
+    dr->sigma_m = dr->cfg.fix_sigma_m;
+    dr->have_fix = true;
+    if ((obs->have & OA_OBS_HAVE_COURSE) != 0u && (obs->have & OA_OBS_HAVE_SPEED) != 0u &&
+        obs->speed_mps >= dr->cfg.min_course_speed_mps) {
+        dr->course_deg = obs->course_deg;
+        dr->have_course = true;
+    }
+    dr->fixes++;
+    return OA_OK;
+}
+
+oa_err_t oa_dr_update(oa_dr_t *dr, oa_q32_t distance_m, oa_q32_t distance_sigma_m)
+{
+    if (!dr->have_fix || !dr->have_course) {
+        return OA_ERR_EMPTY;
+    }
+    uint32_t *fl = &dr->flags;
+    oa_q32_t along = oa_q32_sub(distance_m, dr->fix_distance_m, fl);
+    oa_q32_t sin_c = oa_dr_sin_deg(dr->course_deg, fl);
+    oa_q32_t cos_c = oa_dr_sin_deg(oa_q32_add(dr->course_deg, OA_Q32_FROM_INT(90), fl), fl);
+    oa_q32_t north = oa_q32_mul(along, cos_c, fl);
+    oa_q32_t east = oa_q32_mul(along, sin_c, fl);
+    oa_q32_t lat_deg = oa_q32_from_decimal(dr->fix_lat_ndeg, 9, fl);
+    oa_q32_t cos_lat = oa_dr_sin_deg(oa_q32_add(lat_deg, OA_Q32_FROM_INT(90), fl), fl);
+    /* ndeg per m: 1e9 / 111132 = 8998.308318 north, 1e9 / 111320 = 8983.111749 / cos(lat) east */
+    oa_q32_t k_lat = oa_q32_from_decimal(8998308318LL, 6, fl);
+    oa_q32_t k_lon = oa_q32_div(oa_q32_from_decimal(8983111749LL, 6, fl), cos_lat, fl);
+    dr->lat_ndeg = dr->fix_lat_ndeg + oa_q32_to_decimal(oa_q32_mul(north, k_lat, fl), 0, fl);
+    dr->lon_ndeg = dr->fix_lon_ndeg + oa_q32_to_decimal(oa_q32_mul(east, k_lon, fl), 0, fl);
+    oa_q32_t cross = oa_q32_mul(oa_q32_abs(along),
+                                oa_q32_mul(dr->cfg.course_sigma_deg, oa_q32_from_decimal(17453292520LL, 12, fl), fl),
+                                fl);
+    oa_q32_t ds = oa_q32_sub(distance_sigma_m, dr->fix_distance_sigma_m, fl);
+    oa_q32_t var = oa_q32_add(oa_q32_mul(dr->cfg.fix_sigma_m, dr->cfg.fix_sigma_m, fl),
+                              oa_q32_mul(ds, ds, fl), fl);
+    var = oa_q32_add(var, oa_q32_mul(cross, cross, fl), fl);
+    dr->sigma_m = oa_q32_sqrt(var, fl);
+    return OA_OK;
+}
