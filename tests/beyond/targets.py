@@ -98,6 +98,11 @@ def main():
     target("car_level_rest_outage_speed_max_zupt", f"{z[0]:.3f}", f"<{nz[0]:.3f}(no zupt, {nz[1]})", z[0] < nz[0],
            f"strategy={z[1]}")
 
+    dr = replay(a, hwo, "--gyro", "--dead-reckon")
+    target("car_highway_outage60_dr_position_max", f"{dr['outage_dr_pos_err_max_m']:.2f}", "report", True,
+           f"sigma_at_max={dr['outage_dr_sigma_at_max_m']:.2f} within_2sigma={dr['outage_dr_within_2sigma']:.3f} "
+           f"distance_err_max={dr['outage_pos_err_max_m']:.2f} strategy=window gyro")
+
     lat = replay(a, os.path.join(a.work, "highway.log"), "--latency-est", "use")
     target("latency_est_car_highway", f"{lat['latency_est_s']:.1f}", "2.0(simulated)",
            abs(lat["latency_est_s"] - 2.0) <= 0.15, f"frozen={lat['latency_est_frozen']}")
