@@ -274,9 +274,15 @@ static uint32_t take_sample(oa_app_t *app)
     for (uint32_t i = 0; i < fill; i++) {
         step(app, app->last_accel_mps2, OA_SAMPLE_GAP);
     }
-    app->last_accel_mps2 = sample.accel_mps2;
+    /* A code at a rail is a clipped or stuck sensor: it says nothing of the acceleration, so
+     * hold the last good one (as through a gap) and let INPUT_FAULT say so. */
+    oa_q32_t accel_mps2 = app->last_accel_mps2;
+    if ((sample.flags & OA_SAMPLE_AT_RAIL) == 0u) {
+        accel_mps2 = sample.accel_mps2;
+        app->last_accel_mps2 = accel_mps2;
+    }
     gyro_step(app, rec.index);
-    step(app, sample.accel_mps2, sample.flags);
+    step(app, accel_mps2, sample.flags);
     return 1;
 }
 
