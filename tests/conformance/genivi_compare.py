@@ -5,28 +5,10 @@ expected values) every $GVGNSPOS that follows an echoed RMC is compared with our
 that RMC: time (GENIVI keeps whole seconds), latitude, longitude (GENIVI prints 7
 decimals), horizontal speed (2 decimals) and heading, each to the precision both carry.
 """
-import json
 import os
-import subprocess
 import sys
 
-KN_MPS = 1852.0 / 3600.0
-
-
-def run(oneaxis, path):
-    out = subprocess.run([oneaxis, "nmea", path, "--json"], check=True, capture_output=True, text=True).stdout
-    by_raw, counters = {}, None
-    for line in out.splitlines():
-        obj = json.loads(line)
-        if obj["class"] == "sentence":
-            by_raw.setdefault(obj["raw"], obj)
-        elif obj["class"] == "counters":
-            counters = obj
-    return by_raw, counters
-
-
-def decimals(text):
-    return len(text.split(".", 1)[1]) if "." in text else 0
+from nmea_json import KN_MPS, decimals, our_sentences
 
 
 def main():
@@ -37,7 +19,7 @@ def main():
     total = {"lines": 0, "sentences": 0, "compared": 0, "mismatches": 0}
     print("%-36s %7s %7s %-40s %6s %5s" % ("file", "lines", "accept", "rejected by reason", "cmp", "mism"))
     for name in nmea_files:
-        by_raw, cnt = run(oneaxis, os.path.join(data, name))
+        by_raw, cnt = our_sentences(oneaxis, os.path.join(data, name))
         parsed[name] = by_raw
         rej = {k: v for k, v in cnt["line_rejected"].items() if v}
         rej.update({"parse:" + k: v for k, v in cnt["parse_rejected"].items() if v and k != "unsupported"})

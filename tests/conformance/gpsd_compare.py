@@ -15,11 +15,10 @@ of ours and fails the test. Prints one line per log and a total.
 """
 import json
 import os
-import subprocess
 import sys
 from datetime import datetime, timezone
 
-KN_MPS = 1852.0 / 3600.0
+from nmea_json import KN_MPS, decimals, our_sentences
 
 # Disagreements that are gpsd's doing, not a parse error of ours.
 EXPLAINED = {
@@ -29,22 +28,6 @@ EXPLAINED = {
     "config:line_max": "the line is longer than OA_NMEA_LINE_MAX (96): rejected and counted as overlong by design; gpsd allows longer",
     "gpsd:invalid_fix_ignored": "the sentence reports no fix (RMC V / GGA quality 0): gpsd keeps its last good time/date, we report what the sentence says",
 }
-
-
-def our_sentences(oneaxis, log):
-    out = subprocess.run([oneaxis, "nmea", log, "--json"], check=True, capture_output=True, text=True).stdout
-    by_raw, counters = {}, None
-    for line in out.splitlines():
-        obj = json.loads(line)
-        if obj["class"] == "sentence":
-            by_raw.setdefault(obj["raw"], obj)
-        elif obj["class"] == "counters":
-            counters = obj
-    return by_raw, counters
-
-
-def decimals(text):
-    return len(text.split(".", 1)[1]) if "." in text else 0
 
 
 def field(raw, i):
