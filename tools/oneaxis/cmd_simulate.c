@@ -12,7 +12,7 @@ int oa_cmd_simulate(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis simulate --scenario car-level|car-tilt|car-highway|car-hilly|ultralight [--seconds S] [--skip S] [--seed N] "
-    "[--outage FROM:TO]... [--no-truth] [--gyro] [--spikes N] [--fault KIND[:AT[:SECONDS]]]... -o FILE";
+    "[--outage FROM:TO]... [--no-truth] [--gyro] [--spikes N] [--bias-wander SIGMA[:TAU]] [--asf-true X] [--fault KIND[:AT[:SECONDS]]]... -o FILE";
 
 static int sim_write(void *opt, FILE *f)
 {
@@ -26,7 +26,8 @@ int oa_cmd_simulate(int argc, char **argv)
     uint64_t seed = 1;
     oa_fault_t faults[16];
     int n_faults = 0;
-    int have_seed = 0, no_truth = 0, gyro = 0, spike_every = 0;
+    int have_seed = 0, no_truth = 0, gyro = 0, spike_every = 0, have_wander = 0;
+    double wander_mps2 = 0.0, wander_tau_s = 0.0, asf_true = 0.0;
     oa_sim_interval_t outages[OA_SIM_MAX_OUTAGES];
     int n_outages = 0;
     for (int i = 1; i < argc; i++) {
@@ -88,6 +89,33 @@ int oa_cmd_simulate(int argc, char **argv)
                 return oa_arg_fail("simulate", usage, "--spikes wants every N-th fix, 2..3600, not '%s'", v);
             }
             spike_every = (int)every;
+        } else if (strcmp(a, "--bias-wander") == 0) {
+            /* SIGMA m/s^2, optionally :TAU s; 0 leaves only the bias steps (thesis 4.4) */
+            if ((v = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
+                return 2;
+            }
+            char sig[32];
+            const char *colon = strchr(v, ':');
+            size_t len = colon ? (size_t)(colon - v) : strlen(v);
+            if (len == 0 || len >= sizeof sig) {
+                return oa_arg_fail("simulate", usage, "--bias-wander wants SIGMA[:TAU], not '%s'", v);
+            }
+            memcpy(sig, v, len);
+            sig[len] = '\0';
+            if (oa_arg_double(sig, &wander_mps2) != 0 || wander_mps2 < 0.0 || wander_mps2 > 2.0) {
+                return oa_arg_fail("simulate", usage, "--bias-wander wants SIGMA m/s^2 0..2, not '%s'", v);
+            }
+            if (colon && (oa_arg_double(colon + 1, &wander_tau_s) != 0 || wander_tau_s < 0.5 || wander_tau_s > 86400.0)) {
+                return oa_arg_fail("simulate", usage, "--bias-wander wants TAU seconds 0.5..86400, not '%s'", v);
+            }
+            have_wander = 1;
+        } else if (strcmp(a, "--asf-true") == 0) {
+            if ((v = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
+                return 2;
+            }
+            if (oa_arg_double(v, &asf_true) != 0 || asf_true < 3.0 || asf_true > 5.0) {
+                return oa_arg_fail("simulate", usage, "--asf-true wants m/s^2 per volt 3..5, not '%s'", v);
+            }
         } else if (strcmp(a, "--fault") == 0) { /* lib_fault.h, docs/reliability.md */
             if ((v = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
                 return 2;
@@ -120,6 +148,15 @@ int oa_cmd_simulate(int argc, char **argv)
     opt.write_gyro = gyro;
     opt.gps_spike_every = spike_every;
     opt.skip_s = skip;
+    if (have_wander) {
+        opt.bias_wander_mps2 = wander_mps2;
+        if (wander_tau_s > 0.0) {
+            opt.bias_wander_tau_s = wander_tau_s;
+        }
+    }
+    if (asf_true > 0.0) {
+        opt.asf_true = asf_true;
+    }
     memcpy(opt.outages, outages, sizeof outages);
     opt.n_outages = n_outages;
     FILE *out = strcmp(outfile, "-") == 0 ? stdout : fopen(outfile, "w");

@@ -331,6 +331,13 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
         }
         cfg->nav.nudge_gain = (oa_q32_t)llround(o->gain * 4294967296.0);
     }
+    if (o->have_lambda) {
+        if (o->lambda <= 0.5 || o->lambda > 1.0) {
+            snprintf(err, errcap, "--lambda must be in (0.5, 1]");
+            return OA_RUN_BAD_OPTION;
+        }
+        cfg->nav.rls_lambda = (oa_q32_t)llround(o->lambda * 4294967296.0);
+    }
     if (o->core_record_raw) {
         cfg->record_raw = 1;
         cfg->serial_enabled = 0; /* the serial line carries the recording alone */

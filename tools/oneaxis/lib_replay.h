@@ -17,8 +17,8 @@
 
 typedef struct {
     const char *strategy;     /* NULL: the core's default */
-    int have_window, have_limit, have_gain;
-    double window_s, limit_mps, gain;
+    int have_window, have_limit, have_gain, have_lambda;
+    double window_s, limit_mps, gain, lambda; /* lambda: the RLS forgetting factor */
     int have_asf;             /* the core's scale factor (Table 4.1 sweep), m/s^2 per volt */
     double asf;
     int three_state;          /* estimate the bias rate too (Table 4.4) */

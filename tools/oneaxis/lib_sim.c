@@ -204,6 +204,8 @@ int oa_sim_default_options(oa_sim_options_t *opt, const char *scenario)
     opt->gps_latency_s = 2.0;
     opt->asf_true = 3.92;
     opt->write_truth = 1;
+    opt->bias_wander_mps2 = sc->airborne ? 0.15 : 0.10;
+    opt->bias_wander_tau_s = sc->airborne ? 10.0 : 15.0;
     return 0;
 }
 
@@ -328,7 +330,7 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
     sim_rng_t rng, gps_rng, gyro_rng, bias_rng;
     rng_seed(&bias_rng, opt->seed ^ 0x3c6ef372fe94f82bull);
     double wander = 0.0;
-    const double wander_sigma = sc->airborne ? 0.15 : 0.10, wander_tau_s = sc->airborne ? 10.0 : 15.0;
+    const double wander_sigma = opt->bias_wander_mps2, wander_tau_s = opt->bias_wander_tau_s > 0.0 ? opt->bias_wander_tau_s : 1.0;
     rng_seed(&rng, opt->seed);
     rng_seed(&gyro_rng, opt->seed ^ 0xbb67ae8584caa73bull); /* the A records do not depend on --gyro */
     rng_seed(&gps_rng, opt->seed ^ 0x6a09e667f3bcc908ull); /* GPS noise independent of sample count */
@@ -345,6 +347,7 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
     fprintf(out, "0 M gps_latency_ms %ld\n0 M accel adc_bits=12 vref_v=5 zero_g_v=2.5 asf=%.4f\n",
             lround(opt->gps_latency_s * 1000.0), opt->asf_true);
     /* where the drive starts and its (constant) course: truth positions for oa_dr's check */
+    fprintf(out, "0 M bias_wander %.4f %.1f\n", opt->bias_wander_mps2, opt->bias_wander_tau_s);
     fprintf(out, "0 M origin %.6f %.6f %.1f\n", sc->lat_deg, sc->lon_deg, sc->course_deg);
     for (int i = 0; i < opt->n_outages; i++) {
         fprintf(out, "0 M outage %llu %llu\n", (unsigned long long)llround(opt->outages[i].from_s * 1e6),
@@ -395,7 +398,9 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
         if (opt->write_gyro) {
             /* the thesis' Andrew gyro, read before each sample: int16 big-endian pitch rate in
              * 0.01 deg/s, a status byte (0 = ok), an XOR check of the three bytes before it */
-            double pitch_step = tilt_rad(sc, t + dt) - tilt + grade_rad(sc, t + dt) - grade_rad(sc, t);
+            /* the record before sample i holds the rate over the interval that ends at it,
+             * so the pitch integrated through it is the pitch sample i is taken at */
+            double pitch_step = tilt - tilt_rad(sc, t - dt) + grade_rad(sc, t) - grade_rad(sc, t - dt);
             double rate_dps = pitch_step * 180.0 / SIM_PI / dt + 0.025 * rng_gauss(&gyro_rng);
             long raw = lround(rate_dps * 100.0);
             raw = raw > 32767 ? 32767 : raw < -32768 ? -32768 : raw;

@@ -31,6 +31,8 @@ typedef struct {
     int write_truth;          /* T records */
     int write_gyro;           /* G records: the pitch-rate gyro's record before each sample */
     int gps_spike_every;      /* every Nth fix (from 20 s) reports 20 m/s too fast (multipath); 0: none */
+    double bias_wander_mps2;  /* 1 sigma of the in-gear bias wander (Gauss-Markov); 0: steps only */
+    double bias_wander_tau_s; /* its correlation time */
 } oa_sim_options_t;
 
 /* The scenario names, NULL-terminated, for usage text and the tables. */
