@@ -217,8 +217,12 @@ static void gyro_step(oa_app_t *app, uint32_t index)
     if (!have) {
         app->counters.gyro_missing++;
     }
-    app->pitch_rad = oa_q32_add(app->pitch_rad, oa_q32_div_int(app->gyro_rate_rad_s, app->cfg.nav.sample_rate_hz, fl),
-                                fl);
+    oa_q32_t rate = app->gyro_rate_rad_s;
+    if (oa_q32_abs(rate) <= app->cfg.gyro_deadband_rad_s) {
+        rate = 0;
+        app->counters.gyro_deadband++;
+    }
+    app->pitch_rad = oa_q32_add(app->pitch_rad, oa_q32_div_int(rate, app->cfg.nav.sample_rate_hz, fl), fl);
     oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, fl);
     oa_nav_grade(&app->nav, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), app->nav.tick);
 }
@@ -326,6 +330,7 @@ void oa_app_default_config(oa_app_config_t *cfg)
 
     cfg->latency_est = 0;
     cfg->gyro_pitch = 0;
+    cfg->gyro_deadband_rad_s = 0;
     cfg->serial_enabled = 1;
     cfg->can_enabled = 1;
     cfg->record_raw = 0;

@@ -88,6 +88,8 @@ typedef struct {
                                  * 2: and, once frozen, use it for the epochs after (default 0) */
     uint8_t gyro_pitch;         /* 1: integrate the gyro's pitch and take g sin(pitch) out of
                                  * every sample (replaces the GPS grade while on; default 0) */
+    oa_q32_t gyro_deadband_rad_s; /* rates within +-this integrate as zero, so the pitch does not
+                                 * random-walk on the gyro's noise on a level road; 0: off (default) */
     uint8_t serial_enabled;     /* 1: send the $POAX sentence (default 1) */
     uint8_t can_enabled;        /* 1: send CAN frames (default 1) */
     uint8_t record_raw;         /* 1: stream raw input records on serial_write (default 0) */
@@ -105,6 +107,7 @@ typedef struct {
     uint32_t epochs_no_fix;     /* epochs without a valid fix or a speed: not used */
     uint32_t gps_rejected;      /* GPS speeds the navigator refused */
     uint32_t gyro_missing;      /* samples with no good gyro record (gyro_pitch on): rate held */
+    uint32_t gyro_deadband;     /* samples whose gyro rate fell inside the deadband (integrated as 0) */
     uint32_t gyro_stale;        /* gyro records for a sample already taken: dropped */
     uint32_t pps_marks;         /* PPS edges seen */
     uint32_t samples;           /* samples processed */

@@ -132,7 +132,59 @@ def main():
     target("sigma_coverage_2sigma", f"{min(c2):.3f}", ">=0.93", all(c >= 0.93 for c in c2),
            "runs=car-level,car-hilly")
 
+    profiles(a)
     print(f"targets printed: {len(printed)}")
+
+
+# Vehicle profiles: one configuration per vehicle class, fixed here and in
+# docs/thesis-reproduction.md, not chosen per target. The car's: RLS with a 20-epoch memory,
+# gyro pitch with a deadband of 3 sigma of the part's noise (0.075 deg/s), so a level road does
+# not random-walk the pitch. The ultralight's: a 40 s window with the bias rate (thesis Table
+# 4.4's slope), gyro as the car.
+CAR_PROFILE = ["--strategy", "rls", "--lambda", "0.95", "--gyro", "--gyro-deadband", "0.075"]
+ULTRALIGHT_PROFILE = ["--strategy", "window", "--window", "40", "--bias-rate", "--gyro", "--gyro-deadband", "0.075"]
+SEEDS = range(1, 7)
+
+
+def over_seeds(a, tag, scen, key, profile, *sim_opts):
+    """(max, median, per-seed list) of key over SEEDS."""
+    vals = []
+    for seed in SEEDS:
+        path = sim(a, f"{tag}_{seed}.log", scen, "--seed", str(seed), *sim_opts)
+        vals.append(replay(a, path, *profile)[key])
+    srt = sorted(vals)
+    return max(vals), (srt[len(srt) // 2 - 1] + srt[len(srt) // 2]) / 2.0, vals
+
+
+def profiles(a):
+    """The targets again with the vehicle profiles, over six seeds, on two bias models: the
+    simulator's default (a Gauss-Markov wander, sigma 0.10 m/s^2 in 15 s for the car) and the
+    thesis' own finding that the bias does not drift by itself but jumps (--bias-wander 0:
+    the gear-change and tilt steps, the ultralight's Table 4.4 slope)."""
+    for model, opts in (("wander", []), ("steps", ["--bias-wander", "0"])):
+        sfx = f"_profile_{model}"
+        per = lambda vals, f: ",".join(f % v for v in vals)
+        mx, med, vals = over_seeds(a, "p_hw_" + model, "car-highway", "v_err_rms_mps", CAR_PROFILE, "--gyro", *opts)
+        target("car_highway_gps_speed_rms" + sfx, f"{mx:.3f}", "<=0.05", mx <= 0.05,
+               f"median={med:.3f} seeds={per(vals, '%.3f')} profile=car")
+        outage = ["--gyro", "--outage", "310:370", *opts]
+        mx, med, vals = over_seeds(a, "p_hwo_" + model, "car-highway", "outage_v_err_max_mps", CAR_PROFILE, *outage)
+        target("car_highway_outage60_speed_max" + sfx, f"{mx:.3f}", "<=0.35", mx <= 0.35,
+               f"median={med:.3f} seeds={per(vals, '%.3f')} profile=car")
+        mx, med, vals = over_seeds(a, "p_hwo_" + model, "car-highway", "outage_pos_err_max_m", CAR_PROFILE, *outage)
+        target("car_highway_outage60_distance_max" + sfx, f"{mx:.2f}", "<=10", mx <= 10.0,
+               f"median={med:.2f} seeds={per(vals, '%.1f')} profile=car")
+        mx, med, vals = over_seeds(a, "p_hil_" + model, "car-hilly", "outage_v_err_max_mps", CAR_PROFILE, *outage)
+        target("car_hilly_outage60_speed_max_pitch_comp" + sfx, f"{mx:.3f}", "report", True,
+               f"median={med:.3f} seeds={per(vals, '%.3f')} profile=car")
+        mx, med, vals = over_seeds(a, "p_ul_" + model, "ultralight", "outage_v_err_max_mps", ULTRALIGHT_PROFILE,
+                                   "--gyro", "--outage", "60:90", *opts)
+        target("ultralight_outage30_speed_max" + sfx, f"{mx:.3f}", "<=0.5", mx <= 0.5,
+               f"median={med:.3f} seeds={per(vals, '%.3f')} profile=ultralight")
+    comma = os.path.join(a.work, "comma.log")
+    c = replay(a, comma, *CAR_PROFILE, "--outage", "40.5:100")
+    target("comma2k19_outage20_speed_max_vs_can_profile", f"{c['outage_v_err_max_mps']:.3f}", "report", True,
+           "profile=car")
 
 
 if __name__ == "__main__":

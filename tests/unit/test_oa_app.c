@@ -303,6 +303,32 @@ static void test_gyro_pitch(void **state)
     }
 }
 
+/* The deadband: rates within it integrate as zero (and are counted), a rate outside it
+ * integrates in full, so a tilt step passes while the noise on a level road does not. */
+static void test_gyro_deadband(void **state)
+{
+    (void)state;
+    memset(&cap, 0, sizeof cap);
+    oa_app_config_t cfg;
+    oa_app_default_config(&cfg);
+    cfg.hal.ctx = &cap;
+    cfg.hal.on_solution = cap_solution;
+    cfg.gyro_pitch = 1;
+    cfg.gyro_deadband_rad_s = (oa_q32_t)(0.075 * 3.14159265358979323846 / 180.0 * 4294967296.0);
+    assert_int_equal(oa_app_init(&app, &cfg), OA_OK);
+    for (uint32_t i = 0; i < 100; i++) {
+        uint8_t rec[4];
+        /* +-0.07 deg/s alternating inside the band, then 10 records of 15 deg/s */
+        gyro_rec(rec, i < 90 ? (int16_t)((i % 2u) ? 7 : -7) : (int16_t)1500);
+        oa_app_isr_gyro(&app, rec, i);
+        feed_sample(2048, i);
+    }
+    double pitch = (double)app.pitch_rad / 4294967296.0;
+    assert_true(fabs(pitch - 15.0 * 3.14159265358979323846 / 180.0) < 1e-6);
+    assert_int_equal(app.counters.gyro_deadband, 90);
+    assert_int_equal(app.counters.gyro_missing, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -313,6 +339,7 @@ int main(void)
         cmocka_unit_test(test_pps_closes_epoch),
         cmocka_unit_test(test_invalid_config),
         cmocka_unit_test(test_gyro_pitch),
+        cmocka_unit_test(test_gyro_deadband),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -15,8 +15,8 @@
 int oa_cmd_replay(int argc, char **argv);
 
 static const char usage[] =
-    "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] "
-    "[--limit MPS] [--gain K] [--lambda L] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--gyro] [--zupt] [--latency-est report|use] [--dead-reckon] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
+    "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] [--bias-rate] "
+    "[--limit MPS] [--gain K] [--lambda L] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--gyro] [--gyro-deadband DPS] [--zupt] [--latency-est report|use] [--dead-reckon] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
     "[--nmea-out FILE] [--candump FILE] [--record FILE] [--record-raw FILE] [--can IFACE [--realtime]]";
 
 /* --can: every frame also goes out on a SocketCAN interface (hal/linux); with --realtime
@@ -181,6 +181,8 @@ int oa_cmd_replay(int argc, char **argv)
             o.lenient = 1;
         } else if (strcmp(a, "--gyro") == 0) {
             o.gyro = 1;
+        } else if (strcmp(a, "--bias-rate") == 0) {
+            o.three_state = 1; /* [V0, b, bdot]: the thesis' 3.1.4 model (window strategies) */
         } else if (strcmp(a, "--zupt") == 0) {
             o.zupt = 1;
         } else if (strcmp(a, "--dead-reckon") == 0) {
@@ -192,7 +194,7 @@ int oa_cmd_replay(int argc, char **argv)
                 return 2;
             }
         } else if (strcmp(a, "--strategy") == 0 || strcmp(a, "--window") == 0 || strcmp(a, "--limit") == 0 ||
-                   strcmp(a, "--gain") == 0 || strcmp(a, "--lambda") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--latency-est") == 0 || strcmp(a, "--sigma-noise") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
+                   strcmp(a, "--gain") == 0 || strcmp(a, "--lambda") == 0 || strcmp(a, "--gyro-deadband") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--latency-est") == 0 || strcmp(a, "--sigma-noise") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
                    strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0 ||
                    strcmp(a, "--record-raw") == 0) {
             if ((v = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
@@ -242,6 +244,10 @@ int oa_cmd_replay(int argc, char **argv)
                     return oa_arg_fail("replay", usage, "--gain wants a number in [0, 1], not '%s'", v);
                 }
                 o.have_gain = 1;
+            } else if (strcmp(a, "--gyro-deadband") == 0) {
+                if (oa_arg_double(v, &o.gyro_deadband_dps) != 0 || o.gyro_deadband_dps < 0.0 || o.gyro_deadband_dps > 10.0) {
+                    return oa_arg_fail("replay", usage, "--gyro-deadband wants deg/s 0..10, not '%s'", v);
+                }
             } else if (strcmp(a, "--lambda") == 0) {
                 if (oa_arg_double(v, &o.lambda) != 0 || o.lambda <= 0.5 || o.lambda > 1.0) {
                     return oa_arg_fail("replay", usage, "--lambda wants a forgetting factor in (0.5, 1], not '%s'", v);

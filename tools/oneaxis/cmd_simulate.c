@@ -12,7 +12,7 @@ int oa_cmd_simulate(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis simulate --scenario car-level|car-tilt|car-highway|car-hilly|ultralight [--seconds S] [--skip S] [--seed N] "
-    "[--outage FROM:TO]... [--no-truth] [--gyro] [--spikes N] [--bias-wander SIGMA[:TAU]] [--asf-true X] [--fault KIND[:AT[:SECONDS]]]... -o FILE";
+    "[--outage FROM:TO]... [--no-truth] [--gyro] [--spikes N] [--bias-wander SIGMA[:TAU]] [--asf-true X] [--gyro-noise DPS] [--gyro-bias DPS] [--fault KIND[:AT[:SECONDS]]]... -o FILE";
 
 static int sim_write(void *opt, FILE *f)
 {
@@ -27,7 +27,7 @@ int oa_cmd_simulate(int argc, char **argv)
     oa_fault_t faults[16];
     int n_faults = 0;
     int have_seed = 0, no_truth = 0, gyro = 0, spike_every = 0, have_wander = 0;
-    double wander_mps2 = 0.0, wander_tau_s = 0.0, asf_true = 0.0;
+    double wander_mps2 = 0.0, wander_tau_s = 0.0, asf_true = 0.0, gyro_noise = -1.0, gyro_bias = 0.0;
     oa_sim_interval_t outages[OA_SIM_MAX_OUTAGES];
     int n_outages = 0;
     for (int i = 1; i < argc; i++) {
@@ -109,6 +109,16 @@ int oa_cmd_simulate(int argc, char **argv)
                 return oa_arg_fail("simulate", usage, "--bias-wander wants TAU seconds 0.5..86400, not '%s'", v);
             }
             have_wander = 1;
+        } else if (strcmp(a, "--gyro-noise") == 0 || strcmp(a, "--gyro-bias") == 0) {
+            const int is_noise = strcmp(a, "--gyro-noise") == 0;
+            double dps;
+            if ((v = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
+                return 2;
+            }
+            if (oa_arg_double(v, &dps) != 0 || dps < (is_noise ? 0.0 : -10.0) || dps > 10.0) {
+                return oa_arg_fail("simulate", usage, "%s wants deg/s %s..10, not '%s'", a, is_noise ? "0" : "-10", v);
+            }
+            *(is_noise ? &gyro_noise : &gyro_bias) = dps;
         } else if (strcmp(a, "--asf-true") == 0) {
             if ((v = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
                 return 2;
@@ -154,6 +164,10 @@ int oa_cmd_simulate(int argc, char **argv)
             opt.bias_wander_tau_s = wander_tau_s;
         }
     }
+    if (gyro_noise >= 0.0) {
+        opt.gyro_noise_dps = gyro_noise;
+    }
+    opt.gyro_bias_dps = gyro_bias;
     if (asf_true > 0.0) {
         opt.asf_true = asf_true;
     }

@@ -204,6 +204,7 @@ int oa_sim_default_options(oa_sim_options_t *opt, const char *scenario)
     opt->gps_latency_s = 2.0;
     opt->asf_true = 3.92;
     opt->write_truth = 1;
+    opt->gyro_noise_dps = 0.025;
     opt->bias_wander_mps2 = sc->airborne ? 0.15 : 0.10;
     opt->bias_wander_tau_s = sc->airborne ? 10.0 : 15.0;
     return 0;
@@ -401,7 +402,7 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
             /* the record before sample i holds the rate over the interval that ends at it,
              * so the pitch integrated through it is the pitch sample i is taken at */
             double pitch_step = tilt - tilt_rad(sc, t - dt) + grade_rad(sc, t) - grade_rad(sc, t - dt);
-            double rate_dps = pitch_step * 180.0 / SIM_PI / dt + 0.025 * rng_gauss(&gyro_rng);
+            double rate_dps = pitch_step * 180.0 / SIM_PI / dt + opt->gyro_bias_dps + opt->gyro_noise_dps * rng_gauss(&gyro_rng);
             long raw = lround(rate_dps * 100.0);
             raw = raw > 32767 ? 32767 : raw < -32768 ? -32768 : raw;
             unsigned u = (unsigned)(raw & 0xffff);

@@ -33,6 +33,8 @@ typedef struct {
     int gps_spike_every;      /* every Nth fix (from 20 s) reports 20 m/s too fast (multipath); 0: none */
     double bias_wander_mps2;  /* 1 sigma of the in-gear bias wander (Gauss-Markov); 0: steps only */
     double bias_wander_tau_s; /* its correlation time */
+    double gyro_noise_dps;    /* white noise of one gyro record, deg/s (0.025: the thesis' part) */
+    double gyro_bias_dps;     /* a constant gyro drift, deg/s (0 by default) */
 } oa_sim_options_t;
 
 /* The scenario names, NULL-terminated, for usage text and the tables. */
