@@ -21,6 +21,8 @@ void oa_nav_default_config(oa_nav_config_t *cfg)
     cfg->nudge_gain = oa_q32_from_decimal(OA_NAV_NUDGE_GAIN_PERMILLE, 3, &flags);
     cfg->bias_rate_state = 0;
     cfg->rls_lambda = rls.lambda;
+    cfg->rls_accel_noise_mps2 = rls.accel_noise_mps2;
+    cfg->rls_bias_walk_mps2 = rls.bias_walk_mps2;
     cfg->gps_sigma_mps = rls.gps_sigma_mps;
     cfg->gps_rate_hz = OA_GPS_RATE_HZ;
     cfg->bias_sigma_max_mps2 = oa_q32_from_decimal(OA_NAV_BIAS_SIGMA_MAX_MMPS2, 3, &flags);
@@ -66,6 +68,8 @@ oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
     rls_cfg.sample_rate_hz = cfg->sample_rate_hz;
     rls_cfg.lambda = cfg->rls_lambda;
     rls_cfg.gps_sigma_mps = cfg->gps_sigma_mps;
+    rls_cfg.accel_noise_mps2 = cfg->rls_accel_noise_mps2;
+    rls_cfg.bias_walk_mps2 = cfg->rls_bias_walk_mps2;
     err = oa_rls_init(&nav->rls, &rls_cfg);
     if (err != OA_OK) {
         return err;

@@ -49,6 +49,8 @@ void oa_rls_default_config(oa_rls_config_t *cfg)
     cfg->gps_sigma_mps = oa_q32_from_decimal(OA_RLS_GPS_SIGMA_MMPS, 3, &flags);
     cfg->init_speed_sigma_mps = oa_q32_from_decimal(OA_RLS_INIT_SPEED_SIGMA_MMPS, 3, &flags);
     cfg->init_bias_sigma_mps2 = oa_q32_from_decimal(OA_RLS_INIT_BIAS_SIGMA_MMPS2, 3, &flags);
+    cfg->accel_noise_mps2 = 0;
+    cfg->bias_walk_mps2 = 0;
 }
 
 static void cov_init(oa_rls_t *rls, uint32_t *flags)
@@ -65,7 +67,8 @@ oa_err_t oa_rls_init(oa_rls_t *rls, const oa_rls_config_t *cfg)
     if (cfg->sample_rate_hz == 0u || cfg->sample_rate_hz > 100u || cfg->lambda <= OA_Q32_ONE / 2 ||
         cfg->lambda > OA_Q32_ONE || cfg->gps_sigma_mps <= 0 || cfg->gps_sigma_mps > sigma_max ||
         cfg->init_speed_sigma_mps <= 0 || cfg->init_speed_sigma_mps > sigma_max ||
-        cfg->init_bias_sigma_mps2 <= 0 || cfg->init_bias_sigma_mps2 > sigma_max) {
+        cfg->init_bias_sigma_mps2 <= 0 || cfg->init_bias_sigma_mps2 > sigma_max || cfg->accel_noise_mps2 < 0 ||
+        cfg->accel_noise_mps2 > sigma_max || cfg->bias_walk_mps2 < 0 || cfg->bias_walk_mps2 > sigma_max) {
         return OA_ERR_INVAL;
     }
     memset(rls, 0, sizeof(*rls));
@@ -77,6 +80,9 @@ oa_err_t oa_rls_init(oa_rls_t *rls, const oa_rls_config_t *cfg)
     }
     /* 1/lambda = 2^88 / lambda_q32, in Q56 */
     rls->inv_lambda = oa_i128_div64(oa_i128_mul64((int64_t)1 << 44, (int64_t)1 << 44), cfg->lambda, &flags);
+    /* per-tick speed variance (accel_noise/rate)^2 and per-second bias variance walk^2 */
+    rls->q_speed_per_tick = qcov_square_of_q32(oa_q32_div_int(cfg->accel_noise_mps2, cfg->sample_rate_hz, &flags), &flags);
+    rls->q_bias_per_s = qcov_square_of_q32(cfg->bias_walk_mps2, &flags);
     cov_init(rls, &flags);
     rls->fix_flags = flags;
     return OA_OK;
@@ -151,6 +157,16 @@ oa_err_t oa_rls_update(oa_rls_t *rls, uint32_t tick, oa_q32_t accel_sum, oa_q32_
     p00 = qcov_mul(p00, rls->inv_lambda, &flags);
     p01 = qcov_mul(p01, rls->inv_lambda, &flags);
     p11 = qcov_mul(p11, rls->inv_lambda, &flags);
+    /* + Q over dt = dk/rate: the sample noise walks the speed (dk q_v), the bias walk adds
+     * q_b [dt^3/3, -dt^2/2; -dt^2/2, dt] (b enters the speed with a minus sign) */
+    if (rls->q_speed_per_tick != 0 || rls->q_bias_per_s != 0) {
+        p00 = oa_q32_add(p00, oa_q32_mul_int(rls->q_speed_per_tick, dk, &flags), &flags);
+        oa_i128_t qb = oa_i128_mul64(rls->q_bias_per_s, dk);
+        p11 = oa_q32_add(p11, oa_i128_div64(qb, rate, &flags), &flags);
+        p01 = oa_q32_sub(p01, oa_i128_div64(oa_i128_mul_i64(qb, dk, &flags), 2 * rate * rate, &flags), &flags);
+        p00 = oa_q32_add(p00, oa_i128_div64(oa_i128_mul_i64(oa_i128_mul_i64(qb, dk, &flags), dk, &flags),
+                                            3 * rate * rate * rate, &flags), &flags);
+    }
 
     /* update with H = [1, 0]: gains, state, then P in Joseph form */
     int64_t s = oa_q32_add(p00, rls->r_cov, &flags);

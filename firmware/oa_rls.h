@@ -4,7 +4,9 @@
  * State x = [V(t_obs), b]: V is the speed at the tick of the last observation, b the
  * accelerometer bias (measured = true + b). Between observations, with the known input
  * dA = A(k) - A(k_prev) (sum of measured accelerations) and dt = (k - k_prev)/rate:
- *     V <- V + (dA - b*(k - k_prev))/rate,   P <- F P F^T / lambda,   F = [[1, -dt], [0, 1]]
+ *     V <- V + (dA - b*(k - k_prev))/rate,   P <- F P F^T / lambda + Q,   F = [[1, -dt], [0, 1]]
+ * (Q from the optional process noise: zero, the plain RLS of the thesis' path; with lambda 1
+ * and Q set, a Kalman filter whose P is the honest covariance of the estimate)
  * then the GPS speed z (H = [1, 0], variance r) updates x and P in Joseph form.
  *
  * Covariance format: Q8.56 in int64 (range +-128, resolution 1.4e-17). Why not Q32: at
@@ -38,6 +40,11 @@ typedef struct {
     oa_q32_t gps_sigma_mps;         /* GPS speed 1 sigma, m/s (r = sigma^2), (0, 8] */
     oa_q32_t init_speed_sigma_mps;  /* initial speed 1 sigma, m/s, (0, 8] */
     oa_q32_t init_bias_sigma_mps2;  /* initial bias 1 sigma, m/s^2, (0, 8] */
+    /* Process noise, which makes the filter a Kalman filter (0 and 0: plain RLS, the default).
+     * accel_noise_mps2: white noise of one sample, m/s^2 (the speed random-walks by
+     * accel_noise/rate per tick); bias_walk_mps2: bias random walk, m/s^2 per sqrt(s). [0, 8] */
+    oa_q32_t accel_noise_mps2;
+    oa_q32_t bias_walk_mps2;
 } oa_rls_config_t;
 
 /* The caller-owned filter. P entries are Q8.56. */
@@ -51,6 +58,8 @@ typedef struct {
     int64_t p00, p01, p11;   /* covariance, Q8.56: (m/s)^2, m^2/s^3, (m/s^2)^2 */
     int64_t r_cov;           /* GPS variance, Q8.56 */
     int64_t inv_lambda;      /* 1/lambda, Q8.56 */
+    int64_t q_speed_per_tick; /* process noise: speed variance per tick, Q8.56 */
+    int64_t q_bias_per_s;    /* process noise: bias variance per second, Q8.56 */
     uint32_t updates;        /* observations used */
     uint32_t reinits;        /* covariance re-initialisations */
     uint32_t det_repairs;    /* steps where P01 had to be shrunk to keep det > 0 */

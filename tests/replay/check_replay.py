@@ -76,7 +76,10 @@ def simulate_deterministic(a):
     G = [(t, bytes.fromhex(r.split()[1])) for t, typ, r in rg if typ == "G"]
     expect(len(G) == 4000 and all(len(b) == 4 and b[3] == b[0] ^ b[1] ^ b[2] for _, b in G), "bad G records")
     rate = {t: int.from_bytes(b[:2], "big", signed=True) / 100.0 for t, b in G}
-    expect(rate[89900000] > 100 and rate[169900000] < -100 and abs(rate[50000000]) < 0.2, "tilt steps not in the gyro")
+    # the record before a sample holds the rate over the interval ending at it: the step to
+    # 15 deg at 90 s is in the record of the 90.0 s sample (the first tilted one), not before
+    expect(rate[90000000] > 100 and rate[170000000] < -100 and abs(rate[89900000]) < 0.2
+           and abs(rate[50000000]) < 0.2, "tilt steps not in the gyro records of their samples")
     print(f"deterministic: seed 7 twice identical ({len(b1)} bytes), seed 8 differs; 860 and 200 samples")
 
 

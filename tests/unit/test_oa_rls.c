@@ -203,6 +203,72 @@ static void test_edges_of_q_ranges(void **state)
     }
 }
 
+/* Process noise (lambda 1): the filter is a Kalman filter. Checked epoch by epoch against the
+ * same filter in double (F P F^T + Q with Q = dk q_v + q_b [dt^3/3, -dt^2/2; -dt^2/2, dt],
+ * Joseph update), on an input with a bias step; and with noise the steady speed sigma stays
+ * above the plain RLS's (the speed random-walks between epochs). Negative noise is refused. */
+static void test_process_noise_is_a_kalman_filter(void **state)
+{
+    (void)state;
+    oa_rls_config_t cfg;
+    oa_rls_default_config(&cfg);
+    cfg.lambda = OA_Q32_ONE;
+    cfg.accel_noise_mps2 = (oa_q32_t)(0.085 * Q32);
+    cfg.bias_walk_mps2 = (oa_q32_t)(0.003 * Q32);
+    oa_rls_t rls, plain;
+    assert_int_equal(oa_rls_init(&rls, &cfg), OA_OK);
+    oa_rls_config_t pcfg = cfg;
+    pcfg.accel_noise_mps2 = 0;
+    pcfg.bias_walk_mps2 = 0;
+    assert_int_equal(oa_rls_init(&plain, &pcfg), OA_OK);
+    const double r = q32d(cfg.gps_sigma_mps) * q32d(cfg.gps_sigma_mps);
+    const double qv = (0.085 / RATE) * (0.085 / RATE), qb = 0.003 * 0.003;
+    double v = 0, b = 0, p00 = 0, p01 = 0, p11 = 0;
+    oa_q32_t accel_sum = 0;
+    for (uint32_t e = 0; e < 600; e++) {
+        uint32_t tick = e * RATE;
+        double truth_bias = e < 300 ? -0.2 : 0.3;
+        double z = 10.0 + 0.01 * (double)(e % 7);
+        if (e > 0) {
+            for (int i = 0; i < RATE; i++) {
+                accel_sum += (oa_q32_t)(truth_bias * Q32);
+            }
+        }
+        assert_int_equal(oa_rls_update(&rls, tick, accel_sum, (oa_q32_t)(z * Q32)), OA_OK);
+        assert_int_equal(oa_rls_update(&plain, tick, accel_sum, (oa_q32_t)(z * Q32)), OA_OK);
+        if (e == 0) {
+            v = z;
+            p00 = q32d(cfg.init_speed_sigma_mps) * q32d(cfg.init_speed_sigma_mps);
+            p11 = q32d(cfg.init_bias_sigma_mps2) * q32d(cfg.init_bias_sigma_mps2);
+            continue;
+        }
+        const double dt = 1.0, dk = RATE;
+        v += (truth_bias * RATE - b * dk) / RATE;
+        double n00 = p00 - 2 * dt * p01 + dt * dt * p11 + dk * qv + qb * dt * dt * dt / 3;
+        double n01 = p01 - dt * p11 - qb * dt * dt / 2;
+        double n11 = p11 + qb * dt;
+        double sres = n00 + r, k0 = n00 / sres, k1 = n01 / sres, inn = z - v;
+        v += k0 * inn;
+        b += k1 * inn;
+        p00 = (1 - k0) * (1 - k0) * n00 + k0 * k0 * r;
+        p01 = (1 - k0) * (n01 - k1 * n00) + k0 * k1 * r;
+        p11 = n11 - 2 * k1 * n01 + k1 * k1 * sres;
+        assert_true(fabs(q32d(rls.speed_mps) - v) < 1e-6);
+        assert_true(fabs(q32d(rls.bias_mps2) - b) < 1e-7);
+        assert_true(fabs(q32d(oa_rls_speed_sigma(&rls)) - sqrt(p00)) < 1e-6);
+        assert_true(fabs(q32d(oa_rls_bias_sigma(&rls)) - sqrt(p11)) < 1e-6);
+        assert_true(oa_rls_cov_valid(&rls));
+    }
+    assert_int_equal(rls.reinits, 0);
+    assert_true(oa_rls_speed_sigma(&rls) > oa_rls_speed_sigma(&plain));
+    oa_rls_config_t bad = cfg;
+    bad.accel_noise_mps2 = -1;
+    assert_int_equal(oa_rls_init(&rls, &bad), OA_ERR_INVAL);
+    bad = cfg;
+    bad.bias_walk_mps2 = OA_Q32_FROM_INT(9);
+    assert_int_equal(oa_rls_init(&rls, &bad), OA_ERR_INVAL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -212,6 +278,7 @@ int main(void)
         cmocka_unit_test(test_long_gap_reinitialises),
         cmocka_unit_test(test_cov_valid_detects_indefinite),
         cmocka_unit_test(test_edges_of_q_ranges),
+        cmocka_unit_test(test_process_noise_is_a_kalman_filter),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -339,6 +339,12 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
         }
         cfg->nav.rls_lambda = (oa_q32_t)llround(o->lambda * 4294967296.0);
     }
+    if (o->process_noise_mps2 < 0.0 || o->process_noise_mps2 > 8.0 || o->bias_walk_mps2 < 0.0 || o->bias_walk_mps2 > 8.0) {
+        snprintf(err, errcap, "--process-noise must be in [0, 8]");
+        return OA_RUN_BAD_OPTION;
+    }
+    cfg->nav.rls_accel_noise_mps2 = (oa_q32_t)llround(o->process_noise_mps2 * 4294967296.0);
+    cfg->nav.rls_bias_walk_mps2 = (oa_q32_t)llround(o->bias_walk_mps2 * 4294967296.0);
     if (o->core_record_raw) {
         cfg->record_raw = 1;
         cfg->serial_enabled = 0; /* the serial line carries the recording alone */
