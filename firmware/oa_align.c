@@ -18,6 +18,7 @@ void oa_align_default_config(oa_align_config_t *cfg)
 {
     cfg->latency_ms = OA_GPS_LATENCY_MS;
     cfg->sample_rate_hz = OA_SAMPLE_RATE_HZ;
+    cfg->close_on_velocity = 0;
 }
 
 oa_err_t oa_align_init(oa_align_t *align, const oa_align_config_t *cfg)
@@ -29,6 +30,7 @@ oa_err_t oa_align_init(oa_align_t *align, const oa_align_config_t *cfg)
     memset(align, 0, sizeof *align);
     /* ms * Hz / 1000 rounded to nearest tick; at most 60 000 * 1000, fits uint32 */
     align->latency_ticks = (cfg->latency_ms * cfg->sample_rate_hz + 500u) / 1000u;
+    align->close_on_velocity = cfg->close_on_velocity != 0u;
     return OA_OK;
 }
 
@@ -170,16 +172,25 @@ int oa_align_sentence(oa_align_t *al, const oa_nmea_sentence_t *s, uint32_t tick
     uint32_t utc_ms = 0;
     if (!sentence_time(s, &utc_ms)) {
         if (!al->open) {
+            if (al->closed_by_velocity) {
+                count(&al->counters.late_after_close);
+                return 0;
+            }
             count(&al->counters.orphans);
             return OA_ERR_EMPTY;
         }
         merge(al, s);
+        if (al->close_on_velocity && s->type == OA_NMEA_PGRMV && s->u.pgrmv.east_mps.present &&
+            s->u.pgrmv.north_mps.present) {
+            al->closed_by_velocity = true;
+            return close_epoch(al, closed);
+        }
         return 0;
     }
     uint32_t second = utc_ms / 1000u;
     if (al->have_last && second == al->last_second) {
         if (!al->open) {
-            count(&al->counters.late_after_pps);
+            count(al->closed_by_velocity ? &al->counters.late_after_close : &al->counters.late_after_pps);
             return 0;
         }
         merge(al, s);
@@ -198,6 +209,7 @@ int oa_align_sentence(oa_align_t *al, const oa_nmea_sentence_t *s, uint32_t tick
         }
     }
     int result = close_epoch(al, closed);
+    al->closed_by_velocity = false;
     open_epoch(al, utc_ms, tick);
     al->last_second = second;
     al->have_last = true;
@@ -209,6 +221,7 @@ int oa_align_pps(oa_align_t *al, uint32_t tick, oa_gps_obs_t *closed)
 {
     (void)tick; /* the epoch's own stamp is its first sentence; the edge only ends it */
     count(&al->counters.pps);
+    al->closed_by_velocity = false;
     return close_epoch(al, closed);
 }
 

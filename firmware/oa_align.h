@@ -3,7 +3,8 @@
  * sample tick at which its velocity was valid.
  *
  * An epoch opens with the first time-carrying sentence (GGA, RMC) of a new UTC second and
- * collects every sentence until the next one opens (or a PPS mark, oa_align_pps, closes it);
+ * collects every sentence until the next one opens (or a PPS mark, oa_align_pps, or with
+ * close_on_velocity its PGRMV, closes it);
  * untimed sentences (VTG, GSA, PGRMV, PGRME) join the open epoch. Closing hands out one
  * oa_gps_obs_t. The speed comes from PGRMV sqrt(E^2+N^2) if the epoch had one, else RMC,
  * else VTG. receive_tick is the tick stamped on the epoch's first sentence (docs/timing.md:
@@ -58,6 +59,9 @@ typedef struct oa_gps_obs {
 typedef struct {
     uint32_t latency_ms;     /* receiver velocity latency (default OA_GPS_LATENCY_MS) */
     uint32_t sample_rate_hz; /* ticks per second (default OA_SAMPLE_RATE_HZ), 1..1000 */
+    uint8_t close_on_velocity; /* 1: a PGRMV with a horizontal velocity closes its epoch at once
+                              * (the last sentence of the cycle oa_garmin sets up: GGA, PGRMV), a
+                              * second sooner than the next second's first sentence (default 0) */
 } oa_align_config_t;
 
 /* Counters since init. */
@@ -69,11 +73,14 @@ typedef struct {
     uint32_t late_after_pps; /* timed sentences of a second a PPS had already closed: ignored */
     uint32_t midnights;      /* UTC day rollovers */
     uint32_t pps;            /* PPS marks */
+    uint32_t late_after_close; /* sentences of a second its PGRMV had already closed (close_on_velocity): ignored */
 } oa_align_counters_t;
 
 /* The aligner: caller-owned, filled by oa_align_init. Fields are private. */
 typedef struct {
     uint32_t latency_ticks;
+    bool close_on_velocity;
+    bool closed_by_velocity; /* the last epoch was closed by its PGRMV */
     bool open;
     bool have_last;          /* a second has been seen (last_second valid) */
     uint32_t last_second;    /* UTC second of day of the open / last closed epoch */

@@ -156,7 +156,7 @@ static void test_pps_and_orphans(void **state)
 static void test_latency_rounding(void **state)
 {
     (void)state;
-    oa_align_config_t cfg = {1250, 10};
+    oa_align_config_t cfg = {1250, 10, 0};
     oa_align_t a;
     assert_int_equal(oa_align_init(&a, &cfg), OA_OK);
     assert_int_equal(a.latency_ticks, 13); /* 12.5 ticks rounds to 13 */
@@ -165,6 +165,38 @@ static void test_latency_rounding(void **state)
     assert_int_equal(a.latency_ticks, 12);
     cfg.sample_rate_hz = 0;
     assert_int_equal(oa_align_init(&a, &cfg), OA_ERR_INVAL);
+}
+
+/* close_on_velocity: the PGRMV closes its epoch at once (a second sooner), sentences of that
+ * second after it are ignored and counted, a PGRMV without E/N does not close, and the next
+ * second opens as usual. */
+static void test_close_on_velocity(void **state)
+{
+    setup(state);
+    oa_align_config_t acfg;
+    oa_align_default_config(&acfg);
+    acfg.close_on_velocity = 1;
+    assert_int_equal(oa_align_init(&align, &acfg), OA_OK);
+    oa_gps_obs_t obs;
+    memset(&obs, 0, sizeof obs);
+    assert_int_equal(feed(GGA_58, 100, &obs), 0);
+    assert_int_equal(feed(PGRMV_A, 101, &obs), 1);
+    assert_int_equal(obs.receive_tick, 100);
+    assert_int_equal(obs.obs_tick, 80);
+    assert_true(obs.have & OA_OBS_SPEED_PGRMV);
+    assert_true(obs.have & OA_OBS_HAVE_POS);
+    /* the rest of second 58 arrives after the close: ignored, counted, nothing lost before */
+    assert_int_equal(feed(RMC_58, 102, &obs), 0);
+    assert_int_equal(feed("$GPGSA,A,3,02,05,11,12,18,20,25,29,,,,,1.4,1.1,0.9*3D", 102, &obs), 0);
+    assert_int_equal(oa_align_counters(&align)->late_after_close, 2);
+    assert_int_equal(oa_align_counters(&align)->orphans, 0);
+    assert_int_equal(oa_align_counters(&align)->epochs, 1);
+    /* second 59: a PGRMV with only the up component does not close it */
+    assert_int_equal(feed(RMC_59, 110, &obs), 0);
+    assert_int_equal(feed("$PGRMV,,,0.3*5F", 111, &obs), 0);
+    assert_int_equal(oa_align_counters(&align)->epochs, 1);
+    assert_int_equal(oa_align_flush(&align, &obs), 1);
+    assert_true(obs.have & OA_OBS_SPEED_RMC);
 }
 
 int main(void)
@@ -176,6 +208,7 @@ int main(void)
         cmocka_unit_test(test_midnight_and_backwards),
         cmocka_unit_test(test_pps_and_orphans),
         cmocka_unit_test(test_latency_rounding),
+        cmocka_unit_test(test_close_on_velocity),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -296,6 +296,7 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
     }
     cfg->nav.gate_sigmas = (uint8_t)lround(o->gate_sigmas);
     cfg->gyro_pitch = o->gyro ? 1u : 0u;
+    cfg->align.close_on_velocity = o->close_on_velocity ? 1u : 0u;
     cfg->gyro_deadband_rad_s = (oa_q32_t)llround(o->gyro_deadband_dps * 3.14159265358979323846 / 180.0 * 4294967296.0);
     cfg->nav.zupt = o->zupt ? 1u : 0u;
     cfg->latency_est = (uint8_t)o->latency_est;

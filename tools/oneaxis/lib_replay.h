@@ -27,6 +27,7 @@ typedef struct {
     double gate_sigmas;       /* innovation gate width in sigmas, 0: off */
     double sigma_noise_mps2;  /* speed sigma model: sample white noise, m/s^2; 0: the linear model */
     int gyro;                 /* pitch from the log's G records taken out of the acceleration */
+    int close_on_velocity;    /* an epoch closes on its PGRMV (oa_align close_on_velocity) */
     double gyro_deadband_dps; /* gyro rates within +-this integrate as zero; 0: off */
     int zupt;                 /* zero-velocity updates */
     int latency_est;          /* 0 off, 1 estimate the GPS latency and report it, 2 and use it */
