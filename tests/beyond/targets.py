@@ -136,12 +136,15 @@ def main():
     print(f"targets printed: {len(printed)}")
 
 
-# Vehicle profiles: one configuration per vehicle class, fixed here and in
-# docs/thesis-reproduction.md, not chosen per target. The car's: RLS with a 20-epoch memory,
-# gyro pitch with a deadband of 3 sigma of the part's noise (0.075 deg/s), so a level road does
-# not random-walk the pitch. The ultralight's: a 40 s window with the bias rate (thesis Table
-# 4.4's slope), gyro as the car.
-CAR_PROFILE = ["--strategy", "rls", "--lambda", "0.95", "--gyro", "--gyro-deadband", "0.075"]
+# Vehicle profiles: one configuration per vehicle class, fixed here, in cmd_tables.c (beyond 9)
+# and in docs/estimation.md, not chosen per target. The car's: RLS with a ~33-epoch memory and
+# process noise at the part's sample noise (0.085 m/s^2: vibration + white, what a stationary
+# recording measures), the sigma model at the same figure, gyro pitch with a deadband of 3 sigma
+# of the gyro's noise (0.075 deg/s) so a level road does not random-walk the pitch, and epochs
+# closed on their PGRMV. The ultralight's: a 40 s window with the bias rate (thesis Table 4.4's
+# slope), gyro with the deadband.
+CAR_PROFILE = ["--strategy", "rls", "--lambda", "0.97", "--process-noise", "0.085", "--sigma-noise", "0.085",
+               "--gyro", "--gyro-deadband", "0.075", "--close-on-velocity"]
 ULTRALIGHT_PROFILE = ["--strategy", "window", "--window", "40", "--bias-rate", "--gyro", "--gyro-deadband", "0.075"]
 SEEDS = range(1, 7)
 
@@ -177,6 +180,17 @@ def profiles(a):
         mx, med, vals = over_seeds(a, "p_hil_" + model, "car-hilly", "outage_v_err_max_mps", CAR_PROFILE, *outage)
         target("car_hilly_outage60_speed_max_pitch_comp" + sfx, f"{mx:.3f}", "report", True,
                f"median={med:.3f} seeds={per(vals, '%.3f')} profile=car")
+        c1, c2 = [], []
+        for scen in ("car-highway", "car-level", "car-hilly"):
+            for seed in SEEDS:
+                path = sim(a, f"p_cov_{model}_{scen}_{seed}.log", scen, "--seed", str(seed), "--gyro", *opts)
+                j = replay(a, path, *CAR_PROFILE)
+                c1.append(j["sigma1_cover"])
+                c2.append(j["sigma2_cover"])
+        target("sigma_coverage_1sigma" + sfx, f"{min(c1):.3f}..{max(c1):.3f}", "0.60..0.75",
+               all(0.60 <= c <= 0.75 for c in c1), "runs=car-highway,car-level,car-hilly x 6 seeds profile=car")
+        target("sigma_coverage_2sigma" + sfx, f"{min(c2):.3f}", ">=0.93", all(c >= 0.93 for c in c2),
+               "runs=car-highway,car-level,car-hilly x 6 seeds profile=car")
         mx, med, vals = over_seeds(a, "p_ul_" + model, "ultralight", "outage_v_err_max_mps", ULTRALIGHT_PROFILE,
                                    "--gyro", "--outage", "60:90", *opts)
         target("ultralight_outage30_speed_max" + sfx, f"{mx:.3f}", "<=0.5", mx <= 0.5,

@@ -50,6 +50,8 @@ typedef struct {
     double lambda;                     /* replay --lambda, 0: the core's default */
     double gyro_deadband_dps;          /* replay --gyro-deadband, 0: off */
     int steps_only;                    /* simulate --bias-wander 0: the thesis' bias model (jumps, no drift) */
+    double process_noise_mps2;         /* replay --process-noise, 0: plain RLS */
+    int close_on_velocity;             /* replay --close-on-velocity */
 } extras_t;
 
 typedef struct {
@@ -70,32 +72,37 @@ typedef struct {
 #define B1 "beyond 1  road grade from GPS (car-hilly: 3 deg hills; no thesis figure)"
 #define B1O "beyond 1  road grade, GPS outage 310-370 s (car-hilly / car-highway)"
 #define BROW(sec, lab, scen, strat, gr, from, to)                                                                \
-    {{sec, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {gr, from, to, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0}}
+    {{sec, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {gr, from, to, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0}}
 #define B2 "beyond 2  innovation gate, 5 sigma (car-level with a 20 m/s multipath spike every 10th fix)"
 #define GROW(lab, strat, gate)                                                                                   \
-    {{B2, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, 0, 0, gate, 10, 0, 0, 0, -1, 0, 0, 0, 0}}
+    {{B2, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, 0, 0, gate, 10, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0}}
 #define B3 "beyond 3  speed sigma calibration: fraction of samples with |error| <= 1 / 2 sigma (goal 0.60-0.75 / >= 0.93)"
 #define SROW(lab, scen, strat, noise, from, to)                                                                  \
-    {{B3, COL_TRUTH | COL_SIGMA, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {"auto", from, to, 0, 0, noise, 0, 0, -1, 0, 0, 0, 0}}
+    {{B3, COL_TRUTH | COL_SIGMA, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {"auto", from, to, 0, 0, noise, 0, 0, -1, 0, 0, 0, 0, 0, 0}}
 #define B6 "beyond 6  GPS latency estimated (simulated receiver: 2.0 s; the core assumed 2.0 s before)"
 #define LROW(lab, scen, strat, mode)                                                                             \
     {{B6, COL_TRUTH | COL_LATENCY, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N},                     \
-     {NULL, 0, 0, 0, 0, 0, 0, 0, -1, mode, 0, 0, 0}}
+     {NULL, 0, 0, 0, 0, 0, 0, 0, -1, mode, 0, 0, 0, 0, 0}}
 #define B5 "beyond 5  gyro pitch compensation (--gyro; the car-highway tilt steps and the car-hilly grade seen by the gyro)"
 #define YROW(lab, scen, strat, gy, from, to)                                                                     \
-    {{B5, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, from, to, 0, 0, 0, gy, 0, -1, 0, 0, 0, 0}}
+    {{B5, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, from, to, 0, 0, 0, gy, 0, -1, 0, 0, 0, 0, 0, 0}}
 #define B4 "beyond 4  zero-velocity updates (car-level not cut: at rest until 14 s, GPS out 6-14 s)"
 #define ZROW(lab, strat, z)                                                                                      \
     {{B4, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N},                \
-     {NULL, 6, 14, 0, 0, 0, 0, z, 0, 0, 0, 0, 0}}
-#define B9 "beyond 9  vehicle profiles (car: rls lambda 0.95 + gyro, deadband 0.075 deg/s; ultralight: 40 s window + bias rate + gyro, deadband) on two bias models: wander (the simulator's default) and steps (--bias-wander 0, the thesis' 'jumps, no drift')"
+     {NULL, 6, 14, 0, 0, 0, 0, z, 0, 0, 0, 0, 0, 0, 0}}
+#define B9 "beyond 9  vehicle profiles (car: rls lambda 0.97, process noise and sigma model 0.085 m/s^2, gyro with a 0.075 deg/s deadband, epochs closed on PGRMV; ultralight: 40 s window + bias rate + gyro with the deadband) on two bias models: wander (the simulator's default) and steps (--bias-wander 0, the thesis' 'jumps, no drift')"
 #define PROW(lab, scen, strat, win, three, lam, db, from, to, steps)                                             \
-    {{B9, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, win, 0, 0, 0, three, N, N, N, N, N, N},                 \
-     {NULL, from, to, 0, 0, 0, 1, 0, -1, 0, lam, db, steps}}
+    {{B9, COL_TRUTH | COL_OUTAGE | COL_SIGMA, lab, scen, 0, 1, strat, win, 0, 0, 0, three, N, N, N, N, N, N},                 \
+     {NULL, from, to, 0, 0, 0, 1, 0, -1, 0, lam, db, steps, 0, 0}}
+/* the car profile: rls lambda 0.97 with process noise and the sigma model at the part's
+ * sample noise (0.085 m/s^2), gyro with a 0.075 deg/s deadband, epochs closed on PGRMV */
+#define CROW(lab, scen, from, to, steps)                                                                         \
+    {{B9, COL_TRUTH | COL_OUTAGE | COL_SIGMA, lab, scen, 0, 1, "rls", 3, 0, 0, 0, 0, N, N, N, N, N, N},             \
+     {NULL, from, to, 0, 0, 0.085, 1, 0, -1, 0, 0.97, 0.075, steps, 0.085, 1}}
 
 #define TROW(lab, scen, strat, from, to, steps)                                                                  \
-    {{B9, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N},                      \
-     {NULL, from, to, 0, 0, 0, 0, 0, -1, 0, 0, 0, steps}}
+    {{B9, COL_TRUTH | COL_OUTAGE | COL_SIGMA, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N},                      \
+     {NULL, from, to, 0, 0, 0, 0, 0, -1, 0, 0, 0, steps, 0, 0}}
 
 static const row_t rows[] = {
     {T41, COL_V, "Asf 3.60", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.60, 0, 0.90, N, N, N, N, N},
@@ -199,15 +206,15 @@ static const beyond_row_t beyond_rows[] = {
     TROW("ultralight 60-90 out, thesis limit-nudge, wander", "ultralight", "limit-nudge", 60, 90, 0),
     TROW("ultralight 60-90 out, thesis limit-nudge, steps", "ultralight", "limit-nudge", 60, 90, 1),
     PROW("highway, window + gyro, wander", "car-highway", "window", 3, 0, 0, 0, 0, 0, 0),
-    PROW("highway, car profile, wander", "car-highway", "rls", 3, 0, 0.95, 0.075, 0, 0, 0),
+    CROW("highway, car profile, wander", "car-highway", 0, 0, 0),
     PROW("highway, window + gyro, steps", "car-highway", "window", 3, 0, 0, 0, 0, 0, 1),
-    PROW("highway, car profile, steps", "car-highway", "rls", 3, 0, 0.95, 0.075, 0, 0, 1),
+    CROW("highway, car profile, steps", "car-highway", 0, 0, 1),
     PROW("highway 310-370 out, window + gyro, wander", "car-highway", "window", 3, 0, 0, 0, 310, 370, 0),
-    PROW("highway 310-370 out, car profile, wander", "car-highway", "rls", 3, 0, 0.95, 0.075, 310, 370, 0),
+    CROW("highway 310-370 out, car profile, wander", "car-highway", 310, 370, 0),
     PROW("highway 310-370 out, window + gyro, steps", "car-highway", "window", 3, 0, 0, 0, 310, 370, 1),
-    PROW("highway 310-370 out, car profile, steps", "car-highway", "rls", 3, 0, 0.95, 0.075, 310, 370, 1),
+    CROW("highway 310-370 out, car profile, steps", "car-highway", 310, 370, 1),
     PROW("hilly 310-370 out, window + gyro, steps", "car-hilly", "window", 3, 0, 0, 0, 310, 370, 1),
-    PROW("hilly 310-370 out, car profile, steps", "car-hilly", "rls", 3, 0, 0.95, 0.075, 310, 370, 1),
+    CROW("hilly 310-370 out, car profile, steps", "car-hilly", 310, 370, 1),
     PROW("ultralight 60-90 out, window + gyro, wander", "ultralight", "window", 3, 0, 0, 0, 60, 90, 0),
     PROW("ultralight 60-90 out, ultralight profile, wander", "ultralight", "window", 40, 1, 0, 0.075, 60, 90, 0),
     PROW("ultralight 60-90 out, window + gyro, steps", "ultralight", "window", 3, 0, 0, 0, 60, 90, 1),
@@ -277,6 +284,8 @@ static int run_row(const row_t *row, const extras_t *x, oa_run_result_t *res, ch
         o.have_lambda = 1, o.lambda = x->lambda;
     }
     o.gyro_deadband_dps = x->gyro_deadband_dps;
+    o.process_noise_mps2 = x->process_noise_mps2;
+    o.close_on_velocity = x->close_on_velocity;
     /* the highway drive is not cut (its tilt steps are at drive time); its figures start
      * after the gear change too */
     if (strcmp(row->scenario, "car-highway") == 0 || strcmp(row->scenario, "car-hilly") == 0) {
@@ -349,7 +358,7 @@ int oa_cmd_tables(int argc, char **argv)
     }
     const char *last = NULL;
     int failures = 0, ran = 0;
-    static const extras_t none = {NULL, 0, 0, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0};
+    static const extras_t none = {NULL, 0, 0, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0};
     const size_t n_thesis = sizeof rows / sizeof rows[0];
     for (size_t r = 0; r < n_thesis + sizeof beyond_rows / sizeof beyond_rows[0]; r++) {
         const row_t *row = r < n_thesis ? &rows[r] : &beyond_rows[r - n_thesis].row;
