@@ -84,6 +84,9 @@ static void merge(oa_align_t *al, const oa_nmea_sentence_t *s)
             o->lon_ndeg = g->lon.ndeg;
             o->have |= OA_OBS_HAVE_POS;
         }
+        if (g->satellites >= 0) {
+            o->satellites = (uint8_t)(g->satellites > 99 ? 99 : g->satellites);
+        }
         if (g->alt_m.present) {
             o->alt_m = oa_nmea_dec_q32(g->alt_m, flags);
             o->have |= OA_OBS_HAVE_ALT;

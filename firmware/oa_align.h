@@ -50,6 +50,7 @@ typedef struct oa_gps_obs {
     int64_t lat_ndeg, lon_ndeg; /* nano-degrees, north/east positive (GGA, else RMC) */
     oa_q32_t alt_m;         /* GGA altitude above MSL */
     uint8_t fix_valid;      /* GGA quality > 0 and/or RMC status A (no sentence saying invalid) */
+    uint8_t satellites;     /* GGA satellites in use (0 if absent; 99 at most) */
     uint8_t have;           /* OA_OBS_HAVE_* / OA_OBS_SPEED_* */
     uint32_t epoch;         /* epochs closed before this one: monotonic, across midnight */
     uint32_t flags;         /* OA_FIX_* raised while converting this epoch's numbers */

@@ -58,6 +58,7 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
         app->counters.epochs_no_fix++;
         return;
     }
+#if OA_WITH_LATENCY_EST
     if (app->cfg.latency_est != 0u) {
         bool done = false;
         (void)oa_latency_epoch(&app->latency, &app->nav, obs->receive_tick, obs->speed_mps);
@@ -67,6 +68,7 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
             app->latency_applied = 1;
         }
     }
+#endif
     oa_q32_t speed_mps = obs->speed_mps;
     const bool grade_on = app->cfg.grade.source != OA_GRADE_OFF && app->cfg.gyro_pitch == 0u;
     if (grade_on) {
@@ -141,8 +143,10 @@ static uint32_t utc_of_tick(const oa_app_t *app, uint32_t tick)
     if (app->have_obs == 0u || app->last_obs.utc_ms >= 86400000u) {
         return UINT32_MAX;
     }
+    /* the fix's time belongs to its obs_tick (receive_tick less the receiver's latency), not
+     * to the tick its sentence arrived at, which is the latency later */
     uint32_t ms_per_tick = 1000u / app->cfg.nav.sample_rate_hz;
-    uint32_t since = tick >= app->last_obs.receive_tick ? tick - app->last_obs.receive_tick : 0u;
+    uint32_t since = tick >= app->last_obs.obs_tick ? tick - app->last_obs.obs_tick : 0u;
     uint32_t ms = (uint32_t)(((uint64_t)app->last_obs.utc_ms + (uint64_t)since * ms_per_tick) % 86400000u);
     return ms;
 }
@@ -174,6 +178,42 @@ static void send_outputs(oa_app_t *app, uint32_t tick)
         }
     }
 }
+
+#if OA_WITH_DR
+/* The dead-reckoned position: each epoch the navigator took becomes the fix (tied to the INS
+ * distance at its obs_tick); every sample advances it; while coasting, once a second, it goes
+ * out as $INGGA / $INGST for a navigation display (docs/output.md). */
+static void dr_step(oa_app_t *app, uint32_t tick)
+{
+    const oa_solution_t *sol = &app->solution;
+    if (app->obs_pending != 0u) {
+        const oa_gps_obs_t *obs = &app->last_obs;
+        const oa_nav_hist_t *h = &app->nav.hist[obs->obs_tick % OA_DELAY_BUFFER_SAMPLES];
+        if (oa_dr_fix(&app->dr, obs, h->distance_m, sol->distance_sigma_m) == OA_OK) {
+            app->dr_have_alt = (obs->have & OA_OBS_HAVE_ALT) != 0u ? 1u : 0u;
+            app->dr_alt_m = obs->alt_m;
+            app->dr_satellites = obs->satellites;
+        }
+    }
+    if (oa_dr_update(&app->dr, sol->distance_m, sol->distance_sigma_m) != OA_OK ||
+        (sol->status & OA_STATUS_COASTING) == 0u || tick % app->cfg.nav.sample_rate_hz != 0u) {
+        return;
+    }
+    oa_sentence_dr_t pos;
+    pos.utc_ms = sol->utc_ms;
+    pos.lat_ndeg = app->dr.lat_ndeg;
+    pos.lon_ndeg = app->dr.lon_ndeg;
+    pos.sigma_m = app->dr.sigma_m;
+    pos.alt_m = app->dr_alt_m;
+    pos.have_alt = app->dr_have_alt != 0u;
+    pos.satellites = app->dr_satellites;
+    size_t len = oa_sentence_encode_dr_gga(&app->sentence, &pos, app->out_buf, sizeof app->out_buf);
+    serial_out(app, app->out_buf, len);
+    len = oa_sentence_encode_dr_gst(&app->sentence, &pos, app->out_buf, sizeof app->out_buf);
+    serial_out(app, app->out_buf, len);
+    app->counters.dr_sentences += 2u;
+}
+#endif
 
 /* sin(x) ~ x - x^3/6 for the small pitch angles of a road vehicle: the error is below
  * x^5/120, 1.0e-5 at 15 deg (0.0001 m/s^2 after times g). */
@@ -250,6 +290,11 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
         app->grade.flags = 0;
     }
     send_outputs(app, tick);
+#if OA_WITH_DR
+    if (app->cfg.dr_output != 0u && app->cfg.serial_enabled != 0u) {
+        dr_step(app, tick);
+    }
+#endif
     oa_nav_clear_flags(&app->nav);
     if (app->cfg.hal.on_solution != NULL) {
         app->cfg.hal.on_solution(app->cfg.hal.ctx, &app->solution, app->obs_pending ? &app->last_obs : NULL);
@@ -327,6 +372,7 @@ void oa_app_default_config(oa_app_config_t *cfg)
     oa_grade_default_config(&cfg->grade);
     oa_gyro_default_config(&cfg->gyro);
     oa_latency_default_config(&cfg->latency);
+    oa_dr_default_config(&cfg->dr);
 
     cfg->latency_est = 0;
     cfg->gyro_pitch = 0;
@@ -335,6 +381,7 @@ void oa_app_default_config(oa_app_config_t *cfg)
     cfg->can_enabled = 1;
     cfg->record_raw = 0;
     cfg->receiver_setup = 1;
+    cfg->dr_output = 0;
 }
 
 oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
@@ -367,9 +414,24 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     if (cfg->latency_est > 2u) {
         return OA_ERR_INVAL;
     }
+#if OA_WITH_LATENCY_EST
     if ((err = oa_latency_init(&app->latency, &cfg->latency)) != OA_OK) {
         return err;
     }
+#else
+    if (cfg->latency_est != 0u) {
+        return OA_ERR_INVAL; /* built without the latency estimator (OA_WITH_LATENCY_EST 0) */
+    }
+#endif
+#if OA_WITH_DR
+    if ((err = oa_dr_init(&app->dr, &cfg->dr)) != OA_OK) {
+        return err;
+    }
+#else
+    if (cfg->dr_output != 0u) {
+        return OA_ERR_INVAL; /* built without the dead reckoner (OA_WITH_DR 0) */
+    }
+#endif
 
     oa_line_config_t line = cfg->line;
     line.buffer = app->line_buf;

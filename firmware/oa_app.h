@@ -28,6 +28,7 @@
 #include "oa_align.h"
 #include "oa_can.h"
 #include "oa_config.h"
+#include "oa_dr.h"
 #include "oa_err.h"
 #include "oa_garmin.h"
 #include "oa_grade.h"
@@ -84,6 +85,7 @@ typedef struct {
     oa_grade_config_t grade;    /* road grade from GPS (source OFF by default: the thesis' path) */
     oa_gyro_config_t gyro;      /* the pitch-rate gyro part */
     oa_latency_config_t latency;
+    oa_dr_config_t dr;          /* dead-reckoned position (used with dr_output) */
     uint8_t latency_est;        /* 0: off; 1: estimate the GPS latency (oa_latency) and report it;
                                  * 2: and, once frozen, use it for the epochs after (default 0) */
     uint8_t gyro_pitch;         /* 1: integrate the gyro's pitch and take g sin(pitch) out of
@@ -94,6 +96,9 @@ typedef struct {
     uint8_t can_enabled;        /* 1: send CAN frames (default 1) */
     uint8_t record_raw;         /* 1: stream raw input records on serial_write (default 0) */
     uint8_t receiver_setup;     /* 1: oa_app_start sends the Garmin set-up sentences (default 1) */
+    uint8_t dr_output;          /* 1: while coasting, the dead-reckoned position once a second on
+                                 * serial_write as $INGGA (quality 6) and $INGST (its 1 sigma);
+                                 * needs OA_WITH_DR (default 0) */
 } oa_app_config_t;
 
 /* What the app counted: input it refused and outputs that failed. Never reset. */
@@ -113,6 +118,7 @@ typedef struct {
     uint32_t samples;           /* samples processed */
     uint32_t can_send_failures; /* can_send calls that failed (frame dropped, never re-sent) */
     uint32_t record_failures;   /* raw records that could not be encoded */
+    uint32_t dr_sentences;      /* dead-reckoned position sentences sent ($INGGA and $INGST) */
 } oa_app_counters_t;
 
 /* The application. Caller-owned; every buffer is inside, nothing is allocated. */
@@ -135,8 +141,10 @@ typedef struct {
     oa_sampler_t sampler;
     oa_nav_t nav;
     oa_grade_t grade;
+#if OA_WITH_LATENCY_EST
     oa_latency_t latency;
     uint8_t latency_applied;    /* the frozen estimate was handed to the aligner */
+#endif
     oa_gyro_t gyro;
     oa_ring_t gyro_ring;
     oa_gyro_record_t gyro_buf[OA_GYRO_RING_SIZE];
@@ -152,6 +160,12 @@ typedef struct {
     uint8_t have_obs;
     uint8_t obs_pending;        /* an epoch was applied since the last sample's solution */
     oa_solution_t solution;     /* the last sample's solution */
+#if OA_WITH_DR
+    oa_dr_t dr;                 /* the dead reckoner (dr_output) */
+    oa_q32_t dr_alt_m;          /* altitude and satellites of the fix it reckons from */
+    uint8_t dr_have_alt;
+    uint8_t dr_satellites;
+#endif
     oa_app_counters_t counters;
     uint32_t input_faults_seen; /* sum of the input counters at the last solution (wraps: only compared) */
     char out_buf[OA_APP_OUT_BUF_SIZE];

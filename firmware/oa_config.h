@@ -195,6 +195,20 @@
 #define OA_GYRO_RING_SIZE 8
 #endif
 
+/* GPS latency estimation (oa_latency inside oa_app, latency_est): compiled in by default; a
+ * board that runs the default configuration builds it out (hal/stm32f2: 0: 598 B of flash,
+ * 340 B of RAM) and oa_app_init then refuses latency_est != 0. */
+#ifndef OA_WITH_LATENCY_EST
+#define OA_WITH_LATENCY_EST 1
+#endif
+
+/* Dead-reckoned position output (oa_dr inside oa_app, $INGGA/$INGST while coasting): compiled
+ * in by default; a board short of flash builds it out (hal/stm32f2: 0) and then
+ * oa_app_init refuses dr_output = 1. */
+#ifndef OA_WITH_DR
+#define OA_WITH_DR 1
+#endif
+
 /* Zero-velocity updates (oa_nav, off by default): stationary when the samples of the last
  * second spread by at most this much (mm/s^2, 1 sigma) and the last GPS speed (or, coasting,
  * the INS speed) is at most OA_NAV_ZUPT_SPEED_MMPS; the speed is then 0 with this sigma. */

@@ -126,6 +126,125 @@ static void put_hex(writer_t *w, uint32_t v)
     }
 }
 
+/* UTC as hhmmss.ss, truncated to 0.01 s so 23:59:59.995 never prints as 24:00:00.00;
+ * unknown (UINT32_MAX) or not a time of day (counted): empty. */
+static void put_utc(oa_sentence_t *enc, writer_t *w, uint32_t utc_ms)
+{
+    if (utc_ms < MS_PER_DAY) {
+        uint32_t utc_s = utc_ms / 1000u;
+        put_uint(w, utc_s / 3600u, 2u);
+        put_uint(w, (utc_s / 60u) % 60u, 2u);
+        put_uint(w, utc_s % 60u, 2u);
+        put_char(w, '.');
+        put_uint(w, (utc_ms % 1000u) / 10u, 2u);
+    } else if (utc_ms != UINT32_MAX) {
+        count_one(&enc->bad_utc);
+    }
+}
+
+/* "*hh\r\n" over what the writer holds after its '$'; the length written. */
+static size_t finish(oa_sentence_t *enc, writer_t *w)
+{
+    static const char hex[] = "0123456789ABCDEF";
+    uint8_t sum = oa_sentence_checksum(w->buf + 1, w->len - 1u);
+    put_char(w, '*');
+    put_char(w, hex[sum >> 4]);
+    put_char(w, hex[sum & 0xFu]);
+    put_char(w, '\r');
+    put_char(w, '\n');
+    w->buf[w->len] = '\0';
+    count_one(&enc->sentences);
+    return w->len;
+}
+
+static void put_text(writer_t *w, const char *text)
+{
+    for (; *text != '\0'; text++) {
+        put_char(w, *text);
+    }
+}
+
+/* An angle in nano-degrees as [d]ddmm.mmmmm,H (deg_digits 2 or 3), clamped to +-limit deg. */
+static void put_angle(oa_sentence_t *enc, writer_t *w, int64_t ndeg, int64_t limit_deg, unsigned deg_digits,
+                      char pos, char neg)
+{
+    const int64_t ndeg_per_deg = 1000000000;
+    const int64_t limit = limit_deg * ndeg_per_deg;
+    if (ndeg > limit || ndeg < -limit) {
+        ndeg = ndeg > 0 ? limit : -limit;
+        count_one(&enc->clamped_fields);
+    }
+    uint64_t mag = ndeg < 0 ? (uint64_t)0 - (uint64_t)ndeg : (uint64_t)ndeg;
+    uint32_t deg = (uint32_t)(mag / (uint64_t)ndeg_per_deg);
+    /* minutes x 1e5, rounded: frac x 60e5 / 1e9 (frac < 1e9, so the product < 6e15) */
+    uint64_t frac = mag % (uint64_t)ndeg_per_deg;
+    uint32_t min_e5 = (uint32_t)((frac * 6000000u + 500000000u) / 1000000000u);
+    if (min_e5 >= 6000000u) { /* 59.999995' rounds up to the next degree */
+        min_e5 -= 6000000u;
+        deg++;
+    }
+    put_uint(w, deg, deg_digits);
+    put_uint(w, min_e5 / 100000u, 2u);
+    put_char(w, '.');
+    put_uint(w, min_e5 % 100000u, 5u);
+    put_char(w, ',');
+    put_char(w, ndeg < 0 ? neg : pos);
+}
+
+static bool dr_args_ok(oa_sentence_t *enc, const oa_sentence_dr_t *dr, const char *buf, size_t cap)
+{
+    if (dr == NULL || buf == NULL || cap < OA_SENTENCE_BUF_SIZE) {
+        count_one(&enc->rejected_calls);
+        return false;
+    }
+    return true;
+}
+
+size_t oa_sentence_encode_dr_gga(oa_sentence_t *enc, const oa_sentence_dr_t *dr, char *buf, size_t cap)
+{
+    if (enc == NULL || !dr_args_ok(enc, dr, buf, cap)) {
+        return 0;
+    }
+    writer_t w = {buf, cap, 0};
+    uint32_t status = 0;
+    put_text(&w, "$INGGA,");
+    put_utc(enc, &w, dr->utc_ms);
+    put_char(&w, ',');
+    put_angle(enc, &w, dr->lat_ndeg, 90, 2u, 'N', 'S');
+    put_char(&w, ',');
+    put_angle(enc, &w, dr->lon_ndeg, 180, 3u, 'E', 'W');
+    put_text(&w, ",6,");
+    put_uint(&w, dr->satellites > 99u ? 99u : dr->satellites, 2u);
+    put_text(&w, ",,");
+    if (dr->have_alt) {
+        put_fixed(&w, to_field(enc, dr->alt_m, 1u, -99999, 99999, &status), 1u);
+    }
+    put_text(&w, ",M,,M,,");
+    return finish(enc, &w);
+}
+
+size_t oa_sentence_encode_dr_gst(oa_sentence_t *enc, const oa_sentence_dr_t *dr, char *buf, size_t cap)
+{
+    if (enc == NULL || !dr_args_ok(enc, dr, buf, cap)) {
+        return 0;
+    }
+    writer_t w = {buf, cap, 0};
+    uint32_t status = 0;
+    int64_t sigma = to_field(enc, dr->sigma_m, 1u, 0, 999999, &status);
+    put_text(&w, "$INGST,");
+    put_utc(enc, &w, dr->utc_ms);
+    put_text(&w, ",,");
+    for (unsigned i = 0; i < 5u; i++) {
+        if (i == 2u) {
+            put_text(&w, "0.0"); /* orientation of the (circular) error ellipse */
+        } else {
+            put_fixed(&w, sigma, 1u);
+        }
+        put_char(&w, ',');
+    }
+    return finish(enc, &w);
+}
+
 void oa_sentence_default_config(oa_sentence_config_t *cfg)
 {
     if (cfg == NULL) {
@@ -190,18 +309,8 @@ size_t oa_sentence_encode(oa_sentence_t *enc, const oa_solution_t *sol, char *bu
         put_char(&w, head[i]);
     }
 
-    /* UTC: truncated to 0.01 s, so 23:59:59.995 never prints as 24:00:00.00. */
     put_char(&w, ',');
-    if (sol->utc_ms < MS_PER_DAY) {
-        uint32_t utc_s = sol->utc_ms / 1000u;
-        put_uint(&w, utc_s / 3600u, 2u);
-        put_uint(&w, (utc_s / 60u) % 60u, 2u);
-        put_uint(&w, utc_s % 60u, 2u);
-        put_char(&w, '.');
-        put_uint(&w, (sol->utc_ms % 1000u) / 10u, 2u);
-    } else if (sol->utc_ms != UINT32_MAX) {
-        count_one(&enc->bad_utc); /* not a time of day: left empty, as unknown */
-    }
+    put_utc(enc, &w, sol->utc_ms);
 
     put_char(&w, ',');
     put_fixed(&w, to_field(enc, sol->speed_mps, SPEED_DECIMALS, -SPEED_LIMIT, SPEED_LIMIT, &status),
@@ -231,15 +340,5 @@ size_t oa_sentence_encode(oa_sentence_t *enc, const oa_solution_t *sol, char *bu
     put_hex(&w, status);
     put_char(&w, ',');
     put_uint(&w, sol->resets, 1u);
-
-    uint8_t sum = oa_sentence_checksum(buf + 1, w.len - 1u);
-    static const char hex[] = "0123456789ABCDEF";
-    put_char(&w, '*');
-    put_char(&w, hex[sum >> 4]);
-    put_char(&w, hex[sum & 0xFu]);
-    put_char(&w, '\r');
-    put_char(&w, '\n');
-    buf[w.len] = '\0';
-    count_one(&enc->sentences);
-    return w.len;
+    return finish(enc, &w);
 }

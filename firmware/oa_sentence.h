@@ -58,6 +58,27 @@ bool oa_sentence_due(const oa_sentence_t *enc, uint32_t tick);
  * argument or cap too small; counted in rejected_calls, buf untouched). */
 size_t oa_sentence_encode(oa_sentence_t *enc, const oa_solution_t *sol, char *buf, size_t cap);
 
+/* A dead-reckoned position for oa_sentence_encode_dr_gga / _gst. */
+typedef struct {
+    uint32_t utc_ms;        /* time of day, ms; UINT32_MAX: unknown (time field empty) */
+    int64_t lat_ndeg;       /* nano-degrees, north positive */
+    int64_t lon_ndeg;       /* nano-degrees, east positive */
+    oa_q32_t sigma_m;       /* horizontal 1 sigma, m */
+    oa_q32_t alt_m;         /* altitude of the fix it is reckoned from, m (MSL) */
+    bool have_alt;
+    uint8_t satellites;     /* satellites of the fix it is reckoned from */
+} oa_sentence_dr_t;
+
+/* $INGGA,hhmmss.ss,ddmm.mmmmm,N,dddmm.mmmmm,E,6,ss,,alt,M,,M,,*hh: the position with fix
+ * quality 6 (estimated / dead reckoning), talker IN (integrated navigation). Same buffer and
+ * return rules as oa_sentence_encode; a latitude beyond +-90 or longitude beyond +-180 deg,
+ * or an altitude beyond +-9999.9 m, is clamped and counted in clamped_fields. */
+size_t oa_sentence_encode_dr_gga(oa_sentence_t *enc, const oa_sentence_dr_t *dr, char *buf, size_t cap);
+
+/* $INGST,hhmmss.ss,,s,s,0.0,s,s,*hh: the 1 sigma (m, 0.1 m, clamped at 99999.9) as the
+ * semi-axes and the latitude and longitude errors; the RMS and altitude fields empty. */
+size_t oa_sentence_encode_dr_gst(oa_sentence_t *enc, const oa_sentence_dr_t *dr, char *buf, size_t cap);
+
 /* The NMEA checksum: XOR of the bytes strictly between '$' and '*' (data, len bytes). */
 uint8_t oa_sentence_checksum(const char *data, size_t len);
 

@@ -165,8 +165,9 @@ static void test_constant_speed_learns_bias(void **state)
     assert_true(sol->status & OA_STATUS_GPS_VALID);
     assert_int_equal(cap.solutions, 300);
     assert_true(cap.solutions_with_gps >= 25);
-    /* time of day follows the last fix: 12:00:29 and a bit */
-    assert_true(sol->utc_ms >= 43229000u && sol->utc_ms < 43231000u);
+    /* time of day follows the last fix, counted from the tick its velocity was valid at
+     * (receive tick - 2 s latency): 12:00:29 plus the 2 s and a bit */
+    assert_true(sol->utc_ms >= 43231000u && sol->utc_ms < 43233000u);
     /* CAN: motion and distance every sample, estimator/aiding/diag once a second */
     assert_int_equal(cap.frames_by_offset[0], 300);
     assert_int_equal(cap.frames_by_offset[1], 300);

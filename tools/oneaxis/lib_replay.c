@@ -55,11 +55,6 @@ typedef struct {
     int have_origin;         /* "M origin LAT LON COURSE" (simulated drives) */
     double origin_lat, origin_lon, origin_course;
     uint32_t dr_compared, dr_within2;
-#if ONEAXIS_HAVE_OA_APP
-    /* the dead reckoner (firmware/oa_dr) run beside the core on its solutions: the board's
-     * flash budget has no room for it inside oa_app yet */
-    oa_dr_t dr;
-#endif
     oa_app_t *app;
 } run_ctx_t;
 
@@ -121,7 +116,8 @@ static void record_input(run_ctx_t *c, const oa_replay_rec_t *r)
  * origin along its course, on the same local sphere. Only inside outages. */
 static void check_dr(run_ctx_t *c, const oa_replay_rec_t *r)
 {
-    if (!c->opts->dead_reckon || !c->have_origin || c->app == NULL || !c->dr.have_course) {
+    /* the core's own dead reckoner (oa_app dr_output), the one that writes $INGGA */
+    if (!c->opts->dead_reckon || !c->have_origin || c->app == NULL || !c->app->dr.have_course) {
         return;
     }
     int in = 0;
@@ -135,9 +131,10 @@ static void check_dr(run_ctx_t *c, const oa_replay_rec_t *r)
     double north = r->distance_m * cos(c->origin_course * rad), east = r->distance_m * sin(c->origin_course * rad);
     double lat = c->origin_lat + north / 111132.0;
     double lon = c->origin_lon + east / (111320.0 * cos(c->origin_lat * rad));
-    double dn = ((double)c->dr.lat_ndeg * 1e-9 - lat) * 111132.0;
-    double de = ((double)c->dr.lon_ndeg * 1e-9 - lon) * 111320.0 * cos(c->origin_lat * rad);
-    double err = sqrt(dn * dn + de * de), sigma = (double)c->dr.sigma_m / 4294967296.0;
+    const oa_dr_t *dr = &c->app->dr;
+    double dn = ((double)dr->lat_ndeg * 1e-9 - lat) * 111132.0;
+    double de = ((double)dr->lon_ndeg * 1e-9 - lon) * 111320.0 * cos(c->origin_lat * rad);
+    double err = sqrt(dn * dn + de * de), sigma = (double)dr->sigma_m / 4294967296.0;
     c->res->have_dr_check = 1;
     if (err > c->res->dr_err_max_m) {
         c->res->dr_err_max_m = err;
@@ -266,13 +263,6 @@ static void hal_solution(void *vctx, const oa_solution_t *sol, const struct oa_g
     s.status = sol->status;
     s.bias_valid = (sol->status & OA_STATUS_BIAS_UNCONVERGED) == 0u;
     oa_fom_add_sample(c->fom, &s);
-    if (c->opts->dead_reckon) {
-        if (gps != NULL) {
-            const oa_nav_hist_t *h = &c->app->nav.hist[gps->obs_tick % OA_DELAY_BUFFER_SAMPLES];
-            (void)oa_dr_fix(&c->dr, gps, h->distance_m, sol->distance_sigma_m);
-        }
-        (void)oa_dr_update(&c->dr, sol->distance_m, sol->distance_sigma_m);
-    }
     if (gps != NULL) {
         oa_fom_add_epoch(c->fom, gps->obs_tick, s.gps_speed_mps);
     }
@@ -300,9 +290,7 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
     cfg->gyro_deadband_rad_s = (oa_q32_t)llround(o->gyro_deadband_dps * 3.14159265358979323846 / 180.0 * 4294967296.0);
     cfg->nav.zupt = o->zupt ? 1u : 0u;
     cfg->latency_est = (uint8_t)o->latency_est;
-    oa_dr_config_t dr_cfg;
-    oa_dr_default_config(&dr_cfg);
-    (void)oa_dr_init(&c->dr, &dr_cfg);
+    cfg->dr_output = o->dead_reckon ? 1u : 0u;
     if (o->sigma_noise_mps2 < 0.0 || o->sigma_noise_mps2 > 10.0) {
         snprintf(err, errcap, "--sigma-noise must be 0..10 m/s^2");
         return OA_RUN_BAD_OPTION;
