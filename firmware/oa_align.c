@@ -69,7 +69,7 @@ static void set_speed(oa_align_t *al, oa_q32_t speed, uint8_t rank, uint8_t sour
     }
     al->speed_rank = rank;
     al->cur.speed_mps = speed;
-    al->cur.have = (uint8_t)((al->cur.have & ~(OA_OBS_SPEED_PGRMV | OA_OBS_SPEED_RMC)) | OA_OBS_HAVE_SPEED | source_bit);
+    al->cur.have = (uint16_t)((al->cur.have & ~(OA_OBS_SPEED_PGRMV | OA_OBS_SPEED_RMC)) | OA_OBS_HAVE_SPEED | source_bit);
 }
 
 static void merge(oa_align_t *al, const oa_nmea_sentence_t *s)
@@ -142,6 +142,9 @@ static void merge(oa_align_t *al, const oa_nmea_sentence_t *s)
         const oa_nmea_pgrmv_t *v = &s->u.pgrmv;
         if (v->east_mps.present && v->north_mps.present) {
             set_speed(al, oa_nmea_pgrmv_speed_q32(v, flags), 3, OA_OBS_SPEED_PGRMV);
+            o->vel_east_mps = oa_nmea_dec_q32(v->east_mps, flags);
+            o->vel_north_mps = oa_nmea_dec_q32(v->north_mps, flags);
+            o->have |= OA_OBS_HAVE_VEL_EN;
         }
         if (v->up_mps.present) {
             o->vel_up_mps = oa_nmea_dec_q32(v->up_mps, flags);

@@ -36,7 +36,8 @@ enum {
     OA_OBS_HAVE_ALT = 1u << 4,    /* alt_m */
     OA_OBS_HAVE_FIX = 1u << 5,    /* a GGA quality or RMC status was seen (fix_valid means something) */
     OA_OBS_SPEED_PGRMV = 1u << 6, /* speed_mps came from PGRMV */
-    OA_OBS_SPEED_RMC = 1u << 7    /* speed_mps came from RMC (neither bit: from VTG) */
+    OA_OBS_SPEED_RMC = 1u << 7,   /* speed_mps came from RMC (neither bit: from VTG) */
+    OA_OBS_HAVE_VEL_EN = 1u << 8  /* vel_east_mps, vel_north_mps (PGRMV) */
 };
 
 /* One GPS epoch's observation (the app and the nav use this name). */
@@ -46,12 +47,13 @@ typedef struct oa_gps_obs {
     uint32_t obs_tick;      /* receive_tick - latency (in ticks, rounded), the time the velocity is valid; 0 floor */
     oa_q32_t speed_mps;     /* horizontal speed: PGRMV sqrt(E^2+N^2), else RMC, else VTG */
     oa_q32_t vel_up_mps;    /* PGRMV up, if present */
+    oa_q32_t vel_east_mps, vel_north_mps; /* PGRMV east and north, if present (a course without RMC/VTG) */
     oa_q32_t course_deg;    /* RMC/VTG course, if present */
     int64_t lat_ndeg, lon_ndeg; /* nano-degrees, north/east positive (GGA, else RMC) */
     oa_q32_t alt_m;         /* GGA altitude above MSL */
     uint8_t fix_valid;      /* GGA quality > 0 and/or RMC status A (no sentence saying invalid) */
     uint8_t satellites;     /* GGA satellites in use (0 if absent; 99 at most) */
-    uint8_t have;           /* OA_OBS_HAVE_* / OA_OBS_SPEED_* */
+    uint16_t have;          /* OA_OBS_HAVE_* / OA_OBS_SPEED_* */
     uint32_t epoch;         /* epochs closed before this one: monotonic, across midnight */
     uint32_t flags;         /* OA_FIX_* raised while converting this epoch's numbers */
 } oa_gps_obs_t;

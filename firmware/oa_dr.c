@@ -47,6 +47,55 @@ oa_q32_t oa_dr_sin_deg(oa_q32_t deg, uint32_t *flags)
     return oa_q32_mul(x, t, flags);
 }
 
+/* atan(2^-i) in Q32 degrees, i = 0..31 */
+static const int64_t cordic_atan_deg[32] = {
+    193273528320LL, 114096026022LL, 60285206653LL, 30601712202LL, 15360239180LL, 7687607525LL, 3844741810LL,
+    1922488225LL, 961258780LL, 480631223LL, 240315841LL, 120157949LL, 60078978LL, 30039490LL, 15019745LL,
+    7509872LL, 3754936LL, 1877468LL, 938734LL, 469367LL, 234684LL, 117342LL, 58671LL, 29335LL, 14668LL,
+    7334LL, 3667LL, 1833LL, 917LL, 458LL, 229LL, 115LL};
+
+oa_q32_t oa_dr_course_deg(oa_q32_t east_mps, oa_q32_t north_mps)
+{
+    int64_t x = north_mps, y = east_mps, z = 0;
+    if (x == 0 && y == 0) {
+        return 0;
+    }
+    /* |Q32| < 2^63; halve once so the negation and the CORDIC gain (1.65) cannot overflow,
+     * then scale up while both stay below 2^60 for the resolution of small speeds */
+    x /= 2;
+    y /= 2;
+    for (unsigned i = 0; i < 62u && x < ((int64_t)1 << 59) && x > -((int64_t)1 << 59) && y < ((int64_t)1 << 59) &&
+                         y > -((int64_t)1 << 59);
+         i++) {
+        x *= 2;
+        y *= 2;
+    }
+    if (x < 0) { /* the left half-plane: rotate by 180 deg first */
+        x = -x;
+        y = -y;
+        z = OA_Q32_FROM_INT(180);
+    }
+    for (unsigned i = 0; i < 32u; i++) {
+        int64_t xs = x >> i, ys = y >> i;
+        if (y > 0) {
+            x += ys;
+            y -= xs;
+            z += cordic_atan_deg[i];
+        } else {
+            x -= ys;
+            y += xs;
+            z -= cordic_atan_deg[i];
+        }
+    }
+    if (z < 0) {
+        z += OA_Q32_FROM_INT(360);
+    }
+    if (z >= OA_Q32_FROM_INT(360)) {
+        z -= OA_Q32_FROM_INT(360);
+    }
+    return z;
+}
+
 oa_err_t oa_dr_fix(oa_dr_t *dr, const oa_gps_obs_t *obs, oa_q32_t distance_at_obs_m, oa_q32_t distance_sigma_m)
 {
     if (obs->fix_valid == 0u || (obs->have & OA_OBS_HAVE_POS) == 0u) {
@@ -63,6 +112,10 @@ oa_err_t oa_dr_fix(oa_dr_t *dr, const oa_gps_obs_t *obs, oa_q32_t distance_at_ob
     if ((obs->have & OA_OBS_HAVE_COURSE) != 0u && (obs->have & OA_OBS_HAVE_SPEED) != 0u &&
         obs->speed_mps >= dr->cfg.min_course_speed_mps) {
         dr->course_deg = obs->course_deg;
+        dr->have_course = true;
+    } else if ((obs->have & OA_OBS_HAVE_VEL_EN) != 0u && (obs->have & OA_OBS_HAVE_SPEED) != 0u &&
+               obs->speed_mps >= dr->cfg.min_course_speed_mps) {
+        dr->course_deg = oa_dr_course_deg(obs->vel_east_mps, obs->vel_north_mps);
         dr->have_course = true;
     }
     dr->fixes++;

@@ -56,6 +56,11 @@ oa_err_t oa_dr_fix(oa_dr_t *dr, const oa_gps_obs_t *obs, oa_q32_t distance_at_ob
 /* Advance to the current INS distance. OA_ERR_EMPTY before the first fix or course. */
 oa_err_t oa_dr_update(oa_dr_t *dr, oa_q32_t distance_m, oa_q32_t distance_sigma_m);
 
+/* Course over ground, deg in [0, 360), clockwise from north, of the velocity (east, north)
+ * (Q32 m/s): atan2(east, north) by 32 CORDIC steps (error below 2e-6 deg). 0 for a zero
+ * vector. Used when an epoch has a PGRMV but no RMC/VTG course (the Garmin set-up). */
+oa_q32_t oa_dr_course_deg(oa_q32_t east_mps, oa_q32_t north_mps);
+
 /* sin of an angle in degrees (any value), Q32. Exposed for its test. */
 oa_q32_t oa_dr_sin_deg(oa_q32_t deg, uint32_t *flags);
 

@@ -4,6 +4,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <math.h>
 #include <cmocka.h>
@@ -330,6 +331,64 @@ static void test_gyro_deadband(void **state)
     assert_int_equal(app.counters.gyro_missing, 0);
 }
 
+/* Dead-reckoned position out: 20 s of GGA + PGRMV at 10 m/s (course 36.87 deg from the 3:4
+ * east/north split), then 10 s without GPS. While GPS is valid nothing but $POAX; coasting,
+ * one $INGGA (quality 6, the fix's 8 satellites and 12.0 m) and one $INGST a second, the
+ * position advancing along the course (also in the first seconds, before an epoch was used:
+ * that is coasting too). */
+static void test_dead_reckoned_position_out(void **state)
+{
+    (void)state;
+    memset(&cap, 0, sizeof cap);
+    oa_app_config_t cfg;
+    oa_app_default_config(&cfg);
+    cfg.hal.ctx = &cap;
+    cfg.hal.serial_write = cap_serial;
+    cfg.hal.on_solution = cap_solution;
+    cfg.dr_output = 1;
+    assert_int_equal(oa_app_init(&app, &cfg), OA_OK);
+    uint32_t index = 0;
+    size_t steady_from = 0;
+    for (uint32_t s = 0; s < 30; s++) {
+        if (s < 20) {
+            feed_epoch(43200u + s, 1000);
+        }
+        for (int k = 0; k < 10; k++) {
+            feed_sample(2048, index++);
+        }
+        if (s == 7) {
+            steady_from = cap.serial_len; /* start-up coasting (first epochs) is over */
+        }
+        if (s == 19) {
+            assert_null(strstr(cap.serial + steady_from, "$INGGA")); /* GPS used: nothing */
+        }
+    }
+    const char *first = strstr(cap.serial + steady_from, "$INGGA,");
+    assert_non_null(first);
+    unsigned gga = 0, gst = 0;
+    double last_north_min = 0;
+    for (const char *p = first; (p = strstr(p, "$IN")) != NULL; p++) {
+        if (strncmp(p, "$INGGA,", 7) == 0) {
+            gga++;
+            /* $INGGA,hhmmss.ss,2259.xxxxx,N,12013.xxxxx,E,6,08,,12.0,M,,M,,*hh */
+            assert_memory_equal(p + 16, ",2259.", 6);
+            assert_memory_equal(p + 29, ",12013.", 7);
+            assert_memory_equal(p + 43, ",6,08,,12.0,M,,M,,*", 19);
+            double north_min = atof(p + 19); /* the minutes of 22 deg 59.xxxxx */
+            assert_true(north_min > last_north_min); /* moving north-east */
+            last_north_min = north_min;
+        } else if (strncmp(p, "$INGST,", 7) == 0) {
+            gst++;
+        }
+    }
+    /* coasting from about 2 epochs after the last one until the end: several seconds */
+    assert_true(gga >= 5u && gga <= 10u);
+    assert_int_equal(gga, gst);
+    assert_true(app.counters.dr_sentences >= gga + gst); /* and those of the start-up */
+    /* 8 m/s north for 2 s or more past the fix at 59.000 min: beyond 59.008 */
+    assert_true(last_north_min > 59.008);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -341,6 +400,7 @@ int main(void)
         cmocka_unit_test(test_invalid_config),
         cmocka_unit_test(test_gyro_pitch),
         cmocka_unit_test(test_gyro_deadband),
+        cmocka_unit_test(test_dead_reckoned_position_out),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

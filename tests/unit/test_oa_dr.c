@@ -68,11 +68,53 @@ static void test_displacement(void **state)
     assert_int_equal(oa_dr_init(&dr, &cfg), OA_ERR_INVAL);
 }
 
+/* The course from a PGRMV velocity: against atan2 all round the compass and over speeds from
+ * 1 cm/s to 300 m/s; the zero vector; a fix with only east/north (the Garmin GGA + PGRMV
+ * set-up) takes its course from them. */
+static void test_course_from_velocity(void **state)
+{
+    (void)state;
+    double worst = 0;
+    const double speeds[] = {0.01, 0.5, 2.0, 27.5, 300.0};
+    for (size_t k = 0; k < sizeof speeds / sizeof speeds[0]; k++) {
+        for (int d10 = 0; d10 < 3600; d10 += 3) {
+            double deg = d10 / 10.0 + 0.05;
+            double e = speeds[k] * sin(deg * PI / 180.0), n = speeds[k] * cos(deg * PI / 180.0);
+            double got = (double)oa_dr_course_deg(q32(e), q32(n)) / Q32;
+            double want = fmod(atan2((double)q32(e), (double)q32(n)) * 180.0 / PI + 360.0, 360.0);
+            double err = fabs(got - want);
+            err = fmin(err, 360.0 - err);
+            worst = fmax(worst, err);
+            assert_true(got >= 0.0 && got < 360.0);
+        }
+    }
+    assert_true(worst < 2e-6); /* 3.5 cm across per km */
+    assert_int_equal(oa_dr_course_deg(0, 0), 0);
+    assert_true(fabs((double)oa_dr_course_deg(0, q32(-5.0)) / Q32 - 180.0) < 1e-6);
+    assert_true(fabs((double)oa_dr_course_deg(q32(-5.0), 0) / Q32 - 270.0) < 1e-6);
+
+    oa_dr_config_t cfg;
+    oa_dr_default_config(&cfg);
+    oa_dr_t dr;
+    assert_int_equal(oa_dr_init(&dr, &cfg), OA_OK);
+    oa_gps_obs_t o;
+    memset(&o, 0, sizeof o);
+    o.fix_valid = 1;
+    o.have = OA_OBS_HAVE_POS | OA_OBS_HAVE_VEL_EN | OA_OBS_HAVE_SPEED;
+    o.vel_east_mps = q32(-3.0);
+    o.vel_north_mps = q32(4.0);
+    o.speed_mps = q32(5.0);
+    assert_int_equal(oa_dr_fix(&dr, &o, 0, q32(1.0)), OA_OK);
+    assert_true(dr.have_course);
+    assert_true(fabs((double)dr.course_deg / Q32 - (360.0 - 36.86989764584402)) < 1e-6);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sine),
         cmocka_unit_test(test_displacement),
+        cmocka_unit_test(test_course_from_velocity),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

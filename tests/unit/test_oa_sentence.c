@@ -278,6 +278,74 @@ static void test_rate_schedule(void **state)
     assert_false(oa_sentence_due(NULL, 0));
 }
 
+/* The dead-reckoned position sentences: fields, hemisphere letters, rounding of minutes to 5
+ * decimals with the carry into the degree, the widest values inside NMEA's 82 characters,
+ * clamps counted, unknown time and altitude empty, refused calls counted. */
+static void test_dr_sentences(void **state)
+{
+    (void)state;
+    oa_sentence_t enc = make_encoder(2);
+    oa_sentence_dr_t dr;
+    memset(&dr, 0, sizeof dr);
+    dr.utc_ms = 12307000u;                /* 03:25:07.00 */
+    dr.lat_ndeg = 23003025833LL;          /* 23 deg 0.18155 min */
+    dr.lon_ndeg = 120220683333LL;         /* 120 deg 13.24100 min */
+    dr.sigma_m = dec(123, 1);
+    dr.alt_m = dec(400, 1);
+    dr.have_alt = true;
+    dr.satellites = 7;
+    char buf[OA_SENTENCE_BUF_SIZE];
+    size_t len = oa_sentence_encode_dr_gga(&enc, &dr, buf, sizeof buf);
+    assert_checksum_valid(buf, len);
+    assert_string_equal(buf, "$INGGA,032507.00,2300.18155,N,12013.24100,E,6,07,,40.0,M,,M,,*74\r\n");
+    len = oa_sentence_encode_dr_gst(&enc, &dr, buf, sizeof buf);
+    assert_checksum_valid(buf, len);
+    assert_string_equal(buf, "$INGST,032507.00,,12.3,12.3,0.0,12.3,12.3,*44\r\n");
+    assert_int_equal(enc.sentences, 2);
+
+    /* south and west; 59.999996 min rounds up into the next degree */
+    dr.lat_ndeg = -(33LL * 1000000000LL + 999999940LL);
+    dr.lon_ndeg = -(70LL * 1000000000LL + 999999995LL);
+    dr.have_alt = false;
+    dr.utc_ms = UINT32_MAX;
+    len = oa_sentence_encode_dr_gga(&enc, &dr, buf, sizeof buf);
+    assert_checksum_valid(buf, len);
+    assert_memory_equal(buf, "$INGGA,,3400.00000,S,07100.00000,W,6,07,,,M,,M,,*", 49);
+
+    /* the widest: 89 deg 59.99999, 179 deg 59.99999, -9999.9 m, 99 satellites, a huge sigma */
+    dr.utc_ms = 86399999u;
+    dr.lat_ndeg = -89999999000LL;
+    dr.lon_ndeg = -179999999000LL;
+    dr.alt_m = dec(-99999, 1);
+    dr.have_alt = true;
+    dr.satellites = 200;
+    dr.sigma_m = OA_Q32_FROM_INT(1000000);
+    uint32_t clamped = enc.clamped_fields;
+    len = oa_sentence_encode_dr_gga(&enc, &dr, buf, sizeof buf);
+    assert_checksum_valid(buf, len);
+    assert_true(len <= 82u);
+    assert_memory_equal(buf, "$INGGA,235959.99,8959.99994,S,17959.99994,W,6,99,,-9999.9,M,,M,,*", 65);
+    assert_int_equal(enc.clamped_fields, clamped);
+    len = oa_sentence_encode_dr_gst(&enc, &dr, buf, sizeof buf);
+    assert_checksum_valid(buf, len);
+    assert_true(len <= 82u);
+    assert_memory_equal(buf, "$INGST,235959.99,,99999.9,99999.9,0.0,99999.9,99999.9,*", 55);
+    assert_int_equal(enc.clamped_fields, clamped + 1u);
+    /* beyond the poles and the antimeridian: clamped and counted */
+    dr.lat_ndeg = 91000000000LL;
+    dr.lon_ndeg = 181000000000LL;
+    dr.sigma_m = dec(10, 1);
+    len = oa_sentence_encode_dr_gga(&enc, &dr, buf, sizeof buf);
+    assert_memory_equal(buf, "$INGGA,235959.99,9000.00000,N,18000.00000,E,", 44);
+    assert_int_equal(enc.clamped_fields, clamped + 3u);
+    /* refused */
+    uint32_t refused = enc.rejected_calls;
+    assert_int_equal(oa_sentence_encode_dr_gga(&enc, NULL, buf, sizeof buf), 0);
+    assert_int_equal(oa_sentence_encode_dr_gst(&enc, &dr, buf, 10), 0);
+    assert_int_equal(oa_sentence_encode_dr_gga(NULL, &dr, buf, sizeof buf), 0);
+    assert_int_equal(enc.rejected_calls, refused + 2u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -291,6 +359,7 @@ int main(void)
         cmocka_unit_test(test_refused_calls_are_counted),
         cmocka_unit_test(test_checksum_of_a_published_sentence),
         cmocka_unit_test(test_rate_schedule),
+        cmocka_unit_test(test_dr_sentences),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
