@@ -54,6 +54,11 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_app_outputs.sh $<TARGET_FILE:oneaxis> ${ONEAXIS_SHARED_DATA}
             ${CMAKE_CURRENT_BINARY_DIR}/app ${OA_PY} ${CMAKE_CURRENT_SOURCE_DIR} ${OA_DBC})
   set_tests_properties(output.app_real_data PROPERTIES LABELS output)
+  # the dead-reckoned position ($INGGA quality 6, $INGST) read back by gpsd and pynmea2
+  add_test(NAME output.dr_gpsd
+    COMMAND ${OA_PY} ${CMAKE_CURRENT_SOURCE_DIR}/dr_check.py --cli $<TARGET_FILE:oneaxis>
+            --work ${CMAKE_CURRENT_BINARY_DIR}/dr)
+  set_tests_properties(output.dr_gpsd PROPERTIES LABELS output PASS_REGULAR_EXPRESSION "dr-check gga=")
 endif()
 
 set_tests_properties(output.generate output.gen_outputs output.gen_outputs_custom output.can_decode_custom
