@@ -5,5 +5,5 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/targets.py --cli $<TARGET_FILE:oneaxis>
             --data ${ONEAXIS_SHARED_DATA} --work ${CMAKE_CURRENT_BINARY_DIR}/work)
   set_tests_properties(beyond.targets PROPERTIES LABELS beyond
-    PASS_REGULAR_EXPRESSION "targets printed: 33\n")
+    PASS_REGULAR_EXPRESSION "targets printed: 37\n")
 endif()

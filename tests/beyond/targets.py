@@ -195,10 +195,19 @@ def profiles(a):
                                    "--gyro", "--outage", "60:90", *opts)
         target("ultralight_outage30_speed_max" + sfx, f"{mx:.3f}", "<=0.5", mx <= 0.5,
                f"median={med:.3f} seeds={per(vals, '%.3f')} profile=ultralight")
+        mx, med, vals = over_seeds(a, "p_hwo_" + model, "car-highway", "outage_dr_pos_err_max_m",
+                                   CAR_PROFILE + ["--dead-reckon"], *outage)
+        target("car_highway_outage60_dr_position_max" + sfx, f"{mx:.2f}", "report", True,
+               f"median={med:.2f} seeds={per(vals, '%.1f')} profile=car (the core's $INGGA position)")
     comma = os.path.join(a.work, "comma.log")
     c = replay(a, comma, *CAR_PROFILE, "--outage", "40.5:100")
     target("comma2k19_outage20_speed_max_vs_can_profile", f"{c['outage_v_err_max_mps']:.3f}", "report", True,
            "profile=car")
+    for name, opts in (("window_gyro", ["--strategy", "window", "--gyro"]), ("profile", CAR_PROFILE)):
+        d = replay(a, comma, *opts, "--dead-reckon", "--outage", "40.5:100")
+        target(f"comma2k19_outage20_dr_position_max_vs_gps_{name}", f"{d['outage_dr_vs_gps_err_max_m']:.2f}",
+               "report", True, f"fixes={d['outage_dr_vs_gps_fixes']} sigma_at_max={d['outage_dr_vs_gps_sigma_at_max_m']:.2f} "
+               f"within_2sigma={d['outage_dr_vs_gps_within_2sigma']:.3f} (the u-blox positions the outage withheld)")
 
 
 if __name__ == "__main__":

@@ -82,6 +82,11 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
         printf(", \"outage_dr_pos_err_max_m\": %.2f, \"outage_dr_sigma_at_max_m\": %.2f, \"outage_dr_within_2sigma\": %.3f",
                r->dr_err_max_m, r->dr_sigma_at_max_m, r->dr_within_2sigma);
     }
+    if (r->dr_gps_fixes > 0) {
+        printf(", \"outage_dr_vs_gps_fixes\": %u, \"outage_dr_vs_gps_err_max_m\": %.2f, "
+               "\"outage_dr_vs_gps_sigma_at_max_m\": %.2f, \"outage_dr_vs_gps_within_2sigma\": %.3f",
+               (unsigned)r->dr_gps_fixes, r->dr_gps_err_max_m, r->dr_gps_sigma_at_max_m, r->dr_gps_within_2sigma);
+    }
     if (o->latency_est != 0) {
         if (r->latency_est_s >= 0) {
             printf(", \"latency_est_s\": %.1f, \"latency_est_frozen\": %s", r->latency_est_s,

@@ -15,6 +15,7 @@
 #include "oa_align.h"
 #include "oa_dr.h"
 #include "oa_nav.h"
+#include "oa_nmea.h"
 #include "oa_record.h"
 
 const char oa_run_strategies[] = "window|open-loop|limit|limit-nudge|limit-relearn|rls";
@@ -55,6 +56,15 @@ typedef struct {
     int have_origin;         /* "M origin LAT LON COURSE" (simulated drives) */
     double origin_lat, origin_lon, origin_course;
     uint32_t dr_compared, dr_within2;
+    /* the core's dead-reckoned positions of the last 6.4 s, for the withheld GPS fixes */
+    struct {
+        uint64_t t_us;
+        int64_t lat_ndeg, lon_ndeg;
+        double sigma_m;
+    } dr_hist[64];
+    uint32_t dr_hist_n, dr_gps_within2;
+    double latency_us;
+    oa_nmea_t nmea;
     oa_app_t *app;
 } run_ctx_t;
 
@@ -92,6 +102,47 @@ static void observe_meta(run_ctx_t *c, const oa_replay_rec_t *r)
         }
     }
 }
+
+#if ONEAXIS_HAVE_OA_APP
+/* A GGA that --outage withholds from the core is still the receiver's real position at
+ * t - latency: compare the core's dead-reckoned position of that sample with it. */
+static void check_dr_gps(run_ctx_t *c, const oa_replay_rec_t *r)
+{
+    if (!c->opts->dead_reckon || c->dr_hist_n == 0u ||
+        !oa_replay_in_intervals(c->opts->outages, c->opts->n_outages, r->t_us)) {
+        return;
+    }
+    oa_nmea_sentence_t s;
+    if (oa_nmea_parse(&c->nmea, r->text, r->text_len, &s) != OA_OK || s.type != OA_NMEA_GGA ||
+        s.u.gga.quality <= 0 || !s.u.gga.lat.present || !s.u.gga.lon.present) {
+        return;
+    }
+    double t_fix = (double)r->t_us - c->latency_us;
+    uint32_t n = c->dr_hist_n < 64u ? c->dr_hist_n : 64u, best = UINT32_MAX;
+    double best_dt = 60e3; /* within 60 ms of a sample, or not compared */
+    for (uint32_t k = 0; k < n; k++) {
+        double dt = fabs((double)c->dr_hist[k].t_us - t_fix);
+        if (dt < best_dt) {
+            best_dt = dt;
+            best = k;
+        }
+    }
+    if (best == UINT32_MAX) {
+        return;
+    }
+    const double rad = 3.14159265358979323846 / 180.0;
+    double lat = (double)s.u.gga.lat.ndeg * 1e-9, lon = (double)s.u.gga.lon.ndeg * 1e-9;
+    double dn = ((double)c->dr_hist[best].lat_ndeg * 1e-9 - lat) * 111132.0;
+    double de = ((double)c->dr_hist[best].lon_ndeg * 1e-9 - lon) * 111320.0 * cos(lat * rad);
+    double err = sqrt(dn * dn + de * de), sigma = c->dr_hist[best].sigma_m;
+    c->res->dr_gps_fixes++;
+    if (err > c->res->dr_gps_err_max_m) {
+        c->res->dr_gps_err_max_m = err;
+        c->res->dr_gps_sigma_at_max_m = sigma;
+    }
+    c->dr_gps_within2 += err <= 2.0 * sigma;
+}
+#endif
 
 /* The inputs as the board's raw-record output would send them (same encoder). */
 static void record_input(run_ctx_t *c, const oa_replay_rec_t *r)
@@ -165,6 +216,11 @@ static void observe(void *vctx, const oa_replay_rec_t *r)
     case OA_REC_REF:
         oa_fom_add_ref(c->fom, r->t_us, r->speed_mps);
         break;
+#if ONEAXIS_HAVE_OA_APP
+    case OA_REC_NMEA:
+        check_dr_gps(c, r);
+        break;
+#endif
     case OA_REC_META:
         observe_meta(c, r);
         break;
@@ -265,6 +321,14 @@ static void hal_solution(void *vctx, const oa_solution_t *sol, const struct oa_g
     oa_fom_add_sample(c->fom, &s);
     if (gps != NULL) {
         oa_fom_add_epoch(c->fom, gps->obs_tick, s.gps_speed_mps);
+    }
+    if (c->opts->dead_reckon && c->app->dr.have_course) {
+        uint32_t k = c->dr_hist_n % 64u;
+        c->dr_hist[k].t_us = c->adc_t_us;
+        c->dr_hist[k].lat_ndeg = c->app->dr.lat_ndeg;
+        c->dr_hist[k].lon_ndeg = c->app->dr.lon_ndeg;
+        c->dr_hist[k].sigma_m = q32_to_double(c->app->dr.sigma_m);
+        c->dr_hist_n++;
     }
 }
 
@@ -410,6 +474,12 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
         rc = OA_RUN_LOG_ERROR;
         goto out;
     }
+    c.latency_us = (double)cfg.align.latency_ms * 1000.0;
+    {
+        oa_nmea_config_t ncfg;
+        oa_nmea_default_config(&ncfg);
+        (void)oa_nmea_init(&c.nmea, &ncfg);
+    }
     c.app = calloc(1, sizeof *c.app);
     if (c.app == NULL || oa_app_init(c.app, &cfg) != OA_OK) {
         snprintf(err, errcap, "the core refused its configuration");
@@ -446,6 +516,9 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     res->zupt_updates = c.app->nav.zupt_updates;
     if (c.dr_compared > 0) {
         res->dr_within_2sigma = (double)c.dr_within2 / (double)c.dr_compared;
+    }
+    if (res->dr_gps_fixes > 0) {
+        res->dr_gps_within_2sigma = (double)c.dr_gps_within2 / (double)res->dr_gps_fixes;
     }
     res->latency_est_s = -1.0;
     if (o->latency_est != 0 && c.app->latency.pairs >= 2u) {

@@ -73,6 +73,9 @@ typedef struct {
     double dr_err_max_m;       /* max |DR position - truth| in outages */
     double dr_sigma_at_max_m;  /* the core's position sigma at that sample */
     double dr_within_2sigma;   /* fraction of compared samples with error <= 2 sigma */
+    /* the same against the receiver's own positions that --outage withheld (real drives) */
+    uint32_t dr_gps_fixes;     /* withheld GGA fixes compared */
+    double dr_gps_err_max_m, dr_gps_sigma_at_max_m, dr_gps_within_2sigma;
 } oa_run_result_t;
 
 /* Outcome codes. */
