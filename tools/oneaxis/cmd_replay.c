@@ -257,16 +257,10 @@ int oa_cmd_replay(int argc, char **argv)
                 }
             } else if (strcmp(a, "--process-noise") == 0) {
                 /* the RLS as a Kalman filter: sample noise m/s^2, optionally :bias walk m/s^2/sqrt(s) */
-                char num[32];
-                const char *colon = strchr(v, ':');
-                size_t len = colon ? (size_t)(colon - v) : strlen(v);
-                if (len == 0 || len >= sizeof num) {
-                    return oa_arg_fail("replay", usage, "--process-noise wants MPS2[:WALK], not '%s'", v);
-                }
-                memcpy(num, v, len);
-                num[len] = '\0';
-                if (oa_arg_double(num, &o.process_noise_mps2) != 0 || o.process_noise_mps2 < 0.0 || o.process_noise_mps2 > 8.0 ||
-                    (colon && (oa_arg_double(colon + 1, &o.bias_walk_mps2) != 0 || o.bias_walk_mps2 < 0.0 || o.bias_walk_mps2 > 8.0))) {
+                int have_walk = 0;
+                if (oa_arg_pair(v, &o.process_noise_mps2, &o.bias_walk_mps2, &have_walk) != 0 ||
+                    o.process_noise_mps2 < 0.0 || o.process_noise_mps2 > 8.0 || o.bias_walk_mps2 < 0.0 ||
+                    o.bias_walk_mps2 > 8.0) {
                     return oa_arg_fail("replay", usage, "--process-noise wants MPS2[:WALK], each 0..8, not '%s'", v);
                 }
             } else if (strcmp(a, "--lambda") == 0) {

@@ -43,6 +43,7 @@ int oa_cmd_run(int argc, char **argv);
 static const char run_usage[] =
     "usage: oneaxis run --uart DEV [--baud N] --adc IIO_PATH [--can IFACE] [--pps CHIP:LINE]\n"
     "                   [--led CHIP:LINE] [--record FILE] [--nmea-out FILE] [--seconds S]\n"
+    "                   [--dead-reckon]\n"
     "\n"
     "  --uart DEV        GPS receiver's serial port (raw 8N1)\n"
     "  --baud N          its rate (default 4800)\n"
@@ -52,7 +53,8 @@ static const char run_usage[] =
     "  --led CHIP:LINE   status LED as a GPIO output\n"
     "  --record FILE     raw record of every input received (replayable: oneaxis replay FILE)\n"
     "  --nmea-out FILE   the core's serial output (default: stdout)\n"
-    "  --seconds S       stop after S seconds (default: run until SIGINT/SIGTERM)\n";
+    "  --seconds S       stop after S seconds (default: run until SIGINT/SIGTERM)\n"
+    "  --dead-reckon     while GPS is out, the dead-reckoned position as $INGGA/$INGST on the output\n";
 
 static volatile sig_atomic_t run_stop;
 
@@ -72,6 +74,7 @@ typedef struct {
     const char *record_path;
     const char *nmea_out_path;
     double seconds;
+    int dead_reckon;
 } run_opts_t;
 
 /* Everything the loop owns, so the HAL callbacks reach it through one ctx. */
@@ -108,6 +111,10 @@ static int parse_opts(int argc, char **argv, run_opts_t *o)
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             fputs(run_usage, stdout);
             return 1;
+        }
+        if (strcmp(a, "--dead-reckon") == 0) {
+            o->dead_reckon = 1;
+            continue;
         }
         if (i + 1 >= argc) {
             fprintf(stderr, "oneaxis run: %s needs a value (or is unknown)\n%s", a, run_usage);
@@ -399,6 +406,7 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
     cfg.hal.gps_write = run_gps_write;
     cfg.hal.can_send = c->have_can ? run_can_send : NULL;
     cfg.hal.set_led = c->have_led ? run_set_led : NULL;
+    cfg.dr_output = o->dead_reckon ? 1u : 0u;
     oa_app_t *app = calloc(1, sizeof *app);
     if (app == NULL || oa_app_init(app, &cfg) != OA_OK) {
         fprintf(stderr, "oneaxis run: the core refused its configuration\n");

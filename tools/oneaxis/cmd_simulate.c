@@ -94,18 +94,11 @@ int oa_cmd_simulate(int argc, char **argv)
             if ((v = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
                 return 2;
             }
-            char sig[32];
-            const char *colon = strchr(v, ':');
-            size_t len = colon ? (size_t)(colon - v) : strlen(v);
-            if (len == 0 || len >= sizeof sig) {
-                return oa_arg_fail("simulate", usage, "--bias-wander wants SIGMA[:TAU], not '%s'", v);
+            int have_tau = 0;
+            if (oa_arg_pair(v, &wander_mps2, &wander_tau_s, &have_tau) != 0 || wander_mps2 < 0.0 || wander_mps2 > 2.0) {
+                return oa_arg_fail("simulate", usage, "--bias-wander wants SIGMA[:TAU], SIGMA m/s^2 0..2, not '%s'", v);
             }
-            memcpy(sig, v, len);
-            sig[len] = '\0';
-            if (oa_arg_double(sig, &wander_mps2) != 0 || wander_mps2 < 0.0 || wander_mps2 > 2.0) {
-                return oa_arg_fail("simulate", usage, "--bias-wander wants SIGMA m/s^2 0..2, not '%s'", v);
-            }
-            if (colon && (oa_arg_double(colon + 1, &wander_tau_s) != 0 || wander_tau_s < 0.5 || wander_tau_s > 86400.0)) {
+            if (have_tau && (wander_tau_s < 0.5 || wander_tau_s > 86400.0)) {
                 return oa_arg_fail("simulate", usage, "--bias-wander wants TAU seconds 0.5..86400, not '%s'", v);
             }
             have_wander = 1;

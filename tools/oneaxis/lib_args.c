@@ -49,6 +49,22 @@ int oa_arg_interval(const char *s, double *from_s, double *to_s)
     return 0;
 }
 
+int oa_arg_pair(const char *s, double *first, double *second, int *have_second)
+{
+    char *end;
+    errno = 0;
+    double a = strtod(s, &end);
+    if (end == s || errno != 0 || !isfinite(a) || (*end != '\0' && *end != ':')) {
+        return -1;
+    }
+    *have_second = *end == ':';
+    if (*have_second && oa_arg_double(end + 1, second) != 0) {
+        return -1;
+    }
+    *first = a;
+    return 0;
+}
+
 int oa_arg_fail(const char *cmd, const char *usage, const char *fmt, ...)
 {
     va_list ap;

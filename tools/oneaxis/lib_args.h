@@ -16,6 +16,9 @@ int oa_arg_u64(const char *s, uint64_t *out);
 /* Parse "FROM:TO" seconds with 0 <= FROM < TO; 0 or -1. */
 int oa_arg_interval(const char *s, double *from_s, double *to_s);
 
+/* Parse "X" or "X:Y" (two finite doubles); *have_second says whether Y was given. 0 or -1. */
+int oa_arg_pair(const char *s, double *first, double *second, int *have_second);
+
 /* Print "oneaxis CMD: message" and "usage: ..." to stderr; returns 2 (the exit code). */
 int oa_arg_fail(const char *cmd, const char *usage, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
