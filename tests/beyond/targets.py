@@ -180,17 +180,22 @@ def profiles(a):
         mx, med, vals = over_seeds(a, "p_hil_" + model, "car-hilly", "outage_v_err_max_mps", CAR_PROFILE, *outage)
         target("car_hilly_outage60_speed_max_pitch_comp" + sfx, f"{mx:.3f}", "report", True,
                f"median={med:.3f} seeds={per(vals, '%.3f')} profile=car")
-        c1, c2 = [], []
+        c1, c2, d1, d2 = [], [], [], []
         for scen in ("car-highway", "car-level", "car-hilly"):
+            s1, s2 = [], []
             for seed in SEEDS:
                 path = sim(a, f"p_cov_{model}_{scen}_{seed}.log", scen, "--seed", str(seed), "--gyro", *opts)
                 j = replay(a, path, *CAR_PROFILE)
-                c1.append(j["sigma1_cover"])
-                c2.append(j["sigma2_cover"])
+                s1.append(j["sigma1_cover"])
+                s2.append(j["sigma2_cover"])
+            c1 += s1
+            c2 += s2
+            d1.append(f"{scen}:{min(s1):.3f}..{max(s1):.3f}")
+            d2.append(f"{scen}:{min(s2):.3f}")
         target("sigma_coverage_1sigma" + sfx, f"{min(c1):.3f}..{max(c1):.3f}", "0.60..0.75",
-               all(0.60 <= c <= 0.75 for c in c1), "runs=car-highway,car-level,car-hilly x 6 seeds profile=car")
+               all(0.60 <= c <= 0.75 for c in c1), " ".join(d1) + " (6 seeds each) profile=car")
         target("sigma_coverage_2sigma" + sfx, f"{min(c2):.3f}", ">=0.93", all(c >= 0.93 for c in c2),
-               "runs=car-highway,car-level,car-hilly x 6 seeds profile=car")
+               " ".join(d2) + " (6 seeds each) profile=car")
         mx, med, vals = over_seeds(a, "p_ul_" + model, "ultralight", "outage_v_err_max_mps", ULTRALIGHT_PROFILE,
                                    "--gyro", "--outage", "60:90", *opts)
         target("ultralight_outage30_speed_max" + sfx, f"{mx:.3f}", "<=0.5", mx <= 0.5,
