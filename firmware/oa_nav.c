@@ -23,6 +23,7 @@ void oa_nav_default_config(oa_nav_config_t *cfg)
     cfg->rls_lambda = rls.lambda;
     cfg->rls_accel_noise_mps2 = rls.accel_noise_mps2;
     cfg->rls_bias_walk_mps2 = rls.bias_walk_mps2;
+    cfg->rls_jump_sigmas = rls.jump_sigmas;
     cfg->gps_sigma_mps = rls.gps_sigma_mps;
     cfg->gps_rate_hz = OA_GPS_RATE_HZ;
     cfg->bias_sigma_max_mps2 = oa_q32_from_decimal(OA_NAV_BIAS_SIGMA_MAX_MMPS2, 3, &flags);
@@ -70,6 +71,7 @@ oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
     rls_cfg.gps_sigma_mps = cfg->gps_sigma_mps;
     rls_cfg.accel_noise_mps2 = cfg->rls_accel_noise_mps2;
     rls_cfg.bias_walk_mps2 = cfg->rls_bias_walk_mps2;
+    rls_cfg.jump_sigmas = cfg->rls_jump_sigmas;
     err = oa_rls_init(&nav->rls, &rls_cfg);
     if (err != OA_OK) {
         return err;

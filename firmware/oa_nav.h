@@ -62,6 +62,7 @@ typedef struct {
     oa_q32_t rls_lambda;      /* RLS forgetting factor, (0.5, 1] */
     oa_q32_t rls_accel_noise_mps2; /* RLS process noise (a Kalman filter): sample white noise, m/s^2 (0: plain RLS) */
     oa_q32_t rls_bias_walk_mps2;   /* RLS process noise: bias random walk, m/s^2 per sqrt(s) (0: none) */
+    uint8_t rls_jump_sigmas;       /* RLS bias-jump detection, sigmas (0: off), 0..20 */
     oa_q32_t gps_sigma_mps;   /* GPS speed 1 sigma, m/s: RLS r, and the floor of LS sigmas */
     uint8_t gps_rate_hz;      /* GPS epochs per second, 1..sample_rate_hz */
     oa_q32_t bias_sigma_max_mps2; /* BIAS_UNCONVERGED while the bias sigma is above this */

@@ -51,6 +51,7 @@ void oa_rls_default_config(oa_rls_config_t *cfg)
     cfg->init_bias_sigma_mps2 = oa_q32_from_decimal(OA_RLS_INIT_BIAS_SIGMA_MMPS2, 3, &flags);
     cfg->accel_noise_mps2 = 0;
     cfg->bias_walk_mps2 = 0;
+    cfg->jump_sigmas = 0;
 }
 
 static void cov_init(oa_rls_t *rls, uint32_t *flags)
@@ -68,7 +69,8 @@ oa_err_t oa_rls_init(oa_rls_t *rls, const oa_rls_config_t *cfg)
         cfg->lambda > OA_Q32_ONE || cfg->gps_sigma_mps <= 0 || cfg->gps_sigma_mps > sigma_max ||
         cfg->init_speed_sigma_mps <= 0 || cfg->init_speed_sigma_mps > sigma_max ||
         cfg->init_bias_sigma_mps2 <= 0 || cfg->init_bias_sigma_mps2 > sigma_max || cfg->accel_noise_mps2 < 0 ||
-        cfg->accel_noise_mps2 > sigma_max || cfg->bias_walk_mps2 < 0 || cfg->bias_walk_mps2 > sigma_max) {
+        cfg->accel_noise_mps2 > sigma_max || cfg->bias_walk_mps2 < 0 || cfg->bias_walk_mps2 > sigma_max ||
+        cfg->jump_sigmas > 20u) {
         return OA_ERR_INVAL;
     }
     memset(rls, 0, sizeof(*rls));
@@ -115,6 +117,33 @@ static bool cov_repair(oa_rls_t *rls)
         rls->det_repairs++;
     }
     return oa_rls_cov_valid(rls);
+}
+
+typedef enum { JUMP_NONE, JUMP_HOLD, JUMP_FOUND } jump_verdict_t;
+
+/* innovation^2 > jump_sigmas^2 s (exact in 128 bits: innovation^2 is Q64, s is Q56, shifted
+ * up by 8). The first such innovation is held back (not applied: an outlier must not pull the
+ * state, or its aftermath looks like a jump the other way); OA_RLS_JUMP_EPOCHS of one sign in
+ * a row are a jump. */
+static jump_verdict_t jump_test(oa_rls_t *rls, oa_q32_t innovation, int64_t s, uint32_t *flags)
+{
+    const int64_t k = rls->cfg.jump_sigmas;
+    oa_i128_t lhs = oa_i128_mul64(innovation, innovation);
+    oa_i128_t rhs = oa_i128_mul_i64(oa_i128_mul64(s, k * k), 256, flags);
+    /* same sign each time: a jump keeps pushing one way, while an outlier's next innovation
+     * points back (the state moved towards it) */
+    bool positive = innovation > 0;
+    if (oa_i128_is_neg(oa_i128_sub(rhs, lhs))) {
+        rls->jump_run = rls->jump_run != 0u && positive != rls->jump_positive ? 1u : (uint8_t)(rls->jump_run + 1u);
+        rls->jump_positive = positive;
+    } else {
+        rls->jump_run = 0;
+    }
+    if (rls->jump_run >= OA_RLS_JUMP_EPOCHS) {
+        rls->jump_run = 0;
+        return JUMP_FOUND;
+    }
+    return rls->jump_run != 0u ? JUMP_HOLD : JUMP_NONE;
 }
 
 oa_err_t oa_rls_update(oa_rls_t *rls, uint32_t tick, oa_q32_t accel_sum, oa_q32_t gps_speed_mps)
@@ -170,9 +199,26 @@ oa_err_t oa_rls_update(oa_rls_t *rls, uint32_t tick, oa_q32_t accel_sum, oa_q32_
 
     /* update with H = [1, 0]: gains, state, then P in Joseph form */
     int64_t s = oa_q32_add(p00, rls->r_cov, &flags);
+    oa_q32_t innovation = oa_q32_sub(gps_speed_mps, rls->speed_mps, &flags);
+    jump_verdict_t jump = rls->cfg.jump_sigmas != 0u ? jump_test(rls, innovation, s, &flags) : JUMP_NONE;
+    if (jump == JUMP_HOLD) {
+        rls->p00 = p00; /* propagated, not updated: the next epoch decides */
+        rls->p01 = p01;
+        rls->p11 = p11;
+        rls->jump_held++;
+        rls->fix_flags |= flags;
+        return OA_OK;
+    }
+    if (jump == JUMP_FOUND) {
+        /* re-open speed and bias: this epoch re-seeds the speed, the next ones learn the bias */
+        p00 = qcov_square_of_q32(rls->cfg.init_speed_sigma_mps, &flags);
+        p11 = qcov_square_of_q32(rls->cfg.init_bias_sigma_mps2, &flags);
+        p01 = 0;
+        s = oa_q32_add(p00, rls->r_cov, &flags);
+        rls->jumps++;
+    }
     int64_t k0 = qcov_div(p00, s, &flags);
     int64_t k1 = qcov_div(p01, s, &flags);
-    oa_q32_t innovation = oa_q32_sub(gps_speed_mps, rls->speed_mps, &flags);
     rls->speed_mps = oa_q32_add(rls->speed_mps, qcov_mul(k0, innovation, &flags), &flags);
     rls->bias_mps2 = oa_q32_add(rls->bias_mps2, qcov_mul(k1, innovation, &flags), &flags);
 

@@ -45,7 +45,16 @@ typedef struct {
      * accel_noise/rate per tick); bias_walk_mps2: bias random walk, m/s^2 per sqrt(s). [0, 8] */
     oa_q32_t accel_noise_mps2;
     oa_q32_t bias_walk_mps2;
+    /* Bias jumps (the thesis: the bias does not drift but jumps with shocks and tilt): after
+     * OA_RLS_JUMP_EPOCHS innovations of one sign in a row beyond jump_sigmas sqrt(P00 + r), speed
+     * and bias variances are re-opened to their initial values, so the jump is learnt in a few
+     * epochs and the sigma says so; the first large innovation is held back (not applied), so a
+     * lone outlier neither pulls the state nor counts; 0: off (default), 1..20. */
+    uint8_t jump_sigmas;
 } oa_rls_config_t;
+
+/* Consecutive large innovations that make a bias jump (one alone is an outlier). */
+#define OA_RLS_JUMP_EPOCHS 2u
 
 /* The caller-owned filter. P entries are Q8.56. */
 typedef struct {
@@ -63,6 +72,10 @@ typedef struct {
     uint32_t updates;        /* observations used */
     uint32_t reinits;        /* covariance re-initialisations */
     uint32_t det_repairs;    /* steps where P01 had to be shrunk to keep det > 0 */
+    uint32_t jumps;          /* bias jumps detected (jump_sigmas) */
+    uint32_t jump_held;      /* observations held back as a possible outlier or the start of a jump */
+    uint8_t jump_run;        /* large innovations of one sign in a row so far */
+    bool jump_positive;      /* their sign */
     uint32_t rejected_order; /* observations refused: tick not after the last one */
     uint32_t fix_flags;      /* OA_FIX_* raised, sticky */
     bool cov_reinit;         /* the last update re-initialised P */

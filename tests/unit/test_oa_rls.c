@@ -269,6 +269,60 @@ static void test_process_noise_is_a_kalman_filter(void **state)
     assert_int_equal(oa_rls_init(&rls, &bad), OA_ERR_INVAL);
 }
 
+/* Bias-jump detection: a Kalman filter (lambda 1, small process noise) settled on a bias of
+ * -0.2 m/s^2 meets a 15-degree tilt step (+2.54 m/s^2). With jump_sigmas 3 the jump is found
+ * within OA_RLS_JUMP_EPOCHS + 1 epochs and the bias is within 0.05 m/s^2 ten epochs later; without it
+ * the same filter is still more than 0.5 m/s^2 off. A single outlier does not count as a jump.
+ * jump_sigmas above 20 is refused. */
+static void test_bias_jump_detection(void **state)
+{
+    (void)state;
+    double bias_after[2] = {0, 0};
+    for (int on = 0; on < 2; on++) {
+        oa_rls_config_t cfg;
+        oa_rls_default_config(&cfg);
+        cfg.lambda = OA_Q32_ONE;
+        cfg.accel_noise_mps2 = (oa_q32_t)(0.02 * Q32);
+        cfg.bias_walk_mps2 = (oa_q32_t)(0.0005 * Q32);
+        cfg.jump_sigmas = on ? 3u : 0u;
+        oa_rls_t rls;
+        assert_int_equal(oa_rls_init(&rls, &cfg), OA_OK);
+        oa_q32_t accel_sum = 0;
+        uint32_t jump_epoch = 0;
+        for (uint32_t e = 0; e < 130; e++) {
+            /* constant 20 m/s: the accelerometer reads only its bias */
+            double bias = e <= 100 ? -0.2 : 2.3366;
+            if (e > 0) {
+                accel_sum += (oa_q32_t)(bias * RATE * Q32);
+            }
+            double z = 20.0 + (e == 50 ? 1.5 : 0.0); /* one outlier at epoch 50 */
+            assert_int_equal(oa_rls_update(&rls, e * RATE, accel_sum, (oa_q32_t)(z * Q32)), OA_OK);
+            if (e == 60) {
+                assert_int_equal(rls.jumps, 0); /* the outlier alone was not a jump */
+            }
+            if (rls.jumps == 1u && jump_epoch == 0u) {
+                jump_epoch = e;
+            }
+            if (e == 101 + OA_RLS_JUMP_EPOCHS + 10) {
+                bias_after[on] = q32d(rls.bias_mps2);
+            }
+        }
+        if (on) {
+            assert_int_equal(rls.jumps, 1);
+            assert_true(jump_epoch >= 101u && jump_epoch <= 101u + OA_RLS_JUMP_EPOCHS);
+        } else {
+            assert_int_equal(rls.jumps, 0);
+        }
+    }
+    assert_true(fabs(bias_after[1] - 2.3366) < 0.05);
+    assert_true(fabs(bias_after[0] - 2.3366) > 0.5);
+    oa_rls_config_t bad;
+    oa_rls_default_config(&bad);
+    bad.jump_sigmas = 21;
+    oa_rls_t rls;
+    assert_int_equal(oa_rls_init(&rls, &bad), OA_ERR_INVAL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -279,6 +333,7 @@ int main(void)
         cmocka_unit_test(test_cov_valid_detects_indefinite),
         cmocka_unit_test(test_edges_of_q_ranges),
         cmocka_unit_test(test_process_noise_is_a_kalman_filter),
+        cmocka_unit_test(test_bias_jump_detection),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

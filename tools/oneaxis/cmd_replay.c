@@ -16,7 +16,7 @@ int oa_cmd_replay(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] [--bias-rate] "
-    "[--limit MPS] [--gain K] [--lambda L] [--process-noise MPS2[:WALK]] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--gyro] [--gyro-deadband DPS] [--close-on-velocity] [--zupt] [--latency-est report|use] [--dead-reckon] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
+    "[--limit MPS] [--gain K] [--lambda L] [--process-noise MPS2[:WALK]] [--jump-sigmas K] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--gyro] [--gyro-deadband DPS] [--close-on-velocity] [--zupt] [--latency-est report|use] [--dead-reckon] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
     "[--nmea-out FILE] [--candump FILE] [--record FILE] [--record-raw FILE] [--can IFACE [--realtime]]";
 
 /* --can: every frame also goes out on a SocketCAN interface (hal/linux); with --realtime
@@ -201,7 +201,7 @@ int oa_cmd_replay(int argc, char **argv)
                 return 2;
             }
         } else if (strcmp(a, "--strategy") == 0 || strcmp(a, "--window") == 0 || strcmp(a, "--limit") == 0 ||
-                   strcmp(a, "--gain") == 0 || strcmp(a, "--lambda") == 0 || strcmp(a, "--process-noise") == 0 || strcmp(a, "--gyro-deadband") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--latency-est") == 0 || strcmp(a, "--sigma-noise") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
+                   strcmp(a, "--gain") == 0 || strcmp(a, "--lambda") == 0 || strcmp(a, "--process-noise") == 0 || strcmp(a, "--jump-sigmas") == 0 || strcmp(a, "--gyro-deadband") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--latency-est") == 0 || strcmp(a, "--sigma-noise") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
                    strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0 ||
                    strcmp(a, "--record-raw") == 0) {
             if ((v = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
@@ -262,6 +262,10 @@ int oa_cmd_replay(int argc, char **argv)
                     o.process_noise_mps2 < 0.0 || o.process_noise_mps2 > 8.0 || o.bias_walk_mps2 < 0.0 ||
                     o.bias_walk_mps2 > 8.0) {
                     return oa_arg_fail("replay", usage, "--process-noise wants MPS2[:WALK], each 0..8, not '%s'", v);
+                }
+            } else if (strcmp(a, "--jump-sigmas") == 0) {
+                if (oa_arg_double(v, &o.jump_sigmas) != 0 || o.jump_sigmas < 1.0 || o.jump_sigmas > 20.0) {
+                    return oa_arg_fail("replay", usage, "--jump-sigmas wants sigmas 1..20, not '%s'", v);
                 }
             } else if (strcmp(a, "--lambda") == 0) {
                 if (oa_arg_double(v, &o.lambda) != 0 || o.lambda <= 0.5 || o.lambda > 1.0) {

@@ -398,6 +398,11 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
     }
     cfg->nav.rls_accel_noise_mps2 = (oa_q32_t)llround(o->process_noise_mps2 * 4294967296.0);
     cfg->nav.rls_bias_walk_mps2 = (oa_q32_t)llround(o->bias_walk_mps2 * 4294967296.0);
+    if (o->jump_sigmas < 0.0 || o->jump_sigmas > 20.0) {
+        snprintf(err, errcap, "--jump-sigmas must be 0..20");
+        return OA_RUN_BAD_OPTION;
+    }
+    cfg->nav.rls_jump_sigmas = (uint8_t)lround(o->jump_sigmas);
     if (o->core_record_raw) {
         cfg->record_raw = 1;
         cfg->serial_enabled = 0; /* the serial line carries the recording alone */

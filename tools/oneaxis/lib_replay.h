@@ -20,6 +20,7 @@ typedef struct {
     int have_window, have_limit, have_gain, have_lambda;
     double window_s, limit_mps, gain, lambda; /* lambda: the RLS forgetting factor */
     double process_noise_mps2, bias_walk_mps2; /* RLS process noise (0 0: plain RLS) */
+    double jump_sigmas;       /* RLS bias-jump detection, sigmas (0: off) */
     int have_asf;             /* the core's scale factor (Table 4.1 sweep), m/s^2 per volt */
     double asf;
     int three_state;          /* estimate the bias rate too (Table 4.4) */
