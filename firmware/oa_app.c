@@ -76,6 +76,11 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
         app->counters.gps_rejected++;
         return;
     }
+#if OA_ASF_ENABLE
+    if (app->cfg.asf_est != 0u) {
+        (void)oa_asf_epoch(&app->asf, obs->obs_tick, speed_mps); /* refusals are counted in it */
+    }
+#endif
     /* the grade only from an epoch the navigator took (a gated spike must not tilt the
      * road); this epoch's LS sum ends before obs_tick, so doing it after is the same */
     if (grade_on && oa_grade_epoch(&app->grade, obs) == OA_OK) {
@@ -227,6 +232,15 @@ static void gyro_step(oa_app_t *app, uint32_t index)
 static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
 {
     uint32_t tick = app->counters.samples;
+#if OA_ASF_ENABLE
+    if (app->cfg.asf_est != 0u) {
+        /* the estimator sums the raw sample, so its own correction never feeds back */
+        oa_asf_sample(&app->asf, accel_mps2);
+        if (app->cfg.asf_est == 2u) {
+            accel_mps2 = oa_q32_mul(accel_mps2, oa_asf_correction(&app->asf), &app->asf.flags);
+        }
+    }
+#endif
     oa_nav_sample(&app->nav, accel_mps2);
     app->counters.samples++;
     oa_nav_solution(&app->nav, &app->solution);
@@ -245,6 +259,12 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
         app->solution.status |= OA_STATUS_SATURATED; /* flag, never hide: reported once */
         app->grade.flags = 0;
     }
+#if OA_ASF_ENABLE
+    if (app->asf.flags != 0u) {
+        app->solution.status |= OA_STATUS_SATURATED;
+        app->asf.flags = 0;
+    }
+#endif
     send_outputs(app, tick);
     oa_nav_clear_flags(&app->nav);
     if (app->cfg.hal.on_solution != NULL) {
@@ -325,6 +345,10 @@ void oa_app_default_config(oa_app_config_t *cfg)
     oa_latency_default_config(&cfg->latency);
 
     cfg->latency_est = 0;
+    cfg->asf_est = 0;
+#if OA_ASF_ENABLE
+    oa_asf_default_config(&cfg->asf);
+#endif
     cfg->gyro_pitch = 0;
     cfg->serial_enabled = 1;
     cfg->can_enabled = 1;
@@ -365,6 +389,20 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     if ((err = oa_latency_init(&app->latency, &cfg->latency)) != OA_OK) {
         return err;
     }
+#if OA_ASF_ENABLE
+    if (cfg->asf_est > 2u) {
+        return OA_ERR_INVAL;
+    }
+    oa_asf_config_t asf = cfg->asf;
+    asf.sample_rate_hz = cfg->nav.sample_rate_hz;
+    if ((err = oa_asf_init(&app->asf, &asf)) != OA_OK) {
+        return err;
+    }
+#else
+    if (cfg->asf_est != 0u) {
+        return OA_ERR_INVAL; /* compiled out of this image (OA_ASF_ENABLE 0) */
+    }
+#endif
 
     oa_line_config_t line = cfg->line;
     line.buffer = app->line_buf;

@@ -26,6 +26,7 @@
 
 #include "oa_accel.h"
 #include "oa_align.h"
+#include "oa_asf.h"
 #include "oa_can.h"
 #include "oa_config.h"
 #include "oa_err.h"
@@ -86,6 +87,13 @@ typedef struct {
     oa_latency_config_t latency;
     uint8_t latency_est;        /* 0: off; 1: estimate the GPS latency (oa_latency) and report it;
                                  * 2: and, once frozen, use it for the epochs after (default 0) */
+    uint8_t asf_est;            /* 0: off; 1: estimate the scale-factor error k (oa_asf) and report
+                                 * it; 2: and multiply every sample by (1 + k) before the
+                                 * navigator once k is reportable (default 0; not with
+                                 * OA_ASF_ENABLE 0: oa_app_init refuses 1 and 2) */
+#if OA_ASF_ENABLE
+    oa_asf_config_t asf;        /* its settings (sample rate from nav) */
+#endif
     uint8_t gyro_pitch;         /* 1: integrate the gyro's pitch and take g sin(pitch) out of
                                  * every sample (replaces the GPS grade while on; default 0) */
     uint8_t serial_enabled;     /* 1: send the $POAX sentence (default 1) */
@@ -134,6 +142,9 @@ typedef struct {
     oa_grade_t grade;
     oa_latency_t latency;
     uint8_t latency_applied;    /* the frozen estimate was handed to the aligner */
+#if OA_ASF_ENABLE
+    oa_asf_t asf;               /* scale-factor error (asf_est; idle while off) */
+#endif
     oa_gyro_t gyro;
     oa_ring_t gyro_ring;
     oa_gyro_record_t gyro_buf[OA_GYRO_RING_SIZE];

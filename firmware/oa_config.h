@@ -208,4 +208,51 @@
 #define OA_NAV_ZUPT_SIGMA_MMPS 20
 #endif
 
+/* Scale-factor estimation (oa_asf, issue 9 item 5; off at run time by default). Compiled in
+ * only where OA_ASF_ENABLE is 1: the STM32 board image sets 0 (its 32 KiB flash and 8 KiB
+ * RAM are full), the host keeps it. */
+#ifndef OA_ASF_ENABLE
+#define OA_ASF_ENABLE 1
+#endif
+/* Running sums kept for delayed GPS epochs, ticks (as the navigator's delay buffer). */
+#ifndef OA_ASF_HISTORY_TICKS
+#define OA_ASF_HISTORY_TICKS OA_DELAY_BUFFER_SAMPLES
+#endif
+/* Memory of k, epochs (P / lambda with lambda = 1 - 1/memory). */
+#ifndef OA_ASF_MEMORY_EPOCHS
+#define OA_ASF_MEMORY_EPOCHS 300
+#endif
+/* 1 sigma of the per-epoch residual dz - u, mm/s. */
+#ifndef OA_ASF_RESID_SIGMA_MMPS
+#define OA_ASF_RESID_SIGMA_MMPS 100
+#endif
+/* Prior 1 sigma of k (per mille) and of the bias (mm/s^2); bias random walk per epoch (mm/s^2). */
+#ifndef OA_ASF_INIT_SIGMA_K_PERMILLE
+#define OA_ASF_INIT_SIGMA_K_PERMILLE 100
+#endif
+#ifndef OA_ASF_INIT_SIGMA_BIAS_MMPS2
+#define OA_ASF_INIT_SIGMA_BIAS_MMPS2 1000
+#endif
+#ifndef OA_ASF_BIAS_WALK_MMPS2
+#define OA_ASF_BIAS_WALK_MMPS2 20
+#endif
+/* GPS speed change per second below which an epoch says nothing of k, mm/s^2. */
+#ifndef OA_ASF_EXCITATION_MIN_MMPS2
+#define OA_ASF_EXCITATION_MIN_MMPS2 200
+#endif
+/* Bias-jump gate, innovation sigmas; excited epochs and sigma of k (per mille) to report k;
+ * epochs farther apart than this (ticks) start a new pair. */
+#ifndef OA_ASF_GATE_SIGMAS
+#define OA_ASF_GATE_SIGMAS 5
+#endif
+#ifndef OA_ASF_MIN_UPDATES
+#define OA_ASF_MIN_UPDATES 20
+#endif
+#ifndef OA_ASF_REPORT_SIGMA_MAX_PERMILLE
+#define OA_ASF_REPORT_SIGMA_MAX_PERMILLE 10
+#endif
+#ifndef OA_ASF_MAX_GAP_TICKS
+#define OA_ASF_MAX_GAP_TICKS 30
+#endif
+
 #endif /* OA_CONFIG_H */

@@ -4,6 +4,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
@@ -16,7 +17,7 @@ int oa_cmd_replay(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] "
-    "[--limit MPS] [--gain K] [--lambda L] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--gyro] [--zupt] [--latency-est report|use] [--dead-reckon] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
+    "[--limit MPS] [--gain K] [--lambda L] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--gyro] [--zupt] [--latency-est report|use] [--asf-est report|use] [--dead-reckon] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
     "[--nmea-out FILE] [--candump FILE] [--record FILE] [--record-raw FILE] [--can IFACE [--realtime]]";
 
 /* --can: every frame also goes out on a SocketCAN interface (hal/linux); with --realtime
@@ -90,6 +91,17 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
             printf(", \"latency_est_s\": null");
         }
     }
+    if (o->asf_est != 0) {
+        /* null until k is reportable (enough excited epochs, sigma small enough) */
+        printf(", \"asf_est_mode\": \"%s\", \"asf_assumed\": %.4f", o->asf_est == 2 ? "use" : "report", r->asf_assumed);
+        if (isnan(r->asf_est)) {
+            printf(", \"asf_est\": null, \"asf_est_sigma\": null");
+        } else {
+            printf(", \"asf_est\": %.4f, \"asf_est_sigma\": %.4f", r->asf_est, r->asf_est_sigma);
+        }
+        printf(", \"asf_est_k\": %.5f, \"asf_est_updates\": %u, \"asf_est_low_excitation\": %u, \"asf_est_bias_jumps\": %u",
+               r->asf_est_k_last, r->asf_est_updates, r->asf_est_low_excitation, r->asf_est_bias_jumps);
+    }
     printf(", \"eval_from_s\": %.1f", f->eval_from_s);
     printf(", \"core\": {\"samples\": %u, \"epochs\": %u, \"epochs_no_fix\": %u, \"gps_rejected\": %u, "
            "\"lines_rejected\": %u, \"sentences_rejected\": %u, \"sentences_ignored\": %u, \"uart_overruns\": %u, "
@@ -126,6 +138,18 @@ static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_r
         if (f->have_outage) {
             printf("  %-28s speed RMS %.3f, max %.3f m/s; distance growth max %.2f m\n", "in GPS outages",
                    f->outage_v_err_rms_mps, f->outage_v_err_max_mps, f->outage_pos_err_max_m);
+        }
+    }
+    if (o->asf_est != 0) {
+        if (isnan(r->asf_est)) {
+            printf("  %-28s not reportable (k %.4f; %u excited epochs, %u low excitation, %u bias jumps)\n",
+                   "scale factor estimate", r->asf_est_k_last, r->asf_est_updates, r->asf_est_low_excitation,
+                   r->asf_est_bias_jumps);
+        } else {
+            printf("  %-28s %.4f +- %.4f m/s^2/V (assumed %.4f; %u excited epochs, %u low excitation, %u bias "
+                   "jumps%s)\n", "scale factor estimate", r->asf_est, r->asf_est_sigma, r->asf_assumed,
+                   r->asf_est_updates, r->asf_est_low_excitation, r->asf_est_bias_jumps,
+                   o->asf_est == 2 ? "; used" : "");
         }
     }
     if (r->rejected_total > 0) {
@@ -192,7 +216,7 @@ int oa_cmd_replay(int argc, char **argv)
                 return 2;
             }
         } else if (strcmp(a, "--strategy") == 0 || strcmp(a, "--window") == 0 || strcmp(a, "--limit") == 0 ||
-                   strcmp(a, "--gain") == 0 || strcmp(a, "--lambda") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--latency-est") == 0 || strcmp(a, "--sigma-noise") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
+                   strcmp(a, "--gain") == 0 || strcmp(a, "--lambda") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--latency-est") == 0 || strcmp(a, "--asf-est") == 0 || strcmp(a, "--sigma-noise") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
                    strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0 ||
                    strcmp(a, "--record-raw") == 0) {
             if ((v = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
@@ -218,6 +242,11 @@ int oa_cmd_replay(int argc, char **argv)
                     return oa_arg_fail("replay", usage, "--latency-est wants report|use, not '%s'", v);
                 }
                 o.latency_est = strcmp(v, "use") == 0 ? 2 : 1;
+            } else if (strcmp(a, "--asf-est") == 0) {
+                if (strcmp(v, "report") != 0 && strcmp(v, "use") != 0) {
+                    return oa_arg_fail("replay", usage, "--asf-est wants report|use, not '%s'", v);
+                }
+                o.asf_est = strcmp(v, "use") == 0 ? 2 : 1;
             } else if (strcmp(a, "--gate") == 0) {
                 if (oa_arg_double(v, &o.gate_sigmas) != 0 || o.gate_sigmas < 1.0 || o.gate_sigmas > 20.0) {
                     return oa_arg_fail("replay", usage, "--gate wants sigmas 1..20, not '%s'", v);

@@ -298,6 +298,11 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
     cfg->gyro_pitch = o->gyro ? 1u : 0u;
     cfg->nav.zupt = o->zupt ? 1u : 0u;
     cfg->latency_est = (uint8_t)o->latency_est;
+    if (o->asf_est < 0 || o->asf_est > 2) {
+        snprintf(err, errcap, "--asf-est must be report|use");
+        return OA_RUN_BAD_OPTION;
+    }
+    cfg->asf_est = (uint8_t)o->asf_est;
     oa_dr_config_t dr_cfg;
     oa_dr_default_config(&dr_cfg);
     (void)oa_dr_init(&c->dr, &dr_cfg);
@@ -457,6 +462,23 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
         res->latency_est_s = (double)oa_latency_ticks(&c.app->latency, &done) / (double)cfg.nav.sample_rate_hz;
         res->latency_est_done = done;
     }
+    res->asf_assumed = (double)cfg.accel.asf_umps2_per_v / 1e6;
+    res->asf_est = NAN;
+    res->asf_est_sigma = NAN;
+#if OA_ASF_ENABLE
+    if (o->asf_est != 0) {
+        oa_q32_t k = 0, sigma = 0;
+        bool ok = oa_asf_estimate(&c.app->asf, &k, &sigma);
+        res->asf_est_k_last = (double)k / 4294967296.0;
+        if (ok) {
+            res->asf_est = res->asf_assumed * (1.0 + res->asf_est_k_last);
+            res->asf_est_sigma = res->asf_assumed * (double)sigma / 4294967296.0;
+        }
+        res->asf_est_updates = c.app->asf.updates;
+        res->asf_est_low_excitation = c.app->asf.low_excitation;
+        res->asf_est_bias_jumps = c.app->asf.bias_jumps;
+    }
+#endif
     res->rejected_total = oa_replay_log_rejected(log);
     res->log_s = (double)res->stats.last_t_us / 1e6;
     if (r != 0) {

@@ -28,6 +28,7 @@ typedef struct {
     int gyro;                 /* pitch from the log's G records taken out of the acceleration */
     int zupt;                 /* zero-velocity updates */
     int latency_est;          /* 0 off, 1 estimate the GPS latency and report it, 2 and use it */
+    int asf_est;              /* 0 off, 1 estimate the scale factor (oa_asf) and report it, 2 and use it */
     int dead_reckon;          /* a dead-reckoned position (oa_dr), checked against "M origin" truth */
     double eval_from_s;       /* figures from this time on (0: from the first applied epoch) */
     oa_replay_interval_t outages[OA_RUN_MAX_OUTAGES]; /* GPS ignored in these (bytes dropped) */
@@ -66,6 +67,13 @@ typedef struct {
     uint32_t zupt_updates;     /* samples the core held at zero speed */
     double latency_est_s;      /* the core's latency estimate (latency_est), -1 if none */
     int latency_est_done;
+    double asf_assumed;        /* the core's Asf, m/s^2 per volt */
+    double asf_est;            /* assumed Asf (1 + k), m/s^2 per volt (asf_est on), NAN until reportable */
+    double asf_est_sigma;      /* its 1 sigma, m/s^2 per volt (NAN as above) */
+    double asf_est_k_last;     /* k as it stands, reportable or not */
+    uint32_t asf_est_updates;  /* excited epochs that updated k */
+    uint32_t asf_est_low_excitation; /* epochs that updated only the bias */
+    uint32_t asf_est_bias_jumps;     /* epochs gated as a bias jump */
     int have_dr_check;         /* truth positions were compared in outages */
     double dr_err_max_m;       /* max |DR position - truth| in outages */
     double dr_sigma_at_max_m;  /* the core's position sigma at that sample */
