@@ -67,8 +67,8 @@ typedef struct {
     uint32_t flags;          /* OA_FIX_* raised here (saturated, covariance clamped) */
 } oa_asf_t;
 
-/* Defaults from oa_config.h: memory 300 epochs, residual 0.1 m/s, prior k 0.1 and b 1 m/s^2,
- * walk 0.02 m/s^2, excitation 0.2 m/s^2, gate 5 sigmas, 20 updates and sigma 0.01 to report. */
+/* Defaults from oa_config.h: memory 300 epochs, residual 0.05 m/s, prior k 0.1 and b 1 m/s^2,
+ * walk 0.02 m/s^2, excitation 0.2 m/s^2, gate 5 sigmas, 20 updates and sigma 0.05 to report. */
 void oa_asf_default_config(oa_asf_config_t *cfg);
 
 /* Check cfg and start at tick 0 with k = b = 0 and the prior covariance. OA_ERR_INVAL for a

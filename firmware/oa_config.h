@@ -222,9 +222,10 @@
 #ifndef OA_ASF_MEMORY_EPOCHS
 #define OA_ASF_MEMORY_EPOCHS 300
 #endif
-/* 1 sigma of the per-epoch residual dz - u, mm/s. */
+/* 1 sigma of the per-epoch residual dz - u, mm/s (GPS speed noise of two epochs plus one
+ * second of sample noise; docs/estimation.md). */
 #ifndef OA_ASF_RESID_SIGMA_MMPS
-#define OA_ASF_RESID_SIGMA_MMPS 100
+#define OA_ASF_RESID_SIGMA_MMPS 50
 #endif
 /* Prior 1 sigma of k (per mille) and of the bias (mm/s^2); bias random walk per epoch (mm/s^2). */
 #ifndef OA_ASF_INIT_SIGMA_K_PERMILLE
@@ -249,7 +250,7 @@
 #define OA_ASF_MIN_UPDATES 20
 #endif
 #ifndef OA_ASF_REPORT_SIGMA_MAX_PERMILLE
-#define OA_ASF_REPORT_SIGMA_MAX_PERMILLE 10
+#define OA_ASF_REPORT_SIGMA_MAX_PERMILLE 50
 #endif
 #ifndef OA_ASF_MAX_GAP_TICKS
 #define OA_ASF_MAX_GAP_TICKS 30

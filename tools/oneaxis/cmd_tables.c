@@ -11,16 +11,18 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "lib_args.h"
 #include "lib_replay.h"
 #include "lib_sim.h"
 
 int oa_cmd_tables(int argc, char **argv);
+int oa_cmd_import(int argc, char **argv);
 
-static const char usage[] = "oneaxis tables [--markdown] [--only TEXT]";
+static const char usage[] = "oneaxis tables [--markdown] [--only TEXT] [--data DIR]";
 
-enum { COL_V = 1, COL_POS = 2, COL_RESETS = 4, COL_BIAS = 8, COL_SLOPE = 16, COL_TRUTH = 32, COL_OUTAGE = 64, COL_SIGMA = 128, COL_LATENCY = 256 };
+enum { COL_V = 1, COL_POS = 2, COL_RESETS = 4, COL_BIAS = 8, COL_SLOPE = 16, COL_TRUTH = 32, COL_OUTAGE = 64, COL_SIGMA = 128, COL_LATENCY = 256, COL_ASF = 512 };
 
 typedef struct {
     const char *section; /* rows with the same section print as one table */
@@ -47,6 +49,8 @@ typedef struct {
     int zupt;                          /* replay --zupt */
     double skip_s;                     /* 0: car-level/car-tilt not cut at the gear change; -1: cut (default) */
     int latency_est;                   /* replay --latency-est: 0 off, 1 report, 2 use */
+    double asf_true;                   /* simulate --asf-true, 0: the nominal 3.92 */
+    int asf_est;                       /* replay --asf-est: 0 off, 1 report, 2 use */
 } extras_t;
 
 typedef struct {
@@ -67,24 +71,32 @@ typedef struct {
 #define B1 "beyond 1  road grade from GPS (car-hilly: 3 deg hills; no thesis figure)"
 #define B1O "beyond 1  road grade, GPS outage 310-370 s (car-hilly / car-highway)"
 #define BROW(sec, lab, scen, strat, gr, from, to)                                                                \
-    {{sec, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {gr, from, to, 0, 0, 0, 0, 0, -1, 0}}
+    {{sec, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {gr, from, to, 0, 0, 0, 0, 0, -1, 0, 0, 0}}
 #define B2 "beyond 2  innovation gate, 5 sigma (car-level with a 20 m/s multipath spike every 10th fix)"
 #define GROW(lab, strat, gate)                                                                                   \
-    {{B2, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, 0, 0, gate, 10, 0, 0, 0, -1, 0}}
+    {{B2, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, 0, 0, gate, 10, 0, 0, 0, -1, 0, 0, 0}}
 #define B3 "beyond 3  speed sigma calibration: fraction of samples with |error| <= 1 / 2 sigma (goal 0.60-0.75 / >= 0.93)"
 #define SROW(lab, scen, strat, noise, from, to)                                                                  \
-    {{B3, COL_TRUTH | COL_SIGMA, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {"auto", from, to, 0, 0, noise, 0, 0, -1, 0}}
+    {{B3, COL_TRUTH | COL_SIGMA, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {"auto", from, to, 0, 0, noise, 0, 0, -1, 0, 0, 0}}
 #define B6 "beyond 6  GPS latency estimated (simulated receiver: 2.0 s; the core assumed 2.0 s before)"
 #define LROW(lab, scen, strat, mode)                                                                             \
     {{B6, COL_TRUTH | COL_LATENCY, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N},                     \
-     {NULL, 0, 0, 0, 0, 0, 0, 0, -1, mode}}
+     {NULL, 0, 0, 0, 0, 0, 0, 0, -1, mode, 0, 0}}
 #define B5 "beyond 5  gyro pitch compensation (--gyro; the car-highway tilt steps and the car-hilly grade seen by the gyro)"
 #define YROW(lab, scen, strat, gy, from, to)                                                                     \
-    {{B5, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, from, to, 0, 0, 0, gy, 0, -1, 0}}
+    {{B5, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, from, to, 0, 0, 0, gy, 0, -1, 0, 0, 0}}
+#define B7 "beyond 7  scale factor estimated (simulated part Asf 3.72 / 3.92 / 4.12 m/s^2/V; the core assumes 3.92)"
+#define AROW(lab, scen, strat, asf_true, mode)                                                                  \
+    {{B7, COL_V | COL_TRUTH | COL_ASF, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N},              \
+     {NULL, 0, 0, 0, 0, 0, 0, 0, -1, 0, asf_true, mode}}
+#define B7C "beyond 7  comma2k19 minute: Table 4.1 sweep (assumed Asf) and the estimate; v err vs the car's CAN speed"
+#define CROW(lab, strat, asf, mode, thesis)                                                                     \
+    {{B7C, COL_V | COL_TRUTH | COL_ASF, lab, "comma2k19", 0, 1, strat, 3, 0, 0, asf, 0, thesis, N, N, N, N, N}, \
+     {NULL, 0, 0, 0, 0, 0, 0, 0, -1, 0, 0, mode}}
 #define B4 "beyond 4  zero-velocity updates (car-level not cut: at rest until 14 s, GPS out 6-14 s)"
 #define ZROW(lab, strat, z)                                                                                      \
     {{B4, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N},                \
-     {NULL, 6, 14, 0, 0, 0, 0, z, 0, 0}}
+     {NULL, 6, 14, 0, 0, 0, 0, z, 0, 0, 0, 0}}
 
 static const row_t rows[] = {
     {T41, COL_V, "Asf 3.60", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.60, 0, 0.90, N, N, N, N, N},
@@ -181,12 +193,107 @@ static const beyond_row_t beyond_rows[] = {
     LROW("car-highway, estimate used", "car-highway", "window", 2),
     LROW("ultralight, assumed", "ultralight", "window", 1),
     LROW("ultralight, estimate used", "ultralight", "window", 2),
+    AROW("highway 3.72, window, nominal 3.92", "car-highway", "window", 3.72, 1),
+    AROW("highway 3.72, window, estimate used", "car-highway", "window", 3.72, 2),
+    AROW("highway 3.72, limit-relearn, nominal 3.92", "car-highway", "limit-relearn", 3.72, 1),
+    AROW("highway 3.72, limit-relearn, estimate used", "car-highway", "limit-relearn", 3.72, 2),
+    AROW("highway 3.92, window, nominal 3.92", "car-highway", "window", 3.92, 1),
+    AROW("highway 3.92, window, estimate used", "car-highway", "window", 3.92, 2),
+    AROW("highway 3.92, limit-relearn, nominal 3.92", "car-highway", "limit-relearn", 3.92, 1),
+    AROW("highway 3.92, limit-relearn, estimate used", "car-highway", "limit-relearn", 3.92, 2),
+    AROW("highway 4.12, window, nominal 3.92", "car-highway", "window", 4.12, 1),
+    AROW("highway 4.12, window, estimate used", "car-highway", "window", 4.12, 2),
+    AROW("highway 4.12, limit-relearn, nominal 3.92", "car-highway", "limit-relearn", 4.12, 1),
+    AROW("highway 4.12, limit-relearn, estimate used", "car-highway", "limit-relearn", 4.12, 2),
+    AROW("level 3.72, window, nominal 3.92", "car-level", "window", 3.72, 1),
+    AROW("level 3.72, window, estimate used", "car-level", "window", 3.72, 2),
+    AROW("level 3.72, open-loop, nominal 3.92", "car-level", "open-loop", 3.72, 1),
+    AROW("level 3.72, open-loop, estimate used", "car-level", "open-loop", 3.72, 2),
+    AROW("level 3.92, window, nominal 3.92", "car-level", "window", 3.92, 1),
+    AROW("level 3.92, window, estimate used", "car-level", "window", 3.92, 2),
+    AROW("level 3.92, open-loop, nominal 3.92", "car-level", "open-loop", 3.92, 1),
+    AROW("level 3.92, open-loop, estimate used", "car-level", "open-loop", 3.92, 2),
+    AROW("level 4.12, window, nominal 3.92", "car-level", "window", 4.12, 1),
+    AROW("level 4.12, window, estimate used", "car-level", "window", 4.12, 2),
+    AROW("level 4.12, open-loop, nominal 3.92", "car-level", "open-loop", 4.12, 1),
+    AROW("level 4.12, open-loop, estimate used", "car-level", "open-loop", 4.12, 2),
+    CROW("open-loop, Asf 3.60", "open-loop", 3.60, 0, 0.9),
+    CROW("open-loop, Asf 3.65", "open-loop", 3.65, 0, 0.84),
+    CROW("open-loop, Asf 3.70", "open-loop", 3.70, 0, 0.79),
+    CROW("open-loop, Asf 3.75", "open-loop", 3.75, 0, 0.75),
+    CROW("open-loop, Asf 3.80", "open-loop", 3.80, 0, 0.73),
+    CROW("open-loop, Asf 3.85", "open-loop", 3.85, 0, 0.73),
+    CROW("open-loop, Asf 3.88", "open-loop", 3.88, 0, 0.73),
+    CROW("open-loop, Asf 3.90", "open-loop", 3.90, 0, 0.74),
+    CROW("open-loop, Asf 3.92", "open-loop", 3.92, 0, 0.74),
+    CROW("open-loop, Asf 3.94", "open-loop", 3.94, 0, 0.75),
+    CROW("open-loop, Asf 4.00", "open-loop", 4.00, 0, 0.79),
+    CROW("open-loop, Asf 4.05", "open-loop", 4.05, 0, 0.85),
+    CROW("open-loop, Asf 4.10", "open-loop", 4.10, 0, 0.9),
+    CROW("window, Asf 3.60", "window", 3.60, 0, N),
+    CROW("window, Asf 3.65", "window", 3.65, 0, N),
+    CROW("window, Asf 3.70", "window", 3.70, 0, N),
+    CROW("window, Asf 3.75", "window", 3.75, 0, N),
+    CROW("window, Asf 3.80", "window", 3.80, 0, N),
+    CROW("window, Asf 3.85", "window", 3.85, 0, N),
+    CROW("window, Asf 3.88", "window", 3.88, 0, N),
+    CROW("window, Asf 3.90", "window", 3.90, 0, N),
+    CROW("window, Asf 3.92", "window", 3.92, 0, N),
+    CROW("window, Asf 3.94", "window", 3.94, 0, N),
+    CROW("window, Asf 4.00", "window", 4.00, 0, N),
+    CROW("window, Asf 4.05", "window", 4.05, 0, N),
+    CROW("window, Asf 4.10", "window", 4.10, 0, N),
+    CROW("open-loop, estimate reported", "open-loop", 0, 1, N),
+    CROW("open-loop, estimate used", "open-loop", 0, 2, N),
+    CROW("window, estimate reported", "window", 0, 1, N),
+    CROW("window, estimate used", "window", 0, 2, N),
+    CROW("rls, estimate reported", "rls", 0, 1, N),
+    CROW("rls, estimate used", "rls", 0, 2, N),
 };
 #undef N
 
-/* Simulate the row's drive into memory and replay it. */
+/* The real comma2k19 minute, imported once (rows of scenario "comma2k19"); NULL until then. */
+static const char *comma_log;
+
+/* The replay options of a row. */
+static void row_opts(const row_t *row, const extras_t *x, oa_run_opts_t *o)
+{
+    oa_run_default_opts(o);
+    o->strategy = row->strategy;
+    if (row->window_s > 0) {
+        o->have_window = 1, o->window_s = row->window_s;
+    }
+    if (row->limit_mps > 0) {
+        o->have_limit = 1, o->limit_mps = row->limit_mps;
+    }
+    if (row->gain > 0) {
+        o->have_gain = 1, o->gain = row->gain;
+    }
+    if (row->asf > 0) {
+        o->have_asf = 1, o->asf = row->asf;
+    }
+    o->three_state = row->three_state;
+    o->grade = x->grade;
+    o->gate_sigmas = x->gate_sigmas;
+    o->sigma_noise_mps2 = x->sigma_noise_mps2;
+    o->gyro = x->gyro;
+    o->zupt = x->zupt;
+    o->latency_est = x->latency_est;
+    o->asf_est = x->asf_est;
+}
+
+/* Simulate the row's drive into memory and replay it (or replay the imported real log). */
 static int run_row(const row_t *row, const extras_t *x, oa_run_result_t *res, char *err, size_t errcap)
 {
+    if (strcmp(row->scenario, "comma2k19") == 0) {
+        if (comma_log == NULL) {
+            snprintf(err, errcap, "the comma2k19 minute could not be imported (--data DIR)");
+            return -1;
+        }
+        oa_run_opts_t o;
+        row_opts(row, x, &o);
+        return oa_run_replay_file(comma_log, &o, res, NULL, err, errcap) == OA_RUN_OK ? 0 : -1;
+    }
     oa_sim_options_t so;
     if (oa_sim_default_options(&so, row->scenario) != 0) {
         snprintf(err, errcap, "unknown scenario '%s'", row->scenario);
@@ -204,6 +311,9 @@ static int run_row(const row_t *row, const extras_t *x, oa_run_result_t *res, ch
     so.seed = row->seed;
     so.gps_spike_every = x->spike_every;
     so.write_gyro = x->gyro;
+    if (x->asf_true > 0) {
+        so.asf_true = x->asf_true;
+    }
     if (x->outage_to_s > x->outage_from_s) {
         so.outages[0].from_s = x->outage_from_s;
         so.outages[0].to_s = x->outage_to_s;
@@ -218,27 +328,7 @@ static int run_row(const row_t *row, const extras_t *x, oa_run_result_t *res, ch
         return -1;
     }
     oa_run_opts_t o;
-    oa_run_default_opts(&o);
-    o.strategy = row->strategy;
-    if (row->window_s > 0) {
-        o.have_window = 1, o.window_s = row->window_s;
-    }
-    if (row->limit_mps > 0) {
-        o.have_limit = 1, o.limit_mps = row->limit_mps;
-    }
-    if (row->gain > 0) {
-        o.have_gain = 1, o.gain = row->gain;
-    }
-    if (row->asf > 0) {
-        o.have_asf = 1, o.asf = row->asf;
-    }
-    o.three_state = row->three_state;
-    o.grade = x->grade;
-    o.gate_sigmas = x->gate_sigmas;
-    o.sigma_noise_mps2 = x->sigma_noise_mps2;
-    o.gyro = x->gyro;
-    o.zupt = x->zupt;
-    o.latency_est = x->latency_est;
+    row_opts(row, x, &o);
     /* the highway drive is not cut (its tilt steps are at drive time); its figures start
      * after the gear change too */
     if (strcmp(row->scenario, "car-highway") == 0 || strcmp(row->scenario, "car-hilly") == 0) {
@@ -271,10 +361,12 @@ static void header(const row_t *row, int md)
     }
     const char *names[] = {"v RSS m/s", "pos RSS m", "resets", "bias mean", "bias RMS", "bias slope m/s^3",
                            "v err vs truth RMS m/s", "v err max m/s", "outage v max m/s", "outage dist max m",
-                           "within 1 sigma", "within 2 sigma", "latency est s"};
+                           "within 1 sigma", "within 2 sigma", "latency est s", "Asf est +- 1 sigma",
+                           "excited/low/jumps"};
     unsigned masks[] = {COL_V, COL_POS, COL_RESETS, COL_BIAS, COL_BIAS, COL_SLOPE, COL_TRUTH, COL_OUTAGE, COL_OUTAGE,
-                        COL_OUTAGE, COL_SIGMA, COL_SIGMA, COL_LATENCY};
-    for (int k = 0; k < 13; k++) {
+                        COL_OUTAGE, COL_SIGMA, COL_SIGMA, COL_LATENCY, COL_ASF, COL_ASF};
+    const int n_cols = (int)(sizeof masks / sizeof masks[0]);
+    for (int k = 0; k < n_cols; k++) {
         if (row->cols & masks[k]) {
             printf(md ? " %s |" : " %-18s", names[k]);
         }
@@ -282,7 +374,7 @@ static void header(const row_t *row, int md)
     printf("\n");
     if (md) {
         printf("|---|");
-        for (int k = 0; k < 13; k++) {
+        for (int k = 0; k < n_cols; k++) {
             if (row->cols & masks[k]) {
                 printf("---|");
             }
@@ -291,10 +383,35 @@ static void header(const row_t *row, int md)
     }
 }
 
+/* Import the comma2k19 minute of data_dir into a temporary log (comma_log); 0 on success. */
+static int import_comma(const char *data_dir, char *path, size_t cap)
+{
+    const char *tmp = getenv("TMPDIR");
+    snprintf(path, cap, "%s/oneaxis-tables-XXXXXX", tmp != NULL ? tmp : "/tmp");
+    int fd = mkstemp(path);
+    if (fd < 0) {
+        return -1;
+    }
+    close(fd);
+    char dir[512];
+    snprintf(dir, sizeof dir, "%s/comma2k19-rav4", data_dir);
+    char *args[] = {"import", "comma2k19", dir, "-o", path, NULL};
+    if (oa_cmd_import(5, args) != 0) {
+        remove(path);
+        return -1;
+    }
+    comma_log = path;
+    return 0;
+}
+
 int oa_cmd_tables(int argc, char **argv)
 {
     int md = 0;
     const char *only = NULL;
+    const char *data_dir = getenv("ONEAXIS_SHARED_DATA");
+    if (data_dir == NULL) {
+        data_dir = "../shared/data";
+    }
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             printf("usage: %s\n", usage);
@@ -305,14 +422,29 @@ int oa_cmd_tables(int argc, char **argv)
             if ((only = oa_arg_value(argc, argv, &i, "tables", usage)) == NULL) {
                 return 2;
             }
+        } else if (strcmp(argv[i], "--data") == 0) {
+            if ((data_dir = oa_arg_value(argc, argv, &i, "tables", usage)) == NULL) {
+                return 2;
+            }
         } else {
             return oa_arg_fail("tables", usage, "unknown option '%s'", argv[i]);
         }
     }
     const char *last = NULL;
     int failures = 0, ran = 0;
-    static const extras_t none = {NULL, 0, 0, 0, 0, 0, 0, 0, -1, 0};
+    static const extras_t none = {NULL, 0, 0, 0, 0, 0, 0, 0, -1, 0, 0, 0};
     const size_t n_thesis = sizeof rows / sizeof rows[0];
+    const size_t n_beyond = sizeof beyond_rows / sizeof beyond_rows[0];
+    char comma_path[512];
+    for (size_t r = 0; r < n_beyond && comma_log == NULL; r++) {
+        const row_t *row = &beyond_rows[r].row;
+        if (strcmp(row->scenario, "comma2k19") == 0 &&
+            (only == NULL || strstr(row->section, only) != NULL || strstr(row->label, only) != NULL) &&
+            import_comma(data_dir, comma_path, sizeof comma_path) != 0) {
+            fprintf(stderr, "oneaxis tables: cannot import %s/comma2k19-rav4 (--data DIR)\n", data_dir);
+            break;
+        }
+    }
     for (size_t r = 0; r < n_thesis + sizeof beyond_rows / sizeof beyond_rows[0]; r++) {
         const row_t *row = r < n_thesis ? &rows[r] : &beyond_rows[r - n_thesis].row;
         const extras_t *x = r < n_thesis ? &none : &beyond_rows[r - n_thesis].x;
@@ -383,7 +515,28 @@ int oa_cmd_tables(int argc, char **argv)
             snprintf(c, sizeof c, "%.1f", res.latency_est_s);
             printf(md ? " %s |" : " %-18s", c);
         }
+        if (row->cols & COL_ASF) {
+            if (x->asf_est == 0) {
+                snprintf(c, sizeof c, "-");
+            } else if (isnan(res.asf_est)) {
+                snprintf(c, sizeof c, "n/r (k %.3f)", res.asf_est_k_last);
+            } else {
+                snprintf(c, sizeof c, "%.3f +- %.3f", res.asf_est, res.asf_est_sigma);
+            }
+            printf(md ? " %s |" : " %-18s", c);
+            if (x->asf_est == 0) {
+                snprintf(c, sizeof c, "-");
+            } else {
+                snprintf(c, sizeof c, "%u/%u/%u", res.asf_est_updates, res.asf_est_low_excitation,
+                         res.asf_est_bias_jumps);
+            }
+            printf(md ? " %s |" : " %-18s", c);
+        }
         printf("\n");
+    }
+    if (comma_log != NULL) {
+        remove(comma_log);
+        comma_log = NULL;
     }
     if (ran == 0 && failures == 0) {
         return oa_arg_fail("tables", usage, "no row matches '%s'", only ? only : "");
