@@ -237,7 +237,7 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
         /* the estimator sums the raw sample, so its own correction never feeds back */
         oa_asf_sample(&app->asf, accel_mps2);
         if (app->cfg.asf_est == 2u) {
-            accel_mps2 = oa_q32_mul(accel_mps2, oa_asf_correction(&app->asf), &app->asf.flags);
+            accel_mps2 = oa_asf_correct(&app->asf, accel_mps2, &app->asf.flags);
         }
     }
 #endif

@@ -88,8 +88,8 @@ typedef struct {
     uint8_t latency_est;        /* 0: off; 1: estimate the GPS latency (oa_latency) and report it;
                                  * 2: and, once frozen, use it for the epochs after (default 0) */
     uint8_t asf_est;            /* 0: off; 1: estimate the scale-factor error k (oa_asf) and report
-                                 * it; 2: and multiply every sample by (1 + k) before the
-                                 * navigator once k is reportable (default 0; not with
+                                 * it; 2: and correct every sample (oa_asf_correct) before
+                                 * the navigator once k is reportable (default 0; not with
                                  * OA_ASF_ENABLE 0: oa_app_init refuses 1 and 2) */
 #if OA_ASF_ENABLE
     oa_asf_config_t asf;        /* its settings (sample rate from nav) */

@@ -183,12 +183,12 @@ bool oa_asf_estimate(const oa_asf_t *asf, oa_q32_t *scale_err, oa_q32_t *sigma)
     return asf->updates >= asf->cfg.min_updates && sd <= asf->cfg.report_sigma_max;
 }
 
-oa_q32_t oa_asf_correction(const oa_asf_t *asf)
+oa_q32_t oa_asf_correct(const oa_asf_t *asf, oa_q32_t accel_mps2, uint32_t *flags)
 {
     oa_q32_t k = 0;
     if (!oa_asf_estimate(asf, &k, NULL)) {
-        return OA_Q32_ONE;
+        return accel_mps2;
     }
-    uint32_t flags = 0;
-    return oa_q32_add(OA_Q32_ONE, k, &flags);
+    oa_q32_t zero_reading = oa_q32_div(asf->bias_mps2, oa_q32_add(OA_Q32_ONE, k, flags), flags);
+    return oa_q32_add(accel_mps2, oa_q32_mul(k, oa_q32_sub(accel_mps2, zero_reading, flags), flags), flags);
 }

@@ -90,8 +90,10 @@ oa_err_t oa_asf_epoch(oa_asf_t *asf, uint32_t obs_tick, oa_q32_t speed_mps);
  * least min_updates excited epochs and sigma at most report_sigma_max. */
 bool oa_asf_estimate(const oa_asf_t *asf, oa_q32_t *scale_err, oa_q32_t *sigma);
 
-/* The factor (1 + k) a caller multiplies the samples by to correct them ("use"); exactly 1
- * while k is not reportable. */
-oa_q32_t oa_asf_correction(const oa_asf_t *asf);
+/* A measured sample corrected for the scale error ("use"): m + k (m - m0), with
+ * m0 = b / (1 + k) the reading at zero true acceleration. The true acceleration is scaled by
+ * (1 + k) and the zero reading is left where it was, so a bias a navigator learned before k
+ * was known (open-loop, limit) stays right. The sample itself while k is not reportable. */
+oa_q32_t oa_asf_correct(const oa_asf_t *asf, oa_q32_t accel_mps2, uint32_t *flags);
 
 #endif /* OA_ASF_H */

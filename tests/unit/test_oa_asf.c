@@ -8,7 +8,6 @@
 #include <stdint.h>
 #include <string.h>
 #include <math.h>
-#include <stdlib.h>
 #include <cmocka.h>
 
 #include "oa_asf.h"
@@ -82,8 +81,15 @@ static void test_recovers_known_k(void **state)
         assert_true(dbl(sigma) > 0.0 && dbl(sigma) < 0.05);
         assert_true(asf.updates > 100u);
         assert_int_equal(asf.flags, 0u);
-        /* the correction a caller multiplies samples by is 1 + k */
-        assert_true(llabs(oa_asf_correction(&asf) - (OA_Q32_ONE + k)) <= 1);
+        /* corrected samples are the true acceleration plus the zero reading b / (1 + k) */
+        uint32_t fl = 0;
+        const double m_true[] = {0.0, 1.5, -2.0};
+        for (size_t j = 0; j < 3; j++) {
+            double measured = (m_true[j] + 0.2) / (1.0 + ks[i]);
+            double corrected = dbl(oa_asf_correct(&asf, q32(measured), &fl));
+            assert_true(fabs(corrected - (m_true[j] + 0.2 / (1.0 + ks[i]))) < 0.005);
+        }
+        assert_int_equal(fl, 0u);
     }
 }
 
@@ -96,7 +102,8 @@ static void test_not_reportable_before_enough_updates(void **state)
     assert_true(asf.updates < asf.cfg.min_updates);
     assert_false(oa_asf_estimate(&asf, &k, &sigma));
     assert_true(sigma > 0);
-    assert_int_equal(oa_asf_correction(&asf), OA_Q32_ONE);
+    uint32_t fl = 0;
+    assert_int_equal(oa_asf_correct(&asf, q32(1.25), &fl), q32(1.25)); /* untouched until reportable */
     assert_false(oa_asf_estimate(&asf, NULL, NULL)); /* either pointer may be NULL */
 }
 
@@ -115,7 +122,8 @@ static void test_low_excitation_holds_k(void **state)
     assert_true(fabs(dbl(asf.bias_mps2) - (-0.3 / 1.05)) < 0.005);
     /* forgetting never grows P_kk beyond its prior */
     assert_true(asf.p_kk <= oa_q32_mul(asf.cfg.init_sigma_k, asf.cfg.init_sigma_k, &asf.flags));
-    assert_int_equal(oa_asf_correction(&asf), OA_Q32_ONE);
+    uint32_t fl = 0;
+    assert_int_equal(oa_asf_correct(&asf, q32(-0.3), &fl), q32(-0.3));
 }
 
 static void test_bias_jump_is_not_scale_error(void **state)

@@ -17,7 +17,7 @@ int oa_cmd_replay(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] "
-    "[--limit MPS] [--gain K] [--lambda L] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--gyro] [--zupt] [--latency-est report|use] [--asf-est report|use] [--dead-reckon] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
+    "[--limit MPS] [--gain K] [--lambda L] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--gyro] [--zupt] [--latency-est report|use] [--asf ASF] [--asf-est report|use] [--dead-reckon] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
     "[--nmea-out FILE] [--candump FILE] [--record FILE] [--record-raw FILE] [--can IFACE [--realtime]]";
 
 /* --can: every frame also goes out on a SocketCAN interface (hal/linux); with --realtime
@@ -98,6 +98,11 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
             printf(", \"asf_est\": null, \"asf_est_sigma\": null");
         } else {
             printf(", \"asf_est\": %.4f, \"asf_est_sigma\": %.4f", r->asf_est, r->asf_est_sigma);
+        }
+        if (r->asf_est_from_s >= 0) {
+            printf(", \"asf_est_from_s\": %.1f", r->asf_est_from_s);
+        } else {
+            printf(", \"asf_est_from_s\": null");
         }
         printf(", \"asf_est_k\": %.5f, \"asf_est_updates\": %u, \"asf_est_low_excitation\": %u, \"asf_est_bias_jumps\": %u",
                r->asf_est_k_last, r->asf_est_updates, r->asf_est_low_excitation, r->asf_est_bias_jumps);
@@ -216,7 +221,7 @@ int oa_cmd_replay(int argc, char **argv)
                 return 2;
             }
         } else if (strcmp(a, "--strategy") == 0 || strcmp(a, "--window") == 0 || strcmp(a, "--limit") == 0 ||
-                   strcmp(a, "--gain") == 0 || strcmp(a, "--lambda") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--latency-est") == 0 || strcmp(a, "--asf-est") == 0 || strcmp(a, "--sigma-noise") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
+                   strcmp(a, "--gain") == 0 || strcmp(a, "--lambda") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--latency-est") == 0 || strcmp(a, "--asf-est") == 0 || strcmp(a, "--asf") == 0 || strcmp(a, "--sigma-noise") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
                    strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0 ||
                    strcmp(a, "--record-raw") == 0) {
             if ((v = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
@@ -242,6 +247,12 @@ int oa_cmd_replay(int argc, char **argv)
                     return oa_arg_fail("replay", usage, "--latency-est wants report|use, not '%s'", v);
                 }
                 o.latency_est = strcmp(v, "use") == 0 ? 2 : 1;
+            } else if (strcmp(a, "--asf") == 0) {
+                /* the scale factor the core assumes (Table 4.1 sweep), m/s^2 per volt */
+                if (oa_arg_double(v, &o.asf) != 0 || o.asf < 3.0 || o.asf > 5.0) {
+                    return oa_arg_fail("replay", usage, "--asf wants m/s^2 per volt 3..5, not '%s'", v);
+                }
+                o.have_asf = 1;
             } else if (strcmp(a, "--asf-est") == 0) {
                 if (strcmp(v, "report") != 0 && strcmp(v, "use") != 0) {
                     return oa_arg_fail("replay", usage, "--asf-est wants report|use, not '%s'", v);

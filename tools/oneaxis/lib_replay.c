@@ -275,6 +275,11 @@ static void hal_solution(void *vctx, const oa_solution_t *sol, const struct oa_g
     }
     if (gps != NULL) {
         oa_fom_add_epoch(c->fom, gps->obs_tick, s.gps_speed_mps);
+#if OA_ASF_ENABLE
+        if (c->opts->asf_est != 0 && c->res->asf_est_from_s < 0 && oa_asf_estimate(&c->app->asf, NULL, NULL)) {
+            c->res->asf_est_from_s = (double)c->adc_t_us / 1e6; /* "use" corrects from here on */
+        }
+#endif
     }
 }
 
@@ -419,6 +424,7 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
         rc = OA_RUN_LOG_ERROR;
         goto out;
     }
+    res->asf_est_from_s = -1.0;
     c.app = calloc(1, sizeof *c.app);
     if (c.app == NULL || oa_app_init(c.app, &cfg) != OA_OK) {
         snprintf(err, errcap, "the core refused its configuration");

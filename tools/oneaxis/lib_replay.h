@@ -71,6 +71,7 @@ typedef struct {
     double asf_est;            /* assumed Asf (1 + k), m/s^2 per volt (asf_est on), NAN until reportable */
     double asf_est_sigma;      /* its 1 sigma, m/s^2 per volt (NAN as above) */
     double asf_est_k_last;     /* k as it stands, reportable or not */
+    double asf_est_from_s;     /* log time k first became reportable, -1 never */
     uint32_t asf_est_updates;  /* excited epochs that updated k */
     uint32_t asf_est_low_excitation; /* epochs that updated only the bias */
     uint32_t asf_est_bias_jumps;     /* epochs gated as a bias jump */
