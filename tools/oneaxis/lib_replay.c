@@ -301,6 +301,8 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
     }
     cfg->nav.gate_sigmas = (uint8_t)lround(o->gate_sigmas);
     cfg->gyro_pitch = o->gyro ? 1u : 0u;
+    cfg->align.close_on_velocity = o->close_on_velocity ? 1u : 0u;
+    cfg->gyro_deadband_rad_s = (oa_q32_t)llround(o->gyro_deadband_dps * 3.14159265358979323846 / 180.0 * 4294967296.0);
     cfg->nav.zupt = o->zupt ? 1u : 0u;
     cfg->latency_est = (uint8_t)o->latency_est;
     if (o->asf_est < 0 || o->asf_est > 2) {
@@ -348,6 +350,12 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
         }
         cfg->nav.rls_lambda = (oa_q32_t)llround(o->lambda * 4294967296.0);
     }
+    if (o->process_noise_mps2 < 0.0 || o->process_noise_mps2 > 8.0 || o->bias_walk_mps2 < 0.0 || o->bias_walk_mps2 > 8.0) {
+        snprintf(err, errcap, "--process-noise must be in [0, 8]");
+        return OA_RUN_BAD_OPTION;
+    }
+    cfg->nav.rls_accel_noise_mps2 = (oa_q32_t)llround(o->process_noise_mps2 * 4294967296.0);
+    cfg->nav.rls_bias_walk_mps2 = (oa_q32_t)llround(o->bias_walk_mps2 * 4294967296.0);
     if (o->core_record_raw) {
         cfg->record_raw = 1;
         cfg->serial_enabled = 0; /* the serial line carries the recording alone */

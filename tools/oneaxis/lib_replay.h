@@ -19,6 +19,7 @@ typedef struct {
     const char *strategy;     /* NULL: the core's default */
     int have_window, have_limit, have_gain, have_lambda;
     double window_s, limit_mps, gain, lambda; /* lambda: the RLS forgetting factor */
+    double process_noise_mps2, bias_walk_mps2; /* RLS process noise (0 0: plain RLS) */
     int have_asf;             /* the core's scale factor (Table 4.1 sweep), m/s^2 per volt */
     double asf;
     int three_state;          /* estimate the bias rate too (Table 4.4) */
@@ -26,6 +27,8 @@ typedef struct {
     double gate_sigmas;       /* innovation gate width in sigmas, 0: off */
     double sigma_noise_mps2;  /* speed sigma model: sample white noise, m/s^2; 0: the linear model */
     int gyro;                 /* pitch from the log's G records taken out of the acceleration */
+    int close_on_velocity;    /* an epoch closes on its PGRMV (oa_align close_on_velocity) */
+    double gyro_deadband_dps; /* gyro rates within +-this integrate as zero; 0: off */
     int zupt;                 /* zero-velocity updates */
     int latency_est;          /* 0 off, 1 estimate the GPS latency and report it, 2 and use it */
     int asf_est;              /* 0 off, 1 estimate the scale factor (oa_asf) and report it, 2 and use it */
