@@ -76,7 +76,7 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
         app->counters.gps_rejected++;
         return;
     }
-#if OA_ASF_ENABLE
+#if OA_WITH_ASF_EST
     if (app->cfg.asf_est != 0u) {
         (void)oa_asf_epoch(&app->asf, obs->obs_tick, speed_mps); /* refusals are counted in it */
     }
@@ -236,7 +236,7 @@ static void gyro_step(oa_app_t *app, uint32_t index)
 static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
 {
     uint32_t tick = app->counters.samples;
-#if OA_ASF_ENABLE
+#if OA_WITH_ASF_EST
     if (app->cfg.asf_est != 0u) {
         /* the estimator sums the raw sample, so its own correction never feeds back */
         oa_asf_sample(&app->asf, accel_mps2);
@@ -263,7 +263,7 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
         app->solution.status |= OA_STATUS_SATURATED; /* flag, never hide: reported once */
         app->grade.flags = 0;
     }
-#if OA_ASF_ENABLE
+#if OA_WITH_ASF_EST
     if (app->asf.flags != 0u) {
         app->solution.status |= OA_STATUS_SATURATED;
         app->asf.flags = 0;
@@ -350,7 +350,7 @@ void oa_app_default_config(oa_app_config_t *cfg)
 
     cfg->latency_est = 0;
     cfg->asf_est = 0;
-#if OA_ASF_ENABLE
+#if OA_WITH_ASF_EST
     oa_asf_default_config(&cfg->asf);
 #endif
     cfg->gyro_pitch = 0;
@@ -388,24 +388,18 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     if ((err = oa_gyro_init(&app->gyro, &cfg->gyro)) != OA_OK) {
         return err;
     }
-    if (cfg->latency_est > 2u) {
+    /* asf_est: 0..2, only 0 where the estimator is compiled out (OA_WITH_ASF_EST 0) */
+    if (cfg->latency_est > 2u || cfg->asf_est > (OA_WITH_ASF_EST ? 2u : 0u)) {
         return OA_ERR_INVAL;
     }
     if ((err = oa_latency_init(&app->latency, &cfg->latency)) != OA_OK) {
         return err;
     }
-#if OA_ASF_ENABLE
-    if (cfg->asf_est > 2u) {
-        return OA_ERR_INVAL;
-    }
+#if OA_WITH_ASF_EST
     oa_asf_config_t asf = cfg->asf;
     asf.sample_rate_hz = cfg->nav.sample_rate_hz;
     if ((err = oa_asf_init(&app->asf, &asf)) != OA_OK) {
         return err;
-    }
-#else
-    if (cfg->asf_est != 0u) {
-        return OA_ERR_INVAL; /* compiled out of this image (OA_ASF_ENABLE 0) */
     }
 #endif
 

@@ -90,8 +90,8 @@ typedef struct {
     uint8_t asf_est;            /* 0: off; 1: estimate the scale-factor error k (oa_asf) and report
                                  * it; 2: and correct every sample (oa_asf_correct) before
                                  * the navigator once k is reportable (default 0; not with
-                                 * OA_ASF_ENABLE 0: oa_app_init refuses 1 and 2) */
-#if OA_ASF_ENABLE
+                                 * OA_WITH_ASF_EST 0: oa_app_init refuses 1 and 2) */
+#if OA_WITH_ASF_EST
     oa_asf_config_t asf;        /* its settings (sample rate from nav) */
 #endif
     uint8_t gyro_pitch;         /* 1: integrate the gyro's pitch and take g sin(pitch) out of
@@ -145,7 +145,7 @@ typedef struct {
     oa_grade_t grade;
     oa_latency_t latency;
     uint8_t latency_applied;    /* the frozen estimate was handed to the aligner */
-#if OA_ASF_ENABLE
+#if OA_WITH_ASF_EST
     oa_asf_t asf;               /* scale-factor error (asf_est; idle while off) */
 #endif
     oa_gyro_t gyro;

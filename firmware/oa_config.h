@@ -209,10 +209,10 @@
 #endif
 
 /* Scale-factor estimation (oa_asf, issue 9 item 5; off at run time by default). Compiled in
- * only where OA_ASF_ENABLE is 1: the STM32 board image sets 0 (its 32 KiB flash and 8 KiB
+ * only where OA_WITH_ASF_EST is 1: the STM32 board image sets 0 (its 32 KiB flash and 8 KiB
  * RAM are full), the host keeps it. */
-#ifndef OA_ASF_ENABLE
-#define OA_ASF_ENABLE 1
+#ifndef OA_WITH_ASF_EST
+#define OA_WITH_ASF_EST 1
 #endif
 /* Running sums kept for delayed GPS epochs, ticks (as the navigator's delay buffer). */
 #ifndef OA_ASF_HISTORY_TICKS

@@ -27,9 +27,9 @@ set(STM32_STACK_SIZE 2560 CACHE STRING "Main stack bytes of the STM32 image")
 #   oa_ls_solve's two per-epoch stack arrays (16 B per epoch) shrink by 40 epochs, 1.6 KB.
 #   A solve uses only the newest window's epochs, so results equal the host's for any
 #   window the board accepts (oa_nav_init refuses a longer one: OA_ERR_INVAL).
-# - no scale-factor estimator (OA_ASF_ENABLE 0): its history and state (~620 B RAM) do not
+# - no scale-factor estimator (OA_WITH_ASF_EST 0): its history and state (~620 B RAM) do not
 #   fit the 8 KiB; oa_app_init refuses asf_est != 0 on the board (docs/firmware.md).
-target_compile_definitions(oa_core PUBLIC OA_UART_RING_SIZE=256 OA_LS_WINDOW_MAX_S=20 OA_ASF_ENABLE=0)
+target_compile_definitions(oa_core PUBLIC OA_UART_RING_SIZE=256 OA_LS_WINDOW_MAX_S=20 OA_WITH_ASF_EST=0)
 
 find_package(Python3 COMPONENTS Interpreter)
 set(STM32_PYTHON /usr/bin/python3)

@@ -275,7 +275,7 @@ static void hal_solution(void *vctx, const oa_solution_t *sol, const struct oa_g
     }
     if (gps != NULL) {
         oa_fom_add_epoch(c->fom, gps->obs_tick, s.gps_speed_mps);
-#if OA_ASF_ENABLE
+#if OA_WITH_ASF_EST
         if (c->opts->asf_est != 0 && c->res->asf_est_from_s < 0 && oa_asf_estimate(&c->app->asf, NULL, NULL)) {
             c->res->asf_est_from_s = (double)c->adc_t_us / 1e6; /* "use" corrects from here on */
         }
@@ -479,7 +479,7 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     res->asf_assumed = (double)cfg.accel.asf_umps2_per_v / 1e6;
     res->asf_est = NAN;
     res->asf_est_sigma = NAN;
-#if OA_ASF_ENABLE
+#if OA_WITH_ASF_EST
     if (o->asf_est != 0) {
         oa_q32_t k = 0, sigma = 0;
         bool ok = oa_asf_estimate(&c.app->asf, &k, &sigma);
