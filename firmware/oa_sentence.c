@@ -188,7 +188,12 @@ static void put_angle(oa_sentence_t *enc, writer_t *w, int64_t ndeg, int64_t lim
     put_char(w, '.');
     put_uint(w, min_e5 % 100000u, 5u);
     put_char(w, ',');
-    put_char(w, ndeg < 0 ? neg : pos);
+    /* not a ternary: it would promote both chars to int and narrow back (clang-tidy) */
+    if (ndeg < 0) {
+        put_char(w, neg);
+    } else {
+        put_char(w, pos);
+    }
 }
 
 static bool dr_args_ok(oa_sentence_t *enc, const oa_sentence_dr_t *dr, const char *buf, size_t cap)
