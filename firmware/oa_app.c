@@ -78,6 +78,11 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
         app->counters.gps_rejected++;
         return;
     }
+#if OA_WITH_ASF_EST
+    if (app->cfg.asf_est != 0u) {
+        (void)oa_asf_epoch(&app->asf, obs->obs_tick, speed_mps); /* refusals are counted in it */
+    }
+#endif
     /* the grade only from an epoch the navigator took (a gated spike must not tilt the
      * road); this epoch's LS sum ends before obs_tick, so doing it after is the same */
     if (grade_on && oa_grade_epoch(&app->grade, obs) == OA_OK) {
@@ -271,6 +276,15 @@ static void gyro_step(oa_app_t *app, uint32_t index)
 static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
 {
     uint32_t tick = app->counters.samples;
+#if OA_WITH_ASF_EST
+    if (app->cfg.asf_est != 0u) {
+        /* the estimator sums the raw sample, so its own correction never feeds back */
+        oa_asf_sample(&app->asf, accel_mps2);
+        if (app->cfg.asf_est == 2u) {
+            accel_mps2 = oa_asf_correct(&app->asf, accel_mps2, &app->asf.flags);
+        }
+    }
+#endif
     oa_nav_sample(&app->nav, accel_mps2);
     app->counters.samples++;
     oa_nav_solution(&app->nav, &app->solution);
@@ -289,6 +303,12 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
         app->solution.status |= OA_STATUS_SATURATED; /* flag, never hide: reported once */
         app->grade.flags = 0;
     }
+#if OA_WITH_ASF_EST
+    if (app->asf.flags != 0u) {
+        app->solution.status |= OA_STATUS_SATURATED;
+        app->asf.flags = 0;
+    }
+#endif
     send_outputs(app, tick);
 #if OA_WITH_DR
     if (app->cfg.dr_output != 0u && app->cfg.serial_enabled != 0u) {
@@ -375,6 +395,10 @@ void oa_app_default_config(oa_app_config_t *cfg)
     oa_dr_default_config(&cfg->dr);
 
     cfg->latency_est = 0;
+    cfg->asf_est = 0;
+#if OA_WITH_ASF_EST
+    oa_asf_default_config(&cfg->asf);
+#endif
     cfg->gyro_pitch = 0;
     cfg->gyro_deadband_rad_s = 0;
     cfg->serial_enabled = 1;
@@ -411,7 +435,8 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     if ((err = oa_gyro_init(&app->gyro, &cfg->gyro)) != OA_OK) {
         return err;
     }
-    if (cfg->latency_est > 2u) {
+    /* asf_est: 0..2, only 0 where the estimator is compiled out (OA_WITH_ASF_EST 0) */
+    if (cfg->latency_est > 2u || cfg->asf_est > (OA_WITH_ASF_EST ? 2u : 0u)) {
         return OA_ERR_INVAL;
     }
 #if OA_WITH_LATENCY_EST
@@ -430,6 +455,13 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
 #else
     if (cfg->dr_output != 0u) {
         return OA_ERR_INVAL; /* built without the dead reckoner (OA_WITH_DR 0) */
+    }
+#endif
+#if OA_WITH_ASF_EST
+    oa_asf_config_t asf = cfg->asf;
+    asf.sample_rate_hz = cfg->nav.sample_rate_hz;
+    if ((err = oa_asf_init(&app->asf, &asf)) != OA_OK) {
+        return err;
     }
 #endif
 

@@ -321,6 +321,11 @@ static void hal_solution(void *vctx, const oa_solution_t *sol, const struct oa_g
     oa_fom_add_sample(c->fom, &s);
     if (gps != NULL) {
         oa_fom_add_epoch(c->fom, gps->obs_tick, s.gps_speed_mps);
+#if OA_WITH_ASF_EST
+        if (c->opts->asf_est != 0 && c->res->asf_est_from_s < 0 && oa_asf_estimate(&c->app->asf, NULL, NULL)) {
+            c->res->asf_est_from_s = (double)c->adc_t_us / 1e6; /* "use" corrects from here on */
+        }
+#endif
     }
     if (c->opts->dead_reckon && c->app->dr.have_course) {
         uint32_t k = c->dr_hist_n % 64u;
@@ -354,6 +359,11 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
     cfg->gyro_deadband_rad_s = (oa_q32_t)llround(o->gyro_deadband_dps * 3.14159265358979323846 / 180.0 * 4294967296.0);
     cfg->nav.zupt = o->zupt ? 1u : 0u;
     cfg->latency_est = (uint8_t)o->latency_est;
+    if (o->asf_est < 0 || o->asf_est > 2) {
+        snprintf(err, errcap, "--asf-est must be report|use");
+        return OA_RUN_BAD_OPTION;
+    }
+    cfg->asf_est = (uint8_t)o->asf_est;
     cfg->dr_output = o->dead_reckon ? 1u : 0u;
     if (o->sigma_noise_mps2 < 0.0 || o->sigma_noise_mps2 > 10.0) {
         snprintf(err, errcap, "--sigma-noise must be 0..10 m/s^2");
@@ -479,6 +489,7 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
         rc = OA_RUN_LOG_ERROR;
         goto out;
     }
+    res->asf_est_from_s = -1.0;
     c.latency_us = (double)cfg.align.latency_ms * 1000.0;
     {
         oa_nmea_config_t ncfg;
@@ -531,6 +542,23 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
         res->latency_est_s = (double)oa_latency_ticks(&c.app->latency, &done) / (double)cfg.nav.sample_rate_hz;
         res->latency_est_done = done;
     }
+    res->asf_assumed = (double)cfg.accel.asf_umps2_per_v / 1e6;
+    res->asf_est = NAN;
+    res->asf_est_sigma = NAN;
+#if OA_WITH_ASF_EST
+    if (o->asf_est != 0) {
+        oa_q32_t k = 0, sigma = 0;
+        bool ok = oa_asf_estimate(&c.app->asf, &k, &sigma);
+        res->asf_est_k_last = (double)k / 4294967296.0;
+        if (ok) {
+            res->asf_est = res->asf_assumed * (1.0 + res->asf_est_k_last);
+            res->asf_est_sigma = res->asf_assumed * (double)sigma / 4294967296.0;
+        }
+        res->asf_est_updates = c.app->asf.updates;
+        res->asf_est_low_excitation = c.app->asf.low_excitation;
+        res->asf_est_bias_jumps = c.app->asf.bias_jumps;
+    }
+#endif
     res->rejected_total = oa_replay_log_rejected(log);
     res->log_s = (double)res->stats.last_t_us / 1e6;
     if (r != 0) {
