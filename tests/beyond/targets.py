@@ -139,12 +139,13 @@ def main():
 # Vehicle profiles: one configuration per vehicle class, fixed here, in cmd_tables.c (beyond 9)
 # and in docs/estimation.md, not chosen per target. The car's: RLS with a ~33-epoch memory and
 # process noise at the part's sample noise (0.085 m/s^2: vibration + white, what a stationary
-# recording measures), the sigma model at the same figure, gyro pitch with a deadband of 3 sigma
+# recording measures), the sigma model at the same figure, bias jumps detected at 3 sigma
+# (the thesis: the bias jumps), gyro pitch with a deadband of 3 sigma
 # of the gyro's noise (0.075 deg/s) so a level road does not random-walk the pitch, and epochs
 # closed on their PGRMV. The ultralight's: a 40 s window with the bias rate (thesis Table 4.4's
 # slope), gyro with the deadband.
 CAR_PROFILE = ["--strategy", "rls", "--lambda", "0.97", "--process-noise", "0.085", "--sigma-noise", "0.085",
-               "--gyro", "--gyro-deadband", "0.075", "--close-on-velocity"]
+               "--jump-sigmas", "3", "--gyro", "--gyro-deadband", "0.075", "--close-on-velocity"]
 ULTRALIGHT_PROFILE = ["--strategy", "window", "--window", "40", "--bias-rate", "--gyro", "--gyro-deadband", "0.075"]
 SEEDS = range(1, 7)
 

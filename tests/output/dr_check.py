@@ -28,7 +28,7 @@ import sys
 import pynmea2
 
 CAR_PROFILE = ["--strategy", "rls", "--lambda", "0.97", "--process-noise", "0.085", "--sigma-noise", "0.085",
-               "--gyro", "--gyro-deadband", "0.075", "--close-on-velocity"]
+               "--jump-sigmas", "3", "--gyro", "--gyro-deadband", "0.075", "--close-on-velocity"]
 SIM_START_S = 3 * 3600 + 20 * 60  # the simulator's fixes start at 03:20:00 UTC
 
 
