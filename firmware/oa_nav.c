@@ -20,6 +20,7 @@ void oa_nav_default_config(oa_nav_config_t *cfg)
     cfg->limit_mps = oa_q32_from_decimal(OA_NAV_LIMIT_MMPS, 3, &flags);
     cfg->nudge_gain = oa_q32_from_decimal(OA_NAV_NUDGE_GAIN_PERMILLE, 3, &flags);
     cfg->bias_rate_state = 0;
+    cfg->window_slide = 0;
     cfg->rls_lambda = rls.lambda;
     cfg->rls_accel_noise_mps2 = rls.accel_noise_mps2;
     cfg->rls_bias_walk_mps2 = rls.bias_walk_mps2;
@@ -406,7 +407,8 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
     const bool learning = nav->cfg.strategy != OA_STRATEGY_WINDOW && nav->biases_learned < 2u;
     if (nav->cfg.strategy == OA_STRATEGY_WINDOW || learning) {
         nav->epochs_since_solve++;
-        if (nav->epochs_since_solve < window_epochs) {
+        const bool sliding = nav->cfg.window_slide != 0u && !learning;
+        if (nav->epochs_since_solve < (sliding ? 1u : window_epochs)) {
             return OA_OK;
         }
         nav->epochs_since_solve = 0;

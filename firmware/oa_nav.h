@@ -59,6 +59,8 @@ typedef struct {
     oa_q32_t limit_mps;       /* velocity-difference limit L, m/s, > 0 */
     oa_q32_t nudge_gain;      /* k, 1/s, >= 0 */
     uint8_t bias_rate_state;  /* 1: estimate bdot too (3-state LS, every LS-based strategy; rls ignores it) */
+    uint8_t window_slide;     /* window strategy: 1 solves every epoch over the last window (a sliding
+                               * window), 0 every window_s (the thesis' "LS every 3 s"; default) */
     oa_q32_t rls_lambda;      /* RLS forgetting factor, (0.5, 1] */
     oa_q32_t rls_accel_noise_mps2; /* RLS process noise (a Kalman filter): sample white noise, m/s^2 (0: plain RLS) */
     oa_q32_t rls_bias_walk_mps2;   /* RLS process noise: bias random walk, m/s^2 per sqrt(s) (0: none) */

@@ -142,11 +142,12 @@ def main():
 # recording measures), the sigma model at the same figure, bias jumps detected at 3 sigma
 # (the thesis: the bias jumps), gyro pitch with a deadband of 3 sigma
 # of the gyro's noise (0.075 deg/s) so a level road does not random-walk the pitch, and epochs
-# closed on their PGRMV. The ultralight's: a 40 s window with the bias rate (thesis Table 4.4's
-# slope), gyro with the deadband.
+# closed on their PGRMV. The ultralight's: a 40 s window, solved at every epoch, with the bias
+# rate (thesis Table 4.4's slope), gyro with the deadband.
 CAR_PROFILE = ["--strategy", "rls", "--lambda", "0.97", "--process-noise", "0.085", "--sigma-noise", "0.085",
                "--jump-sigmas", "3", "--gyro", "--gyro-deadband", "0.075", "--close-on-velocity"]
-ULTRALIGHT_PROFILE = ["--strategy", "window", "--window", "40", "--bias-rate", "--gyro", "--gyro-deadband", "0.075"]
+ULTRALIGHT_PROFILE = ["--strategy", "window", "--window", "40", "--window-slide", "--bias-rate", "--gyro",
+                      "--gyro-deadband", "0.075"]
 SEEDS = range(1, 7)
 
 

@@ -533,6 +533,38 @@ static void test_gate_bad_config(void **state)
     assert_int_equal(oa_nav_init(&nav, &cfg), OA_ERR_INVAL);
 }
 
+/* window_slide: the window strategy solves at every epoch over the last window instead of once
+ * per window, so a bias that changes is followed epoch by epoch (the same 10 s, 3-state model
+ * as above, counted by the LS solves) and the answer on a steady input is the same. */
+static void test_sliding_window_solves_every_epoch(void **state)
+{
+    (void)state;
+    uint32_t solves[2];
+    double rate_err[2];
+    for (int slide = 0; slide < 2; slide++) {
+        oa_nav_config_t cfg;
+        oa_nav_default_config(&cfg);
+        cfg.strategy = OA_STRATEGY_WINDOW;
+        cfg.window_s = 10;
+        cfg.bias_rate_state = 1;
+        cfg.window_slide = (uint8_t)slide;
+        assert_int_equal(oa_nav_init(&nav, &cfg), OA_OK);
+        memset(&sim, 0, sizeof(sim));
+        sim.true_speed[0] = OA_Q32_FROM_INT(15);
+        uint32_t flags = 0;
+        for (unsigned i = 0; i < 400; i++) {
+            oa_q32_t bias = mm(200) + oa_q32_div_int(mm(10) * (int64_t)i, RATE, &flags);
+            run(1, 0, bias, 1);
+        }
+        solves[slide] = nav.ls.solves;
+        rate_err[slide] = fabs(q32d(solution().bias_rate_mps3) - 0.01);
+    }
+    /* 38 epochs after the first (obs ticks 10..380): once per 10 of them, or at each */
+    assert_true(solves[0] <= 4u);
+    assert_true(solves[1] >= 28u);
+    assert_true(rate_err[0] < 1e-4 && rate_err[1] < 1e-4);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -549,6 +581,7 @@ int main(void)
         cmocka_unit_test(test_limit_relearn_reestimates),
         cmocka_unit_test(test_rls_converges),
         cmocka_unit_test(test_three_state_window_learns_rate),
+        cmocka_unit_test(test_sliding_window_solves_every_epoch),
         cmocka_unit_test(test_saturation_is_flagged_until_cleared),
         cmocka_unit_test(test_edges_of_q_ranges),
         cmocka_unit_test(test_gate_rejects_spike),

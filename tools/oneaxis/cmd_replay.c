@@ -16,7 +16,7 @@
 int oa_cmd_replay(int argc, char **argv);
 
 static const char usage[] =
-    "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] [--bias-rate] "
+    "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] [--window-slide] [--bias-rate] "
     "[--limit MPS] [--gain K] [--lambda L] [--process-noise MPS2[:WALK]] [--jump-sigmas K] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--gyro] [--gyro-deadband DPS] [--close-on-velocity] [--zupt] [--latency-est report|use] [--asf ASF] [--asf-est report|use] [--dead-reckon] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
     "[--nmea-out FILE] [--candump FILE] [--record FILE] [--record-raw FILE] [--can IFACE [--realtime]]";
 
@@ -217,6 +217,8 @@ int oa_cmd_replay(int argc, char **argv)
             o.gyro = 1;
         } else if (strcmp(a, "--close-on-velocity") == 0) {
             o.close_on_velocity = 1;
+        } else if (strcmp(a, "--window-slide") == 0) {
+            o.window_slide = 1; /* solve every epoch over the last window, not every window */
         } else if (strcmp(a, "--bias-rate") == 0) {
             o.three_state = 1; /* [V0, b, bdot]: the thesis' 3.1.4 model (window strategies) */
         } else if (strcmp(a, "--zupt") == 0) {

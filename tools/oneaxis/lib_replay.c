@@ -349,6 +349,7 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
         cfg->accel.asf_umps2_per_v = (int32_t)lround(o->asf * 1e6);
     }
     cfg->nav.bias_rate_state = o->three_state ? 1u : 0u;
+    cfg->nav.window_slide = o->window_slide ? 1u : 0u;
     if (o->gate_sigmas < 0.0 || o->gate_sigmas > 20.0) {
         snprintf(err, errcap, "--gate must be 0..20 sigmas");
         return OA_RUN_BAD_OPTION;

@@ -24,6 +24,7 @@ typedef struct {
     int have_asf;             /* the core's scale factor (Table 4.1 sweep), m/s^2 per volt */
     double asf;
     int three_state;          /* estimate the bias rate too (Table 4.4) */
+    int window_slide;         /* the window strategy solves every epoch over the last window */
     const char *grade;        /* road grade source: NULL/"off", "auto", "up", "alt" (oa_grade) */
     double gate_sigmas;       /* innovation gate width in sigmas, 0: off */
     double sigma_noise_mps2;  /* speed sigma model: sample white noise, m/s^2; 0: the linear model */
