@@ -14,9 +14,10 @@ target_compile_definitions(oa_vm_probe PRIVATE _GNU_SOURCE)
 set(vm_data ${ONEAXIS_VM_OUT}/data)
 add_test(NAME vm.data COMMAND ${CMAKE_COMMAND} -E make_directory ${vm_data})
 set(vm_requires vm_data)
-set_tests_properties(vm.data PROPERTIES LABELS vm FIXTURES_SETUP vm_data)
+# (fixtures, not only DEPENDS, so that any one of these run alone gets its directory and inputs)
+set_tests_properties(vm.data PROPERTIES LABELS vm FIXTURES_SETUP vm_dir)
 add_test(NAME vm.data.encoders COMMAND gen_outputs ${vm_data} 60)
-set_tests_properties(vm.data.encoders PROPERTIES LABELS vm DEPENDS vm.data FIXTURES_SETUP vm_data)
+set_tests_properties(vm.data.encoders PROPERTIES LABELS vm FIXTURES_REQUIRED vm_dir FIXTURES_SETUP vm_data)
 
 # With the firmware core: a simulated drive for `oneaxis replay --can` and, as NMEA
 # blocks, for the GPS feeder of `oneaxis run` (guest-core.sh).
@@ -27,8 +28,9 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
   add_test(NAME vm.data.sim3 COMMAND $<TARGET_FILE:oneaxis> simulate --scenario car-level --seconds 3
            -o ${vm_data}/sim3.log)
   add_test(NAME vm.data.feed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make-feed.sh ${vm_data}/sim.log ${vm_data}/gps.feed)
-  set_tests_properties(vm.data.sim vm.data.sim3 PROPERTIES LABELS vm DEPENDS vm.data FIXTURES_SETUP vm_data)
-  set_tests_properties(vm.data.feed PROPERTIES LABELS vm DEPENDS vm.data.sim FIXTURES_SETUP vm_data)
+  set_tests_properties(vm.data.sim PROPERTIES LABELS vm FIXTURES_REQUIRED vm_dir FIXTURES_SETUP "vm_data;vm_sim")
+  set_tests_properties(vm.data.sim3 PROPERTIES LABELS vm FIXTURES_REQUIRED vm_dir FIXTURES_SETUP vm_data)
+  set_tests_properties(vm.data.feed PROPERTIES LABELS vm FIXTURES_REQUIRED "vm_dir;vm_sim" FIXTURES_SETUP vm_data)
   set(vm_core_checks replay.can replay.realtime run.live)
 endif()
 
