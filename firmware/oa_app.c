@@ -136,6 +136,15 @@ static void drain_pps(oa_app_t *app)
     while (app->pps_seen != marks) { /* at most 2^32 - 1 apart; in practice one */
         app->pps_seen++;
         app->counters.pps_marks++;
+        if (app->cfg.record_raw != 0u) {
+            size_t out_len = 0;
+            if (oa_record_pps(&app->record, app->counters.samples, app->out_buf, sizeof app->out_buf, &out_len) ==
+                OA_OK) {
+                serial_out(app, app->out_buf, out_len);
+            } else {
+                app->counters.record_failures++;
+            }
+        }
         oa_gps_obs_t closed;
         if (oa_align_pps(&app->align, app->counters.samples, &closed) == 1) {
             apply_epoch(app, &closed);

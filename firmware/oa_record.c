@@ -99,3 +99,11 @@ oa_err_t oa_record_nmea(oa_record_t *rec, uint32_t rx_tick, const char *line, si
     out[n++] = '\n';
     return emit(rec, out, n, buf, cap, len);
 }
+
+oa_err_t oa_record_pps(oa_record_t *rec, uint32_t tick, char *buf, size_t cap, size_t *len)
+{
+    char line[32];
+    size_t n = put_prefix(rec, line, tick, 'P');
+    line[n - 1u] = '\n'; /* no fields: the prefix's trailing space ends the line */
+    return emit(rec, line, n, buf, cap, len);
+}

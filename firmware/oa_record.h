@@ -50,4 +50,7 @@ oa_err_t oa_record_adc(oa_record_t *rec, uint32_t index, uint16_t code, char *bu
 oa_err_t oa_record_nmea(oa_record_t *rec, uint32_t rx_tick, const char *line, size_t line_len, char *buf,
                         size_t cap, size_t *len);
 
+/* One PPS record "<t_us> P", stamped tick * period (the samples processed before the edge). */
+oa_err_t oa_record_pps(oa_record_t *rec, uint32_t tick, char *buf, size_t cap, size_t *len);
+
 #endif /* OA_RECORD_H */

@@ -97,6 +97,13 @@ int oa_replay_run(oa_replay_log_t *log, const oa_replay_config_t *cfg, const oa_
         case OA_REC_META:
             st->meta_records++;
             break;
+        case OA_REC_PPS:
+            st->pps_records++;
+            if (sink->pps != NULL) {
+                sink->pps(sink->ctx);
+            }
+            drain(cfg, sink, st);
+            break;
         }
         if (cfg->progress != NULL && ++since_progress >= 4096u) {
             since_progress = 0;

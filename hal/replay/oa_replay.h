@@ -25,6 +25,7 @@ typedef struct {
     void (*uart_rx)(void *ctx, uint8_t byte);                /* one GPS UART byte */
     uint32_t (*poll)(void *ctx);                             /* main-loop step: work done */
     void (*observe)(void *ctx, const oa_replay_rec_t *rec);  /* every record, before it is driven */
+    void (*pps)(void *ctx);                                  /* a PPS edge (NULL: counted only) */
 } oa_replay_sink_t;
 
 /* A GPS outage [from_us, to_us). */
@@ -52,6 +53,7 @@ typedef struct {
     uint32_t truth_records;
     uint32_t ref_records;
     uint32_t meta_records;
+    uint32_t pps_records;      /* PPS edges driven (also inside GPS outages: the pulse is the receiver's clock) */
     uint64_t polls;
     uint32_t poll_limit_hits;  /* events after which poll() still had work at poll_limit */
     uint64_t last_t_us;

@@ -218,6 +218,12 @@ static int parse_record(oa_replay_log_t *log, char *s, oa_replay_rec_t *rec, uin
         }
         rec->code = (uint16_t)v;
         break;
+    case 'P':
+        if (*p != '\0') {
+            set_error(log, "malformed P record: expected '<time_us> P' and nothing after it");
+            return -1;
+        }
+        break;
     case 'G':
         if (parse_u64(&p, UINT32_MAX, &v) != 0 || *p++ != ' ' ||
             parse_hex(p, rec->bytes, OA_REPLAY_GYRO_BYTES, &rec->nbytes) != 0 ||

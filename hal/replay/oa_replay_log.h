@@ -25,7 +25,8 @@ typedef enum {
     OA_REC_UART = 'U',  /* raw GPS UART bytes, hex */
     OA_REC_TRUTH = 'T', /* simulator truth: speed, distance, bias */
     OA_REC_REF = 'R',   /* reference speed (e.g. the car's CAN speed) */
-    OA_REC_META = 'M'   /* key and value describing the log */
+    OA_REC_META = 'M',  /* key and value describing the log */
+    OA_REC_PPS = 'P'    /* a PPS rising edge of the GPS receiver (no fields) */
 } oa_rec_type_t;
 
 typedef struct {

@@ -39,6 +39,11 @@ static void sink_uart(void *ctx, uint8_t byte)
     oa_app_isr_uart_rx(((fuzz_log_ctx_t *)ctx)->app, byte);
 }
 
+static void sink_pps(void *ctx)
+{
+    oa_app_isr_pps(((fuzz_log_ctx_t *)ctx)->app);
+}
+
 static uint32_t sink_poll(void *ctx)
 {
     return oa_app_poll(((fuzz_log_ctx_t *)ctx)->app);
@@ -69,6 +74,7 @@ static void sink_observe(void *vctx, const oa_replay_rec_t *rec)
     case OA_REC_TRUTH:
     case OA_REC_REF:
     case OA_REC_META:
+    case OA_REC_PPS:
         break;
     default:
         FUZZ_CHECK(0);
@@ -101,7 +107,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     free(text); /* open_mem copies */
     fuzz_log_ctx_t ctx = {&app, 0, 0, 0};
-    oa_replay_sink_t sink = {&ctx, sink_adc, sink_uart, sink_poll, sink_observe};
+    oa_replay_sink_t sink = {&ctx, sink_adc, sink_uart, sink_poll, sink_observe, sink_pps};
     oa_replay_config_t rcfg;
     oa_replay_default_config(&rcfg);
     rcfg.poll_limit = 4096;
@@ -114,7 +120,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         oa_app_flush(&app);
     }
     FUZZ_CHECK(stats.adc_samples + stats.gyro_records + stats.nmea_lines + stats.uart_records +
-               stats.truth_records + stats.ref_records + stats.meta_records == ctx.records);
+               stats.truth_records + stats.ref_records + stats.meta_records + stats.pps_records == ctx.records);
+    FUZZ_CHECK(oa_app_counters(&app)->pps_marks == stats.pps_records); /* no edge lost */
     FUZZ_CHECK(out.solutions == oa_app_counters(&app)->samples);
     oa_replay_log_close(&log);
     return 0;

@@ -36,7 +36,8 @@ def read_log(path):
         for line in f:
             if line.startswith("#"):
                 continue
-            t, typ, rest = line.rstrip("\n").split(" ", 2) if line.count(" ") >= 2 else (*line.split(" "), "")
+            line = line.rstrip("\n")
+            t, typ, rest = line.split(" ", 2) if line.count(" ") >= 2 else (*line.split(" "), "")
             recs.append((int(t), typ, rest))
     return recs
 
@@ -409,6 +410,21 @@ def record_roundtrip(a):
     expect(cols(c3) == cols(c4) == cols(c1), "per-sample solutions differ with the core's own recording")
     print(f"core raw-record output {os.path.getsize(raw)} bytes ({j3['serial_bytes']} serial bytes): "
           f"replays to identical solutions")
+    # with the receiver's PPS (P records): both recordings keep the edges, and replay the same
+    psrc = sim(a, "rt_pps.log", "car-highway", "--seconds", "200", "--outage", "120:140", "--pps")
+    praw, prec = os.path.join(a.work, "rt_pps_raw.log"), os.path.join(a.work, "rt_pps_rec.log")
+    c5, c6, c7 = (os.path.join(a.work, f"rt{i}.csv") for i in (5, 6, 7))
+    j5 = replay_json(a, psrc, "--record-raw", praw, "--csv", c5)
+    j6 = replay_json(a, praw, "--csv", c6)
+    replay_json(a, psrc, "--record", prec)
+    j7 = replay_json(a, prec, "--csv", c7)
+    n_p = sum(1 for r in read_log(psrc) if r[1] == "P")
+    expect(n_p == 180, f"200 s with a 20 s outage should have 180 PPS edges, has {n_p}")
+    expect(j5["core"]["pps_marks"] == j6["core"]["pps_marks"] == j7["core"]["pps_marks"] == n_p
+           and j5["pps_records"] == n_p, f"PPS edges lost: {n_p} in the log, {j5['core']['pps_marks']} / "
+           f"{j6['core']['pps_marks']} / {j7['core']['pps_marks']} taken")
+    expect(cols(c5) == cols(c6) == cols(c7), "per-sample solutions differ with PPS in the recording")
+    print(f"with PPS: {n_p} edges, both recordings keep them and replay to identical solutions")
 
 
 def outputs(a):

@@ -50,7 +50,7 @@ static void test_each_record_type(void **state)
 {
     (void)state;
     const char *text = "#oneaxis-log 1\n# comment\n0 M scenario car-level\n0 A 0 2048\n0 G 0 0102a0ff\n"
-                       "0 T 1.5 0.25 -0.2\n5 R 1.4\n10 N $GPGGA,1*00\n10 U 24470d0a\n";
+                       "0 T 1.5 0.25 -0.2\n5 R 1.4\n10 N $GPGGA,1*00\n10 U 24470d0a\n20 P\n";
     oa_replay_log_t log;
     oa_replay_rec_t rec;
     assert_int_equal(oa_replay_log_open_mem(&log, "mem.log", text, strlen(text), 0), 0);
@@ -80,6 +80,9 @@ static void test_each_record_type(void **state)
     assert_int_equal(rec.type, OA_REC_UART);
     assert_int_equal(rec.nbytes, 4);
     assert_int_equal(rec.bytes[0], '$');
+    assert_int_equal(oa_replay_log_next(&log, &rec), 1);
+    assert_int_equal(rec.type, OA_REC_PPS);
+    assert_int_equal(rec.t_us, 20);
     assert_int_equal(oa_replay_log_next(&log, &rec), 0);
     oa_replay_log_close(&log);
 }
@@ -93,6 +96,7 @@ static void test_bad_records_named_by_line(void **state)
     expect_error("#oneaxis-log 1\n0 G 0 0102\n", "mem.log:2:", "malformed G record");
     expect_error("#oneaxis-log 1\n0 T 1.0 nope 0\n", "mem.log:2:", "malformed T record");
     expect_error("#oneaxis-log 1\n0 U 2\n", "mem.log:2:", "malformed U record");
+    expect_error("#oneaxis-log 1\n0 P 1\n", "mem.log:2:", "malformed P record");
     expect_error("#oneaxis-log 1\n0 N $GP\tGGA\n", "mem.log:2:", "not printable");
     expect_error("#oneaxis-log 1\n0 A 0 1\n0 Q whatever\n", "mem.log:3:", "unknown record type 'Q'");
     expect_error("#oneaxis-log 1\n200 A 0 1\n100 A 1 1\n", "mem.log:3:", "time goes backwards");
@@ -162,7 +166,7 @@ static void test_clock_order_and_outage(void **state)
     const char *text = "#oneaxis-log 1\n0 A 0 1\n0 T 0 0 0\n50 N $A\n100 A 1 1\n150 N $B\n200 A 2 1\n250 U 0a\n";
     oa_replay_log_t log;
     trace_t tr = {{0}, 0, 0};
-    oa_replay_sink_t sink = {&tr, t_adc, t_uart, t_poll, NULL};
+    oa_replay_sink_t sink = {&tr, t_adc, t_uart, t_poll, NULL, NULL};
     oa_replay_config_t cfg;
     oa_replay_stats_t st;
     oa_replay_interval_t out = {120, 180};

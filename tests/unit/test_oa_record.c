@@ -66,6 +66,21 @@ static void test_nmea_line(void **state)
     assert_int_equal(buf[len - 1], '\n');
 }
 
+/* A PPS edge: "<t_us> P" stamped with the samples taken before it, nothing after the type. */
+static void test_pps_line(void **state)
+{
+    (void)state;
+    oa_record_t rec;
+    char buf[OA_RECORD_LINE_MAX];
+    size_t len = 0;
+    init10(&rec);
+    assert_int_equal(oa_record_pps(&rec, 20, buf, sizeof buf, &len), OA_OK);
+    assert_int_equal(len, strlen("2000000 P\n"));
+    assert_memory_equal(buf, "2000000 P\n", len);
+    assert_int_equal(oa_record_pps(&rec, 20, buf, 5, &len), OA_ERR_FULL);
+    assert_int_equal(len, 0);
+}
+
 static void test_whole_line_or_nothing(void **state)
 {
     (void)state;
@@ -111,6 +126,7 @@ int main(void)
         cmocka_unit_test(test_config_range),
         cmocka_unit_test(test_header_and_adc_lines),
         cmocka_unit_test(test_nmea_line),
+        cmocka_unit_test(test_pps_line),
         cmocka_unit_test(test_whole_line_or_nothing),
         cmocka_unit_test(test_bad_nmea_rejected_and_counted),
     };

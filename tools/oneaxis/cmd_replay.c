@@ -115,13 +115,14 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
     printf(", \"eval_from_s\": %.1f", f->eval_from_s);
     printf(", \"core\": {\"samples\": %u, \"epochs\": %u, \"epochs_no_fix\": %u, \"gps_rejected\": %u, "
            "\"lines_rejected\": %u, \"sentences_rejected\": %u, \"sentences_ignored\": %u, \"uart_overruns\": %u, "
-           "\"adc_overruns\": %u}",
+           "\"adc_overruns\": %u, \"pps_marks\": %u}",
            r->core.samples, r->core.epochs, r->core.epochs_no_fix, r->core.gps_rejected, r->core.lines_rejected,
-           r->core.sentences_rejected, r->core.sentences_ignored, r->core.uart_overruns, r->core.adc_overruns);
-    printf(", \"nmea_lines\": %u, \"nmea_dropped\": %u, \"gyro_records\": %u, \"rejected_records\": %u, "
+           r->core.sentences_rejected, r->core.sentences_ignored, r->core.uart_overruns, r->core.adc_overruns,
+           r->core.pps_marks);
+    printf(", \"nmea_lines\": %u, \"nmea_dropped\": %u, \"gyro_records\": %u, \"pps_records\": %u, \"rejected_records\": %u, "
            "\"bad_meta\": %u, \"can_frames\": %u, \"serial_bytes\": %llu, \"log_s\": %.1f, \"wall_s\": %.6f, \"cpu_s\": %.6f}\n",
-           r->stats.nmea_lines, r->stats.nmea_dropped, r->stats.gyro_records, r->rejected_total, r->bad_meta, r->can_frames,
-           (unsigned long long)r->serial_bytes, r->log_s, r->wall_s, r->cpu_s);
+           r->stats.nmea_lines, r->stats.nmea_dropped, r->stats.gyro_records, r->stats.pps_records, r->rejected_total,
+           r->bad_meta, r->can_frames, (unsigned long long)r->serial_bytes, r->log_s, r->wall_s, r->cpu_s);
 }
 
 static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_result_t *r)

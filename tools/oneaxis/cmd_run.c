@@ -226,6 +226,20 @@ static void record_adc(run_ctx_t *c, uint32_t index, uint16_t code)
 #endif
 }
 
+/* A PPS edge, stamped with the samples taken before it (as the core's raw record does). */
+static void record_pps(run_ctx_t *c)
+{
+#if RUN_HAVE_RECORD
+    char buf[OA_RECORD_LINE_MAX];
+    size_t len = 0;
+    if (c->record != NULL && oa_record_pps(&c->rec, c->samples, buf, sizeof buf, &len) == OA_OK) {
+        record_write(c, buf, len);
+    }
+#else
+    (void)c;
+#endif
+}
+
 /* The record keeps whole NMEA lines, stamped like the core stamps them: with the number
  * of samples taken before the LF arrived. */
 static void record_byte(run_ctx_t *c, uint8_t byte)
@@ -451,6 +465,7 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
             uint64_t ts_ns = 0;
             while (oa_linux_gpio_read_edge(&c->pps, &ts_ns) == 1) {
                 c->pps_edges++;
+                record_pps(c);
                 oa_app_isr_pps(app);
             }
         }

@@ -12,7 +12,7 @@ int oa_cmd_simulate(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis simulate --scenario car-level|car-tilt|car-highway|car-hilly|ultralight [--seconds S] [--skip S] [--seed N] "
-    "[--outage FROM:TO]... [--no-truth] [--gyro] [--spikes N] [--bias-wander SIGMA[:TAU]] [--asf-true X] [--gyro-noise DPS] [--gyro-bias DPS] [--fault KIND[:AT[:SECONDS]]]... -o FILE";
+    "[--outage FROM:TO]... [--no-truth] [--gyro] [--pps] [--spikes N] [--bias-wander SIGMA[:TAU]] [--asf-true X] [--gyro-noise DPS] [--gyro-bias DPS] [--fault KIND[:AT[:SECONDS]]]... -o FILE";
 
 static int sim_write(void *opt, FILE *f)
 {
@@ -26,7 +26,7 @@ int oa_cmd_simulate(int argc, char **argv)
     uint64_t seed = 1;
     oa_fault_t faults[16];
     int n_faults = 0;
-    int have_seed = 0, no_truth = 0, gyro = 0, spike_every = 0, have_wander = 0;
+    int have_seed = 0, no_truth = 0, gyro = 0, pps = 0, spike_every = 0, have_wander = 0;
     double wander_mps2 = 0.0, wander_tau_s = 0.0, asf_true = 0.0, gyro_noise = -1.0, gyro_bias = 0.0;
     oa_sim_interval_t outages[OA_SIM_MAX_OUTAGES];
     int n_outages = 0;
@@ -80,6 +80,8 @@ int oa_cmd_simulate(int argc, char **argv)
             no_truth = 1;
         } else if (strcmp(a, "--gyro") == 0) {
             gyro = 1;
+        } else if (strcmp(a, "--pps") == 0) {
+            pps = 1;
         } else if (strcmp(a, "--spikes") == 0) {
             uint64_t every = 0;
             if ((v = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
@@ -149,6 +151,7 @@ int oa_cmd_simulate(int argc, char **argv)
     }
     opt.write_truth = !no_truth;
     opt.write_gyro = gyro;
+    opt.write_pps = pps;
     opt.gps_spike_every = spike_every;
     opt.skip_s = skip;
     if (have_wander) {

@@ -155,6 +155,8 @@ static void record_input(run_ctx_t *c, const oa_replay_rec_t *r)
     } else if (r->type == OA_REC_NMEA &&
                !oa_replay_in_intervals(c->opts->outages, c->opts->n_outages, r->t_us)) {
         e = oa_record_nmea(&c->rec, c->adc_count, r->text, r->text_len, line, sizeof line, &len);
+    } else if (r->type == OA_REC_PPS) {
+        e = oa_record_pps(&c->rec, c->adc_count, line, sizeof line, &len);
     }
     if (e == OA_OK && len > 0) {
         fwrite(line, 1, len, c->opts->record_out);
@@ -247,6 +249,12 @@ static void sink_adc(void *vctx, uint16_t code, uint32_t index)
 {
     run_ctx_t *c = vctx;
     oa_app_isr_adc(c->app, code, index);
+}
+
+static void sink_pps(void *vctx)
+{
+    run_ctx_t *c = vctx;
+    oa_app_isr_pps(c->app);
 }
 
 static void sink_uart(void *vctx, uint8_t byte)
@@ -503,7 +511,7 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
         rc = OA_RUN_BAD_OPTION;
         goto out;
     }
-    oa_replay_sink_t sink = {&c, sink_adc, sink_uart, sink_poll, observe};
+    oa_replay_sink_t sink = {&c, sink_adc, sink_uart, sink_poll, observe, sink_pps};
     oa_replay_config_t rcfg;
     oa_replay_default_config(&rcfg);
     rcfg.outages = o->outages;

@@ -396,6 +396,11 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
         const int logged = i >= skip_n;
         const uint32_t li = i - (logged ? skip_n : 0u);
         uint64_t t_us = (uint64_t)li * (1000000u / SIM_RATE_HZ);
+        if (opt->write_pps && logged && i % SIM_RATE_HZ == 0 && !in_outage(opt, t)) {
+            /* the pulse of second t, just after the sentences of the fix 2 s before it and
+             * just before the sample of t; a receiver without a fix sends none */
+            fprintf(out, "%llu P\n", (unsigned long long)t_us);
+        }
         if (opt->write_gyro) {
             /* the thesis' Andrew gyro, read before each sample: int16 big-endian pitch rate in
              * 0.01 deg/s, a status byte (0 = ok), an XOR check of the three bytes before it */

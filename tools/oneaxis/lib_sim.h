@@ -30,6 +30,7 @@ typedef struct {
     double asf_true;          /* the part's true scale factor, m/s^2 per volt (3.92 nominal) */
     int write_truth;          /* T records */
     int write_gyro;           /* G records: the pitch-rate gyro's record before each sample */
+    int write_pps;            /* P records: the receiver's PPS edge at each whole second it has a fix */
     int gps_spike_every;      /* every Nth fix (from 20 s) reports 20 m/s too fast (multipath); 0: none */
     double bias_wander_mps2;  /* 1 sigma of the in-gear bias wander (Gauss-Markov); 0: steps only */
     double bias_wander_tau_s; /* its correlation time */
