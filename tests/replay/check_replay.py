@@ -451,7 +451,8 @@ def outputs(a):
 
 def _comma(a, label, *opts):
     seg = os.path.join(a.data, "comma2k19-rav4")
-    path = os.path.join(a.work, "comma_replay.log")
+    # one file per case: comma2k19 and comma2k19_outage run in parallel under ctest -j
+    path = os.path.join(a.work, "comma_replay" + ("_" + "_".join(o.strip("-").replace(":", "-") for o in opts) if opts else "") + ".log")
     run(a.cli, "import", "comma2k19", seg, "-o", path)
     j = replay_json(a, path, *opts)
     show(label, j)
