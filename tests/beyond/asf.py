@@ -10,32 +10,12 @@ with the estimate used, and on comma2k19 the Table 4.1 sweep (assumed Asf 3.60..
 velocity error vs the car's CAN speed). The test asserts only that every case ran and
 printed: the figures are measurements, not tuned asserts."""
 import argparse
-import json
 import os
-import subprocess
 import sys
 
-printed = []
+from beyond_lib import printed, replay, run, target
+
 SWEEP = ["3.60", "3.65", "3.70", "3.75", "3.80", "3.85", "3.88", "3.90", "3.92", "3.94", "4.00", "4.05", "4.10"]
-
-
-def run(*args):
-    p = subprocess.run(args, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"FAIL: {' '.join(args)}: exit {p.returncode}\n{p.stderr}")
-    return p.stdout
-
-
-def replay(a, path, *opts):
-    return json.loads(run(a.cli, "replay", path, "--json", "--quiet", *opts))
-
-
-def target(name, value, goal, met, detail=""):
-    line = f"target name={name} value={value} goal={goal} met={'yes' if met else 'no'}"
-    if detail:
-        line += f" {detail}"
-    print(line, flush=True)
-    printed.append(name)
 
 
 def need(j, key, path):

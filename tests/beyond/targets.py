@@ -7,31 +7,12 @@ on (gyro pitch compensation where the log has G records, else road grade from GP
 thesis' own figure is the best of the six without them, from the same run. The test asserts only that every case ran and printed:
 the figures are measurements, not timed or tuned asserts."""
 import argparse
-import json
 import os
-import subprocess
 import sys
 
+from beyond_lib import printed, replay, run, sim, target
+
 STRATEGIES = ["window", "open-loop", "limit", "limit-nudge", "limit-relearn", "rls"]
-printed = []
-
-
-def run(*args):
-    p = subprocess.run(args, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"FAIL: {' '.join(args)}: exit {p.returncode}\n{p.stderr}")
-    return p.stdout
-
-
-def replay(a, path, *opts):
-    j = json.loads(run(a.cli, "replay", path, "--json", "--quiet", *opts))
-    return j
-
-
-def sim(a, name, scen, *opts):
-    path = os.path.join(a.work, name)
-    run(a.cli, "simulate", "--scenario", scen, *opts, "-o", path)
-    return path
 
 
 def best(a, path, key, grade, *opts):
@@ -43,14 +24,6 @@ def best(a, path, key, grade, *opts):
             sys.exit(f"FAIL: replay of {path} with {s} has no '{key}': {j}")
         out.append((j[key], s))
     return min(out)
-
-
-def target(name, value, goal, met, detail=""):
-    line = f"target name={name} value={value} goal={goal} met={'yes' if met else 'no'}"
-    if detail:
-        line += f" {detail}"
-    print(line, flush=True)
-    printed.append(name)
 
 
 def main():

@@ -1,0 +1,36 @@
+"""beyond_lib.py - what tests/beyond/targets.py and asf.py share: running the oneaxis CLI
+(a failing command ends the test with its stderr), replaying a log to its JSON, simulating a
+drive into the work directory, and printing one measured target as
+    target name=... value=... goal=... met=yes|no [detail]
+(the count of printed targets is what the ctests assert)."""
+import json
+import os
+import subprocess
+import sys
+
+printed = []
+
+
+def run(*args):
+    p = subprocess.run(args, capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"FAIL: {' '.join(args)}: exit {p.returncode}\n{p.stderr}")
+    return p.stdout
+
+
+def replay(a, path, *opts):
+    return json.loads(run(a.cli, "replay", path, "--json", "--quiet", *opts))
+
+
+def sim(a, name, scen, *opts):
+    path = os.path.join(a.work, name)
+    run(a.cli, "simulate", "--scenario", scen, *opts, "-o", path)
+    return path
+
+
+def target(name, value, goal, met, detail=""):
+    line = f"target name={name} value={value} goal={goal} met={'yes' if met else 'no'}"
+    if detail:
+        line += f" {detail}"
+    print(line, flush=True)
+    printed.append(name)
