@@ -9,6 +9,7 @@
 #include <math.h>
 #include <cmocka.h>
 
+#include "app_feed.h"
 #include "oa_app.h"
 
 typedef struct {
@@ -82,26 +83,6 @@ static void init_app(oa_strategy_t strategy)
     assert_int_equal(oa_app_init(&app, &cfg), OA_OK);
 }
 
-static void feed_text(const char *text)
-{
-    for (const char *p = text; *p != '\0'; p++) {
-        oa_app_isr_uart_rx(&app, (uint8_t)*p);
-    }
-    while (oa_app_poll(&app) != 0u) {
-    }
-}
-
-static void feed_sentence(const char *body)
-{
-    uint8_t sum = 0;
-    for (const char *p = body; *p != '\0'; p++) {
-        sum ^= (uint8_t)*p;
-    }
-    char line[128];
-    snprintf(line, sizeof line, "$%s*%02X\r\n", body, sum);
-    feed_text(line);
-}
-
 static void feed_sample(uint16_t code, uint32_t index)
 {
     oa_app_isr_adc(&app, code, index);
@@ -116,10 +97,10 @@ static void feed_epoch(uint32_t second, int speed_cmps)
     uint32_t hh = (second / 3600u) % 24u, mm = (second / 60u) % 60u, ss = second % 60u;
     snprintf(body, sizeof body, "GPGGA,%02u%02u%02u,2259.000,N,12013.000,E,1,08,0.9,12.0,M,18.0,M,,",
              (unsigned)hh, (unsigned)mm, (unsigned)ss);
-    feed_sentence(body);
+    app_feed_sentence(&app, body);
     int east = speed_cmps * 3 / 5, north = speed_cmps * 4 / 5;
     snprintf(body, sizeof body, "PGRMV,%d.%02d,%d.%02d,0.00", east / 100, east % 100, north / 100, north % 100);
-    feed_sentence(body);
+    app_feed_sentence(&app, body);
 }
 
 static void test_start_sends_setup_and_ready(void **state)
@@ -189,9 +170,9 @@ static void test_bad_input_is_counted_and_nothing_lost(void **state)
     uint32_t index = 0;
     feed_epoch(100, 500);
     feed_sample(2048, index++);
-    feed_text("$GPGGA,garbage*00\r\n");            /* bad checksum */
-    feed_text("\x01\x02\xff$GPVTG,,T,,M,1.0,N,1.8,K*4C\r\n"); /* noise then a line */
-    feed_sentence("GPGSV,3,1,12,01,02,003,04");      /* a type the core does not use */
+    app_feed_text(&app, "$GPGGA,garbage*00\r\n");            /* bad checksum */
+    app_feed_text(&app, "\x01\x02\xff$GPVTG,,T,,M,1.0,N,1.8,K*4C\r\n"); /* noise then a line */
+    app_feed_sentence(&app, "GPGSV,3,1,12,01,02,003,04");      /* a type the core does not use */
     feed_sample(2048, index++);
     const oa_app_counters_t *ctr = oa_app_counters(&app);
     assert_true(ctr->lines_rejected >= 1);

@@ -12,6 +12,7 @@
 #include <math.h>
 #include <cmocka.h>
 
+#include "app_feed.h"
 #include "oa_app.h"
 
 #define RATE 10
@@ -21,35 +22,15 @@
 
 static oa_app_t app;
 
-static void feed_text(const char *text)
-{
-    for (const char *p = text; *p != '\0'; p++) {
-        oa_app_isr_uart_rx(&app, (uint8_t)*p);
-    }
-    while (oa_app_poll(&app) != 0u) {
-    }
-}
-
-static void feed_sentence(const char *body)
-{
-    uint8_t sum = 0;
-    for (const char *p = body; *p != '\0'; p++) {
-        sum ^= (uint8_t)*p;
-    }
-    char line[128];
-    snprintf(line, sizeof line, "$%s*%02X\r\n", body, sum);
-    feed_text(line);
-}
-
 /* GGA + PGRMV of one second, the speed all north (PGRMV is m/s with 2 decimals). */
 static void feed_epoch(uint32_t second, double speed_mps)
 {
     char body[100];
     snprintf(body, sizeof body, "GPGGA,%02u%02u%02u,2259.000,N,12013.000,E,1,08,0.9,12.0,M,18.0,M,,",
              (unsigned)(12u + second / 3600u), (unsigned)((second / 60u) % 60u), (unsigned)(second % 60u));
-    feed_sentence(body);
+    app_feed_sentence(&app, body);
     snprintf(body, sizeof body, "PGRMV,0.00,%.2f,0.00", speed_mps);
-    feed_sentence(body);
+    app_feed_sentence(&app, body);
 }
 
 static double true_accel(uint32_t tick)
