@@ -318,6 +318,12 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
         app->asf.flags = 0;
     }
 #endif
+#if OA_WITH_DR
+    if (app->dr.flags != 0u) { /* raised by the last sample's dead reckoning: this one says it */
+        app->solution.status |= OA_STATUS_SATURATED;
+        app->dr.flags = 0;
+    }
+#endif
     send_outputs(app, tick);
 #if OA_WITH_DR
     if (app->cfg.dr_output != 0u && app->cfg.serial_enabled != 0u) {
