@@ -223,9 +223,10 @@ static void dr_step(oa_app_t *app, uint32_t tick)
     pos.satellites = app->dr_satellites;
     size_t len = oa_sentence_encode_dr_gga(&app->sentence, &pos, app->out_buf, sizeof app->out_buf);
     serial_out(app, app->out_buf, len);
+    app->counters.dr_sentences += len > 0u ? 1u : 0u;
     len = oa_sentence_encode_dr_gst(&app->sentence, &pos, app->out_buf, sizeof app->out_buf);
     serial_out(app, app->out_buf, len);
-    app->counters.dr_sentences += 2u;
+    app->counters.dr_sentences += len > 0u ? 1u : 0u;
 }
 #endif
 
