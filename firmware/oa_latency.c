@@ -10,11 +10,14 @@ void oa_latency_default_config(oa_latency_config_t *cfg)
     cfg->max_lag_ticks = 40;
     cfg->epochs = 60;
     cfg->max_gap_ticks = 15;
+    cfg->min_depth_permille = 200;
+    cfg->max_epochs = 240;
 }
 
 oa_err_t oa_latency_init(oa_latency_t *lat, const oa_latency_config_t *cfg)
 {
-    if (cfg->max_lag_ticks >= OA_LATENCY_LAGS_MAX || cfg->epochs < 2u || cfg->max_gap_ticks == 0u) {
+    if (cfg->max_lag_ticks >= OA_LATENCY_LAGS_MAX || cfg->epochs < 2u || cfg->max_gap_ticks == 0u ||
+        cfg->max_epochs < cfg->epochs) {
         return OA_ERR_INVAL;
     }
     memset(lat, 0, sizeof *lat);
@@ -34,24 +37,47 @@ static int32_t add_q16(int32_t acc, oa_q32_t v, uint32_t *flags)
 }
 
 /* The lag whose residuals spread least: n var = sumsq - sum^2 / n (Q16, in int64). */
-static uint8_t best_lag(const oa_latency_t *lat)
+/* The residual variance at a lag (Q32; the mean drops out: the bias). */
+static int64_t lag_var(const oa_latency_t *lat, uint8_t lag)
+{
+    int64_t s = lat->sum[lag];
+    return (int64_t)lat->sumsq[lag] * 65536 - s * s / (int64_t)lat->pairs;
+}
+
+/* The lag of least variance, and how far the variance OA_LATENCY_DEPTH_TICKS either side
+ * of it rises above it (per mille, mean of the sides inside the range). */
+static uint8_t best_lag(oa_latency_t *lat)
 {
     uint8_t best = 0;
     int64_t best_var = INT64_MAX;
     for (uint8_t lag = 0; lag <= lat->cfg.max_lag_ticks; lag++) {
-        int64_t s = lat->sum[lag];
-        int64_t var = (int64_t)lat->sumsq[lag] * 65536 - s * s / (int64_t)lat->pairs; /* Q32 */
+        int64_t var = lag_var(lat, lag);
         if (var < best_var) {
             best_var = var;
             best = lag;
         }
     }
+    int64_t sides = 0, n = 0;
+    if (best >= OA_LATENCY_DEPTH_TICKS) {
+        sides += lag_var(lat, (uint8_t)(best - OA_LATENCY_DEPTH_TICKS));
+        n++;
+    }
+    if ((unsigned)best + OA_LATENCY_DEPTH_TICKS <= lat->cfg.max_lag_ticks) {
+        sides += lag_var(lat, (uint8_t)(best + OA_LATENCY_DEPTH_TICKS));
+        n++;
+    }
+    int64_t depth = 0;
+    if (n > 0) {
+        int64_t rise = sides / n - best_var; /* >= 0: best is the least */
+        depth = best_var > 0 ? rise / (best_var / 1000 + 1) : 65535; /* a perfect fit: as deep as can be */
+    }
+    lat->depth_permille = (uint16_t)(depth > 65535 ? 65535 : depth);
     return best;
 }
 
 oa_err_t oa_latency_epoch(oa_latency_t *lat, const oa_nav_t *nav, uint32_t receive_tick, oa_q32_t speed_mps)
 {
-    if (lat->done) {
+    if (lat->done || lat->indistinct) {
         return OA_ERR_EMPTY;
     }
     const bool had = lat->have_prev;
@@ -85,8 +111,10 @@ oa_err_t oa_latency_epoch(oa_latency_t *lat, const oa_nav_t *nav, uint32_t recei
     if (lat->pairs >= 2u) {
         lat->best_ticks = best_lag(lat);
     }
-    if (lat->pairs >= lat->cfg.epochs) {
+    if (lat->pairs >= lat->cfg.epochs && lat->depth_permille >= lat->cfg.min_depth_permille) {
         lat->done = true;
+    } else if (lat->pairs >= lat->cfg.max_epochs) {
+        lat->indistinct = true; /* a flat curve: reported, never used */
     }
     return OA_OK;
 }

@@ -26,7 +26,16 @@ typedef struct {
     uint8_t max_lag_ticks;    /* candidates 0..this, < OA_LATENCY_LAGS_MAX (40: 4 s at 10 Hz) */
     uint16_t epochs;          /* epoch pairs before the estimate is frozen, >= 2 */
     uint8_t max_gap_ticks;    /* a pair farther apart than this is skipped (an outage) */
+    /* The minimum must stand out: the variance OA_LATENCY_DEPTH_TICKS either side of it at
+     * least this much (per mille) above it before the estimate freezes; until then the pairs
+     * keep coming, up to max_epochs, after which the estimator stops without freezing
+     * (indistinct): a flat curve is reported, never used. */
+    uint16_t min_depth_permille;
+    uint16_t max_epochs;      /* >= epochs */
 } oa_latency_config_t;
+
+/* How far either side of the best lag its distinctness is measured (0.5 s at 10 Hz). */
+#define OA_LATENCY_DEPTH_TICKS 5u
 
 /* The estimator: caller-owned, filled by oa_latency_init. */
 typedef struct {
@@ -40,11 +49,13 @@ typedef struct {
     oa_q32_t prev_speed_mps;
     uint8_t best_ticks;
     bool done;
+    bool indistinct;          /* stopped at max_epochs without a distinct minimum: not frozen */
+    uint16_t depth_permille;  /* the current minimum's depth (saturates at 65535) */
     uint32_t skipped;         /* pairs skipped: gap too long or samples no longer buffered */
     uint32_t flags;           /* OA_FIX_* raised here */
 } oa_latency_t;
 
-/* 0..40 ticks, 60 pairs, gap 15 ticks. */
+/* 0..40 ticks, 60 pairs, gap 15 ticks, depth 200 per mille, at most 240 pairs. */
 void oa_latency_default_config(oa_latency_config_t *cfg);
 
 /* Check cfg and reset. OA_ERR_INVAL: max lag >= OA_LATENCY_LAGS_MAX, epochs < 2, gap 0. */

@@ -80,6 +80,11 @@ def main():
     target("latency_est_car_highway", f"{lat['latency_est_s']:.1f}", "2.0(simulated)",
            abs(lat["latency_est_s"] - 2.0) <= 0.15, f"frozen={lat['latency_est_frozen']}")
 
+    lu = replay(a, sim(a, "ultralight.log", "ultralight"), "--latency-est", "use")
+    target("latency_est_ultralight", f"{lu['latency_est_s']:.1f}", "2.0(simulated) or not frozen",
+           not lu["latency_est_frozen"] or abs(lu["latency_est_s"] - 2.0) <= 0.15,
+           f"frozen={lu['latency_est_frozen']} depth_permille={lu['latency_est_depth_permille']} "
+           f"pairs={lu['latency_est_pairs']} (a flat curve is not frozen, so not used)")
     ul = sim(a, "ultralight_outage.log", "ultralight", "--gyro", "--outage", "60:90")
     v, s = best(a, ul, "outage_v_err_max_mps", "off", "--gyro")
     target("ultralight_outage30_speed_max", f"{v:.3f}", "<=0.5", v <= 0.5, f"strategy={s} gyro")

@@ -86,12 +86,49 @@ static void test_bad_config(void **state)
     assert_int_equal(oa_latency_init(&lat, &cfg), OA_ERR_INVAL);
 }
 
+/* A flat curve: at a constant speed (the accelerometer reads only its bias, the receiver adds
+ * a little noise) every lag explains the data equally, so the minimum never stands out: the
+ * estimator keeps collecting to max_epochs and stops without freezing (indistinct), so `use`
+ * never applies it; a distinct drive (above) freezes at `epochs` with a deep minimum. */
+static void test_flat_curve_never_freezes(void **state)
+{
+    (void)state;
+    oa_nav_config_t ncfg;
+    oa_nav_default_config(&ncfg);
+    assert_int_equal(oa_nav_init(&nav, &ncfg), OA_OK);
+    oa_latency_config_t cfg;
+    oa_latency_default_config(&cfg);
+    cfg.epochs = 20;
+    cfg.max_epochs = 40;
+    assert_int_equal(oa_latency_init(&lat, &cfg), OA_OK);
+    for (uint32_t tick = 0; tick < 1000; tick++) {
+        oa_nav_sample(&nav, q32(-0.2));
+        uint32_t now = tick + 1;
+        if (now % RATE == 0 && now > 60) {
+            double noise = ((now / RATE) * 7u % 5u) * 0.02 - 0.04;
+            (void)oa_latency_epoch(&lat, &nav, now, q32(10.0 + noise));
+        }
+    }
+    bool done = true;
+    (void)oa_latency_ticks(&lat, &done);
+    assert_false(done);
+    assert_true(lat.indistinct);
+    assert_int_equal(lat.pairs, 40);
+    assert_true(lat.depth_permille < cfg.min_depth_permille);
+    /* the distinct drive: frozen, deep */
+    assert_int_equal(estimate(20, 0, &done), 20);
+    assert_true(done && !lat.indistinct && lat.depth_permille >= 200u);
+    cfg.max_epochs = 10; /* fewer than epochs */
+    assert_int_equal(oa_latency_init(&lat, &cfg), OA_ERR_INVAL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_finds_lag),
         cmocka_unit_test(test_gaps_skipped),
         cmocka_unit_test(test_bad_config),
+        cmocka_unit_test(test_flat_curve_never_freezes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -92,6 +92,9 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
         if (r->latency_est_s >= 0) {
             printf(", \"latency_est_s\": %.1f, \"latency_est_frozen\": %s", r->latency_est_s,
                    r->latency_est_done ? "true" : "false");
+            printf(", \"latency_est_indistinct\": %s, \"latency_est_depth_permille\": %d, \"latency_est_pairs\": %u",
+                   r->latency_est_indistinct ? "true" : "false", r->latency_est_depth_permille,
+                   (unsigned)r->latency_est_pairs);
         } else {
             printf(", \"latency_est_s\": null");
         }

@@ -550,6 +550,9 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
         bool done = false;
         res->latency_est_s = (double)oa_latency_ticks(&c.app->latency, &done) / (double)cfg.nav.sample_rate_hz;
         res->latency_est_done = done;
+        res->latency_est_indistinct = c.app->latency.indistinct;
+        res->latency_est_depth_permille = c.app->latency.depth_permille;
+        res->latency_est_pairs = c.app->latency.pairs;
     }
     res->asf_assumed = (double)cfg.accel.asf_umps2_per_v / 1e6;
     res->asf_est = NAN;

@@ -72,6 +72,9 @@ typedef struct {
     uint32_t zupt_updates;     /* samples the core held at zero speed */
     double latency_est_s;      /* the core's latency estimate (latency_est), -1 if none */
     int latency_est_done;
+    int latency_est_indistinct;    /* stopped without a distinct minimum (never used) */
+    int latency_est_depth_permille; /* how far the minimum stands out */
+    uint32_t latency_est_pairs;
     double asf_assumed;        /* the core's Asf, m/s^2 per volt */
     double asf_est;            /* assumed Asf (1 + k), m/s^2 per volt (asf_est on), NAN until reportable */
     double asf_est_sigma;      /* its 1 sigma, m/s^2 per volt (NAN as above) */
