@@ -45,7 +45,7 @@ typedef struct {
 /* What the clock did, counted. */
 typedef struct {
     uint32_t adc_samples;
-    uint32_t gyro_records;     /* read and passed to observe(); the core has no gyro input yet */
+    uint32_t gyro_records;     /* read and passed to observe() (the replay hands them to oa_app_isr_gyro) */
     uint32_t nmea_lines;
     uint32_t nmea_dropped;     /* lines not sent because of an outage */
     uint32_t uart_records;
