@@ -32,6 +32,23 @@ for s in window open-loop limit limit-nudge limit-relearn rls; do
   "$tool" replay "$work/tilt.log" --strategy "$s" --json --quiet >/dev/null
   n=$((n + 1))
 done
+# the beyond-the-thesis paths (issue 9), each switched on in a replay of its own: a hilly drive
+# with gyro and PPS, an outage, a multipath spike every 10th fix
+"$tool" simulate --scenario car-hilly --seed 3 --gyro --pps --outage 200:260 --spikes 10 -o "$work/beyond.log"
+while read -r opts; do
+  # shellcheck disable=SC2086
+  "$tool" replay "$work/beyond.log" $opts --json --quiet >/dev/null
+  n=$((n + 1))
+done <<'OPTS'
+--grade auto --gate 5 --zupt --sigma-noise 0.25 --nmea-out /dev/null
+--grade alt --latency-est use --close-on-velocity --nmea-out /dev/null
+--strategy rls --lambda 0.97 --process-noise 0.085:0.002 --sigma-noise 0.085 --jump-sigmas 3 --gyro --gyro-deadband 0.075 --dead-reckon --nmea-out /dev/null
+--strategy window --window 20 --window-slide --bias-rate --gyro --asf-est use --nmea-out /dev/null
+--strategy limit-relearn --asf-est report --record-raw /dev/null
+--strategy limit-nudge --grade up --gate 3 --nmea-out /dev/null
+--strategy rls --zupt --gate 5 --latency-est report --dead-reckon --candump /dev/null
+--strategy open-loop --grade alt --sigma-noise 0.1 --dead-reckon --nmea-out /dev/null
+OPTS
 echo "coverage: unit tests + $n replays"
 gcovr -r "$src" --object-directory "$bld" --filter "$src/firmware/" --filter "$src/drivers/" \
   --exclude-directories ".*/CMakeFiles/[0-9.]+/.*" --exclude-unreachable-branches \

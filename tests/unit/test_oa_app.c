@@ -237,6 +237,30 @@ static void test_invalid_config(void **state)
     oa_app_default_config(&cfg);
     cfg.line.max_len = OA_NMEA_LINE_MAX + 1;
     assert_int_equal(oa_app_init(&app, &cfg), OA_ERR_INVAL);
+    /* every module's configuration is checked by its own init, and the app hands the first
+     * refusal back: one bad field each */
+    for (int which = 0; which < 16; which++) {
+        oa_app_default_config(&cfg);
+        switch (which) {
+        case 0: cfg.gyro.nrad_per_lsb = 0; break;
+        case 1: cfg.latency_est = 3; break;
+        case 2: cfg.asf_est = 3; break;
+        case 3: cfg.latency.epochs = 1; break;
+        case 4: cfg.dr.fix_sigma_m = 0; break;
+        case 5: cfg.asf.gate_sigmas = 0; break;
+        case 6: cfg.line.max_len = 5; break;
+        case 7: cfg.nmea.max_digits = 0; break;
+        case 8: cfg.align.latency_ms = 60001; break;
+        case 9: cfg.accel.adc_bits = 7; break;
+        case 10: cfg.nav.rls_jump_sigmas = 21; break;
+        case 11: cfg.grade.smoothing_shift = 7; break;
+        case 12: cfg.sentence.rate_hz = 0; break;
+        case 13: cfg.can.j1939_priority = 8; break;
+        case 14: cfg.nav.rls_accel_noise_mps2 = -1; break;
+        default: cfg.nav.sample_rate_hz = 0; break;
+        }
+        assert_int_equal(oa_app_init(&app, &cfg), OA_ERR_INVAL);
+    }
 }
 
 /* Gyro pitch compensation: 1 deg/s for 10 s is a 10 deg pitch; the navigator takes

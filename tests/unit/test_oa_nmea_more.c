@@ -54,6 +54,26 @@ static void test_more_rejections(void **state)
     expect_reject("$GPGGAX,1*00", OA_NMEA_REJ_UNSUPPORTED, 0);
     expect_reject("$GPgGA,1*00", OA_NMEA_REJ_BAD_ADDRESS, 0);
     expect_reject("G", OA_NMEA_REJ_BAD_ADDRESS, 0);
+    /* the range edges of time, date and angles, each named by its field */
+    expect_reject("$GPGGA,243519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*00", OA_NMEA_REJ_OUT_OF_RANGE, 1);
+    expect_reject("$GPGGA,126019,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*00", OA_NMEA_REJ_OUT_OF_RANGE, 1);
+    expect_reject("$GPGGA,123561,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*00", OA_NMEA_REJ_OUT_OF_RANGE, 1);
+    expect_reject("$GPGGA,123519,4860.000,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*00", OA_NMEA_REJ_OUT_OF_RANGE, 2);
+    expect_reject("$GPGGA,123519,9100.000,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*00", OA_NMEA_REJ_OUT_OF_RANGE, 2);
+    expect_reject("$GPGGA,123519,9000.001,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*00", OA_NMEA_REJ_OUT_OF_RANGE, 2);
+    expect_reject("$GPGGA,123519,4807.038,N,18100.000,E,1,08,0.9,545.4,M,46.9,M,,*00", OA_NMEA_REJ_OUT_OF_RANGE, 4);
+    expect_reject("$GPGGA,123519,4807.038,X,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*00", OA_NMEA_REJ_FIELD_SYNTAX, 3);
+    expect_reject("$GPGGA,123519,-4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*00", OA_NMEA_REJ_FIELD_SYNTAX, 2);
+    expect_reject("$GPRMC,113519,A,3238.9145,N,11709.5893,W,000.0,360.0,320998,011.3,E*00", OA_NMEA_REJ_OUT_OF_RANGE, 9);
+    expect_reject("$GPRMC,113519,A,3238.9145,N,11709.5893,W,000.0,360.0,001398,011.3,E*00", OA_NMEA_REJ_OUT_OF_RANGE, 9);
+    expect_reject("$GPRMC,113519,A,3238.9145,N,11709.5893,W,000.0,360.0,131398,011.3,E*00", OA_NMEA_REJ_OUT_OF_RANGE, 9);
+    {
+        /* more than 3 decimals of seconds: truncated to ms, a leading + accepted */
+        oa_nmea_sentence_t out;
+        const char *ok = "$GPGGA,123519.12345,4807.038,N,01131.000,E,1,08,0.9,+545.4,M,46.9,M,,*00";
+        assert_int_equal(oa_nmea_parse(&parser, ok, strlen(ok), &out), OA_OK);
+        assert_int_equal(out.u.gga.time.ms, ((12 * 60 + 35) * 60 + 19) * 1000 + 123);
+    }
 }
 
 static void test_rmc_magvar_without_direction_has_no_sign(void **state)

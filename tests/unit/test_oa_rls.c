@@ -321,6 +321,31 @@ static void test_bias_jump_detection(void **state)
     bad.jump_sigmas = 21;
     oa_rls_t rls;
     assert_int_equal(oa_rls_init(&rls, &bad), OA_ERR_INVAL);
+    /* each range edge of the configuration, one at a time */
+    const oa_q32_t nine = OA_Q32_FROM_INT(9);
+    for (int which = 0; which < 12; which++) {
+        oa_rls_default_config(&bad);
+        switch (which) {
+        case 0: bad.sample_rate_hz = 101; break;
+        case 1: bad.gps_sigma_mps = nine; break;
+        case 2: bad.init_speed_sigma_mps = 0; break;
+        case 3: bad.init_speed_sigma_mps = nine; break;
+        case 4: bad.init_bias_sigma_mps2 = 0; break;
+        case 5: bad.accel_noise_mps2 = -1; break;
+        case 6: bad.accel_noise_mps2 = nine; break;
+        case 7: bad.bias_walk_mps2 = -1; break;
+        case 8: bad.bias_walk_mps2 = nine; break;
+        case 9: bad.lambda = OA_Q32_ONE / 2; break;
+        case 10: bad.gps_sigma_mps = -1; break;
+        default: bad.jump_sigmas = 255; break;
+        }
+        assert_int_equal(oa_rls_init(&rls, &bad), OA_ERR_INVAL);
+    }
+    oa_rls_default_config(&bad);
+    bad.jump_sigmas = 20;
+    bad.accel_noise_mps2 = OA_Q32_FROM_INT(8);
+    bad.bias_walk_mps2 = OA_Q32_FROM_INT(8);
+    assert_int_equal(oa_rls_init(&rls, &bad), OA_OK); /* the edges themselves are fine */
 }
 
 int main(void)
