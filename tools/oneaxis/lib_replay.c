@@ -104,6 +104,15 @@ static void observe_meta(run_ctx_t *c, const oa_replay_rec_t *r)
 }
 
 #if ONEAXIS_HAVE_OA_APP
+/* Metres between a dead-reckoned position (nano-degrees) and a reference (degrees) on the
+ * local sphere the simulator and oa_dr use; cos_lat scales longitude. */
+static double dr_error_m(int64_t lat_ndeg, int64_t lon_ndeg, double lat, double lon, double cos_lat)
+{
+    double dn = ((double)lat_ndeg * 1e-9 - lat) * 111132.0;
+    double de = ((double)lon_ndeg * 1e-9 - lon) * 111320.0 * cos_lat;
+    return sqrt(dn * dn + de * de);
+}
+
 /* A GGA that --outage withholds from the core is still the receiver's real position at
  * t - latency: compare the core's dead-reckoned position of that sample with it. */
 static void check_dr_gps(run_ctx_t *c, const oa_replay_rec_t *r)
@@ -132,9 +141,8 @@ static void check_dr_gps(run_ctx_t *c, const oa_replay_rec_t *r)
     }
     const double rad = 3.14159265358979323846 / 180.0;
     double lat = (double)s.u.gga.lat.ndeg * 1e-9, lon = (double)s.u.gga.lon.ndeg * 1e-9;
-    double dn = ((double)c->dr_hist[best].lat_ndeg * 1e-9 - lat) * 111132.0;
-    double de = ((double)c->dr_hist[best].lon_ndeg * 1e-9 - lon) * 111320.0 * cos(lat * rad);
-    double err = sqrt(dn * dn + de * de), sigma = c->dr_hist[best].sigma_m;
+    double err = dr_error_m(c->dr_hist[best].lat_ndeg, c->dr_hist[best].lon_ndeg, lat, lon, cos(lat * rad));
+    double sigma = c->dr_hist[best].sigma_m;
     c->res->dr_gps_fixes++;
     if (err > c->res->dr_gps_err_max_m) {
         c->res->dr_gps_err_max_m = err;
@@ -185,9 +193,8 @@ static void check_dr(run_ctx_t *c, const oa_replay_rec_t *r)
     double lat = c->origin_lat + north / 111132.0;
     double lon = c->origin_lon + east / (111320.0 * cos(c->origin_lat * rad));
     const oa_dr_t *dr = &c->app->dr;
-    double dn = ((double)dr->lat_ndeg * 1e-9 - lat) * 111132.0;
-    double de = ((double)dr->lon_ndeg * 1e-9 - lon) * 111320.0 * cos(c->origin_lat * rad);
-    double err = sqrt(dn * dn + de * de), sigma = (double)dr->sigma_m / 4294967296.0;
+    double err = dr_error_m(dr->lat_ndeg, dr->lon_ndeg, lat, lon, cos(c->origin_lat * rad));
+    double sigma = (double)dr->sigma_m / 4294967296.0;
     c->res->have_dr_check = 1;
     if (err > c->res->dr_err_max_m) {
         c->res->dr_err_max_m = err;
