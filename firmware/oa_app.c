@@ -282,6 +282,25 @@ static void gyro_step(oa_app_t *app, uint32_t index)
     oa_nav_grade(&app->nav, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), app->nav.tick);
 }
 
+/* The vehicle filter through an outage: the GPS grade of the last epoch decays to a level
+ * road (on a hill, holding the last grade is worse than assuming level: docs/estimation.md). */
+static void coast_grade(oa_app_t *app)
+{
+    oa_nav_t *nav = &app->nav;
+    const uint32_t coast_ticks = 2u * nav->cfg.sample_rate_hz / nav->cfg.gps_rate_hz;
+    if (nav->cfg.strategy != OA_STRATEGY_VEHICLE || app->cfg.gyro_pitch != 0u ||
+        app->cfg.coast_grade_decay_ticks <= 0 || nav->grade_accel_mps2 == 0 || !nav->have_gps ||
+        nav->tick - nav->last_gps_tick <= coast_ticks) {
+        return;
+    }
+    uint32_t *fl = &app->grade.flags;
+    oa_q32_t step = oa_q32_div(nav->grade_accel_mps2, app->cfg.coast_grade_decay_ticks, fl);
+    if (step == 0) {
+        step = nav->grade_accel_mps2; /* the last 2^-32: done */
+    }
+    oa_nav_grade(nav, oa_q32_sub(nav->grade_accel_mps2, step, fl), nav->tick);
+}
+
 /* Integrate one sample and emit its outputs. */
 static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
 {
@@ -295,6 +314,7 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
         }
     }
 #endif
+    coast_grade(app);
     oa_nav_sample(&app->nav, accel_mps2);
     app->counters.samples++;
     oa_nav_solution(&app->nav, &app->solution);
@@ -422,6 +442,29 @@ void oa_app_default_config(oa_app_config_t *cfg)
     cfg->record_raw = 0;
     cfg->receiver_setup = 1;
     cfg->dr_output = 0;
+    oa_app_vehicle_config(cfg, OA_VEHICLE_CAR);
+}
+
+void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle)
+{
+    uint32_t flags = 0;
+    oa_nav_config_t thesis;
+    oa_nav_default_config(&thesis);
+    cfg->vehicle = vehicle;
+    cfg->nav.strategy = thesis.strategy;
+    cfg->nav.accel_noise_mps2 = thesis.accel_noise_mps2;
+    cfg->nav.vkf = thesis.vkf;
+    cfg->grade.source = OA_GRADE_OFF;
+    cfg->coast_grade_decay_ticks = 0;
+    if (vehicle == OA_VEHICLE_THESIS) {
+        return;
+    }
+    cfg->nav.strategy = OA_STRATEGY_VEHICLE;
+    cfg->nav.accel_noise_mps2 = cfg->nav.vkf.accel_noise_mps2; /* the sigma model coasts on it */
+    cfg->grade.source = OA_GRADE_AUTO;
+    cfg->coast_grade_decay_ticks =
+        oa_q32_div_int(OA_Q32_FROM_INT((int64_t)OA_VKF_GRADE_DECAY_DS * cfg->nav.sample_rate_hz), 10, &flags);
+    (void)vehicle; /* the ultralight shares the car's tuning today (docs/estimation.md) */
 }
 
 oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)

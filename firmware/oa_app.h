@@ -71,6 +71,14 @@ typedef struct {
 
 
 
+/* The estimator profiles (oa_app_vehicle_config): the vehicle filter tuned for a car (the
+ * default) or an ultralight, or the thesis' baseline (window LS, no grade, linear sigma). */
+typedef enum {
+    OA_VEHICLE_CAR,
+    OA_VEHICLE_ULTRALIGHT,
+    OA_VEHICLE_THESIS
+} oa_vehicle_t;
+
 /* Everything configurable at run time, with defaults from oa_app_default_config. */
 typedef struct {
     oa_app_hal_t hal;
@@ -104,6 +112,9 @@ typedef struct {
     uint8_t can_enabled;        /* 1: send CAN frames (default 1) */
     uint8_t record_raw;         /* 1: stream raw input records on serial_write (default 0) */
     uint8_t receiver_setup;     /* 1: oa_app_start sends the Garmin set-up sentences (default 1) */
+    oa_vehicle_t vehicle;       /* the profile last applied by oa_app_vehicle_config (reporting) */
+    oa_q32_t coast_grade_decay_ticks; /* vehicle: the grade term decays to level through an outage
+                                 * with this time constant, in ticks (Q32; 0: held) */
     uint8_t dr_output;          /* 1: while coasting, the dead-reckoned position once a second on
                                  * serial_write as $INGGA (quality 6) and $INGST (its 1 sigma);
                                  * needs OA_WITH_DR (default 0) */
@@ -182,8 +193,15 @@ typedef struct {
     char out_buf[OA_APP_OUT_BUF_SIZE];
 } oa_app_t;
 
-/* Defaults: the thesis baseline (window LS every 3 s, 2 s latency, 10 Hz output). */
+/* Defaults: the car's vehicle filter (oa_app_vehicle_config OA_VEHICLE_CAR), 2 s latency,
+ * 10 Hz output. */
 void oa_app_default_config(oa_app_config_t *cfg);
+
+/* Apply an estimator profile to cfg's navigator, grade and sigma settings (the rest stays):
+ * CAR and ULTRALIGHT select the vehicle filter (oa_vkf) with the GPS grade (oa_grade auto,
+ * decaying to level through an outage) and the sigma model; THESIS the thesis' baseline
+ * (window LS every 3 s, no grade, the linear sigma), which a --strategy starts from. */
+void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle);
 
 /* Check cfg and initialise every module. Returns the first module's error (OA_ERR_INVAL). */
 oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg);

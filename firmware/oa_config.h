@@ -179,6 +179,52 @@
 #define OA_GRADE_MAX_ALT_GAP_MS 2500
 #endif
 
+/* The vehicle filter (oa_vkf), the default estimator: GPS speed sigma (mm/s), initial
+ * sigmas of speed (mm/s), bias (mm/s^2) and scale error (ppm), the white acceleration noise of
+ * a sample (mm/s^2: vibration and the GPS grade's error), the random walks of bias
+ * (um/s^2 per sqrt(s)) and scale error (ppm per sqrt(s)), and the physical bounds of bias
+ * (mm/s^2: a MEMS offset plus a mount pitched 10 degrees) and scale error (ppm). Tuned on the
+ * real drives (docs/estimation.md). */
+#ifndef OA_VKF_GPS_SIGMA_MMPS
+#define OA_VKF_GPS_SIGMA_MMPS 200
+#endif
+#ifndef OA_VKF_INIT_SPEED_SIGMA_MMPS
+#define OA_VKF_INIT_SPEED_SIGMA_MMPS 1000
+#endif
+#ifndef OA_VKF_INIT_BIAS_SIGMA_MMPS2
+#define OA_VKF_INIT_BIAS_SIGMA_MMPS2 1000
+#endif
+#ifndef OA_VKF_INIT_SCALE_SIGMA_PPM
+#define OA_VKF_INIT_SCALE_SIGMA_PPM 50000
+#endif
+#ifndef OA_VKF_ACCEL_NOISE_MMPS2
+#define OA_VKF_ACCEL_NOISE_MMPS2 950
+#endif
+#ifndef OA_VKF_BIAS_WALK_UMPS2
+#define OA_VKF_BIAS_WALK_UMPS2 3000
+#endif
+#ifndef OA_VKF_SCALE_WALK_PPM
+#define OA_VKF_SCALE_WALK_PPM 1000
+#endif
+#ifndef OA_VKF_BIAS_MAX_MMPS2
+#define OA_VKF_BIAS_MAX_MMPS2 3000
+#endif
+#ifndef OA_VKF_SCALE_MAX_PPM
+#define OA_VKF_SCALE_MAX_PPM 300000
+#endif
+/* Through an outage the vehicle filter's grade term decays to a level road with this time
+ * constant (s x 10; holding a hill's grade is worse than assuming level), and the speed sigma
+ * grows with this unknown grade (g sin(grade) 1 sigma, mm/s^2). */
+#ifndef OA_VKF_GRADE_DECAY_DS
+#define OA_VKF_GRADE_DECAY_DS 50
+#endif
+#ifndef OA_VKF_COAST_GRADE_SIGMA_MMPS2
+#define OA_VKF_COAST_GRADE_SIGMA_MMPS2 250
+#endif
+#if OA_VKF_GRADE_DECAY_DS < 1
+#error "OA_VKF_GRADE_DECAY_DS must be at least 1 (0.1 s)"
+#endif
+
 /* Innovation gate (oa_nav, off by default): a GPS speed whose difference from the INS speed
  * at its tick passes gate_sigmas x sqrt(speed sigma^2 + GPS sigma^2), and the floor (mm/s),
  * is rejected; after OA_NAV_GATE_MAX_REJECTS in a row the next one is taken, so a real

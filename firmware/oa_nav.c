@@ -6,8 +6,8 @@
 
 #include <string.h>
 
-static const char *const strategy_names[OA_STRATEGY_COUNT] = {
-    "window", "open-loop", "limit", "limit-nudge", "limit-relearn", "rls"};
+static const char *const strategy_names[OA_STRATEGY_ALL_COUNT] = {
+    "window", "open-loop", "limit", "limit-nudge", "limit-relearn", "rls", "vehicle"};
 
 void oa_nav_default_config(oa_nav_config_t *cfg)
 {
@@ -36,17 +36,21 @@ void oa_nav_default_config(oa_nav_config_t *cfg)
     cfg->zupt_accel_sigma_mps2 = oa_q32_from_decimal(OA_NAV_ZUPT_ACCEL_SIGMA_MMPS2, 3, &flags);
     cfg->zupt_speed_mps = oa_q32_from_decimal(OA_NAV_ZUPT_SPEED_MMPS, 3, &flags);
     cfg->zupt_sigma_mps = oa_q32_from_decimal(OA_NAV_ZUPT_SIGMA_MMPS, 3, &flags);
+    oa_vkf_default_config(&cfg->vkf);
+    cfg->allow_reverse = 0;
+    cfg->coast_grade_sigma_mps2 = oa_q32_from_decimal(OA_VKF_COAST_GRADE_SIGMA_MMPS2, 3, &flags);
 }
 
 oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
 {
-    if ((unsigned)cfg->strategy >= OA_STRATEGY_COUNT || cfg->sample_rate_hz == 0u ||
+    if ((unsigned)cfg->strategy >= OA_STRATEGY_ALL_COUNT || cfg->sample_rate_hz == 0u ||
         cfg->sample_rate_hz > 100u || cfg->window_s == 0u || cfg->window_s > OA_LS_WINDOW_MAX_S ||
         cfg->gps_rate_hz == 0u || cfg->gps_rate_hz > cfg->sample_rate_hz ||
         cfg->limit_mps <= 0 || cfg->nudge_gain < 0 ||
         cfg->bias_rate_state > 1u || cfg->bias_sigma_max_mps2 <= 0 || cfg->gate_sigmas > 20u ||
         cfg->gate_floor_mps <= 0 || cfg->gate_max_rejects == 0u || cfg->accel_noise_mps2 < 0 ||
-        cfg->zupt > 1u || cfg->zupt_accel_sigma_mps2 <= 0 || cfg->zupt_speed_mps <= 0 || cfg->zupt_sigma_mps <= 0) {
+        cfg->zupt > 1u || cfg->zupt_accel_sigma_mps2 <= 0 || cfg->zupt_speed_mps <= 0 || cfg->zupt_sigma_mps <= 0 ||
+        cfg->allow_reverse > 1u || cfg->coast_grade_sigma_mps2 < 0) {
         return OA_ERR_INVAL;
     }
     /* the LS ring must hold a whole window plus its shared boundary epoch, and the window's
@@ -74,6 +78,12 @@ oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
     rls_cfg.bias_walk_mps2 = cfg->rls_bias_walk_mps2;
     rls_cfg.jump_sigmas = cfg->rls_jump_sigmas;
     err = oa_rls_init(&nav->rls, &rls_cfg);
+    if (err != OA_OK) {
+        return err;
+    }
+    oa_vkf_config_t vkf_cfg = cfg->vkf;
+    vkf_cfg.sample_rate_hz = cfg->sample_rate_hz;
+    err = oa_vkf_init(&nav->vkf, &vkf_cfg);
     if (err != OA_OK) {
         return err;
     }
@@ -113,6 +123,9 @@ static void integrate(oa_nav_t *nav, uint32_t tick, oa_q32_t accel_mps2, oa_q32_
 {
     const int64_t rate = nav->cfg.sample_rate_hz;
     oa_q32_t corrected = oa_q32_sub(accel_mps2, bias_of_sample(nav, tick), &nav->fix_flags);
+    if (nav->scale_err != 0) { /* the vehicle filter's scale error; 0 keeps the thesis' path exact */
+        corrected = oa_q32_sub(corrected, oa_q32_mul(corrected, nav->scale_err, &nav->fix_flags), &nav->fix_flags);
+    }
     oa_q32_t next = oa_q32_add(*speed, oa_q32_div_int(corrected, rate, &nav->fix_flags), &nav->fix_flags);
     oa_q32_t mean2 = oa_q32_add(*speed, next, &nav->fix_flags);
     *distance = oa_q32_add(*distance, oa_q32_div_int(mean2, 2 * rate, &nav->fix_flags), &nav->fix_flags);
@@ -314,6 +327,30 @@ static void reseed_from_gps(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t gps_speed
     set_speed_sigma(nav, nav->cfg.gps_sigma_mps, (int64_t)nav->tick - (int64_t)obs_tick, nav->cfg.gps_sigma_mps);
 }
 
+/* The vehicle filter at an epoch: its speed, bias and scale error re-seed the history from
+ * obs_tick; the speed sigma model coasts on the bias sigma and the unknown grade's. */
+static oa_err_t vehicle_update(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t accel_sum, oa_q32_t gps_speed_mps)
+{
+    uint32_t *fl = &nav->fix_flags;
+    (void)oa_vkf_update(&nav->vkf, obs_tick, accel_sum, gps_speed_mps);
+    nav->bias_mps2 = nav->vkf.bias_mps2;
+    nav->scale_err = nav->vkf.scale_err;
+    nav->bias_rate_mps3 = 0;
+    nav->bias_ref_tick = obs_tick;
+    nav->have_bias = nav->vkf.updates >= 2u;
+    reseed(nav, obs_tick, nav->vkf.speed_mps);
+    oa_q32_t bias_sigma = oa_vkf_bias_sigma(&nav->vkf);
+    oa_q32_t grade_sigma = nav->cfg.coast_grade_sigma_mps2;
+    nav->bias_sigma_mps2 = oa_q32_sqrt(
+        oa_q32_add(oa_q32_mul(bias_sigma, bias_sigma, fl), oa_q32_mul(grade_sigma, grade_sigma, fl), fl), fl);
+    oa_q32_t speed_sigma = oa_vkf_speed_sigma(&nav->vkf);
+    set_speed_sigma(nav, speed_sigma, (int64_t)nav->tick - (int64_t)obs_tick, speed_sigma);
+    if (nav->vkf.cov_reinit) {
+        nav->sticky |= OA_STATUS_COV_REINIT;
+    }
+    return OA_OK;
+}
+
 /* The innovation test: |GPS - INS| within max(k sqrt(sigma_v^2 + sigma_gps^2), floor). */
 static bool gate_passes(oa_nav_t *nav, oa_q32_t gps_speed_mps, oa_q32_t ins_speed_mps)
 {
@@ -381,6 +418,9 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
     nav->gps_speed_mps = gps_speed_mps;
     nav->epochs++;
 
+    if (nav->cfg.strategy == OA_STRATEGY_VEHICLE) {
+        return vehicle_update(nav, obs_tick, accel_sum, gps_speed_mps);
+    }
     if (nav->cfg.strategy == OA_STRATEGY_RLS) {
         (void)oa_rls_update(&nav->rls, obs_tick, accel_sum, gps_speed_mps);
         nav->bias_mps2 = nav->rls.bias_mps2;
@@ -490,12 +530,16 @@ void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out)
     if (!nav->have_bias || nav->bias_sigma_mps2 > nav->cfg.bias_sigma_max_mps2) {
         status |= OA_STATUS_BIAS_UNCONVERGED;
     }
-    if ((nav->fix_flags | nav->ls.fix_flags | nav->rls.fix_flags) != 0u) {
+    if ((nav->fix_flags | nav->ls.fix_flags | nav->rls.fix_flags | nav->vkf.fix_flags) != 0u) {
         status |= OA_STATUS_SATURATED;
     }
     out->tick = nav->tick;
     out->utc_ms = UINT32_MAX;
     out->speed_mps = nav->speed_mps;
+    if (nav->cfg.strategy == OA_STRATEGY_VEHICLE && nav->cfg.allow_reverse == 0u && nav->speed_mps < 0) {
+        out->speed_mps = 0; /* a car does not reverse: the state keeps its value (oa_vkf.h) */
+        status |= OA_STATUS_CLAMPED;
+    }
     out->distance_m = nav->distance_m;
     out->accel_mps2 = nav->accel_corr_mps2;
     uint32_t flags = 0;
@@ -518,11 +562,12 @@ void oa_nav_clear_flags(oa_nav_t *nav)
     nav->fix_flags = 0;
     nav->ls.fix_flags = 0;
     nav->rls.fix_flags = 0;
+    nav->vkf.fix_flags = 0;
 }
 
 const char *oa_nav_strategy_name(oa_strategy_t s)
 {
-    return (unsigned)s < OA_STRATEGY_COUNT ? strategy_names[s] : "?";
+    return (unsigned)s < OA_STRATEGY_ALL_COUNT ? strategy_names[s] : "?";
 }
 
 oa_err_t oa_nav_strategy_from_name(const char *name, oa_strategy_t *out)
@@ -530,7 +575,7 @@ oa_err_t oa_nav_strategy_from_name(const char *name, oa_strategy_t *out)
     if (name == NULL) {
         return OA_ERR_INVAL;
     }
-    for (unsigned i = 0; i < OA_STRATEGY_COUNT; i++) {
+    for (unsigned i = 0; i < OA_STRATEGY_ALL_COUNT; i++) {
         if (strcmp(name, strategy_names[i]) == 0) {
             *out = (oa_strategy_t)i;
             return OA_OK;

@@ -24,6 +24,9 @@
  *   limit-nudge   as limit, and at a breach bias += k (V_ins - V_gps)
  *   limit-relearn as limit, and at a breach LS over the last window re-seeds speed and bias
  *   rls           recursive LS with forgetting at every epoch (oa_rls)
+ *   vehicle       the vehicle filter [speed, bias, scale error] at every epoch (oa_vkf): the
+ *                 default (oneaxis --vehicle car|ultralight); the output speed is clamped at 0
+ *                 unless reversing is allowed (clamped samples counted, OA_STATUS_CLAMPED)
  * Every strategy seeds the speed from the first GPS epoch (not counted as a reset).
  */
 #ifndef OA_NAV_H
@@ -38,6 +41,7 @@
 #include "oa_ls.h"
 #include "oa_rls.h"
 #include "oa_solution.h"
+#include "oa_vkf.h"
 
 typedef enum {
     OA_STRATEGY_WINDOW,
@@ -45,11 +49,15 @@ typedef enum {
     OA_STRATEGY_LIMIT,
     OA_STRATEGY_LIMIT_NUDGE,
     OA_STRATEGY_LIMIT_RELEARN,
-    OA_STRATEGY_RLS
+    OA_STRATEGY_RLS,
+    OA_STRATEGY_VEHICLE /* the vehicle filter (oa_vkf): the default, not one of the thesis' */
 } oa_strategy_t;
 
-/* Number of strategies (for loops over all of them). */
+/* Number of the thesis' strategies (for loops over all of them; the reference models and
+ * Tables 4.x cover these six). */
 #define OA_STRATEGY_COUNT 6
+/* Every strategy the navigator knows, the vehicle filter included. */
+#define OA_STRATEGY_ALL_COUNT 7
 
 /* Run-time settings. */
 typedef struct {
@@ -77,6 +85,10 @@ typedef struct {
     uint8_t gate_sigmas;      /* innovation gate, sigmas (0: off, the thesis' path), 0..20 */
     uint8_t gate_max_rejects; /* after this many agreeing gated in a row the next is taken, 1..255 */
     uint8_t zupt;             /* 1: zero-velocity updates (default 0) */
+    oa_vkf_config_t vkf;      /* the vehicle filter's settings (strategy vehicle; rate from above) */
+    uint8_t allow_reverse;    /* vehicle: 1 lets the output speed go below 0 (default 0: clamped) */
+    oa_q32_t coast_grade_sigma_mps2; /* vehicle: the unknown grade's g sin 1 sigma while coasting,
+                               * m/s^2, added to the bias sigma of the speed sigma model, >= 0 */
 } oa_nav_config_t;
 
 /* One tick of INS history. A(tick) is not stored: A(now) minus the samples since is exact. */
@@ -91,6 +103,7 @@ typedef struct {
     oa_nav_config_t cfg;
     oa_ls_t ls;
     oa_rls_t rls;
+    oa_vkf_t vkf;
     oa_nav_hist_t hist[OA_DELAY_BUFFER_SAMPLES];
     uint32_t tick;               /* samples integrated */
     oa_q32_t speed_mps;
@@ -99,6 +112,8 @@ typedef struct {
     oa_q32_t accel_corr_mps2;    /* corrected acceleration of the last sample */
     oa_q32_t bias_mps2;          /* b at bias_ref_tick */
     oa_q32_t bias_rate_mps3;
+    oa_q32_t scale_err;          /* k: corrected = (a - b)(1 - k) (vehicle; 0 for the thesis') */
+    uint32_t speed_clamps;       /* solutions whose speed was clamped at 0 (vehicle) */
     uint32_t bias_ref_tick;      /* t_b */
     oa_q32_t first_bias_mps2;    /* learning phase: the first window's bias and rate */
     oa_q32_t first_bias_rate_mps3;
@@ -183,7 +198,7 @@ void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out);
 /* Clear the sticky flags (SATURATED, COV_REINIT) once an output has reported them. */
 void oa_nav_clear_flags(oa_nav_t *nav);
 
-/* "window", "open-loop", "limit", "limit-nudge", "limit-relearn", "rls"; "?" if unknown. */
+/* "window", "open-loop", "limit", "limit-nudge", "limit-relearn", "rls", "vehicle"; "?" if unknown. */
 const char *oa_nav_strategy_name(oa_strategy_t s);
 
 /* The strategy of a name as above; OA_ERR_INVAL (and *out untouched) if unknown. */

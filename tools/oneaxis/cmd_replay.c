@@ -16,7 +16,7 @@
 int oa_cmd_replay(int argc, char **argv);
 
 static const char usage[] =
-    "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] [--window-slide] [--bias-rate] "
+    "oneaxis replay FILE [--vehicle car|ultralight] [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] [--window-slide] [--bias-rate] "
     "[--limit MPS] [--gain K] [--lambda L] [--process-noise MPS2[:WALK]] [--jump-sigmas K] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--gyro] [--gyro-deadband DPS] [--close-on-velocity] [--zupt] [--latency-est report|use] [--asf ASF] [--asf-est report|use] [--dead-reckon] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
     "[--nmea-out FILE] [--candump FILE] [--record FILE] [--record-raw FILE] [--can IFACE [--realtime]]";
 
@@ -235,6 +235,15 @@ int oa_cmd_replay(int argc, char **argv)
             if ((can_if = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
                 return 2;
             }
+        } else if (strcmp(a, "--vehicle") == 0) {
+            if ((v = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
+                return 2;
+            }
+            oa_vehicle_t vehicle;
+            if (oa_run_vehicle_from_name(v, &vehicle) != 0) {
+                return oa_arg_fail("replay", usage, "unknown vehicle '%s' (car|ultralight)", v);
+            }
+            o.vehicle = v;
         } else if (strcmp(a, "--strategy") == 0 || strcmp(a, "--window") == 0 || strcmp(a, "--limit") == 0 ||
                    strcmp(a, "--gain") == 0 || strcmp(a, "--lambda") == 0 || strcmp(a, "--process-noise") == 0 || strcmp(a, "--jump-sigmas") == 0 || strcmp(a, "--gyro-deadband") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--latency-est") == 0 || strcmp(a, "--asf-est") == 0 || strcmp(a, "--asf") == 0 || strcmp(a, "--sigma-noise") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
                    strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0 ||

@@ -20,6 +20,18 @@
 
 const char oa_run_strategies[] = "window|open-loop|limit|limit-nudge|limit-relearn|rls";
 
+int oa_run_vehicle_from_name(const char *name, oa_vehicle_t *out)
+{
+    if (strcmp(name, "car") == 0) {
+        *out = OA_VEHICLE_CAR;
+    } else if (strcmp(name, "ultralight") == 0) {
+        *out = OA_VEHICLE_ULTRALIGHT;
+    } else {
+        return -1;
+    }
+    return 0;
+}
+
 void oa_run_default_opts(oa_run_opts_t *o)
 {
     memset(o, 0, sizeof *o);
@@ -356,7 +368,24 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
 {
     const oa_run_opts_t *o = c->opts;
     oa_app_default_config(cfg);
-    if (o->strategy != NULL && oa_nav_strategy_from_name(o->strategy, &cfg->nav.strategy) != OA_OK) {
+    oa_vehicle_t vehicle = OA_VEHICLE_CAR;
+    if (o->vehicle != NULL && oa_run_vehicle_from_name(o->vehicle, &vehicle) != 0) {
+        snprintf(err, errcap, "unknown vehicle '%s' (car|ultralight)", o->vehicle);
+        return OA_RUN_BAD_OPTION;
+    }
+    if (o->strategy != NULL && o->vehicle != NULL) {
+        snprintf(err, errcap, "--vehicle and --strategy exclude each other (a strategy is the thesis' estimator)");
+        return OA_RUN_BAD_OPTION;
+    }
+    /* a thesis strategy starts from the thesis' baseline, so Tables 4.x reproduce; so do the
+     * thesis strategies' own settings given alone (--window 60 is the window strategy's) */
+    const bool thesis_opts = o->have_window || o->have_limit || o->have_gain || o->have_lambda ||
+                             o->process_noise_mps2 > 0.0 || o->jump_sigmas > 0.0 || o->three_state ||
+                             o->window_slide;
+    const bool thesis = o->strategy != NULL || (thesis_opts && o->vehicle == NULL);
+    oa_app_vehicle_config(cfg, thesis ? OA_VEHICLE_THESIS : vehicle);
+    if (o->strategy != NULL && (oa_nav_strategy_from_name(o->strategy, &cfg->nav.strategy) != OA_OK ||
+                                cfg->nav.strategy == OA_STRATEGY_VEHICLE)) {
         snprintf(err, errcap, "unknown strategy '%s' (%s)", o->strategy, oa_run_strategies);
         return OA_RUN_BAD_OPTION;
     }
@@ -385,7 +414,9 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
         snprintf(err, errcap, "--sigma-noise must be 0..10 m/s^2");
         return OA_RUN_BAD_OPTION;
     }
-    cfg->nav.accel_noise_mps2 = (oa_q32_t)llround(o->sigma_noise_mps2 * 4294967296.0);
+    if (o->sigma_noise_mps2 > 0.0) { /* 0: the profile's own (the vehicle filter's sigma model) */
+        cfg->nav.accel_noise_mps2 = (oa_q32_t)llround(o->sigma_noise_mps2 * 4294967296.0);
+    }
     if (o->grade != NULL && oa_grade_source_from_name(o->grade, &cfg->grade.source) != OA_OK) {
         snprintf(err, errcap, "unknown grade source '%s' (off|auto|up|alt)", o->grade);
         return OA_RUN_BAD_OPTION;

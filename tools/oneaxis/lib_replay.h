@@ -16,7 +16,8 @@
 #define OA_RUN_MAX_OUTAGES 8
 
 typedef struct {
-    const char *strategy;     /* NULL: the core's default */
+    const char *vehicle;      /* "car" | "ultralight": the vehicle filter's profile; NULL: car */
+    const char *strategy;     /* a thesis strategy (from the thesis' baseline); NULL: the vehicle filter */
     int have_window, have_limit, have_gain, have_lambda;
     double window_s, limit_mps, gain, lambda; /* lambda: the RLS forgetting factor */
     double process_noise_mps2, bias_walk_mps2; /* RLS process noise (0 0: plain RLS) */
@@ -109,6 +110,9 @@ int oa_run_replay_file(const char *path, const oa_run_opts_t *o, oa_run_result_t
 /* Same for a log in memory; name is used in messages. */
 int oa_run_replay_mem(const char *name, const char *data, size_t len, const oa_run_opts_t *o, oa_run_result_t *res,
                       oa_fom_t *fom, char *err, size_t errcap);
+
+/* "car" / "ultralight" -> *out; -1 if unknown. */
+int oa_run_vehicle_from_name(const char *name, oa_vehicle_t *out);
 
 /* The strategy names the core knows, for usage text. */
 extern const char oa_run_strategies[];

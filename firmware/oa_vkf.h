@@ -1,0 +1,99 @@
+/*
+ * oa_vkf.h - the vehicle filter: a 3-state Kalman filter for [speed, bias, scale error],
+ * the default estimator on real roads (docs/estimation.md, "The default: the vehicle filter").
+ *
+ * Sensor model (fitted on the real drives, docs/real-drives.md): the along-track accelerometer
+ * reads  f = (1 + k) a + b + g sin(grade) + noise.  The grade term is taken out before the
+ * filter sees a sample (oa_grade while GPS is there, decaying to level through an outage;
+ * oa_nav_grade), so with u = f - g sin(grade) the corrected acceleration is
+ *     a = (u - b)(1 - k)                       (first order in k: |k| stays below 0.3)
+ * k carries the sensor's scale error and the body pitching under acceleration and braking
+ * (both proportional to a); b the sensor offset and the mount's pitch (slow).
+ *
+ * State x = [V(t_obs), b, k] at the tick of the last observation. Between observations, with
+ * the known input dA = A(k) - A(k_prev) (sum of the grade-corrected samples) over n ticks:
+ *     V <- V + (1 - k)(dA - b n)/rate,   P <- F P F^T + Q,
+ *     F = [[1, -(1 - k) n/rate, -(dA - b n)/rate], [0, 1, 0], [0, 0, 1]]
+ * Q: the speed random-walks by accel_noise/rate per tick (vibration, the grade's error), b by
+ * bias_walk per sqrt(s), k by scale_walk per sqrt(s): long memory, so a hill is not learnt as
+ * bias. The GPS speed z (H = [1, 0, 0], variance gps_sigma^2) updates x and P.
+ *
+ * Physically bounded: |b| <= bias_max and |k| <= scale_max (clamped, counted in clamps, and
+ * the state's variance kept); the speed is never clamped here (a clamped state would make the
+ * bias unobservable while the car stands still); the navigator clamps what it outputs.
+ *
+ * Covariance: Q16.48 in int64 (range +-32768, so a speed sigma up to 181 m/s; resolution
+ * 3.6e-15, which holds a bias variance of 1e-8 (m/s^2)^2 to 21 bits). Six entries (P is
+ * symmetric by construction); after each step the diagonal is floored and each off-diagonal
+ * bounded by the geometric mean of its diagonals, so P stays a covariance; a saturation
+ * re-initialises P (reinits, sticky cov_reinit).
+ */
+#ifndef OA_VKF_H
+#define OA_VKF_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "oa_config.h"
+#include "oa_err.h"
+#include "oa_fix.h"
+
+/* Fraction bits of the covariance entries. */
+#define OA_VKF_COV_FRAC 48
+
+/* Filter settings. Every sigma is Q32 in its unit. */
+typedef struct {
+    uint8_t sample_rate_hz;          /* ticks per second, 1..100 */
+    oa_q32_t gps_sigma_mps;          /* GPS speed 1 sigma, m/s, (0, 8] */
+    oa_q32_t init_speed_sigma_mps;   /* initial speed 1 sigma, m/s, (0, 8] */
+    oa_q32_t init_bias_sigma_mps2;   /* initial bias 1 sigma, m/s^2, (0, 8] */
+    oa_q32_t init_scale_sigma;       /* initial k 1 sigma, [0, 1] (0: k is not estimated) */
+    oa_q32_t accel_noise_mps2;       /* white acceleration noise of one sample, m/s^2, [0, 8] */
+    oa_q32_t bias_walk_mps2;         /* bias random walk, m/s^2 per sqrt(s), [0, 1] */
+    oa_q32_t scale_walk;             /* k random walk, 1 per sqrt(s), [0, 1] */
+    oa_q32_t bias_max_mps2;          /* |b| bound, m/s^2, (0, 8] */
+    oa_q32_t scale_max;              /* |k| bound, [0, 0.5] */
+} oa_vkf_config_t;
+
+/* The caller-owned filter. P entries are Q16.48. */
+typedef struct {
+    oa_vkf_config_t cfg;
+    bool started;            /* first observation seen */
+    uint32_t tick;           /* tick of the last observation */
+    oa_q32_t accel_sum;      /* A(tick) of the last observation */
+    oa_q32_t speed_mps;      /* V at tick */
+    oa_q32_t bias_mps2;      /* b */
+    oa_q32_t scale_err;      /* k */
+    int64_t p00, p01, p02, p11, p12, p22; /* covariance, Q16.48 */
+    int64_t r_cov;           /* GPS variance, Q16.48 */
+    int64_t q_speed_per_tick;
+    int64_t q_bias_per_s;
+    int64_t q_scale_per_s;
+    uint32_t updates;        /* observations used */
+    uint32_t clamps;         /* updates whose b or k was clamped to its bound */
+    uint32_t reinits;        /* covariance re-initialisations */
+    uint32_t rejected_order; /* observations refused: tick not after the last one */
+    uint32_t fix_flags;      /* OA_FIX_* raised, sticky */
+    bool cov_reinit;         /* the last update re-initialised P */
+} oa_vkf_t;
+
+/* Fill cfg with the car's values from oa_config.h (OA_VKF_*). */
+void oa_vkf_default_config(oa_vkf_config_t *cfg);
+
+/* Check cfg and reset vkf (no observation yet). OA_ERR_INVAL for a value out of range. */
+oa_err_t oa_vkf_init(oa_vkf_t *vkf, const oa_vkf_config_t *cfg);
+
+/* Use one GPS speed valid at `tick`, with A(tick). The first call sets V = z, b = k = 0 and
+ * the initial P. A tick not after the last one: OA_ERR_INVAL, counted in rejected_order. */
+oa_err_t oa_vkf_update(oa_vkf_t *vkf, uint32_t tick, oa_q32_t accel_sum, oa_q32_t gps_speed_mps);
+
+/* sqrt(P00) at the last observation, m/s (Q32). */
+oa_q32_t oa_vkf_speed_sigma(const oa_vkf_t *vkf);
+
+/* sqrt(P11), m/s^2 (Q32). */
+oa_q32_t oa_vkf_bias_sigma(const oa_vkf_t *vkf);
+
+/* sqrt(P22), 1 (Q32). */
+oa_q32_t oa_vkf_scale_sigma(const oa_vkf_t *vkf);
+
+#endif /* OA_VKF_H */
