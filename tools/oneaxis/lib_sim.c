@@ -21,11 +21,7 @@
 const char *const oa_sim_scenarios[] = {"car-level", "car-tilt", "car-highway", "car-hilly", "ultralight", NULL};
 
 /* ---- PRNG: xoshiro256** seeded by splitmix64 (no libc rand: same stream everywhere) ---- */
-typedef struct {
-    uint64_t s[4];
-    int have_spare;
-    double spare;
-} sim_rng_t;
+typedef oa_sim_rng_t sim_rng_t;
 
 static uint64_t splitmix64(uint64_t *x)
 {
@@ -40,7 +36,7 @@ static uint64_t rotl(uint64_t x, int k)
     return (x << k) | (x >> (64 - k));
 }
 
-static uint64_t rng_next(sim_rng_t *r)
+uint64_t oa_sim_rng_next(oa_sim_rng_t *r)
 {
     uint64_t result = rotl(r->s[1] * 5u, 7) * 9u;
     uint64_t t = r->s[1] << 17;
@@ -53,7 +49,7 @@ static uint64_t rng_next(sim_rng_t *r)
     return result;
 }
 
-static void rng_seed(sim_rng_t *r, uint64_t seed)
+void oa_sim_rng_seed(oa_sim_rng_t *r, uint64_t seed)
 {
     for (int i = 0; i < 4; i++) {
         r->s[i] = splitmix64(&seed);
@@ -64,10 +60,10 @@ static void rng_seed(sim_rng_t *r, uint64_t seed)
 /* uniform in (0, 1) */
 static double rng_uniform(sim_rng_t *r)
 {
-    return ((double)(rng_next(r) >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+    return ((double)(oa_sim_rng_next(r) >> 11) + 0.5) * (1.0 / 9007199254740992.0);
 }
 
-static double rng_gauss(sim_rng_t *r)
+double oa_sim_rng_gauss(oa_sim_rng_t *r)
 {
     if (r->have_spare) {
         r->have_spare = 0;
@@ -182,11 +178,11 @@ static double vibration(const scenario_t *sc, sim_rng_t *rng, double t, double s
 {
     if (sc->airborne) {
         /* two-stroke at ~5500 rpm through the airframe: 26.3 Hz aliases to 3.7 Hz */
-        return 0.6 * sin(2.0 * SIM_PI * 26.3 * t) + 0.25 * rng_gauss(rng);
+        return 0.6 * sin(2.0 * SIM_PI * 26.3 * t) + 0.25 * oa_sim_rng_gauss(rng);
     }
     double engine_hz = t < 12.0 ? 25.0 : 28.0 + speed * 0.9;
     double amp = t < 12.0 ? 0.03 : 0.08;
-    return amp * sin(2.0 * SIM_PI * engine_hz * t) + (t < 12.0 ? 0.02 : 0.06) * rng_gauss(rng);
+    return amp * sin(2.0 * SIM_PI * engine_hz * t) + (t < 12.0 ? 0.02 : 0.06) * oa_sim_rng_gauss(rng);
 }
 
 int oa_sim_default_options(oa_sim_options_t *opt, const char *scenario)
@@ -260,24 +256,22 @@ static void write_epoch(const scenario_t *sc, const oa_sim_options_t *opt, sim_r
         /* before the log starts: the receiver's noise stream still advances, so a cut log
          * carries the same sentences as the whole one */
         for (int k = 0; k < 5; k++) {
-            (void)rng_gauss(rng);
+            (void)oa_sim_rng_gauss(rng);
         }
-        (void)rng_next(rng);
+        (void)oa_sim_rng_next(rng);
         return;
     }
-    char s[128], lat[24], lon[24];
     int valid = !in_outage(opt, rx_t);
     double utc = 3.0 * 3600.0 + 20.0 * 60.0 + fix_t; /* 03:20:00 UTC start */
-    int hh = (int)(utc / 3600.0), mm = (int)(fmod(utc, 3600.0) / 60.0), ss = (int)fmod(utc, 60.0);
     double course = sc->course_deg * SIM_PI / 180.0;
     double north_m = tr->dist * cos(course), east_m = tr->dist * sin(course);
     double latd = sc->lat_deg + north_m / 111132.0;
     double lond = sc->lon_deg + east_m / (111320.0 * cos(sc->lat_deg * SIM_PI / 180.0));
     double horiz = tr->speed * cos(grade_rad(sc, fix_t));
-    double ve = horiz * sin(course) + opt->gps_vel_noise_mps * rng_gauss(rng);
-    double vn = horiz * cos(course) + opt->gps_vel_noise_mps * rng_gauss(rng);
-    double vu = tr->speed * sin(grade_rad(sc, fix_t)) + opt->gps_vel_noise_mps * 1.5 * rng_gauss(rng);
-    double pos_noise_m = 2.0 * rng_gauss(rng);
+    double ve = horiz * sin(course) + opt->gps_vel_noise_mps * oa_sim_rng_gauss(rng);
+    double vn = horiz * cos(course) + opt->gps_vel_noise_mps * oa_sim_rng_gauss(rng);
+    double vu = tr->speed * sin(grade_rad(sc, fix_t)) + opt->gps_vel_noise_mps * 1.5 * oa_sim_rng_gauss(rng);
+    double pos_noise_m = 2.0 * oa_sim_rng_gauss(rng);
     long fix_index = lround(fix_t);
     if (opt->gps_spike_every > 0 && fix_t >= 20.0 && fix_index % opt->gps_spike_every == 0) {
         /* a multipath velocity spike: the horizontal speed 20 m/s too high, course kept
@@ -292,34 +286,52 @@ static void write_epoch(const scenario_t *sc, const oa_sim_options_t *opt, sim_r
         }
     }
     latd += pos_noise_m / 111132.0;
-    double gspeed = sqrt(ve * ve + vn * vn);
-    double gcourse = fmod(atan2(ve, vn) * 180.0 / SIM_PI + 360.0, 360.0);
-    double alt = sc->alt_m + 1.5 * rng_gauss(rng);
-    fmt_latlon(lat, sizeof lat, latd, 0);
-    fmt_latlon(lon, sizeof lon, lond, 1);
+    double alt = sc->alt_m + 1.5 * oa_sim_rng_gauss(rng);
+    oa_sim_fix_t fix = {utc, valid, latd, lond, alt, 0, ve, vn, vu, "140502"};
+    if (valid) {
+        fix.sats = 7 + (int)(oa_sim_rng_next(rng) % 3u);
+    }
+    char s[3][OA_SIM_SENTENCE_MAX];
+    int n = oa_sim_fix_sentences(&fix, s);
     uint64_t t_us = (uint64_t)llround((rx_t - opt->skip_s) * 1e6);
-    /* a Garmin GPS 25 sends GGA, RMC, then PGRMV, a few ms apart at 38400 baud */
-    if (valid) {
-        snprintf(s, sizeof s, "$GPGGA,%02d%02d%02d,%s,%s,1,%02d,1.1,%.1f,M,18.3,M,,", hh, mm, ss, lat, lon,
-                 7 + (int)(rng_next(rng) % 3u), alt);
+    for (int k = 0; k < n; k++) {
+        fprintf(out, "%llu N %s\n", (unsigned long long)(t_us + oa_sim_fix_offsets_us[k]), s[k]);
+    }
+}
+
+/* a Garmin GPS 25 sends GGA, RMC, then PGRMV, a few ms apart at 38400 baud */
+const uint32_t oa_sim_fix_offsets_us[3] = {0u, 8000u, 14000u};
+
+int oa_sim_fix_sentences(const oa_sim_fix_t *fix, char s[3][OA_SIM_SENTENCE_MAX])
+{
+    char lat[24], lon[24];
+    const size_t cap = OA_SIM_SENTENCE_MAX;
+    double utc = fix->utc_s;
+    int hh = (int)(utc / 3600.0), mm = (int)(fmod(utc, 3600.0) / 60.0), ss = (int)fmod(utc, 60.0);
+    double gspeed = sqrt(fix->ve_mps * fix->ve_mps + fix->vn_mps * fix->vn_mps);
+    double gcourse = fmod(atan2(fix->ve_mps, fix->vn_mps) * 180.0 / SIM_PI + 360.0, 360.0);
+    fmt_latlon(lat, sizeof lat, fix->lat_deg, 0);
+    fmt_latlon(lon, sizeof lon, fix->lon_deg, 1);
+    if (fix->valid) {
+        snprintf(s[0], cap, "$GPGGA,%02d%02d%02d,%s,%s,1,%02d,1.1,%.1f,M,18.3,M,,", hh, mm, ss, lat, lon, fix->sats,
+                 fix->alt_m);
     } else {
-        snprintf(s, sizeof s, "$GPGGA,%02d%02d%02d,,,,,0,00,,,M,,M,,", hh, mm, ss);
+        snprintf(s[0], cap, "$GPGGA,%02d%02d%02d,,,,,0,00,,,M,,M,,", hh, mm, ss);
     }
-    oa_sim_nmea_finish(s, sizeof s);
-    fprintf(out, "%llu N %s\n", (unsigned long long)t_us, s);
-    if (valid) {
-        snprintf(s, sizeof s, "$GPRMC,%02d%02d%02d,A,%s,%s,%05.1f,%05.1f,140502,003.1,W", hh, mm, ss, lat, lon,
-                 gspeed / 0.514444, gcourse);
+    oa_sim_nmea_finish(s[0], cap);
+    if (fix->valid) {
+        snprintf(s[1], cap, "$GPRMC,%02d%02d%02d,A,%s,%s,%05.1f,%05.1f,%s,003.1,W", hh, mm, ss, lat, lon,
+                 gspeed / 0.514444, gcourse, fix->date_ddmmyy);
     } else {
-        snprintf(s, sizeof s, "$GPRMC,%02d%02d%02d,V,,,,,,,140502,003.1,W", hh, mm, ss);
+        snprintf(s[1], cap, "$GPRMC,%02d%02d%02d,V,,,,,,,%s,003.1,W", hh, mm, ss, fix->date_ddmmyy);
     }
-    oa_sim_nmea_finish(s, sizeof s);
-    fprintf(out, "%llu N %s\n", (unsigned long long)(t_us + 8000u), s);
-    if (valid) {
-        snprintf(s, sizeof s, "$PGRMV,%.1f,%.1f,%.1f", ve, vn, vu);
-        oa_sim_nmea_finish(s, sizeof s);
-        fprintf(out, "%llu N %s\n", (unsigned long long)(t_us + 14000u), s);
+    oa_sim_nmea_finish(s[1], cap);
+    if (!fix->valid) {
+        return 2;
     }
+    snprintf(s[2], cap, "$PGRMV,%.1f,%.1f,%.1f", fix->ve_mps, fix->vn_mps, fix->vu_mps);
+    oa_sim_nmea_finish(s[2], cap);
+    return 3;
 }
 
 int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
@@ -329,12 +341,12 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
         return -1;
     }
     sim_rng_t rng, gps_rng, gyro_rng, bias_rng;
-    rng_seed(&bias_rng, opt->seed ^ 0x3c6ef372fe94f82bull);
+    oa_sim_rng_seed(&bias_rng, opt->seed ^ 0x3c6ef372fe94f82bull);
     double wander = 0.0;
     const double wander_sigma = opt->bias_wander_mps2, wander_tau_s = opt->bias_wander_tau_s > 0.0 ? opt->bias_wander_tau_s : 1.0;
-    rng_seed(&rng, opt->seed);
-    rng_seed(&gyro_rng, opt->seed ^ 0xbb67ae8584caa73bull); /* the A records do not depend on --gyro */
-    rng_seed(&gps_rng, opt->seed ^ 0x6a09e667f3bcc908ull); /* GPS noise independent of sample count */
+    oa_sim_rng_seed(&rng, opt->seed);
+    oa_sim_rng_seed(&gyro_rng, opt->seed ^ 0xbb67ae8584caa73bull); /* the A records do not depend on --gyro */
+    oa_sim_rng_seed(&gps_rng, opt->seed ^ 0x6a09e667f3bcc908ull); /* GPS noise independent of sample count */
     const double dt = 1.0 / SIM_RATE_HZ, h = dt / SIM_SUBSTEPS;
     const uint32_t skip_n = (uint32_t)llround(opt->skip_s * SIM_RATE_HZ);
     const uint32_t nsamples = skip_n + (uint32_t)llround(opt->seconds * SIM_RATE_HZ);
@@ -381,12 +393,12 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
          * Gauss-Markov), which is what makes the thesis' window estimates scatter (Table 4.3
          * RMS 0.16-0.24) and its open-loop runs drift (4.4: 0.82 then 2.14 m/s) */
         if (t >= 12.0 || sc->airborne) {
-            wander += -wander * dt / wander_tau_s + wander_sigma * sqrt(2.0 * dt / wander_tau_s) * rng_gauss(&bias_rng);
+            wander += -wander * dt / wander_tau_s + wander_sigma * sqrt(2.0 * dt / wander_tau_s) * oa_sim_rng_gauss(&bias_rng);
         }
         double electrical = sensor_bias(sc, opt, t) + wander;
         double bias = electrical + SIM_G * sin(tilt);
         double meas = a * cos(tilt) + SIM_G * sin(tilt) + SIM_G * sin(grade_rad(sc, t)) + electrical +
-                      vibration(sc, &rng, t, v) + opt->accel_noise_mps2 * rng_gauss(&rng);
+                      vibration(sc, &rng, t, v) + opt->accel_noise_mps2 * oa_sim_rng_gauss(&rng);
         double volts = meas / opt->asf_true + 2.5;
         double codef = floor(volts / 5.0 * 4096.0 + 0.5);
         unsigned code = codef < 0 ? 0u : codef > 4095 ? 4095u : (unsigned)codef;
@@ -407,7 +419,7 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
             /* the record before sample i holds the rate over the interval that ends at it,
              * so the pitch integrated through it is the pitch sample i is taken at */
             double pitch_step = tilt - tilt_rad(sc, t - dt) + grade_rad(sc, t) - grade_rad(sc, t - dt);
-            double rate_dps = pitch_step * 180.0 / SIM_PI / dt + opt->gyro_bias_dps + opt->gyro_noise_dps * rng_gauss(&gyro_rng);
+            double rate_dps = pitch_step * 180.0 / SIM_PI / dt + opt->gyro_bias_dps + opt->gyro_noise_dps * oa_sim_rng_gauss(&gyro_rng);
             long raw = lround(rate_dps * 100.0);
             raw = raw > 32767 ? 32767 : raw < -32768 ? -32768 : raw;
             unsigned u = (unsigned)(raw & 0xffff);
@@ -429,7 +441,7 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
             double target = target_accel(sc, tk);
             if (sc->airborne) {
                 /* gusts: an Ornstein-Uhlenbeck acceleration, airspeed held by the pilot */
-                gust += -gust / 3.0 * h + 0.25 * sqrt(2.0 / 3.0) * sqrt(h) * rng_gauss(&rng);
+                gust += -gust / 3.0 * h + 0.25 * sqrt(2.0 / 3.0) * sqrt(h) * oa_sim_rng_gauss(&rng);
                 target = gust - 0.05 * (v - sc->v0_mps);
             }
             a += (target - a) * (h / tau_s);

@@ -47,6 +47,35 @@ int oa_sim_default_options(oa_sim_options_t *opt, const char *scenario);
 /* Write the whole log to out. 0, or -1 on a write error. */
 int oa_sim_write(const oa_sim_options_t *opt, FILE *out);
 
+/* The simulator's PRNG (xoshiro256** seeded by splitmix64; never libc rand), also used by
+ * the importers' optional receiver noise so a seed gives the same stream everywhere. */
+typedef struct {
+    uint64_t s[4];
+    int have_spare;
+    double spare;
+} oa_sim_rng_t;
+
+void oa_sim_rng_seed(oa_sim_rng_t *r, uint64_t seed);
+uint64_t oa_sim_rng_next(oa_sim_rng_t *r);
+double oa_sim_rng_gauss(oa_sim_rng_t *r); /* N(0, 1) */
+
+#define OA_SIM_SENTENCE_MAX 128
+
+/* One receiver fix as the simulated Garmin reports it. */
+typedef struct {
+    double utc_s;         /* UTC seconds of day (printed as whole seconds) */
+    int valid;            /* 0: no fix (empty GGA/RMC fields, no PGRMV) */
+    double lat_deg, lon_deg, alt_m;
+    int sats;
+    double ve_mps, vn_mps, vu_mps; /* east, north, up velocity (PGRMV; RMC speed and course from it) */
+    const char *date_ddmmyy;       /* the RMC date field */
+} oa_sim_fix_t;
+
+/* $GPGGA, $GPRMC and (valid fixes only) $PGRMV with checksums; returns how many (2 or 3).
+ * Each is sent oa_sim_fix_offsets_us[k] after the first, as a GPS 25 at 38400 baud does. */
+int oa_sim_fix_sentences(const oa_sim_fix_t *fix, char s[3][OA_SIM_SENTENCE_MAX]);
+extern const uint32_t oa_sim_fix_offsets_us[3];
+
 /* NMEA checksum of the characters between '$' and '*' (exposed for the importers). */
 unsigned oa_sim_nmea_checksum(const char *body);
 
