@@ -247,6 +247,141 @@ def import_nmea_csv(a):
           f"that line only ({j['core']['epochs']} epochs either way)")
 
 
+def doc_command(a, marker, out):
+    """The documented import command of docs/log-format.md that contains marker, run with the
+    data folder and output path of this test (so the doc's command is the tested one)."""
+    doc = open(os.path.join(os.path.dirname(__file__), "..", "..", "docs", "log-format.md")).read()
+    blocks = re.findall(r"```sh\n(.*?)```", doc, re.S)
+    cmd = next(b for b in blocks if marker in b).replace("\\\n", " ").split()
+    expect(cmd[:3] == ["oneaxis", "import", "nmea-csv"], f"not an import command: {cmd}")
+    cmd = [c.replace("../shared/data", a.data) for c in cmd[1:]]
+    cmd[cmd.index("-o") + 1] = out
+    return cmd
+
+
+def import_rtklib_car(a):
+    d = os.path.join(a.data, "rtklib-car")
+    path = os.path.join(a.work, "rtklib-car.log")
+    cmd = doc_command(a, "rtklib-car/gnss.csv", path)
+    p = run(a.cli, *cmd)
+    print(p.stderr.strip())
+    recs = read_log(path)
+    imu = np.genfromtxt(os.path.join(d, "imu.csv"), delimiter=",", names=True)
+    gnss = np.genfromtxt(os.path.join(d, "gnss.csv"), delimiter=",", names=True)
+    t0 = imu["gpst_tod_s"][0]  # log time 0 (the offset cancels)
+    meta = {r.split()[0]: r for _, typ, r in recs if typ == "M"}
+    expect(meta["gps_latency_ms"] == "gps_latency_ms 400", f"latency record {meta.get('gps_latency_ms')}")
+    A = {int(r.split()[0]): (t, int(r.split()[1])) for t, typ, r in recs if typ == "A"}
+    G = {int(r.split()[0]): (t, r.split()[1]) for t, typ, r in recs if typ == "G"}
+    expect(len(A) == len(G) and len(A) > 5400, f"{len(A)} samples, {len(G)} gyro records")
+    worst_a = worst_g = 0.0
+    for k in range(0, len(A), 97):
+        lo, hi = t0 + k * 0.1, t0 + (k + 1) * 0.1
+        m = (imu["gpst_tod_s"] >= lo - 1e-9) & (imu["gpst_tod_s"] < hi - 1e-9)
+        expect(A[k][0] == round((k + 1) * 1e5) and G[k][0] == A[k][0], f"sample {k} stamped {A[k][0]}")
+        worst_a = max(worst_a, abs(code_to_accel(A[k][1]) - np.mean(-imu["ax_g"][m]) * 9.80665))
+        b = bytes.fromhex(G[k][1])
+        expect(b[2] == 0 and b[3] == b[0] ^ b[1] ^ b[2], f"gyro record {G[k][1]}: status or XOR")
+        rate = int.from_bytes(b[:2], "big", signed=True) / 100.0
+        worst_g = max(worst_g, abs(rate - np.mean(imu["gy_dps"][m])))
+    expect(worst_a <= 0.0025 and worst_g <= 0.0051, f"bin means: accel {worst_a:.4f} m/s^2, gyro {worst_g:.4f} deg/s")
+    # R: one per solution row from the first IMU row on, the norm of vn, ve, vu
+    R = [(t, float(r)) for t, typ, r in recs if typ == "R"]
+    after = gnss["gpst_tod_s"] >= t0
+    want = np.sqrt(gnss["vn_mps"] ** 2 + gnss["ve_mps"] ** 2 + gnss["vu_mps"] ** 2)[after]
+    expect(len(R) == after.sum() and np.max(np.abs(np.array([v for _, v in R]) - want)) < 1e-4, "R records")
+    # N: GGA, RMC, PGRMV at each whole UTC second, stamped at it + 0.4 s, valid checksums
+    N = [(t, line) for t, typ, line in recs if typ == "N"]
+    ggas = 0
+    for t, line in N:
+        msg = pynmea2.parse(line, check=True)
+        if line.startswith("$GPGGA"):
+            ggas += 1
+            utc = msg.timestamp.hour * 3600 + msg.timestamp.minute * 60 + msg.timestamp.second
+            expect(abs((utc + 18 - t0) + 0.4 - t / 1e6) < 1e-5, f"GGA {line} stamped {t} us")
+        if line.startswith("$PGRMV"):
+            gps_t = (t - 14000) / 1e6 - 0.4 + t0
+            ve, vn = (float(x) for x in line.split(",")[1:3])
+            for got, col in ((ve, "ve_mps"), (vn, "vn_mps")):
+                expect(abs(got - np.interp(gps_t, gnss["gpst_tod_s"], gnss[col])) <= 0.0501, f"{line} at {gps_t}")
+    expect(ggas > 540 and len(N) == 3 * ggas, f"{ggas} GGA, {len(N)} lines")
+    # replays cleanly, with and without the gyro; the samples follow the reference's rate of change
+    for opts in ((), ("--gyro",)):
+        j = replay_json(a, path, *opts)
+        c = j["core"]
+        expect(c["lines_rejected"] == 0 and c["sentences_rejected"] == 0 and j["rejected_records"] == 0,
+               f"rejections {c}")
+        expect(c["epochs"] >= ggas - 1, f"{c['epochs']} epochs of {ggas}")
+        show("rtklib-car" + (" --gyro" if opts else ""), j)
+    ta = np.array([t for t, _ in A.values()]) / 1e6
+    acc = np.array([code_to_accel(c) for _, c in A.values()])
+    rt, rv = np.array([t for t, _ in R]) / 1e6, np.array([v for _, v in R])
+    secs = np.arange(2.0, ta[-1] - 2.0)
+    dv = np.diff(np.interp(secs, rt, rv))
+    am = np.array([acc[(ta > s) & (ta <= s + 1)].mean() for s in secs[:-1]])
+    corr = np.corrcoef(am, dv)[0, 1]
+    print(f"rtklib-car: correlation of 1 s sample means with the reference's change {corr:.3f}, offset "
+          f"{np.mean(am - dv):.3f} m/s^2")
+    expect(corr > 0.8, f"correlation {corr:.3f}: wrong axis or sign?")
+    # bad input: an error naming the file and the reason, nothing written as if it were fine
+    bad = [c.replace("ax_g", "ax_G") for c in cmd]
+    q = run(a.cli, *bad, check=False)
+    expect(q.returncode == 1 and "imu.csv: no column 'ax_G' in the header (gpst_tod_s, ax_g" in q.stderr, q.stderr)
+    back = os.path.join(a.work, "backwards.csv")
+    with open(back, "w") as f:
+        f.write("gpst_tod_s,ax_g,gy_dps\n70461.9,0.1,0\n70462.0,0.1,0\n70461.95,0.1,0\n")
+    bad = [back if c.endswith("imu.csv") else c for c in cmd]
+    q = run(a.cli, *bad, check=False)
+    expect(q.returncode == 1 and "backwards.csv:4: time 70461.950000 does not increase" in q.stderr, q.stderr)
+    bad = cmd[:cmd.index("-o")] + ["--gnss-cols", "lat_deg,lon_deg", "-o", path + ".bad"]
+    q = run(a.cli, *bad, check=False)
+    expect(q.returncode == 1 and "gnss.csv: --gnss-cols names 6 columns" in q.stderr, q.stderr)
+    print("bad inputs: " + "; ".join(l for l in (run(a.cli, *bad, check=False).stderr.strip(),)))
+
+
+def import_phone_csv(a):
+    """The documented phone-style command, on files built around a real Garmin capture: the
+    accelerometer in its y column, the gyro's -x in rad/s, an OBD speed in km/h, UTC times."""
+    nmea = os.path.join(a.data, "gpsd", "garmin15x.log")
+    rmc = [l for l in open(nmea, errors="replace") if l.startswith("$GPRMC")]
+    hh, mm, ss = int(rmc[0][7:9]), int(rmc[0][9:11]), int(rmc[0][11:13])
+    utc0 = hh * 3600 + mm * 60 + ss
+    os.chdir(a.work)
+    os.makedirs("phone", exist_ok=True)
+    os.chdir("phone")
+    open("phone.nmea", "w").write(open(nmea, errors="replace").read())
+    n = 60 * 50
+    with open("accel.csv", "w") as fa, open("gyro.csv", "w") as fg, open("obd.csv", "w") as fo:
+        fa.write("utc_s;ax;ay;az\n")
+        fg.write("utc_s;gx;gy;gz\n")
+        fo.write("utc_s,speed_kmh\n")
+        for i in range(n):
+            t = utc0 + i / 50.0
+            fa.write(f"{t:.3f};0.01;{0.4 * math.sin(0.2 * i / 50.0):.5f};9.81\n")
+            fg.write(f"{t:.3f};{-0.01 * math.cos(0.2 * i / 50.0):.6f};0;0\n")
+            if i % 10 == 0:
+                fo.write(f"{t:.3f},{36.0 + i / 100.0:.2f}\n")
+    cmd = doc_command(a, "phone.nmea", "phone.log")
+    p = run(a.cli, *cmd)
+    print(p.stderr.strip())
+    recs = read_log("phone.log")
+    A = [int(r.split()[1]) for _, typ, r in recs if typ == "A"]
+    G = [r.split()[1] for _, typ, r in recs if typ == "G"]
+    R = [float(r) for _, typ, r in recs if typ == "R"]
+    expect(abs(len(A) - 599) <= 1 and len(G) == len(A), f"{len(A)} samples, {len(G)} gyro records")
+    want = np.mean(0.4 * np.sin(0.2 * np.arange(500, 505) / 50.0))
+    expect(abs(code_to_accel(A[100]) - want) < 0.003, f"sample 100: {code_to_accel(A[100])} vs {want}")
+    rate = int.from_bytes(bytes.fromhex(G[100])[:2], "big", signed=True) / 100.0
+    want = np.mean(0.01 * np.cos(0.2 * np.arange(500, 505) / 50.0)) * 180 / math.pi
+    expect(abs(rate - want) <= 0.0051, f"gyro 100: {rate} vs {want} deg/s")
+    expect(len(R) == n // 10 and abs(R[0] - 10.0) < 1e-4, f"{len(R)} reference speeds, first {R[0]}")
+    meta = [r for _, typ, r in recs if typ == "M"]
+    expect("gps_latency_ms 400" in meta, f"meta {meta}")
+    N = [t for t, typ, _ in recs if typ == "N"]
+    expect(len(N) > 50, f"{len(N)} NMEA lines")
+    print(f"phone-style: {len(A)} samples, {len(G)} gyro records, {len(R)} reference speeds, {len(N)} NMEA lines")
+
+
 def cli_errors(a):
     cases = [
         (("replay",), 2, "no log file given"),

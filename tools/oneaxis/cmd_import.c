@@ -27,22 +27,40 @@ int oa_cmd_import(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis import comma2k19 DIR [--gps-latency-ms N] -o OUT\n"
-    "       oneaxis import nmea-csv --nmea FILE --accel CSV [--units volts|mps2] [--time relative|utc] "
-    "[--receive-delay S] -o OUT";
+    "       oneaxis import nmea-csv (--nmea FILE | --gnss-csv CSV [--gnss-cols LAT,LON,H,VN,VE,VU] [--gps-noise SEED] "
+    "[--date DDMMYY]) --accel CSV [--accel-col C] [--accel-sign 1|-1] [--units g|mps2|volts] [--sensor-asf ASF] "
+    "[--sensor-zero-v V] [--adc-bits N] [--gyro CSV [--gyro-col C] [--gyro-sign 1|-1] [--gyro-units dps|rads]] "
+    "[--ref CSV [--ref-col C[,C...]] [--ref-units mps|kmh]] [--time-col C] [--time-offset S] [--time relative|utc] "
+    "[--receive-delay S] [--gps-latency-ms N] -o OUT";
 
-#define ASF 3.92
 #define RATE_HZ 10
+#define G_MPS2 9.80665
+#define PI 3.14159265358979323846
 
-static unsigned accel_code(double mps2)
+/* The analog accelerometer behind the ADC: volts = a / asf + zero; code = volts / vref * 2^bits.
+ * The board's part (the oa_accel defaults) unless the nmea-csv options say otherwise. */
+typedef struct {
+    double asf_mps2_per_v, zero_v, vref_v;
+    int adc_bits;
+} sensor_t;
+
+static const sensor_t board_sensor = {3.92, 2.5, 5.0, 12};
+
+/* The code of an output voltage, clamped to the ADC's range (*clamped counts the rails). */
+static unsigned volts_code(const sensor_t *m, double v, unsigned *clamped)
 {
-    double code = floor((mps2 / ASF + 2.5) / 5.0 * 4096.0 + 0.5);
-    return code < 0 ? 0u : code > 4095 ? 4095u : (unsigned)code;
+    double full = (double)(1u << m->adc_bits);
+    double code = floor(v / m->vref_v * full + 0.5);
+    if (code < 0 || code > full - 1) {
+        (*clamped)++;
+        return code < 0 ? 0u : (unsigned)(full - 1);
+    }
+    return (unsigned)code;
 }
 
-static unsigned volts_code(double v)
+static unsigned accel_code(const sensor_t *m, double mps2, unsigned *clamped)
 {
-    double code = floor(v / 5.0 * 4096.0 + 0.5);
-    return code < 0 ? 0u : code > 4095 ? 4095u : (unsigned)code;
+    return volts_code(m, mps2 / m->asf_mps2_per_v + m->zero_v, clamped);
 }
 
 /* ---- a time-ordered list of output lines, merged at the end ---- */
@@ -111,6 +129,19 @@ static int write_lines(lines_t *l, const char *header_comment, const char *outpa
         return 1;
     }
     return 0;
+}
+
+/* The gyro record of drivers/oa_gyro: int16 big-endian pitch rate in 0.01 deg/s, status 0
+ * (ok), the XOR of the three bytes; a rate beyond +-327 deg/s is clamped (counted). */
+static void add_gyro(lines_t *l, uint64_t t_us, uint32_t index, double rate_dps, unsigned *clamped)
+{
+    long raw = lround(rate_dps * 100.0);
+    if (raw > 32767 || raw < -32768) {
+        (*clamped)++;
+        raw = raw > 32767 ? 32767 : -32768;
+    }
+    unsigned u = (unsigned)(raw & 0xffff), b0 = u >> 8, b1 = u & 0xffu;
+    add_line(l, t_us, "G %u %02X%02X00%02X", (unsigned)index, b0, b1, b0 ^ b1);
 }
 
 /* ---- comma2k19 ---- */
@@ -189,6 +220,7 @@ static int import_comma(const char *dir, double latency_ms, const char *outpath)
      * averaging ADC would deliver it) */
     size_t j = 0;
     uint32_t index = 0;
+    unsigned clamped = 0; /* codes at the ADC's rails, gyro rates beyond the record's range */
     double t_end = at.data[at.rows - 1] - t0;
     /* bin edges by multiplication, not by summing 0.1: no drift over a long log */
     for (uint32_t k = 0; (k + 1) * 0.1 <= t_end + 1e-9; k++) {
@@ -209,12 +241,10 @@ static int import_comma(const char *dir, double latency_ms, const char *outpath)
             continue; /* a gap in the IMU stream stays a gap: the core sees a missing index */
         }
         if (have_gyro) {
-            long raw = lround(sum_pitch / n * 180.0 / 3.14159265358979323846 * 100.0);
-            raw = raw > 32767 ? 32767 : raw < -32768 ? -32768 : raw;
-            unsigned u = (unsigned)(raw & 0xffff), b0 = u >> 8, b1 = u & 0xffu;
-            add_line(&l, (uint64_t)llround((bin + 0.1) * 1e6), "G %u %02X%02X00%02X", (unsigned)index, b0, b1, b0 ^ b1);
+            add_gyro(&l, (uint64_t)llround((bin + 0.1) * 1e6), index, sum_pitch / n * 180.0 / PI, &clamped);
         }
-        add_line(&l, (uint64_t)llround((bin + 0.1) * 1e6), "A %u %u", (unsigned)index, accel_code(sum / n));
+        add_line(&l, (uint64_t)llround((bin + 0.1) * 1e6), "A %u %u", (unsigned)index,
+                 accel_code(&board_sensor, sum / n, &clamped));
         index = (uint32_t)llround((bin + 0.1) * RATE_HZ);
     }
     /* GNSS: one fix per UTC second (u-blox at 10 Hz; keep the one on the second) */
@@ -234,7 +264,7 @@ static int import_comma(const char *dir, double latency_ms, const char *outpath)
         char lat[24], lon[24], s[160];
         fmt_latlon(lat, sizeof lat, g[0], 0);
         fmt_latlon(lon, sizeof lon, g[1], 1);
-        double speed = g[2], bearing = g[5] * 3.14159265358979323846 / 180.0;
+        double speed = g[2], bearing = g[5] * PI / 180.0;
         uint64_t t_us = (uint64_t)llround((gt.data[i] - t0) * 1e6);
         snprintf(s, sizeof s, "$GPGGA,%02d%02d%02d.00,%s,%s,1,10,0.9,%.1f,M,-32.0,M,,", tm.tm_hour, tm.tm_min,
                  tm.tm_sec, lat, lon, g[4]);
@@ -257,8 +287,8 @@ static int import_comma(const char *dir, double latency_ms, const char *outpath)
             add_line(&l, (uint64_t)llround(t * 1e6), "R %.4f", cv.data[i * cv.cols]);
         }
     }
-    fprintf(stderr, "oneaxis import: %u samples (10 Hz from %zu IMU rows), %u GPS epochs, %zu CAN speeds\n", index,
-            at.rows, epochs, ct.rows);
+    fprintf(stderr, "oneaxis import: %u samples (10 Hz from %zu IMU rows), %u GPS epochs, %zu CAN speeds, %u values "
+            "clamped\n", index, at.rows, epochs, ct.rows, clamped);
     oa_npy_free(&at), oa_npy_free(&av), oa_npy_free(&gt), oa_npy_free(&gv), oa_npy_free(&ct), oa_npy_free(&cv);
     if (have_gyro) {
         oa_npy_free(&yt), oa_npy_free(&yv);
@@ -296,69 +326,246 @@ static int nmea_utc(const char *line, double *utc_s)
     return 0;
 }
 
-static int import_nmea_csv(const char *nmea, const char *csv, int volts, int utc_time, double delay_s,
-                           const char *outpath)
+static int sensor_is_board(const sensor_t *m)
 {
-    FILE *fn = fopen(nmea, "r");
-    if (fn == NULL) {
-        fprintf(stderr, "oneaxis import: %s: %s\nusage: %s\n", nmea, strerror(errno), usage);
-        return 1;
+    return m->asf_mps2_per_v == board_sensor.asf_mps2_per_v && m->zero_v == board_sensor.zero_v &&
+           m->adc_bits == board_sensor.adc_bits;
+}
+
+/* ---- CSV columns (nmea-csv) ---- */
+#define CSV_MAX_COLS 6
+#define CSV_LINE_MAX 4096
+
+/* The rows of one CSV: its time column (plus --time-offset) and the selected columns, in
+ * the order the column spec names them. */
+typedef struct {
+    const char *path;
+    double *t;
+    double *v; /* n rows of ncols */
+    size_t n, cap;
+    int ncols;
+    unsigned skipped;          /* rows without a number in a selected column */
+    size_t first_skipped_line;
+} csv_t;
+
+/* Fields separated by comma, semicolon, space or tab (runs count as one). */
+static int split_fields(char *line, char **f, int max)
+{
+    int n = 0;
+    char *save = NULL;
+    for (char *tok = strtok_r(line, ",; \t\r\n", &save); tok != NULL && n < max; tok = strtok_r(NULL, ",; \t\r\n", &save)) {
+        f[n++] = tok;
     }
-    FILE *fc = fopen(csv, "r");
-    if (fc == NULL) {
-        fprintf(stderr, "oneaxis import: %s: %s\nusage: %s\n", csv, strerror(errno), usage);
-        fclose(fn);
-        return 1;
+    return n;
+}
+
+static int parse_number(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    *out = strtod(s, &end);
+    return end != s && *end == '\0' && errno == 0 && isfinite(*out) ? 0 : -1;
+}
+
+/* A column by header name or 1-based number; -1 after naming the file and the reason. */
+static int csv_column(const char *path, const char *spec, char **names, int nnames)
+{
+    char *end;
+    long k = strtol(spec, &end, 10);
+    if (end != spec && *end == '\0') {
+        if (k < 1 || k > 64) {
+            fprintf(stderr, "oneaxis import: %s: column %ld: columns are numbered from 1\n", path, k);
+            return -1;
+        }
+        return (int)(k - 1);
     }
-    /* accelerometer rows */
-    double *ct = NULL, *cv = NULL;
-    size_t n = 0, cap = 0, lineno = 0;
-    char buf[512];
-    unsigned skipped_csv = 0;
-    while (fgets(buf, sizeof buf, fc)) {
-        double t, v;
+    for (int i = 0; i < nnames; i++) {
+        if (strcmp(names[i], spec) == 0) {
+            return i;
+        }
+    }
+    if (nnames == 0) {
+        fprintf(stderr, "oneaxis import: %s: no header line to find column '%s' in (give its number)\n", path, spec);
+    } else {
+        fprintf(stderr, "oneaxis import: %s: no column '%s' in the header (", path, spec);
+        for (int i = 0; i < nnames; i++) {
+            fprintf(stderr, "%s%s", i ? ", " : "", names[i]);
+        }
+        fprintf(stderr, ")\n");
+    }
+    return -1;
+}
+
+/* Read time_spec and the comma-separated col_specs of path. A first line with a
+ * non-number where a number is wanted is the header; later such rows are counted. A time
+ * that does not increase is an error naming the line. 0, or -1 after the message. */
+static int csv_load(csv_t *c, const char *path, const char *time_spec, const char *col_specs, double offset_s)
+{
+    memset(c, 0, sizeof *c);
+    c->path = path;
+    FILE *f = fopen(path, "r");
+    if (f == NULL) {
+        fprintf(stderr, "oneaxis import: %s: %s\nusage: %s\n", path, strerror(errno), usage);
+        return -1;
+    }
+    char specs[256], *spec[CSV_MAX_COLS], line[CSV_LINE_MAX], header[CSV_LINE_MAX], *names[64], *fld[64];
+    snprintf(specs, sizeof specs, "%s", col_specs);
+    int nspec = 0;
+    char *save = NULL;
+    for (char *tok = strtok_r(specs, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save)) {
+        if (nspec == CSV_MAX_COLS) {
+            fprintf(stderr, "oneaxis import: %s: at most %d columns in '%s'\n", path, CSV_MAX_COLS, col_specs);
+            fclose(f);
+            return -1;
+        }
+        spec[nspec++] = tok;
+    }
+    c->ncols = nspec;
+    int nnames = 0, col[CSV_MAX_COLS], tcol = -1, resolved = 0;
+    size_t lineno = 0;
+    while (fgets(line, sizeof line, f)) {
         lineno++;
-        if (sscanf(buf, "%lf%*[,; \t]%lf", &t, &v) != 2 || !isfinite(t) || !isfinite(v)) {
-            if (lineno > 1 || (buf[0] >= '0' && buf[0] <= '9')) {
-                skipped_csv++; /* a header line is expected; anything else is counted */
+        if (strchr(line, '\n') == NULL && !feof(f)) {
+            fprintf(stderr, "oneaxis import: %s:%zu: line longer than %d characters\n", path, lineno, CSV_LINE_MAX - 1);
+            goto fail;
+        }
+        char copy[CSV_LINE_MAX];
+        memcpy(copy, line, sizeof copy);
+        int nf = split_fields(copy, fld, 64);
+        if (nf == 0) {
+            continue;
+        }
+        if (!resolved) {
+            double x;
+            int numeric = 1;
+            for (int i = 0; i < nf; i++) {
+                numeric &= parse_number(fld[i], &x) == 0;
+            }
+            if (!numeric && lineno == 1) {
+                memcpy(header, line, sizeof header);
+                nnames = split_fields(header, names, 64);
+            }
+            if ((tcol = csv_column(path, time_spec, names, nnames)) < 0) {
+                goto fail;
+            }
+            for (int k = 0; k < nspec; k++) {
+                if ((col[k] = csv_column(path, spec[k], names, nnames)) < 0) {
+                    goto fail;
+                }
+            }
+            resolved = 1;
+            if (!numeric && lineno == 1) {
+                continue;
+            }
+        }
+        double t, v[CSV_MAX_COLS];
+        int ok = tcol < nf && parse_number(fld[tcol], &t) == 0;
+        for (int k = 0; k < nspec && ok; k++) {
+            ok = col[k] < nf && parse_number(fld[col[k]], &v[k]) == 0;
+        }
+        if (!ok) {
+            if (c->skipped++ == 0) {
+                c->first_skipped_line = lineno;
             }
             continue;
         }
-        if (n > 0 && t <= ct[n - 1]) {
-            fprintf(stderr, "oneaxis import: %s:%zu: time %.6f does not increase\n", csv, lineno, t);
-            fclose(fn), fclose(fc);
-            return 1;
+        t += offset_s;
+        if (c->n > 0 && t <= c->t[c->n - 1]) {
+            fprintf(stderr, "oneaxis import: %s:%zu: time %.6f does not increase\n", path, lineno, t - offset_s);
+            goto fail;
         }
-        if (n == cap) {
-            cap = cap ? cap * 2 : 4096;
-            ct = realloc(ct, cap * sizeof *ct);
-            cv = realloc(cv, cap * sizeof *cv);
-            if (ct == NULL || cv == NULL) {
+        if (c->n == c->cap) {
+            c->cap = c->cap ? c->cap * 2 : 4096;
+            c->t = realloc(c->t, c->cap * sizeof *c->t);
+            c->v = realloc(c->v, c->cap * (size_t)nspec * sizeof *c->v);
+            if (c->t == NULL || c->v == NULL) {
                 fprintf(stderr, "oneaxis import: out of memory\n");
                 exit(1);
             }
         }
-        ct[n] = t;
-        cv[n] = v;
-        n++;
+        c->t[c->n] = t;
+        memcpy(&c->v[c->n * (size_t)nspec], v, (size_t)nspec * sizeof *v);
+        c->n++;
     }
-    fclose(fc);
-    if (n < 2) {
-        fprintf(stderr, "oneaxis import: %s: fewer than two 'time,value' rows\n", csv);
-        fclose(fn);
-        return 1;
+    fclose(f);
+    if (c->n < 2) {
+        fprintf(stderr, "oneaxis import: %s: fewer than two rows with a time and %s\n", path, col_specs);
+        free(c->t), free(c->v);
+        return -1;
     }
-    lines_t l = {0};
-    /* NMEA: each line at its epoch's UTC plus the receive delay, 1 ms apart within it */
+    return 0;
+fail:
+    fclose(f);
+    free(c->t), free(c->v);
+    return -1;
+}
+
+static void csv_free(csv_t *c)
+{
+    free(c->t);
+    free(c->v);
+}
+
+/* Column k of csv c over the sample interval [from, to): the mean of its rows there, or
+ * (none there: a logger slower than 10 Hz) the series interpolated at the middle, counted in
+ * *interpolated; NAN outside the series' time span. *j walks forward through the rows. */
+static double bin_value(const csv_t *c, int k, size_t *j, double from, double to, unsigned *interpolated)
+{
+    double sum = 0;
+    int cnt = 0;
+    while (*j < c->n && c->t[*j] < to - 1e-9) {
+        if (c->t[*j] >= from - 1e-9) {
+            sum += c->v[*j * (size_t)c->ncols + (size_t)k];
+            cnt++;
+        }
+        (*j)++;
+    }
+    if (cnt > 0) {
+        return sum / cnt;
+    }
+    double mid = 0.5 * (from + to);
+    if (mid < c->t[0] || mid > c->t[c->n - 1]) {
+        return NAN;
+    }
+    size_t a = *j > 0 ? *j - 1 : 0, b = a + 1 < c->n ? a + 1 : a;
+    const double va = c->v[a * (size_t)c->ncols + (size_t)k], vb = c->v[b * (size_t)c->ncols + (size_t)k];
+    (*interpolated)++;
+    return c->t[b] == c->t[a] ? va : va + (vb - va) * (mid - c->t[a]) / (c->t[b] - c->t[a]);
+}
+
+/* What nmea-csv was asked for (docs/log-format.md). */
+typedef struct {
+    const char *nmea, *gnss_csv, *accel_csv, *gyro_csv, *ref_csv, *out;
+    const char *time_col, *accel_col, *gyro_col, *ref_cols, *gnss_cols, *date_ddmmyy;
+    double accel_scale;   /* sign x units to m/s^2 (1 for volts: they are the sensor's output) */
+    int volts;
+    double gyro_scale;    /* sign x units to deg/s */
+    double ref_scale;     /* units to m/s */
+    double time_offset_s; /* added to every CSV time (GPST -> UTC: -18) */
+    int utc_time;         /* the accelerometer CSV's time is UTC seconds of day (else from the first fix) */
+    int have_delay, have_latency, have_noise;
+    double delay_s, latency_ms;
+    uint64_t noise_seed;
+    sensor_t sensor;
+} nmea_csv_opts_t;
+
+/* Raw NMEA lines: each at its epoch's UTC plus the receive delay, 1 ms apart within it. */
+static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, unsigned *kept, unsigned *skipped,
+                         unsigned *raw_lines)
+{
+    FILE *fn = fopen(o->nmea, "r");
+    if (fn == NULL) {
+        fprintf(stderr, "oneaxis import: %s: %s\nusage: %s\n", o->nmea, strerror(errno), usage);
+        return -1;
+    }
+    char buf[512];
     double utc0 = NAN, epoch_utc = NAN, prev_utc = NAN, day = 0;
-    unsigned within = 0, skipped_nmea = 0, kept = 0, raw_lines = 0;
-    lineno = 0;
+    unsigned within = 0;
     while (fgets(buf, sizeof buf, fn)) {
-        lineno++;
         buf[strcspn(buf, "\r\n")] = '\0';
         if (buf[0] != '$') {
             if (buf[0] != '\0' && buf[0] != '#') {
-                skipped_nmea++;
+                (*skipped)++;
             }
             continue;
         }
@@ -381,17 +588,17 @@ static int import_nmea_csv(const char *nmea, const char *csv, int volts, int utc
             epoch_utc = prev_utc = u;
         }
         if (isnan(epoch_utc)) {
-            skipped_nmea++; /* before the first time-stamped sentence */
+            (*skipped)++; /* before the first time-stamped sentence */
             continue;
         }
-        double t_csv = utc_time ? epoch_utc : epoch_utc - utc0;
-        double t = t_csv - ct[0] + delay_s + 0.001 * within++;
+        double t_csv = o->utc_time ? epoch_utc : epoch_utc - utc0;
+        double t = t_csv - t0 + o->delay_s + 0.001 * within++;
         if (t < 0) {
-            skipped_nmea++;
+            (*skipped)++;
             continue;
         }
         if (printable) {
-            add_line(&l, (uint64_t)llround(t * 1e6), "N %s", buf);
+            add_line(l, (uint64_t)llround(t * 1e6), "N %s", buf);
         } else {
             /* binary noise in a line: kept as the raw bytes it was (U record), so the core's
              * line reader meets it as the board's would */
@@ -401,51 +608,233 @@ static int import_nmea_csv(const char *nmea, const char *csv, int volts, int utc
                 k += (size_t)snprintf(hex + k, sizeof hex - k, "%02x", (unsigned char)buf[b]);
             }
             snprintf(hex + k, sizeof hex - k, "0d0a");
-            add_line(&l, (uint64_t)llround(t * 1e6), "U %s", hex);
-            raw_lines++;
+            add_line(l, (uint64_t)llround(t * 1e6), "U %s", hex);
+            (*raw_lines)++;
         }
-        kept++;
+        (*kept)++;
     }
     fclose(fn);
-    /* accelerometer: the mean of each 0.1 s bin, or the interpolated value if a bin is empty */
-    size_t j = 0;
-    uint32_t index = 0;
-    for (; ct[0] + (index + 1) * 0.1 <= ct[n - 1] + 1e-9; index++) {
-        double bin = ct[0] + index * 0.1;
-        double sum = 0;
-        int cnt = 0;
-        while (j < n && ct[j] < bin + 0.1 - 1e-9) {
-            if (ct[j] >= bin - 1e-9) {
-                sum += cv[j];
-                cnt++;
-            }
-            j++;
-        }
-        double v;
-        if (cnt > 0) {
-            v = sum / cnt;
-        } else {
-            double mid = bin + 0.05;
-            size_t k = j > 0 ? j - 1 : 0;
-            size_t k2 = k + 1 < n ? k + 1 : k;
-            v = ct[k2] == ct[k] ? cv[k] : cv[k] + (cv[k2] - cv[k]) * (mid - ct[k]) / (ct[k2] - ct[k]);
-        }
-        add_line(&l, (uint64_t)llround((bin - ct[0] + 0.1) * 1e6), "A %u %u", (unsigned)index,
-                 volts ? volts_code(v) : accel_code(v));
+    if (*kept == 0) {
+        fprintf(stderr, "oneaxis import: %s: no time-stamped NMEA sentence (GGA, RMC or GLL)\n", o->nmea);
+        return -1;
     }
-    char hdr[256];
-    snprintf(hdr, sizeof hdr, "imported by oneaxis import nmea-csv: %u NMEA lines, %u samples", kept, index);
-    fprintf(stderr,
-            "oneaxis import: %u NMEA lines (%u of them as raw U bytes: not printable; %u skipped), %u samples from "
-            "%zu CSV rows (%u skipped)\n",
-            kept, raw_lines, skipped_nmea, index, n, skipped_csv);
-    free(ct);
-    free(cv);
-    if (kept == 0) {
-        fprintf(stderr, "oneaxis import: %s: no time-stamped NMEA sentence (GGA, RMC or GLL)\n", nmea);
+    return 0;
+}
+
+/* A receiver's 1 Hz output synthesised from a navigation solution CSV (e.g. RTKLIB's, 4 Hz):
+ * the solution interpolated to each whole UTC second, as the simulated Garmin's GGA, RMC and
+ * PGRMV (lib_sim), stamped at that second + the latency. With --gps-noise, white noise of a
+ * consumer receiver is added (velocity 0.1 m/s per horizontal axis, 0.15 up, as the
+ * simulator's receiver at 3x; position 2 m, height 3 m). */
+static int add_gnss_csv(lines_t *l, const nmea_csv_opts_t *o, double t0, unsigned *epochs, unsigned *gaps)
+{
+    csv_t g;
+    if (csv_load(&g, o->gnss_csv, o->time_col, o->gnss_cols, o->time_offset_s) != 0) {
+        return -1;
+    }
+    if (g.ncols != 6) {
+        fprintf(stderr, "oneaxis import: %s: --gnss-cols names 6 columns (lat, lon, height, vn, ve, vu), not '%s'\n",
+                o->gnss_csv, o->gnss_cols);
+        csv_free(&g);
+        return -1;
+    }
+    oa_sim_rng_t rng;
+    oa_sim_rng_seed(&rng, o->noise_seed);
+    size_t i = 0;
+    for (double sec = ceil(g.t[0]); sec <= g.t[g.n - 1]; sec += 1.0) {
+        while (i + 2 < g.n && g.t[i + 1] <= sec) {
+            i++;
+        }
+        double dt = g.t[i + 1] - g.t[i];
+        if (sec < g.t[i] || sec > g.t[i + 1] || dt > 1.0) {
+            (*gaps)++; /* no solution within a second of it: the receiver had no fix */
+            continue;
+        }
+        double w = (sec - g.t[i]) / dt, x[6];
+        for (int k = 0; k < 6; k++) {
+            x[k] = g.v[i * 6 + (size_t)k] + w * (g.v[(i + 1) * 6 + (size_t)k] - g.v[i * 6 + (size_t)k]);
+        }
+        if (fabs(x[0]) > 90.0 || fabs(x[1]) > 180.0) {
+            fprintf(stderr, "oneaxis import: %s: at time %.3f latitude %.6f / longitude %.6f out of range (--gnss-cols)\n",
+                    o->gnss_csv, sec - o->time_offset_s, x[0], x[1]);
+            csv_free(&g);
+            return -1;
+        }
+        if (o->have_noise) {
+            x[0] += 2.0 * oa_sim_rng_gauss(&rng) / 111132.0;
+            x[1] += 2.0 * oa_sim_rng_gauss(&rng) / (111320.0 * cos(x[0] * PI / 180.0));
+            x[2] += 3.0 * oa_sim_rng_gauss(&rng);
+            x[3] += 0.1 * oa_sim_rng_gauss(&rng);
+            x[4] += 0.1 * oa_sim_rng_gauss(&rng);
+            x[5] += 0.15 * oa_sim_rng_gauss(&rng);
+        }
+        double t_log = sec - t0 + o->latency_ms / 1000.0;
+        if (t_log < 0) {
+            continue; /* valid before the accelerometer starts: not part of the log */
+        }
+        double utc = fmod(fmod(sec, 86400.0) + 86400.0, 86400.0);
+        oa_sim_fix_t fix = {utc, 1, x[0], x[1], x[2], 10, x[4], x[3], x[5], o->date_ddmmyy};
+        char s[3][OA_SIM_SENTENCE_MAX];
+        int n = oa_sim_fix_sentences(&fix, s);
+        for (int k = 0; k < n; k++) {
+            add_line(l, (uint64_t)llround(t_log * 1e6) + oa_sim_fix_offsets_us[k], "N %s", s[k]);
+        }
+        (*epochs)++;
+    }
+    csv_free(&g);
+    return 0;
+}
+
+static int import_nmea_csv(const nmea_csv_opts_t *o)
+{
+    /* every input readable before any is parsed, GPS first: the first missing one is named */
+    const char *inputs[] = {o->nmea ? o->nmea : o->gnss_csv, o->accel_csv, o->gyro_csv, o->ref_csv};
+    for (size_t k = 0; k < sizeof inputs / sizeof inputs[0]; k++) {
+        FILE *probe = inputs[k] ? fopen(inputs[k], "r") : NULL;
+        if (inputs[k] != NULL && probe == NULL) {
+            fprintf(stderr, "oneaxis import: %s: %s\nusage: %s\n", inputs[k], strerror(errno), usage);
+            return 1;
+        }
+        if (probe != NULL) {
+            fclose(probe);
+        }
+    }
+    csv_t acc, gyr, ref;
+    if (csv_load(&acc, o->accel_csv, o->time_col, o->accel_col, o->time_offset_s) != 0) {
         return 1;
     }
-    return write_lines(&l, hdr, outpath);
+    if (o->gyro_csv && csv_load(&gyr, o->gyro_csv, o->time_col, o->gyro_col, o->time_offset_s) != 0) {
+        csv_free(&acc);
+        return 1;
+    }
+    if (o->ref_csv && csv_load(&ref, o->ref_csv, o->time_col, o->ref_cols, o->time_offset_s) != 0) {
+        csv_free(&acc);
+        if (o->gyro_csv) {
+            csv_free(&gyr);
+        }
+        return 1;
+    }
+    const double t0 = acc.t[0]; /* log time 0: the first accelerometer row */
+    lines_t l = {0};
+    add_line(&l, 0, "M source nmea-csv %s + %s", o->nmea ? o->nmea : o->gnss_csv, o->accel_csv);
+    add_line(&l, 0, "M sample_rate_hz %d", RATE_HZ);
+    if (o->have_latency) {
+        add_line(&l, 0, "M gps_latency_ms %.0f", o->latency_ms);
+    }
+    add_line(&l, 0, "M accel adc_bits=%d vref_v=%g zero_g_v=%g asf=%.4f (%s, column %s, 0.1 s bin means)",
+             o->sensor.adc_bits, o->sensor.vref_v, o->sensor.zero_v, o->sensor.asf_mps2_per_v, o->accel_csv,
+             o->accel_col);
+    unsigned kept = 0, skipped_nmea = 0, raw_lines = 0, gaps = 0;
+    int rc = o->nmea ? add_nmea_file(&l, o, t0, &kept, &skipped_nmea, &raw_lines)
+                     : add_gnss_csv(&l, o, t0, &kept, &gaps);
+    /* accelerometer (and gyro) per 0.1 s sample interval, stamped at its end: when an
+     * averaging ADC would deliver the sample, and the gyro rate averaged over the interval
+     * that ends at it (what the pitch is integrated over before that sample) */
+    size_t ja = 0, jg = 0;
+    uint32_t index = 0;
+    unsigned interp = 0, gyro_interp = 0, clamped = 0, gyro_clamped = 0, gyro_records = 0;
+    for (; rc == 0 && t0 + (index + 1) * 0.1 <= acc.t[acc.n - 1] + 1e-9; index++) {
+        double from = t0 + index * 0.1, to = from + 0.1;
+        uint64_t t_us = (uint64_t)llround((to - t0) * 1e6);
+        if (o->gyro_csv) {
+            double rate = bin_value(&gyr, 0, &jg, from, to, &gyro_interp);
+            if (!isnan(rate)) {
+                add_gyro(&l, t_us, index, rate * o->gyro_scale, &gyro_clamped);
+                gyro_records++;
+            }
+        }
+        double v = bin_value(&acc, 0, &ja, from, to, &interp) * o->accel_scale;
+        add_line(&l, t_us, "A %u %u", (unsigned)index,
+                 o->volts ? volts_code(&o->sensor, v, &clamped) : accel_code(&o->sensor, v, &clamped));
+    }
+    unsigned refs = 0, ref_before = 0;
+    for (size_t i = 0; rc == 0 && o->ref_csv && i < ref.n; i++) {
+        double sq = 0;
+        for (int k = 0; k < ref.ncols; k++) {
+            double x = ref.v[i * (size_t)ref.ncols + (size_t)k];
+            sq += x * x;
+        }
+        if (ref.t[i] < t0) {
+            ref_before++;
+            continue;
+        }
+        add_line(&l, (uint64_t)llround((ref.t[i] - t0) * 1e6), "R %.4f", sqrt(sq) * o->ref_scale);
+        refs++;
+    }
+    if (rc == 0) {
+        fprintf(stderr, "oneaxis import: %u %s (", kept, o->nmea ? "NMEA lines" : "GPS epochs synthesised");
+        if (o->nmea) {
+            fprintf(stderr, "%u as raw U bytes: not printable; %u skipped)", raw_lines, skipped_nmea);
+        } else {
+            fprintf(stderr, "%u seconds without a solution)", gaps);
+        }
+        fprintf(stderr, ", %u samples from %zu accelerometer rows (%u skipped, %u interpolated, %u clamped at the ADC rails)",
+                index, acc.n, acc.skipped, interp, clamped);
+        if (o->gyro_csv) {
+            fprintf(stderr, ", %u gyro records (%u skipped rows, %u interpolated, %u clamped)", gyro_records,
+                    gyr.skipped, gyro_interp, gyro_clamped);
+        }
+        if (o->ref_csv) {
+            fprintf(stderr, ", %u reference speeds (%u skipped rows, %u before the log)", refs, ref.skipped, ref_before);
+        }
+        fprintf(stderr, "\n");
+        if (acc.skipped > 0) {
+            fprintf(stderr, "oneaxis import: %s:%zu: first of %u rows skipped (not a number in a selected column)\n",
+                    o->accel_csv, acc.first_skipped_line, acc.skipped);
+        }
+        if (clamped > 0) {
+            fprintf(stderr, "oneaxis import: warning: %u samples beyond the sensor model's range (--sensor-asf, --sensor-zero-v)\n",
+                    clamped);
+        }
+        if (!sensor_is_board(&o->sensor) && !o->volts) {
+            fprintf(stderr, "oneaxis import: note: the core assumes the board's part (12 bits, 2.5 V, 3.92 m/s^2/V); "
+                    "replay with --asf %.2f for another scale\n", o->sensor.asf_mps2_per_v);
+        }
+    }
+    csv_free(&acc);
+    if (o->gyro_csv) {
+        csv_free(&gyr);
+    }
+    if (o->ref_csv) {
+        csv_free(&ref);
+    }
+    if (rc != 0) {
+        for (size_t i = 0; i < l.n; i++) {
+            free(l.v[i].text);
+        }
+        free(l.v);
+        return 1;
+    }
+    char hdr[256];
+    snprintf(hdr, sizeof hdr, "imported by oneaxis import nmea-csv: %u %s, %u samples", kept,
+             o->nmea ? "NMEA lines" : "GPS epochs", index);
+    return write_lines(&l, hdr, o->out);
+}
+
+/* "1" or "-1" */
+static int parse_sign(const char *v, double *sign)
+{
+    if (strcmp(v, "1") == 0 || strcmp(v, "+1") == 0) {
+        *sign = 1.0;
+        return 0;
+    }
+    if (strcmp(v, "-1") == 0) {
+        *sign = -1.0;
+        return 0;
+    }
+    return -1;
+}
+
+/* A unit name and its factor; -1 if name is none of them. */
+static int parse_unit(const char *v, const char *const *names, const double *factors, double *out)
+{
+    for (int k = 0; names[k] != NULL; k++) {
+        if (strcmp(v, names[k]) == 0) {
+            *out = factors[k];
+            return 0;
+        }
+    }
+    return -1;
 }
 
 int oa_cmd_import(int argc, char **argv)
@@ -457,62 +846,173 @@ int oa_cmd_import(int argc, char **argv)
         printf("usage: %s\n", usage);
         return 0;
     }
-    const char *kind = argv[1], *out = NULL, *dir = NULL, *nmea = NULL, *csv = NULL, *v;
-    double latency_ms = 150.0, delay_s = 2.0;
-    int volts = 0, utc_time = 0;
+    static const char *const value_opts[] = {
+        "-o", "--nmea", "--gnss-csv", "--gnss-cols", "--gps-noise", "--date", "--accel", "--accel-col",
+        "--accel-sign", "--units", "--sensor-asf", "--sensor-zero-v", "--adc-bits", "--gyro", "--gyro-col",
+        "--gyro-sign", "--gyro-units", "--ref", "--ref-col", "--ref-units", "--time-col", "--time-offset", "--time",
+        "--receive-delay", "--gps-latency-ms", NULL};
+    static const char *const accel_units[] = {"mps2", "g", "volts", NULL};
+    static const double accel_factors[] = {1.0, G_MPS2, 1.0};
+    static const char *const gyro_units[] = {"dps", "rads", NULL};
+    static const double gyro_factors[] = {1.0, 180.0 / PI};
+    static const char *const speed_units[] = {"mps", "kmh", NULL};
+    static const double speed_factors[] = {1.0, 1.0 / 3.6};
+    const char *kind = argv[1], *dir = NULL, *v;
+    nmea_csv_opts_t o = {0};
+    o.time_col = "1";
+    o.accel_col = o.gyro_col = o.ref_cols = "2";
+    o.gnss_cols = "lat_deg,lon_deg,height_m,vn_mps,ve_mps,vu_mps";
+    o.date_ddmmyy = "010100";
+    o.sensor = board_sensor;
+    o.latency_ms = 150.0; /* comma2k19's u-blox (docs/log-format.md); nmea-csv: see below */
+    o.delay_s = 2.0;
+    double accel_sign = 1.0, accel_unit = 1.0, gyro_sign = 1.0, gyro_unit = 1.0;
+    o.ref_scale = 1.0;
+    int have_time = 0;
     if (strcmp(kind, "comma2k19") != 0 && strcmp(kind, "nmea-csv") != 0) {
         return oa_arg_fail("import", usage, "unknown importer '%s' (comma2k19 or nmea-csv)", kind);
     }
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
-        if (strcmp(a, "-o") == 0 || strcmp(a, "--nmea") == 0 || strcmp(a, "--accel") == 0 ||
-            strcmp(a, "--units") == 0 || strcmp(a, "--time") == 0 || strcmp(a, "--receive-delay") == 0 ||
-            strcmp(a, "--gps-latency-ms") == 0) {
-            if ((v = oa_arg_value(argc, argv, &i, "import", usage)) == NULL) {
-                return 2;
+        int takes_value = 0;
+        for (int k = 0; value_opts[k] != NULL; k++) {
+            takes_value |= strcmp(a, value_opts[k]) == 0;
+        }
+        if (!takes_value) {
+            if (a[0] == '-') {
+                return oa_arg_fail("import", usage, "unknown option '%s'", a);
             }
-            if (strcmp(a, "-o") == 0) {
-                out = v;
-            } else if (strcmp(a, "--nmea") == 0) {
-                nmea = v;
-            } else if (strcmp(a, "--accel") == 0) {
-                csv = v;
-            } else if (strcmp(a, "--units") == 0) {
-                if (strcmp(v, "volts") != 0 && strcmp(v, "mps2") != 0) {
-                    return oa_arg_fail("import", usage, "--units is volts or mps2, not '%s'", v);
-                }
-                volts = strcmp(v, "volts") == 0;
-            } else if (strcmp(a, "--time") == 0) {
-                if (strcmp(v, "utc") != 0 && strcmp(v, "relative") != 0) {
-                    return oa_arg_fail("import", usage, "--time is relative or utc, not '%s'", v);
-                }
-                utc_time = strcmp(v, "utc") == 0;
-            } else if (strcmp(a, "--receive-delay") == 0) {
-                if (oa_arg_double(v, &delay_s) != 0 || delay_s < 0 || delay_s > 10) {
-                    return oa_arg_fail("import", usage, "--receive-delay wants seconds 0..10, not '%s'", v);
-                }
-            } else if (oa_arg_double(v, &latency_ms) != 0 || latency_ms < 0 || latency_ms > 10000) {
-                return oa_arg_fail("import", usage, "--gps-latency-ms wants 0..10000, not '%s'", v);
+            if (dir != NULL) {
+                return oa_arg_fail("import", usage, "unexpected argument '%s'", a);
             }
-        } else if (a[0] == '-') {
-            return oa_arg_fail("import", usage, "unknown option '%s'", a);
-        } else if (dir == NULL) {
             dir = a;
+            continue;
+        }
+        if ((v = oa_arg_value(argc, argv, &i, "import", usage)) == NULL) {
+            return 2;
+        }
+        if (strcmp(a, "-o") == 0) {
+            o.out = v;
+        } else if (strcmp(a, "--nmea") == 0) {
+            o.nmea = v;
+        } else if (strcmp(a, "--gnss-csv") == 0) {
+            o.gnss_csv = v;
+        } else if (strcmp(a, "--gnss-cols") == 0) {
+            o.gnss_cols = v;
+        } else if (strcmp(a, "--gps-noise") == 0) {
+            if (oa_arg_u64(v, &o.noise_seed) != 0) {
+                return oa_arg_fail("import", usage, "--gps-noise wants a seed (an unsigned integer), not '%s'", v);
+            }
+            o.have_noise = 1;
+        } else if (strcmp(a, "--date") == 0) {
+            int dd, mm, yy;
+            if (strlen(v) != 6 || sscanf(v, "%2d%2d%2d", &dd, &mm, &yy) != 3 || dd < 1 || dd > 31 || mm < 1 || mm > 12) {
+                return oa_arg_fail("import", usage, "--date wants DDMMYY (the RMC date), not '%s'", v);
+            }
+            o.date_ddmmyy = v;
+        } else if (strcmp(a, "--accel") == 0) {
+            o.accel_csv = v;
+        } else if (strcmp(a, "--accel-col") == 0) {
+            o.accel_col = v;
+        } else if (strcmp(a, "--gyro-col") == 0) {
+            o.gyro_col = v;
+        } else if (strcmp(a, "--ref-col") == 0) {
+            o.ref_cols = v;
+        } else if (strcmp(a, "--time-col") == 0) {
+            o.time_col = v;
+        } else if (strcmp(a, "--gyro") == 0) {
+            o.gyro_csv = v;
+        } else if (strcmp(a, "--ref") == 0) {
+            o.ref_csv = v;
+        } else if (strcmp(a, "--accel-sign") == 0 || strcmp(a, "--gyro-sign") == 0) {
+            if (parse_sign(v, strcmp(a, "--accel-sign") == 0 ? &accel_sign : &gyro_sign) != 0) {
+                return oa_arg_fail("import", usage, "%s is 1 or -1, not '%s'", a, v);
+            }
+        } else if (strcmp(a, "--units") == 0) {
+            if (parse_unit(v, accel_units, accel_factors, &accel_unit) != 0) {
+                return oa_arg_fail("import", usage, "--units is g, mps2 or volts, not '%s'", v);
+            }
+            o.volts = strcmp(v, "volts") == 0;
+        } else if (strcmp(a, "--gyro-units") == 0) {
+            if (parse_unit(v, gyro_units, gyro_factors, &gyro_unit) != 0) {
+                return oa_arg_fail("import", usage, "--gyro-units is dps or rads, not '%s'", v);
+            }
+        } else if (strcmp(a, "--ref-units") == 0) {
+            if (parse_unit(v, speed_units, speed_factors, &o.ref_scale) != 0) {
+                return oa_arg_fail("import", usage, "--ref-units is mps or kmh, not '%s'", v);
+            }
+        } else if (strcmp(a, "--sensor-asf") == 0) {
+            if (oa_arg_double(v, &o.sensor.asf_mps2_per_v) != 0 || o.sensor.asf_mps2_per_v < 0.1 ||
+                o.sensor.asf_mps2_per_v > 100.0) {
+                return oa_arg_fail("import", usage, "--sensor-asf wants m/s^2 per volt 0.1..100, not '%s'", v);
+            }
+        } else if (strcmp(a, "--sensor-zero-v") == 0) {
+            if (oa_arg_double(v, &o.sensor.zero_v) != 0 || o.sensor.zero_v <= 0.0 || o.sensor.zero_v >= o.sensor.vref_v) {
+                return oa_arg_fail("import", usage, "--sensor-zero-v wants volts inside (0, 5), not '%s'", v);
+            }
+        } else if (strcmp(a, "--adc-bits") == 0) {
+            double bits;
+            if (oa_arg_double(v, &bits) != 0 || bits != floor(bits) || bits < 8 || bits > 16) {
+                return oa_arg_fail("import", usage, "--adc-bits wants 8..16 (the core's oa_accel range), not '%s'", v);
+            }
+            o.sensor.adc_bits = (int)bits;
+        } else if (strcmp(a, "--time-offset") == 0) {
+            if (oa_arg_double(v, &o.time_offset_s) != 0 || fabs(o.time_offset_s) > 86400.0 * 7) {
+                return oa_arg_fail("import", usage, "--time-offset wants seconds, not '%s'", v);
+            }
+        } else if (strcmp(a, "--time") == 0) {
+            if (strcmp(v, "utc") != 0 && strcmp(v, "relative") != 0) {
+                return oa_arg_fail("import", usage, "--time is relative or utc, not '%s'", v);
+            }
+            o.utc_time = strcmp(v, "utc") == 0;
+            have_time = 1;
+        } else if (strcmp(a, "--receive-delay") == 0) {
+            if (oa_arg_double(v, &o.delay_s) != 0 || o.delay_s < 0 || o.delay_s > 10) {
+                return oa_arg_fail("import", usage, "--receive-delay wants seconds 0..10, not '%s'", v);
+            }
+            o.have_delay = 1;
+        } else if (oa_arg_double(v, &o.latency_ms) != 0 || o.latency_ms < 0 || o.latency_ms > 10000) {
+            return oa_arg_fail("import", usage, "--gps-latency-ms wants 0..10000, not '%s'", v);
         } else {
-            return oa_arg_fail("import", usage, "unexpected argument '%s'", a);
+            o.have_latency = 1;
         }
     }
-    if (out == NULL) {
+    if (o.out == NULL) {
         return oa_arg_fail("import", usage, "-o OUT is required");
     }
     if (strcmp(kind, "comma2k19") == 0) {
         if (dir == NULL) {
             return oa_arg_fail("import", usage, "comma2k19 needs the segment folder");
         }
-        return import_comma(dir, latency_ms, out);
+        return import_comma(dir, o.latency_ms, o.out);
     }
-    if (nmea == NULL || csv == NULL) {
-        return oa_arg_fail("import", usage, "nmea-csv needs --nmea FILE and --accel CSV");
+    if (dir != NULL) {
+        return oa_arg_fail("import", usage, "unexpected argument '%s' (nmea-csv takes options only)", dir);
     }
-    return import_nmea_csv(nmea, csv, volts, utc_time, delay_s, out);
+    if ((o.nmea == NULL) == (o.gnss_csv == NULL) || o.accel_csv == NULL) {
+        return oa_arg_fail("import", usage, "nmea-csv needs --accel CSV and one of --nmea FILE or --gnss-csv CSV");
+    }
+    if (o.volts && accel_sign < 0) {
+        return oa_arg_fail("import", usage, "--accel-sign -1 with --units volts: volts are the sensor's own output");
+    }
+    if (o.gnss_csv != NULL && (have_time || o.have_delay)) {
+        return oa_arg_fail("import", usage, "--time and --receive-delay are for --nmea: with --gnss-csv the "
+                           "solution's times are the CSVs' and each fix is sent at its time + --gps-latency-ms");
+    }
+    if (o.nmea != NULL && (o.have_noise || strcmp(o.gnss_cols, "lat_deg,lon_deg,height_m,vn_mps,ve_mps,vu_mps") != 0)) {
+        return oa_arg_fail("import", usage, "--gps-noise and --gnss-cols are for --gnss-csv");
+    }
+    if (o.gnss_csv != NULL) {
+        /* the receiver's velocity latency: the board's Garmin unless told (the core's default) */
+        if (!o.have_latency) {
+            o.latency_ms = 2000.0;
+        }
+        o.have_latency = 1;
+    } else if (o.have_latency && !o.have_delay) {
+        /* a raw NMEA file has no receive times: the lines arrive the latency after their UTC */
+        o.delay_s = o.latency_ms / 1000.0;
+    }
+    o.accel_scale = o.volts ? 1.0 : accel_sign * accel_unit;
+    o.gyro_scale = gyro_sign * gyro_unit;
+    return import_nmea_csv(&o);
 }
