@@ -110,6 +110,11 @@ int oa_run_replay_file(const char *path, const oa_run_opts_t *o, oa_run_result_t
 int oa_run_replay_mem(const char *name, const char *data, size_t len, const oa_run_opts_t *o, oa_run_result_t *res,
                       oa_fom_t *fom, char *err, size_t errcap);
 
+/* One option of argv at *i that configures the core (--strategy, --window, --gyro, --outage,
+ * ... as docs/replay.md lists them), parsed into o, *i advanced past its value: 1 when taken,
+ * 0 when it is not one of these, negative after printing the error and usage (exit 2). */
+int oa_run_parse_option(int argc, char **argv, int *i, oa_run_opts_t *o, const char *cmd, const char *usage);
+
 /* The strategy names the core knows, for usage text. */
 extern const char oa_run_strategies[];
 
