@@ -4,7 +4,7 @@
  *
  * The measuring is done by tools/bench/bench.py (it builds the cortex-m3/m0 trees, runs
  * QEMU, valgrind and gpsdecode); this command finds it in the source tree this binary was
- * built from (or $ONEAXIS_SOURCE_DIR) and runs it with /usr/bin/python3, passing its own
+ * built from (or $ONEAXIS_SOURCE_DIR) and runs it with lib_py's interpreter, passing its own
  * path so the quick mode can use this very build.
  *
  * One internal mode is implemented here because it must run the firmware's own code:
@@ -23,6 +23,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "lib_py.h"
 #include "oa_line.h"
 #include "oa_nmea.h"
 
@@ -107,23 +108,6 @@ static int parse_stdin(void)
     return 0;
 }
 
-/* The source tree: $ONEAXIS_SOURCE_DIR, else the one this file was compiled from. */
-static int source_dir(char *out, size_t cap)
-{
-    const char *env = getenv("ONEAXIS_SOURCE_DIR");
-    if (env != NULL && env[0] != '\0') {
-        return snprintf(out, cap, "%s", env) < (int)cap ? 0 : -1;
-    }
-    const char *file = __FILE__; /* <src>/tools/oneaxis/cmd_bench.c, absolute under CMake */
-    const char *tail = strstr(file, "/tools/oneaxis/cmd_bench.c");
-    if (file[0] != '/' || tail == NULL || (size_t)(tail - file) >= cap) {
-        return -1;
-    }
-    memcpy(out, file, (size_t)(tail - file));
-    out[tail - file] = '\0';
-    return 0;
-}
-
 int oa_cmd_bench(int argc, char **argv)
 {
     for (int i = 1; i < argc; i++) {
@@ -140,7 +124,7 @@ int oa_cmd_bench(int argc, char **argv)
         }
     }
     char src[4096], script[4200], self[4096];
-    if (source_dir(src, sizeof src) != 0) {
+    if (oa_source_dir(src, sizeof src) != 0) {
         fprintf(stderr, "oneaxis bench: cannot tell the source tree; set ONEAXIS_SOURCE_DIR\n");
         return 1;
     }
@@ -157,7 +141,7 @@ int oa_cmd_bench(int argc, char **argv)
     self[n] = '\0';
     char *args[16];
     int k = 0;
-    args[k++] = "/usr/bin/python3";
+    args[k++] = (char *)oa_python;
     args[k++] = script;
     args[k++] = "--source";
     args[k++] = src;

@@ -30,6 +30,9 @@ OA_CMD_DECL(nmea)
 #ifdef ONEAXIS_HAVE_CMD_IMPORT
 OA_CMD_DECL(import)
 #endif
+#ifdef ONEAXIS_HAVE_CMD_SCORE
+OA_CMD_DECL(score)
+#endif
 #ifdef ONEAXIS_HAVE_CMD_BENCH
 OA_CMD_DECL(bench)
 #endif
@@ -60,6 +63,9 @@ static const struct oa_cmd commands[] = {
 #endif
 #ifdef ONEAXIS_HAVE_CMD_NMEA
     {"nmea", oa_cmd_nmea, "show what the firmware makes of an NMEA file: FILE [--json]"},
+#endif
+#ifdef ONEAXIS_HAVE_CMD_SCORE
+    {"score", oa_cmd_score, "the real-drive scorecard: GPS withheld over outage sets, against the reference speed"},
 #endif
 #ifdef ONEAXIS_HAVE_CMD_IMPORT
     {"import", oa_cmd_import, "convert logger output into the replay log format"},
