@@ -1,0 +1,13 @@
+# oneaxis score (docs/real-drives.md): the scorecard of both real drives.
+#   score.json        runs it, checks every JSON key is there and finite, the target lines and
+#                     the plots (label replay, with the other replay tooling)
+#   score.robustness  issue 13's robustness assert on the real drives: no car speed below
+#                     -0.5 m/s in any outage, no outage error beyond 3 sigma of the core's own
+#                     sigma. Label "score", apart from the rest (`ctest -L score`; `-LE score`
+#                     leaves it out): it is what the new default estimator must pass.
+set(SCORE /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_score.py --cli $<TARGET_FILE:oneaxis>
+    --data ${ONEAXIS_SHARED_DATA} --work ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME score.json COMMAND ${SCORE} json)
+set_tests_properties(score.json PROPERTIES LABELS replay)
+add_test(NAME score.robustness COMMAND ${SCORE} robustness)
+set_tests_properties(score.robustness PROPERTIES LABELS score)
