@@ -811,6 +811,24 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
     return write_lines(&l, hdr, o->out);
 }
 
+/* The field of an option whose value is taken as it is (a file, a column spec), or NULL. */
+static const char **path_option(nmea_csv_opts_t *o, const char *a)
+{
+    const struct {
+        const char *name;
+        const char **field;
+    } t[] = {{"-o", &o->out}, {"--nmea", &o->nmea}, {"--gnss-csv", &o->gnss_csv}, {"--gnss-cols", &o->gnss_cols},
+             {"--accel", &o->accel_csv}, {"--accel-col", &o->accel_col}, {"--gyro", &o->gyro_csv},
+             {"--gyro-col", &o->gyro_col}, {"--ref", &o->ref_csv}, {"--ref-col", &o->ref_cols},
+             {"--time-col", &o->time_col}};
+    for (size_t k = 0; k < sizeof t / sizeof t[0]; k++) {
+        if (strcmp(a, t[k].name) == 0) {
+            return t[k].field;
+        }
+    }
+    return NULL;
+}
+
 /* "1" or "-1" */
 static int parse_sign(const char *v, double *sign)
 {
@@ -891,15 +909,7 @@ int oa_cmd_import(int argc, char **argv)
         if ((v = oa_arg_value(argc, argv, &i, "import", usage)) == NULL) {
             return 2;
         }
-        if (strcmp(a, "-o") == 0) {
-            o.out = v;
-        } else if (strcmp(a, "--nmea") == 0) {
-            o.nmea = v;
-        } else if (strcmp(a, "--gnss-csv") == 0) {
-            o.gnss_csv = v;
-        } else if (strcmp(a, "--gnss-cols") == 0) {
-            o.gnss_cols = v;
-        } else if (strcmp(a, "--gps-noise") == 0) {
+        if (strcmp(a, "--gps-noise") == 0) {
             if (oa_arg_u64(v, &o.noise_seed) != 0) {
                 return oa_arg_fail("import", usage, "--gps-noise wants a seed (an unsigned integer), not '%s'", v);
             }
@@ -910,20 +920,8 @@ int oa_cmd_import(int argc, char **argv)
                 return oa_arg_fail("import", usage, "--date wants DDMMYY (the RMC date), not '%s'", v);
             }
             o.date_ddmmyy = v;
-        } else if (strcmp(a, "--accel") == 0) {
-            o.accel_csv = v;
-        } else if (strcmp(a, "--accel-col") == 0) {
-            o.accel_col = v;
-        } else if (strcmp(a, "--gyro-col") == 0) {
-            o.gyro_col = v;
-        } else if (strcmp(a, "--ref-col") == 0) {
-            o.ref_cols = v;
-        } else if (strcmp(a, "--time-col") == 0) {
-            o.time_col = v;
-        } else if (strcmp(a, "--gyro") == 0) {
-            o.gyro_csv = v;
-        } else if (strcmp(a, "--ref") == 0) {
-            o.ref_csv = v;
+        } else if (path_option(&o, a) != NULL) {
+            *path_option(&o, a) = v;
         } else if (strcmp(a, "--accel-sign") == 0 || strcmp(a, "--gyro-sign") == 0) {
             if (parse_sign(v, strcmp(a, "--accel-sign") == 0 ? &accel_sign : &gyro_sign) != 0) {
                 return oa_arg_fail("import", usage, "%s is 1 or -1, not '%s'", a, v);

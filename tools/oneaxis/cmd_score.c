@@ -793,13 +793,10 @@ int oa_cmd_score(int argc, char **argv)
 {
     oa_run_opts_t o;
     oa_run_default_opts(&o);
-    const char *out_dir = NULL, *data = getenv("ONEAXIS_SHARED_DATA"), *logs[16];
+    const char *out_dir = NULL, *data = oa_shared_data(), *logs[16];
     size_t n_logs = 0;
     int json = 0, md = 0, used;
     char options[512] = "";
-    if (data == NULL) {
-        data = "../shared/data";
-    }
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int from = i;

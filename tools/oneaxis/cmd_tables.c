@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "lib_args.h"
+#include "lib_py.h"
 #include "lib_replay.h"
 #include "lib_sim.h"
 
@@ -470,10 +471,7 @@ int oa_cmd_tables(int argc, char **argv)
 {
     int md = 0;
     const char *only = NULL;
-    const char *data_dir = getenv("ONEAXIS_SHARED_DATA");
-    if (data_dir == NULL) {
-        data_dir = "../shared/data";
-    }
+    const char *data_dir = oa_shared_data();
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             printf("usage: %s\n", usage);

@@ -26,3 +26,9 @@ int oa_source_dir(char *out, size_t cap)
     out[tail - file] = '\0';
     return 0;
 }
+
+const char *oa_shared_data(void)
+{
+    const char *env = getenv("ONEAXIS_SHARED_DATA");
+    return env != NULL ? env : "../shared/data";
+}
