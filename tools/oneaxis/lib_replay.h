@@ -114,6 +114,11 @@ int oa_run_replay_mem(const char *name, const char *data, size_t len, const oa_r
 /* "car" / "ultralight" -> *out; -1 if unknown. */
 int oa_run_vehicle_from_name(const char *name, oa_vehicle_t *out);
 
+/* One option of argv at *i that configures the core (--strategy, --window, --gyro, --outage,
+ * ... as docs/replay.md lists them), parsed into o, *i advanced past its value: 1 when taken,
+ * 0 when it is not one of these, negative after printing the error and usage (exit 2). */
+int oa_run_parse_option(int argc, char **argv, int *i, oa_run_opts_t *o, const char *cmd, const char *usage);
+
 /* The strategy names the core knows, for usage text. */
 extern const char oa_run_strategies[];
 
