@@ -70,7 +70,9 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
     }
 #endif
     oa_q32_t speed_mps = obs->speed_mps;
-    const bool grade_on = app->cfg.grade.source != OA_GRADE_OFF && app->cfg.gyro_pitch == 0u;
+    /* the thesis' gyro path replaces the GPS grade; the vehicle filter keeps it while GPS is up */
+    const bool grade_on = app->cfg.grade.source != OA_GRADE_OFF &&
+                          (app->cfg.gyro_pitch == 0u || app->cfg.nav.strategy == OA_STRATEGY_VEHICLE);
     if (grade_on) {
         speed_mps = oa_grade_speed_3d(&app->grade, obs, &app->grade.flags);
     }
@@ -238,6 +240,60 @@ static oa_q32_t small_sin(oa_q32_t x, uint32_t *flags)
     return oa_q32_sub(x, oa_q32_div_int(x3, 6, flags), flags);
 }
 
+/* The vehicle filter is coasting: no GPS speed for two epochs. */
+static bool vehicle_coasting(const oa_app_t *app)
+{
+    const oa_nav_t *nav = &app->nav;
+    const uint32_t coast_ticks = 2u * nav->cfg.sample_rate_hz / nav->cfg.gps_rate_hz;
+    return nav->have_gps && nav->tick - nav->last_gps_tick > coast_ticks;
+}
+
+/* The vehicle filter's gyro (gyro_pitch on): while GPS is up the GPS grade is the truth and the
+ * gyro's bias is its rate's slow mean (a road's pitch averages out over minutes); through an
+ * outage the pitch change since it began is integrated from the bias-corrected rate, leaking
+ * back to zero (a MEMS gyro's residual bias must not tilt the road for ever). */
+static void vehicle_gyro(oa_app_t *app, oa_q32_t rate_rad_s, uint32_t *fl)
+{
+    const int64_t rate_hz = app->cfg.nav.sample_rate_hz;
+    if (!vehicle_coasting(app)) {
+        oa_q32_t d = oa_q32_sub(rate_rad_s, app->gyro_bias_rad_s, fl);
+        app->gyro_bias_rad_s = oa_q32_add(app->gyro_bias_rad_s, oa_q32_div_int(d, OA_VKF_GYRO_BIAS_TAU_S * rate_hz, fl), fl);
+        app->pitch_rad = 0;
+        return;
+    }
+    oa_q32_t leak = oa_q32_div_int(app->pitch_rad, (int64_t)OA_VKF_GYRO_LEAK_DS * rate_hz / 10, fl);
+    oa_q32_t step = oa_q32_div_int(oa_q32_sub(rate_rad_s, app->gyro_bias_rad_s, fl), rate_hz, fl);
+    app->pitch_rad = oa_q32_add(oa_q32_sub(app->pitch_rad, leak, fl), step, fl);
+}
+
+/* The vehicle filter through an outage: the GPS grade of the last epoch decays to a level road
+ * (on a hill, holding the last grade is worse than assuming level: docs/estimation.md), plus the
+ * gyro's pitch change (vehicle_gyro) when it is on. */
+static void coast_grade(oa_app_t *app)
+{
+    oa_nav_t *nav = &app->nav;
+    if (nav->cfg.strategy != OA_STRATEGY_VEHICLE) {
+        return;
+    }
+    if (!vehicle_coasting(app)) {
+        app->coast_grade_mps2 = nav->grade_accel_mps2; /* the GPS grade, set at each epoch */
+        return;
+    }
+    uint32_t *fl = &app->grade.flags;
+    if (app->cfg.coast_grade_decay_ticks > 0 && app->coast_grade_mps2 != 0) {
+        oa_q32_t step = oa_q32_div(app->coast_grade_mps2, app->cfg.coast_grade_decay_ticks, fl);
+        app->coast_grade_mps2 = step != 0 ? oa_q32_sub(app->coast_grade_mps2, step, fl) : 0;
+    }
+    oa_q32_t term = app->coast_grade_mps2;
+    if (app->cfg.gyro_pitch != 0u) {
+        oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, fl);
+        term = oa_q32_add(term, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), fl);
+    }
+    if (term != nav->grade_accel_mps2) {
+        oa_nav_grade(nav, term, nav->tick);
+    }
+}
+
 /* The gyro record of sample `index` (drop older ones; the newer stay for their sample),
  * integrated into the pitch, and g sin(pitch) handed to the navigator for this sample on. */
 static void gyro_step(oa_app_t *app, uint32_t index)
@@ -277,28 +333,13 @@ static void gyro_step(oa_app_t *app, uint32_t index)
         rate = 0;
         app->counters.gyro_deadband++;
     }
+    if (app->cfg.nav.strategy == OA_STRATEGY_VEHICLE) {
+        vehicle_gyro(app, rate, fl);
+        return;
+    }
     app->pitch_rad = oa_q32_add(app->pitch_rad, oa_q32_div_int(rate, app->cfg.nav.sample_rate_hz, fl), fl);
     oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, fl);
     oa_nav_grade(&app->nav, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), app->nav.tick);
-}
-
-/* The vehicle filter through an outage: the GPS grade of the last epoch decays to a level
- * road (on a hill, holding the last grade is worse than assuming level: docs/estimation.md). */
-static void coast_grade(oa_app_t *app)
-{
-    oa_nav_t *nav = &app->nav;
-    const uint32_t coast_ticks = 2u * nav->cfg.sample_rate_hz / nav->cfg.gps_rate_hz;
-    if (nav->cfg.strategy != OA_STRATEGY_VEHICLE || app->cfg.gyro_pitch != 0u ||
-        app->cfg.coast_grade_decay_ticks <= 0 || nav->grade_accel_mps2 == 0 || !nav->have_gps ||
-        nav->tick - nav->last_gps_tick <= coast_ticks) {
-        return;
-    }
-    uint32_t *fl = &app->grade.flags;
-    oa_q32_t step = oa_q32_div(nav->grade_accel_mps2, app->cfg.coast_grade_decay_ticks, fl);
-    if (step == 0) {
-        step = nav->grade_accel_mps2; /* the last 2^-32: done */
-    }
-    oa_nav_grade(nav, oa_q32_sub(nav->grade_accel_mps2, step, fl), nav->tick);
 }
 
 /* Integrate one sample and emit its outputs. */
@@ -442,7 +483,9 @@ void oa_app_default_config(oa_app_config_t *cfg)
     cfg->record_raw = 0;
     cfg->receiver_setup = 1;
     cfg->dr_output = 0;
-    oa_app_vehicle_config(cfg, OA_VEHICLE_CAR);
+    /* the thesis' baseline until the vehicle filter passes the whole suite as the default
+     * (fault scenarios, the image's budget: docs/estimation.md); --vehicle car selects it */
+    oa_app_vehicle_config(cfg, OA_VEHICLE_THESIS);
 }
 
 void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle)
@@ -453,14 +496,18 @@ void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle)
     cfg->vehicle = vehicle;
     cfg->nav.strategy = thesis.strategy;
     cfg->nav.accel_noise_mps2 = thesis.accel_noise_mps2;
+#if OA_WITH_VKF
     cfg->nav.vkf = thesis.vkf;
+#endif
     cfg->grade.source = OA_GRADE_OFF;
     cfg->coast_grade_decay_ticks = 0;
     if (vehicle == OA_VEHICLE_THESIS) {
         return;
     }
     cfg->nav.strategy = OA_STRATEGY_VEHICLE;
+#if OA_WITH_VKF
     cfg->nav.accel_noise_mps2 = cfg->nav.vkf.accel_noise_mps2; /* the sigma model coasts on it */
+#endif
     cfg->grade.source = OA_GRADE_AUTO;
     cfg->coast_grade_decay_ticks =
         oa_q32_div_int(OA_Q32_FROM_INT((int64_t)OA_VKF_GRADE_DECAY_DS * cfg->nav.sample_rate_hz), 10, &flags);

@@ -173,7 +173,10 @@ typedef struct {
     oa_gyro_record_t gyro_next; /* a record popped ahead of its sample */
     uint8_t have_gyro_next;
     oa_q32_t gyro_rate_rad_s;   /* the last good rate (held over a missing or bad record) */
-    oa_q32_t pitch_rad;         /* integrated pitch since start, positive nose up */
+    oa_q32_t pitch_rad;         /* integrated pitch since start, positive nose up (the vehicle
+                                 * filter: the pitch change since the outage began) */
+    oa_q32_t gyro_bias_rad_s;   /* the vehicle filter's gyro bias: the rate's slow mean with GPS */
+    oa_q32_t coast_grade_mps2;  /* the vehicle filter's GPS grade term, decaying through an outage */
     oa_sentence_t sentence;
     oa_can_t can;
     oa_record_t record;
@@ -193,8 +196,8 @@ typedef struct {
     char out_buf[OA_APP_OUT_BUF_SIZE];
 } oa_app_t;
 
-/* Defaults: the car's vehicle filter (oa_app_vehicle_config OA_VEHICLE_CAR), 2 s latency,
- * 10 Hz output. */
+/* Defaults: the thesis' baseline (oa_app_vehicle_config OA_VEHICLE_THESIS: window LS every
+ * 3 s), 2 s latency, 10 Hz output. */
 void oa_app_default_config(oa_app_config_t *cfg);
 
 /* Apply an estimator profile to cfg's navigator, grade and sigma settings (the rest stays):

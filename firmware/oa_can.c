@@ -156,8 +156,7 @@ oa_err_t oa_can_pack_motion(oa_can_t *can, const oa_solution_t *sol, oa_can_fram
     }
     put_decimal(&p, 0u, 24u, true, sol->speed_mps, 3u);
     put_decimal(&p, 24u, 16u, true, sol->accel_mps2, 3u);
-    /* CLAMPED is not carried: the frame's 0 speed says it, and $POAX has the bit */
-    if ((sol->status & ~(uint32_t)OA_STATUS_CLAMPED) > 0xFFu) {
+    if (sol->status > 0xFFu) {
         p.saturated = true; /* a status bit the frame cannot carry */
     }
     uint32_t status = sol->status & 0xFFu;

@@ -221,6 +221,17 @@
 #ifndef OA_VKF_COAST_GRADE_SIGMA_MMPS2
 #define OA_VKF_COAST_GRADE_SIGMA_MMPS2 250
 #endif
+/* The vehicle filter's gyro: its bias is the rate's mean over this time constant while GPS is
+ * up (s), and the pitch change it integrates through an outage leaks away with this one (s x 10). */
+#ifndef OA_VKF_GYRO_BIAS_TAU_S
+#define OA_VKF_GYRO_BIAS_TAU_S 120
+#endif
+#ifndef OA_VKF_GYRO_LEAK_DS
+#define OA_VKF_GYRO_LEAK_DS 100
+#endif
+#if OA_VKF_GYRO_BIAS_TAU_S < 1 || OA_VKF_GYRO_LEAK_DS < 10
+#error "OA_VKF_GYRO_BIAS_TAU_S must be at least 1 s and OA_VKF_GYRO_LEAK_DS at least 10 (1 s)"
+#endif
 #if OA_VKF_GRADE_DECAY_DS < 1
 #error "OA_VKF_GRADE_DECAY_DS must be at least 1 (0.1 s)"
 #endif
@@ -251,6 +262,13 @@
 /* Dead-reckoned position output (oa_dr inside oa_app, $INGGA/$INGST while coasting): compiled
  * in by default; a board short of flash builds it out (hal/stm32f2: 0) and then
  * oa_app_init refuses dr_output = 1. */
+/* The vehicle filter (oa_vkf, strategy vehicle): compiled in by default; a board that runs
+ * the thesis' default builds it out (hal/stm32f2, until the lean core of issue 16 makes room)
+ * and oa_nav_init then refuses the strategy. */
+#ifndef OA_WITH_VKF
+#define OA_WITH_VKF 1
+#endif
+
 #ifndef OA_WITH_DR
 #define OA_WITH_DR 1
 #endif

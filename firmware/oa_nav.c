@@ -36,7 +36,9 @@ void oa_nav_default_config(oa_nav_config_t *cfg)
     cfg->zupt_accel_sigma_mps2 = oa_q32_from_decimal(OA_NAV_ZUPT_ACCEL_SIGMA_MMPS2, 3, &flags);
     cfg->zupt_speed_mps = oa_q32_from_decimal(OA_NAV_ZUPT_SPEED_MMPS, 3, &flags);
     cfg->zupt_sigma_mps = oa_q32_from_decimal(OA_NAV_ZUPT_SIGMA_MMPS, 3, &flags);
+#if OA_WITH_VKF
     oa_vkf_default_config(&cfg->vkf);
+#endif
     cfg->allow_reverse = 0;
     cfg->coast_grade_sigma_mps2 = oa_q32_from_decimal(OA_VKF_COAST_GRADE_SIGMA_MMPS2, 3, &flags);
 }
@@ -81,12 +83,18 @@ oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
     if (err != OA_OK) {
         return err;
     }
+#if OA_WITH_VKF
     oa_vkf_config_t vkf_cfg = cfg->vkf;
     vkf_cfg.sample_rate_hz = cfg->sample_rate_hz;
     err = oa_vkf_init(&nav->vkf, &vkf_cfg);
     if (err != OA_OK) {
         return err;
     }
+#else
+    if (cfg->strategy == OA_STRATEGY_VEHICLE) {
+        return OA_ERR_INVAL; /* built out (OA_WITH_VKF 0) */
+    }
+#endif
     nav->speed_sigma_mps = 0;
     nav->bias_sigma_mps2 = 0;
     return OA_OK;
@@ -139,7 +147,9 @@ static oa_q32_t model_sigma(oa_nav_t *nav)
     uint32_t *fl = &nav->fix_flags;
     const int64_t rate = nav->cfg.sample_rate_hz;
     oa_q32_t coast_s = oa_q32_div_int(OA_Q32_FROM_INT(nav->coast_ticks), rate, fl);
-    oa_q32_t drift = oa_q32_mul(nav->bias_sigma_mps2, coast_s, fl);
+    /* the vehicle filter coasts on its bias sigma and the unknown grade's (vehicle_update) */
+    oa_q32_t drift_sigma = nav->cfg.strategy == OA_STRATEGY_VEHICLE ? nav->drift_sigma_mps2 : nav->bias_sigma_mps2;
+    oa_q32_t drift = oa_q32_mul(drift_sigma, coast_s, fl);
     oa_q32_t noise = oa_q32_div_int(nav->cfg.accel_noise_mps2, rate, fl); /* per tick, m/s */
     oa_q32_t var = oa_q32_mul(nav->sigma0_mps, nav->sigma0_mps, fl);
     var = oa_q32_add(var, oa_q32_mul(drift, drift, fl), fl);
@@ -331,6 +341,7 @@ static void reseed_from_gps(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t gps_speed
  * obs_tick; the speed sigma model coasts on the bias sigma and the unknown grade's. */
 static oa_err_t vehicle_update(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t accel_sum, oa_q32_t gps_speed_mps)
 {
+#if OA_WITH_VKF
     uint32_t *fl = &nav->fix_flags;
     (void)oa_vkf_update(&nav->vkf, obs_tick, accel_sum, gps_speed_mps);
     nav->bias_mps2 = nav->vkf.bias_mps2;
@@ -341,7 +352,8 @@ static oa_err_t vehicle_update(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t accel_
     reseed(nav, obs_tick, nav->vkf.speed_mps);
     oa_q32_t bias_sigma = oa_vkf_bias_sigma(&nav->vkf);
     oa_q32_t grade_sigma = nav->cfg.coast_grade_sigma_mps2;
-    nav->bias_sigma_mps2 = oa_q32_sqrt(
+    nav->bias_sigma_mps2 = bias_sigma;
+    nav->drift_sigma_mps2 = oa_q32_sqrt(
         oa_q32_add(oa_q32_mul(bias_sigma, bias_sigma, fl), oa_q32_mul(grade_sigma, grade_sigma, fl), fl), fl);
     oa_q32_t speed_sigma = oa_vkf_speed_sigma(&nav->vkf);
     set_speed_sigma(nav, speed_sigma, (int64_t)nav->tick - (int64_t)obs_tick, speed_sigma);
@@ -349,6 +361,10 @@ static oa_err_t vehicle_update(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t accel_
         nav->sticky |= OA_STATUS_COV_REINIT;
     }
     return OA_OK;
+#else
+    (void)nav, (void)obs_tick, (void)accel_sum, (void)gps_speed_mps;
+    return OA_ERR_INVAL; /* unreachable: oa_nav_init refuses the strategy */
+#endif
 }
 
 /* The innovation test: |GPS - INS| within max(k sqrt(sigma_v^2 + sigma_gps^2), floor). */
@@ -530,15 +546,19 @@ void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out)
     if (!nav->have_bias || nav->bias_sigma_mps2 > nav->cfg.bias_sigma_max_mps2) {
         status |= OA_STATUS_BIAS_UNCONVERGED;
     }
-    if ((nav->fix_flags | nav->ls.fix_flags | nav->rls.fix_flags | nav->vkf.fix_flags) != 0u) {
+    uint32_t module_flags = nav->fix_flags | nav->ls.fix_flags | nav->rls.fix_flags;
+#if OA_WITH_VKF
+    module_flags |= nav->vkf.fix_flags;
+#endif
+    if (module_flags != 0u) {
         status |= OA_STATUS_SATURATED;
     }
     out->tick = nav->tick;
     out->utc_ms = UINT32_MAX;
     out->speed_mps = nav->speed_mps;
     if (nav->cfg.strategy == OA_STRATEGY_VEHICLE && nav->cfg.allow_reverse == 0u && nav->speed_mps < 0) {
-        out->speed_mps = 0; /* a car does not reverse: the state keeps its value (oa_vkf.h) */
-        status |= OA_STATUS_CLAMPED;
+        out->speed_mps = 0; /* a car does not reverse: the state keeps its value (oa_vkf.h);
+                             * the replay counts these solutions (speed_clamped) */
     }
     out->distance_m = nav->distance_m;
     out->accel_mps2 = nav->accel_corr_mps2;
@@ -562,7 +582,9 @@ void oa_nav_clear_flags(oa_nav_t *nav)
     nav->fix_flags = 0;
     nav->ls.fix_flags = 0;
     nav->rls.fix_flags = 0;
+#if OA_WITH_VKF
     nav->vkf.fix_flags = 0;
+#endif
 }
 
 const char *oa_nav_strategy_name(oa_strategy_t s)

@@ -25,8 +25,8 @@
  *   limit-relearn as limit, and at a breach LS over the last window re-seeds speed and bias
  *   rls           recursive LS with forgetting at every epoch (oa_rls)
  *   vehicle       the vehicle filter [speed, bias, scale error] at every epoch (oa_vkf): the
- *                 default (oneaxis --vehicle car|ultralight); the output speed is clamped at 0
- *                 unless reversing is allowed (clamped samples counted, OA_STATUS_CLAMPED)
+ *                 road profile (oneaxis --vehicle car|ultralight); the output speed is clamped
+ *                 at 0 unless reversing is allowed (the state is not)
  * Every strategy seeds the speed from the first GPS epoch (not counted as a reset).
  */
 #ifndef OA_NAV_H
@@ -50,7 +50,7 @@ typedef enum {
     OA_STRATEGY_LIMIT_NUDGE,
     OA_STRATEGY_LIMIT_RELEARN,
     OA_STRATEGY_RLS,
-    OA_STRATEGY_VEHICLE /* the vehicle filter (oa_vkf): the default, not one of the thesis' */
+    OA_STRATEGY_VEHICLE /* the vehicle filter (oa_vkf): --vehicle car, not one of the thesis' */
 } oa_strategy_t;
 
 /* Number of the thesis' strategies (for loops over all of them; the reference models and
@@ -103,7 +103,9 @@ typedef struct {
     oa_nav_config_t cfg;
     oa_ls_t ls;
     oa_rls_t rls;
+#if OA_WITH_VKF
     oa_vkf_t vkf;
+#endif
     oa_nav_hist_t hist[OA_DELAY_BUFFER_SAMPLES];
     uint32_t tick;               /* samples integrated */
     oa_q32_t speed_mps;
@@ -113,7 +115,8 @@ typedef struct {
     oa_q32_t bias_mps2;          /* b at bias_ref_tick */
     oa_q32_t bias_rate_mps3;
     oa_q32_t scale_err;          /* k: corrected = (a - b)(1 - k) (vehicle; 0 for the thesis') */
-    uint32_t speed_clamps;       /* solutions whose speed was clamped at 0 (vehicle) */
+    oa_q32_t drift_sigma_mps2;   /* vehicle: sqrt(bias sigma^2 + coast grade sigma^2), the sigma
+                                  * model's drift while coasting */
     uint32_t bias_ref_tick;      /* t_b */
     oa_q32_t first_bias_mps2;    /* learning phase: the first window's bias and rate */
     oa_q32_t first_bias_rate_mps3;

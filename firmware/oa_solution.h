@@ -20,8 +20,7 @@ enum {
     OA_STATUS_COV_REINIT = 1u << 4,       /* the RLS covariance was re-initialised */
     OA_STATUS_RESET = 1u << 5,            /* speed re-seeded from GPS at the last epoch */
     OA_STATUS_GPS_REJECTED = 1u << 6,     /* the last GPS velocity failed its gate */
-    OA_STATUS_INPUT_FAULT = 1u << 7,      /* sample gap, rail, or input counters rose */
-    OA_STATUS_CLAMPED = 1u << 8           /* the speed output was clamped at 0 (a car does not reverse) */
+    OA_STATUS_INPUT_FAULT = 1u << 7       /* sample gap, rail, or input counters rose */
 };
 
 typedef struct {

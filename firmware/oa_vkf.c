@@ -5,6 +5,8 @@
 
 #include <string.h>
 
+#if OA_WITH_VKF
+
 #define QCOV_FRAC OA_VKF_COV_FRAC
 /* Floors: (0.1 mm/s)^2, (1 um/s^2)^2, (1e-6)^2: far below anything reached in use; they only
  * stop rounding from driving a diagonal to zero. */
@@ -237,3 +239,5 @@ oa_q32_t oa_vkf_scale_sigma(const oa_vkf_t *vkf)
 {
     return cov_sqrt_to_q32(vkf->p22);
 }
+
+#endif /* OA_WITH_VKF */

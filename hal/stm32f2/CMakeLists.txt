@@ -21,6 +21,8 @@ set(STM32_LDSCRIPT ${STM32_DIR}/stm32f205rf.ld)
 set(STM32_STACK_SIZE 2560 CACHE STRING "Main stack bytes of the STM32 image")
 
 # Board-level core options (oa_config.h), to fit the 8 KB RAM budget:
+# - no vehicle filter (OA_WITH_VKF 0) until issue 16's lean core makes room for it (3.5 KB of
+#   flash, 140 B of RAM over the budget with it in);
 # - the GPS byte ring holds 256 bytes = 267 ms at 9600 baud, far more than the main loop's
 #   longest pass (an LS epoch, ~1 ms at 120 MHz), instead of 1024;
 # - LS windows up to 20 s instead of 60 (thesis: 3 s): the epoch ring (24 B per epoch) and
@@ -30,7 +32,7 @@ set(STM32_STACK_SIZE 2560 CACHE STRING "Main stack bytes of the STM32 image")
 # - no scale-factor estimator (OA_WITH_ASF_EST 0): its history and state (680 B RAM, 2 KB
 #   flash) do not fit; oa_app_init refuses asf_est != 0 on the board (docs/firmware.md).
 target_compile_definitions(oa_core PUBLIC OA_UART_RING_SIZE=256 OA_LS_WINDOW_MAX_S=20 OA_WITH_DR=0
-  OA_WITH_LATENCY_EST=0 OA_WITH_ASF_EST=0)
+  OA_WITH_LATENCY_EST=0 OA_WITH_ASF_EST=0 OA_WITH_VKF=0)
 
 find_package(Python3 COMPONENTS Interpreter)
 set(STM32_PYTHON /usr/bin/python3)

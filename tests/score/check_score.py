@@ -85,7 +85,8 @@ def check_json(a):
 
 
 def check_robustness(a):
-    j = json.loads(score(a, "--json")[0])
+    # the vehicle filter: the estimator this assert is for (issue 13)
+    j = json.loads(score(a, "--json", "--vehicle", "car")[0])
     broken = 0
     for d in j["drives"]:
         for o in d["outages"]:

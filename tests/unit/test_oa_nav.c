@@ -97,7 +97,7 @@ static void test_init_rejects_bad_config(void **state)
     oa_nav_config_t good, bad;
     oa_nav_default_config(&good);
     bad = good;
-    bad.strategy = (oa_strategy_t)OA_STRATEGY_COUNT;
+    bad.strategy = (oa_strategy_t)OA_STRATEGY_ALL_COUNT;
     assert_int_equal(oa_nav_init(&nav, &bad), OA_ERR_INVAL);
     bad = good;
     bad.window_s = 0;
@@ -132,8 +132,9 @@ static void test_init_rejects_bad_config(void **state)
 static void test_strategy_names(void **state)
 {
     (void)state;
-    const char *names[OA_STRATEGY_COUNT] = {"window", "open-loop", "limit", "limit-nudge", "limit-relearn", "rls"};
-    for (int i = 0; i < OA_STRATEGY_COUNT; i++) {
+    const char *names[OA_STRATEGY_ALL_COUNT] = {"window", "open-loop", "limit", "limit-nudge",
+                                                "limit-relearn", "rls", "vehicle"};
+    for (int i = 0; i < OA_STRATEGY_ALL_COUNT; i++) {
         assert_string_equal(oa_nav_strategy_name((oa_strategy_t)i), names[i]);
         oa_strategy_t s = OA_STRATEGY_RLS;
         assert_int_equal(oa_nav_strategy_from_name(names[i], &s), OA_OK);

@@ -16,7 +16,7 @@
 #define OA_RUN_MAX_OUTAGES 8
 
 typedef struct {
-    const char *vehicle;      /* "car" | "ultralight": the vehicle filter's profile; NULL: car */
+    const char *vehicle;      /* "car" | "ultralight": the vehicle filter's profile; NULL: the core's default */
     const char *strategy;     /* a thesis strategy (from the thesis' baseline); NULL: the vehicle filter */
     int have_window, have_limit, have_gain, have_lambda;
     double window_s, limit_mps, gain, lambda; /* lambda: the RLS forgetting factor */
