@@ -262,8 +262,8 @@ static void vehicle_gyro(oa_app_t *app, oa_q32_t rate_rad_s, uint32_t *fl)
         return;
     }
     oa_q32_t leak = oa_q32_div_int(app->pitch_rad, (int64_t)OA_VKF_GYRO_LEAK_DS * rate_hz / 10, fl);
-    oa_q32_t step = oa_q32_div_int(oa_q32_sub(rate_rad_s, app->gyro_bias_rad_s, fl), rate_hz, fl);
-    app->pitch_rad = oa_q32_add(oa_q32_sub(app->pitch_rad, leak, fl), step, fl);
+    oa_q32_t pitch_step = oa_q32_div_int(oa_q32_sub(rate_rad_s, app->gyro_bias_rad_s, fl), rate_hz, fl);
+    app->pitch_rad = oa_q32_add(oa_q32_sub(app->pitch_rad, leak, fl), pitch_step, fl);
 }
 
 /* The vehicle filter through an outage: the GPS grade of the last epoch decays to a level road
@@ -281,8 +281,8 @@ static void coast_grade(oa_app_t *app)
     }
     uint32_t *fl = &app->grade.flags;
     if (app->cfg.coast_grade_decay_ticks > 0 && app->coast_grade_mps2 != 0) {
-        oa_q32_t step = oa_q32_div(app->coast_grade_mps2, app->cfg.coast_grade_decay_ticks, fl);
-        app->coast_grade_mps2 = step != 0 ? oa_q32_sub(app->coast_grade_mps2, step, fl) : 0;
+        oa_q32_t decay = oa_q32_div(app->coast_grade_mps2, app->cfg.coast_grade_decay_ticks, fl);
+        app->coast_grade_mps2 = decay != 0 ? oa_q32_sub(app->coast_grade_mps2, decay, fl) : 0;
     }
     oa_q32_t term = app->coast_grade_mps2;
     if (app->cfg.gyro_pitch != 0u) {
@@ -493,7 +493,7 @@ void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle)
     uint32_t flags = 0;
     oa_nav_config_t thesis;
     oa_nav_default_config(&thesis);
-    cfg->vehicle = vehicle;
+    cfg->vehicle = (uint8_t)vehicle;
     cfg->nav.strategy = thesis.strategy;
     cfg->nav.accel_noise_mps2 = thesis.accel_noise_mps2;
 #if OA_WITH_VKF

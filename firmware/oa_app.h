@@ -108,13 +108,13 @@ typedef struct {
                                  * every sample (replaces the GPS grade while on; default 0) */
     oa_q32_t gyro_deadband_rad_s; /* rates within +-this integrate as zero, so the pitch does not
                                  * random-walk on the gyro's noise on a level road; 0: off (default) */
+    oa_q32_t coast_grade_decay_ticks; /* vehicle: the grade term decays to level through an outage
+                                 * with this time constant, in ticks (Q32; 0: held) */
+    uint8_t vehicle;            /* oa_vehicle_t: the profile last applied by oa_app_vehicle_config */
     uint8_t serial_enabled;     /* 1: send the $POAX sentence (default 1) */
     uint8_t can_enabled;        /* 1: send CAN frames (default 1) */
     uint8_t record_raw;         /* 1: stream raw input records on serial_write (default 0) */
     uint8_t receiver_setup;     /* 1: oa_app_start sends the Garmin set-up sentences (default 1) */
-    oa_vehicle_t vehicle;       /* the profile last applied by oa_app_vehicle_config (reporting) */
-    oa_q32_t coast_grade_decay_ticks; /* vehicle: the grade term decays to level through an outage
-                                 * with this time constant, in ticks (Q32; 0: held) */
     uint8_t dr_output;          /* 1: while coasting, the dead-reckoned position once a second on
                                  * serial_write as $INGGA (quality 6) and $INGST (its 1 sigma);
                                  * needs OA_WITH_DR (default 0) */

@@ -82,13 +82,13 @@ typedef struct {
     oa_q32_t zupt_accel_sigma_mps2; /* stationary: sample spread over the last second <= this, > 0 */
     oa_q32_t zupt_speed_mps;  /* ... and GPS (coasting: INS) speed <= this, > 0 */
     oa_q32_t zupt_sigma_mps;  /* speed sigma after a zero-velocity update, > 0 */
+    oa_vkf_config_t vkf;      /* the vehicle filter's settings (strategy vehicle; rate from above) */
+    oa_q32_t coast_grade_sigma_mps2; /* vehicle: the unknown grade's g sin 1 sigma while coasting,
+                               * m/s^2, added to the bias sigma of the speed sigma model, >= 0 */
     uint8_t gate_sigmas;      /* innovation gate, sigmas (0: off, the thesis' path), 0..20 */
     uint8_t gate_max_rejects; /* after this many agreeing gated in a row the next is taken, 1..255 */
     uint8_t zupt;             /* 1: zero-velocity updates (default 0) */
-    oa_vkf_config_t vkf;      /* the vehicle filter's settings (strategy vehicle; rate from above) */
     uint8_t allow_reverse;    /* vehicle: 1 lets the output speed go below 0 (default 0: clamped) */
-    oa_q32_t coast_grade_sigma_mps2; /* vehicle: the unknown grade's g sin 1 sigma while coasting,
-                               * m/s^2, added to the bias sigma of the speed sigma model, >= 0 */
 } oa_nav_config_t;
 
 /* One tick of INS history. A(tick) is not stored: A(now) minus the samples since is exact. */
