@@ -240,6 +240,7 @@ static oa_q32_t small_sin(oa_q32_t x, uint32_t *flags)
     return oa_q32_sub(x, oa_q32_div_int(x3, 6, flags), flags);
 }
 
+#if OA_WITH_VKF
 /* The vehicle filter is coasting: no GPS speed for two epochs. */
 static bool vehicle_coasting(const oa_app_t *app)
 {
@@ -294,6 +295,8 @@ static void coast_grade(oa_app_t *app)
     }
 }
 
+#endif /* OA_WITH_VKF */
+
 /* The gyro record of sample `index` (drop older ones; the newer stay for their sample),
  * integrated into the pitch, and g sin(pitch) handed to the navigator for this sample on. */
 static void gyro_step(oa_app_t *app, uint32_t index)
@@ -333,10 +336,12 @@ static void gyro_step(oa_app_t *app, uint32_t index)
         rate = 0;
         app->counters.gyro_deadband++;
     }
+#if OA_WITH_VKF
     if (app->cfg.nav.strategy == OA_STRATEGY_VEHICLE) {
         vehicle_gyro(app, rate, fl);
         return;
     }
+#endif
     app->pitch_rad = oa_q32_add(app->pitch_rad, oa_q32_div_int(rate, app->cfg.nav.sample_rate_hz, fl), fl);
     oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, fl);
     oa_nav_grade(&app->nav, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), app->nav.tick);
@@ -355,7 +360,9 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
         }
     }
 #endif
+#if OA_WITH_VKF
     coast_grade(app);
+#endif
     oa_nav_sample(&app->nav, accel_mps2);
     app->counters.samples++;
     oa_nav_solution(&app->nav, &app->solution);
@@ -501,8 +508,8 @@ void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle)
 #endif
     cfg->grade.source = OA_GRADE_OFF;
     cfg->coast_grade_decay_ticks = 0;
-    if (vehicle == OA_VEHICLE_THESIS) {
-        return;
+    if (vehicle == OA_VEHICLE_THESIS || OA_WITH_VKF == 0) {
+        return; /* built out: oa_app_init would refuse the strategy anyway */
     }
     cfg->nav.strategy = OA_STRATEGY_VEHICLE;
 #if OA_WITH_VKF
