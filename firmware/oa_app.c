@@ -490,9 +490,7 @@ void oa_app_default_config(oa_app_config_t *cfg)
     cfg->record_raw = 0;
     cfg->receiver_setup = 1;
     cfg->dr_output = 0;
-    /* the thesis' baseline until the vehicle filter passes the whole suite as the default
-     * (fault scenarios, the image's budget: docs/estimation.md); --vehicle car selects it */
-    oa_app_vehicle_config(cfg, OA_VEHICLE_THESIS);
+    oa_app_vehicle_config(cfg, OA_WITH_VKF ? OA_VEHICLE_CAR : OA_VEHICLE_THESIS);
 }
 
 void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle)

@@ -209,6 +209,9 @@
 #ifndef OA_VKF_BIAS_MAX_MMPS2
 #define OA_VKF_BIAS_MAX_MMPS2 3000
 #endif
+#ifndef OA_VKF_JUMP_SIGMAS
+#define OA_VKF_JUMP_SIGMAS 3
+#endif
 #ifndef OA_VKF_SCALE_MAX_PPM
 #define OA_VKF_SCALE_MAX_PPM 300000
 #endif

@@ -65,6 +65,7 @@ void oa_vkf_default_config(oa_vkf_config_t *cfg)
     cfg->scale_walk = oa_q32_from_decimal(OA_VKF_SCALE_WALK_PPM, 6, &flags);
     cfg->bias_max_mps2 = oa_q32_from_decimal(OA_VKF_BIAS_MAX_MMPS2, 3, &flags);
     cfg->scale_max = oa_q32_from_decimal(OA_VKF_SCALE_MAX_PPM, 6, &flags);
+    cfg->jump_sigmas = OA_VKF_JUMP_SIGMAS;
 }
 
 static void cov_init(oa_vkf_t *vkf, uint32_t *flags)
@@ -87,7 +88,7 @@ oa_err_t oa_vkf_init(oa_vkf_t *vkf, const oa_vkf_config_t *cfg)
         cfg->init_scale_sigma > OA_Q32_ONE || cfg->accel_noise_mps2 < 0 || cfg->accel_noise_mps2 > sigma_max ||
         cfg->bias_walk_mps2 < 0 || cfg->bias_walk_mps2 > OA_Q32_ONE || cfg->scale_walk < 0 ||
         cfg->scale_walk > OA_Q32_ONE || cfg->bias_max_mps2 <= 0 || cfg->bias_max_mps2 > sigma_max ||
-        cfg->scale_max < 0 || cfg->scale_max > OA_Q32_ONE / 2) {
+        cfg->scale_max < 0 || cfg->scale_max > OA_Q32_ONE / 2 || cfg->jump_sigmas > 20u) {
         return OA_ERR_INVAL;
     }
     memset(vkf, 0, sizeof(*vkf));
@@ -184,6 +185,39 @@ static void correct(oa_vkf_t *vkf, oa_q32_t gps_speed_mps, uint32_t *fl)
     vkf->p02 = cov_mul_div(p02, vkf->r_cov, s, fl);
 }
 
+/* Bias-jump detection (jump_sigmas): a second innovation of one sign beyond jump_sigmas
+ * sqrt(S) re-opens the bias variance before the correction, so this epoch already moves b. */
+static void detect_jump(oa_vkf_t *vkf, oa_q32_t gps_speed_mps, uint32_t *fl)
+{
+    if (vkf->cfg.jump_sigmas == 0u) {
+        return;
+    }
+    const oa_q32_t y = oa_q32_sub(gps_speed_mps, vkf->speed_mps, fl);
+    const int64_t s = oa_q32_add(vkf->p00, vkf->r_cov, fl);
+    /* y^2 (Q64) against k^2 S (Q48 -> Q64), exactly in 128 bits */
+    const int64_t k2 = (int64_t)vkf->cfg.jump_sigmas * vkf->cfg.jump_sigmas;
+    const oa_i128_t y2 = oa_i128_mul64(y, y);
+    const oa_i128_t limit = oa_i128_mul64(oa_q32_mul_int(s, k2, fl), (int64_t)1 << (2u * OA_Q32_FRAC - QCOV_FRAC));
+    if (oa_i128_cmp(y2, limit) <= 0) {
+        vkf->jump_run = 0;
+        return;
+    }
+    const bool positive = y > 0;
+    vkf->jump_run = (vkf->jump_run > 0u && positive == vkf->jump_positive) ? (uint8_t)(vkf->jump_run + 1u) : 1u;
+    vkf->jump_positive = positive;
+    if (vkf->jump_run >= OA_VKF_JUMP_EPOCHS) {
+        uint32_t flags = 0;
+        int64_t reopened = cov_square_of_q32(vkf->cfg.init_bias_sigma_mps2, &flags);
+        if (vkf->p11 < reopened) {
+            vkf->p11 = reopened;
+            vkf->p01 = 0; /* the old correlation belonged to the old bias */
+            vkf->p12 = 0;
+        }
+        vkf->jumps++;
+        vkf->jump_run = 0;
+    }
+}
+
 /* The physical bounds on b and k (oa_vkf.h); true if one was applied. */
 static bool clamp_state(oa_vkf_t *vkf)
 {
@@ -213,6 +247,7 @@ oa_err_t oa_vkf_update(oa_vkf_t *vkf, uint32_t tick, oa_q32_t accel_sum, oa_q32_
     }
     uint32_t fl = 0;
     predict(vkf, tick - vkf->tick, oa_q32_sub(accel_sum, vkf->accel_sum, &fl), &fl);
+    detect_jump(vkf, gps_speed_mps, &fl);
     correct(vkf, gps_speed_mps, &fl);
     if (clamp_state(vkf)) {
         vkf->clamps++;

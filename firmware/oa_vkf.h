@@ -53,7 +53,15 @@ typedef struct {
     oa_q32_t scale_walk;             /* k random walk, 1 per sqrt(s), [0, 1] */
     oa_q32_t bias_max_mps2;          /* |b| bound, m/s^2, (0, 8] */
     oa_q32_t scale_max;              /* |k| bound, [0, 0.5] */
+    /* Bias jumps (a sensor that shifts in its mount, a tilt the GPS cannot see): after
+     * OA_VKF_JUMP_EPOCHS innovations of one sign in a row beyond jump_sigmas sqrt(S), the bias
+     * variance is re-opened to its initial value, so the long-memory bias learns the step in a
+     * few epochs instead of minutes; 0: off, 1..20. */
+    uint8_t jump_sigmas;
 } oa_vkf_config_t;
+
+/* Consecutive large innovations of one sign that make a bias jump (one alone is an outlier). */
+#define OA_VKF_JUMP_EPOCHS 2u
 
 /* The caller-owned filter. P entries are Q16.48. */
 typedef struct {
@@ -72,6 +80,9 @@ typedef struct {
     uint32_t updates;        /* observations used */
     uint32_t clamps;         /* updates whose b or k was clamped to its bound */
     uint32_t reinits;        /* covariance re-initialisations */
+    uint32_t jumps;          /* bias jumps detected (jump_sigmas) */
+    uint8_t jump_run;        /* large innovations of one sign in a row so far */
+    bool jump_positive;      /* their sign */
     uint32_t rejected_order; /* observations refused: tick not after the last one */
     uint32_t fix_flags;      /* OA_FIX_* raised, sticky */
     bool cov_reinit;         /* the last update re-initialised P */

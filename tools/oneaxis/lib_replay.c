@@ -368,7 +368,7 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
 {
     const oa_run_opts_t *o = c->opts;
     oa_app_default_config(cfg);
-    oa_vehicle_t vehicle = OA_VEHICLE_THESIS; /* the core's default until --vehicle */
+    oa_vehicle_t vehicle = OA_VEHICLE_CAR;
     if (o->vehicle != NULL && oa_run_vehicle_from_name(o->vehicle, &vehicle) != 0) {
         snprintf(err, errcap, "unknown vehicle '%s' (car|ultralight)", o->vehicle);
         return OA_RUN_BAD_OPTION;
