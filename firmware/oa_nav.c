@@ -145,11 +145,19 @@ static void integrate(oa_nav_t *nav, uint32_t tick, oa_q32_t accel_mps2, oa_q32_
 static oa_q32_t model_sigma(oa_nav_t *nav)
 {
     uint32_t *fl = &nav->fix_flags;
+#if OA_WITH_VKF
+    if (nav->cfg.strategy == OA_STRATEGY_VEHICLE && nav->vkf.started) {
+        /* the filter's own P through the coast; the grade is unknown once GPS is out */
+        const uint32_t gps_ticks = 2u * nav->cfg.sample_rate_hz / nav->cfg.gps_rate_hz;
+        const uint32_t since_gps = nav->tick - nav->last_gps_tick;
+        const uint32_t unknown = since_gps > gps_ticks ? since_gps - gps_ticks : 0u;
+        return oa_vkf_coast_sigma(&nav->vkf, nav->coast_ticks, oa_q32_sub(nav->speed_mps, nav->vkf.speed_mps, fl),
+                                  nav->cfg.coast_grade_sigma_mps2, unknown, fl);
+    }
+#endif
     const int64_t rate = nav->cfg.sample_rate_hz;
     oa_q32_t coast_s = oa_q32_div_int(OA_Q32_FROM_INT(nav->coast_ticks), rate, fl);
-    /* the vehicle filter coasts on its bias sigma and the unknown grade's (vehicle_update) */
-    oa_q32_t drift_sigma = nav->cfg.strategy == OA_STRATEGY_VEHICLE ? nav->drift_sigma_mps2 : nav->bias_sigma_mps2;
-    oa_q32_t drift = oa_q32_mul(drift_sigma, coast_s, fl);
+    oa_q32_t drift = oa_q32_mul(nav->bias_sigma_mps2, coast_s, fl);
     oa_q32_t noise = oa_q32_div_int(nav->cfg.accel_noise_mps2, rate, fl); /* per tick, m/s */
     oa_q32_t var = oa_q32_mul(nav->sigma0_mps, nav->sigma0_mps, fl);
     var = oa_q32_add(var, oa_q32_mul(drift, drift, fl), fl);
@@ -338,11 +346,10 @@ static void reseed_from_gps(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t gps_speed
 }
 
 /* The vehicle filter at an epoch: its speed, bias and scale error re-seed the history from
- * obs_tick; the speed sigma model coasts on the bias sigma and the unknown grade's. */
+ * obs_tick; the speed sigma then coasts on the filter's own P (model_sigma). */
 static oa_err_t vehicle_update(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t accel_sum, oa_q32_t gps_speed_mps)
 {
 #if OA_WITH_VKF
-    uint32_t *fl = &nav->fix_flags;
     (void)oa_vkf_update(&nav->vkf, obs_tick, accel_sum, gps_speed_mps);
     nav->bias_mps2 = nav->vkf.bias_mps2;
     nav->scale_err = nav->vkf.scale_err;
@@ -350,11 +357,7 @@ static oa_err_t vehicle_update(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t accel_
     nav->bias_ref_tick = obs_tick;
     nav->have_bias = nav->vkf.updates >= 2u;
     reseed(nav, obs_tick, nav->vkf.speed_mps);
-    oa_q32_t bias_sigma = oa_vkf_bias_sigma(&nav->vkf);
-    oa_q32_t grade_sigma = nav->cfg.coast_grade_sigma_mps2;
-    nav->bias_sigma_mps2 = bias_sigma;
-    nav->drift_sigma_mps2 = oa_q32_sqrt(
-        oa_q32_add(oa_q32_mul(bias_sigma, bias_sigma, fl), oa_q32_mul(grade_sigma, grade_sigma, fl), fl), fl);
+    nav->bias_sigma_mps2 = oa_vkf_bias_sigma(&nav->vkf);
     oa_q32_t speed_sigma = oa_vkf_speed_sigma(&nav->vkf);
     set_speed_sigma(nav, speed_sigma, (int64_t)nav->tick - (int64_t)obs_tick, speed_sigma);
     if (nav->vkf.cov_reinit) {

@@ -115,8 +115,6 @@ typedef struct {
     oa_q32_t bias_mps2;          /* b at bias_ref_tick */
     oa_q32_t bias_rate_mps3;
     oa_q32_t scale_err;          /* k: corrected = (a - b)(1 - k) (vehicle; 0 for the thesis') */
-    oa_q32_t drift_sigma_mps2;   /* vehicle: sqrt(bias sigma^2 + coast grade sigma^2), the sigma
-                                  * model's drift while coasting */
     uint32_t bias_ref_tick;      /* t_b */
     oa_q32_t first_bias_mps2;    /* learning phase: the first window's bias and rate */
     oa_q32_t first_bias_rate_mps3;

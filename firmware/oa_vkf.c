@@ -260,6 +260,24 @@ oa_err_t oa_vkf_update(oa_vkf_t *vkf, uint32_t tick, oa_q32_t accel_sum, oa_q32_
     return OA_OK;
 }
 
+oa_q32_t oa_vkf_coast_sigma(const oa_vkf_t *vkf, uint32_t n_ticks, oa_q32_t dv_mps, oa_q32_t unknown_accel_mps2,
+                            uint32_t unknown_ticks, uint32_t *flags)
+{
+    const int64_t rate = vkf->cfg.sample_rate_hz;
+    const oa_q32_t one_minus_k = oa_q32_sub(OA_Q32_ONE, vkf->scale_err, flags);
+    /* the prediction's Jacobian over the coast: dV/db = -(1 - k) n / rate, dV/dk = -dv / (1 - k) */
+    const oa_q32_t f1 = oa_q32_neg(oa_q32_div_int(oa_q32_mul_int(one_minus_k, n_ticks, flags), rate, flags), flags);
+    const oa_q32_t f2 = oa_q32_neg(oa_q32_div(dv_mps, one_minus_k, flags), flags);
+    const int64_t r0 = row_entry(vkf->p00, f1, vkf->p01, f2, vkf->p02, flags);
+    const int64_t r1 = row_entry(vkf->p01, f1, vkf->p11, f2, vkf->p12, flags);
+    const int64_t r2 = row_entry(vkf->p02, f1, vkf->p12, f2, vkf->p22, flags);
+    int64_t var = row_entry(r0, f1, r1, f2, r2, flags);
+    var = oa_q32_add(var, oa_q32_mul_int(vkf->q_speed_per_tick, n_ticks, flags), flags);
+    const oa_q32_t unknown_mps = oa_q32_div_int(oa_q32_mul_int(unknown_accel_mps2, unknown_ticks, flags), rate, flags);
+    var = oa_q32_add(var, cov_square_of_q32(unknown_mps, flags), flags);
+    return cov_sqrt_to_q32(var);
+}
+
 oa_q32_t oa_vkf_speed_sigma(const oa_vkf_t *vkf)
 {
     return cov_sqrt_to_q32(vkf->p00);

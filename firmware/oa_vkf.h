@@ -98,6 +98,14 @@ oa_err_t oa_vkf_init(oa_vkf_t *vkf, const oa_vkf_config_t *cfg);
  * the initial P. A tick not after the last one: OA_ERR_INVAL, counted in rejected_order. */
 oa_err_t oa_vkf_update(oa_vkf_t *vkf, uint32_t tick, oa_q32_t accel_sum, oa_q32_t gps_speed_mps);
 
+/* The speed's 1 sigma n_ticks after the last observation, m/s (Q32): P propagated through the
+ * coast exactly as the prediction would (so the scale error's sigma grows with the speed change
+ * dv_mps since the observation, the bias's with the time), plus the white noise, plus
+ * unknown_accel_mps2 (1 sigma, m/s^2) held for unknown_ticks (a grade the filter cannot see
+ * while GPS is out). */
+oa_q32_t oa_vkf_coast_sigma(const oa_vkf_t *vkf, uint32_t n_ticks, oa_q32_t dv_mps, oa_q32_t unknown_accel_mps2,
+                            uint32_t unknown_ticks, uint32_t *flags);
+
 /* sqrt(P00) at the last observation, m/s (Q32). */
 oa_q32_t oa_vkf_speed_sigma(const oa_vkf_t *vkf);
 

@@ -74,6 +74,7 @@ static void init_app(oa_strategy_t strategy)
     memset(&cap, 0, sizeof cap);
     oa_app_config_t cfg;
     oa_app_default_config(&cfg);
+    oa_app_vehicle_config(&cfg, strategy == OA_STRATEGY_VEHICLE ? OA_VEHICLE_CAR : OA_VEHICLE_THESIS);
     cfg.hal.ctx = &cap;
     cfg.hal.serial_write = cap_serial;
     cfg.hal.gps_write = cap_gps;
@@ -282,6 +283,7 @@ static void test_gyro_pitch(void **state)
         memset(&cap, 0, sizeof cap);
         oa_app_config_t cfg;
         oa_app_default_config(&cfg);
+        oa_app_vehicle_config(&cfg, OA_VEHICLE_THESIS); /* the thesis' gyro path: pitch from the start */
         cfg.hal.ctx = &cap;
         cfg.hal.on_solution = cap_solution;
         cfg.gyro_pitch = (uint8_t)on;
@@ -318,6 +320,7 @@ static void test_gyro_deadband(void **state)
     memset(&cap, 0, sizeof cap);
     oa_app_config_t cfg;
     oa_app_default_config(&cfg);
+    oa_app_vehicle_config(&cfg, OA_VEHICLE_THESIS); /* the thesis' gyro path: pitch from the start */
     cfg.hal.ctx = &cap;
     cfg.hal.on_solution = cap_solution;
     cfg.gyro_pitch = 1;

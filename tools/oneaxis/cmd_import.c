@@ -275,8 +275,10 @@ static int import_comma(const char *dir, double latency_ms, const char *outpath)
                  tm.tm_year % 100);
         oa_sim_nmea_finish(s, sizeof s);
         add_line(&l, t_us + 2000u, "N %s", s);
-        /* Garmin-style east/north/up velocity from speed and bearing (no vertical: 0.0) */
-        snprintf(s, sizeof s, "$PGRMV,%.2f,%.2f,0.00", speed * sin(bearing), speed * cos(bearing));
+        /* Garmin-style east/north velocity from speed and bearing; the up field stays empty: the
+         * u-blox stream has no vertical velocity, and a 0.00 would claim a level road (the
+         * core's grade then falls back to the GGA altitude rate) */
+        snprintf(s, sizeof s, "$PGRMV,%.2f,%.2f,", speed * sin(bearing), speed * cos(bearing));
         oa_sim_nmea_finish(s, sizeof s);
         add_line(&l, t_us + 4000u, "N %s", s);
         epochs++;

@@ -132,8 +132,8 @@ static int load_drive(drive_t *d, const char *path, const char *name, double asf
         } else if (type == 'M' && sscanf(rest, "gps_latency_ms %ld", &ms) == 1) {
             d->latency_s = (double)ms / 1000.0;
         } else if (type == 'N' && strncmp(rest, "$PGRMV,", 7) == 0) {
-            double e, nn, u;
-            if (sscanf(rest + 7, "%lf,%lf,%lf", &e, &nn, &u) == 3) {
+            double e, nn, u = 0.0; /* an empty up field (no vertical velocity): the horizontal speed */
+            if (sscanf(rest + 7, "%lf,%lf,%lf", &e, &nn, &u) >= 2) {
                 d->gps = grow(d->gps, d->n_gps, sizeof *d->gps);
                 d->gps[d->n_gps++] = (tv_t){t - d->latency_s, sqrt(e * e + nn * nn + u * u)};
             }
