@@ -8,6 +8,10 @@
 
 /* ---- private helpers ---- */
 
+#if OA_WITH_VKF
+static void vehicle_gyro_epoch(oa_app_t *app); /* an epoch's part of the vehicle filter's gyro */
+#endif
+
 static void serial_out(oa_app_t *app, const char *data, size_t len)
 {
     if (app->cfg.hal.serial_write != NULL && len > 0u) {
@@ -89,6 +93,9 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
      * road); this epoch's LS sum ends before obs_tick, so doing it after is the same */
     if (grade_on && oa_grade_epoch(&app->grade, obs) == OA_OK) {
         oa_nav_grade(&app->nav, oa_grade_accel_mps2(&app->grade, &app->grade.flags), obs->obs_tick);
+#if OA_WITH_VKF
+        vehicle_gyro_epoch(app);
+#endif
     }
     app->obs_pending = 1;
 }
@@ -256,15 +263,49 @@ static bool vehicle_coasting(const oa_app_t *app)
 static void vehicle_gyro(oa_app_t *app, oa_q32_t rate_rad_s, uint32_t *fl)
 {
     const int64_t rate_hz = app->cfg.nav.sample_rate_hz;
+    app->gyro_theta_raw_rad = oa_q32_add(app->gyro_theta_raw_rad, oa_q32_div_int(rate_rad_s, rate_hz, fl), fl);
     if (!vehicle_coasting(app)) {
-        oa_q32_t d = oa_q32_sub(rate_rad_s, app->gyro_bias_rad_s, fl);
-        app->gyro_bias_rad_s = oa_q32_add(app->gyro_bias_rad_s, oa_q32_div_int(d, OA_VKF_GYRO_BIAS_TAU_S * rate_hz, fl), fl);
         app->pitch_rad = 0;
         return;
     }
     oa_q32_t leak = oa_q32_div_int(app->pitch_rad, (int64_t)OA_VKF_GYRO_LEAK_DS * rate_hz / 10, fl);
     oa_q32_t pitch_step = oa_q32_div_int(oa_q32_sub(rate_rad_s, app->gyro_bias_rad_s, fl), rate_hz, fl);
     app->pitch_rad = oa_q32_add(oa_q32_sub(app->pitch_rad, leak, fl), pitch_step, fl);
+}
+
+/* The vehicle filter's gyro bias, at a GPS grade epoch: over each window of at least
+ * OA_VKF_GYRO_BIAS_WINDOW_S the gyro's raw pitch change against the GPS grade's is the bias
+ * times the window (a hill's pitch is in both, so it cancels; a mean of the rate alone would
+ * learn the hill as bias); each window's estimate moves the bias halfway. */
+static void vehicle_gyro_epoch(oa_app_t *app)
+{
+    if (app->cfg.nav.strategy != OA_STRATEGY_VEHICLE || app->cfg.gyro_pitch == 0u || !app->grade.have_grade) {
+        return;
+    }
+    uint32_t *fl = &app->grade.flags;
+    const uint32_t tick = app->nav.tick;
+    if (app->gyro_have_ref == 0u) {
+        app->gyro_have_ref = 1;
+    } else {
+        const uint32_t window = tick - app->gyro_ref_tick;
+        if (window < (uint32_t)OA_VKF_GYRO_BIAS_WINDOW_S * app->cfg.nav.sample_rate_hz) {
+            return;
+        }
+        oa_q32_t gyro_change = oa_q32_sub(app->gyro_theta_raw_rad, app->gyro_ref_theta_rad, fl);
+        oa_q32_t gps_change = oa_q32_sub(app->grade.sin_grade, app->gyro_ref_sin_grade, fl); /* small angles */
+        oa_q32_t sample = oa_q32_div_int(oa_q32_mul_int(oa_q32_sub(gyro_change, gps_change, fl), app->cfg.nav.sample_rate_hz, fl),
+                                         (int64_t)window, fl);
+        app->gyro_bias_rad_s = app->gyro_bias_windows == 0u
+                                   ? sample
+                                   : oa_q32_add(app->gyro_bias_rad_s,
+                                                oa_q32_div_int(oa_q32_sub(sample, app->gyro_bias_rad_s, fl), 2, fl), fl);
+        if (app->gyro_bias_windows < UINT32_MAX) {
+            app->gyro_bias_windows++;
+        }
+    }
+    app->gyro_ref_tick = tick;
+    app->gyro_ref_theta_rad = app->gyro_theta_raw_rad;
+    app->gyro_ref_sin_grade = app->grade.sin_grade;
 }
 
 /* The vehicle filter through an outage: the GPS grade of the last epoch decays to a level road

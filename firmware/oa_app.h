@@ -175,7 +175,13 @@ typedef struct {
     oa_q32_t gyro_rate_rad_s;   /* the last good rate (held over a missing or bad record) */
     oa_q32_t pitch_rad;         /* integrated pitch since start, positive nose up (the vehicle
                                  * filter: the pitch change since the outage began) */
-    oa_q32_t gyro_bias_rad_s;   /* the vehicle filter's gyro bias: the rate's slow mean with GPS */
+    oa_q32_t gyro_bias_rad_s;   /* the vehicle filter's gyro bias (vehicle_gyro_epoch) */
+    oa_q32_t gyro_theta_raw_rad; /* the raw rate integrated since start (the bias windows) */
+    oa_q32_t gyro_ref_theta_rad; /* ... and it and the GPS grade at the window's start */
+    oa_q32_t gyro_ref_sin_grade;
+    uint32_t gyro_ref_tick;
+    uint32_t gyro_bias_windows; /* bias windows taken */
+    uint8_t gyro_have_ref;
     oa_q32_t coast_grade_mps2;  /* the vehicle filter's GPS grade term, decaying through an outage */
     oa_sentence_t sentence;
     oa_can_t can;

@@ -222,18 +222,19 @@
 #define OA_VKF_GRADE_DECAY_DS 50
 #endif
 #ifndef OA_VKF_COAST_GRADE_SIGMA_MMPS2
-#define OA_VKF_COAST_GRADE_SIGMA_MMPS2 250
+#define OA_VKF_COAST_GRADE_SIGMA_MMPS2 350
 #endif
-/* The vehicle filter's gyro: its bias is the rate's mean over this time constant while GPS is
- * up (s), and the pitch change it integrates through an outage leaks away with this one (s x 10). */
-#ifndef OA_VKF_GYRO_BIAS_TAU_S
-#define OA_VKF_GYRO_BIAS_TAU_S 120
+/* The vehicle filter's gyro: its bias from the pitch change against the GPS grade's over windows
+ * of this length (s), and the pitch change it integrates through an outage leaks away with this
+ * time constant (s x 10). */
+#ifndef OA_VKF_GYRO_BIAS_WINDOW_S
+#define OA_VKF_GYRO_BIAS_WINDOW_S 20
 #endif
 #ifndef OA_VKF_GYRO_LEAK_DS
 #define OA_VKF_GYRO_LEAK_DS 100
 #endif
-#if OA_VKF_GYRO_BIAS_TAU_S < 1 || OA_VKF_GYRO_LEAK_DS < 10
-#error "OA_VKF_GYRO_BIAS_TAU_S must be at least 1 s and OA_VKF_GYRO_LEAK_DS at least 10 (1 s)"
+#if OA_VKF_GYRO_BIAS_WINDOW_S < 1 || OA_VKF_GYRO_LEAK_DS < 10
+#error "OA_VKF_GYRO_BIAS_WINDOW_S must be at least 1 s and OA_VKF_GYRO_LEAK_DS at least 10 (1 s)"
 #endif
 #if OA_VKF_GRADE_DECAY_DS < 1
 #error "OA_VKF_GRADE_DECAY_DS must be at least 1 (0.1 s)"
