@@ -560,8 +560,7 @@ void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out)
     out->utc_ms = UINT32_MAX;
     out->speed_mps = nav->speed_mps;
     if (nav->cfg.strategy == OA_STRATEGY_VEHICLE && nav->cfg.allow_reverse == 0u && nav->speed_mps < 0) {
-        out->speed_mps = 0; /* a car does not reverse: the state keeps its value (oa_vkf.h);
-                             * the replay counts these solutions (speed_clamped) */
+        out->speed_mps = 0; /* a car does not reverse: the state keeps its value (oa_vkf.h) */
     }
     out->distance_m = nav->distance_m;
     out->accel_mps2 = nav->accel_corr_mps2;

@@ -197,7 +197,8 @@ static void detect_jump(oa_vkf_t *vkf, oa_q32_t gps_speed_mps, uint32_t *fl)
     /* y^2 (Q64) against k^2 S (Q48 -> Q64), exactly in 128 bits */
     const int64_t k2 = (int64_t)vkf->cfg.jump_sigmas * vkf->cfg.jump_sigmas;
     const oa_i128_t y2 = oa_i128_mul64(y, y);
-    const oa_i128_t limit = oa_i128_mul64(oa_q32_mul_int(s, k2, fl), (int64_t)1 << (2u * OA_Q32_FRAC - QCOV_FRAC));
+    /* k2 <= 400, so k2 2^16 fits easily and S k2 is exact in 128 bits (S itself may be large) */
+    const oa_i128_t limit = oa_i128_mul64(s, k2 << (2u * OA_Q32_FRAC - QCOV_FRAC));
     if (oa_i128_cmp(y2, limit) <= 0) {
         vkf->jump_run = 0;
         return;
