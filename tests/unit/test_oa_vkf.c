@@ -1,0 +1,455 @@
+/* Unit tests for oa_vkf, the vehicle filter [speed, bias, scale error]: every configuration
+ * field refused out of range, the first observation seeds the speed, ordering, convergence to a
+ * known bias and scale error, the physical bounds (clamps), P a covariance over ten hours and
+ * through outages of minutes, a saturation that re-initialises P, and the sigma getters against
+ * P. Synthetic input follows the filter's own model (oa_vkf.h): a = (u - b)(1 - k), so the
+ * samples are u = b + a / (1 - k) and the truth is exactly representable by the filter. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <math.h>
+#include <cmocka.h>
+
+#include "oa_vkf.h"
+
+#define RATE 10
+#define Q32 4294967296.0
+#define Q48 281474976710656.0
+
+static double q32d(oa_q32_t v)
+{
+    return (double)v / Q32;
+}
+
+static oa_q32_t dq32(double v)
+{
+    return (oa_q32_t)llround(v * Q32);
+}
+
+static double covd(int64_t p)
+{
+    return (double)p / Q48;
+}
+
+static void init_default(oa_vkf_t *vkf)
+{
+    oa_vkf_config_t cfg;
+    oa_vkf_default_config(&cfg);
+    assert_int_equal(oa_vkf_init(vkf, &cfg), OA_OK);
+}
+
+/* P a covariance: positive diagonal, every 2x2 minor positive (exact, 128 bits), and the
+ * 3x3 determinant positive (long double, relative to the diagonal's product). */
+static void assert_cov_positive(const oa_vkf_t *v)
+{
+    assert_true(v->p00 > 0 && v->p11 > 0 && v->p22 > 0);
+    assert_true((__int128)v->p01 * v->p01 < (__int128)v->p00 * v->p11);
+    assert_true((__int128)v->p02 * v->p02 < (__int128)v->p00 * v->p22);
+    assert_true((__int128)v->p12 * v->p12 < (__int128)v->p11 * v->p22);
+    long double a = v->p00, b = v->p11, c = v->p22, d = v->p01, e = v->p02, f = v->p12;
+    /* correlations, so the determinant is scale free: det(C) = 1 + 2 r01 r02 r12 - r01^2 - r02^2 - r12^2 */
+    long double r01 = d / sqrtl(a * b), r02 = e / sqrtl(a * c), r12 = f / sqrtl(b * c);
+    long double det = 1 + 2 * r01 * r02 * r12 - r01 * r01 - r02 * r02 - r12 * r12;
+    assert_true(det > 0);
+}
+
+/* A synthetic drive at RATE Hz: accelerate, cruise, brake, stand, so that both the bias (the
+ * cruises and stops) and k (the accelerations) are observable. */
+typedef struct {
+    double bias_mps2, scale_err; /* the truth, in the filter's convention */
+    double speed_mps;            /* true speed */
+    oa_q32_t accel_sum;          /* sum of the samples handed to the filter */
+    uint32_t tick;
+    uint64_t rng;
+    double gps_noise_mps;        /* uniform noise of +-sqrt(3) sigma on the GPS speed */
+} drive_t;
+
+static double drive_accel_mps2(uint32_t tick)
+{
+    uint32_t phase = (tick / RATE) % 80u; /* an 80 s cycle */
+    if (phase < 10u) {
+        return 2.0; /* 0 -> 20 m/s */
+    }
+    if (phase < 30u) {
+        return 0.0;
+    }
+    if (phase < 40u) {
+        return -1.0; /* 20 -> 10 */
+    }
+    if (phase < 50u) {
+        return 0.5; /* 10 -> 15 */
+    }
+    if (phase < 65u) {
+        return -1.0; /* 15 -> 0 */
+    }
+    return 0.0; /* standing */
+}
+
+static double drive_uniform(drive_t *d)
+{
+    d->rng ^= d->rng << 13;
+    d->rng ^= d->rng >> 7;
+    d->rng ^= d->rng << 17;
+    return (double)(d->rng >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+}
+
+/* One second of samples; then the GPS speed at the new tick. */
+static oa_q32_t drive_second(drive_t *d)
+{
+    for (int i = 0; i < RATE; i++) {
+        double a = drive_accel_mps2(d->tick);
+        d->accel_sum += dq32(d->bias_mps2 + a / (1.0 - d->scale_err));
+        d->speed_mps += a / RATE;
+        d->tick++;
+    }
+    return dq32(d->speed_mps + d->gps_noise_mps * sqrt(3.0) * drive_uniform(d));
+}
+
+static void test_default_config_and_every_bad_field(void **state)
+{
+    (void)state;
+    oa_vkf_config_t cfg;
+    oa_vkf_default_config(&cfg);
+    uint32_t flags = 0;
+    assert_int_equal(cfg.sample_rate_hz, OA_SAMPLE_RATE_HZ);
+    assert_int_equal(cfg.gps_sigma_mps, oa_q32_from_decimal(OA_VKF_GPS_SIGMA_MMPS, 3, &flags));
+    assert_int_equal(cfg.bias_max_mps2, oa_q32_from_decimal(OA_VKF_BIAS_MAX_MMPS2, 3, &flags));
+    assert_int_equal(cfg.scale_max, oa_q32_from_decimal(OA_VKF_SCALE_MAX_PPM, 6, &flags));
+    assert_int_equal(flags, 0);
+    oa_vkf_t vkf;
+    assert_int_equal(oa_vkf_init(&vkf, &cfg), OA_OK);
+    assert_false(vkf.started);
+    assert_int_equal(vkf.updates, 0);
+    const oa_q32_t over8 = OA_Q32_FROM_INT(8) + 1, over1 = OA_Q32_ONE + 1;
+    /* each field just outside its range, one at a time */
+    for (int which = 0; which < 22; which++) {
+        oa_vkf_config_t bad = cfg;
+        switch (which) {
+        case 0: bad.sample_rate_hz = 0; break;
+        case 1: bad.sample_rate_hz = 101; break;
+        case 2: bad.gps_sigma_mps = 0; break;
+        case 3: bad.gps_sigma_mps = over8; break;
+        case 4: bad.gps_sigma_mps = 1; break; /* 2.3e-10 m/s: its square is below the covariance LSB */
+        case 5: bad.init_speed_sigma_mps = 0; break;
+        case 6: bad.init_speed_sigma_mps = over8; break;
+        case 7: bad.init_bias_sigma_mps2 = 0; break;
+        case 8: bad.init_bias_sigma_mps2 = over8; break;
+        case 9: bad.init_scale_sigma = -1; break;
+        case 10: bad.init_scale_sigma = over1; break;
+        case 11: bad.accel_noise_mps2 = -1; break;
+        case 12: bad.accel_noise_mps2 = over8; break;
+        case 13: bad.bias_walk_mps2 = -1; break;
+        case 14: bad.bias_walk_mps2 = over1; break;
+        case 15: bad.scale_walk = -1; break;
+        case 16: bad.scale_walk = over1; break;
+        case 17: bad.bias_max_mps2 = 0; break;
+        case 18: bad.bias_max_mps2 = over8; break;
+        case 19: bad.scale_max = -1; break;
+        case 20: bad.scale_max = OA_Q32_ONE / 2 + 1; break;
+        default: bad.gps_sigma_mps = -OA_Q32_ONE; break;
+        }
+        vkf.updates = 12345u;
+        assert_int_equal(oa_vkf_init(&vkf, &bad), OA_ERR_INVAL);
+        if (which != 4) { /* a range refusal leaves the filter as it was (the format check of case 4 comes after the reset) */
+            assert_int_equal(vkf.updates, 12345u);
+        }
+    }
+    /* the edges themselves are accepted */
+    oa_vkf_config_t edge = cfg;
+    edge.sample_rate_hz = 100;
+    edge.gps_sigma_mps = OA_Q32_FROM_INT(8);
+    edge.init_speed_sigma_mps = OA_Q32_FROM_INT(8);
+    edge.init_bias_sigma_mps2 = OA_Q32_FROM_INT(8);
+    edge.init_scale_sigma = OA_Q32_ONE;
+    edge.accel_noise_mps2 = OA_Q32_FROM_INT(8);
+    edge.bias_walk_mps2 = OA_Q32_ONE;
+    edge.scale_walk = OA_Q32_ONE;
+    edge.bias_max_mps2 = OA_Q32_FROM_INT(8);
+    edge.scale_max = OA_Q32_ONE / 2;
+    assert_int_equal(oa_vkf_init(&vkf, &edge), OA_OK);
+    edge.sample_rate_hz = 1;
+    edge.init_scale_sigma = 0;
+    edge.accel_noise_mps2 = 0;
+    edge.bias_walk_mps2 = 0;
+    edge.scale_walk = 0;
+    edge.scale_max = 0;
+    assert_int_equal(oa_vkf_init(&vkf, &edge), OA_OK);
+}
+
+static void test_first_update_seeds_speed_then_order(void **state)
+{
+    (void)state;
+    oa_vkf_t vkf;
+    init_default(&vkf);
+    const oa_q32_t z_mps = dq32(13.25);
+    assert_int_equal(oa_vkf_update(&vkf, 40, OA_Q32_FROM_INT(-7), z_mps), OA_OK);
+    assert_true(vkf.started);
+    assert_int_equal(vkf.speed_mps, z_mps);
+    assert_int_equal(vkf.bias_mps2, 0);
+    assert_int_equal(vkf.scale_err, 0);
+    assert_int_equal(vkf.tick, 40);
+    assert_int_equal(vkf.accel_sum, OA_Q32_FROM_INT(-7));
+    assert_int_equal(vkf.updates, 1);
+    /* the initial sigmas come back from P (oa_config.h's values) */
+    uint32_t flags = 0;
+    assert_true(llabs(oa_vkf_speed_sigma(&vkf) - oa_q32_from_decimal(OA_VKF_INIT_SPEED_SIGMA_MMPS, 3, &flags)) <= 2);
+    assert_true(llabs(oa_vkf_bias_sigma(&vkf) - oa_q32_from_decimal(OA_VKF_INIT_BIAS_SIGMA_MMPS2, 3, &flags)) <= 2);
+    assert_true(llabs(oa_vkf_scale_sigma(&vkf) - oa_q32_from_decimal(OA_VKF_INIT_SCALE_SIGMA_PPM, 6, &flags)) <= 2);
+    /* the same tick and an earlier one: refused, counted, nothing else changes */
+    oa_vkf_t before = vkf;
+    assert_int_equal(oa_vkf_update(&vkf, 40, 0, dq32(99.0)), OA_ERR_INVAL);
+    assert_int_equal(oa_vkf_update(&vkf, 39, 0, dq32(99.0)), OA_ERR_INVAL);
+    assert_int_equal(vkf.rejected_order, 2);
+    before.rejected_order = 2;
+    assert_memory_equal(&vkf, &before, sizeof vkf);
+    /* the next tick is taken: 1 s standing at 13.25 m/s with no acceleration */
+    assert_int_equal(oa_vkf_update(&vkf, 50, OA_Q32_FROM_INT(-7), z_mps), OA_OK);
+    assert_int_equal(vkf.updates, 2);
+    assert_int_equal(vkf.tick, 50);
+    assert_true(llabs(vkf.speed_mps - z_mps) <= 2);
+    assert_cov_positive(&vkf);
+    /* a non-increasing tick after that is still refused */
+    assert_int_equal(oa_vkf_update(&vkf, 50, 0, z_mps), OA_ERR_INVAL);
+    assert_int_equal(vkf.rejected_order, 3);
+    assert_int_equal(vkf.updates, 2);
+}
+
+/* Run a drive of `seconds`; returns the largest bias and k errors over the last `tail_s`. */
+static void run_drive(oa_vkf_t *vkf, drive_t *d, uint32_t seconds, uint32_t tail_s, double *bias_err_mps2,
+                      double *scale_err, double *speed_err_mps)
+{
+    *bias_err_mps2 = *scale_err = *speed_err_mps = 0;
+    for (uint32_t s = 0; s < seconds; s++) {
+        oa_q32_t z = s == 0 ? dq32(d->speed_mps) : drive_second(d);
+        assert_int_equal(oa_vkf_update(vkf, d->tick, d->accel_sum, z), OA_OK);
+        if (s + tail_s >= seconds) {
+            *bias_err_mps2 = fmax(*bias_err_mps2, fabs(q32d(vkf->bias_mps2) - d->bias_mps2));
+            *scale_err = fmax(*scale_err, fabs(q32d(vkf->scale_err) - d->scale_err));
+            *speed_err_mps = fmax(*speed_err_mps, fabs(q32d(vkf->speed_mps) - d->speed_mps));
+        }
+    }
+}
+
+static void test_converges_to_known_bias_and_scale(void **state)
+{
+    (void)state;
+    /* the real drive's fit (docs/estimation.md) and its mirror */
+    const double cases[][2] = {{-1.12, 0.07}, {0.8, -0.12}, {0.0, 0.0}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        for (int noisy = 0; noisy < 2; noisy++) {
+            oa_vkf_t vkf;
+            init_default(&vkf);
+            drive_t d = {.bias_mps2 = cases[c][0], .scale_err = cases[c][1], .rng = 0x9E3779B97F4A7C15ull,
+                         .gps_noise_mps = noisy ? 0.2 : 0.0};
+            double eb, ek, ev;
+            run_drive(&vkf, &d, 2400, 400, &eb, &ek, &ev);
+            printf("vkf-converge bias_mps2=%.2f scale=%.2f gps_noise_mps=%.1f worst_2000_to_2400s bias_err_mps2=%.3e "
+                   "scale_err=%.3e speed_err_mps=%.3e bias_sigma_mps2=%.3e scale_sigma=%.3e\n",
+                   d.bias_mps2, d.scale_err, d.gps_noise_mps, eb, ek, ev, q32d(oa_vkf_bias_sigma(&vkf)),
+                   q32d(oa_vkf_scale_sigma(&vkf)));
+            if (noisy) { /* within the filter's own 1 sigma (0.03 m/s^2, 0.018) */
+                assert_true(eb < 0.03);
+                assert_true(ek < 0.02);
+                assert_true(ev < 0.5);
+            } else {
+                /* exact data: the error decays (time constant ~6 min for k), 2e-5 / 2e-4 by 2000 s */
+                assert_true(eb < 1e-4);
+                assert_true(ek < 1e-3);
+                assert_true(ev < 1e-3);
+            }
+            /* the sigmas shrank from their initial 1 m/s^2 and 0.05 */
+            assert_true(q32d(oa_vkf_bias_sigma(&vkf)) < 0.05);
+            assert_true(q32d(oa_vkf_scale_sigma(&vkf)) < 0.02);
+            assert_int_equal(vkf.clamps, 0);
+            assert_int_equal(vkf.reinits, 0);
+            assert_int_equal(vkf.fix_flags, 0);
+        }
+    }
+}
+
+static void test_bounds_clamp_and_count(void **state)
+{
+    (void)state;
+    oa_vkf_config_t cfg;
+    oa_vkf_default_config(&cfg);
+    cfg.bias_max_mps2 = dq32(0.25);
+    cfg.scale_max = dq32(0.05);
+    for (int which = 0; which < 2; which++) {
+        oa_vkf_t vkf;
+        assert_int_equal(oa_vkf_init(&vkf, &cfg), OA_OK);
+        /* the truth beyond one bound, inside the other */
+        drive_t d = {.bias_mps2 = which == 0 ? -0.9 : 0.1, .scale_err = which == 0 ? 0.02 : 0.2, .rng = 1};
+        double eb, ek, ev;
+        run_drive(&vkf, &d, 600, 100, &eb, &ek, &ev);
+        printf("vkf-clamp which=%s clamps=%u updates=%u bias_mps2=%.6f scale=%.6f\n", which == 0 ? "bias" : "scale",
+               vkf.clamps, vkf.updates, q32d(vkf.bias_mps2), q32d(vkf.scale_err));
+        assert_true(vkf.clamps > 0u);
+        assert_true(vkf.clamps < vkf.updates);
+        if (which == 0) {
+            assert_int_equal(vkf.bias_mps2, -cfg.bias_max_mps2); /* held at the bound, exactly */
+        } else {
+            assert_int_equal(vkf.scale_err, cfg.scale_max);
+        }
+        assert_true(vkf.bias_mps2 >= -cfg.bias_max_mps2 && vkf.bias_mps2 <= cfg.bias_max_mps2);
+        assert_true(vkf.scale_err >= -cfg.scale_max && vkf.scale_err <= cfg.scale_max);
+        /* a clamp is the bound doing its job: no overflow flag, no re-initialisation */
+        assert_int_equal(vkf.fix_flags, 0);
+        assert_int_equal(vkf.reinits, 0);
+        assert_cov_positive(&vkf);
+    }
+    /* k not estimated (init_scale_sigma 0): k stays 0 through a drive whose truth has k */
+    cfg.bias_max_mps2 = OA_Q32_FROM_INT(3);
+    cfg.scale_max = dq32(0.3);
+    cfg.init_scale_sigma = 0;
+    oa_vkf_t vkf;
+    assert_int_equal(oa_vkf_init(&vkf, &cfg), OA_OK);
+    drive_t d = {.bias_mps2 = 0.3, .scale_err = 0.05, .rng = 1};
+    double eb, ek, ev;
+    run_drive(&vkf, &d, 300, 100, &eb, &ek, &ev);
+    assert_int_equal(vkf.scale_err, 0);
+    assert_int_equal(vkf.clamps, 0);
+    assert_cov_positive(&vkf);
+}
+
+/* Ten hours at 1 Hz with GPS noise, and every 40 minutes an outage of 1, 3, 5 or 10 minutes:
+ * P is a covariance after every update, never re-initialised, and the filter still knows the
+ * bias and k at the end. */
+static void test_cov_positive_over_ten_hours_and_outages(void **state)
+{
+    (void)state;
+    oa_vkf_t vkf;
+    init_default(&vkf);
+    drive_t d = {.bias_mps2 = -1.12, .scale_err = 0.07, .rng = 88172645463325252ull, .gps_noise_mps = 0.2};
+    const uint32_t outage_s[] = {60, 180, 300, 600};
+    uint32_t outages = 0;
+    double p00_after_outage_max = 0, corr_max = 0;
+    assert_int_equal(oa_vkf_update(&vkf, d.tick, d.accel_sum, dq32(d.speed_mps)), OA_OK);
+    for (uint32_t s = 1; s < 36000u; s++) {
+        oa_q32_t z = drive_second(&d);
+        uint32_t in_cycle = s % 2400u;
+        uint32_t len = outage_s[(s / 2400u) % 4u];
+        bool out = s >= 2400u && in_cycle < len;
+        if (out) {
+            continue;
+        }
+        assert_int_equal(oa_vkf_update(&vkf, d.tick, d.accel_sum, z), OA_OK);
+        assert_cov_positive(&vkf);
+        assert_false(vkf.cov_reinit);
+        long double r01 = (long double)vkf.p01 / sqrtl((long double)vkf.p00 * vkf.p11);
+        corr_max = fmax(corr_max, fabs((double)r01));
+        if (s >= 2400u && in_cycle == len) {
+            outages++;
+            p00_after_outage_max = fmax(p00_after_outage_max, covd(vkf.p00));
+            /* the first fix after the outage brings the speed back within 3 GPS sigmas */
+            assert_true(fabs(q32d(vkf.speed_mps) - d.speed_mps) < 0.6);
+        }
+    }
+    printf("vkf-10h updates=%u outages=%u reinits=%u clamps=%u p00_after_outage_max=%.3e |r01|max=%.6f "
+           "bias_err_mps2=%.3e scale_err=%.3e speed_sigma_mps=%.3e bias_sigma_mps2=%.3e scale_sigma=%.3e\n",
+           vkf.updates, outages, vkf.reinits, vkf.clamps, p00_after_outage_max, corr_max,
+           fabs(q32d(vkf.bias_mps2) - d.bias_mps2), fabs(q32d(vkf.scale_err) - d.scale_err),
+           q32d(oa_vkf_speed_sigma(&vkf)), q32d(oa_vkf_bias_sigma(&vkf)), q32d(oa_vkf_scale_sigma(&vkf)));
+    assert_int_equal(outages, 14);
+    assert_int_equal(vkf.reinits, 0);
+    assert_int_equal(vkf.fix_flags, 0);
+    assert_true(fabs(q32d(vkf.bias_mps2) - d.bias_mps2) < 0.03);
+    assert_true(fabs(q32d(vkf.scale_err) - d.scale_err) < 0.02);
+}
+
+/* Three minutes without GPS right after the first fix: the speed variance passes the format's
+ * 32768 (m/s)^2 (the initial bias sigma of 1 m/s^2 times 200 s, squared), so P is
+ * re-initialised, counted and flagged; the next update is clean. */
+static void test_saturation_reinitialises(void **state)
+{
+    (void)state;
+    oa_vkf_t vkf;
+    init_default(&vkf);
+    oa_vkf_t fresh = vkf;
+    assert_int_equal(oa_vkf_update(&vkf, 0, 0, OA_Q32_FROM_INT(10)), OA_OK);
+    assert_int_equal(oa_vkf_update(&vkf, 200u * RATE, 0, OA_Q32_FROM_INT(10)), OA_OK);
+    assert_true(vkf.cov_reinit);
+    assert_int_equal(vkf.reinits, 1);
+    assert_true((vkf.fix_flags & OA_FIX_SATURATED) != 0u);
+    /* P is the initial one again */
+    assert_int_equal(vkf.p00, fresh.p00);
+    assert_int_equal(vkf.p11, fresh.p11);
+    assert_int_equal(vkf.p22, fresh.p22);
+    assert_int_equal(vkf.p01, 0);
+    assert_int_equal(vkf.p02, 0);
+    assert_int_equal(vkf.p12, 0);
+    assert_cov_positive(&vkf);
+    /* the speed still went to the GPS (a gain of ~1), the bias to its bound at most */
+    assert_true(fabs(q32d(vkf.speed_mps) - 10.0) < 1e-3);
+    assert_true(llabs(vkf.bias_mps2) <= vkf.cfg.bias_max_mps2);
+    assert_int_equal(oa_vkf_update(&vkf, 201u * RATE, 0, OA_Q32_FROM_INT(10)), OA_OK);
+    assert_false(vkf.cov_reinit); /* one-shot, per update */
+    assert_int_equal(vkf.reinits, 1);
+    assert_true((vkf.fix_flags & OA_FIX_SATURATED) != 0u); /* sticky */
+    /* a 170 s gap stays inside the format: no re-initialisation */
+    oa_vkf_t ok;
+    init_default(&ok);
+    assert_int_equal(oa_vkf_update(&ok, 0, 0, OA_Q32_FROM_INT(10)), OA_OK);
+    assert_int_equal(oa_vkf_update(&ok, 170u * RATE, 0, OA_Q32_FROM_INT(10)), OA_OK);
+    assert_int_equal(ok.reinits, 0);
+    assert_int_equal(ok.fix_flags, 0);
+}
+
+/* isqrt is a floor: sigma^2 <= P < (sigma + 1 LSB)^2 in the getter's resolution; below 2^47
+ * (0.5 (m/s)^2) that resolution is 1 Q32 LSB, above it 2^8 LSB. */
+static void assert_sigma_of(int64_t p, oa_q32_t sigma)
+{
+    const unsigned __int128 want = (unsigned __int128)(uint64_t)p << 16; /* sigma in Q32 squared */
+    const int64_t lsb = p < ((int64_t)1 << 47) ? 1 : 256;
+    assert_true((unsigned __int128)sigma * (uint64_t)sigma <= want);
+    assert_true((unsigned __int128)(sigma + lsb) * (uint64_t)(sigma + lsb) > want);
+    assert_true(fabs(q32d(sigma) - sqrt(covd(p))) <= 1e-7 * (1 + sqrt(covd(p))));
+}
+
+static void test_sigma_getters_match_p(void **state)
+{
+    (void)state;
+    oa_vkf_t vkf;
+    init_default(&vkf);
+    drive_t d = {.bias_mps2 = 0.4, .scale_err = -0.05, .rng = 5, .gps_noise_mps = 0.2};
+    assert_int_equal(oa_vkf_update(&vkf, 0, 0, 0), OA_OK);
+    for (uint32_t s = 1; s < 900u; s++) {
+        oa_q32_t z = drive_second(&d);
+        if (s % 300u < 120u && s > 300u) {
+            continue; /* two-minute outages: large P00 */
+        }
+        assert_int_equal(oa_vkf_update(&vkf, d.tick, d.accel_sum, z), OA_OK);
+        assert_sigma_of(vkf.p00, oa_vkf_speed_sigma(&vkf));
+        assert_sigma_of(vkf.p11, oa_vkf_bias_sigma(&vkf));
+        assert_sigma_of(vkf.p22, oa_vkf_scale_sigma(&vkf));
+    }
+    /* the getters on hand-set P: zero and negative give 0, the largest gives 181 m/s */
+    vkf.p00 = 0;
+    assert_int_equal(oa_vkf_speed_sigma(&vkf), 0);
+    vkf.p00 = -5;
+    assert_int_equal(oa_vkf_speed_sigma(&vkf), 0);
+    vkf.p11 = INT64_MAX;
+    assert_sigma_of(vkf.p11, oa_vkf_bias_sigma(&vkf));
+    assert_true(fabs(q32d(oa_vkf_bias_sigma(&vkf)) - 181.02) < 0.01);
+    vkf.p22 = ((int64_t)1 << 47) - 1;
+    assert_sigma_of(vkf.p22, oa_vkf_scale_sigma(&vkf));
+    vkf.p22 = (int64_t)1 << 47;
+    assert_sigma_of(vkf.p22, oa_vkf_scale_sigma(&vkf));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_default_config_and_every_bad_field),
+        cmocka_unit_test(test_first_update_seeds_speed_then_order),
+        cmocka_unit_test(test_converges_to_known_bias_and_scale),
+        cmocka_unit_test(test_bounds_clamp_and_count),
+        cmocka_unit_test(test_cov_positive_over_ten_hours_and_outages),
+        cmocka_unit_test(test_saturation_reinitialises),
+        cmocka_unit_test(test_sigma_getters_match_p),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
