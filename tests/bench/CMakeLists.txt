@@ -10,7 +10,7 @@ find_program(BENCH_GPSDECODE gpsdecode REQUIRED)
 # The fixed core against the double reference of tests/reference (its sources, not a copy).
 set(REF_DIR ${CMAKE_SOURCE_DIR}/tests/reference)
 add_executable(bench_fixed_double ${CMAKE_CURRENT_SOURCE_DIR}/fixed_vs_double.cpp
-  ${REF_DIR}/ref_nav.cpp ${REF_DIR}/scenario.cpp)
+  ${REF_DIR}/ref_nav.cpp ${REF_DIR}/ref_vkf.cpp ${REF_DIR}/scenario.cpp)
 target_include_directories(bench_fixed_double PRIVATE ${REF_DIR})
 set_target_properties(bench_fixed_double PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 target_link_libraries(bench_fixed_double PRIVATE oa_core oa_drivers Eigen3::Eigen)

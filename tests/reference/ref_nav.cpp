@@ -45,7 +45,13 @@ bool ls_solve(const std::vector<Obs> &obs, double rate_hz, bool bias_rate_state,
     return true;
 }
 
-Nav::Nav(const Config &cfg) : cfg_(cfg)
+static VkfConfig at_rate(VkfConfig c, double rate_hz)
+{
+    c.rate_hz = rate_hz;
+    return c;
+}
+
+Nav::Nav(const Config &cfg) : cfg_(cfg), vkf_(at_rate(cfg.vkf, cfg.rate_hz))
 {
     hspeed_.push_back(0);
     hdist_.push_back(0);
@@ -59,6 +65,11 @@ double Nav::bias_at(double tick) const
     return bias_ + bias_rate_ * (tick - (double)bias_tick_) / cfg_.rate_hz;
 }
 
+double Nav::output_speed() const
+{
+    return cfg_.strategy == Strategy::Vehicle && !cfg_.allow_reverse && speed_ < 0.0 ? 0.0 : speed_;
+}
+
 double Nav::bias() const
 {
     return bias_at(static_cast<double>(tick_));
@@ -68,7 +79,7 @@ void Nav::sample(double accel)
 {
     haccel_.push_back(accel);
     // a sample's bias is the one at the middle of its interval (docs/estimation.md)
-    const double v1 = speed_ + (accel - bias_at(tick_ + 0.5)) / cfg_.rate_hz;
+    const double v1 = speed_ + (accel - bias_at(tick_ + 0.5)) * (1.0 - scale_) / cfg_.rate_hz;
     distance_ += (speed_ + v1) / (2.0 * cfg_.rate_hz);
     speed_ = v1;
     asum_ += accel;
@@ -83,7 +94,7 @@ void Nav::reseed(uint32_t tick, double speed)
     double v = speed, d = hdist_[tick];
     hspeed_[tick] = v;
     for (uint32_t t = tick; t < tick_; t++) {
-        const double v1 = v + (haccel_[t] - bias_at(t + 0.5)) / cfg_.rate_hz;
+        const double v1 = v + (haccel_[t] - bias_at(t + 0.5)) * (1.0 - scale_) / cfg_.rate_hz;
         d += (v + v1) / (2.0 * cfg_.rate_hz);
         v = v1;
         hspeed_[t + 1] = v;
@@ -120,6 +131,15 @@ void Nav::gps(double z, uint32_t k)
 {
     obs_.push_back({k, z, hasum_[k]});
     const double ins = hspeed_[k];
+    if (cfg_.strategy == Strategy::Vehicle) {
+        vkf_.update(k, hasum_[k], z);
+        bias_ = vkf_.bias();
+        scale_ = vkf_.scale();
+        bias_rate_ = 0.0;
+        bias_tick_ = k;
+        reseed(k, vkf_.speed());
+        return;
+    }
     if (cfg_.strategy == Strategy::Rls) {
         if (!rls_started_) {
             rls_started_ = true;

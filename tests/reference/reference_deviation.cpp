@@ -5,7 +5,9 @@
 //   reference-deviation strategy=<name> speed_mps=<x> bias_mps2=<y> distance_m=<z>
 // and the 3-state model as
 //   reference-deviation-3state strategy=<name> speed_mps=<x> bias_mps2=<y> bias_rate_mps3=<r> distance_m=<z>
-// plus a figures-of-merit line per strategy (RSS against the true speed, thesis 3.1.3).
+// plus a figures-of-merit line per strategy (RSS against the true speed, thesis 3.1.3), and the
+// vehicle strategy (oa_vkf in oa_nav, no grade) as
+//   reference-deviation-vehicle drive=<d> speed_mps=<x> bias_mps2=<y> scale=<k> distance_m=<z>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -26,7 +28,7 @@ double q32_to_double(oa_q32_t v)
 }
 
 struct Deviation {
-    double speed = 0, bias = 0, bias_rate = 0, distance = 0;
+    double speed = 0, bias = 0, bias_rate = 0, distance = 0, scale = 0;
     unsigned resets_fixed = 0, resets_ref = 0;
     double speed_rss = 0; // fixed speed vs true speed
     double final_distance = 0;
@@ -84,7 +86,9 @@ Deviation run(const scenario::Input &in, oa_strategy_t strategy, bool three_stat
         }
         oa_solution_t sol;
         oa_nav_solution(&nav, &sol);
-        dev.speed = std::fmax(dev.speed, std::fabs(q32_to_double(sol.speed_mps) - rnav.speed()));
+        dev.speed = std::fmax(dev.speed, std::fabs(q32_to_double(sol.speed_mps) - rnav.output_speed()));
+        dev.speed = std::fmax(dev.speed, std::fabs(q32_to_double(nav.speed_mps) - rnav.speed())); // the state too
+        dev.scale = std::fmax(dev.scale, std::fabs(q32_to_double(nav.scale_err) - rnav.scale()));
         dev.bias = std::fmax(dev.bias, std::fabs(q32_to_double(sol.bias_mps2) - rnav.bias()));
         dev.bias_rate = std::fmax(dev.bias_rate, std::fabs(q32_to_double(sol.bias_rate_mps3) - rnav.bias_rate()));
         dev.distance = std::fmax(dev.distance, std::fabs(q32_to_double(sol.distance_m) - rnav.distance()));
@@ -163,6 +167,33 @@ int main()
         std::printf("reference-rls-lambda-steady lambda=%.6f speed_rss_vs_truth_mps=%.3f deviation_speed_mps=%.3e\n",
                     static_cast<double>(ppm) / 1e6, d.speed_rss, d.speed);
         ok = check("rls-lambda-steady", "rls", d, 0.0) && ok;
+    }
+    // The vehicle filter in the navigator (strategy vehicle, no grade: oa_nav alone), on this
+    // hour and on the real-drive fit (b -1.12 m/s^2, k 0.07, no tilt steps). Bounds from the
+    // formats (vkf_deviation.cpp): speed 1e-4 m/s, bias 1e-6 m/s^2, k 1e-6, distance 1e-3 m.
+    scenario::Params car = params;
+    car.bias_base = -1.12;
+    car.scale_error = 0.07;
+    car.tilt_step = 0.0;
+    const scenario::Input in_car = scenario::generate(car);
+    const struct {
+        const char *drive;
+        const scenario::Input &input;
+    } vehicle_drives[] = {{"thesis-hour", in}, {"car-fit", in_car}};
+    for (const auto &v : vehicle_drives) {
+        const Deviation d = run(v.input, OA_STRATEGY_VEHICLE, false);
+        std::printf("reference-deviation-vehicle drive=%s speed_mps=%.3e bias_mps2=%.3e scale=%.3e distance_m=%.3e\n",
+                    v.drive, d.speed, d.bias, d.scale, d.distance);
+        std::printf("reference-fom strategy=vehicle drive=%s speed_rss_vs_truth_mps=%.3f distance_m=%.1f\n", v.drive,
+                    d.speed_rss, d.final_distance);
+        const bool pass = d.speed <= 1e-4 && d.bias <= 1e-6 && d.scale <= 1e-6 && d.distance <= 1e-3 &&
+                          d.resets_fixed == d.resets_ref;
+        if (!pass) {
+            std::printf("FAIL vehicle drive=%s: speed %.3e (<= 1e-4) bias %.3e (<= 1e-6) scale %.3e (<= 1e-6) "
+                        "distance %.3e (<= 1e-3)\n",
+                        v.drive, d.speed, d.bias, d.scale, d.distance);
+        }
+        ok = pass && ok;
     }
     std::printf("%s\n", ok ? "reference: PASS" : "reference: FAIL");
     return ok ? 0 : 1;

@@ -50,7 +50,7 @@ Input generate(const Params &p)
         const double phase = std::fmod(t, p.tilt_period_s);
         const bool tilted = phase >= p.tilt_on_s && phase < p.tilt_off_s;
         const double bias = p.bias_base + (tilted ? p.tilt_step : 0.0);
-        const double measured = a + bias + p.accel_noise * rng.gauss() +
+        const double measured = (1.0 + p.scale_error) * a + bias + p.accel_noise * rng.gauss() +
                                 p.vibration * std::sin(2.0 * M_PI * p.vibration_hz * t);
         const double volts = measured / 3.92 + 2.5;
         const long code = std::lround(volts * 4096.0 / 5.0);

@@ -33,6 +33,7 @@ struct Params {
     unsigned rate_hz = 10;
     unsigned latency_ticks = 20;
     double bias_base = -0.20;       // m/s^2
+    double scale_error = 0.0;       // k: the sensor reads (1 + k) a (0 keeps the thesis' input bit for bit)
     double tilt_step = 2.54;        // m/s^2, g sin 15 deg
     double tilt_period_s = 600.0;
     double tilt_on_s = 90.0, tilt_off_s = 170.0;
