@@ -17,7 +17,7 @@ foreach(t simulate_deterministic simulate_nmea simulate_physics import_comma2k19
 endforeach()
 
 # whole replays through the core
-foreach(t car_highway strategies outage bad_input record_roundtrip outputs comma2k19 comma2k19_outage progress_bar)
+foreach(t car_highway strategies outage bad_input record_roundtrip outputs comma2k19 comma2k19_outage progress_bar vehicle)
   add_test(NAME replay.${t} COMMAND ${CHECK} ${t})
   list(APPEND ONEAXIS_REPLAY_TESTS replay.${t})
 endforeach()

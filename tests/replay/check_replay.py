@@ -608,6 +608,60 @@ def comma2k19_outage(a):
         expect(k in j, f"JSON lacks {k}")
 
 
+def _config_define(name):
+    """A #define of firmware/oa_config.h (the bound the firmware itself uses, not a copy)."""
+    hdr = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "firmware", "oa_config.h")
+    m = re.search(r"#define %s (-?\d+)" % name, open(hdr).read())
+    expect(m is not None, f"{name} not in firmware/oa_config.h")
+    return int(m.group(1))
+
+
+def vehicle(a):
+    """`replay --vehicle car` on every simulator scenario, with long outages, the gyro and faults
+    that push the bias (ADC rail, spikes, receiver reset): every solution (CSV) and every $POAX
+    has speed >= 0 and |bias| <= the filter's bound; two replays of a log give the same bytes
+    (CSV, serial, CAN). The thesis default on the same logs does go below 0 (what the clamp is for)."""
+    bias_max = _config_define("OA_VKF_BIAS_MAX_MMPS2") / 1000.0
+    cases = [(scen, scen, [], []) for scen in ("car-level", "car-tilt", "car-highway", "car-hilly", "ultralight")]
+    cases += [
+        ("highway-outage-300s", "car-highway", ["--outage", "60:360"], []),
+        ("hilly-outage-120s-gyro", "car-hilly", ["--outage", "200:320", "--gyro"], ["--gyro"]),
+        ("tilt-adc-rail", "car-tilt", ["--fault", "adc-rail:30:5"], []),
+        ("highway-spikes-reset", "car-highway", ["--fault", "spike:50", "--fault", "receiver-reset:150"], []),
+    ]
+    thesis_below_zero = 0
+    for name, scen, sim_opts, replay_opts in cases:
+        path = sim(a, f"vehicle_{name}.log", scen, *sim_opts)
+        outs = []
+        for rep in range(2):
+            csv_p, ser, dump = (os.path.join(a.work, f"vehicle_{name}_{rep}.{x}") for x in ("csv", "nmea", "candump"))
+            run(a.cli, "replay", path, "--quiet", "--vehicle", "car", "--csv", csv_p, "--nmea-out", ser, "--candump", dump,
+                *replay_opts)
+            outs.append(tuple(open(p, "rb").read() for p in (csv_p, ser, dump)))
+        expect(outs[0] == outs[1], f"{name}: two replays of the same log differ")
+        lines = outs[0][0].decode().splitlines()
+        head = lines[0].split(",")
+        i_v, i_b = head.index("speed_mps"), head.index("bias_mps2")
+        rows = [l.split(",") for l in lines[1:]]
+        speeds = [float(r[i_v]) for r in rows]
+        biases = [float(r[i_b]) for r in rows]
+        poax = [l.split("*")[0].split(",") for l in outs[0][1].decode().split("\r\n") if l.startswith("$POAX,")]
+        p_speeds = [float(f[2]) for f in poax]
+        p_biases = [float(f[4]) for f in poax if f[4] != ""]
+        print(f"vehicle {name}: {len(rows)} solutions, {len(poax)} $POAX, speed_min_mps {min(speeds):.4f}, "
+              f"bias_abs_max_mps2 {max(map(abs, biases)):.5f} (bound {bias_max}), $POAX speed_min_mps {min(p_speeds):.3f}")
+        expect(len(rows) > 800 and len(poax) == len(rows), f"{name}: {len(rows)} solutions, {len(poax)} $POAX")
+        expect(min(speeds) >= 0.0 and min(p_speeds) >= 0.0, f"{name}: a speed below 0 was output")
+        expect(max(map(abs, biases)) <= bias_max and max(map(abs, p_biases)) <= bias_max,
+               f"{name}: |bias| above {bias_max} m/s^2 was output")
+        thesis_csv = os.path.join(a.work, f"vehicle_{name}_thesis.csv")
+        run(a.cli, "replay", path, "--quiet", "--csv", thesis_csv, *replay_opts)
+        t_lines = open(thesis_csv).read().splitlines()
+        thesis_below_zero += any(float(l.split(",")[i_v]) < 0.0 for l in t_lines[1:])
+    print(f"vehicle: {len(cases)} logs; the thesis default outputs a speed below 0 on {thesis_below_zero} of them")
+    expect(thesis_below_zero >= 3, "the logs no longer drive a speed below 0: the check lost its teeth")
+
+
 def bench_1h(a):
     path = sim(a, "bench.log", "car-highway", "--seconds", "3600", "--no-truth")
     best = None

@@ -15,20 +15,10 @@
 #include <cmocka.h>
 
 #include "oa_vkf.h"
+#include "q32_test.h"
 
 #define RATE 10
-#define Q32 4294967296.0
-#define Q48 281474976710656.0
-
-static double q32d(oa_q32_t v)
-{
-    return (double)v / Q32;
-}
-
-static oa_q32_t dq32(double v)
-{
-    return (oa_q32_t)llround(v * Q32);
-}
+#define Q48 281474976710656.0 /* 2^OA_VKF_COV_FRAC */
 
 static double covd(int64_t p)
 {
@@ -102,11 +92,11 @@ static oa_q32_t drive_second(drive_t *d)
 {
     for (int i = 0; i < RATE; i++) {
         double a = drive_accel_mps2(d->tick);
-        d->accel_sum += dq32(d->bias_mps2 + a / (1.0 - d->scale_err));
+        d->accel_sum += q32_of(d->bias_mps2 + a / (1.0 - d->scale_err));
         d->speed_mps += a / RATE;
         d->tick++;
     }
-    return dq32(d->speed_mps + d->gps_noise_mps * sqrt(3.0) * drive_uniform(d));
+    return q32_of(d->speed_mps + d->gps_noise_mps * sqrt(3.0) * drive_uniform(d));
 }
 
 static void test_default_config_and_every_bad_field(void **state)
@@ -185,7 +175,7 @@ static void test_first_update_seeds_speed_then_order(void **state)
     (void)state;
     oa_vkf_t vkf;
     init_default(&vkf);
-    const oa_q32_t z_mps = dq32(13.25);
+    const oa_q32_t z_mps = q32_of(13.25);
     assert_int_equal(oa_vkf_update(&vkf, 40, OA_Q32_FROM_INT(-7), z_mps), OA_OK);
     assert_true(vkf.started);
     assert_int_equal(vkf.speed_mps, z_mps);
@@ -201,8 +191,8 @@ static void test_first_update_seeds_speed_then_order(void **state)
     assert_true(llabs(oa_vkf_scale_sigma(&vkf) - oa_q32_from_decimal(OA_VKF_INIT_SCALE_SIGMA_PPM, 6, &flags)) <= 2);
     /* the same tick and an earlier one: refused, counted, nothing else changes */
     oa_vkf_t before = vkf;
-    assert_int_equal(oa_vkf_update(&vkf, 40, 0, dq32(99.0)), OA_ERR_INVAL);
-    assert_int_equal(oa_vkf_update(&vkf, 39, 0, dq32(99.0)), OA_ERR_INVAL);
+    assert_int_equal(oa_vkf_update(&vkf, 40, 0, q32_of(99.0)), OA_ERR_INVAL);
+    assert_int_equal(oa_vkf_update(&vkf, 39, 0, q32_of(99.0)), OA_ERR_INVAL);
     assert_int_equal(vkf.rejected_order, 2);
     before.rejected_order = 2;
     assert_memory_equal(&vkf, &before, sizeof vkf);
@@ -224,7 +214,7 @@ static void run_drive(oa_vkf_t *vkf, drive_t *d, uint32_t seconds, uint32_t tail
 {
     *bias_err_mps2 = *scale_err = *speed_err_mps = 0;
     for (uint32_t s = 0; s < seconds; s++) {
-        oa_q32_t z = s == 0 ? dq32(d->speed_mps) : drive_second(d);
+        oa_q32_t z = s == 0 ? q32_of(d->speed_mps) : drive_second(d);
         assert_int_equal(oa_vkf_update(vkf, d->tick, d->accel_sum, z), OA_OK);
         if (s + tail_s >= seconds) {
             *bias_err_mps2 = fmax(*bias_err_mps2, fabs(q32d(vkf->bias_mps2) - d->bias_mps2));
@@ -276,8 +266,8 @@ static void test_bounds_clamp_and_count(void **state)
     (void)state;
     oa_vkf_config_t cfg;
     oa_vkf_default_config(&cfg);
-    cfg.bias_max_mps2 = dq32(0.25);
-    cfg.scale_max = dq32(0.05);
+    cfg.bias_max_mps2 = q32_of(0.25);
+    cfg.scale_max = q32_of(0.05);
     for (int which = 0; which < 2; which++) {
         oa_vkf_t vkf;
         assert_int_equal(oa_vkf_init(&vkf, &cfg), OA_OK);
@@ -303,7 +293,7 @@ static void test_bounds_clamp_and_count(void **state)
     }
     /* k not estimated (init_scale_sigma 0): k stays 0 through a drive whose truth has k */
     cfg.bias_max_mps2 = OA_Q32_FROM_INT(3);
-    cfg.scale_max = dq32(0.3);
+    cfg.scale_max = q32_of(0.3);
     cfg.init_scale_sigma = 0;
     oa_vkf_t vkf;
     assert_int_equal(oa_vkf_init(&vkf, &cfg), OA_OK);
@@ -327,7 +317,7 @@ static void test_cov_positive_over_ten_hours_and_outages(void **state)
     const uint32_t outage_s[] = {60, 180, 300, 600};
     uint32_t outages = 0;
     double p00_after_outage_max = 0, corr_max = 0;
-    assert_int_equal(oa_vkf_update(&vkf, d.tick, d.accel_sum, dq32(d.speed_mps)), OA_OK);
+    assert_int_equal(oa_vkf_update(&vkf, d.tick, d.accel_sum, q32_of(d.speed_mps)), OA_OK);
     for (uint32_t s = 1; s < 36000u; s++) {
         oa_q32_t z = drive_second(&d);
         uint32_t in_cycle = s % 2400u;
