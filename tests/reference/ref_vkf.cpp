@@ -50,17 +50,15 @@ bool Vkf::update(uint32_t tick, double asum, double z)
     F(0, 2) = -resid / rate;
     x_(0) += one_minus_k * resid / rate;
     const double qv = (cfg_.accel_noise / rate) * (cfg_.accel_noise / rate);
-    const Eigen::Vector3d q(qv * n, cfg_.bias_walk * cfg_.bias_walk * n / rate,
-                            cfg_.scale_walk * cfg_.scale_walk * n / rate);
+    // k not estimated: k is 0 and known, so its variance stays 0 (no walk): the 2-state filter
+    const double qk = cfg_.init_scale_sigma > 0.0 ? cfg_.scale_walk * cfg_.scale_walk * n / rate : 0.0;
+    const Eigen::Vector3d q(qv * n, cfg_.bias_walk * cfg_.bias_walk * n / rate, qk);
     P_ = F * P_ * F.transpose();
     P_ += q.asDiagonal();
     const double r = cfg_.gps_sigma * cfg_.gps_sigma;
     const Eigen::RowVector3d H(1.0, 0.0, 0.0);
     const double s = P_(0, 0) + r;
     Eigen::Vector3d K = P_.col(0) / s;
-    if (cfg_.init_scale_sigma <= 0.0) {
-        K(2) = 0.0;  // k not estimated
-    }
     x_ += K * (z - x_(0));
     const Eigen::Matrix3d IKH = Eigen::Matrix3d::Identity() - K * H;
     P_ = IKH * P_ * IKH.transpose() + K * r * K.transpose();

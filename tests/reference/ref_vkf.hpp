@@ -7,7 +7,8 @@
 //     F = [[1, -(1 - k) n/rate, -(dA - b n)/rate], [0, 1, 0], [0, 0, 1]],
 //     q_v = (accel_noise/rate)^2, q_b = bias_walk^2, q_k = scale_walk^2;
 //   correct with the GPS speed (H = [1, 0, 0], R = gps_sigma^2) in the Joseph form;
-//   clamp |b| <= bias_max, |k| <= scale_max (P kept).
+//   clamp |b| <= bias_max, |k| <= scale_max (P kept). With init_scale_sigma 0 k is 0 and known:
+//   its variance stays 0 (no walk), so this is the 2-state [V, b] filter.
 // No floors and no correlation repair: in double they are never needed, and the comparison
 // asserts that the fixed filter did not need them either (reinits 0, no flag).
 #pragma once

@@ -6,6 +6,8 @@
 // and asserted against bounds derived from the formats (docs/estimation.md, "Fixed core vs the
 // double reference"): speed 1e-4 m/s, bias 1e-6 m/s^2, k 1e-6, each sigma 1e-6 of itself.
 // The fixed filter must not saturate, re-initialise P or clamp differently from the double.
+// With k not estimated (drive car-fit-k-off) the reference is the 2-state [V, b] filter and the
+// fixed filter's scale sigma (printed as scale_sigma_rel, absolute there) must be 0.
 // A line per drive against the truth (vkf-fom) shows what the filter learnt.
 #include <cmath>
 #include <cstdio>
@@ -28,6 +30,7 @@ struct Drive {
     const char *name;
     scenario::Params params;
     unsigned outage_every_s;  // 0: GPS throughout; else outages of outage_s[] in turn
+    bool scale_off = false;   // init_scale_sigma 0: k not estimated (the 2-state filter)
 };
 
 constexpr unsigned kOutageS[] = {60, 180, 300};
@@ -68,6 +71,9 @@ Result run(const Drive &d, const scenario::Input &in)
     oa_vkf_config_t cfg;
     oa_vkf_default_config(&cfg);
     cfg.sample_rate_hz = static_cast<uint8_t>(in.rate_hz);
+    if (d.scale_off) {
+        cfg.init_scale_sigma = 0;
+    }
     oa_vkf_t vkf;
     if (oa_accel_init(&acc, &acfg) != OA_OK || oa_vkf_init(&vkf, &cfg) != OA_OK) {
         std::fprintf(stderr, "vkf_deviation: init failed\n");
@@ -75,6 +81,9 @@ Result run(const Drive &d, const scenario::Input &in)
     }
     ref::VkfConfig rcfg = ref::vkf_default_config();
     rcfg.rate_hz = in.rate_hz;
+    if (d.scale_off) {
+        rcfg.init_scale_sigma = 0.0;
+    }
     ref::Vkf rvkf(rcfg);
     // A(t) on both sides: the sum of the samples before tick t
     std::vector<oa_q32_t> asum_fixed(1, 0);
@@ -104,7 +113,8 @@ Result run(const Drive &d, const scenario::Input &in)
         r.scale = std::fmax(r.scale, std::fabs(vkf.scale_err / kQ32 - rvkf.scale()));
         r.speed_sigma = std::fmax(r.speed_sigma, rel(oa_vkf_speed_sigma(&vkf) / kQ32, rvkf.speed_sigma()));
         r.bias_sigma = std::fmax(r.bias_sigma, rel(oa_vkf_bias_sigma(&vkf) / kQ32, rvkf.bias_sigma()));
-        r.scale_sigma = std::fmax(r.scale_sigma, rel(oa_vkf_scale_sigma(&vkf) / kQ32, rvkf.scale_sigma()));
+        r.scale_sigma = std::fmax(r.scale_sigma, d.scale_off ? oa_vkf_scale_sigma(&vkf) / kQ32
+                                                             : rel(oa_vkf_scale_sigma(&vkf) / kQ32, rvkf.scale_sigma()));
         const double e = vkf.speed_mps / kQ32 - in.true_speed[g.obs_tick];
         sq += e * e;
     }
@@ -130,10 +140,13 @@ int main()
     scenario::Params car_noisy = car;  // the filter's own GPS sigma
     car_noisy.gps_noise = 0.2;
     car_noisy.seed = 20261217;
+    scenario::Params car_level_scale = car_noisy;  // a sensor without scale error, k not estimated
+    car_level_scale.scale_error = 0.0;
     const Drive drives[] = {
         {"thesis-hour", thesis, 0},
         {"car-fit", car, 0},
         {"car-fit-outages", car_noisy, 900},
+        {"car-fit-k-off", car_level_scale, 0, true},
     };
     bool ok = true;
     for (const Drive &d : drives) {

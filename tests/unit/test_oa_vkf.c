@@ -1,6 +1,6 @@
 /* Unit tests for oa_vkf, the vehicle filter [speed, bias, scale error]: every configuration
  * field refused out of range, the first observation seeds the speed, ordering, convergence to a
- * known bias and scale error, the physical bounds (clamps), P a covariance over ten hours and
+ * known bias and scale error, the physical bounds (clamps), k not estimated, P a covariance over ten hours and
  * through outages of minutes, a saturation that re-initialises P, and the sigma getters against
  * P. Synthetic input follows the filter's own model (oa_vkf.h): a = (u - b)(1 - k), so the
  * samples are u = b + a / (1 - k) and the truth is exactly representable by the filter. */
@@ -291,18 +291,38 @@ static void test_bounds_clamp_and_count(void **state)
         assert_int_equal(vkf.reinits, 0);
         assert_cov_positive(&vkf);
     }
-    /* k not estimated (init_scale_sigma 0): k stays 0 through a drive whose truth has k */
-    cfg.bias_max_mps2 = OA_Q32_FROM_INT(3);
-    cfg.scale_max = q32_of(0.3);
-    cfg.init_scale_sigma = 0;
-    oa_vkf_t vkf;
-    assert_int_equal(oa_vkf_init(&vkf, &cfg), OA_OK);
-    drive_t d = {.bias_mps2 = 0.3, .scale_err = 0.05, .rng = 1};
-    double eb, ek, ev;
-    run_drive(&vkf, &d, 300, 100, &eb, &ek, &ev);
-    assert_int_equal(vkf.scale_err, 0);
-    assert_int_equal(vkf.clamps, 0);
-    assert_cov_positive(&vkf);
+}
+
+/* k not estimated (init_scale_sigma 0, oa_vkf.h): the filter is the 2-state [V, b] one, so k
+ * stays 0 and so does P's k row and column (no k random walk, no k variance learnt from the
+ * speed), the scale sigma is 0 and the [V, b] block is a covariance; on a drive whose truth has
+ * k the bias still settles. */
+static void test_scale_off_is_two_state(void **state)
+{
+    (void)state;
+    oa_vkf_config_t cfg;
+    oa_vkf_default_config(&cfg);
+    cfg.init_scale_sigma = 0; /* scale_walk keeps its default: it must not matter */
+    for (int with_k = 0; with_k < 2; with_k++) {
+        oa_vkf_t vkf;
+        assert_int_equal(oa_vkf_init(&vkf, &cfg), OA_OK);
+        drive_t d = {.bias_mps2 = 0.3, .scale_err = with_k ? 0.05 : 0.0, .rng = 1, .gps_noise_mps = 0.2};
+        assert_int_equal(oa_vkf_update(&vkf, d.tick, d.accel_sum, q32_of(d.speed_mps)), OA_OK);
+        for (uint32_t s = 1; s < 900u; s++) {
+            oa_q32_t z = drive_second(&d);
+            assert_int_equal(oa_vkf_update(&vkf, d.tick, d.accel_sum, z), OA_OK);
+            assert_int_equal(vkf.scale_err, 0);
+            assert_int_equal(vkf.p22, 0);
+            assert_int_equal(vkf.p02, 0);
+            assert_int_equal(vkf.p12, 0);
+            assert_int_equal(oa_vkf_scale_sigma(&vkf), 0);
+            assert_true(vkf.p00 > 0 && vkf.p11 > 0);
+            assert_true((__int128)vkf.p01 * vkf.p01 < (__int128)vkf.p00 * vkf.p11);
+        }
+        assert_int_equal(vkf.reinits, 0);
+        assert_int_equal(vkf.clamps, 0);
+        assert_true(fabs(q32d(vkf.bias_mps2) - 0.3) < 0.05);
+    }
 }
 
 /* Ten hours at 1 Hz with GPS noise, and every 40 minutes an outage of 1, 3, 5 or 10 minutes:
@@ -437,6 +457,7 @@ int main(void)
         cmocka_unit_test(test_first_update_seeds_speed_then_order),
         cmocka_unit_test(test_converges_to_known_bias_and_scale),
         cmocka_unit_test(test_bounds_clamp_and_count),
+        cmocka_unit_test(test_scale_off_is_two_state),
         cmocka_unit_test(test_cov_positive_over_ten_hours_and_outages),
         cmocka_unit_test(test_saturation_reinitialises),
         cmocka_unit_test(test_sigma_getters_match_p),
