@@ -97,7 +97,8 @@ oa_err_t oa_vkf_init(oa_vkf_t *vkf, const oa_vkf_config_t *cfg)
     oa_q32_t per_tick = oa_q32_div_int(cfg->accel_noise_mps2, cfg->sample_rate_hz, &flags);
     vkf->q_speed_per_tick = cov_square_of_q32(per_tick, &flags);
     vkf->q_bias_per_s = cov_square_of_q32(cfg->bias_walk_mps2, &flags);
-    vkf->q_scale_per_s = cov_square_of_q32(cfg->scale_walk, &flags);
+    /* k not estimated: it is 0 and known, so its variance stays 0 (no walk) */
+    vkf->q_scale_per_s = cfg->init_scale_sigma > 0 ? cov_square_of_q32(cfg->scale_walk, &flags) : 0;
     if (vkf->r_cov <= 0 || flags != 0u) {
         return OA_ERR_INVAL; /* a GPS sigma too small for the format */
     }
@@ -128,11 +129,14 @@ static void cov_repair(oa_vkf_t *vkf, uint32_t step_flags)
     if (vkf->p11 < P11_FLOOR) {
         vkf->p11 = P11_FLOOR;
     }
-    if (vkf->p22 < P22_FLOOR) {
+    /* k not estimated: its row and column stay exactly 0 (the 2-state filter), no floor */
+    const bool scale_on = vkf->cfg.init_scale_sigma > 0;
+    if (scale_on && vkf->p22 < P22_FLOOR) {
         vkf->p22 = P22_FLOOR;
     }
     bool ok = step_flags == 0u && bound_corr(&vkf->p01, vkf->p00, vkf->p11) &&
-              bound_corr(&vkf->p02, vkf->p00, vkf->p22) && bound_corr(&vkf->p12, vkf->p11, vkf->p22);
+              (!scale_on ||
+               (bound_corr(&vkf->p02, vkf->p00, vkf->p22) && bound_corr(&vkf->p12, vkf->p11, vkf->p22)));
     if (!ok) {
         uint32_t flags = 0;
         cov_init(vkf, &flags);
