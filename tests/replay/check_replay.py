@@ -620,7 +620,7 @@ def vehicle(a):
     """`replay --vehicle car` on every simulator scenario, with long outages, the gyro and faults
     that push the bias (ADC rail, spikes, receiver reset): every solution (CSV) and every $POAX
     has speed >= 0 and |bias| <= the filter's bound; two replays of a log give the same bytes
-    (CSV, serial, CAN). The thesis default on the same logs does go below 0 (what the clamp is for)."""
+    (CSV, serial, CAN). The thesis' window strategy on the same logs does go below 0 (what the clamp is for)."""
     bias_max = _config_define("OA_VKF_BIAS_MAX_MMPS2") / 1000.0
     cases = [(scen, scen, [], []) for scen in ("car-level", "car-tilt", "car-highway", "car-hilly", "ultralight")]
     cases += [
@@ -655,10 +655,10 @@ def vehicle(a):
         expect(max(map(abs, biases)) <= bias_max and max(map(abs, p_biases)) <= bias_max,
                f"{name}: |bias| above {bias_max} m/s^2 was output")
         thesis_csv = os.path.join(a.work, f"vehicle_{name}_thesis.csv")
-        run(a.cli, "replay", path, "--quiet", "--csv", thesis_csv, *replay_opts)
+        run(a.cli, "replay", path, "--quiet", "--strategy", "window", "--csv", thesis_csv, *replay_opts)
         t_lines = open(thesis_csv).read().splitlines()
         thesis_below_zero += any(float(l.split(",")[i_v]) < 0.0 for l in t_lines[1:])
-    print(f"vehicle: {len(cases)} logs; the thesis default outputs a speed below 0 on {thesis_below_zero} of them")
+    print(f"vehicle: {len(cases)} logs; the thesis' window strategy outputs a speed below 0 on {thesis_below_zero} of them")
     expect(thesis_below_zero >= 3, "the logs no longer drive a speed below 0: the check lost its teeth")
 
 
