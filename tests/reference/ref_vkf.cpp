@@ -23,6 +23,7 @@ VkfConfig vkf_default_config()
     c.scale_walk = OA_VKF_SCALE_WALK_PPM / 1e6;
     c.bias_max = OA_VKF_BIAS_MAX_MMPS2 / 1e3;
     c.scale_max = OA_VKF_SCALE_MAX_PPM / 1e6;
+    c.jump_sigmas = OA_VKF_JUMP_SIGMAS;
     return c;
 }
 
@@ -56,6 +57,25 @@ bool Vkf::update(uint32_t tick, double asum, double z)
     P_ = F * P_ * F.transpose();
     P_ += q.asDiagonal();
     const double r = cfg_.gps_sigma * cfg_.gps_sigma;
+    if (cfg_.jump_sigmas > 0) {  // a second large innovation of one sign re-opens the bias variance
+        const double y = z - x_(0), lim = cfg_.jump_sigmas * cfg_.jump_sigmas * (P_(0, 0) + r);
+        if (y * y > lim) {
+            const bool positive = y > 0;
+            jump_run_ = jump_run_ > 0 && positive == jump_positive_ ? jump_run_ + 1 : 1;
+            jump_positive_ = positive;
+            if (jump_run_ >= cfg_.jump_epochs) {
+                const double b0 = cfg_.init_bias_sigma * cfg_.init_bias_sigma;
+                if (P_(1, 1) < b0) {
+                    P_(1, 1) = b0;
+                    P_(0, 1) = P_(1, 0) = P_(1, 2) = P_(2, 1) = 0.0;
+                }
+                jumps_++;
+                jump_run_ = 0;
+            }
+        } else {
+            jump_run_ = 0;
+        }
+    }
     const Eigen::RowVector3d H(1.0, 0.0, 0.0);
     const double s = P_(0, 0) + r;
     Eigen::Vector3d K = P_.col(0) / s;

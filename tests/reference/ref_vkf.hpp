@@ -29,6 +29,8 @@ struct VkfConfig {
     double scale_walk = 0.001;       // 1 per sqrt(s)
     double bias_max = 3.0;           // m/s^2
     double scale_max = 0.3;
+    unsigned jump_sigmas = 0;        // bias jumps: 0 off
+    unsigned jump_epochs = 2;        // large innovations of one sign in a row that make a jump
 };
 
 // The car's values of firmware/oa_config.h (OA_VKF_*), as doubles from the decimal macros.
@@ -48,6 +50,7 @@ public:
     double scale_sigma() const { return std::sqrt(P_(2, 2)); }
     const Eigen::Matrix3d &cov() const { return P_; }
     unsigned clamps() const { return clamps_; }
+    unsigned jumps() const { return jumps_; }
 
 private:
     VkfConfig cfg_;
@@ -57,6 +60,8 @@ private:
     Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
     Eigen::Matrix3d P_ = Eigen::Matrix3d::Zero();
     unsigned clamps_ = 0;
+    unsigned jumps_ = 0, jump_run_ = 0;
+    bool jump_positive_ = false;
 };
 
 }  // namespace ref

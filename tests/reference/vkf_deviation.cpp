@@ -37,7 +37,7 @@ constexpr unsigned kOutageS[] = {60, 180, 300};
 
 struct Result {
     double speed = 0, bias = 0, scale = 0, speed_sigma = 0, bias_sigma = 0, scale_sigma = 0;
-    unsigned epochs = 0, outages = 0, clamps_fixed = 0, clamps_ref = 0, reinits = 0;
+    unsigned epochs = 0, outages = 0, clamps_fixed = 0, clamps_ref = 0, reinits = 0, jumps_fixed = 0, jumps_ref = 0;
     uint32_t fix_flags = 0;
     double bias_err_truth = 0, scale_fixed = 0, speed_rss_truth = 0;
 };
@@ -120,6 +120,8 @@ Result run(const Drive &d, const scenario::Input &in)
     }
     r.clamps_fixed = vkf.clamps;
     r.clamps_ref = rvkf.clamps();
+    r.jumps_fixed = vkf.jumps;
+    r.jumps_ref = rvkf.jumps();
     r.reinits = vkf.reinits;
     r.fix_flags = vkf.fix_flags | flags;
     r.bias_err_truth = vkf.bias_mps2 / kQ32 - in.true_bias.back();
@@ -156,6 +158,7 @@ int main()
                     "speed_sigma_rel=%.3e bias_sigma_rel=%.3e scale_sigma_rel=%.3e\n",
                     d.name, r.epochs, r.outages, r.speed, r.bias, r.scale, r.speed_sigma, r.bias_sigma,
                     r.scale_sigma);
+        std::printf("vkf-jumps drive=%s fixed=%u ref=%u\n", d.name, r.jumps_fixed, r.jumps_ref);
         std::printf("vkf-fom drive=%s clamps=%u bias_err_vs_truth_mps2=%.4f scale=%.4f (truth k/(1+k)=%.4f) "
                     "speed_rss_vs_truth_mps=%.3f\n",
                     d.name, r.clamps_fixed, r.bias_err_truth, r.scale_fixed,

@@ -116,7 +116,7 @@ static void test_default_config_and_every_bad_field(void **state)
     assert_int_equal(vkf.updates, 0);
     const oa_q32_t over8 = OA_Q32_FROM_INT(8) + 1, over1 = OA_Q32_ONE + 1;
     /* each field just outside its range, one at a time */
-    for (int which = 0; which < 22; which++) {
+    for (int which = 0; which < 23; which++) {
         oa_vkf_config_t bad = cfg;
         switch (which) {
         case 0: bad.sample_rate_hz = 0; break;
@@ -140,6 +140,7 @@ static void test_default_config_and_every_bad_field(void **state)
         case 18: bad.bias_max_mps2 = over8; break;
         case 19: bad.scale_max = -1; break;
         case 20: bad.scale_max = OA_Q32_ONE / 2 + 1; break;
+        case 21: bad.jump_sigmas = 21; break;
         default: bad.gps_sigma_mps = -OA_Q32_ONE; break;
         }
         vkf.updates = 12345u;
@@ -160,6 +161,7 @@ static void test_default_config_and_every_bad_field(void **state)
     edge.scale_walk = OA_Q32_ONE;
     edge.bias_max_mps2 = OA_Q32_FROM_INT(8);
     edge.scale_max = OA_Q32_ONE / 2;
+    edge.jump_sigmas = 20;
     assert_int_equal(oa_vkf_init(&vkf, &edge), OA_OK);
     edge.sample_rate_hz = 1;
     edge.init_scale_sigma = 0;
