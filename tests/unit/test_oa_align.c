@@ -124,13 +124,18 @@ static void test_midnight_and_backwards(void **state)
     assert_int_equal(feed("$GPRMC,000001,A,3238.9145,N,10822.4482,W,005.0,246.3,191022,,,A*00", 20, &obs), 1);
     assert_int_equal(obs.utc_ms, 0);
     assert_int_equal(obs.epoch, 1);
-    /* a stale sentence from 5 s ago: counted, ignored, the open epoch unchanged */
+    /* a stale sentence from 5 s ago: counted, held (not taken), the open epoch and the time
+     * line unchanged (tests/reliability/test_rel_gps_time.c: what a held second does next) */
     oa_align_t before = align;
     int r = feed("$GPRMC,235956,A,3238.9145,N,10822.4482,W,009.0,246.3,181022,,,A*00", 21, &obs);
     assert_int_equal(r, OA_ERR_RANGE);
     assert_int_equal(oa_align_counters(&align)->time_backwards, 1);
+    assert_int_equal(oa_align_counters(&align)->epochs_time_refused, 1);
     before.counters.time_backwards++;
-    assert_memory_equal(&align, &before, sizeof align);
+    before.counters.epochs_time_refused++;
+    assert_memory_equal(&align.cur, &before.cur, sizeof align.cur);
+    assert_memory_equal(&align.counters, &before.counters, sizeof align.counters);
+    assert_int_equal(align.last_second, before.last_second);
     assert_int_equal(feed("$GPRMC,000002,A,3238.9145,N,10822.4482,W,005.0,246.3,191022,,,A*00", 30, &obs), 1);
     assert_int_equal(obs.epoch, 2);
     assert_int_equal(obs.utc_ms, 1000);
@@ -156,7 +161,10 @@ static void test_pps_and_orphans(void **state)
 static void test_latency_rounding(void **state)
 {
     (void)state;
-    oa_align_config_t cfg = {1250, 10, 0};
+    oa_align_config_t cfg;
+    oa_align_default_config(&cfg);
+    cfg.latency_ms = 1250;
+    cfg.sample_rate_hz = 10;
     oa_align_t a;
     assert_int_equal(oa_align_init(&a, &cfg), OA_OK);
     assert_int_equal(a.latency_ticks, 13); /* 12.5 ticks rounds to 13 */
