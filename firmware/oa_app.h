@@ -119,6 +119,10 @@ typedef struct {
     uint32_t epochs;            /* GPS epochs closed */
     uint32_t epochs_no_fix;     /* epochs without a valid fix or a speed: not used */
     uint32_t gps_rejected;      /* GPS speeds the navigator refused */
+    uint32_t gps_time_refused;  /* UTC seconds oa_align held: a step back or a jump ahead no second
+                                 * epoch confirmed (its epochs_time_refused); not used */
+    uint32_t gps_speed_refused; /* RMC/VTG/PGRMV speeds above align.speed_max_mps (speed_over_max) */
+    uint32_t gps_accel_refused; /* epochs whose speed change passed align.accel_max_mps2 (accel_over_max) */
     uint32_t gyro_missing;      /* samples with no good gyro record (gyro_pitch on): rate held */
     uint32_t gyro_deadband;     /* samples whose gyro rate fell inside the deadband (integrated as 0) */
     uint32_t gyro_stale;        /* gyro records for a sample already taken: dropped */
@@ -179,6 +183,7 @@ typedef struct {
 #endif
     oa_app_counters_t counters;
     uint32_t input_faults_seen; /* sum of the input counters at the last solution (wraps: only compared) */
+    uint32_t gps_refused_seen;  /* sum of the gps_*_refused counters at the last solution (likewise) */
     char out_buf[OA_APP_OUT_BUF_SIZE];
 } oa_app_t;
 

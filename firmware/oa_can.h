@@ -70,7 +70,7 @@ typedef struct {
     uint32_t ring_overruns;     /* bytes or samples dropped by a full ISR ring */
     uint32_t sample_gaps;       /* missing ADC samples detected */
     uint32_t can_send_failures; /* can_send calls that returned an error */
-    uint32_t gps_rejected;      /* GPS velocities refused by the gate */
+    uint32_t gps_rejected;      /* GPS velocities refused: the navigator's, and oa_align's time and speed limits */
 } oa_can_diag_t;
 
 /* The packer: caller-owned, filled by oa_can_init. */
