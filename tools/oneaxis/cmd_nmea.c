@@ -472,6 +472,13 @@ int oa_cmd_nmea(int argc, char **argv)
     kv_group_item(&p, "orphans", ac->orphans);
     kv_group_item(&p, "late_after_pps", ac->late_after_pps);
     kv_group_item(&p, "midnights", ac->midnights);
+    kv_group_item(&p, "time_jumps", ac->time_jumps);
+    kv_group_item(&p, "epochs_time_refused", ac->epochs_time_refused);
+    kv_group_item(&p, "after_time_refused", ac->after_time_refused);
+    kv_group_item(&p, "time_resyncs", ac->time_resyncs);
+    kv_group_item(&p, "speed_over_max", ac->speed_over_max);
+    kv_group_item(&p, "accel_over_max", ac->accel_over_max);
+    kv_group_item(&p, "accel_resyncs", ac->accel_resyncs);
     kv_group_end(&p);
     end(&p);
     return 0;

@@ -17,7 +17,7 @@ int oa_cmd_replay(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis replay FILE [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] [--window-slide] [--bias-rate] "
-    "[--limit MPS] [--gain K] [--lambda L] [--process-noise MPS2[:WALK]] [--jump-sigmas K] [--grade off|auto|up|alt] [--gate K] [--sigma-noise MPS2] [--gyro] [--gyro-deadband DPS] [--close-on-velocity] [--zupt] [--latency-est report|use] [--asf ASF] [--asf-est report|use] [--dead-reckon] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
+    "[--limit MPS] [--gain K] [--lambda L] [--process-noise MPS2[:WALK]] [--jump-sigmas K] [--grade off|auto|up|alt] [--gate K] [--gps-speed-max MPS] [--gps-accel-max MPS2] [--sigma-noise MPS2] [--gyro] [--gyro-deadband DPS] [--close-on-velocity] [--zupt] [--latency-est report|use] [--asf ASF] [--asf-est report|use] [--dead-reckon] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
     "[--nmea-out FILE] [--candump FILE] [--record FILE] [--record-raw FILE] [--can IFACE [--realtime]]";
 
 /* --can: every frame also goes out on a SocketCAN interface (hal/linux); with --realtime
@@ -117,9 +117,11 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
     }
     printf(", \"eval_from_s\": %.1f", f->eval_from_s);
     printf(", \"core\": {\"samples\": %u, \"epochs\": %u, \"epochs_no_fix\": %u, \"gps_rejected\": %u, "
+           "\"gps_time_refused\": %u, \"gps_speed_refused\": %u, \"gps_accel_refused\": %u, "
            "\"lines_rejected\": %u, \"sentences_rejected\": %u, \"sentences_ignored\": %u, \"uart_overruns\": %u, "
            "\"adc_overruns\": %u, \"pps_marks\": %u}",
-           r->core.samples, r->core.epochs, r->core.epochs_no_fix, r->core.gps_rejected, r->core.lines_rejected,
+           r->core.samples, r->core.epochs, r->core.epochs_no_fix, r->core.gps_rejected, r->core.gps_time_refused,
+           r->core.gps_speed_refused, r->core.gps_accel_refused, r->core.lines_rejected,
            r->core.sentences_rejected, r->core.sentences_ignored, r->core.uart_overruns, r->core.adc_overruns,
            r->core.pps_marks);
     printf(", \"nmea_lines\": %u, \"nmea_dropped\": %u, \"gyro_records\": %u, \"pps_records\": %u, \"rejected_records\": %u, "
@@ -182,6 +184,10 @@ static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_r
            "rejected, %u ignored, overruns %u UART / %u ADC\n",
            "core counted", r->core.epochs, r->core.epochs_no_fix, r->core.gps_rejected, r->core.lines_rejected,
            r->core.sentences_rejected, r->core.sentences_ignored, r->core.uart_overruns, r->core.adc_overruns);
+    printf("  %-28s %u UTC seconds held (step back or unconfirmed jump), %u speeds over the maximum, "
+           "%u epochs over the acceleration limit\n",
+           "GPS refused as implausible", r->core.gps_time_refused, r->core.gps_speed_refused,
+           r->core.gps_accel_refused);
     printf("  %-28s %u CAN frames, %llu serial bytes\n", "outputs", r->can_frames,
            (unsigned long long)r->serial_bytes);
     printf("  %-28s %.3f s wall, %.3f s CPU (%.0fx real time on CPU time)\n", "replay took", r->wall_s, r->cpu_s,
@@ -236,7 +242,7 @@ int oa_cmd_replay(int argc, char **argv)
                 return 2;
             }
         } else if (strcmp(a, "--strategy") == 0 || strcmp(a, "--window") == 0 || strcmp(a, "--limit") == 0 ||
-                   strcmp(a, "--gain") == 0 || strcmp(a, "--lambda") == 0 || strcmp(a, "--process-noise") == 0 || strcmp(a, "--jump-sigmas") == 0 || strcmp(a, "--gyro-deadband") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--latency-est") == 0 || strcmp(a, "--asf-est") == 0 || strcmp(a, "--asf") == 0 || strcmp(a, "--sigma-noise") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
+                   strcmp(a, "--gain") == 0 || strcmp(a, "--lambda") == 0 || strcmp(a, "--process-noise") == 0 || strcmp(a, "--jump-sigmas") == 0 || strcmp(a, "--gyro-deadband") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--gps-speed-max") == 0 || strcmp(a, "--gps-accel-max") == 0 || strcmp(a, "--latency-est") == 0 || strcmp(a, "--asf-est") == 0 || strcmp(a, "--asf") == 0 || strcmp(a, "--sigma-noise") == 0 || strcmp(a, "--outage") == 0 || strcmp(a, "--csv") == 0 ||
                    strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 || strcmp(a, "--record") == 0 ||
                    strcmp(a, "--record-raw") == 0) {
             if ((v = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
@@ -276,6 +282,16 @@ int oa_cmd_replay(int argc, char **argv)
             } else if (strcmp(a, "--gate") == 0) {
                 if (oa_arg_double(v, &o.gate_sigmas) != 0 || o.gate_sigmas < 1.0 || o.gate_sigmas > 20.0) {
                     return oa_arg_fail("replay", usage, "--gate wants sigmas 1..20, not '%s'", v);
+                }
+            } else if (strcmp(a, "--gps-speed-max") == 0) {
+                if (oa_arg_double(v, &o.gps_speed_max_mps) != 0 || o.gps_speed_max_mps < 1.0 ||
+                    o.gps_speed_max_mps > 1000.0) {
+                    return oa_arg_fail("replay", usage, "--gps-speed-max wants m/s 1..1000, not '%s'", v);
+                }
+            } else if (strcmp(a, "--gps-accel-max") == 0) {
+                if (oa_arg_double(v, &o.gps_accel_max_mps2) != 0 || o.gps_accel_max_mps2 < 1.0 ||
+                    o.gps_accel_max_mps2 > 1000.0) {
+                    return oa_arg_fail("replay", usage, "--gps-accel-max wants m/s^2 1..1000, not '%s'", v);
                 }
             } else if (strcmp(a, "--grade") == 0) {
                 if (strcmp(v, "off") != 0 && strcmp(v, "auto") != 0 && strcmp(v, "up") != 0 && strcmp(v, "alt") != 0) {

@@ -372,6 +372,18 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
     cfg->nav.gate_sigmas = (uint8_t)lround(o->gate_sigmas);
     cfg->gyro_pitch = o->gyro ? 1u : 0u;
     cfg->align.close_on_velocity = o->close_on_velocity ? 1u : 0u;
+    /* the plausibility limits: oa_align_init checks their range (1..1000), 0 keeps the default */
+    if (o->gps_speed_max_mps != 0.0) {
+        cfg->align.speed_max_mps = (oa_q32_t)llround(o->gps_speed_max_mps * 4294967296.0);
+    }
+    if (o->gps_accel_max_mps2 != 0.0) {
+        cfg->align.accel_max_mps2 = (oa_q32_t)llround(o->gps_accel_max_mps2 * 4294967296.0);
+    }
+    if (o->gps_speed_max_mps < 0.0 || o->gps_speed_max_mps > 1000.0 || o->gps_accel_max_mps2 < 0.0 ||
+        o->gps_accel_max_mps2 > 1000.0) {
+        snprintf(err, errcap, "--gps-speed-max and --gps-accel-max must be 1..1000");
+        return OA_RUN_BAD_OPTION;
+    }
     cfg->gyro_deadband_rad_s = (oa_q32_t)llround(o->gyro_deadband_dps * 3.14159265358979323846 / 180.0 * 4294967296.0);
     cfg->nav.zupt = o->zupt ? 1u : 0u;
     cfg->latency_est = (uint8_t)o->latency_est;

@@ -27,6 +27,8 @@ typedef struct {
     int window_slide;         /* the window strategy solves every epoch over the last window */
     const char *grade;        /* road grade source: NULL/"off", "auto", "up", "alt" (oa_grade) */
     double gate_sigmas;       /* innovation gate width in sigmas, 0: off */
+    double gps_speed_max_mps; /* oa_align speed_max_mps (1..1000), 0: the core's default */
+    double gps_accel_max_mps2; /* oa_align accel_max_mps2 (1..1000), 0: the core's default */
     double sigma_noise_mps2;  /* speed sigma model: sample white noise, m/s^2; 0: the linear model */
     int gyro;                 /* pitch from the log's G records taken out of the acceleration */
     int close_on_velocity;    /* an epoch closes on its PGRMV (oa_align close_on_velocity) */
