@@ -58,8 +58,11 @@ def main():
     target("car_hilly_gps_speed_rms_grade", f"{hg:.3f}", f"<{hn:.3f}(no grade, {s_hn})", hg < hn, f"strategy={s_hg}")
 
     sp = sim(a, "level_spikes.log", "car-level", "--spikes", "10")
-    gated = [replay(a, sp, "--strategy", st, "--gate", "5") for st in STRATEGIES]
-    plain = [replay(a, sp, "--strategy", st) for st in STRATEGIES]
+    # the aligner's GPS acceleration limit (issue 14, 15 m/s^2 by default) refuses these 20 m/s
+    # spikes before the gate sees them: off in effect here, so the gate's own effect is measured
+    off_limit = ["--gps-accel-max", "1000"]
+    gated = [replay(a, sp, "--strategy", st, "--gate", "5", *off_limit) for st in STRATEGIES]
+    plain = [replay(a, sp, "--strategy", st, *off_limit) for st in STRATEGIES]
     g_best = min((j["v_err_rms_mps"], j["strategy"], j["gate_rejected"]) for j in gated)
     p_best = min((j["v_err_rms_mps"], j["strategy"]) for j in plain)
     target("car_level_spikes_speed_rms_gate", f"{g_best[0]:.3f}", f"<{p_best[0]:.3f}(no gate, {p_best[1]})",

@@ -58,6 +58,7 @@ typedef struct {
     int asf_est;                       /* replay --asf-est: 0 off, 1 report, 2 use */
     double jump_sigmas;                /* replay --jump-sigmas, 0: off */
     int window_slide;                  /* replay --window-slide */
+    double gps_accel_max_mps2;         /* replay --gps-accel-max, 0: the core's default (15 m/s^2) */
 } extras_t;
 
 typedef struct {
@@ -78,52 +79,54 @@ typedef struct {
 #define B1 "beyond 1  road grade from GPS (car-hilly: 3 deg hills; no thesis figure)"
 #define B1O "beyond 1  road grade, GPS outage 310-370 s (car-hilly / car-highway)"
 #define BROW(sec, lab, scen, strat, gr, from, to)                                                                \
-    {{sec, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {gr, from, to, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}}
-#define B2 "beyond 2  innovation gate, 5 sigma (car-level with a 20 m/s multipath spike every 10th fix)"
-#define GROW(lab, strat, gate)                                                                                   \
-    {{B2, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, 0, 0, gate, 10, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}}
+    {{sec, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {gr, from, to, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}}
+#define B2 "beyond 2  innovation gate, 5 sigma (car-level with a 20 m/s multipath spike every 10th fix; GPS acceleration limit off but in the last row)"
+/* accel: the aligner's GPS acceleration limit; 1000 m/s^2 (off in effect) so the gate's own
+ * effect shows, 0 the default 15 m/s^2, which refuses these spikes before the gate sees them */
+#define GROW(lab, strat, gate, accel)                                                                            \
+    {{B2, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, 0, 0, gate, 10, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, accel}}
 #define B3 "beyond 3  speed sigma calibration: fraction of samples with |error| <= 1 / 2 sigma (goal 0.60-0.75 / >= 0.93)"
 #define SROW(lab, scen, strat, noise, from, to)                                                                  \
-    {{B3, COL_TRUTH | COL_SIGMA, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {"auto", from, to, 0, 0, noise, 0, 0, -1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}}
+    {{B3, COL_TRUTH | COL_SIGMA, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {"auto", from, to, 0, 0, noise, 0, 0, -1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}}
 #define B6 "beyond 6  GPS latency estimated (simulated receiver: 2.0 s; the core assumed 2.0 s before)"
 #define LROW(lab, scen, strat, mode)                                                                             \
     {{B6, COL_TRUTH | COL_LATENCY, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N},                     \
-     {NULL, 0, 0, 0, 0, 0, 0, 0, -1, mode, 0, 0, 0, 0, 0, 0, 0, 0, 0}}
+     {NULL, 0, 0, 0, 0, 0, 0, 0, -1, mode, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}}
 #define B5 "beyond 5  gyro pitch compensation (--gyro; the car-highway tilt steps and the car-hilly grade seen by the gyro)"
 #define YROW(lab, scen, strat, gy, from, to)                                                                     \
-    {{B5, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, from, to, 0, 0, 0, gy, 0, -1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}}
+    {{B5, COL_TRUTH | COL_OUTAGE, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N}, {NULL, from, to, 0, 0, 0, gy, 0, -1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}}
 #define B4 "beyond 4  zero-velocity updates (car-level not cut: at rest until 14 s, GPS out 6-14 s)"
 #define ZROW(lab, strat, z)                                                                                      \
     {{B4, COL_TRUTH | COL_OUTAGE, lab, "car-level", 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N},                \
-     {NULL, 6, 14, 0, 0, 0, 0, z, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}}
+     {NULL, 6, 14, 0, 0, 0, 0, z, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}}
 #define B7 "beyond 7  scale factor estimated (simulated part Asf 3.72 / 3.92 / 4.12 m/s^2/V; the core assumes 3.92)"
 #define AROW(lab, scen, strat, asf_true, mode)                                                                  \
     {{B7, COL_V | COL_TRUTH | COL_ASF, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N},              \
-     {NULL, 0, 0, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0, asf_true, mode, 0, 0}}
+     {NULL, 0, 0, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0, asf_true, mode, 0, 0, 0}}
 #define B7C "beyond 7  comma2k19 minute: Table 4.1 sweep (assumed Asf) and the estimate; v err vs the car's CAN speed"
 #define KROW(lab, strat, asf, mode, thesis)                                                                     \
     {{B7C, COL_V | COL_TRUTH | COL_ASF, lab, "comma2k19", 0, 1, strat, 3, 0, 0, asf, 0, thesis, N, N, N, N, N}, \
-     {NULL, 0, 0, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0, 0, mode, 0, 0}}
+     {NULL, 0, 0, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0, 0, mode, 0, 0, 0}}
 #define B9 "beyond 9  vehicle profiles (car: rls lambda 0.97, process noise and sigma model 0.085 m/s^2, bias jumps at 3 sigma, gyro with a 0.075 deg/s deadband, epochs closed on PGRMV; ultralight: 40 s sliding window + bias rate + gyro with the deadband) on two bias models: wander (the simulator's default) and steps (--bias-wander 0, the thesis' 'jumps, no drift')"
 /* three: the 3-state LS, and then also the sliding window (the ultralight profile) */
 #define PROW(lab, scen, strat, win, three, lam, db, from, to, steps)                                             \
     {{B9, COL_TRUTH | COL_OUTAGE | COL_SIGMA, lab, scen, 0, 1, strat, win, 0, 0, 0, three, N, N, N, N, N, N},                 \
-     {NULL, from, to, 0, 0, 0, 1, 0, -1, 0, lam, db, steps, 0, 0, 0, 0, 0, three}}
+     {NULL, from, to, 0, 0, 0, 1, 0, -1, 0, lam, db, steps, 0, 0, 0, 0, 0, three, 0}}
 /* the car profile: rls lambda 0.97 with process noise and the sigma model at the part's
  * sample noise (0.085 m/s^2), bias jumps at 3 sigma, gyro with a 0.075 deg/s deadband,
  * epochs closed on PGRMV */
 #define CROW(lab, scen, from, to, steps)                                                                         \
     {{B9, COL_TRUTH | COL_OUTAGE | COL_SIGMA, lab, scen, 0, 1, "rls", 3, 0, 0, 0, 0, N, N, N, N, N, N},             \
-     {NULL, from, to, 0, 0, 0.085, 1, 0, -1, 0, 0.97, 0.075, steps, 0.085, 1, 0, 0, 3, 0}}
+     {NULL, from, to, 0, 0, 0.085, 1, 0, -1, 0, 0.97, 0.075, steps, 0.085, 1, 0, 0, 3, 0, 0}}
 
 /* the car profile without the gyro: the tilt steps are bias jumps for the filter to find */
 #define JROW(lab, scen, from, to, steps)                                                                         \
     {{B9, COL_TRUTH | COL_OUTAGE | COL_SIGMA, lab, scen, 0, 1, "rls", 3, 0, 0, 0, 0, N, N, N, N, N, N},             \
-     {NULL, from, to, 0, 0, 0.085, 0, 0, -1, 0, 0.97, 0, steps, 0.085, 1, 0, 0, 3, 0}}
+     {NULL, from, to, 0, 0, 0.085, 0, 0, -1, 0, 0.97, 0, steps, 0.085, 1, 0, 0, 3, 0, 0}}
 
 #define TROW(lab, scen, strat, from, to, steps)                                                                  \
     {{B9, COL_TRUTH | COL_OUTAGE | COL_SIGMA, lab, scen, 0, 1, strat, 3, 0, 0, 0, 0, N, N, N, N, N, N},                      \
-     {NULL, from, to, 0, 0, 0, 0, 0, -1, 0, 0, 0, steps, 0, 0, 0, 0, 0, 0}}
+     {NULL, from, to, 0, 0, 0, 0, 0, -1, 0, 0, 0, steps, 0, 0, 0, 0, 0, 0, 0}}
 
 static const row_t rows[] = {
     {T41, COL_V, "Asf 3.60", "car-level", 50, 1, "open-loop", 3, 0, 0, 3.60, 0, 0.90, N, N, N, N, N},
@@ -188,12 +191,13 @@ static const beyond_row_t beyond_rows[] = {
     BROW(B1O, "hilly limit-relearn + grade", "car-hilly", "limit-relearn", "up", 310, 370),
     BROW(B1O, "highway window", "car-highway", "window", NULL, 310, 370),
     BROW(B1O, "highway window + grade", "car-highway", "window", "up", 310, 370),
-    GROW("window", "window", 0),
-    GROW("window + gate", "window", 5),
-    GROW("limit-relearn", "limit-relearn", 0),
-    GROW("limit-relearn + gate", "limit-relearn", 5),
-    GROW("rls", "rls", 0),
-    GROW("rls + gate", "rls", 5),
+    GROW("window", "window", 0, 1000),
+    GROW("window + gate", "window", 5, 1000),
+    GROW("limit-relearn", "limit-relearn", 0, 1000),
+    GROW("limit-relearn + gate", "limit-relearn", 5, 1000),
+    GROW("rls", "rls", 0, 1000),
+    GROW("rls + gate", "rls", 5, 1000),
+    GROW("window, GPS accel limit 15 m/s^2 (default)", "window", 0, 0),
     SROW("car-level, linear sigma", "car-level", "window", 0, 0, 0),
     SROW("car-level, model 0.25", "car-level", "window", 0.25, 0, 0),
     SROW("car-hilly, linear sigma", "car-hilly", "window", 0, 0, 0),
@@ -339,6 +343,7 @@ static void row_opts(const row_t *row, const extras_t *x, oa_run_opts_t *o)
     o->jump_sigmas = x->jump_sigmas;
     o->window_slide = x->window_slide;
     o->asf_est = x->asf_est;
+    o->gps_accel_max_mps2 = x->gps_accel_max_mps2;
 }
 
 /* Simulate the row's drive into memory and replay it (or replay the imported real log). */
@@ -494,7 +499,7 @@ int oa_cmd_tables(int argc, char **argv)
     }
     const char *last = NULL;
     int failures = 0, ran = 0;
-    static const extras_t none = {NULL, 0, 0, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    static const extras_t none = {NULL, 0, 0, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
     const size_t n_thesis = sizeof rows / sizeof rows[0];
     const size_t n_beyond = sizeof beyond_rows / sizeof beyond_rows[0];
     char comma_path[512];
