@@ -61,3 +61,24 @@ add_test(NAME reliability.simulate_fault
     cmp \"$d/a.log\" \"$d/c.log\" && echo 'simulate --fault: identical to simulate | fault'")
 set_tests_properties(reliability.simulate_fault PROPERTIES LABELS reliability
   PASS_REGULAR_EXPRESSION "identical to simulate")
+
+# Issue 14 items 1-2: an implausible GPS time or speed costs one epoch, is counted and flagged.
+#   reliability.gps_time_unit / gps_speed_unit   cmocka: oa_align's hold-and-confirm of UTC steps,
+#                                                its speed and acceleration limits, through oa_app
+#   reliability.gps_time / gps_speed             the issue's repros replayed (gps_glitch.py): the
+#                                                epochs, the speed error, the counters in JSON/summary
+foreach(name gps_time gps_speed)
+  add_executable(test_rel_${name} ${CMAKE_CURRENT_SOURCE_DIR}/test_rel_${name}.c)
+  target_link_libraries(test_rel_${name} PRIVATE oa_drivers oa_core PkgConfig::CMOCKA m)
+  target_compile_options(test_rel_${name} PRIVATE -Wall -Wextra -Werror)
+  add_test(NAME reliability.${name}_unit COMMAND test_rel_${name})
+  set_tests_properties(reliability.${name}_unit PROPERTIES LABELS "reliability;unit")
+endforeach()
+set(OA_REL_GLITCH ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/gps_glitch.py --oneaxis $<TARGET_FILE:oneaxis>
+    --clean ${OA_REL_CLEAN})
+add_test(NAME reliability.gps_time
+  COMMAND ${OA_REL_GLITCH} --work ${OA_REL_WORK}/gps-time --case utc-ahead --case gga-midnight --case utc-back)
+add_test(NAME reliability.gps_speed
+  COMMAND ${OA_REL_GLITCH} --work ${OA_REL_WORK}/gps-speed --case pgrmv-huge --case rmc-fast --case spike)
+set_tests_properties(reliability.gps_time reliability.gps_speed PROPERTIES FIXTURES_REQUIRED reliability_clean
+  LABELS reliability TIMEOUT 120 PASS_REGULAR_EXPRESSION "gps-glitch: 3 passed, 0 failed")

@@ -68,8 +68,12 @@ SCENARIOS = [
     ("adc-gap", ["adc-gap:60:2"], None, INPUT_FAULT, (60, 62, "all")),
     ("adc-dup", ["adc-dup:60:2"], None, INPUT_FAULT, (60, 62.1, "any")),
     ("adc-rail", ["adc-rail:60:5"], None, INPUT_FAULT, (60, 65, "all")),
-    ("spike", ["spike:60"], None, 0, None),
-    ("time-back", ["time-back:60:10"], (60, 70), COASTING, (60 + COAST_AFTER_S, 70, "all")),
+    # issue 14: the 20 m/s spike in one epoch implies 20 m/s^2, over oa_align's accel_max
+    # (15 m/s^2): refused when its epoch closes (the next second, 62 s), counted, GPS_REJECTED
+    ("spike", ["spike:60"], None, GPS_REJECTED, (60, 64, "any")),
+    # issue 14: the step back is held for one epoch, then the next second confirms it (before:
+    # every epoch refused until the clock caught up, 10 s of coasting)
+    ("time-back", ["time-back:60:10"], (60, 62), GPS_REJECTED, (60, 62, "any")),
     ("midnight", ["midnight:200"], None, GPS_VALID, (10, 400, "all")),
     ("receiver-reset", ["receiver-reset:60:5"], (60, 75), COASTING, (60 + COAST_AFTER_S, 75, "all")),
     ("combined", ["corrupt", "adc-gap:100:1", "outage:250:30"], (250, 280), COASTING,
@@ -151,8 +155,8 @@ def bound_for(rows, clean, gps_window, rail_s, spike_mps):
     """Per-sample bound (a function of t) on |speed - truth|."""
     e_clean = clean["err_max"]
     if gps_window is None:
-        # a velocity spike enters the window fit at full weight (oa_nav has no innovation
-        # gate): the speed can be re-seeded up to the whole spike off
+        # a velocity spike that passed oa_align's acceleration limit would enter the window
+        # fit at full weight (oa_nav's innovation gate is off by default): up to spike_mps off
         extra = spike_mps
         if rail_s:
             # rail: full scale reads +2.5 V / 0.392 V/(m/s^2) = 6.38 m/s^2 above the zero-g code
@@ -208,7 +212,7 @@ def check(args, clean, name, kinds, gps_window, flag, flag_window):
     problems = []
     eval_from = fig["eval_from_s"]
     rail_s = float(kinds[0].split(":")[2]) if kinds[0].startswith("adc-rail") else 0.0
-    spike = SPIKE_MPS if kinds[0].startswith("spike") else 0.0
+    spike = 0.0  # SPIKE_MPS before issue 14: the acceleration limit now refuses the spike
     bound = bound_for(rows, clean, gps_window, rail_s, spike)
     err_max, margin_min, worst_t = 0.0, None, None
     for r in rows:
