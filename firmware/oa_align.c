@@ -21,18 +21,18 @@ void oa_align_default_config(oa_align_config_t *cfg)
     cfg->sample_rate_hz = OA_SAMPLE_RATE_HZ;
     cfg->close_on_velocity = 0;
     cfg->utc_slack_s = OA_GPS_UTC_SLACK_S;
-    cfg->speed_max_mps = oa_q32_from_decimal(OA_GPS_SPEED_MAX_MMPS, 3, NULL);
-    cfg->accel_max_mps2 = oa_q32_from_decimal(OA_GPS_ACCEL_MAX_MMPS2, 3, NULL);
+    cfg->speed_max_mps = OA_Q32_FROM_INT(OA_GPS_SPEED_MAX_MMPS) / 1000;
+    cfg->accel_max_mps2 = OA_Q32_FROM_INT(OA_GPS_ACCEL_MAX_MMPS2) / 1000;
 }
 
 oa_err_t oa_align_init(oa_align_t *align, const oa_align_config_t *cfg)
 {
-    /* the limits' ranges keep the acceleration test's products inside 128 bits and refuse a
-     * zero that would refuse every speed */
+    /* the limits' ranges keep the acceleration test's products inside 64 bits and refuse a
+     * zero that would refuse every speed; (x - lo) > (hi - lo) unsigned is lo <= x <= hi */
     if (align == NULL || cfg == NULL || cfg->sample_rate_hz < 1u || cfg->sample_rate_hz > 1000u ||
-        cfg->latency_ms > 60000u || cfg->utc_slack_s < 1u || cfg->utc_slack_s > 3600u ||
-        cfg->speed_max_mps < OA_Q32_ONE || cfg->speed_max_mps > OA_Q32_FROM_INT(1000) ||
-        cfg->accel_max_mps2 < OA_Q32_ONE || cfg->accel_max_mps2 > OA_Q32_FROM_INT(1000)) {
+        cfg->latency_ms > 60000u || cfg->utc_slack_s - 1u > 3599u ||
+        (uint64_t)(cfg->speed_max_mps - OA_Q32_ONE) > (uint64_t)OA_Q32_FROM_INT(999) ||
+        (uint64_t)(cfg->accel_max_mps2 - OA_Q32_ONE) > (uint64_t)OA_Q32_FROM_INT(999)) {
         return OA_ERR_INVAL;
     }
     memset(align, 0, sizeof *align);
@@ -46,18 +46,16 @@ oa_err_t oa_align_init(oa_align_t *align, const oa_align_config_t *cfg)
     return OA_OK;
 }
 
-/* Could the speed have changed from ref (at ref_utc_ms) to speed (at utc_ms) within the
- * acceleration limit? |dv| * 1000 <= accel_max * dt_ms, in 128 bits: |dv| < 2^44 (speeds are
- * at most 1000 m/s) and accel_max * dt_ms < 2^42 * 2^27. */
-static bool accel_plausible(const oa_align_t *al, oa_q32_t ref_mps, uint32_t ref_utc_ms, oa_q32_t speed_mps,
-                            uint32_t utc_ms)
+/* Could the speed have changed from `from` to this epoch's within the acceleration limit?
+ * |dv| * 1000 <= accel_max * dt_ms. Both speeds passed speed_max_mps (at most 1000 m/s), so
+ * |dv| * 1000 < 2^54; dt_ms is held at 2^20 ms (17 min, after which any speed the limits let
+ * through is plausible), so accel_max (< 2^42) * dt_ms < 2^62: no product wraps. */
+static bool accel_ok(const oa_align_t *al, const oa_align_speed_t *from, const oa_gps_obs_t *o)
 {
-    uint32_t dt_ms = (utc_ms % MS_PER_DAY + MS_PER_DAY - ref_utc_ms % MS_PER_DAY) % MS_PER_DAY;
-    if (dt_ms == 0u) {
-        dt_ms = 1u; /* two epochs never share a millisecond; if they do, nearly no change is plausible */
-    }
-    oa_q32_t dv = oa_q32_abs(oa_q32_sub(speed_mps, ref_mps, NULL));
-    return oa_i128_cmp(oa_i128_mul64(dv, 1000), oa_i128_mul64(al->accel_max_mps2, (int64_t)dt_ms)) <= 0;
+    uint32_t dt_ms = (o->utc_ms + MS_PER_DAY - from->utc_ms % MS_PER_DAY) % MS_PER_DAY;
+    dt_ms = dt_ms < (1u << 20) ? dt_ms : (1u << 20);
+    uint64_t dv = (uint64_t)oa_q32_abs(o->speed_mps - from->speed_mps);
+    return dv * 1000u <= (uint64_t)al->accel_max_mps2 * dt_ms;
 }
 
 /* The acceleration limit on an epoch about to be handed out (valid fix, a speed): taken, or
@@ -67,25 +65,22 @@ static void check_accel(oa_align_t *al, oa_gps_obs_t *o)
     if (o->fix_valid == 0u || (o->have & OA_OBS_HAVE_SPEED) == 0u) {
         return; /* nothing the navigator would use: the reference stays */
     }
-    bool take = !al->have_ref || accel_plausible(al, al->ref_speed_mps, al->ref_utc_ms, o->speed_mps, o->utc_ms);
-    if (!take && al->have_alt && accel_plausible(al, al->alt_speed_mps, al->alt_utc_ms, o->speed_mps, o->utc_ms)) {
+    if (al->ref.valid && !accel_ok(al, &al->ref, o)) {
+        if (!al->alt.valid || !accel_ok(al, &al->alt, o)) {
+            count(&al->counters.accel_over_max);
+            al->alt.speed_mps = o->speed_mps;
+            al->alt.utc_ms = o->utc_ms;
+            al->alt.valid = true;
+            o->have = (uint16_t)((o->have & ~(OA_OBS_HAVE_SPEED | OA_OBS_SPEED_PGRMV | OA_OBS_SPEED_RMC)) |
+                                 OA_OBS_SPEED_REFUSED);
+            return;
+        }
         count(&al->counters.accel_resyncs); /* two epochs agree: the old reference was the odd one */
-        take = true;
     }
-    if (!take) {
-        count(&al->counters.accel_over_max);
-        al->have_alt = true;
-        al->alt_speed_mps = o->speed_mps;
-        al->alt_utc_ms = o->utc_ms;
-        o->have = (uint16_t)((o->have & ~(OA_OBS_HAVE_SPEED | OA_OBS_SPEED_PGRMV | OA_OBS_SPEED_RMC)) |
-                             OA_OBS_SPEED_REFUSED);
-        o->speed_mps = 0;
-        return;
-    }
-    al->have_ref = true;
-    al->ref_speed_mps = o->speed_mps;
-    al->ref_utc_ms = o->utc_ms;
-    al->have_alt = false;
+    al->ref.speed_mps = o->speed_mps;
+    al->ref.utc_ms = o->utc_ms;
+    al->ref.valid = true;
+    al->alt.valid = false;
 }
 
 /* Hand the open epoch out and mark nothing open. */
@@ -121,25 +116,21 @@ static void open_epoch(oa_align_t *al, uint32_t utc_ms, uint32_t tick)
     al->open = true;
 }
 
-static void set_speed(oa_align_t *al, oa_q32_t speed, uint8_t rank, uint8_t source_bit)
+/* The epoch's speed from the highest-ranked source; false (counted) if above speed_max_mps. */
+static bool set_speed(oa_align_t *al, oa_q32_t speed, uint8_t rank, uint8_t source_bit)
 {
-    if (rank < al->speed_rank) {
-        return;
+    if (oa_q32_abs(speed) > al->speed_max_mps) { /* a saturated conversion is above it too */
+        count(&al->counters.speed_over_max);
+        al->speed_refused = true;
+        return false;
     }
-    al->speed_rank = rank;
-    al->cur.speed_mps = speed;
-    al->cur.have = (uint16_t)((al->cur.have & ~(OA_OBS_SPEED_PGRMV | OA_OBS_SPEED_RMC)) | OA_OBS_HAVE_SPEED | source_bit);
-}
-
-/* A speed within speed_max_mps, or counted (a saturated conversion is above it too). */
-static bool speed_ok(oa_align_t *al, oa_q32_t speed_mps)
-{
-    if (oa_q32_abs(speed_mps) <= al->speed_max_mps) {
-        return true;
+    if (rank >= al->speed_rank) {
+        al->speed_rank = rank;
+        al->cur.speed_mps = speed;
+        al->cur.have = (uint16_t)((al->cur.have & ~(OA_OBS_SPEED_PGRMV | OA_OBS_SPEED_RMC)) | OA_OBS_HAVE_SPEED |
+                                  source_bit);
     }
-    count(&al->counters.speed_over_max);
-    al->speed_refused = true;
-    return false;
+    return true;
 }
 
 static void merge(oa_align_t *al, const oa_nmea_sentence_t *s)
@@ -179,12 +170,7 @@ static void merge(oa_align_t *al, const oa_nmea_sentence_t *s)
             o->have |= OA_OBS_HAVE_POS;
         }
         if (r->speed_kn.present) {
-            uint32_t conv = 0;
-            oa_q32_t speed = oa_nmea_knots_to_mps_q32(r->speed_kn, &conv);
-            if (speed_ok(al, speed)) {
-                *flags |= conv;
-                set_speed(al, speed, 2, OA_OBS_SPEED_RMC);
-            }
+            (void)set_speed(al, oa_nmea_knots_to_mps_q32(r->speed_kn, flags), 2, OA_OBS_SPEED_RMC);
         }
         if (r->course_deg.present) {
             o->course_deg = oa_nmea_dec_q32(r->course_deg, flags);
@@ -202,14 +188,10 @@ static void merge(oa_align_t *al, const oa_nmea_sentence_t *s)
     }
     case OA_NMEA_VTG: {
         const oa_nmea_vtg_t *v = &s->u.vtg;
-        if (v->speed_kn.present || v->speed_kmh.present) {
-            uint32_t conv = 0;
-            oa_q32_t speed = v->speed_kn.present ? oa_nmea_knots_to_mps_q32(v->speed_kn, &conv)
-                                                 : oa_nmea_kmh_to_mps_q32(v->speed_kmh, &conv);
-            if (speed_ok(al, speed)) {
-                *flags |= conv;
-                set_speed(al, speed, 1, 0);
-            }
+        if (v->speed_kn.present) {
+            (void)set_speed(al, oa_nmea_knots_to_mps_q32(v->speed_kn, flags), 1, 0);
+        } else if (v->speed_kmh.present) {
+            (void)set_speed(al, oa_nmea_kmh_to_mps_q32(v->speed_kmh, flags), 1, 0);
         }
         if ((o->have & OA_OBS_HAVE_COURSE) == 0u && v->course_true_deg.present) {
             o->course_deg = oa_nmea_dec_q32(v->course_true_deg, flags);
@@ -219,26 +201,18 @@ static void merge(oa_align_t *al, const oa_nmea_sentence_t *s)
     }
     case OA_NMEA_PGRMV: {
         const oa_nmea_pgrmv_t *v = &s->u.pgrmv;
-        /* one velocity vector: a component out of range makes the whole sentence suspect, so
-         * neither its speed nor its up velocity (the grade's) is used */
-        uint32_t conv = 0;
-        const bool have_en = v->east_mps.present && v->north_mps.present;
-        oa_q32_t speed = have_en ? oa_nmea_pgrmv_speed_q32(v, &conv) : 0;
-        oa_q32_t up = v->up_mps.present ? oa_nmea_dec_q32(v->up_mps, &conv) : 0;
-        if (!speed_ok(al, speed) || !speed_ok(al, up)) {
-            break;
-        }
-        if (have_en) {
-            set_speed(al, speed, 3, OA_OBS_SPEED_PGRMV);
-            o->vel_east_mps = oa_nmea_dec_q32(v->east_mps, &conv);
-            o->vel_north_mps = oa_nmea_dec_q32(v->north_mps, &conv);
+        if (v->east_mps.present && v->north_mps.present) {
+            if (!set_speed(al, oa_nmea_pgrmv_speed_q32(v, flags), 3, OA_OBS_SPEED_PGRMV)) {
+                break; /* one vector: with an implausible speed none of it (the grade's up) is used */
+            }
+            o->vel_east_mps = oa_nmea_dec_q32(v->east_mps, flags);
+            o->vel_north_mps = oa_nmea_dec_q32(v->north_mps, flags);
             o->have |= OA_OBS_HAVE_VEL_EN;
         }
         if (v->up_mps.present) {
-            o->vel_up_mps = up;
+            o->vel_up_mps = oa_nmea_dec_q32(v->up_mps, flags);
             o->have |= OA_OBS_HAVE_VEL_UP;
         }
-        *flags |= conv;
         break;
     }
     default:
@@ -268,39 +242,15 @@ static uint32_t ahead_s(uint32_t from, uint32_t to)
     return (to + SECONDS_PER_DAY - from) % SECONDS_PER_DAY;
 }
 
-/* Is `second` (its first sentence at `tick`) time moving on from `from_second` (at
- * `from_tick`)? Forward by at most the sample clock's seconds since (rounded up) plus the
- * slack; under half a day, so a step back is never read as almost a day ahead. */
-static bool step_plausible(const oa_align_t *al, uint32_t from_second, uint32_t from_tick, uint32_t second,
-                           uint32_t tick)
+/* Is a second `ahead` seconds on from another, whose first sentence was `ticks` samples ago,
+ * time moving on? Forward (under half a day, so a step back is never read as almost a day
+ * ahead) by at most the seconds the samples span, rounded up, plus the slack:
+ * ahead - slack <= ceil(ticks / rate) is (ahead - slack - 1) * rate < ticks, a product under
+ * 43 200 * 1000 (no division, nothing wraps). Ticks never decrease (the sample count). */
+static bool moves_on(const oa_align_t *al, uint32_t ahead, uint32_t ticks)
 {
-    uint32_t ahead = ahead_s(from_second, second);
-    if (ahead == 0u || ahead > SECONDS_PER_DAY / 2u) {
-        return false;
-    }
-    uint32_t ticks = tick >= from_tick ? tick - from_tick : 0u;
-    uint64_t elapsed_s = (uint64_t)(ticks / al->sample_rate_hz) + (ticks % al->sample_rate_hz != 0u ? 1u : 0u);
-    return (uint64_t)ahead <= elapsed_s + al->utc_slack_s;
-}
-
-/* Hold a timed sentence the time line cannot take: counted, and remembered as the candidate
- * a next second may confirm. Its untimed followers are dropped with it (held). */
-static int hold(oa_align_t *al, uint32_t second, uint32_t tick)
-{
-    count(ahead_s(al->last_second, second) > SECONDS_PER_DAY / 2u ? &al->counters.time_backwards
-                                                                  : &al->counters.time_jumps);
-    if (!al->have_refused || second != al->refused_second) {
-        count(&al->counters.epochs_time_refused);
-    }
-    al->have_refused = true;
-    al->refused_second = second;
-    if (!al->have_cand || second != al->cand_second) {
-        al->have_cand = true;
-        al->cand_second = second;
-        al->cand_tick = tick;
-    }
-    al->held = true;
-    return OA_ERR_RANGE;
+    return ahead != 0u && ahead <= SECONDS_PER_DAY / 2u &&
+           (ahead <= al->utc_slack_s || (ahead - al->utc_slack_s - 1u) * al->sample_rate_hz < ticks);
 }
 
 int oa_align_sentence(oa_align_t *al, const oa_nmea_sentence_t *s, uint32_t tick, oa_gps_obs_t *closed)
@@ -339,29 +289,36 @@ int oa_align_sentence(oa_align_t *al, const oa_nmea_sentence_t *s, uint32_t tick
         merge(al, s);
         return 0;
     }
+    uint32_t ahead = ahead_s(al->last_second, second);
     bool resync = false;
-    if (al->have_last) {
-        if (!step_plausible(al, al->last_second, al->last_tick, second, tick)) {
-            /* one bad time must cost one epoch, not the drive: a step the sample clock did not
-             * see is taken only when the next second moves on from it */
-            if (!al->have_cand || second == al->cand_second ||
-                !step_plausible(al, al->cand_second, al->cand_tick, second, tick)) {
-                return hold(al, second, tick);
+    if (al->have_last && !moves_on(al, ahead, tick - al->last_tick)) {
+        /* one bad time must cost one epoch, not the drive: a step the sample clock did not see
+         * is held, and taken only when the next second moves on from it */
+        if (!al->have_cand || second == al->cand_second ||
+            !moves_on(al, ahead_s(al->cand_second, second), tick - al->cand_tick)) {
+            count(ahead > SECONDS_PER_DAY / 2u ? &al->counters.time_backwards : &al->counters.time_jumps);
+            if (!al->have_cand || second != al->cand_second) {
+                count(&al->counters.epochs_time_refused);
+                al->have_cand = true;
+                al->cand_second = second;
+                al->cand_tick = tick;
             }
-            count(&al->counters.time_resyncs);
-            resync = true;
+            al->held = true; /* its untimed followers are held with it */
+            return OA_ERR_RANGE;
         }
-        /* forward through midnight when the second number fell (a confirmed step back is not) */
-        if (second < al->last_second && ahead_s(al->last_second, second) <= SECONDS_PER_DAY / 2u) {
-            count(&al->counters.midnights);
-        }
+        count(&al->counters.time_resyncs);
+        resync = true;
+    }
+    /* forward through midnight when the second number fell (a confirmed step back is not) */
+    if (al->have_last && second < al->last_second && ahead <= SECONDS_PER_DAY / 2u) {
+        count(&al->counters.midnights);
     }
     al->have_cand = false;
     al->held = false;
     int result = close_epoch(al, closed);
     if (resync) {
-        al->have_ref = false; /* the acceleration test's time base moved with the time line */
-        al->have_alt = false;
+        al->ref.valid = false; /* the acceleration test's time base moved with the time line */
+        al->alt.valid = false;
     }
     al->closed_by_velocity = false;
     open_epoch(al, utc_ms, tick);

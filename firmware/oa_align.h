@@ -22,8 +22,8 @@
  * epoch, a real step (receiver reset, corrected clock, a day rolled over twice) costs one.
  *
  * Speed plausibility (issue 14): an RMC, VTG or PGRMV speed above speed_max_mps (PGRMV: its
- * horizontal speed or its up velocity) is not used (speed_over_max; the epoch takes the next
- * source, or has no speed); an epoch with a valid fix whose speed differs from the last one
+ * horizontal speed; then none of its vector is used) is not used (speed_over_max; the epoch
+ * takes the next source, or has no speed); an epoch with a valid fix whose speed differs from the last one
  * taken by more than accel_max_mps2 times the UTC time between them has its speed refused
  * (accel_over_max), unless the epoch refused just before agrees with it (within the same
  * limit): two epochs agreeing say the speed really is there (accel_resyncs), so a bad
@@ -108,6 +108,13 @@ typedef struct {
     uint32_t accel_resyncs;  /* ... taken after all: the epoch refused just before agreed with it */
 } oa_align_counters_t;
 
+/* An epoch's speed and time, for the acceleration limit (private). */
+typedef struct {
+    oa_q32_t speed_mps;
+    uint32_t utc_ms;
+    bool valid;
+} oa_align_speed_t;
+
 /* The aligner: caller-owned, filled by oa_align_init. Fields are private. */
 typedef struct {
     uint32_t latency_ticks;
@@ -122,17 +129,11 @@ typedef struct {
     uint32_t last_second;    /* UTC second of day of the open / last closed epoch: the time line */
     uint32_t last_tick;      /* tick of last_second's first sentence */
     bool held;               /* the last timed sentence was held: its untimed followers are too */
-    bool have_cand;          /* a held second that a next one may confirm */
+    bool have_cand;          /* a held second that a next one may confirm (counted once) */
     uint32_t cand_second, cand_tick;
-    bool have_refused;
-    uint32_t refused_second; /* the last second held (epochs_time_refused counts each once) */
     bool speed_refused;      /* a speed of the open epoch was above speed_max_mps */
-    bool have_ref;           /* ref_*: the last epoch speed taken */
-    oa_q32_t ref_speed_mps;
-    uint32_t ref_utc_ms;
-    bool have_alt;           /* alt_*: the epoch refused for its acceleration just before */
-    oa_q32_t alt_speed_mps;
-    uint32_t alt_utc_ms;
+    oa_align_speed_t ref;    /* the last epoch speed taken */
+    oa_align_speed_t alt;    /* the epoch refused for its acceleration just before */
     uint8_t speed_rank;      /* 0 none, 1 VTG, 2 RMC, 3 PGRMV */
     bool gga_said_invalid, rmc_said_invalid, any_said_valid;
     oa_gps_obs_t cur;
@@ -147,7 +148,7 @@ void oa_align_default_config(oa_align_config_t *cfg);
  * outside 1..3600, speed_max_mps outside 1..1000 m/s or accel_max_mps2 outside 1..1000 m/s^2. */
 oa_err_t oa_align_init(oa_align_t *align, const oa_align_config_t *cfg);
 
-/* Add one parsed sentence completed at tick. Returns 1 when it closed the previous epoch
+/* Add one parsed sentence completed at tick (the sample count: never decreasing). Returns 1 when it closed the previous epoch
  * (written to *closed), 0 when merged or ignored-and-counted, OA_ERR_RANGE when its time
  * was held (a step back or a jump ahead, counted), OA_ERR_EMPTY for an untimed sentence with
  * no epoch open. */

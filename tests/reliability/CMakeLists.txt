@@ -72,7 +72,7 @@ foreach(name gps_time gps_speed)
   target_link_libraries(test_rel_${name} PRIVATE oa_drivers oa_core PkgConfig::CMOCKA m)
   target_compile_options(test_rel_${name} PRIVATE -Wall -Wextra -Werror)
   add_test(NAME reliability.${name}_unit COMMAND test_rel_${name})
-  set_tests_properties(reliability.${name}_unit PROPERTIES LABELS "reliability;unit")
+  set_tests_properties(reliability.${name}_unit PROPERTIES LABELS reliability)
 endforeach()
 set(OA_REL_GLITCH ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/gps_glitch.py --oneaxis $<TARGET_FILE:oneaxis>
     --clean ${OA_REL_CLEAN})

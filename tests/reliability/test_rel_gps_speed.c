@@ -86,7 +86,7 @@ static void test_pgrmv_huge_refused(void **state)
     assert_true(obs.have & OA_OBS_SPEED_RMC);
     assert_false(obs.have & (OA_OBS_SPEED_PGRMV | OA_OBS_HAVE_VEL_EN | OA_OBS_HAVE_VEL_UP | OA_OBS_SPEED_REFUSED));
     assert_true(obs.speed_mps > OA_Q32_FROM_INT(20) && obs.speed_mps < OA_Q32_FROM_INT(21));
-    assert_int_equal(obs.flags, 0); /* the saturated conversion was not used: nothing to flag */
+    assert_int_equal(obs.flags, OA_FIX_SATURATED); /* the conversion saturated: said, though unused */
 }
 
 /* Each source on its own: over the maximum refused (no speed left: SPEED_REFUSED), at the
@@ -108,7 +108,7 @@ static void test_each_source_limited(void **state)
         {"GPVTG,063.0,T,,M,199.0,N,,K", 0}, /* 102 m/s in knots */
         {"PGRMV,100.001,0.0,0.0", 0},
         {"PGRMV,60.0,80.0,0.0", 1},      /* 100 m/s horizontal */
-        {"PGRMV,10.0,0.0,150.0", 0},     /* the up velocity out of range: the whole vector refused */
+        {"PGRMV,100.0,10.0,1.0", 0},     /* 100.5 m/s: the whole vector refused, its up too */
     };
     uint32_t k = 0, refused = 0;
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++, k += 20u) {
@@ -241,8 +241,9 @@ static void test_limits_config(void **state)
     assert_int_equal(ac()->speed_over_max, 1);
 }
 
-/* Through the app: 20 s at 20 m/s, then the huge PGRMV. Counted in the app (gps_speed_refused,
- * not epochs_no_fix), GPS_REJECTED on the next solution, the speed and bias stay sane. */
+/* Through the app: 20 s at 20 m/s, then the huge PGRMV. Counted by the core's aligner
+ * (speed_over_max; the replay's core.gps_speed_refused), not as epochs_no_fix; GPS_REJECTED
+ * on the next solution; the speed and bias stay sane. */
 static uint32_t app_status;
 static oa_solution_t last_sol;
 static void on_solution(void *ctx, const oa_solution_t *sol, const struct oa_gps_obs *gps)
@@ -283,7 +284,7 @@ static void test_app_pgrmv_huge(void **state)
     app_second(&app, 20, "PGRMV,100000,100000,0", &index);
     app_second(&app, 21, "PGRMV,20.0,0.0,0.0", &index); /* closes second 20 */
     assert_true(app_status & OA_STATUS_GPS_REJECTED);
-    assert_int_equal(oa_app_counters(&app)->gps_speed_refused, 1);
+    assert_int_equal(oa_align_counters(&app.align)->speed_over_max, 1);
     assert_int_equal(oa_app_counters(&app)->epochs_no_fix, 0);
     for (uint32_t k = 22; k < 40u; k++) {
         app_second(&app, k, "PGRMV,20.0,0.0,0.0", &index);
@@ -293,7 +294,7 @@ static void test_app_pgrmv_huge(void **state)
     /* a spike under the maximum but 30 m/s^2: the acceleration limit */
     app_second(&app, 40, "PGRMV,50.0,0.0,0.0", &index);
     app_second(&app, 41, "PGRMV,20.0,0.0,0.0", &index);
-    assert_int_equal(oa_app_counters(&app)->gps_accel_refused, 1);
+    assert_int_equal(oa_align_counters(&app.align)->accel_over_max, 1);
     assert_int_equal(oa_app_counters(&app)->epochs_no_fix, 0);
     assert_true(oa_q32_abs(last_sol.speed_mps - OA_Q32_FROM_INT(20)) < OA_Q32_FROM_INT(2));
 }

@@ -5,7 +5,8 @@
  * and taken only when the next second moves on from it. Before the fix a sentence up to 12 h
  * ahead became the time line and every real epoch after it was "time_backwards" for hours
  * (test_glitch_ahead_costs_nothing, test_lone_gga_at_15h: 0 good epochs after the glitch).
- * Through oa_app the held second is counted (gps_time_refused) and flagged (GPS_REJECTED). */
+ * Through oa_app the held second is counted (epochs_time_refused; the replay's
+ * core.gps_time_refused) and flagged (GPS_REJECTED). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -235,9 +236,9 @@ static void test_slack_config(void **state)
     assert_int_equal(oa_app_init(&app, &app_cfg), OA_ERR_INVAL);
 }
 
-/* Through the app: the held second is counted in the app's counters (gps_time_refused, the
- * replay's summary and JSON print them) and raises GPS_REJECTED on the next solution; the
- * epochs after it are applied. */
+/* Through the app: the held second is counted in the core (its aligner's epochs_time_refused,
+ * which the replay's summary and JSON print as gps_time_refused) and raises GPS_REJECTED on
+ * the next solution; the epochs after it are applied. */
 static uint32_t app_status;
 static void on_solution(void *ctx, const oa_solution_t *sol, const struct oa_gps_obs *gps)
 {
@@ -281,7 +282,7 @@ static void test_app_counts_and_flags(void **state)
     while (oa_app_poll(&app) != 0u) {
     }
     assert_true(app_status & OA_STATUS_GPS_REJECTED);
-    assert_int_equal(oa_app_counters(&app)->gps_time_refused, 1);
+    assert_int_equal(oa_align_counters(&app.align)->epochs_time_refused, 1);
     uint32_t epochs = oa_app_counters(&app)->epochs;
     app_status = 0;
     for (uint32_t k = 20; k < 40u; k++) {
@@ -289,7 +290,7 @@ static void test_app_counts_and_flags(void **state)
     }
     assert_int_equal(oa_app_counters(&app)->epochs, epochs + 20u);
     assert_int_equal(oa_app_counters(&app)->epochs_no_fix, 0);
-    assert_int_equal(oa_app_counters(&app)->gps_time_refused, 1);
+    assert_int_equal(oa_align_counters(&app.align)->epochs_time_refused, 1);
     assert_true(app_status & OA_STATUS_GPS_VALID);
     assert_false(app_status & OA_STATUS_GPS_REJECTED);
 }
