@@ -56,7 +56,7 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
     app->have_obs = 1;
     if (obs->fix_valid == 0u || (obs->have & OA_OBS_HAVE_SPEED) == 0u) {
         if (obs->fix_valid == 0u || (obs->have & OA_OBS_SPEED_REFUSED) == 0u) {
-            app->counters.epochs_no_fix++; /* a refused speed is counted by the aligner (gps_*_refused) */
+            app->counters.epochs_no_fix++; /* a refused speed is counted by the aligner */
         }
         return;
     }
@@ -111,15 +111,6 @@ static void take_sentence(oa_app_t *app, const char *line, size_t len)
     if (oa_align_sentence(&app->align, &sentence, app->counters.samples, &closed) == 1) {
         apply_epoch(app, &closed);
     }
-}
-
-/* The aligner's plausibility refusals, as the app's counters (the aligner owns them). */
-static void gps_refusals(oa_app_t *app)
-{
-    const oa_align_counters_t *ac = oa_align_counters(&app->align);
-    app->counters.gps_time_refused = ac->epochs_time_refused;
-    app->counters.gps_speed_refused = ac->speed_over_max;
-    app->counters.gps_accel_refused = ac->accel_over_max;
 }
 
 static uint32_t drain_uart(oa_app_t *app)
@@ -196,8 +187,7 @@ static void send_outputs(oa_app_t *app, uint32_t tick)
             diag.ring_overruns = app->counters.uart_overruns + app->counters.adc_overruns;
             diag.sample_gaps = oa_sampler_counters(&app->sampler)->missing;
             diag.can_send_failures = app->counters.can_send_failures;
-            diag.gps_rejected = app->counters.gps_rejected + app->counters.gps_time_refused +
-                                app->counters.gps_speed_refused + app->counters.gps_accel_refused;
+            diag.gps_rejected = app->counters.gps_rejected + app->gps_refused_seen; /* step() set it */
             can_out(app, oa_can_pack_estimator(&app->can, sol, &frame), &frame);
             can_out(app, oa_can_pack_aiding(&app->can, sol, &frame), &frame);
             can_out(app, oa_can_pack_diag(&app->can, &diag, &frame), &frame);
@@ -321,8 +311,8 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
     }
     app->input_faults_seen = input_faults;
     /* a GPS time or speed the aligner refused is a GPS velocity rejected: flag, never hide */
-    uint32_t gps_refused = app->counters.gps_time_refused + app->counters.gps_speed_refused +
-                           app->counters.gps_accel_refused;
+    const oa_align_counters_t *ac = oa_align_counters(&app->align);
+    uint32_t gps_refused = ac->epochs_time_refused + ac->speed_over_max + ac->accel_over_max;
     if (gps_refused != app->gps_refused_seen) {
         app->solution.status |= OA_STATUS_GPS_REJECTED;
     }
@@ -575,7 +565,6 @@ uint32_t oa_app_poll(oa_app_t *app)
 {
     uint32_t work = drain_uart(app);
     drain_pps(app);
-    gps_refusals(app);
     app->counters.uart_overruns = oa_ring_overruns(&app->uart_ring) + app->uart_hw_overruns;
     app->counters.adc_overruns = oa_ring_overruns(&app->adc_ring);
     if (work == 0u || oa_ring_count(&app->uart_ring) == 0u) {
@@ -590,7 +579,6 @@ void oa_app_flush(oa_app_t *app)
     if (oa_align_flush(&app->align, &closed) == 1) {
         apply_epoch(app, &closed);
     }
-    gps_refusals(app);
 }
 
 const oa_solution_t *oa_app_solution(const oa_app_t *app)

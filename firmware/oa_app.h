@@ -118,11 +118,8 @@ typedef struct {
     uint32_t sentences_ignored; /* well-formed sentences of a type the core does not use */
     uint32_t epochs;            /* GPS epochs closed */
     uint32_t epochs_no_fix;     /* epochs without a valid fix or a speed: not used */
-    uint32_t gps_rejected;      /* GPS speeds the navigator refused */
-    uint32_t gps_time_refused;  /* UTC seconds oa_align held: a step back or a jump ahead no second
-                                 * epoch confirmed (its epochs_time_refused); not used */
-    uint32_t gps_speed_refused; /* RMC/VTG/PGRMV speeds above align.speed_max_mps (speed_over_max) */
-    uint32_t gps_accel_refused; /* epochs whose speed change passed align.accel_max_mps2 (accel_over_max) */
+    uint32_t gps_rejected;      /* GPS speeds the navigator refused (the aligner's own refusals of
+                                 * implausible times and speeds are its counters: oa_align.h) */
     uint32_t gyro_missing;      /* samples with no good gyro record (gyro_pitch on): rate held */
     uint32_t gyro_deadband;     /* samples whose gyro rate fell inside the deadband (integrated as 0) */
     uint32_t gyro_stale;        /* gyro records for a sample already taken: dropped */
@@ -165,6 +162,8 @@ typedef struct {
     oa_gyro_record_t gyro_buf[OA_GYRO_RING_SIZE];
     oa_gyro_record_t gyro_next; /* a record popped ahead of its sample */
     uint8_t have_gyro_next;
+    uint32_t gps_refused_seen;  /* oa_align's epochs_time_refused + speed_over_max + accel_over_max
+                                 * at the last solution (wraps: only compared); here, in padding */
     oa_q32_t gyro_rate_rad_s;   /* the last good rate (held over a missing or bad record) */
     oa_q32_t pitch_rad;         /* integrated pitch since start, positive nose up */
     oa_sentence_t sentence;
@@ -183,7 +182,6 @@ typedef struct {
 #endif
     oa_app_counters_t counters;
     uint32_t input_faults_seen; /* sum of the input counters at the last solution (wraps: only compared) */
-    uint32_t gps_refused_seen;  /* sum of the gps_*_refused counters at the last solution (likewise) */
     char out_buf[OA_APP_OUT_BUF_SIZE];
 } oa_app_t;
 

@@ -548,6 +548,7 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
         }
     }
     res->core = *oa_app_counters(c.app);
+    res->align = *oa_align_counters(&c.app->align);
     res->wall_s = now_s() - c.started;
     res->cpu_s = cpu_s() - cpu0;
     if (c.bar_shown) {

@@ -64,6 +64,7 @@ typedef struct {
     uint32_t bad_meta;         /* M outage records that could not be read (the interval is not evaluated) */
     uint32_t can_frames, can_failures;
     oa_app_counters_t core;    /* what the core itself counted (rejected lines, GPS speeds, overruns) */
+    oa_align_counters_t align; /* the aligner's counters (GPS times and speeds refused as implausible) */
     uint64_t serial_bytes;
     double wall_s;             /* host time the replay took */
     double cpu_s;              /* CPU time it took (the benchmark figure on a shared machine) */
