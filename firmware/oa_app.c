@@ -72,7 +72,7 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
     }
 #endif
     oa_q32_t speed_mps = obs->speed_mps;
-    const bool grade_on = app->cfg.grade.source != OA_GRADE_OFF && app->cfg.gyro_pitch == 0u;
+    const bool grade_on = OA_WITH_GRADE && app->cfg.grade.source != OA_GRADE_OFF && app->cfg.gyro_pitch == 0u;
     if (grade_on) {
         speed_mps = oa_grade_speed_3d(&app->grade, obs, &app->grade.flags);
     }
@@ -400,6 +400,16 @@ static oa_err_t init_sampler(oa_app_t *app)
     return oa_sampler_init(&app->sampler, &cfg);
 }
 
+static oa_err_t init_grade(oa_app_t *app)
+{
+#if OA_WITH_GRADE
+    return oa_grade_init(&app->grade, &app->cfg.grade);
+#else
+    /* built without the GPS grade (OA_WITH_GRADE 0): only its flag word is used (by the gyro) */
+    return app->cfg.grade.source == OA_GRADE_OFF ? OA_OK : OA_ERR_INVAL;
+#endif
+}
+
 /* ---- public ---- */
 
 void oa_app_default_config(oa_app_config_t *cfg)
@@ -504,7 +514,7 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     if ((err = oa_line_init(&app->line, &line)) != OA_OK || (err = oa_nmea_init(&app->nmea, &cfg->nmea)) != OA_OK ||
         (err = oa_align_init(&app->align, &align)) != OA_OK || (err = oa_accel_init(&app->accel, &cfg->accel)) != OA_OK ||
         (err = init_sampler(app)) != OA_OK ||
-        (err = oa_nav_init(&app->nav, &cfg->nav)) != OA_OK || (err = oa_grade_init(&app->grade, &cfg->grade)) != OA_OK ||
+        (err = oa_nav_init(&app->nav, &cfg->nav)) != OA_OK || (err = init_grade(app)) != OA_OK ||
         (err = oa_sentence_init(&app->sentence, &cfg->sentence)) != OA_OK ||
         (err = oa_can_init(&app->can, &cfg->can)) != OA_OK || (err = oa_record_init(&app->record, &rec)) != OA_OK) {
         return err;

@@ -211,6 +211,14 @@
 #define OA_NAV_GATE_MAX_REJECTS 1
 #endif
 
+/* Road grade from GPS (oa_grade inside oa_app, grade.source != OA_GRADE_OFF): compiled in by
+ * default; a board that runs the default configuration (source OFF) builds it out (hal/stm32f2:
+ * 0, about 0.8 KiB of flash, the room issue 14's GPS plausibility checks needed) and then
+ * oa_app_init refuses a grade source. */
+#ifndef OA_WITH_GRADE
+#define OA_WITH_GRADE 1
+#endif
+
 /* Gyro records waiting for their sample (one per sample; a few samples of slack). */
 #ifndef OA_GYRO_RING_SIZE
 #define OA_GYRO_RING_SIZE 8

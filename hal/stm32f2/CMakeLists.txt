@@ -29,8 +29,11 @@ set(STM32_STACK_SIZE 2560 CACHE STRING "Main stack bytes of the STM32 image")
 #   window the board accepts (oa_nav_init refuses a longer one: OA_ERR_INVAL).
 # - no scale-factor estimator (OA_WITH_ASF_EST 0): its history and state (680 B RAM, 2 KB
 #   flash) do not fit; oa_app_init refuses asf_est != 0 on the board (docs/firmware.md).
+# - no GPS road grade (OA_WITH_GRADE 0, issue 14): the board runs grade source OFF, and the
+#   0.8 KiB it frees hold oa_align's GPS time and speed plausibility checks within 32 KiB;
+#   oa_app_init refuses a grade source on the board.
 target_compile_definitions(oa_core PUBLIC OA_UART_RING_SIZE=256 OA_LS_WINDOW_MAX_S=20 OA_WITH_DR=0
-  OA_WITH_LATENCY_EST=0 OA_WITH_ASF_EST=0)
+  OA_WITH_LATENCY_EST=0 OA_WITH_ASF_EST=0 OA_WITH_GRADE=0)
 
 find_package(Python3 COMPONENTS Interpreter)
 set(STM32_PYTHON /usr/bin/python3)
