@@ -6,6 +6,7 @@
 #include <string.h>
 
 #define SECONDS_PER_DAY 86400u
+#define MS_PER_DAY 86400000u
 
 static void count(uint32_t *counter)
 {
@@ -19,19 +20,67 @@ void oa_align_default_config(oa_align_config_t *cfg)
     cfg->latency_ms = OA_GPS_LATENCY_MS;
     cfg->sample_rate_hz = OA_SAMPLE_RATE_HZ;
     cfg->close_on_velocity = 0;
+    cfg->utc_slack_s = OA_GPS_UTC_SLACK_S;
+    cfg->speed_max_mps = OA_Q32_FROM_INT(OA_GPS_SPEED_MAX_MMPS) / 1000;
+    cfg->accel_max_mps2 = OA_Q32_FROM_INT(OA_GPS_ACCEL_MAX_MMPS2) / 1000;
 }
 
 oa_err_t oa_align_init(oa_align_t *align, const oa_align_config_t *cfg)
 {
+    /* the limits' ranges keep the acceleration test's products inside 64 bits and refuse a
+     * zero that would refuse every speed; (x - lo) > (hi - lo) unsigned is lo <= x <= hi */
     if (align == NULL || cfg == NULL || cfg->sample_rate_hz < 1u || cfg->sample_rate_hz > 1000u ||
-        cfg->latency_ms > 60000u) {
+        cfg->latency_ms > 60000u || cfg->utc_slack_s - 1u > 3599u ||
+        (uint64_t)(cfg->speed_max_mps - OA_Q32_ONE) > (uint64_t)OA_Q32_FROM_INT(999) ||
+        (uint64_t)(cfg->accel_max_mps2 - OA_Q32_ONE) > (uint64_t)OA_Q32_FROM_INT(999)) {
         return OA_ERR_INVAL;
     }
     memset(align, 0, sizeof *align);
     /* ms * Hz / 1000 rounded to nearest tick; at most 60 000 * 1000, fits uint32 */
     align->latency_ticks = (cfg->latency_ms * cfg->sample_rate_hz + 500u) / 1000u;
+    align->sample_rate_hz = cfg->sample_rate_hz;
+    align->utc_slack_s = cfg->utc_slack_s;
+    align->speed_max_mps = cfg->speed_max_mps;
+    align->accel_max_mps2 = cfg->accel_max_mps2;
     align->close_on_velocity = cfg->close_on_velocity != 0u;
     return OA_OK;
+}
+
+/* Could the speed have changed from `from` to this epoch's within the acceleration limit?
+ * |dv| * 1000 <= accel_max * dt_ms. Both speeds passed speed_max_mps (at most 1000 m/s), so
+ * |dv| * 1000 < 2^54; dt_ms is held at 2^20 ms (17 min, after which any speed the limits let
+ * through is plausible), so accel_max (< 2^42) * dt_ms < 2^62: no product wraps. */
+static bool accel_ok(const oa_align_t *al, const oa_align_speed_t *from, const oa_gps_obs_t *o)
+{
+    uint32_t dt_ms = (o->utc_ms + MS_PER_DAY - from->utc_ms % MS_PER_DAY) % MS_PER_DAY;
+    dt_ms = dt_ms < (1u << 20) ? dt_ms : (1u << 20);
+    uint64_t dv = (uint64_t)oa_q32_abs(o->speed_mps - from->speed_mps);
+    return dv * 1000u <= (uint64_t)al->accel_max_mps2 * dt_ms;
+}
+
+/* The acceleration limit on an epoch about to be handed out (valid fix, a speed): taken, or
+ * refused unless the epoch refused just before agrees with it. */
+static void check_accel(oa_align_t *al, oa_gps_obs_t *o)
+{
+    if (o->fix_valid == 0u || (o->have & OA_OBS_HAVE_SPEED) == 0u) {
+        return; /* nothing the navigator would use: the reference stays */
+    }
+    if (al->ref.valid && !accel_ok(al, &al->ref, o)) {
+        if (!al->alt.valid || !accel_ok(al, &al->alt, o)) {
+            count(&al->counters.accel_over_max);
+            al->alt.speed_mps = o->speed_mps;
+            al->alt.utc_ms = o->utc_ms;
+            al->alt.valid = true;
+            o->have = (uint16_t)((o->have & ~(OA_OBS_HAVE_SPEED | OA_OBS_SPEED_PGRMV | OA_OBS_SPEED_RMC)) |
+                                 OA_OBS_SPEED_REFUSED);
+            return;
+        }
+        count(&al->counters.accel_resyncs); /* two epochs agree: the old reference was the odd one */
+    }
+    al->ref.speed_mps = o->speed_mps;
+    al->ref.utc_ms = o->utc_ms;
+    al->ref.valid = true;
+    al->alt.valid = false;
 }
 
 /* Hand the open epoch out and mark nothing open. */
@@ -43,6 +92,10 @@ static int close_epoch(oa_align_t *al, oa_gps_obs_t *closed)
     oa_gps_obs_t *o = &al->cur;
     o->fix_valid = (uint8_t)(al->any_said_valid && !al->gga_said_invalid && !al->rmc_said_invalid);
     o->obs_tick = o->receive_tick >= al->latency_ticks ? o->receive_tick - al->latency_ticks : 0u;
+    if ((o->have & OA_OBS_HAVE_SPEED) == 0u && al->speed_refused) {
+        o->have |= OA_OBS_SPEED_REFUSED;
+    }
+    check_accel(al, o);
     o->epoch = al->counters.epochs;
     *closed = *o;
     count(&al->counters.epochs);
@@ -59,17 +112,25 @@ static void open_epoch(oa_align_t *al, uint32_t utc_ms, uint32_t tick)
     al->gga_said_invalid = false;
     al->rmc_said_invalid = false;
     al->any_said_valid = false;
+    al->speed_refused = false;
     al->open = true;
 }
 
-static void set_speed(oa_align_t *al, oa_q32_t speed, uint8_t rank, uint8_t source_bit)
+/* The epoch's speed from the highest-ranked source; false (counted) if above speed_max_mps. */
+static bool set_speed(oa_align_t *al, oa_q32_t speed, uint8_t rank, uint8_t source_bit)
 {
-    if (rank < al->speed_rank) {
-        return;
+    if (oa_q32_abs(speed) > al->speed_max_mps) { /* a saturated conversion is above it too */
+        count(&al->counters.speed_over_max);
+        al->speed_refused = true;
+        return false;
     }
-    al->speed_rank = rank;
-    al->cur.speed_mps = speed;
-    al->cur.have = (uint16_t)((al->cur.have & ~(OA_OBS_SPEED_PGRMV | OA_OBS_SPEED_RMC)) | OA_OBS_HAVE_SPEED | source_bit);
+    if (rank >= al->speed_rank) {
+        al->speed_rank = rank;
+        al->cur.speed_mps = speed;
+        al->cur.have = (uint16_t)((al->cur.have & ~(OA_OBS_SPEED_PGRMV | OA_OBS_SPEED_RMC)) | OA_OBS_HAVE_SPEED |
+                                  source_bit);
+    }
+    return true;
 }
 
 static void merge(oa_align_t *al, const oa_nmea_sentence_t *s)
@@ -109,7 +170,7 @@ static void merge(oa_align_t *al, const oa_nmea_sentence_t *s)
             o->have |= OA_OBS_HAVE_POS;
         }
         if (r->speed_kn.present) {
-            set_speed(al, oa_nmea_knots_to_mps_q32(r->speed_kn, flags), 2, OA_OBS_SPEED_RMC);
+            (void)set_speed(al, oa_nmea_knots_to_mps_q32(r->speed_kn, flags), 2, OA_OBS_SPEED_RMC);
         }
         if (r->course_deg.present) {
             o->course_deg = oa_nmea_dec_q32(r->course_deg, flags);
@@ -128,9 +189,9 @@ static void merge(oa_align_t *al, const oa_nmea_sentence_t *s)
     case OA_NMEA_VTG: {
         const oa_nmea_vtg_t *v = &s->u.vtg;
         if (v->speed_kn.present) {
-            set_speed(al, oa_nmea_knots_to_mps_q32(v->speed_kn, flags), 1, 0);
+            (void)set_speed(al, oa_nmea_knots_to_mps_q32(v->speed_kn, flags), 1, 0);
         } else if (v->speed_kmh.present) {
-            set_speed(al, oa_nmea_kmh_to_mps_q32(v->speed_kmh, flags), 1, 0);
+            (void)set_speed(al, oa_nmea_kmh_to_mps_q32(v->speed_kmh, flags), 1, 0);
         }
         if ((o->have & OA_OBS_HAVE_COURSE) == 0u && v->course_true_deg.present) {
             o->course_deg = oa_nmea_dec_q32(v->course_true_deg, flags);
@@ -141,7 +202,9 @@ static void merge(oa_align_t *al, const oa_nmea_sentence_t *s)
     case OA_NMEA_PGRMV: {
         const oa_nmea_pgrmv_t *v = &s->u.pgrmv;
         if (v->east_mps.present && v->north_mps.present) {
-            set_speed(al, oa_nmea_pgrmv_speed_q32(v, flags), 3, OA_OBS_SPEED_PGRMV);
+            if (!set_speed(al, oa_nmea_pgrmv_speed_q32(v, flags), 3, OA_OBS_SPEED_PGRMV)) {
+                break; /* one vector: with an implausible speed none of it (the grade's up) is used */
+            }
             o->vel_east_mps = oa_nmea_dec_q32(v->east_mps, flags);
             o->vel_north_mps = oa_nmea_dec_q32(v->north_mps, flags);
             o->have |= OA_OBS_HAVE_VEL_EN;
@@ -173,10 +236,33 @@ static bool sentence_time(const oa_nmea_sentence_t *s, uint32_t *utc_ms)
     return true;
 }
 
+/* Seconds from `from` to `to` forward on the 24 h clock (0..86399). */
+static uint32_t ahead_s(uint32_t from, uint32_t to)
+{
+    return (to + SECONDS_PER_DAY - from) % SECONDS_PER_DAY;
+}
+
+/* Is a second `ahead` seconds on from another, whose first sentence was `ticks` samples ago,
+ * time moving on? Forward (under half a day, so a step back is never read as almost a day
+ * ahead) by at most the seconds the samples span, rounded up, plus the slack:
+ * ahead - slack <= ceil(ticks / rate) is (ahead - slack - 1) * rate < ticks, a product under
+ * 43 200 * 1000 (no division, nothing wraps). Ticks never decrease (the sample count). */
+static bool moves_on(const oa_align_t *al, uint32_t ahead, uint32_t ticks)
+{
+    return ahead != 0u && ahead <= SECONDS_PER_DAY / 2u &&
+           (ahead <= al->utc_slack_s || (ahead - al->utc_slack_s - 1u) * al->sample_rate_hz < ticks);
+}
+
 int oa_align_sentence(oa_align_t *al, const oa_nmea_sentence_t *s, uint32_t tick, oa_gps_obs_t *closed)
 {
     uint32_t utc_ms = 0;
     if (!sentence_time(s, &utc_ms)) {
+        if (al->held) {
+            /* the VTG/PGRMV of a held second: merged into the open epoch it would give that
+             * second's speed (or close it, close_on_velocity) */
+            count(&al->counters.after_time_refused);
+            return 0;
+        }
         if (!al->open) {
             if (al->closed_by_velocity) {
                 count(&al->counters.late_after_close);
@@ -195,6 +281,7 @@ int oa_align_sentence(oa_align_t *al, const oa_nmea_sentence_t *s, uint32_t tick
     }
     uint32_t second = utc_ms / 1000u;
     if (al->have_last && second == al->last_second) {
+        al->held = false; /* what follows belongs to this second again */
         if (!al->open) {
             count(al->closed_by_velocity ? &al->counters.late_after_close : &al->counters.late_after_pps);
             return 0;
@@ -202,22 +289,41 @@ int oa_align_sentence(oa_align_t *al, const oa_nmea_sentence_t *s, uint32_t tick
         merge(al, s);
         return 0;
     }
-    if (al->have_last) {
-        /* the step forward on the 24 h clock: under half a day is time moving on (through
-         * midnight when the second number fell), more is a step back */
-        uint32_t ahead = (second + SECONDS_PER_DAY - al->last_second) % SECONDS_PER_DAY;
-        if (ahead > SECONDS_PER_DAY / 2u) {
-            count(&al->counters.time_backwards);
+    uint32_t ahead = ahead_s(al->last_second, second);
+    bool resync = false;
+    if (al->have_last && !moves_on(al, ahead, tick - al->last_tick)) {
+        /* one bad time must cost one epoch, not the drive: a step the sample clock did not see
+         * is held, and taken only when the next second moves on from it */
+        if (!al->have_cand || second == al->cand_second ||
+            !moves_on(al, ahead_s(al->cand_second, second), tick - al->cand_tick)) {
+            count(ahead > SECONDS_PER_DAY / 2u ? &al->counters.time_backwards : &al->counters.time_jumps);
+            if (!al->have_cand || second != al->cand_second) {
+                count(&al->counters.epochs_time_refused);
+                al->have_cand = true;
+                al->cand_second = second;
+                al->cand_tick = tick;
+            }
+            al->held = true; /* its untimed followers are held with it */
             return OA_ERR_RANGE;
         }
-        if (second < al->last_second) {
-            count(&al->counters.midnights);
-        }
+        count(&al->counters.time_resyncs);
+        resync = true;
     }
+    /* forward through midnight when the second number fell (a confirmed step back is not) */
+    if (al->have_last && second < al->last_second && ahead <= SECONDS_PER_DAY / 2u) {
+        count(&al->counters.midnights);
+    }
+    al->have_cand = false;
+    al->held = false;
     int result = close_epoch(al, closed);
+    if (resync) {
+        al->ref.valid = false; /* the acceleration test's time base moved with the time line */
+        al->alt.valid = false;
+    }
     al->closed_by_velocity = false;
     open_epoch(al, utc_ms, tick);
     al->last_second = second;
+    al->last_tick = tick;
     al->have_last = true;
     merge(al, s);
     return result;

@@ -59,7 +59,9 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
     app->last_obs = *obs;
     app->have_obs = 1;
     if (obs->fix_valid == 0u || (obs->have & OA_OBS_HAVE_SPEED) == 0u) {
-        app->counters.epochs_no_fix++;
+        if (obs->fix_valid == 0u || (obs->have & OA_OBS_SPEED_REFUSED) == 0u) {
+            app->counters.epochs_no_fix++; /* a refused speed is counted by the aligner */
+        }
         return;
     }
 #if OA_WITH_LATENCY_EST
@@ -75,7 +77,7 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
 #endif
     oa_q32_t speed_mps = obs->speed_mps;
     /* the thesis' gyro path replaces the GPS grade; the vehicle filter keeps it while GPS is up */
-    const bool grade_on = app->cfg.grade.source != OA_GRADE_OFF &&
+    const bool grade_on = OA_WITH_GRADE && app->cfg.grade.source != OA_GRADE_OFF &&
                           (app->cfg.gyro_pitch == 0u || app->cfg.nav.strategy == OA_STRATEGY_VEHICLE);
     if (grade_on) {
         speed_mps = oa_grade_speed_3d(&app->grade, obs, &app->grade.flags);
@@ -194,7 +196,7 @@ static void send_outputs(oa_app_t *app, uint32_t tick)
             diag.ring_overruns = app->counters.uart_overruns + app->counters.adc_overruns;
             diag.sample_gaps = oa_sampler_counters(&app->sampler)->missing;
             diag.can_send_failures = app->counters.can_send_failures;
-            diag.gps_rejected = app->counters.gps_rejected;
+            diag.gps_rejected = app->counters.gps_rejected + app->gps_refused_seen; /* step() set it */
             can_out(app, oa_can_pack_estimator(&app->can, sol, &frame), &frame);
             can_out(app, oa_can_pack_aiding(&app->can, sol, &frame), &frame);
             can_out(app, oa_can_pack_diag(&app->can, &diag, &frame), &frame);
@@ -417,6 +419,13 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
         app->solution.status |= OA_STATUS_INPUT_FAULT;
     }
     app->input_faults_seen = input_faults;
+    /* a GPS time or speed the aligner refused is a GPS velocity rejected: flag, never hide */
+    const oa_align_counters_t *ac = oa_align_counters(&app->align);
+    uint32_t gps_refused = ac->epochs_time_refused + ac->speed_over_max + ac->accel_over_max;
+    if (gps_refused != app->gps_refused_seen) {
+        app->solution.status |= OA_STATUS_GPS_REJECTED;
+    }
+    app->gps_refused_seen = gps_refused;
 
     if (app->grade.flags != 0u) {
         app->solution.status |= OA_STATUS_SATURATED; /* flag, never hide: reported once */
@@ -500,6 +509,16 @@ static oa_err_t init_sampler(oa_app_t *app)
     return oa_sampler_init(&app->sampler, &cfg);
 }
 
+static oa_err_t init_grade(oa_app_t *app)
+{
+#if OA_WITH_GRADE
+    return oa_grade_init(&app->grade, &app->cfg.grade);
+#else
+    /* built without the GPS grade (OA_WITH_GRADE 0): only its flag word is used (by the gyro) */
+    return app->cfg.grade.source == OA_GRADE_OFF ? OA_OK : OA_ERR_INVAL;
+#endif
+}
+
 /* ---- public ---- */
 
 void oa_app_default_config(oa_app_config_t *cfg)
@@ -531,7 +550,7 @@ void oa_app_default_config(oa_app_config_t *cfg)
     cfg->record_raw = 0;
     cfg->receiver_setup = 1;
     cfg->dr_output = 0;
-    oa_app_vehicle_config(cfg, OA_WITH_VKF ? OA_VEHICLE_CAR : OA_VEHICLE_THESIS);
+    oa_app_vehicle_config(cfg, (OA_WITH_VKF && OA_WITH_GRADE) ? OA_VEHICLE_CAR : OA_VEHICLE_THESIS);
 }
 
 void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle)
@@ -631,7 +650,7 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     if ((err = oa_line_init(&app->line, &line)) != OA_OK || (err = oa_nmea_init(&app->nmea, &cfg->nmea)) != OA_OK ||
         (err = oa_align_init(&app->align, &align)) != OA_OK || (err = oa_accel_init(&app->accel, &cfg->accel)) != OA_OK ||
         (err = init_sampler(app)) != OA_OK ||
-        (err = oa_nav_init(&app->nav, &cfg->nav)) != OA_OK || (err = oa_grade_init(&app->grade, &cfg->grade)) != OA_OK ||
+        (err = oa_nav_init(&app->nav, &cfg->nav)) != OA_OK || (err = init_grade(app)) != OA_OK ||
         (err = oa_sentence_init(&app->sentence, &cfg->sentence)) != OA_OK ||
         (err = oa_can_init(&app->can, &cfg->can)) != OA_OK || (err = oa_record_init(&app->record, &rec)) != OA_OK) {
         return err;

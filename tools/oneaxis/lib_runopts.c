@@ -35,7 +35,7 @@ int oa_run_parse_option(int argc, char **argv, int *i, oa_run_opts_t *o, const c
         }
         o->vehicle = v;
     } else if (strcmp(a, "--strategy") == 0 || strcmp(a, "--window") == 0 || strcmp(a, "--limit") == 0 ||
-               strcmp(a, "--gain") == 0 || strcmp(a, "--lambda") == 0 || strcmp(a, "--process-noise") == 0 || strcmp(a, "--jump-sigmas") == 0 || strcmp(a, "--gyro-deadband") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--latency-est") == 0 || strcmp(a, "--asf-est") == 0 || strcmp(a, "--asf") == 0 || strcmp(a, "--sigma-noise") == 0 || strcmp(a, "--outage") == 0) {
+               strcmp(a, "--gain") == 0 || strcmp(a, "--lambda") == 0 || strcmp(a, "--process-noise") == 0 || strcmp(a, "--jump-sigmas") == 0 || strcmp(a, "--gyro-deadband") == 0 || strcmp(a, "--grade") == 0 || strcmp(a, "--gate") == 0 || strcmp(a, "--gps-speed-max") == 0 || strcmp(a, "--gps-accel-max") == 0 || strcmp(a, "--latency-est") == 0 || strcmp(a, "--asf-est") == 0 || strcmp(a, "--asf") == 0 || strcmp(a, "--sigma-noise") == 0 || strcmp(a, "--outage") == 0) {
         if ((v = oa_arg_value(argc, argv, i, cmd, usage)) == NULL) {
             return -1;
         }
@@ -59,6 +59,16 @@ int oa_run_parse_option(int argc, char **argv, int *i, oa_run_opts_t *o, const c
                 return -oa_arg_fail(cmd, usage, "--latency-est wants report|use, not '%s'", v);
             }
             o->latency_est = strcmp(v, "use") == 0 ? 2 : 1;
+        } else if (strcmp(a, "--gps-speed-max") == 0) {
+            if (oa_arg_double(v, &o->gps_speed_max_mps) != 0 || o->gps_speed_max_mps < 1.0 ||
+                o->gps_speed_max_mps > 1000.0) {
+                return -oa_arg_fail(cmd, usage, "--gps-speed-max wants m/s 1..1000, not '%s'", v);
+            }
+        } else if (strcmp(a, "--gps-accel-max") == 0) {
+            if (oa_arg_double(v, &o->gps_accel_max_mps2) != 0 || o->gps_accel_max_mps2 < 1.0 ||
+                o->gps_accel_max_mps2 > 1000.0) {
+                return -oa_arg_fail(cmd, usage, "--gps-accel-max wants m/s^2 1..1000, not '%s'", v);
+            }
         } else if (strcmp(a, "--asf") == 0) {
             /* the scale factor the core assumes (Table 4.1 sweep), m/s^2 per volt */
             if (oa_arg_double(v, &o->asf) != 0 || o->asf < 3.0 || o->asf > 5.0) {
