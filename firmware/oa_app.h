@@ -173,19 +173,23 @@ typedef struct {
     oa_gyro_record_t gyro_buf[OA_GYRO_RING_SIZE];
     oa_gyro_record_t gyro_next; /* a record popped ahead of its sample */
     uint8_t have_gyro_next;
+    uint8_t gyro_have_ref;      /* vehicle filter: a bias window has started */
     uint32_t gps_refused_seen;  /* oa_align's epochs_time_refused + speed_over_max + accel_over_max
                                  * at the last solution (wraps: only compared); here, in padding */
     oa_q32_t gyro_rate_rad_s;   /* the last good rate (held over a missing or bad record) */
     oa_q32_t pitch_rad;         /* integrated pitch since start, positive nose up (the vehicle
                                  * filter: the pitch change since the outage began) */
+#if OA_WITH_VKF
     oa_q32_t gyro_bias_rad_s;   /* the vehicle filter's gyro bias (vehicle_gyro_epoch) */
     oa_q32_t gyro_theta_raw_rad; /* the raw rate integrated since start (the bias windows) */
     oa_q32_t gyro_ref_theta_rad; /* ... and it and the GPS grade at the window's start */
     oa_q32_t gyro_ref_sin_grade;
     uint32_t gyro_ref_tick;
-    uint32_t gyro_bias_windows; /* bias windows taken */
-    uint8_t gyro_have_ref;
+    uint32_t gyro_bias_windows; /* bias windows taken (0: none yet, the first window sets it) */
+#endif
+#if OA_WITH_VKF
     oa_q32_t coast_grade_mps2;  /* the vehicle filter's GPS grade term, decaying through an outage */
+#endif
     oa_sentence_t sentence;
     oa_can_t can;
     oa_record_t record;

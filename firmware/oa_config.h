@@ -243,7 +243,7 @@
 #define OA_VKF_GRADE_DECAY_DS 50
 #endif
 #ifndef OA_VKF_COAST_GRADE_SIGMA_MMPS2
-#define OA_VKF_COAST_GRADE_SIGMA_MMPS2 350
+#define OA_VKF_COAST_GRADE_SIGMA_MMPS2 300
 #endif
 /* The vehicle filter's gyro: its bias from the pitch change against the GPS grade's over windows
  * of this length (s), and the pitch change it integrates through an outage leaks away with this

@@ -150,7 +150,7 @@ static oa_q32_t model_sigma(oa_nav_t *nav)
         /* the filter's own P through the coast; the grade is unknown once GPS is out */
         const uint32_t gps_ticks = 2u * nav->cfg.sample_rate_hz / nav->cfg.gps_rate_hz;
         const uint32_t since_gps = nav->tick - nav->last_gps_tick;
-        const uint32_t unknown = since_gps > gps_ticks ? since_gps - gps_ticks : 0u;
+        const uint32_t unknown = since_gps > gps_ticks ? since_gps : 0u; /* from the last GPS speed on */
         return oa_vkf_coast_sigma(&nav->vkf, nav->coast_ticks, oa_q32_sub(nav->speed_mps, nav->vkf.speed_mps, fl),
                                   nav->cfg.coast_grade_sigma_mps2, unknown, fl);
     }

@@ -82,7 +82,9 @@ typedef struct {
     oa_q32_t zupt_accel_sigma_mps2; /* stationary: sample spread over the last second <= this, > 0 */
     oa_q32_t zupt_speed_mps;  /* ... and GPS (coasting: INS) speed <= this, > 0 */
     oa_q32_t zupt_sigma_mps;  /* speed sigma after a zero-velocity update, > 0 */
+#if OA_WITH_VKF
     oa_vkf_config_t vkf;      /* the vehicle filter's settings (strategy vehicle; rate from above) */
+#endif
     oa_q32_t coast_grade_sigma_mps2; /* vehicle: the unknown grade's g sin 1 sigma while coasting,
                                * m/s^2, added to the bias sigma of the speed sigma model, >= 0 */
     uint8_t gate_sigmas;      /* innovation gate, sigmas (0: off, the thesis' path), 0..20 */
