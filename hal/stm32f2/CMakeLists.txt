@@ -64,3 +64,25 @@ endforeach()
 # Call graphs of the core too, so the worst-case stack covers every frame.
 target_compile_options(oa_core PRIVATE -fcallgraph-info=su)
 target_compile_options(oa_drivers PRIVATE -fcallgraph-info=su)
+
+# oneaxis-full-hil.elf: the HIL image with the core the host runs by default (the vehicle
+# filter and the GPS grade, issue 13), so the QEMU bit-exact comparison covers the default
+# estimator while the reference images above keep to the 32 KB / 8 KB budget without it
+# (issue 16's lean core is what makes room). A second copy of the core and the drivers, built
+# with the host's estimator options; no call-graph files, so the reference images' stack
+# analysis sees only their own frames. It fits the STM32F205RF (768 KB flash, 128 KB RAM).
+file(GLOB STM32_FULL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/firmware/*.c ${CMAKE_SOURCE_DIR}/drivers/*.c)
+add_library(oa_core_full STATIC ${STM32_FULL_SOURCES})
+target_include_directories(oa_core_full PUBLIC ${CMAKE_SOURCE_DIR}/firmware ${CMAKE_SOURCE_DIR}/drivers)
+target_compile_options(oa_core_full PRIVATE ${ONEAXIS_FIRMWARE_WARNINGS} -ffreestanding)
+target_compile_definitions(oa_core_full PUBLIC OA_UART_RING_SIZE=256 OA_LS_WINDOW_MAX_S=20 OA_WITH_DR=0
+  OA_WITH_LATENCY_EST=0 OA_WITH_ASF_EST=0)
+add_executable(oneaxis-full-hil.elf ${STM32_DIR}/main.c ${STM32_BOARD_SOURCES})
+target_include_directories(oneaxis-full-hil.elf PRIVATE ${STM32_DIR})
+target_link_libraries(oneaxis-full-hil.elf PRIVATE oa_core_full)
+target_compile_options(oneaxis-full-hil.elf PRIVATE ${ONEAXIS_FIRMWARE_WARNINGS} -ffreestanding)
+target_compile_definitions(oneaxis-full-hil.elf PRIVATE OA_BOARD_HIL=1)
+target_link_options(oneaxis-full-hil.elf PRIVATE -T${STM32_LDSCRIPT} -nostartfiles --specs=nano.specs
+  --specs=nosys.specs -Wl,--defsym=OA_STACK_SIZE=${STM32_STACK_SIZE}
+  -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/oneaxis-full-hil.map -Wl,--print-memory-usage)
+set_target_properties(oneaxis-full-hil.elf PROPERTIES LINK_DEPENDS ${STM32_LDSCRIPT})

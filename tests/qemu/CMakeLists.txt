@@ -3,7 +3,8 @@
 #
 #   qemu.image              cross-build build/cortex-m3 (cmake --workflow --preset cortex-m3)
 #   qemu.footprint          both images within the budget of docs/firmware.md
-#   qemu.hil.<scenario>     oneaxis-hil.elf fed a simulated drive in lockstep; its serial
+#   qemu.hil.<scenario>     oneaxis-full-hil.elf (the core the host runs by default: the
+#                           vehicle filter and the GPS grade) fed a simulated drive in lockstep; its serial
 #                           output must equal `oneaxis replay`'s, sentence for sentence, and
 #                           its solution after every sample the host's, value for value
 #   qemu.adc                oneaxis.elf sampling the emulated ADC at 10 Hz, end to end
@@ -33,14 +34,14 @@ set_tests_properties(qemu.footprint PROPERTIES LABELS "qemu;footprint" FIXTURES_
 
 foreach(scenario car-level car-highway)
   add_test(NAME qemu.hil.${scenario}
-    COMMAND ${QEMU_DIR}/run_hil_scenario.sh ${scenario} ${QEMU_ELF_DIR}/oneaxis-hil.elf ${QEMU_WORK}
+    COMMAND ${QEMU_DIR}/run_hil_scenario.sh ${scenario} ${QEMU_ELF_DIR}/oneaxis-full-hil.elf ${QEMU_WORK}
       $<TARGET_FILE:oneaxis> $<TARGET_FILE:qemu_host_ref>)
   set_tests_properties(qemu.hil.${scenario} PROPERTIES LABELS qemu FIXTURES_REQUIRED qemu_image TIMEOUT 120)
 endforeach()
 
 # Malformed feed records are counted and dropped; nothing accepted is lost (same results).
 add_test(NAME qemu.hil.bad-records
-  COMMAND ${QEMU_DIR}/run_hil_scenario.sh car-level ${QEMU_ELF_DIR}/oneaxis-hil.elf ${QEMU_WORK}
+  COMMAND ${QEMU_DIR}/run_hil_scenario.sh car-level ${QEMU_ELF_DIR}/oneaxis-full-hil.elf ${QEMU_WORK}
     $<TARGET_FILE:oneaxis> $<TARGET_FILE:qemu_host_ref> 20 3)
 set_tests_properties(qemu.hil.bad-records PROPERTIES LABELS qemu FIXTURES_REQUIRED qemu_image TIMEOUT 60)
 
