@@ -576,7 +576,14 @@ void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle)
     cfg->grade.source = OA_GRADE_AUTO;
     cfg->coast_grade_decay_ticks =
         oa_q32_div_int(OA_Q32_FROM_INT((int64_t)OA_VKF_GRADE_DECAY_DS * cfg->nav.sample_rate_hz), 10, &flags);
-    (void)vehicle; /* the ultralight shares the car's tuning today (docs/estimation.md) */
+#if OA_WITH_VKF
+    if (vehicle == OA_VEHICLE_ULTRALIGHT) {
+        /* the thesis' ultralight reads -5 m/s^2 of bias (a steeply mounted sensor, Table 4.4):
+         * a wider bound and prior; the rest is the car's tuning (docs/estimation.md) */
+        cfg->nav.vkf.bias_max_mps2 = oa_q32_from_decimal(OA_VKF_ULTRALIGHT_BIAS_MAX_MMPS2, 3, &flags);
+        cfg->nav.vkf.init_bias_sigma_mps2 = oa_q32_from_decimal(OA_VKF_ULTRALIGHT_INIT_BIAS_SIGMA_MMPS2, 3, &flags);
+    }
+#endif
 }
 
 oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)

@@ -230,6 +230,13 @@
 #ifndef OA_VKF_BIAS_MAX_MMPS2
 #define OA_VKF_BIAS_MAX_MMPS2 3000
 #endif
+/* The ultralight profile's bias bound and initial bias sigma (mm/s^2). */
+#ifndef OA_VKF_ULTRALIGHT_BIAS_MAX_MMPS2
+#define OA_VKF_ULTRALIGHT_BIAS_MAX_MMPS2 8000
+#endif
+#ifndef OA_VKF_ULTRALIGHT_INIT_BIAS_SIGMA_MMPS2
+#define OA_VKF_ULTRALIGHT_INIT_BIAS_SIGMA_MMPS2 4000
+#endif
 #ifndef OA_VKF_JUMP_SIGMAS
 #define OA_VKF_JUMP_SIGMAS 3
 #endif

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # tools/demo.sh - the main job in one command: simulate a car-highway drive (tilt steps at
-# 90-170 s and 220-300 s), replay it through the firmware core with the default strategy,
+# 90-170 s and 220-300 s), replay it through the firmware core with the default estimator (the
+# vehicle filter, docs/estimation.md),
 # print the summary, and write plots into build/demo/.
 #
 # Works on a fresh clone of Debian 12 with gcc, cmake and git: tools/deps.sh installs the

@@ -15,7 +15,7 @@ test_pkgs=(libcmocka-dev libeigen3-dev libgpiod-dev can-utils busybox-static cpi
 
 case "$want" in
   build) pkgs=("${build_pkgs[@]}") ;;
-  demo) pkgs=("${build_pkgs[@]}" python3 python3-numpy python3-matplotlib) ;;
+  demo) pkgs=("${build_pkgs[@]}" libgpiod-dev python3 python3-numpy python3-matplotlib) ;; # hal/linux needs libgpiod at configure
   test|all) pkgs=("${build_pkgs[@]}" "${test_pkgs[@]}") ;;
   *) echo "usage: tools/deps.sh [build|demo|test|all]" >&2; exit 2 ;;
 esac

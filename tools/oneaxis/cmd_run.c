@@ -43,8 +43,10 @@ int oa_cmd_run(int argc, char **argv);
 static const char run_usage[] =
     "usage: oneaxis run --uart DEV [--baud N] --adc IIO_PATH [--can IFACE] [--pps CHIP:LINE]\n"
     "                   [--led CHIP:LINE] [--record FILE] [--nmea-out FILE] [--seconds S]\n"
-    "                   [--dead-reckon]\n"
+    "                   [--dead-reckon] [--vehicle car|ultralight|thesis]\n"
     "\n"
+    "  --vehicle V       the estimator: the vehicle filter tuned for a car (default) or an\n"
+    "                    ultralight, or the thesis' baseline (window LS every 3 s)\n"
     "  --uart DEV        GPS receiver's serial port (raw 8N1)\n"
     "  --baud N          its rate (default 4800)\n"
     "  --adc IIO_PATH    the accelerometer channel, e.g. /sys/bus/iio/devices/iio:device0/in_voltage0_raw\n"
@@ -75,6 +77,7 @@ typedef struct {
     const char *nmea_out_path;
     double seconds;
     int dead_reckon;
+    oa_vehicle_t vehicle;   /* --vehicle: the estimator profile (default car) */
 } run_opts_t;
 
 /* Everything the loop owns, so the HAL callbacks reach it through one ctx. */
@@ -106,6 +109,7 @@ static int parse_opts(int argc, char **argv, run_opts_t *o)
 {
     memset(o, 0, sizeof *o);
     o->baud = 4800;
+    o->vehicle = OA_VEHICLE_CAR;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -123,6 +127,17 @@ static int parse_opts(int argc, char **argv, run_opts_t *o)
         const char *v = argv[++i];
         if (strcmp(a, "--uart") == 0) {
             o->uart_path = v;
+        } else if (strcmp(a, "--vehicle") == 0) {
+            if (strcmp(v, "car") == 0) {
+                o->vehicle = OA_VEHICLE_CAR;
+            } else if (strcmp(v, "ultralight") == 0) {
+                o->vehicle = OA_VEHICLE_ULTRALIGHT;
+            } else if (strcmp(v, "thesis") == 0) {
+                o->vehicle = OA_VEHICLE_THESIS;
+            } else {
+                fprintf(stderr, "oneaxis run: --vehicle %s: car, ultralight or thesis\n%s", v, run_usage);
+                return -1;
+            }
         } else if (strcmp(a, "--baud") == 0) {
             char *end = NULL;
             unsigned long b = strtoul(v, &end, 10);
@@ -421,6 +436,7 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
     cfg.hal.can_send = c->have_can ? run_can_send : NULL;
     cfg.hal.set_led = c->have_led ? run_set_led : NULL;
     cfg.dr_output = o->dead_reckon ? 1u : 0u;
+    oa_app_vehicle_config(&cfg, o->vehicle);
     oa_app_t *app = calloc(1, sizeof *app);
     if (app == NULL || oa_app_init(app, &cfg) != OA_OK) {
         fprintf(stderr, "oneaxis run: the core refused its configuration\n");
