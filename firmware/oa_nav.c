@@ -345,24 +345,34 @@ static void reseed_from_gps(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t gps_speed
     set_speed_sigma(nav, nav->cfg.gps_sigma_mps, (int64_t)nav->tick - (int64_t)obs_tick, nav->cfg.gps_sigma_mps);
 }
 
-/* The vehicle filter at an epoch: its speed, bias and scale error re-seed the history from
- * obs_tick; the speed sigma then coasts on the filter's own P (model_sigma). */
+/* A recursive filter's epoch (rls, vehicle): its speed at obs_tick re-seeds the history
+ * forward with its bias (the scale error is set by the caller first), and its sigmas become
+ * the navigator's. */
+static void take_filter(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t speed_mps, oa_q32_t bias_mps2,
+                        uint32_t updates, oa_q32_t bias_sigma_mps2, oa_q32_t speed_sigma_mps, bool cov_reinit)
+{
+    nav->bias_mps2 = bias_mps2;
+    nav->bias_rate_mps3 = 0;
+    nav->bias_ref_tick = obs_tick;
+    nav->have_bias = updates >= 2u;
+    reseed(nav, obs_tick, speed_mps);
+    nav->bias_sigma_mps2 = bias_sigma_mps2;
+    set_speed_sigma(nav, speed_sigma_mps, (int64_t)nav->tick - (int64_t)obs_tick, speed_sigma_mps);
+    if (cov_reinit) {
+        nav->sticky |= OA_STATUS_COV_REINIT;
+    }
+}
+
+/* The vehicle filter at an epoch; the speed sigma then coasts on the filter's own P
+ * (model_sigma). */
 static oa_err_t vehicle_update(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t accel_sum, oa_q32_t gps_speed_mps)
 {
 #if OA_WITH_VKF
+    const oa_vkf_t *vkf = &nav->vkf;
     (void)oa_vkf_update(&nav->vkf, obs_tick, accel_sum, gps_speed_mps);
-    nav->bias_mps2 = nav->vkf.bias_mps2;
-    nav->scale_err = nav->vkf.scale_err;
-    nav->bias_rate_mps3 = 0;
-    nav->bias_ref_tick = obs_tick;
-    nav->have_bias = nav->vkf.updates >= 2u;
-    reseed(nav, obs_tick, nav->vkf.speed_mps);
-    nav->bias_sigma_mps2 = oa_vkf_bias_sigma(&nav->vkf);
-    oa_q32_t speed_sigma = oa_vkf_speed_sigma(&nav->vkf);
-    set_speed_sigma(nav, speed_sigma, (int64_t)nav->tick - (int64_t)obs_tick, speed_sigma);
-    if (nav->vkf.cov_reinit) {
-        nav->sticky |= OA_STATUS_COV_REINIT;
-    }
+    nav->scale_err = vkf->scale_err;
+    take_filter(nav, obs_tick, vkf->speed_mps, vkf->bias_mps2, vkf->updates, oa_vkf_bias_sigma(vkf),
+                oa_vkf_speed_sigma(vkf), vkf->cov_reinit);
     return OA_OK;
 #else
     (void)nav, (void)obs_tick, (void)accel_sum, (void)gps_speed_mps;
@@ -442,17 +452,8 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
     }
     if (nav->cfg.strategy == OA_STRATEGY_RLS) {
         (void)oa_rls_update(&nav->rls, obs_tick, accel_sum, gps_speed_mps);
-        nav->bias_mps2 = nav->rls.bias_mps2;
-        nav->bias_rate_mps3 = 0;
-        nav->bias_ref_tick = obs_tick;
-        nav->have_bias = nav->rls.updates >= 2u;
-        reseed(nav, obs_tick, nav->rls.speed_mps);
-        nav->bias_sigma_mps2 = oa_rls_bias_sigma(&nav->rls);
-        oa_q32_t rls_sigma = oa_rls_speed_sigma(&nav->rls);
-        set_speed_sigma(nav, rls_sigma, (int64_t)nav->tick - (int64_t)obs_tick, rls_sigma);
-        if (nav->rls.cov_reinit) {
-            nav->sticky |= OA_STATUS_COV_REINIT;
-        }
+        take_filter(nav, obs_tick, nav->rls.speed_mps, nav->rls.bias_mps2, nav->rls.updates,
+                    oa_rls_bias_sigma(&nav->rls), oa_rls_speed_sigma(&nav->rls), nav->rls.cov_reinit);
         return OA_OK;
     }
 
