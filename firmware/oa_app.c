@@ -582,6 +582,7 @@ void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle)
          * a wider bound and prior; the rest is the car's tuning (docs/estimation.md) */
         cfg->nav.vkf.bias_max_mps2 = oa_q32_from_decimal(OA_VKF_ULTRALIGHT_BIAS_MAX_MMPS2, 3, &flags);
         cfg->nav.vkf.init_bias_sigma_mps2 = oa_q32_from_decimal(OA_VKF_ULTRALIGHT_INIT_BIAS_SIGMA_MMPS2, 3, &flags);
+        cfg->nav.vkf.bias_walk_mps2 = oa_q32_from_decimal(OA_VKF_ULTRALIGHT_BIAS_WALK_UMPS2, 6, &flags);
     }
 #endif
 }

@@ -230,12 +230,16 @@
 #ifndef OA_VKF_BIAS_MAX_MMPS2
 #define OA_VKF_BIAS_MAX_MMPS2 3000
 #endif
-/* The ultralight profile's bias bound and initial bias sigma (mm/s^2). */
+/* The ultralight profile: bias bound and initial sigma (mm/s^2), and a faster bias walk (um/s^2
+ * per sqrt(s)): the thesis' flight showed its bias drifting 0.008 m/s^3 (Table 4.4). */
 #ifndef OA_VKF_ULTRALIGHT_BIAS_MAX_MMPS2
 #define OA_VKF_ULTRALIGHT_BIAS_MAX_MMPS2 8000
 #endif
 #ifndef OA_VKF_ULTRALIGHT_INIT_BIAS_SIGMA_MMPS2
 #define OA_VKF_ULTRALIGHT_INIT_BIAS_SIGMA_MMPS2 4000
+#endif
+#ifndef OA_VKF_ULTRALIGHT_BIAS_WALK_UMPS2
+#define OA_VKF_ULTRALIGHT_BIAS_WALK_UMPS2 30000
 #endif
 #ifndef OA_VKF_JUMP_SIGMAS
 #define OA_VKF_JUMP_SIGMAS 3
