@@ -13,26 +13,39 @@ set(STM32_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(STM32_BOARD_SOURCES
   ${STM32_DIR}/startup.c ${STM32_DIR}/stm32_board.c ${STM32_DIR}/stm32_usart.c
   ${STM32_DIR}/stm32_tim.c ${STM32_DIR}/stm32_adc.c ${STM32_DIR}/stm32_iwdg.c
-  ${STM32_DIR}/stm32_bxcan.c ${STM32_DIR}/bxcan_timing.c ${STM32_DIR}/hil_feed.c)
+  ${STM32_DIR}/stm32_bxcan.c ${STM32_DIR}/bxcan_timing.c ${STM32_DIR}/hil_feed.c
+  ${STM32_DIR}/libc_min.c)
+# The size-written mem*/strlen/__udivmoddi4 (libc_min.c): their loops must stay loops, not
+# become calls of memcpy/memset (themselves).
+set_source_files_properties(${STM32_DIR}/libc_min.c PROPERTIES COMPILE_OPTIONS -fno-tree-loop-distribute-patterns)
 
 set(STM32_LDSCRIPT ${STM32_DIR}/stm32f205rf.ld)
 # Main stack (MSP, interrupts nest on it): at least the worst case the footprint script
 # computes from the call graphs (it fails the build's check otherwise).
 set(STM32_STACK_SIZE 2560 CACHE STRING "Main stack bytes of the STM32 image")
 
-# Board-level core options (oa_config.h), to fit the 8 KB RAM budget:
-# - no vehicle filter (OA_WITH_VKF 0) until issue 16's lean core makes room for it (3.5 KB of
-#   flash, 140 B of RAM over the budget with it in);
+# Board-level core options (oa_config.h), to fit the 8 KB RAM budget with the vehicle filter in:
+# - the vehicle filter (OA_WITH_VKF, STM32_WITH_VKF below; 0 builds it out for a smaller part);
 # - the GPS byte ring holds 256 bytes = 267 ms at 9600 baud, far more than the main loop's
-#   longest pass (an LS epoch, ~1 ms at 120 MHz), instead of 1024;
-# - LS windows up to 20 s instead of 60 (thesis: 3 s): the epoch ring (24 B per epoch) and
-#   oa_ls_solve's two per-epoch stack arrays (16 B per epoch) shrink by 40 epochs, 1.6 KB.
-#   A solve uses only the newest window's epochs, so results equal the host's for any
-#   window the board accepts (oa_nav_init refuses a longer one: OA_ERR_INVAL).
+#   longest pass (an LS epoch, ~1.5 ms at 120 MHz), instead of 1024;
+# - the sample ring holds 8 samples (0.8 s at 10 Hz) instead of 32: the main loop takes a sample
+#   every pass and its longest pass is that ~1.5 ms epoch, so one slot is ever in use (the HIL
+#   image pushes one and polls until idle); 192 B of RAM;
+# - LS windows up to 10 s instead of 60 (thesis and board default: 3 s): the epoch ring (24 B
+#   per epoch) and oa_ls_solve's two per-epoch stack arrays (16 B per epoch) shrink by 50
+#   epochs, 2 KB. A solve uses only the newest window's epochs, so results equal the host's for
+#   any window the board accepts (oa_nav_init refuses a longer one: OA_ERR_INVAL).
 # - no scale-factor estimator (OA_WITH_ASF_EST 0): its history and state (680 B RAM, 2 KB
 #   flash) do not fit; oa_app_init refuses asf_est != 0 on the board (docs/firmware.md).
-target_compile_definitions(oa_core PUBLIC OA_UART_RING_SIZE=256 OA_LS_WINDOW_MAX_S=20 OA_WITH_DR=0
-  OA_WITH_LATENCY_EST=0 OA_WITH_ASF_EST=0 OA_WITH_VKF=0)
+# OA_DELAY_BUFFER_SAMPLES stays at the host's 64: an epoch is applied when the next second's
+# first sentence closes it, 10 ticks after it opened, so its GPS speed is latency (20) + 10 =
+# 30 ticks old, and 40 after one skipped second; 32 would reject that one where the host
+# accepts it (docs/firmware.md).
+if(NOT DEFINED STM32_WITH_VKF) # -DSTM32_WITH_VKF=0 on the configure line builds it out
+  set(STM32_WITH_VKF 0)
+endif()
+target_compile_definitions(oa_core PUBLIC OA_UART_RING_SIZE=256 OA_ADC_RING_SIZE=8 OA_LS_WINDOW_MAX_S=10
+  OA_WITH_DR=0 OA_WITH_LATENCY_EST=0 OA_WITH_ASF_EST=0 OA_WITH_VKF=${STM32_WITH_VKF})
 
 find_package(Python3 COMPONENTS Interpreter)
 set(STM32_PYTHON /usr/bin/python3)

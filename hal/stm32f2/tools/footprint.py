@@ -168,7 +168,17 @@ def library_frames(objdump, elf, names):
         m = re.search(r"\tsub(?:\.w|w)?\tsp, (?:sp, )?#(\d+)", line)
         if m:
             frames[current] = frames.get(current, 0) + int(m.group(1))
+        # a pre-indexed store that moves sp (libgcc's __aeabi_uldivmod: strd ip, lr, [sp, #-16]!)
+        m = re.search(r"\tstr[a-z.]*\t[^\[]*\[sp, #-(\d+)\]!", line)
+        if m:
+            frames[current] = frames.get(current, 0) + int(m.group(1))
     return frames
+
+
+# Library helpers that call a function with a call graph of its own (hal/stm32f2/libc_min.c
+# defines __udivmoddi4, which libgcc's division wrappers call): the callee's chain joins the
+# allowance, since no .ci edge leads to it.
+LIBRARY_CALLS = {"__aeabi_uldivmod": "__udivmoddi4", "__aeabi_ldivmod": "__udivmoddi4"}
 
 
 def functions_without_graph(nm, elf, nodes):
@@ -217,6 +227,10 @@ def main():
     # Library helpers are leaves or call one another (__aeabi_ldivmod -> __udivmoddi4): their
     # frames summed bound any chain of them, added once on top of the deepest C chain.
     lib_allowance = sum(libs.values())
+    for callee in sorted({c for w, c in LIBRARY_CALLS.items() if w in libs and c not in libs and c in nodes}):
+        depth, _, _ = worst_path(nodes, edges, callee)
+        libs[callee] = depth
+        lib_allowance += depth
     lines.append("%s: library frames (no call graph; summed as an allowance of %d bytes): %s" % (
         name, lib_allowance, " ".join("%s=%d" % kv for kv in sorted(libs.items())) or "none"))
     if nodes:
