@@ -70,7 +70,9 @@ static bool is_digit(char ch)
 /* A decimal field: [sign] digits [. digits]; empty is absent. */
 static bool parse_dec(ctx_t *c, const fields_t *f, uint8_t i, bool allow_sign, oa_nmea_dec_t *out)
 {
-    memset(out, 0, sizeof *out);
+    out->value = 0; /* field by field, not a memset call: this runs for every field */
+    out->scale = 0;
+    out->present = false;
     if (i >= f->count || f->len[i] == 0u) {
         return true;
     }
@@ -144,39 +146,63 @@ static bool parse_char(ctx_t *c, const fields_t *f, uint8_t i, const char *allow
     if (i >= f->count || f->len[i] == 0u) {
         return true;
     }
-    if (f->len[i] != 1u || strchr(allowed, f->start[i][0]) == NULL) {
-        return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
+    const char ch = f->start[i][0]; /* never NUL: the field walk stops at one */
+    if (f->len[i] == 1u) {
+        for (const char *a = allowed; *a != '\0'; a++) { /* the sets are at most 10 letters */
+            if (*a == ch) {
+                *out = ch;
+                return true;
+            }
+        }
     }
-    *out = f->start[i][0];
-    return true;
+    return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
+}
+
+/* The value of n decimal digits at p (the caller has checked they are digits; n <= 9). */
+static uint32_t digits_u32(const char *p, unsigned n)
+{
+    uint32_t v = 0;
+    for (unsigned k = 0; k < n; k++) {
+        v = v * 10u + (uint32_t)(p[k] - '0');
+    }
+    return v;
 }
 
 /* hhmmss[.s...] -> ms of day. */
 static bool parse_time(ctx_t *c, const fields_t *f, uint8_t i, oa_nmea_time_t *out)
 {
     oa_nmea_dec_t d;
-    memset(out, 0, sizeof *out);
+    out->ms = 0;
+    out->present = false;
     if (!parse_dec(c, f, i, false, &d)) {
         return false;
     }
     if (!d.present) {
         return true;
     }
-    int64_t whole = d.value / pow10_tab[d.scale];
-    int64_t frac = d.value % pow10_tab[d.scale];
     uint8_t int_digits = (uint8_t)(f->len[i] - (d.scale > 0u ? d.scale + 1u : 0u));
     if (int_digits != 6u) {
         return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
     }
-    int64_t hh = whole / 10000;
-    int64_t mm = (whole / 100) % 100;
-    int64_t ss = whole % 100;
-    if (hh > 23 || mm > 59 || ss > 60) {
+    /* parse_dec accepted it unsigned: with a fraction it is "hhmmss.f..." (6 digits before
+     * the dot), read off the characters; without one it is at most six characters, a value
+     * below 10^6 ("12511." included, read as 01:25:11 as always). 32-bit arithmetic either
+     * way: the M3's hardware divide, no 64-bit library division. */
+    const char *p = f->start[i];
+    uint32_t whole = d.scale > 0u ? digits_u32(p, 6u) : (uint32_t)d.value;
+    uint32_t hh = whole / 10000u;
+    uint32_t mm = (whole / 100u) % 100u;
+    uint32_t ss = whole % 100u;
+    if (hh > 23u || mm > 59u || ss > 60u) {
         return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
     }
-    /* sub-ms digits dropped: rounding could carry into the next second */
-    int64_t ms = d.scale <= 3u ? frac * pow10_tab[3u - d.scale] : frac / pow10_tab[d.scale - 3u];
-    out->ms = (uint32_t)(((hh * 60 + mm) * 60 + ss) * 1000 + ms);
+    /* the first three fraction digits, zero-padded; sub-ms digits dropped: rounding could
+     * carry into the next second */
+    uint32_t ms = 0;
+    for (unsigned k = 0; k < 3u; k++) {
+        ms = ms * 10u + (k < d.scale ? (uint32_t)(p[7u + k] - '0') : 0u);
+    }
+    out->ms = ((hh * 60u + mm) * 60u + ss) * 1000u + ms;
     out->present = true;
     return true;
 }
@@ -185,7 +211,10 @@ static bool parse_time(ctx_t *c, const fields_t *f, uint8_t i, oa_nmea_time_t *o
 static bool parse_date(ctx_t *c, const fields_t *f, uint8_t i, oa_nmea_date_t *out)
 {
     oa_nmea_dec_t d;
-    memset(out, 0, sizeof *out);
+    out->year = 0;
+    out->month = 0;
+    out->day = 0;
+    out->present = false;
     if (!parse_dec(c, f, i, false, &d)) {
         return false;
     }
@@ -195,15 +224,18 @@ static bool parse_date(ctx_t *c, const fields_t *f, uint8_t i, oa_nmea_date_t *o
     if (d.scale != 0u || f->len[i] != 6u) {
         return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
     }
-    int64_t day = d.value / 10000;
-    int64_t month = (d.value / 100) % 100;
-    int64_t yy = d.value % 100;
-    if (day < 1 || day > 31 || month < 1 || month > 12) {
+    /* at most six digits (a trailing '.' may be one of the six characters): below 10^6, so
+     * 32-bit arithmetic, the hardware's divide on the M3 instead of a 64-bit library call */
+    uint32_t v = (uint32_t)d.value;
+    uint32_t day = v / 10000u;
+    uint32_t month = (v / 100u) % 100u;
+    uint32_t yy = v % 100u;
+    if (day < 1u || day > 31u || month < 1u || month > 12u) {
         return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
     }
     out->day = (uint8_t)day;
     out->month = (uint8_t)month;
-    out->year = (uint16_t)(yy >= 80 ? 1900 + yy : 2000 + yy);
+    out->year = (uint16_t)(yy >= 80u ? 1900u + yy : 2000u + yy);
     out->present = true;
     return true;
 }
@@ -215,7 +247,8 @@ static bool parse_angle(ctx_t *c, const fields_t *f, uint8_t i, int64_t max_deg,
     oa_nmea_dec_t d;
     char hemi = 0;
     const char allowed[3] = {pos, neg, '\0'};
-    memset(out, 0, sizeof *out);
+    out->ndeg = 0;
+    out->present = false;
     if (!parse_dec(c, f, i, false, &d) || !parse_char(c, f, (uint8_t)(i + 1u), allowed, &hemi)) {
         return false;
     }
@@ -226,7 +259,9 @@ static bool parse_angle(ctx_t *c, const fields_t *f, uint8_t i, int64_t max_deg,
         return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 2u));
     }
     int64_t unit = pow10_tab[d.scale];
-    int64_t deg = d.value / (100 * unit);
+    /* value >= 0 (no sign accepted): an unsigned division, the one library division the
+     * image keeps anyway (__aeabi_uldivmod), instead of a signed one pulled in for this */
+    int64_t deg = (int64_t)((uint64_t)d.value / (uint64_t)(100 * unit));
     int64_t min_scaled = d.value - deg * 100 * unit; /* minutes * 10^scale */
     if (min_scaled >= 60 * unit || deg > max_deg || (deg == max_deg && min_scaled != 0)) {
         return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
@@ -348,9 +383,9 @@ static bool parse_address(ctx_t *c, const char *addr, size_t n, oa_nmea_sentence
     if (n >= 1u && addr[0] == 'P') {
         /* proprietary: the maker decides the rest ("$PSRFTXTVersion GSW3..."), we need two */
         out->talker[0] = 'P';
-        if (n == 5u && memcmp(addr, "PGRMV", 5) == 0) {
+        if (n == 5u && addr[1] == 'G' && addr[2] == 'R' && addr[3] == 'M' && addr[4] == 'V') {
             out->type = OA_NMEA_PGRMV;
-        } else if (n == 5u && memcmp(addr, "PGRME", 5) == 0) {
+        } else if (n == 5u && addr[1] == 'G' && addr[2] == 'R' && addr[3] == 'M' && addr[4] == 'E') {
             out->type = OA_NMEA_PGRME;
         } else {
             return fail(c, OA_NMEA_REJ_UNSUPPORTED, 0);
@@ -375,7 +410,7 @@ static bool parse_address(ctx_t *c, const char *addr, size_t n, oa_nmea_sentence
         oa_nmea_type_t type;
     } ids[] = {{"GGA", OA_NMEA_GGA}, {"RMC", OA_NMEA_RMC}, {"VTG", OA_NMEA_VTG}, {"GSA", OA_NMEA_GSA}};
     for (size_t k = 0; k < sizeof ids / sizeof ids[0]; k++) {
-        if (memcmp(addr + 2, ids[k].id, 3) == 0) {
+        if (addr[2] == ids[k].id[0] && addr[3] == ids[k].id[1] && addr[4] == ids[k].id[2]) {
             out->type = ids[k].type;
             return true;
         }
