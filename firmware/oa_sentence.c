@@ -18,14 +18,10 @@
 #define SIGMA_DECIMALS 3u
 #define SIGMA_LIMIT 999999    /* 0 .. 999.999 m/s */
 #define DISTANCE_INT_LIMIT 9999999 /* +-9 999 999.x m: 7 integer digits */
+#if SPEED_LIMIT != BIAS_LIMIT || SPEED_LIMIT != SIGMA_LIMIT
+#error "oa_sentence_encode's field loop takes one limit for speed, bias and sigma"
+#endif
 #define MS_PER_DAY 86400000u
-
-/* A bounded writer into the caller's buffer. */
-typedef struct {
-    char *buf;
-    size_t cap;
-    size_t len;
-} writer_t;
 
 /* Counters stop at UINT32_MAX rather than wrap back to small numbers. */
 static void count_one(uint32_t *counter)
@@ -35,64 +31,56 @@ static void count_one(uint32_t *counter)
     }
 }
 
-static void put_char(writer_t *w, char c)
-{
-    if (w->len + 1u < w->cap) { /* always keep room for the NUL */
-        w->buf[w->len] = c;
-        w->len++;
-    }
-}
+/* The formatters write through a bare cursor and return it advanced: every encoder checks
+ * cap >= OA_SENTENCE_BUF_SIZE once, and every field is clamped to its width, so no sentence
+ * can pass OA_SENTENCE_MAX_LEN ($INGGA at its widest is 69, $INGST 63;
+ * test_oa_sentence.c writes every field at its widest) and no character needs a bounds
+ * check of its own. */
 
-/* Unsigned decimal, at least min_digits digits (zero-padded). At most 20 digits. */
-static void put_uint(writer_t *w, uint64_t v, unsigned min_digits)
+/* Unsigned decimal, at least min_digits (<= 10) digits, zero-padded. Every number of these
+ * sentences fits 32 bits, where the M3 divides in hardware (no 64-bit library division). */
+static char *put_uint(char *p, uint32_t v, unsigned min_digits)
 {
-    char digits[20];
+    char digits[10];
     unsigned n = 0;
-    /* 64-bit division is a library call on Cortex-M; every field of the sentence fits
-     * 32 bits, where the hardware divides (M3) or the compiler multiplies by 1/10 */
-    while (v > UINT32_MAX && n < sizeof digits) {
+    do {
         digits[n] = (char)('0' + (char)(v % 10u));
         v /= 10u;
         n++;
-    }
-    uint32_t v32 = (uint32_t)v;
-    do {
-        digits[n] = (char)('0' + (char)(v32 % 10u));
-        v32 /= 10u;
-        n++;
-    } while (v32 != 0u && n < sizeof digits);
+    } while (v != 0u); /* at most 10 digits */
     while (n < min_digits && n < sizeof digits) {
         digits[n] = '0';
         n++;
     }
     while (n > 0u) {
         n--;
-        put_char(w, digits[n]);
+        *p++ = digits[n];
     }
+    return p;
 }
 
-static uint64_t pow10_u64(unsigned decimals)
+static uint32_t pow10_u32(unsigned decimals)
 {
-    uint64_t p = 1u;
+    uint32_t p = 1u;
     for (unsigned i = 0; i < decimals && i < 9u; i++) {
         p *= 10u;
     }
     return p;
 }
 
-/* A decimal integer value/10^decimals as "[-]int.frac". */
-static void put_fixed(writer_t *w, int64_t value, unsigned decimals)
+/* A decimal integer value/10^decimals as "[-]int.frac" (decimals 1..4; the callers' clamps
+ * keep the integer part below 10^7 and so inside 32 bits). */
+static char *put_fixed(char *p, int64_t value, unsigned decimals)
 {
     uint64_t mag = value < 0 ? (uint64_t)0 - (uint64_t)value : (uint64_t)value;
-    uint64_t scale = pow10_u64(decimals);
+    uint32_t scale = pow10_u32(decimals);
     if (value < 0) {
-        put_char(w, '-');
+        *p++ = '-';
     }
-    put_uint(w, mag / scale, 1u);
-    if (decimals > 0u) {
-        put_char(w, '.');
-        put_uint(w, mag % scale, decimals);
-    }
+    uint32_t whole = (uint32_t)(mag / scale); /* one division: the remainder from it */
+    p = put_uint(p, whole, 1u);
+    *p++ = '.';
+    return put_uint(p, (uint32_t)(mag - (uint64_t)whole * scale), decimals);
 }
 
 /* Round q to decimals and clamp to [lo, hi] (in units of the last decimal). */
@@ -114,59 +102,63 @@ static int64_t to_field(oa_sentence_t *enc, oa_q32_t q, uint8_t decimals, int64_
 }
 
 /* Upper-case hex, at least two digits (status fits 8 bits today, 32 tomorrow). */
-static void put_hex(writer_t *w, uint32_t v)
+static const char hex_digits[] = "0123456789ABCDEF";
+
+static char *put_hex(char *p, uint32_t v)
 {
-    static const char hex[] = "0123456789ABCDEF";
     unsigned digits = 8u;
     while (digits > 2u && ((v >> (4u * (digits - 1u))) & 0xFu) == 0u) {
         digits--;
     }
     for (unsigned i = digits; i > 0u; i--) {
-        put_char(w, hex[(v >> (4u * (i - 1u))) & 0xFu]);
+        *p++ = hex_digits[(v >> (4u * (i - 1u))) & 0xFu];
     }
+    return p;
 }
 
 /* UTC as hhmmss.ss, truncated to 0.01 s so 23:59:59.995 never prints as 24:00:00.00;
  * unknown (UINT32_MAX) or not a time of day (counted): empty. */
-static void put_utc(oa_sentence_t *enc, writer_t *w, uint32_t utc_ms)
+static char *put_utc(oa_sentence_t *enc, char *p, uint32_t utc_ms)
 {
     if (utc_ms < MS_PER_DAY) {
         uint32_t utc_s = utc_ms / 1000u;
-        put_uint(w, utc_s / 3600u, 2u);
-        put_uint(w, (utc_s / 60u) % 60u, 2u);
-        put_uint(w, utc_s % 60u, 2u);
-        put_char(w, '.');
-        put_uint(w, (utc_ms % 1000u) / 10u, 2u);
+        p = put_uint(p, utc_s / 3600u, 2u);
+        p = put_uint(p, (utc_s / 60u) % 60u, 2u);
+        p = put_uint(p, utc_s % 60u, 2u);
+        *p++ = '.';
+        p = put_uint(p, (utc_ms % 1000u) / 10u, 2u);
     } else if (utc_ms != UINT32_MAX) {
         count_one(&enc->bad_utc);
     }
+    return p;
 }
 
-/* "*hh\r\n" over what the writer holds after its '$'; the length written. */
-static size_t finish(oa_sentence_t *enc, writer_t *w)
+/* "*hh\r\n" and the NUL after what buf holds from its '$' up to p; the length written. */
+static size_t finish(oa_sentence_t *enc, char *buf, char *p)
 {
-    static const char hex[] = "0123456789ABCDEF";
-    uint8_t sum = oa_sentence_checksum(w->buf + 1, w->len - 1u);
-    put_char(w, '*');
-    put_char(w, hex[sum >> 4]);
-    put_char(w, hex[sum & 0xFu]);
-    put_char(w, '\r');
-    put_char(w, '\n');
-    w->buf[w->len] = '\0';
+    size_t len = (size_t)(p - buf);
+    uint8_t sum = oa_sentence_checksum(buf + 1, len - 1u);
+    p[0] = '*';
+    p[1] = hex_digits[sum >> 4];
+    p[2] = hex_digits[sum & 0xFu];
+    p[3] = '\r';
+    p[4] = '\n';
+    p[5] = '\0';
     count_one(&enc->sentences);
-    return w->len;
+    return len + 5u;
 }
 
-static void put_text(writer_t *w, const char *text)
+static char *put_text(char *p, const char *text)
 {
     for (; *text != '\0'; text++) {
-        put_char(w, *text);
+        *p++ = *text;
     }
+    return p;
 }
 
 /* An angle in nano-degrees as [d]ddmm.mmmmm,H (deg_digits 2 or 3), clamped to +-limit deg. */
-static void put_angle(oa_sentence_t *enc, writer_t *w, int64_t ndeg, int64_t limit_deg, unsigned deg_digits,
-                      char pos, char neg)
+static char *put_angle(oa_sentence_t *enc, char *p, int64_t ndeg, int64_t limit_deg, unsigned deg_digits,
+                       char pos, char neg)
 {
     const int64_t ndeg_per_deg = 1000000000;
     const int64_t limit = limit_deg * ndeg_per_deg;
@@ -183,17 +175,18 @@ static void put_angle(oa_sentence_t *enc, writer_t *w, int64_t ndeg, int64_t lim
         min_e5 -= 6000000u;
         deg++;
     }
-    put_uint(w, deg, deg_digits);
-    put_uint(w, min_e5 / 100000u, 2u);
-    put_char(w, '.');
-    put_uint(w, min_e5 % 100000u, 5u);
-    put_char(w, ',');
+    p = put_uint(p, deg, deg_digits);
+    p = put_uint(p, min_e5 / 100000u, 2u);
+    *p++ = '.';
+    p = put_uint(p, min_e5 % 100000u, 5u);
+    *p++ = ',';
     /* not a ternary: it would promote both chars to int and narrow back (clang-tidy) */
     if (ndeg < 0) {
-        put_char(w, neg);
+        *p++ = neg;
     } else {
-        put_char(w, pos);
+        *p++ = pos;
     }
+    return p;
 }
 
 static bool dr_args_ok(oa_sentence_t *enc, const oa_sentence_dr_t *dr, const char *buf, size_t cap)
@@ -210,22 +203,21 @@ size_t oa_sentence_encode_dr_gga(oa_sentence_t *enc, const oa_sentence_dr_t *dr,
     if (enc == NULL || !dr_args_ok(enc, dr, buf, cap)) {
         return 0;
     }
-    writer_t w = {buf, cap, 0};
     uint32_t status = 0;
-    put_text(&w, "$INGGA,");
-    put_utc(enc, &w, dr->utc_ms);
-    put_char(&w, ',');
-    put_angle(enc, &w, dr->lat_ndeg, 90, 2u, 'N', 'S');
-    put_char(&w, ',');
-    put_angle(enc, &w, dr->lon_ndeg, 180, 3u, 'E', 'W');
-    put_text(&w, ",6,");
-    put_uint(&w, dr->satellites > 99u ? 99u : dr->satellites, 2u);
-    put_text(&w, ",,");
+    char *p = put_text(buf, "$INGGA,");
+    p = put_utc(enc, p, dr->utc_ms);
+    *p++ = ',';
+    p = put_angle(enc, p, dr->lat_ndeg, 90, 2u, 'N', 'S');
+    *p++ = ',';
+    p = put_angle(enc, p, dr->lon_ndeg, 180, 3u, 'E', 'W');
+    p = put_text(p, ",6,");
+    p = put_uint(p, dr->satellites > 99u ? 99u : dr->satellites, 2u);
+    p = put_text(p, ",,");
     if (dr->have_alt) {
-        put_fixed(&w, to_field(enc, dr->alt_m, 1u, -99999, 99999, &status), 1u);
+        p = put_fixed(p, to_field(enc, dr->alt_m, 1u, -99999, 99999, &status), 1u);
     }
-    put_text(&w, ",M,,M,,");
-    return finish(enc, &w);
+    p = put_text(p, ",M,,M,,");
+    return finish(enc, buf, p);
 }
 
 size_t oa_sentence_encode_dr_gst(oa_sentence_t *enc, const oa_sentence_dr_t *dr, char *buf, size_t cap)
@@ -233,21 +225,20 @@ size_t oa_sentence_encode_dr_gst(oa_sentence_t *enc, const oa_sentence_dr_t *dr,
     if (enc == NULL || !dr_args_ok(enc, dr, buf, cap)) {
         return 0;
     }
-    writer_t w = {buf, cap, 0};
     uint32_t status = 0;
     int64_t sigma = to_field(enc, dr->sigma_m, 1u, 0, 999999, &status);
-    put_text(&w, "$INGST,");
-    put_utc(enc, &w, dr->utc_ms);
-    put_text(&w, ",,");
+    char *p = put_text(buf, "$INGST,");
+    p = put_utc(enc, p, dr->utc_ms);
+    p = put_text(p, ",,");
     for (unsigned i = 0; i < 5u; i++) {
         if (i == 2u) {
-            put_text(&w, "0.0"); /* orientation of the (circular) error ellipse */
+            p = put_text(p, "0.0"); /* orientation of the (circular) error ellipse */
         } else {
-            put_fixed(&w, sigma, 1u);
+            p = put_fixed(p, sigma, 1u);
         }
-        put_char(&w, ',');
+        *p++ = ',';
     }
-    return finish(enc, &w);
+    return finish(enc, buf, p);
 }
 
 void oa_sentence_default_config(oa_sentence_config_t *cfg)
@@ -282,7 +273,8 @@ bool oa_sentence_due(const oa_sentence_t *enc, uint32_t tick)
         return false;
     }
     /* A sentence whenever tick * rate / sample_rate reaches a new integer. */
-    uint64_t phase = ((uint64_t)tick * enc->cfg.rate_hz) % OA_SAMPLE_RATE_HZ;
+    /* (tick * rate) mod R == ((tick mod R) * rate) mod R: 32-bit, no overflow (rate <= R) */
+    uint32_t phase = ((tick % OA_SAMPLE_RATE_HZ) * enc->cfg.rate_hz) % OA_SAMPLE_RATE_HZ;
     return phase < enc->cfg.rate_hz;
 }
 
@@ -307,43 +299,29 @@ size_t oa_sentence_encode(oa_sentence_t *enc, const oa_solution_t *sol, char *bu
         count_one(&enc->rejected_calls);
         return 0;
     }
-    writer_t w = {buf, cap, 0};
     uint32_t status = sol->status;
-    static const char head[] = "$POAX";
-    for (size_t i = 0; i + 1u < sizeof head; i++) {
-        put_char(&w, head[i]);
+    char *p = put_text(buf, "$POAX,");
+    p = put_utc(enc, p, sol->utc_ms);
+
+    /* speed, distance, bias, speed sigma: one loop, so the 64-bit arguments are set up once.
+     * Bias and its sigma mean nothing before the first GPS epoch: empty, not 0. */
+    const oa_q32_t values[4] = {sol->speed_mps, sol->distance_m, sol->bias_mps2, sol->speed_sigma_mps};
+    const uint8_t decimals[4] = {SPEED_DECIMALS, enc->cfg.distance_decimals, BIAS_DECIMALS, SIGMA_DECIMALS};
+    int64_t distance_unit = (int64_t)pow10_u32(enc->cfg.distance_decimals);
+    for (unsigned i = 0; i < 4u; i++) {
+        *p++ = ',';
+        if (i >= 2u && sol->epochs == 0u) {
+            continue;
+        }
+        /* SPEED_LIMIT, BIAS_LIMIT and SIGMA_LIMIT are the same 6 digits */
+        int64_t hi = i == 1u ? DISTANCE_INT_LIMIT * distance_unit + (distance_unit - 1) : SPEED_LIMIT;
+        int64_t lo = i == 3u ? 0 : -hi;
+        p = put_fixed(p, to_field(enc, values[i], decimals[i], lo, hi, &status), decimals[i]);
     }
 
-    put_char(&w, ',');
-    put_utc(enc, &w, sol->utc_ms);
-
-    put_char(&w, ',');
-    put_fixed(&w, to_field(enc, sol->speed_mps, SPEED_DECIMALS, -SPEED_LIMIT, SPEED_LIMIT, &status),
-              SPEED_DECIMALS);
-
-    uint8_t distance_decimals = enc->cfg.distance_decimals;
-    int64_t distance_unit = (int64_t)pow10_u64(distance_decimals);
-    int64_t distance_limit = DISTANCE_INT_LIMIT * distance_unit + (distance_unit - 1);
-    put_char(&w, ',');
-    put_fixed(&w, to_field(enc, sol->distance_m, distance_decimals, -distance_limit, distance_limit, &status),
-              distance_decimals);
-
-    /* Bias and its sigma mean nothing before the first GPS epoch: empty, not 0. */
-    put_char(&w, ',');
-    int64_t sigma = 0;
-    if (sol->epochs != 0u) {
-        put_fixed(&w, to_field(enc, sol->bias_mps2, BIAS_DECIMALS, -BIAS_LIMIT, BIAS_LIMIT, &status),
-                  BIAS_DECIMALS);
-        sigma = to_field(enc, sol->speed_sigma_mps, SIGMA_DECIMALS, 0, SIGMA_LIMIT, &status);
-    }
-    put_char(&w, ',');
-    if (sol->epochs != 0u) {
-        put_fixed(&w, sigma, SIGMA_DECIMALS);
-    }
-
-    put_char(&w, ',');
-    put_hex(&w, status);
-    put_char(&w, ',');
-    put_uint(&w, sol->resets, 1u);
-    return finish(enc, &w);
+    *p++ = ',';
+    p = put_hex(p, status);
+    *p++ = ',';
+    p = put_uint(p, sol->resets, 1u);
+    return finish(enc, buf, p);
 }
