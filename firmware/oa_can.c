@@ -9,6 +9,7 @@
  */
 #include "oa_can.h"
 
+#include <stddef.h>
 
 #include "oa_fix.h"
 
@@ -49,6 +50,22 @@ static void put_bits(uint8_t *data, unsigned start, unsigned size, uint64_t raw)
     }
 }
 
+/* One signal of an 11-bit frame, as a table row: where it sits, and where its value is in
+ * the input struct (oa_solution_t or oa_can_diag_t). The frames are packed by one loop over
+ * their rows (pack_rows) instead of a call sequence per frame: the 64-bit arguments are set
+ * up in one place. */
+enum {
+    SIG_SIGNED = 1u << 0, /* two's complement; else unsigned */
+    SIG_COUNT = 1u << 1   /* a uint32_t counter (saturates in its field); else a Q32 value */
+};
+typedef struct {
+    uint8_t start;    /* first bit, Intel (little-endian) order */
+    uint8_t size;     /* bits, 1..32 */
+    uint8_t flags;    /* SIG_* */
+    uint8_t decimals; /* Q32 rows: the factor is 10^-decimals per bit */
+    uint8_t offset;   /* offsetof the value in the input struct */
+} signal_row_t;
+
 /* Clamp v into the raw range of a size-bit signal (signed or not) and place it. */
 static void put_signal(packer_t *p, unsigned start, unsigned size, bool is_signed, int64_t v)
 {
@@ -65,22 +82,30 @@ static void put_signal(packer_t *p, unsigned start, unsigned size, bool is_signe
     put_bits(p->frame->data, start, size, (uint64_t)v & mask);
 }
 
-/* A Q32 physical value at a factor of 10^-decimals per bit. */
-static void put_decimal(packer_t *p, unsigned start, unsigned size, bool is_signed, oa_q32_t q,
-                        uint8_t decimals)
+/* Every row of a frame, in order: a Q32 physical value rounded once to 10^-decimals per bit
+ * (oa_q32_to_decimal), or a counter; each clamped to its field. */
+static void pack_rows(packer_t *p, const signal_row_t *rows, unsigned n, const void *input)
 {
-    uint32_t fix_flags = 0;
-    int64_t v = oa_q32_to_decimal(q, decimals, &fix_flags);
-    if (fix_flags != 0u) {
-        p->saturated = true;
+    const uint8_t *base = input; /* read by __builtin_memcpy: no alignment or aliasing assumption, and inlined
+                                  * even where -ffreestanding turns memcpy into a call */
+    for (unsigned i = 0; i < n; i++) {
+        const signal_row_t *r = &rows[i];
+        int64_t v;
+        if ((r->flags & SIG_COUNT) != 0u) {
+            uint32_t count;
+            __builtin_memcpy(&count, base + r->offset, sizeof count);
+            v = (int64_t)count;
+        } else {
+            oa_q32_t q;
+            __builtin_memcpy(&q, base + r->offset, sizeof q);
+            uint32_t fix_flags = 0;
+            v = oa_q32_to_decimal(q, r->decimals, &fix_flags);
+            if (fix_flags != 0u) {
+                p->saturated = true;
+            }
+        }
+        put_signal(p, r->start, r->size, (r->flags & SIG_SIGNED) != 0u, v);
     }
-    put_signal(p, start, size, is_signed, v);
-}
-
-/* A counter that saturates in its field (a count must never wrap to look small). */
-static void put_count(packer_t *p, unsigned start, unsigned size, uint32_t count)
-{
-    put_signal(p, start, size, false, (int64_t)count);
 }
 
 static bool begin(oa_can_t *can, const void *input, oa_can_frame_t *frame, packer_t *p)
@@ -114,6 +139,52 @@ static void finish(oa_can_t *can, oa_can_msg_t msg, packer_t *p)
         count_one(&can->saturated_frames);
     }
 }
+
+/* begin, the rows, finish: a whole 11-bit frame of the table kind. */
+static oa_err_t pack_frame(oa_can_t *can, oa_can_msg_t msg, const signal_row_t *rows, unsigned n,
+                           const void *input, oa_can_frame_t *frame)
+{
+    packer_t p;
+    if (!begin(can, input, frame, &p)) {
+        return OA_ERR_INVAL;
+    }
+    pack_rows(&p, rows, n, input);
+    finish(can, msg, &p);
+    return OA_OK;
+}
+
+#define SOL(field) ((uint8_t)offsetof(oa_solution_t, field))
+#define DIAG(field) ((uint8_t)offsetof(oa_can_diag_t, field))
+
+static const signal_row_t motion_rows[] = {
+    {0u, 24u, SIG_SIGNED, 3u, SOL(speed_mps)},
+    {24u, 16u, SIG_SIGNED, 3u, SOL(accel_mps2)},
+};
+static const signal_row_t distance_rows[] = {
+    {0u, 32u, SIG_SIGNED, 2u, SOL(distance_m)},
+    {32u, 16u, 0u, 2u, SOL(distance_sigma_m)},
+};
+static const signal_row_t estimator_rows[] = {
+    {0u, 20u, SIG_SIGNED, 4u, SOL(bias_mps2)},
+    {20u, 16u, 0u, 3u, SOL(speed_sigma_mps)},
+    {36u, 12u, SIG_COUNT, 0u, SOL(resets)},
+};
+static const signal_row_t aiding_rows[] = {
+    {0u, 20u, SIG_SIGNED, 3u, SOL(gps_speed_mps)},
+    {20u, 16u, SIG_COUNT, 0u, SOL(epochs)},
+    {36u, 12u, SIG_SIGNED, 4u, SOL(bias_rate_mps3)},
+};
+static const signal_row_t diag_rows[] = {
+    {0u, 16u, SIG_COUNT, 0u, DIAG(rejected_lines)},
+    {16u, 8u, SIG_COUNT, 0u, DIAG(ring_overruns)},
+    {24u, 8u, SIG_COUNT, 0u, DIAG(sample_gaps)},
+    {32u, 8u, SIG_COUNT, 0u, DIAG(can_send_failures)},
+    {40u, 8u, SIG_COUNT, 0u, DIAG(gps_rejected)},
+};
+/* Every offset must fit the row's uint8_t. */
+_Static_assert(sizeof(oa_solution_t) <= 256u && sizeof(oa_can_diag_t) <= 256u, "signal_row_t.offset is 8 bits");
+
+#define ROWS(t) (t), (unsigned)(sizeof(t) / sizeof((t)[0]))
 
 void oa_can_default_config(oa_can_config_t *cfg)
 {
@@ -154,8 +225,7 @@ oa_err_t oa_can_pack_motion(oa_can_t *can, const oa_solution_t *sol, oa_can_fram
     if (!begin(can, sol, frame, &p)) {
         return OA_ERR_INVAL;
     }
-    put_decimal(&p, 0u, 24u, true, sol->speed_mps, 3u);
-    put_decimal(&p, 24u, 16u, true, sol->accel_mps2, 3u);
+    pack_rows(&p, ROWS(motion_rows), sol);
     if (sol->status > 0xFFu) {
         p.saturated = true; /* a status bit the frame cannot carry */
     }
@@ -170,55 +240,22 @@ oa_err_t oa_can_pack_motion(oa_can_t *can, const oa_solution_t *sol, oa_can_fram
 
 oa_err_t oa_can_pack_distance(oa_can_t *can, const oa_solution_t *sol, oa_can_frame_t *frame)
 {
-    packer_t p;
-    if (!begin(can, sol, frame, &p)) {
-        return OA_ERR_INVAL;
-    }
-    put_decimal(&p, 0u, 32u, true, sol->distance_m, 2u);
-    put_decimal(&p, 32u, 16u, false, sol->distance_sigma_m, 2u);
-    finish(can, OA_CAN_MSG_DISTANCE, &p);
-    return OA_OK;
+    return pack_frame(can, OA_CAN_MSG_DISTANCE, ROWS(distance_rows), sol, frame);
 }
 
 oa_err_t oa_can_pack_estimator(oa_can_t *can, const oa_solution_t *sol, oa_can_frame_t *frame)
 {
-    packer_t p;
-    if (!begin(can, sol, frame, &p)) {
-        return OA_ERR_INVAL;
-    }
-    put_decimal(&p, 0u, 20u, true, sol->bias_mps2, 4u);
-    put_decimal(&p, 20u, 16u, false, sol->speed_sigma_mps, 3u);
-    put_count(&p, 36u, 12u, sol->resets);
-    finish(can, OA_CAN_MSG_ESTIMATOR, &p);
-    return OA_OK;
+    return pack_frame(can, OA_CAN_MSG_ESTIMATOR, ROWS(estimator_rows), sol, frame);
 }
 
 oa_err_t oa_can_pack_aiding(oa_can_t *can, const oa_solution_t *sol, oa_can_frame_t *frame)
 {
-    packer_t p;
-    if (!begin(can, sol, frame, &p)) {
-        return OA_ERR_INVAL;
-    }
-    put_decimal(&p, 0u, 20u, true, sol->gps_speed_mps, 3u);
-    put_count(&p, 20u, 16u, sol->epochs);
-    put_decimal(&p, 36u, 12u, true, sol->bias_rate_mps3, 4u);
-    finish(can, OA_CAN_MSG_AIDING, &p);
-    return OA_OK;
+    return pack_frame(can, OA_CAN_MSG_AIDING, ROWS(aiding_rows), sol, frame);
 }
 
 oa_err_t oa_can_pack_diag(oa_can_t *can, const oa_can_diag_t *counters, oa_can_frame_t *frame)
 {
-    packer_t p;
-    if (!begin(can, counters, frame, &p)) {
-        return OA_ERR_INVAL;
-    }
-    put_count(&p, 0u, 16u, counters->rejected_lines);
-    put_count(&p, 16u, 8u, counters->ring_overruns);
-    put_count(&p, 24u, 8u, counters->sample_gaps);
-    put_count(&p, 32u, 8u, counters->can_send_failures);
-    put_count(&p, 40u, 8u, counters->gps_rejected);
-    finish(can, OA_CAN_MSG_DIAG, &p);
-    return OA_OK;
+    return pack_frame(can, OA_CAN_MSG_DIAG, ROWS(diag_rows), counters, frame);
 }
 
 oa_err_t oa_can_pack_j1939_vds(oa_can_t *can, const oa_solution_t *sol, oa_can_frame_t *frame)
