@@ -238,7 +238,12 @@ oa_i128_t oa_i128_neg(oa_i128_t a)
 
 oa_i128_t oa_i128_sub(oa_i128_t a, oa_i128_t b)
 {
-    return oa_i128_add(a, oa_i128_neg(b));
+    /* a - b with a borrow: the same bits as a + (-b) modulo 2^128, in half the code */
+    oa_i128_t r;
+    r.lo = a.lo - b.lo;
+    uint64_t borrow = a.lo < b.lo ? 1u : 0u;
+    r.hi = (int64_t)((uint64_t)a.hi - (uint64_t)b.hi - borrow);
+    return r;
 }
 
 int oa_i128_cmp(oa_i128_t a, oa_i128_t b)
@@ -440,12 +445,9 @@ unsigned oa_i128_bit_length(oa_i128_t a)
 {
     uint64_t hi, lo;
     uabs128(a, &hi, &lo);
-    unsigned bits = 0;
-    uint64_t top = hi != 0u ? hi : lo;
-    unsigned base = hi != 0u ? 64u : 0u;
-    for (unsigned i = 0; i < 64u && top != 0u; i++) {
-        bits++;
-        top >>= 1;
+    /* count leading zeros (one CLZ per word on the M3) instead of a 64-step shift loop */
+    if (hi != 0u) {
+        return 128u - (unsigned)__builtin_clzll(hi);
     }
-    return bits == 0u ? 0u : base + bits;
+    return lo != 0u ? 64u - (unsigned)__builtin_clzll(lo) : 0u;
 }
