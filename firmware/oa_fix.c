@@ -128,7 +128,7 @@ static int64_t pow10_i64(uint8_t scale)
     return p;
 }
 
-oa_q32_t oa_q32_from_decimal(int64_t value, uint8_t scale, uint32_t *flags)
+oa_q32_t oa_q32_from_decimal_any(int64_t value, uint8_t scale, uint32_t *flags)
 {
     if (scale > 18u) {
         return sat_flag(value < 0, flags);

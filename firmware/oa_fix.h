@@ -69,8 +69,31 @@ oa_q32_t oa_q32_abs(oa_q32_t a);
 /* Clamp a into [lo, hi]; raises OA_FIX_SATURATED when it had to clamp. */
 oa_q32_t oa_q32_clamp(oa_q32_t a, oa_q32_t lo, oa_q32_t hi, uint32_t *flags);
 
-/* Q32 from a decimal fixed-point value {value, scale}: value / 10^scale (scale 0..18). */
-oa_q32_t oa_q32_from_decimal(int64_t value, uint8_t scale, uint32_t *flags);
+/* Q32 from a decimal fixed-point value {value, scale}: value / 10^scale (scale 0..18),
+ * rounded to nearest (ties away from zero), saturated. */
+oa_q32_t oa_q32_from_decimal_any(int64_t value, uint8_t scale, uint32_t *flags);
+
+/* The same, for any call: a compile-time constant of at most 31 bits with scale 0..9 (the
+ * default configurations convert about 25 at start-up, each a 128-bit multiply and divide
+ * otherwise) folds to its Q32 literal in the compiler, with the same rounding (its product
+ * fits 63 bits, so 64-bit arithmetic is exact); everything else calls
+ * oa_q32_from_decimal_any. Unoptimised builds always call it. */
+#define OA_Q32_DEC_CONST_LIMIT ((int64_t)1 << 31)
+__attribute__((always_inline)) static inline oa_q32_t oa_q32_from_decimal(int64_t value, uint8_t scale,
+                                                                          uint32_t *flags)
+{
+    if (__builtin_constant_p(value) && __builtin_constant_p(scale) && value > -OA_Q32_DEC_CONST_LIMIT &&
+        value < OA_Q32_DEC_CONST_LIMIT && scale <= 9u) {
+        int64_t p = 1;
+        for (uint8_t i = 0; i < scale; i++) {
+            p *= 10;
+        }
+        int64_t mag = value < 0 ? -value : value;
+        int64_t q = (mag * OA_Q32_ONE + p / 2) / p;
+        return value < 0 ? -q : q;
+    }
+    return oa_q32_from_decimal_any(value, scale, flags);
+}
 
 /* Round a Q32 to a decimal fixed-point integer value * 10^scale (scale 0..9), saturated. */
 int64_t oa_q32_to_decimal(oa_q32_t a, uint8_t scale, uint32_t *flags);
