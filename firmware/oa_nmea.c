@@ -3,6 +3,7 @@
  */
 #include "oa_nmea.h"
 
+#include <stddef.h>
 #include <string.h>
 
 static const char *const type_names[OA_NMEA_TYPE_COUNT] = {
@@ -275,12 +276,102 @@ static bool parse_angle(ctx_t *c, const fields_t *f, uint8_t i, int64_t max_deg,
     return true;
 }
 
-static bool parse_gga(ctx_t *c, const fields_t *f, oa_nmea_gga_t *g)
+/* Each sentence's fields as table rows, parsed in order by one loop (parse_rows): the
+ * first field that fails ends the sentence, as a chain of && would, with a call site per
+ * kind instead of one per field. */
+enum {
+    F_DEC,  /* unsigned decimal */
+    F_SDEC, /* signed decimal */
+    F_INT,  /* integer, bounded by int_max[arg] */
+    F_CHAR, /* one letter of char_sets[arg] */
+    F_TIME,
+    F_DATE,
+    F_LAT,  /* ddmm.mmmm + N/S (this field and the next) */
+    F_LON   /* dddmm.mmmm + E/W */
+};
+enum { MAX_9, MAX_255, MAX_3, MAX_999 };
+static const int16_t int_max[] = {9, 255, 3, 999};
+enum { SET_AV, SET_M, SET_N, SET_K, SET_AM };
+static const char *const char_sets[] = {"AV", "M", "N", "K", "AM"};
+#define NO_STORE 0xFFu /* a unit letter that is checked, not kept */
+
+typedef struct {
+    uint8_t field;  /* 0-based field after the address */
+    uint8_t kind;   /* F_* */
+    uint8_t offset; /* offsetof the target in the sentence's struct, or NO_STORE */
+    uint8_t arg;    /* MAX_* or SET_* */
+} field_row_t;
+
+#define ROW(i, kind, type, member, arg) {(i), (kind), (uint8_t)offsetof(type, member), (arg)}
+#define ROWS(t) (t), (unsigned)(sizeof(t) / sizeof((t)[0]))
+
+static const field_row_t gga_rows[] = {
+    ROW(0, F_TIME, oa_nmea_gga_t, time, 0),          ROW(1, F_LAT, oa_nmea_gga_t, lat, 0),
+    ROW(3, F_LON, oa_nmea_gga_t, lon, 0),            ROW(5, F_INT, oa_nmea_gga_t, quality, MAX_9),
+    ROW(6, F_INT, oa_nmea_gga_t, satellites, MAX_255), ROW(7, F_DEC, oa_nmea_gga_t, hdop, 0),
+    ROW(8, F_SDEC, oa_nmea_gga_t, alt_m, 0),         ROW(10, F_SDEC, oa_nmea_gga_t, geoid_sep_m, 0),
+};
+static const field_row_t rmc_rows[] = {
+    ROW(0, F_TIME, oa_nmea_rmc_t, time, 0),          ROW(1, F_CHAR, oa_nmea_rmc_t, status, SET_AV),
+    ROW(2, F_LAT, oa_nmea_rmc_t, lat, 0),            ROW(4, F_LON, oa_nmea_rmc_t, lon, 0),
+    ROW(6, F_DEC, oa_nmea_rmc_t, speed_kn, 0),       ROW(7, F_DEC, oa_nmea_rmc_t, course_deg, 0),
+    ROW(8, F_DATE, oa_nmea_rmc_t, date, 0),
+};
+/* NMEA 2.x: course,T,course,M,speed,N,speed,K[,mode] */
+static const field_row_t vtg_tagged_rows[] = {
+    ROW(0, F_DEC, oa_nmea_vtg_t, course_true_deg, 0), ROW(2, F_DEC, oa_nmea_vtg_t, course_mag_deg, 0),
+    {3, F_CHAR, NO_STORE, SET_M},                     ROW(4, F_DEC, oa_nmea_vtg_t, speed_kn, 0),
+    {5, F_CHAR, NO_STORE, SET_N},                     ROW(6, F_DEC, oa_nmea_vtg_t, speed_kmh, 0),
+    {7, F_CHAR, NO_STORE, SET_K},
+};
+/* NMEA 1.5: course,course,speed,speed */
+static const field_row_t vtg_plain_rows[] = {
+    ROW(0, F_DEC, oa_nmea_vtg_t, course_true_deg, 0), ROW(1, F_DEC, oa_nmea_vtg_t, course_mag_deg, 0),
+    ROW(2, F_DEC, oa_nmea_vtg_t, speed_kn, 0),        ROW(3, F_DEC, oa_nmea_vtg_t, speed_kmh, 0),
+};
+static const field_row_t gsa_head_rows[] = {
+    ROW(0, F_CHAR, oa_nmea_gsa_t, selection, SET_AM), ROW(1, F_INT, oa_nmea_gsa_t, fix_mode, MAX_3),
+};
+static const field_row_t gsa_tail_rows[] = {
+    ROW(14, F_DEC, oa_nmea_gsa_t, pdop, 0), ROW(15, F_DEC, oa_nmea_gsa_t, hdop, 0),
+    ROW(16, F_DEC, oa_nmea_gsa_t, vdop, 0),
+};
+static const field_row_t pgrmv_rows[] = {
+    ROW(0, F_SDEC, oa_nmea_pgrmv_t, east_mps, 0), ROW(1, F_SDEC, oa_nmea_pgrmv_t, north_mps, 0),
+    ROW(2, F_SDEC, oa_nmea_pgrmv_t, up_mps, 0),
+};
+static const field_row_t pgrme_rows[] = {
+    ROW(0, F_DEC, oa_nmea_pgrme_t, hpe_m, 0), {1, F_CHAR, NO_STORE, SET_M},
+    ROW(2, F_DEC, oa_nmea_pgrme_t, vpe_m, 0), {3, F_CHAR, NO_STORE, SET_M},
+    ROW(4, F_DEC, oa_nmea_pgrme_t, epe_m, 0), {5, F_CHAR, NO_STORE, SET_M},
+};
+_Static_assert(sizeof(oa_nmea_gga_t) < NO_STORE && sizeof(oa_nmea_rmc_t) < NO_STORE &&
+                   sizeof(oa_nmea_vtg_t) < NO_STORE && sizeof(oa_nmea_gsa_t) < NO_STORE,
+               "field_row_t.offset is 8 bits and NO_STORE must not be an offset");
+
+/* The rows into the sentence struct at base. */
+static bool parse_rows(ctx_t *c, const fields_t *f, const field_row_t *rows, unsigned n, void *base)
 {
-    return parse_time(c, f, 0, &g->time) && parse_angle(c, f, 1, 90, 'N', 'S', &g->lat) &&
-           parse_angle(c, f, 3, 180, 'E', 'W', &g->lon) && parse_int(c, f, 5, 9, &g->quality) &&
-           parse_int(c, f, 6, 255, &g->satellites) && parse_dec(c, f, 7, false, &g->hdop) &&
-           parse_dec(c, f, 8, true, &g->alt_m) && parse_dec(c, f, 10, true, &g->geoid_sep_m);
+    for (unsigned k = 0; k < n; k++) {
+        const field_row_t *r = &rows[k];
+        char unit = 0;
+        void *dst = r->offset == NO_STORE ? (void *)&unit : (void *)((uint8_t *)base + r->offset);
+        bool ok;
+        switch (r->kind) {
+        case F_DEC: ok = parse_dec(c, f, r->field, false, dst); break;
+        case F_SDEC: ok = parse_dec(c, f, r->field, true, dst); break;
+        case F_INT: ok = parse_int(c, f, r->field, int_max[r->arg], dst); break;
+        case F_CHAR: ok = parse_char(c, f, r->field, char_sets[r->arg], dst); break;
+        case F_TIME: ok = parse_time(c, f, r->field, dst); break;
+        case F_DATE: ok = parse_date(c, f, r->field, dst); break;
+        case F_LAT: ok = parse_angle(c, f, r->field, 90, 'N', 'S', dst); break;
+        default: ok = parse_angle(c, f, r->field, 180, 'E', 'W', dst); break;
+        }
+        if (!ok) {
+            return false;
+        }
+    }
+    return true;
 }
 
 /* A field the observation never uses (magnetic variation, mode): a receiver quirk there
@@ -298,11 +389,7 @@ static void parse_unused_char(ctx_t *c, const fields_t *f, uint8_t i, const char
 static bool parse_rmc(ctx_t *c, const fields_t *f, oa_nmea_rmc_t *r)
 {
     char magvar_dir = 0;
-    bool ok = parse_time(c, f, 0, &r->time) && parse_char(c, f, 1, "AV", &r->status) &&
-              parse_angle(c, f, 2, 90, 'N', 'S', &r->lat) && parse_angle(c, f, 4, 180, 'E', 'W', &r->lon) &&
-              parse_dec(c, f, 6, false, &r->speed_kn) && parse_dec(c, f, 7, false, &r->course_deg) &&
-              parse_date(c, f, 8, &r->date);
-    if (!ok) {
+    if (!parse_rows(c, f, ROWS(rmc_rows), r)) {
         return false;
     }
     ctx_t probe = {c->max_digits, OA_NMEA_REJ_NONE, 0, 0};
@@ -323,25 +410,23 @@ static bool parse_rmc(ctx_t *c, const fields_t *f, oa_nmea_rmc_t *r)
 
 static bool parse_vtg(ctx_t *c, const fields_t *f, oa_nmea_vtg_t *v)
 {
-    /* NMEA 2.x: course,T,course,M,speed,N,speed,K[,mode]; NMEA 1.5: course,course,speed,speed */
     bool tagged = f->count > 1u && f->len[1] == 1u && f->start[1][0] == 'T';
     if (!tagged) {
-        return parse_dec(c, f, 0, false, &v->course_true_deg) && parse_dec(c, f, 1, false, &v->course_mag_deg) &&
-               parse_dec(c, f, 2, false, &v->speed_kn) && parse_dec(c, f, 3, false, &v->speed_kmh);
+        return parse_rows(c, f, ROWS(vtg_plain_rows), v);
     }
     if (f->count < 8u) {
         return fail(c, OA_NMEA_REJ_TOO_FEW_FIELDS, f->count);
     }
-    char tag = 0;
-    return parse_dec(c, f, 0, false, &v->course_true_deg) && parse_dec(c, f, 2, false, &v->course_mag_deg) &&
-           parse_char(c, f, 3, "M", &tag) && parse_dec(c, f, 4, false, &v->speed_kn) &&
-           parse_char(c, f, 5, "N", &tag) && parse_dec(c, f, 6, false, &v->speed_kmh) &&
-           parse_char(c, f, 7, "K", &tag) && (parse_unused_char(c, f, 8, "ADEFMNPRSV", &v->mode), true);
+    if (!parse_rows(c, f, ROWS(vtg_tagged_rows), v)) {
+        return false;
+    }
+    parse_unused_char(c, f, 8, "ADEFMNPRSV", &v->mode);
+    return true;
 }
 
 static bool parse_gsa(ctx_t *c, const fields_t *f, oa_nmea_gsa_t *g)
 {
-    if (!parse_char(c, f, 0, "AM", &g->selection) || !parse_int(c, f, 1, 3, &g->fix_mode)) {
+    if (!parse_rows(c, f, ROWS(gsa_head_rows), g)) {
         return false;
     }
     g->satellites = 0;
@@ -354,22 +439,7 @@ static bool parse_gsa(ctx_t *c, const fields_t *f, oa_nmea_gsa_t *g)
             g->satellites++;
         }
     }
-    return parse_dec(c, f, 14, false, &g->pdop) && parse_dec(c, f, 15, false, &g->hdop) &&
-           parse_dec(c, f, 16, false, &g->vdop);
-}
-
-static bool parse_pgrmv(ctx_t *c, const fields_t *f, oa_nmea_pgrmv_t *v)
-{
-    return parse_dec(c, f, 0, true, &v->east_mps) && parse_dec(c, f, 1, true, &v->north_mps) &&
-           parse_dec(c, f, 2, true, &v->up_mps);
-}
-
-static bool parse_pgrme(ctx_t *c, const fields_t *f, oa_nmea_pgrme_t *e)
-{
-    char unit = 0;
-    return parse_dec(c, f, 0, false, &e->hpe_m) && parse_char(c, f, 1, "M", &unit) &&
-           parse_dec(c, f, 2, false, &e->vpe_m) && parse_char(c, f, 3, "M", &unit) &&
-           parse_dec(c, f, 4, false, &e->epe_m) && parse_char(c, f, 5, "M", &unit);
+    return parse_rows(c, f, ROWS(gsa_tail_rows), g);
 }
 
 static bool is_address_char(char ch)
@@ -482,12 +552,12 @@ oa_err_t oa_nmea_parse(oa_nmea_t *parser, const char *sentence, size_t len, oa_n
     }
     if (ok) {
         switch (out->type) {
-        case OA_NMEA_GGA: ok = parse_gga(&c, &f, &out->u.gga); break;
+        case OA_NMEA_GGA: ok = parse_rows(&c, &f, ROWS(gga_rows), &out->u.gga); break;
         case OA_NMEA_RMC: ok = parse_rmc(&c, &f, &out->u.rmc); break;
         case OA_NMEA_VTG: ok = parse_vtg(&c, &f, &out->u.vtg); break;
         case OA_NMEA_GSA: ok = parse_gsa(&c, &f, &out->u.gsa); break;
-        case OA_NMEA_PGRMV: ok = parse_pgrmv(&c, &f, &out->u.pgrmv); break;
-        case OA_NMEA_PGRME: ok = parse_pgrme(&c, &f, &out->u.pgrme); break;
+        case OA_NMEA_PGRMV: ok = parse_rows(&c, &f, ROWS(pgrmv_rows), &out->u.pgrmv); break;
+        case OA_NMEA_PGRME: ok = parse_rows(&c, &f, ROWS(pgrme_rows), &out->u.pgrme); break;
         default: ok = fail(&c, OA_NMEA_REJ_UNSUPPORTED, 0); break;
         }
     }
