@@ -26,12 +26,17 @@ enum {
     MAX_FIELDS = 40 /* bounds the field walk; a 96-byte line has at most 47 commas */
 };
 
-static const int64_t pow10_tab[19] = {
-    1LL, 10LL, 100LL, 1000LL, 10000LL, 100000LL, 1000000LL, 10000000LL, 100000000LL,
-    1000000000LL, 10000000000LL, 100000000000LL, 1000000000000LL, 10000000000000LL,
-    100000000000000LL, 1000000000000000LL, 10000000000000000LL, 100000000000000000LL,
-    1000000000000000000LL,
-};
+/* 10^scale for a field's scale (at most OA_NMEA_FIELD_DIGITS_MAX = 15 digits, so <= 10^15):
+ * a short loop where a table of 19 int64 took 152 bytes of flash; it runs at most twice per
+ * coordinate or speed field. */
+static int64_t pow10_of(uint8_t scale)
+{
+    int64_t p = 1;
+    for (uint8_t i = 0; i < scale && i < 18u; i++) {
+        p *= 10;
+    }
+    return p;
+}
 
 /* The fields of one sentence, split once: start and length of each (after the address). */
 typedef struct {
@@ -259,7 +264,7 @@ static bool parse_angle(ctx_t *c, const fields_t *f, uint8_t i, int64_t max_deg,
     if (hemi == 0) {
         return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 2u));
     }
-    int64_t unit = pow10_tab[d.scale];
+    int64_t unit = pow10_of(d.scale);
     /* value >= 0 (no sign accepted): an unsigned division, the one library division the
      * image keeps anyway (__aeabi_uldivmod), instead of a signed one pulled in for this */
     int64_t deg = (int64_t)((uint64_t)d.value / (uint64_t)(100 * unit));
@@ -614,7 +619,7 @@ oa_q32_t oa_nmea_knots_to_mps_q32(oa_nmea_dec_t knots, uint32_t *flags)
     /* 1852/3600 = 463/900; value <= 10^15 so value * 463 fits int64, and the Q32 scaling
      * goes through 128 bits so the only rounding is the final division */
     oa_i128_t num = oa_i128_mul64(knots.value * 463, OA_Q32_ONE);
-    return oa_i128_div64(num, 900 * pow10_tab[knots.scale], flags);
+    return oa_i128_div64(num, 900 * pow10_of(knots.scale), flags);
 }
 
 oa_q32_t oa_nmea_kmh_to_mps_q32(oa_nmea_dec_t kmh, uint32_t *flags)
@@ -623,7 +628,7 @@ oa_q32_t oa_nmea_kmh_to_mps_q32(oa_nmea_dec_t kmh, uint32_t *flags)
         return 0;
     }
     oa_i128_t num = oa_i128_mul64(kmh.value * 10, OA_Q32_ONE);
-    return oa_i128_div64(num, 36 * pow10_tab[kmh.scale], flags);
+    return oa_i128_div64(num, 36 * pow10_of(kmh.scale), flags);
 }
 
 oa_q32_t oa_nmea_pgrmv_speed_q32(const oa_nmea_pgrmv_t *v, uint32_t *flags)
