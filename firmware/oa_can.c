@@ -282,10 +282,15 @@ oa_err_t oa_can_pack_j1939_vds(oa_can_t *can, const oa_solution_t *sol, oa_can_f
     frame->id = ((uint32_t)can->cfg.j1939_priority << 26) | ((uint32_t)OA_CAN_J1939_PGN_VDS << 8) |
                 can->cfg.j1939_source_address;
     frame->extended = 1;
-    put_bits(frame->data, 0u, 16u, OA_CAN_J1939_NOT_AVAILABLE); /* SPN 165 compass bearing */
-    put_bits(frame->data, 16u, 16u, (uint64_t)raw);             /* SPN 517 nav. speed */
-    put_bits(frame->data, 32u, 16u, OA_CAN_J1939_NOT_AVAILABLE); /* SPN 583 pitch */
-    put_bits(frame->data, 48u, 16u, OA_CAN_J1939_NOT_AVAILABLE); /* SPN 580 altitude */
+    /* four little-endian 16-bit words, byte-aligned: stored directly, not bit by bit */
+    const uint16_t words[4] = {OA_CAN_J1939_NOT_AVAILABLE, /* SPN 165 compass bearing */
+                               (uint16_t)raw,              /* SPN 517 nav. speed (<= 0xFAFF) */
+                               OA_CAN_J1939_NOT_AVAILABLE, /* SPN 583 pitch */
+                               OA_CAN_J1939_NOT_AVAILABLE}; /* SPN 580 altitude */
+    for (unsigned i = 0; i < 4u; i++) {
+        frame->data[2u * i] = (uint8_t)(words[i] & 0xFFu);
+        frame->data[2u * i + 1u] = (uint8_t)(words[i] >> 8);
+    }
     count_one(&can->frames_packed);
     if (p.saturated) {
         count_one(&can->saturated_frames);
