@@ -173,14 +173,6 @@ static char *put_u64(char *out, uint64_t value)
     return out;
 }
 
-static char *put_field(char *out, const char *name, uint64_t value)
-{
-    *out++ = ' ';
-    out = put_str(out, name);
-    *out++ = '=';
-    return put_u64(out, value);
-}
-
 static void hil_line(const char *text)
 {
     stm32_usart_puts(&hil_port, text);
@@ -193,37 +185,39 @@ static uint32_t loss_count(void)
            out_port.tx_timeouts + gps_port.tx_timeouts + stm32_stray_irqs + c->uart_overruns + c->adc_overruns;
 }
 
+/* The #END fields in order (qemu_run.py and the docs read them by name), one name per
+ * space-separated word: the line is built by one loop over this and the values array below
+ * instead of a call per field. */
+static const char end_names[] =
+    "samples ticks emu_ns gps_rx out_tx hil_records hil_rejected overruns tx_timeouts adc_missed "
+    "can_failures stray_irqs app_samples app_epochs app_uart_overruns app_adc_overruns "
+    "app_lines_rejected stack_used stack_size poll_cost_max poll_cost_total poll_work_calls "
+    "sample_cost_max sample_cost_total emulator";
+#define END_FIELDS 25u
+
 /* Not inlined: its status-line buffer must not sit in main's frame for the whole run. */
 __attribute__((noinline)) static void report_and_stop(void)
 {
+    const oa_app_counters_t *counters = oa_app_counters(&app);
+    const uint64_t values[END_FIELDS] = {
+        adc_samples, tick_count, emu_time_cycles, gps_port.rx_bytes, out_port.tx_bytes, hil.records,
+        hil.rejected, gps_port.rx_overruns + hil_port.rx_overruns + hil_ring_overruns,
+        out_port.tx_timeouts + gps_port.tx_timeouts, adc_port.missed, can_failures, stm32_stray_irqs,
+        counters->samples, counters->epochs, counters->uart_overruns, counters->adc_overruns,
+        counters->lines_rejected, board_stack_high_water(), board_stack_size(), poll_cost_max,
+        poll_cost_total, poll_work_calls, sample_cost_max, sample_cost_total, board.emulator ? 1u : 0u};
     char line[STM32_USART_PUTS_MAX];
     char *p = put_str(line, "#END");
-    p = put_field(p, "samples", adc_samples);
-    p = put_field(p, "ticks", tick_count);
-    p = put_field(p, "emu_ns", emu_time_cycles);
-    p = put_field(p, "gps_rx", gps_port.rx_bytes);
-    p = put_field(p, "out_tx", out_port.tx_bytes);
-    p = put_field(p, "hil_records", hil.records);
-    p = put_field(p, "hil_rejected", hil.rejected);
-    p = put_field(p, "overruns", gps_port.rx_overruns + hil_port.rx_overruns + hil_ring_overruns);
-    p = put_field(p, "tx_timeouts", out_port.tx_timeouts + gps_port.tx_timeouts);
-    p = put_field(p, "adc_missed", adc_port.missed);
-    p = put_field(p, "can_failures", can_failures);
-    p = put_field(p, "stray_irqs", stm32_stray_irqs);
-    const oa_app_counters_t *counters = oa_app_counters(&app);
-    p = put_field(p, "app_samples", counters->samples);
-    p = put_field(p, "app_epochs", counters->epochs);
-    p = put_field(p, "app_uart_overruns", counters->uart_overruns);
-    p = put_field(p, "app_adc_overruns", counters->adc_overruns);
-    p = put_field(p, "app_lines_rejected", counters->lines_rejected);
-    p = put_field(p, "stack_used", board_stack_high_water());
-    p = put_field(p, "stack_size", board_stack_size());
-    p = put_field(p, "poll_cost_max", poll_cost_max);
-    p = put_field(p, "poll_cost_total", poll_cost_total);
-    p = put_field(p, "poll_work_calls", poll_work_calls);
-    p = put_field(p, "sample_cost_max", sample_cost_max);
-    p = put_field(p, "sample_cost_total", sample_cost_total);
-    p = put_field(p, "emulator", board.emulator ? 1u : 0u);
+    const char *name = end_names;
+    for (uint32_t i = 0; i < END_FIELDS; i++) {
+        *p++ = ' ';
+        while (*name != ' ' && *name != '\0') { /* one word: at most 18 characters */
+            *p++ = *name++;
+        }
+        name += *name == ' ' ? 1 : 0;
+        *p++ = '=';
+        p = put_u64(p, values[i]);
+    }
     *p++ = '\n';
     *p = '\0';
     hil_line(line);
