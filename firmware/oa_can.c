@@ -287,7 +287,7 @@ oa_err_t oa_can_pack_j1939_vds(oa_can_t *can, const oa_solution_t *sol, oa_can_f
                                (uint16_t)raw,              /* SPN 517 nav. speed (<= 0xFAFF) */
                                OA_CAN_J1939_NOT_AVAILABLE, /* SPN 583 pitch */
                                OA_CAN_J1939_NOT_AVAILABLE}; /* SPN 580 altitude */
-    for (unsigned i = 0; i < 4u; i++) {
+    for (size_t i = 0; i < 4u; i++) {
         frame->data[2u * i] = (uint8_t)(words[i] & 0xFFu);
         frame->data[2u * i + 1u] = (uint8_t)(words[i] >> 8);
     }
