@@ -58,13 +58,17 @@ static int64_t from_mag(bool negative, uint64_t hi, uint64_t mag, uint32_t *flag
 
 oa_q32_t oa_q32_add(oa_q32_t a, oa_q32_t b, uint32_t *flags)
 {
-    if (b > 0 && a > OA_Q32_MAX - b) {
-        return sat_flag(false, flags);
+    /* the wrapped sum, and the overflow test on its sign bits (a and b alike, the sum not),
+     * instead of two compares against 64-bit limits; the format is symmetric, so a sum of
+     * exactly INT64_MIN saturates too */
+    uint64_t r = (uint64_t)a + (uint64_t)b;
+    if ((((uint64_t)a ^ r) & ((uint64_t)b ^ r)) >> 63 != 0u) {
+        return sat_flag(b < 0, flags);
     }
-    if (b < 0 && a < OA_Q32_MIN - b) {
+    if (r == (uint64_t)INT64_MIN) {
         return sat_flag(true, flags);
     }
-    return a + b;
+    return (oa_q32_t)r;
 }
 
 oa_q32_t oa_q32_neg(oa_q32_t a, uint32_t *flags)
@@ -278,41 +282,6 @@ int64_t oa_i128_to_i64(oa_i128_t a, uint32_t *flags)
     return from_mag(neg, hi, lo, flags);
 }
 
-int64_t oa_i128_shr_round(oa_i128_t a, unsigned shift, uint32_t *flags)
-{
-    bool neg = oa_i128_is_neg(a);
-    uint64_t hi, lo;
-    uabs128(a, &hi, &lo);
-    if (shift == 0u) {
-        return from_mag(neg, hi, lo, flags);
-    }
-    if (shift > 127u) {
-        return 0;
-    }
-    /* add half an LSB of the result, then shift the magnitude: ties away from zero */
-    uint64_t half_hi = 0, half_lo = 0;
-    if (shift - 1u < 64u) {
-        half_lo = (uint64_t)1 << (shift - 1u);
-    } else {
-        half_hi = (uint64_t)1 << (shift - 1u - 64u);
-    }
-    uint64_t new_lo = lo + half_lo;
-    hi = hi + half_hi + (new_lo < lo ? 1u : 0u);
-    lo = new_lo;
-    uint64_t r_hi, r_lo;
-    if (shift < 64u) {
-        r_lo = (lo >> shift) | (hi << (64u - shift));
-        r_hi = hi >> shift;
-    } else if (shift == 64u) {
-        r_lo = hi;
-        r_hi = 0;
-    } else {
-        r_lo = hi >> (shift - 64u);
-        r_hi = 0;
-    }
-    return from_mag(neg, r_hi, r_lo, flags);
-}
-
 int64_t oa_i128_div64(oa_i128_t a, int64_t d, uint32_t *flags)
 {
     bool neg_a = oa_i128_is_neg(a);
@@ -364,17 +333,65 @@ int64_t oa_i128_div64(oa_i128_t a, int64_t d, uint32_t *flags)
     return from_mag(neg, 0, q, flags);
 }
 
-/* Unsigned 128-bit helpers on (hi, lo) pairs for the long division below. */
-static bool u128_ge(uint64_t a_hi, uint64_t a_lo, uint64_t b_hi, uint64_t b_lo)
+/* Unsigned 128-bit values as four 32-bit words, least significant first, for the long
+ * division below. */
+static bool words_ge(const uint32_t a[4], const uint32_t b[4])
 {
-    return a_hi != b_hi ? a_hi > b_hi : a_lo >= b_lo;
+    for (unsigned i = 4u; i > 0u; i--) {
+        if (a[i - 1u] != b[i - 1u]) {
+            return a[i - 1u] > b[i - 1u];
+        }
+    }
+    return true;
 }
 
-static void u128_sub(uint64_t *a_hi, uint64_t *a_lo, uint64_t b_hi, uint64_t b_lo)
+/* |a| as words (one copy of the negation for both operands). */
+__attribute__((noinline)) static void words_abs(oa_i128_t a, uint32_t w[4])
 {
-    uint64_t borrow = *a_lo < b_lo ? 1u : 0u;
-    *a_lo -= b_lo;
-    *a_hi = *a_hi - b_hi - borrow;
+    uint64_t hi, lo;
+    uabs128(a, &hi, &lo);
+    w[0] = (uint32_t)lo;
+    w[1] = (uint32_t)(lo >> 32);
+    w[2] = (uint32_t)hi;
+    w[3] = (uint32_t)(hi >> 32);
+}
+
+/* a -= b (a >= b). */
+static void words_sub(uint32_t a[4], const uint32_t b[4])
+{
+    uint32_t borrow = 0;
+    for (unsigned i = 0; i < 4u; i++) {
+        uint64_t t = (uint64_t)a[i] - b[i] - borrow;
+        a[i] = (uint32_t)t;
+        borrow = (uint32_t)(t >> 32) & 1u; /* all ones above bit 31 when it wrapped */
+    }
+}
+
+int64_t oa_i128_shr_round(oa_i128_t a, unsigned shift, uint32_t *flags)
+{
+    bool neg = oa_i128_is_neg(a);
+    if (shift > 127u) {
+        return 0;
+    }
+    uint32_t w[4];
+    words_abs(a, w);
+    /* to nearest, ties away from zero: floor((m + 2^(s-1)) / 2^s) = floor(m / 2^s) + bit s-1
+     * of m; the shift as a word loop (a variable 128-bit shift on 64-bit halves is ~3x the code) */
+    uint32_t round_bit = shift == 0u ? 0u : (w[(shift - 1u) / 32u] >> ((shift - 1u) % 32u)) & 1u;
+    const unsigned ws = shift / 32u, bs = shift % 32u;
+    uint32_t r[4];
+    for (unsigned k = 0; k < 4u; k++) {
+        uint32_t v = k + ws < 4u ? w[k + ws] >> bs : 0u;
+        if (bs != 0u && k + ws + 1u < 4u) {
+            v |= w[k + ws + 1u] << (32u - bs);
+        }
+        r[k] = v;
+    }
+    uint64_t lo = ((uint64_t)r[1] << 32) | r[0];
+    uint64_t hi = ((uint64_t)r[3] << 32) | r[2];
+    lo += round_bit;
+    hi += lo < round_bit ? 1u : 0u;
+    return from_mag(neg, hi, lo, flags);
 }
 
 oa_i128_t oa_i128_mul_i64(oa_i128_t a, int64_t b, uint32_t *flags)
@@ -412,33 +429,37 @@ int64_t oa_i128_div128(oa_i128_t a, oa_i128_t d, uint32_t *flags)
         return neg_a ? OA_Q32_MIN : OA_Q32_MAX;
     }
     bool neg = neg_a != oa_i128_is_neg(d);
-    uint64_t n_hi, n_lo, d_hi, d_lo;
-    uabs128(a, &n_hi, &n_lo);
-    uabs128(d, &d_hi, &d_lo);
-    /* restoring division, 128 steps; rem < d <= 2^127 so rem << 1 never overflows */
-    uint64_t r_hi = 0, r_lo = 0, q_hi = 0, q_lo = 0;
+    /* the magnitudes as four 32-bit words, least significant first: the same restoring
+     * division as on 64-bit halves, but its word loops compile to a fraction of the code */
+    uint32_t num[4], div[4], rem[4] = {0u, 0u, 0u, 0u};
+    words_abs(a, num);
+    words_abs(d, div);
+    uint64_t q = 0;
+    bool q_wide = false; /* a quotient bit went above bit 63: saturates below */
+    /* 128 steps; rem < d <= 2^127, so rem << 1 never overflows */
     for (unsigned i = 0; i < 128u; i++) {
-        r_hi = (r_hi << 1) | (r_lo >> 63);
-        r_lo = (r_lo << 1) | (n_hi >> 63);
-        n_hi = (n_hi << 1) | (n_lo >> 63);
-        n_lo <<= 1;
-        q_hi = (q_hi << 1) | (q_lo >> 63);
-        q_lo <<= 1;
-        if (u128_ge(r_hi, r_lo, d_hi, d_lo)) {
-            u128_sub(&r_hi, &r_lo, d_hi, d_lo);
-            q_lo |= 1u;
+        uint32_t carry = 0;
+        for (unsigned k = 0; k < 8u; k++) { /* [rem | num] <<= 1 */
+            uint32_t *w = k < 4u ? &num[k] : &rem[k - 4u];
+            uint32_t top = *w >> 31;
+            *w = (*w << 1) | carry;
+            carry = top;
+        }
+        q_wide = q_wide || (q >> 63) != 0u;
+        q <<= 1;
+        if (words_ge(rem, div)) {
+            words_sub(rem, div);
+            q |= 1u;
         }
     }
     /* round: 2*rem >= d  <=>  rem >= d - rem */
-    uint64_t h_hi = d_hi, h_lo = d_lo;
-    u128_sub(&h_hi, &h_lo, r_hi, r_lo);
-    if (u128_ge(r_hi, r_lo, h_hi, h_lo)) {
-        q_lo++;
-        if (q_lo == 0u) {
-            q_hi++;
-        }
+    uint32_t half[4] = {div[0], div[1], div[2], div[3]};
+    words_sub(half, rem);
+    if (words_ge(rem, half)) {
+        q++;
+        q_wide = q_wide || q == 0u;
     }
-    return from_mag(neg, q_hi, q_lo, flags);
+    return from_mag(neg, q_wide ? 1u : 0u, q, flags);
 }
 
 unsigned oa_i128_bit_length(oa_i128_t a)
