@@ -247,9 +247,12 @@ static bool parse_date(ctx_t *c, const fields_t *f, uint8_t i, oa_nmea_date_t *o
 }
 
 /* (d)ddmm.mmmm + hemisphere -> nano-degrees. */
-static bool parse_angle(ctx_t *c, const fields_t *f, uint8_t i, int64_t max_deg, char pos, char neg,
-                        oa_nmea_angle_t *out)
+static bool parse_angle(ctx_t *c, const fields_t *f, uint8_t i, bool longitude, oa_nmea_angle_t *out)
 {
+    /* the two kinds differ only in their limit and letters: one copy of the code */
+    const uint64_t max_deg = longitude ? 180u : 90u;
+    const char pos = longitude ? 'E' : 'N';
+    const char neg = longitude ? 'W' : 'S';
     oa_nmea_dec_t d;
     char hemi = 0;
     const char allowed[3] = {pos, neg, '\0'};
@@ -264,18 +267,19 @@ static bool parse_angle(ctx_t *c, const fields_t *f, uint8_t i, int64_t max_deg,
     if (hemi == 0) {
         return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 2u));
     }
-    int64_t unit = pow10_of(d.scale);
-    /* value >= 0 (no sign accepted): an unsigned division, the one library division the
-     * image keeps anyway (__aeabi_uldivmod), instead of a signed one pulled in for this */
-    int64_t deg = (int64_t)((uint64_t)d.value / (uint64_t)(100 * unit));
-    int64_t min_scaled = d.value - deg * 100 * unit; /* minutes * 10^scale */
-    if (min_scaled >= 60 * unit || deg > max_deg || (deg == max_deg && min_scaled != 0)) {
+    /* value >= 0 (no sign accepted): unsigned arithmetic, and an unsigned division, the one
+     * library division the image keeps anyway (__aeabi_uldivmod) */
+    const uint64_t unit = (uint64_t)pow10_of(d.scale);
+    const uint64_t value = (uint64_t)d.value;
+    const uint64_t deg = value / (100u * unit);
+    const uint64_t min_scaled = value - deg * 100u * unit; /* minutes * 10^scale */
+    if (min_scaled >= 60u * unit || deg > max_deg || (deg == max_deg && min_scaled != 0u)) {
         return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
     }
     uint32_t flags = 0;
     /* minutes * 1e9 / 60 needs more than 64 bits at 15 digits: 128-bit, one rounding */
-    int64_t frac_ndeg = oa_i128_div64(oa_i128_mul64(min_scaled, 1000000000LL), 60 * unit, &flags);
-    int64_t ndeg = deg * 1000000000LL + frac_ndeg;
+    int64_t frac_ndeg = oa_i128_div64(oa_i128_mul64((int64_t)min_scaled, 1000000000LL), (int64_t)(60u * unit), &flags);
+    int64_t ndeg = (int64_t)((uint32_t)deg * UINT64_C(1000000000)) + frac_ndeg; /* deg <= 180 here */
     out->ndeg = hemi == neg ? -ndeg : ndeg;
     out->present = true;
     return true;
@@ -369,8 +373,8 @@ static bool parse_rows(ctx_t *c, const fields_t *f, const field_row_t *rows, uns
         case F_CHAR: ok = parse_char(c, f, r->field, char_sets[r->arg], dst); break;
         case F_TIME: ok = parse_time(c, f, r->field, dst); break;
         case F_DATE: ok = parse_date(c, f, r->field, dst); break;
-        case F_LAT: ok = parse_angle(c, f, r->field, 90, 'N', 'S', dst); break;
-        default: ok = parse_angle(c, f, r->field, 180, 'E', 'W', dst); break;
+        case F_LAT: ok = parse_angle(c, f, r->field, false, dst); break;
+        default: ok = parse_angle(c, f, r->field, true, dst); break;
         }
         if (!ok) {
             return false;
