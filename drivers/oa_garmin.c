@@ -46,22 +46,17 @@ oa_err_t oa_garmin_setup(const oa_garmin_config_t *cfg, char *buf, size_t size, 
         *len = 0;
         return OA_ERR_INVAL;
     }
+    /* the sentences in the order the receiver gets them, each with the flag that sends it */
+    const bool wanted[5] = {cfg->disable_all_first, cfg->enable_gga, cfg->enable_rmc, cfg->enable_pgrmv,
+                            cfg->enable_pgrme};
+    static const char *const switches[5] = {"PGRMO,,2", "PGRMO,GPGGA,1", "PGRMO,GPRMC,1", "PGRMO,PGRMV,1",
+                                            "PGRMO,PGRME,1"};
     const char *bodies[6];
     size_t n = 0;
-    if (cfg->disable_all_first) {
-        bodies[n++] = "PGRMO,,2";
-    }
-    if (cfg->enable_gga) {
-        bodies[n++] = "PGRMO,GPGGA,1";
-    }
-    if (cfg->enable_rmc) {
-        bodies[n++] = "PGRMO,GPRMC,1";
-    }
-    if (cfg->enable_pgrmv) {
-        bodies[n++] = "PGRMO,PGRMV,1";
-    }
-    if (cfg->enable_pgrme) {
-        bodies[n++] = "PGRMO,PGRME,1";
+    for (size_t i = 0; i < 5u; i++) {
+        if (wanted[i]) {
+            bodies[n++] = switches[i];
+        }
     }
     char period[16];
     if (cfg->output_period_s != 0u) {

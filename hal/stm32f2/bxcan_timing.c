@@ -38,12 +38,17 @@ oa_err_t bxcan_timing_compute(const bxcan_timing_config_t *cfg, bxcan_timing_t *
     uint32_t best_num = UINT32_MAX;
     uint32_t best_tq = 1u;
     for (uint32_t tq = BXCAN_TQ_MAX; tq >= BXCAN_TQ_MIN; tq--) {
-        uint64_t per_bit = (uint64_t)cfg->bitrate * tq;
+        /* bitrate * tq above the clock gives no prescaler; below it the product fits 32 bits,
+         * so the divisions are the M3's own, not 64-bit library calls */
+        if (cfg->bitrate > cfg->clock_hz / tq) {
+            continue;
+        }
+        uint32_t per_bit = cfg->bitrate * tq;
         if (cfg->clock_hz % per_bit != 0u) {
             continue;
         }
-        uint64_t brp = cfg->clock_hz / per_bit;
-        if (brp < 1u || brp > BXCAN_BRP_MAX) {
+        uint32_t brp = cfg->clock_hz / per_bit;
+        if (brp > BXCAN_BRP_MAX) { /* >= 1: per_bit <= clock_hz */
             continue;
         }
         for (uint32_t ts2 = BXCAN_TS2_MIN; ts2 <= BXCAN_TS2_MAX; ts2++) {

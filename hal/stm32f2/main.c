@@ -258,8 +258,9 @@ static hil_feed_record_t hil_record;
 static char *put_hex64(char *out, uint64_t value)
 {
     static const char hex[] = "0123456789abcdef";
-    for (int shift = 60; shift >= 0; shift -= 4) {
-        *out++ = hex[(value >> (unsigned)shift) & 15u];
+    for (unsigned i = 0; i < 16u; i++) { /* top nibble first; constant shifts, not variable ones */
+        *out++ = hex[(uint32_t)(value >> 60)];
+        value <<= 4;
     }
     return out;
 }

@@ -56,18 +56,30 @@ static void board_pin_mode(stm32_gpio_t *port, uint32_t pin, uint32_t mode, uint
     }
 }
 
+/* The pins, in the order they were always set (a table and one loop: ten inlined
+ * read-modify-writes took ~300 bytes of flash). */
+typedef struct {
+    uint8_t port; /* 0 GPIOA, 1 GPIOB, 2 GPIOC */
+    uint8_t pin;
+    uint8_t mode; /* GPIO_MODE_* */
+    uint8_t af;
+} board_pin_t;
+
+static const board_pin_t board_pins[] = {
+    {0u, 9u, GPIO_MODE_AF, BOARD_GPS_USART_AF},  {0u, 10u, GPIO_MODE_AF, BOARD_GPS_USART_AF},
+    {0u, 2u, GPIO_MODE_AF, BOARD_OUT_USART_AF},  {0u, 3u, GPIO_MODE_AF, BOARD_OUT_USART_AF},
+    {1u, 10u, GPIO_MODE_AF, BOARD_HIL_USART_AF}, {1u, 11u, GPIO_MODE_AF, BOARD_HIL_USART_AF},
+    {1u, 8u, GPIO_MODE_AF, BOARD_CAN_AF},        {1u, 9u, GPIO_MODE_AF, BOARD_CAN_AF},
+    {0u, BOARD_ACCEL_ADC_CHANNEL, GPIO_MODE_ANALOG, 0u}, {2u, BOARD_LED_PIN, GPIO_MODE_OUT, 0u},
+};
+
 static void board_pins_init(void)
 {
-    board_pin_mode(STM32_GPIOA, 9u, GPIO_MODE_AF, BOARD_GPS_USART_AF);
-    board_pin_mode(STM32_GPIOA, 10u, GPIO_MODE_AF, BOARD_GPS_USART_AF);
-    board_pin_mode(STM32_GPIOA, 2u, GPIO_MODE_AF, BOARD_OUT_USART_AF);
-    board_pin_mode(STM32_GPIOA, 3u, GPIO_MODE_AF, BOARD_OUT_USART_AF);
-    board_pin_mode(STM32_GPIOB, 10u, GPIO_MODE_AF, BOARD_HIL_USART_AF);
-    board_pin_mode(STM32_GPIOB, 11u, GPIO_MODE_AF, BOARD_HIL_USART_AF);
-    board_pin_mode(STM32_GPIOB, 8u, GPIO_MODE_AF, BOARD_CAN_AF);
-    board_pin_mode(STM32_GPIOB, 9u, GPIO_MODE_AF, BOARD_CAN_AF);
-    board_pin_mode(STM32_GPIOA, BOARD_ACCEL_ADC_CHANNEL, GPIO_MODE_ANALOG, 0u);
-    board_pin_mode(STM32_GPIOC, BOARD_LED_PIN, GPIO_MODE_OUT, 0u);
+    stm32_gpio_t *const ports[3] = {STM32_GPIOA, STM32_GPIOB, STM32_GPIOC};
+    for (uint32_t i = 0; i < sizeof board_pins / sizeof board_pins[0]; i++) {
+        const board_pin_t *p = &board_pins[i];
+        board_pin_mode(ports[p->port], p->pin, p->mode, p->af);
+    }
 }
 
 void board_init(board_status_t *status)
