@@ -32,9 +32,9 @@ set(STM32_STACK_SIZE 2560 CACHE STRING "Main stack bytes of the STM32 image")
 #   every pass and its longest pass is that ~1.5 ms epoch, so one slot is ever in use (the HIL
 #   image pushes one and polls until idle); 192 B of RAM;
 # - LS windows up to 10 s instead of 60 (thesis and board default: 3 s): the epoch ring (24 B
-#   per epoch) and oa_ls_solve's two per-epoch stack arrays (16 B per epoch) shrink by 50
-#   epochs, 2 KB. A solve uses only the newest window's epochs, so results equal the host's for
-#   any window the board accepts (oa_nav_init refuses a longer one: OA_ERR_INVAL).
+#   per epoch) holds 11 epochs, 1.2 KB less (240 B less than the former 20 s). A solve uses only
+#   the newest window's epochs, so results equal the host's for any window the board accepts
+#   (oa_nav_init refuses a longer one: OA_ERR_INVAL).
 # - no scale-factor estimator (OA_WITH_ASF_EST 0): its history and state (680 B RAM, 2 KB
 #   flash) do not fit; oa_app_init refuses asf_est != 0 on the board (docs/firmware.md).
 # OA_DELAY_BUFFER_SAMPLES stays at the host's 64: an epoch is applied when the next second's
@@ -42,10 +42,15 @@ set(STM32_STACK_SIZE 2560 CACHE STRING "Main stack bytes of the STM32 image")
 # 30 ticks old, and 40 after one skipped second; 32 would reject that one where the host
 # accepts it (docs/firmware.md).
 if(NOT DEFINED STM32_WITH_VKF) # -DSTM32_WITH_VKF=0 on the configure line builds it out
-  set(STM32_WITH_VKF 0)
+  set(STM32_WITH_VKF 1)
 endif()
 target_compile_definitions(oa_core PUBLIC OA_UART_RING_SIZE=256 OA_ADC_RING_SIZE=8 OA_LS_WINDOW_MAX_S=10
   OA_WITH_DR=0 OA_WITH_LATENCY_EST=0 OA_WITH_ASF_EST=0 OA_WITH_VKF=${STM32_WITH_VKF})
+
+# -Os still runs the second instruction-scheduling pass, whose reordering lengthens register
+# lifetimes (more spills) for a pipeline with little to hide on the M3: ~60 B of the image.
+# On the core (the bench image links the same library), the drivers and both images.
+set(STM32_SIZE_FLAGS -fno-schedule-insns2)
 
 find_package(Python3 COMPONENTS Interpreter)
 set(STM32_PYTHON /usr/bin/python3)
@@ -55,7 +60,7 @@ foreach(variant oneaxis oneaxis-hil)
   target_include_directories(${variant}.elf PRIVATE ${STM32_DIR})
   target_link_libraries(${variant}.elf PRIVATE oa_drivers oa_core)
   target_compile_options(${variant}.elf PRIVATE ${ONEAXIS_FIRMWARE_WARNINGS} -ffreestanding
-    -fcallgraph-info=su)
+    -fcallgraph-info=su ${STM32_SIZE_FLAGS})
   if(variant STREQUAL "oneaxis-hil")
     target_compile_definitions(${variant}.elf PRIVATE OA_BOARD_HIL=1)
   endif()
@@ -74,3 +79,5 @@ endforeach()
 # Call graphs of the core too, so the worst-case stack covers every frame.
 target_compile_options(oa_core PRIVATE -fcallgraph-info=su)
 target_compile_options(oa_drivers PRIVATE -fcallgraph-info=su)
+target_compile_options(oa_core PRIVATE ${STM32_SIZE_FLAGS})
+target_compile_options(oa_drivers PRIVATE ${STM32_SIZE_FLAGS})
