@@ -356,6 +356,30 @@ __attribute__((noinline)) static void words_abs(oa_i128_t a, uint32_t w[4])
     w[3] = (uint32_t)(hi >> 32);
 }
 
+/* out = w >> n for n in 0..127 (out may not alias w). */
+static void words_shr(const uint32_t w[4], unsigned n, uint32_t out[4])
+{
+    const unsigned ws = n / 32u, bs = n % 32u;
+    for (unsigned k = 0; k < 4u; k++) {
+        uint32_t v = k + ws < 4u ? w[k + ws] >> bs : 0u;
+        if (bs != 0u && k + ws + 1u < 4u) {
+            v |= w[k + ws + 1u] << (32u - bs);
+        }
+        out[k] = v;
+    }
+}
+
+/* Bits needed for w: 0 for 0, else 1 + the index of the top set bit. */
+static unsigned words_bits(const uint32_t w[4])
+{
+    for (unsigned i = 4u; i > 0u; i--) {
+        if (w[i - 1u] != 0u) {
+            return 32u * i - (unsigned)__builtin_clz(w[i - 1u]);
+        }
+    }
+    return 0u;
+}
+
 /* a -= b (a >= b). */
 static void words_sub(uint32_t a[4], const uint32_t b[4])
 {
@@ -376,17 +400,10 @@ int64_t oa_i128_shr_round(oa_i128_t a, unsigned shift, uint32_t *flags)
     uint32_t w[4];
     words_abs(a, w);
     /* to nearest, ties away from zero: floor((m + 2^(s-1)) / 2^s) = floor(m / 2^s) + bit s-1
-     * of m; the shift as a word loop (a variable 128-bit shift on 64-bit halves is ~3x the code) */
+     * of m; the shift on words (a variable 128-bit shift on 64-bit halves is ~3x the code) */
     uint32_t round_bit = shift == 0u ? 0u : (w[(shift - 1u) / 32u] >> ((shift - 1u) % 32u)) & 1u;
-    const unsigned ws = shift / 32u, bs = shift % 32u;
     uint32_t r[4];
-    for (unsigned k = 0; k < 4u; k++) {
-        uint32_t v = k + ws < 4u ? w[k + ws] >> bs : 0u;
-        if (bs != 0u && k + ws + 1u < 4u) {
-            v |= w[k + ws + 1u] << (32u - bs);
-        }
-        r[k] = v;
-    }
+    words_shr(w, shift, r);
     uint64_t lo = ((uint64_t)r[1] << 32) | r[0];
     uint64_t hi = ((uint64_t)r[3] << 32) | r[2];
     lo += round_bit;
@@ -429,23 +446,29 @@ int64_t oa_i128_div128(oa_i128_t a, oa_i128_t d, uint32_t *flags)
         return neg_a ? OA_Q32_MIN : OA_Q32_MAX;
     }
     bool neg = neg_a != oa_i128_is_neg(d);
-    /* the magnitudes as four 32-bit words, least significant first: the same restoring
-     * division as on 64-bit halves, but its word loops compile to a fraction of the code */
-    uint32_t num[4], div[4], rem[4] = {0u, 0u, 0u, 0u};
+    /* the magnitudes as four 32-bit words, least significant first (word loops compile to a
+     * fraction of the code of the same steps on 64-bit halves) */
+    uint32_t num[4], div[4], rem[4];
     words_abs(a, num);
     words_abs(d, div);
     uint64_t q = 0;
-    bool q_wide = false; /* a quotient bit went above bit 63: saturates below */
-    /* 128 steps; rem < d <= 2^127, so rem << 1 never overflows */
-    for (unsigned i = 0; i < 128u; i++) {
-        uint32_t carry = 0;
-        for (unsigned k = 0; k < 8u; k++) { /* [rem | num] <<= 1 */
-            uint32_t *w = k < 4u ? &num[k] : &rem[k - 4u];
-            uint32_t top = *w >> 31;
-            *w = (*w << 1) | carry;
-            carry = top;
+    /* restoring division started where it can first produce a 1: rem = num >> s holds the
+     * dividend's top bits(d) - 1 bits (below d), and only the s bits under them are brought
+     * down one by one, so q < 2^s fits 64 bits for s <= 64; q >= 2^(s-2), so s > 64 saturates
+     * at once. At most 64 steps where a plain shift-subtract takes 128. */
+    const unsigned num_bits = words_bits(num);
+    const unsigned div_bits = words_bits(div);
+    const unsigned s = num_bits >= div_bits ? num_bits - div_bits + 1u : 0u;
+    if (s > 64u) {
+        return sat_flag(neg, flags);
+    }
+    words_shr(num, s, rem);
+    for (unsigned i = s; i > 0u; i--) {
+        const unsigned bit = i - 1u;
+        for (unsigned k = 4u; k > 1u; k--) { /* rem <<= 1 (rem < d <= 2^127: nothing lost) */
+            rem[k - 1u] = (rem[k - 1u] << 1) | (rem[k - 2u] >> 31);
         }
-        q_wide = q_wide || (q >> 63) != 0u;
+        rem[0] = (rem[0] << 1) | ((num[bit / 32u] >> (bit % 32u)) & 1u);
         q <<= 1;
         if (words_ge(rem, div)) {
             words_sub(rem, div);
@@ -455,20 +478,17 @@ int64_t oa_i128_div128(oa_i128_t a, oa_i128_t d, uint32_t *flags)
     /* round: 2*rem >= d  <=>  rem >= d - rem */
     uint32_t half[4] = {div[0], div[1], div[2], div[3]};
     words_sub(half, rem);
+    uint64_t q_hi = 0; /* 1 when rounding carries q past 2^64 - 1 (then it saturates) */
     if (words_ge(rem, half)) {
         q++;
-        q_wide = q_wide || q == 0u;
+        q_hi = q == 0u ? 1u : 0u;
     }
-    return from_mag(neg, q_wide ? 1u : 0u, q, flags);
+    return from_mag(neg, q_hi, q, flags);
 }
 
 unsigned oa_i128_bit_length(oa_i128_t a)
 {
-    uint64_t hi, lo;
-    uabs128(a, &hi, &lo);
-    /* count leading zeros (one CLZ per word on the M3) instead of a 64-step shift loop */
-    if (hi != 0u) {
-        return 128u - (unsigned)__builtin_clzll(hi);
-    }
-    return lo != 0u ? 64u - (unsigned)__builtin_clzll(lo) : 0u;
+    uint32_t w[4];
+    words_abs(a, w);
+    return words_bits(w); /* CLZ on the top word, not a 64-step shift loop */
 }

@@ -145,7 +145,8 @@ int64_t oa_i128_to_i64(oa_i128_t a, uint32_t *flags);
 oa_i128_t oa_i128_mul_i64(oa_i128_t a, int64_t b, uint32_t *flags);
 
 /* a / d for a 128-bit divisor, rounded to nearest (ties away from zero), saturated to
- * int64; d == 0 flags OA_FIX_DIV_ZERO. Bounded: one 128-step shift-subtract loop. */
+ * int64; d == 0 flags OA_FIX_DIV_ZERO. Bounded: a shift-subtract loop of at most 64 steps
+ * (one per quotient bit; a quotient that cannot fit saturates before it). */
 int64_t oa_i128_div128(oa_i128_t a, oa_i128_t d, uint32_t *flags);
 
 /* Bits needed for |a| (0 for a == 0, 128 for -2^127): picks the shifts that keep products in range. */
