@@ -313,6 +313,13 @@
 #define OA_WITH_VKF 1
 #endif
 
+/* The thesis' RLS strategy (oa_rls, strategy rls): compiled in by default; the board image,
+ * whose default is the vehicle filter, builds it out for the flash budget (hal/stm32f2) and
+ * oa_nav_init then refuses the strategy. The other thesis strategies stay on the board. */
+#ifndef OA_WITH_RLS
+#define OA_WITH_RLS 1
+#endif
+
 #ifndef OA_WITH_DR
 #define OA_WITH_DR 1
 #endif

@@ -58,13 +58,17 @@ static int64_t from_mag(bool negative, uint64_t hi, uint64_t mag, uint32_t *flag
 
 oa_q32_t oa_q32_add(oa_q32_t a, oa_q32_t b, uint32_t *flags)
 {
-    if (b > 0 && a > OA_Q32_MAX - b) {
-        return sat_flag(false, flags);
+    /* the wrapped sum, and the overflow test on its sign bits (a and b alike, the sum not),
+     * instead of two compares against 64-bit limits; the format is symmetric, so a sum of
+     * exactly INT64_MIN saturates too */
+    uint64_t r = (uint64_t)a + (uint64_t)b;
+    if ((((uint64_t)a ^ r) & ((uint64_t)b ^ r)) >> 63 != 0u) {
+        return sat_flag(b < 0, flags);
     }
-    if (b < 0 && a < OA_Q32_MIN - b) {
+    if (r == (uint64_t)INT64_MIN) {
         return sat_flag(true, flags);
     }
-    return a + b;
+    return (oa_q32_t)r;
 }
 
 oa_q32_t oa_q32_neg(oa_q32_t a, uint32_t *flags)
@@ -128,7 +132,7 @@ static int64_t pow10_i64(uint8_t scale)
     return p;
 }
 
-oa_q32_t oa_q32_from_decimal(int64_t value, uint8_t scale, uint32_t *flags)
+oa_q32_t oa_q32_from_decimal_any(int64_t value, uint8_t scale, uint32_t *flags)
 {
     if (scale > 18u) {
         return sat_flag(value < 0, flags);
@@ -238,7 +242,12 @@ oa_i128_t oa_i128_neg(oa_i128_t a)
 
 oa_i128_t oa_i128_sub(oa_i128_t a, oa_i128_t b)
 {
-    return oa_i128_add(a, oa_i128_neg(b));
+    /* a - b with a borrow: the same bits as a + (-b) modulo 2^128, in half the code */
+    oa_i128_t r;
+    r.lo = a.lo - b.lo;
+    uint64_t borrow = a.lo < b.lo ? 1u : 0u;
+    r.hi = (int64_t)((uint64_t)a.hi - (uint64_t)b.hi - borrow);
+    return r;
 }
 
 int oa_i128_cmp(oa_i128_t a, oa_i128_t b)
@@ -271,41 +280,6 @@ int64_t oa_i128_to_i64(oa_i128_t a, uint32_t *flags)
     uint64_t hi, lo;
     uabs128(a, &hi, &lo);
     return from_mag(neg, hi, lo, flags);
-}
-
-int64_t oa_i128_shr_round(oa_i128_t a, unsigned shift, uint32_t *flags)
-{
-    bool neg = oa_i128_is_neg(a);
-    uint64_t hi, lo;
-    uabs128(a, &hi, &lo);
-    if (shift == 0u) {
-        return from_mag(neg, hi, lo, flags);
-    }
-    if (shift > 127u) {
-        return 0;
-    }
-    /* add half an LSB of the result, then shift the magnitude: ties away from zero */
-    uint64_t half_hi = 0, half_lo = 0;
-    if (shift - 1u < 64u) {
-        half_lo = (uint64_t)1 << (shift - 1u);
-    } else {
-        half_hi = (uint64_t)1 << (shift - 1u - 64u);
-    }
-    uint64_t new_lo = lo + half_lo;
-    hi = hi + half_hi + (new_lo < lo ? 1u : 0u);
-    lo = new_lo;
-    uint64_t r_hi, r_lo;
-    if (shift < 64u) {
-        r_lo = (lo >> shift) | (hi << (64u - shift));
-        r_hi = hi >> shift;
-    } else if (shift == 64u) {
-        r_lo = hi;
-        r_hi = 0;
-    } else {
-        r_lo = hi >> (shift - 64u);
-        r_hi = 0;
-    }
-    return from_mag(neg, r_hi, r_lo, flags);
 }
 
 int64_t oa_i128_div64(oa_i128_t a, int64_t d, uint32_t *flags)
@@ -359,17 +333,82 @@ int64_t oa_i128_div64(oa_i128_t a, int64_t d, uint32_t *flags)
     return from_mag(neg, 0, q, flags);
 }
 
-/* Unsigned 128-bit helpers on (hi, lo) pairs for the long division below. */
-static bool u128_ge(uint64_t a_hi, uint64_t a_lo, uint64_t b_hi, uint64_t b_lo)
+/* Unsigned 128-bit values as four 32-bit words, least significant first, for the long
+ * division below. */
+static bool words_ge(const uint32_t a[4], const uint32_t b[4])
 {
-    return a_hi != b_hi ? a_hi > b_hi : a_lo >= b_lo;
+    for (unsigned i = 4u; i > 0u; i--) {
+        if (a[i - 1u] != b[i - 1u]) {
+            return a[i - 1u] > b[i - 1u];
+        }
+    }
+    return true;
 }
 
-static void u128_sub(uint64_t *a_hi, uint64_t *a_lo, uint64_t b_hi, uint64_t b_lo)
+/* |a| as words (one copy of the negation for both operands). */
+__attribute__((noinline)) static void words_abs(oa_i128_t a, uint32_t w[4])
 {
-    uint64_t borrow = *a_lo < b_lo ? 1u : 0u;
-    *a_lo -= b_lo;
-    *a_hi = *a_hi - b_hi - borrow;
+    uint64_t hi, lo;
+    uabs128(a, &hi, &lo);
+    w[0] = (uint32_t)lo;
+    w[1] = (uint32_t)(lo >> 32);
+    w[2] = (uint32_t)hi;
+    w[3] = (uint32_t)(hi >> 32);
+}
+
+/* out = w >> n for n in 0..127 (out may not alias w). */
+static void words_shr(const uint32_t w[4], unsigned n, uint32_t out[4])
+{
+    const unsigned ws = n / 32u, bs = n % 32u;
+    for (unsigned k = 0; k < 4u; k++) {
+        uint32_t v = k + ws < 4u ? w[k + ws] >> bs : 0u;
+        if (bs != 0u && k + ws + 1u < 4u) {
+            v |= w[k + ws + 1u] << (32u - bs);
+        }
+        out[k] = v;
+    }
+}
+
+/* Bits needed for w: 0 for 0, else 1 + the index of the top set bit. */
+static unsigned words_bits(const uint32_t w[4])
+{
+    for (unsigned i = 4u; i > 0u; i--) {
+        if (w[i - 1u] != 0u) {
+            return 32u * i - (unsigned)__builtin_clz(w[i - 1u]);
+        }
+    }
+    return 0u;
+}
+
+/* a -= b (a >= b). */
+static void words_sub(uint32_t a[4], const uint32_t b[4])
+{
+    uint32_t borrow = 0;
+    for (unsigned i = 0; i < 4u; i++) {
+        uint64_t t = (uint64_t)a[i] - b[i] - borrow;
+        a[i] = (uint32_t)t;
+        borrow = (uint32_t)(t >> 32) & 1u; /* all ones above bit 31 when it wrapped */
+    }
+}
+
+int64_t oa_i128_shr_round(oa_i128_t a, unsigned shift, uint32_t *flags)
+{
+    bool neg = oa_i128_is_neg(a);
+    if (shift > 127u) {
+        return 0;
+    }
+    uint32_t w[4];
+    words_abs(a, w);
+    /* to nearest, ties away from zero: floor((m + 2^(s-1)) / 2^s) = floor(m / 2^s) + bit s-1
+     * of m; the shift on words (a variable 128-bit shift on 64-bit halves is ~3x the code) */
+    uint32_t round_bit = shift == 0u ? 0u : (w[(shift - 1u) / 32u] >> ((shift - 1u) % 32u)) & 1u;
+    uint32_t r[4];
+    words_shr(w, shift, r);
+    uint64_t lo = ((uint64_t)r[1] << 32) | r[0];
+    uint64_t hi = ((uint64_t)r[3] << 32) | r[2];
+    lo += round_bit;
+    hi += lo < round_bit ? 1u : 0u;
+    return from_mag(neg, hi, lo, flags);
 }
 
 oa_i128_t oa_i128_mul_i64(oa_i128_t a, int64_t b, uint32_t *flags)
@@ -407,45 +446,49 @@ int64_t oa_i128_div128(oa_i128_t a, oa_i128_t d, uint32_t *flags)
         return neg_a ? OA_Q32_MIN : OA_Q32_MAX;
     }
     bool neg = neg_a != oa_i128_is_neg(d);
-    uint64_t n_hi, n_lo, d_hi, d_lo;
-    uabs128(a, &n_hi, &n_lo);
-    uabs128(d, &d_hi, &d_lo);
-    /* restoring division, 128 steps; rem < d <= 2^127 so rem << 1 never overflows */
-    uint64_t r_hi = 0, r_lo = 0, q_hi = 0, q_lo = 0;
-    for (unsigned i = 0; i < 128u; i++) {
-        r_hi = (r_hi << 1) | (r_lo >> 63);
-        r_lo = (r_lo << 1) | (n_hi >> 63);
-        n_hi = (n_hi << 1) | (n_lo >> 63);
-        n_lo <<= 1;
-        q_hi = (q_hi << 1) | (q_lo >> 63);
-        q_lo <<= 1;
-        if (u128_ge(r_hi, r_lo, d_hi, d_lo)) {
-            u128_sub(&r_hi, &r_lo, d_hi, d_lo);
-            q_lo |= 1u;
+    /* the magnitudes as four 32-bit words, least significant first (word loops compile to a
+     * fraction of the code of the same steps on 64-bit halves) */
+    uint32_t num[4], div[4], rem[4];
+    words_abs(a, num);
+    words_abs(d, div);
+    uint64_t q = 0;
+    /* restoring division started where it can first produce a 1: rem = num >> s holds the
+     * dividend's top bits(d) - 1 bits (below d), and only the s bits under them are brought
+     * down one by one, so q < 2^s fits 64 bits for s <= 64; q >= 2^(s-2), so s > 64 saturates
+     * at once. At most 64 steps where a plain shift-subtract takes 128. */
+    const unsigned num_bits = words_bits(num);
+    const unsigned div_bits = words_bits(div);
+    const unsigned s = num_bits >= div_bits ? num_bits - div_bits + 1u : 0u;
+    if (s > 64u) {
+        return sat_flag(neg, flags);
+    }
+    words_shr(num, s, rem);
+    for (unsigned i = s; i > 0u; i--) {
+        const unsigned bit = i - 1u;
+        for (unsigned k = 4u; k > 1u; k--) { /* rem <<= 1 (rem < d <= 2^127: nothing lost) */
+            rem[k - 1u] = (rem[k - 1u] << 1) | (rem[k - 2u] >> 31);
+        }
+        rem[0] = (rem[0] << 1) | ((num[bit / 32u] >> (bit % 32u)) & 1u);
+        q <<= 1;
+        if (words_ge(rem, div)) {
+            words_sub(rem, div);
+            q |= 1u;
         }
     }
     /* round: 2*rem >= d  <=>  rem >= d - rem */
-    uint64_t h_hi = d_hi, h_lo = d_lo;
-    u128_sub(&h_hi, &h_lo, r_hi, r_lo);
-    if (u128_ge(r_hi, r_lo, h_hi, h_lo)) {
-        q_lo++;
-        if (q_lo == 0u) {
-            q_hi++;
-        }
+    uint32_t half[4] = {div[0], div[1], div[2], div[3]};
+    words_sub(half, rem);
+    uint64_t q_hi = 0; /* 1 when rounding carries q past 2^64 - 1 (then it saturates) */
+    if (words_ge(rem, half)) {
+        q++;
+        q_hi = q == 0u ? 1u : 0u;
     }
-    return from_mag(neg, q_hi, q_lo, flags);
+    return from_mag(neg, q_hi, q, flags);
 }
 
 unsigned oa_i128_bit_length(oa_i128_t a)
 {
-    uint64_t hi, lo;
-    uabs128(a, &hi, &lo);
-    unsigned bits = 0;
-    uint64_t top = hi != 0u ? hi : lo;
-    unsigned base = hi != 0u ? 64u : 0u;
-    for (unsigned i = 0; i < 64u && top != 0u; i++) {
-        bits++;
-        top >>= 1;
-    }
-    return bits == 0u ? 0u : base + bits;
+    uint32_t w[4];
+    words_abs(a, w);
+    return words_bits(w); /* CLZ on the top word, not a 64-step shift loop */
 }

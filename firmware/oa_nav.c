@@ -79,10 +79,17 @@ oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
     rls_cfg.accel_noise_mps2 = cfg->rls_accel_noise_mps2;
     rls_cfg.bias_walk_mps2 = cfg->rls_bias_walk_mps2;
     rls_cfg.jump_sigmas = cfg->rls_jump_sigmas;
+#if OA_WITH_RLS
     err = oa_rls_init(&nav->rls, &rls_cfg);
     if (err != OA_OK) {
         return err;
     }
+#else
+    (void)rls_cfg;
+    if (cfg->strategy == OA_STRATEGY_RLS) {
+        return OA_ERR_INVAL; /* built out (OA_WITH_RLS 0) */
+    }
+#endif
 #if OA_WITH_VKF
     oa_vkf_config_t vkf_cfg = cfg->vkf;
     vkf_cfg.sample_rate_hz = cfg->sample_rate_hz;
@@ -450,12 +457,14 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
     if (nav->cfg.strategy == OA_STRATEGY_VEHICLE) {
         return vehicle_update(nav, obs_tick, accel_sum, gps_speed_mps);
     }
+#if OA_WITH_RLS
     if (nav->cfg.strategy == OA_STRATEGY_RLS) {
         (void)oa_rls_update(&nav->rls, obs_tick, accel_sum, gps_speed_mps);
         take_filter(nav, obs_tick, nav->rls.speed_mps, nav->rls.bias_mps2, nav->rls.updates,
                     oa_rls_bias_sigma(&nav->rls), oa_rls_speed_sigma(&nav->rls), nav->rls.cov_reinit);
         return OA_OK;
     }
+#endif
 
     if (first) {
         /* initial alignment: the speed starts from the first GPS speed */
@@ -550,7 +559,10 @@ void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out)
     if (!nav->have_bias || nav->bias_sigma_mps2 > nav->cfg.bias_sigma_max_mps2) {
         status |= OA_STATUS_BIAS_UNCONVERGED;
     }
-    uint32_t module_flags = nav->fix_flags | nav->ls.fix_flags | nav->rls.fix_flags;
+    uint32_t module_flags = nav->fix_flags | nav->ls.fix_flags;
+#if OA_WITH_RLS
+    module_flags |= nav->rls.fix_flags;
+#endif
 #if OA_WITH_VKF
     module_flags |= nav->vkf.fix_flags;
 #endif
@@ -584,7 +596,9 @@ void oa_nav_clear_flags(oa_nav_t *nav)
     nav->sticky = 0;
     nav->fix_flags = 0;
     nav->ls.fix_flags = 0;
+#if OA_WITH_RLS
     nav->rls.fix_flags = 0;
+#endif
 #if OA_WITH_VKF
     nav->vkf.fix_flags = 0;
 #endif

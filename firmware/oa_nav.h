@@ -104,7 +104,9 @@ typedef struct {
 typedef struct {
     oa_nav_config_t cfg;
     oa_ls_t ls;
+#if OA_WITH_RLS
     oa_rls_t rls;
+#endif
 #if OA_WITH_VKF
     oa_vkf_t vkf;
 #endif

@@ -3,6 +3,7 @@
  */
 #include "oa_nmea.h"
 
+#include <stddef.h>
 #include <string.h>
 
 static const char *const type_names[OA_NMEA_TYPE_COUNT] = {
@@ -25,12 +26,17 @@ enum {
     MAX_FIELDS = 40 /* bounds the field walk; a 96-byte line has at most 47 commas */
 };
 
-static const int64_t pow10_tab[19] = {
-    1LL, 10LL, 100LL, 1000LL, 10000LL, 100000LL, 1000000LL, 10000000LL, 100000000LL,
-    1000000000LL, 10000000000LL, 100000000000LL, 1000000000000LL, 10000000000000LL,
-    100000000000000LL, 1000000000000000LL, 10000000000000000LL, 100000000000000000LL,
-    1000000000000000000LL,
-};
+/* 10^scale for a field's scale (at most OA_NMEA_FIELD_DIGITS_MAX = 15 digits, so <= 10^15):
+ * a short loop where a table of 19 int64 took 152 bytes of flash; it runs at most twice per
+ * coordinate or speed field. */
+static int64_t pow10_of(uint8_t scale)
+{
+    int64_t p = 1;
+    for (uint8_t i = 0; i < scale && i < 18u; i++) {
+        p *= 10;
+    }
+    return p;
+}
 
 /* The fields of one sentence, split once: start and length of each (after the address). */
 typedef struct {
@@ -70,7 +76,9 @@ static bool is_digit(char ch)
 /* A decimal field: [sign] digits [. digits]; empty is absent. */
 static bool parse_dec(ctx_t *c, const fields_t *f, uint8_t i, bool allow_sign, oa_nmea_dec_t *out)
 {
-    memset(out, 0, sizeof *out);
+    out->value = 0; /* field by field, not a memset call: this runs for every field */
+    out->scale = 0;
+    out->present = false;
     if (i >= f->count || f->len[i] == 0u) {
         return true;
     }
@@ -144,39 +152,63 @@ static bool parse_char(ctx_t *c, const fields_t *f, uint8_t i, const char *allow
     if (i >= f->count || f->len[i] == 0u) {
         return true;
     }
-    if (f->len[i] != 1u || strchr(allowed, f->start[i][0]) == NULL) {
-        return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
+    const char ch = f->start[i][0]; /* never NUL: the field walk stops at one */
+    if (f->len[i] == 1u) {
+        for (const char *a = allowed; *a != '\0'; a++) { /* the sets are at most 10 letters */
+            if (*a == ch) {
+                *out = ch;
+                return true;
+            }
+        }
     }
-    *out = f->start[i][0];
-    return true;
+    return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
+}
+
+/* The value of n decimal digits at p (the caller has checked they are digits; n <= 9). */
+static uint32_t digits_u32(const char *p, unsigned n)
+{
+    uint32_t v = 0;
+    for (unsigned k = 0; k < n; k++) {
+        v = v * 10u + (uint32_t)(p[k] - '0');
+    }
+    return v;
 }
 
 /* hhmmss[.s...] -> ms of day. */
 static bool parse_time(ctx_t *c, const fields_t *f, uint8_t i, oa_nmea_time_t *out)
 {
     oa_nmea_dec_t d;
-    memset(out, 0, sizeof *out);
+    out->ms = 0;
+    out->present = false;
     if (!parse_dec(c, f, i, false, &d)) {
         return false;
     }
     if (!d.present) {
         return true;
     }
-    int64_t whole = d.value / pow10_tab[d.scale];
-    int64_t frac = d.value % pow10_tab[d.scale];
     uint8_t int_digits = (uint8_t)(f->len[i] - (d.scale > 0u ? d.scale + 1u : 0u));
     if (int_digits != 6u) {
         return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
     }
-    int64_t hh = whole / 10000;
-    int64_t mm = (whole / 100) % 100;
-    int64_t ss = whole % 100;
-    if (hh > 23 || mm > 59 || ss > 60) {
+    /* parse_dec accepted it unsigned: with a fraction it is "hhmmss.f..." (6 digits before
+     * the dot), read off the characters; without one it is at most six characters, a value
+     * below 10^6 ("12511." included, read as 01:25:11 as always). 32-bit arithmetic either
+     * way: the M3's hardware divide, no 64-bit library division. */
+    const char *p = f->start[i];
+    uint32_t whole = d.scale > 0u ? digits_u32(p, 6u) : (uint32_t)d.value;
+    uint32_t hh = whole / 10000u;
+    uint32_t mm = (whole / 100u) % 100u;
+    uint32_t ss = whole % 100u;
+    if (hh > 23u || mm > 59u || ss > 60u) {
         return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
     }
-    /* sub-ms digits dropped: rounding could carry into the next second */
-    int64_t ms = d.scale <= 3u ? frac * pow10_tab[3u - d.scale] : frac / pow10_tab[d.scale - 3u];
-    out->ms = (uint32_t)(((hh * 60 + mm) * 60 + ss) * 1000 + ms);
+    /* the first three fraction digits, zero-padded; sub-ms digits dropped: rounding could
+     * carry into the next second */
+    uint32_t ms = 0;
+    for (unsigned k = 0; k < 3u; k++) {
+        ms = ms * 10u + (k < d.scale ? (uint32_t)(p[7u + k] - '0') : 0u);
+    }
+    out->ms = ((hh * 60u + mm) * 60u + ss) * 1000u + ms;
     out->present = true;
     return true;
 }
@@ -185,7 +217,10 @@ static bool parse_time(ctx_t *c, const fields_t *f, uint8_t i, oa_nmea_time_t *o
 static bool parse_date(ctx_t *c, const fields_t *f, uint8_t i, oa_nmea_date_t *out)
 {
     oa_nmea_dec_t d;
-    memset(out, 0, sizeof *out);
+    out->year = 0;
+    out->month = 0;
+    out->day = 0;
+    out->present = false;
     if (!parse_dec(c, f, i, false, &d)) {
         return false;
     }
@@ -195,27 +230,34 @@ static bool parse_date(ctx_t *c, const fields_t *f, uint8_t i, oa_nmea_date_t *o
     if (d.scale != 0u || f->len[i] != 6u) {
         return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
     }
-    int64_t day = d.value / 10000;
-    int64_t month = (d.value / 100) % 100;
-    int64_t yy = d.value % 100;
-    if (day < 1 || day > 31 || month < 1 || month > 12) {
+    /* at most six digits (a trailing '.' may be one of the six characters): below 10^6, so
+     * 32-bit arithmetic, the hardware's divide on the M3 instead of a 64-bit library call */
+    uint32_t v = (uint32_t)d.value;
+    uint32_t day = v / 10000u;
+    uint32_t month = (v / 100u) % 100u;
+    uint32_t yy = v % 100u;
+    if (day < 1u || day > 31u || month < 1u || month > 12u) {
         return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
     }
     out->day = (uint8_t)day;
     out->month = (uint8_t)month;
-    out->year = (uint16_t)(yy >= 80 ? 1900 + yy : 2000 + yy);
+    out->year = (uint16_t)(yy >= 80u ? 1900u + yy : 2000u + yy);
     out->present = true;
     return true;
 }
 
 /* (d)ddmm.mmmm + hemisphere -> nano-degrees. */
-static bool parse_angle(ctx_t *c, const fields_t *f, uint8_t i, int64_t max_deg, char pos, char neg,
-                        oa_nmea_angle_t *out)
+static bool parse_angle(ctx_t *c, const fields_t *f, uint8_t i, bool longitude, oa_nmea_angle_t *out)
 {
+    /* the two kinds differ only in their limit and letters: one copy of the code */
+    const uint64_t max_deg = longitude ? 180u : 90u;
+    const char pos = longitude ? 'E' : 'N';
+    const char neg = longitude ? 'W' : 'S';
     oa_nmea_dec_t d;
     char hemi = 0;
     const char allowed[3] = {pos, neg, '\0'};
-    memset(out, 0, sizeof *out);
+    out->ndeg = 0;
+    out->present = false;
     if (!parse_dec(c, f, i, false, &d) || !parse_char(c, f, (uint8_t)(i + 1u), allowed, &hemi)) {
         return false;
     }
@@ -225,27 +267,120 @@ static bool parse_angle(ctx_t *c, const fields_t *f, uint8_t i, int64_t max_deg,
     if (hemi == 0) {
         return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 2u));
     }
-    int64_t unit = pow10_tab[d.scale];
-    int64_t deg = d.value / (100 * unit);
-    int64_t min_scaled = d.value - deg * 100 * unit; /* minutes * 10^scale */
-    if (min_scaled >= 60 * unit || deg > max_deg || (deg == max_deg && min_scaled != 0)) {
+    /* value >= 0 (no sign accepted): unsigned arithmetic, and an unsigned division, the one
+     * library division the image keeps anyway (__aeabi_uldivmod) */
+    const uint64_t unit = (uint64_t)pow10_of(d.scale);
+    const uint64_t value = (uint64_t)d.value;
+    const uint64_t deg = value / (100u * unit);
+    const uint64_t min_scaled = value - deg * 100u * unit; /* minutes * 10^scale */
+    if (min_scaled >= 60u * unit || deg > max_deg || (deg == max_deg && min_scaled != 0u)) {
         return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
     }
     uint32_t flags = 0;
     /* minutes * 1e9 / 60 needs more than 64 bits at 15 digits: 128-bit, one rounding */
-    int64_t frac_ndeg = oa_i128_div64(oa_i128_mul64(min_scaled, 1000000000LL), 60 * unit, &flags);
-    int64_t ndeg = deg * 1000000000LL + frac_ndeg;
+    int64_t frac_ndeg = oa_i128_div64(oa_i128_mul64((int64_t)min_scaled, 1000000000LL), (int64_t)(60u * unit), &flags);
+    int64_t ndeg = (int64_t)((uint32_t)deg * UINT64_C(1000000000)) + frac_ndeg; /* deg <= 180 here */
     out->ndeg = hemi == neg ? -ndeg : ndeg;
     out->present = true;
     return true;
 }
 
-static bool parse_gga(ctx_t *c, const fields_t *f, oa_nmea_gga_t *g)
+/* Each sentence's fields as table rows, parsed in order by one loop (parse_rows): the
+ * first field that fails ends the sentence, as a chain of && would, with a call site per
+ * kind instead of one per field. */
+enum {
+    F_DEC,  /* unsigned decimal */
+    F_SDEC, /* signed decimal */
+    F_INT,  /* integer, bounded by int_max[arg] */
+    F_CHAR, /* one letter of char_sets[arg] */
+    F_TIME,
+    F_DATE,
+    F_LAT,  /* ddmm.mmmm + N/S (this field and the next) */
+    F_LON   /* dddmm.mmmm + E/W */
+};
+enum { MAX_9, MAX_255, MAX_3, MAX_999 };
+static const int16_t int_max[] = {9, 255, 3, 999};
+enum { SET_AV, SET_M, SET_N, SET_K, SET_AM };
+static const char *const char_sets[] = {"AV", "M", "N", "K", "AM"};
+#define NO_STORE 0xFFu /* a unit letter that is checked, not kept */
+
+typedef struct {
+    uint8_t field;  /* 0-based field after the address */
+    uint8_t kind;   /* F_* */
+    uint8_t offset; /* offsetof the target in the sentence's struct, or NO_STORE */
+    uint8_t arg;    /* MAX_* or SET_* */
+} field_row_t;
+
+#define ROW(i, kind, type, member, arg) {(i), (kind), (uint8_t)offsetof(type, member), (arg)}
+#define ROWS(t) (t), (unsigned)(sizeof(t) / sizeof((t)[0]))
+
+static const field_row_t gga_rows[] = {
+    ROW(0, F_TIME, oa_nmea_gga_t, time, 0),          ROW(1, F_LAT, oa_nmea_gga_t, lat, 0),
+    ROW(3, F_LON, oa_nmea_gga_t, lon, 0),            ROW(5, F_INT, oa_nmea_gga_t, quality, MAX_9),
+    ROW(6, F_INT, oa_nmea_gga_t, satellites, MAX_255), ROW(7, F_DEC, oa_nmea_gga_t, hdop, 0),
+    ROW(8, F_SDEC, oa_nmea_gga_t, alt_m, 0),         ROW(10, F_SDEC, oa_nmea_gga_t, geoid_sep_m, 0),
+};
+static const field_row_t rmc_rows[] = {
+    ROW(0, F_TIME, oa_nmea_rmc_t, time, 0),          ROW(1, F_CHAR, oa_nmea_rmc_t, status, SET_AV),
+    ROW(2, F_LAT, oa_nmea_rmc_t, lat, 0),            ROW(4, F_LON, oa_nmea_rmc_t, lon, 0),
+    ROW(6, F_DEC, oa_nmea_rmc_t, speed_kn, 0),       ROW(7, F_DEC, oa_nmea_rmc_t, course_deg, 0),
+    ROW(8, F_DATE, oa_nmea_rmc_t, date, 0),
+};
+/* NMEA 2.x: course,T,course,M,speed,N,speed,K[,mode] */
+static const field_row_t vtg_tagged_rows[] = {
+    ROW(0, F_DEC, oa_nmea_vtg_t, course_true_deg, 0), ROW(2, F_DEC, oa_nmea_vtg_t, course_mag_deg, 0),
+    {3, F_CHAR, NO_STORE, SET_M},                     ROW(4, F_DEC, oa_nmea_vtg_t, speed_kn, 0),
+    {5, F_CHAR, NO_STORE, SET_N},                     ROW(6, F_DEC, oa_nmea_vtg_t, speed_kmh, 0),
+    {7, F_CHAR, NO_STORE, SET_K},
+};
+/* NMEA 1.5: course,course,speed,speed */
+static const field_row_t vtg_plain_rows[] = {
+    ROW(0, F_DEC, oa_nmea_vtg_t, course_true_deg, 0), ROW(1, F_DEC, oa_nmea_vtg_t, course_mag_deg, 0),
+    ROW(2, F_DEC, oa_nmea_vtg_t, speed_kn, 0),        ROW(3, F_DEC, oa_nmea_vtg_t, speed_kmh, 0),
+};
+static const field_row_t gsa_head_rows[] = {
+    ROW(0, F_CHAR, oa_nmea_gsa_t, selection, SET_AM), ROW(1, F_INT, oa_nmea_gsa_t, fix_mode, MAX_3),
+};
+static const field_row_t gsa_tail_rows[] = {
+    ROW(14, F_DEC, oa_nmea_gsa_t, pdop, 0), ROW(15, F_DEC, oa_nmea_gsa_t, hdop, 0),
+    ROW(16, F_DEC, oa_nmea_gsa_t, vdop, 0),
+};
+static const field_row_t pgrmv_rows[] = {
+    ROW(0, F_SDEC, oa_nmea_pgrmv_t, east_mps, 0), ROW(1, F_SDEC, oa_nmea_pgrmv_t, north_mps, 0),
+    ROW(2, F_SDEC, oa_nmea_pgrmv_t, up_mps, 0),
+};
+static const field_row_t pgrme_rows[] = {
+    ROW(0, F_DEC, oa_nmea_pgrme_t, hpe_m, 0), {1, F_CHAR, NO_STORE, SET_M},
+    ROW(2, F_DEC, oa_nmea_pgrme_t, vpe_m, 0), {3, F_CHAR, NO_STORE, SET_M},
+    ROW(4, F_DEC, oa_nmea_pgrme_t, epe_m, 0), {5, F_CHAR, NO_STORE, SET_M},
+};
+_Static_assert(sizeof(oa_nmea_gga_t) < NO_STORE && sizeof(oa_nmea_rmc_t) < NO_STORE &&
+                   sizeof(oa_nmea_vtg_t) < NO_STORE && sizeof(oa_nmea_gsa_t) < NO_STORE,
+               "field_row_t.offset is 8 bits and NO_STORE must not be an offset");
+
+/* The rows into the sentence struct at base. */
+static bool parse_rows(ctx_t *c, const fields_t *f, const field_row_t *rows, unsigned n, void *base)
 {
-    return parse_time(c, f, 0, &g->time) && parse_angle(c, f, 1, 90, 'N', 'S', &g->lat) &&
-           parse_angle(c, f, 3, 180, 'E', 'W', &g->lon) && parse_int(c, f, 5, 9, &g->quality) &&
-           parse_int(c, f, 6, 255, &g->satellites) && parse_dec(c, f, 7, false, &g->hdop) &&
-           parse_dec(c, f, 8, true, &g->alt_m) && parse_dec(c, f, 10, true, &g->geoid_sep_m);
+    for (unsigned k = 0; k < n; k++) {
+        const field_row_t *r = &rows[k];
+        char unit = 0;
+        void *dst = r->offset == NO_STORE ? (void *)&unit : (void *)((uint8_t *)base + r->offset);
+        bool ok;
+        switch (r->kind) {
+        case F_DEC: ok = parse_dec(c, f, r->field, false, dst); break;
+        case F_SDEC: ok = parse_dec(c, f, r->field, true, dst); break;
+        case F_INT: ok = parse_int(c, f, r->field, int_max[r->arg], dst); break;
+        case F_CHAR: ok = parse_char(c, f, r->field, char_sets[r->arg], dst); break;
+        case F_TIME: ok = parse_time(c, f, r->field, dst); break;
+        case F_DATE: ok = parse_date(c, f, r->field, dst); break;
+        case F_LAT: ok = parse_angle(c, f, r->field, false, dst); break;
+        default: ok = parse_angle(c, f, r->field, true, dst); break;
+        }
+        if (!ok) {
+            return false;
+        }
+    }
+    return true;
 }
 
 /* A field the observation never uses (magnetic variation, mode): a receiver quirk there
@@ -263,11 +398,7 @@ static void parse_unused_char(ctx_t *c, const fields_t *f, uint8_t i, const char
 static bool parse_rmc(ctx_t *c, const fields_t *f, oa_nmea_rmc_t *r)
 {
     char magvar_dir = 0;
-    bool ok = parse_time(c, f, 0, &r->time) && parse_char(c, f, 1, "AV", &r->status) &&
-              parse_angle(c, f, 2, 90, 'N', 'S', &r->lat) && parse_angle(c, f, 4, 180, 'E', 'W', &r->lon) &&
-              parse_dec(c, f, 6, false, &r->speed_kn) && parse_dec(c, f, 7, false, &r->course_deg) &&
-              parse_date(c, f, 8, &r->date);
-    if (!ok) {
+    if (!parse_rows(c, f, ROWS(rmc_rows), r)) {
         return false;
     }
     ctx_t probe = {c->max_digits, OA_NMEA_REJ_NONE, 0, 0};
@@ -288,25 +419,23 @@ static bool parse_rmc(ctx_t *c, const fields_t *f, oa_nmea_rmc_t *r)
 
 static bool parse_vtg(ctx_t *c, const fields_t *f, oa_nmea_vtg_t *v)
 {
-    /* NMEA 2.x: course,T,course,M,speed,N,speed,K[,mode]; NMEA 1.5: course,course,speed,speed */
     bool tagged = f->count > 1u && f->len[1] == 1u && f->start[1][0] == 'T';
     if (!tagged) {
-        return parse_dec(c, f, 0, false, &v->course_true_deg) && parse_dec(c, f, 1, false, &v->course_mag_deg) &&
-               parse_dec(c, f, 2, false, &v->speed_kn) && parse_dec(c, f, 3, false, &v->speed_kmh);
+        return parse_rows(c, f, ROWS(vtg_plain_rows), v);
     }
     if (f->count < 8u) {
         return fail(c, OA_NMEA_REJ_TOO_FEW_FIELDS, f->count);
     }
-    char tag = 0;
-    return parse_dec(c, f, 0, false, &v->course_true_deg) && parse_dec(c, f, 2, false, &v->course_mag_deg) &&
-           parse_char(c, f, 3, "M", &tag) && parse_dec(c, f, 4, false, &v->speed_kn) &&
-           parse_char(c, f, 5, "N", &tag) && parse_dec(c, f, 6, false, &v->speed_kmh) &&
-           parse_char(c, f, 7, "K", &tag) && (parse_unused_char(c, f, 8, "ADEFMNPRSV", &v->mode), true);
+    if (!parse_rows(c, f, ROWS(vtg_tagged_rows), v)) {
+        return false;
+    }
+    parse_unused_char(c, f, 8, "ADEFMNPRSV", &v->mode);
+    return true;
 }
 
 static bool parse_gsa(ctx_t *c, const fields_t *f, oa_nmea_gsa_t *g)
 {
-    if (!parse_char(c, f, 0, "AM", &g->selection) || !parse_int(c, f, 1, 3, &g->fix_mode)) {
+    if (!parse_rows(c, f, ROWS(gsa_head_rows), g)) {
         return false;
     }
     g->satellites = 0;
@@ -319,22 +448,7 @@ static bool parse_gsa(ctx_t *c, const fields_t *f, oa_nmea_gsa_t *g)
             g->satellites++;
         }
     }
-    return parse_dec(c, f, 14, false, &g->pdop) && parse_dec(c, f, 15, false, &g->hdop) &&
-           parse_dec(c, f, 16, false, &g->vdop);
-}
-
-static bool parse_pgrmv(ctx_t *c, const fields_t *f, oa_nmea_pgrmv_t *v)
-{
-    return parse_dec(c, f, 0, true, &v->east_mps) && parse_dec(c, f, 1, true, &v->north_mps) &&
-           parse_dec(c, f, 2, true, &v->up_mps);
-}
-
-static bool parse_pgrme(ctx_t *c, const fields_t *f, oa_nmea_pgrme_t *e)
-{
-    char unit = 0;
-    return parse_dec(c, f, 0, false, &e->hpe_m) && parse_char(c, f, 1, "M", &unit) &&
-           parse_dec(c, f, 2, false, &e->vpe_m) && parse_char(c, f, 3, "M", &unit) &&
-           parse_dec(c, f, 4, false, &e->epe_m) && parse_char(c, f, 5, "M", &unit);
+    return parse_rows(c, f, ROWS(gsa_tail_rows), g);
 }
 
 static bool is_address_char(char ch)
@@ -348,9 +462,9 @@ static bool parse_address(ctx_t *c, const char *addr, size_t n, oa_nmea_sentence
     if (n >= 1u && addr[0] == 'P') {
         /* proprietary: the maker decides the rest ("$PSRFTXTVersion GSW3..."), we need two */
         out->talker[0] = 'P';
-        if (n == 5u && memcmp(addr, "PGRMV", 5) == 0) {
+        if (n == 5u && addr[1] == 'G' && addr[2] == 'R' && addr[3] == 'M' && addr[4] == 'V') {
             out->type = OA_NMEA_PGRMV;
-        } else if (n == 5u && memcmp(addr, "PGRME", 5) == 0) {
+        } else if (n == 5u && addr[1] == 'G' && addr[2] == 'R' && addr[3] == 'M' && addr[4] == 'E') {
             out->type = OA_NMEA_PGRME;
         } else {
             return fail(c, OA_NMEA_REJ_UNSUPPORTED, 0);
@@ -375,7 +489,7 @@ static bool parse_address(ctx_t *c, const char *addr, size_t n, oa_nmea_sentence
         oa_nmea_type_t type;
     } ids[] = {{"GGA", OA_NMEA_GGA}, {"RMC", OA_NMEA_RMC}, {"VTG", OA_NMEA_VTG}, {"GSA", OA_NMEA_GSA}};
     for (size_t k = 0; k < sizeof ids / sizeof ids[0]; k++) {
-        if (memcmp(addr + 2, ids[k].id, 3) == 0) {
+        if (addr[2] == ids[k].id[0] && addr[3] == ids[k].id[1] && addr[4] == ids[k].id[2]) {
             out->type = ids[k].type;
             return true;
         }
@@ -447,12 +561,12 @@ oa_err_t oa_nmea_parse(oa_nmea_t *parser, const char *sentence, size_t len, oa_n
     }
     if (ok) {
         switch (out->type) {
-        case OA_NMEA_GGA: ok = parse_gga(&c, &f, &out->u.gga); break;
+        case OA_NMEA_GGA: ok = parse_rows(&c, &f, ROWS(gga_rows), &out->u.gga); break;
         case OA_NMEA_RMC: ok = parse_rmc(&c, &f, &out->u.rmc); break;
         case OA_NMEA_VTG: ok = parse_vtg(&c, &f, &out->u.vtg); break;
         case OA_NMEA_GSA: ok = parse_gsa(&c, &f, &out->u.gsa); break;
-        case OA_NMEA_PGRMV: ok = parse_pgrmv(&c, &f, &out->u.pgrmv); break;
-        case OA_NMEA_PGRME: ok = parse_pgrme(&c, &f, &out->u.pgrme); break;
+        case OA_NMEA_PGRMV: ok = parse_rows(&c, &f, ROWS(pgrmv_rows), &out->u.pgrmv); break;
+        case OA_NMEA_PGRME: ok = parse_rows(&c, &f, ROWS(pgrme_rows), &out->u.pgrme); break;
         default: ok = fail(&c, OA_NMEA_REJ_UNSUPPORTED, 0); break;
         }
     }
@@ -509,7 +623,7 @@ oa_q32_t oa_nmea_knots_to_mps_q32(oa_nmea_dec_t knots, uint32_t *flags)
     /* 1852/3600 = 463/900; value <= 10^15 so value * 463 fits int64, and the Q32 scaling
      * goes through 128 bits so the only rounding is the final division */
     oa_i128_t num = oa_i128_mul64(knots.value * 463, OA_Q32_ONE);
-    return oa_i128_div64(num, 900 * pow10_tab[knots.scale], flags);
+    return oa_i128_div64(num, 900 * pow10_of(knots.scale), flags);
 }
 
 oa_q32_t oa_nmea_kmh_to_mps_q32(oa_nmea_dec_t kmh, uint32_t *flags)
@@ -518,7 +632,7 @@ oa_q32_t oa_nmea_kmh_to_mps_q32(oa_nmea_dec_t kmh, uint32_t *flags)
         return 0;
     }
     oa_i128_t num = oa_i128_mul64(kmh.value * 10, OA_Q32_ONE);
-    return oa_i128_div64(num, 36 * pow10_tab[kmh.scale], flags);
+    return oa_i128_div64(num, 36 * pow10_of(kmh.scale), flags);
 }
 
 oa_q32_t oa_nmea_pgrmv_speed_q32(const oa_nmea_pgrmv_t *v, uint32_t *flags)

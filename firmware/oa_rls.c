@@ -13,6 +13,21 @@
 /* P01 shrink steps allowed before giving up and re-initialising. */
 #define DET_REPAIR_STEPS 16u
 
+void oa_rls_default_config(oa_rls_config_t *cfg)
+{
+    uint32_t flags = 0;
+    cfg->sample_rate_hz = OA_SAMPLE_RATE_HZ;
+    cfg->lambda = oa_q32_from_decimal(OA_RLS_LAMBDA_PPM, 6, &flags);
+    cfg->gps_sigma_mps = oa_q32_from_decimal(OA_RLS_GPS_SIGMA_MMPS, 3, &flags);
+    cfg->init_speed_sigma_mps = oa_q32_from_decimal(OA_RLS_INIT_SPEED_SIGMA_MMPS, 3, &flags);
+    cfg->init_bias_sigma_mps2 = oa_q32_from_decimal(OA_RLS_INIT_BIAS_SIGMA_MMPS2, 3, &flags);
+    cfg->accel_noise_mps2 = 0;
+    cfg->bias_walk_mps2 = 0;
+    cfg->jump_sigmas = 0;
+}
+
+#if OA_WITH_RLS
+
 static int64_t qcov_mul(int64_t a, int64_t b, uint32_t *flags)
 {
     return oa_i128_shr_round(oa_i128_mul64(a, b), OA_RLS_COV_FRAC, flags);
@@ -39,19 +54,6 @@ static oa_q32_t qcov_sqrt_to_q32(int64_t var)
         return (oa_q32_t)oa_isqrt64((uint64_t)var << 8);
     }
     return (oa_q32_t)oa_isqrt64((uint64_t)var) << 4;
-}
-
-void oa_rls_default_config(oa_rls_config_t *cfg)
-{
-    uint32_t flags = 0;
-    cfg->sample_rate_hz = OA_SAMPLE_RATE_HZ;
-    cfg->lambda = oa_q32_from_decimal(OA_RLS_LAMBDA_PPM, 6, &flags);
-    cfg->gps_sigma_mps = oa_q32_from_decimal(OA_RLS_GPS_SIGMA_MMPS, 3, &flags);
-    cfg->init_speed_sigma_mps = oa_q32_from_decimal(OA_RLS_INIT_SPEED_SIGMA_MMPS, 3, &flags);
-    cfg->init_bias_sigma_mps2 = oa_q32_from_decimal(OA_RLS_INIT_BIAS_SIGMA_MMPS2, 3, &flags);
-    cfg->accel_noise_mps2 = 0;
-    cfg->bias_walk_mps2 = 0;
-    cfg->jump_sigmas = 0;
 }
 
 static void cov_init(oa_rls_t *rls, uint32_t *flags)
@@ -252,3 +254,5 @@ oa_q32_t oa_rls_bias_sigma(const oa_rls_t *rls)
 {
     return qcov_sqrt_to_q32(rls->p11);
 }
+
+#endif /* OA_WITH_RLS */

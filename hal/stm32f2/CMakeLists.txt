@@ -13,29 +13,56 @@ set(STM32_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(STM32_BOARD_SOURCES
   ${STM32_DIR}/startup.c ${STM32_DIR}/stm32_board.c ${STM32_DIR}/stm32_usart.c
   ${STM32_DIR}/stm32_tim.c ${STM32_DIR}/stm32_adc.c ${STM32_DIR}/stm32_iwdg.c
-  ${STM32_DIR}/stm32_bxcan.c ${STM32_DIR}/bxcan_timing.c ${STM32_DIR}/hil_feed.c)
+  ${STM32_DIR}/stm32_bxcan.c ${STM32_DIR}/bxcan_timing.c ${STM32_DIR}/hil_feed.c
+  ${STM32_DIR}/libc_min.c)
+# The size-written mem*/strlen/__udivmoddi4 (libc_min.c): their loops must stay loops, not
+# become calls of memcpy/memset (themselves).
+set_source_files_properties(${STM32_DIR}/libc_min.c PROPERTIES COMPILE_OPTIONS -fno-tree-loop-distribute-patterns)
 
 set(STM32_LDSCRIPT ${STM32_DIR}/stm32f205rf.ld)
 # Main stack (MSP, interrupts nest on it): at least the worst case the footprint script
 # computes from the call graphs (it fails the build's check otherwise).
 set(STM32_STACK_SIZE 2560 CACHE STRING "Main stack bytes of the STM32 image")
 
-# Board-level core options (oa_config.h), to fit the 8 KB RAM budget:
-# - no vehicle filter (OA_WITH_VKF 0) until issue 16's lean core makes room for it (3.5 KB of
-#   flash, 140 B of RAM over the budget with it in);
+# Board-level core options (oa_config.h), to fit the 8 KB RAM budget with the vehicle filter in:
+# - the vehicle filter (OA_WITH_VKF, STM32_WITH_VKF below; 0 builds it out for a smaller part);
 # - the GPS byte ring holds 256 bytes = 267 ms at 9600 baud, far more than the main loop's
-#   longest pass (an LS epoch, ~1 ms at 120 MHz), instead of 1024;
-# - LS windows up to 20 s instead of 60 (thesis: 3 s): the epoch ring (24 B per epoch) and
-#   oa_ls_solve's two per-epoch stack arrays (16 B per epoch) shrink by 40 epochs, 1.6 KB.
-#   A solve uses only the newest window's epochs, so results equal the host's for any
-#   window the board accepts (oa_nav_init refuses a longer one: OA_ERR_INVAL).
+#   longest pass (an LS epoch, ~1.5 ms at 120 MHz), instead of 1024;
+# - the sample ring holds 8 samples (0.8 s at 10 Hz) instead of 32: the main loop takes a sample
+#   every pass and its longest pass is that ~1.5 ms epoch, so one slot is ever in use (the HIL
+#   image pushes one and polls until idle); 192 B of RAM;
+# - LS windows up to 10 s instead of 60 (thesis and board default: 3 s): the epoch ring (24 B
+#   per epoch) holds 11 epochs, 1.2 KB less (240 B less than the former 20 s). A solve uses only
+#   the newest window's epochs, so results equal the host's for any window the board accepts
+#   (oa_nav_init refuses a longer one: OA_ERR_INVAL).
 # - no scale-factor estimator (OA_WITH_ASF_EST 0): its history and state (680 B RAM, 2 KB
 #   flash) do not fit; oa_app_init refuses asf_est != 0 on the board (docs/firmware.md).
-# - no GPS road grade (OA_WITH_GRADE 0, issue 14): the board runs grade source OFF, and the
-#   0.8 KiB it frees hold oa_align's GPS time and speed plausibility checks within 32 KiB;
-#   oa_app_init refuses a grade source on the board.
-target_compile_definitions(oa_core PUBLIC OA_UART_RING_SIZE=256 OA_LS_WINDOW_MAX_S=20 OA_WITH_DR=0
-  OA_WITH_LATENCY_EST=0 OA_WITH_ASF_EST=0 OA_WITH_VKF=0 OA_WITH_GRADE=0)
+# OA_DELAY_BUFFER_SAMPLES stays at the host's 64: an epoch is applied when the next second's
+# first sentence closes it, 10 ticks after it opened, so its GPS speed is latency (20) + 10 =
+# 30 ticks old, and 40 after one skipped second; 32 would reject that one where the host
+# accepts it (docs/firmware.md).
+# - the vehicle filter and the GPS grade it needs (STM32_WITH_VKF: OA_WITH_VKF, OA_WITH_GRADE),
+#   the board's default; the thesis' RLS strategy (OA_WITH_RLS 0) is built out to make room
+#   for them (2.5 KB; the other five thesis strategies stay). -DSTM32_WITH_VKF=0 builds the
+#   filter and grade out and RLS back in (the thesis' baseline is then the board's default).
+#   (RLS on the board: -DSTM32_WITH_VKF=0.)
+if(NOT DEFINED STM32_WITH_VKF)
+  set(STM32_WITH_VKF 1)
+endif()
+if(STM32_WITH_VKF)
+  set(STM32_WITH_RLS 0)
+else()
+  set(STM32_WITH_RLS 1)
+endif()
+set(STM32_CORE_OPTIONS OA_UART_RING_SIZE=256 OA_ADC_RING_SIZE=8 OA_LS_WINDOW_MAX_S=10
+  OA_WITH_DR=0 OA_WITH_LATENCY_EST=0 OA_WITH_ASF_EST=0)
+target_compile_definitions(oa_core PUBLIC ${STM32_CORE_OPTIONS} OA_WITH_VKF=${STM32_WITH_VKF}
+  OA_WITH_GRADE=${STM32_WITH_VKF} OA_WITH_RLS=${STM32_WITH_RLS})
+
+# -Os still runs the second instruction-scheduling pass, whose reordering lengthens register
+# lifetimes (more spills) for a pipeline with little to hide on the M3: ~60 B of the image.
+# On the core (the bench image links the same library), the drivers and both images.
+set(STM32_SIZE_FLAGS -fno-schedule-insns2)
 
 find_package(Python3 COMPONENTS Interpreter)
 set(STM32_PYTHON /usr/bin/python3)
@@ -45,7 +72,7 @@ foreach(variant oneaxis oneaxis-hil)
   target_include_directories(${variant}.elf PRIVATE ${STM32_DIR})
   target_link_libraries(${variant}.elf PRIVATE oa_drivers oa_core)
   target_compile_options(${variant}.elf PRIVATE ${ONEAXIS_FIRMWARE_WARNINGS} -ffreestanding
-    -fcallgraph-info=su)
+    -fcallgraph-info=su ${STM32_SIZE_FLAGS})
   if(variant STREQUAL "oneaxis-hil")
     target_compile_definitions(${variant}.elf PRIVATE OA_BOARD_HIL=1)
   endif()
@@ -64,25 +91,3 @@ endforeach()
 # Call graphs of the core too, so the worst-case stack covers every frame.
 target_compile_options(oa_core PRIVATE -fcallgraph-info=su)
 target_compile_options(oa_drivers PRIVATE -fcallgraph-info=su)
-
-# oneaxis-full-hil.elf: the HIL image with the core the host runs by default (the vehicle
-# filter and the GPS grade, issue 13), so the QEMU bit-exact comparison covers the default
-# estimator while the reference images above keep to the 32 KB / 8 KB budget without it
-# (issue 16's lean core is what makes room). A second copy of the core and the drivers, built
-# with the host's estimator options; no call-graph files, so the reference images' stack
-# analysis sees only their own frames. It fits the STM32F205RF (768 KB flash, 128 KB RAM).
-file(GLOB STM32_FULL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/firmware/*.c ${CMAKE_SOURCE_DIR}/drivers/*.c)
-add_library(oa_core_full STATIC ${STM32_FULL_SOURCES})
-target_include_directories(oa_core_full PUBLIC ${CMAKE_SOURCE_DIR}/firmware ${CMAKE_SOURCE_DIR}/drivers)
-target_compile_options(oa_core_full PRIVATE ${ONEAXIS_FIRMWARE_WARNINGS} -ffreestanding)
-target_compile_definitions(oa_core_full PUBLIC OA_UART_RING_SIZE=256 OA_LS_WINDOW_MAX_S=20 OA_WITH_DR=0
-  OA_WITH_LATENCY_EST=0 OA_WITH_ASF_EST=0)
-add_executable(oneaxis-full-hil.elf ${STM32_DIR}/main.c ${STM32_BOARD_SOURCES})
-target_include_directories(oneaxis-full-hil.elf PRIVATE ${STM32_DIR})
-target_link_libraries(oneaxis-full-hil.elf PRIVATE oa_core_full)
-target_compile_options(oneaxis-full-hil.elf PRIVATE ${ONEAXIS_FIRMWARE_WARNINGS} -ffreestanding)
-target_compile_definitions(oneaxis-full-hil.elf PRIVATE OA_BOARD_HIL=1)
-target_link_options(oneaxis-full-hil.elf PRIVATE -T${STM32_LDSCRIPT} -nostartfiles --specs=nano.specs
-  --specs=nosys.specs -Wl,--defsym=OA_STACK_SIZE=${STM32_STACK_SIZE}
-  -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/oneaxis-full-hil.map -Wl,--print-memory-usage)
-set_target_properties(oneaxis-full-hil.elf PROPERTIES LINK_DEPENDS ${STM32_LDSCRIPT})
