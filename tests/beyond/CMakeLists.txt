@@ -5,7 +5,7 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/targets.py --cli $<TARGET_FILE:oneaxis>
             --data ${ONEAXIS_SHARED_DATA} --work ${CMAKE_CURRENT_BINARY_DIR}/work)
   set_tests_properties(beyond.targets PROPERTIES LABELS beyond
-    PASS_REGULAR_EXPRESSION "targets printed: 38\n")
+    PASS_REGULAR_EXPRESSION "targets printed: 43\n")
 endif()
 # Issue 9 item 5: the scale factor estimated (oa_asf), and Table 4.1 on the real minute.
 if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_asf.c)

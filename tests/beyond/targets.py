@@ -77,7 +77,7 @@ def main():
     dr = replay(a, hwo, "--gyro", "--dead-reckon")
     target("car_highway_outage60_dr_position_max", f"{dr['outage_dr_pos_err_max_m']:.2f}", "report", True,
            f"sigma_at_max={dr['outage_dr_sigma_at_max_m']:.2f} within_2sigma={dr['outage_dr_within_2sigma']:.3f} "
-           f"distance_err_max={dr['outage_pos_err_max_m']:.2f} strategy=window gyro")
+           f"distance_err_max={dr['outage_pos_err_max_m']:.2f} estimator=default(vehicle filter) gyro")
 
     lat = replay(a, os.path.join(a.work, "highway.log"), "--latency-est", "use")
     target("latency_est_car_highway", f"{lat['latency_est_s']:.1f}", "2.0(simulated)",
@@ -104,7 +104,7 @@ def main():
     target("comma2k19_outage20_speed_max_grade_held", f"{alt:.3f}", "report", True, f"strategy={s_alt} grade=alt")
 
     # sigma calibration: car-level and car-hilly (window 3 s, grade, sigma model 0.25 m/s^2)
-    cov = [replay(a, p, "--grade", "auto", "--sigma-noise", "0.25")
+    cov = [replay(a, p, "--strategy", "window", "--grade", "auto", "--sigma-noise", "0.25")
            for p in (sim(a, "level.log", "car-level"), os.path.join(a.work, "hilly.log"))]
     c1 = [j["sigma1_cover"] for j in cov]
     c2 = [j["sigma2_cover"] for j in cov]
@@ -114,7 +114,33 @@ def main():
            "runs=car-level,car-hilly")
 
     profiles(a)
+    vehicle_targets(a)
     print(f"targets printed: {len(printed)}")
+
+
+def vehicle_targets(a):
+    """Issue 13's simulated targets for the default estimator (the vehicle filter), nothing else
+    given but the gyro where the target says so. Benchmarks: printed, met or not (the filter is
+    tuned on the real drives, docs/estimation.md; these are checks)."""
+    hw = sim(a, "v_highway_gyro.log", "car-highway", "--gyro")
+    with_gps = replay(a, hw, "--gyro")
+    target("vehicle_car_highway_gyro_speed_rms", f"{with_gps['v_err_rms_mps']:.3f}", "<=0.10",
+           with_gps["v_err_rms_mps"] <= 0.10, "default estimator, --gyro, GPS throughout")
+    hwo = sim(a, "v_highway_gyro_outage.log", "car-highway", "--gyro", "--outage", "310:370")
+    out = replay(a, hwo, "--gyro")
+    target("vehicle_car_highway_gyro_outage60_speed_max", f"{out['outage_v_err_max_mps']:.3f}", "<=1.0",
+           out["outage_v_err_max_mps"] <= 1.0, "default estimator, --gyro, outage 310-370 s")
+    nog = replay(a, hwo)
+    best_thesis = min((replay(a, hwo, "--strategy", st)["outage_v_err_max_mps"], st) for st in STRATEGIES)
+    target("vehicle_car_highway_outage60_speed_max_nogyro", f"{nog['outage_v_err_max_mps']:.3f}",
+           f"<={best_thesis[0]:.3f}(best thesis strategy, {best_thesis[1]})",
+           nog["outage_v_err_max_mps"] <= best_thesis[0], "default estimator, no gyro")
+    demo = replay(a, sim(a, "v_demo.log", "car-highway", "--gyro", "--seed", "1"), "--gyro")
+    target("vehicle_demo_gyro_speed_err_max", f"{demo['v_err_max_mps']:.3f}", "<=2.0",
+           demo["v_err_max_mps"] <= 2.0, "the demo's drive with its simulated gyro, GPS throughout")
+    ul = replay(a, sim(a, "v_ultralight_outage.log", "ultralight", "--outage", "60:90"), "--vehicle", "ultralight")
+    target("vehicle_ultralight_outage30_speed_max", f"{ul['outage_v_err_max_mps']:.3f}", "<=1.0",
+           ul["outage_v_err_max_mps"] <= 1.0, "--vehicle ultralight, outage 60-90 s")
 
 
 # Vehicle profiles: one configuration per vehicle class, fixed here, in cmd_tables.c (beyond 9)
