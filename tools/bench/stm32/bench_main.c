@@ -215,8 +215,18 @@ static void split_sentence(const char *text, size_t len)
     if (closed.fix_valid == 0u || (closed.have & OA_OBS_HAVE_SPEED) == 0u) {
         return;
     }
+    /* as oa_app.c's apply_epoch: the GPS grade (the default vehicle filter's) around the
+     * navigator's update, timed with it */
+    const bool grade_on = OA_WITH_GRADE && split.cfg.grade.source != OA_GRADE_OFF;
     t0 = now();
-    (void)oa_nav_gps(&split.nav, closed.speed_mps, closed.obs_tick);
+    oa_q32_t speed_mps = closed.speed_mps;
+    if (grade_on) {
+        speed_mps = oa_grade_speed_3d(&split.grade, &closed, &split.grade.flags);
+    }
+    if (oa_nav_gps(&split.nav, speed_mps, closed.obs_tick) == OA_OK && grade_on &&
+        oa_grade_epoch(&split.grade, &closed) == OA_OK) {
+        oa_nav_grade(&split.nav, oa_grade_accel_mps2(&split.grade, &split.grade.flags), closed.obs_tick);
+    }
     epoch.estimator += since(t0);
 }
 
@@ -273,6 +283,10 @@ static void split_sample(uint16_t code, uint32_t index, uint32_t *nav_cost, uint
     split.solution.utc_ms = utc_of_tick(&split, tick);
     if (sample.flags != 0u) {
         split.solution.status |= OA_STATUS_INPUT_FAULT;
+    }
+    if (split.grade.flags != 0u) { /* as oa_app.c's step: reported once */
+        split.solution.status |= OA_STATUS_SATURATED;
+        split.grade.flags = 0;
     }
     *nav_cost = since(t0);
 
