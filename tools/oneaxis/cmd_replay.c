@@ -65,7 +65,7 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
     }
     printf("\", \"strategy\": \"%s\", \"samples\": %u, \"epochs\": %u, \"v_rss_mps\": %.4f, \"pos_rss_m\": %.4f, "
            "\"resets\": %u, \"bias_mean\": %.4f, \"bias_rms\": %.4f",
-           o->strategy ? o->strategy : "default", f->samples, f->epochs, f->v_rss_mps, f->pos_rss_m, f->resets,
+           r->strategy ? r->strategy : "?", f->samples, f->epochs, f->v_rss_mps, f->pos_rss_m, f->resets,
            f->bias_mean, f->bias_rms);
     if (f->have_truth || f->have_ref) {
         printf(", \"reference\": \"%s\", \"v_err_rms_mps\": %.4f, \"v_err_max_mps\": %.4f, \"pos_err_max_m\": %.4f",
@@ -77,7 +77,7 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
         }
     }
     printf(", \"grade\": \"%s\", \"gate_sigmas\": %.0f, \"gate_rejected\": %u, \"gate_overrides\": %u, \"gyro\": %s, \"gyro_used\": %u, \"zupt_updates\": %u",
-           o->grade ? o->grade : "off", o->gate_sigmas, r->gate_rejected, r->gate_overrides, o->gyro ? "true" : "false",
+           r->grade ? r->grade : "?", o->gate_sigmas, r->gate_rejected, r->gate_overrides, o->gyro ? "true" : "false",
            r->gyro_used, r->zupt_updates);
     if (r->have_dr_check) {
         printf(", \"outage_dr_pos_err_max_m\": %.2f, \"outage_dr_sigma_at_max_m\": %.2f, \"outage_dr_within_2sigma\": %.3f",
@@ -133,7 +133,8 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
 static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_result_t *r)
 {
     const oa_fom_result_t *f = &r->fom;
-    printf("replay %s  (strategy %s)\n", path, o->strategy ? o->strategy : "default");
+    printf("replay %s  (strategy %s%s, grade %s)\n", path, r->strategy ? r->strategy : "?",
+           o->strategy == NULL ? ", the default" : "", r->grade ? r->grade : "?");
     printf("  %-28s %u (%.1f s of log)\n", "samples", f->samples, r->log_s);
     printf("  %-28s %u applied, %u NMEA lines, %u dropped by outages\n", "GPS epochs", f->epochs,
            r->stats.nmea_lines, r->stats.nmea_dropped);

@@ -533,6 +533,9 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     if (rc != OA_RUN_OK) {
         goto out;
     }
+    /* what the core runs, not what was asked: the default is the vehicle filter with its grade */
+    res->strategy = oa_nav_strategy_name(cfg.nav.strategy);
+    res->grade = oa_grade_source_name(cfg.grade.source);
     /* a log may say what latency its receiver has (imported logs do) and its sample rate:
      * the core is told, as a board would be configured for its receiver and ADC timer */
     long latency_ms = log_meta_number(log, "gps_latency_ms");

@@ -58,6 +58,8 @@ typedef struct {
 } oa_run_opts_t;
 
 typedef struct {
+    const char *strategy;      /* the estimator the core ran ("vehicle", "window", ...) */
+    const char *grade;         /* its grade source ("auto", "off", ...) */
     oa_fom_result_t fom;
     oa_replay_stats_t stats;
     oa_replay_log_rejects_t rejects;
