@@ -561,22 +561,18 @@ void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle)
     cfg->vehicle = (uint8_t)vehicle;
     cfg->nav.strategy = thesis.strategy;
     cfg->nav.accel_noise_mps2 = thesis.accel_noise_mps2;
-#if OA_WITH_VKF
-    cfg->nav.vkf = thesis.vkf;
-#endif
     cfg->grade.source = OA_GRADE_OFF;
     cfg->coast_grade_decay_ticks = 0;
-    if (vehicle == OA_VEHICLE_THESIS || OA_WITH_VKF == 0) {
-        return; /* built out: oa_app_init would refuse the strategy anyway */
+#if OA_WITH_VKF
+    cfg->nav.vkf = thesis.vkf;
+    if (vehicle == OA_VEHICLE_THESIS) {
+        return;
     }
     cfg->nav.strategy = OA_STRATEGY_VEHICLE;
-#if OA_WITH_VKF
     cfg->nav.accel_noise_mps2 = cfg->nav.vkf.accel_noise_mps2; /* the sigma model coasts on it */
-#endif
     cfg->grade.source = OA_GRADE_AUTO;
     cfg->coast_grade_decay_ticks =
         oa_q32_div_int(OA_Q32_FROM_INT((int64_t)OA_VKF_GRADE_DECAY_DS * cfg->nav.sample_rate_hz), 10, &flags);
-#if OA_WITH_VKF
     if (vehicle == OA_VEHICLE_ULTRALIGHT) {
         /* the thesis' ultralight reads -5 m/s^2 of bias (a steeply mounted sensor, Table 4.4):
          * a wider bound and prior; the rest is the car's tuning (docs/estimation.md) */
@@ -584,6 +580,8 @@ void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle)
         cfg->nav.vkf.init_bias_sigma_mps2 = oa_q32_from_decimal(OA_VKF_ULTRALIGHT_INIT_BIAS_SIGMA_MMPS2, 3, &flags);
         cfg->nav.vkf.bias_walk_mps2 = oa_q32_from_decimal(OA_VKF_ULTRALIGHT_BIAS_WALK_UMPS2, 6, &flags);
     }
+#else
+    (void)flags; /* built out: every profile is the thesis' (oa_nav_init refuses the strategy) */
 #endif
 }
 
