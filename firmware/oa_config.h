@@ -272,6 +272,41 @@
 #error "OA_VKF_GRADE_DECAY_DS must be at least 1 (0.1 s)"
 #endif
 
+/* The vehicle filter's pitch states (a pitch-rate gyro, gyro_pitch on): the pitch and the gyro's
+ * bias join the filter (oa_vkf.h), the gyro propagates the pitch and the GPS grade measures it.
+ * Initial sigmas of pitch (urad) and gyro bias (urad/s), their random walks (urad per sqrt(s):
+ * the gyro's angle noise and the body pitching it sees; urad/s per sqrt(s): the bias wander),
+ * the gyro bias bound (urad/s), the vertical velocity's 1 sigma for PGRMV up and for the GGA
+ * altitude rate (mm/s; the grade's sigma is it over the speed, at least 10 m/s), and the gate on
+ * a grade innovation (sigmas). Tuned on the real drives (docs/estimation.md). */
+#ifndef OA_WITH_VKF_PITCH
+#define OA_WITH_VKF_PITCH 1
+#endif
+#ifndef OA_VKF_INIT_PITCH_SIGMA_URAD
+#define OA_VKF_INIT_PITCH_SIGMA_URAD 50000
+#endif
+#ifndef OA_VKF_INIT_GYRO_BIAS_SIGMA_URADPS
+#define OA_VKF_INIT_GYRO_BIAS_SIGMA_URADPS 5000
+#endif
+#ifndef OA_VKF_PITCH_WALK_URAD
+#define OA_VKF_PITCH_WALK_URAD 10000
+#endif
+#ifndef OA_VKF_GYRO_BIAS_WALK_URADPS
+#define OA_VKF_GYRO_BIAS_WALK_URADPS 200
+#endif
+#ifndef OA_VKF_GYRO_BIAS_MAX_URADPS
+#define OA_VKF_GYRO_BIAS_MAX_URADPS 20000
+#endif
+#ifndef OA_VKF_GRADE_UP_SIGMA_MMPS
+#define OA_VKF_GRADE_UP_SIGMA_MMPS 50
+#endif
+#ifndef OA_VKF_GRADE_ALT_SIGMA_MMPS
+#define OA_VKF_GRADE_ALT_SIGMA_MMPS 1000
+#endif
+#ifndef OA_VKF_GRADE_GATE_SIGMAS
+#define OA_VKF_GRADE_GATE_SIGMAS 5
+#endif
+
 /* Innovation gate (oa_nav, off by default): a GPS speed whose difference from the INS speed
  * at its tick passes gate_sigmas x sqrt(speed sigma^2 + GPS sigma^2), and the floor (mm/s),
  * is rejected; after OA_NAV_GATE_MAX_REJECTS in a row the next one is taken, so a real
@@ -311,6 +346,9 @@
  * and oa_nav_init then refuses the strategy. */
 #ifndef OA_WITH_VKF
 #define OA_WITH_VKF 1
+#endif
+#if OA_WITH_VKF_PITCH && !OA_WITH_VKF
+#error "OA_WITH_VKF_PITCH needs OA_WITH_VKF"
 #endif
 
 /* The thesis' RLS strategy (oa_rls, strategy rls): compiled in by default; the board image,

@@ -13,6 +13,32 @@
 #define P00_FLOOR ((int64_t)2814750)  /* 1e-8 * 2^48 */
 #define P11_FLOOR ((int64_t)281)      /* 1e-12 * 2^48 */
 #define P22_FLOOR ((int64_t)281)
+#define P33_FLOOR ((int64_t)281)      /* (1 urad)^2 */
+#define P44_FLOOR ((int64_t)1)        /* (6e-8 rad/s)^2 */
+#define NS OA_VKF_STATES
+
+/* P_ij (either order) in the stored upper triangle. */
+static int64_t *cov(oa_vkf_t *vkf, uint32_t i, uint32_t j)
+{
+    if (i > j) {
+        uint32_t t = i;
+        i = j;
+        j = t;
+    }
+    return &vkf->p[i * NS - i * (i - 1u) / 2u + (j - i)];
+}
+
+static int64_t cov_get(const oa_vkf_t *vkf, uint32_t i, uint32_t j)
+{
+    return *cov((oa_vkf_t *)vkf, i, j);
+}
+
+/* The states the filter estimates: V and b always, k if it has an initial sigma, th and w with
+ * the pitch. */
+static uint32_t n_states(const oa_vkf_t *vkf)
+{
+    return vkf->cfg.pitch_on != 0u ? NS : 3u;
+}
 /* Off-diagonal shrink steps (by 1/8 each) before the covariance is re-initialised. */
 #define CORR_REPAIR_STEPS 16u
 
@@ -20,12 +46,6 @@
 static int64_t mul_q32_cov(oa_q32_t f, int64_t p, uint32_t *flags)
 {
     return oa_i128_shr_round(oa_i128_mul64(f, p), OA_Q32_FRAC, flags);
-}
-
-/* p + f1 q + f2 r (one entry of F P), saturating. */
-static int64_t row_entry(int64_t p, oa_q32_t f1, int64_t q, oa_q32_t f2, int64_t r, uint32_t *flags)
-{
-    return oa_q32_add(oa_q32_add(p, mul_q32_cov(f1, q, flags), flags), mul_q32_cov(f2, r, flags), flags);
 }
 
 /* a b / s, all Q48 -> Q48. */
@@ -66,16 +86,25 @@ void oa_vkf_default_config(oa_vkf_config_t *cfg)
     cfg->bias_max_mps2 = oa_q32_from_decimal(OA_VKF_BIAS_MAX_MMPS2, 3, &flags);
     cfg->scale_max = oa_q32_from_decimal(OA_VKF_SCALE_MAX_PPM, 6, &flags);
     cfg->jump_sigmas = OA_VKF_JUMP_SIGMAS;
+    cfg->pitch_on = 0;
+    cfg->init_pitch_sigma_rad = oa_q32_from_decimal(OA_VKF_INIT_PITCH_SIGMA_URAD, 6, &flags);
+    cfg->init_gyro_bias_sigma_rad_s = oa_q32_from_decimal(OA_VKF_INIT_GYRO_BIAS_SIGMA_URADPS, 6, &flags);
+    cfg->pitch_walk_rad = oa_q32_from_decimal(OA_VKF_PITCH_WALK_URAD, 6, &flags);
+    cfg->gyro_bias_walk_rad_s = oa_q32_from_decimal(OA_VKF_GYRO_BIAS_WALK_URADPS, 6, &flags);
+    cfg->gyro_bias_max_rad_s = oa_q32_from_decimal(OA_VKF_GYRO_BIAS_MAX_URADPS, 6, &flags);
+    cfg->grade_gate_sigmas = OA_VKF_GRADE_GATE_SIGMAS;
 }
 
 static void cov_init(oa_vkf_t *vkf, uint32_t *flags)
 {
-    vkf->p00 = cov_square_of_q32(vkf->cfg.init_speed_sigma_mps, flags);
-    vkf->p11 = cov_square_of_q32(vkf->cfg.init_bias_sigma_mps2, flags);
-    vkf->p22 = cov_square_of_q32(vkf->cfg.init_scale_sigma, flags);
-    vkf->p01 = 0;
-    vkf->p02 = 0;
-    vkf->p12 = 0;
+    memset(vkf->p, 0, sizeof vkf->p);
+    *cov(vkf, 0, 0) = cov_square_of_q32(vkf->cfg.init_speed_sigma_mps, flags);
+    *cov(vkf, 1, 1) = cov_square_of_q32(vkf->cfg.init_bias_sigma_mps2, flags);
+    *cov(vkf, 2, 2) = cov_square_of_q32(vkf->cfg.init_scale_sigma, flags);
+    if (vkf->cfg.pitch_on != 0u) {
+        *cov(vkf, 3, 3) = cov_square_of_q32(vkf->cfg.init_pitch_sigma_rad, flags);
+        *cov(vkf, 4, 4) = cov_square_of_q32(vkf->cfg.init_gyro_bias_sigma_rad_s, flags);
+    }
 }
 
 oa_err_t oa_vkf_init(oa_vkf_t *vkf, const oa_vkf_config_t *cfg)
@@ -88,7 +117,15 @@ oa_err_t oa_vkf_init(oa_vkf_t *vkf, const oa_vkf_config_t *cfg)
         cfg->init_scale_sigma > OA_Q32_ONE || cfg->accel_noise_mps2 < 0 || cfg->accel_noise_mps2 > sigma_max ||
         cfg->bias_walk_mps2 < 0 || cfg->bias_walk_mps2 > OA_Q32_ONE || cfg->scale_walk < 0 ||
         cfg->scale_walk > OA_Q32_ONE || cfg->bias_max_mps2 <= 0 || cfg->bias_max_mps2 > sigma_max ||
-        cfg->scale_max < 0 || cfg->scale_max > OA_Q32_ONE / 2 || cfg->jump_sigmas > 20u) {
+        cfg->scale_max < 0 || cfg->scale_max > OA_Q32_ONE / 2 || cfg->jump_sigmas > 20u || cfg->pitch_on > 1u) {
+        return OA_ERR_INVAL;
+    }
+    if (cfg->pitch_on != 0u &&
+        (!OA_WITH_VKF_PITCH || cfg->init_pitch_sigma_rad <= 0 || cfg->init_pitch_sigma_rad > OA_Q32_ONE ||
+         cfg->init_gyro_bias_sigma_rad_s <= 0 || cfg->init_gyro_bias_sigma_rad_s > OA_Q32_ONE ||
+         cfg->pitch_walk_rad < 0 || cfg->pitch_walk_rad > OA_Q32_ONE || cfg->gyro_bias_walk_rad_s < 0 ||
+         cfg->gyro_bias_walk_rad_s > OA_Q32_ONE || cfg->gyro_bias_max_rad_s <= 0 ||
+         cfg->gyro_bias_max_rad_s > OA_Q32_ONE || cfg->grade_gate_sigmas < 1u || cfg->grade_gate_sigmas > 20u)) {
         return OA_ERR_INVAL;
     }
     memset(vkf, 0, sizeof(*vkf));
@@ -100,6 +137,8 @@ oa_err_t oa_vkf_init(oa_vkf_t *vkf, const oa_vkf_config_t *cfg)
     vkf->q_bias_per_s = cov_square_of_q32(cfg->bias_walk_mps2, &flags);
     /* k not estimated: it is 0 and known, so its variance stays 0 (no walk) */
     vkf->q_scale_per_s = cfg->init_scale_sigma > 0 ? cov_square_of_q32(cfg->scale_walk, &flags) : 0;
+    vkf->q_pitch_per_s = cov_square_of_q32(cfg->pitch_walk_rad, &flags);
+    vkf->q_gyro_bias_per_s = cov_square_of_q32(cfg->gyro_bias_walk_rad_s, &flags);
     if (vkf->r_cov <= 0 || flags != 0u) {
         return OA_ERR_INVAL; /* a GPS sigma too small for the format */
     }
@@ -124,20 +163,23 @@ static bool bound_corr(int64_t *pij, int64_t pii, int64_t pjj)
 /* Floors and bounds after a step; a saturation or a failed repair re-initialises P. */
 static void cov_repair(oa_vkf_t *vkf, uint32_t step_flags)
 {
-    if (vkf->p00 < P00_FLOOR) {
-        vkf->p00 = P00_FLOOR;
-    }
-    if (vkf->p11 < P11_FLOOR) {
-        vkf->p11 = P11_FLOOR;
-    }
+    static const int64_t floors[NS] = {P00_FLOOR, P11_FLOOR, P22_FLOOR, P33_FLOOR, P44_FLOOR};
     /* k not estimated: its row and column stay exactly 0 (the 2-state filter), no floor */
     const bool scale_on = vkf->cfg.init_scale_sigma > 0;
-    if (scale_on && vkf->p22 < P22_FLOOR) {
-        vkf->p22 = P22_FLOOR;
+    const uint32_t n = n_states(vkf);
+    for (uint32_t i = 0; i < n; i++) {
+        if ((i != OA_VKF_K || scale_on) && *cov(vkf, i, i) < floors[i]) {
+            *cov(vkf, i, i) = floors[i];
+        }
     }
-    bool ok = step_flags == 0u && bound_corr(&vkf->p01, vkf->p00, vkf->p11) &&
-              (!scale_on ||
-               (bound_corr(&vkf->p02, vkf->p00, vkf->p22) && bound_corr(&vkf->p12, vkf->p11, vkf->p22)));
+    bool ok = step_flags == 0u;
+    for (uint32_t i = 0; ok && i < n; i++) {
+        for (uint32_t j = i + 1u; ok && j < n; j++) {
+            if (scale_on || (i != OA_VKF_K && j != OA_VKF_K)) {
+                ok = bound_corr(cov(vkf, i, j), cov_get(vkf, i, i), cov_get(vkf, j, j));
+            }
+        }
+    }
     if (!ok) {
         uint32_t flags = 0;
         cov_init(vkf, &flags);
@@ -146,47 +188,121 @@ static void cov_repair(oa_vkf_t *vkf, uint32_t step_flags)
     }
 }
 
+/* One row of F P: P_rj + sum over the states l of e_l P_lj (e = F's row r without its 1). */
+static int64_t fp_entry(const oa_vkf_t *vkf, uint32_t r, const oa_q32_t e[NS], uint32_t j, uint32_t n, uint32_t *fl)
+{
+    int64_t acc = cov_get(vkf, r, j);
+    for (uint32_t l = 0; l < n; l++) {
+        if (e[l] != 0) {
+            acc = oa_q32_add(acc, mul_q32_cov(e[l], cov_get(vkf, l, j), fl), fl);
+        }
+    }
+    return acc;
+}
+
+/* F's first row without its 1 over n ticks (T = n/rate): dV/db = -(1 - k) T, dV/dk = -(dA - b n)
+ * / rate (resid = dA - b n), and with the pitch dV/dth = -g (1 - k) T, dV/dw = g (1 - k) T^2/2. */
+static void speed_row(const oa_vkf_t *vkf, uint32_t n, oa_q32_t resid, oa_q32_t e[NS], uint32_t *fl)
+{
+    const int64_t rate = vkf->cfg.sample_rate_hz;
+    const oa_q32_t one_minus_k = oa_q32_sub(OA_Q32_ONE, vkf->scale_err, fl);
+    e[OA_VKF_V] = 0;
+    e[OA_VKF_B] = oa_q32_neg(oa_q32_div_int(oa_q32_mul_int(one_minus_k, n, fl), rate, fl), fl);
+    e[OA_VKF_K] = oa_q32_neg(oa_q32_div_int(resid, rate, fl), fl);
+    e[OA_VKF_TH] = 0;
+    e[OA_VKF_W] = 0;
+    if (vkf->cfg.pitch_on != 0u) {
+        const oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, fl);
+        e[OA_VKF_TH] = oa_q32_mul(g, e[OA_VKF_B], fl);
+        const oa_q32_t t_s = oa_q32_div_int(OA_Q32_FROM_INT(n), rate, fl);
+        e[OA_VKF_W] = oa_q32_neg(oa_q32_div_int(oa_q32_mul(e[OA_VKF_TH], t_s, fl), 2, fl), fl);
+    }
+}
+
 /* The prediction from the last observation over n ticks with input sum d_accel_sum. */
 static void predict(oa_vkf_t *vkf, uint32_t n, oa_q32_t d_accel_sum, uint32_t *fl)
 {
     const int64_t rate = vkf->cfg.sample_rate_hz;
+    const uint32_t ns = n_states(vkf);
     const oa_q32_t one_minus_k = oa_q32_sub(OA_Q32_ONE, vkf->scale_err, fl);
     const oa_q32_t resid = oa_q32_sub(d_accel_sum, oa_q32_mul_int(vkf->bias_mps2, n, fl), fl);
     vkf->speed_mps = oa_q32_add(vkf->speed_mps, oa_q32_div_int(oa_q32_mul(one_minus_k, resid, fl), rate, fl), fl);
-    /* F's first row: dV/db = -(1 - k) n / rate, dV/dk = -(dA - b n) / rate */
-    const oa_q32_t f1 = oa_q32_neg(oa_q32_div_int(oa_q32_mul_int(one_minus_k, n, fl), rate, fl), fl);
-    const oa_q32_t f2 = oa_q32_neg(oa_q32_div_int(resid, rate, fl), fl);
-    /* row 0 of F P, then (F P F^T)_00 = r00 + f1 r01 + f2 r02; rows 1 and 2 of P stay */
-    const int64_t r00 = row_entry(vkf->p00, f1, vkf->p01, f2, vkf->p02, fl);
-    const int64_t r01 = row_entry(vkf->p01, f1, vkf->p11, f2, vkf->p12, fl);
-    const int64_t r02 = row_entry(vkf->p02, f1, vkf->p12, f2, vkf->p22, fl);
-    vkf->p00 = row_entry(r00, f1, r01, f2, r02, fl);
-    vkf->p01 = r01;
-    vkf->p02 = r02;
+    oa_q32_t e0[NS];
+    speed_row(vkf, n, resid, e0, fl);
+    /* F = I + E, E non-zero in row 0 (e0) and, with the pitch, at (th, w) = -T. Rows 0 and th of
+     * F P, then F P F^T: its column 0 and th are those rows again (P symmetric); the rest stays. */
+    int64_t r0[NS], r3[NS];
+    for (uint32_t j = 0; j < ns; j++) {
+        r0[j] = fp_entry(vkf, OA_VKF_V, e0, j, ns, fl);
+    }
+    oa_q32_t e3[NS] = {0, 0, 0, 0, 0};
+    if (vkf->cfg.pitch_on != 0u) {
+        e3[OA_VKF_W] = oa_q32_neg(oa_q32_div_int(OA_Q32_FROM_INT(n), rate, fl), fl);
+        for (uint32_t j = 0; j < ns; j++) {
+            r3[j] = fp_entry(vkf, OA_VKF_TH, e3, j, ns, fl);
+        }
+        /* th <- th + dTheta - w T */
+        const oa_q32_t d_gyro = oa_q32_sub(vkf->gyro_angle_next_rad, vkf->gyro_angle_rad, fl);
+        vkf->pitch_rad = oa_q32_add(vkf->pitch_rad, oa_q32_add(d_gyro, oa_q32_mul(vkf->gyro_bias_rad_s, e3[OA_VKF_W], fl), fl), fl);
+        vkf->gyro_angle_rad = vkf->gyro_angle_next_rad;
+    }
+    int64_t p00 = r0[0];
+    for (uint32_t l = 1; l < ns; l++) {
+        if (e0[l] != 0) {
+            p00 = oa_q32_add(p00, mul_q32_cov(e0[l], r0[l], fl), fl);
+        }
+    }
+    for (uint32_t j = 1; j < ns; j++) {
+        *cov(vkf, 0, j) = r0[j];
+    }
+    *cov(vkf, 0, 0) = p00;
+    if (vkf->cfg.pitch_on != 0u) {
+        *cov(vkf, 0, OA_VKF_TH) = oa_q32_add(r0[OA_VKF_TH], mul_q32_cov(e3[OA_VKF_W], r0[OA_VKF_W], fl), fl);
+        *cov(vkf, OA_VKF_TH, OA_VKF_TH) =
+            oa_q32_add(r3[OA_VKF_TH], mul_q32_cov(e3[OA_VKF_W], r3[OA_VKF_W], fl), fl);
+        *cov(vkf, OA_VKF_TH, OA_VKF_B) = r3[OA_VKF_B];
+        *cov(vkf, OA_VKF_TH, OA_VKF_K) = r3[OA_VKF_K];
+        *cov(vkf, OA_VKF_TH, OA_VKF_W) = r3[OA_VKF_W];
+    }
     /* Q: per tick and per second (n ticks = n / rate s); saturating, like every sum here */
-    vkf->p00 = oa_q32_add(vkf->p00, oa_q32_mul_int(vkf->q_speed_per_tick, n, fl), fl);
-    vkf->p11 = oa_q32_add(vkf->p11, oa_q32_div_int(oa_q32_mul_int(vkf->q_bias_per_s, n, fl), rate, fl), fl);
-    vkf->p22 = oa_q32_add(vkf->p22, oa_q32_div_int(oa_q32_mul_int(vkf->q_scale_per_s, n, fl), rate, fl), fl);
+    const int64_t q_per_s[NS] = {0, vkf->q_bias_per_s, vkf->q_scale_per_s, vkf->q_pitch_per_s, vkf->q_gyro_bias_per_s};
+    *cov(vkf, 0, 0) = oa_q32_add(*cov(vkf, 0, 0), oa_q32_mul_int(vkf->q_speed_per_tick, n, fl), fl);
+    for (uint32_t i = 1; i < ns; i++) {
+        *cov(vkf, i, i) = oa_q32_add(*cov(vkf, i, i), oa_q32_div_int(oa_q32_mul_int(q_per_s[i], n, fl), rate, fl), fl);
+    }
 }
 
-/* The GPS speed z: x += P H^T y / S, P -= P H^T H P / S. */
-static void correct(oa_vkf_t *vkf, oa_q32_t gps_speed_mps, uint32_t *fl)
+/* The state of index i. */
+static oa_q32_t *state(oa_vkf_t *vkf, uint32_t i)
 {
-    const int64_t s = oa_q32_add(vkf->p00, vkf->r_cov, fl);
-    const oa_q32_t y = oa_q32_sub(gps_speed_mps, vkf->speed_mps, fl);
-    /* K_i y = P_i0 y / S: Q48 x Q32 / Q48 = Q32 */
-    vkf->speed_mps = oa_q32_add(vkf->speed_mps, oa_i128_div64(oa_i128_mul64(vkf->p00, y), s, fl), fl);
-    vkf->bias_mps2 = oa_q32_add(vkf->bias_mps2, oa_i128_div64(oa_i128_mul64(vkf->p01, y), s, fl), fl);
-    if (vkf->cfg.init_scale_sigma > 0) {
-        vkf->scale_err = oa_q32_add(vkf->scale_err, oa_i128_div64(oa_i128_mul64(vkf->p02, y), s, fl), fl);
+    oa_q32_t *const x[NS] = {&vkf->speed_mps, &vkf->bias_mps2, &vkf->scale_err, &vkf->pitch_rad, &vkf->gyro_bias_rad_s};
+    return x[i];
+}
+
+/* A measurement z of state m with variance r (Q48): x += P H^T y / S, P -= P H^T H P / S. */
+static void correct(oa_vkf_t *vkf, uint32_t m, oa_q32_t z, int64_t r, uint32_t *fl)
+{
+    const uint32_t ns = n_states(vkf);
+    const int64_t s = oa_q32_add(cov_get(vkf, m, m), r, fl);
+    const oa_q32_t y = oa_q32_sub(z, *state(vkf, m), fl);
+    int64_t c[NS];
+    for (uint32_t i = 0; i < ns; i++) {
+        c[i] = cov_get(vkf, i, m);
+        /* K_i y = P_im y / S: Q48 x Q32 / Q48 = Q32 */
+        if (i != OA_VKF_K || vkf->cfg.init_scale_sigma > 0) {
+            *state(vkf, i) = oa_q32_add(*state(vkf, i), oa_i128_div64(oa_i128_mul64(c[i], y), s, fl), fl);
+        }
     }
-    const int64_t p00 = vkf->p00, p01 = vkf->p01, p02 = vkf->p02;
-    vkf->p11 = oa_q32_sub(vkf->p11, cov_mul_div(p01, p01, s, fl), fl);
-    vkf->p12 = oa_q32_sub(vkf->p12, cov_mul_div(p01, p02, s, fl), fl);
-    vkf->p22 = oa_q32_sub(vkf->p22, cov_mul_div(p02, p02, s, fl), fl);
-    vkf->p00 = cov_mul_div(p00, vkf->r_cov, s, fl); /* P00 - P00^2/S = P00 R / S, never negative */
-    vkf->p01 = cov_mul_div(p01, vkf->r_cov, s, fl);
-    vkf->p02 = cov_mul_div(p02, vkf->r_cov, s, fl);
+    for (uint32_t i = 0; i < ns; i++) {
+        for (uint32_t j = i; j < ns; j++) {
+            if (i == m || j == m) {
+                /* P_mj - P_mm P_mj / S = P_mj R / S: P_mm never negative */
+                *cov(vkf, i, j) = cov_mul_div(c[i == m ? j : i], r, s, fl);
+            } else {
+                *cov(vkf, i, j) = oa_q32_sub(*cov(vkf, i, j), cov_mul_div(c[i], c[j], s, fl), fl);
+            }
+        }
+    }
 }
 
 /* Bias-jump detection (jump_sigmas): a second innovation of one sign beyond jump_sigmas
@@ -197,7 +313,7 @@ static void detect_jump(oa_vkf_t *vkf, oa_q32_t gps_speed_mps, uint32_t *fl)
         return;
     }
     const oa_q32_t y = oa_q32_sub(gps_speed_mps, vkf->speed_mps, fl);
-    const int64_t s = oa_q32_add(vkf->p00, vkf->r_cov, fl);
+    const int64_t s = oa_q32_add(cov_get(vkf, 0, 0), vkf->r_cov, fl);
     /* y^2 (Q64) against k^2 S (Q48 -> Q64), exactly in 128 bits */
     const int64_t k2 = (int64_t)vkf->cfg.jump_sigmas * vkf->cfg.jump_sigmas;
     const oa_i128_t y2 = oa_i128_mul64(y, y);
@@ -213,10 +329,12 @@ static void detect_jump(oa_vkf_t *vkf, oa_q32_t gps_speed_mps, uint32_t *fl)
     if (vkf->jump_run >= OA_VKF_JUMP_EPOCHS) {
         uint32_t flags = 0;
         int64_t reopened = cov_square_of_q32(vkf->cfg.init_bias_sigma_mps2, &flags);
-        if (vkf->p11 < reopened) {
-            vkf->p11 = reopened;
-            vkf->p01 = 0; /* the old correlation belonged to the old bias */
-            vkf->p12 = 0;
+        if (cov_get(vkf, OA_VKF_B, OA_VKF_B) < reopened) {
+            /* the old correlations belonged to the old bias */
+            for (uint32_t j = 0; j < n_states(vkf); j++) {
+                *cov(vkf, OA_VKF_B, j) = 0;
+            }
+            *cov(vkf, OA_VKF_B, OA_VKF_B) = reopened;
         }
         vkf->jumps++;
         vkf->jump_run = 0;
@@ -229,9 +347,14 @@ static bool clamp_state(oa_vkf_t *vkf)
     uint32_t ignored = 0; /* a clamp here is the bound doing its job, not an overflow */
     oa_q32_t b = oa_q32_clamp(vkf->bias_mps2, -vkf->cfg.bias_max_mps2, vkf->cfg.bias_max_mps2, &ignored);
     oa_q32_t k = oa_q32_clamp(vkf->scale_err, -vkf->cfg.scale_max, vkf->cfg.scale_max, &ignored);
-    bool clamped = b != vkf->bias_mps2 || k != vkf->scale_err;
+    oa_q32_t w = oa_q32_clamp(vkf->gyro_bias_rad_s, -vkf->cfg.gyro_bias_max_rad_s, vkf->cfg.gyro_bias_max_rad_s, &ignored);
+    /* |th| <= 0.5 rad (29 deg): beyond any road and body pitch, inside small_sin's range */
+    oa_q32_t th = oa_q32_clamp(vkf->pitch_rad, -OA_Q32_ONE / 2, OA_Q32_ONE / 2, &ignored);
+    bool clamped = b != vkf->bias_mps2 || k != vkf->scale_err || w != vkf->gyro_bias_rad_s || th != vkf->pitch_rad;
     vkf->bias_mps2 = b;
     vkf->scale_err = k;
+    vkf->gyro_bias_rad_s = w;
+    vkf->pitch_rad = th;
     return clamped;
 }
 
@@ -243,6 +366,7 @@ oa_err_t oa_vkf_update(oa_vkf_t *vkf, uint32_t tick, oa_q32_t accel_sum, oa_q32_
         vkf->tick = tick;
         vkf->accel_sum = accel_sum;
         vkf->speed_mps = gps_speed_mps;
+        vkf->gyro_angle_rad = vkf->gyro_angle_next_rad;
         vkf->updates = 1;
         return OA_OK;
     }
@@ -253,7 +377,7 @@ oa_err_t oa_vkf_update(oa_vkf_t *vkf, uint32_t tick, oa_q32_t accel_sum, oa_q32_
     uint32_t fl = 0;
     predict(vkf, tick - vkf->tick, oa_q32_sub(accel_sum, vkf->accel_sum, &fl), &fl);
     detect_jump(vkf, gps_speed_mps, &fl);
-    correct(vkf, gps_speed_mps, &fl);
+    correct(vkf, OA_VKF_V, gps_speed_mps, vkf->r_cov, &fl);
     if (clamp_state(vkf)) {
         vkf->clamps++;
     }
@@ -265,37 +389,95 @@ oa_err_t oa_vkf_update(oa_vkf_t *vkf, uint32_t tick, oa_q32_t accel_sum, oa_q32_
     return OA_OK;
 }
 
+void oa_vkf_set_gyro_angle(oa_vkf_t *vkf, oa_q32_t gyro_angle_rad)
+{
+    vkf->gyro_angle_next_rad = gyro_angle_rad;
+}
+
+oa_err_t oa_vkf_grade(oa_vkf_t *vkf, oa_q32_t sin_grade, oa_q32_t sigma_sin)
+{
+    if (vkf->cfg.pitch_on == 0u || !vkf->started || sigma_sin <= 0) {
+        return OA_ERR_INVAL;
+    }
+    uint32_t fl = 0;
+    const int64_t r = cov_square_of_q32(sigma_sin, &fl);
+    const int64_t s = oa_q32_add(cov_get(vkf, OA_VKF_TH, OA_VKF_TH), r, &fl);
+    const oa_q32_t y = oa_q32_sub(sin_grade, vkf->pitch_rad, &fl);
+    /* the gate: y^2 (Q64) against k^2 S (Q48 -> Q64), exactly in 128 bits, as detect_jump */
+    const int64_t k2 = (int64_t)vkf->cfg.grade_gate_sigmas * vkf->cfg.grade_gate_sigmas;
+    if (oa_i128_cmp(oa_i128_mul64(y, y), oa_i128_mul64(s, k2 << (2u * OA_Q32_FRAC - QCOV_FRAC))) > 0) {
+        vkf->grade_gated++;
+        return OA_ERR_RANGE;
+    }
+    correct(vkf, OA_VKF_TH, sin_grade, r, &fl);
+    if (clamp_state(vkf)) {
+        vkf->clamps++;
+    }
+    vkf->fix_flags |= fl;
+    cov_repair(vkf, fl);
+    vkf->grade_updates++;
+    return OA_OK;
+}
+
 oa_q32_t oa_vkf_coast_sigma(const oa_vkf_t *vkf, uint32_t n_ticks, oa_q32_t dv_mps, oa_q32_t unknown_accel_mps2,
                             uint32_t unknown_ticks, uint32_t *flags)
 {
     const int64_t rate = vkf->cfg.sample_rate_hz;
+    const uint32_t ns = n_states(vkf);
     const oa_q32_t one_minus_k = oa_q32_sub(OA_Q32_ONE, vkf->scale_err, flags);
-    /* the prediction's Jacobian over the coast: dV/db = -(1 - k) n / rate, dV/dk = -dv / (1 - k) */
-    const oa_q32_t f1 = oa_q32_neg(oa_q32_div_int(oa_q32_mul_int(one_minus_k, n_ticks, flags), rate, flags), flags);
-    const oa_q32_t f2 = oa_q32_neg(oa_q32_div(dv_mps, one_minus_k, flags), flags);
-    const int64_t r0 = row_entry(vkf->p00, f1, vkf->p01, f2, vkf->p02, flags);
-    const int64_t r1 = row_entry(vkf->p01, f1, vkf->p11, f2, vkf->p12, flags);
-    const int64_t r2 = row_entry(vkf->p02, f1, vkf->p12, f2, vkf->p22, flags);
-    int64_t var = row_entry(r0, f1, r1, f2, r2, flags);
+    /* the prediction's Jacobian over the coast, as predict's (dV/dk = -dv / (1 - k): the speed
+     * change since the observation is (1 - k) times the residual) */
+    oa_q32_t e0[NS];
+    speed_row(vkf, n_ticks, 0, e0, flags);
+    e0[OA_VKF_K] = oa_q32_neg(oa_q32_div(dv_mps, one_minus_k, flags), flags);
+    int64_t r0[NS];
+    for (uint32_t j = 0; j < ns; j++) {
+        r0[j] = fp_entry(vkf, OA_VKF_V, e0, j, ns, flags);
+    }
+    int64_t var = r0[0];
+    for (uint32_t l = 1; l < ns; l++) {
+        if (e0[l] != 0) {
+            var = oa_q32_add(var, mul_q32_cov(e0[l], r0[l], flags), flags);
+        }
+    }
     var = oa_q32_add(var, oa_q32_mul_int(vkf->q_speed_per_tick, n_ticks, flags), flags);
+    if (vkf->cfg.pitch_on != 0u) {
+        /* the pitch's walk through the coast, integrated twice: g^2 q T^3 / 3 (T in s) */
+        const oa_q32_t t_s = oa_q32_div_int(OA_Q32_FROM_INT(n_ticks), rate, flags);
+        const oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, flags);
+        const oa_q32_t walk_mps = oa_q32_mul(oa_q32_mul(g, vkf->cfg.pitch_walk_rad, flags), t_s, flags);
+        const oa_q32_t sq_t = oa_q32_sqrt(oa_q32_div_int(t_s, 3, flags), flags);
+        var = oa_q32_add(var, cov_square_of_q32(oa_q32_mul(walk_mps, sq_t, flags), flags), flags);
+        return cov_sqrt_to_q32(var);
+    }
     const oa_q32_t unknown_mps = oa_q32_div_int(oa_q32_mul_int(unknown_accel_mps2, unknown_ticks, flags), rate, flags);
     var = oa_q32_add(var, cov_square_of_q32(unknown_mps, flags), flags);
     return cov_sqrt_to_q32(var);
 }
 
+int64_t oa_vkf_cov(const oa_vkf_t *vkf, uint32_t i, uint32_t j)
+{
+    return (i < OA_VKF_STATES && j < OA_VKF_STATES) ? cov_get(vkf, i, j) : 0;
+}
+
+oa_q32_t oa_vkf_pitch_sigma(const oa_vkf_t *vkf)
+{
+    return cov_sqrt_to_q32(cov_get(vkf, OA_VKF_TH, OA_VKF_TH));
+}
+
 oa_q32_t oa_vkf_speed_sigma(const oa_vkf_t *vkf)
 {
-    return cov_sqrt_to_q32(vkf->p00);
+    return cov_sqrt_to_q32(cov_get(vkf, 0, 0));
 }
 
 oa_q32_t oa_vkf_bias_sigma(const oa_vkf_t *vkf)
 {
-    return cov_sqrt_to_q32(vkf->p11);
+    return cov_sqrt_to_q32(cov_get(vkf, 1, 1));
 }
 
 oa_q32_t oa_vkf_scale_sigma(const oa_vkf_t *vkf)
 {
-    return cov_sqrt_to_q32(vkf->p22);
+    return cov_sqrt_to_q32(cov_get(vkf, 2, 2));
 }
 
 #endif /* OA_WITH_VKF */

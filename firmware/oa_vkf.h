@@ -18,13 +18,26 @@
  * bias_walk per sqrt(s), k by scale_walk per sqrt(s): long memory, so a hill is not learnt as
  * bias. The GPS speed z (H = [1, 0, 0], variance gps_sigma^2) updates x and P.
  *
+ * With a pitch-rate gyro (pitch_on, OA_WITH_VKF_PITCH) two states join: the total pitch th
+ * (road grade plus the body's pitch, what the accelerometer sees of gravity) at the observation's
+ * tick and the gyro's bias w. The caller then takes g sin(th_nom(t)) out of each sample, with
+ * th_nom propagated by the gyro from the filter's th and w (oa_app), so the residual is linear:
+ *     V <- V + (1 - k)(dA - b n)/rate,  th <- th + dTheta - w T     (T = n/rate, dTheta = the raw
+ *     gyro angle over the interval, oa_vkf_set_gyro_angle)
+ *     F adds dV/dth = -g (1 - k) T, dV/dw = g (1 - k) T^2/2, dth/dw = -T
+ * and the GPS grade measures th (oa_vkf_grade, H = e_th, its variance from the vertical
+ * velocity's). Speed alone cannot tell b from th (both shift the speed alike): the grade
+ * separates them as far as its noise allows, and where it is noisy (an altitude rate) b and th
+ * are learnt together, the gyro carrying th's changes. Through an outage th is the gyro's, its
+ * variance growing by the pitch walk, so the coast sigma needs no assumed grade.
+ *
  * Physically bounded: |b| <= bias_max and |k| <= scale_max (clamped, counted in clamps, and
  * the state's variance kept); the speed is never clamped here (a clamped state would make the
  * bias unobservable while the car stands still); the navigator clamps what it outputs.
  *
  * Covariance: Q16.48 in int64 (range +-32768, so a speed sigma up to 181 m/s; resolution
- * 3.6e-15, which holds a bias variance of 1e-8 (m/s^2)^2 to 21 bits). Six entries (P is
- * symmetric by construction); after each step the diagonal is floored and each off-diagonal
+ * 3.6e-15, which holds a bias variance of 1e-8 (m/s^2)^2 to 21 bits). The upper triangle is
+ * stored (P is symmetric by construction), 6 entries or 15 with the pitch; after each step the diagonal is floored and each off-diagonal
  * bounded by the geometric mean of its diagonals, so P stays a covariance; a saturation
  * re-initialises P (reinits, sticky cov_reinit).
  */
@@ -58,7 +71,18 @@ typedef struct {
      * variance is re-opened to its initial value, so the long-memory bias learns the step in a
      * few epochs instead of minutes; 0: off, 1..20. */
     uint8_t jump_sigmas;
+    /* The pitch states (a gyro; OA_WITH_VKF_PITCH): 0 off (the 3-state filter), 1 on. */
+    uint8_t pitch_on;
+    oa_q32_t init_pitch_sigma_rad;      /* initial pitch 1 sigma, rad, (0, 1] */
+    oa_q32_t init_gyro_bias_sigma_rad_s; /* initial gyro bias 1 sigma, rad/s, (0, 1] */
+    oa_q32_t pitch_walk_rad;            /* pitch random walk, rad per sqrt(s), [0, 1] */
+    oa_q32_t gyro_bias_walk_rad_s;      /* gyro bias random walk, rad/s per sqrt(s), [0, 1] */
+    oa_q32_t gyro_bias_max_rad_s;       /* |w| bound, rad/s, (0, 1] */
+    uint8_t grade_gate_sigmas;          /* a grade innovation beyond this x sqrt(S) is refused, 1..20 */
 } oa_vkf_config_t;
+
+/* States (indices of x and P). */
+enum { OA_VKF_V = 0, OA_VKF_B, OA_VKF_K, OA_VKF_TH, OA_VKF_W, OA_VKF_STATES };
 
 /* Consecutive large innovations of one sign that make a bias jump (one alone is an outlier). */
 #define OA_VKF_JUMP_EPOCHS 2u
@@ -72,11 +96,19 @@ typedef struct {
     oa_q32_t speed_mps;      /* V at tick */
     oa_q32_t bias_mps2;      /* b */
     oa_q32_t scale_err;      /* k */
-    int64_t p00, p01, p02, p11, p12, p22; /* covariance, Q16.48 */
+    oa_q32_t pitch_rad;      /* th at tick (pitch_on), rad, positive nose up */
+    oa_q32_t gyro_bias_rad_s; /* w (pitch_on), rad/s */
+    oa_q32_t gyro_angle_rad; /* the raw gyro angle at tick, and the one for the next update */
+    oa_q32_t gyro_angle_next_rad;
+    int64_t p[OA_VKF_STATES * (OA_VKF_STATES + 1) / 2]; /* upper triangle of P, Q16.48 */
     int64_t r_cov;           /* GPS variance, Q16.48 */
     int64_t q_speed_per_tick;
     int64_t q_bias_per_s;
     int64_t q_scale_per_s;
+    int64_t q_pitch_per_s;
+    int64_t q_gyro_bias_per_s;
+    uint32_t grade_updates;  /* GPS grades used (pitch_on) */
+    uint32_t grade_gated;    /* GPS grades refused by the gate */
     uint32_t updates;        /* observations used */
     uint32_t clamps;         /* updates whose b or k was clamped to its bound */
     uint32_t reinits;        /* covariance re-initialisations */
@@ -88,7 +120,7 @@ typedef struct {
     bool cov_reinit;         /* the last update re-initialised P */
 } oa_vkf_t;
 
-/* Fill cfg with the car's values from oa_config.h (OA_VKF_*). */
+/* Fill cfg with the car's values from oa_config.h (OA_VKF_*); pitch_on 0. */
 void oa_vkf_default_config(oa_vkf_config_t *cfg);
 
 /* Check cfg and reset vkf (no observation yet). OA_ERR_INVAL for a value out of range. */
@@ -102,12 +134,28 @@ oa_err_t oa_vkf_update(oa_vkf_t *vkf, uint32_t tick, oa_q32_t accel_sum, oa_q32_
  * coast exactly as the prediction would (so the scale error's sigma grows with the speed change
  * dv_mps since the observation, the bias's with the time), plus the white noise, plus
  * unknown_accel_mps2 (1 sigma, m/s^2) held for unknown_ticks (a grade the filter cannot see
- * while GPS is out). */
+ * while GPS is out; with pitch_on the pitch's own variance and walk take its place, and
+ * unknown_accel_mps2 is not used). */
 oa_q32_t oa_vkf_coast_sigma(const oa_vkf_t *vkf, uint32_t n_ticks, oa_q32_t dv_mps, oa_q32_t unknown_accel_mps2,
                             uint32_t unknown_ticks, uint32_t *flags);
 
+/* The raw gyro angle (the integral of its rate since any fixed start, rad, Q32) at the tick of
+ * the next oa_vkf_update; its change since the last update propagates the pitch (pitch_on). */
+void oa_vkf_set_gyro_angle(oa_vkf_t *vkf, oa_q32_t gyro_angle_rad);
+
+/* The GPS grade at the last update's tick as a measurement of th: sin_grade with 1 sigma
+ * sigma_sin (Q32; small angles, sin th = th). OA_ERR_RANGE if the gate refused it (counted in
+ * grade_gated), OA_ERR_INVAL if pitch_on is 0 or no update has been made. */
+oa_err_t oa_vkf_grade(oa_vkf_t *vkf, oa_q32_t sin_grade, oa_q32_t sigma_sin);
+
 /* sqrt(P00) at the last observation, m/s (Q32). */
 oa_q32_t oa_vkf_speed_sigma(const oa_vkf_t *vkf);
+
+/* P_ij (Q16.48, either order; 0 outside the states). */
+int64_t oa_vkf_cov(const oa_vkf_t *vkf, uint32_t i, uint32_t j);
+
+/* sqrt(P_th,th), rad (Q32; pitch_on). */
+oa_q32_t oa_vkf_pitch_sigma(const oa_vkf_t *vkf);
 
 /* sqrt(P11), m/s^2 (Q32). */
 oa_q32_t oa_vkf_bias_sigma(const oa_vkf_t *vkf);

@@ -36,11 +36,11 @@ static void init_default(oa_vkf_t *vkf)
  * 3x3 determinant positive (long double, relative to the diagonal's product). */
 static void assert_cov_positive(const oa_vkf_t *v)
 {
-    assert_true(v->p00 > 0 && v->p11 > 0 && v->p22 > 0);
-    assert_true((__int128)v->p01 * v->p01 < (__int128)v->p00 * v->p11);
-    assert_true((__int128)v->p02 * v->p02 < (__int128)v->p00 * v->p22);
-    assert_true((__int128)v->p12 * v->p12 < (__int128)v->p11 * v->p22);
-    long double a = v->p00, b = v->p11, c = v->p22, d = v->p01, e = v->p02, f = v->p12;
+    assert_true(oa_vkf_cov(v, 0, 0) > 0 && oa_vkf_cov(v, 1, 1) > 0 && oa_vkf_cov(v, 2, 2) > 0);
+    assert_true((__int128)oa_vkf_cov(v, 0, 1) * oa_vkf_cov(v, 0, 1) < (__int128)oa_vkf_cov(v, 0, 0) * oa_vkf_cov(v, 1, 1));
+    assert_true((__int128)oa_vkf_cov(v, 0, 2) * oa_vkf_cov(v, 0, 2) < (__int128)oa_vkf_cov(v, 0, 0) * oa_vkf_cov(v, 2, 2));
+    assert_true((__int128)oa_vkf_cov(v, 1, 2) * oa_vkf_cov(v, 1, 2) < (__int128)oa_vkf_cov(v, 1, 1) * oa_vkf_cov(v, 2, 2));
+    long double a = oa_vkf_cov(v, 0, 0), b = oa_vkf_cov(v, 1, 1), c = oa_vkf_cov(v, 2, 2), d = oa_vkf_cov(v, 0, 1), e = oa_vkf_cov(v, 0, 2), f = oa_vkf_cov(v, 1, 2);
     /* correlations, so the determinant is scale free: det(C) = 1 + 2 r01 r02 r12 - r01^2 - r02^2 - r12^2 */
     long double r01 = d / sqrtl(a * b), r02 = e / sqrtl(a * c), r12 = f / sqrtl(b * c);
     long double det = 1 + 2 * r01 * r02 * r12 - r01 * r01 - r02 * r02 - r12 * r12;
@@ -314,12 +314,12 @@ static void test_scale_off_is_two_state(void **state)
             oa_q32_t z = drive_second(&d);
             assert_int_equal(oa_vkf_update(&vkf, d.tick, d.accel_sum, z), OA_OK);
             assert_int_equal(vkf.scale_err, 0);
-            assert_int_equal(vkf.p22, 0);
-            assert_int_equal(vkf.p02, 0);
-            assert_int_equal(vkf.p12, 0);
+            assert_int_equal(oa_vkf_cov(&vkf, 2, 2), 0);
+            assert_int_equal(oa_vkf_cov(&vkf, 0, 2), 0);
+            assert_int_equal(oa_vkf_cov(&vkf, 1, 2), 0);
             assert_int_equal(oa_vkf_scale_sigma(&vkf), 0);
-            assert_true(vkf.p00 > 0 && vkf.p11 > 0);
-            assert_true((__int128)vkf.p01 * vkf.p01 < (__int128)vkf.p00 * vkf.p11);
+            assert_true(oa_vkf_cov(&vkf, 0, 0) > 0 && oa_vkf_cov(&vkf, 1, 1) > 0);
+            assert_true((__int128)oa_vkf_cov(&vkf, 0, 1) * oa_vkf_cov(&vkf, 0, 1) < (__int128)oa_vkf_cov(&vkf, 0, 0) * oa_vkf_cov(&vkf, 1, 1));
         }
         assert_int_equal(vkf.reinits, 0);
         assert_int_equal(vkf.clamps, 0);
@@ -351,11 +351,11 @@ static void test_cov_positive_over_ten_hours_and_outages(void **state)
         assert_int_equal(oa_vkf_update(&vkf, d.tick, d.accel_sum, z), OA_OK);
         assert_cov_positive(&vkf);
         assert_false(vkf.cov_reinit);
-        long double r01 = (long double)vkf.p01 / sqrtl((long double)vkf.p00 * vkf.p11);
+        long double r01 = (long double)oa_vkf_cov(&vkf, 0, 1) / sqrtl((long double)oa_vkf_cov(&vkf, 0, 0) * oa_vkf_cov(&vkf, 1, 1));
         corr_max = fmax(corr_max, fabs((double)r01));
         if (s >= 2400u && in_cycle == len) {
             outages++;
-            p00_after_outage_max = fmax(p00_after_outage_max, covd(vkf.p00));
+            p00_after_outage_max = fmax(p00_after_outage_max, covd(oa_vkf_cov(&vkf, 0, 0)));
             /* the first fix after the outage brings the speed back within 3 GPS sigmas */
             assert_true(fabs(q32d(vkf.speed_mps) - d.speed_mps) < 0.6);
         }
@@ -387,12 +387,12 @@ static void test_saturation_reinitialises(void **state)
     assert_int_equal(vkf.reinits, 1);
     assert_true((vkf.fix_flags & OA_FIX_SATURATED) != 0u);
     /* P is the initial one again */
-    assert_int_equal(vkf.p00, fresh.p00);
-    assert_int_equal(vkf.p11, fresh.p11);
-    assert_int_equal(vkf.p22, fresh.p22);
-    assert_int_equal(vkf.p01, 0);
-    assert_int_equal(vkf.p02, 0);
-    assert_int_equal(vkf.p12, 0);
+    assert_int_equal(oa_vkf_cov(&vkf, 0, 0), oa_vkf_cov(&fresh, 0, 0));
+    assert_int_equal(oa_vkf_cov(&vkf, 1, 1), oa_vkf_cov(&fresh, 1, 1));
+    assert_int_equal(oa_vkf_cov(&vkf, 2, 2), oa_vkf_cov(&fresh, 2, 2));
+    assert_int_equal(oa_vkf_cov(&vkf, 0, 1), 0);
+    assert_int_equal(oa_vkf_cov(&vkf, 0, 2), 0);
+    assert_int_equal(oa_vkf_cov(&vkf, 1, 2), 0);
     assert_cov_positive(&vkf);
     /* the speed still went to the GPS (a gain of ~1), the bias to its bound at most */
     assert_true(fabs(q32d(vkf.speed_mps) - 10.0) < 1e-3);
@@ -434,22 +434,23 @@ static void test_sigma_getters_match_p(void **state)
             continue; /* two-minute outages: large P00 */
         }
         assert_int_equal(oa_vkf_update(&vkf, d.tick, d.accel_sum, z), OA_OK);
-        assert_sigma_of(vkf.p00, oa_vkf_speed_sigma(&vkf));
-        assert_sigma_of(vkf.p11, oa_vkf_bias_sigma(&vkf));
-        assert_sigma_of(vkf.p22, oa_vkf_scale_sigma(&vkf));
+        assert_sigma_of(oa_vkf_cov(&vkf, 0, 0), oa_vkf_speed_sigma(&vkf));
+        assert_sigma_of(oa_vkf_cov(&vkf, 1, 1), oa_vkf_bias_sigma(&vkf));
+        assert_sigma_of(oa_vkf_cov(&vkf, 2, 2), oa_vkf_scale_sigma(&vkf));
     }
-    /* the getters on hand-set P: zero and negative give 0, the largest gives 181 m/s */
-    vkf.p00 = 0;
+    /* the getters on hand-set P (the stored upper triangle: P00 p[0], P11 p[5], P22 p[9]): zero
+     * and negative give 0, the largest gives 181 m/s */
+    vkf.p[0] = 0;
     assert_int_equal(oa_vkf_speed_sigma(&vkf), 0);
-    vkf.p00 = -5;
+    vkf.p[0] = -5;
     assert_int_equal(oa_vkf_speed_sigma(&vkf), 0);
-    vkf.p11 = INT64_MAX;
-    assert_sigma_of(vkf.p11, oa_vkf_bias_sigma(&vkf));
+    vkf.p[5] = INT64_MAX;
+    assert_sigma_of(oa_vkf_cov(&vkf, 1, 1), oa_vkf_bias_sigma(&vkf));
     assert_true(fabs(q32d(oa_vkf_bias_sigma(&vkf)) - 181.02) < 0.01);
-    vkf.p22 = ((int64_t)1 << 47) - 1;
-    assert_sigma_of(vkf.p22, oa_vkf_scale_sigma(&vkf));
-    vkf.p22 = (int64_t)1 << 47;
-    assert_sigma_of(vkf.p22, oa_vkf_scale_sigma(&vkf));
+    vkf.p[9] = ((int64_t)1 << 47) - 1;
+    assert_sigma_of(oa_vkf_cov(&vkf, 2, 2), oa_vkf_scale_sigma(&vkf));
+    vkf.p[9] = (int64_t)1 << 47;
+    assert_sigma_of(oa_vkf_cov(&vkf, 2, 2), oa_vkf_scale_sigma(&vkf));
 }
 
 int main(void)
