@@ -8,8 +8,9 @@
 
 /* ---- private helpers ---- */
 
-#if OA_WITH_VKF
-static void vehicle_gyro_epoch(oa_app_t *app); /* an epoch's part of the vehicle filter's gyro */
+#if OA_WITH_VKF_PITCH
+static void vehicle_pitch_before_epoch(oa_app_t *app, uint32_t obs_tick);
+static void vehicle_pitch_after_epoch(oa_app_t *app, uint32_t obs_tick, bool have_grade);
 #endif
 
 static void serial_out(oa_app_t *app, const char *data, size_t len)
@@ -82,6 +83,11 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
     if (grade_on) {
         speed_mps = oa_grade_speed_3d(&app->grade, obs, &app->grade.flags);
     }
+#if OA_WITH_VKF_PITCH
+    if (app->pitch_mode != 0u) {
+        vehicle_pitch_before_epoch(app, obs->obs_tick);
+    }
+#endif
     if (oa_nav_gps(&app->nav, speed_mps, obs->obs_tick) != OA_OK) {
         app->counters.gps_rejected++;
         return;
@@ -93,11 +99,14 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
 #endif
     /* the grade only from an epoch the navigator took (a gated spike must not tilt the
      * road); this epoch's LS sum ends before obs_tick, so doing it after is the same */
-    if (grade_on && oa_grade_epoch(&app->grade, obs) == OA_OK) {
-        oa_nav_grade(&app->nav, oa_grade_accel_mps2(&app->grade, &app->grade.flags), obs->obs_tick);
-#if OA_WITH_VKF
-        vehicle_gyro_epoch(app);
+    const bool have_grade = grade_on && oa_grade_epoch(&app->grade, obs) == OA_OK;
+#if OA_WITH_VKF_PITCH
+    if (app->pitch_mode != 0u) {
+        vehicle_pitch_after_epoch(app, obs->obs_tick, have_grade); /* the grade measures the pitch */
+    } else
 #endif
+        if (have_grade) {
+        oa_nav_grade(&app->nav, oa_grade_accel_mps2(&app->grade, &app->grade.flags), obs->obs_tick);
     }
     app->obs_pending = 1;
 }
@@ -258,57 +267,67 @@ static bool vehicle_coasting(const oa_app_t *app)
     return nav->have_gps && nav->tick - nav->last_gps_tick > coast_ticks;
 }
 
-/* The vehicle filter's gyro (gyro_pitch on): while GPS is up the GPS grade is the truth and the
- * gyro's bias is its rate's slow mean (a road's pitch averages out over minutes); through an
- * outage the pitch change since it began is integrated from the bias-corrected rate, leaking
- * back to zero (a MEMS gyro's residual bias must not tilt the road for ever). */
-static void vehicle_gyro(oa_app_t *app, oa_q32_t rate_rad_s, uint32_t *fl)
+#if OA_WITH_VKF_PITCH
+/* The vehicle filter with a gyro (pitch_mode): the filter estimates the pitch at each epoch's
+ * obs tick and the gyro's bias (oa_vkf.h); between epochs the pitch is the filter's, carried
+ * forward by the bias-corrected rate, and g sin(pitch) leaves every sample. The raw angle of each
+ * buffered tick lets the filter propagate its pitch to an epoch's (past) obs tick. */
+static void vehicle_pitch_sample(oa_app_t *app, oa_q32_t rate_rad_s, uint32_t *fl)
 {
     const int64_t rate_hz = app->cfg.nav.sample_rate_hz;
-    app->gyro_theta_raw_rad = oa_q32_add(app->gyro_theta_raw_rad, oa_q32_div_int(rate_rad_s, rate_hz, fl), fl);
-    if (!vehicle_coasting(app)) {
-        app->pitch_rad = 0;
-        return;
-    }
-    oa_q32_t leak = oa_q32_div_int(app->pitch_rad, (int64_t)OA_VKF_GYRO_LEAK_DS * rate_hz / 10, fl);
-    oa_q32_t pitch_step = oa_q32_div_int(oa_q32_sub(rate_rad_s, app->gyro_bias_rad_s, fl), rate_hz, fl);
-    app->pitch_rad = oa_q32_add(oa_q32_sub(app->pitch_rad, leak, fl), pitch_step, fl);
+    const uint32_t tick = app->nav.tick;
+    app->gyro_angle_hist_rad[tick % OA_DELAY_BUFFER_SAMPLES] = app->gyro_angle_rad; /* before this sample */
+    const oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, fl);
+    oa_nav_grade(&app->nav, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), tick);
+    oa_q32_t pitch0, gyro_bias;
+    (void)oa_nav_vehicle_pitch(&app->nav, &pitch0, &gyro_bias);
+    app->gyro_angle_rad = oa_q32_add(app->gyro_angle_rad, oa_q32_div_int(rate_rad_s, rate_hz, fl), fl);
+    app->pitch_rad = oa_q32_add(app->pitch_rad, oa_q32_div_int(oa_q32_sub(rate_rad_s, gyro_bias, fl), rate_hz, fl), fl);
 }
 
-/* The vehicle filter's gyro bias, at a GPS grade epoch: over each window of at least
- * OA_VKF_GYRO_BIAS_WINDOW_S the gyro's raw pitch change against the GPS grade's is the bias
- * times the window (a hill's pitch is in both, so it cancels; a mean of the rate alone would
- * learn the hill as bias); each window's estimate moves the bias halfway. */
-static void vehicle_gyro_epoch(oa_app_t *app)
+/* The raw gyro angle at obs_tick: from the buffer, or (an obs tick no longer buffered, counted)
+ * the current one. */
+static oa_q32_t gyro_angle_at(oa_app_t *app, uint32_t obs_tick)
 {
-    if (app->cfg.nav.strategy != OA_STRATEGY_VEHICLE || app->cfg.gyro_pitch == 0u || !app->grade.have_grade) {
+    const uint32_t tick = app->nav.tick;
+    if (obs_tick <= tick && tick - obs_tick < OA_DELAY_BUFFER_SAMPLES) {
+        return obs_tick == tick ? app->gyro_angle_rad : app->gyro_angle_hist_rad[obs_tick % OA_DELAY_BUFFER_SAMPLES];
+    }
+    app->counters.pitch_unbuffered++;
+    return app->gyro_angle_rad;
+}
+
+static void vehicle_pitch_before_epoch(oa_app_t *app, uint32_t obs_tick)
+{
+    oa_nav_vehicle_gyro_angle(&app->nav, gyro_angle_at(app, obs_tick));
+}
+
+/* After the filter took the epoch: the grade measures its pitch, then the pitch of now is the
+ * filter's at obs_tick carried forward, and the buffered samples since obs_tick are re-corrected. */
+static void vehicle_pitch_after_epoch(oa_app_t *app, uint32_t obs_tick, bool have_grade)
+{
+    uint32_t *fl = &app->grade.flags;
+    if (have_grade) {
+        oa_q32_t sin_grade, speed_mps;
+        bool from_alt;
+        oa_grade_epoch_measure(&app->grade, &sin_grade, &speed_mps, &from_alt);
+        if (oa_nav_vehicle_grade(&app->nav, sin_grade, speed_mps, from_alt) != OA_OK) {
+            app->counters.grade_gated++;
+        }
+    }
+    oa_q32_t pitch0, gyro_bias;
+    const uint32_t filter_tick = oa_nav_vehicle_pitch(&app->nav, &pitch0, &gyro_bias);
+    const uint32_t tick = app->nav.tick;
+    if (filter_tick != obs_tick || obs_tick > tick) {
         return;
     }
-    uint32_t *fl = &app->grade.flags;
-    const uint32_t tick = app->nav.tick;
-    if (app->gyro_have_ref == 0u) {
-        app->gyro_have_ref = 1;
-    } else {
-        const uint32_t window = tick - app->gyro_ref_tick;
-        if (window < (uint32_t)OA_VKF_GYRO_BIAS_WINDOW_S * app->cfg.nav.sample_rate_hz) {
-            return;
-        }
-        oa_q32_t gyro_change = oa_q32_sub(app->gyro_theta_raw_rad, app->gyro_ref_theta_rad, fl);
-        oa_q32_t gps_change = oa_q32_sub(app->grade.sin_grade, app->gyro_ref_sin_grade, fl); /* small angles */
-        oa_q32_t sample = oa_q32_div_int(oa_q32_mul_int(oa_q32_sub(gyro_change, gps_change, fl), app->cfg.nav.sample_rate_hz, fl),
-                                         (int64_t)window, fl);
-        app->gyro_bias_rad_s = app->gyro_bias_windows == 0u
-                                   ? sample
-                                   : oa_q32_add(app->gyro_bias_rad_s,
-                                                oa_q32_div_int(oa_q32_sub(sample, app->gyro_bias_rad_s, fl), 2, fl), fl);
-        if (app->gyro_bias_windows < UINT32_MAX) {
-            app->gyro_bias_windows++;
-        }
-    }
-    app->gyro_ref_tick = tick;
-    app->gyro_ref_theta_rad = app->gyro_theta_raw_rad;
-    app->gyro_ref_sin_grade = app->grade.sin_grade;
+    const oa_q32_t turned = oa_q32_sub(app->gyro_angle_rad, gyro_angle_at(app, obs_tick), fl);
+    const oa_q32_t drift = oa_q32_div_int(oa_q32_mul_int(gyro_bias, tick - obs_tick, fl), app->cfg.nav.sample_rate_hz, fl);
+    app->pitch_rad = oa_q32_sub(oa_q32_add(pitch0, turned, fl), drift, fl);
+    const oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, fl);
+    oa_nav_grade(&app->nav, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), obs_tick);
 }
+#endif /* OA_WITH_VKF_PITCH */
 
 /* The vehicle filter through an outage: the GPS grade of the last epoch decays to a level road
  * (on a hill, holding the last grade is worse than assuming level: docs/estimation.md), plus the
@@ -316,8 +335,8 @@ static void vehicle_gyro_epoch(oa_app_t *app)
 static void coast_grade(oa_app_t *app)
 {
     oa_nav_t *nav = &app->nav;
-    if (nav->cfg.strategy != OA_STRATEGY_VEHICLE) {
-        return;
+    if (nav->cfg.strategy != OA_STRATEGY_VEHICLE || app->pitch_mode != 0u) {
+        return; /* with a gyro the filter's own pitch is the grade (vehicle_pitch_sample) */
     }
     if (!vehicle_coasting(app)) {
         app->coast_grade_mps2 = nav->grade_accel_mps2; /* the GPS grade, set at each epoch */
@@ -328,11 +347,7 @@ static void coast_grade(oa_app_t *app)
         oa_q32_t decay = oa_q32_div(app->coast_grade_mps2, app->cfg.coast_grade_decay_ticks, fl);
         app->coast_grade_mps2 = decay != 0 ? oa_q32_sub(app->coast_grade_mps2, decay, fl) : 0;
     }
-    oa_q32_t term = app->coast_grade_mps2;
-    if (app->cfg.gyro_pitch != 0u) {
-        oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, fl);
-        term = oa_q32_add(term, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), fl);
-    }
+    const oa_q32_t term = app->coast_grade_mps2;
     if (term != nav->grade_accel_mps2) {
         oa_nav_grade(nav, term, nav->tick);
     }
@@ -379,9 +394,9 @@ static void gyro_step(oa_app_t *app, uint32_t index)
         rate = 0;
         app->counters.gyro_deadband++;
     }
-#if OA_WITH_VKF
-    if (app->cfg.nav.strategy == OA_STRATEGY_VEHICLE) {
-        vehicle_gyro(app, rate, fl);
+#if OA_WITH_VKF_PITCH
+    if (app->pitch_mode != 0u) {
+        vehicle_pitch_sample(app, rate, fl);
         return;
     }
 #endif
@@ -642,6 +657,17 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     }
 #endif
 
+#if OA_WITH_VKF
+    /* the vehicle filter with a gyro estimates its pitch and the gyro's bias (oa_vkf.h) */
+    if (cfg->nav.strategy == OA_STRATEGY_VEHICLE && cfg->gyro_pitch != 0u) {
+        if (!OA_WITH_VKF_PITCH) {
+            return OA_ERR_INVAL; /* built without the pitch states (OA_WITH_VKF_PITCH 0) */
+        }
+        app->pitch_mode = 1;
+        app->cfg.nav.vkf.pitch_on = 1;
+    }
+#endif
+
     oa_line_config_t line = cfg->line;
     line.buffer = app->line_buf;
     line.buffer_size = sizeof app->line_buf;
@@ -656,7 +682,7 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     if ((err = oa_line_init(&app->line, &line)) != OA_OK || (err = oa_nmea_init(&app->nmea, &cfg->nmea)) != OA_OK ||
         (err = oa_align_init(&app->align, &align)) != OA_OK || (err = oa_accel_init(&app->accel, &cfg->accel)) != OA_OK ||
         (err = init_sampler(app)) != OA_OK ||
-        (err = oa_nav_init(&app->nav, &cfg->nav)) != OA_OK || (err = init_grade(app)) != OA_OK ||
+        (err = oa_nav_init(&app->nav, &app->cfg.nav)) != OA_OK || (err = init_grade(app)) != OA_OK ||
         (err = oa_sentence_init(&app->sentence, &cfg->sentence)) != OA_OK ||
         (err = oa_can_init(&app->can, &cfg->can)) != OA_OK || (err = oa_record_init(&app->record, &rec)) != OA_OK) {
         return err;

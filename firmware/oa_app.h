@@ -134,6 +134,9 @@ typedef struct {
     uint32_t gyro_missing;      /* samples with no good gyro record (gyro_pitch on): rate held */
     uint32_t gyro_deadband;     /* samples whose gyro rate fell inside the deadband (integrated as 0) */
     uint32_t gyro_stale;        /* gyro records for a sample already taken: dropped */
+    uint32_t pitch_unbuffered;  /* vehicle filter with a gyro: an obs tick older than the sample
+                                 * buffer, so its gyro angle was taken as the current one */
+    uint32_t grade_gated;       /* vehicle filter with a gyro: GPS grades its gate refused */
     uint32_t pps_marks;         /* PPS edges seen */
     uint32_t samples;           /* samples processed */
     uint32_t can_send_failures; /* can_send calls that failed (frame dropped, never re-sent) */
@@ -173,22 +176,18 @@ typedef struct {
     oa_gyro_record_t gyro_buf[OA_GYRO_RING_SIZE];
     oa_gyro_record_t gyro_next; /* a record popped ahead of its sample */
     uint8_t have_gyro_next;
-    uint8_t gyro_have_ref;      /* vehicle filter: a bias window has started */
     uint32_t gps_refused_seen;  /* oa_align's epochs_time_refused + speed_over_max + accel_over_max
                                  * at the last solution (wraps: only compared); here, in padding */
     oa_q32_t gyro_rate_rad_s;   /* the last good rate (held over a missing or bad record) */
-    oa_q32_t pitch_rad;         /* integrated pitch since start, positive nose up (the vehicle
-                                 * filter: the pitch change since the outage began) */
-#if OA_WITH_VKF
-    oa_q32_t gyro_bias_rad_s;   /* the vehicle filter's gyro bias (vehicle_gyro_epoch) */
-    oa_q32_t gyro_theta_raw_rad; /* the raw rate integrated since start (the bias windows) */
-    oa_q32_t gyro_ref_theta_rad; /* ... and it and the GPS grade at the window's start */
-    oa_q32_t gyro_ref_sin_grade;
-    uint32_t gyro_ref_tick;
-    uint32_t gyro_bias_windows; /* bias windows taken (0: none yet, the first window sets it) */
-#endif
+    oa_q32_t pitch_rad;         /* pitch, positive nose up: integrated since start (the thesis'
+                                 * gyro path) or the vehicle filter's carried forward (pitch_mode) */
 #if OA_WITH_VKF
     oa_q32_t coast_grade_mps2;  /* the vehicle filter's GPS grade term, decaying through an outage */
+    uint8_t pitch_mode;         /* the vehicle filter with a gyro: its pitch states (oa_vkf.h) */
+#endif
+#if OA_WITH_VKF_PITCH
+    oa_q32_t gyro_angle_rad;    /* the raw gyro rate integrated since start */
+    oa_q32_t gyro_angle_hist_rad[OA_DELAY_BUFFER_SAMPLES]; /* ... at each buffered tick */
 #endif
     oa_sentence_t sentence;
     oa_can_t can;

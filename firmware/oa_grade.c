@@ -32,9 +32,10 @@ oa_err_t oa_grade_init(oa_grade_t *grade, const oa_grade_config_t *cfg)
 
 /* The epoch's vertical velocity, m/s, by the configured source; false if it has none.
  * The altitude is remembered whatever the source, so a switch finds a fresh pair. */
-static bool vertical_velocity(oa_grade_t *grade, const oa_gps_obs_t *obs, oa_q32_t *vel_up)
+static bool vertical_velocity(oa_grade_t *grade, const oa_gps_obs_t *obs, oa_q32_t *vel_up, bool *from_alt)
 {
     bool have = false;
+    *from_alt = false;
     const bool use_up = grade->cfg.source == OA_GRADE_AUTO || grade->cfg.source == OA_GRADE_VEL_UP;
     const bool use_alt = grade->cfg.source == OA_GRADE_ALTITUDE ||
                          (grade->cfg.source == OA_GRADE_AUTO && (obs->have & OA_OBS_HAVE_VEL_UP) == 0u);
@@ -50,6 +51,7 @@ static bool vertical_velocity(oa_grade_t *grade, const oa_gps_obs_t *obs, oa_q32
                 oa_q32_t climb = oa_q32_sub(obs->alt_m, grade->last_alt_m, &grade->flags);
                 *vel_up = oa_q32_div_int(oa_q32_mul_int(climb, 1000, &grade->flags), (int64_t)gap_ms, &grade->flags);
                 have = true;
+                *from_alt = true;
             }
         }
         grade->last_alt_m = obs->alt_m;
@@ -65,7 +67,8 @@ oa_err_t oa_grade_epoch(oa_grade_t *grade, const oa_gps_obs_t *obs)
         return OA_ERR_EMPTY;
     }
     oa_q32_t vel_up = 0;
-    if (!vertical_velocity(grade, obs, &vel_up) || (obs->have & OA_OBS_HAVE_SPEED) == 0u) {
+    bool from_alt = false;
+    if (!vertical_velocity(grade, obs, &vel_up, &from_alt) || (obs->have & OA_OBS_HAVE_SPEED) == 0u) {
         grade->counters.no_vertical++;
         return OA_ERR_EMPTY;
     }
@@ -93,8 +96,18 @@ oa_err_t oa_grade_epoch(oa_grade_t *grade, const oa_gps_obs_t *obs)
                                       oa_q32_div_int(step, (int64_t)1 << grade->cfg.smoothing_shift, &grade->flags),
                                       &grade->flags);
     }
+    grade->sin_epoch = sin_now;
+    grade->speed_epoch_mps = speed;
+    grade->epoch_from_alt = from_alt;
     grade->counters.updates++;
     return OA_OK;
+}
+
+void oa_grade_epoch_measure(const oa_grade_t *grade, oa_q32_t *sin_grade, oa_q32_t *speed_mps, bool *from_alt)
+{
+    *sin_grade = grade->sin_epoch;
+    *speed_mps = grade->speed_epoch_mps;
+    *from_alt = grade->epoch_from_alt;
 }
 
 oa_q32_t oa_grade_sin(const oa_grade_t *grade)

@@ -516,6 +516,25 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
     return OA_OK;
 }
 
+#if OA_WITH_VKF_PITCH
+void oa_nav_vehicle_gyro_angle(oa_nav_t *nav, oa_q32_t gyro_angle_rad)
+{
+    oa_vkf_set_gyro_angle(&nav->vkf, gyro_angle_rad);
+}
+
+oa_err_t oa_nav_vehicle_grade(oa_nav_t *nav, oa_q32_t sin_grade, oa_q32_t speed_mps, bool from_alt)
+{
+    return oa_vkf_grade(&nav->vkf, sin_grade, speed_mps, from_alt);
+}
+
+uint32_t oa_nav_vehicle_pitch(const oa_nav_t *nav, oa_q32_t *pitch_rad, oa_q32_t *gyro_bias_rad_s)
+{
+    *pitch_rad = nav->vkf.pitch_rad;
+    *gyro_bias_rad_s = nav->vkf.gyro_bias_rad_s;
+    return nav->vkf.tick;
+}
+#endif
+
 void oa_nav_grade(oa_nav_t *nav, oa_q32_t grade_accel_mps2, uint32_t obs_tick)
 {
     oa_q32_t delta = oa_q32_sub(grade_accel_mps2, nav->grade_accel_mps2, &nav->fix_flags);

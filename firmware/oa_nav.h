@@ -180,6 +180,19 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick);
  * only sets the term for later samples. */
 void oa_nav_grade(oa_nav_t *nav, oa_q32_t grade_accel_mps2, uint32_t obs_tick);
 
+#if OA_WITH_VKF_PITCH
+/* The vehicle filter's pitch (its cfg.vkf.pitch_on): the raw gyro angle (rad, Q32) at the
+ * obs_tick of the next oa_nav_gps, which propagates the filter's pitch by it. */
+void oa_nav_vehicle_gyro_angle(oa_nav_t *nav, oa_q32_t gyro_angle_rad);
+
+/* The GPS grade of the epoch just taken by oa_nav_gps as a measurement of the filter's pitch
+ * (oa_vkf_grade). */
+oa_err_t oa_nav_vehicle_grade(oa_nav_t *nav, oa_q32_t sin_grade, oa_q32_t speed_mps, bool from_alt);
+
+/* The filter's pitch (rad) and gyro bias (rad/s) at its last observation's tick, the tick. */
+uint32_t oa_nav_vehicle_pitch(const oa_nav_t *nav, oa_q32_t *pitch_rad, oa_q32_t *gyro_bias_rad_s);
+#endif
+
 /* Zero-velocity update (zupt = 1): after each sample, when the last second's samples
  * (sample_rate_hz of them) spread by at most zupt_accel_sigma_mps2 and the vehicle is slow
  * (the last GPS speed, or while coasting the INS speed, at most zupt_speed_mps), the speed

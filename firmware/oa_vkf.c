@@ -92,6 +92,8 @@ void oa_vkf_default_config(oa_vkf_config_t *cfg)
     cfg->pitch_walk_rad = oa_q32_from_decimal(OA_VKF_PITCH_WALK_URAD, 6, &flags);
     cfg->gyro_bias_walk_rad_s = oa_q32_from_decimal(OA_VKF_GYRO_BIAS_WALK_URADPS, 6, &flags);
     cfg->gyro_bias_max_rad_s = oa_q32_from_decimal(OA_VKF_GYRO_BIAS_MAX_URADPS, 6, &flags);
+    cfg->grade_up_sigma_mps = oa_q32_from_decimal(OA_VKF_GRADE_UP_SIGMA_MMPS, 3, &flags);
+    cfg->grade_alt_sigma_mps = oa_q32_from_decimal(OA_VKF_GRADE_ALT_SIGMA_MMPS, 3, &flags);
     cfg->grade_gate_sigmas = OA_VKF_GRADE_GATE_SIGMAS;
 }
 
@@ -125,7 +127,9 @@ oa_err_t oa_vkf_init(oa_vkf_t *vkf, const oa_vkf_config_t *cfg)
          cfg->init_gyro_bias_sigma_rad_s <= 0 || cfg->init_gyro_bias_sigma_rad_s > OA_Q32_ONE ||
          cfg->pitch_walk_rad < 0 || cfg->pitch_walk_rad > OA_Q32_ONE || cfg->gyro_bias_walk_rad_s < 0 ||
          cfg->gyro_bias_walk_rad_s > OA_Q32_ONE || cfg->gyro_bias_max_rad_s <= 0 ||
-         cfg->gyro_bias_max_rad_s > OA_Q32_ONE || cfg->grade_gate_sigmas < 1u || cfg->grade_gate_sigmas > 20u)) {
+         cfg->gyro_bias_max_rad_s > OA_Q32_ONE || cfg->grade_up_sigma_mps <= 0 || cfg->grade_up_sigma_mps > sigma_max ||
+         cfg->grade_alt_sigma_mps <= 0 || cfg->grade_alt_sigma_mps > sigma_max || cfg->grade_gate_sigmas < 1u ||
+         cfg->grade_gate_sigmas > 20u)) {
         return OA_ERR_INVAL;
     }
     memset(vkf, 0, sizeof(*vkf));
@@ -394,12 +398,15 @@ void oa_vkf_set_gyro_angle(oa_vkf_t *vkf, oa_q32_t gyro_angle_rad)
     vkf->gyro_angle_next_rad = gyro_angle_rad;
 }
 
-oa_err_t oa_vkf_grade(oa_vkf_t *vkf, oa_q32_t sin_grade, oa_q32_t sigma_sin)
+oa_err_t oa_vkf_grade(oa_vkf_t *vkf, oa_q32_t sin_grade, oa_q32_t speed_mps, bool from_alt)
 {
-    if (vkf->cfg.pitch_on == 0u || !vkf->started || sigma_sin <= 0) {
+    if (vkf->cfg.pitch_on == 0u || !vkf->started) {
         return OA_ERR_INVAL;
     }
     uint32_t fl = 0;
+    const oa_q32_t floor_mps = OA_Q32_FROM_INT(10);
+    const oa_q32_t sigma_up = from_alt ? vkf->cfg.grade_alt_sigma_mps : vkf->cfg.grade_up_sigma_mps;
+    const oa_q32_t sigma_sin = oa_q32_div(sigma_up, speed_mps > floor_mps ? speed_mps : floor_mps, &fl);
     const int64_t r = cov_square_of_q32(sigma_sin, &fl);
     const int64_t s = oa_q32_add(cov_get(vkf, OA_VKF_TH, OA_VKF_TH), r, &fl);
     const oa_q32_t y = oa_q32_sub(sin_grade, vkf->pitch_rad, &fl);

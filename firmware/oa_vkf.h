@@ -78,6 +78,8 @@ typedef struct {
     oa_q32_t pitch_walk_rad;            /* pitch random walk, rad per sqrt(s), [0, 1] */
     oa_q32_t gyro_bias_walk_rad_s;      /* gyro bias random walk, rad/s per sqrt(s), [0, 1] */
     oa_q32_t gyro_bias_max_rad_s;       /* |w| bound, rad/s, (0, 1] */
+    oa_q32_t grade_up_sigma_mps;        /* vertical velocity 1 sigma from PGRMV up, m/s, (0, 8] */
+    oa_q32_t grade_alt_sigma_mps;       /* ... from the GGA altitude rate, m/s, (0, 8] */
     uint8_t grade_gate_sigmas;          /* a grade innovation beyond this x sqrt(S) is refused, 1..20 */
 } oa_vkf_config_t;
 
@@ -143,10 +145,11 @@ oa_q32_t oa_vkf_coast_sigma(const oa_vkf_t *vkf, uint32_t n_ticks, oa_q32_t dv_m
  * the next oa_vkf_update; its change since the last update propagates the pitch (pitch_on). */
 void oa_vkf_set_gyro_angle(oa_vkf_t *vkf, oa_q32_t gyro_angle_rad);
 
-/* The GPS grade at the last update's tick as a measurement of th: sin_grade with 1 sigma
- * sigma_sin (Q32; small angles, sin th = th). OA_ERR_RANGE if the gate refused it (counted in
- * grade_gated), OA_ERR_INVAL if pitch_on is 0 or no update has been made. */
-oa_err_t oa_vkf_grade(oa_vkf_t *vkf, oa_q32_t sin_grade, oa_q32_t sigma_sin);
+/* The GPS grade at the last update's tick as a measurement of th (small angles, sin th = th):
+ * sin_grade = vertical velocity / speed_mps, so its 1 sigma is the vertical velocity's (PGRMV up,
+ * or the altitude rate: from_alt) over the speed, taken as at least 10 m/s. OA_ERR_RANGE if the
+ * gate refused it (counted in grade_gated), OA_ERR_INVAL if pitch_on is 0 or no update yet. */
+oa_err_t oa_vkf_grade(oa_vkf_t *vkf, oa_q32_t sin_grade, oa_q32_t speed_mps, bool from_alt);
 
 /* sqrt(P00) at the last observation, m/s (Q32). */
 oa_q32_t oa_vkf_speed_sigma(const oa_vkf_t *vkf);

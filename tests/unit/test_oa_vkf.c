@@ -2,7 +2,8 @@
  * field refused out of range, the first observation seeds the speed, ordering, convergence to a
  * known bias and scale error, the physical bounds (clamps), k not estimated, P a covariance over ten hours and
  * through outages of minutes, a saturation that re-initialises P, and the sigma getters against
- * P. Synthetic input follows the filter's own model (oa_vkf.h): a = (u - b)(1 - k), so the
+ * P; the pitch states (a gyro): the gyro bias and the pitch learnt, 30 s coasts within 3 sigma, the
+ * gate on the grade, their settings checked. Synthetic input follows the filter's own model (oa_vkf.h): a = (u - b)(1 - k), so the
  * samples are u = b + a / (1 - k) and the truth is exactly representable by the filter. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -453,6 +454,116 @@ static void test_sigma_getters_match_p(void **state)
     assert_sigma_of(oa_vkf_cov(&vkf, 2, 2), oa_vkf_scale_sigma(&vkf));
 }
 
+/* The pitch states (pitch_on), driven the way oa_app drives them: each sample, the nominal pitch
+ * carried by the bias-corrected gyro leaves the accelerometer as g sin(pitch); each epoch the raw
+ * gyro angle, the GPS speed and the GPS grade go in, and the nominal pitch restarts from the
+ * filter's. The road climbs and falls (a 0.05 rad hill every 100 s), the gyro reads the true
+ * pitch rate plus a bias of W_TRUE; the filter must learn b, the gyro bias and the pitch, and
+ * keep the speed within 3 sigma through 30 s outages. */
+#define W_TRUE 0.002 /* rad/s, 0.11 deg/s: a MEMS gyro's bias */
+#define PI_D 3.14159265358979323846
+static double road_pitch_rad(double t_s)
+{
+    return 0.05 * sin(2.0 * PI_D * t_s / 100.0);
+}
+
+static void test_pitch_states_learn_gyro_bias_and_coast(void **state)
+{
+    (void)state;
+    oa_vkf_config_t cfg;
+    oa_vkf_default_config(&cfg);
+    cfg.pitch_on = 1;
+    oa_vkf_t vkf;
+    assert_int_equal(oa_vkf_init(&vkf, &cfg), OA_OK);
+    const double g = OA_GRAVITY_UMPS2 / 1e6, b_true = -0.4;
+    double v = 15.0, angle_raw = 0.0, pitch_nom = 0.0, a_sum = 0.0;
+    uint32_t tick = 0;
+    double worst_sigmas = 0.0, worst_err = 0.0;
+    assert_int_equal(oa_vkf_grade(&vkf, 0, q32_of(15.0), false), OA_ERR_INVAL); /* no update yet */
+    assert_int_equal(oa_vkf_update(&vkf, tick, 0, q32_of(v)), OA_OK);
+    for (uint32_t s = 1; s <= 900u; s++) {
+        const bool outage = s % 300u >= 270u; /* 30 s without GPS every 5 min */
+        for (int i = 0; i < RATE; i++) {
+            const double t = (double)tick / RATE;
+            const double accel = 0.3 * sin(2.0 * PI_D * t / 37.0); /* speeding up and slowing */
+            const double th = road_pitch_rad(t);
+            const double rate = (road_pitch_rad(t + 1.0 / RATE) - th) * RATE + W_TRUE;
+            a_sum += accel + b_true + g * sin(th) - g * sin(pitch_nom);
+            v += accel / RATE;
+            angle_raw += rate / RATE;
+            pitch_nom += (rate - q32d(vkf.gyro_bias_rad_s)) / RATE;
+            tick++;
+        }
+        if (outage) {
+            /* the coast: the speed the filter predicts against the truth, in its own sigma */
+            const double pred = q32d(vkf.speed_mps) + (a_sum - q32d(vkf.accel_sum) -
+                                                        q32d(vkf.bias_mps2) * (tick - vkf.tick)) / RATE;
+            uint32_t fl = 0;
+            const double sigma = q32d(oa_vkf_coast_sigma(&vkf, tick - vkf.tick, q32_of(pred - q32d(vkf.speed_mps)), 0, 0, &fl));
+            worst_sigmas = fmax(worst_sigmas, fabs(pred - v) / sigma);
+            worst_err = fmax(worst_err, fabs(pred - v));
+            continue;
+        }
+        oa_vkf_set_gyro_angle(&vkf, q32_of(angle_raw));
+        assert_int_equal(oa_vkf_update(&vkf, tick, q32_of(a_sum), q32_of(v)), OA_OK);
+        assert_int_equal(oa_vkf_grade(&vkf, q32_of(sin(road_pitch_rad((double)tick / RATE))), q32_of(v), false), OA_OK);
+        pitch_nom = q32d(vkf.pitch_rad);
+    }
+    const double w_sigma = sqrt(covd(oa_vkf_cov(&vkf, OA_VKF_W, OA_VKF_W)));
+    print_message("pitch states: b %.4f (true %.2f), gyro bias %.6f +- %.6f rad/s (true %.3f), pitch err %.5f rad, "
+                  "coast err max %.3f m/s = %.2f sigma, %u grades\n",
+                  q32d(vkf.bias_mps2), b_true, q32d(vkf.gyro_bias_rad_s), w_sigma, W_TRUE,
+                  q32d(vkf.pitch_rad) - road_pitch_rad((double)tick / RATE), worst_err, worst_sigmas, vkf.grade_updates);
+    assert_true(fabs(q32d(vkf.bias_mps2) - b_true) < 0.02);
+    assert_true(fabs(q32d(vkf.gyro_bias_rad_s) - W_TRUE) < 3.0 * w_sigma + 1e-4);
+    assert_true(fabs(q32d(vkf.pitch_rad) - road_pitch_rad((double)tick / RATE)) < 0.005);
+    assert_true(worst_sigmas < 3.0);
+    assert_true(worst_err < 1.0);
+    assert_int_equal(vkf.reinits, 0);
+    assert_int_equal(vkf.grade_gated, 0);
+    /* a grade 20 sigma off is refused by the gate and counted, the state untouched */
+    const oa_q32_t th_before = vkf.pitch_rad;
+    assert_int_equal(oa_vkf_grade(&vkf, q32_of(0.25), q32_of(v), false), OA_ERR_RANGE);
+    assert_int_equal(vkf.grade_gated, 1);
+    assert_int_equal(vkf.pitch_rad, th_before);
+}
+
+/* The pitch settings are checked only with pitch_on, each one refused out of range; the grade
+ * measurement needs pitch_on. */
+static void test_pitch_config_checked(void **state)
+{
+    (void)state;
+    oa_vkf_config_t cfg;
+    oa_vkf_t vkf;
+    oa_vkf_default_config(&cfg);
+    assert_int_equal(cfg.pitch_on, 0);
+    cfg.init_pitch_sigma_rad = 0; /* ignored while pitch_on is 0 */
+    assert_int_equal(oa_vkf_init(&vkf, &cfg), OA_OK);
+    assert_int_equal(oa_vkf_update(&vkf, 0, 0, 0), OA_OK);
+    assert_int_equal(oa_vkf_grade(&vkf, 0, q32_of(10.0), false), OA_ERR_INVAL);
+    oa_vkf_config_t bad[9];
+    for (int i = 0; i < 9; i++) {
+        oa_vkf_default_config(&bad[i]);
+        bad[i].pitch_on = 1;
+    }
+    bad[0].init_pitch_sigma_rad = 0;
+    bad[1].init_gyro_bias_sigma_rad_s = -1;
+    bad[2].pitch_walk_rad = OA_Q32_ONE + 1;
+    bad[3].gyro_bias_walk_rad_s = -1;
+    bad[4].gyro_bias_max_rad_s = 0;
+    bad[5].grade_up_sigma_mps = 0;
+    bad[6].grade_alt_sigma_mps = OA_Q32_FROM_INT(9);
+    bad[7].grade_gate_sigmas = 0;
+    bad[8].pitch_on = 2;
+    for (int i = 0; i < 9; i++) {
+        assert_int_equal(oa_vkf_init(&vkf, &bad[i]), OA_ERR_INVAL);
+    }
+    oa_vkf_default_config(&cfg);
+    cfg.pitch_on = 1;
+    assert_int_equal(oa_vkf_init(&vkf, &cfg), OA_OK);
+    assert_true(oa_vkf_pitch_sigma(&vkf) > 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -464,6 +575,8 @@ int main(void)
         cmocka_unit_test(test_cov_positive_over_ten_hours_and_outages),
         cmocka_unit_test(test_saturation_reinitialises),
         cmocka_unit_test(test_sigma_getters_match_p),
+        cmocka_unit_test(test_pitch_states_learn_gyro_bias_and_coast),
+        cmocka_unit_test(test_pitch_config_checked),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -161,17 +161,26 @@ void oa_fom_finish(const oa_fom_t *f, oa_fom_result_t *r)
     r->resets = f->samples[f->n_samples - 1].resets;
     r->duration_s = (double)(f->samples[f->n_samples - 1].t_us - f->samples[0].t_us) / 1e6;
 
-    /* start: the core has a speed (an epoch applied) and a bias, and the caller's start */
-    size_t start = 0;
-    while (start < f->n_samples && (f->samples[start].epochs == 0 || !f->samples[start].bias_valid ||
-                                    f->samples[start].t_us < f->eval_from_us)) {
+    /* first: the core has a speed (an epoch applied), from the caller's start on; start: it
+     * also has a bias. An outage counts from first (a driver's tunnel does not wait for the
+     * bias to converge); every other figure from start. */
+    size_t first_speed = 0;
+    while (first_speed < f->n_samples &&
+           (f->samples[first_speed].epochs == 0 || f->samples[first_speed].t_us < f->eval_from_us)) {
+        first_speed++;
+    }
+    size_t start = first_speed;
+    while (start < f->n_samples && !f->samples[start].bias_valid) {
         start++;
     }
-    if (start == f->n_samples) {
+    if (first_speed == f->n_samples) {
         return;
     }
-    r->eval_from_s = (double)f->samples[start].t_us / 1e6;
-    const uint32_t start_tick = f->samples[start].tick;
+    /* no bias ever: only the outages' figures (start past the end skips the rest) */
+    if (start < f->n_samples) {
+        r->eval_from_s = (double)f->samples[start].t_us / 1e6;
+    }
+    const uint32_t start_tick = start < f->n_samples ? f->samples[start].tick : UINT32_MAX;
 
     /* against GPS, at each epoch's time of validity */
     double sv = 0, sp = 0, gps_dist = 0, prev_speed = 0;
@@ -230,15 +239,18 @@ void oa_fom_finish(const oa_fom_t *f, oa_fom_result_t *r)
         return;
     }
     double ve2 = 0, ref_dist = 0, ref0 = 0, ov2 = 0, prev_ref = NAN;
+    /* the same from first_speed, for an outage that begins before start (outage_early) */
+    double ref_dist_all = 0, ref0_all = 0, prev_ref_all = NAN, ins0_all = 0;
     double outage_err0[OA_FOM_MAX_OUTAGES];
-    int outage_started[OA_FOM_MAX_OUTAGES] = {0};
+    int outage_started[OA_FOM_MAX_OUTAGES] = {0}, outage_early[OA_FOM_MAX_OUTAGES] = {0};
     size_t ne = 0, no = 0, hint = 0, n_in1 = 0, n_in2 = 0;
-    double ins0 = f->samples[start].distance_m;
-    int have0 = 0;
-    uint64_t prev_t = 0;
-    for (size_t i = start; i < f->n_samples; i++) {
+    double ins0 = start < f->n_samples ? f->samples[start].distance_m : 0;
+    int have0 = 0, have0_all = 0;
+    uint64_t prev_t = 0, prev_t_all = 0;
+    for (size_t i = first_speed; i < f->n_samples; i++) {
         const oa_fom_sample_t *s = &f->samples[i];
-        double ref_speed, ref_d;
+        const int whole = i >= start; /* the figures over the whole run */
+        double ref_speed, ref_d = 0, ref_d_all;
         if (r->have_truth) {
             const oa_fom_truth_t *t = truth_at(f, s->t_us, &hint);
             if (t == NULL) {
@@ -246,50 +258,70 @@ void oa_fom_finish(const oa_fom_t *f, oa_fom_result_t *r)
             }
             ref_speed = t->speed_mps;
             ref_d = t->distance_m;
+            ref_d_all = ref_d;
         } else {
             ref_speed = oa_fom_ref_speed_at(f, s->t_us);
             if (isnan(ref_speed)) {
                 continue;
             }
-            if (!isnan(prev_ref)) {
-                ref_dist += 0.5 * (ref_speed + prev_ref) * (double)(s->t_us - prev_t) / 1e6;
+            if (!isnan(prev_ref_all)) {
+                ref_dist_all += 0.5 * (ref_speed + prev_ref_all) * (double)(s->t_us - prev_t_all) / 1e6;
             }
-            prev_ref = ref_speed;
-            prev_t = s->t_us;
-            ref_d = ref_dist;
+            prev_ref_all = ref_speed;
+            prev_t_all = s->t_us;
+            ref_d_all = ref_dist_all;
+            if (whole) {
+                if (!isnan(prev_ref)) {
+                    ref_dist += 0.5 * (ref_speed + prev_ref) * (double)(s->t_us - prev_t) / 1e6;
+                }
+                prev_ref = ref_speed;
+                prev_t = s->t_us;
+                ref_d = ref_dist;
+            }
         }
-        if (!have0) {
-            ref0 = ref_d;
-            ins0 = s->distance_m;
-            have0 = 1;
+        if (!have0_all) {
+            ref0_all = ref_d_all;
+            ins0_all = s->distance_m;
+            have0_all = 1;
         }
         double dv = s->speed_mps - ref_speed;
-        double dp = (s->distance_m - ins0) - (ref_d - ref0);
-        ve2 += dv * dv;
-        ne++;
-        n_in1 += fabs(dv) <= s->speed_sigma_mps;
-        n_in2 += fabs(dv) <= 2.0 * s->speed_sigma_mps;
-        if (fabs(dv) > r->v_err_max_mps) {
-            r->v_err_max_mps = fabs(dv);
-        }
-        if (fabs(dp) > r->pos_err_max_m) {
-            r->pos_err_max_m = fabs(dp);
+        double dp_all = (s->distance_m - ins0_all) - (ref_d_all - ref0_all);
+        double dp = 0;
+        if (whole) {
+            if (!have0) {
+                ref0 = ref_d;
+                ins0 = s->distance_m;
+                have0 = 1;
+            }
+            dp = (s->distance_m - ins0) - (ref_d - ref0);
+            ve2 += dv * dv;
+            ne++;
+            n_in1 += fabs(dv) <= s->speed_sigma_mps;
+            n_in2 += fabs(dv) <= 2.0 * s->speed_sigma_mps;
+            if (fabs(dv) > r->v_err_max_mps) {
+                r->v_err_max_mps = fabs(dv);
+            }
+            if (fabs(dp) > r->pos_err_max_m) {
+                r->pos_err_max_m = fabs(dp);
+            }
         }
         size_t w;
         if (in_outage(f, s->t_us, &w)) {
             /* the distance error an outage adds: growth from its first sample */
             if (!outage_started[w]) {
                 outage_started[w] = 1;
-                outage_err0[w] = dp;
+                outage_early[w] = !whole;
+                outage_err0[w] = whole ? dp : dp_all;
             }
+            const double grown = (outage_early[w] ? dp_all : dp) - outage_err0[w];
             r->have_outage = 1;
             ov2 += dv * dv;
             no++;
             if (fabs(dv) > r->outage_v_err_max_mps) {
                 r->outage_v_err_max_mps = fabs(dv);
             }
-            if (fabs(dp - outage_err0[w]) > r->outage_pos_err_max_m) {
-                r->outage_pos_err_max_m = fabs(dp - outage_err0[w]);
+            if (fabs(grown) > r->outage_pos_err_max_m) {
+                r->outage_pos_err_max_m = fabs(grown);
             }
         }
     }

@@ -9,7 +9,8 @@
  * Every figure starts at the first sample at which the core has applied a GPS epoch and has
  * a bias estimate (no OA_STATUS_BIAS_UNCONVERGED), or at eval_from_us if that is later:
  * before it the core has no speed, or is still learning the bias (thesis 4.4 likewise starts
- * its car analysis after the gear change).
+ * its car analysis after the gear change). The outage figures alone start at the first epoch
+ * (or eval_from_us): a tunnel does not wait for the bias to converge.
  */
 #ifndef LIB_FOM_H
 #define LIB_FOM_H
