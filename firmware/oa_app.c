@@ -665,6 +665,8 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
         }
         app->pitch_mode = 1;
         app->cfg.nav.vkf.pitch_on = 1;
+        uint32_t flags = 0;
+        app->cfg.nav.coast_grade_sigma_mps2 = oa_q32_from_decimal(OA_VKF_GYRO_UNSEEN_MMPS2, 3, &flags);
     }
 #endif
 

@@ -303,6 +303,22 @@
 #ifndef OA_VKF_GRADE_ALT_SIGMA_MMPS
 #define OA_VKF_GRADE_ALT_SIGMA_MMPS 1000
 #endif
+/* Standing still (the GPS speed below OA_VKF_STILL_SPEED_MMPS at both ends of an epoch): the
+ * pitch did not change, so the gyro's raw rate over the epoch is its bias, 1 sigma
+ * OA_VKF_STILL_RATE_SIGMA_URADPS (an idling engine's shake; a zero-rate update). */
+#ifndef OA_VKF_STILL_SPEED_MMPS
+#define OA_VKF_STILL_SPEED_MMPS 200
+#endif
+#ifndef OA_VKF_STILL_RATE_SIGMA_URADPS
+#define OA_VKF_STILL_RATE_SIGMA_URADPS 5000
+#endif
+/* With a gyro, the speed sigma through an outage still grows by an acceleration the gyro cannot
+ * see (mm/s^2, 1 sigma, in place of OA_VKF_COAST_GRADE_SIGMA_MMPS2): a turn's yaw leaking into a
+ * pitch axis mounted a degree off (rtklib-car's gyro: 2.5 %, so 90 degrees of turn tilt it 2.3
+ * degrees, 0.38 m/s^2) and the body's squat that the GPS grade never measured. */
+#ifndef OA_VKF_GYRO_UNSEEN_MMPS2
+#define OA_VKF_GYRO_UNSEEN_MMPS2 400
+#endif
 #ifndef OA_VKF_GRADE_GATE_SIGMAS
 #define OA_VKF_GRADE_GATE_SIGMAS 5
 #endif

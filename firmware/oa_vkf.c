@@ -95,6 +95,8 @@ void oa_vkf_default_config(oa_vkf_config_t *cfg)
     cfg->grade_up_sigma_mps = oa_q32_from_decimal(OA_VKF_GRADE_UP_SIGMA_MMPS, 3, &flags);
     cfg->grade_alt_sigma_mps = oa_q32_from_decimal(OA_VKF_GRADE_ALT_SIGMA_MMPS, 3, &flags);
     cfg->grade_gate_sigmas = OA_VKF_GRADE_GATE_SIGMAS;
+    cfg->still_speed_mps = oa_q32_from_decimal(OA_VKF_STILL_SPEED_MMPS, 3, &flags);
+    cfg->still_rate_sigma_rad_s = oa_q32_from_decimal(OA_VKF_STILL_RATE_SIGMA_URADPS, 6, &flags);
 }
 
 static void cov_init(oa_vkf_t *vkf, uint32_t *flags)
@@ -129,7 +131,8 @@ oa_err_t oa_vkf_init(oa_vkf_t *vkf, const oa_vkf_config_t *cfg)
          cfg->gyro_bias_walk_rad_s > OA_Q32_ONE || cfg->gyro_bias_max_rad_s <= 0 ||
          cfg->gyro_bias_max_rad_s > OA_Q32_ONE || cfg->grade_up_sigma_mps <= 0 || cfg->grade_up_sigma_mps > sigma_max ||
          cfg->grade_alt_sigma_mps <= 0 || cfg->grade_alt_sigma_mps > sigma_max || cfg->grade_gate_sigmas < 1u ||
-         cfg->grade_gate_sigmas > 20u)) {
+         cfg->grade_gate_sigmas > 20u || cfg->still_speed_mps < 0 || cfg->still_speed_mps > sigma_max ||
+         cfg->still_rate_sigma_rad_s <= 0 || cfg->still_rate_sigma_rad_s > OA_Q32_ONE)) {
         return OA_ERR_INVAL;
     }
     memset(vkf, 0, sizeof(*vkf));
@@ -379,9 +382,18 @@ oa_err_t oa_vkf_update(oa_vkf_t *vkf, uint32_t tick, oa_q32_t accel_sum, oa_q32_
         return OA_ERR_INVAL;
     }
     uint32_t fl = 0;
+    /* standing still at both ends: the gyro's raw rate over the epoch is its bias */
+    const bool still = vkf->cfg.pitch_on != 0u && oa_q32_abs(vkf->speed_mps) < vkf->cfg.still_speed_mps &&
+                       oa_q32_abs(gps_speed_mps) < vkf->cfg.still_speed_mps;
+    const oa_q32_t t_s = oa_q32_div_int(OA_Q32_FROM_INT(tick - vkf->tick), vkf->cfg.sample_rate_hz, &fl);
+    const oa_q32_t still_rate = oa_q32_div(oa_q32_sub(vkf->gyro_angle_next_rad, vkf->gyro_angle_rad, &fl), t_s, &fl);
     predict(vkf, tick - vkf->tick, oa_q32_sub(accel_sum, vkf->accel_sum, &fl), &fl);
     detect_jump(vkf, gps_speed_mps, &fl);
     correct(vkf, OA_VKF_V, gps_speed_mps, vkf->r_cov, &fl);
+    if (still) {
+        correct(vkf, OA_VKF_W, still_rate, cov_square_of_q32(vkf->cfg.still_rate_sigma_rad_s, &fl), &fl);
+        vkf->still_updates++;
+    }
     if (clamp_state(vkf)) {
         vkf->clamps++;
     }
@@ -455,9 +467,11 @@ oa_q32_t oa_vkf_coast_sigma(const oa_vkf_t *vkf, uint32_t n_ticks, oa_q32_t dv_m
         const oa_q32_t walk_mps = oa_q32_mul(oa_q32_mul(g, vkf->cfg.pitch_walk_rad, flags), t_s, flags);
         const oa_q32_t sq_t = oa_q32_sqrt(oa_q32_div_int(t_s, 3, flags), flags);
         var = oa_q32_add(var, cov_square_of_q32(oa_q32_mul(walk_mps, sq_t, flags), flags), flags);
-        return cov_sqrt_to_q32(var);
     }
-    const oa_q32_t unknown_mps = oa_q32_div_int(oa_q32_mul_int(unknown_accel_mps2, unknown_ticks, flags), rate, flags);
+    /* with a gyro what it cannot see acts from the observation on (a turn in the last seconds
+     * before an outage already tilts its axis) */
+    const uint32_t ticks = vkf->cfg.pitch_on != 0u ? n_ticks : unknown_ticks;
+    const oa_q32_t unknown_mps = oa_q32_div_int(oa_q32_mul_int(unknown_accel_mps2, ticks, flags), rate, flags);
     var = oa_q32_add(var, cov_square_of_q32(unknown_mps, flags), flags);
     return cov_sqrt_to_q32(var);
 }

@@ -28,8 +28,10 @@
  * and the GPS grade measures th (oa_vkf_grade, H = e_th, its variance from the vertical
  * velocity's). Speed alone cannot tell b from th (both shift the speed alike): the grade
  * separates them as far as its noise allows, and where it is noisy (an altitude rate) b and th
- * are learnt together, the gyro carrying th's changes. Through an outage th is the gyro's, its
- * variance growing by the pitch walk, so the coast sigma needs no assumed grade.
+ * are learnt together, the gyro carrying th's changes. Standing still (the speed below
+ * still_speed at both ends of an epoch) the pitch did not move, so the gyro's mean raw rate over
+ * the epoch measures w directly (a zero-rate update). Through an outage th is the gyro's, its
+ * variance growing by the pitch walk, plus an unknown acceleration the gyro cannot see.
  *
  * Physically bounded: |b| <= bias_max and |k| <= scale_max (clamped, counted in clamps, and
  * the state's variance kept); the speed is never clamped here (a clamped state would make the
@@ -81,6 +83,8 @@ typedef struct {
     oa_q32_t grade_up_sigma_mps;        /* vertical velocity 1 sigma from PGRMV up, m/s, (0, 8] */
     oa_q32_t grade_alt_sigma_mps;       /* ... from the GGA altitude rate, m/s, (0, 8] */
     uint8_t grade_gate_sigmas;          /* a grade innovation beyond this x sqrt(S) is refused, 1..20 */
+    oa_q32_t still_speed_mps;           /* standing still below this speed, m/s, [0, 8] (0: never) */
+    oa_q32_t still_rate_sigma_rad_s;    /* the gyro's mean rate over a still epoch, 1 sigma, (0, 1] */
 } oa_vkf_config_t;
 
 /* States (indices of x and P). */
@@ -111,6 +115,7 @@ typedef struct {
     int64_t q_gyro_bias_per_s;
     uint32_t grade_updates;  /* GPS grades used (pitch_on) */
     uint32_t grade_gated;    /* GPS grades refused by the gate */
+    uint32_t still_updates;  /* epochs standing still whose gyro rate measured its bias */
     uint32_t updates;        /* observations used */
     uint32_t clamps;         /* updates whose b or k was clamped to its bound */
     uint32_t reinits;        /* covariance re-initialisations */
@@ -136,8 +141,9 @@ oa_err_t oa_vkf_update(oa_vkf_t *vkf, uint32_t tick, oa_q32_t accel_sum, oa_q32_
  * coast exactly as the prediction would (so the scale error's sigma grows with the speed change
  * dv_mps since the observation, the bias's with the time), plus the white noise, plus
  * unknown_accel_mps2 (1 sigma, m/s^2) held for unknown_ticks (a grade the filter cannot see
- * while GPS is out; with pitch_on the pitch's own variance and walk take its place, and
- * unknown_accel_mps2 is not used). */
+ * while GPS is out; with pitch_on the pitch's own variance and walk are added too, and
+ * unknown_accel_mps2 is what the gyro cannot see, held for all n_ticks: a turn's yaw leaking into
+ * a pitch axis mounted a degree off, the body's squat that the GPS grade never measured). */
 oa_q32_t oa_vkf_coast_sigma(const oa_vkf_t *vkf, uint32_t n_ticks, oa_q32_t dv_mps, oa_q32_t unknown_accel_mps2,
                             uint32_t unknown_ticks, uint32_t *flags);
 
