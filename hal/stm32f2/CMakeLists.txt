@@ -46,6 +46,9 @@ set(STM32_STACK_SIZE 2560 CACHE STRING "Main stack bytes of the STM32 image")
 #   for them (2.5 KB; the other five thesis strategies stay). -DSTM32_WITH_VKF=0 builds the
 #   filter and grade out and RLS back in (the thesis' baseline is then the board's default).
 #   (RLS on the board: -DSTM32_WITH_VKF=0.)
+# - no pitch states in the vehicle filter (OA_WITH_VKF_PITCH 0): the board has no gyro input
+#   (hal/stm32f2 feeds no G records), and the raw-angle history is 512 B of RAM; oa_app_init
+#   refuses gyro_pitch with the vehicle filter on it.
 if(NOT DEFINED STM32_WITH_VKF)
   set(STM32_WITH_VKF 1)
 endif()
@@ -55,7 +58,7 @@ else()
   set(STM32_WITH_RLS 1)
 endif()
 set(STM32_CORE_OPTIONS OA_UART_RING_SIZE=256 OA_ADC_RING_SIZE=8 OA_LS_WINDOW_MAX_S=10
-  OA_WITH_DR=0 OA_WITH_LATENCY_EST=0 OA_WITH_ASF_EST=0)
+  OA_WITH_DR=0 OA_WITH_LATENCY_EST=0 OA_WITH_ASF_EST=0 OA_WITH_VKF_PITCH=0)
 target_compile_definitions(oa_core PUBLIC ${STM32_CORE_OPTIONS} OA_WITH_VKF=${STM32_WITH_VKF}
   OA_WITH_GRADE=${STM32_WITH_VKF} OA_WITH_RLS=${STM32_WITH_RLS})
 
