@@ -96,19 +96,25 @@ oa_err_t oa_grade_epoch(oa_grade_t *grade, const oa_gps_obs_t *obs)
                                       oa_q32_div_int(step, (int64_t)1 << grade->cfg.smoothing_shift, &grade->flags),
                                       &grade->flags);
     }
+#if OA_WITH_VKF_PITCH
     grade->sin_epoch = sin_now;
     grade->speed_epoch_mps = speed;
     grade->epoch_from_alt = from_alt;
+#else
+    (void)from_alt;
+#endif
     grade->counters.updates++;
     return OA_OK;
 }
 
+#if OA_WITH_VKF_PITCH
 void oa_grade_epoch_measure(const oa_grade_t *grade, oa_q32_t *sin_grade, oa_q32_t *speed_mps, bool *from_alt)
 {
     *sin_grade = grade->sin_epoch;
     *speed_mps = grade->speed_epoch_mps;
     *from_alt = grade->epoch_from_alt;
 }
+#endif
 
 oa_q32_t oa_grade_sin(const oa_grade_t *grade)
 {

@@ -18,6 +18,7 @@
 #include <stdint.h>
 
 #include "oa_align.h"
+#include "oa_config.h"
 #include "oa_err.h"
 #include "oa_fix.h"
 
@@ -50,9 +51,11 @@ typedef struct {
 typedef struct {
     oa_grade_config_t cfg;
     oa_q32_t sin_grade;       /* smoothed sin(grade), positive uphill */
+#if OA_WITH_VKF_PITCH
     oa_q32_t sin_epoch;       /* the last good epoch's own sin(grade), unsmoothed */
     oa_q32_t speed_epoch_mps; /* ... its 3-D speed */
     bool epoch_from_alt;      /* ... from the GGA altitude rate (else PGRMV up) */
+#endif
     bool have_grade;
     bool have_alt;            /* last_alt_m / last_utc_ms valid */
     oa_q32_t last_alt_m;
@@ -81,7 +84,9 @@ oa_q32_t oa_grade_accel_mps2(const oa_grade_t *grade, uint32_t *flags);
 
 /* The last good epoch's own sin(grade) (not smoothed: a filter that weighs it wants each
  * epoch's noise independent), its 3-D speed and whether it came from the altitude rate. */
+#if OA_WITH_VKF_PITCH
 void oa_grade_epoch_measure(const oa_grade_t *grade, oa_q32_t *sin_grade, oa_q32_t *speed_mps, bool *from_alt);
+#endif
 
 /* The 3-D speed of an epoch, sqrt(horizontal^2 + up^2), when the epoch has PGRMV up and the
  * source uses it; otherwise the horizontal speed. The navigator integrates along the road. */

@@ -15,7 +15,7 @@
 #define P22_FLOOR ((int64_t)281)
 #define P33_FLOOR ((int64_t)281)      /* (1 urad)^2 */
 #define P44_FLOOR ((int64_t)1)        /* (6e-8 rad/s)^2 */
-#define NS OA_VKF_STATES
+#define NS OA_VKF_STORED
 
 /* P_ij (either order) in the stored upper triangle. */
 static int64_t *cov(oa_vkf_t *vkf, uint32_t i, uint32_t j)
@@ -37,7 +37,7 @@ static int64_t cov_get(const oa_vkf_t *vkf, uint32_t i, uint32_t j)
  * the pitch. */
 static uint32_t n_states(const oa_vkf_t *vkf)
 {
-    return vkf->cfg.pitch_on != 0u ? NS : 3u;
+    return vkf->cfg.pitch_on != 0u ? NS : 3u; /* pitch_on is 0 where the pitch is built out */
 }
 /* Off-diagonal shrink steps (by 1/8 each) before the covariance is re-initialised. */
 #define CORR_REPAIR_STEPS 16u
@@ -87,6 +87,7 @@ void oa_vkf_default_config(oa_vkf_config_t *cfg)
     cfg->scale_max = oa_q32_from_decimal(OA_VKF_SCALE_MAX_PPM, 6, &flags);
     cfg->jump_sigmas = OA_VKF_JUMP_SIGMAS;
     cfg->pitch_on = 0;
+#if OA_WITH_VKF_PITCH
     cfg->init_pitch_sigma_rad = oa_q32_from_decimal(OA_VKF_INIT_PITCH_SIGMA_URAD, 6, &flags);
     cfg->init_gyro_bias_sigma_rad_s = oa_q32_from_decimal(OA_VKF_INIT_GYRO_BIAS_SIGMA_URADPS, 6, &flags);
     cfg->pitch_walk_rad = oa_q32_from_decimal(OA_VKF_PITCH_WALK_URAD, 6, &flags);
@@ -97,6 +98,7 @@ void oa_vkf_default_config(oa_vkf_config_t *cfg)
     cfg->grade_gate_sigmas = OA_VKF_GRADE_GATE_SIGMAS;
     cfg->still_speed_mps = oa_q32_from_decimal(OA_VKF_STILL_SPEED_MMPS, 3, &flags);
     cfg->still_rate_sigma_rad_s = oa_q32_from_decimal(OA_VKF_STILL_RATE_SIGMA_URADPS, 6, &flags);
+#endif
 }
 
 static void cov_init(oa_vkf_t *vkf, uint32_t *flags)
@@ -105,10 +107,12 @@ static void cov_init(oa_vkf_t *vkf, uint32_t *flags)
     *cov(vkf, 0, 0) = cov_square_of_q32(vkf->cfg.init_speed_sigma_mps, flags);
     *cov(vkf, 1, 1) = cov_square_of_q32(vkf->cfg.init_bias_sigma_mps2, flags);
     *cov(vkf, 2, 2) = cov_square_of_q32(vkf->cfg.init_scale_sigma, flags);
+#if OA_WITH_VKF_PITCH
     if (vkf->cfg.pitch_on != 0u) {
         *cov(vkf, 3, 3) = cov_square_of_q32(vkf->cfg.init_pitch_sigma_rad, flags);
         *cov(vkf, 4, 4) = cov_square_of_q32(vkf->cfg.init_gyro_bias_sigma_rad_s, flags);
     }
+#endif
 }
 
 oa_err_t oa_vkf_init(oa_vkf_t *vkf, const oa_vkf_config_t *cfg)
@@ -124,8 +128,9 @@ oa_err_t oa_vkf_init(oa_vkf_t *vkf, const oa_vkf_config_t *cfg)
         cfg->scale_max < 0 || cfg->scale_max > OA_Q32_ONE / 2 || cfg->jump_sigmas > 20u || cfg->pitch_on > 1u) {
         return OA_ERR_INVAL;
     }
+#if OA_WITH_VKF_PITCH
     if (cfg->pitch_on != 0u &&
-        (!OA_WITH_VKF_PITCH || cfg->init_pitch_sigma_rad <= 0 || cfg->init_pitch_sigma_rad > OA_Q32_ONE ||
+        (cfg->init_pitch_sigma_rad <= 0 || cfg->init_pitch_sigma_rad > OA_Q32_ONE ||
          cfg->init_gyro_bias_sigma_rad_s <= 0 || cfg->init_gyro_bias_sigma_rad_s > OA_Q32_ONE ||
          cfg->pitch_walk_rad < 0 || cfg->pitch_walk_rad > OA_Q32_ONE || cfg->gyro_bias_walk_rad_s < 0 ||
          cfg->gyro_bias_walk_rad_s > OA_Q32_ONE || cfg->gyro_bias_max_rad_s <= 0 ||
@@ -135,6 +140,11 @@ oa_err_t oa_vkf_init(oa_vkf_t *vkf, const oa_vkf_config_t *cfg)
          cfg->still_rate_sigma_rad_s <= 0 || cfg->still_rate_sigma_rad_s > OA_Q32_ONE)) {
         return OA_ERR_INVAL;
     }
+#else
+    if (cfg->pitch_on != 0u) {
+        return OA_ERR_INVAL; /* built without the pitch states */
+    }
+#endif
     memset(vkf, 0, sizeof(*vkf));
     vkf->cfg = *cfg;
     uint32_t flags = 0;
@@ -144,8 +154,10 @@ oa_err_t oa_vkf_init(oa_vkf_t *vkf, const oa_vkf_config_t *cfg)
     vkf->q_bias_per_s = cov_square_of_q32(cfg->bias_walk_mps2, &flags);
     /* k not estimated: it is 0 and known, so its variance stays 0 (no walk) */
     vkf->q_scale_per_s = cfg->init_scale_sigma > 0 ? cov_square_of_q32(cfg->scale_walk, &flags) : 0;
+#if OA_WITH_VKF_PITCH
     vkf->q_pitch_per_s = cov_square_of_q32(cfg->pitch_walk_rad, &flags);
     vkf->q_gyro_bias_per_s = cov_square_of_q32(cfg->gyro_bias_walk_rad_s, &flags);
+#endif
     if (vkf->r_cov <= 0 || flags != 0u) {
         return OA_ERR_INVAL; /* a GPS sigma too small for the format */
     }
@@ -170,7 +182,11 @@ static bool bound_corr(int64_t *pij, int64_t pii, int64_t pjj)
 /* Floors and bounds after a step; a saturation or a failed repair re-initialises P. */
 static void cov_repair(oa_vkf_t *vkf, uint32_t step_flags)
 {
+#if OA_WITH_VKF_PITCH
     static const int64_t floors[NS] = {P00_FLOOR, P11_FLOOR, P22_FLOOR, P33_FLOOR, P44_FLOOR};
+#else
+    static const int64_t floors[NS] = {P00_FLOOR, P11_FLOOR, P22_FLOOR};
+#endif
     /* k not estimated: its row and column stay exactly 0 (the 2-state filter), no floor */
     const bool scale_on = vkf->cfg.init_scale_sigma > 0;
     const uint32_t n = n_states(vkf);
@@ -216,6 +232,7 @@ static void speed_row(const oa_vkf_t *vkf, uint32_t n, oa_q32_t resid, oa_q32_t 
     e[OA_VKF_V] = 0;
     e[OA_VKF_B] = oa_q32_neg(oa_q32_div_int(oa_q32_mul_int(one_minus_k, n, fl), rate, fl), fl);
     e[OA_VKF_K] = oa_q32_neg(oa_q32_div_int(resid, rate, fl), fl);
+#if OA_WITH_VKF_PITCH
     e[OA_VKF_TH] = 0;
     e[OA_VKF_W] = 0;
     if (vkf->cfg.pitch_on != 0u) {
@@ -224,6 +241,7 @@ static void speed_row(const oa_vkf_t *vkf, uint32_t n, oa_q32_t resid, oa_q32_t 
         const oa_q32_t t_s = oa_q32_div_int(OA_Q32_FROM_INT(n), rate, fl);
         e[OA_VKF_W] = oa_q32_neg(oa_q32_div_int(oa_q32_mul(e[OA_VKF_TH], t_s, fl), 2, fl), fl);
     }
+#endif
 }
 
 /* The prediction from the last observation over n ticks with input sum d_accel_sum. */
@@ -238,10 +256,12 @@ static void predict(oa_vkf_t *vkf, uint32_t n, oa_q32_t d_accel_sum, uint32_t *f
     speed_row(vkf, n, resid, e0, fl);
     /* F = I + E, E non-zero in row 0 (e0) and, with the pitch, at (th, w) = -T. Rows 0 and th of
      * F P, then F P F^T: its column 0 and th are those rows again (P symmetric); the rest stays. */
-    int64_t r0[NS], r3[NS];
+    int64_t r0[NS];
     for (uint32_t j = 0; j < ns; j++) {
         r0[j] = fp_entry(vkf, OA_VKF_V, e0, j, ns, fl);
     }
+#if OA_WITH_VKF_PITCH
+    int64_t r3[NS];
     oa_q32_t e3[NS] = {0, 0, 0, 0, 0};
     if (vkf->cfg.pitch_on != 0u) {
         e3[OA_VKF_W] = oa_q32_neg(oa_q32_div_int(OA_Q32_FROM_INT(n), rate, fl), fl);
@@ -253,6 +273,7 @@ static void predict(oa_vkf_t *vkf, uint32_t n, oa_q32_t d_accel_sum, uint32_t *f
         vkf->pitch_rad = oa_q32_add(vkf->pitch_rad, oa_q32_add(d_gyro, oa_q32_mul(vkf->gyro_bias_rad_s, e3[OA_VKF_W], fl), fl), fl);
         vkf->gyro_angle_rad = vkf->gyro_angle_next_rad;
     }
+#endif
     int64_t p00 = r0[0];
     for (uint32_t l = 1; l < ns; l++) {
         if (e0[l] != 0) {
@@ -263,6 +284,7 @@ static void predict(oa_vkf_t *vkf, uint32_t n, oa_q32_t d_accel_sum, uint32_t *f
         *cov(vkf, 0, j) = r0[j];
     }
     *cov(vkf, 0, 0) = p00;
+#if OA_WITH_VKF_PITCH
     if (vkf->cfg.pitch_on != 0u) {
         *cov(vkf, 0, OA_VKF_TH) = oa_q32_add(r0[OA_VKF_TH], mul_q32_cov(e3[OA_VKF_W], r0[OA_VKF_W], fl), fl);
         *cov(vkf, OA_VKF_TH, OA_VKF_TH) =
@@ -271,8 +293,11 @@ static void predict(oa_vkf_t *vkf, uint32_t n, oa_q32_t d_accel_sum, uint32_t *f
         *cov(vkf, OA_VKF_TH, OA_VKF_K) = r3[OA_VKF_K];
         *cov(vkf, OA_VKF_TH, OA_VKF_W) = r3[OA_VKF_W];
     }
-    /* Q: per tick and per second (n ticks = n / rate s); saturating, like every sum here */
     const int64_t q_per_s[NS] = {0, vkf->q_bias_per_s, vkf->q_scale_per_s, vkf->q_pitch_per_s, vkf->q_gyro_bias_per_s};
+#else
+    const int64_t q_per_s[NS] = {0, vkf->q_bias_per_s, vkf->q_scale_per_s};
+#endif
+    /* Q: per tick and per second (n ticks = n / rate s); saturating, like every sum here */
     *cov(vkf, 0, 0) = oa_q32_add(*cov(vkf, 0, 0), oa_q32_mul_int(vkf->q_speed_per_tick, n, fl), fl);
     for (uint32_t i = 1; i < ns; i++) {
         *cov(vkf, i, i) = oa_q32_add(*cov(vkf, i, i), oa_q32_div_int(oa_q32_mul_int(q_per_s[i], n, fl), rate, fl), fl);
@@ -282,7 +307,11 @@ static void predict(oa_vkf_t *vkf, uint32_t n, oa_q32_t d_accel_sum, uint32_t *f
 /* The state of index i. */
 static oa_q32_t *state(oa_vkf_t *vkf, uint32_t i)
 {
+#if OA_WITH_VKF_PITCH
     oa_q32_t *const x[NS] = {&vkf->speed_mps, &vkf->bias_mps2, &vkf->scale_err, &vkf->pitch_rad, &vkf->gyro_bias_rad_s};
+#else
+    oa_q32_t *const x[NS] = {&vkf->speed_mps, &vkf->bias_mps2, &vkf->scale_err};
+#endif
     return x[i];
 }
 
@@ -354,14 +383,17 @@ static bool clamp_state(oa_vkf_t *vkf)
     uint32_t ignored = 0; /* a clamp here is the bound doing its job, not an overflow */
     oa_q32_t b = oa_q32_clamp(vkf->bias_mps2, -vkf->cfg.bias_max_mps2, vkf->cfg.bias_max_mps2, &ignored);
     oa_q32_t k = oa_q32_clamp(vkf->scale_err, -vkf->cfg.scale_max, vkf->cfg.scale_max, &ignored);
+    bool clamped = b != vkf->bias_mps2 || k != vkf->scale_err;
+    vkf->bias_mps2 = b;
+    vkf->scale_err = k;
+#if OA_WITH_VKF_PITCH
     oa_q32_t w = oa_q32_clamp(vkf->gyro_bias_rad_s, -vkf->cfg.gyro_bias_max_rad_s, vkf->cfg.gyro_bias_max_rad_s, &ignored);
     /* |th| <= 0.5 rad (29 deg): beyond any road and body pitch, inside small_sin's range */
     oa_q32_t th = oa_q32_clamp(vkf->pitch_rad, -OA_Q32_ONE / 2, OA_Q32_ONE / 2, &ignored);
-    bool clamped = b != vkf->bias_mps2 || k != vkf->scale_err || w != vkf->gyro_bias_rad_s || th != vkf->pitch_rad;
-    vkf->bias_mps2 = b;
-    vkf->scale_err = k;
+    clamped = clamped || w != vkf->gyro_bias_rad_s || th != vkf->pitch_rad;
     vkf->gyro_bias_rad_s = w;
     vkf->pitch_rad = th;
+#endif
     return clamped;
 }
 
@@ -373,7 +405,9 @@ oa_err_t oa_vkf_update(oa_vkf_t *vkf, uint32_t tick, oa_q32_t accel_sum, oa_q32_
         vkf->tick = tick;
         vkf->accel_sum = accel_sum;
         vkf->speed_mps = gps_speed_mps;
+#if OA_WITH_VKF_PITCH
         vkf->gyro_angle_rad = vkf->gyro_angle_next_rad;
+#endif
         vkf->updates = 1;
         return OA_OK;
     }
@@ -382,18 +416,23 @@ oa_err_t oa_vkf_update(oa_vkf_t *vkf, uint32_t tick, oa_q32_t accel_sum, oa_q32_
         return OA_ERR_INVAL;
     }
     uint32_t fl = 0;
+#if OA_WITH_VKF_PITCH
     /* standing still at both ends: the gyro's raw rate over the epoch is its bias */
     const bool still = vkf->cfg.pitch_on != 0u && oa_q32_abs(vkf->speed_mps) < vkf->cfg.still_speed_mps &&
                        oa_q32_abs(gps_speed_mps) < vkf->cfg.still_speed_mps;
     const oa_q32_t t_s = oa_q32_div_int(OA_Q32_FROM_INT(tick - vkf->tick), vkf->cfg.sample_rate_hz, &fl);
-    const oa_q32_t still_rate = oa_q32_div(oa_q32_sub(vkf->gyro_angle_next_rad, vkf->gyro_angle_rad, &fl), t_s, &fl);
+    const oa_q32_t still_rate =
+        still ? oa_q32_div(oa_q32_sub(vkf->gyro_angle_next_rad, vkf->gyro_angle_rad, &fl), t_s, &fl) : 0;
+#endif
     predict(vkf, tick - vkf->tick, oa_q32_sub(accel_sum, vkf->accel_sum, &fl), &fl);
     detect_jump(vkf, gps_speed_mps, &fl);
     correct(vkf, OA_VKF_V, gps_speed_mps, vkf->r_cov, &fl);
+#if OA_WITH_VKF_PITCH
     if (still) {
         correct(vkf, OA_VKF_W, still_rate, cov_square_of_q32(vkf->cfg.still_rate_sigma_rad_s, &fl), &fl);
         vkf->still_updates++;
     }
+#endif
     if (clamp_state(vkf)) {
         vkf->clamps++;
     }
@@ -405,6 +444,7 @@ oa_err_t oa_vkf_update(oa_vkf_t *vkf, uint32_t tick, oa_q32_t accel_sum, oa_q32_
     return OA_OK;
 }
 
+#if OA_WITH_VKF_PITCH
 void oa_vkf_set_gyro_angle(oa_vkf_t *vkf, oa_q32_t gyro_angle_rad)
 {
     vkf->gyro_angle_next_rad = gyro_angle_rad;
@@ -438,6 +478,8 @@ oa_err_t oa_vkf_grade(oa_vkf_t *vkf, oa_q32_t sin_grade, oa_q32_t speed_mps, boo
     return OA_OK;
 }
 
+#endif
+
 oa_q32_t oa_vkf_coast_sigma(const oa_vkf_t *vkf, uint32_t n_ticks, oa_q32_t dv_mps, oa_q32_t unknown_accel_mps2,
                             uint32_t unknown_ticks, uint32_t *flags)
 {
@@ -460,6 +502,7 @@ oa_q32_t oa_vkf_coast_sigma(const oa_vkf_t *vkf, uint32_t n_ticks, oa_q32_t dv_m
         }
     }
     var = oa_q32_add(var, oa_q32_mul_int(vkf->q_speed_per_tick, n_ticks, flags), flags);
+#if OA_WITH_VKF_PITCH
     if (vkf->cfg.pitch_on != 0u) {
         /* the pitch's walk through the coast, integrated twice: g^2 q T^3 / 3 (T in s) */
         const oa_q32_t t_s = oa_q32_div_int(OA_Q32_FROM_INT(n_ticks), rate, flags);
@@ -468,6 +511,7 @@ oa_q32_t oa_vkf_coast_sigma(const oa_vkf_t *vkf, uint32_t n_ticks, oa_q32_t dv_m
         const oa_q32_t sq_t = oa_q32_sqrt(oa_q32_div_int(t_s, 3, flags), flags);
         var = oa_q32_add(var, cov_square_of_q32(oa_q32_mul(walk_mps, sq_t, flags), flags), flags);
     }
+#endif
     /* with a gyro what it cannot see acts from the observation on (a turn in the last seconds
      * before an outage already tilts its axis) */
     const uint32_t ticks = vkf->cfg.pitch_on != 0u ? n_ticks : unknown_ticks;
@@ -478,13 +522,15 @@ oa_q32_t oa_vkf_coast_sigma(const oa_vkf_t *vkf, uint32_t n_ticks, oa_q32_t dv_m
 
 int64_t oa_vkf_cov(const oa_vkf_t *vkf, uint32_t i, uint32_t j)
 {
-    return (i < OA_VKF_STATES && j < OA_VKF_STATES) ? cov_get(vkf, i, j) : 0;
+    return (i < NS && j < NS) ? cov_get(vkf, i, j) : 0;
 }
 
+#if OA_WITH_VKF_PITCH
 oa_q32_t oa_vkf_pitch_sigma(const oa_vkf_t *vkf)
 {
     return cov_sqrt_to_q32(cov_get(vkf, OA_VKF_TH, OA_VKF_TH));
 }
+#endif
 
 oa_q32_t oa_vkf_speed_sigma(const oa_vkf_t *vkf)
 {

@@ -73,8 +73,10 @@ typedef struct {
      * variance is re-opened to its initial value, so the long-memory bias learns the step in a
      * few epochs instead of minutes; 0: off, 1..20. */
     uint8_t jump_sigmas;
-    /* The pitch states (a gyro; OA_WITH_VKF_PITCH): 0 off (the 3-state filter), 1 on. */
+    /* The pitch states (a gyro; OA_WITH_VKF_PITCH): 0 off (the 3-state filter), 1 on (refused
+     * where they are built out). */
     uint8_t pitch_on;
+#if OA_WITH_VKF_PITCH
     oa_q32_t init_pitch_sigma_rad;      /* initial pitch 1 sigma, rad, (0, 1] */
     oa_q32_t init_gyro_bias_sigma_rad_s; /* initial gyro bias 1 sigma, rad/s, (0, 1] */
     oa_q32_t pitch_walk_rad;            /* pitch random walk, rad per sqrt(s), [0, 1] */
@@ -85,10 +87,13 @@ typedef struct {
     uint8_t grade_gate_sigmas;          /* a grade innovation beyond this x sqrt(S) is refused, 1..20 */
     oa_q32_t still_speed_mps;           /* standing still below this speed, m/s, [0, 8] (0: never) */
     oa_q32_t still_rate_sigma_rad_s;    /* the gyro's mean rate over a still epoch, 1 sigma, (0, 1] */
+#endif
 } oa_vkf_config_t;
 
 /* States (indices of x and P). */
 enum { OA_VKF_V = 0, OA_VKF_B, OA_VKF_K, OA_VKF_TH, OA_VKF_W, OA_VKF_STATES };
+/* The states P is stored for: all five, or three where the pitch is built out. */
+#define OA_VKF_STORED (OA_WITH_VKF_PITCH ? 5 : 3)
 
 /* Consecutive large innovations of one sign that make a bias jump (one alone is an outlier). */
 #define OA_VKF_JUMP_EPOCHS 2u
@@ -102,20 +107,24 @@ typedef struct {
     oa_q32_t speed_mps;      /* V at tick */
     oa_q32_t bias_mps2;      /* b */
     oa_q32_t scale_err;      /* k */
+#if OA_WITH_VKF_PITCH
     oa_q32_t pitch_rad;      /* th at tick (pitch_on), rad, positive nose up */
     oa_q32_t gyro_bias_rad_s; /* w (pitch_on), rad/s */
     oa_q32_t gyro_angle_rad; /* the raw gyro angle at tick, and the one for the next update */
     oa_q32_t gyro_angle_next_rad;
-    int64_t p[OA_VKF_STATES * (OA_VKF_STATES + 1) / 2]; /* upper triangle of P, Q16.48 */
+#endif
+    int64_t p[OA_VKF_STORED * (OA_VKF_STORED + 1) / 2]; /* upper triangle of P, Q16.48 */
     int64_t r_cov;           /* GPS variance, Q16.48 */
     int64_t q_speed_per_tick;
     int64_t q_bias_per_s;
     int64_t q_scale_per_s;
+#if OA_WITH_VKF_PITCH
     int64_t q_pitch_per_s;
     int64_t q_gyro_bias_per_s;
     uint32_t grade_updates;  /* GPS grades used (pitch_on) */
     uint32_t grade_gated;    /* GPS grades refused by the gate */
     uint32_t still_updates;  /* epochs standing still whose gyro rate measured its bias */
+#endif
     uint32_t updates;        /* observations used */
     uint32_t clamps;         /* updates whose b or k was clamped to its bound */
     uint32_t reinits;        /* covariance re-initialisations */
@@ -147,6 +156,7 @@ oa_err_t oa_vkf_update(oa_vkf_t *vkf, uint32_t tick, oa_q32_t accel_sum, oa_q32_
 oa_q32_t oa_vkf_coast_sigma(const oa_vkf_t *vkf, uint32_t n_ticks, oa_q32_t dv_mps, oa_q32_t unknown_accel_mps2,
                             uint32_t unknown_ticks, uint32_t *flags);
 
+#if OA_WITH_VKF_PITCH
 /* The raw gyro angle (the integral of its rate since any fixed start, rad, Q32) at the tick of
  * the next oa_vkf_update; its change since the last update propagates the pitch (pitch_on). */
 void oa_vkf_set_gyro_angle(oa_vkf_t *vkf, oa_q32_t gyro_angle_rad);
@@ -156,6 +166,8 @@ void oa_vkf_set_gyro_angle(oa_vkf_t *vkf, oa_q32_t gyro_angle_rad);
  * or the altitude rate: from_alt) over the speed, taken as at least 10 m/s. OA_ERR_RANGE if the
  * gate refused it (counted in grade_gated), OA_ERR_INVAL if pitch_on is 0 or no update yet. */
 oa_err_t oa_vkf_grade(oa_vkf_t *vkf, oa_q32_t sin_grade, oa_q32_t speed_mps, bool from_alt);
+
+#endif
 
 /* sqrt(P00) at the last observation, m/s (Q32). */
 oa_q32_t oa_vkf_speed_sigma(const oa_vkf_t *vkf);

@@ -568,11 +568,27 @@ static const entry_t *find_entry(entry_t *const *es, size_t ne, const char *pref
     return NULL;
 }
 
-static void target(const char *name, double value, const char *goal, int met, const char *detail)
+/* One target line; a missed one also says by how much (miss = how far value is on the wrong
+ * side of the goal) and why (what stops it, as measured: docs/real-drives.md). */
+static void target(const char *name, double value, const char *goal, int met, const char *detail, double miss,
+                   const char *why)
 {
-    printf("target name=%s value=%.3f goal=%s met=%s%s%s\n", name, value, goal, met ? "yes" : "no",
-           detail[0] ? " " : "", detail);
+    printf("target name=%s value=%.3f goal=%s met=%s", name, value, goal, met ? "yes" : "no");
+    if (!met) {
+        printf(" by=%.3f why=\"%s\"", miss, why);
+    }
+    printf("%s%s\n", detail[0] ? " " : "", detail);
 }
+
+/* Why the gyro targets on the real drives are missed (measured, docs/real-drives.md). */
+static const char why_rtklib_gyro[] =
+    "this gyro's bias wanders 0.2 deg/s within minutes and its pitch axis sees 2.5 % of the yaw rate "
+    "(no yaw gyro to remove it): with the true grade before each stretch a causal bias still misses by "
+    "2.5-8 m/s, only a bias chosen in hindsight reaches 0.5-2.8";
+static const char why_comma_gyro[] =
+    "this receiver gives no vertical velocity, so the grade is the GGA altitude rate (1 m/s noise): "
+    "bias and pitch separate only through the minute's speed";
+static const char why_generic[] = "see docs/real-drives.md";
 
 static void print_targets(entry_t *const *es, size_t ne)
 {
@@ -582,15 +598,18 @@ static void print_targets(entry_t *const *es, size_t ne)
     if ((e = find_entry(es, ne, "rtklib-car", 1)) != NULL) {
         summarise(e, 0, &m);
         snprintf(detail, sizeof detail, "outages=%zu floor_median=%.3f", m.n, m.floor_median);
-        target("rtklib_car_natural_gyro_worst", m.worst, "<=3.0", m.worst <= 3.0, detail);
-        target("rtklib_car_natural_gyro_median", m.median, "<=2.0", m.median <= 2.0, detail);
+        target("rtklib_car_natural_gyro_worst", m.worst, "<=3.0", m.worst <= 3.0, detail, m.worst - 3.0, why_rtklib_gyro);
+        target("rtklib_car_natural_gyro_median", m.median, "<=2.0", m.median <= 2.0, detail, m.median - 2.0,
+               why_rtklib_gyro);
     }
     if ((e = find_entry(es, ne, "rtklib-car", 0)) != NULL) {
         summarise(e, 0, &m);
         snprintf(detail, sizeof detail, "outages=%zu floor_median=%.3f", m.n, m.floor_median);
-        target("rtklib_car_natural_nogyro_median", m.median, "<=6.0", m.median <= 6.0, detail);
+        target("rtklib_car_natural_nogyro_median", m.median, "<=6.0", m.median <= 6.0, detail, m.median - 6.0,
+               why_generic);
         snprintf(goal, sizeof goal, "<%.3f(plain-LS_baseline_median)", m.baseline_median);
-        target("rtklib_car_natural_nogyro_median_vs_baseline", m.median, goal, m.median < m.baseline_median, detail);
+        target("rtklib_car_natural_nogyro_median_vs_baseline", m.median, goal, m.median < m.baseline_median, detail,
+               m.median - m.baseline_median, why_generic);
     }
     if ((e = find_entry(es, ne, "comma2k19", 1)) != NULL) {
         const scored_t *last = NULL;
@@ -599,7 +618,8 @@ static void print_targets(entry_t *const *es, size_t ne)
         }
         if (last != NULL) {
             snprintf(detail, sizeof detail, "outage=%.1f-%.1f floor=%.3f", last->o.from_s, last->o.to_s, last->floor_mps);
-            target("comma2k19_last20_gyro", last->v_err_max_mps, "<=1.0", last->v_err_max_mps <= 1.0, detail);
+            target("comma2k19_last20_gyro", last->v_err_max_mps, "<=1.0", last->v_err_max_mps <= 1.0, detail,
+                   last->v_err_max_mps - 1.0, why_comma_gyro);
         }
     }
     for (size_t i = 0; i < ne; i++) {
@@ -614,7 +634,7 @@ static void print_targets(entry_t *const *es, size_t ne)
         }
         double f = n ? (double)in2 / (double)n : NAN;
         snprintf(detail, sizeof detail, "samples=%zu (all outage sets)", n);
-        target(name, f, ">=0.90", f >= 0.90, detail);
+        target(name, f, ">=0.90", f >= 0.90, detail, 0.90 - f, why_generic);
     }
 }
 
