@@ -1,0 +1,401 @@
+#!/usr/bin/python3
+"""import_errors.py - bad input to `oneaxis import` is an error or a counted skip (issue 14, item 7).
+
+    import_errors.py --oneaxis BIN --data DIR --work DIR [--limits] [--case NAME]... [--list]
+
+DATA is the shared data folder (comma2k19-rav4, gpsd/garmin15x.log). Each case writes a bad
+input next to a good one (the comma2k19 minute copied with numpy and one array changed; the
+Garmin capture with one line inserted; a synthetic accelerometer CSV), runs the import and
+checks what the issue asks: exit 1 with the file and the reason on stderr, or exit 0 with the
+skip counted in the summary line, a log the strict replay reads (`oneaxis replay --json`), and
+nothing already accepted lost or moved (the records of the good input are all still there).
+With --limits every import runs under RLIMIT_AS 1 GiB and RLIMIT_CPU 60 s (not under ASan),
+so a runaway import (the issue's 3.6 GB, the endless loop) fails its case instead of the machine.
+
+Cases (issue 14, item 7):
+  accel-span        accelerometer CSV rows 10^7 s apart (was: > 3.6 GB)
+  accel-gap         a 1000 s gap in the accelerometer CSV: left out and counted, not 10^4 samples
+  gnss-csv-far      a --gnss-csv row at 10^17 s (was: an endless `sec += 1.0`)
+  gnss-csv-before   solution seconds before the accelerometer starts: counted
+  bad-checksum      a bad-checksum $GPGGA,235959 in the capture (was: the rest shifted by a day)
+  long-line         NMEA lines of 200 and 600 characters (was: N records replay refuses)
+  imu-far           an IMU time of t0 + 5e8 s (was: an endless 32-bit loop counter)
+  imu-backwards     IMU times that do not increase, and a NaN IMU time
+  gnss-before-t0    a GNSS time before t0 (was: a stamp of 2^64 - 10^8 us)
+  accel-nan         NaN and inf accelerations (was: code 0 through an undefined conversion)
+  gnss-nan          NaN/inf latitude, speed, altitude, UTC (was: `nan` in GGA/RMC/PGRMV, date 0208-29)
+  can-gyro-nan      NaN CAN speed and gyro rate (was: `R nan`, an undefined lround)
+  shape-3d          an accelerometer array of shape (N,1,3) (was: read as N x 1)
+
+Prints "import-errors CASE: ... OK|FAIL (...)" per case and "import-errors: N passed, M failed".
+"""
+import argparse
+import json
+import math
+import os
+import re
+import resource
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+
+STREAMS = ("IMU/accelerometer", "IMU/gyro", "GNSS/live_gnss_ublox", "CAN/speed")
+MAX_SPAN_S = 172800
+
+
+class Fail(Exception):
+    pass
+
+
+def expect(cond, msg):
+    if not cond:
+        raise Fail(msg)
+
+
+def checksum(body):
+    c = 0
+    for ch in body:
+        c ^= ord(ch)
+    return "%02X" % c
+
+
+class Ctx:
+    def __init__(self, a):
+        self.bin, self.data, self.limits = a.oneaxis, a.data, a.limits
+        self.work = a.work
+        self.maxrss_mb = 0.0
+
+    def _limit(self):
+        resource.setrlimit(resource.RLIMIT_AS, (1 << 30, 1 << 30))
+        resource.setrlimit(resource.RLIMIT_CPU, (60, 60))
+
+    def run(self, *args):
+        """(exit code, stderr) of oneaxis ARGS; a signal (the CPU limit) is a negative code."""
+        p = subprocess.Popen([self.bin, *args], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                             preexec_fn=self._limit if self.limits else None)
+        err = p.stderr.read().decode(errors="replace")
+        _, status, ru = os.wait4(p.pid, 0)
+        p.returncode = os.waitstatus_to_exitcode(status)
+        self.maxrss_mb = max(self.maxrss_mb, ru.ru_maxrss / 1024.0)
+        return p.returncode, err
+
+    def replay(self, log):
+        p = subprocess.run([self.bin, "replay", log, "--json", "--quiet"], stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True)
+        expect(p.returncode == 0, f"replay of {os.path.basename(log)}: exit {p.returncode}: {p.stderr.strip()[-300:]}")
+        return json.loads(p.stdout)
+
+
+def read_log(path):
+    """Records of a log as (t_us, type, rest); every line must parse."""
+    recs = []
+    with open(path, "rb") as f:
+        expect(f.readline() == b"#oneaxis-log 1\n", f"{path}: no version line")
+        for raw in f:
+            line = raw.decode("ascii").rstrip("\n")
+            if line.startswith("#"):
+                continue
+            t, typ, rest = (line.split(" ", 2) + [""])[:3]
+            if not (typ == "M" and rest.startswith("source ")):  # names the input's path
+                recs.append((int(t), typ, rest))
+    return recs
+
+
+# ---------------------------------------------------------------- nmea-csv
+def accel_csv(path, times):
+    with open(path, "w") as f:
+        f.write("time_s,accel_mps2\n")
+        for t in times:
+            f.write(f"{t:.4f},{0.5 * math.sin(0.3 * t) - 0.2:.5f}\n")
+
+
+def nmea_import(c, d, nmea, csv, out, *extra):
+    return c.run("import", "nmea-csv", "--nmea", nmea, "--accel", csv, *extra, "-o", os.path.join(d, out))
+
+
+def case_accel_span(c, d):
+    csv = os.path.join(d, "accel.csv")
+    times = [i / 50.0 for i in range(3000)]
+    accel_csv(csv, times + [times[-1] + 1e7])
+    rc, err = nmea_import(c, d, os.path.join(c.data, "gpsd", "garmin15x.log"), csv, "span.log")
+    expect(rc == 1, f"exit {rc}, want 1 (an error): {err.strip()[-300:]}")
+    expect(f"{csv}:3002:" in err and "2 days" in err and "split" in err,
+           f"stderr does not name the file, line and limit: {err.strip()}")
+    return f"exit 1: {err.strip().splitlines()[-1]}"
+
+
+def case_accel_gap(c, d):
+    csv = os.path.join(d, "accel.csv")
+    times = [i / 50.0 for i in range(1500)] + [1000.0 + i / 50.0 for i in range(1500, 3000)]
+    accel_csv(csv, times)
+    rc, err = nmea_import(c, d, os.path.join(c.data, "gpsd", "garmin15x.log"), csv, "gap.log")
+    expect(rc == 0, f"exit {rc}: {err.strip()[-300:]}")
+    recs = read_log(os.path.join(d, "gap.log"))
+    A = [r for r in recs if r[1] == "A"]
+    expect(len(A) < 700, f"{len(A)} samples from 60 s of rows (the gap filled)")
+    expect(re.search(r"1 gap over 5 s left out \(9999 samples\)", err), f"gap not counted: {err.strip()}")
+    idx = [int(r[2].split()[0]) for r in A]
+    expect(idx[299] == 299 and idx[300] == 10299 and A[300][0] == 10300 * 100000,
+           f"samples around the gap: {idx[298:302]}, {A[300][0]} us")
+    j = c.replay(os.path.join(d, "gap.log"))
+    return f"{len(A)} samples, {j['core']['epochs']} epochs; {err.strip().splitlines()[0][15:]}"
+
+
+def gnss_rows(path, times):
+    with open(path, "w") as f:
+        f.write("t,lat_deg,lon_deg,height_m,vn_mps,ve_mps,vu_mps\n")
+        for t in times:
+            f.write(f"{t:.2f},39.7,-105.1,1600.0,{5.0 + 0.01 * t:.3f},1.0,0.0\n")
+
+
+def case_gnss_csv_far(c, d):
+    gnss, csv = os.path.join(d, "gnss.csv"), os.path.join(d, "accel.csv")
+    gnss_rows(gnss, [1000.0 + 0.25 * i for i in range(240)] + [1e17])
+    accel_csv(csv, [1000.0 + i / 50.0 for i in range(3000)])
+    rc, err = c.run("import", "nmea-csv", "--gnss-csv", gnss, "--accel", csv, "-o", os.path.join(d, "far.log"))
+    expect(rc == 1, f"exit {rc}, want 1: {err.strip()[-300:]}")
+    expect(f"{gnss}:242:" in err and "2 days" in err, f"stderr: {err.strip()}")
+    return f"exit 1: {err.strip().splitlines()[-1]}"
+
+
+def case_gnss_csv_before(c, d):
+    gnss, csv = os.path.join(d, "gnss.csv"), os.path.join(d, "accel.csv")
+    gnss_rows(gnss, [1000.0 + 0.25 * i for i in range(280)])
+    accel_csv(csv, [1010.0 + i / 50.0 for i in range(3000)])
+    rc, err = c.run("import", "nmea-csv", "--gnss-csv", gnss, "--accel", csv, "-o", os.path.join(d, "before.log"))
+    expect(rc == 0, f"exit {rc}: {err.strip()[-300:]}")
+    # seconds 1000..1007 + 2 s latency end before 1010: 8 seconds not in the log
+    expect("8 before the log" in err, f"seconds before the log not counted: {err.strip()}")
+    c.replay(os.path.join(d, "before.log"))
+    return err.strip().splitlines()[0][15:]
+
+
+def garmin_lines(c):
+    with open(os.path.join(c.data, "gpsd", "garmin15x.log"), "rb") as f:
+        return f.read().split(b"\n")
+
+
+def insert_after(lines, prefix, k, new):
+    """lines with new inserted after the k-th line that starts with prefix."""
+    idx = [i for i, l in enumerate(lines) if l.startswith(prefix)][k]
+    return lines[:idx + 1] + [new] + lines[idx + 1:]
+
+
+def clean_nmea(c, d, csv):
+    accel_csv(csv, [i / 50.0 for i in range(3000)])
+    rc, err = nmea_import(c, d, os.path.join(c.data, "gpsd", "garmin15x.log"), csv, "clean.log")
+    expect(rc == 0, f"clean import: exit {rc}: {err}")
+    return read_log(os.path.join(d, "clean.log"))
+
+
+def case_bad_checksum(c, d):
+    csv = os.path.join(d, "accel.csv")
+    clean = clean_nmea(c, d, csv)
+    body = "GPGGA,235959,4807.0381,N,01131.0000,E,1,08,0.9,545.4,M,46.9,M,,"
+    bad = "$%s*%02X" % (body, int(checksum(body), 16) ^ 0x55)
+    path = os.path.join(d, "bad.nmea")
+    with open(path, "wb") as f:
+        f.write(b"\n".join(insert_after(garmin_lines(c), b"$GPRMC", 2, bad.encode())))
+    rc, err = nmea_import(c, d, path, csv, "bad.log")
+    expect(rc == 0, f"exit {rc}: {err.strip()[-300:]}")
+    recs = read_log(os.path.join(d, "bad.log"))
+    extra = [r for r in recs if r not in clean]
+    lost = [r for r in clean if r not in recs]
+    expect(not lost, f"{len(lost)} records of the clean import moved or lost, first {lost[:1]}")
+    expect(len(extra) == 1 and extra[0][2] == "N " + bad, f"not just the bad line added: {extra[:3]}")
+    expect("1 failed the line check" in err, f"not counted: {err.strip()}")
+    return f"the bad line kept at {extra[0][0]} us, all {len(clean)} clean records in place"
+
+
+def case_long_line(c, d):
+    csv = os.path.join(d, "accel.csv")
+    clean = clean_nmea(c, d, csv)
+    lines = garmin_lines(c)
+    for n, k in ((200, 1), (600, 4)):
+        body = "GPTXT,01,01,02," + "X" * (n - 19)
+        lines = insert_after(lines, b"$GPRMC", k, ("$%s*%s" % (body, checksum(body))).encode())
+    path = os.path.join(d, "long.nmea")
+    with open(path, "wb") as f:
+        f.write(b"\n".join(lines))
+    rc, err = nmea_import(c, d, path, csv, "long.log")
+    expect(rc == 0, f"exit {rc}: {err.strip()[-300:]}")
+    recs = read_log(os.path.join(d, "long.log"))
+    expect(recs == clean, f"records differ from the clean import: {[r for r in recs if r not in clean][:2]}")
+    expect("2 longer than 160 characters" in err, f"not counted: {err.strip()}")
+    c.replay(os.path.join(d, "long.log"))
+    return err.strip().splitlines()[0][15:]
+
+
+# ---------------------------------------------------------------- comma2k19
+def load_segment(c):
+    seg = {}
+    for s in STREAMS:
+        for k in ("t", "value"):
+            seg[s, k] = np.load(os.path.join(c.data, "comma2k19-rav4", "processed_log", s, k))
+    return seg
+
+
+def save_segment(d, seg):
+    for (s, k), arr in seg.items():
+        os.makedirs(os.path.join(d, "processed_log", s), exist_ok=True)
+        with open(os.path.join(d, "processed_log", s, k), "wb") as f:
+            np.save(f, arr)  # no extension, as comma2k19 stores them
+
+
+def comma_import(c, d, seg, out="out.log"):
+    save_segment(d, seg)
+    return c.run("import", "comma2k19", d, "-o", os.path.join(d, out))
+
+
+def comma_error(c, d, seg, want_file, want_text):
+    rc, err = comma_import(c, d, seg)
+    expect(rc == 1, f"exit {rc}, want 1: {err.strip()[-300:]}")
+    expect(want_file in err and want_text in err, f"stderr lacks '{want_file}' / '{want_text}': {err.strip()}")
+    return err.strip().splitlines()[-1]
+
+
+def clean_comma(c, d):
+    rc, err = comma_import(c, os.path.join(d, "clean"), load_segment(c))
+    expect(rc == 0, f"clean import: exit {rc}: {err}")
+    return read_log(os.path.join(d, "clean", "out.log"))
+
+
+def case_imu_far(c, d):
+    seg = load_segment(c)
+    t = seg["IMU/accelerometer", "t"].copy()
+    t[-1] = t[0] + 5e8
+    seg["IMU/accelerometer", "t"] = t
+    return "exit 1: " + comma_error(c, d, seg, "IMU/accelerometer/t", "row 6255")
+
+
+def case_imu_backwards(c, d):
+    out = []
+    for k, val in ((100, -1.0), (50, float("nan"))):
+        seg = load_segment(c)
+        t = seg["IMU/accelerometer", "t"].copy()
+        t[k] = t[k - 1] + val if not math.isnan(val) else val
+        seg["IMU/accelerometer", "t"] = t
+        out.append(comma_error(c, d, seg, "IMU/accelerometer/t", f"row {k}"))
+    return "exit 1: " + " / ".join(out)
+
+
+def comma_ok(c, d, seg):
+    rc, err = comma_import(c, d, seg)
+    expect(rc == 0, f"exit {rc}: {err.strip()[-300:]}")
+    log = os.path.join(d, "out.log")
+    recs = read_log(log)
+    bad = [r for r in recs if re.search(r"nan|inf", r[2], re.I)]
+    expect(not bad, f"nan/inf written into the log: {bad[:2]}")
+    expect(max(r[0] for r in recs) < 62e6, f"a stamp of {max(r[0] for r in recs)} us in a minute's log")
+    c.replay(log)
+    return recs, err
+
+
+def case_gnss_before_t0(c, d):
+    seg = load_segment(c)
+    t = seg["GNSS/live_gnss_ublox", "t"].copy()
+    t[10] = t[0] - 100.0
+    seg["GNSS/live_gnss_ublox", "t"] = t
+    recs, err = comma_ok(c, d, seg)
+    expect("1 GNSS rows skipped" in err, f"not counted: {err.strip()}")
+    return err.strip().splitlines()[0][15:]
+
+
+def case_accel_nan(c, d):
+    seg = load_segment(c)
+    v = seg["IMU/accelerometer", "value"].copy(order="F")
+    v[100, 0], v[200, 0], v[201, 0] = np.nan, np.inf, -np.inf
+    seg["IMU/accelerometer", "value"] = v
+    recs, err = comma_ok(c, d, seg)
+    expect("3 IMU rows skipped" in err, f"not counted: {err.strip()}")
+    at, t0 = seg["IMU/accelerometer", "t"], min(seg["IMU/accelerometer", "t"][0], seg["GNSS/live_gnss_ublox", "t"][0])
+    A = {r[0]: int(r[2].split()[1]) for r in recs if r[1] == "A"}
+    for row in (100, 200):
+        end_us = (math.floor((at[row] - t0) * 10 + 1e-8) + 1) * 100000
+        sel = (at - t0 >= end_us / 1e6 - 0.1 - 1e-9) & (at - t0 < end_us / 1e6 - 1e-9) & np.isfinite(v[:, 0])
+        want = math.floor((v[sel, 0].mean() / 3.92 + 2.5) / 5.0 * 4096 + 0.5)
+        expect(A[end_us] == want, f"bin ending {end_us} us: code {A[end_us]}, want {want} (the finite rows' mean)")
+    return err.strip().splitlines()[0][15:]
+
+
+def case_gnss_nan(c, d):
+    seg = load_segment(c)
+    v = seg["GNSS/live_gnss_ublox", "value"].copy()
+    ms = v[:, 3]
+    on_second = np.nonzero(np.abs(ms - np.round(ms / 1000.0) * 1000.0) <= 50.0)[0]
+    for row, col, val in ((on_second[5], 0, np.inf), (on_second[10], 2, np.nan), (on_second[15], 4, np.nan),
+                          (on_second[20], 3, np.nan), (on_second[25], 5, np.inf), (on_second[30], 3, 1e30)):
+        v[row, col] = val
+    seg["GNSS/live_gnss_ublox", "value"] = v
+    recs, err = comma_ok(c, d, seg)
+    expect("6 GNSS rows skipped" in err, f"not counted: {err.strip()}")
+    dates = {r[2].split(",")[9] for r in recs if r[2].startswith("N $GPRMC")}
+    expect(dates == {"020818"}, f"RMC dates {dates}")
+    return err.strip().splitlines()[0][15:]
+
+
+def case_can_gyro_nan(c, d):
+    seg = load_segment(c)
+    cv = seg["CAN/speed", "value"].copy()
+    cv[10, 0] = np.nan
+    seg["CAN/speed", "value"] = cv
+    yv = seg["IMU/gyro", "value"].copy(order="F")
+    yv[300, 1], yv[301, 1] = np.nan, 1e300
+    seg["IMU/gyro", "value"] = yv
+    recs, err = comma_ok(c, d, seg)
+    expect("1 CAN rows skipped" in err and "1 gyro rows skipped" in err, f"not counted: {err.strip()}")
+    G = [r for r in recs if r[1] == "G"]
+    expect(len(G) == len([r for r in recs if r[1] == "A"]), "a G record lost")
+    return err.strip().splitlines()[0][15:]
+
+
+def case_shape_3d(c, d):
+    seg = load_segment(c)
+    v = seg["IMU/accelerometer", "value"]
+    seg["IMU/accelerometer", "value"] = np.ascontiguousarray(v).reshape(len(v), 1, 3)
+    return "exit 1: " + comma_error(c, d, seg, "IMU/accelerometer/value", "(6256, 1, 3)")
+
+
+CASES = {
+    "accel-span": case_accel_span, "accel-gap": case_accel_gap, "gnss-csv-far": case_gnss_csv_far,
+    "gnss-csv-before": case_gnss_csv_before, "bad-checksum": case_bad_checksum, "long-line": case_long_line,
+    "imu-far": case_imu_far, "imu-backwards": case_imu_backwards, "gnss-before-t0": case_gnss_before_t0,
+    "accel-nan": case_accel_nan, "gnss-nan": case_gnss_nan, "can-gyro-nan": case_can_gyro_nan,
+    "shape-3d": case_shape_3d,
+}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--oneaxis")
+    ap.add_argument("--data")
+    ap.add_argument("--work")
+    ap.add_argument("--limits", action="store_true")
+    ap.add_argument("--case", action="append")
+    ap.add_argument("--list", action="store_true")
+    a = ap.parse_args()
+    if a.list:
+        print("\n".join(CASES))
+        return 0
+    c = Ctx(a)
+    passed = failed = 0
+    for name in a.case or list(CASES):
+        d = os.path.join(a.work, name)
+        shutil.rmtree(d, ignore_errors=True)
+        os.makedirs(d)
+        c.maxrss_mb = 0.0
+        try:
+            msg = CASES[name](c, d)
+            print(f"import-errors {name}: {msg} (peak RSS {c.maxrss_mb:.0f} MB) OK")
+            passed += 1
+        except Exception as e:  # a Fail, or the bad output not even readable
+            print(f"import-errors {name}: FAIL ({type(e).__name__}: {e}) (peak RSS {c.maxrss_mb:.0f} MB)")
+            failed += 1
+    print(f"import-errors: {passed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
