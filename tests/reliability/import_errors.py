@@ -140,7 +140,7 @@ def case_accel_gap(c, d):
     expect(idx[299] == 299 and idx[300] == 10299 and A[300][0] == 10300 * 100000,
            f"samples around the gap: {idx[298:302]}, {A[300][0]} us")
     j = c.replay(os.path.join(d, "gap.log"))
-    return f"{len(A)} samples, {j['core']['epochs']} epochs; {err.strip().splitlines()[0][15:]}"
+    return f"{len(A)} samples, {j['core']['epochs']} epochs; {err.strip().splitlines()[0][16:]}"
 
 
 def gnss_rows(path, times):
@@ -169,7 +169,7 @@ def case_gnss_csv_before(c, d):
     # seconds 1000..1007 + 2 s latency end before 1010: 8 seconds not in the log
     expect("8 before the log" in err, f"seconds before the log not counted: {err.strip()}")
     c.replay(os.path.join(d, "before.log"))
-    return err.strip().splitlines()[0][15:]
+    return err.strip().splitlines()[0][16:]
 
 
 def garmin_lines(c):
@@ -225,7 +225,7 @@ def case_long_line(c, d):
     expect(recs == clean, f"records differ from the clean import: {[r for r in recs if r not in clean][:2]}")
     expect("2 longer than 160 characters" in err, f"not counted: {err.strip()}")
     c.replay(os.path.join(d, "long.log"))
-    return err.strip().splitlines()[0][15:]
+    return err.strip().splitlines()[0][16:]
 
 
 # ---------------------------------------------------------------- comma2k19
@@ -299,8 +299,8 @@ def case_gnss_before_t0(c, d):
     t[10] = t[0] - 100.0
     seg["GNSS/live_gnss_ublox", "t"] = t
     recs, err = comma_ok(c, d, seg)
-    expect("1 GNSS rows skipped" in err, f"not counted: {err.strip()}")
-    return err.strip().splitlines()[0][15:]
+    expect("1 GNSS rows" in err, f"not counted: {err.strip()}")
+    return err.strip().splitlines()[0][16:]
 
 
 def case_accel_nan(c, d):
@@ -309,7 +309,7 @@ def case_accel_nan(c, d):
     v[100, 0], v[200, 0], v[201, 0] = np.nan, np.inf, -np.inf
     seg["IMU/accelerometer", "value"] = v
     recs, err = comma_ok(c, d, seg)
-    expect("3 IMU rows skipped" in err, f"not counted: {err.strip()}")
+    expect("skipped: 3 IMU rows" in err, f"not counted: {err.strip()}")
     at, t0 = seg["IMU/accelerometer", "t"], min(seg["IMU/accelerometer", "t"][0], seg["GNSS/live_gnss_ublox", "t"][0])
     A = {r[0]: int(r[2].split()[1]) for r in recs if r[1] == "A"}
     for row in (100, 200):
@@ -317,7 +317,7 @@ def case_accel_nan(c, d):
         sel = (at - t0 >= end_us / 1e6 - 0.1 - 1e-9) & (at - t0 < end_us / 1e6 - 1e-9) & np.isfinite(v[:, 0])
         want = math.floor((v[sel, 0].mean() / 3.92 + 2.5) / 5.0 * 4096 + 0.5)
         expect(A[end_us] == want, f"bin ending {end_us} us: code {A[end_us]}, want {want} (the finite rows' mean)")
-    return err.strip().splitlines()[0][15:]
+    return err.strip().splitlines()[0][16:]
 
 
 def case_gnss_nan(c, d):
@@ -330,10 +330,10 @@ def case_gnss_nan(c, d):
         v[row, col] = val
     seg["GNSS/live_gnss_ublox", "value"] = v
     recs, err = comma_ok(c, d, seg)
-    expect("6 GNSS rows skipped" in err, f"not counted: {err.strip()}")
-    dates = {r[2].split(",")[9] for r in recs if r[2].startswith("N $GPRMC")}
+    expect("6 GNSS rows" in err, f"not counted: {err.strip()}")
+    dates = {r[2].split(",")[9] for r in recs if r[1] == "N" and r[2].startswith("$GPRMC")}
     expect(dates == {"020818"}, f"RMC dates {dates}")
-    return err.strip().splitlines()[0][15:]
+    return err.strip().splitlines()[0][16:]
 
 
 def case_can_gyro_nan(c, d):
@@ -345,10 +345,10 @@ def case_can_gyro_nan(c, d):
     yv[300, 1], yv[301, 1] = np.nan, 1e300
     seg["IMU/gyro", "value"] = yv
     recs, err = comma_ok(c, d, seg)
-    expect("1 CAN rows skipped" in err and "1 gyro rows skipped" in err, f"not counted: {err.strip()}")
+    expect("1 CAN rows" in err and "1 gyro rows" in err, f"not counted: {err.strip()}")
     G = [r for r in recs if r[1] == "G"]
     expect(len(G) == len([r for r in recs if r[1] == "A"]), "a G record lost")
-    return err.strip().splitlines()[0][15:]
+    return err.strip().splitlines()[0][16:]
 
 
 def case_shape_3d(c, d):

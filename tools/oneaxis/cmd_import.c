@@ -34,6 +34,9 @@ static const char usage[] =
     "[--receive-delay S] [--gps-latency-ms N] -o OUT";
 
 #define RATE_HZ 10
+/* The longest log one import writes: 2 days (a day of driving fits; 1.7 M samples, a few
+ * hundred MB while the lines are sorted). A longer recording is split and imported in parts. */
+#define IMPORT_MAX_SPAN_S 172800.0
 #define G_MPS2 9.80665
 #define PI 3.14159265358979323846
 
@@ -135,10 +138,15 @@ static int write_lines(lines_t *l, const char *header_comment, const char *outpa
  * (ok), the XOR of the three bytes; a rate beyond +-327 deg/s is clamped (counted). */
 static void add_gyro(lines_t *l, uint64_t t_us, uint32_t index, double rate_dps, unsigned *clamped)
 {
-    long raw = lround(rate_dps * 100.0);
-    if (raw > 32767 || raw < -32768) {
+    /* clamped before the rounding: lround of 1e300 is undefined (the same codes as
+     * lround-then-clamp for every rate lround can take) */
+    double x = rate_dps * 100.0;
+    long raw;
+    if (x >= 32767.5 || x <= -32768.5) {
         (*clamped)++;
-        raw = raw > 32767 ? 32767 : -32768;
+        raw = x > 0 ? 32767 : -32768;
+    } else {
+        raw = lround(x);
     }
     unsigned u = (unsigned)(raw & 0xffff), b0 = u >> 8, b1 = u & 0xffu;
     add_line(l, t_us, "G %u %02X%02X00%02X", (unsigned)index, b0, b1, b0 ^ b1);
@@ -187,6 +195,41 @@ static void fmt_latlon(char *buf, size_t cap, double deg, int lon)
     snprintf(buf, cap, lon ? "%03d%08.5f,%c" : "%02d%08.5f,%c", d, m, lon ? (deg < 0 ? 'W' : 'E') : (deg < 0 ? 'S' : 'N'));
 }
 
+/* A comma2k19 time array: one column, every time finite and later than the one before (the
+ * 0.1 s bins walk through it once). 0, or -1 after naming the file, the row and the reason. */
+static int check_times(const char *pl, const char *stream, const oa_npy_t *t, int increasing)
+{
+    if (t->cols != 1) {
+        fprintf(stderr, "oneaxis import: %s/%s/t: %zu columns: the times are one column\n", pl, stream, t->cols);
+        return -1;
+    }
+    for (size_t i = 0; i < t->rows && increasing; i++) {
+        if (!isfinite(t->data[i])) {
+            fprintf(stderr, "oneaxis import: %s/%s/t: row %zu: time %f is not a number\n", pl, stream, i, t->data[i]);
+            return -1;
+        }
+        if (i > 0 && t->data[i] <= t->data[i - 1]) {
+            fprintf(stderr, "oneaxis import: %s/%s/t: row %zu: time %.6f does not increase (row %zu: %.6f)\n", pl,
+                    stream, i, t->data[i], i - 1, t->data[i - 1]);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* A GNSS row the sentences can carry: finite, on the globe, a ground speed and a height a
+ * u-blox reports (its limits: 500 m/s, 50 km), a bearing in +-360 deg, a UTC from 1970 to 9999. */
+static int gnss_row_ok(const double *g)
+{
+    for (int k = 0; k < 6; k++) {
+        if (!isfinite(g[k])) {
+            return 0;
+        }
+    }
+    return fabs(g[0]) <= 90.0 && fabs(g[1]) <= 180.0 && g[2] >= 0.0 && g[2] <= 500.0 && g[4] >= -1000.0 &&
+           g[4] <= 50000.0 && fabs(g[5]) <= 360.0 && g[3] >= 0.0 && g[3] < 253402300800000.0;
+}
+
 static int import_comma(const char *dir, double latency_ms, const char *outpath)
 {
     char pl[1024];
@@ -209,8 +252,27 @@ static int import_comma(const char *dir, double latency_ms, const char *outpath)
      * right axis, positive nose up) becomes the G record of each sample (docs/log-format.md) */
     oa_npy_t yt, yv;
     int have_gyro = load_stream(pl, "IMU/gyro", &yt, &yv) == 0 && yt.rows == at.rows && yv.cols >= 2;
+    /* the IMU times are the samples' clock: bad ones are an error (a NaN or a step back would
+     * put rows into the wrong bins); GNSS and CAN rows stand alone and are skipped, counted */
+    if (check_times(pl, "IMU/accelerometer", &at, 1) != 0 || check_times(pl, "GNSS/live_gnss_ublox", &gt, 0) != 0 ||
+        check_times(pl, "CAN/speed", &ct, 0) != 0) {
+        return 1;
+    }
+    /* time zero: the first IMU or GNSS time (a GNSS start that is not a time, or days before
+     * the IMU's, is not this drive's: its rows are skipped below) */
+    double t0 = at.data[0];
+    if (isfinite(gt.data[0]) && gt.data[0] < t0 && t0 - gt.data[0] <= IMPORT_MAX_SPAN_S) {
+        t0 = gt.data[0];
+    }
+    for (size_t i = 0; i < at.rows; i++) {
+        if (at.data[i] - t0 > IMPORT_MAX_SPAN_S) {
+            fprintf(stderr, "oneaxis import: %s/IMU/accelerometer/t: row %zu: time %.6f is %.0f s after the log's "
+                    "start: one import covers at most %.0f s (2 days); split the recording and import each part\n",
+                    pl, i, at.data[i], at.data[i] - t0, IMPORT_MAX_SPAN_S);
+            return 1;
+        }
+    }
     lines_t l = {0};
-    double t0 = at.data[0] < gt.data[0] ? at.data[0] : gt.data[0];
     add_line(&l, 0, "M source comma2k19 %s", dir);
     add_line(&l, 0, "M sample_rate_hz %d", RATE_HZ);
     add_line(&l, 0, "M gps_latency_ms %.0f", latency_ms);
@@ -221,51 +283,80 @@ static int import_comma(const char *dir, double latency_ms, const char *outpath)
     size_t j = 0;
     uint32_t index = 0;
     unsigned clamped = 0; /* codes at the ADC's rails, gyro rates beyond the record's range */
+    unsigned imu_bad = 0, gyro_bad = 0, gnss_bad = 0, can_bad = 0; /* rows not finite or outside the log */
     double t_end = at.data[at.rows - 1] - t0;
-    /* bin edges by multiplication, not by summing 0.1: no drift over a long log */
-    for (uint32_t k = 0; (k + 1) * 0.1 <= t_end + 1e-9; k++) {
+    /* bin edges by multiplication, not by summing 0.1: no drift over a long log. The span
+     * (at most IMPORT_MAX_SPAN_S) bounds k; an empty stretch is jumped over, so the work
+     * follows the rows, not the seconds */
+    for (uint64_t k = 0; (k + 1) * 0.1 <= t_end + 1e-9; k++) {
         double bin = k * 0.1;
         double sum = 0, sum_pitch = 0;
-        int n = 0;
+        int n = 0, n_pitch = 0;
         while (j < at.rows && at.data[j] - t0 < bin + 0.1 - 1e-9) {
             if (at.data[j] - t0 >= bin - 1e-9) {
-                sum += av.data[j * av.cols + 0];
-                if (have_gyro) {
-                    sum_pitch += yv.data[j * yv.cols + 1];
+                /* a NaN or inf would make the bin's code undefined: the row is left out */
+                if (isfinite(av.data[j * av.cols + 0])) {
+                    sum += av.data[j * av.cols + 0];
+                    n++;
+                } else {
+                    imu_bad++;
                 }
-                n++;
+                if (have_gyro && isfinite(yv.data[j * yv.cols + 1])) {
+                    sum_pitch += yv.data[j * yv.cols + 1];
+                    n_pitch++;
+                } else if (have_gyro) {
+                    gyro_bad++;
+                }
             }
             j++;
         }
         if (n == 0) {
-            continue; /* a gap in the IMU stream stays a gap: the core sees a missing index */
+            /* a gap in the IMU stream stays a gap: the core sees a missing index. Go on two
+             * bins before the next row's (never past it, whatever the rounding) */
+            if (j < at.rows) {
+                uint64_t next = (uint64_t)floor((at.data[j] - t0 + 1e-9) / 0.1);
+                if (next > k + 2) {
+                    k = next - 2;
+                }
+            }
+            continue;
         }
-        if (have_gyro) {
-            add_gyro(&l, (uint64_t)llround((bin + 0.1) * 1e6), index, sum_pitch / n * 180.0 / PI, &clamped);
+        if (have_gyro && n_pitch > 0) {
+            add_gyro(&l, (uint64_t)llround((bin + 0.1) * 1e6), index, sum_pitch / n_pitch * 180.0 / PI, &clamped);
         }
         add_line(&l, (uint64_t)llround((bin + 0.1) * 1e6), "A %u %u", (unsigned)index,
                  accel_code(&board_sensor, sum / n, &clamped));
         index = (uint32_t)llround((bin + 0.1) * RATE_HZ);
     }
-    /* GNSS: one fix per UTC second (u-blox at 10 Hz; keep the one on the second) */
+    /* GNSS: one fix per UTC second (u-blox at 10 Hz; keep the one on the second). A row the
+     * sentences cannot carry (a NaN, inf, a speed or UTC out of range) or a time outside the
+     * log is skipped and counted: it would be "nan" in a sentence or a stamp of 2^64 us */
     long long last_sec = -1;
     unsigned epochs = 0;
     for (size_t i = 0; i < gt.rows; i++) {
         const double *g = &gv.data[i * gv.cols];
+        double dt = gt.data[i] - t0;
+        struct tm tm;
+        if (!(dt >= 0.0 && dt <= IMPORT_MAX_SPAN_S) || !gnss_row_ok(g)) {
+            gnss_bad++;
+            continue;
+        }
         double utc_ms = g[3];
         long long sec = (long long)llround(utc_ms / 1000.0);
         if (fabs(utc_ms - (double)sec * 1000.0) > 50.0 || sec == last_sec) {
             continue;
         }
-        last_sec = sec;
         time_t tt = (time_t)sec;
-        struct tm tm;
-        gmtime_r(&tt, &tm);
+        if (gmtime_r(&tt, &tm) == NULL) {
+            gnss_bad++;
+            continue;
+        }
+        last_sec = sec;
         char lat[24], lon[24], s[160];
         fmt_latlon(lat, sizeof lat, g[0], 0);
         fmt_latlon(lon, sizeof lon, g[1], 1);
         double speed = g[2], bearing = g[5] * PI / 180.0;
-        uint64_t t_us = (uint64_t)llround((gt.data[i] - t0) * 1e6);
+        uint64_t t_us = (uint64_t)llround(dt * 1e6);
         snprintf(s, sizeof s, "$GPGGA,%02d%02d%02d.00,%s,%s,1,10,0.9,%.1f,M,-32.0,M,,", tm.tm_hour, tm.tm_min,
                  tm.tm_sec, lat, lon, g[4]);
         oa_sim_nmea_finish(s, sizeof s);
@@ -283,14 +374,22 @@ static int import_comma(const char *dir, double latency_ms, const char *outpath)
         add_line(&l, t_us + 4000u, "N %s", s);
         epochs++;
     }
+    /* CAN speed: a reference, so a NaN, a speed beyond 500 m/s or a time outside the log is
+     * skipped and counted (an "R nan" record would stop the replay) */
+    unsigned cans = 0;
     for (size_t i = 0; i < ct.rows; i++) {
-        double t = ct.data[i] - t0;
-        if (t >= 0) {
-            add_line(&l, (uint64_t)llround(t * 1e6), "R %.4f", cv.data[i * cv.cols]);
+        double t = ct.data[i] - t0, v = cv.data[i * cv.cols];
+        if (t >= 0 && t <= IMPORT_MAX_SPAN_S && isfinite(v) && fabs(v) <= 500.0) {
+            add_line(&l, (uint64_t)llround(t * 1e6), "R %.4f", v);
+            cans++;
+        } else {
+            can_bad++;
         }
     }
-    fprintf(stderr, "oneaxis import: %u samples (10 Hz from %zu IMU rows), %u GPS epochs, %zu CAN speeds, %u values "
-            "clamped\n", index, at.rows, epochs, ct.rows, clamped);
+    fprintf(stderr, "oneaxis import: %u samples (10 Hz from %zu IMU rows), %u GPS epochs, %u CAN speeds, %u values "
+            "clamped; skipped: %u IMU rows, %u gyro rows (not finite), %u GNSS rows, %u CAN rows (not finite, out "
+            "of range or outside the log's time)\n", index, at.rows, epochs, cans, clamped, imu_bad, gyro_bad,
+            gnss_bad, can_bad);
     oa_npy_free(&at), oa_npy_free(&av), oa_npy_free(&gt), oa_npy_free(&gv), oa_npy_free(&ct), oa_npy_free(&cv);
     if (have_gyro) {
         oa_npy_free(&yt), oa_npy_free(&yv);

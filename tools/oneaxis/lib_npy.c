@@ -1,4 +1,5 @@
 /* lib_npy.c - a minimal .npy reader (the format is a magic, a Python dict header, raw data). */
+#define _POSIX_C_SOURCE 200809L
 #include "lib_npy.h"
 
 #include <errno.h>
@@ -6,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 static int fail(char *err, size_t cap, const char *path, const char *what)
 {
@@ -73,17 +75,62 @@ int oa_npy_load(const char *path, oa_npy_t *arr, char *err, size_t errcap)
         fclose(f);
         return fail(err, errcap, path, "unsupported dtype (want little-endian f8/f4/i8/i4)");
     }
-    unsigned long long r = 0, c = 1;
-    int n = sscanf(sh + 8, " (%llu, %llu)", &r, &c);
-    free(hdr);
-    if (n < 1 || r == 0 || c == 0 || r > 100000000ull || c > 64) {
-        fclose(f);
-        return fail(err, errcap, path, "unsupported shape (want 1-D or 2-D, non-empty)");
+    /* the whole shape tuple: a third dimension must be an error, not ignored ((N,1,3) read
+     * as N x 1 before) */
+    unsigned long long dim[3] = {0, 1, 1};
+    int n = 0;
+    char shape_text[96];
+    const char *p = sh + 8;
+    while (*p == ' ') {
+        p++;
     }
-    if (n == 1) {
-        c = 1;
+    const char *close = *p == '(' ? strchr(p, ')') : NULL;
+    int shape_ok = close != NULL;
+    snprintf(shape_text, sizeof shape_text, "%.*s", close ? (int)(close - p + 1) : 0, p);
+    for (const char *q = p + 1; shape_ok && q < close;) {
+        while (*q == ' ') {
+            q++;
+        }
+        if (q == close) {
+            break;
+        }
+        char *end;
+        errno = 0;
+        unsigned long long v = strtoull(q, &end, 10);
+        if (end == q || errno != 0 || *q == '-' || n == 3) {
+            shape_ok = 0;
+            break;
+        }
+        dim[n++] = v;
+        q = end;
+        while (*q == ' ') {
+            q++;
+        }
+        if (*q == ',') {
+            q++;
+        } else if (q != close) {
+            shape_ok = 0;
+        }
+    }
+    free(hdr);
+    unsigned long long r = dim[0], c = dim[1];
+    if (!shape_ok || n < 1 || n > 2 || r == 0 || c == 0 || r > 100000000ull || c > 64) {
+        char why[256];
+        snprintf(why, sizeof why, "unsupported shape %s (want 1-D or 2-D: (rows,) or (rows, 1..64), non-empty)",
+                 shape_ok ? shape_text : "(unreadable)");
+        fclose(f);
+        return fail(err, errcap, path, why);
     }
     size_t count = (size_t)(r * c);
+    /* the data must be in the file before it is allocated: a header claiming 10^8 x 64
+     * rows over a few bytes is an error, not 5 GB of malloc */
+    struct stat st;
+    long pos = ftell(f);
+    if (fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) && pos >= 0 &&
+        (unsigned long long)st.st_size - (unsigned long long)pos < (unsigned long long)count * (unsigned)elem) {
+        fclose(f);
+        return fail(err, errcap, path, "data shorter than its shape says");
+    }
     unsigned char *raw = malloc(count * (size_t)elem);
     arr->data = malloc(count * sizeof(double));
     if (raw == NULL || arr->data == NULL || fread(raw, (size_t)elem, count, f) != count) {
