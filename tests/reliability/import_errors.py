@@ -135,9 +135,9 @@ def case_accel_gap(c, d):
     recs = read_log(os.path.join(d, "gap.log"))
     A = [r for r in recs if r[1] == "A"]
     expect(len(A) < 700, f"{len(A)} samples from 60 s of rows (the gap filled)")
-    expect(re.search(r"1 gap over 5 s left out \(9999 samples\)", err), f"gap not counted: {err.strip()}")
+    expect(re.search(r"1 gap over 5 s left out \(10000 samples\)", err), f"gap not counted: {err.strip()}")
     idx = [int(r[2].split()[0]) for r in A]
-    expect(idx[299] == 299 and idx[300] == 10299 and A[300][0] == 10300 * 100000,
+    expect(idx[299] == 299 and idx[300] == 10300 and A[300][0] == 10301 * 100000,
            f"samples around the gap: {idx[298:302]}, {A[300][0]} us")
     j = c.replay(os.path.join(d, "gap.log"))
     return f"{len(A)} samples, {j['core']['epochs']} epochs; {err.strip().splitlines()[0][16:]}"
@@ -201,12 +201,16 @@ def case_bad_checksum(c, d):
     rc, err = nmea_import(c, d, path, csv, "bad.log")
     expect(rc == 0, f"exit {rc}: {err.strip()[-300:]}")
     recs = read_log(os.path.join(d, "bad.log"))
-    extra = [r for r in recs if r not in clean]
-    lost = [r for r in clean if r not in recs]
-    expect(not lost, f"{len(lost)} records of the clean import moved or lost, first {lost[:1]}")
-    expect(len(extra) == 1 and extra[0][2] == "N " + bad, f"not just the bad line added: {extra[:3]}")
+    extra = [r for r in recs if r[1] == "N" and r[2] == bad]
+    expect(len(extra) == 1, f"the bad line is not one N record: {extra}")
+    rest = [r for r in recs if r != extra[0]]
+    # the same records; the lines after the bad one in its epoch 1 ms later (one more line
+    # in that second), none a day later
+    moved = [(a, b) for a, b in zip(clean, rest) if a[1:] != b[1:] or not 0 <= b[0] - a[0] <= 1000]
+    expect(len(rest) == len(clean) and not moved, f"{len(moved)} records moved, first {moved[:1]}")
     expect("1 failed the line check" in err, f"not counted: {err.strip()}")
-    return f"the bad line kept at {extra[0][0]} us, all {len(clean)} clean records in place"
+    shifted = sum(1 for a, b in zip(clean, rest) if a != b)
+    return f"the bad line kept at {extra[0][0]} us, {shifted} lines after it 1 ms later, none moved further"
 
 
 def case_long_line(c, d):

@@ -22,6 +22,8 @@
 #include "lib_args.h"
 #include "lib_npy.h"
 #include "lib_sim.h"
+#include "oa_line.h"
+#include "oa_replay_log.h"
 
 int oa_cmd_import(int argc, char **argv);
 
@@ -37,6 +39,9 @@ static const char usage[] =
 /* The longest log one import writes: 2 days (a day of driving fits; 1.7 M samples, a few
  * hundred MB while the lines are sorted). A longer recording is split and imported in parts. */
 #define IMPORT_MAX_SPAN_S 172800.0
+/* nmea-csv: accelerometer (and gyro) rows at most this far apart are interpolated into the
+ * samples between them (loggers down to 0.2 Hz); a longer gap is left out, as comma2k19's. */
+#define IMPORT_MAX_GAP_S 5.0
 #define G_MPS2 9.80665
 #define PI 3.14159265358979323846
 
@@ -523,7 +528,7 @@ static int csv_load(csv_t *c, const char *path, const char *time_spec, const cha
     }
     c->ncols = nspec;
     int nnames = 0, col[CSV_MAX_COLS], tcol = -1, resolved = 0;
-    size_t lineno = 0;
+    size_t lineno = 0, first_line = 0;
     while (fgets(line, sizeof line, f)) {
         lineno++;
         if (strchr(line, '\n') == NULL && !feof(f)) {
@@ -575,6 +580,15 @@ static int csv_load(csv_t *c, const char *path, const char *time_spec, const cha
             fprintf(stderr, "oneaxis import: %s:%zu: time %.6f does not increase\n", path, lineno, t - offset_s);
             goto fail;
         }
+        if (c->n == 0) {
+            first_line = lineno;
+        } else if (t - c->t[0] > IMPORT_MAX_SPAN_S) {
+            /* two rows 10^7 s apart asked for 10^8 samples (3.6 GB) before */
+            fprintf(stderr, "oneaxis import: %s:%zu: time %.6f is %.0f s after the first row's (line %zu): one import "
+                    "covers at most %.0f s (2 days); split the CSV and import each part\n", path, lineno,
+                    t - offset_s, t - c->t[0], first_line, IMPORT_MAX_SPAN_S);
+            goto fail;
+        }
         if (c->n == c->cap) {
             c->cap = c->cap ? c->cap * 2 : 4096;
             c->t = realloc(c->t, c->cap * sizeof *c->t);
@@ -609,7 +623,8 @@ static void csv_free(csv_t *c)
 
 /* Column k of csv c over the sample interval [from, to): the mean of its rows there, or
  * (none there: a logger slower than 10 Hz) the series interpolated at the middle, counted in
- * *interpolated; NAN outside the series' time span. *j walks forward through the rows. */
+ * *interpolated; NAN outside the series' time span and inside a gap of more than
+ * IMPORT_MAX_GAP_S. *j walks forward through the rows. */
 static double bin_value(const csv_t *c, int k, size_t *j, double from, double to, unsigned *interpolated)
 {
     double sum = 0;
@@ -629,6 +644,9 @@ static double bin_value(const csv_t *c, int k, size_t *j, double from, double to
         return NAN;
     }
     size_t a = *j > 0 ? *j - 1 : 0, b = a + 1 < c->n ? a + 1 : a;
+    if (c->t[b] - c->t[a] > IMPORT_MAX_GAP_S) {
+        return NAN; /* a gap, not a slow logger: nothing to interpolate */
+    }
     const double va = c->v[a * (size_t)c->ncols + (size_t)k], vb = c->v[b * (size_t)c->ncols + (size_t)k];
     (*interpolated)++;
     return c->t[b] == c->t[a] ? va : va + (vb - va) * (mid - c->t[a]) / (c->t[b] - c->t[a]);
@@ -650,9 +668,62 @@ typedef struct {
     sensor_t sensor;
 } nmea_csv_opts_t;
 
+/* Whether the core's line reader (oa_line, the board's defaults: checksum required, at most
+ * OA_NMEA_LINE_MAX characters) accepts line as a sentence; its text in *sentence. Only such
+ * a sentence gives the import its time: a bad-checksum $GPGGA,235959 shifted every later
+ * line by a day before. */
+static int core_accepts(const char *line, size_t len, const char **sentence)
+{
+    static char buf[OA_NMEA_LINE_MAX + 1];
+    oa_line_config_t cfg;
+    oa_line_t reader;
+    oa_line_default_config(&cfg);
+    cfg.buffer = buf;
+    cfg.buffer_size = sizeof buf;
+    if (oa_line_init(&reader, &cfg) != OA_OK) {
+        return 0;
+    }
+    for (size_t i = 0; i < len; i++) {
+        (void)oa_line_feed(&reader, (uint8_t)line[i]);
+    }
+    if (oa_line_feed(&reader, (uint8_t)'\n') != OA_LINE_SENTENCE) {
+        return 0;
+    }
+    *sentence = oa_line_sentence(&reader, NULL);
+    return 1;
+}
+
+/* One line of f up to its LF, however long: at most cap - 1 bytes kept in buf (NULs
+ * included), *len the bytes kept, the return value the line's whole length (SIZE_MAX at
+ * the end of the file). */
+static size_t read_line(FILE *f, char *buf, size_t cap, size_t *len)
+{
+    size_t n = 0;
+    int ch = EOF;
+    while ((ch = getc(f)) != EOF && ch != '\n') {
+        if (n < cap - 1) {
+            buf[n] = (char)ch;
+        }
+        n++;
+    }
+    if (ch == EOF && n == 0) {
+        return SIZE_MAX;
+    }
+    *len = n < cap - 1 ? n : cap - 1;
+    buf[*len] = '\0';
+    return n;
+}
+
+/* What add_nmea_file counted (the import's summary line). */
+typedef struct {
+    unsigned kept, skipped, raw_lines;
+    unsigned not_accepted; /* kept, but the core's line reader refuses them: no time from them */
+    unsigned too_long;     /* longer than an N record holds: skipped */
+    unsigned cut_at_cr;    /* text after a CR inside the line, dropped with it */
+} nmea_counts_t;
+
 /* Raw NMEA lines: each at its epoch's UTC plus the receive delay, 1 ms apart within it. */
-static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, unsigned *kept, unsigned *skipped,
-                         unsigned *raw_lines)
+static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, nmea_counts_t *c)
 {
     FILE *fn = fopen(o->nmea, "r");
     if (fn == NULL) {
@@ -660,22 +731,44 @@ static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, unsign
         return -1;
     }
     char buf[512];
+    size_t len, whole;
     double utc0 = NAN, epoch_utc = NAN, prev_utc = NAN, day = 0;
     unsigned within = 0;
-    while (fgets(buf, sizeof buf, fn)) {
-        buf[strcspn(buf, "\r\n")] = '\0';
+    while ((whole = read_line(fn, buf, sizeof buf, &len)) != SIZE_MAX) {
+        /* the line ends at its first CR (CR LF endings); text after a CR is counted */
+        char *cr = memchr(buf, '\r', len);
+        if (cr != NULL) {
+            size_t at = (size_t)(cr - buf), k = at;
+            while (k < len && buf[k] == '\r') {
+                k++;
+            }
+            if (k < len || whole > len) {
+                c->cut_at_cr++;
+            }
+            len = whole = at;
+            buf[len] = '\0';
+        }
         if (buf[0] != '$') {
-            if (buf[0] != '\0' && buf[0] != '#') {
-                (*skipped)++;
+            if (len != 0 && buf[0] != '#') {
+                c->skipped++;
             }
             continue;
         }
+        if (whole > OA_REPLAY_NMEA_MAX) {
+            c->too_long++; /* no N record holds it (and the core's reader would refuse it) */
+            continue;
+        }
         int printable = 1;
-        for (const char *p = buf; *p; p++) {
-            printable &= (unsigned char)*p >= 0x20 && (unsigned char)*p <= 0x7e;
+        for (size_t k = 0; k < len; k++) {
+            printable &= (unsigned char)buf[k] >= 0x20 && (unsigned char)buf[k] <= 0x7e;
+        }
+        const char *sentence = NULL;
+        int accepted = printable && core_accepts(buf, len, &sentence);
+        if (printable && !accepted) {
+            c->not_accepted++;
         }
         double u;
-        if (nmea_utc(buf, &u) == 0) {
+        if (accepted && nmea_utc(sentence, &u) == 0) {
             if (!isnan(prev_utc) && u + day < prev_utc - 43200.0) {
                 day += 86400.0; /* midnight */
             }
@@ -689,34 +782,35 @@ static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, unsign
             epoch_utc = prev_utc = u;
         }
         if (isnan(epoch_utc)) {
-            (*skipped)++; /* before the first time-stamped sentence */
+            c->skipped++; /* before the first time-stamped sentence */
             continue;
         }
         double t_csv = o->utc_time ? epoch_utc : epoch_utc - utc0;
         double t = t_csv - t0 + o->delay_s + 0.001 * within++;
         if (t < 0) {
-            (*skipped)++;
+            c->skipped++;
             continue;
         }
         if (printable) {
             add_line(l, (uint64_t)llround(t * 1e6), "N %s", buf);
         } else {
-            /* binary noise in a line: kept as the raw bytes it was (U record), so the core's
-             * line reader meets it as the board's would */
-            char hex[2 * 110 + 1];
-            size_t n = strlen(buf), k = 0;
-            for (size_t b = 0; b < n && b < 108; b++) {
+            /* binary noise in a line: kept as the raw bytes it was (U record: the whole line, a
+             * NUL too, and CR LF), so the core's line reader meets it as the board's would */
+            char hex[2 * (OA_REPLAY_NMEA_MAX + 2) + 1];
+            size_t k = 0;
+            for (size_t b = 0; b < len; b++) {
                 k += (size_t)snprintf(hex + k, sizeof hex - k, "%02x", (unsigned char)buf[b]);
             }
             snprintf(hex + k, sizeof hex - k, "0d0a");
             add_line(l, (uint64_t)llround(t * 1e6), "U %s", hex);
-            (*raw_lines)++;
+            c->raw_lines++;
         }
-        (*kept)++;
+        c->kept++;
     }
     fclose(fn);
-    if (*kept == 0) {
-        fprintf(stderr, "oneaxis import: %s: no time-stamped NMEA sentence (GGA, RMC or GLL)\n", o->nmea);
+    if (c->kept == 0) {
+        fprintf(stderr, "oneaxis import: %s: no time-stamped NMEA sentence (GGA, RMC or GLL) the core's line "
+                "reader accepts\n", o->nmea);
         return -1;
     }
     return 0;
@@ -727,7 +821,8 @@ static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, unsign
  * PGRMV (lib_sim), stamped at that second + the latency. With --gps-noise, white noise of a
  * consumer receiver is added (velocity 0.1 m/s per horizontal axis, 0.15 up, as the
  * simulator's receiver at 3x; position 2 m, height 3 m). */
-static int add_gnss_csv(lines_t *l, const nmea_csv_opts_t *o, double t0, unsigned *epochs, unsigned *gaps)
+static int add_gnss_csv(lines_t *l, const nmea_csv_opts_t *o, double t0, unsigned *epochs, unsigned *gaps,
+                        unsigned *before)
 {
     csv_t g;
     if (csv_load(&g, o->gnss_csv, o->time_col, o->gnss_cols, o->time_offset_s) != 0) {
@@ -771,7 +866,8 @@ static int add_gnss_csv(lines_t *l, const nmea_csv_opts_t *o, double t0, unsigne
         }
         double t_log = sec - t0 + o->latency_ms / 1000.0;
         if (t_log < 0) {
-            continue; /* valid before the accelerometer starts: not part of the log */
+            (*before)++; /* valid before the accelerometer starts: not part of the log */
+            continue;
         }
         double utc = fmod(fmod(sec, 86400.0) + 86400.0, 86400.0);
         oa_sim_fix_t fix = {utc, 1, x[0], x[1], x[2], 10, x[4], x[3], x[5], o->date_ddmmyy};
@@ -825,18 +921,39 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
     add_line(&l, 0, "M accel adc_bits=%d vref_v=%g zero_g_v=%g asf=%.4f (%s, column %s, 0.1 s bin means)",
              o->sensor.adc_bits, o->sensor.vref_v, o->sensor.zero_v, o->sensor.asf_mps2_per_v, o->accel_csv,
              o->accel_col);
-    unsigned kept = 0, skipped_nmea = 0, raw_lines = 0, gaps = 0;
-    int rc = o->nmea ? add_nmea_file(&l, o, t0, &kept, &skipped_nmea, &raw_lines)
-                     : add_gnss_csv(&l, o, t0, &kept, &gaps);
+    nmea_counts_t nc = {0};
+    unsigned kept = 0, gaps = 0, gnss_before = 0;
+    int rc = o->nmea ? add_nmea_file(&l, o, t0, &nc) : add_gnss_csv(&l, o, t0, &kept, &gaps, &gnss_before);
+    if (o->nmea) {
+        kept = nc.kept;
+    }
     /* accelerometer (and gyro) per 0.1 s sample interval, stamped at its end: when an
      * averaging ADC would deliver the sample, and the gyro rate averaged over the interval
-     * that ends at it (what the pitch is integrated over before that sample) */
+     * that ends at it (what the pitch is integrated over before that sample). Rows more than
+     * IMPORT_MAX_GAP_S apart are not interpolated: the gap is left out (missing indices, as
+     * comma2k19's), jumped over and counted */
     size_t ja = 0, jg = 0;
     uint32_t index = 0;
     unsigned interp = 0, gyro_interp = 0, clamped = 0, gyro_clamped = 0, gyro_records = 0;
+    unsigned accel_gaps = 0, gap_samples = 0;
+    int in_gap = 0;
     for (; rc == 0 && t0 + (index + 1) * 0.1 <= acc.t[acc.n - 1] + 1e-9; index++) {
         double from = t0 + index * 0.1, to = from + 0.1;
         uint64_t t_us = (uint64_t)llround((to - t0) * 1e6);
+        double a = bin_value(&acc, 0, &ja, from, to, &interp);
+        if (isnan(a)) {
+            accel_gaps += !in_gap;
+            in_gap = 1;
+            gap_samples++;
+            /* on two samples before the next row's (never past it, whatever the rounding) */
+            uint32_t next = ja < acc.n ? (uint32_t)floor((acc.t[ja] - t0 + 1e-9) / 0.1) : 0;
+            if (next > index + 2) {
+                gap_samples += next - 2 - index;
+                index = next - 2;
+            }
+            continue;
+        }
+        in_gap = 0;
         if (o->gyro_csv) {
             double rate = bin_value(&gyr, 0, &jg, from, to, &gyro_interp);
             if (!isnan(rate)) {
@@ -844,11 +961,11 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
                 gyro_records++;
             }
         }
-        double v = bin_value(&acc, 0, &ja, from, to, &interp) * o->accel_scale;
+        double v = a * o->accel_scale;
         add_line(&l, t_us, "A %u %u", (unsigned)index,
                  o->volts ? volts_code(&o->sensor, v, &clamped) : accel_code(&o->sensor, v, &clamped));
     }
-    unsigned refs = 0, ref_before = 0;
+    unsigned refs = 0, ref_before = 0, ref_bad = 0;
     for (size_t i = 0; rc == 0 && o->ref_csv && i < ref.n; i++) {
         double sq = 0;
         for (int k = 0; k < ref.ncols; k++) {
@@ -859,24 +976,33 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
             ref_before++;
             continue;
         }
-        add_line(&l, (uint64_t)llround((ref.t[i] - t0) * 1e6), "R %.4f", sqrt(sq) * o->ref_scale);
+        double speed = sqrt(sq) * o->ref_scale;
+        if (!(speed <= 500.0)) {
+            ref_bad++; /* not a vehicle's speed (or inf): an "R inf" would stop the replay */
+            continue;
+        }
+        add_line(&l, (uint64_t)llround((ref.t[i] - t0) * 1e6), "R %.4f", speed);
         refs++;
     }
     if (rc == 0) {
         fprintf(stderr, "oneaxis import: %u %s (", kept, o->nmea ? "NMEA lines" : "GPS epochs synthesised");
         if (o->nmea) {
-            fprintf(stderr, "%u as raw U bytes: not printable; %u skipped)", raw_lines, skipped_nmea);
+            fprintf(stderr, "%u as raw U bytes: not printable; %u failed the line check: kept, no time taken from "
+                    "them; %u skipped; %u longer than %d characters skipped; %u cut at a CR)", nc.raw_lines,
+                    nc.not_accepted, nc.skipped, nc.too_long, OA_REPLAY_NMEA_MAX, nc.cut_at_cr);
         } else {
-            fprintf(stderr, "%u seconds without a solution)", gaps);
+            fprintf(stderr, "%u seconds without a solution, %u before the log)", gaps, gnss_before);
         }
-        fprintf(stderr, ", %u samples from %zu accelerometer rows (%u skipped, %u interpolated, %u clamped at the ADC rails)",
-                index, acc.n, acc.skipped, interp, clamped);
+        fprintf(stderr, ", %u samples from %zu accelerometer rows (%u skipped, %u interpolated, %u clamped at the ADC "
+                "rails; %u gap%s over %.0f s left out (%u samples))", index - gap_samples, acc.n, acc.skipped, interp,
+                clamped, accel_gaps, accel_gaps == 1 ? "" : "s", IMPORT_MAX_GAP_S, gap_samples);
         if (o->gyro_csv) {
             fprintf(stderr, ", %u gyro records (%u skipped rows, %u interpolated, %u clamped)", gyro_records,
                     gyr.skipped, gyro_interp, gyro_clamped);
         }
         if (o->ref_csv) {
-            fprintf(stderr, ", %u reference speeds (%u skipped rows, %u before the log)", refs, ref.skipped, ref_before);
+            fprintf(stderr, ", %u reference speeds (%u skipped rows, %u before the log, %u over 500 m/s)", refs,
+                    ref.skipped, ref_before, ref_bad);
         }
         fprintf(stderr, "\n");
         if (acc.skipped > 0) {
@@ -908,7 +1034,7 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
     }
     char hdr[256];
     snprintf(hdr, sizeof hdr, "imported by oneaxis import nmea-csv: %u %s, %u samples", kept,
-             o->nmea ? "NMEA lines" : "GPS epochs", index);
+             o->nmea ? "NMEA lines" : "GPS epochs", index - gap_samples);
     return write_lines(&l, hdr, o->out);
 }
 
