@@ -19,6 +19,7 @@ Cases (issue 14, item 7):
   gnss-csv-before   solution seconds before the accelerometer starts: counted
   bad-checksum      a bad-checksum $GPGGA,235959 in the capture (was: the rest shifted by a day)
   long-line         NMEA lines of 200 and 600 characters (was: N records replay refuses)
+  binary-line       a 150-byte line with noise, a line with a NUL (was: cut to 108 bytes, cut at the NUL)
   imu-far           an IMU time of t0 + 5e8 s (was: an endless 32-bit loop counter)
   imu-backwards     IMU times that do not increase, and a NaN IMU time
   gnss-before-t0    a GNSS time before t0 (was: a stamp of 2^64 - 10^8 us)
@@ -232,6 +233,25 @@ def case_long_line(c, d):
     return err.strip().splitlines()[0][16:]
 
 
+def case_binary_line(c, d):
+    csv = os.path.join(d, "accel.csv")
+    clean = clean_nmea(c, d, csv)
+    noisy = b"$GPTXT,01,01,02," + b"\x01\xfe" * 66 + b"*00"
+    nul = b"$GPGSA,A,3,02,05,11,12,18,20,25,29,\x00,,,,1.4,1.1,0.9*3D"
+    lines = insert_after(insert_after(garmin_lines(c), b"$GPRMC", 1, noisy), b"$GPRMC", 4, nul)
+    path = os.path.join(d, "binary.nmea")
+    with open(path, "wb") as f:
+        f.write(b"\n".join(lines))
+    rc, err = nmea_import(c, d, path, csv, "binary.log")
+    expect(rc == 0, f"exit {rc}: {err.strip()[-300:]}")
+    recs = read_log(os.path.join(d, "binary.log"))
+    U = [bytes.fromhex(r[2]) for r in recs if r[1] == "U"]
+    expect(U == [noisy + b"\r\n", nul + b"\r\n"], f"U records {[len(u) for u in U]} bytes: not the lines whole")
+    expect(len(recs) == len(clean) + 2, f"{len(recs)} records, {len(clean)} clean + 2 expected")
+    j = c.replay(os.path.join(d, "binary.log"))
+    return f"U records of {len(U[0])} and {len(U[1])} bytes, lines rejected by the core {j['core']['lines_rejected']}"
+
+
 # ---------------------------------------------------------------- comma2k19
 def load_segment(c):
     seg = {}
@@ -365,6 +385,7 @@ def case_shape_3d(c, d):
 CASES = {
     "accel-span": case_accel_span, "accel-gap": case_accel_gap, "gnss-csv-far": case_gnss_csv_far,
     "gnss-csv-before": case_gnss_csv_before, "bad-checksum": case_bad_checksum, "long-line": case_long_line,
+    "binary-line": case_binary_line,
     "imu-far": case_imu_far, "imu-backwards": case_imu_backwards, "gnss-before-t0": case_gnss_before_t0,
     "accel-nan": case_accel_nan, "gnss-nan": case_gnss_nan, "can-gyro-nan": case_can_gyro_nan,
     "shape-3d": case_shape_3d,

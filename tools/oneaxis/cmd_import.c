@@ -86,11 +86,18 @@ typedef struct {
 static void add_line(lines_t *l, uint64_t t_us, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 static void add_line(lines_t *l, uint64_t t_us, const char *fmt, ...)
 {
-    char buf[256];
+    /* the longest record: a U of 162 bytes (a 160-character line and CR LF), 2 + 324
+     * characters; a longer one would be a bug here, and is said, not cut silently */
+    char buf[512];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
+    int n = vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
+    if (n < 0 || (size_t)n >= sizeof buf) {
+        fprintf(stderr, "oneaxis import: internal error: a record of %d characters (at most %zu)\n", n,
+                sizeof buf - 1);
+        exit(1);
+    }
     if (l->n == l->cap) {
         l->cap = l->cap ? l->cap * 2 : 4096;
         l->v = realloc(l->v, l->cap * sizeof *l->v);
