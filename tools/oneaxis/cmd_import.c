@@ -126,7 +126,11 @@ static int write_lines(lines_t *l, const char *header_comment, const char *outpa
     qsort(l->v, l->n, sizeof *l->v, cmp_line);
     FILE *out = strcmp(outpath, "-") == 0 ? stdout : fopen(outpath, "w");
     if (out == NULL) {
-        fprintf(stderr, "oneaxis import: cannot write '%s'\n", outpath);
+        fprintf(stderr, "oneaxis import: cannot write '%s': %s\n", outpath, strerror(errno));
+        for (size_t i = 0; i < l->n; i++) {
+            free(l->v[i].text);
+        }
+        free(l->v);
         return 1;
     }
     fprintf(out, "#oneaxis-log 1\n# %s\n", header_comment);
@@ -242,28 +246,55 @@ static int gnss_row_ok(const double *g)
            g[4] <= 50000.0 && fabs(g[5]) <= 360.0 && g[3] >= 0.0 && g[3] < 253402300800000.0;
 }
 
+static int comma_body(const char *dir, const char *pl, double latency_ms, const char *outpath, oa_npy_t *pat,
+                      oa_npy_t *pav, oa_npy_t *pgt, oa_npy_t *pgv, oa_npy_t *pct, oa_npy_t *pcv, oa_npy_t *pyt,
+                      oa_npy_t *pyv);
+
 static int import_comma(const char *dir, double latency_ms, const char *outpath)
 {
     char pl[1024];
     snprintf(pl, sizeof pl, "%s/processed_log", dir);
-    oa_npy_t at, av, gt, gv, ct, cv;
-    if (load_stream(pl, "IMU/accelerometer", &at, &av) != 0) {
+    /* zeroed, so that every return frees all of them (oa_npy_free of an empty one is a no-op) */
+    oa_npy_t at = {0}, av = {0}, gt = {0}, gv = {0}, ct = {0}, cv = {0}, yt = {0}, yv = {0};
+    int rc = comma_body(dir, pl, latency_ms, outpath, &at, &av, &gt, &gv, &ct, &cv, &yt, &yv);
+    oa_npy_free(&at), oa_npy_free(&av), oa_npy_free(&gt), oa_npy_free(&gv), oa_npy_free(&ct), oa_npy_free(&cv);
+    oa_npy_free(&yt), oa_npy_free(&yv);
+    return rc;
+}
+
+static int comma_body(const char *dir, const char *pl, double latency_ms, const char *outpath, oa_npy_t *pat,
+                      oa_npy_t *pav, oa_npy_t *pgt, oa_npy_t *pgv, oa_npy_t *pct, oa_npy_t *pcv, oa_npy_t *pyt,
+                      oa_npy_t *pyv)
+{
+    if (load_stream(pl, "IMU/accelerometer", pat, pav) != 0 || load_stream(pl, "GNSS/live_gnss_ublox", pgt, pgv) != 0 ||
+        load_stream(pl, "CAN/speed", pct, pcv) != 0) {
         return 1;
     }
-    if (load_stream(pl, "GNSS/live_gnss_ublox", &gt, &gv) != 0) {
-        return 1;
-    }
-    if (load_stream(pl, "CAN/speed", &ct, &cv) != 0) {
-        return 1;
-    }
+    const oa_npy_t at = *pat, av = *pav, gt = *pgt, gv = *pgv, ct = *pct, cv = *pcv;
     if (av.cols < 1 || gv.cols < 6 || at.rows < 20 || gt.rows < 20) {
-        fprintf(stderr, "oneaxis import: %s: unexpected array shapes\n", pl);
+        fprintf(stderr, "oneaxis import: %s: unexpected array shapes (accelerometer %zu x %zu, want 20+ rows; "
+                "GNSS %zu x %zu, want 20+ rows of 6)\n", pl, at.rows, av.cols, gt.rows, gv.cols);
         return 1;
     }
     /* the IMU's gyro, sampled with the accelerometer: its pitch rate (about the device's
-     * right axis, positive nose up) becomes the G record of each sample (docs/log-format.md) */
-    oa_npy_t yt, yv;
-    int have_gyro = load_stream(pl, "IMU/gyro", &yt, &yv) == 0 && yt.rows == at.rows && yv.cols >= 2;
+     * right axis, positive nose up) becomes the G record of each sample (docs/log-format.md).
+     * A segment without IMU/gyro has no G records; one that has a bad gyro is an error */
+    char gyro_t[1100];
+    snprintf(gyro_t, sizeof gyro_t, "%s/IMU/gyro/t", pl);
+    FILE *probe = fopen(gyro_t, "rb");
+    int have_gyro = probe != NULL;
+    if (probe != NULL) {
+        fclose(probe);
+        if (load_stream(pl, "IMU/gyro", pyt, pyv) != 0) {
+            return 1;
+        }
+        if (pyt->rows != at.rows || pyv->cols < 2) {
+            fprintf(stderr, "oneaxis import: %s/IMU/gyro: %zu rows of %zu, want the accelerometer's %zu rows of 3\n", pl,
+                    pyt->rows, pyv->cols, at.rows);
+            return 1;
+        }
+    }
+    const oa_npy_t yv = *pyv;
     /* the IMU times are the samples' clock: bad ones are an error (a NaN or a step back would
      * put rows into the wrong bins); GNSS and CAN rows stand alone and are skipped, counted */
     if (check_times(pl, "IMU/accelerometer", &at, 1) != 0 || check_times(pl, "GNSS/live_gnss_ublox", &gt, 0) != 0 ||
@@ -402,10 +433,6 @@ static int import_comma(const char *dir, double latency_ms, const char *outpath)
             "clamped; skipped: %u IMU rows, %u gyro rows (not finite), %u GNSS rows, %u CAN rows (not finite, out "
             "of range or outside the log's time)\n", index, at.rows, epochs, cans, clamped, imu_bad, gyro_bad,
             gnss_bad, can_bad);
-    oa_npy_free(&at), oa_npy_free(&av), oa_npy_free(&gt), oa_npy_free(&gv), oa_npy_free(&ct), oa_npy_free(&cv);
-    if (have_gyro) {
-        oa_npy_free(&yt), oa_npy_free(&yv);
-    }
     return write_lines(&l, "imported by oneaxis import comma2k19", outpath);
 }
 
