@@ -17,6 +17,7 @@ Cases (issue 14, item 7):
   accel-gap         a 1000 s gap in the accelerometer CSV: left out and counted, not 10^4 samples
   gnss-csv-far      a --gnss-csv row at 10^17 s (was: an endless `sec += 1.0`)
   gnss-csv-before   solution seconds before the accelerometer starts: counted
+  gnss-csv-huge     a --gnss-csv velocity of 1e300 (was: an RMC speed of "inf", 300-digit fields)
   bad-checksum      a bad-checksum $GPGGA,235959 in the capture (was: the rest shifted by a day)
   long-line         NMEA lines of 200 and 600 characters (was: N records replay refuses)
   binary-line       a 150-byte line with noise, a line with a NUL (was: cut to 108 bytes, cut at the NUL)
@@ -171,6 +172,22 @@ def case_gnss_csv_before(c, d):
     expect("8 before the log" in err, f"seconds before the log not counted: {err.strip()}")
     c.replay(os.path.join(d, "before.log"))
     return err.strip().splitlines()[0][16:]
+
+
+def case_gnss_csv_huge(c, d):
+    gnss, csv = os.path.join(d, "gnss.csv"), os.path.join(d, "accel.csv")
+    gnss_rows(gnss, [1000.0 + 0.25 * i for i in range(240)])
+    with open(gnss) as f:
+        rows = f.read().split("\n")
+    rows[41] = "1010.00,39.7,-105.1,1600.0,1e300,1.0,0.0"
+    with open(gnss, "w") as f:
+        f.write("\n".join(rows))
+    accel_csv(csv, [1000.0 + i / 50.0 for i in range(3000)])
+    rc, err = c.run("import", "nmea-csv", "--gnss-csv", gnss, "--accel", csv, "-o", os.path.join(d, "huge.log"))
+    expect(rc == 1, f"exit {rc}, want 1: {err.strip()[-300:]}")
+    expect(f"{gnss}: at time 1010.000 height 1600 m / velocity 1e+300" in err and "out of range" in err,
+           f"stderr: {err.strip()}")
+    return f"exit 1: {err.strip().splitlines()[-1]}"
 
 
 def garmin_lines(c):
@@ -384,7 +401,7 @@ def case_shape_3d(c, d):
 
 CASES = {
     "accel-span": case_accel_span, "accel-gap": case_accel_gap, "gnss-csv-far": case_gnss_csv_far,
-    "gnss-csv-before": case_gnss_csv_before, "bad-checksum": case_bad_checksum, "long-line": case_long_line,
+    "gnss-csv-before": case_gnss_csv_before, "gnss-csv-huge": case_gnss_csv_huge, "bad-checksum": case_bad_checksum, "long-line": case_long_line,
     "binary-line": case_binary_line,
     "imu-far": case_imu_far, "imu-backwards": case_imu_backwards, "gnss-before-t0": case_gnss_before_t0,
     "accel-nan": case_accel_nan, "gnss-nan": case_gnss_nan, "can-gyro-nan": case_can_gyro_nan,

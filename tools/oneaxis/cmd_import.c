@@ -890,6 +890,16 @@ static int add_gnss_csv(lines_t *l, const nmea_csv_opts_t *o, double t0, unsigne
             csv_free(&g);
             return -1;
         }
+        /* what a receiver reports (a u-blox's limits: 50 km, 500 m/s): a height of 1e300 was a
+         * 300-digit GGA field, a velocity of 1e300 an RMC speed of "inf" */
+        if (!(x[2] >= -1000.0 && x[2] <= 50000.0) || !(fabs(x[3]) <= 500.0) || !(fabs(x[4]) <= 500.0) ||
+            !(fabs(x[5]) <= 500.0)) {
+            fprintf(stderr, "oneaxis import: %s: at time %.3f height %g m / velocity %g, %g, %g m/s out of range "
+                    "(-1000..50000 m, +-500 m/s; --gnss-cols)\n", o->gnss_csv, sec - o->time_offset_s, x[2], x[3], x[4],
+                    x[5]);
+            csv_free(&g);
+            return -1;
+        }
         if (o->have_noise) {
             x[0] += 2.0 * oa_sim_rng_gauss(&rng) / 111132.0;
             x[1] += 2.0 * oa_sim_rng_gauss(&rng) / (111320.0 * cos(x[0] * PI / 180.0));
