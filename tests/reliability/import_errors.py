@@ -21,6 +21,8 @@ Cases (issue 14, item 7):
   bad-checksum      a bad-checksum $GPGGA,235959 in the capture (was: the rest shifted by a day)
   long-line         NMEA lines of 200 and 600 characters (was: N records replay refuses)
   binary-line       a 150-byte line with noise, a line with a NUL (was: cut to 108 bytes, cut at the NUL)
+  cr-only           the capture with CR-only line ends (was: one line kept, the rest dropped uncounted)
+  nmea-days         valid UTCs alternating 13:00 / 00:00: a midnight each, 3 days (was: stamps 3 days on)
   imu-far           an IMU time of t0 + 5e8 s (was: an endless 32-bit loop counter)
   imu-backwards     IMU times that do not increase, and a NaN IMU time
   gnss-before-t0    a GNSS time before t0 (was: a stamp of 2^64 - 10^8 us)
@@ -28,6 +30,7 @@ Cases (issue 14, item 7):
   gnss-nan          NaN/inf latitude, speed, altitude, UTC (was: `nan` in GGA/RMC/PGRMV, date 0208-29)
   can-gyro-nan      NaN CAN speed and gyro rate (was: `R nan`, an undefined lround)
   shape-3d          an accelerometer array of shape (N,1,3) (was: read as N x 1)
+  shape-py2         Python 2's shape (6256L, 3L) (was: read as 1-D, N x 1)
 
 Prints "import-errors CASE: ... OK|FAIL (...)" per case and "import-errors: N passed, M failed".
 """
@@ -269,6 +272,39 @@ def case_binary_line(c, d):
     return f"U records of {len(U[0])} and {len(U[1])} bytes, lines rejected by the core {j['core']['lines_rejected']}"
 
 
+def case_cr_only(c, d):
+    csv = os.path.join(d, "accel.csv")
+    clean = clean_nmea(c, d, csv)
+    path = os.path.join(d, "cr.nmea")
+    with open(path, "wb") as f:
+        f.write(b"\r".join(l.rstrip(b"\r") for l in garmin_lines(c)))
+    rc, err = nmea_import(c, d, path, csv, "cr.log")
+    expect(rc == 0, f"exit {rc}: {err.strip()[-300:]}")
+    recs = read_log(os.path.join(d, "cr.log"))
+    expect(recs == clean, f"{len(recs)} records, the clean import's {len(clean)}")
+    return f"{len(recs)} records, the same as with LF ends"
+
+
+def case_nmea_days(c, d):
+    csv = os.path.join(d, "accel.csv")
+    accel_csv(csv, [i / 50.0 for i in range(3000)])
+    lines = []
+    for k in range(8):
+        body = "GPGGA,%s,3238.9148,N,10822.4466,W,2,08,1.1,1577.4,M,-24.6,M,," % ("130000" if k % 2 else "000000")
+        lines.append("$%s*%s" % (body, checksum(body)))
+    path = os.path.join(d, "days.nmea")
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    rc, err = nmea_import(c, d, path, csv, "days.log")
+    expect(rc == 0, f"exit {rc}: {err.strip()[-300:]}")
+    recs = read_log(os.path.join(d, "days.log"))
+    last = max(r[0] for r in recs)
+    # day 0 00:00, 13:00, day 1 00:00, 13:00 (37 h + 2 s) are in; day 2 00:00 (48 h + 2 s) is not
+    expect(last <= 172800e6 and len([r for r in recs if r[1] == "N"]) == 4, f"last stamp {last} us")
+    expect("4 after the log's 2 days skipped" in err, f"not counted: {err.strip()}")
+    return f"4 lines kept (last at {last / 3.6e9:.1f} h), 4 counted"
+
+
 # ---------------------------------------------------------------- comma2k19
 def load_segment(c):
     seg = {}
@@ -399,13 +435,37 @@ def case_shape_3d(c, d):
     return "exit 1: " + comma_error(c, d, seg, "IMU/accelerometer/value", "(6256, 1, 3)")
 
 
+def case_shape_py2(c, d):
+    clean = clean_comma(c, d)
+    seg = load_segment(c)
+    # C order (the real array is Fortran-ordered, whose first column the old reader's 1-D
+    # misreading happened to get right)
+    seg["IMU/accelerometer", "value"] = np.ascontiguousarray(seg["IMU/accelerometer", "value"])
+    save_segment(d, seg)
+    path = os.path.join(d, "processed_log", "IMU", "accelerometer", "value")
+    raw = open(path, "rb").read()
+    hlen = int.from_bytes(raw[8:10], "little")
+    hdr = raw[10:10 + hlen].decode("latin1")
+    old = "(%d, 3)," % len(seg["IMU/accelerometer", "t"])
+    expect(old in hdr and hdr.endswith(" \n"), f"unexpected header {hdr!r}")
+    hdr = hdr.replace(old, old.replace(",", "L,").replace(")L", "L)"))[:-2] + "\n"
+    hdr = hdr[:-1].rstrip(" ") + " " * (hlen - len(hdr.rstrip(" \n")) - 1) + "\n"
+    expect(len(hdr) == hlen and "L, 3L)" in hdr, f"patched header {hdr!r}")
+    open(path, "wb").write(raw[:10] + hdr.encode("latin1") + raw[10 + hlen:])
+    rc, err = c.run("import", "comma2k19", d, "-o", os.path.join(d, "py2.log"))
+    expect(rc == 0, f"exit {rc}: {err.strip()[-300:]}")
+    recs = read_log(os.path.join(d, "py2.log"))
+    expect(recs == clean, "the import differs from the clean one's")
+    return f"{hdr.strip()[:60]}...: the clean import's {len(recs)} records"
+
+
 CASES = {
     "accel-span": case_accel_span, "accel-gap": case_accel_gap, "gnss-csv-far": case_gnss_csv_far,
     "gnss-csv-before": case_gnss_csv_before, "gnss-csv-huge": case_gnss_csv_huge, "bad-checksum": case_bad_checksum, "long-line": case_long_line,
-    "binary-line": case_binary_line,
+    "binary-line": case_binary_line, "cr-only": case_cr_only, "nmea-days": case_nmea_days,
     "imu-far": case_imu_far, "imu-backwards": case_imu_backwards, "gnss-before-t0": case_gnss_before_t0,
     "accel-nan": case_accel_nan, "gnss-nan": case_gnss_nan, "can-gyro-nan": case_can_gyro_nan,
-    "shape-3d": case_shape_3d,
+    "shape-3d": case_shape_3d, "shape-py2": case_shape_py2,
 }
 
 

@@ -636,6 +636,10 @@ static int csv_load(csv_t *c, const char *path, const char *time_spec, const cha
         memcpy(&c->v[c->n * (size_t)nspec], v, (size_t)nspec * sizeof *v);
         c->n++;
     }
+    if (ferror(f)) {
+        fprintf(stderr, "oneaxis import: %s: read error: %s\n", path, strerror(errno));
+        goto fail;
+    }
     fclose(f);
     if (c->n < 2) {
         fprintf(stderr, "oneaxis import: %s: fewer than two rows with a time and %s\n", path, col_specs);
@@ -727,14 +731,24 @@ static int core_accepts(const char *line, size_t len, const char **sentence)
     return 1;
 }
 
-/* One line of f up to its LF, however long: at most cap - 1 bytes kept in buf (NULs
- * included), *len the bytes kept, the return value the line's whole length (SIZE_MAX at
- * the end of the file). */
+/* One line of f up to its LF, or up to a CR that a '$' follows (CR-only line ends, one
+ * line gluing the next on after a CR: the next sentence starts there), however long: at
+ * most cap - 1 bytes kept in buf (NULs included), *len the bytes kept, the return value the
+ * line's whole length (SIZE_MAX at the end of the file). */
 static size_t read_line(FILE *f, char *buf, size_t cap, size_t *len)
 {
     size_t n = 0;
     int ch = EOF;
     while ((ch = getc(f)) != EOF && ch != '\n') {
+        if (ch == '\r') {
+            int next = getc(f);
+            if (next != EOF) {
+                (void)ungetc(next, f);
+            }
+            if (next == '$') {
+                break;
+            }
+        }
         if (n < cap - 1) {
             buf[n] = (char)ch;
         }
@@ -754,6 +768,7 @@ typedef struct {
     unsigned not_accepted; /* kept, but the core's line reader refuses them: no time from them */
     unsigned too_long;     /* longer than an N record holds: skipped */
     unsigned cut_at_cr;    /* text after a CR inside the line, dropped with it */
+    unsigned too_late;     /* stamped more than IMPORT_MAX_SPAN_S into the log: skipped */
 } nmea_counts_t;
 
 /* Raw NMEA lines: each at its epoch's UTC plus the receive delay, 1 ms apart within it. */
@@ -825,6 +840,10 @@ static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, nmea_c
             c->skipped++;
             continue;
         }
+        if (t > IMPORT_MAX_SPAN_S) {
+            c->too_late++; /* days of midnights (or a file of many days): beyond what one import covers */
+            continue;
+        }
         if (printable) {
             add_line(l, (uint64_t)llround(t * 1e6), "N %s", buf);
         } else {
@@ -841,7 +860,12 @@ static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, nmea_c
         }
         c->kept++;
     }
+    int read_error = ferror(fn);
     fclose(fn);
+    if (read_error) {
+        fprintf(stderr, "oneaxis import: %s: read error: %s\n", o->nmea, strerror(errno));
+        return -1;
+    }
     if (c->kept == 0) {
         fprintf(stderr, "oneaxis import: %s: no time-stamped NMEA sentence (GGA, RMC or GLL) the core's line "
                 "reader accepts\n", o->nmea);
@@ -1032,8 +1056,9 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
         fprintf(stderr, "oneaxis import: %u %s (", kept, o->nmea ? "NMEA lines" : "GPS epochs synthesised");
         if (o->nmea) {
             fprintf(stderr, "%u as raw U bytes: not printable; %u failed the line check: kept, no time taken from "
-                    "them; %u skipped; %u longer than %d characters skipped; %u cut at a CR)", nc.raw_lines,
-                    nc.not_accepted, nc.skipped, nc.too_long, OA_REPLAY_NMEA_MAX, nc.cut_at_cr);
+                    "them; %u skipped; %u longer than %d characters skipped; %u cut at a CR; %u after the log's 2 days "
+                    "skipped)", nc.raw_lines, nc.not_accepted, nc.skipped, nc.too_long, OA_REPLAY_NMEA_MAX,
+                    nc.cut_at_cr, nc.too_late);
         } else {
             fprintf(stderr, "%u seconds without a solution, %u before the log)", gaps, gnss_before);
         }

@@ -103,6 +103,9 @@ int oa_npy_load(const char *path, oa_npy_t *arr, char *err, size_t errcap)
         }
         dim[n++] = v;
         q = end;
+        if (*q == 'L') {
+            q++; /* Python 2's numpy wrote longs: (6256L, 3L) */
+        }
         while (*q == ' ') {
             q++;
         }
