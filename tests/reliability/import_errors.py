@@ -15,9 +15,10 @@ so a runaway import (the issue's 3.6 GB, the endless loop) fails its case instea
 Cases (issue 14, item 7):
   accel-span        accelerometer CSV rows 10^7 s apart (was: > 3.6 GB)
   accel-gap         a 1000 s gap in the accelerometer CSV: left out and counted, not 10^4 samples
-  gnss-csv-far      a --gnss-csv row at 10^17 s (was: an endless `sec += 1.0`)
+  gnss-csv-far      a --gnss-csv row at 10^7 s, after rows at 1000 s (was: 10^7 seconds walked, exit 0)
   gnss-csv-before   solution seconds before the accelerometer starts: counted
   gnss-csv-huge     a --gnss-csv velocity of 1e300 (was: an RMC speed of "inf", 300-digit fields)
+  gnss-csv-coarse   --gnss-csv times at 1e17 s, 16 s apart (was: `sec += 1.0` stalled: endless)
   bad-checksum      a bad-checksum $GPGGA,235959 in the capture (was: the rest shifted by a day)
   long-line         NMEA lines of 200 and 600 characters (was: N records replay refuses)
   binary-line       a 150-byte line with noise, a line with a NUL (was: cut to 108 bytes, cut at the NUL)
@@ -157,7 +158,7 @@ def gnss_rows(path, times):
 
 def case_gnss_csv_far(c, d):
     gnss, csv = os.path.join(d, "gnss.csv"), os.path.join(d, "accel.csv")
-    gnss_rows(gnss, [1000.0 + 0.25 * i for i in range(240)] + [1e17])
+    gnss_rows(gnss, [1000.0 + 0.25 * i for i in range(240)] + [1e7])
     accel_csv(csv, [1000.0 + i / 50.0 for i in range(3000)])
     rc, err = c.run("import", "nmea-csv", "--gnss-csv", gnss, "--accel", csv, "-o", os.path.join(d, "far.log"))
     expect(rc == 1, f"exit {rc}, want 1: {err.strip()[-300:]}")
@@ -190,6 +191,16 @@ def case_gnss_csv_huge(c, d):
     expect(rc == 1, f"exit {rc}, want 1: {err.strip()[-300:]}")
     expect(f"{gnss}: at time 1010.000 height 1600 m / velocity 1e+300" in err and "out of range" in err,
            f"stderr: {err.strip()}")
+    return f"exit 1: {err.strip().splitlines()[-1]}"
+
+
+def case_gnss_csv_coarse(c, d):
+    gnss, csv = os.path.join(d, "gnss.csv"), os.path.join(d, "accel.csv")
+    gnss_rows(gnss, [1e17 + 16.0 * i for i in range(20)])
+    accel_csv(csv, [1000.0 + i / 50.0 for i in range(3000)])
+    rc, err = c.run("import", "nmea-csv", "--gnss-csv", gnss, "--accel", csv, "-o", os.path.join(d, "coarse.log"))
+    expect(rc == 1, f"exit {rc}, want 1: {err.strip()[-300:]}")
+    expect(f"{gnss}:2: time 1e+17 beyond +-1e10 s" in err, f"stderr: {err.strip()}")
     return f"exit 1: {err.strip().splitlines()[-1]}"
 
 
@@ -461,7 +472,8 @@ def case_shape_py2(c, d):
 
 CASES = {
     "accel-span": case_accel_span, "accel-gap": case_accel_gap, "gnss-csv-far": case_gnss_csv_far,
-    "gnss-csv-before": case_gnss_csv_before, "gnss-csv-huge": case_gnss_csv_huge, "bad-checksum": case_bad_checksum, "long-line": case_long_line,
+    "gnss-csv-before": case_gnss_csv_before, "gnss-csv-huge": case_gnss_csv_huge,
+    "gnss-csv-coarse": case_gnss_csv_coarse, "bad-checksum": case_bad_checksum, "long-line": case_long_line,
     "binary-line": case_binary_line, "cr-only": case_cr_only, "nmea-days": case_nmea_days,
     "imu-far": case_imu_far, "imu-backwards": case_imu_backwards, "gnss-before-t0": case_gnss_before_t0,
     "accel-nan": case_accel_nan, "gnss-nan": case_gnss_nan, "can-gyro-nan": case_can_gyro_nan,

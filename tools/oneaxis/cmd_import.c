@@ -42,6 +42,9 @@ static const char usage[] =
 /* nmea-csv: accelerometer (and gyro) rows at most this far apart are interpolated into the
  * samples between them (loggers down to 0.2 Hz); a longer gap is left out, as comma2k19's. */
 #define IMPORT_MAX_GAP_S 5.0
+/* nmea-csv: a CSV time (after --time-offset) beyond +-10^10 s (317 years: Unix seconds fit,
+ * milliseconds do not) is an error; a double still resolves 2 us there. */
+#define IMPORT_MAX_TIME_S 1e10
 #define G_MPS2 9.80665
 #define PI 3.14159265358979323846
 
@@ -610,6 +613,12 @@ static int csv_load(csv_t *c, const char *path, const char *time_spec, const cha
             continue;
         }
         t += offset_s;
+        if (fabs(t) > IMPORT_MAX_TIME_S) {
+            /* 0.1 s bins and whole seconds need the resolution of a double below 10^10 s */
+            fprintf(stderr, "oneaxis import: %s:%zu: time %g beyond +-1e10 s: the times are seconds (in ms or us? "
+                    "divide them; --time-offset to move them)\n", path, lineno, t - offset_s);
+            goto fail;
+        }
         if (c->n > 0 && t <= c->t[c->n - 1]) {
             fprintf(stderr, "oneaxis import: %s:%zu: time %.6f does not increase\n", path, lineno, t - offset_s);
             goto fail;
@@ -895,7 +904,11 @@ static int add_gnss_csv(lines_t *l, const nmea_csv_opts_t *o, double t0, unsigne
     oa_sim_rng_t rng;
     oa_sim_rng_seed(&rng, o->noise_seed);
     size_t i = 0;
-    for (double sec = ceil(g.t[0]); sec <= g.t[g.n - 1]; sec += 1.0) {
+    /* whole seconds counted by an integer (csv_load bounds the span and the times): the
+     * same seconds as summing 1.0, which stalls where 1.0 is below a double's resolution */
+    const double first_sec = ceil(g.t[0]);
+    for (long long k = 0; first_sec + (double)k <= g.t[g.n - 1]; k++) {
+        const double sec = first_sec + (double)k;
         while (i + 2 < g.n && g.t[i + 1] <= sec) {
             i++;
         }
