@@ -36,8 +36,9 @@ static const char usage[] =
     "[--receive-delay S] [--gps-latency-ms N] -o OUT";
 
 #define RATE_HZ 10
-/* The longest log one import writes: 2 days (a day of driving fits; 1.7 M samples, a few
- * hundred MB while the lines are sorted). A longer recording is split and imported in parts. */
+/* The longest log one import writes: 2 days (a day of driving fits; 1.7 M samples: 245 MB
+ * peak with a gyro while the lines are sorted). A longer recording is split and imported in
+ * parts. */
 #define IMPORT_MAX_SPAN_S 172800.0
 /* nmea-csv: accelerometer (and gyro) rows at most this far apart are interpolated into the
  * samples between them (loggers down to 0.2 Hz); a longer gap is left out, as comma2k19's. */
