@@ -20,6 +20,7 @@ Cases (issue 14, item 7):
   gnss-csv-huge     a --gnss-csv velocity of 1e300 (was: an RMC speed of "inf", 300-digit fields)
   gnss-csv-coarse   --gnss-csv times at 1e17 s, 16 s apart (was: `sec += 1.0` stalled: endless)
   bad-checksum      a bad-checksum $GPGGA,235959 in the capture (was: the rest shifted by a day)
+  utc-malformed     checksum-valid GGAs timed -10000 and 1200nan (was: hour -1: the rest a day on)
   long-line         NMEA lines of 200 and 600 characters (was: N records replay refuses)
   binary-line       a 150-byte line with noise, a line with a NUL (was: cut to 108 bytes, cut at the NUL)
   cr-only           the capture with CR-only line ends (was: one line kept, the rest dropped uncounted)
@@ -222,11 +223,11 @@ def clean_nmea(c, d, csv):
     return read_log(os.path.join(d, "clean.log"))
 
 
-def case_bad_checksum(c, d):
+def kept_in_place(c, d, bad, count_text):
+    """The capture with the line bad inserted after its third RMC imports as the clean one
+    does plus that line: nothing a day on."""
     csv = os.path.join(d, "accel.csv")
     clean = clean_nmea(c, d, csv)
-    body = "GPGGA,235959,4807.0381,N,01131.0000,E,1,08,0.9,545.4,M,46.9,M,,"
-    bad = "$%s*%02X" % (body, int(checksum(body), 16) ^ 0x55)
     path = os.path.join(d, "bad.nmea")
     with open(path, "wb") as f:
         f.write(b"\n".join(insert_after(garmin_lines(c), b"$GPRMC", 2, bad.encode())))
@@ -240,9 +241,25 @@ def case_bad_checksum(c, d):
     # in that second), none a day later
     moved = [(a, b) for a, b in zip(clean, rest) if a[1:] != b[1:] or not 0 <= b[0] - a[0] <= 1000]
     expect(len(rest) == len(clean) and not moved, f"{len(moved)} records moved, first {moved[:1]}")
-    expect("1 failed the line check" in err, f"not counted: {err.strip()}")
+    expect(count_text in err, f"not counted: {err.strip()}")
     shifted = sum(1 for a, b in zip(clean, rest) if a != b)
     return f"the bad line kept at {extra[0][0]} us, {shifted} lines after it 1 ms later, none moved further"
+
+
+def case_bad_checksum(c, d):
+    body = "GPGGA,235959,4807.0381,N,01131.0000,E,1,08,0.9,545.4,M,46.9,M,,"
+    bad = "$%s*%02X" % (body, int(checksum(body), 16) ^ 0x55)
+    return kept_in_place(c, d, bad, "1 failed the line check")
+
+
+def case_utc_malformed(c, d):
+    out = []
+    for k, t in enumerate(("-10000", "1200nan")):
+        body = "GPGGA,%s,4807.0381,N,01131.0000,E,1,08,0.9,545.4,M,46.9,M,," % t
+        sub = os.path.join(d, str(k))
+        os.makedirs(sub)
+        out.append(t + ": " + kept_in_place(c, sub, "$%s*%s" % (body, checksum(body)), "0 failed the line check"))
+    return "; ".join(out)
 
 
 def case_long_line(c, d):
@@ -473,7 +490,8 @@ def case_shape_py2(c, d):
 CASES = {
     "accel-span": case_accel_span, "accel-gap": case_accel_gap, "gnss-csv-far": case_gnss_csv_far,
     "gnss-csv-before": case_gnss_csv_before, "gnss-csv-huge": case_gnss_csv_huge,
-    "gnss-csv-coarse": case_gnss_csv_coarse, "bad-checksum": case_bad_checksum, "long-line": case_long_line,
+    "gnss-csv-coarse": case_gnss_csv_coarse, "bad-checksum": case_bad_checksum,
+    "utc-malformed": case_utc_malformed, "long-line": case_long_line,
     "binary-line": case_binary_line, "cr-only": case_cr_only, "nmea-days": case_nmea_days,
     "imu-far": case_imu_far, "imu-backwards": case_imu_backwards, "gnss-before-t0": case_gnss_before_t0,
     "accel-nan": case_accel_nan, "gnss-nan": case_gnss_nan, "can-gyro-nan": case_can_gyro_nan,

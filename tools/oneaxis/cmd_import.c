@@ -461,6 +461,22 @@ static int nmea_utc(const char *line, double *utc_s)
             return -1;
         }
     }
+    /* hhmmss[.s...] and nothing else: sscanf alone took "-10000" as hour -1 and "1200nan"
+     * as a NaN second (a checksum does not make a field well-formed) */
+    const char *p = f;
+    for (int k = 0; k < 6; k++, p++) {
+        if (*p < '0' || *p > '9') {
+            return -1;
+        }
+    }
+    if (*p == '.') {
+        do {
+            p++;
+        } while (*p >= '0' && *p <= '9');
+    }
+    if (*p != ',' && *p != '*' && *p != '\0') {
+        return -1;
+    }
     int hh, mm;
     double ss;
     if (sscanf(f, "%2d%2d%lf", &hh, &mm, &ss) != 3 || hh > 23 || mm > 59 || ss >= 61.0) {
