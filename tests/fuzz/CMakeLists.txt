@@ -48,3 +48,19 @@ foreach(name log estimator)
     COMMAND sh -c "mkdir -p '${scratch}' && exec '${bin}' -runs=200000 -max_total_time=30 -max_len=4096 -print_final_stats=1 '${scratch}' '${CMAKE_CURRENT_SOURCE_DIR}/corpus-${name}'")
   set_tests_properties(fuzz.${name}.smoke PROPERTIES LABELS fuzz TIMEOUT 90)
 endforeach()
+
+# ---- fuzz_npy (issue 14 item 7, docs/reliability.md): the .npy reader of `oneaxis import
+# comma2k19` (tools/oneaxis/lib_npy.c) over in-memory streams. Seeds in corpus-npy/ (small
+# arrays as numpy writes them, and the bad shapes and sizes of import_errors.py).
+set(npy_src ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_npy.c ${CMAKE_SOURCE_DIR}/tools/oneaxis/lib_npy.c)
+set(npy_bin ${CMAKE_CURRENT_BINARY_DIR}/fuzz_npy)
+add_custom_command(OUTPUT ${npy_bin}
+  COMMAND ${ONEAXIS_CLANG} -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined
+          -fno-sanitize-recover=undefined -I${CMAKE_SOURCE_DIR}/tools/oneaxis ${npy_src} -o ${npy_bin}
+  DEPENDS ${npy_src} ${CMAKE_SOURCE_DIR}/tools/oneaxis/lib_npy.h
+  COMMENT "clang libFuzzer: fuzz_npy")
+add_custom_target(fuzz_npy ALL DEPENDS ${npy_bin})
+set(npy_scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch-npy)
+add_test(NAME fuzz.npy.smoke
+  COMMAND sh -c "mkdir -p '${npy_scratch}' && exec '${npy_bin}' -runs=200000 -max_total_time=30 -max_len=4096 -print_final_stats=1 '${npy_scratch}' '${CMAKE_CURRENT_SOURCE_DIR}/corpus-npy'")
+set_tests_properties(fuzz.npy.smoke PROPERTIES LABELS fuzz TIMEOUT 90)

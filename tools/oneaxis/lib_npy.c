@@ -1,5 +1,4 @@
 /* lib_npy.c - a minimal .npy reader (the format is a magic, a Python dict header, raw data). */
-#define _POSIX_C_SOURCE 200809L
 #include "lib_npy.h"
 
 #include <errno.h>
@@ -7,7 +6,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 static int fail(char *err, size_t cap, const char *path, const char *what)
 {
@@ -22,6 +20,12 @@ int oa_npy_load(const char *path, oa_npy_t *arr, char *err, size_t errcap)
     if (f == NULL) {
         return fail(err, errcap, path, strerror(errno));
     }
+    return oa_npy_read(f, path, arr, err, errcap);
+}
+
+int oa_npy_read(FILE *f, const char *path, oa_npy_t *arr, char *err, size_t errcap)
+{
+    memset(arr, 0, sizeof *arr);
     unsigned char pre[12];
     if (fread(pre, 1, 10, f) != 10 || memcmp(pre, "\x93NUMPY", 6) != 0) {
         fclose(f);
@@ -127,10 +131,15 @@ int oa_npy_load(const char *path, oa_npy_t *arr, char *err, size_t errcap)
     size_t count = (size_t)(r * c);
     /* the data must be in the file before it is allocated: a header claiming 10^8 x 64
      * rows over a few bytes is an error, not 5 GB of malloc */
-    struct stat st;
-    long pos = ftell(f);
-    if (fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) && pos >= 0 &&
-        (unsigned long long)st.st_size - (unsigned long long)pos < (unsigned long long)count * (unsigned)elem) {
+    long pos = ftell(f), end = -1;
+    if (pos >= 0 && fseek(f, 0, SEEK_END) == 0) {
+        end = ftell(f);
+        if (fseek(f, pos, SEEK_SET) != 0) {
+            fclose(f);
+            return fail(err, errcap, path, "cannot seek back to the data");
+        }
+    }
+    if (end >= pos && pos >= 0 && (unsigned long long)(end - pos) < (unsigned long long)count * (unsigned)elem) {
         fclose(f);
         return fail(err, errcap, path, "data shorter than its shape says");
     }

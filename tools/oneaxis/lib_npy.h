@@ -6,6 +6,7 @@
 #define LIB_NPY_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 typedef struct {
     double *data;   /* rows * cols values, row-major */
@@ -15,6 +16,10 @@ typedef struct {
 
 /* Load path into arr (converted to double). 0, or -1 with err set to one line. */
 int oa_npy_load(const char *path, oa_npy_t *arr, char *err, size_t errcap);
+
+/* The same from an open stream (closed before it returns), path naming it in err; a
+ * seekable stream's size is checked against the shape before anything is allocated. */
+int oa_npy_read(FILE *f, const char *path, oa_npy_t *arr, char *err, size_t errcap);
 
 void oa_npy_free(oa_npy_t *arr);
 
