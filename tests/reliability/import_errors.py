@@ -23,6 +23,7 @@ Cases (issue 14, item 7):
   utc-malformed     checksum-valid GGAs timed -10000 and 1200nan (was: hour -1: the rest a day on)
   long-line         NMEA lines of 200 and 600 characters (was: N records replay refuses)
   binary-line       a 150-byte line with noise, a line with a NUL (was: cut to 108 bytes, cut at the NUL)
+  unreadable        --nmea and --accel naming a directory (was: "no time-stamped NMEA sentence")
   cr-only           the capture with CR-only line ends (was: one line kept, the rest dropped uncounted)
   nmea-days         valid UTCs alternating 13:00 / 00:00: a midnight each, 3 days (was: stamps 3 days on)
   imu-far           an IMU time of t0 + 5e8 s (was: an endless 32-bit loop counter)
@@ -300,6 +301,17 @@ def case_binary_line(c, d):
     return f"U records of {len(U[0])} and {len(U[1])} bytes, lines rejected by the core {j['core']['lines_rejected']}"
 
 
+def case_unreadable(c, d):
+    csv = os.path.join(d, "accel.csv")
+    accel_csv(csv, [i / 50.0 for i in range(3000)])
+    out = []
+    for nmea, acc in ((d, csv), (os.path.join(c.data, "gpsd", "garmin15x.log"), d)):
+        rc, err = nmea_import(c, d, nmea, acc, "x.log")
+        expect(rc == 1 and f"{d}: read error: Is a directory" in err, f"exit {rc}: {err.strip()}")
+        out.append(err.strip().splitlines()[-1])
+    return "exit 1: " + " / ".join(out)
+
+
 def case_cr_only(c, d):
     csv = os.path.join(d, "accel.csv")
     clean = clean_nmea(c, d, csv)
@@ -492,7 +504,7 @@ CASES = {
     "gnss-csv-before": case_gnss_csv_before, "gnss-csv-huge": case_gnss_csv_huge,
     "gnss-csv-coarse": case_gnss_csv_coarse, "bad-checksum": case_bad_checksum,
     "utc-malformed": case_utc_malformed, "long-line": case_long_line,
-    "binary-line": case_binary_line, "cr-only": case_cr_only, "nmea-days": case_nmea_days,
+    "binary-line": case_binary_line, "unreadable": case_unreadable, "cr-only": case_cr_only, "nmea-days": case_nmea_days,
     "imu-far": case_imu_far, "imu-backwards": case_imu_backwards, "gnss-before-t0": case_gnss_before_t0,
     "accel-nan": case_accel_nan, "gnss-nan": case_gnss_nan, "can-gyro-nan": case_can_gyro_nan,
     "shape-3d": case_shape_3d, "shape-py2": case_shape_py2,
