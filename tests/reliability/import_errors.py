@@ -17,6 +17,7 @@ Cases (issue 14, item 7):
   accel-gap         a 1000 s gap in the accelerometer CSV: left out and counted, not 10^4 samples
   gnss-csv-far      a --gnss-csv row at 10^7 s, after rows at 1000 s (was: 10^7 seconds walked, exit 0)
   gnss-csv-before   solution seconds before the accelerometer starts: counted
+  bad-date          --date 310299 and 290223 (was: written into every RMC)
   gnss-csv-huge     a --gnss-csv velocity of 1e300 (was: an RMC speed of "inf", 300-digit fields)
   gnss-csv-coarse   --gnss-csv times at 1e17 s, 16 s apart (was: `sec += 1.0` stalled: endless)
   bad-checksum      a bad-checksum $GPGGA,235959 in the capture (was: the rest shifted by a day)
@@ -204,6 +205,23 @@ def case_gnss_csv_coarse(c, d):
     expect(rc == 1, f"exit {rc}, want 1: {err.strip()[-300:]}")
     expect(f"{gnss}:2: time 1e+17 beyond +-1e10 s" in err, f"stderr: {err.strip()}")
     return f"exit 1: {err.strip().splitlines()[-1]}"
+
+
+def case_bad_date(c, d):
+    gnss, csv = os.path.join(d, "gnss.csv"), os.path.join(d, "accel.csv")
+    gnss_rows(gnss, [1000.0 + 0.25 * i for i in range(240)])
+    accel_csv(csv, [1000.0 + i / 50.0 for i in range(3000)])
+    out = []
+    for date, text in (("310299", "--date wants DDMMYY (the RMC date), not '310299'"),
+                       ("290223", "--date 290223: 29 February 2023 is not a date")):
+        rc, err = c.run("import", "nmea-csv", "--gnss-csv", gnss, "--accel", csv, "--date", date,
+                        "-o", os.path.join(d, "date.log"))
+        expect(rc == 2 and text in err, f"--date {date}: exit {rc}: {err.strip()[-300:]}")
+        out.append(err.strip().splitlines()[0])
+    rc, err = c.run("import", "nmea-csv", "--gnss-csv", gnss, "--accel", csv, "--date", "290224",
+                    "-o", os.path.join(d, "date.log"))
+    expect(rc == 0, f"--date 290224 (a leap day): exit {rc}: {err.strip()[-300:]}")
+    return "exit 2: " + " / ".join(out) + "; 290224 accepted"
 
 
 def garmin_lines(c):
@@ -502,7 +520,7 @@ def case_shape_py2(c, d):
 CASES = {
     "accel-span": case_accel_span, "accel-gap": case_accel_gap, "gnss-csv-far": case_gnss_csv_far,
     "gnss-csv-before": case_gnss_csv_before, "gnss-csv-huge": case_gnss_csv_huge,
-    "gnss-csv-coarse": case_gnss_csv_coarse, "bad-checksum": case_bad_checksum,
+    "gnss-csv-coarse": case_gnss_csv_coarse, "bad-date": case_bad_date, "bad-checksum": case_bad_checksum,
     "utc-malformed": case_utc_malformed, "long-line": case_long_line,
     "binary-line": case_binary_line, "unreadable": case_unreadable, "cr-only": case_cr_only, "nmea-days": case_nmea_days,
     "imu-far": case_imu_far, "imu-backwards": case_imu_backwards, "gnss-before-t0": case_gnss_before_t0,

@@ -1241,9 +1241,20 @@ int oa_cmd_import(int argc, char **argv)
             }
             o.have_noise = 1;
         } else if (strcmp(a, "--date") == 0) {
-            int dd, mm, yy;
-            if (strlen(v) != 6 || sscanf(v, "%2d%2d%2d", &dd, &mm, &yy) != 3 || dd < 1 || dd > 31 || mm < 1 || mm > 12) {
+            /* a calendar date (years 80..99 are 19yy, 00..79 20yy, as oa_nmea reads them):
+             * 310299 would be written into every RMC, and a parser that checks dates refuses them all */
+            static const int mdays[12] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+            int dd, mm, yy, digits = strlen(v) == 6;
+            for (int k = 0; k < 6 && digits; k++) {
+                digits = v[k] >= '0' && v[k] <= '9';
+            }
+            if (!digits || sscanf(v, "%2d%2d%2d", &dd, &mm, &yy) != 3 || dd < 1 || mm < 1 || mm > 12 ||
+                dd > mdays[mm - 1]) {
                 return oa_arg_fail("import", usage, "--date wants DDMMYY (the RMC date), not '%s'", v);
+            }
+            int year = yy < 80 ? 2000 + yy : 1900 + yy;
+            if (mm == 2 && dd == 29 && !(year % 4 == 0 && (year % 100 != 0 || year % 400 == 0))) {
+                return oa_arg_fail("import", usage, "--date %s: 29 February %d is not a date", v, year);
             }
             o.date_ddmmyy = v;
         } else if (path_option(&o, a) != NULL) {
