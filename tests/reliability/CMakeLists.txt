@@ -84,7 +84,7 @@ set_tests_properties(reliability.gps_time reliability.gps_speed PROPERTIES FIXTU
   LABELS reliability TIMEOUT 120 PASS_REGULAR_EXPRESSION "gps-glitch: 3 passed, 0 failed")
 
 # Issue 14 item 7: bad input to `oneaxis import` is an error naming the file and the reason, or
-# a skip counted in the import's summary line (import_errors.py: 22 cases on copies of the real
+# a skip counted in the import's summary line (import_errors.py: 23 cases on copies of the real
 # comma2k19 minute and Garmin capture). --limits: each import under RLIMIT_AS 1 GiB and
 # RLIMIT_CPU 60 s, so a runaway import fails its case (not under ASan, whose shadow needs more).
 set(OA_REL_IMPORT ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/import_errors.py --oneaxis $<TARGET_FILE:oneaxis>
@@ -97,11 +97,11 @@ add_test(NAME reliability.import_nmea_csv
           --case gnss-csv-far --case gnss-csv-before --case gnss-csv-huge --case gnss-csv-coarse
           --case bad-date
           --case bad-checksum --case utc-malformed --case long-line --case binary-line --case unreadable
-          --case cr-only --case nmea-days)
+          --case epoch-overrun --case cr-only --case nmea-days)
 add_test(NAME reliability.import_comma2k19
   COMMAND ${OA_REL_IMPORT} --work ${OA_REL_WORK}/import-comma --case imu-far --case imu-backwards
           --case gnss-before-t0 --case accel-nan --case gnss-nan --case can-gyro-nan --case shape-3d --case shape-py2)
 set_tests_properties(reliability.import_nmea_csv PROPERTIES LABELS reliability TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "import-errors: 14 passed, 0 failed")
+  PASS_REGULAR_EXPRESSION "import-errors: 15 passed, 0 failed")
 set_tests_properties(reliability.import_comma2k19 PROPERTIES LABELS reliability TIMEOUT 300
   PASS_REGULAR_EXPRESSION "import-errors: 8 passed, 0 failed")

@@ -25,6 +25,7 @@ Cases (issue 14, item 7):
   long-line         NMEA lines of 200 and 600 characters (was: N records replay refuses)
   binary-line       a 150-byte line with noise, a line with a NUL (was: cut to 108 bytes, cut at the NUL)
   unreadable        --nmea and --accel naming a directory (was: "no time-stamped NMEA sentence")
+  epoch-overrun     1500 lines without a time in one epoch (was: stamped 1.5 s on, into later epochs, uncounted)
   cr-only           the capture with CR-only line ends (was: one line kept, the rest dropped uncounted)
   nmea-days         valid UTCs alternating 13:00 / 00:00: a midnight each, 3 days (was: stamps 3 days on)
   imu-far           an IMU time of t0 + 5e8 s (was: an endless 32-bit loop counter)
@@ -330,6 +331,22 @@ def case_unreadable(c, d):
     return "exit 1: " + " / ".join(out)
 
 
+def case_epoch_overrun(c, d):
+    csv = os.path.join(d, "accel.csv")
+    accel_csv(csv, [i / 50.0 for i in range(3000)])
+    body = "GPGSV,3,1,11,02,60,319,40,05,77,132,34,11,29,052,,12,11,320,"
+    gsv = ("$%s*%s" % (body, checksum(body))).encode()
+    path = os.path.join(d, "many.nmea")
+    with open(path, "wb") as f:
+        f.write(b"\n".join(insert_after(garmin_lines(c), b"$GPRMC", 2, b"\n".join([gsv] * 1500))))
+    rc, err = nmea_import(c, d, path, csv, "many.log")
+    expect(rc == 0, f"exit {rc}: {err.strip()[-300:]}")
+    m = re.search(r"(\d+) stamped 1 s or more after their epoch", err)
+    # the 1000th line of the epoch on: 500 of the inserted and the epoch's own after them
+    expect(m and 500 <= int(m.group(1)) <= 520, f"not counted: {err.strip()}")
+    return err.strip().splitlines()[0][16:]
+
+
 def case_cr_only(c, d):
     csv = os.path.join(d, "accel.csv")
     clean = clean_nmea(c, d, csv)
@@ -522,7 +539,7 @@ CASES = {
     "gnss-csv-before": case_gnss_csv_before, "gnss-csv-huge": case_gnss_csv_huge,
     "gnss-csv-coarse": case_gnss_csv_coarse, "bad-date": case_bad_date, "bad-checksum": case_bad_checksum,
     "utc-malformed": case_utc_malformed, "long-line": case_long_line,
-    "binary-line": case_binary_line, "unreadable": case_unreadable, "cr-only": case_cr_only, "nmea-days": case_nmea_days,
+    "binary-line": case_binary_line, "unreadable": case_unreadable, "epoch-overrun": case_epoch_overrun, "cr-only": case_cr_only, "nmea-days": case_nmea_days,
     "imu-far": case_imu_far, "imu-backwards": case_imu_backwards, "gnss-before-t0": case_gnss_before_t0,
     "accel-nan": case_accel_nan, "gnss-nan": case_gnss_nan, "can-gyro-nan": case_can_gyro_nan,
     "shape-3d": case_shape_3d, "shape-py2": case_shape_py2,

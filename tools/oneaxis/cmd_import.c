@@ -795,6 +795,7 @@ typedef struct {
     unsigned too_long;     /* longer than an N record holds: skipped */
     unsigned cut_at_cr;    /* text after a CR inside the line, dropped with it */
     unsigned too_late;     /* stamped more than IMPORT_MAX_SPAN_S into the log: skipped */
+    unsigned overrun;      /* the 1000th and later line of one epoch: stamped a second or more after it */
 } nmea_counts_t;
 
 /* Raw NMEA lines: each at its epoch's UTC plus the receive delay, 1 ms apart within it. */
@@ -861,6 +862,9 @@ static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, nmea_c
             continue;
         }
         double t_csv = o->utc_time ? epoch_utc : epoch_utc - utc0;
+        /* 1 ms apart keeps the file's order while an epoch has fewer than 1000 lines; more
+         * (a long stretch without a time) run into the next second: counted, not hidden */
+        c->overrun += within >= 1000u;
         double t = t_csv - t0 + o->delay_s + 0.001 * within++;
         if (t < 0) {
             c->skipped++;
@@ -1087,8 +1091,8 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
         if (o->nmea) {
             fprintf(stderr, "%u as raw U bytes: not printable; %u failed the line check: kept, no time taken from "
                     "them; %u skipped; %u longer than %d characters skipped; %u cut at a CR; %u after the log's 2 days "
-                    "skipped)", nc.raw_lines, nc.not_accepted, nc.skipped, nc.too_long, OA_REPLAY_NMEA_MAX,
-                    nc.cut_at_cr, nc.too_late);
+                    "skipped; %u stamped 1 s or more after their epoch)", nc.raw_lines, nc.not_accepted, nc.skipped,
+                    nc.too_long, OA_REPLAY_NMEA_MAX, nc.cut_at_cr, nc.too_late, nc.overrun);
         } else {
             fprintf(stderr, "%u seconds without a solution, %u before the log)", gaps, gnss_before);
         }
