@@ -22,6 +22,8 @@
 #include "lib_args.h"
 #include "lib_npy.h"
 #include "lib_sim.h"
+#include "oa_line.h"
+#include "oa_replay_log.h"
 
 int oa_cmd_import(int argc, char **argv);
 
@@ -34,6 +36,16 @@ static const char usage[] =
     "[--receive-delay S] [--gps-latency-ms N] -o OUT";
 
 #define RATE_HZ 10
+/* The longest log one import writes: 2 days (a day of driving fits; 1.7 M samples: 245 MB
+ * peak with a gyro while the lines are sorted). A longer recording is split and imported in
+ * parts. */
+#define IMPORT_MAX_SPAN_S 172800.0
+/* nmea-csv: accelerometer (and gyro) rows at most this far apart are interpolated into the
+ * samples between them (loggers down to 0.2 Hz); a longer gap is left out, as comma2k19's. */
+#define IMPORT_MAX_GAP_S 5.0
+/* nmea-csv: a CSV time (after --time-offset) beyond +-10^10 s (317 years: Unix seconds fit,
+ * milliseconds do not) is an error; a double still resolves 2 us there. */
+#define IMPORT_MAX_TIME_S 1e10
 #define G_MPS2 9.80665
 #define PI 3.14159265358979323846
 
@@ -78,11 +90,18 @@ typedef struct {
 static void add_line(lines_t *l, uint64_t t_us, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 static void add_line(lines_t *l, uint64_t t_us, const char *fmt, ...)
 {
-    char buf[256];
+    /* the longest record: a U of 162 bytes (a 160-character line and CR LF), 2 + 324
+     * characters; a longer one would be a bug here, and is said, not cut silently */
+    char buf[512];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
+    int n = vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
+    if (n < 0 || (size_t)n >= sizeof buf) {
+        fprintf(stderr, "oneaxis import: internal error: a record of %d characters (at most %zu)\n", n,
+                sizeof buf - 1);
+        exit(1);
+    }
     if (l->n == l->cap) {
         l->cap = l->cap ? l->cap * 2 : 4096;
         l->v = realloc(l->v, l->cap * sizeof *l->v);
@@ -111,7 +130,11 @@ static int write_lines(lines_t *l, const char *header_comment, const char *outpa
     qsort(l->v, l->n, sizeof *l->v, cmp_line);
     FILE *out = strcmp(outpath, "-") == 0 ? stdout : fopen(outpath, "w");
     if (out == NULL) {
-        fprintf(stderr, "oneaxis import: cannot write '%s'\n", outpath);
+        fprintf(stderr, "oneaxis import: cannot write '%s': %s\n", outpath, strerror(errno));
+        for (size_t i = 0; i < l->n; i++) {
+            free(l->v[i].text);
+        }
+        free(l->v);
         return 1;
     }
     fprintf(out, "#oneaxis-log 1\n# %s\n", header_comment);
@@ -135,10 +158,15 @@ static int write_lines(lines_t *l, const char *header_comment, const char *outpa
  * (ok), the XOR of the three bytes; a rate beyond +-327 deg/s is clamped (counted). */
 static void add_gyro(lines_t *l, uint64_t t_us, uint32_t index, double rate_dps, unsigned *clamped)
 {
-    long raw = lround(rate_dps * 100.0);
-    if (raw > 32767 || raw < -32768) {
+    /* clamped before the rounding: lround of 1e300 is undefined (the same codes as
+     * lround-then-clamp for every rate lround can take) */
+    double x = rate_dps * 100.0;
+    long raw;
+    if (x >= 32767.5 || x <= -32768.5) {
         (*clamped)++;
-        raw = raw > 32767 ? 32767 : -32768;
+        raw = x > 0 ? 32767 : -32768;
+    } else {
+        raw = lround(x);
     }
     unsigned u = (unsigned)(raw & 0xffff), b0 = u >> 8, b1 = u & 0xffu;
     add_line(l, t_us, "G %u %02X%02X00%02X", (unsigned)index, b0, b1, b0 ^ b1);
@@ -187,30 +215,111 @@ static void fmt_latlon(char *buf, size_t cap, double deg, int lon)
     snprintf(buf, cap, lon ? "%03d%08.5f,%c" : "%02d%08.5f,%c", d, m, lon ? (deg < 0 ? 'W' : 'E') : (deg < 0 ? 'S' : 'N'));
 }
 
+/* A comma2k19 time array: one column, every time finite and later than the one before (the
+ * 0.1 s bins walk through it once). 0, or -1 after naming the file, the row and the reason. */
+static int check_times(const char *pl, const char *stream, const oa_npy_t *t, int increasing)
+{
+    if (t->cols != 1) {
+        fprintf(stderr, "oneaxis import: %s/%s/t: %zu columns: the times are one column\n", pl, stream, t->cols);
+        return -1;
+    }
+    for (size_t i = 0; i < t->rows && increasing; i++) {
+        if (!isfinite(t->data[i])) {
+            fprintf(stderr, "oneaxis import: %s/%s/t: row %zu: time %f is not a number\n", pl, stream, i, t->data[i]);
+            return -1;
+        }
+        if (i > 0 && t->data[i] <= t->data[i - 1]) {
+            fprintf(stderr, "oneaxis import: %s/%s/t: row %zu: time %.6f does not increase (row %zu: %.6f)\n", pl,
+                    stream, i, t->data[i], i - 1, t->data[i - 1]);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* A GNSS row the sentences can carry: finite, on the globe, a ground speed and a height a
+ * u-blox reports (its limits: 500 m/s, 50 km), a bearing in +-360 deg, a UTC from 1970 to 9999. */
+static int gnss_row_ok(const double *g)
+{
+    for (int k = 0; k < 6; k++) {
+        if (!isfinite(g[k])) {
+            return 0;
+        }
+    }
+    return fabs(g[0]) <= 90.0 && fabs(g[1]) <= 180.0 && g[2] >= 0.0 && g[2] <= 500.0 && g[4] >= -1000.0 &&
+           g[4] <= 50000.0 && fabs(g[5]) <= 360.0 && g[3] >= 0.0 && g[3] < 253402300800000.0;
+}
+
+static int comma_body(const char *dir, const char *pl, double latency_ms, const char *outpath, oa_npy_t *pat,
+                      oa_npy_t *pav, oa_npy_t *pgt, oa_npy_t *pgv, oa_npy_t *pct, oa_npy_t *pcv, oa_npy_t *pyt,
+                      oa_npy_t *pyv);
+
 static int import_comma(const char *dir, double latency_ms, const char *outpath)
 {
     char pl[1024];
     snprintf(pl, sizeof pl, "%s/processed_log", dir);
-    oa_npy_t at, av, gt, gv, ct, cv;
-    if (load_stream(pl, "IMU/accelerometer", &at, &av) != 0) {
+    /* zeroed, so that every return frees all of them (oa_npy_free of an empty one is a no-op) */
+    oa_npy_t at = {0}, av = {0}, gt = {0}, gv = {0}, ct = {0}, cv = {0}, yt = {0}, yv = {0};
+    int rc = comma_body(dir, pl, latency_ms, outpath, &at, &av, &gt, &gv, &ct, &cv, &yt, &yv);
+    oa_npy_free(&at), oa_npy_free(&av), oa_npy_free(&gt), oa_npy_free(&gv), oa_npy_free(&ct), oa_npy_free(&cv);
+    oa_npy_free(&yt), oa_npy_free(&yv);
+    return rc;
+}
+
+static int comma_body(const char *dir, const char *pl, double latency_ms, const char *outpath, oa_npy_t *pat,
+                      oa_npy_t *pav, oa_npy_t *pgt, oa_npy_t *pgv, oa_npy_t *pct, oa_npy_t *pcv, oa_npy_t *pyt,
+                      oa_npy_t *pyv)
+{
+    if (load_stream(pl, "IMU/accelerometer", pat, pav) != 0 || load_stream(pl, "GNSS/live_gnss_ublox", pgt, pgv) != 0 ||
+        load_stream(pl, "CAN/speed", pct, pcv) != 0) {
         return 1;
     }
-    if (load_stream(pl, "GNSS/live_gnss_ublox", &gt, &gv) != 0) {
-        return 1;
-    }
-    if (load_stream(pl, "CAN/speed", &ct, &cv) != 0) {
-        return 1;
-    }
+    const oa_npy_t at = *pat, av = *pav, gt = *pgt, gv = *pgv, ct = *pct, cv = *pcv;
     if (av.cols < 1 || gv.cols < 6 || at.rows < 20 || gt.rows < 20) {
-        fprintf(stderr, "oneaxis import: %s: unexpected array shapes\n", pl);
+        fprintf(stderr, "oneaxis import: %s: unexpected array shapes (accelerometer %zu x %zu, want 20+ rows; "
+                "GNSS %zu x %zu, want 20+ rows of 6)\n", pl, at.rows, av.cols, gt.rows, gv.cols);
         return 1;
     }
     /* the IMU's gyro, sampled with the accelerometer: its pitch rate (about the device's
-     * right axis, positive nose up) becomes the G record of each sample (docs/log-format.md) */
-    oa_npy_t yt, yv;
-    int have_gyro = load_stream(pl, "IMU/gyro", &yt, &yv) == 0 && yt.rows == at.rows && yv.cols >= 2;
+     * right axis, positive nose up) becomes the G record of each sample (docs/log-format.md).
+     * A segment without IMU/gyro has no G records; one that has a bad gyro is an error */
+    char gyro_t[1100];
+    snprintf(gyro_t, sizeof gyro_t, "%s/IMU/gyro/t", pl);
+    FILE *probe = fopen(gyro_t, "rb");
+    int have_gyro = probe != NULL;
+    if (probe != NULL) {
+        fclose(probe);
+        if (load_stream(pl, "IMU/gyro", pyt, pyv) != 0) {
+            return 1;
+        }
+        if (pyt->rows != at.rows || pyv->cols < 2) {
+            fprintf(stderr, "oneaxis import: %s/IMU/gyro: %zu rows of %zu, want the accelerometer's %zu rows of 3\n", pl,
+                    pyt->rows, pyv->cols, at.rows);
+            return 1;
+        }
+    }
+    const oa_npy_t yv = *pyv;
+    /* the IMU times are the samples' clock: bad ones are an error (a NaN or a step back would
+     * put rows into the wrong bins); GNSS and CAN rows stand alone and are skipped, counted */
+    if (check_times(pl, "IMU/accelerometer", &at, 1) != 0 || check_times(pl, "GNSS/live_gnss_ublox", &gt, 0) != 0 ||
+        check_times(pl, "CAN/speed", &ct, 0) != 0) {
+        return 1;
+    }
+    /* time zero: the first IMU or GNSS time (a GNSS start that is not a time, or days before
+     * the IMU's, is not this drive's: its rows are skipped below) */
+    double t0 = at.data[0];
+    if (isfinite(gt.data[0]) && gt.data[0] < t0 && t0 - gt.data[0] <= IMPORT_MAX_SPAN_S) {
+        t0 = gt.data[0];
+    }
+    for (size_t i = 0; i < at.rows; i++) {
+        if (at.data[i] - t0 > IMPORT_MAX_SPAN_S) {
+            fprintf(stderr, "oneaxis import: %s/IMU/accelerometer/t: row %zu: time %.6f is %.0f s after the log's "
+                    "start: one import covers at most %.0f s (2 days); split the recording and import each part\n",
+                    pl, i, at.data[i], at.data[i] - t0, IMPORT_MAX_SPAN_S);
+            return 1;
+        }
+    }
     lines_t l = {0};
-    double t0 = at.data[0] < gt.data[0] ? at.data[0] : gt.data[0];
     add_line(&l, 0, "M source comma2k19 %s", dir);
     add_line(&l, 0, "M sample_rate_hz %d", RATE_HZ);
     add_line(&l, 0, "M gps_latency_ms %.0f", latency_ms);
@@ -221,51 +330,80 @@ static int import_comma(const char *dir, double latency_ms, const char *outpath)
     size_t j = 0;
     uint32_t index = 0;
     unsigned clamped = 0; /* codes at the ADC's rails, gyro rates beyond the record's range */
+    unsigned imu_bad = 0, gyro_bad = 0, gnss_bad = 0, can_bad = 0; /* rows not finite or outside the log */
     double t_end = at.data[at.rows - 1] - t0;
-    /* bin edges by multiplication, not by summing 0.1: no drift over a long log */
-    for (uint32_t k = 0; (k + 1) * 0.1 <= t_end + 1e-9; k++) {
+    /* bin edges by multiplication, not by summing 0.1: no drift over a long log. The span
+     * (at most IMPORT_MAX_SPAN_S) bounds k; an empty stretch is jumped over, so the work
+     * follows the rows, not the seconds */
+    for (uint64_t k = 0; (k + 1) * 0.1 <= t_end + 1e-9; k++) {
         double bin = k * 0.1;
         double sum = 0, sum_pitch = 0;
-        int n = 0;
+        int n = 0, n_pitch = 0;
         while (j < at.rows && at.data[j] - t0 < bin + 0.1 - 1e-9) {
             if (at.data[j] - t0 >= bin - 1e-9) {
-                sum += av.data[j * av.cols + 0];
-                if (have_gyro) {
-                    sum_pitch += yv.data[j * yv.cols + 1];
+                /* a NaN or inf would make the bin's code undefined: the row is left out */
+                if (isfinite(av.data[j * av.cols + 0])) {
+                    sum += av.data[j * av.cols + 0];
+                    n++;
+                } else {
+                    imu_bad++;
                 }
-                n++;
+                if (have_gyro && isfinite(yv.data[j * yv.cols + 1])) {
+                    sum_pitch += yv.data[j * yv.cols + 1];
+                    n_pitch++;
+                } else if (have_gyro) {
+                    gyro_bad++;
+                }
             }
             j++;
         }
         if (n == 0) {
-            continue; /* a gap in the IMU stream stays a gap: the core sees a missing index */
+            /* a gap in the IMU stream stays a gap: the core sees a missing index. Go on two
+             * bins before the next row's (never past it, whatever the rounding) */
+            if (j < at.rows) {
+                uint64_t next = (uint64_t)floor((at.data[j] - t0 + 1e-9) / 0.1);
+                if (next > k + 2) {
+                    k = next - 2;
+                }
+            }
+            continue;
         }
-        if (have_gyro) {
-            add_gyro(&l, (uint64_t)llround((bin + 0.1) * 1e6), index, sum_pitch / n * 180.0 / PI, &clamped);
+        if (have_gyro && n_pitch > 0) {
+            add_gyro(&l, (uint64_t)llround((bin + 0.1) * 1e6), index, sum_pitch / n_pitch * 180.0 / PI, &clamped);
         }
         add_line(&l, (uint64_t)llround((bin + 0.1) * 1e6), "A %u %u", (unsigned)index,
                  accel_code(&board_sensor, sum / n, &clamped));
         index = (uint32_t)llround((bin + 0.1) * RATE_HZ);
     }
-    /* GNSS: one fix per UTC second (u-blox at 10 Hz; keep the one on the second) */
+    /* GNSS: one fix per UTC second (u-blox at 10 Hz; keep the one on the second). A row the
+     * sentences cannot carry (a NaN, inf, a speed or UTC out of range) or a time outside the
+     * log is skipped and counted: it would be "nan" in a sentence or a stamp of 2^64 us */
     long long last_sec = -1;
     unsigned epochs = 0;
     for (size_t i = 0; i < gt.rows; i++) {
         const double *g = &gv.data[i * gv.cols];
+        double dt = gt.data[i] - t0;
+        struct tm tm;
+        if (!(dt >= 0.0 && dt <= IMPORT_MAX_SPAN_S) || !gnss_row_ok(g)) {
+            gnss_bad++;
+            continue;
+        }
         double utc_ms = g[3];
         long long sec = (long long)llround(utc_ms / 1000.0);
         if (fabs(utc_ms - (double)sec * 1000.0) > 50.0 || sec == last_sec) {
             continue;
         }
-        last_sec = sec;
         time_t tt = (time_t)sec;
-        struct tm tm;
-        gmtime_r(&tt, &tm);
+        if (gmtime_r(&tt, &tm) == NULL) {
+            gnss_bad++;
+            continue;
+        }
+        last_sec = sec;
         char lat[24], lon[24], s[160];
         fmt_latlon(lat, sizeof lat, g[0], 0);
         fmt_latlon(lon, sizeof lon, g[1], 1);
         double speed = g[2], bearing = g[5] * PI / 180.0;
-        uint64_t t_us = (uint64_t)llround((gt.data[i] - t0) * 1e6);
+        uint64_t t_us = (uint64_t)llround(dt * 1e6);
         snprintf(s, sizeof s, "$GPGGA,%02d%02d%02d.00,%s,%s,1,10,0.9,%.1f,M,-32.0,M,,", tm.tm_hour, tm.tm_min,
                  tm.tm_sec, lat, lon, g[4]);
         oa_sim_nmea_finish(s, sizeof s);
@@ -283,18 +421,22 @@ static int import_comma(const char *dir, double latency_ms, const char *outpath)
         add_line(&l, t_us + 4000u, "N %s", s);
         epochs++;
     }
+    /* CAN speed: a reference, so a NaN, a speed beyond 500 m/s or a time outside the log is
+     * skipped and counted (an "R nan" record would stop the replay) */
+    unsigned cans = 0;
     for (size_t i = 0; i < ct.rows; i++) {
-        double t = ct.data[i] - t0;
-        if (t >= 0) {
-            add_line(&l, (uint64_t)llround(t * 1e6), "R %.4f", cv.data[i * cv.cols]);
+        double t = ct.data[i] - t0, v = cv.data[i * cv.cols];
+        if (t >= 0 && t <= IMPORT_MAX_SPAN_S && isfinite(v) && fabs(v) <= 500.0) {
+            add_line(&l, (uint64_t)llround(t * 1e6), "R %.4f", v);
+            cans++;
+        } else {
+            can_bad++;
         }
     }
-    fprintf(stderr, "oneaxis import: %u samples (10 Hz from %zu IMU rows), %u GPS epochs, %zu CAN speeds, %u values "
-            "clamped\n", index, at.rows, epochs, ct.rows, clamped);
-    oa_npy_free(&at), oa_npy_free(&av), oa_npy_free(&gt), oa_npy_free(&gv), oa_npy_free(&ct), oa_npy_free(&cv);
-    if (have_gyro) {
-        oa_npy_free(&yt), oa_npy_free(&yv);
-    }
+    fprintf(stderr, "oneaxis import: %u samples (10 Hz from %zu IMU rows), %u GPS epochs, %u CAN speeds, %u values "
+            "clamped; skipped: %u IMU rows, %u gyro rows (not finite), %u GNSS rows, %u CAN rows (not finite, out "
+            "of range or outside the log's time)\n", index, at.rows, epochs, cans, clamped, imu_bad, gyro_bad,
+            gnss_bad, can_bad);
     return write_lines(&l, "imported by oneaxis import comma2k19", outpath);
 }
 
@@ -318,6 +460,22 @@ static int nmea_utc(const char *line, double *utc_s)
         if (f == NULL) {
             return -1;
         }
+    }
+    /* hhmmss[.s...] and nothing else: sscanf alone took "-10000" as hour -1 and "1200nan"
+     * as a NaN second (a checksum does not make a field well-formed) */
+    const char *p = f;
+    for (int k = 0; k < 6; k++, p++) {
+        if (*p < '0' || *p > '9') {
+            return -1;
+        }
+    }
+    if (*p == '.') {
+        do {
+            p++;
+        } while (*p >= '0' && *p <= '9');
+    }
+    if (*p != ',' && *p != '*' && *p != '\0') {
+        return -1;
     }
     int hh, mm;
     double ss;
@@ -424,7 +582,7 @@ static int csv_load(csv_t *c, const char *path, const char *time_spec, const cha
     }
     c->ncols = nspec;
     int nnames = 0, col[CSV_MAX_COLS], tcol = -1, resolved = 0;
-    size_t lineno = 0;
+    size_t lineno = 0, first_line = 0;
     while (fgets(line, sizeof line, f)) {
         lineno++;
         if (strchr(line, '\n') == NULL && !feof(f)) {
@@ -472,8 +630,23 @@ static int csv_load(csv_t *c, const char *path, const char *time_spec, const cha
             continue;
         }
         t += offset_s;
+        if (fabs(t) > IMPORT_MAX_TIME_S) {
+            /* 0.1 s bins and whole seconds need the resolution of a double below 10^10 s */
+            fprintf(stderr, "oneaxis import: %s:%zu: time %g beyond +-1e10 s: the times are seconds (in ms or us? "
+                    "divide them; --time-offset to move them)\n", path, lineno, t - offset_s);
+            goto fail;
+        }
         if (c->n > 0 && t <= c->t[c->n - 1]) {
             fprintf(stderr, "oneaxis import: %s:%zu: time %.6f does not increase\n", path, lineno, t - offset_s);
+            goto fail;
+        }
+        if (c->n == 0) {
+            first_line = lineno;
+        } else if (t - c->t[0] > IMPORT_MAX_SPAN_S) {
+            /* two rows 10^7 s apart asked for 10^8 samples (3.6 GB) before */
+            fprintf(stderr, "oneaxis import: %s:%zu: time %.6f is %.0f s after the first row's (line %zu): one import "
+                    "covers at most %.0f s (2 days); split the CSV and import each part\n", path, lineno,
+                    t - offset_s, t - c->t[0], first_line, IMPORT_MAX_SPAN_S);
             goto fail;
         }
         if (c->n == c->cap) {
@@ -488,6 +661,10 @@ static int csv_load(csv_t *c, const char *path, const char *time_spec, const cha
         c->t[c->n] = t;
         memcpy(&c->v[c->n * (size_t)nspec], v, (size_t)nspec * sizeof *v);
         c->n++;
+    }
+    if (ferror(f)) {
+        fprintf(stderr, "oneaxis import: %s: read error: %s\n", path, strerror(errno));
+        goto fail;
     }
     fclose(f);
     if (c->n < 2) {
@@ -510,7 +687,8 @@ static void csv_free(csv_t *c)
 
 /* Column k of csv c over the sample interval [from, to): the mean of its rows there, or
  * (none there: a logger slower than 10 Hz) the series interpolated at the middle, counted in
- * *interpolated; NAN outside the series' time span. *j walks forward through the rows. */
+ * *interpolated; NAN outside the series' time span and inside a gap of more than
+ * IMPORT_MAX_GAP_S. *j walks forward through the rows. */
 static double bin_value(const csv_t *c, int k, size_t *j, double from, double to, unsigned *interpolated)
 {
     double sum = 0;
@@ -530,6 +708,9 @@ static double bin_value(const csv_t *c, int k, size_t *j, double from, double to
         return NAN;
     }
     size_t a = *j > 0 ? *j - 1 : 0, b = a + 1 < c->n ? a + 1 : a;
+    if (c->t[b] - c->t[a] > IMPORT_MAX_GAP_S) {
+        return NAN; /* a gap, not a slow logger: nothing to interpolate */
+    }
     const double va = c->v[a * (size_t)c->ncols + (size_t)k], vb = c->v[b * (size_t)c->ncols + (size_t)k];
     (*interpolated)++;
     return c->t[b] == c->t[a] ? va : va + (vb - va) * (mid - c->t[a]) / (c->t[b] - c->t[a]);
@@ -551,9 +732,74 @@ typedef struct {
     sensor_t sensor;
 } nmea_csv_opts_t;
 
+/* Whether the core's line reader (oa_line, the board's defaults: checksum required, at most
+ * OA_NMEA_LINE_MAX characters) accepts line as a sentence; its text in *sentence. Only such
+ * a sentence gives the import its time: a bad-checksum $GPGGA,235959 shifted every later
+ * line by a day before. */
+static int core_accepts(const char *line, size_t len, const char **sentence)
+{
+    static char buf[OA_NMEA_LINE_MAX + 1];
+    oa_line_config_t cfg;
+    oa_line_t reader;
+    oa_line_default_config(&cfg);
+    cfg.buffer = buf;
+    cfg.buffer_size = sizeof buf;
+    if (oa_line_init(&reader, &cfg) != OA_OK) {
+        return 0;
+    }
+    for (size_t i = 0; i < len; i++) {
+        (void)oa_line_feed(&reader, (uint8_t)line[i]);
+    }
+    if (oa_line_feed(&reader, (uint8_t)'\n') != OA_LINE_SENTENCE) {
+        return 0;
+    }
+    *sentence = oa_line_sentence(&reader, NULL);
+    return 1;
+}
+
+/* One line of f up to its LF, or up to a CR that a '$' follows (CR-only line ends, one
+ * line gluing the next on after a CR: the next sentence starts there), however long: at
+ * most cap - 1 bytes kept in buf (NULs included), *len the bytes kept, the return value the
+ * line's whole length (SIZE_MAX at the end of the file). */
+static size_t read_line(FILE *f, char *buf, size_t cap, size_t *len)
+{
+    size_t n = 0;
+    int ch = EOF;
+    while ((ch = getc(f)) != EOF && ch != '\n') {
+        if (ch == '\r') {
+            int next = getc(f);
+            if (next != EOF) {
+                (void)ungetc(next, f);
+            }
+            if (next == '$') {
+                break;
+            }
+        }
+        if (n < cap - 1) {
+            buf[n] = (char)ch;
+        }
+        n++;
+    }
+    if (ch == EOF && n == 0) {
+        return SIZE_MAX;
+    }
+    *len = n < cap - 1 ? n : cap - 1;
+    buf[*len] = '\0';
+    return n;
+}
+
+/* What add_nmea_file counted (the import's summary line). */
+typedef struct {
+    unsigned kept, skipped, raw_lines;
+    unsigned not_accepted; /* kept, but the core's line reader refuses them: no time from them */
+    unsigned too_long;     /* longer than an N record holds: skipped */
+    unsigned cut_at_cr;    /* text after a CR inside the line, dropped with it */
+    unsigned too_late;     /* stamped more than IMPORT_MAX_SPAN_S into the log: skipped */
+    unsigned overrun;      /* the 1000th and later line of one epoch: stamped a second or more after it */
+} nmea_counts_t;
+
 /* Raw NMEA lines: each at its epoch's UTC plus the receive delay, 1 ms apart within it. */
-static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, unsigned *kept, unsigned *skipped,
-                         unsigned *raw_lines)
+static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, nmea_counts_t *c)
 {
     FILE *fn = fopen(o->nmea, "r");
     if (fn == NULL) {
@@ -561,22 +807,44 @@ static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, unsign
         return -1;
     }
     char buf[512];
+    size_t len, whole;
     double utc0 = NAN, epoch_utc = NAN, prev_utc = NAN, day = 0;
     unsigned within = 0;
-    while (fgets(buf, sizeof buf, fn)) {
-        buf[strcspn(buf, "\r\n")] = '\0';
+    while ((whole = read_line(fn, buf, sizeof buf, &len)) != SIZE_MAX) {
+        /* the line ends at its first CR (CR LF endings); text after a CR is counted */
+        char *cr = memchr(buf, '\r', len);
+        if (cr != NULL) {
+            size_t at = (size_t)(cr - buf), k = at;
+            while (k < len && buf[k] == '\r') {
+                k++;
+            }
+            if (k < len || whole > len) {
+                c->cut_at_cr++;
+            }
+            len = whole = at;
+            buf[len] = '\0';
+        }
         if (buf[0] != '$') {
-            if (buf[0] != '\0' && buf[0] != '#') {
-                (*skipped)++;
+            if (len != 0 && buf[0] != '#') {
+                c->skipped++;
             }
             continue;
         }
+        if (whole > OA_REPLAY_NMEA_MAX) {
+            c->too_long++; /* no N record holds it (and the core's reader would refuse it) */
+            continue;
+        }
         int printable = 1;
-        for (const char *p = buf; *p; p++) {
-            printable &= (unsigned char)*p >= 0x20 && (unsigned char)*p <= 0x7e;
+        for (size_t k = 0; k < len; k++) {
+            printable &= (unsigned char)buf[k] >= 0x20 && (unsigned char)buf[k] <= 0x7e;
+        }
+        const char *sentence = NULL;
+        int accepted = printable && core_accepts(buf, len, &sentence);
+        if (printable && !accepted) {
+            c->not_accepted++;
         }
         double u;
-        if (nmea_utc(buf, &u) == 0) {
+        if (accepted && nmea_utc(sentence, &u) == 0) {
             if (!isnan(prev_utc) && u + day < prev_utc - 43200.0) {
                 day += 86400.0; /* midnight */
             }
@@ -590,34 +858,47 @@ static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, unsign
             epoch_utc = prev_utc = u;
         }
         if (isnan(epoch_utc)) {
-            (*skipped)++; /* before the first time-stamped sentence */
+            c->skipped++; /* before the first time-stamped sentence */
             continue;
         }
         double t_csv = o->utc_time ? epoch_utc : epoch_utc - utc0;
+        /* 1 ms apart keeps the file's order while an epoch has fewer than 1000 lines; more
+         * (a long stretch without a time) run into the next second: counted, not hidden */
+        c->overrun += within >= 1000u;
         double t = t_csv - t0 + o->delay_s + 0.001 * within++;
         if (t < 0) {
-            (*skipped)++;
+            c->skipped++;
+            continue;
+        }
+        if (t > IMPORT_MAX_SPAN_S) {
+            c->too_late++; /* days of midnights (or a file of many days): beyond what one import covers */
             continue;
         }
         if (printable) {
             add_line(l, (uint64_t)llround(t * 1e6), "N %s", buf);
         } else {
-            /* binary noise in a line: kept as the raw bytes it was (U record), so the core's
-             * line reader meets it as the board's would */
-            char hex[2 * 110 + 1];
-            size_t n = strlen(buf), k = 0;
-            for (size_t b = 0; b < n && b < 108; b++) {
+            /* binary noise in a line: kept as the raw bytes it was (U record: the whole line, a
+             * NUL too, and CR LF), so the core's line reader meets it as the board's would */
+            char hex[2 * (OA_REPLAY_NMEA_MAX + 2) + 1];
+            size_t k = 0;
+            for (size_t b = 0; b < len; b++) {
                 k += (size_t)snprintf(hex + k, sizeof hex - k, "%02x", (unsigned char)buf[b]);
             }
             snprintf(hex + k, sizeof hex - k, "0d0a");
             add_line(l, (uint64_t)llround(t * 1e6), "U %s", hex);
-            (*raw_lines)++;
+            c->raw_lines++;
         }
-        (*kept)++;
+        c->kept++;
     }
+    int read_error = ferror(fn);
     fclose(fn);
-    if (*kept == 0) {
-        fprintf(stderr, "oneaxis import: %s: no time-stamped NMEA sentence (GGA, RMC or GLL)\n", o->nmea);
+    if (read_error) {
+        fprintf(stderr, "oneaxis import: %s: read error: %s\n", o->nmea, strerror(errno));
+        return -1;
+    }
+    if (c->kept == 0) {
+        fprintf(stderr, "oneaxis import: %s: no time-stamped NMEA sentence (GGA, RMC or GLL) the core's line "
+                "reader accepts\n", o->nmea);
         return -1;
     }
     return 0;
@@ -628,7 +909,8 @@ static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, unsign
  * PGRMV (lib_sim), stamped at that second + the latency. With --gps-noise, white noise of a
  * consumer receiver is added (velocity 0.1 m/s per horizontal axis, 0.15 up, as the
  * simulator's receiver at 3x; position 2 m, height 3 m). */
-static int add_gnss_csv(lines_t *l, const nmea_csv_opts_t *o, double t0, unsigned *epochs, unsigned *gaps)
+static int add_gnss_csv(lines_t *l, const nmea_csv_opts_t *o, double t0, unsigned *epochs, unsigned *gaps,
+                        unsigned *before)
 {
     csv_t g;
     if (csv_load(&g, o->gnss_csv, o->time_col, o->gnss_cols, o->time_offset_s) != 0) {
@@ -643,7 +925,11 @@ static int add_gnss_csv(lines_t *l, const nmea_csv_opts_t *o, double t0, unsigne
     oa_sim_rng_t rng;
     oa_sim_rng_seed(&rng, o->noise_seed);
     size_t i = 0;
-    for (double sec = ceil(g.t[0]); sec <= g.t[g.n - 1]; sec += 1.0) {
+    /* whole seconds counted by an integer (csv_load bounds the span and the times): the
+     * same seconds as summing 1.0, which stalls where 1.0 is below a double's resolution */
+    const double first_sec = ceil(g.t[0]);
+    for (long long k = 0; first_sec + (double)k <= g.t[g.n - 1]; k++) {
+        const double sec = first_sec + (double)k;
         while (i + 2 < g.n && g.t[i + 1] <= sec) {
             i++;
         }
@@ -662,6 +948,16 @@ static int add_gnss_csv(lines_t *l, const nmea_csv_opts_t *o, double t0, unsigne
             csv_free(&g);
             return -1;
         }
+        /* what a receiver reports (a u-blox's limits: 50 km, 500 m/s): a height of 1e300 was a
+         * 300-digit GGA field, a velocity of 1e300 an RMC speed of "inf" */
+        if (!(x[2] >= -1000.0 && x[2] <= 50000.0) || !(fabs(x[3]) <= 500.0) || !(fabs(x[4]) <= 500.0) ||
+            !(fabs(x[5]) <= 500.0)) {
+            fprintf(stderr, "oneaxis import: %s: at time %.3f height %g m / velocity %g, %g, %g m/s out of range "
+                    "(-1000..50000 m, +-500 m/s; --gnss-cols)\n", o->gnss_csv, sec - o->time_offset_s, x[2], x[3], x[4],
+                    x[5]);
+            csv_free(&g);
+            return -1;
+        }
         if (o->have_noise) {
             x[0] += 2.0 * oa_sim_rng_gauss(&rng) / 111132.0;
             x[1] += 2.0 * oa_sim_rng_gauss(&rng) / (111320.0 * cos(x[0] * PI / 180.0));
@@ -672,7 +968,8 @@ static int add_gnss_csv(lines_t *l, const nmea_csv_opts_t *o, double t0, unsigne
         }
         double t_log = sec - t0 + o->latency_ms / 1000.0;
         if (t_log < 0) {
-            continue; /* valid before the accelerometer starts: not part of the log */
+            (*before)++; /* valid before the accelerometer starts: not part of the log */
+            continue;
         }
         double utc = fmod(fmod(sec, 86400.0) + 86400.0, 86400.0);
         oa_sim_fix_t fix = {utc, 1, x[0], x[1], x[2], 10, x[4], x[3], x[5], o->date_ddmmyy};
@@ -726,18 +1023,39 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
     add_line(&l, 0, "M accel adc_bits=%d vref_v=%g zero_g_v=%g asf=%.4f (%s, column %s, 0.1 s bin means)",
              o->sensor.adc_bits, o->sensor.vref_v, o->sensor.zero_v, o->sensor.asf_mps2_per_v, o->accel_csv,
              o->accel_col);
-    unsigned kept = 0, skipped_nmea = 0, raw_lines = 0, gaps = 0;
-    int rc = o->nmea ? add_nmea_file(&l, o, t0, &kept, &skipped_nmea, &raw_lines)
-                     : add_gnss_csv(&l, o, t0, &kept, &gaps);
+    nmea_counts_t nc = {0};
+    unsigned kept = 0, gaps = 0, gnss_before = 0;
+    int rc = o->nmea ? add_nmea_file(&l, o, t0, &nc) : add_gnss_csv(&l, o, t0, &kept, &gaps, &gnss_before);
+    if (o->nmea) {
+        kept = nc.kept;
+    }
     /* accelerometer (and gyro) per 0.1 s sample interval, stamped at its end: when an
      * averaging ADC would deliver the sample, and the gyro rate averaged over the interval
-     * that ends at it (what the pitch is integrated over before that sample) */
+     * that ends at it (what the pitch is integrated over before that sample). Rows more than
+     * IMPORT_MAX_GAP_S apart are not interpolated: the gap is left out (missing indices, as
+     * comma2k19's), jumped over and counted */
     size_t ja = 0, jg = 0;
     uint32_t index = 0;
     unsigned interp = 0, gyro_interp = 0, clamped = 0, gyro_clamped = 0, gyro_records = 0;
+    unsigned accel_gaps = 0, gap_samples = 0;
+    int in_gap = 0;
     for (; rc == 0 && t0 + (index + 1) * 0.1 <= acc.t[acc.n - 1] + 1e-9; index++) {
         double from = t0 + index * 0.1, to = from + 0.1;
         uint64_t t_us = (uint64_t)llround((to - t0) * 1e6);
+        double a = bin_value(&acc, 0, &ja, from, to, &interp);
+        if (isnan(a)) {
+            accel_gaps += !in_gap;
+            in_gap = 1;
+            gap_samples++;
+            /* on two samples before the next row's (never past it, whatever the rounding) */
+            uint32_t next = ja < acc.n ? (uint32_t)floor((acc.t[ja] - t0 + 1e-9) / 0.1) : 0;
+            if (next > index + 2) {
+                gap_samples += next - 2 - index;
+                index = next - 2;
+            }
+            continue;
+        }
+        in_gap = 0;
         if (o->gyro_csv) {
             double rate = bin_value(&gyr, 0, &jg, from, to, &gyro_interp);
             if (!isnan(rate)) {
@@ -745,11 +1063,11 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
                 gyro_records++;
             }
         }
-        double v = bin_value(&acc, 0, &ja, from, to, &interp) * o->accel_scale;
+        double v = a * o->accel_scale;
         add_line(&l, t_us, "A %u %u", (unsigned)index,
                  o->volts ? volts_code(&o->sensor, v, &clamped) : accel_code(&o->sensor, v, &clamped));
     }
-    unsigned refs = 0, ref_before = 0;
+    unsigned refs = 0, ref_before = 0, ref_bad = 0;
     for (size_t i = 0; rc == 0 && o->ref_csv && i < ref.n; i++) {
         double sq = 0;
         for (int k = 0; k < ref.ncols; k++) {
@@ -760,24 +1078,34 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
             ref_before++;
             continue;
         }
-        add_line(&l, (uint64_t)llround((ref.t[i] - t0) * 1e6), "R %.4f", sqrt(sq) * o->ref_scale);
+        double speed = sqrt(sq) * o->ref_scale;
+        if (!(speed <= 500.0)) {
+            ref_bad++; /* not a vehicle's speed (or inf): an "R inf" would stop the replay */
+            continue;
+        }
+        add_line(&l, (uint64_t)llround((ref.t[i] - t0) * 1e6), "R %.4f", speed);
         refs++;
     }
     if (rc == 0) {
         fprintf(stderr, "oneaxis import: %u %s (", kept, o->nmea ? "NMEA lines" : "GPS epochs synthesised");
         if (o->nmea) {
-            fprintf(stderr, "%u as raw U bytes: not printable; %u skipped)", raw_lines, skipped_nmea);
+            fprintf(stderr, "%u as raw U bytes: not printable; %u failed the line check: kept, no time taken from "
+                    "them; %u skipped; %u longer than %d characters skipped; %u cut at a CR; %u after the log's 2 days "
+                    "skipped; %u stamped 1 s or more after their epoch)", nc.raw_lines, nc.not_accepted, nc.skipped,
+                    nc.too_long, OA_REPLAY_NMEA_MAX, nc.cut_at_cr, nc.too_late, nc.overrun);
         } else {
-            fprintf(stderr, "%u seconds without a solution)", gaps);
+            fprintf(stderr, "%u seconds without a solution, %u before the log)", gaps, gnss_before);
         }
-        fprintf(stderr, ", %u samples from %zu accelerometer rows (%u skipped, %u interpolated, %u clamped at the ADC rails)",
-                index, acc.n, acc.skipped, interp, clamped);
+        fprintf(stderr, ", %u samples from %zu accelerometer rows (%u skipped, %u interpolated, %u clamped at the ADC "
+                "rails; %u gap%s over %.0f s left out (%u samples))", index - gap_samples, acc.n, acc.skipped, interp,
+                clamped, accel_gaps, accel_gaps == 1 ? "" : "s", IMPORT_MAX_GAP_S, gap_samples);
         if (o->gyro_csv) {
             fprintf(stderr, ", %u gyro records (%u skipped rows, %u interpolated, %u clamped)", gyro_records,
                     gyr.skipped, gyro_interp, gyro_clamped);
         }
         if (o->ref_csv) {
-            fprintf(stderr, ", %u reference speeds (%u skipped rows, %u before the log)", refs, ref.skipped, ref_before);
+            fprintf(stderr, ", %u reference speeds (%u skipped rows, %u before the log, %u over 500 m/s)", refs,
+                    ref.skipped, ref_before, ref_bad);
         }
         fprintf(stderr, "\n");
         if (acc.skipped > 0) {
@@ -809,7 +1137,7 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
     }
     char hdr[256];
     snprintf(hdr, sizeof hdr, "imported by oneaxis import nmea-csv: %u %s, %u samples", kept,
-             o->nmea ? "NMEA lines" : "GPS epochs", index);
+             o->nmea ? "NMEA lines" : "GPS epochs", index - gap_samples);
     return write_lines(&l, hdr, o->out);
 }
 
@@ -917,9 +1245,20 @@ int oa_cmd_import(int argc, char **argv)
             }
             o.have_noise = 1;
         } else if (strcmp(a, "--date") == 0) {
-            int dd, mm, yy;
-            if (strlen(v) != 6 || sscanf(v, "%2d%2d%2d", &dd, &mm, &yy) != 3 || dd < 1 || dd > 31 || mm < 1 || mm > 12) {
+            /* a calendar date (years 80..99 are 19yy, 00..79 20yy, as oa_nmea reads them):
+             * 310299 would be written into every RMC, and a parser that checks dates refuses them all */
+            static const int mdays[12] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+            int dd, mm, yy, digits = strlen(v) == 6;
+            for (int k = 0; k < 6 && digits; k++) {
+                digits = v[k] >= '0' && v[k] <= '9';
+            }
+            if (!digits || sscanf(v, "%2d%2d%2d", &dd, &mm, &yy) != 3 || dd < 1 || mm < 1 || mm > 12 ||
+                dd > mdays[mm - 1]) {
                 return oa_arg_fail("import", usage, "--date wants DDMMYY (the RMC date), not '%s'", v);
+            }
+            int year = yy < 80 ? 2000 + yy : 1900 + yy;
+            if (mm == 2 && dd == 29 && !(year % 4 == 0 && (year % 100 != 0 || year % 400 == 0))) {
+                return oa_arg_fail("import", usage, "--date %s: 29 February %d is not a date", v, year);
             }
             o.date_ddmmyy = v;
         } else if (path_option(&o, a) != NULL) {
