@@ -12,6 +12,7 @@
 #include <stddef.h>
 
 #include "oa_fix.h"
+#include "oa_sentence.h"
 
 #define STD_ID_MAX 0x7FFu
 #define J1939_SA_MAX 253u
@@ -56,7 +57,8 @@ static void put_bits(uint8_t *data, unsigned start, unsigned size, uint64_t raw)
  * up in one place. */
 enum {
     SIG_SIGNED = 1u << 0, /* two's complement; else unsigned */
-    SIG_COUNT = 1u << 1   /* a uint32_t counter (saturates in its field); else a Q32 value */
+    SIG_COUNT = 1u << 1,  /* a uint32_t counter (saturates in its field); else a Q32 value */
+    SIG_HALF = 1u << 2    /* Q32 rows: the factor is 2 x 10^-decimals per bit */
 };
 typedef struct {
     uint8_t start;    /* first bit, Intel (little-endian) order */
@@ -98,6 +100,11 @@ static void pack_rows(packer_t *p, const signal_row_t *rows, unsigned n, const v
         } else {
             oa_q32_t q;
             __builtin_memcpy(&q, base + r->offset, sizeof q);
+            if ((r->flags & SIG_HALF) != 0u) {
+                /* truncating toward zero drops 2^-33 of an odd q: the rounding boundaries
+                 * are even multiples of 2^-33 m, so the one rounding below decides the same */
+                q /= 2;
+            }
             uint32_t fix_flags = 0;
             v = oa_q32_to_decimal(q, r->decimals, &fix_flags);
             if (fix_flags != 0u) {
@@ -160,19 +167,24 @@ static const signal_row_t motion_rows[] = {
     {0u, 24u, SIG_SIGNED, 3u, SOL(speed_mps)},
     {24u, 16u, SIG_SIGNED, 3u, SOL(accel_mps2)},
 };
+/* DistanceSigma is 2 m per bit (0..131 070 m): the sigma integrates the speed sigma, 2.2 km
+ * an hour GPS-aided and 3.6 km with a 60 s outage every 20 min (car-highway), so a day's 87 km
+ * fits where 0.01 m per bit (655.35 m) saturated after 17 minutes (issue 14 item 3). */
 static const signal_row_t distance_rows[] = {
     {0u, 32u, SIG_SIGNED, 2u, SOL(distance_m)},
-    {32u, 16u, 0u, 2u, SOL(distance_sigma_m)},
+    {32u, 16u, SIG_HALF, 0u, SOL(distance_sigma_m)},
 };
 static const signal_row_t estimator_rows[] = {
     {0u, 20u, SIG_SIGNED, 4u, SOL(bias_mps2)},
     {20u, 16u, 0u, 3u, SOL(speed_sigma_mps)},
     {36u, 12u, SIG_COUNT, 0u, SOL(resets)},
 };
+/* Epochs 17 bits (36.4 h at the aligner's one epoch per UTC second; 16 bits held 18.2 h),
+ * the bit from BiasRate (11 bits, +-0.1023 m/s^3: the thesis' -0.008 with 12x headroom). */
 static const signal_row_t aiding_rows[] = {
     {0u, 20u, SIG_SIGNED, 3u, SOL(gps_speed_mps)},
-    {20u, 16u, SIG_COUNT, 0u, SOL(epochs)},
-    {36u, 12u, SIG_SIGNED, 4u, SOL(bias_rate_mps3)},
+    {20u, 17u, SIG_COUNT, 0u, SOL(epochs)},
+    {37u, 11u, SIG_SIGNED, 4u, SOL(bias_rate_mps3)},
 };
 static const signal_row_t diag_rows[] = {
     {0u, 16u, SIG_COUNT, 0u, DIAG(rejected_lines)},
@@ -219,6 +231,24 @@ uint32_t oa_can_id(const oa_can_t *can, oa_can_msg_t msg)
     return (uint32_t)can->cfg.base_id + (uint32_t)msg;
 }
 
+/* Does the $POAX sentence of this solution clamp a field? (oa_sentence.h's thresholds: the
+ * value rounds past the field; bias and sigma are printed only once an epoch was used.) */
+static bool beyond(oa_q32_t q, int64_t clamp_q32)
+{
+    return q >= clamp_q32 || q <= -clamp_q32;
+}
+
+static bool sentence_clamps(const oa_solution_t *sol)
+{
+    if (beyond(sol->speed_mps, OA_SENTENCE_SPEED_CLAMP_Q32) ||
+        beyond(sol->distance_m, OA_SENTENCE_DISTANCE_CLAMP_Q32)) {
+        return true;
+    }
+    return sol->epochs != 0u &&
+           (beyond(sol->bias_mps2, OA_SENTENCE_BIAS_CLAMP_Q32) || sol->speed_sigma_mps >= OA_SENTENCE_SIGMA_CLAMP_Q32 ||
+            sol->speed_sigma_mps <= -OA_SENTENCE_SIGMA_NEG_CLAMP_Q32);
+}
+
 oa_err_t oa_can_pack_motion(oa_can_t *can, const oa_solution_t *sol, oa_can_frame_t *frame)
 {
     packer_t p;
@@ -230,7 +260,9 @@ oa_err_t oa_can_pack_motion(oa_can_t *can, const oa_solution_t *sol, oa_can_fram
         p.saturated = true; /* a status bit the frame cannot carry */
     }
     uint32_t status = sol->status & 0xFFu;
-    if (p.saturated) {
+    /* the bus's status word says SATURATED wherever $POAX's does (issue 14 item 3): a clamp
+     * of this frame, or of a sentence field; the frame's own Saturated bit stays this frame's */
+    if (p.saturated || sentence_clamps(sol)) {
         status |= OA_STATUS_SATURATED;
     }
     put_bits(frame->data, 40u, 8u, status);

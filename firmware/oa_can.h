@@ -92,18 +92,20 @@ oa_err_t oa_can_init(oa_can_t *can, const oa_can_config_t *cfg);
 /* The identifier of message msg (base_id + msg); 0 for an unknown msg. */
 uint32_t oa_can_id(const oa_can_t *can, oa_can_msg_t msg);
 
-/* Pack OA_Motion (10 Hz): speed 0.001 m/s int24, accel 0.001 m/s^2 int16, status uint8. */
+/* Pack OA_Motion (10 Hz): speed 0.001 m/s int24, accel 0.001 m/s^2 int16, status uint8.
+ * Status bit 3 (SATURATED) is also set when the $POAX sentence of sol clamps a field
+ * (oa_sentence.h's thresholds), so the bus shows it wherever the sentence does. */
 oa_err_t oa_can_pack_motion(oa_can_t *can, const oa_solution_t *sol, oa_can_frame_t *frame);
 
-/* Pack OA_Distance (10 Hz): distance 0.01 m int32, distance sigma 0.01 m uint16. */
+/* Pack OA_Distance (10 Hz): distance 0.01 m int32, distance sigma 2 m uint16 (0..131 070 m). */
 oa_err_t oa_can_pack_distance(oa_can_t *can, const oa_solution_t *sol, oa_can_frame_t *frame);
 
 /* Pack OA_Estimator (1 Hz): bias 0.0001 m/s^2 int20, speed sigma 0.001 m/s uint16,
  * resets uint12. */
 oa_err_t oa_can_pack_estimator(oa_can_t *can, const oa_solution_t *sol, oa_can_frame_t *frame);
 
-/* Pack OA_Aiding (1 Hz): GPS speed 0.001 m/s int20, epochs uint16, bias rate
- * 0.0001 m/s^3 int12. */
+/* Pack OA_Aiding (1 Hz): GPS speed 0.001 m/s int20, epochs uint17, bias rate
+ * 0.0001 m/s^3 int11. */
 oa_err_t oa_can_pack_aiding(oa_can_t *can, const oa_solution_t *sol, oa_can_frame_t *frame);
 
 /* Pack OA_Diag (1 Hz): rejected lines uint16, ring overruns, sample gaps, CAN send failures,

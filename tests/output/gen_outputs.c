@@ -66,12 +66,12 @@ static size_t boundary_values(oa_q32_t *out, size_t cap)
         {2147483647, 2}, /* Distance_Distance int32 0.01 */
         {999999999, 2},  /* sentence distance, 2 decimals */
         {99999999, 1},   /* sentence distance, 1 decimal */
-        {65535, 2},      /* Distance_DistanceSigma uint16 0.01 */
+        {131070, 0},     /* Distance_DistanceSigma uint16 2 m: 131 071 rounds to raw 65 536 */
         {524287, 4},     /* Estimator_Bias int20 0.0001 */
         {999999, 4},     /* sentence bias */
         {65535, 3},      /* Estimator_SpeedSigma uint16 0.001 */
         {524287, 3},     /* Aiding_GpsSpeed int20 0.001 */
-        {2047, 4},       /* Aiding_BiasRate int12 0.0001 */
+        {1023, 4},       /* Aiding_BiasRate int11 0.0001 */
         {2509961, 4},    /* 250.9961 km/h / 3.6, the J1939 SPN 517 top, near 69.72 m/s */
     };
     size_t n = 0;
@@ -93,7 +93,8 @@ static size_t boundary_values(oa_q32_t *out, size_t cap)
     return n;
 }
 
-static const uint32_t count_boundaries[] = {0u, 1u, 255u, 256u, 4095u, 4096u, 65535u, 65536u, UINT32_MAX};
+static const uint32_t count_boundaries[] = {0u,      1u,      255u,    256u,    4095u,     4096u,
+                                           65535u,  65536u,  131071u, 131072u, UINT32_MAX};
 
 static void write_frame(FILE *log, FILE *js, uint32_t tick, const oa_can_frame_t *f)
 {
@@ -166,6 +167,16 @@ int main(int argc, char **argv)
         check(oa_sentence_init(&sent[d - 1u], &scfg), "oa_sentence_init");
     }
 
+    /* OA_Motion's status says SATURATED wherever the sentence does: the expectation takes it
+     * from a sentence of the solution (one distance decimal, the earliest clamp) */
+    oa_sentence_t probe;
+    {
+        oa_sentence_config_t scfg;
+        oa_sentence_default_config(&scfg);
+        scfg.distance_decimals = 1;
+        check(oa_sentence_init(&probe, &scfg), "oa_sentence_init");
+    }
+
     oa_q32_t bvals[64];
     size_t nb = boundary_values(bvals, sizeof bvals / sizeof bvals[0]);
     size_t ncb = sizeof count_boundaries / sizeof count_boundaries[0];
@@ -215,7 +226,12 @@ int main(int argc, char **argv)
         write_frame(log, fjs, tick, &f);
         js_q32(fjs, "Motion_Speed", sol.speed_mps, 1);
         js_q32(fjs, "Motion_Accel", sol.accel_mps2, 0);
-        js_int(fjs, "Motion_Status", sol.status, 0);
+        {
+            char pbuf[OA_SENTENCE_BUF_SIZE];
+            uint32_t clamped = probe.clamped_fields;
+            (void)oa_sentence_encode(&probe, &sol, pbuf, sizeof pbuf);
+            js_int(fjs, "Motion_Status", sol.status | (probe.clamped_fields != clamped ? OA_STATUS_SATURATED : 0u), 0);
+        }
         fprintf(fjs, "}}\n");
         check(oa_can_pack_distance(&can, &sol, &f), "pack_distance");
         write_frame(log, fjs, tick, &f);

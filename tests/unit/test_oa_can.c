@@ -191,12 +191,17 @@ static void test_motion_signals(void **state)
     assert_int_equal(bits(&f, 40, 8), OA_STATUS_GPS_VALID | OA_STATUS_RESET);
     assert_int_equal(saturated(&f), 0);
 
-    /* exactly at both ends: no saturation */
+    /* exactly at both ends: no saturation of this frame; but $POAX clamps a speed beyond
+     * 999.999 m/s, and the status word says so as the sentence's does (issue 14 item 3) */
     sol.speed_mps = dec(8388607, 3);
     sol.accel_mps2 = dec(-32768, 3);
     assert_int_equal(oa_can_pack_motion(&can, &sol, &f), OA_OK);
     assert_int_equal(sbits(&f, 0, 24), 8388607);
     assert_int_equal(sbits(&f, 24, 16), -32768);
+    assert_int_equal(saturated(&f), 0);
+    assert_int_equal(bits(&f, 40, 8) & OA_STATUS_SATURATED, OA_STATUS_SATURATED);
+    sol.speed_mps = dec(999999, 3);
+    assert_int_equal(oa_can_pack_motion(&can, &sol, &f), OA_OK);
     assert_int_equal(saturated(&f), 0);
     assert_int_equal(bits(&f, 40, 8) & OA_STATUS_SATURATED, 0);
 
@@ -228,16 +233,26 @@ static void test_distance_signals(void **state)
     oa_can_t can = make_can(false);
     oa_solution_t sol = zero_solution();
     oa_can_frame_t f;
-    /* 10 h at 100 m/s is 3.6e6 m: well inside int32 at 0.01 m */
+    /* 10 h at 100 m/s is 3.6e6 m: well inside int32 at 0.01 m; the sigma is 2 m per bit */
     sol.distance_m = OA_Q32_FROM_INT(3600000);
-    sol.distance_sigma_m = dec(65535, 2);
+    sol.distance_sigma_m = OA_Q32_FROM_INT(131070);
     assert_int_equal(oa_can_pack_distance(&can, &sol, &f), OA_OK);
     assert_wellformed(&f, 0x301);
     assert_int_equal(sbits(&f, 0, 32), 360000000);
     assert_int_equal(bits(&f, 32, 16), 65535);
     assert_int_equal(saturated(&f), 0);
+    sol.distance_sigma_m = OA_Q32_FROM_INT(655); /* 655 m: saturated 0.01 m per bit, 327.5 -> 328 now */
+    assert_int_equal(oa_can_pack_distance(&can, &sol, &f), OA_OK);
+    assert_int_equal(bits(&f, 32, 16), 328);
+    sol.distance_sigma_m = dec(299, 2); /* 2.99 m -> 1.495 -> 1; 3.00 m -> 1.5 -> 2 (tie away) */
+    assert_int_equal(oa_can_pack_distance(&can, &sol, &f), OA_OK);
+    assert_int_equal(bits(&f, 32, 16), 1);
+    sol.distance_sigma_m = OA_Q32_FROM_INT(3);
+    assert_int_equal(oa_can_pack_distance(&can, &sol, &f), OA_OK);
+    assert_int_equal(bits(&f, 32, 16), 2);
+    assert_int_equal(saturated(&f), 0);
     sol.distance_m = dec(-12345, 2); /* reversing past the start */
-    sol.distance_sigma_m = dec(-1, 2); /* impossible negative sigma: clamps to 0 */
+    sol.distance_sigma_m = OA_Q32_FROM_INT(-1); /* impossible negative sigma: -0.5 LSB clamps to 0 */
     assert_int_equal(oa_can_pack_distance(&can, &sol, &f), OA_OK);
     assert_int_equal(sbits(&f, 0, 32), -12345);
     assert_int_equal(bits(&f, 32, 16), 0);
@@ -248,7 +263,7 @@ static void test_distance_signals(void **state)
     assert_int_equal(sbits(&f, 0, 32), 2147483647);
     assert_int_equal(saturated(&f), 1);
     sol.distance_m = dec(-2147483648, 2);
-    sol.distance_sigma_m = dec(65536, 2);
+    sol.distance_sigma_m = OA_Q32_FROM_INT(131071); /* 65 535.5 rounds to 65 536: one past */
     assert_int_equal(oa_can_pack_distance(&can, &sol, &f), OA_OK);
     assert_int_equal(sbits(&f, 0, 32), -2147483648LL);
     assert_int_equal(bits(&f, 32, 16), 65535);
@@ -284,14 +299,20 @@ static void test_estimator_and_aiding_signals(void **state)
     assert_int_equal(oa_can_pack_aiding(&can, &sol, &f), OA_OK);
     assert_wellformed(&f, 0x303);
     assert_int_equal(sbits(&f, 0, 20), -524288);
-    assert_int_equal(bits(&f, 20, 16), 36000);
-    assert_int_equal(sbits(&f, 36, 12), -118);
+    assert_int_equal(bits(&f, 20, 17), 36000);
+    assert_int_equal(sbits(&f, 37, 11), -118);
     assert_int_equal(saturated(&f), 0);
-    sol.epochs = 65536;
-    sol.bias_rate_mps3 = dec(2048, 4);
+    sol.epochs = 86400; /* a day at one epoch per second: 16 bits saturated at 65 535 */
+    sol.bias_rate_mps3 = dec(-1024, 4);
     assert_int_equal(oa_can_pack_aiding(&can, &sol, &f), OA_OK);
-    assert_int_equal(bits(&f, 20, 16), 65535);
-    assert_int_equal(sbits(&f, 36, 12), 2047);
+    assert_int_equal(bits(&f, 20, 17), 86400);
+    assert_int_equal(sbits(&f, 37, 11), -1024);
+    assert_int_equal(saturated(&f), 0);
+    sol.epochs = 131072;
+    sol.bias_rate_mps3 = dec(1024, 4);
+    assert_int_equal(oa_can_pack_aiding(&can, &sol, &f), OA_OK);
+    assert_int_equal(bits(&f, 20, 17), 131071);
+    assert_int_equal(sbits(&f, 37, 11), 1023);
     assert_int_equal(saturated(&f), 1);
 }
 
