@@ -180,8 +180,14 @@ static void send_outputs(oa_app_t *app, uint32_t tick)
 {
     const oa_solution_t *sol = &app->solution;
     if (app->cfg.serial_enabled != 0u && oa_sentence_due(&app->sentence, tick)) {
+        uint32_t clamped = app->sentence.clamped_fields;
         size_t len = oa_sentence_encode(&app->sentence, sol, app->out_buf, sizeof app->out_buf);
         serial_out(app, app->out_buf, len);
+        if (app->sentence.clamped_fields != clamped) {
+            /* the sentence clamped a field: the tick's CAN status (and the solution the host
+             * sees) say SATURATED as the sentence does (issue 14 item 3) */
+            app->solution.status |= OA_STATUS_SATURATED;
+        }
     }
     if (app->cfg.can_enabled != 0u && app->cfg.hal.can_send != NULL) {
         oa_can_frame_t frame;

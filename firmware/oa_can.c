@@ -12,7 +12,6 @@
 #include <stddef.h>
 
 #include "oa_fix.h"
-#include "oa_sentence.h"
 
 #define STD_ID_MAX 0x7FFu
 #define J1939_SA_MAX 253u
@@ -231,24 +230,6 @@ uint32_t oa_can_id(const oa_can_t *can, oa_can_msg_t msg)
     return (uint32_t)can->cfg.base_id + (uint32_t)msg;
 }
 
-/* Does the $POAX sentence of this solution clamp a field? (oa_sentence.h's thresholds: the
- * value rounds past the field; bias and sigma are printed only once an epoch was used.) */
-static bool beyond(oa_q32_t q, int64_t clamp_q32)
-{
-    return q >= clamp_q32 || q <= -clamp_q32;
-}
-
-static bool sentence_clamps(const oa_solution_t *sol)
-{
-    if (beyond(sol->speed_mps, OA_SENTENCE_SPEED_CLAMP_Q32) ||
-        beyond(sol->distance_m, OA_SENTENCE_DISTANCE_CLAMP_Q32)) {
-        return true;
-    }
-    return sol->epochs != 0u &&
-           (beyond(sol->bias_mps2, OA_SENTENCE_BIAS_CLAMP_Q32) || sol->speed_sigma_mps >= OA_SENTENCE_SIGMA_CLAMP_Q32 ||
-            sol->speed_sigma_mps <= -OA_SENTENCE_SIGMA_NEG_CLAMP_Q32);
-}
-
 oa_err_t oa_can_pack_motion(oa_can_t *can, const oa_solution_t *sol, oa_can_frame_t *frame)
 {
     packer_t p;
@@ -260,9 +241,7 @@ oa_err_t oa_can_pack_motion(oa_can_t *can, const oa_solution_t *sol, oa_can_fram
         p.saturated = true; /* a status bit the frame cannot carry */
     }
     uint32_t status = sol->status & 0xFFu;
-    /* the bus's status word says SATURATED wherever $POAX's does (issue 14 item 3): a clamp
-     * of this frame, or of a sentence field; the frame's own Saturated bit stays this frame's */
-    if (p.saturated || sentence_clamps(sol)) {
+    if (p.saturated) {
         status |= OA_STATUS_SATURATED;
     }
     put_bits(frame->data, 40u, 8u, status);

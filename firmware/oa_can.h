@@ -92,9 +92,9 @@ oa_err_t oa_can_init(oa_can_t *can, const oa_can_config_t *cfg);
 /* The identifier of message msg (base_id + msg); 0 for an unknown msg. */
 uint32_t oa_can_id(const oa_can_t *can, oa_can_msg_t msg);
 
-/* Pack OA_Motion (10 Hz): speed 0.001 m/s int24, accel 0.001 m/s^2 int16, status uint8.
- * Status bit 3 (SATURATED) is also set when the $POAX sentence of sol clamps a field
- * (oa_sentence.h's thresholds), so the bus shows it wherever the sentence does. */
+/* Pack OA_Motion (10 Hz): speed 0.001 m/s int24, accel 0.001 m/s^2 int16, status uint8
+ * (sol->status; bit 3 also when this frame clamped: oa_app sets it in sol->status when the
+ * tick's $POAX clamped a field, so the bus shows it wherever the sentence does). */
 oa_err_t oa_can_pack_motion(oa_can_t *can, const oa_solution_t *sol, oa_can_frame_t *frame);
 
 /* Pack OA_Distance (10 Hz): distance 0.01 m int32, distance sigma 2 m uint16 (0..131 070 m). */

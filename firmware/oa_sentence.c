@@ -22,12 +22,6 @@
 #error "oa_sentence_encode's field loop takes one limit for speed, bias and sigma"
 #endif
 #define MS_PER_DAY 86400000u
-/* oa_sentence.h's clamp thresholds (which oa_can reads) are these fields' limits */
-_Static_assert(OA_SENTENCE_SPEED_CLAMP_Q32 == OA_SENTENCE_CLAMP_Q32(SPEED_LIMIT, SPEED_DECIMALS) &&
-                   OA_SENTENCE_BIAS_CLAMP_Q32 == OA_SENTENCE_CLAMP_Q32(BIAS_LIMIT, BIAS_DECIMALS) &&
-                   OA_SENTENCE_SIGMA_CLAMP_Q32 == OA_SENTENCE_CLAMP_Q32(SIGMA_LIMIT, SIGMA_DECIMALS) &&
-                   OA_SENTENCE_DISTANCE_CLAMP_Q32 == OA_SENTENCE_CLAMP_Q32(DISTANCE_INT_LIMIT * 10 + 9, 1),
-               "oa_sentence.h's clamp thresholds must follow the field limits");
 
 /* Counters stop at UINT32_MAX rather than wrap back to small numbers. */
 static void count_one(uint32_t *counter)

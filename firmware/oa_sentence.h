@@ -27,20 +27,6 @@
 /* Buffer a caller must pass to oa_sentence_encode: the sentence plus a terminating NUL. */
 #define OA_SENTENCE_BUF_SIZE (OA_SENTENCE_MAX_LEN + 1u)
 
-/* Where the $POAX fields clamp, as Q32 magnitudes: a value at or beyond OA_SENTENCE_CLAMP_Q32
- * (limit, decimals) rounds (half away from zero) past the field's last digit, limit being the
- * field's widest value in units of that digit. oa_can_pack_motion reads them so that OA_Motion's
- * status says SATURATED wherever this sentence does (docs/output.md). The distance's is for
- * one decimal, the earliest of the three options (2 and 3 decimals clamp 4.5 / 4.95 cm later). */
-#define OA_SENTENCE_CLAMP_Q32(limit, decimals) \
-    (((((int64_t)(limit)*2 + 1) << 31) + (OA_SENTENCE_POW10(decimals) - 1)) / OA_SENTENCE_POW10(decimals))
-#define OA_SENTENCE_POW10(d) ((d) == 0 ? 1 : (d) == 1 ? 10 : (d) == 2 ? 100 : (d) == 3 ? 1000 : 10000)
-#define OA_SENTENCE_SPEED_CLAMP_Q32 OA_SENTENCE_CLAMP_Q32(999999, 3)      /* +-999.999 m/s */
-#define OA_SENTENCE_DISTANCE_CLAMP_Q32 OA_SENTENCE_CLAMP_Q32(99999999, 1) /* +-9 999 999.9 m */
-#define OA_SENTENCE_BIAS_CLAMP_Q32 OA_SENTENCE_CLAMP_Q32(999999, 4)       /* +-99.9999 m/s^2 */
-#define OA_SENTENCE_SIGMA_CLAMP_Q32 OA_SENTENCE_CLAMP_Q32(999999, 3)      /* 999.999 m/s */
-#define OA_SENTENCE_SIGMA_NEG_CLAMP_Q32 OA_SENTENCE_CLAMP_Q32(0, 3)       /* below 0.000: -0.0005 m/s */
-
 /* Run-time options. */
 typedef struct {
     uint8_t rate_hz;           /* sentences per second, 1..OA_SAMPLE_RATE_HZ */

@@ -167,16 +167,6 @@ int main(int argc, char **argv)
         check(oa_sentence_init(&sent[d - 1u], &scfg), "oa_sentence_init");
     }
 
-    /* OA_Motion's status says SATURATED wherever the sentence does: the expectation takes it
-     * from a sentence of the solution (one distance decimal, the earliest clamp) */
-    oa_sentence_t probe;
-    {
-        oa_sentence_config_t scfg;
-        oa_sentence_default_config(&scfg);
-        scfg.distance_decimals = 1;
-        check(oa_sentence_init(&probe, &scfg), "oa_sentence_init");
-    }
-
     oa_q32_t bvals[64];
     size_t nb = boundary_values(bvals, sizeof bvals / sizeof bvals[0]);
     size_t ncb = sizeof count_boundaries / sizeof count_boundaries[0];
@@ -226,12 +216,7 @@ int main(int argc, char **argv)
         write_frame(log, fjs, tick, &f);
         js_q32(fjs, "Motion_Speed", sol.speed_mps, 1);
         js_q32(fjs, "Motion_Accel", sol.accel_mps2, 0);
-        {
-            char pbuf[OA_SENTENCE_BUF_SIZE];
-            uint32_t clamped = probe.clamped_fields;
-            (void)oa_sentence_encode(&probe, &sol, pbuf, sizeof pbuf);
-            js_int(fjs, "Motion_Status", sol.status | (probe.clamped_fields != clamped ? OA_STATUS_SATURATED : 0u), 0);
-        }
+        js_int(fjs, "Motion_Status", sol.status, 0);
         fprintf(fjs, "}}\n");
         check(oa_can_pack_distance(&can, &sol, &f), "pack_distance");
         write_frame(log, fjs, tick, &f);

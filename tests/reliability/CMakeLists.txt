@@ -82,3 +82,14 @@ add_test(NAME reliability.gps_speed
   COMMAND ${OA_REL_GLITCH} --work ${OA_REL_WORK}/gps-speed --case pgrmv-huge --case rmc-fast --case spike)
 set_tests_properties(reliability.gps_time reliability.gps_speed PROPERTIES FIXTURES_REQUIRED reliability_clean
   LABELS reliability TIMEOUT 120 PASS_REGULAR_EXPRESSION "gps-glitch: 3 passed, 0 failed")
+
+# Issue 14 item 3: a day of driving fits every output, and 0x300 says SATURATED wherever $POAX does
+#   reliability.outputs_range   outputs_range.py: a 2 h car-highway drive with outages decoded with
+#                               the DBC (no Saturated frame, distance sigma and epochs extrapolated
+#                               to 24 h inside their signals); a log whose speed passes $POAX's
+#                               999.999 m/s (every saturated sentence saturated on 0x300 too)
+add_test(NAME reliability.outputs_range
+  COMMAND ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/outputs_range.py --oneaxis $<TARGET_FILE:oneaxis>
+          --work ${OA_REL_WORK}/outputs-range)
+set_tests_properties(reliability.outputs_range PROPERTIES LABELS reliability TIMEOUT 180
+  PASS_REGULAR_EXPRESSION "outputs-range: 2 passed, 0 failed")

@@ -293,8 +293,12 @@ static void split_sample(uint16_t code, uint32_t index, uint32_t *nav_cost, uint
     t0 = now();
     const oa_solution_t *sol = &split.solution;
     if (oa_sentence_due(&split.sentence, tick)) {
+        uint32_t clamped = split.sentence.clamped_fields;
         size_t len = oa_sentence_encode(&split.sentence, sol, split.out_buf, sizeof split.out_buf);
         hal_serial_write(NULL, (const uint8_t *)split.out_buf, len);
+        if (split.sentence.clamped_fields != clamped) { /* as oa_app.c's send_outputs */
+            split.solution.status |= OA_STATUS_SATURATED;
+        }
     }
     oa_can_frame_t frame;
     pack(oa_can_pack_motion(&split.can, sol, &frame), &frame);
