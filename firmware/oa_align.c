@@ -52,7 +52,9 @@ oa_err_t oa_align_init(oa_align_t *align, const oa_align_config_t *cfg)
  * through is plausible), so accel_max (< 2^42) * dt_ms < 2^62: no product wraps. */
 static bool accel_ok(const oa_align_t *al, const oa_align_speed_t *from, const oa_gps_obs_t *o)
 {
-    uint32_t dt_ms = (o->utc_ms + MS_PER_DAY - from->utc_ms % MS_PER_DAY) % MS_PER_DAY;
+    /* from the leap second 23:59:60.x to 00:00:00.y is as far as from 23:59:59.x */
+    uint32_t from_ms = from->utc_ms >= MS_PER_DAY ? from->utc_ms - 1000u : from->utc_ms;
+    uint32_t dt_ms = (o->utc_ms + MS_PER_DAY - from_ms) % MS_PER_DAY;
     dt_ms = dt_ms < (1u << 20) ? dt_ms : (1u << 20);
     uint64_t dv = (uint64_t)oa_q32_abs(o->speed_mps - from->speed_mps);
     return dv * 1000u <= (uint64_t)al->accel_max_mps2 * dt_ms;
@@ -133,6 +135,13 @@ static bool set_speed(oa_align_t *al, oa_q32_t speed, uint8_t rank, uint8_t sour
     return true;
 }
 
+/* An NMEA 2.3+ mode letter that says the fix is not from GNSS: E estimated (dead reckoning),
+ * M manual input, N no fix, S simulator, V invalid (gpsd: DR, manual, simulated, no fix). */
+static bool not_gnss_mode(char mode)
+{
+    return mode == 'E' || mode == 'M' || mode == 'N' || mode == 'S' || mode == 'V';
+}
+
 static void merge(oa_align_t *al, const oa_nmea_sentence_t *s)
 {
     oa_gps_obs_t *o = &al->cur;
@@ -154,10 +163,15 @@ static void merge(oa_align_t *al, const oa_nmea_sentence_t *s)
         }
         if (g->quality >= 0) {
             o->have |= OA_OBS_HAVE_FIX;
-            if (g->quality > 0) {
+            if (g->quality >= 1 && g->quality <= 5) { /* GPS, DGPS, PPS, RTK fixed, RTK float */
                 al->any_said_valid = true;
             } else {
+                /* 6 dead reckoning, 7 manual, 8 simulator, 9 (gpsd: no fix): a position, not a
+                 * GNSS fix (issue 14 item 4) */
                 al->gga_said_invalid = true;
+                if (g->quality > 5) {
+                    count(&al->counters.fix_not_gnss);
+                }
             }
         }
         break;
@@ -178,10 +192,14 @@ static void merge(oa_align_t *al, const oa_nmea_sentence_t *s)
         }
         if (r->status != 0) {
             o->have |= OA_OBS_HAVE_FIX;
-            if (r->status == 'A') {
+            bool not_gnss = not_gnss_mode(r->mode);
+            if (r->status == 'A' && !not_gnss) {
                 al->any_said_valid = true;
             } else {
                 al->rmc_said_invalid = true;
+                if (r->status == 'A') {
+                    count(&al->counters.fix_not_gnss); /* 'A' with mode E, M, N, S or V */
+                }
             }
         }
         break;
@@ -239,6 +257,9 @@ static bool sentence_time(const oa_nmea_sentence_t *s, uint32_t *utc_ms)
 /* Seconds from `from` to `to` forward on the 24 h clock (0..86399). */
 static uint32_t ahead_s(uint32_t from, uint32_t to)
 {
+    if (from >= SECONDS_PER_DAY) {
+        return (to + 1u) % SECONDS_PER_DAY; /* from the leap second 23:59:60: 00:00:00 is 1 s on */
+    }
     return (to + SECONDS_PER_DAY - from) % SECONDS_PER_DAY;
 }
 

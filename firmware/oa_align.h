@@ -106,6 +106,7 @@ typedef struct {
     uint32_t speed_over_max; /* RMC, VTG, PGRMV speeds above speed_max_mps: not used */
     uint32_t accel_over_max; /* epochs whose speed change from the last one taken passed accel_max_mps2: speed not used */
     uint32_t accel_resyncs;  /* ... taken after all: the epoch refused just before agreed with it */
+    uint32_t fix_not_gnss;   /* GGA quality 6..9, RMC 'A' with mode E/M/N/S/V: refused as a fix */
 } oa_align_counters_t;
 
 /* An epoch's speed and time, for the acceleration limit (private). */

@@ -193,6 +193,19 @@ oa_line_event_t oa_line_feed(oa_line_t *r, uint8_t byte)
     return OA_LINE_MORE;
 }
 
+oa_line_event_t oa_line_end(oa_line_t *r)
+{
+    r->ready_len = 0;
+    if (r->state == ST_BODY || r->state == ST_HEX) {
+        return reject(r, OA_LINE_REJ_TRUNCATED, (uint8_t)'\n');
+    }
+    if (r->state == ST_CR_BODY || r->state == ST_CR_HEX) {
+        return reject(r, OA_LINE_REJ_BARE_CR, (uint8_t)'\n');
+    }
+    r->state = ST_HUNT;
+    return OA_LINE_MORE;
+}
+
 const char *oa_line_sentence(const oa_line_t *reader, size_t *len)
 {
     if (reader->ready_len == 0u) {

@@ -83,6 +83,12 @@ oa_err_t oa_line_init(oa_line_t *reader, const oa_line_config_t *cfg);
 /* Feed one byte. After OA_LINE_SENTENCE the sentence stays readable until the next call. */
 oa_line_event_t oa_line_feed(oa_line_t *reader, uint8_t byte);
 
+/* The end of the input (a file's end; a stream has none): a line still being read is
+ * discarded and counted, OA_LINE_REJ_BARE_CR when its CR was the last byte (a CR-only line
+ * end), OA_LINE_REJ_TRUNCATED when it had no line end at all; OA_LINE_REJECTED then, else
+ * OA_LINE_MORE. The reader is ready for a new input afterwards. */
+oa_line_event_t oa_line_end(oa_line_t *reader);
+
 /* The sentence just completed, NUL-terminated, from '$' to the last checksum digit (no CR/LF);
  * *len (if not NULL) gets its length. NULL unless the last feed returned OA_LINE_SENTENCE. */
 const char *oa_line_sentence(const oa_line_t *reader, size_t *len);

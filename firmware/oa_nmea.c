@@ -199,7 +199,8 @@ static bool parse_time(ctx_t *c, const fields_t *f, uint8_t i, oa_nmea_time_t *o
     uint32_t hh = whole / 10000u;
     uint32_t mm = (whole / 100u) % 100u;
     uint32_t ss = whole % 100u;
-    if (hh > 23u || mm > 59u || ss > 60u) {
+    /* a leap second is inserted at the end of a UTC day only: 23:59:60, nowhere else */
+    if (hh > 23u || mm > 59u || ss > 60u || (ss == 60u && (hh != 23u || mm != 59u))) {
         return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
     }
     /* the first three fraction digits, zero-padded; sub-ms digits dropped: rounding could
@@ -236,7 +237,11 @@ static bool parse_date(ctx_t *c, const fields_t *f, uint8_t i, oa_nmea_date_t *o
     uint32_t day = v / 10000u;
     uint32_t month = (v / 100u) % 100u;
     uint32_t yy = v % 100u;
-    if (day < 1u || day > 31u || month < 1u || month > 12u) {
+    /* days of each month; February's 29th in leap years, which in 1980..2079 (the years the
+     * two digits map to) are exactly those divisible by 4 (2000 is one) */
+    static const uint8_t month_days[12] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+    if (month < 1u || month > 12u || day < 1u || day > month_days[month - 1u] ||
+        (month == 2u && day == 29u && yy % 4u != 0u)) {
         return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
     }
     out->day = (uint8_t)day;
@@ -300,6 +305,12 @@ enum {
 };
 enum { MAX_9, MAX_255, MAX_3, MAX_999 };
 static const int16_t int_max[] = {9, 255, 3, 999};
+/* Decimal rows: a bound on the magnitude, in the field's unit (0: none). The speeds stop near
+ * 1 000 m/s in each unit: beyond any vehicle, and below where the Q32 conversions (PGRMV's
+ * E^2 + N^2 above 46 341 m/s) saturate, so a field there is refused, not read as a clamped
+ * number (issue 14 item 4). */
+enum { DEC_ANY, DEC_MPS, DEC_KN, DEC_KMH };
+static const int16_t dec_max[] = {0, 1000, 2000, 4000};
 enum { SET_AV, SET_M, SET_N, SET_K, SET_AM };
 static const char *const char_sets[] = {"AV", "M", "N", "K", "AM"};
 #define NO_STORE 0xFFu /* a unit letter that is checked, not kept */
@@ -323,20 +334,20 @@ static const field_row_t gga_rows[] = {
 static const field_row_t rmc_rows[] = {
     ROW(0, F_TIME, oa_nmea_rmc_t, time, 0),          ROW(1, F_CHAR, oa_nmea_rmc_t, status, SET_AV),
     ROW(2, F_LAT, oa_nmea_rmc_t, lat, 0),            ROW(4, F_LON, oa_nmea_rmc_t, lon, 0),
-    ROW(6, F_DEC, oa_nmea_rmc_t, speed_kn, 0),       ROW(7, F_DEC, oa_nmea_rmc_t, course_deg, 0),
+    ROW(6, F_DEC, oa_nmea_rmc_t, speed_kn, DEC_KN),       ROW(7, F_DEC, oa_nmea_rmc_t, course_deg, 0),
     ROW(8, F_DATE, oa_nmea_rmc_t, date, 0),
 };
 /* NMEA 2.x: course,T,course,M,speed,N,speed,K[,mode] */
 static const field_row_t vtg_tagged_rows[] = {
     ROW(0, F_DEC, oa_nmea_vtg_t, course_true_deg, 0), ROW(2, F_DEC, oa_nmea_vtg_t, course_mag_deg, 0),
-    {3, F_CHAR, NO_STORE, SET_M},                     ROW(4, F_DEC, oa_nmea_vtg_t, speed_kn, 0),
-    {5, F_CHAR, NO_STORE, SET_N},                     ROW(6, F_DEC, oa_nmea_vtg_t, speed_kmh, 0),
+    {3, F_CHAR, NO_STORE, SET_M},                     ROW(4, F_DEC, oa_nmea_vtg_t, speed_kn, DEC_KN),
+    {5, F_CHAR, NO_STORE, SET_N},                     ROW(6, F_DEC, oa_nmea_vtg_t, speed_kmh, DEC_KMH),
     {7, F_CHAR, NO_STORE, SET_K},
 };
 /* NMEA 1.5: course,course,speed,speed */
 static const field_row_t vtg_plain_rows[] = {
     ROW(0, F_DEC, oa_nmea_vtg_t, course_true_deg, 0), ROW(1, F_DEC, oa_nmea_vtg_t, course_mag_deg, 0),
-    ROW(2, F_DEC, oa_nmea_vtg_t, speed_kn, 0),        ROW(3, F_DEC, oa_nmea_vtg_t, speed_kmh, 0),
+    ROW(2, F_DEC, oa_nmea_vtg_t, speed_kn, DEC_KN),   ROW(3, F_DEC, oa_nmea_vtg_t, speed_kmh, DEC_KMH),
 };
 static const field_row_t gsa_head_rows[] = {
     ROW(0, F_CHAR, oa_nmea_gsa_t, selection, SET_AM), ROW(1, F_INT, oa_nmea_gsa_t, fix_mode, MAX_3),
@@ -346,8 +357,8 @@ static const field_row_t gsa_tail_rows[] = {
     ROW(16, F_DEC, oa_nmea_gsa_t, vdop, 0),
 };
 static const field_row_t pgrmv_rows[] = {
-    ROW(0, F_SDEC, oa_nmea_pgrmv_t, east_mps, 0), ROW(1, F_SDEC, oa_nmea_pgrmv_t, north_mps, 0),
-    ROW(2, F_SDEC, oa_nmea_pgrmv_t, up_mps, 0),
+    ROW(0, F_SDEC, oa_nmea_pgrmv_t, east_mps, DEC_MPS), ROW(1, F_SDEC, oa_nmea_pgrmv_t, north_mps, DEC_MPS),
+    ROW(2, F_SDEC, oa_nmea_pgrmv_t, up_mps, DEC_MPS),
 };
 static const field_row_t pgrme_rows[] = {
     ROW(0, F_DEC, oa_nmea_pgrme_t, hpe_m, 0), {1, F_CHAR, NO_STORE, SET_M},
@@ -367,8 +378,16 @@ static bool parse_rows(ctx_t *c, const fields_t *f, const field_row_t *rows, uns
         void *dst = r->offset == NO_STORE ? (void *)&unit : (void *)((uint8_t *)base + r->offset);
         bool ok;
         switch (r->kind) {
-        case F_DEC: ok = parse_dec(c, f, r->field, false, dst); break;
-        case F_SDEC: ok = parse_dec(c, f, r->field, true, dst); break;
+        case F_DEC:
+        case F_SDEC: {
+            oa_nmea_dec_t *d = dst;
+            ok = parse_dec(c, f, r->field, r->kind == F_SDEC, d);
+            if (ok && r->arg != DEC_ANY && d->present &&
+                (d->value < 0 ? -d->value : d->value) >= (int64_t)dec_max[r->arg] * pow10_of(d->scale)) {
+                ok = fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(r->field + 1u));
+            }
+            break;
+        }
         case F_INT: ok = parse_int(c, f, r->field, int_max[r->arg], dst); break;
         case F_CHAR: ok = parse_char(c, f, r->field, char_sets[r->arg], dst); break;
         case F_TIME: ok = parse_time(c, f, r->field, dst); break;

@@ -37,11 +37,13 @@ typedef struct {
 
 /* UTC time of day. */
 typedef struct {
-    uint32_t ms;  /* ms since 00:00:00 UTC, 0 .. 86 400 999 (a leap second 60 is kept) */
+    uint32_t ms;  /* ms since 00:00:00 UTC, 0 .. 86 400 999: 86 400 000.. is the leap second
+                   * 23:59:60, the only second 60 accepted */
     bool present;
 } oa_nmea_time_t;
 
-/* A calendar date (RMC). The two-digit year maps 80..99 -> 19yy, 00..79 -> 20yy. */
+/* A calendar date (RMC). The two-digit year maps 80..99 -> 19yy, 00..79 -> 20yy; a day the
+ * month does not have (31 April, 29 February outside leap years) is out_of_range. */
 typedef struct {
     uint16_t year;
     uint8_t month, day;
@@ -137,7 +139,9 @@ typedef enum {
     OA_NMEA_REJ_TOO_FEW_FIELDS,  /* truncated: fewer fields than the sentence type needs */
     OA_NMEA_REJ_TOO_MANY_DIGITS, /* a numeric field longer than max_digits */
     OA_NMEA_REJ_FIELD_SYNTAX,    /* a character that does not belong in the field */
-    OA_NMEA_REJ_OUT_OF_RANGE,    /* e.g. minutes >= 60, hour >= 24, latitude > 90 */
+    OA_NMEA_REJ_OUT_OF_RANGE,    /* e.g. minutes >= 60, hour >= 24, latitude > 90, a date no calendar has
+                                  * (310299, 290223), second 60 other than at 23:59:60, a speed
+                                  * field of 1 000 m/s, 2 000 kn or 4 000 km/h and more */
     OA_NMEA_REJ_COUNT
 } oa_nmea_reject_t;
 

@@ -63,11 +63,14 @@ set_tests_properties(reliability.simulate_fault PROPERTIES LABELS reliability
   PASS_REGULAR_EXPRESSION "identical to simulate")
 
 # Issue 14 items 1-2: an implausible GPS time or speed costs one epoch, is counted and flagged.
+# (item 4, NMEA meaning: reliability.nmea_meaning_unit, the same cmocka bench: GGA quality 6-9 and
+#  RMC mode E/M/N/S/V no fix, impossible dates, the leap second only at 23:59:60 and through
+#  midnight, speed fields out of range, the last line without its LF counted)
 #   reliability.gps_time_unit / gps_speed_unit   cmocka: oa_align's hold-and-confirm of UTC steps,
 #                                                its speed and acceleration limits, through oa_app
 #   reliability.gps_time / gps_speed             the issue's repros replayed (gps_glitch.py): the
 #                                                epochs, the speed error, the counters in JSON/summary
-foreach(name gps_time gps_speed)
+foreach(name gps_time gps_speed nmea_meaning)
   add_executable(test_rel_${name} ${CMAKE_CURRENT_SOURCE_DIR}/test_rel_${name}.c)
   target_link_libraries(test_rel_${name} PRIVATE oa_drivers oa_core PkgConfig::CMOCKA m)
   target_compile_options(test_rel_${name} PRIVATE -Wall -Wextra -Werror)

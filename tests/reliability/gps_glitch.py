@@ -10,7 +10,7 @@ replay:
   epochs   the GPS epochs applied, at most LOST fewer than the clean drive's;
   error    the worst speed error vs the truth at most the clean drive's + 1 m/s;
   counted  the core's counter for the refusal (core.gps_time_refused, gps_speed_refused,
-           gps_accel_refused in the JSON) at least 1, and the summary line printing it;
+           gps_accel_refused, sentences_rejected in the JSON) at least 1, and the summary line;
   sane     |speed| and |bias| within 100 m/s and 10 m/s^2 at every sample (CSV).
 
 Cases (issue 14's repros):
@@ -19,7 +19,8 @@ Cases (issue 14's repros):
                  at 100.95 s (a receiver's empty start-up sentence: 9 h "ahead")
   utc-back       `oneaxis fault --kind time-back:100:3600`: from 100 s on every UTC is 1 h
                  earlier (a clock stepped back for good): one epoch lost, then the new line
-  pgrmv-huge     the PGRMV of the epoch at 100 s replaced by $PGRMV,100000,100000,0
+  pgrmv-huge     the PGRMV of the epoch at 100 s replaced by $PGRMV,100000,100000,0 (refused by
+                 the parser since issue 14 item 4: counted in core.sentences_rejected)
   rmc-fast       the RMC speed of the epoch at 100 s set to 300 kn (154 m/s; PGRMV kept)
   spike          `oneaxis fault --kind spike:100`: +20 m/s in one epoch, 20 m/s^2 implied
 
@@ -153,7 +154,9 @@ CASES = [
     ("utc-ahead", case_utc_ahead, "gps_time_refused", 1),
     ("gga-midnight", case_gga_midnight, "gps_time_refused", 1),
     ("utc-back", "time-back:100:3600", "gps_time_refused", 2),
-    ("pgrmv-huge", case_replace("PGRMV", lambda f: ["PGRMV", "100000", "100000", "0"]), "gps_speed_refused", 1),
+    # since issue 14 item 4 the parser refuses a PGRMV field of 1000 m/s and more (out_of_range):
+    # the sentence is counted in core.sentences_rejected and never reaches the aligner's limit
+    ("pgrmv-huge", case_replace("PGRMV", lambda f: ["PGRMV", "100000", "100000", "0"]), "sentences_rejected", 1),
     ("rmc-fast", case_replace("GPRMC", rmc_fast), "gps_speed_refused", 0),
     ("spike", "spike:100", "gps_accel_refused", 1),
 ]

@@ -54,15 +54,21 @@ static void test_pgrmv_huge_refused(void **state)
     setup_align();
     oa_gps_obs_t obs;
     char r[100], list[200];
+    /* the issue's $PGRMV,100000,100000,0 no longer parses (issue 14 item 4: a field of 1000 m/s
+     * and more is out_of_range, where its E^2 + N^2 saturated the conversion before) */
+    oa_nmea_sentence_t s;
+    static const char huge[] = "$PGRMV,100000,100000,0*42";
+    assert_int_equal(oa_nmea_parse(&parser, huge, sizeof huge - 1u, &s), OA_ERR_SYNTAX);
+    assert_int_equal(oa_nmea_last_reject(&parser, NULL), OA_NMEA_REJ_OUT_OF_RANGE);
+    /* a vector the parser takes but no car drives, 1414 m/s: the aligner's limit refuses it */
     rmc(r, sizeof r, 0, "038.9"); /* 20.01 m/s */
-    snprintf(list, sizeof list, "%s;PGRMV,100000,100000,0", r);
+    snprintf(list, sizeof list, "%s;PGRMV,999.9,999.9,0", r);
     (void)second(0, list, &obs);
     assert_int_equal(second(1, "", &obs), 1);
     assert_int_equal(ac()->speed_over_max, 1);
     assert_true(obs.have & OA_OBS_SPEED_RMC);
     assert_false(obs.have & (OA_OBS_SPEED_PGRMV | OA_OBS_HAVE_VEL_EN | OA_OBS_HAVE_VEL_UP | OA_OBS_SPEED_REFUSED));
     assert_true(obs.speed_mps > OA_Q32_FROM_INT(20) && obs.speed_mps < OA_Q32_FROM_INT(21));
-    assert_int_equal(obs.flags, OA_FIX_SATURATED); /* the conversion saturated: said, though unused */
 }
 
 /* Each source on its own: over the maximum refused (no speed left: SPEED_REFUSED), at the
@@ -257,7 +263,7 @@ static void test_app_pgrmv_huge(void **state)
         app_second(&app, k, "PGRMV,20.0,0.0,0.0", &index);
     }
     app_status = 0;
-    app_second(&app, 20, "PGRMV,100000,100000,0", &index);
+    app_second(&app, 20, "PGRMV,999.9,999.9,0", &index); /* 100000 is the parser's since item 4 */
     app_second(&app, 21, "PGRMV,20.0,0.0,0.0", &index); /* closes second 20 */
     assert_true(app_status & OA_STATUS_GPS_REJECTED);
     assert_int_equal(oa_align_counters(&app.align)->speed_over_max, 1);

@@ -142,8 +142,12 @@ static void kv_time(printer_t *p, oa_nmea_time_t t)
     }
     char buf[32];
     kv_u(p, "utc_ms", t.ms);
-    snprintf(buf, sizeof buf, "%02u:%02u:%02u.%03u", t.ms / 3600000u, t.ms / 60000u % 60u, t.ms / 1000u % 60u,
-             t.ms % 1000u);
+    if (t.ms >= 86400000u) { /* the leap second: the parser accepts second 60 at 23:59 only */
+        snprintf(buf, sizeof buf, "23:59:60.%03u", t.ms % 1000u);
+    } else {
+        snprintf(buf, sizeof buf, "%02u:%02u:%02u.%03u", t.ms / 3600000u, t.ms / 60000u % 60u, t.ms / 1000u % 60u,
+                 t.ms % 1000u);
+    }
     kv_s(p, "utc", buf);
 }
 
@@ -428,6 +432,13 @@ int oa_cmd_nmea(int argc, char **argv)
     if (in != stdin) {
         fclose(in);
     }
+    /* a last line without its LF (a CR-only line end, or none) is discarded and counted */
+    if (oa_line_end(&reader) == OA_LINE_REJECTED) {
+        begin(&p, "reject");
+        kv_u(&p, "line", p.line_no);
+        kv_s(&p, "reason", oa_line_reject_name(oa_line_last_reject(&reader)));
+        end(&p);
+    }
     if (oa_align_flush(&align, &obs) == 1 && p.epochs) {
         print_epoch(&p, &obs);
     }
@@ -479,6 +490,7 @@ int oa_cmd_nmea(int argc, char **argv)
     kv_group_item(&p, "speed_over_max", ac->speed_over_max);
     kv_group_item(&p, "accel_over_max", ac->accel_over_max);
     kv_group_item(&p, "accel_resyncs", ac->accel_resyncs);
+    kv_group_item(&p, "fix_not_gnss", ac->fix_not_gnss);
     kv_group_end(&p);
     end(&p);
     return 0;

@@ -117,11 +117,11 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
     }
     printf(", \"eval_from_s\": %.1f", f->eval_from_s);
     printf(", \"core\": {\"samples\": %u, \"epochs\": %u, \"epochs_no_fix\": %u, \"gps_rejected\": %u, "
-           "\"gps_time_refused\": %u, \"gps_speed_refused\": %u, \"gps_accel_refused\": %u, "
+           "\"gps_time_refused\": %u, \"gps_speed_refused\": %u, \"gps_accel_refused\": %u, \"gps_fix_not_gnss\": %u, "
            "\"lines_rejected\": %u, \"sentences_rejected\": %u, \"sentences_ignored\": %u, \"uart_overruns\": %u, "
            "\"adc_overruns\": %u, \"pps_marks\": %u}",
            r->core.samples, r->core.epochs, r->core.epochs_no_fix, r->core.gps_rejected, r->align.epochs_time_refused,
-           r->align.speed_over_max, r->align.accel_over_max, r->core.lines_rejected,
+           r->align.speed_over_max, r->align.accel_over_max, r->align.fix_not_gnss, r->core.lines_rejected,
            r->core.sentences_rejected, r->core.sentences_ignored, r->core.uart_overruns, r->core.adc_overruns,
            r->core.pps_marks);
     printf(", \"nmea_lines\": %u, \"nmea_dropped\": %u, \"gyro_records\": %u, \"pps_records\": %u, \"rejected_records\": %u, "
@@ -186,9 +186,9 @@ static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_r
            "core counted", r->core.epochs, r->core.epochs_no_fix, r->core.gps_rejected, r->core.lines_rejected,
            r->core.sentences_rejected, r->core.sentences_ignored, r->core.uart_overruns, r->core.adc_overruns);
     printf("  %-28s %u UTC seconds held (step back or unconfirmed jump), %u speeds over the maximum, "
-           "%u epochs over the acceleration limit\n",
+           "%u epochs over the acceleration limit, %u fixes not from GNSS (GGA quality 6-9, RMC mode E/M/N/S/V)\n",
            "GPS refused as implausible", r->align.epochs_time_refused, r->align.speed_over_max,
-           r->align.accel_over_max);
+           r->align.accel_over_max, r->align.fix_not_gnss);
     printf("  %-28s %u CAN frames, %llu serial bytes\n", "outputs", r->can_frames,
            (unsigned long long)r->serial_bytes);
     printf("  %-28s %.3f s wall, %.3f s CPU (%.0fx real time on CPU time)\n", "replay took", r->wall_s, r->cpu_s,
