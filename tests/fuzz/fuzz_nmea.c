@@ -91,6 +91,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             }
         }
     }
+    /* the end of the input: a line still open (no LF, or a CR alone last) is counted */
+    if (oa_line_end(&reader) == OA_LINE_REJECTED) {
+        events++;
+        CHECK(oa_line_last_reject(&reader) == OA_LINE_REJ_BARE_CR || oa_line_last_reject(&reader) == OA_LINE_REJ_TRUNCATED);
+    }
+    CHECK(oa_line_end(&reader) == OA_LINE_MORE);
     if (oa_align_flush(&align, &obs) == 1) {
         CHECK(obs.epoch == epochs);
     }

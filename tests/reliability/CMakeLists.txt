@@ -96,3 +96,12 @@ add_test(NAME reliability.outputs_range
           --work ${OA_REL_WORK}/outputs-range)
 set_tests_properties(reliability.outputs_range PROPERTIES LABELS reliability TIMEOUT 180
   PASS_REGULAR_EXPRESSION "outputs-range: 2 passed, 0 failed")
+
+# Issue 14 item 4 through the CLI and beside gpsd (nmea_meaning.py): `oneaxis nmea --json
+# --epochs` and gpsdecode on GGA quality 0-9, RMC modes, impossible dates, the leap second,
+# speed fields out of range and a CR-only last line
+add_test(NAME reliability.nmea_meaning
+  COMMAND ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/nmea_meaning.py --oneaxis $<TARGET_FILE:oneaxis>
+          --work ${OA_REL_WORK}/nmea-meaning)
+set_tests_properties(reliability.nmea_meaning PROPERTIES LABELS reliability TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "nmea-meaning: 5 passed, 0 failed")
