@@ -49,7 +49,8 @@ typedef struct {
     uint8_t max_digits;
     oa_nmea_reject_t reject;
     uint8_t field;
-    uint8_t lenient; /* unused fields made absent */
+    uint8_t lenient;        /* unused fields made absent */
+    uint8_t int_digits_max; /* parse_dec: most significant integer digits, 0 for any */
 } ctx_t;
 
 static void count(uint32_t *counter)
@@ -96,6 +97,7 @@ static bool parse_dec(ctx_t *c, const fields_t *f, uint8_t i, bool allow_sign, o
     int64_t value = 0;
     uint8_t digits = 0;
     uint8_t scale = 0;
+    uint8_t int_digits = 0; /* before the dot, from the first non-zero one */
     bool dot = false;
     for (; k < n; k++) {
         char ch = p[k];
@@ -110,6 +112,8 @@ static bool parse_dec(ctx_t *c, const fields_t *f, uint8_t i, bool allow_sign, o
             value = value * 10 + (ch - '0');
             if (dot) {
                 scale++;
+            } else if (value != 0) {
+                int_digits++;
             }
         } else {
             return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
@@ -117,6 +121,9 @@ static bool parse_dec(ctx_t *c, const fields_t *f, uint8_t i, bool allow_sign, o
     }
     if (digits == 0u) {
         return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
+    }
+    if (c->int_digits_max != 0u && int_digits > c->int_digits_max) {
+        return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
     }
     out->value = negative ? -value : value;
     out->scale = scale;
@@ -305,12 +312,12 @@ enum {
 };
 enum { MAX_9, MAX_255, MAX_3, MAX_999 };
 static const int16_t int_max[] = {9, 255, 3, 999};
-/* Decimal rows: a bound on the magnitude, in the field's unit (0: none). The speeds stop near
- * 1 000 m/s in each unit: beyond any vehicle, and below where the Q32 conversions (PGRMV's
- * E^2 + N^2 above 46 341 m/s) saturate, so a field there is refused, not read as a clamped
- * number (issue 14 item 4). */
-enum { DEC_ANY, DEC_MPS, DEC_KN, DEC_KMH };
-static const int16_t dec_max[] = {0, 1000, 2000, 4000};
+/* Decimal rows: arg is the most integer digits (leading zeros aside) the field may have, 0 for
+ * no bound. The speeds: m/s below 1 000, knots and km/h below 10 000 (5 144 and 2 778 m/s):
+ * beyond any vehicle, and below where the Q32 conversions saturate (PGRMV's E^2 + N^2 above
+ * 46 341 m/s), so such a field is refused, not read as a clamped number (issue 14 item 4);
+ * plausibility is the aligner's speed_max_mps. */
+enum { DEC_ANY = 0, DEC_MPS = 3, DEC_KN = 4, DEC_KMH = 4 };
 enum { SET_AV, SET_M, SET_N, SET_K, SET_AM };
 static const char *const char_sets[] = {"AV", "M", "N", "K", "AM"};
 #define NO_STORE 0xFFu /* a unit letter that is checked, not kept */
@@ -379,15 +386,11 @@ static bool parse_rows(ctx_t *c, const fields_t *f, const field_row_t *rows, uns
         bool ok;
         switch (r->kind) {
         case F_DEC:
-        case F_SDEC: {
-            oa_nmea_dec_t *d = dst;
-            ok = parse_dec(c, f, r->field, r->kind == F_SDEC, d);
-            if (ok && r->arg != DEC_ANY && d->present &&
-                (d->value < 0 ? -d->value : d->value) >= (int64_t)dec_max[r->arg] * pow10_of(d->scale)) {
-                ok = fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(r->field + 1u));
-            }
+        case F_SDEC:
+            c->int_digits_max = r->arg; /* this row's bound; every other field has none */
+            ok = parse_dec(c, f, r->field, r->kind == F_SDEC, dst);
+            c->int_digits_max = 0;
             break;
-        }
         case F_INT: ok = parse_int(c, f, r->field, int_max[r->arg], dst); break;
         case F_CHAR: ok = parse_char(c, f, r->field, char_sets[r->arg], dst); break;
         case F_TIME: ok = parse_time(c, f, r->field, dst); break;
@@ -407,7 +410,7 @@ static bool parse_rows(ctx_t *c, const fields_t *f, const field_row_t *rows, uns
  * one is made absent and counted in lenient_fields instead. */
 static void parse_unused_char(ctx_t *c, const fields_t *f, uint8_t i, const char *allowed, char *out)
 {
-    ctx_t probe = {c->max_digits, OA_NMEA_REJ_NONE, 0, 0};
+    ctx_t probe = {c->max_digits, OA_NMEA_REJ_NONE, 0, 0, 0};
     if (!parse_char(&probe, f, i, allowed, out)) {
         *out = 0;
         c->lenient++;
@@ -420,7 +423,7 @@ static bool parse_rmc(ctx_t *c, const fields_t *f, oa_nmea_rmc_t *r)
     if (!parse_rows(c, f, ROWS(rmc_rows), r)) {
         return false;
     }
-    ctx_t probe = {c->max_digits, OA_NMEA_REJ_NONE, 0, 0};
+    ctx_t probe = {c->max_digits, OA_NMEA_REJ_NONE, 0, 0, 0};
     if (!parse_dec(&probe, f, 9, false, &r->magvar_deg)) {
         memset(&r->magvar_deg, 0, sizeof r->magvar_deg);
         c->lenient++;
@@ -533,7 +536,7 @@ oa_err_t oa_nmea_init(oa_nmea_t *parser, const oa_nmea_config_t *cfg)
 
 oa_err_t oa_nmea_parse(oa_nmea_t *parser, const char *sentence, size_t len, oa_nmea_sentence_t *out)
 {
-    ctx_t c = {parser->max_digits, OA_NMEA_REJ_NONE, 0, 0};
+    ctx_t c = {parser->max_digits, OA_NMEA_REJ_NONE, 0, 0, 0};
     fields_t f;
     memset(out, 0, sizeof *out);
     f.count = 0;

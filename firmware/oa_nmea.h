@@ -141,7 +141,7 @@ typedef enum {
     OA_NMEA_REJ_FIELD_SYNTAX,    /* a character that does not belong in the field */
     OA_NMEA_REJ_OUT_OF_RANGE,    /* e.g. minutes >= 60, hour >= 24, latitude > 90, a date no calendar has
                                   * (310299, 290223), second 60 other than at 23:59:60, a speed
-                                  * field of 1 000 m/s, 2 000 kn or 4 000 km/h and more */
+                                  * field of 1 000 m/s, 10 000 kn or 10 000 km/h and more */
     OA_NMEA_REJ_COUNT
 } oa_nmea_reject_t;
 

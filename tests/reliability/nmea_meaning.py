@@ -13,7 +13,7 @@ generated sentences, and Debian's gpsdecode (gpsd 3.22) on the same ones:
   dates    310299, 290223, 310426, 000000 out_of_range; 290224, 290200 taken (gpsd normalises
            290223 to 2023-03-01 and prints 310299 as some other day: printed, not followed)
   leap     235960.00 taken and printed 23:59:60.000 (was 24:00:00.000); 123460 out_of_range
-  speeds   PGRMV 100000 and VTG 2000 kn out_of_range (was: 46 340.95 m/s saturated)
+  speeds   PGRMV 100000 and VTG 10000 kn out_of_range (was: 46 340.95 m/s saturated)
   cr-end   a file whose last line ends with a CR alone: counted line_rejected.bare_cr (was
            dropped uncounted)
 The last line is "nmea-meaning: N passed, M failed".
@@ -129,10 +129,10 @@ def case_leap(args):
 
 
 def case_speeds(args):
-    seq = [ck("PGRMV,100000,100000,0"), ck("PGRMV,999.9,-999.9,0"), ck("GPVTG,63.0,T,,M,2000,N,,K,A")]
+    seq = [ck("PGRMV,100000,100000,0"), ck("PGRMV,999.9,-999.9,0"), ck("GPVTG,63.0,T,,M,10000,N,,K,A")]
     rec = sentences_of(ours(args.oneaxis, args.work, "speeds", seq))
     got = [r.get("error") for r in rec]
-    print("  PGRMV 100000: %s; PGRMV 999.9: %s; VTG 2000 kn: %s" % (got[0], got[1] or "parsed", got[2]))
+    print("  PGRMV 100000: %s; PGRMV 999.9: %s; VTG 10000 kn: %s" % (got[0], got[1] or "parsed", got[2]))
     return got == ["out_of_range", None, "out_of_range"]
 
 

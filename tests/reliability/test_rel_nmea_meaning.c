@@ -158,13 +158,14 @@ static void test_speed_fields_out_of_range(void **state)
     oa_q32_t v = oa_nmea_pgrmv_speed_q32(&s.u.pgrmv, &flags);
     assert_int_equal(flags, 0); /* no saturation left to hide behind */
     assert_true(v > OA_Q32_FROM_INT(1414) && v < OA_Q32_FROM_INT(1415));
-    assert_int_equal(parse("GPRMC,120000.00,A,2259.8473,N,12013.1988,E,2000.0,63.0,170626,,,A", &s),
+    assert_int_equal(parse("PGRMV,0999.9,-00012.5,0", &s), 0); /* leading zeros are not digits of the bound */
+    assert_int_equal(parse("GPRMC,120000.00,A,2259.8473,N,12013.1988,E,10000.0,63.0,170626,,,A", &s),
                      OA_NMEA_REJ_OUT_OF_RANGE);
-    assert_int_equal(parse("GPRMC,120000.00,A,2259.8473,N,12013.1988,E,1999.99,63.0,170626,,,A", &s), 0);
-    assert_int_equal(parse("GPVTG,63.0,T,,M,2000,N,,K,A", &s), OA_NMEA_REJ_OUT_OF_RANGE);
-    assert_int_equal(parse("GPVTG,63.0,T,,M,,N,4000.0,K,A", &s), OA_NMEA_REJ_OUT_OF_RANGE);
-    assert_int_equal(parse("GPVTG,63.0,T,,M,1999.9,N,3999.9,K,A", &s), 0);
-    assert_int_equal(parse("GPVTG,63.0,,2000,", &s), OA_NMEA_REJ_OUT_OF_RANGE); /* NMEA 1.5 form */
+    assert_int_equal(parse("GPRMC,120000.00,A,2259.8473,N,12013.1988,E,9999.99,63.0,170626,,,A", &s), 0);
+    assert_int_equal(parse("GPVTG,63.0,T,,M,10000,N,,K,A", &s), OA_NMEA_REJ_OUT_OF_RANGE);
+    assert_int_equal(parse("GPVTG,63.0,T,,M,,N,10000.0,K,A", &s), OA_NMEA_REJ_OUT_OF_RANGE);
+    assert_int_equal(parse("GPVTG,63.0,T,,M,9999.9,N,9999.9,K,A", &s), 0);
+    assert_int_equal(parse("GPVTG,63.0,,10000,", &s), OA_NMEA_REJ_OUT_OF_RANGE); /* NMEA 1.5 form */
     assert_int_equal(oa_nmea_counters(&parser)->rejected[OA_NMEA_REJ_OUT_OF_RANGE], 7);
 }
 
