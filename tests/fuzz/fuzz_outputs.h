@@ -9,7 +9,9 @@
  *   - every serial write is whole sentences: '$', printable, '*hh' checksum that matches,
  *     CR LF, at most 82 bytes;
  *   - every CAN frame: DLC 8, an identifier of the configured set, CRC-8 in byte 7 of the
- *     11-bit frames.
+ *     11-bit frames;
+ *   - a $POAX whose status says SATURATED is followed by an OA_Motion frame saying it too
+ *     (issue 14 item 3).
  * A violation aborts (libFuzzer records the input).
  */
 #ifndef FUZZ_OUTPUTS_H
@@ -33,6 +35,8 @@ typedef struct {
     uint32_t last_tick;
     uint32_t last_epochs, last_resets;
     oa_q32_t gps_speed_max_mps; /* bound on |gps_speed_mps|, set by the target */
+    int poax_pending;           /* a $POAX went out; its tick's OA_Motion is still to come */
+    int poax_saturated;         /* ... and its status had bit 3 */
 } fuzz_outputs_t;
 
 static inline void fuzz_on_solution(void *ctx, const oa_solution_t *sol, const struct oa_gps_obs *gps)
@@ -62,8 +66,21 @@ static inline int fuzz_hex(char c)
 
 static inline void fuzz_serial_write(void *ctx, const uint8_t *data, size_t len)
 {
-    (void)ctx;
+    fuzz_outputs_t *o = ctx;
     FUZZ_CHECK(len >= 6u && len <= 82u && data[0] == '$' && data[len - 2] == '\r' && data[len - 1] == '\n');
+    if (memcmp(data, "$POAX,", 6) == 0) {
+        /* the status is field 6: the hex digits after the sixth comma */
+        size_t k = 0;
+        for (int commas = 0; k < len && commas < 6; k++) {
+            commas += data[k] == ',';
+        }
+        uint32_t status = 0;
+        for (; k < len && fuzz_hex((char)data[k]) >= 0; k++) {
+            status = status * 16u + (uint32_t)fuzz_hex((char)data[k]);
+        }
+        o->poax_pending = 1;
+        o->poax_saturated = (status & OA_STATUS_SATURATED) != 0u;
+    }
     uint8_t sum = 0;
     size_t i = 1;
     for (; i < len - 2 && data[i] != '*'; i++) {
@@ -89,8 +106,12 @@ static inline uint8_t fuzz_crc8_j1850(const uint8_t *d, size_t n)
 
 static inline int fuzz_can_send(void *ctx, const oa_can_frame_t *f)
 {
-    (void)ctx;
+    fuzz_outputs_t *o = ctx;
     FUZZ_CHECK(f->dlc == 8u);
+    if (!f->extended && f->id == OA_CAN_BASE_ID && o->poax_pending) {
+        FUZZ_CHECK(!o->poax_saturated || (f->data[5] & OA_STATUS_SATURATED) != 0u);
+        o->poax_pending = 0;
+    }
     if (f->extended) {
         FUZZ_CHECK(((f->id >> 8) & 0xFFFFu) == 65256u); /* J1939 VDS */
     } else {
