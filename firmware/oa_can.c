@@ -167,7 +167,7 @@ static const signal_row_t motion_rows[] = {
     {24u, 16u, SIG_SIGNED, 3u, SOL(accel_mps2)},
 };
 /* DistanceSigma is 2 m per bit (0..131 070 m): the sigma integrates the speed sigma, 2.2 km
- * an hour GPS-aided and 3.6 km with a 60 s outage every 20 min (car-highway), so a day's 87 km
+ * an hour GPS-aided and 3.8 km with a 60 s outage every 1000 s (car-highway), so a day's 91 km
  * fits where 0.01 m per bit (655.35 m) saturated after 17 minutes (issue 14 item 3). */
 static const signal_row_t distance_rows[] = {
     {0u, 32u, SIG_SIGNED, 2u, SOL(distance_m)},

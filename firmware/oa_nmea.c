@@ -341,7 +341,7 @@ static const field_row_t gga_rows[] = {
 static const field_row_t rmc_rows[] = {
     ROW(0, F_TIME, oa_nmea_rmc_t, time, 0),          ROW(1, F_CHAR, oa_nmea_rmc_t, status, SET_AV),
     ROW(2, F_LAT, oa_nmea_rmc_t, lat, 0),            ROW(4, F_LON, oa_nmea_rmc_t, lon, 0),
-    ROW(6, F_DEC, oa_nmea_rmc_t, speed_kn, DEC_KN),       ROW(7, F_DEC, oa_nmea_rmc_t, course_deg, 0),
+    ROW(6, F_DEC, oa_nmea_rmc_t, speed_kn, DEC_KN),  ROW(7, F_DEC, oa_nmea_rmc_t, course_deg, 0),
     ROW(8, F_DATE, oa_nmea_rmc_t, date, 0),
 };
 /* NMEA 2.x: course,T,course,M,speed,N,speed,K[,mode] */
