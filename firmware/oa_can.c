@@ -56,7 +56,8 @@ static void put_bits(uint8_t *data, unsigned start, unsigned size, uint64_t raw)
  * up in one place. */
 enum {
     SIG_SIGNED = 1u << 0, /* two's complement; else unsigned */
-    SIG_COUNT = 1u << 1   /* a uint32_t counter (saturates in its field); else a Q32 value */
+    SIG_COUNT = 1u << 1,  /* a uint32_t counter (saturates in its field); else a Q32 value */
+    SIG_HALF = 1u << 2    /* Q32 rows: the factor is 2 x 10^-decimals per bit */
 };
 typedef struct {
     uint8_t start;    /* first bit, Intel (little-endian) order */
@@ -98,6 +99,11 @@ static void pack_rows(packer_t *p, const signal_row_t *rows, unsigned n, const v
         } else {
             oa_q32_t q;
             __builtin_memcpy(&q, base + r->offset, sizeof q);
+            if ((r->flags & SIG_HALF) != 0u) {
+                /* truncating toward zero drops 2^-33 of an odd q: the rounding boundaries
+                 * are even multiples of 2^-33 m, so the one rounding below decides the same */
+                q /= 2;
+            }
             uint32_t fix_flags = 0;
             v = oa_q32_to_decimal(q, r->decimals, &fix_flags);
             if (fix_flags != 0u) {
@@ -160,19 +166,24 @@ static const signal_row_t motion_rows[] = {
     {0u, 24u, SIG_SIGNED, 3u, SOL(speed_mps)},
     {24u, 16u, SIG_SIGNED, 3u, SOL(accel_mps2)},
 };
+/* DistanceSigma is 2 m per bit (0..131 070 m): the sigma integrates the speed sigma, 2.2 km
+ * an hour GPS-aided and 3.8 km with a 60 s outage every 1000 s (car-highway), so a day's 91 km
+ * fits where 0.01 m per bit (655.35 m) saturated after 17 minutes (issue 14 item 3). */
 static const signal_row_t distance_rows[] = {
     {0u, 32u, SIG_SIGNED, 2u, SOL(distance_m)},
-    {32u, 16u, 0u, 2u, SOL(distance_sigma_m)},
+    {32u, 16u, SIG_HALF, 0u, SOL(distance_sigma_m)},
 };
 static const signal_row_t estimator_rows[] = {
     {0u, 20u, SIG_SIGNED, 4u, SOL(bias_mps2)},
     {20u, 16u, 0u, 3u, SOL(speed_sigma_mps)},
     {36u, 12u, SIG_COUNT, 0u, SOL(resets)},
 };
+/* Epochs 17 bits (36.4 h at the aligner's one epoch per UTC second; 16 bits held 18.2 h),
+ * the bit from BiasRate (11 bits, +-0.1023 m/s^3: the thesis' -0.008 with 12x headroom). */
 static const signal_row_t aiding_rows[] = {
     {0u, 20u, SIG_SIGNED, 3u, SOL(gps_speed_mps)},
-    {20u, 16u, SIG_COUNT, 0u, SOL(epochs)},
-    {36u, 12u, SIG_SIGNED, 4u, SOL(bias_rate_mps3)},
+    {20u, 17u, SIG_COUNT, 0u, SOL(epochs)},
+    {37u, 11u, SIG_SIGNED, 4u, SOL(bias_rate_mps3)},
 };
 static const signal_row_t diag_rows[] = {
     {0u, 16u, SIG_COUNT, 0u, DIAG(rejected_lines)},

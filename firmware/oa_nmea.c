@@ -49,7 +49,8 @@ typedef struct {
     uint8_t max_digits;
     oa_nmea_reject_t reject;
     uint8_t field;
-    uint8_t lenient; /* unused fields made absent */
+    uint8_t lenient;        /* unused fields made absent */
+    uint8_t int_digits_max; /* parse_dec: most significant integer digits, 0 for any */
 } ctx_t;
 
 static void count(uint32_t *counter)
@@ -96,6 +97,7 @@ static bool parse_dec(ctx_t *c, const fields_t *f, uint8_t i, bool allow_sign, o
     int64_t value = 0;
     uint8_t digits = 0;
     uint8_t scale = 0;
+    uint8_t int_digits = 0; /* before the dot, from the first non-zero one */
     bool dot = false;
     for (; k < n; k++) {
         char ch = p[k];
@@ -110,6 +112,8 @@ static bool parse_dec(ctx_t *c, const fields_t *f, uint8_t i, bool allow_sign, o
             value = value * 10 + (ch - '0');
             if (dot) {
                 scale++;
+            } else if (value != 0) {
+                int_digits++;
             }
         } else {
             return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
@@ -117,6 +121,9 @@ static bool parse_dec(ctx_t *c, const fields_t *f, uint8_t i, bool allow_sign, o
     }
     if (digits == 0u) {
         return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
+    }
+    if (c->int_digits_max != 0u && int_digits > c->int_digits_max) {
+        return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
     }
     out->value = negative ? -value : value;
     out->scale = scale;
@@ -199,7 +206,8 @@ static bool parse_time(ctx_t *c, const fields_t *f, uint8_t i, oa_nmea_time_t *o
     uint32_t hh = whole / 10000u;
     uint32_t mm = (whole / 100u) % 100u;
     uint32_t ss = whole % 100u;
-    if (hh > 23u || mm > 59u || ss > 60u) {
+    /* a leap second is inserted at the end of a UTC day only: 23:59:60, nowhere else */
+    if (hh > 23u || mm > 59u || ss > 60u || (ss == 60u && (hh != 23u || mm != 59u))) {
         return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
     }
     /* the first three fraction digits, zero-padded; sub-ms digits dropped: rounding could
@@ -236,7 +244,11 @@ static bool parse_date(ctx_t *c, const fields_t *f, uint8_t i, oa_nmea_date_t *o
     uint32_t day = v / 10000u;
     uint32_t month = (v / 100u) % 100u;
     uint32_t yy = v % 100u;
-    if (day < 1u || day > 31u || month < 1u || month > 12u) {
+    /* days of each month; February's 29th in leap years, which in 1980..2079 (the years the
+     * two digits map to) are exactly those divisible by 4 (2000 is one) */
+    static const uint8_t month_days[12] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+    if (month < 1u || month > 12u || day < 1u || day > month_days[month - 1u] ||
+        (month == 2u && day == 29u && yy % 4u != 0u)) {
         return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
     }
     out->day = (uint8_t)day;
@@ -300,6 +312,12 @@ enum {
 };
 enum { MAX_9, MAX_255, MAX_3, MAX_999 };
 static const int16_t int_max[] = {9, 255, 3, 999};
+/* Decimal rows: arg is the most integer digits (leading zeros aside) the field may have, 0 for
+ * no bound. The speeds: m/s below 1 000, knots and km/h below 10 000 (5 144 and 2 778 m/s):
+ * beyond any vehicle, and below where the Q32 conversions saturate (PGRMV's E^2 + N^2 above
+ * 46 341 m/s), so such a field is refused, not read as a clamped number (issue 14 item 4);
+ * plausibility is the aligner's speed_max_mps. */
+enum { DEC_ANY = 0, DEC_MPS = 3, DEC_KN = 4, DEC_KMH = 4 };
 enum { SET_AV, SET_M, SET_N, SET_K, SET_AM };
 static const char *const char_sets[] = {"AV", "M", "N", "K", "AM"};
 #define NO_STORE 0xFFu /* a unit letter that is checked, not kept */
@@ -323,20 +341,20 @@ static const field_row_t gga_rows[] = {
 static const field_row_t rmc_rows[] = {
     ROW(0, F_TIME, oa_nmea_rmc_t, time, 0),          ROW(1, F_CHAR, oa_nmea_rmc_t, status, SET_AV),
     ROW(2, F_LAT, oa_nmea_rmc_t, lat, 0),            ROW(4, F_LON, oa_nmea_rmc_t, lon, 0),
-    ROW(6, F_DEC, oa_nmea_rmc_t, speed_kn, 0),       ROW(7, F_DEC, oa_nmea_rmc_t, course_deg, 0),
+    ROW(6, F_DEC, oa_nmea_rmc_t, speed_kn, DEC_KN),  ROW(7, F_DEC, oa_nmea_rmc_t, course_deg, 0),
     ROW(8, F_DATE, oa_nmea_rmc_t, date, 0),
 };
 /* NMEA 2.x: course,T,course,M,speed,N,speed,K[,mode] */
 static const field_row_t vtg_tagged_rows[] = {
     ROW(0, F_DEC, oa_nmea_vtg_t, course_true_deg, 0), ROW(2, F_DEC, oa_nmea_vtg_t, course_mag_deg, 0),
-    {3, F_CHAR, NO_STORE, SET_M},                     ROW(4, F_DEC, oa_nmea_vtg_t, speed_kn, 0),
-    {5, F_CHAR, NO_STORE, SET_N},                     ROW(6, F_DEC, oa_nmea_vtg_t, speed_kmh, 0),
+    {3, F_CHAR, NO_STORE, SET_M},                     ROW(4, F_DEC, oa_nmea_vtg_t, speed_kn, DEC_KN),
+    {5, F_CHAR, NO_STORE, SET_N},                     ROW(6, F_DEC, oa_nmea_vtg_t, speed_kmh, DEC_KMH),
     {7, F_CHAR, NO_STORE, SET_K},
 };
 /* NMEA 1.5: course,course,speed,speed */
 static const field_row_t vtg_plain_rows[] = {
     ROW(0, F_DEC, oa_nmea_vtg_t, course_true_deg, 0), ROW(1, F_DEC, oa_nmea_vtg_t, course_mag_deg, 0),
-    ROW(2, F_DEC, oa_nmea_vtg_t, speed_kn, 0),        ROW(3, F_DEC, oa_nmea_vtg_t, speed_kmh, 0),
+    ROW(2, F_DEC, oa_nmea_vtg_t, speed_kn, DEC_KN),   ROW(3, F_DEC, oa_nmea_vtg_t, speed_kmh, DEC_KMH),
 };
 static const field_row_t gsa_head_rows[] = {
     ROW(0, F_CHAR, oa_nmea_gsa_t, selection, SET_AM), ROW(1, F_INT, oa_nmea_gsa_t, fix_mode, MAX_3),
@@ -346,8 +364,8 @@ static const field_row_t gsa_tail_rows[] = {
     ROW(16, F_DEC, oa_nmea_gsa_t, vdop, 0),
 };
 static const field_row_t pgrmv_rows[] = {
-    ROW(0, F_SDEC, oa_nmea_pgrmv_t, east_mps, 0), ROW(1, F_SDEC, oa_nmea_pgrmv_t, north_mps, 0),
-    ROW(2, F_SDEC, oa_nmea_pgrmv_t, up_mps, 0),
+    ROW(0, F_SDEC, oa_nmea_pgrmv_t, east_mps, DEC_MPS), ROW(1, F_SDEC, oa_nmea_pgrmv_t, north_mps, DEC_MPS),
+    ROW(2, F_SDEC, oa_nmea_pgrmv_t, up_mps, DEC_MPS),
 };
 static const field_row_t pgrme_rows[] = {
     ROW(0, F_DEC, oa_nmea_pgrme_t, hpe_m, 0), {1, F_CHAR, NO_STORE, SET_M},
@@ -367,8 +385,12 @@ static bool parse_rows(ctx_t *c, const fields_t *f, const field_row_t *rows, uns
         void *dst = r->offset == NO_STORE ? (void *)&unit : (void *)((uint8_t *)base + r->offset);
         bool ok;
         switch (r->kind) {
-        case F_DEC: ok = parse_dec(c, f, r->field, false, dst); break;
-        case F_SDEC: ok = parse_dec(c, f, r->field, true, dst); break;
+        case F_DEC:
+        case F_SDEC:
+            c->int_digits_max = r->arg; /* this row's bound; every other field has none */
+            ok = parse_dec(c, f, r->field, r->kind == F_SDEC, dst);
+            c->int_digits_max = 0;
+            break;
         case F_INT: ok = parse_int(c, f, r->field, int_max[r->arg], dst); break;
         case F_CHAR: ok = parse_char(c, f, r->field, char_sets[r->arg], dst); break;
         case F_TIME: ok = parse_time(c, f, r->field, dst); break;
@@ -388,7 +410,7 @@ static bool parse_rows(ctx_t *c, const fields_t *f, const field_row_t *rows, uns
  * one is made absent and counted in lenient_fields instead. */
 static void parse_unused_char(ctx_t *c, const fields_t *f, uint8_t i, const char *allowed, char *out)
 {
-    ctx_t probe = {c->max_digits, OA_NMEA_REJ_NONE, 0, 0};
+    ctx_t probe = {c->max_digits, OA_NMEA_REJ_NONE, 0, 0, 0};
     if (!parse_char(&probe, f, i, allowed, out)) {
         *out = 0;
         c->lenient++;
@@ -401,7 +423,7 @@ static bool parse_rmc(ctx_t *c, const fields_t *f, oa_nmea_rmc_t *r)
     if (!parse_rows(c, f, ROWS(rmc_rows), r)) {
         return false;
     }
-    ctx_t probe = {c->max_digits, OA_NMEA_REJ_NONE, 0, 0};
+    ctx_t probe = {c->max_digits, OA_NMEA_REJ_NONE, 0, 0, 0};
     if (!parse_dec(&probe, f, 9, false, &r->magvar_deg)) {
         memset(&r->magvar_deg, 0, sizeof r->magvar_deg);
         c->lenient++;
@@ -514,7 +536,7 @@ oa_err_t oa_nmea_init(oa_nmea_t *parser, const oa_nmea_config_t *cfg)
 
 oa_err_t oa_nmea_parse(oa_nmea_t *parser, const char *sentence, size_t len, oa_nmea_sentence_t *out)
 {
-    ctx_t c = {parser->max_digits, OA_NMEA_REJ_NONE, 0, 0};
+    ctx_t c = {parser->max_digits, OA_NMEA_REJ_NONE, 0, 0, 0};
     fields_t f;
     memset(out, 0, sizeof *out);
     f.count = 0;

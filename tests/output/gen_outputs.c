@@ -66,12 +66,12 @@ static size_t boundary_values(oa_q32_t *out, size_t cap)
         {2147483647, 2}, /* Distance_Distance int32 0.01 */
         {999999999, 2},  /* sentence distance, 2 decimals */
         {99999999, 1},   /* sentence distance, 1 decimal */
-        {65535, 2},      /* Distance_DistanceSigma uint16 0.01 */
+        {131070, 0},     /* Distance_DistanceSigma uint16 2 m: 131 071 rounds to raw 65 536 */
         {524287, 4},     /* Estimator_Bias int20 0.0001 */
         {999999, 4},     /* sentence bias */
         {65535, 3},      /* Estimator_SpeedSigma uint16 0.001 */
         {524287, 3},     /* Aiding_GpsSpeed int20 0.001 */
-        {2047, 4},       /* Aiding_BiasRate int12 0.0001 */
+        {1023, 4},       /* Aiding_BiasRate int11 0.0001 */
         {2509961, 4},    /* 250.9961 km/h / 3.6, the J1939 SPN 517 top, near 69.72 m/s */
     };
     size_t n = 0;
@@ -93,7 +93,8 @@ static size_t boundary_values(oa_q32_t *out, size_t cap)
     return n;
 }
 
-static const uint32_t count_boundaries[] = {0u, 1u, 255u, 256u, 4095u, 4096u, 65535u, 65536u, UINT32_MAX};
+static const uint32_t count_boundaries[] = {0u,      1u,      255u,    256u,    4095u,     4096u,
+                                           65535u,  65536u,  131071u, 131072u, UINT32_MAX};
 
 static void write_frame(FILE *log, FILE *js, uint32_t tick, const oa_can_frame_t *f)
 {

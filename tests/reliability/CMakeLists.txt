@@ -63,11 +63,14 @@ set_tests_properties(reliability.simulate_fault PROPERTIES LABELS reliability
   PASS_REGULAR_EXPRESSION "identical to simulate")
 
 # Issue 14 items 1-2: an implausible GPS time or speed costs one epoch, is counted and flagged.
+# (item 4, NMEA meaning: reliability.nmea_meaning_unit, the same cmocka bench: GGA quality 6-9 and
+#  RMC mode E/M/N/S/V no fix, impossible dates, the leap second only at 23:59:60 and through
+#  midnight, speed fields out of range, the last line without its LF counted)
 #   reliability.gps_time_unit / gps_speed_unit   cmocka: oa_align's hold-and-confirm of UTC steps,
 #                                                its speed and acceleration limits, through oa_app
 #   reliability.gps_time / gps_speed             the issue's repros replayed (gps_glitch.py): the
 #                                                epochs, the speed error, the counters in JSON/summary
-foreach(name gps_time gps_speed)
+foreach(name gps_time gps_speed nmea_meaning)
   add_executable(test_rel_${name} ${CMAKE_CURRENT_SOURCE_DIR}/test_rel_${name}.c)
   target_link_libraries(test_rel_${name} PRIVATE oa_drivers oa_core PkgConfig::CMOCKA m)
   target_compile_options(test_rel_${name} PRIVATE -Wall -Wextra -Werror)
@@ -105,3 +108,22 @@ set_tests_properties(reliability.import_nmea_csv PROPERTIES LABELS reliability T
   PASS_REGULAR_EXPRESSION "import-errors: 15 passed, 0 failed")
 set_tests_properties(reliability.import_comma2k19 PROPERTIES LABELS reliability TIMEOUT 300
   PASS_REGULAR_EXPRESSION "import-errors: 8 passed, 0 failed")
+# Issue 14 item 3: a day of driving fits every output, and 0x300 says SATURATED wherever $POAX does
+#   reliability.outputs_range   outputs_range.py: a 2 h car-highway drive with outages decoded with
+#                               the DBC (no Saturated frame, distance sigma and epochs extrapolated
+#                               to 24 h inside their signals); a log whose speed passes $POAX's
+#                               999.999 m/s (every saturated sentence saturated on 0x300 too)
+add_test(NAME reliability.outputs_range
+  COMMAND ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/outputs_range.py --oneaxis $<TARGET_FILE:oneaxis>
+          --work ${OA_REL_WORK}/outputs-range)
+set_tests_properties(reliability.outputs_range PROPERTIES LABELS reliability TIMEOUT 180
+  PASS_REGULAR_EXPRESSION "outputs-range: 2 passed, 0 failed")
+
+# Issue 14 item 4 through the CLI and beside gpsd (nmea_meaning.py): `oneaxis nmea --json
+# --epochs` and gpsdecode on GGA quality 0-9, RMC modes, impossible dates, the leap second,
+# speed fields out of range and a CR-only last line
+add_test(NAME reliability.nmea_meaning
+  COMMAND ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/nmea_meaning.py --oneaxis $<TARGET_FILE:oneaxis>
+          --work ${OA_REL_WORK}/nmea-meaning)
+set_tests_properties(reliability.nmea_meaning PROPERTIES LABELS reliability TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "nmea-meaning: 5 passed, 0 failed")
