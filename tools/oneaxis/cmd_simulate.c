@@ -12,7 +12,7 @@ int oa_cmd_simulate(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis simulate --scenario car-level|car-tilt|car-highway|car-hilly|ultralight [--seconds S] [--skip S] [--seed N] "
-    "[--outage FROM:TO]... [--no-truth] [--gyro] [--pps] [--spikes N] [--bias-wander SIGMA[:TAU]] [--asf-true X] [--gyro-noise DPS] [--gyro-bias DPS] [--fault KIND[:AT[:SECONDS]]]... -o FILE";
+    "[--outage FROM:TO]... [--no-truth] [--gyro] [--pps] [--spikes N] [--bias-wander SIGMA[:TAU]] [--asf-true X] [--start-utc HH:MM:SS] [--gyro-noise DPS] [--gyro-bias DPS] [--fault KIND[:AT[:SECONDS]]]... -o FILE";
 
 static int sim_write(void *opt, FILE *f)
 {
@@ -30,6 +30,7 @@ int oa_cmd_simulate(int argc, char **argv)
     double wander_mps2 = 0.0, wander_tau_s = 0.0, asf_true = 0.0, gyro_noise = -1.0, gyro_bias = 0.0;
     oa_sim_interval_t outages[OA_SIM_MAX_OUTAGES];
     int n_outages = 0;
+    double start_utc_s = -1.0; /* -1: the simulator's default (03:20:00) */
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -121,6 +122,17 @@ int oa_cmd_simulate(int argc, char **argv)
             if (oa_arg_double(v, &asf_true) != 0 || asf_true < 3.0 || asf_true > 5.0) {
                 return oa_arg_fail("simulate", usage, "--asf-true wants m/s^2 per volt 3..5, not '%s'", v);
             }
+        } else if (strcmp(a, "--start-utc") == 0) {
+            /* the receiver's UTC at the drive's start: a drive can be made to cross midnight */
+            unsigned hh, mm, ss;
+            char tail;
+            if ((v = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
+                return 2;
+            }
+            if (sscanf(v, "%2u:%2u:%2u%c", &hh, &mm, &ss, &tail) != 3 || hh > 23 || mm > 59 || ss > 59) {
+                return oa_arg_fail("simulate", usage, "--start-utc wants HH:MM:SS (00:00:00..23:59:59), not '%s'", v);
+            }
+            start_utc_s = hh * 3600.0 + mm * 60.0 + ss;
         } else if (strcmp(a, "--fault") == 0) { /* lib_fault.h, docs/reliability.md */
             if ((v = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {
                 return 2;
@@ -154,6 +166,9 @@ int oa_cmd_simulate(int argc, char **argv)
     opt.write_pps = pps;
     opt.gps_spike_every = spike_every;
     opt.skip_s = skip;
+    if (start_utc_s >= 0.0) {
+        opt.start_utc_s = start_utc_s;
+    }
     if (have_wander) {
         opt.bias_wander_mps2 = wander_mps2;
         if (wander_tau_s > 0.0) {

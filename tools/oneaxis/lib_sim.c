@@ -203,6 +203,7 @@ int oa_sim_default_options(oa_sim_options_t *opt, const char *scenario)
     opt->gyro_noise_dps = 0.025;
     opt->bias_wander_mps2 = sc->airborne ? 0.15 : 0.10;
     opt->bias_wander_tau_s = sc->airborne ? 10.0 : 15.0;
+    opt->start_utc_s = 3.0 * 3600.0 + 20.0 * 60.0; /* 03:20:00 UTC */
     return 0;
 }
 
@@ -249,6 +250,26 @@ static int in_outage(const oa_sim_options_t *opt, double t)
     return 0;
 }
 
+/* The RMC date DDMMYY `days` after the simulated drive's first day, 14 May 2002 (Gregorian
+ * leap years; the drive is at most two days long, the loop is bounded by that). */
+static void sim_date_ddmmyy(char *out, size_t cap, long days)
+{
+    static const int month_days[12] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+    int d = 14, m = 5, y = 2002;
+    for (long k = 0; k < days && k < 36600; k++) {
+        int leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+        int len = month_days[m - 1] + (m == 2 && leap);
+        if (++d > len) {
+            d = 1;
+            if (++m > 12) {
+                m = 1;
+                y++;
+            }
+        }
+    }
+    snprintf(out, cap, "%02d%02d%02d", d, m, y % 100);
+}
+
 static void write_epoch(const scenario_t *sc, const oa_sim_options_t *opt, sim_rng_t *rng, FILE *out,
                         double fix_t, const truth_t *tr, double rx_t)
 {
@@ -262,7 +283,13 @@ static void write_epoch(const scenario_t *sc, const oa_sim_options_t *opt, sim_r
         return;
     }
     int valid = !in_outage(opt, rx_t);
-    double utc = 3.0 * 3600.0 + 20.0 * 60.0 + fix_t; /* 03:20:00 UTC start */
+    /* UTC of the fix: seconds of day, wrapped at midnight, and the date of its day (a
+     * receiver never says 24:00:00; a day-long drive crosses midnight) */
+    double utc = opt->start_utc_s + fix_t;
+    double days = floor(utc / 86400.0);
+    utc -= days * 86400.0;
+    char date[8];
+    sim_date_ddmmyy(date, sizeof date, (long)days);
     double course = sc->course_deg * SIM_PI / 180.0;
     double north_m = tr->dist * cos(course), east_m = tr->dist * sin(course);
     double latd = sc->lat_deg + north_m / 111132.0;
@@ -287,7 +314,7 @@ static void write_epoch(const scenario_t *sc, const oa_sim_options_t *opt, sim_r
     }
     latd += pos_noise_m / 111132.0;
     double alt = sc->alt_m + 1.5 * oa_sim_rng_gauss(rng);
-    oa_sim_fix_t fix = {utc, valid, latd, lond, alt, 0, ve, vn, vu, "140502"};
+    oa_sim_fix_t fix = {utc, valid, latd, lond, alt, 0, ve, vn, vu, date};
     if (valid) {
         fix.sats = 7 + (int)(oa_sim_rng_next(rng) % 3u);
     }

@@ -36,6 +36,9 @@ typedef struct {
     double bias_wander_tau_s; /* its correlation time */
     double gyro_noise_dps;    /* white noise of one gyro record, deg/s (0.025: the thesis' part) */
     double gyro_bias_dps;     /* a constant gyro drift, deg/s (0 by default) */
+    double start_utc_s;       /* the receiver's UTC at drive time 0, seconds of day (03:20:00 = 12000 by
+                               * default); the UTC wraps at midnight and the RMC date (14 May 2002 on
+                               * the first day) advances, so a day-long drive keeps valid times */
 } oa_sim_options_t;
 
 /* The scenario names, NULL-terminated, for usage text and the tables. */
