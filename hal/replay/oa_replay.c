@@ -52,6 +52,9 @@ int oa_replay_run(oa_replay_log_t *log, const oa_replay_config_t *cfg, const oa_
     uint32_t since_progress = 0;
     memset(st, 0, sizeof *st);
     while ((rc = oa_replay_log_next(log, &rec)) == 1) {
+        if (sink->before != NULL && sink->before(sink->ctx, &rec, log) != 0) {
+            return -1;
+        }
         st->last_t_us = rec.t_us;
         if (sink->observe != NULL) {
             sink->observe(sink->ctx, &rec);
@@ -107,11 +110,11 @@ int oa_replay_run(oa_replay_log_t *log, const oa_replay_config_t *cfg, const oa_
         }
         if (cfg->progress != NULL && ++since_progress >= 4096u) {
             since_progress = 0;
-            cfg->progress(cfg->progress_ctx, log->pos, log->len);
+            cfg->progress(cfg->progress_ctx, (size_t)log->done, (size_t)log->size);
         }
     }
     if (cfg->progress != NULL) {
-        cfg->progress(cfg->progress_ctx, log->pos, log->len);
+        cfg->progress(cfg->progress_ctx, (size_t)log->done, (size_t)log->size);
     }
     return rc < 0 ? -1 : 0;
 }

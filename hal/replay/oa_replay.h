@@ -26,6 +26,9 @@ typedef struct {
     uint32_t (*poll)(void *ctx);                             /* main-loop step: work done */
     void (*observe)(void *ctx, const oa_replay_rec_t *rec);  /* every record, before it is driven */
     void (*pps)(void *ctx);                                  /* a PPS edge (NULL: counted only) */
+    /* before each record, before observe(): nonzero stops the run, which returns -1 with the
+     * sink's own error (e.g. a record that configures the core after the core has started) */
+    int (*before)(void *ctx, const oa_replay_rec_t *rec, const oa_replay_log_t *log);
 } oa_replay_sink_t;
 
 /* A GPS outage [from_us, to_us). */
@@ -63,7 +66,8 @@ typedef struct {
 void oa_replay_default_config(oa_replay_config_t *cfg);
 
 /* Drive sink from log to its end. 0 when the whole log was driven, -1 on a log error
- * (log->error names file and line; the stats then describe a partial run). */
+ * (log->error names file and line; the stats then describe a partial run) or when
+ * sink->before stopped it (the sink has the error). */
 int oa_replay_run(oa_replay_log_t *log, const oa_replay_config_t *cfg, const oa_replay_sink_t *sink,
                   oa_replay_stats_t *stats);
 

@@ -1,7 +1,9 @@
 /*
- * oa_replay_log.c - the log reader. Lines are cut in place (the line feed becomes a NUL),
- * so text fields point into the buffer and strtod can run on them.
+ * oa_replay_log.c - the log reader. Each line is copied into the log's line buffer and
+ * NUL-terminated there, so text fields point into it (until the next record) and strtod can
+ * run on them.
  */
+#define _POSIX_C_SOURCE 200809L /* fileno */
 #include "oa_replay_log.h"
 
 #include <errno.h>
@@ -9,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 static const char header_prefix[] = "#oneaxis-log ";
 
@@ -75,13 +78,20 @@ static int parse_hex(const char *s, uint8_t *out, size_t cap, size_t *n)
     return 0;
 }
 
-/* A finite decimal number followed by a space or the end; advances *p. */
+/* A decimal number of at most OA_REPLAY_VALUE_MAX in magnitude followed by a space or the
+ * end; advances *p. Not inf or nan (strtod's words), not after white space: a T inf would
+ * make every figure inf and the replay's JSON invalid. */
 static int parse_double(const char **p, double *out)
 {
     char *end;
+    const char c = **p;
+    if (!((c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.')) {
+        return -1;
+    }
     errno = 0;
     double v = strtod(*p, &end);
-    if (end == *p || errno != 0 || (*end != ' ' && *end != '\0') || v != v) {
+    if (end == *p || errno != 0 || (*end != ' ' && *end != '\0') || v != v || v > OA_REPLAY_VALUE_MAX ||
+        v < -OA_REPLAY_VALUE_MAX) {
         return -1;
     }
     *p = end;
@@ -89,19 +99,124 @@ static int parse_double(const char **p, double *out)
     return 0;
 }
 
+/* ---- reading: a fixed read buffer, one line at a time ---- */
+
+/* More bytes into buf: 1, 0 at the end, -1 on a read error (log->error). */
+static int refill(oa_replay_log_t *log)
+{
+    if (log->at_end) {
+        return 0;
+    }
+    if (log->file == NULL) { /* a log in memory is all in buf already */
+        log->at_end = 1;
+        return 0;
+    }
+    FILE *f = log->file;
+    size_t got = fread(log->buf, 1, OA_REPLAY_CHUNK, f);
+    log->buf_len = got;
+    log->buf_pos = 0;
+    if (got == 0) {
+        log->at_end = 1;
+        if (ferror(f)) {
+            set_error(log, "read error: %s", errno != 0 ? strerror(errno) : "fread failed");
+            return -1;
+        }
+        return 0;
+    }
+    return 1;
+}
+
+enum {
+    LINE_END = 0,       /* nothing more */
+    LINE_OK = 1,        /* a whole line (its LF read) */
+    LINE_NO_LF = 2,     /* the last line, without its LF */
+    LINE_TOO_LONG = 3,  /* longer than the limit: the rest is not read */
+    LINE_ERROR = -1     /* a read error (log->error) */
+};
+
+/* The next line into log->text (NUL-terminated, *len bytes of it kept, the LF not stored).
+ * At most `keep` bytes are kept; a comment ('#') may run to `comment_limit`, any other line to
+ * `limit` before LINE_TOO_LONG, which stops reading there: a line of binary data (NULs,
+ * /dev/zero) costs at most that much reading and never any memory. *full is the line's length
+ * as far as it was read. */
+static int read_line(oa_replay_log_t *log, size_t keep, size_t limit, size_t comment_limit, size_t *len,
+                     size_t *full)
+{
+    size_t n = 0, total = 0;
+    int any = 0;
+    for (;;) {
+        if (log->buf_pos == log->buf_len) {
+            int r = refill(log);
+            if (r < 0) {
+                return LINE_ERROR;
+            }
+            if (r == 0) {
+                log->text[n] = '\0';
+                *len = n;
+                *full = total;
+                return any ? LINE_NO_LF : LINE_END;
+            }
+        }
+        any = 1;
+        const char *s = log->buf + log->buf_pos;
+        size_t avail = log->buf_len - log->buf_pos;
+        const char *nl = memchr(s, '\n', avail);
+        size_t take = nl != NULL ? (size_t)(nl - s) : avail;
+        size_t room = keep - n;
+        memcpy(log->text + n, s, take < room ? take : room);
+        n += take < room ? take : room;
+        total += take;
+        log->buf_pos += take + (nl != NULL ? 1u : 0u);
+        log->done += take + (nl != NULL ? 1u : 0u);
+        const size_t cap = (n > 0 && log->text[0] == '#') ? comment_limit : limit;
+        if (nl != NULL && total <= cap) {
+            log->text[n] = '\0';
+            *len = n;
+            *full = total;
+            return LINE_OK;
+        }
+        if (total > cap) {
+            log->text[n] = '\0';
+            *len = n;
+            *full = total;
+            return LINE_TOO_LONG;
+        }
+    }
+}
+
+/* The first line: "#oneaxis-log <version>" and nothing after it. A file that is not a log is
+ * refused from its first bytes (a 2 GB sparse file is not read past its first buffer). */
 static int check_header(oa_replay_log_t *log)
 {
-    char *nl = memchr(log->buf, '\n', log->len);
-    size_t n = nl ? (size_t)(nl - log->buf) : log->len;
+    size_t n = 0, full = 0;
     log->line = 1;
-    if (n < sizeof header_prefix - 1 || memcmp(log->buf, header_prefix, sizeof header_prefix - 1) != 0) {
+    int r = read_line(log, 64, 64, 64, &n, &full);
+    if (r == LINE_ERROR) {
+        return -1;
+    }
+    char *h = log->text;
+    if (r == LINE_OK && n > 0 && h[n - 1] == '\r') {
+        h[--n] = '\0';
+    }
+    if (r == LINE_END || n < sizeof header_prefix - 1 || memcmp(h, header_prefix, sizeof header_prefix - 1) != 0 ||
+        memchr(h, '\0', n) != NULL) {
         set_error(log, "not a oneaxis log: the first line must be '#oneaxis-log %d'", OA_REPLAY_LOG_VERSION);
         return -1;
     }
-    const char *v = log->buf + sizeof header_prefix - 1;
+    const char *v = h + sizeof header_prefix - 1;
     uint64_t version = 0;
     if (parse_u64(&v, 1000000u, &version) != 0) {
         set_error(log, "bad version in the header line");
+        return -1;
+    }
+    if (*v == '\r') {
+        /* "#oneaxis-log 1\r0 M ...": the lines end in CR only, and the whole log is one line */
+        set_error(log, "the header line has a CR inside it: lines end in LF (CR LF is tolerated), not CR alone");
+        return -1;
+    }
+    if (r == LINE_TOO_LONG || v != h + n) {
+        set_error(log, "bad header line: the first line must be '#oneaxis-log %d' and nothing after it",
+                  OA_REPLAY_LOG_VERSION);
         return -1;
     }
     if (version != OA_REPLAY_LOG_VERSION) {
@@ -109,7 +224,12 @@ static int check_header(oa_replay_log_t *log)
                   OA_REPLAY_LOG_VERSION);
         return -1;
     }
-    log->pos = nl ? n + 1 : log->len;
+    if (r == LINE_NO_LF) {
+        /* the header cut off: the log has nothing, and says so */
+        log->rejects.truncated++;
+        set_error(log, "truncated last line (no line feed): the log was cut off");
+        return log->lenient ? 0 : -1;
+    }
     return 0;
 }
 
@@ -117,8 +237,7 @@ static int check_header(oa_replay_log_t *log)
 static int open_checked(oa_replay_log_t *log)
 {
     if (check_header(log) != 0) {
-        free(log->buf);
-        log->buf = NULL;
+        oa_replay_log_close(log);
         return -1;
     }
     return 0;
@@ -135,8 +254,8 @@ int oa_replay_log_open_mem(oa_replay_log_t *log, const char *name, const char *d
         return -1;
     }
     memcpy(log->buf, data, len);
-    log->buf[len] = '\0';
-    log->len = len;
+    log->buf_len = len;
+    log->size = len;
     return open_checked(log);
 }
 
@@ -150,35 +269,17 @@ int oa_replay_log_open(oa_replay_log_t *log, const char *path, int lenient)
         snprintf(log->error, sizeof log->error, "%s: %s", path, strerror(errno));
         return -1;
     }
-    size_t cap = 1u << 20, len = 0;
-    char *buf = malloc(cap + 1);
-    while (buf != NULL) {
-        size_t got = fread(buf + len, 1, cap - len, f);
-        len += got;
-        if (got == 0) {
-            break;
-        }
-        if (len == cap) {
-            char *bigger = realloc(buf, cap * 2 + 1);
-            if (bigger == NULL) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = bigger;
-            cap *= 2;
-        }
+    log->file = f;
+    struct stat st;
+    if (fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+        log->size = (uint64_t)st.st_size;
     }
-    int read_error = ferror(f);
-    (void)fclose(f); /* read-only: nothing to lose, ferror above said how the read went */
-    if (buf == NULL || read_error) {
-        free(buf);
-        snprintf(log->error, sizeof log->error, "%s: %s", path, buf == NULL ? "out of memory" : "read error");
+    log->buf = malloc(OA_REPLAY_CHUNK);
+    if (log->buf == NULL) {
+        snprintf(log->error, sizeof log->error, "%s: out of memory", path);
+        oa_replay_log_close(log);
         return -1;
     }
-    buf[len] = '\0';
-    log->buf = buf;
-    log->len = len;
     return open_checked(log);
 }
 
@@ -260,13 +361,13 @@ static int parse_record(oa_replay_log_t *log, char *s, oa_replay_rec_t *rec, uin
     case 'T':
         if (parse_double(&p, &rec->speed_mps) != 0 || *p++ != ' ' || parse_double(&p, &rec->distance_m) != 0 ||
             *p++ != ' ' || parse_double(&p, &rec->bias_mps2) != 0 || *p != '\0') {
-            set_error(log, "malformed T record: expected '<time_us> T <speed_mps> <distance_m> <bias_mps2>'");
+            set_error(log, "malformed T record: expected '<time_us> T <speed_mps> <distance_m> <bias_mps2>' (decimal numbers within +-%g)", OA_REPLAY_VALUE_MAX);
             return -1;
         }
         break;
     case 'R':
         if (parse_double(&p, &rec->speed_mps) != 0 || *p != '\0') {
-            set_error(log, "malformed R record: expected '<time_us> R <speed_mps>'");
+            set_error(log, "malformed R record: expected '<time_us> R <speed_mps>' (a decimal number within +-%g)", OA_REPLAY_VALUE_MAX);
             return -1;
         }
         break;
@@ -297,14 +398,51 @@ static int parse_record(oa_replay_log_t *log, char *s, oa_replay_rec_t *rec, uin
     return 0;
 }
 
+/* A byte a text record cannot hold: NUL, CR (a CR before the LF is stripped already) or
+ * another control byte. Its 1-based column, or 0. */
+static size_t control_byte(const char *s, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        unsigned char c = (unsigned char)s[i];
+        if (c < 0x20u || c == 0x7fu) {
+            return i + 1;
+        }
+    }
+    return 0;
+}
+
+/* The type letter of a record line "<digits> <type> ...", or 0. */
+static char record_type(const char *s)
+{
+    while (*s >= '0' && *s <= '9') {
+        s++;
+    }
+    return s[0] == ' ' ? s[1] : '\0';
+}
+
 int oa_replay_log_next(oa_replay_log_t *log, oa_replay_rec_t *rec)
 {
-    while (log->pos < log->len) {
-        char *s = log->buf + log->pos;
-        char *nl = memchr(s, '\n', log->len - log->pos);
+    for (;;) {
+        size_t n = 0, full = 0;
         log->line++;
-        if (nl == NULL) {
-            log->pos = log->len;
+        /* strict mode stops at the first too-long record, lenient skips it up to SKIP_MAX */
+        int r = read_line(log, OA_REPLAY_LINE_MAX, log->lenient ? OA_REPLAY_SKIP_MAX : OA_REPLAY_LINE_MAX,
+                          OA_REPLAY_SKIP_MAX, &n, &full);
+        if (r == LINE_END) {
+            log->line--;
+            return 0;
+        }
+        if (r == LINE_ERROR) {
+            return -1;
+        }
+        char *s = log->text;
+        if (r == LINE_TOO_LONG && (full > OA_REPLAY_SKIP_MAX || (n > 0 && s[0] == '#'))) {
+            /* not a text log from here on: nothing after it can be trusted to be records */
+            set_error(log, "a line longer than %u bytes without a line feed: not a oneaxis log from here on "
+                      "(binary data?)", (unsigned)OA_REPLAY_SKIP_MAX);
+            return -1;
+        }
+        if (r == LINE_NO_LF) {
             log->rejects.truncated++;
             set_error(log, "truncated last line (no line feed): the log was cut off");
             if (!log->lenient) {
@@ -312,16 +450,31 @@ int oa_replay_log_next(oa_replay_log_t *log, oa_replay_rec_t *rec)
             }
             continue;
         }
-        *nl = '\0';
-        if (nl > s && nl[-1] == '\r') {
-            nl[-1] = '\0';
+        if (r == LINE_OK && n > 0 && s[n - 1] == '\r') {
+            s[--n] = '\0';
         }
-        log->pos = (size_t)(nl - log->buf) + 1u;
-        if (*s == '#' || *s == '\0') {
+        if (n > 0 && s[0] == '#') {
             continue;
         }
-        uint32_t *counter;
-        if (parse_record(log, s, rec, &counter) != 0) {
+        if (n == 0) {
+            continue; /* a blank line */
+        }
+        uint32_t *counter = &log->rejects.malformed;
+        size_t col = control_byte(s, n);
+        int bad = 1;
+        if (col != 0) {
+            unsigned char c = (unsigned char)s[col - 1];
+            set_error(log, "malformed record: byte 0x%02x at column %u is not printable text%s", c, (unsigned)col,
+                      c == '\0'                  ? " (a NUL: binary data in the log)"
+                      : c == '\r'                ? " (a CR inside the line: lines end in LF, not CR alone)"
+                      : record_type(s) == 'N' ? " (an N record is printable ASCII: use a U record)"
+                                              : "");
+        } else if (r == LINE_TOO_LONG || full > OA_REPLAY_LINE_MAX) {
+            set_error(log, "malformed record: longer than %d bytes", OA_REPLAY_LINE_MAX);
+        } else {
+            bad = parse_record(log, s, rec, &counter) != 0;
+        }
+        if (bad) {
             (*counter)++;
             if (!log->lenient) {
                 return -1;
@@ -332,7 +485,6 @@ int oa_replay_log_next(oa_replay_log_t *log, oa_replay_rec_t *rec)
         log->records++;
         return 1;
     }
-    return 0;
 }
 
 uint32_t oa_replay_log_rejected(const oa_replay_log_t *log)
@@ -342,6 +494,10 @@ uint32_t oa_replay_log_rejected(const oa_replay_log_t *log)
 
 void oa_replay_log_close(oa_replay_log_t *log)
 {
+    if (log->file != NULL) {
+        (void)fclose(log->file); /* read-only: nothing to lose */
+        log->file = NULL;
+    }
     free(log->buf);
     log->buf = NULL;
 }

@@ -107,7 +107,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     free(text); /* open_mem copies */
     fuzz_log_ctx_t ctx = {&app, 0, 0, 0};
-    oa_replay_sink_t sink = {&ctx, sink_adc, sink_uart, sink_poll, sink_observe, sink_pps};
+    oa_replay_sink_t sink = {&ctx, sink_adc, sink_uart, sink_poll, sink_observe, sink_pps, NULL};
     oa_replay_config_t rcfg;
     oa_replay_default_config(&rcfg);
     rcfg.poll_limit = 4096;

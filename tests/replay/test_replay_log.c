@@ -166,7 +166,7 @@ static void test_clock_order_and_outage(void **state)
     const char *text = "#oneaxis-log 1\n0 A 0 1\n0 T 0 0 0\n50 N $A\n100 A 1 1\n150 N $B\n200 A 2 1\n250 U 0a\n";
     oa_replay_log_t log;
     trace_t tr = {{0}, 0, 0};
-    oa_replay_sink_t sink = {&tr, t_adc, t_uart, t_poll, NULL, NULL};
+    oa_replay_sink_t sink = {&tr, t_adc, t_uart, t_poll, NULL, NULL, NULL};
     oa_replay_config_t cfg;
     oa_replay_stats_t st;
     oa_replay_interval_t out = {120, 180};

@@ -53,6 +53,33 @@ static int replay_can_sink(void *ctx, const oa_can_frame_t *frame, uint64_t t_us
     return oa_linux_can_send(&c->can, frame);
 }
 
+/* JSON members ", \"key\": value": a number that is not finite is null (JSON has no inf or
+ * nan), so the line always parses */
+static void jd(const char *key, double v, int prec)
+{
+    printf(", \"%s\": ", key);
+    if (isfinite(v)) {
+        printf("%.*f", prec, v);
+    } else {
+        fputs("null", stdout);
+    }
+}
+
+static void ju(const char *key, unsigned long long v)
+{
+    printf(", \"%s\": %llu", key, v);
+}
+
+static void jb(const char *key, int v)
+{
+    printf(", \"%s\": %s", key, v ? "true" : "false");
+}
+
+static void js(const char *key, const char *v)
+{
+    printf(", \"%s\": \"%s\"", key, v);
+}
+
 static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_result_t *r)
 {
     const oa_fom_result_t *f = &r->fom;
@@ -60,74 +87,107 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
     for (const char *p = path; *p; p++) {
         if (*p == '"' || *p == '\\') {
             putchar('\\');
+            putchar(*p);
+        } else if ((unsigned char)*p < 0x20u) {
+            printf("\\u%04x", (unsigned)(unsigned char)*p); /* a control byte in a file name */
+        } else {
+            putchar(*p);
         }
-        putchar(*p);
     }
-    printf("\", \"strategy\": \"%s\", \"samples\": %u, \"epochs\": %u, \"v_rss_mps\": %.4f, \"pos_rss_m\": %.4f, "
-           "\"resets\": %u, \"bias_mean\": %.4f, \"bias_rms\": %.4f",
-           r->strategy ? r->strategy : "?", f->samples, f->epochs, f->v_rss_mps, f->pos_rss_m, f->resets,
-           f->bias_mean, f->bias_rms);
+    putchar('"');
+    js("strategy", r->strategy ? r->strategy : "?");
+    ju("samples", f->samples);
+    ju("epochs", f->epochs);
+    jd("v_rss_mps", f->v_rss_mps, 4);
+    jd("pos_rss_m", f->pos_rss_m, 4);
+    ju("resets", f->resets);
+    jd("bias_mean", f->bias_mean, 4);
+    jd("bias_rms", f->bias_rms, 4);
     if (f->have_truth || f->have_ref) {
-        printf(", \"reference\": \"%s\", \"v_err_rms_mps\": %.4f, \"v_err_max_mps\": %.4f, \"pos_err_max_m\": %.4f",
-               f->have_truth ? "truth" : "ref", f->v_err_rms_mps, f->v_err_max_mps, f->pos_err_max_m);
-        printf(", \"sigma1_cover\": %.4f, \"sigma2_cover\": %.4f", f->sigma1_cover, f->sigma2_cover);
+        js("reference", f->have_truth ? "truth" : "ref");
+        jd("v_err_rms_mps", f->v_err_rms_mps, 4);
+        jd("v_err_max_mps", f->v_err_max_mps, 4);
+        jd("pos_err_max_m", f->pos_err_max_m, 4);
+        jd("sigma1_cover", f->sigma1_cover, 4);
+        jd("sigma2_cover", f->sigma2_cover, 4);
         if (f->have_outage) {
-            printf(", \"outage_v_err_max_mps\": %.4f, \"outage_pos_err_max_m\": %.4f, \"outage_v_err_rms_mps\": %.4f",
-                   f->outage_v_err_max_mps, f->outage_pos_err_max_m, f->outage_v_err_rms_mps);
+            jd("outage_v_err_max_mps", f->outage_v_err_max_mps, 4);
+            jd("outage_pos_err_max_m", f->outage_pos_err_max_m, 4);
+            jd("outage_v_err_rms_mps", f->outage_v_err_rms_mps, 4);
         }
     }
-    printf(", \"grade\": \"%s\", \"gate_sigmas\": %.0f, \"gate_rejected\": %u, \"gate_overrides\": %u, \"gyro\": %s, \"gyro_used\": %u, \"zupt_updates\": %u",
-           r->grade ? r->grade : "?", o->gate_sigmas, r->gate_rejected, r->gate_overrides, o->gyro ? "true" : "false",
-           r->gyro_used, r->zupt_updates);
+    js("grade", r->grade ? r->grade : "?");
+    jd("gate_sigmas", o->gate_sigmas, 0);
+    ju("gate_rejected", r->gate_rejected);
+    ju("gate_overrides", r->gate_overrides);
+    jb("gyro", o->gyro);
+    ju("gyro_used", r->gyro_used);
+    ju("zupt_updates", r->zupt_updates);
     if (r->have_dr_check) {
-        printf(", \"outage_dr_pos_err_max_m\": %.2f, \"outage_dr_sigma_at_max_m\": %.2f, \"outage_dr_within_2sigma\": %.3f",
-               r->dr_err_max_m, r->dr_sigma_at_max_m, r->dr_within_2sigma);
+        jd("outage_dr_pos_err_max_m", r->dr_err_max_m, 2);
+        jd("outage_dr_sigma_at_max_m", r->dr_sigma_at_max_m, 2);
+        jd("outage_dr_within_2sigma", r->dr_within_2sigma, 3);
     }
     if (r->dr_gps_fixes > 0) {
-        printf(", \"outage_dr_vs_gps_fixes\": %u, \"outage_dr_vs_gps_err_max_m\": %.2f, "
-               "\"outage_dr_vs_gps_sigma_at_max_m\": %.2f, \"outage_dr_vs_gps_within_2sigma\": %.3f",
-               (unsigned)r->dr_gps_fixes, r->dr_gps_err_max_m, r->dr_gps_sigma_at_max_m, r->dr_gps_within_2sigma);
+        ju("outage_dr_vs_gps_fixes", r->dr_gps_fixes);
+        jd("outage_dr_vs_gps_err_max_m", r->dr_gps_err_max_m, 2);
+        jd("outage_dr_vs_gps_sigma_at_max_m", r->dr_gps_sigma_at_max_m, 2);
+        jd("outage_dr_vs_gps_within_2sigma", r->dr_gps_within_2sigma, 3);
     }
     if (o->latency_est != 0) {
         if (r->latency_est_s >= 0) {
-            printf(", \"latency_est_s\": %.1f, \"latency_est_frozen\": %s", r->latency_est_s,
-                   r->latency_est_done ? "true" : "false");
-            printf(", \"latency_est_indistinct\": %s, \"latency_est_depth_permille\": %d, \"latency_est_pairs\": %u",
-                   r->latency_est_indistinct ? "true" : "false", r->latency_est_depth_permille,
-                   (unsigned)r->latency_est_pairs);
+            jd("latency_est_s", r->latency_est_s, 1);
+            jb("latency_est_frozen", r->latency_est_done);
+            jb("latency_est_indistinct", r->latency_est_indistinct);
+            printf(", \"latency_est_depth_permille\": %d", r->latency_est_depth_permille);
+            ju("latency_est_pairs", r->latency_est_pairs);
         } else {
             printf(", \"latency_est_s\": null");
         }
     }
     if (o->asf_est != 0) {
         /* null until k is reportable (enough excited epochs, sigma small enough) */
-        printf(", \"asf_est_mode\": \"%s\", \"asf_assumed\": %.4f", o->asf_est == 2 ? "use" : "report", r->asf_assumed);
-        if (isnan(r->asf_est)) {
-            printf(", \"asf_est\": null, \"asf_est_sigma\": null");
-        } else {
-            printf(", \"asf_est\": %.4f, \"asf_est_sigma\": %.4f", r->asf_est, r->asf_est_sigma);
-        }
+        js("asf_est_mode", o->asf_est == 2 ? "use" : "report");
+        jd("asf_assumed", r->asf_assumed, 4);
+        jd("asf_est", r->asf_est, 4);          /* NaN: null */
+        jd("asf_est_sigma", r->asf_est_sigma, 4);
         if (r->asf_est_from_s >= 0) {
-            printf(", \"asf_est_from_s\": %.1f", r->asf_est_from_s);
+            jd("asf_est_from_s", r->asf_est_from_s, 1);
         } else {
             printf(", \"asf_est_from_s\": null");
         }
-        printf(", \"asf_est_k\": %.5f, \"asf_est_updates\": %u, \"asf_est_low_excitation\": %u, \"asf_est_bias_jumps\": %u",
-               r->asf_est_k_last, r->asf_est_updates, r->asf_est_low_excitation, r->asf_est_bias_jumps);
+        jd("asf_est_k", r->asf_est_k_last, 5);
+        ju("asf_est_updates", r->asf_est_updates);
+        ju("asf_est_low_excitation", r->asf_est_low_excitation);
+        ju("asf_est_bias_jumps", r->asf_est_bias_jumps);
     }
-    printf(", \"eval_from_s\": %.1f", f->eval_from_s);
-    printf(", \"core\": {\"samples\": %u, \"epochs\": %u, \"epochs_no_fix\": %u, \"gps_rejected\": %u, "
-           "\"gps_time_refused\": %u, \"gps_speed_refused\": %u, \"gps_accel_refused\": %u, "
-           "\"lines_rejected\": %u, \"sentences_rejected\": %u, \"sentences_ignored\": %u, \"uart_overruns\": %u, "
-           "\"adc_overruns\": %u, \"pps_marks\": %u}",
-           r->core.samples, r->core.epochs, r->core.epochs_no_fix, r->core.gps_rejected, r->align.epochs_time_refused,
-           r->align.speed_over_max, r->align.accel_over_max, r->core.lines_rejected,
-           r->core.sentences_rejected, r->core.sentences_ignored, r->core.uart_overruns, r->core.adc_overruns,
-           r->core.pps_marks);
-    printf(", \"nmea_lines\": %u, \"nmea_dropped\": %u, \"gyro_records\": %u, \"pps_records\": %u, \"rejected_records\": %u, "
-           "\"bad_meta\": %u, \"can_frames\": %u, \"serial_bytes\": %llu, \"log_s\": %.1f, \"wall_s\": %.6f, \"cpu_s\": %.6f}\n",
-           r->stats.nmea_lines, r->stats.nmea_dropped, r->stats.gyro_records, r->stats.pps_records, r->rejected_total,
-           r->bad_meta, r->can_frames, (unsigned long long)r->serial_bytes, r->log_s, r->wall_s, r->cpu_s);
+    jd("eval_from_s", f->eval_from_s, 1);
+    printf(", \"core\": {\"samples\": %u", r->core.samples);
+    ju("epochs", r->core.epochs);
+    ju("epochs_no_fix", r->core.epochs_no_fix);
+    ju("gps_rejected", r->core.gps_rejected);
+    ju("gps_time_refused", r->align.epochs_time_refused);
+    ju("gps_speed_refused", r->align.speed_over_max);
+    ju("gps_accel_refused", r->align.accel_over_max);
+    ju("lines_rejected", r->core.lines_rejected);
+    ju("sentences_rejected", r->core.sentences_rejected);
+    ju("sentences_ignored", r->core.sentences_ignored);
+    ju("uart_overruns", r->core.uart_overruns);
+    ju("adc_overruns", r->core.adc_overruns);
+    ju("pps_marks", r->core.pps_marks);
+    putchar('}');
+    ju("nmea_lines", r->stats.nmea_lines);
+    ju("nmea_dropped", r->stats.nmea_dropped);
+    ju("gyro_records", r->stats.gyro_records);
+    ju("pps_records", r->stats.pps_records);
+    ju("rejected_records", r->rejected_total);
+    ju("bad_meta", r->bad_meta);
+    ju("can_frames", r->can_frames);
+    ju("serial_bytes", (unsigned long long)r->serial_bytes);
+    jd("log_s", r->log_s, 1);
+    jd("wall_s", r->wall_s, 6);
+    jd("cpu_s", r->cpu_s, 6);
+    printf("}\n");
 }
 
 static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_result_t *r)

@@ -53,6 +53,12 @@ static double cpu_s(void)
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
+/* A number an M record gave, and its line. */
+typedef struct {
+    long value; /* -1: not given */
+    uint32_t line;
+} meta_num_t;
+
 typedef struct {
     const oa_run_opts_t *opts;
     oa_fom_t *fom;
@@ -78,6 +84,14 @@ typedef struct {
     double latency_us;
     oa_nmea_t nmea;
     oa_app_t *app;
+    /* the core is configured from the log's leading metadata and started at the first record
+     * that reaches it (A G N U P), as a board is configured for its parts before it runs */
+    oa_app_config_t *cfg;
+    meta_num_t meta_latency, meta_rate;
+    int failed;                    /* a record the replay refuses (err says why): the run stops */
+    int bad_config;                /* ... because the core refused the configuration */
+    char *err;
+    size_t errcap;
 } run_ctx_t;
 
 static void progress(void *vctx, size_t done, size_t total)
@@ -483,18 +497,97 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
     return OA_RUN_OK;
 }
 
-/* The number of a leading "0 M <key> N" metadata record, or -1. */
-static long log_meta_number(const oa_replay_log_t *log, const char *key)
+/* The two M keys that configure the core (docs/log-format.md): a decimal integer within
+ * [lo, hi] at time 0, before the first record that reaches the core, given once (again only
+ * with the same value). Anything else is an error naming the file and line, never ignored. */
+static int take_config_meta(run_ctx_t *c, const oa_replay_log_t *log, const oa_replay_rec_t *r)
 {
-    char pat[64];
-    int n = snprintf(pat, sizeof pat, "\n0 M %s ", key);
-    size_t scan = log->len < 8192 ? log->len : 8192;
-    for (size_t i = log->pos > 0 ? log->pos - 1 : 0; n > 0 && i + (size_t)n < scan; i++) {
-        if (memcmp(log->buf + i, pat, (size_t)n) == 0) {
-            return strtol(log->buf + i + n, NULL, 10);
-        }
+    const int is_latency = r->text_len == 14 && memcmp(r->text, "gps_latency_ms", 14) == 0;
+    const int is_rate = r->text_len == 14 && memcmp(r->text, "sample_rate_hz", 14) == 0;
+    if (!is_latency && !is_rate) {
+        return 0;
     }
-    return -1;
+    const char *key = is_latency ? "gps_latency_ms" : "sample_rate_hz";
+    if (c->app != NULL || r->t_us != 0) {
+        snprintf(c->err, c->errcap, "%s:%u: M %s %s: it configures the core, so it must be at time 0 before the "
+                 "first A, G, N, U or P record", log->path, (unsigned)r->line, key, r->value);
+        return -1;
+    }
+    const char *v = r->value;
+    long n = 0;
+    int digits = 0;
+    while (*v >= '0' && *v <= '9' && n <= 1000000L) {
+        n = n * 10 + (*v++ - '0');
+        digits++;
+    }
+    if (is_rate && digits > 0 && *v == '\0' && (n < 1 || n > 100)) {
+        snprintf(c->err, c->errcap, "%s:%u: sample_rate_hz %ld is outside the core's 1..100 Hz", log->path,
+                 (unsigned)r->line, n);
+        return -1;
+    }
+    if (digits == 0 || *v != '\0' || (is_latency && n > 60000)) {
+        snprintf(c->err, c->errcap, "%s:%u: M %s '%s': %s", log->path, (unsigned)r->line, key, r->value,
+                 is_latency ? "the receiver's latency must be a whole number of milliseconds 0..60000"
+                            : "the sample rate must be a whole number of Hz 1..100");
+        return -1;
+    }
+    meta_num_t *m = is_latency ? &c->meta_latency : &c->meta_rate;
+    if (m->value >= 0 && m->value != n) {
+        snprintf(c->err, c->errcap, "%s:%u: M %s %ld contradicts %ld at line %u", log->path, (unsigned)r->line,
+                 key, n, m->value, (unsigned)m->line);
+        return -1;
+    }
+    if (m->value < 0) {
+        m->value = n;
+        m->line = r->line;
+    }
+    return 0;
+}
+
+/* The core, configured with what the metadata said, initialised and started. */
+static int start_core(run_ctx_t *c)
+{
+    oa_app_config_t *cfg = c->cfg;
+    /* a log may say what latency its receiver has (imported logs do) and its sample rate:
+     * the core is told, as a board would be configured for its receiver and ADC timer */
+    if (c->meta_latency.value >= 0) {
+        cfg->align.latency_ms = (uint32_t)c->meta_latency.value;
+    }
+    if (c->meta_rate.value > 0) {
+        cfg->nav.sample_rate_hz = (uint8_t)c->meta_rate.value;
+        c->fom->sample_rate_hz = (double)c->meta_rate.value;
+    }
+    c->latency_us = (double)cfg->align.latency_ms * 1000.0;
+    c->app = calloc(1, sizeof *c->app);
+    if (c->app == NULL || oa_app_init(c->app, cfg) != OA_OK) {
+        if (c->meta_latency.value >= 0 || c->meta_rate.value >= 0) {
+            snprintf(c->err, c->errcap, "the core refused its configuration (with the log's M gps_latency_ms %ld, "
+                     "sample_rate_hz %ld; -1: not given)", c->meta_latency.value, c->meta_rate.value);
+        } else {
+            snprintf(c->err, c->errcap, "the core refused its configuration");
+        }
+        free(c->app);
+        c->app = NULL;
+        c->failed = c->bad_config = 1;
+        return -1;
+    }
+    oa_app_start(c->app);
+    return 0;
+}
+
+/* Before each record: the core's configuration from the leading metadata, and the core
+ * started at the first record that reaches it. Nonzero stops the replay (c->err). */
+static int before_record(void *vctx, const oa_replay_rec_t *r, const oa_replay_log_t *log)
+{
+    run_ctx_t *c = vctx;
+    if (r->type == OA_REC_META) {
+        if (take_config_meta(c, log, r) != 0) {
+            c->failed = 1;
+        }
+    } else if (c->app == NULL && r->type != OA_REC_TRUTH && r->type != OA_REC_REF) {
+        (void)start_core(c);
+    }
+    return c->failed;
 }
 
 static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *res, oa_fom_t *fom_out, char *err,
@@ -517,7 +610,6 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
         oa_fom_add_outage(fom, o->outages[i].from_us, o->outages[i].to_us);
     }
     fom->eval_from_us = (uint64_t)(o->eval_from_s * 1e6);
-    oa_fom_reserve(fom, log->len / 14u + 16u); /* an A record is at least 14 bytes with its LF */
     if (o->record_out != NULL) {
         oa_record_config_t rc_cfg;
         char hdr[32];
@@ -536,35 +628,17 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     /* what the core runs, not what was asked: the default is the vehicle filter with its grade */
     res->strategy = oa_nav_strategy_name(cfg.nav.strategy);
     res->grade = oa_grade_source_name(cfg.grade.source);
-    /* a log may say what latency its receiver has (imported logs do) and its sample rate:
-     * the core is told, as a board would be configured for its receiver and ADC timer */
-    long latency_ms = log_meta_number(log, "gps_latency_ms");
-    if (latency_ms >= 0) {
-        cfg.align.latency_ms = (uint32_t)latency_ms;
-    }
-    long rate_hz = log_meta_number(log, "sample_rate_hz");
-    if (rate_hz > 0 && rate_hz <= 100) {
-        cfg.nav.sample_rate_hz = (uint8_t)rate_hz;
-        fom->sample_rate_hz = (double)rate_hz;
-    } else if (rate_hz != -1) {
-        snprintf(err, errcap, "%s: sample_rate_hz %ld is outside the core's 1..100 Hz", log->path, rate_hz);
-        rc = OA_RUN_LOG_ERROR;
-        goto out;
-    }
+    c.cfg = &cfg;
+    c.meta_latency.value = c.meta_rate.value = -1;
+    c.err = err;
+    c.errcap = errcap;
     res->asf_est_from_s = -1.0;
-    c.latency_us = (double)cfg.align.latency_ms * 1000.0;
     {
         oa_nmea_config_t ncfg;
         oa_nmea_default_config(&ncfg);
         (void)oa_nmea_init(&c.nmea, &ncfg);
     }
-    c.app = calloc(1, sizeof *c.app);
-    if (c.app == NULL || oa_app_init(c.app, &cfg) != OA_OK) {
-        snprintf(err, errcap, "the core refused its configuration");
-        rc = OA_RUN_BAD_OPTION;
-        goto out;
-    }
-    oa_replay_sink_t sink = {&c, sink_adc, sink_uart, sink_poll, observe, sink_pps};
+    oa_replay_sink_t sink = {&c, sink_adc, sink_uart, sink_poll, observe, sink_pps, before_record};
     oa_replay_config_t rcfg;
     oa_replay_default_config(&rcfg);
     rcfg.outages = o->outages;
@@ -573,8 +647,17 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     rcfg.progress_ctx = &c;
     c.started = now_s();
     double cpu0 = cpu_s();
-    oa_app_start(c.app);
     int r = oa_replay_run(log, &rcfg, &sink, &res->stats);
+    if (c.app == NULL && !c.failed) {
+        (void)start_core(&c); /* no record reached the core (none, or an error first): its counters */
+    }
+    if (c.failed) {
+        if (c.bar_shown) {
+            fprintf(stderr, "\r%60s\r", "");
+        }
+        rc = c.bad_config ? OA_RUN_BAD_OPTION : OA_RUN_LOG_ERROR;
+        goto out;
+    }
     if (r == 0) {
         /* end of input: the open epoch is closed and applied, as at the end of a board's log */
         oa_app_flush(c.app);
