@@ -110,6 +110,9 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
         jd("pos_err_max_m", f->pos_err_max_m, 4);
         jd("sigma1_cover", f->sigma1_cover, 4);
         jd("sigma2_cover", f->sigma2_cover, 4);
+        if (f->unevaluated > 0) {
+            ju("unevaluated_samples", f->unevaluated); /* too far from any truth/reference record */
+        }
         if (f->have_outage) {
             jd("outage_v_err_max_mps", f->outage_v_err_max_mps, 4);
             jd("outage_pos_err_max_m", f->outage_pos_err_max_m, 4);
@@ -212,6 +215,10 @@ static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_r
         printf("  %-28s RMS %.3f, max %.3f m/s (vs %s)\n", "speed error", f->v_err_rms_mps, f->v_err_max_mps,
                against);
         printf("  %-28s max %.2f m (vs %s)\n", "distance error", f->pos_err_max_m, against);
+        if (f->unevaluated > 0) {
+            printf("  %-28s %u (no %s record within %u samples)\n", "samples not compared", f->unevaluated, against,
+                   (unsigned)OA_FOM_PENDING_MAX);
+        }
         if (f->have_outage) {
             printf("  %-28s speed RMS %.3f, max %.3f m/s; distance growth max %.2f m\n", "in GPS outages",
                    f->outage_v_err_rms_mps, f->outage_v_err_max_mps, f->outage_pos_err_max_m);

@@ -26,7 +26,15 @@ static void *grow(void *p, size_t *cap, size_t need, size_t elem)
 void oa_fom_init(oa_fom_t *f, double sample_rate_hz)
 {
     memset(f, 0, sizeof *f);
+    f->keep = 1;
     f->sample_rate_hz = sample_rate_hz;
+    f->truth_cmp.prev_ref = NAN;
+    f->ref_cmp.prev_ref = NAN;
+}
+
+void oa_fom_stream(oa_fom_t *f)
+{
+    f->keep = 0;
 }
 
 void oa_fom_free(oa_fom_t *f)
@@ -35,12 +43,10 @@ void oa_fom_free(oa_fom_t *f)
     free(f->truth);
     free(f->ref);
     free(f->epochs);
+    free(f->ring);
+    free(f->truth_wait.q);
+    free(f->ref_wait.q);
     memset(f, 0, sizeof *f);
-}
-
-void oa_fom_reserve(oa_fom_t *f, size_t samples)
-{
-    f->samples = grow(f->samples, &f->cap_samples, samples, sizeof *f->samples);
 }
 
 void oa_fom_add_outage(oa_fom_t *f, uint64_t from_us, uint64_t to_us)
@@ -52,28 +58,259 @@ void oa_fom_add_outage(oa_fom_t *f, uint64_t from_us, uint64_t to_us)
     }
 }
 
+static int in_outage(const oa_fom_t *f, uint64_t t_us, size_t *which)
+{
+    for (size_t i = 0; i < f->n_outages; i++) {
+        if (t_us >= f->outage_from_us[i] && t_us < f->outage_to_us[i]) {
+            *which = i;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* ---- the FIFO of samples waiting for their reference ---- */
+static int queue_push(oa_fom_queue_t *q, const oa_fom_pend_t *p)
+{
+    if (q->n == q->cap) {
+        if (q->cap >= OA_FOM_PENDING_MAX) {
+            return -1;
+        }
+        size_t ncap = q->cap ? q->cap * 2 : 64;
+        oa_fom_pend_t *nq = malloc(ncap * sizeof *nq);
+        if (nq == NULL) {
+            fprintf(stderr, "oneaxis: out of memory\n");
+            exit(1);
+        }
+        for (size_t i = 0; i < q->n; i++) {
+            nq[i] = q->q[(q->head + i) % q->cap];
+        }
+        free(q->q);
+        q->q = nq;
+        q->head = 0;
+        q->cap = ncap;
+    }
+    q->q[(q->head + q->n) % q->cap] = *p;
+    q->n++;
+    return 0;
+}
+
+static const oa_fom_pend_t *queue_front(const oa_fom_queue_t *q)
+{
+    return q->n > 0 ? &q->q[q->head] : NULL;
+}
+
+static void queue_pop(oa_fom_queue_t *q)
+{
+    q->head = (q->head + 1) % q->cap;
+    q->n--;
+}
+
+/* One sample against its reference (speed and distance), in sample order: the error figures.
+ * For the reference speed (is_ref) the distance is its integral over the compared samples. */
+static void compare(const oa_fom_t *f, oa_fom_cmp_t *c, const oa_fom_pend_t *s, double ref_speed, double truth_d,
+                    int is_ref)
+{
+    double ref_d = truth_d;
+    if (is_ref) {
+        if (!isnan(c->prev_ref)) {
+            c->ref_dist += 0.5 * (ref_speed + c->prev_ref) * (double)(s->t_us - c->prev_t) / 1e6;
+        }
+        c->prev_ref = ref_speed;
+        c->prev_t = s->t_us;
+        ref_d = c->ref_dist;
+    }
+    if (!c->have0) {
+        c->ref0 = ref_d;
+        c->ins0 = s->distance_m;
+        c->have0 = 1;
+    }
+    double dv = s->speed_mps - ref_speed;
+    double dp = (s->distance_m - c->ins0) - (ref_d - c->ref0);
+    c->ve2 += dv * dv;
+    c->ne++;
+    c->n_in1 += fabs(dv) <= s->sigma_mps;
+    c->n_in2 += fabs(dv) <= 2.0 * s->sigma_mps;
+    if (fabs(dv) > c->v_err_max) {
+        c->v_err_max = fabs(dv);
+    }
+    if (fabs(dp) > c->pos_err_max) {
+        c->pos_err_max = fabs(dp);
+    }
+    size_t w;
+    if (in_outage(f, s->t_us, &w)) {
+        /* the distance error an outage adds: growth from its first sample */
+        if (!c->outage_started[w]) {
+            c->outage_started[w] = 1;
+            c->outage_err0[w] = dp;
+        }
+        c->have_outage = 1;
+        c->ov2 += dv * dv;
+        c->no++;
+        if (fabs(dv) > c->outage_v_err_max) {
+            c->outage_v_err_max = fabs(dv);
+        }
+        if (fabs(dp - c->outage_err0[w]) > c->outage_pos_err_max) {
+            c->outage_pos_err_max = fabs(dp - c->outage_err0[w]);
+        }
+    }
+}
+
+/* The reference speed at t between two reference records (a.t <= t <= b.t). */
+static double interpolate(const oa_fom_point_t *a, const oa_fom_point_t *b, uint64_t t_us)
+{
+    if (b->t_us == a->t_us) {
+        return a->speed_mps;
+    }
+    double w = (double)(t_us - a->t_us) / (double)(b->t_us - a->t_us);
+    return a->speed_mps + w * (b->speed_mps - a->speed_mps);
+}
+
+/* Samples before this stamp can no longer meet a truth record of their own stamp. */
+static void truth_expire(oa_fom_t *f, uint64_t t_us)
+{
+    const oa_fom_pend_t *p;
+    while ((p = queue_front(&f->truth_wait)) != NULL && p->t_us < t_us) {
+        queue_pop(&f->truth_wait);
+    }
+}
+
 void oa_fom_add_truth(oa_fom_t *f, uint64_t t_us, double speed, double dist, double bias)
 {
-    f->truth = grow(f->truth, &f->cap_truth, f->n_truth + 1, sizeof *f->truth);
-    f->truth[f->n_truth++] = (oa_fom_truth_t){t_us, speed, dist, bias};
+    if (f->keep) {
+        f->truth = grow(f->truth, &f->cap_truth, f->n_truth + 1, sizeof *f->truth);
+        f->truth[f->n_truth++] = (oa_fom_truth_t){t_us, speed, dist, bias};
+    }
+    f->count_truth++;
+    if (!f->have_truth_group || f->truth_group.t_us != t_us) {
+        f->truth_group = (oa_fom_point_t){t_us, speed, dist}; /* a sample of this stamp takes the first */
+        f->have_truth_group = 1;
+    }
+    /* the waiting samples: of this stamp, compared; earlier ones have no truth */
+    const oa_fom_pend_t *p;
+    while ((p = queue_front(&f->truth_wait)) != NULL && p->t_us <= t_us) {
+        if (p->t_us == t_us) {
+            compare(f, &f->truth_cmp, p, f->truth_group.speed_mps, f->truth_group.distance_m, 0);
+        }
+        queue_pop(&f->truth_wait);
+    }
+    /* with truth, the reference speed is not the figures' reference: nothing waits for it */
+    f->ref_wait.n = 0;
 }
 
 void oa_fom_add_ref(oa_fom_t *f, uint64_t t_us, double speed)
 {
-    f->ref = grow(f->ref, &f->cap_ref, f->n_ref + 1, sizeof *f->ref);
-    f->ref[f->n_ref++] = (oa_fom_ref_t){t_us, speed};
+    if (f->keep) {
+        f->ref = grow(f->ref, &f->cap_ref, f->n_ref + 1, sizeof *f->ref);
+        f->ref[f->n_ref++] = (oa_fom_ref_t){t_us, speed};
+    }
+    f->count_ref++;
+    const oa_fom_point_t cur = {t_us, speed, 0.0};
+    /* the samples before this record lie between the last record and it (or before the first) */
+    const oa_fom_pend_t *p;
+    while ((p = queue_front(&f->ref_wait)) != NULL && p->t_us < t_us) {
+        if (f->count_ref >= 2 && f->count_truth == 0) {
+            compare(f, &f->ref_cmp, p, interpolate(&f->ref_last, &cur, p->t_us), 0.0, 1);
+        }
+        queue_pop(&f->ref_wait);
+    }
+    f->ref_prev = f->ref_last;
+    f->ref_last = cur;
 }
 
 void oa_fom_add_sample(oa_fom_t *f, const oa_fom_sample_t *s)
 {
-    f->samples = grow(f->samples, &f->cap_samples, f->n_samples + 1, sizeof *f->samples);
-    f->samples[f->n_samples++] = *s;
+    if (f->keep) {
+        f->samples = grow(f->samples, &f->cap_samples, f->n_samples + 1, sizeof *f->samples);
+        f->samples[f->n_samples++] = *s;
+    }
+    if (f->ring == NULL) {
+        f->ring = malloc(OA_FOM_RING * sizeof *f->ring);
+        if (f->ring == NULL) {
+            fprintf(stderr, "oneaxis: out of memory\n");
+            exit(1);
+        }
+    }
+    if (f->count_samples == 0) {
+        f->first_t_us = s->t_us;
+        f->first_tick = s->tick;
+    }
+    size_t slot = f->count_samples % OA_FOM_RING;
+    f->ring[slot].tick = s->tick;
+    f->ring[slot].speed_mps = s->speed_mps;
+    f->ring[slot].distance_m = s->distance_m;
+    f->count_samples++;
+    f->last_t_us = s->t_us;
+    f->last_resets = s->resets;
+    /* start: the core has a speed (an epoch applied) and a bias, and the caller's start */
+    if (!f->started && s->epochs != 0 && s->bias_valid && s->t_us >= f->eval_from_us) {
+        f->started = 1;
+        f->start_tick = s->tick;
+        f->eval_from_s = (double)s->t_us / 1e6;
+    }
+    if (!f->started) {
+        return;
+    }
+    if (s->bias_valid) {
+        /* the mean as a plain sum (as it always was); the spread about it by Welford's update */
+        f->bias_sum += s->bias_mps2;
+        f->bias_rate_sum += s->bias_rate_mps3;
+        f->bias_n++;
+        double d = s->bias_mps2 - f->bias_mean_w;
+        f->bias_mean_w += d / (double)f->bias_n;
+        f->bias_m2 += d * (s->bias_mps2 - f->bias_mean_w);
+    }
+    const oa_fom_pend_t p = {s->t_us, s->speed_mps, s->distance_m, s->speed_sigma_mps};
+    truth_expire(f, s->t_us);
+    if (f->have_truth_group && f->truth_group.t_us == s->t_us && f->truth_wait.n == 0) {
+        compare(f, &f->truth_cmp, &p, f->truth_group.speed_mps, f->truth_group.distance_m, 0);
+    } else if (queue_push(&f->truth_wait, &p) != 0) {
+        /* OA_FOM_PENDING_MAX samples of one stamp: the oldest is not compared */
+        queue_pop(&f->truth_wait);
+        f->truth_unevaluated++;
+        (void)queue_push(&f->truth_wait, &p);
+    }
+    if (f->count_truth == 0 && queue_push(&f->ref_wait, &p) != 0) {
+        /* no reference record for OA_FOM_PENDING_MAX samples: the oldest is not compared */
+        queue_pop(&f->ref_wait);
+        f->ref_unevaluated++;
+        (void)queue_push(&f->ref_wait, &p);
+    }
 }
 
 void oa_fom_add_epoch(oa_fom_t *f, uint32_t obs_tick, double gps_speed_mps)
 {
-    f->epochs = grow(f->epochs, &f->cap_epochs, f->n_epochs + 1, sizeof *f->epochs);
-    f->epochs[f->n_epochs++] = (oa_fom_epoch_t){obs_tick, gps_speed_mps};
+    if (f->keep) {
+        f->epochs = grow(f->epochs, &f->cap_epochs, f->n_epochs + 1, sizeof *f->epochs);
+        f->epochs[f->n_epochs++] = (oa_fom_epoch_t){obs_tick, gps_speed_mps};
+    }
+    f->count_epochs++;
+    /* the sample of the epoch's time of validity, by position from the first sample */
+    if (!f->started || f->count_samples == 0) {
+        return;
+    }
+    size_t pos = (size_t)(uint32_t)(obs_tick - f->first_tick);
+    if (obs_tick < f->first_tick || pos >= f->count_samples || f->count_samples - pos > OA_FOM_RING) {
+        return;
+    }
+    const size_t slot = pos % OA_FOM_RING;
+    if (f->ring[slot].tick != obs_tick || obs_tick < f->start_tick) {
+        return;
+    }
+    /* against GPS, at each epoch's time of validity */
+    const double speed = f->ring[slot].speed_mps, dist = f->ring[slot].distance_m;
+    if (!f->gps_have_first) {
+        f->gps_have_first = 1;
+        f->gps_first_dist = dist;
+    } else {
+        f->gps_dist += 0.5 * (gps_speed_mps + f->gps_prev_speed) * (double)(obs_tick - f->gps_prev_tick) / f->sample_rate_hz;
+    }
+    double dv = speed - gps_speed_mps, dp = (dist - f->gps_first_dist) - f->gps_dist;
+    f->gps_sv += dv * dv;
+    f->gps_sp += dp * dp;
+    f->gps_n++;
+    f->gps_prev_speed = gps_speed_mps;
+    f->gps_prev_tick = obs_tick;
 }
 
 /* Index of the sample with this tick (ticks rise by one per sample). */
@@ -139,167 +376,62 @@ double oa_fom_ref_speed_at(const oa_fom_t *f, uint64_t t_us)
     return a->speed_mps + w * (b->speed_mps - a->speed_mps);
 }
 
-static int in_outage(const oa_fom_t *f, uint64_t t_us, size_t *which)
-{
-    for (size_t i = 0; i < f->n_outages; i++) {
-        if (t_us >= f->outage_from_us[i] && t_us < f->outage_to_us[i]) {
-            *which = i;
-            return 1;
-        }
-    }
-    return 0;
-}
-
 void oa_fom_finish(const oa_fom_t *f, oa_fom_result_t *r)
 {
     memset(r, 0, sizeof *r);
-    r->samples = (uint32_t)f->n_samples;
-    r->epochs = (uint32_t)f->n_epochs;
-    if (f->n_samples == 0) {
+    r->samples = (uint32_t)f->count_samples;
+    r->epochs = (uint32_t)f->count_epochs;
+    if (f->count_samples == 0) {
         return;
     }
-    r->resets = f->samples[f->n_samples - 1].resets;
-    r->duration_s = (double)(f->samples[f->n_samples - 1].t_us - f->samples[0].t_us) / 1e6;
-
-    /* start: the core has a speed (an epoch applied) and a bias, and the caller's start */
-    size_t start = 0;
-    while (start < f->n_samples && (f->samples[start].epochs == 0 || !f->samples[start].bias_valid ||
-                                    f->samples[start].t_us < f->eval_from_us)) {
-        start++;
-    }
-    if (start == f->n_samples) {
+    r->resets = f->last_resets;
+    r->duration_s = (double)(f->last_t_us - f->first_t_us) / 1e6;
+    if (!f->started) {
         return;
     }
-    r->eval_from_s = (double)f->samples[start].t_us / 1e6;
-    const uint32_t start_tick = f->samples[start].tick;
-
-    /* against GPS, at each epoch's time of validity */
-    double sv = 0, sp = 0, gps_dist = 0, prev_speed = 0;
-    size_t nv = 0;
-    const oa_fom_sample_t *first = NULL;
-    uint32_t prev_tick = 0;
-    for (size_t e = 0; e < f->n_epochs; e++) {
-        const oa_fom_sample_t *s = sample_at_tick(f, f->epochs[e].tick);
-        if (s == NULL || s->tick < start_tick) {
-            continue;
-        }
-        double g = f->epochs[e].gps_speed_mps;
-        if (first == NULL) {
-            first = s;
-        } else {
-            gps_dist += 0.5 * (g + prev_speed) * (double)(s->tick - prev_tick) / f->sample_rate_hz;
-        }
-        double dv = s->speed_mps - g, dp = (s->distance_m - first->distance_m) - gps_dist;
-        sv += dv * dv;
-        sp += dp * dp;
-        nv++;
-        prev_speed = g;
-        prev_tick = s->tick;
+    r->eval_from_s = f->eval_from_s;
+    if (f->gps_n > 0) {
+        r->v_rss_mps = sqrt(f->gps_sv / (double)f->gps_n);
+        r->pos_rss_m = sqrt(f->gps_sp / (double)f->gps_n);
     }
-    if (nv > 0) {
-        r->v_rss_mps = sqrt(sv / (double)nv);
-        r->pos_rss_m = sqrt(sp / (double)nv);
-    }
-
     /* bias: mean and spread about it over the samples with an estimate */
-    double bsum = 0, bsq = 0, rsum = 0;
-    size_t nb = 0;
-    for (size_t i = start; i < f->n_samples; i++) {
-        if (f->samples[i].bias_valid) {
-            bsum += f->samples[i].bias_mps2;
-            rsum += f->samples[i].bias_rate_mps3;
-            nb++;
-        }
+    if (f->bias_n > 0) {
+        r->bias_mean = f->bias_sum / (double)f->bias_n;
+        r->bias_rate_mean = f->bias_rate_sum / (double)f->bias_n;
+        r->bias_rms = sqrt(f->bias_m2 / (double)f->bias_n);
     }
-    if (nb > 0) {
-        r->bias_mean = bsum / (double)nb;
-        r->bias_rate_mean = rsum / (double)nb;
-        for (size_t i = start; i < f->n_samples; i++) {
-            if (f->samples[i].bias_valid) {
-                double d = f->samples[i].bias_mps2 - r->bias_mean;
-                bsq += d * d;
-            }
-        }
-        r->bias_rms = sqrt(bsq / (double)nb);
-    }
-
     /* against truth or the reference speed */
-    r->have_truth = f->n_truth > 0;
-    r->have_ref = !r->have_truth && f->n_ref > 1;
+    r->have_truth = f->count_truth > 0;
+    r->have_ref = !r->have_truth && f->count_ref > 1;
     if (!r->have_truth && !r->have_ref) {
         return;
     }
-    double ve2 = 0, ref_dist = 0, ref0 = 0, ov2 = 0, prev_ref = NAN;
-    double outage_err0[OA_FOM_MAX_OUTAGES];
-    int outage_started[OA_FOM_MAX_OUTAGES] = {0};
-    size_t ne = 0, no = 0, hint = 0, n_in1 = 0, n_in2 = 0;
-    double ins0 = f->samples[start].distance_m;
-    int have0 = 0;
-    uint64_t prev_t = 0;
-    for (size_t i = start; i < f->n_samples; i++) {
-        const oa_fom_sample_t *s = &f->samples[i];
-        double ref_speed, ref_d;
-        if (r->have_truth) {
-            const oa_fom_truth_t *t = truth_at(f, s->t_us, &hint);
-            if (t == NULL) {
-                continue;
-            }
-            ref_speed = t->speed_mps;
-            ref_d = t->distance_m;
-        } else {
-            ref_speed = oa_fom_ref_speed_at(f, s->t_us);
-            if (isnan(ref_speed)) {
-                continue;
-            }
-            if (!isnan(prev_ref)) {
-                ref_dist += 0.5 * (ref_speed + prev_ref) * (double)(s->t_us - prev_t) / 1e6;
-            }
-            prev_ref = ref_speed;
-            prev_t = s->t_us;
-            ref_d = ref_dist;
-        }
-        if (!have0) {
-            ref0 = ref_d;
-            ins0 = s->distance_m;
-            have0 = 1;
-        }
-        double dv = s->speed_mps - ref_speed;
-        double dp = (s->distance_m - ins0) - (ref_d - ref0);
-        ve2 += dv * dv;
-        ne++;
-        n_in1 += fabs(dv) <= s->speed_sigma_mps;
-        n_in2 += fabs(dv) <= 2.0 * s->speed_sigma_mps;
-        if (fabs(dv) > r->v_err_max_mps) {
-            r->v_err_max_mps = fabs(dv);
-        }
-        if (fabs(dp) > r->pos_err_max_m) {
-            r->pos_err_max_m = fabs(dp);
-        }
-        size_t w;
-        if (in_outage(f, s->t_us, &w)) {
-            /* the distance error an outage adds: growth from its first sample */
-            if (!outage_started[w]) {
-                outage_started[w] = 1;
-                outage_err0[w] = dp;
-            }
-            r->have_outage = 1;
-            ov2 += dv * dv;
-            no++;
-            if (fabs(dv) > r->outage_v_err_max_mps) {
-                r->outage_v_err_max_mps = fabs(dv);
-            }
-            if (fabs(dp - outage_err0[w]) > r->outage_pos_err_max_m) {
-                r->outage_pos_err_max_m = fabs(dp - outage_err0[w]);
+    oa_fom_cmp_t c = r->have_truth ? f->truth_cmp : f->ref_cmp;
+    if (r->have_ref) {
+        /* the samples still waiting: at the last record's stamp, between the two last records;
+         * after it, no reference */
+        for (size_t i = 0; i < f->ref_wait.n; i++) {
+            const oa_fom_pend_t *p = &f->ref_wait.q[(f->ref_wait.head + i) % f->ref_wait.cap];
+            if (p->t_us == f->ref_last.t_us) {
+                compare(f, &c, p, interpolate(&f->ref_prev, &f->ref_last, p->t_us), 0.0, 1);
             }
         }
+        r->unevaluated = f->ref_unevaluated;
+    } else {
+        r->unevaluated = f->truth_unevaluated;
     }
-    if (ne > 0) {
-        r->v_err_rms_mps = sqrt(ve2 / (double)ne);
-        r->sigma1_cover = (double)n_in1 / (double)ne;
-        r->sigma2_cover = (double)n_in2 / (double)ne;
+    r->v_err_max_mps = c.v_err_max;
+    r->pos_err_max_m = c.pos_err_max;
+    r->have_outage = c.have_outage;
+    r->outage_v_err_max_mps = c.outage_v_err_max;
+    r->outage_pos_err_max_m = c.outage_pos_err_max;
+    if (c.ne > 0) {
+        r->v_err_rms_mps = sqrt(c.ve2 / (double)c.ne);
+        r->sigma1_cover = (double)c.n_in1 / (double)c.ne;
+        r->sigma2_cover = (double)c.n_in2 / (double)c.ne;
     }
-    if (no > 0) {
-        r->outage_v_err_rms_mps = sqrt(ov2 / (double)no);
+    if (c.no > 0) {
+        r->outage_v_err_rms_mps = sqrt(c.ov2 / (double)c.no);
     }
 }
 

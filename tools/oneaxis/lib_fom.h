@@ -10,6 +10,12 @@
  * a bias estimate (no OA_STATUS_BIAS_UNCONVERGED), or at eval_from_us if that is later:
  * before it the core has no speed, or is still learning the bias (thesis 4.4 likewise starts
  * its car analysis after the gear change).
+ *
+ * The figures are computed as the samples arrive (one pass, bounded memory: the last
+ * OA_FOM_RING samples for the epochs' observation ticks, and the samples still waiting for
+ * their truth or reference record), so a replay's memory does not grow with the log. Every
+ * sample, truth and reference record is also kept in the arrays below unless oa_fom_stream()
+ * said not to: the CSV and `oneaxis score` read them.
  */
 #ifndef LIB_FOM_H
 #define LIB_FOM_H
@@ -19,6 +25,8 @@
 #include <stdio.h>
 
 #define OA_FOM_MAX_OUTAGES 16
+#define OA_FOM_RING 8192u       /* samples kept for the epochs' observation ticks (60 s of latency at 100 Hz) */
+#define OA_FOM_PENDING_MAX 65536u /* samples waiting for their reference (109 min at 10 Hz): beyond, not evaluated */
 
 typedef struct {
     uint64_t t_us;
@@ -45,7 +53,36 @@ typedef struct {
     double gps_speed_mps;
 } oa_fom_epoch_t;
 
+/* A sample as the comparison with truth or reference needs it. */
 typedef struct {
+    uint64_t t_us;
+    double speed_mps, distance_m, sigma_mps;
+} oa_fom_pend_t;
+
+/* The samples waiting for their truth or reference record (a FIFO, grown to OA_FOM_PENDING_MAX). */
+typedef struct {
+    oa_fom_pend_t *q;
+    size_t head, n, cap;
+} oa_fom_queue_t;
+
+/* The error figures against one reference (truth or the reference speed), accumulated. */
+typedef struct {
+    double ve2, ov2, ins0, ref0, ref_dist, prev_ref;
+    uint64_t prev_t;
+    size_t ne, no, n_in1, n_in2;
+    int have0, have_outage;
+    double v_err_max, pos_err_max, outage_v_err_max, outage_pos_err_max;
+    double outage_err0[OA_FOM_MAX_OUTAGES];
+    int outage_started[OA_FOM_MAX_OUTAGES];
+} oa_fom_cmp_t;
+
+typedef struct {
+    uint64_t t_us;
+    double speed_mps, distance_m;
+} oa_fom_point_t;
+
+typedef struct {
+    int keep;                /* 1 (default): keep every sample, truth and reference record below */
     oa_fom_sample_t *samples;
     size_t n_samples, cap_samples;
     oa_fom_truth_t *truth;
@@ -58,6 +95,30 @@ typedef struct {
     size_t n_outages;
     double sample_rate_hz;
     uint64_t eval_from_us;
+    /* ---- the one-pass figures ---- */
+    size_t count_samples, count_truth, count_ref, count_epochs;
+    uint64_t first_t_us, last_t_us;
+    uint32_t last_resets;
+    int started;             /* the figures' first sample has been seen */
+    uint32_t start_tick, first_tick;
+    double eval_from_s;
+    struct {
+        uint32_t tick;
+        double speed_mps, distance_m;
+    } *ring;                 /* the last OA_FOM_RING samples, by position */
+    double gps_sv, gps_sp, gps_dist, gps_prev_speed, gps_first_dist;
+    size_t gps_n;
+    int gps_have_first;
+    uint32_t gps_prev_tick;
+    double bias_sum, bias_rate_sum, bias_mean_w, bias_m2;
+    size_t bias_n;
+    int have_truth_group;    /* the first truth record of the latest stamp */
+    oa_fom_point_t truth_group;
+    oa_fom_point_t ref_prev, ref_last;
+    oa_fom_queue_t truth_wait, ref_wait;
+    oa_fom_cmp_t truth_cmp, ref_cmp;
+    uint32_t ref_unevaluated; /* samples that waited longer than OA_FOM_PENDING_MAX for a reference */
+    uint32_t truth_unevaluated; /* samples beyond OA_FOM_PENDING_MAX of one stamp waiting for truth */
 } oa_fom_t;
 
 typedef struct {
@@ -72,12 +133,13 @@ typedef struct {
     /* sigma calibration against truth or reference: the fraction of compared samples whose
      * |speed error| is within 1 and 2 of the core's speed sigmas */
     double sigma1_cover, sigma2_cover;
+    uint32_t unevaluated;              /* samples not compared: their truth or reference record was out of reach */
 } oa_fom_result_t;
 
 void oa_fom_init(oa_fom_t *f, double sample_rate_hz);
+/* Figures only: samples, truth and reference records are not kept (no CSV from this one). */
+void oa_fom_stream(oa_fom_t *f);
 void oa_fom_free(oa_fom_t *f);
-/* Room for this many samples up front (a guess from the log size), so collecting never reallocates. */
-void oa_fom_reserve(oa_fom_t *f, size_t samples);
 /* An outage interval for the outage figures (from the log's M records or --outage). */
 void oa_fom_add_outage(oa_fom_t *f, uint64_t from_us, uint64_t to_us);
 void oa_fom_add_truth(oa_fom_t *f, uint64_t t_us, double speed, double dist, double bias);

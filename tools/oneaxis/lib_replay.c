@@ -600,6 +600,9 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     memset(res, 0, sizeof *res);
     memset(&c, 0, sizeof c);
     oa_fom_init(fom, 10.0);
+    if (fom_out == NULL) {
+        oa_fom_stream(fom); /* figures only: memory does not grow with the log */
+    }
     c.opts = o;
     c.fom = fom;
     c.res = res;
