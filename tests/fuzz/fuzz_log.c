@@ -114,7 +114,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     oa_replay_stats_t stats;
     int rc = oa_replay_run(&log, &rcfg, &sink, &stats);
     if (rc != 0) {
-        FUZZ_CHECK(!lenient);
+        /* lenient mode skips bad records; it stops only at what is not a text log at all */
+        FUZZ_CHECK(!lenient || strstr(log.error, "without a line feed") != NULL);
         FUZZ_CHECK(strncmp(log.error, "fuzz:", 5) == 0 && strlen(log.error) > 6);
     } else {
         oa_app_flush(&app);

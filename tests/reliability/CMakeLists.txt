@@ -90,3 +90,13 @@ add_test(NAME reliability.sim_midnight
           --work ${OA_REL_WORK}/sim-midnight --day)
 set_tests_properties(reliability.sim_midnight PROPERTIES LABELS reliability TIMEOUT 180
   PASS_REGULAR_EXPRESSION "sim-midnight: passed")
+
+# Issue 14 items 6 and 8: the log reader on bad input (metadata after 9 KB, CR-only lines, a
+# bad header, a NUL in a record, T inf: clear errors or counted skips, strict JSON) and on
+# endless input (peak RSS of a 10x longer log within +20 MB; a 2 GB sparse file, a header
+# followed by zeros, /dev/zero: refused with bounded reading and memory). tests/reliability/log_reader.py
+add_test(NAME reliability.log_reader
+  COMMAND ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/log_reader.py --oneaxis $<TARGET_FILE:oneaxis>
+          --work ${OA_REL_WORK}/log-reader --clean ${OA_REL_CLEAN})
+set_tests_properties(reliability.log_reader PROPERTIES FIXTURES_REQUIRED reliability_clean LABELS reliability
+  TIMEOUT 300 PASS_REGULAR_EXPRESSION "log-reader: 9 passed, 0 failed")
