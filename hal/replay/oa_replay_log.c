@@ -3,7 +3,6 @@
  * NUL-terminated there, so text fields point into it (until the next record) and strtod can
  * run on them.
  */
-#define _POSIX_C_SOURCE 200809L /* fileno */
 #include "oa_replay_log.h"
 
 #include <errno.h>
@@ -270,8 +269,8 @@ int oa_replay_log_open(oa_replay_log_t *log, const char *path, int lenient)
         return -1;
     }
     log->file = f;
-    struct stat st;
-    if (fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+    struct stat st; /* the size, for progress only */
+    if (stat(path, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
         log->size = (uint64_t)st.st_size;
     }
     log->buf = malloc(OA_REPLAY_CHUNK);
@@ -417,7 +416,10 @@ static char record_type(const char *s)
     while (*s >= '0' && *s <= '9') {
         s++;
     }
-    return s[0] == ' ' ? s[1] : '\0';
+    if (s[0] != ' ') {
+        return '\0';
+    }
+    return s[1];
 }
 
 int oa_replay_log_next(oa_replay_log_t *log, oa_replay_rec_t *rec)

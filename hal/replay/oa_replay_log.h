@@ -22,7 +22,7 @@
 #define OA_REPLAY_LINE_MAX 4096     /* bytes in one record line (a U record of 256 bytes is 536) */
 #define OA_REPLAY_SKIP_MAX (1u << 20) /* bytes of one comment or skipped line before the reader gives up:
                                         * text logs have short lines, binary data has no line feeds */
-#define OA_REPLAY_CHUNK (64u * 1024u) /* bytes read from the file at a time */
+#define OA_REPLAY_CHUNK ((size_t)64 * 1024) /* bytes read from the file at a time */
 #define OA_REPLAY_VALUE_MAX 1e9     /* |T and R fields|: beyond it a value is not a speed or distance */
 
 typedef enum {
