@@ -103,6 +103,75 @@ static void test_bad_records_named_by_line(void **state)
     expect_error("#oneaxis-log 1\n0 A 0 1\n100 A 1 1", "mem.log:3:", "truncated last line");
 }
 
+/* Issue 14 item 6: what the reader once let through */
+static void test_issue14_bad_input(void **state)
+{
+    (void)state;
+    expect_error("#oneaxis-log 1xyz\n0 A 0 1\n", "mem.log:1:", "bad header line");
+    expect_error("#oneaxis-log 1\r0 A 0 1\r100 A 1 1\r", "mem.log:1:", "CR inside it");
+    expect_error("#oneaxis-log 1\n0 A 0 1\r100 A 1 1\n", "mem.log:2:", "a CR inside the line");
+    expect_error("#oneaxis-log 1\n0 T inf 0 0\n", "mem.log:2:", "malformed T record");
+    expect_error("#oneaxis-log 1\n0 T 1 nan 0\n", "mem.log:2:", "malformed T record");
+    expect_error("#oneaxis-log 1\n0 R 1e300\n", "mem.log:2:", "malformed R record");
+    expect_error("#oneaxis-log 1\n0 T  1 2 3\n", "mem.log:2:", "malformed T record");
+    /* a NUL inside a record (strlen-based parsing once stopped there and took "0 A 0 1") */
+    static const char nul[] = "#oneaxis-log 1\n0 A 0 1\0garbage\n";
+    oa_replay_log_t log;
+    oa_replay_rec_t rec;
+    assert_int_equal(oa_replay_log_open_mem(&log, "mem.log", nul, sizeof nul - 1, 0), 0);
+    assert_int_equal(oa_replay_log_next(&log, &rec), -1);
+    assert_non_null(strstr(log.error, "mem.log:2: malformed record: byte 0x00 at column 8"));
+    oa_replay_log_close(&log);
+    assert_int_equal(oa_replay_log_open_mem(&log, "mem.log", nul, sizeof nul - 1, 1), 0);
+    assert_int_equal(oa_replay_log_next(&log, &rec), 0);
+    assert_int_equal(log.rejects.malformed, 1);
+    oa_replay_log_close(&log);
+}
+
+/* Issue 14 item 8: a log of zeros is refused from its first bytes, a record over 4 KB is
+ * malformed, a line over 1 MiB without LF ends even a lenient read */
+static void test_issue14_long_lines(void **state)
+{
+    (void)state;
+    const size_t big = 2u * OA_REPLAY_SKIP_MAX;
+    char *buf = calloc(1, big + 64);
+    assert_non_null(buf);
+    oa_replay_log_t log;
+    oa_replay_rec_t rec;
+    assert_int_equal(oa_replay_log_open_mem(&log, "zero.log", buf, big, 1), -1);
+    assert_non_null(strstr(log.error, "zero.log:1: not a oneaxis log"));
+    oa_replay_log_close(&log);
+    memcpy(buf, "#oneaxis-log 1\n", 15);
+    assert_int_equal(oa_replay_log_open_mem(&log, "zero.log", buf, big, 1), 0);
+    assert_int_equal(oa_replay_log_next(&log, &rec), -1);
+    assert_non_null(strstr(log.error, "zero.log:2: a line longer than 1048576 bytes"));
+    oa_replay_log_close(&log);
+    /* a 5000-byte record, then a good one: strict stops, lenient counts it and reads on */
+    memset(buf + 15, 'x', 5000);
+    memcpy(buf + 15, "0 M note ", 9);
+    memcpy(buf + 5015, "\n0 A 0 7\n", 9);
+    assert_int_equal(oa_replay_log_open_mem(&log, "long.log", buf, 5024, 0), 0);
+    assert_int_equal(oa_replay_log_next(&log, &rec), -1);
+    assert_non_null(strstr(log.error, "long.log:2: malformed record: longer than 4096 bytes"));
+    oa_replay_log_close(&log);
+    assert_int_equal(oa_replay_log_open_mem(&log, "long.log", buf, 5024, 1), 0);
+    assert_int_equal(oa_replay_log_next(&log, &rec), 1);
+    assert_int_equal(rec.type, OA_REC_ADC);
+    assert_int_equal(rec.code, 7);
+    assert_int_equal(rec.line, 3);
+    assert_int_equal(log.rejects.malformed, 1);
+    oa_replay_log_close(&log);
+    /* a comment of 100 000 bytes is still a comment */
+    memset(buf + 15, 'c', 100000);
+    buf[15] = '#';
+    memcpy(buf + 100015, "\n0 A 0 9\n", 9);
+    assert_int_equal(oa_replay_log_open_mem(&log, "comment.log", buf, 100024, 0), 0);
+    assert_int_equal(oa_replay_log_next(&log, &rec), 1);
+    assert_int_equal(rec.code, 9);
+    oa_replay_log_close(&log);
+    free(buf);
+}
+
 static void test_lenient_counts_and_keeps_the_rest(void **state)
 {
     (void)state;
@@ -239,6 +308,8 @@ int main(void)
         cmocka_unit_test(test_each_record_type),
         cmocka_unit_test(test_bad_records_named_by_line),
         cmocka_unit_test(test_lenient_counts_and_keeps_the_rest),
+        cmocka_unit_test(test_issue14_bad_input),
+        cmocka_unit_test(test_issue14_long_lines),
         cmocka_unit_test(test_missing_file),
         cmocka_unit_test(test_clock_order_and_outage),
         cmocka_unit_test(test_record_roundtrip),
