@@ -84,7 +84,8 @@ set_tests_properties(reliability.gps_time reliability.gps_speed PROPERTIES FIXTU
   LABELS reliability TIMEOUT 120 PASS_REGULAR_EXPRESSION "gps-glitch: 3 passed, 0 failed")
 
 # Issue 14 item 5: the simulator's UTC wraps at midnight and the RMC date advances
-# (--start-utc 23:58:00 replays with 0 sentences rejected; --seconds 86400 has no time >= 240000).
+# (--start-utc 23:58:00 replays with 0 sentences rejected; --seconds 86400 has no time >= 240000
+# and replays with 0 rejected, within 100 m of the truth).
 add_test(NAME reliability.sim_midnight
   COMMAND ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/sim_midnight.py --oneaxis $<TARGET_FILE:oneaxis>
           --work ${OA_REL_WORK}/sim-midnight --day)

@@ -8,7 +8,9 @@
    140502 before midnight and 150502 after; the replay accepts every sentence (0 rejected, 0 UTC
    seconds held), applies as many epochs as the same drive at 03:20 and ends at the same
    distance (the solution does not depend on the clock of day).
-2. `--day`: `simulate --seconds 86400` (the issue's repro, from 03:20): no time >= 240000.
+2. `--day`: `simulate --seconds 86400` (the issue's repro, from 03:20): no time >= 240000, and
+   its replay accepts every sentence, closes an epoch each second and ends within 100 m of
+   the truth (before: 23 996 sentences rejected from 20.7 h on, final distance -503 km).
 """
 import argparse
 import csv
@@ -96,7 +98,16 @@ def main():
         run([b, "simulate", "--scenario", "car-highway", "--seconds", "86400", "-o", log])
         n, dates = check_times(log, ["140502", "150502"])
         print(f"day: {n} GGA/RMC times valid over 86400 s, dates {dates}")
+        day = json.loads(run([b, "replay", log, "--json", "--quiet"]).stdout)
         os.remove(log)
+        core = day["core"]
+        print(f"day replayed: {core['epochs']} epochs, sentences rejected {core['sentences_rejected']}, "
+              f"UTC held {core['gps_time_refused']}, distance error max {day['pos_err_max_m']} m, "
+              f"speed error max {day['v_err_max_mps']} m/s")
+        if core["sentences_rejected"] != 0 or core["gps_time_refused"] != 0 or core["epochs"] < 86390:
+            sys.exit(f"FAIL: the day-long drive lost epochs: {core}")
+        if day["pos_err_max_m"] > 100.0:
+            sys.exit("FAIL: the day-long drive's distance is off by more than 100 m")
     print("sim-midnight: passed")
 
 
