@@ -256,9 +256,9 @@ void oa_fom_add_sample(oa_fom_t *f, const oa_fom_sample_t *s)
         f->bias_sum += s->bias_mps2;
         f->bias_rate_sum += s->bias_rate_mps3;
         f->bias_n++;
-        double d = s->bias_mps2 - f->bias_mean_w;
-        f->bias_mean_w += d / (double)f->bias_n;
-        f->bias_m2 += d * (s->bias_mps2 - f->bias_mean_w);
+        double d = s->bias_mps2 - f->bias_mean_running;
+        f->bias_mean_running += d / (double)f->bias_n;
+        f->bias_sqdev_sum += d * (s->bias_mps2 - f->bias_mean_running);
     }
     const oa_fom_pend_t p = {s->t_us, s->speed_mps, s->distance_m, s->speed_sigma_mps};
     truth_expire(f, s->t_us);
@@ -398,7 +398,7 @@ void oa_fom_finish(const oa_fom_t *f, oa_fom_result_t *r)
     if (f->bias_n > 0) {
         r->bias_mean = f->bias_sum / (double)f->bias_n;
         r->bias_rate_mean = f->bias_rate_sum / (double)f->bias_n;
-        r->bias_rms = sqrt(f->bias_m2 / (double)f->bias_n);
+        r->bias_rms = sqrt(f->bias_sqdev_sum / (double)f->bias_n);
     }
     /* against truth or the reference speed */
     r->have_truth = f->count_truth > 0;

@@ -106,11 +106,14 @@ typedef struct {
         uint32_t tick;
         double speed_mps, distance_m;
     } *ring;                 /* the last OA_FOM_RING samples, by position */
+    /* against GPS: sums of squared speed ((m/s)^2) and distance (m^2) errors, the GPS speed
+     * integrated over the epochs (m), the last epoch's speed (m/s), the INS distance at the first (m) */
     double gps_sv, gps_sp, gps_dist, gps_prev_speed, gps_first_dist;
     size_t gps_n;
     int gps_have_first;
     uint32_t gps_prev_tick;
-    double bias_sum, bias_rate_sum, bias_mean_w, bias_m2;
+    double bias_sum, bias_rate_sum;             /* m/s^2, m/s^3 summed: the means */
+    double bias_mean_running, bias_sqdev_sum;  /* Welford: running mean (m/s^2), sum of squared deviations ((m/s^2)^2) */
     size_t bias_n;
     int have_truth_group;    /* the first truth record of the latest stamp */
     oa_fom_point_t truth_group;
