@@ -107,14 +107,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     free(text); /* open_mem copies */
     fuzz_log_ctx_t ctx = {&app, 0, 0, 0};
-    oa_replay_sink_t sink = {&ctx, sink_adc, sink_uart, sink_poll, sink_observe, sink_pps};
+    oa_replay_sink_t sink = {&ctx, sink_adc, sink_uart, sink_poll, sink_observe, sink_pps, NULL};
     oa_replay_config_t rcfg;
     oa_replay_default_config(&rcfg);
     rcfg.poll_limit = 4096;
     oa_replay_stats_t stats;
     int rc = oa_replay_run(&log, &rcfg, &sink, &stats);
     if (rc != 0) {
-        FUZZ_CHECK(!lenient);
+        /* lenient mode skips bad records; it stops only at what is not a text log at all */
+        FUZZ_CHECK(!lenient || strstr(log.error, "without a line feed") != NULL);
         FUZZ_CHECK(strncmp(log.error, "fuzz:", 5) == 0 && strlen(log.error) > 6);
     } else {
         oa_app_flush(&app);
