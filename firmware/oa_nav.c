@@ -245,7 +245,7 @@ void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2)
         nav->speed_mps = 0;
         h->speed_mps = 0;
         set_speed_sigma(nav, nav->cfg.zupt_sigma_mps, 0, nav->cfg.zupt_sigma_mps);
-        nav->zupt_updates++;
+        nav->counters.zupt_updates++;
     }
 }
 
@@ -316,7 +316,7 @@ static bool solve_window(oa_nav_t *nav, oa_ls_result_t *res)
 {
     uint8_t epochs = (uint8_t)(nav->cfg.window_s * nav->cfg.gps_rate_hz + 1u);
     if (oa_ls_solve(&nav->ls, epochs, res) != OA_OK) {
-        nav->ls_failures++;
+        nav->counters.ls_failures++;
         return false;
     }
     return true;
@@ -405,17 +405,17 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
 {
     nav->status_epoch = 0;
     if (obs_tick > nav->tick) {
-        nav->rejected_future++;
+        nav->counters.rejected_future++;
         nav->status_epoch = OA_STATUS_GPS_REJECTED;
         return OA_ERR_RANGE;
     }
     if (nav->tick - obs_tick >= OA_DELAY_BUFFER_SAMPLES) {
-        nav->rejected_old++;
+        nav->counters.rejected_old++;
         nav->status_epoch = OA_STATUS_GPS_REJECTED;
         return OA_ERR_RANGE;
     }
     if (nav->have_gps && obs_tick <= nav->last_obs_tick) {
-        nav->rejected_order++;
+        nav->counters.rejected_order++;
         nav->status_epoch = OA_STATUS_GPS_REJECTED;
         return OA_ERR_INVAL;
     }
@@ -435,15 +435,15 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
         if (nav->gate_run < nav->cfg.gate_max_rejects) {
             nav->gate_run++;
             nav->gate_gps_mps = gps_speed_mps;
-            nav->rejected_gate++;
+            nav->counters.rejected_gate++;
             nav->status_epoch = OA_STATUS_GPS_REJECTED;
             return OA_ERR_RANGE;
         }
-        nav->gate_overrides++;
+        nav->counters.gate_overrides++;
     }
     nav->gate_run = 0;
     if (oa_ls_add(&nav->ls, obs_tick, gps_speed_mps, accel_sum) != OA_OK) {
-        nav->rejected_order++;
+        nav->counters.rejected_order++;
         nav->status_epoch = OA_STATUS_GPS_REJECTED;
         return OA_ERR_INVAL;
     }
@@ -452,7 +452,7 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
     nav->last_obs_tick = obs_tick;
     nav->last_gps_tick = nav->tick;
     nav->gps_speed_mps = gps_speed_mps;
-    nav->epochs++;
+    nav->counters.epochs++;
 
     if (nav->cfg.strategy == OA_STRATEGY_VEHICLE) {
         return vehicle_update(nav, obs_tick, accel_sum, gps_speed_mps);
@@ -499,7 +499,7 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
     if (oa_q32_abs(diff) <= nav->cfg.limit_mps) {
         return OA_OK;
     }
-    nav->resets++;
+    nav->counters.resets++;
     nav->status_epoch |= OA_STATUS_RESET;
     if (nav->cfg.strategy == OA_STRATEGY_LIMIT_RELEARN) {
         oa_ls_result_t res;
@@ -586,8 +586,8 @@ void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out)
     out->speed_sigma_mps = nav->speed_sigma_mps;
     out->distance_sigma_m = nav->distance_sigma_m;
     out->gps_speed_mps = nav->gps_speed_mps;
-    out->resets = nav->resets;
-    out->epochs = nav->epochs;
+    out->resets = nav->counters.resets;
+    out->epochs = nav->counters.epochs;
     out->status = status;
 }
 

@@ -100,6 +100,19 @@ typedef struct {
     oa_q32_t accel_mps2;   /* the measured sample taken at this tick (valid once integrated) */
 } oa_nav_hist_t;
 
+/* What the navigator counted (each only ever rises). */
+typedef struct {
+    uint32_t epochs;             /* GPS speeds taken */
+    uint32_t resets;             /* limit breaches (the limit family's re-seeds) */
+    uint32_t rejected_old;       /* GPS speeds older than the delay buffer */
+    uint32_t rejected_future;    /* GPS speeds valid after the current tick */
+    uint32_t rejected_order;     /* GPS speeds not after the previous one */
+    uint32_t ls_failures;        /* LS solves that returned an error (singular, range) */
+    uint32_t rejected_gate;      /* GPS speeds outside the innovation gate */
+    uint32_t gate_overrides;     /* gated speeds taken after gate_max_rejects in a row */
+    uint32_t zupt_updates;       /* samples at which the speed was set to 0 (stationary) */
+} oa_nav_counters_t;
+
 /* The caller-owned navigator. */
 typedef struct {
     oa_nav_config_t cfg;
@@ -132,23 +145,15 @@ typedef struct {
     oa_q32_t speed_sigma_mps;
     oa_q32_t distance_sigma_m;
     oa_q32_t bias_sigma_mps2;
-    uint32_t resets;
-    uint32_t epochs;
     uint32_t status_epoch;       /* RESET / GPS_REJECTED of the last epoch */
     uint32_t sticky;             /* SATURATED / COV_REINIT until oa_nav_clear_flags */
     uint32_t fix_flags;          /* OA_FIX_* raised by the navigator itself */
-    uint32_t rejected_old;       /* GPS speeds older than the delay buffer */
-    uint32_t rejected_future;    /* GPS speeds valid after the current tick */
-    uint32_t rejected_order;     /* GPS speeds not after the previous one */
-    uint32_t ls_failures;        /* LS solves that returned an error (singular, range) */
-    uint32_t rejected_gate;      /* GPS speeds outside the innovation gate */
-    uint32_t gate_overrides;     /* gated speeds taken after gate_max_rejects in a row */
     uint8_t gate_run;            /* gated in a row so far, agreeing with each other */
     oa_q32_t gate_gps_mps;       /* the last gated GPS speed */
     oa_q32_t sigma0_mps;         /* speed sigma at the last correction (sigma model) */
     uint32_t coast_ticks;        /* ticks since the tick that correction was valid at */
-    uint32_t zupt_updates;       /* samples at which the speed was set to 0 (stationary) */
     oa_q32_t grade_accel_mps2;   /* g sin(grade) taken out of every sample (oa_nav_grade); 0 = off */
+    oa_nav_counters_t counters;
 } oa_nav_t;
 
 /* Thesis baseline: window, 3 s, limit 1 m/s, gain 0.15/s, 2 states, OA_SAMPLE_RATE_HZ,
@@ -202,6 +207,39 @@ void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out);
 
 /* Clear the sticky flags (SATURATED, COV_REINIT) once an output has reported them. */
 void oa_nav_clear_flags(oa_nav_t *nav);
+
+/* Samples integrated so far: the current tick. */
+static inline uint32_t oa_nav_tick(const oa_nav_t *nav)
+{
+    return nav->tick;
+}
+
+/* The INS distance at `tick`, m: tick must still be in the delay buffer (less than
+ * OA_DELAY_BUFFER_SAMPLES before now, e.g. the obs_tick of an epoch just taken). */
+static inline oa_q32_t oa_nav_distance_at(const oa_nav_t *nav, uint32_t tick)
+{
+    return nav->hist[tick % OA_DELAY_BUFFER_SAMPLES].distance_m;
+}
+
+/* GPS was there and no speed has been taken for two GPS epochs: the navigator coasts on the
+ * INS (before the first GPS speed: false, there is nothing to coast from). */
+static inline bool oa_nav_gps_lost(const oa_nav_t *nav)
+{
+    const uint32_t coast_ticks = 2u * nav->cfg.sample_rate_hz / nav->cfg.gps_rate_hz;
+    return nav->have_gps && nav->tick - nav->last_gps_tick > coast_ticks;
+}
+
+/* The navigator's counters. */
+static inline const oa_nav_counters_t *oa_nav_counters(const oa_nav_t *nav)
+{
+    return &nav->counters;
+}
+
+/* The g sin(grade) term the samples are corrected by (oa_nav_grade), m/s^2; 0 = off. */
+static inline oa_q32_t oa_nav_grade_accel(const oa_nav_t *nav)
+{
+    return nav->grade_accel_mps2;
+}
 
 /* "window", "open-loop", "limit", "limit-nudge", "limit-relearn", "rls", "vehicle"; "?" if unknown. */
 const char *oa_nav_strategy_name(oa_strategy_t s);

@@ -171,9 +171,9 @@ static void test_gps_rejections_change_nothing(void **state)
     run(100, 0, 0, 0);
     oa_solution_t before = solution();
     assert_int_equal(oa_nav_gps(&nav, OA_Q32_FROM_INT(9), 101), OA_ERR_RANGE); /* future */
-    assert_int_equal(nav.rejected_future, 1);
+    assert_int_equal(oa_nav_counters(&nav)->rejected_future, 1);
     assert_int_equal(oa_nav_gps(&nav, OA_Q32_FROM_INT(9), 100 - OA_DELAY_BUFFER_SAMPLES), OA_ERR_RANGE);
-    assert_int_equal(nav.rejected_old, 1);
+    assert_int_equal(oa_nav_counters(&nav)->rejected_old, 1);
     oa_solution_t after = solution();
     assert_int_equal(after.speed_mps, before.speed_mps);
     assert_int_equal(after.epochs, 0);
@@ -182,7 +182,7 @@ static void test_gps_rejections_change_nothing(void **state)
     assert_int_equal(oa_nav_gps(&nav, OA_Q32_FROM_INT(3), 100 - OA_DELAY_BUFFER_SAMPLES + 1), OA_OK);
     assert_false(solution().status & OA_STATUS_GPS_REJECTED);
     assert_int_equal(oa_nav_gps(&nav, OA_Q32_FROM_INT(3), 100 - OA_DELAY_BUFFER_SAMPLES + 1), OA_ERR_INVAL);
-    assert_int_equal(nav.rejected_order, 1);
+    assert_int_equal(oa_nav_counters(&nav)->rejected_order, 1);
     assert_int_equal(solution().epochs, 1);
 }
 
@@ -388,7 +388,7 @@ static void test_gate_rejects_spike(void **state)
     oa_solution_t before = solution();
     samples_only(RATE, mm(-200));
     assert_int_equal(gps_at(mm(20000)), OA_ERR_RANGE);
-    assert_int_equal(nav.rejected_gate, 1);
+    assert_int_equal(oa_nav_counters(&nav)->rejected_gate, 1);
     assert_true(solution().status & OA_STATUS_GPS_REJECTED);
     /* the next good epoch is taken; the spike left no trace in the speed */
     samples_only(RATE, mm(-200));
@@ -396,7 +396,7 @@ static void test_gate_rejects_spike(void **state)
     oa_solution_t after = solution();
     assert_true(fabs(q32d(after.speed_mps) - 15.0) < 0.01);
     assert_int_equal(after.epochs, before.epochs + 1);
-    assert_int_equal(nav.gate_overrides, 0);
+    assert_int_equal(oa_nav_counters(&nav)->gate_overrides, 0);
 }
 
 static void test_gate_off_takes_spike(void **state)
@@ -406,7 +406,7 @@ static void test_gate_off_takes_spike(void **state)
     run(300, 0, mm(-200), 1);
     samples_only(RATE, mm(-200));
     assert_int_equal(gps_at(mm(20000)), OA_OK);
-    assert_int_equal(nav.rejected_gate, 0);
+    assert_int_equal(oa_nav_counters(&nav)->rejected_gate, 0);
 }
 
 static void test_gate_takes_lasting_step(void **state)
@@ -421,8 +421,8 @@ static void test_gate_takes_lasting_step(void **state)
     }
     samples_only(RATE, mm(-200));
     assert_int_equal(gps_at(mm(5000)), OA_OK);
-    assert_int_equal(nav.gate_overrides, 1);
-    assert_int_equal(nav.rejected_gate, nav.cfg.gate_max_rejects);
+    assert_int_equal(oa_nav_counters(&nav)->gate_overrides, 1);
+    assert_int_equal(oa_nav_counters(&nav)->rejected_gate, nav.cfg.gate_max_rejects);
 }
 
 static void test_gate_never_takes_a_spike_by_override(void **state)
@@ -435,13 +435,13 @@ static void test_gate_never_takes_a_spike_by_override(void **state)
     assert_int_equal(gps_at(mm(5000)), OA_ERR_RANGE);
     samples_only(RATE, mm(-200));
     assert_int_equal(gps_at(mm(25000)), OA_ERR_RANGE);
-    assert_int_equal(nav.gate_overrides, 0);
+    assert_int_equal(oa_nav_counters(&nav)->gate_overrides, 0);
     /* two agreeing ones again: the second is taken */
     samples_only(RATE, mm(-200));
     assert_int_equal(gps_at(mm(5000)), OA_ERR_RANGE);
     samples_only(RATE, mm(-200));
     assert_int_equal(gps_at(mm(5000)), OA_OK);
-    assert_int_equal(nav.gate_overrides, 1);
+    assert_int_equal(oa_nav_counters(&nav)->gate_overrides, 1);
 }
 
 /* The sigma model: after the last correction the speed sigma is
@@ -492,7 +492,7 @@ static void test_zupt_holds_rest(void **state)
     }
     assert_true(fabs(end_speed[0] + 1.0) < 0.02); /* -0.05 m/s^2 for 20 s */
     assert_true(end_speed[1] == 0.0);
-    assert_true(nav.zupt_updates > 0);
+    assert_true(oa_nav_counters(&nav)->zupt_updates > 0);
     assert_true(q32d(solution().speed_sigma_mps) <= 0.02 + 1e-9);
 }
 
@@ -502,13 +502,13 @@ static void test_zupt_not_when_moving_or_vibrating(void **state)
     zupt_start(1);
     sim.true_speed[0] = mm(10000);
     run(100, 0, mm(-200), 1);                    /* 10 m/s, quiet: GPS says moving */
-    assert_int_equal(nav.zupt_updates, 0);
+    assert_int_equal(oa_nav_counters(&nav)->zupt_updates, 0);
     zupt_start(1);
     uint32_t flags = 0;
     for (unsigned i = 0; i < 100; i++) {          /* at rest, but +-0.2 m/s^2 vibration */
         oa_nav_sample(&nav, oa_q32_add(mm(-200), (i % 2u) ? mm(200) : mm(-200), &flags));
     }
-    assert_int_equal(nav.zupt_updates, 0);
+    assert_int_equal(oa_nav_counters(&nav)->zupt_updates, 0);
     oa_nav_config_t cfg;
     oa_nav_default_config(&cfg);
     cfg.zupt = 2;
