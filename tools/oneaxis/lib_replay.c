@@ -589,10 +589,10 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
         fprintf(stderr, "\r%60s\r", "");
     }
     res->rejects = log->rejects;
-    res->gate_rejected = c.app->nav.rejected_gate;
-    res->gate_overrides = c.app->nav.gate_overrides;
+    res->gate_rejected = oa_nav_counters(&c.app->nav)->rejected_gate;
+    res->gate_overrides = oa_nav_counters(&c.app->nav)->gate_overrides;
     res->gyro_used = c.app->gyro.counters.records;
-    res->zupt_updates = c.app->nav.zupt_updates;
+    res->zupt_updates = oa_nav_counters(&c.app->nav)->zupt_updates;
     if (c.dr_compared > 0) {
         res->dr_within_2sigma = (double)c.dr_within2 / (double)c.dr_compared;
     }
