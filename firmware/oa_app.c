@@ -213,8 +213,7 @@ static void dr_step(oa_app_t *app, uint32_t tick)
     const oa_solution_t *sol = &app->solution;
     if (app->obs_pending != 0u) {
         const oa_gps_obs_t *obs = &app->last_obs;
-        const oa_nav_hist_t *h = &app->nav.hist[obs->obs_tick % OA_DELAY_BUFFER_SAMPLES];
-        if (oa_dr_fix(&app->dr, obs, h->distance_m, sol->distance_sigma_m) == OA_OK) {
+        if (oa_dr_fix(&app->dr, obs, oa_nav_distance_at(&app->nav, obs->obs_tick), sol->distance_sigma_m) == OA_OK) {
             app->dr_have_alt = (obs->have & OA_OBS_HAVE_ALT) != 0u ? 1u : 0u;
             app->dr_alt_m = obs->alt_m;
             app->dr_satellites = obs->satellites;
@@ -253,9 +252,7 @@ static oa_q32_t small_sin(oa_q32_t x, uint32_t *flags)
 /* The vehicle filter is coasting: no GPS speed for two epochs. */
 static bool vehicle_coasting(const oa_app_t *app)
 {
-    const oa_nav_t *nav = &app->nav;
-    const uint32_t coast_ticks = 2u * nav->cfg.sample_rate_hz / nav->cfg.gps_rate_hz;
-    return nav->have_gps && nav->tick - nav->last_gps_tick > coast_ticks;
+    return oa_nav_gps_lost(&app->nav);
 }
 
 /* The vehicle filter's gyro (gyro_pitch on): while GPS is up the GPS grade is the truth and the
@@ -285,7 +282,7 @@ static void vehicle_gyro_epoch(oa_app_t *app)
         return;
     }
     uint32_t *fl = &app->grade.flags;
-    const uint32_t tick = app->nav.tick;
+    const uint32_t tick = oa_nav_tick(&app->nav);
     if (app->gyro_have_ref == 0u) {
         app->gyro_have_ref = 1;
     } else {
@@ -316,11 +313,11 @@ static void vehicle_gyro_epoch(oa_app_t *app)
 static void coast_grade(oa_app_t *app)
 {
     oa_nav_t *nav = &app->nav;
-    if (nav->cfg.strategy != OA_STRATEGY_VEHICLE) {
+    if (app->cfg.nav.strategy != OA_STRATEGY_VEHICLE) {
         return;
     }
     if (!vehicle_coasting(app)) {
-        app->coast_grade_mps2 = nav->grade_accel_mps2; /* the GPS grade, set at each epoch */
+        app->coast_grade_mps2 = oa_nav_grade_accel(nav); /* the GPS grade, set at each epoch */
         return;
     }
     uint32_t *fl = &app->grade.flags;
@@ -333,8 +330,8 @@ static void coast_grade(oa_app_t *app)
         oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, fl);
         term = oa_q32_add(term, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), fl);
     }
-    if (term != nav->grade_accel_mps2) {
-        oa_nav_grade(nav, term, nav->tick);
+    if (term != oa_nav_grade_accel(nav)) {
+        oa_nav_grade(nav, term, oa_nav_tick(nav));
     }
 }
 
@@ -387,7 +384,7 @@ static void gyro_step(oa_app_t *app, uint32_t index)
 #endif
     app->pitch_rad = oa_q32_add(app->pitch_rad, oa_q32_div_int(rate, app->cfg.nav.sample_rate_hz, fl), fl);
     oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, fl);
-    oa_nav_grade(&app->nav, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), app->nav.tick);
+    oa_nav_grade(&app->nav, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), oa_nav_tick(&app->nav));
 }
 
 /* Integrate one sample and emit its outputs. */

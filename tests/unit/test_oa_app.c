@@ -298,7 +298,7 @@ static void test_gyro_pitch(void **state)
             feed_sample(2048, i);
         }
         double pitch = (double)app.pitch_rad / 4294967296.0;
-        double grade = (double)app.nav.grade_accel_mps2 / 4294967296.0;
+        double grade = (double)oa_nav_grade_accel(&app.nav) / 4294967296.0;
         if (on) {
             assert_true(fabs(pitch - 10.0 * 3.14159265358979323846 / 180.0) < 1e-6);
             assert_true(fabs(grade - 9.80665 * sin(pitch)) < 1e-4);
@@ -306,7 +306,7 @@ static void test_gyro_pitch(void **state)
             assert_int_equal(app.counters.gyro_missing, 1);
         } else {
             assert_int_equal(app.pitch_rad, 0);
-            assert_int_equal(app.nav.grade_accel_mps2, 0);
+            assert_int_equal(oa_nav_grade_accel(&app.nav), 0);
             assert_int_equal(oa_ring_overruns(&app.gyro_ring), 0);
         }
     }
