@@ -107,7 +107,7 @@ oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
     return OA_OK;
 }
 
-static oa_nav_hist_t *hist_at(oa_nav_t *nav, uint32_t tick)
+oa_nav_hist_t *oa_nav_hist_at(oa_nav_t *nav, uint32_t tick)
 {
     return &nav->hist[tick % OA_DELAY_BUFFER_SAMPLES];
 }
@@ -172,9 +172,7 @@ static oa_q32_t model_sigma(oa_nav_t *nav)
     return oa_q32_sqrt(var, fl);
 }
 
-/* A correction of 1 sigma sigma0, valid age_ticks ago: the speed sigma from it. linear is the
- * thesis' path (sigma0 + bias_sigma age), used when the sigma model is off. */
-static void set_speed_sigma(oa_nav_t *nav, oa_q32_t sigma0, int64_t age_ticks, oa_q32_t linear)
+void oa_nav_set_speed_sigma(oa_nav_t *nav, oa_q32_t sigma0, int64_t age_ticks, oa_q32_t linear)
 {
     nav->sigma0_mps = sigma0;
     nav->coast_ticks = age_ticks > 0 ? (uint32_t)age_ticks : 0u;
@@ -191,19 +189,19 @@ static bool stationary(oa_nav_t *nav)
         return false; /* before any GPS the INS speed is only its initial 0: no evidence */
     }
     oa_q32_t slow_ref = (nav->tick - nav->last_gps_tick) <= 2u * n / nav->cfg.gps_rate_hz
-                            ? nav->gps_speed_mps
+                            ? nav->epoch.gps_speed_mps
                             : nav->speed_mps;
     if (oa_q32_abs(slow_ref) > nav->cfg.zupt_speed_mps) {
         return false;
     }
     oa_q32_t sum = 0;
     for (uint32_t t = nav->tick - n; t < nav->tick; t++) {
-        sum = oa_q32_add(sum, hist_at(nav, t)->accel_mps2, fl);
+        sum = oa_q32_add(sum, oa_nav_hist_at(nav, t)->accel_mps2, fl);
     }
     oa_q32_t mean = oa_q32_div_int(sum, (int64_t)n, fl);
     oa_q32_t var = 0;
     for (uint32_t t = nav->tick - n; t < nav->tick; t++) {
-        oa_q32_t d = oa_q32_sub(hist_at(nav, t)->accel_mps2, mean, fl);
+        oa_q32_t d = oa_q32_sub(oa_nav_hist_at(nav, t)->accel_mps2, mean, fl);
         var = oa_q32_add(var, oa_q32_mul(d, d, fl), fl);
     }
     var = oa_q32_div_int(var, (int64_t)n, fl);
@@ -221,11 +219,11 @@ void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2)
     if (nav->grade_accel_mps2 != 0) {
         accel_mps2 = oa_q32_sub(accel_mps2, nav->grade_accel_mps2, &nav->fix_flags);
     }
-    hist_at(nav, t)->accel_mps2 = accel_mps2;
+    oa_nav_hist_at(nav, t)->accel_mps2 = accel_mps2;
     integrate(nav, t, accel_mps2, &nav->speed_mps, &nav->distance_m, &nav->accel_corr_mps2);
     nav->accel_sum = oa_q32_add(nav->accel_sum, accel_mps2, &nav->fix_flags);
     nav->tick = t + 1u;
-    oa_nav_hist_t *h = hist_at(nav, nav->tick);
+    oa_nav_hist_t *h = oa_nav_hist_at(nav, nav->tick);
     h->speed_mps = nav->speed_mps;
     h->distance_m = nav->distance_m;
     h->accel_mps2 = 0;
@@ -244,7 +242,7 @@ void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2)
     if (nav->cfg.zupt != 0u && stationary(nav)) {
         nav->speed_mps = 0;
         h->speed_mps = 0;
-        set_speed_sigma(nav, nav->cfg.zupt_sigma_mps, 0, nav->cfg.zupt_sigma_mps);
+        oa_nav_set_speed_sigma(nav, nav->cfg.zupt_sigma_mps, 0, nav->cfg.zupt_sigma_mps);
         nav->counters.zupt_updates++;
     }
 }
@@ -255,22 +253,21 @@ static oa_q32_t accel_sum_at(oa_nav_t *nav, uint32_t tick)
 {
     oa_q32_t sum = nav->accel_sum;
     for (uint32_t t = tick; t < nav->tick; t++) {
-        sum = oa_q32_sub(sum, hist_at(nav, t)->accel_mps2, &nav->fix_flags);
+        sum = oa_q32_sub(sum, oa_nav_hist_at(nav, t)->accel_mps2, &nav->fix_flags);
     }
     return sum;
 }
 
-/* Speed at obs_tick := speed; re-integrate the buffer forward to now with the current bias. */
-static void reseed(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t speed_mps)
+void oa_nav_reseed(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t speed_mps)
 {
-    oa_nav_hist_t *h = hist_at(nav, obs_tick);
+    oa_nav_hist_t *h = oa_nav_hist_at(nav, obs_tick);
     oa_q32_t speed = speed_mps;
     oa_q32_t distance = h->distance_m;
     oa_q32_t corr = nav->accel_corr_mps2;
     h->speed_mps = speed;
     for (uint32_t t = obs_tick; t < nav->tick; t++) {
-        integrate(nav, t, hist_at(nav, t)->accel_mps2, &speed, &distance, &corr);
-        oa_nav_hist_t *next = hist_at(nav, t + 1u);
+        integrate(nav, t, oa_nav_hist_at(nav, t)->accel_mps2, &speed, &distance, &corr);
+        oa_nav_hist_t *next = oa_nav_hist_at(nav, t + 1u);
         next->speed_mps = speed;
         next->distance_m = distance;
     }
@@ -280,6 +277,8 @@ static void reseed(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t speed_mps)
     nav->speed_mps = speed;
     nav->distance_m = distance;
 }
+
+/* ---- window (the LS solve also serves open-loop's learning and limit-relearn) ---- */
 
 /* Sigmas of a solve: a-posteriori sigma floored at the GPS sigma, times the variance gains. */
 static void ls_sigmas(oa_nav_t *nav, const oa_ls_result_t *res)
@@ -293,99 +292,172 @@ static void ls_sigmas(oa_nav_t *nav, const oa_ls_result_t *res)
     oa_q32_t speed0 = oa_q32_mul(sigma, oa_q32_sqrt(res->speed_var_gain, fl), fl);
     nav->bias_sigma_mps2 = oa_q32_mul(sigma, oa_q32_sqrt(res->bias_var_gain, fl), fl);
     int64_t age = (int64_t)nav->tick - (int64_t)res->ref_tick;
-    set_speed_sigma(nav, speed0, age,
-                    oa_q32_add(speed0, oa_q32_div_int(oa_q32_mul_int(nav->bias_sigma_mps2, age, fl),
-                                                      nav->cfg.sample_rate_hz, fl), fl));
+    oa_nav_set_speed_sigma(nav, speed0, age,
+                           oa_q32_add(speed0, oa_q32_div_int(oa_q32_mul_int(nav->bias_sigma_mps2, age, fl),
+                                                             nav->cfg.sample_rate_hz, fl), fl));
 }
 
-/* Take speed and bias from a solve: speed at obs_tick from the LS model, bias from LS. */
-static void apply_ls(oa_nav_t *nav, const oa_ls_result_t *res, uint32_t obs_tick, oa_q32_t accel_sum,
-                     oa_q32_t bias_mps2, oa_q32_t bias_rate_mps3)
+static bool oa_nav_window_fit(oa_nav_t *nav, const oa_nav_epoch_t *ep, const oa_nav_bias_t *mean_with,
+                              oa_nav_bias_t *found)
 {
-    oa_q32_t speed = oa_ls_speed_at(res, nav->cfg.sample_rate_hz, obs_tick, accel_sum, &nav->fix_flags);
-    nav->bias_mps2 = bias_mps2;
-    nav->bias_rate_mps3 = bias_rate_mps3;
-    nav->bias_ref_tick = res->ref_tick;
-    nav->have_bias = true;
-    reseed(nav, obs_tick, speed);
-    ls_sigmas(nav, res);
-}
-
-/* A window solve over the last window (W*rate+1 epochs); false when the LS refused it. */
-static bool solve_window(oa_nav_t *nav, oa_ls_result_t *res)
-{
+    uint32_t *fl = &nav->fix_flags;
+    oa_ls_result_t res;
     uint8_t epochs = (uint8_t)(nav->cfg.window_s * nav->cfg.gps_rate_hz + 1u);
-    if (oa_ls_solve(&nav->ls, epochs, res) != OA_OK) {
+    if (oa_ls_solve(&nav->ls, epochs, &res) != OA_OK) {
         nav->counters.ls_failures++;
         return false;
+    }
+    oa_q32_t bias = res.bias_mps2;
+    oa_q32_t rate = res.bias_rate_mps3;
+    if (mean_with != NULL) { /* mean of the two, halving the sum so nothing can overflow */
+        bias = oa_q32_div_int(oa_q32_add(mean_with->bias_mps2, bias, fl), 2, fl);
+        rate = oa_q32_div_int(oa_q32_add(mean_with->bias_rate_mps3, rate, fl), 2, fl);
+    }
+    if (found != NULL) {
+        found->bias_mps2 = res.bias_mps2;
+        found->bias_rate_mps3 = res.bias_rate_mps3;
+    }
+    /* speed at obs_tick from the LS model */
+    oa_q32_t speed = oa_ls_speed_at(&res, nav->cfg.sample_rate_hz, ep->obs_tick, ep->accel_sum, fl);
+    nav->bias_mps2 = bias;
+    nav->bias_rate_mps3 = rate;
+    nav->bias_ref_tick = res.ref_tick;
+    nav->have_bias = true;
+    oa_nav_reseed(nav, ep->obs_tick, speed);
+    ls_sigmas(nav, &res);
+    return true;
+}
+
+static oa_err_t oa_nav_window_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
+{
+    /* every window_s (the thesis' "LS every 3 s"), or every epoch with a sliding window */
+    const uint16_t every = nav->cfg.window_slide != 0u ? 1u : (uint16_t)(nav->cfg.window_s * nav->cfg.gps_rate_hz);
+    if (++nav->window.epochs_since_solve < every) {
+        return OA_OK;
+    }
+    nav->window.epochs_since_solve = 0;
+    (void)oa_nav_window_fit(nav, ep, NULL, NULL); /* a refused solve changes nothing */
+    return OA_OK;
+}
+
+/* ---- open-loop (its learning phase is also the limit family's) ---- */
+
+static bool oa_nav_open_loop_learn(oa_nav_t *nav, const oa_nav_epoch_t *ep)
+{
+    oa_nav_open_loop_t *ol = &nav->open_loop;
+    if (ol->biases_learned >= 2u) {
+        return false;
+    }
+    if (++ol->epochs_since_solve < (uint16_t)(nav->cfg.window_s * nav->cfg.gps_rate_hz)) {
+        return true;
+    }
+    ol->epochs_since_solve = 0;
+    /* the first window's bias is taken and kept; the second's is averaged with it */
+    if (oa_nav_window_fit(nav, ep, ol->biases_learned == 1u ? &ol->first : NULL, &ol->first)) {
+        ol->biases_learned++;
     }
     return true;
 }
 
-/* Learning phase of open-loop and the limit family: the first two window biases. */
-static void learn_bias(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t accel_sum)
+static oa_err_t oa_nav_open_loop_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
 {
-    oa_ls_result_t res;
-    if (!solve_window(nav, &res)) {
-        return;
-    }
-    if (nav->biases_learned == 0u) {
-        nav->first_bias_mps2 = res.bias_mps2;
-        nav->first_bias_rate_mps3 = res.bias_rate_mps3;
-        apply_ls(nav, &res, obs_tick, accel_sum, res.bias_mps2, res.bias_rate_mps3);
-        nav->biases_learned = 1;
-        return;
-    }
-    /* mean of the two, halving the sum so nothing can overflow */
-    oa_q32_t bias = oa_q32_div_int(oa_q32_add(nav->first_bias_mps2, res.bias_mps2, &nav->fix_flags), 2,
-                                   &nav->fix_flags);
-    oa_q32_t rate = oa_q32_div_int(oa_q32_add(nav->first_bias_rate_mps3, res.bias_rate_mps3, &nav->fix_flags), 2,
-                                   &nav->fix_flags);
-    apply_ls(nav, &res, obs_tick, accel_sum, bias, rate);
-    nav->biases_learned = 2;
+    (void)oa_nav_open_loop_learn(nav, ep); /* then dead reckoning only */
+    return OA_OK;
 }
 
-/* Re-seed from the GPS speed itself (limit breaches). */
-static void reseed_from_gps(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t gps_speed_mps)
+/* ---- the limit family: after open-loop's learning, act only on a breach ---- */
+
+/* |V_ins(t_obs) - GPS| > L: counted as a reset; *diff := V_ins - GPS. */
+static bool limit_breach(oa_nav_t *nav, const oa_nav_epoch_t *ep, oa_q32_t *diff)
 {
-    reseed(nav, obs_tick, gps_speed_mps);
-    set_speed_sigma(nav, nav->cfg.gps_sigma_mps, (int64_t)nav->tick - (int64_t)obs_tick, nav->cfg.gps_sigma_mps);
+    *diff = oa_q32_sub(ep->ins_speed_mps, ep->gps_speed_mps, &nav->fix_flags);
+    if (oa_q32_abs(*diff) <= nav->cfg.limit_mps) {
+        return false;
+    }
+    nav->counters.resets++;
+    nav->status_epoch |= OA_STATUS_RESET;
+    return true;
 }
 
-/* A recursive filter's epoch (rls, vehicle): its speed at obs_tick re-seeds the history
- * forward with its bias (the scale error is set by the caller first), and its sigmas become
- * the navigator's. */
-static void take_filter(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t speed_mps, oa_q32_t bias_mps2,
+static oa_err_t oa_nav_limit_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
+{
+    oa_q32_t diff;
+    if (!oa_nav_open_loop_learn(nav, ep) && limit_breach(nav, ep, &diff)) {
+        oa_nav_reseed_from_gps(nav, ep->obs_tick, ep->gps_speed_mps);
+    }
+    return OA_OK;
+}
+
+static oa_err_t oa_nav_limit_nudge_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
+{
+    oa_q32_t diff;
+    if (!oa_nav_open_loop_learn(nav, ep) && limit_breach(nav, ep, &diff)) {
+        /* thesis (4.3.1): the INS ran fast, so the bias is larger than assumed */
+        nav->bias_mps2 = oa_q32_add(nav->bias_mps2, oa_q32_mul(nav->cfg.nudge_gain, diff, &nav->fix_flags),
+                                    &nav->fix_flags);
+        oa_nav_reseed_from_gps(nav, ep->obs_tick, ep->gps_speed_mps);
+    }
+    return OA_OK;
+}
+
+static oa_err_t oa_nav_limit_relearn_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
+{
+    oa_q32_t diff;
+    if (!oa_nav_open_loop_learn(nav, ep) && limit_breach(nav, ep, &diff)) {
+        if (!oa_nav_window_fit(nav, ep, NULL, NULL)) {
+            oa_nav_reseed_from_gps(nav, ep->obs_tick, ep->gps_speed_mps); /* the solve refused: as limit */
+        }
+    }
+    return OA_OK;
+}
+
+/* ---- the recursive filters ---- */
+
+void oa_nav_reseed_from_gps(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t gps_speed_mps)
+{
+    oa_nav_reseed(nav, obs_tick, gps_speed_mps);
+    oa_nav_set_speed_sigma(nav, nav->cfg.gps_sigma_mps, (int64_t)nav->tick - (int64_t)obs_tick, nav->cfg.gps_sigma_mps);
+}
+
+void oa_nav_take_filter(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t speed_mps, oa_q32_t bias_mps2,
                         uint32_t updates, oa_q32_t bias_sigma_mps2, oa_q32_t speed_sigma_mps, bool cov_reinit)
 {
     nav->bias_mps2 = bias_mps2;
     nav->bias_rate_mps3 = 0;
     nav->bias_ref_tick = obs_tick;
     nav->have_bias = updates >= 2u;
-    reseed(nav, obs_tick, speed_mps);
+    oa_nav_reseed(nav, obs_tick, speed_mps);
     nav->bias_sigma_mps2 = bias_sigma_mps2;
-    set_speed_sigma(nav, speed_sigma_mps, (int64_t)nav->tick - (int64_t)obs_tick, speed_sigma_mps);
+    oa_nav_set_speed_sigma(nav, speed_sigma_mps, (int64_t)nav->tick - (int64_t)obs_tick, speed_sigma_mps);
     if (cov_reinit) {
         nav->sticky |= OA_STATUS_COV_REINIT;
     }
 }
 
-/* The vehicle filter at an epoch; the speed sigma then coasts on the filter's own P
- * (model_sigma). */
-static oa_err_t vehicle_update(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t accel_sum, oa_q32_t gps_speed_mps)
+#if OA_WITH_RLS
+static oa_err_t oa_nav_rls_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
 {
-#if OA_WITH_VKF
-    const oa_vkf_t *vkf = &nav->vkf;
-    (void)oa_vkf_update(&nav->vkf, obs_tick, accel_sum, gps_speed_mps);
-    nav->scale_err = vkf->scale_err;
-    take_filter(nav, obs_tick, vkf->speed_mps, vkf->bias_mps2, vkf->updates, oa_vkf_bias_sigma(vkf),
-                oa_vkf_speed_sigma(vkf), vkf->cov_reinit);
+    const oa_rls_t *rls = &nav->rls;
+    (void)oa_rls_update(&nav->rls, ep->obs_tick, ep->accel_sum, ep->gps_speed_mps);
+    oa_nav_take_filter(nav, ep->obs_tick, rls->speed_mps, rls->bias_mps2, rls->updates, oa_rls_bias_sigma(rls),
+                       oa_rls_speed_sigma(rls), rls->cov_reinit);
     return OA_OK;
-#else
-    (void)nav, (void)obs_tick, (void)accel_sum, (void)gps_speed_mps;
-    return OA_ERR_INVAL; /* unreachable: oa_nav_init refuses the strategy */
-#endif
 }
+#endif
+
+#if OA_WITH_VKF
+static oa_err_t oa_nav_vehicle_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
+{
+    const oa_vkf_t *vkf = &nav->vkf;
+    (void)oa_vkf_update(&nav->vkf, ep->obs_tick, ep->accel_sum, ep->gps_speed_mps);
+    nav->scale_err = vkf->scale_err;
+    oa_nav_take_filter(nav, ep->obs_tick, vkf->speed_mps, vkf->bias_mps2, vkf->updates, oa_vkf_bias_sigma(vkf),
+                       oa_vkf_speed_sigma(vkf), vkf->cov_reinit);
+    return OA_OK; /* the speed sigma then coasts on the filter's own P (model_sigma) */
+}
+#endif
+
+/* ---- the innovation gate ---- */
 
 /* The innovation test: |GPS - INS| within max(k sqrt(sigma_v^2 + sigma_gps^2), floor). */
 static bool gate_passes(oa_nav_t *nav, oa_q32_t gps_speed_mps, oa_q32_t ins_speed_mps)
@@ -401,119 +473,97 @@ static bool gate_passes(oa_nav_t *nav, oa_q32_t gps_speed_mps, oa_q32_t ins_spee
     return innovation <= width;
 }
 
-oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
+static bool oa_nav_gate_admit(oa_nav_t *nav, const oa_nav_epoch_t *ep)
 {
-    nav->status_epoch = 0;
-    if (obs_tick > nav->tick) {
-        nav->counters.rejected_future++;
-        nav->status_epoch = OA_STATUS_GPS_REJECTED;
-        return OA_ERR_RANGE;
-    }
-    if (nav->tick - obs_tick >= OA_DELAY_BUFFER_SAMPLES) {
-        nav->counters.rejected_old++;
-        nav->status_epoch = OA_STATUS_GPS_REJECTED;
-        return OA_ERR_RANGE;
-    }
-    if (nav->have_gps && obs_tick <= nav->last_obs_tick) {
-        nav->counters.rejected_order++;
-        nav->status_epoch = OA_STATUS_GPS_REJECTED;
-        return OA_ERR_INVAL;
-    }
-    const oa_q32_t accel_sum = accel_sum_at(nav, obs_tick);
-    const oa_q32_t ins_speed = hist_at(nav, obs_tick)->speed_mps;
-    if (nav->cfg.gate_sigmas != 0u && nav->have_gps && !gate_passes(nav, gps_speed_mps, ins_speed)) {
+    oa_nav_gate_t *gate = &nav->gate;
+    if (nav->cfg.gate_sigmas != 0u && nav->have_gps && !gate_passes(nav, ep->gps_speed_mps, ep->ins_speed_mps)) {
         /* a lasting disagreement is the INS that is wrong: after gate_max_rejects in a row
          * whose GPS speeds agree with each other (within the floor, one epoch apart) the next
          * agreeing one is taken; an isolated spike never agrees with its neighbours, so it
          * cannot be the one taken, and a diverging INS cannot lock GPS out */
-        bool agrees = nav->gate_run > 0u &&
-                      oa_q32_abs(oa_q32_sub(gps_speed_mps, nav->gate_gps_mps, &nav->fix_flags)) <=
+        bool agrees = gate->run > 0u &&
+                      oa_q32_abs(oa_q32_sub(ep->gps_speed_mps, gate->gps_mps, &nav->fix_flags)) <=
                           nav->cfg.gate_floor_mps;
         if (!agrees) {
-            nav->gate_run = 0;
+            gate->run = 0;
         }
-        if (nav->gate_run < nav->cfg.gate_max_rejects) {
-            nav->gate_run++;
-            nav->gate_gps_mps = gps_speed_mps;
+        if (gate->run < nav->cfg.gate_max_rejects) {
+            gate->run++;
+            gate->gps_mps = ep->gps_speed_mps;
             nav->counters.rejected_gate++;
-            nav->status_epoch = OA_STATUS_GPS_REJECTED;
-            return OA_ERR_RANGE;
+            return false;
         }
         nav->counters.gate_overrides++;
     }
-    nav->gate_run = 0;
-    if (oa_ls_add(&nav->ls, obs_tick, gps_speed_mps, accel_sum) != OA_OK) {
-        nav->counters.rejected_order++;
-        nav->status_epoch = OA_STATUS_GPS_REJECTED;
-        return OA_ERR_INVAL;
+    gate->run = 0;
+    return true;
+}
+
+/* ---- the dispatch ---- */
+
+/* The strategy's update for a GPS speed the navigator took. */
+static oa_err_t strategy_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
+{
+    switch (nav->cfg.strategy) {
+    case OA_STRATEGY_WINDOW: return oa_nav_window_gps_update(nav, ep);
+    case OA_STRATEGY_OPEN_LOOP: return oa_nav_open_loop_gps_update(nav, ep);
+    case OA_STRATEGY_LIMIT: return oa_nav_limit_gps_update(nav, ep);
+    case OA_STRATEGY_LIMIT_NUDGE: return oa_nav_limit_nudge_gps_update(nav, ep);
+    case OA_STRATEGY_LIMIT_RELEARN: return oa_nav_limit_relearn_gps_update(nav, ep);
+#if OA_WITH_RLS
+    case OA_STRATEGY_RLS: return oa_nav_rls_gps_update(nav, ep);
+#endif
+#if OA_WITH_VKF
+    case OA_STRATEGY_VEHICLE: return oa_nav_vehicle_gps_update(nav, ep);
+#endif
+    default: return OA_ERR_INVAL; /* unreachable: oa_nav_init refuses a strategy built out */
+    }
+}
+
+/* A refused GPS speed: counted by the caller, and the epoch's status says so. */
+static oa_err_t refuse(oa_nav_t *nav, uint32_t *counter, oa_err_t err)
+{
+    (*counter)++;
+    nav->status_epoch = OA_STATUS_GPS_REJECTED;
+    return err;
+}
+
+oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
+{
+    nav->status_epoch = 0;
+    if (obs_tick > nav->tick) {
+        return refuse(nav, &nav->counters.rejected_future, OA_ERR_RANGE);
+    }
+    if (nav->tick - obs_tick >= OA_DELAY_BUFFER_SAMPLES) {
+        return refuse(nav, &nav->counters.rejected_old, OA_ERR_RANGE);
+    }
+    if (nav->have_gps && obs_tick <= nav->epoch.obs_tick) {
+        return refuse(nav, &nav->counters.rejected_order, OA_ERR_INVAL);
+    }
+    oa_nav_epoch_t ep;
+    ep.obs_tick = obs_tick;
+    ep.gps_speed_mps = gps_speed_mps;
+    ep.accel_sum = accel_sum_at(nav, obs_tick);
+    ep.ins_speed_mps = oa_nav_hist_at(nav, obs_tick)->speed_mps;
+    if (!oa_nav_gate_admit(nav, &ep)) {
+        nav->status_epoch = OA_STATUS_GPS_REJECTED; /* counted by the gate */
+        return OA_ERR_RANGE;
+    }
+    if (oa_ls_add(&nav->ls, obs_tick, gps_speed_mps, ep.accel_sum) != OA_OK) {
+        return refuse(nav, &nav->counters.rejected_order, OA_ERR_INVAL);
     }
     const bool first = !nav->have_gps;
     nav->have_gps = true;
-    nav->last_obs_tick = obs_tick;
+    nav->epoch = ep; /* kept, so the strategy's update below is a tail call (no frame of ours under it) */
     nav->last_gps_tick = nav->tick;
-    nav->gps_speed_mps = gps_speed_mps;
     nav->counters.epochs++;
-
-    if (nav->cfg.strategy == OA_STRATEGY_VEHICLE) {
-        return vehicle_update(nav, obs_tick, accel_sum, gps_speed_mps);
-    }
-#if OA_WITH_RLS
-    if (nav->cfg.strategy == OA_STRATEGY_RLS) {
-        (void)oa_rls_update(&nav->rls, obs_tick, accel_sum, gps_speed_mps);
-        take_filter(nav, obs_tick, nav->rls.speed_mps, nav->rls.bias_mps2, nav->rls.updates,
-                    oa_rls_bias_sigma(&nav->rls), oa_rls_speed_sigma(&nav->rls), nav->rls.cov_reinit);
+    /* initial alignment of the LS strategies: the speed starts from the first GPS speed (the
+     * recursive filters seed themselves from it) */
+    if (first && nav->cfg.strategy != OA_STRATEGY_RLS && nav->cfg.strategy != OA_STRATEGY_VEHICLE) {
+        oa_nav_reseed_from_gps(nav, obs_tick, gps_speed_mps);
         return OA_OK;
     }
-#endif
-
-    if (first) {
-        /* initial alignment: the speed starts from the first GPS speed */
-        reseed_from_gps(nav, obs_tick, gps_speed_mps);
-        nav->epochs_since_solve = 0;
-        return OA_OK;
-    }
-    const uint16_t window_epochs = (uint16_t)(nav->cfg.window_s * nav->cfg.gps_rate_hz);
-    const bool learning = nav->cfg.strategy != OA_STRATEGY_WINDOW && nav->biases_learned < 2u;
-    if (nav->cfg.strategy == OA_STRATEGY_WINDOW || learning) {
-        nav->epochs_since_solve++;
-        const bool sliding = nav->cfg.window_slide != 0u && !learning;
-        if (nav->epochs_since_solve < (sliding ? 1u : window_epochs)) {
-            return OA_OK;
-        }
-        nav->epochs_since_solve = 0;
-        if (learning) {
-            learn_bias(nav, obs_tick, accel_sum);
-        } else {
-            oa_ls_result_t res;
-            if (solve_window(nav, &res)) {
-                apply_ls(nav, &res, obs_tick, accel_sum, res.bias_mps2, res.bias_rate_mps3);
-            }
-        }
-        return OA_OK;
-    }
-    if (nav->cfg.strategy == OA_STRATEGY_OPEN_LOOP) {
-        return OA_OK;
-    }
-    /* the limit family: act only on a breach */
-    oa_q32_t diff = oa_q32_sub(ins_speed, gps_speed_mps, &nav->fix_flags);
-    if (oa_q32_abs(diff) <= nav->cfg.limit_mps) {
-        return OA_OK;
-    }
-    nav->counters.resets++;
-    nav->status_epoch |= OA_STATUS_RESET;
-    if (nav->cfg.strategy == OA_STRATEGY_LIMIT_RELEARN) {
-        oa_ls_result_t res;
-        if (solve_window(nav, &res)) {
-            apply_ls(nav, &res, obs_tick, accel_sum, res.bias_mps2, res.bias_rate_mps3);
-            return OA_OK;
-        }
-    } else if (nav->cfg.strategy == OA_STRATEGY_LIMIT_NUDGE) {
-        /* thesis (4.3.1): the INS ran fast, so the bias is larger than assumed */
-        nav->bias_mps2 = oa_q32_add(nav->bias_mps2, oa_q32_mul(nav->cfg.nudge_gain, diff, &nav->fix_flags),
-                                    &nav->fix_flags);
-    }
-    reseed_from_gps(nav, obs_tick, gps_speed_mps);
-    return OA_OK;
+    return strategy_gps_update(nav, &nav->epoch);
 }
 
 void oa_nav_grade(oa_nav_t *nav, oa_q32_t grade_accel_mps2, uint32_t obs_tick)
@@ -526,11 +576,11 @@ void oa_nav_grade(oa_nav_t *nav, oa_q32_t grade_accel_mps2, uint32_t obs_tick)
     /* every buffered sample since obs_tick carries the previous term (each call re-corrects
      * from its own obs_tick on, and obs ticks rise): move them all by the difference */
     for (uint32_t t = obs_tick; t < nav->tick; t++) {
-        oa_nav_hist_t *h = hist_at(nav, t);
+        oa_nav_hist_t *h = oa_nav_hist_at(nav, t);
         h->accel_mps2 = oa_q32_sub(h->accel_mps2, delta, &nav->fix_flags);
         nav->accel_sum = oa_q32_sub(nav->accel_sum, delta, &nav->fix_flags);
     }
-    reseed(nav, obs_tick, hist_at(nav, obs_tick)->speed_mps);
+    oa_nav_reseed(nav, obs_tick, oa_nav_hist_at(nav, obs_tick)->speed_mps);
 }
 
 oa_err_t oa_nav_accel_sum(const oa_nav_t *nav, uint32_t from_tick, uint32_t to_tick, oa_q32_t *sum)
@@ -585,7 +635,7 @@ void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out)
     out->bias_rate_mps3 = nav->bias_rate_mps3;
     out->speed_sigma_mps = nav->speed_sigma_mps;
     out->distance_sigma_m = nav->distance_sigma_m;
-    out->gps_speed_mps = nav->gps_speed_mps;
+    out->gps_speed_mps = nav->epoch.gps_speed_mps;
     out->resets = nav->counters.resets;
     out->epochs = nav->counters.epochs;
     out->status = status;

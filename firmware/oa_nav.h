@@ -39,6 +39,7 @@
 #include "oa_err.h"
 #include "oa_fix.h"
 #include "oa_ls.h"
+#include "oa_nav_strategy.h"
 #include "oa_rls.h"
 #include "oa_solution.h"
 #include "oa_vkf.h"
@@ -94,11 +95,35 @@ typedef struct {
 } oa_nav_config_t;
 
 /* One tick of INS history. A(tick) is not stored: A(now) minus the samples since is exact. */
-typedef struct {
+struct oa_nav_hist {
     oa_q32_t speed_mps;    /* speed at this tick */
     oa_q32_t distance_m;   /* distance at this tick */
     oa_q32_t accel_mps2;   /* the measured sample taken at this tick (valid once integrated) */
-} oa_nav_hist_t;
+};
+
+/* A bias and its rate, as an LS window found them. */
+typedef struct {
+    oa_q32_t bias_mps2;
+    oa_q32_t bias_rate_mps3;
+} oa_nav_bias_t;
+
+/* The window strategy's state. */
+typedef struct {
+    uint16_t epochs_since_solve; /* GPS epochs since the last solve */
+} oa_nav_window_t;
+
+/* open-loop's state, and the limit family's learning phase. */
+typedef struct {
+    uint16_t epochs_since_solve; /* GPS epochs since the last learning solve */
+    uint8_t biases_learned;      /* 0, 1, 2 window biases seen */
+    oa_nav_bias_t first;         /* the first window's bias and rate */
+} oa_nav_open_loop_t;
+
+/* The innovation gate's state. */
+typedef struct {
+    uint8_t run;                 /* gated in a row so far, agreeing with each other */
+    oa_q32_t gps_mps;            /* the last gated GPS speed */
+} oa_nav_gate_t;
 
 /* What the navigator counted (each only ever rises). */
 typedef struct {
@@ -114,7 +139,7 @@ typedef struct {
 } oa_nav_counters_t;
 
 /* The caller-owned navigator. */
-typedef struct {
+struct oa_nav {
     oa_nav_config_t cfg;
     oa_ls_t ls;
 #if OA_WITH_RLS
@@ -133,28 +158,24 @@ typedef struct {
     oa_q32_t bias_rate_mps3;
     oa_q32_t scale_err;          /* k: corrected = (a - b)(1 - k) (vehicle; 0 for the thesis') */
     uint32_t bias_ref_tick;      /* t_b */
-    oa_q32_t first_bias_mps2;    /* learning phase: the first window's bias and rate */
-    oa_q32_t first_bias_rate_mps3;
-    uint8_t biases_learned;      /* 0, 1, 2 window biases seen (open-loop and limit family) */
     bool have_bias;
     bool have_gps;
-    uint32_t last_obs_tick;
+    oa_nav_epoch_t epoch;        /* the last GPS speed taken (valid once have_gps) */
     uint32_t last_gps_tick;      /* tick (now) when the last GPS speed was used */
-    oa_q32_t gps_speed_mps;
-    uint16_t epochs_since_solve;
     oa_q32_t speed_sigma_mps;
     oa_q32_t distance_sigma_m;
     oa_q32_t bias_sigma_mps2;
     uint32_t status_epoch;       /* RESET / GPS_REJECTED of the last epoch */
     uint32_t sticky;             /* SATURATED / COV_REINIT until oa_nav_clear_flags */
     uint32_t fix_flags;          /* OA_FIX_* raised by the navigator itself */
-    uint8_t gate_run;            /* gated in a row so far, agreeing with each other */
-    oa_q32_t gate_gps_mps;       /* the last gated GPS speed */
     oa_q32_t sigma0_mps;         /* speed sigma at the last correction (sigma model) */
     uint32_t coast_ticks;        /* ticks since the tick that correction was valid at */
     oa_q32_t grade_accel_mps2;   /* g sin(grade) taken out of every sample (oa_nav_grade); 0 = off */
+    oa_nav_window_t window;
+    oa_nav_open_loop_t open_loop;
+    oa_nav_gate_t gate;
     oa_nav_counters_t counters;
-} oa_nav_t;
+};
 
 /* Thesis baseline: window, 3 s, limit 1 m/s, gain 0.15/s, 2 states, OA_SAMPLE_RATE_HZ,
  * RLS lambda and GPS sigma from oa_config.h. */
