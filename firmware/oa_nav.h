@@ -40,6 +40,7 @@
 #include "oa_fix.h"
 #include "oa_ls.h"
 #include "oa_nav_strategy.h"
+#include "oa_nav_window.h"
 #include "oa_rls.h"
 #include "oa_solution.h"
 #include "oa_vkf.h"
@@ -100,17 +101,6 @@ struct oa_nav_hist {
     oa_q32_t distance_m;   /* distance at this tick */
     oa_q32_t accel_mps2;   /* the measured sample taken at this tick (valid once integrated) */
 };
-
-/* A bias and its rate, as an LS window found them. */
-typedef struct {
-    oa_q32_t bias_mps2;
-    oa_q32_t bias_rate_mps3;
-} oa_nav_bias_t;
-
-/* The window strategy's state. */
-typedef struct {
-    uint16_t epochs_since_solve; /* GPS epochs since the last solve */
-} oa_nav_window_t;
 
 /* open-loop's state, and the limit family's learning phase. */
 typedef struct {
