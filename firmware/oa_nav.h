@@ -40,6 +40,7 @@
 #include "oa_fix.h"
 #include "oa_ls.h"
 #include "oa_nav_strategy.h"
+#include "oa_nav_open_loop.h"
 #include "oa_nav_window.h"
 #include "oa_rls.h"
 #include "oa_solution.h"
@@ -101,13 +102,6 @@ struct oa_nav_hist {
     oa_q32_t distance_m;   /* distance at this tick */
     oa_q32_t accel_mps2;   /* the measured sample taken at this tick (valid once integrated) */
 };
-
-/* open-loop's state, and the limit family's learning phase. */
-typedef struct {
-    uint16_t epochs_since_solve; /* GPS epochs since the last learning solve */
-    uint8_t biases_learned;      /* 0, 1, 2 window biases seen */
-    oa_nav_bias_t first;         /* the first window's bias and rate */
-} oa_nav_open_loop_t;
 
 /* The innovation gate's state. */
 typedef struct {
