@@ -278,52 +278,6 @@ void oa_nav_reseed(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t speed_mps)
     nav->distance_m = distance;
 }
 
-/* ---- the limit family: after open-loop's learning, act only on a breach ---- */
-
-/* |V_ins(t_obs) - GPS| > L: counted as a reset; *diff := V_ins - GPS. */
-static bool limit_breach(oa_nav_t *nav, const oa_nav_epoch_t *ep, oa_q32_t *diff)
-{
-    *diff = oa_q32_sub(ep->ins_speed_mps, ep->gps_speed_mps, &nav->fix_flags);
-    if (oa_q32_abs(*diff) <= nav->cfg.limit_mps) {
-        return false;
-    }
-    nav->counters.resets++;
-    nav->status_epoch |= OA_STATUS_RESET;
-    return true;
-}
-
-static oa_err_t oa_nav_limit_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
-{
-    oa_q32_t diff;
-    if (!oa_nav_open_loop_learn(nav, ep) && limit_breach(nav, ep, &diff)) {
-        oa_nav_reseed_from_gps(nav, ep->obs_tick, ep->gps_speed_mps);
-    }
-    return OA_OK;
-}
-
-static oa_err_t oa_nav_limit_nudge_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
-{
-    oa_q32_t diff;
-    if (!oa_nav_open_loop_learn(nav, ep) && limit_breach(nav, ep, &diff)) {
-        /* thesis (4.3.1): the INS ran fast, so the bias is larger than assumed */
-        nav->bias_mps2 = oa_q32_add(nav->bias_mps2, oa_q32_mul(nav->cfg.nudge_gain, diff, &nav->fix_flags),
-                                    &nav->fix_flags);
-        oa_nav_reseed_from_gps(nav, ep->obs_tick, ep->gps_speed_mps);
-    }
-    return OA_OK;
-}
-
-static oa_err_t oa_nav_limit_relearn_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
-{
-    oa_q32_t diff;
-    if (!oa_nav_open_loop_learn(nav, ep) && limit_breach(nav, ep, &diff)) {
-        if (!oa_nav_window_fit(nav, ep, NULL, NULL)) {
-            oa_nav_reseed_from_gps(nav, ep->obs_tick, ep->gps_speed_mps); /* the solve refused: as limit */
-        }
-    }
-    return OA_OK;
-}
-
 /* ---- the recursive filters ---- */
 
 void oa_nav_reseed_from_gps(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t gps_speed_mps)

@@ -40,6 +40,7 @@
 #include "oa_fix.h"
 #include "oa_ls.h"
 #include "oa_nav_strategy.h"
+#include "oa_nav_limit.h"
 #include "oa_nav_open_loop.h"
 #include "oa_nav_window.h"
 #include "oa_rls.h"
