@@ -71,25 +71,10 @@ oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
     if (err != OA_OK) {
         return err;
     }
-    oa_rls_config_t rls_cfg;
-    oa_rls_default_config(&rls_cfg);
-    rls_cfg.sample_rate_hz = cfg->sample_rate_hz;
-    rls_cfg.lambda = cfg->rls_lambda;
-    rls_cfg.gps_sigma_mps = cfg->gps_sigma_mps;
-    rls_cfg.accel_noise_mps2 = cfg->rls_accel_noise_mps2;
-    rls_cfg.bias_walk_mps2 = cfg->rls_bias_walk_mps2;
-    rls_cfg.jump_sigmas = cfg->rls_jump_sigmas;
-#if OA_WITH_RLS
-    err = oa_rls_init(&nav->rls, &rls_cfg);
+    err = oa_nav_rls_init(nav);
     if (err != OA_OK) {
         return err;
     }
-#else
-    (void)rls_cfg;
-    if (cfg->strategy == OA_STRATEGY_RLS) {
-        return OA_ERR_INVAL; /* built out (OA_WITH_RLS 0) */
-    }
-#endif
 #if OA_WITH_VKF
     oa_vkf_config_t vkf_cfg = cfg->vkf;
     vkf_cfg.sample_rate_hz = cfg->sample_rate_hz;
@@ -300,17 +285,6 @@ void oa_nav_take_filter(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t speed_mps, oa
         nav->sticky |= OA_STATUS_COV_REINIT;
     }
 }
-
-#if OA_WITH_RLS
-static oa_err_t oa_nav_rls_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
-{
-    const oa_rls_t *rls = &nav->rls;
-    (void)oa_rls_update(&nav->rls, ep->obs_tick, ep->accel_sum, ep->gps_speed_mps);
-    oa_nav_take_filter(nav, ep->obs_tick, rls->speed_mps, rls->bias_mps2, rls->updates, oa_rls_bias_sigma(rls),
-                       oa_rls_speed_sigma(rls), rls->cov_reinit);
-    return OA_OK;
-}
-#endif
 
 #if OA_WITH_VKF
 static oa_err_t oa_nav_vehicle_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)

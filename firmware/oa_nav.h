@@ -42,6 +42,7 @@
 #include "oa_nav_strategy.h"
 #include "oa_nav_limit.h"
 #include "oa_nav_open_loop.h"
+#include "oa_nav_rls.h"
 #include "oa_nav_window.h"
 #include "oa_rls.h"
 #include "oa_solution.h"
