@@ -75,18 +75,10 @@ oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
     if (err != OA_OK) {
         return err;
     }
-#if OA_WITH_VKF
-    oa_vkf_config_t vkf_cfg = cfg->vkf;
-    vkf_cfg.sample_rate_hz = cfg->sample_rate_hz;
-    err = oa_vkf_init(&nav->vkf, &vkf_cfg);
+    err = oa_nav_vehicle_init(nav);
     if (err != OA_OK) {
         return err;
     }
-#else
-    if (cfg->strategy == OA_STRATEGY_VEHICLE) {
-        return OA_ERR_INVAL; /* built out (OA_WITH_VKF 0) */
-    }
-#endif
     nav->speed_sigma_mps = 0;
     nav->bias_sigma_mps2 = 0;
     return OA_OK;
@@ -137,16 +129,10 @@ static void integrate(oa_nav_t *nav, uint32_t tick, oa_q32_t accel_mps2, oa_q32_
 static oa_q32_t model_sigma(oa_nav_t *nav)
 {
     uint32_t *fl = &nav->fix_flags;
-#if OA_WITH_VKF
-    if (nav->cfg.strategy == OA_STRATEGY_VEHICLE && nav->vkf.started) {
-        /* the filter's own P through the coast; the grade is unknown once GPS is out */
-        const uint32_t gps_ticks = 2u * nav->cfg.sample_rate_hz / nav->cfg.gps_rate_hz;
-        const uint32_t since_gps = nav->tick - nav->last_gps_tick;
-        const uint32_t unknown = since_gps > gps_ticks ? since_gps : 0u; /* from the last GPS speed on */
-        return oa_vkf_coast_sigma(&nav->vkf, nav->coast_ticks, oa_q32_sub(nav->speed_mps, nav->vkf.speed_mps, fl),
-                                  nav->cfg.coast_grade_sigma_mps2, unknown, fl);
+    oa_q32_t sigma;
+    if (nav->cfg.strategy == OA_STRATEGY_VEHICLE && oa_nav_vehicle_coast_sigma(nav, &sigma)) {
+        return sigma; /* the filter's own P through the coast */
     }
-#endif
     const int64_t rate = nav->cfg.sample_rate_hz;
     oa_q32_t coast_s = oa_q32_div_int(OA_Q32_FROM_INT(nav->coast_ticks), rate, fl);
     oa_q32_t drift = oa_q32_mul(nav->bias_sigma_mps2, coast_s, fl);
@@ -285,18 +271,6 @@ void oa_nav_take_filter(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t speed_mps, oa
         nav->sticky |= OA_STATUS_COV_REINIT;
     }
 }
-
-#if OA_WITH_VKF
-static oa_err_t oa_nav_vehicle_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
-{
-    const oa_vkf_t *vkf = &nav->vkf;
-    (void)oa_vkf_update(&nav->vkf, ep->obs_tick, ep->accel_sum, ep->gps_speed_mps);
-    nav->scale_err = vkf->scale_err;
-    oa_nav_take_filter(nav, ep->obs_tick, vkf->speed_mps, vkf->bias_mps2, vkf->updates, oa_vkf_bias_sigma(vkf),
-                       oa_vkf_speed_sigma(vkf), vkf->cov_reinit);
-    return OA_OK; /* the speed sigma then coasts on the filter's own P (model_sigma) */
-}
-#endif
 
 /* ---- the innovation gate ---- */
 

@@ -43,6 +43,7 @@
 #include "oa_nav_limit.h"
 #include "oa_nav_open_loop.h"
 #include "oa_nav_rls.h"
+#include "oa_nav_vehicle.h"
 #include "oa_nav_window.h"
 #include "oa_rls.h"
 #include "oa_solution.h"

@@ -1,0 +1,51 @@
+/*
+ * oa_nav_vehicle.c - the vehicle strategy (oa_nav_vehicle.h).
+ */
+#include "oa_nav_vehicle.h"
+
+#include "oa_nav.h"
+
+oa_err_t oa_nav_vehicle_init(oa_nav_t *nav)
+{
+#if OA_WITH_VKF
+    oa_vkf_config_t vkf_cfg = nav->cfg.vkf;
+    vkf_cfg.sample_rate_hz = nav->cfg.sample_rate_hz;
+    return oa_vkf_init(&nav->vkf, &vkf_cfg);
+#else
+    return nav->cfg.strategy == OA_STRATEGY_VEHICLE ? OA_ERR_INVAL : OA_OK; /* built out (OA_WITH_VKF 0) */
+#endif
+}
+
+oa_err_t oa_nav_vehicle_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
+{
+#if OA_WITH_VKF
+    const oa_vkf_t *vkf = &nav->vkf;
+    (void)oa_vkf_update(&nav->vkf, ep->obs_tick, ep->accel_sum, ep->gps_speed_mps);
+    nav->scale_err = vkf->scale_err;
+    oa_nav_take_filter(nav, ep->obs_tick, vkf->speed_mps, vkf->bias_mps2, vkf->updates, oa_vkf_bias_sigma(vkf),
+                       oa_vkf_speed_sigma(vkf), vkf->cov_reinit);
+    return OA_OK; /* the speed sigma then coasts on the filter's own P (oa_nav_vehicle_coast_sigma) */
+#else
+    (void)nav, (void)ep;
+    return OA_ERR_INVAL; /* unreachable: oa_nav_init refuses the strategy */
+#endif
+}
+
+bool oa_nav_vehicle_coast_sigma(oa_nav_t *nav, oa_q32_t *sigma)
+{
+#if OA_WITH_VKF
+    if (!nav->vkf.started) {
+        return false;
+    }
+    uint32_t *fl = &nav->fix_flags;
+    const uint32_t gps_ticks = 2u * nav->cfg.sample_rate_hz / nav->cfg.gps_rate_hz;
+    const uint32_t since_gps = nav->tick - nav->last_gps_tick;
+    const uint32_t unknown = since_gps > gps_ticks ? since_gps : 0u; /* from the last GPS speed on */
+    *sigma = oa_vkf_coast_sigma(&nav->vkf, nav->coast_ticks, oa_q32_sub(nav->speed_mps, nav->vkf.speed_mps, fl),
+                                nav->cfg.coast_grade_sigma_mps2, unknown, fl);
+    return true;
+#else
+    (void)nav, (void)sigma;
+    return false;
+#endif
+}
