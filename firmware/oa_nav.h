@@ -40,6 +40,7 @@
 #include "oa_fix.h"
 #include "oa_ls.h"
 #include "oa_nav_strategy.h"
+#include "oa_nav_gate.h"
 #include "oa_nav_limit.h"
 #include "oa_nav_open_loop.h"
 #include "oa_nav_rls.h"
@@ -105,12 +106,6 @@ struct oa_nav_hist {
     oa_q32_t distance_m;   /* distance at this tick */
     oa_q32_t accel_mps2;   /* the measured sample taken at this tick (valid once integrated) */
 };
-
-/* The innovation gate's state. */
-typedef struct {
-    uint8_t run;                 /* gated in a row so far, agreeing with each other */
-    oa_q32_t gps_mps;            /* the last gated GPS speed */
-} oa_nav_gate_t;
 
 /* What the navigator counted (each only ever rises). */
 typedef struct {
