@@ -150,35 +150,6 @@ void oa_nav_set_speed_sigma(oa_nav_t *nav, oa_q32_t sigma0, int64_t age_ticks, o
     nav->speed_sigma_mps = nav->cfg.accel_noise_mps2 > 0 ? model_sigma(nav) : linear;
 }
 
-/* Stationary by the zero-velocity test of oa_nav.h (the last second of samples in the
- * delay buffer: at most 100, bounded). */
-static bool stationary(oa_nav_t *nav)
-{
-    uint32_t *fl = &nav->fix_flags;
-    const uint32_t n = nav->cfg.sample_rate_hz;
-    if (nav->tick < n || !nav->have_gps) {
-        return false; /* before any GPS the INS speed is only its initial 0: no evidence */
-    }
-    oa_q32_t slow_ref = (nav->tick - nav->last_gps_tick) <= 2u * n / nav->cfg.gps_rate_hz
-                            ? nav->epoch.gps_speed_mps
-                            : nav->speed_mps;
-    if (oa_q32_abs(slow_ref) > nav->cfg.zupt_speed_mps) {
-        return false;
-    }
-    oa_q32_t sum = 0;
-    for (uint32_t t = nav->tick - n; t < nav->tick; t++) {
-        sum = oa_q32_add(sum, oa_nav_hist_at(nav, t)->accel_mps2, fl);
-    }
-    oa_q32_t mean = oa_q32_div_int(sum, (int64_t)n, fl);
-    oa_q32_t var = 0;
-    for (uint32_t t = nav->tick - n; t < nav->tick; t++) {
-        oa_q32_t d = oa_q32_sub(oa_nav_hist_at(nav, t)->accel_mps2, mean, fl);
-        var = oa_q32_add(var, oa_q32_mul(d, d, fl), fl);
-    }
-    var = oa_q32_div_int(var, (int64_t)n, fl);
-    return var <= oa_q32_mul(nav->cfg.zupt_accel_sigma_mps2, nav->cfg.zupt_accel_sigma_mps2, fl);
-}
-
 void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2)
 {
     if (nav->tick == UINT32_MAX) {
@@ -210,12 +181,7 @@ void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2)
     }
     nav->distance_sigma_m = oa_q32_add(nav->distance_sigma_m,
                                        oa_q32_div_int(nav->speed_sigma_mps, rate, &nav->fix_flags), &nav->fix_flags);
-    if (nav->cfg.zupt != 0u && stationary(nav)) {
-        nav->speed_mps = 0;
-        h->speed_mps = 0;
-        oa_nav_set_speed_sigma(nav, nav->cfg.zupt_sigma_mps, 0, nav->cfg.zupt_sigma_mps);
-        nav->counters.zupt_updates++;
-    }
+    oa_nav_zupt_sample(nav);
 }
 
 /* A(tick) for a tick still in the buffer: A(now) minus the samples since (bounded by the

@@ -46,6 +46,7 @@
 #include "oa_nav_rls.h"
 #include "oa_nav_vehicle.h"
 #include "oa_nav_window.h"
+#include "oa_nav_zupt.h"
 #include "oa_rls.h"
 #include "oa_solution.h"
 #include "oa_vkf.h"
@@ -188,12 +189,7 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick);
  * only sets the term for later samples. */
 void oa_nav_grade(oa_nav_t *nav, oa_q32_t grade_accel_mps2, uint32_t obs_tick);
 
-/* Zero-velocity update (zupt = 1): after each sample, when the last second's samples
- * (sample_rate_hz of them) spread by at most zupt_accel_sigma_mps2 and the vehicle is slow
- * (the last GPS speed, or while coasting the INS speed, at most zupt_speed_mps), the speed
- * is an observation of 0 with zupt_sigma_mps: speed := 0 at this tick (the distance stays),
- * the speed sigma := zupt_sigma_mps; counted in zupt_updates. Also works through an outage;
- * not before the first GPS speed (a quiet sensor at a steady speed looks the same). */
+/* Zero-velocity updates (zupt = 1): oa_nav_zupt.h. */
 
 /* Speed sigma (sigma model on, accel_noise_mps2 > 0): after a correction of 1 sigma s0 valid
  * k ticks ago, sigma^2 = s0^2 + (bias_sigma k/rate)^2 + accel_noise^2 k/rate^2 (the bias error
