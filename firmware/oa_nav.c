@@ -158,8 +158,8 @@ void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2)
     }
     const int64_t rate = nav->cfg.sample_rate_hz;
     uint32_t t = nav->tick;
-    if (nav->grade_accel_mps2 != 0) {
-        accel_mps2 = oa_q32_sub(accel_mps2, nav->grade_accel_mps2, &nav->fix_flags);
+    if (nav->grade.accel_mps2 != 0) {
+        accel_mps2 = oa_q32_sub(accel_mps2, nav->grade.accel_mps2, &nav->fix_flags);
     }
     oa_nav_hist_at(nav, t)->accel_mps2 = accel_mps2;
     integrate(nav, t, accel_mps2, &nav->speed_mps, &nav->distance_m, &nav->accel_corr_mps2);
@@ -303,23 +303,6 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
         return OA_OK;
     }
     return strategy_gps_update(nav, &nav->epoch);
-}
-
-void oa_nav_grade(oa_nav_t *nav, oa_q32_t grade_accel_mps2, uint32_t obs_tick)
-{
-    oa_q32_t delta = oa_q32_sub(grade_accel_mps2, nav->grade_accel_mps2, &nav->fix_flags);
-    nav->grade_accel_mps2 = grade_accel_mps2;
-    if (delta == 0 || obs_tick >= nav->tick || nav->tick - obs_tick >= OA_DELAY_BUFFER_SAMPLES) {
-        return;
-    }
-    /* every buffered sample since obs_tick carries the previous term (each call re-corrects
-     * from its own obs_tick on, and obs ticks rise): move them all by the difference */
-    for (uint32_t t = obs_tick; t < nav->tick; t++) {
-        oa_nav_hist_t *h = oa_nav_hist_at(nav, t);
-        h->accel_mps2 = oa_q32_sub(h->accel_mps2, delta, &nav->fix_flags);
-        nav->accel_sum = oa_q32_sub(nav->accel_sum, delta, &nav->fix_flags);
-    }
-    oa_nav_reseed(nav, obs_tick, oa_nav_hist_at(nav, obs_tick)->speed_mps);
 }
 
 oa_err_t oa_nav_accel_sum(const oa_nav_t *nav, uint32_t from_tick, uint32_t to_tick, oa_q32_t *sum)

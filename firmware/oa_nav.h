@@ -41,6 +41,7 @@
 #include "oa_ls.h"
 #include "oa_nav_strategy.h"
 #include "oa_nav_gate.h"
+#include "oa_nav_grade.h"
 #include "oa_nav_limit.h"
 #include "oa_nav_open_loop.h"
 #include "oa_nav_rls.h"
@@ -153,7 +154,7 @@ struct oa_nav {
     uint32_t fix_flags;          /* OA_FIX_* raised by the navigator itself */
     oa_q32_t sigma0_mps;         /* speed sigma at the last correction (sigma model) */
     uint32_t coast_ticks;        /* ticks since the tick that correction was valid at */
-    oa_q32_t grade_accel_mps2;   /* g sin(grade) taken out of every sample (oa_nav_grade); 0 = off */
+    oa_nav_grade_t grade;        /* g sin(grade) taken out of every sample (oa_nav_grade.h) */
     oa_nav_window_t window;
     oa_nav_open_loop_t open_loop;
     oa_nav_gate_t gate;
@@ -181,13 +182,7 @@ void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2);
  * counter and OA_STATUS_GPS_REJECTED. */
 oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick);
 
-/* A new gravity-along-the-road term (oa_grade: g sin(grade), m/s^2), valid from obs_tick
- * on: subtracted from every later sample, and from the buffered samples since obs_tick
- * (which were integrated with the previous term), whose speeds and distances are then
- * re-integrated, so the LS sums and the INS history see the corrected acceleration. Never
- * called, the navigator is the thesis' (term 0). obs_tick outside the buffer or after now
- * only sets the term for later samples. */
-void oa_nav_grade(oa_nav_t *nav, oa_q32_t grade_accel_mps2, uint32_t obs_tick);
+/* The grade term (oa_nav_grade, g sin(grade) out of every sample): oa_nav_grade.h. */
 
 /* Zero-velocity updates (zupt = 1): oa_nav_zupt.h. */
 
@@ -237,7 +232,7 @@ static inline const oa_nav_counters_t *oa_nav_counters(const oa_nav_t *nav)
 /* The g sin(grade) term the samples are corrected by (oa_nav_grade), m/s^2; 0 = off. */
 static inline oa_q32_t oa_nav_grade_accel(const oa_nav_t *nav)
 {
-    return nav->grade_accel_mps2;
+    return nav->grade.accel_mps2;
 }
 
 /* "window", "open-loop", "limit", "limit-nudge", "limit-relearn", "rls", "vehicle"; "?" if unknown. */
