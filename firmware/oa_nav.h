@@ -28,6 +28,12 @@
  *                 road profile (oneaxis --vehicle car|ultralight); the output speed is clamped
  *                 at 0 unless reversing is allowed (the state is not)
  * Every strategy seeds the speed from the first GPS epoch (not counted as a reset).
+ *
+ * Files: oa_nav.c integrates and dispatches; each strategy is its own file pair named after it
+ * (oa_nav_window, oa_nav_open_loop, oa_nav_limit, oa_nav_rls, oa_nav_vehicle), as are the gate
+ * (oa_nav_gate), zero-velocity updates (oa_nav_zupt) and the grade term (oa_nav_grade), each
+ * owning its state (a sub-struct below); oa_nav_strategy.h is the interface between them.
+ * Callers read the navigator through the functions and getters here, not its fields.
  */
 #ifndef OA_NAV_H
 #define OA_NAV_H
