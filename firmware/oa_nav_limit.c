@@ -7,28 +7,34 @@
 
 #include "oa_nav.h"
 
-/* The family's epoch, s the member: after open-loop's learning phase, a breach
- * |V_ins(t_obs) - GPS| > L is counted as a reset and corrected as s does. One body for the
- * three keeps the image small and the learning phase one call deep (its LS fit is the
- * deepest stack of an epoch). */
-static oa_err_t limit_update(oa_nav_t *nav, const oa_nav_epoch_t *ep, oa_strategy_t s)
+/* |V_ins(t_obs) - GPS| > L: counted as a reset, and limit-nudge's bias nudged. Not inlined, so
+ * its frame is not under the fit of limit_update (the deepest stack of an epoch). */
+__attribute__((noinline)) static bool breach(oa_nav_t *nav, const oa_nav_epoch_t *ep, oa_strategy_t s)
 {
-    if (oa_nav_open_loop_learn(nav, ep)) {
-        return OA_OK;
-    }
     oa_q32_t diff = oa_q32_sub(ep->ins_speed_mps, ep->gps_speed_mps, &nav->fix_flags);
     if (oa_q32_abs(diff) <= nav->cfg.limit_mps) {
-        return OA_OK;
+        return false;
     }
     nav->counters.resets++;
     nav->status_epoch |= OA_STATUS_RESET;
-    if (s == OA_STRATEGY_LIMIT_RELEARN && oa_nav_window_fit(nav, ep, NULL, NULL)) {
-        return OA_OK; /* a refused solve falls back to limit's re-seed */
-    }
     if (s == OA_STRATEGY_LIMIT_NUDGE) {
         /* thesis (4.3.1): the INS ran fast, so the bias is larger than assumed */
         nav->bias_mps2 = oa_q32_add(nav->bias_mps2, oa_q32_mul(nav->cfg.nudge_gain, diff, &nav->fix_flags),
                                     &nav->fix_flags);
+    }
+    return true;
+}
+
+/* The family's epoch, s the member: after open-loop's learning phase, a breach is corrected:
+ * limit-relearn by a window fit, the others (and relearn when the fit is refused) by a re-seed
+ * from GPS. One body for the three keeps the image small. */
+static oa_err_t limit_update(oa_nav_t *nav, const oa_nav_epoch_t *ep, oa_strategy_t s)
+{
+    if (oa_nav_open_loop_learn(nav, ep) || !breach(nav, ep, s)) {
+        return OA_OK;
+    }
+    if (s == OA_STRATEGY_LIMIT_RELEARN && oa_nav_window_fit(nav, ep, NULL, NULL)) {
+        return OA_OK;
     }
     oa_nav_reseed_from_gps(nav, ep->obs_tick, ep->gps_speed_mps);
     return OA_OK;

@@ -24,34 +24,42 @@ static void ls_sigmas(oa_nav_t *nav, const oa_ls_result_t *res)
                                                              nav->cfg.sample_rate_hz, fl), fl));
 }
 
+/* Take speed and bias from a solve (oa_nav_window_fit). Not inlined: under the solve only the
+ * result sits on the stack, not this. */
+__attribute__((noinline)) static void take_fit(oa_nav_t *nav, const oa_nav_epoch_t *ep, const oa_ls_result_t *res,
+                                               const oa_nav_bias_t *mean_with, oa_nav_bias_t *found)
+{
+    uint32_t *fl = &nav->fix_flags;
+    oa_q32_t bias = res->bias_mps2;
+    oa_q32_t rate = res->bias_rate_mps3;
+    if (mean_with != NULL) { /* mean of the two, halving the sum so nothing can overflow */
+        bias = oa_q32_div_int(oa_q32_add(mean_with->bias_mps2, bias, fl), 2, fl);
+        rate = oa_q32_div_int(oa_q32_add(mean_with->bias_rate_mps3, rate, fl), 2, fl);
+    }
+    if (found != NULL) {
+        found->bias_mps2 = res->bias_mps2;
+        found->bias_rate_mps3 = res->bias_rate_mps3;
+    }
+    /* speed at obs_tick from the LS model */
+    oa_q32_t speed = oa_ls_speed_at(res, nav->cfg.sample_rate_hz, ep->obs_tick, ep->accel_sum, fl);
+    nav->bias_mps2 = bias;
+    nav->bias_rate_mps3 = rate;
+    nav->bias_ref_tick = res->ref_tick;
+    nav->have_bias = true;
+    oa_nav_reseed(nav, ep->obs_tick, speed);
+    ls_sigmas(nav, res);
+}
+
 bool oa_nav_window_fit(oa_nav_t *nav, const oa_nav_epoch_t *ep, const oa_nav_bias_t *mean_with,
                        oa_nav_bias_t *found)
 {
-    uint32_t *fl = &nav->fix_flags;
     oa_ls_result_t res;
     uint8_t epochs = (uint8_t)(nav->cfg.window_s * nav->cfg.gps_rate_hz + 1u);
     if (oa_ls_solve(&nav->ls, epochs, &res) != OA_OK) {
         nav->counters.ls_failures++;
         return false;
     }
-    oa_q32_t bias = res.bias_mps2;
-    oa_q32_t rate = res.bias_rate_mps3;
-    if (mean_with != NULL) { /* mean of the two, halving the sum so nothing can overflow */
-        bias = oa_q32_div_int(oa_q32_add(mean_with->bias_mps2, bias, fl), 2, fl);
-        rate = oa_q32_div_int(oa_q32_add(mean_with->bias_rate_mps3, rate, fl), 2, fl);
-    }
-    if (found != NULL) {
-        found->bias_mps2 = res.bias_mps2;
-        found->bias_rate_mps3 = res.bias_rate_mps3;
-    }
-    /* speed at obs_tick from the LS model */
-    oa_q32_t speed = oa_ls_speed_at(&res, nav->cfg.sample_rate_hz, ep->obs_tick, ep->accel_sum, fl);
-    nav->bias_mps2 = bias;
-    nav->bias_rate_mps3 = rate;
-    nav->bias_ref_tick = res.ref_tick;
-    nav->have_bias = true;
-    oa_nav_reseed(nav, ep->obs_tick, speed);
-    ls_sigmas(nav, &res);
+    take_fit(nav, ep, &res, mean_with, found);
     return true;
 }
 
