@@ -84,11 +84,6 @@ oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
     return OA_OK;
 }
 
-oa_nav_hist_t *oa_nav_hist_at(oa_nav_t *nav, uint32_t tick)
-{
-    return &nav->hist[tick % OA_DELAY_BUFFER_SAMPLES];
-}
-
 /* The bias at (2 * half_ticks) / 2 ticks after t_b: b + bdot (half_ticks / 2) / rate;
  * exactly b with the 2-state model. */
 static oa_q32_t bias_at_half(const oa_nav_t *nav, int64_t half_ticks, uint32_t *flags)
@@ -129,10 +124,12 @@ static void integrate(oa_nav_t *nav, uint32_t tick, oa_q32_t accel_mps2, oa_q32_
 static oa_q32_t model_sigma(oa_nav_t *nav)
 {
     uint32_t *fl = &nav->fix_flags;
-    oa_q32_t sigma;
-    if (nav->cfg.strategy == OA_STRATEGY_VEHICLE && oa_nav_vehicle_coast_sigma(nav, &sigma)) {
-        return sigma; /* the filter's own P through the coast */
+#if OA_WITH_VKF
+    const oa_q32_t filter_sigma = oa_nav_vehicle_coast_sigma(nav); /* the filter's own P through the coast */
+    if (filter_sigma >= 0) {
+        return filter_sigma;
     }
+#endif
     const int64_t rate = nav->cfg.sample_rate_hz;
     oa_q32_t coast_s = oa_q32_div_int(OA_Q32_FROM_INT(nav->coast_ticks), rate, fl);
     oa_q32_t drift = oa_q32_mul(nav->bias_sigma_mps2, coast_s, fl);
@@ -223,21 +220,6 @@ void oa_nav_reseed_from_gps(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t gps_speed
     oa_nav_set_speed_sigma(nav, nav->cfg.gps_sigma_mps, (int64_t)nav->tick - (int64_t)obs_tick, nav->cfg.gps_sigma_mps);
 }
 
-void oa_nav_take_filter(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t speed_mps, oa_q32_t bias_mps2,
-                        uint32_t updates, oa_q32_t bias_sigma_mps2, oa_q32_t speed_sigma_mps, bool cov_reinit)
-{
-    nav->bias_mps2 = bias_mps2;
-    nav->bias_rate_mps3 = 0;
-    nav->bias_ref_tick = obs_tick;
-    nav->have_bias = updates >= 2u;
-    oa_nav_reseed(nav, obs_tick, speed_mps);
-    nav->bias_sigma_mps2 = bias_sigma_mps2;
-    oa_nav_set_speed_sigma(nav, speed_sigma_mps, (int64_t)nav->tick - (int64_t)obs_tick, speed_sigma_mps);
-    if (cov_reinit) {
-        nav->sticky |= OA_STATUS_COV_REINIT;
-    }
-}
-
 /* ---- the dispatch ---- */
 
 /* The strategy's update for a GPS speed the navigator took. */
@@ -276,25 +258,28 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
     if (nav->tick - obs_tick >= OA_DELAY_BUFFER_SAMPLES) {
         return refuse(nav, &nav->counters.rejected_old, OA_ERR_RANGE);
     }
-    if (nav->have_gps && obs_tick <= nav->epoch.obs_tick) {
+    if (nav->have_gps && obs_tick <= nav->last_obs_tick) {
         return refuse(nav, &nav->counters.rejected_order, OA_ERR_INVAL);
     }
-    oa_nav_epoch_t ep;
-    ep.obs_tick = obs_tick;
-    ep.gps_speed_mps = gps_speed_mps;
-    ep.accel_sum = accel_sum_at(nav, obs_tick);
-    ep.ins_speed_mps = oa_nav_hist_at(nav, obs_tick)->speed_mps;
-    if (!oa_nav_gate_admit(nav, &ep)) {
+    /* in the navigator, not on our stack: under the strategy's LS fit this is the deepest
+     * stack of an epoch */
+    oa_nav_epoch_t *ep = &nav->epoch;
+    ep->obs_tick = obs_tick;
+    ep->gps_speed_mps = gps_speed_mps;
+    ep->accel_sum = accel_sum_at(nav, obs_tick);
+    ep->ins_speed_mps = oa_nav_hist_at(nav, obs_tick)->speed_mps;
+    if (!oa_nav_gate_admit(nav, ep)) {
         nav->status_epoch = OA_STATUS_GPS_REJECTED; /* counted by the gate */
         return OA_ERR_RANGE;
     }
-    if (oa_ls_add(&nav->ls, obs_tick, gps_speed_mps, ep.accel_sum) != OA_OK) {
+    if (oa_ls_add(&nav->ls, obs_tick, gps_speed_mps, ep->accel_sum) != OA_OK) {
         return refuse(nav, &nav->counters.rejected_order, OA_ERR_INVAL);
     }
     const bool first = !nav->have_gps;
     nav->have_gps = true;
-    nav->epoch = ep; /* kept, so the strategy's update below is a tail call (no frame of ours under it) */
+    nav->last_obs_tick = obs_tick;
     nav->last_gps_tick = nav->tick;
+    nav->gps_speed_mps = gps_speed_mps;
     nav->counters.epochs++;
     /* initial alignment of the LS strategies: the speed starts from the first GPS speed (the
      * recursive filters seed themselves from it) */
@@ -302,7 +287,7 @@ oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick)
         oa_nav_reseed_from_gps(nav, obs_tick, gps_speed_mps);
         return OA_OK;
     }
-    return strategy_gps_update(nav, &nav->epoch);
+    return strategy_gps_update(nav, ep);
 }
 
 oa_err_t oa_nav_accel_sum(const oa_nav_t *nav, uint32_t from_tick, uint32_t to_tick, oa_q32_t *sum)
@@ -357,7 +342,7 @@ void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out)
     out->bias_rate_mps3 = nav->bias_rate_mps3;
     out->speed_sigma_mps = nav->speed_sigma_mps;
     out->distance_sigma_m = nav->distance_sigma_m;
-    out->gps_speed_mps = nav->epoch.gps_speed_mps;
+    out->gps_speed_mps = nav->gps_speed_mps;
     out->resets = nav->counters.resets;
     out->epochs = nav->counters.epochs;
     out->status = status;

@@ -150,7 +150,9 @@ struct oa_nav {
     uint32_t bias_ref_tick;      /* t_b */
     bool have_bias;
     bool have_gps;
-    oa_nav_epoch_t epoch;        /* the last GPS speed taken (valid once have_gps) */
+    uint32_t last_obs_tick;      /* obs_tick of the last GPS speed taken */
+    oa_q32_t gps_speed_mps;      /* the last GPS speed taken */
+    oa_nav_epoch_t epoch;        /* the GPS speed oa_nav_gps is applying (its gate and strategy read it) */
     uint32_t last_gps_tick;      /* tick (now) when the last GPS speed was used */
     oa_q32_t speed_sigma_mps;
     oa_q32_t distance_sigma_m;
@@ -207,6 +209,13 @@ void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out);
 
 /* Clear the sticky flags (SATURATED, COV_REINIT) once an output has reported them. */
 void oa_nav_clear_flags(oa_nav_t *nav);
+
+/* For the navigator's own files (oa_nav_strategy.h): the history entry of a tick still in the
+ * delay buffer. */
+static inline oa_nav_hist_t *oa_nav_hist_at(oa_nav_t *nav, uint32_t tick)
+{
+    return &nav->hist[tick % OA_DELAY_BUFFER_SAMPLES];
+}
 
 /* Samples integrated so far: the current tick. */
 static inline uint32_t oa_nav_tick(const oa_nav_t *nav)

@@ -4,6 +4,7 @@
 #include "oa_nav_rls.h"
 
 #include "oa_nav.h"
+#include "oa_nav_filter.h"
 
 oa_err_t oa_nav_rls_init(oa_nav_t *nav)
 {

@@ -29,8 +29,8 @@ typedef struct {
     oa_q32_t ins_speed_mps;  /* the INS speed at obs_tick, before this epoch */
 } oa_nav_epoch_t;
 
-/* The history entry of a tick still in the delay buffer. */
-oa_nav_hist_t *oa_nav_hist_at(oa_nav_t *nav, uint32_t tick);
+/* oa_nav_hist_at(nav, tick), the history entry of a tick still in the delay buffer, is inline
+ * in oa_nav.h. */
 
 /* Speed at obs_tick := speed_mps; the buffer re-integrated forward to now with the current bias
  * (speed and distance since obs_tick carry the correction; distance before it stays). */
@@ -43,10 +43,6 @@ void oa_nav_reseed_from_gps(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t gps_speed
  * thesis' path (sigma0 + bias_sigma age), used when the sigma model is off. */
 void oa_nav_set_speed_sigma(oa_nav_t *nav, oa_q32_t sigma0, int64_t age_ticks, oa_q32_t linear);
 
-/* A recursive filter's epoch (rls, vehicle): its speed at obs_tick re-seeds the history
- * forward with its bias (a scale error is set by the caller first), and its sigmas become the
- * navigator's; the bias counts as learned after 2 updates; cov_reinit raises COV_REINIT. */
-void oa_nav_take_filter(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t speed_mps, oa_q32_t bias_mps2,
-                        uint32_t updates, oa_q32_t bias_sigma_mps2, oa_q32_t speed_sigma_mps, bool cov_reinit);
+/* oa_nav_take_filter, the recursive filters' shared step, is inline in oa_nav_filter.h. */
 
 #endif /* OA_NAV_STRATEGY_H */

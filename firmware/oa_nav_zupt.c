@@ -15,7 +15,7 @@ static bool stationary(oa_nav_t *nav)
         return false; /* before any GPS the INS speed is only its initial 0: no evidence */
     }
     oa_q32_t slow_ref = (nav->tick - nav->last_gps_tick) <= 2u * n / nav->cfg.gps_rate_hz
-                            ? nav->epoch.gps_speed_mps
+                            ? nav->gps_speed_mps
                             : nav->speed_mps;
     if (oa_q32_abs(slow_ref) > nav->cfg.zupt_speed_mps) {
         return false;
