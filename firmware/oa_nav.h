@@ -139,7 +139,7 @@ struct oa_nav {
     oa_vkf_t vkf;
 #endif
     oa_nav_hist_t hist[OA_DELAY_BUFFER_SAMPLES];
-    uint32_t tick;               /* samples integrated */
+    /* 64-bit fields first, then 32-bit, then the small ones: no padding between them */
     oa_q32_t speed_mps;
     oa_q32_t distance_m;
     oa_q32_t accel_sum;          /* A(tick) */
@@ -147,26 +147,27 @@ struct oa_nav {
     oa_q32_t bias_mps2;          /* b at bias_ref_tick */
     oa_q32_t bias_rate_mps3;
     oa_q32_t scale_err;          /* k: corrected = (a - b)(1 - k) (vehicle; 0 for the thesis') */
-    uint32_t bias_ref_tick;      /* t_b */
-    bool have_bias;
-    bool have_gps;
-    uint32_t last_obs_tick;      /* obs_tick of the last GPS speed taken */
     oa_q32_t gps_speed_mps;      /* the last GPS speed taken */
-    oa_nav_epoch_t epoch;        /* the GPS speed oa_nav_gps is applying (its gate and strategy read it) */
-    uint32_t last_gps_tick;      /* tick (now) when the last GPS speed was used */
     oa_q32_t speed_sigma_mps;
     oa_q32_t distance_sigma_m;
     oa_q32_t bias_sigma_mps2;
+    oa_q32_t sigma0_mps;         /* speed sigma at the last correction (sigma model) */
+    oa_nav_epoch_t epoch;        /* the GPS speed oa_nav_gps is applying (its gate and strategy read it) */
+    oa_nav_grade_t grade;        /* g sin(grade) taken out of every sample (oa_nav_grade.h) */
+    oa_nav_open_loop_t open_loop;
+    oa_nav_gate_t gate;
+    uint32_t tick;               /* samples integrated */
+    uint32_t bias_ref_tick;      /* t_b */
+    uint32_t last_obs_tick;      /* obs_tick of the last GPS speed taken */
+    uint32_t last_gps_tick;      /* tick (now) when the last GPS speed was used */
+    uint32_t coast_ticks;        /* ticks since the tick the last correction was valid at */
     uint32_t status_epoch;       /* RESET / GPS_REJECTED of the last epoch */
     uint32_t sticky;             /* SATURATED / COV_REINIT until oa_nav_clear_flags */
     uint32_t fix_flags;          /* OA_FIX_* raised by the navigator itself */
-    oa_q32_t sigma0_mps;         /* speed sigma at the last correction (sigma model) */
-    uint32_t coast_ticks;        /* ticks since the tick that correction was valid at */
-    oa_nav_grade_t grade;        /* g sin(grade) taken out of every sample (oa_nav_grade.h) */
-    oa_nav_window_t window;
-    oa_nav_open_loop_t open_loop;
-    oa_nav_gate_t gate;
     oa_nav_counters_t counters;
+    oa_nav_window_t window;
+    bool have_bias;
+    bool have_gps;
 };
 
 /* Thesis baseline: window, 3 s, limit 1 m/s, gain 0.15/s, 2 states, OA_SAMPLE_RATE_HZ,

@@ -15,8 +15,8 @@
 
 /* The gate's state. */
 typedef struct {
-    uint8_t run;       /* gated in a row so far, agreeing with each other */
     oa_q32_t gps_mps;  /* the last gated GPS speed */
+    uint8_t run;       /* gated in a row so far, agreeing with each other */
 } oa_nav_gate_t;
 
 /* true: take ep (the gate is off, no GPS yet, it passes, or it is the override after a run;

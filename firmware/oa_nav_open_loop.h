@@ -15,9 +15,9 @@
 
 /* open-loop's state: its learning phase. */
 typedef struct {
+    oa_nav_bias_t first;         /* the first window's bias and rate */
     uint16_t epochs_since_solve; /* GPS epochs since the last learning solve */
     uint8_t biases_learned;      /* 0, 1, 2 window biases seen */
-    oa_nav_bias_t first;         /* the first window's bias and rate */
 } oa_nav_open_loop_t;
 
 /* The learning phase's epoch: every window_s a window fit, the first taken as it is, the

@@ -23,10 +23,10 @@ typedef struct oa_nav_hist oa_nav_hist_t;
 
 /* One GPS speed the navigator took, as a strategy sees it. */
 typedef struct {
-    uint32_t obs_tick;       /* the tick the speed is valid at (<= now, in the delay buffer) */
     oa_q32_t gps_speed_mps;  /* the GPS speed */
     oa_q32_t accel_sum;      /* A(obs_tick): the sum of the samples before obs_tick */
     oa_q32_t ins_speed_mps;  /* the INS speed at obs_tick, before this epoch */
+    uint32_t obs_tick;       /* the tick the speed is valid at (<= now, in the delay buffer) */
 } oa_nav_epoch_t;
 
 /* oa_nav_hist_at(nav, tick), the history entry of a tick still in the delay buffer, is inline
