@@ -33,7 +33,7 @@ static oa_err_t limit_update(oa_nav_t *nav, const oa_nav_epoch_t *ep, oa_strateg
     if (oa_nav_open_loop_learn(nav, ep) || !breach(nav, ep, s)) {
         return OA_OK;
     }
-    if (s == OA_STRATEGY_LIMIT_RELEARN && oa_nav_window_fit(nav, ep, NULL, NULL)) {
+    if (s == OA_STRATEGY_LIMIT_RELEARN && oa_nav_window_fit(nav, ep, NULL)) {
         return OA_OK;
     }
     oa_nav_reseed_from_gps(nav, ep->obs_tick, ep->gps_speed_mps);

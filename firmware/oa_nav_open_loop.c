@@ -17,10 +17,16 @@ bool oa_nav_open_loop_learn(oa_nav_t *nav, const oa_nav_epoch_t *ep)
         return true;
     }
     ol->epochs_since_solve = 0;
-    /* the first window's bias is taken and kept; the second's is averaged with it */
-    if (oa_nav_window_fit(nav, ep, ol->biases_learned == 1u ? &ol->first : NULL, &ol->first)) {
-        ol->biases_learned++;
+    /* the first window's bias is taken as it is, and kept; the second's is averaged with it */
+    const bool second = ol->biases_learned == 1u;
+    if (!oa_nav_window_fit(nav, ep, second ? &ol->first : NULL)) {
+        return true;
     }
+    if (!second) {
+        ol->first.bias_mps2 = nav->bias_mps2;
+        ol->first.bias_rate_mps3 = nav->bias_rate_mps3;
+    }
+    ol->biases_learned++;
     return true;
 }
 

@@ -27,7 +27,7 @@ static void ls_sigmas(oa_nav_t *nav, const oa_ls_result_t *res)
 /* Take speed and bias from a solve (oa_nav_window_fit). Not inlined: under the solve only the
  * result sits on the stack, not this. */
 __attribute__((noinline)) static void take_fit(oa_nav_t *nav, const oa_nav_epoch_t *ep, const oa_ls_result_t *res,
-                                               const oa_nav_bias_t *mean_with, oa_nav_bias_t *found)
+                                               const oa_nav_bias_t *mean_with)
 {
     uint32_t *fl = &nav->fix_flags;
     oa_q32_t bias = res->bias_mps2;
@@ -35,10 +35,6 @@ __attribute__((noinline)) static void take_fit(oa_nav_t *nav, const oa_nav_epoch
     if (mean_with != NULL) { /* mean of the two, halving the sum so nothing can overflow */
         bias = oa_q32_div_int(oa_q32_add(mean_with->bias_mps2, bias, fl), 2, fl);
         rate = oa_q32_div_int(oa_q32_add(mean_with->bias_rate_mps3, rate, fl), 2, fl);
-    }
-    if (found != NULL) {
-        found->bias_mps2 = res->bias_mps2;
-        found->bias_rate_mps3 = res->bias_rate_mps3;
     }
     /* speed at obs_tick from the LS model */
     oa_q32_t speed = oa_ls_speed_at(res, nav->cfg.sample_rate_hz, ep->obs_tick, ep->accel_sum, fl);
@@ -50,8 +46,7 @@ __attribute__((noinline)) static void take_fit(oa_nav_t *nav, const oa_nav_epoch
     ls_sigmas(nav, res);
 }
 
-bool oa_nav_window_fit(oa_nav_t *nav, const oa_nav_epoch_t *ep, const oa_nav_bias_t *mean_with,
-                       oa_nav_bias_t *found)
+bool oa_nav_window_fit(oa_nav_t *nav, const oa_nav_epoch_t *ep, const oa_nav_bias_t *mean_with)
 {
     oa_ls_result_t res;
     uint8_t epochs = (uint8_t)(nav->cfg.window_s * nav->cfg.gps_rate_hz + 1u);
@@ -59,7 +54,7 @@ bool oa_nav_window_fit(oa_nav_t *nav, const oa_nav_epoch_t *ep, const oa_nav_bia
         nav->counters.ls_failures++;
         return false;
     }
-    take_fit(nav, ep, &res, mean_with, found);
+    take_fit(nav, ep, &res, mean_with);
     return true;
 }
 
@@ -71,6 +66,6 @@ oa_err_t oa_nav_window_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
         return OA_OK;
     }
     nav->window.epochs_since_solve = 0;
-    (void)oa_nav_window_fit(nav, ep, NULL, NULL); /* a refused solve changes nothing */
+    (void)oa_nav_window_fit(nav, ep, NULL); /* a refused solve changes nothing */
     return OA_OK;
 }

@@ -26,11 +26,9 @@ typedef struct {
 } oa_nav_window_t;
 
 /* Solve the last window and take the speed at ep->obs_tick and the bias from it: the solve's
- * bias and rate, or, with mean_with, their means with it. *found (if not NULL) := the solve's
- * own bias and rate. false when the LS refused the solve (counted in ls_failures; nothing
- * else changes). */
-bool oa_nav_window_fit(oa_nav_t *nav, const oa_nav_epoch_t *ep, const oa_nav_bias_t *mean_with,
-                       oa_nav_bias_t *found);
+ * bias and rate, or, with mean_with, their means with it. false when the LS refused the solve
+ * (counted in ls_failures; nothing else changes). */
+bool oa_nav_window_fit(oa_nav_t *nav, const oa_nav_epoch_t *ep, const oa_nav_bias_t *mean_with);
 
 /* The window strategy's epoch: every window_s (or every epoch, sliding) a fit. */
 oa_err_t oa_nav_window_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep);
