@@ -566,6 +566,40 @@ static void test_sliding_window_solves_every_epoch(void **state)
     assert_true(rate_err[0] < 1e-4 && rate_err[1] < 1e-4);
 }
 
+/* The getters the app and the tools read the navigator through (issue 17: no field access):
+ * each against the solution or the history it stands for. */
+static void test_getters(void **state)
+{
+    (void)state;
+    start(OA_STRATEGY_WINDOW, mm(5000), 3, 0);
+    assert_int_equal(oa_nav_tick(&nav), 0);
+    assert_false(oa_nav_gps_lost(&nav)); /* no GPS yet: nothing to coast from */
+    assert_int_equal(oa_nav_grade_accel(&nav), 0);
+    run(100, mm(200), mm(300), 1);
+    oa_solution_t sol = solution();
+    assert_int_equal(oa_nav_tick(&nav), 100);
+    assert_int_equal(oa_nav_counters(&nav)->epochs, sol.epochs);
+    assert_int_equal(oa_nav_counters(&nav)->resets, sol.resets);
+    assert_int_equal(oa_nav_distance_at(&nav, 100), sol.distance_m);
+    assert_false(oa_nav_gps_lost(&nav));
+    /* the distance at a past tick is the history's, which the solution had at that tick */
+    start(OA_STRATEGY_WINDOW, mm(5000), 3, 0);
+    run(95, mm(200), mm(300), 0);
+    oa_q32_t d95 = solution().distance_m;
+    run(1, mm(200), mm(300), 0);
+    assert_int_equal(oa_nav_distance_at(&nav, 95), d95);
+    /* two GPS epochs without a speed: lost; the grade term reads back */
+    start(OA_STRATEGY_WINDOW, mm(5000), 3, 0);
+    run(40, 0, 0, 1);
+    run(2 * RATE, 0, 0, 0);
+    assert_false(oa_nav_gps_lost(&nav)); /* exactly two epochs: still the last one's */
+    run(1, 0, 0, 0);
+    assert_true(oa_nav_gps_lost(&nav));
+    assert_true((solution().status & OA_STATUS_COASTING) != 0u);
+    oa_nav_grade(&nav, mm(150), oa_nav_tick(&nav));
+    assert_int_equal(oa_nav_grade_accel(&nav), mm(150));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -593,6 +627,7 @@ int main(void)
         cmocka_unit_test(test_sigma_model_grows_as_rss),
         cmocka_unit_test(test_zupt_holds_rest),
         cmocka_unit_test(test_zupt_not_when_moving_or_vibrating),
+        cmocka_unit_test(test_getters),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
