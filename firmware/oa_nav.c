@@ -3,6 +3,7 @@
  * speeds through the strategies of oa_nav.h.
  */
 #include "oa_nav.h"
+#include "oa_nav_filter.h"
 
 #include <string.h>
 

@@ -31,21 +31,3 @@ oa_err_t oa_nav_vehicle_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
     return OA_ERR_INVAL; /* unreachable: oa_nav_init refuses the strategy */
 #endif
 }
-
-oa_q32_t oa_nav_vehicle_coast_sigma(oa_nav_t *nav)
-{
-#if OA_WITH_VKF
-    if (nav->cfg.strategy != OA_STRATEGY_VEHICLE || !nav->vkf.started) {
-        return -1;
-    }
-    uint32_t *fl = &nav->fix_flags;
-    const uint32_t gps_ticks = 2u * nav->cfg.sample_rate_hz / nav->cfg.gps_rate_hz;
-    const uint32_t since_gps = nav->tick - nav->last_gps_tick;
-    const uint32_t unknown = since_gps > gps_ticks ? since_gps : 0u; /* from the last GPS speed on */
-    return oa_vkf_coast_sigma(&nav->vkf, nav->coast_ticks, oa_q32_sub(nav->speed_mps, nav->vkf.speed_mps, fl),
-                              nav->cfg.coast_grade_sigma_mps2, unknown, fl);
-#else
-    (void)nav;
-    return -1;
-#endif
-}

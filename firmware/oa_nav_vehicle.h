@@ -19,8 +19,6 @@ oa_err_t oa_nav_vehicle_init(oa_nav_t *nav);
 /* The vehicle strategy's epoch: the filter's update, taken (oa_nav_take_filter). */
 oa_err_t oa_nav_vehicle_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep);
 
-/* The speed sigma coasting on the filter's P, the grade unknown once GPS is out (the sigma
- * model, oa_nav.h), >= 0; -1 when the strategy is not vehicle or the filter has not started. */
-oa_q32_t oa_nav_vehicle_coast_sigma(oa_nav_t *nav);
+/* oa_nav_vehicle_coast_sigma, its speed sigma through an outage, is inline in oa_nav_filter.h. */
 
 #endif /* OA_NAV_VEHICLE_H */
