@@ -223,23 +223,29 @@ void oa_nav_reseed_from_gps(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t gps_speed
 
 /* ---- the dispatch ---- */
 
-/* The strategy's update for a GPS speed the navigator took. */
-static oa_err_t strategy_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
-{
-    switch (nav->cfg.strategy) {
-    case OA_STRATEGY_WINDOW: return oa_nav_window_gps_update(nav, ep);
-    case OA_STRATEGY_OPEN_LOOP: return oa_nav_open_loop_gps_update(nav, ep);
-    case OA_STRATEGY_LIMIT: return oa_nav_limit_gps_update(nav, ep);
-    case OA_STRATEGY_LIMIT_NUDGE: return oa_nav_limit_nudge_gps_update(nav, ep);
-    case OA_STRATEGY_LIMIT_RELEARN: return oa_nav_limit_relearn_gps_update(nav, ep);
+/* Each strategy's update for a GPS speed the navigator took (oa_nav_strategy.h), by strategy; a
+ * table rather than a switch: 80 B less on the image. NULL: built out (oa_nav_init refuses the
+ * strategy). hal/stm32f2/tools/footprint.py follows this indirect call to every *_gps_update
+ * for the worst-case stack. */
+static oa_err_t (*const gps_updates[OA_STRATEGY_ALL_COUNT])(oa_nav_t *nav, const oa_nav_epoch_t *ep) = {
+    [OA_STRATEGY_WINDOW] = oa_nav_window_gps_update,
+    [OA_STRATEGY_OPEN_LOOP] = oa_nav_open_loop_gps_update,
+    [OA_STRATEGY_LIMIT] = oa_nav_limit_gps_update,
+    [OA_STRATEGY_LIMIT_NUDGE] = oa_nav_limit_nudge_gps_update,
+    [OA_STRATEGY_LIMIT_RELEARN] = oa_nav_limit_relearn_gps_update,
 #if OA_WITH_RLS
-    case OA_STRATEGY_RLS: return oa_nav_rls_gps_update(nav, ep);
+    [OA_STRATEGY_RLS] = oa_nav_rls_gps_update,
 #endif
 #if OA_WITH_VKF
-    case OA_STRATEGY_VEHICLE: return oa_nav_vehicle_gps_update(nav, ep);
+    [OA_STRATEGY_VEHICLE] = oa_nav_vehicle_gps_update,
 #endif
-    default: return OA_ERR_INVAL; /* unreachable: oa_nav_init refuses a strategy built out */
-    }
+};
+
+/* The configured strategy's update. */
+static oa_err_t strategy_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
+{
+    oa_err_t (*const update)(oa_nav_t *, const oa_nav_epoch_t *) = gps_updates[nav->cfg.strategy];
+    return update != NULL ? update(nav, ep) : OA_ERR_INVAL; /* NULL: unreachable, see above */
 }
 
 /* A refused GPS speed: counted by the caller, and the epoch's status says so. */

@@ -29,6 +29,10 @@ EXCEPTION_FRAME = 32
 # Indirect calls: the function pointers the image installs. The USART receive path calls
 # only the byte sinks; every other indirect call is the app calling a HAL callback.
 INDIRECT_TARGETS = {"stm32_usart_rx_irq": ("gps_sink", "hil_sink")}
+# The navigator dispatches a GPS speed through its table of strategy updates
+# (firmware/oa_nav.c gps_updates): every oa_nav_<strategy>_gps_update linked in.
+INDIRECT_PATTERNS = {"oa_nav_gps": re.compile(r"oa_nav_\w+_gps_update$"),
+                     "strategy_gps_update": re.compile(r"oa_nav_\w+_gps_update$")}
 INDIRECT_DEFAULT = ("hal_serial_write", "hal_gps_write", "hal_can_send", "hal_set_led")
 
 
@@ -118,8 +122,12 @@ def worst_path(nodes, edges, root):
         out = set(edges.get(name, ()))
         if any(c.startswith("__indirect_call") for c in out):
             out = {c for c in out if not c.startswith("__indirect_call")}
-            targets = INDIRECT_TARGETS.get(name.rsplit(":", 1)[-1], INDIRECT_DEFAULT)
-            out |= {n for n in nodes if n.rsplit(":", 1)[-1] in targets}
+            short = name.rsplit(":", 1)[-1]
+            if short in INDIRECT_PATTERNS:
+                out |= {n for n in nodes if INDIRECT_PATTERNS[short].search(n.rsplit(":", 1)[-1])}
+            else:
+                targets = INDIRECT_TARGETS.get(short, INDIRECT_DEFAULT)
+                out |= {n for n in nodes if n.rsplit(":", 1)[-1] in targets}
         return out
 
     def visit(name, stack):
