@@ -9,6 +9,7 @@
 oa_err_t oa_nav_rls_init(oa_nav_t *nav)
 {
     const oa_nav_config_t *cfg = &nav->cfg;
+#if OA_WITH_RLS
     oa_rls_config_t rls_cfg;
     oa_rls_default_config(&rls_cfg);
     rls_cfg.sample_rate_hz = cfg->sample_rate_hz;
@@ -17,10 +18,8 @@ oa_err_t oa_nav_rls_init(oa_nav_t *nav)
     rls_cfg.accel_noise_mps2 = cfg->rls_accel_noise_mps2;
     rls_cfg.bias_walk_mps2 = cfg->rls_bias_walk_mps2;
     rls_cfg.jump_sigmas = cfg->rls_jump_sigmas;
-#if OA_WITH_RLS
     return oa_rls_init(&nav->rls, &rls_cfg);
 #else
-    (void)rls_cfg;
     return cfg->strategy == OA_STRATEGY_RLS ? OA_ERR_INVAL : OA_OK; /* built out (OA_WITH_RLS 0) */
 #endif
 }
