@@ -231,8 +231,8 @@ static oa_err_t (*const gps_updates[OA_STRATEGY_ALL_COUNT])(oa_nav_t *nav, const
     [OA_STRATEGY_WINDOW] = oa_nav_window_gps_update,
     [OA_STRATEGY_OPEN_LOOP] = oa_nav_open_loop_gps_update,
     [OA_STRATEGY_LIMIT] = oa_nav_limit_gps_update,
-    [OA_STRATEGY_LIMIT_NUDGE] = oa_nav_limit_nudge_gps_update,
-    [OA_STRATEGY_LIMIT_RELEARN] = oa_nav_limit_relearn_gps_update,
+    [OA_STRATEGY_LIMIT_NUDGE] = oa_nav_limit_gps_update,
+    [OA_STRATEGY_LIMIT_RELEARN] = oa_nav_limit_gps_update,
 #if OA_WITH_RLS
     [OA_STRATEGY_RLS] = oa_nav_rls_gps_update,
 #endif

@@ -8,7 +8,7 @@
 #include "oa_nav.h"
 
 /* |V_ins(t_obs) - GPS| > L: counted as a reset, and limit-nudge's bias nudged. Not inlined, so
- * its frame is not under the fit of limit_update (the deepest stack of an epoch). */
+ * its frame is not under the window fit (the deepest stack of an epoch). */
 __attribute__((noinline)) static bool breach(oa_nav_t *nav, const oa_nav_epoch_t *ep, oa_strategy_t s)
 {
     oa_q32_t diff = oa_q32_sub(ep->ins_speed_mps, ep->gps_speed_mps, &nav->fix_flags);
@@ -25,32 +25,15 @@ __attribute__((noinline)) static bool breach(oa_nav_t *nav, const oa_nav_epoch_t
     return true;
 }
 
-/* The family's epoch, s the member: after open-loop's learning phase, a breach is corrected:
- * limit-relearn by a window fit, the others (and relearn when the fit is refused) by a re-seed
- * from GPS. One body for the three keeps the image small. */
-static oa_err_t limit_update(oa_nav_t *nav, const oa_nav_epoch_t *ep, oa_strategy_t s)
+oa_err_t oa_nav_limit_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
 {
+    const oa_strategy_t s = nav->cfg.strategy;
     if (oa_nav_open_loop_learn(nav, ep) || !breach(nav, ep, s)) {
         return OA_OK;
     }
     if (s == OA_STRATEGY_LIMIT_RELEARN && oa_nav_window_fit(nav, ep, NULL)) {
-        return OA_OK;
+        return OA_OK; /* a refused solve falls back to limit's re-seed */
     }
     oa_nav_reseed_from_gps(nav, ep->obs_tick, ep->gps_speed_mps);
     return OA_OK;
-}
-
-oa_err_t oa_nav_limit_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
-{
-    return limit_update(nav, ep, OA_STRATEGY_LIMIT);
-}
-
-oa_err_t oa_nav_limit_nudge_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
-{
-    return limit_update(nav, ep, OA_STRATEGY_LIMIT_NUDGE);
-}
-
-oa_err_t oa_nav_limit_relearn_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep)
-{
-    return limit_update(nav, ep, OA_STRATEGY_LIMIT_RELEARN);
 }

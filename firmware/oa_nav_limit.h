@@ -9,13 +9,11 @@
 #include "oa_err.h"
 #include "oa_nav_strategy.h"
 
-/* limit: at a breach the speed is re-seeded from GPS. */
+/* The family's epoch, the member from the configuration (one body for the three, as the
+ * thesis describes them: they differ only in the correction):
+ *   limit          at a breach the speed is re-seeded from GPS;
+ *   limit-nudge    at a breach bias += nudge_gain (V_ins - V_gps), then re-seeded from GPS;
+ *   limit-relearn  at a breach a window fit re-seeds speed and bias (from GPS if it is refused). */
 oa_err_t oa_nav_limit_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep);
-
-/* limit-nudge: at a breach bias += nudge_gain (V_ins - V_gps), then re-seeded from GPS. */
-oa_err_t oa_nav_limit_nudge_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep);
-
-/* limit-relearn: at a breach a window fit re-seeds speed and bias (from GPS if it is refused). */
-oa_err_t oa_nav_limit_relearn_gps_update(oa_nav_t *nav, const oa_nav_epoch_t *ep);
 
 #endif /* OA_NAV_LIMIT_H */
