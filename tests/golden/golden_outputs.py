@@ -133,7 +133,8 @@ def main():
     for name in sorted(missing):
         bad += 1
         print(f"golden: {name} is committed but no longer run")
-    print(f"golden: {len(got) - bad if bad <= len(got) else 0} of {len(want)} cases identical")
+    same = sum(1 for l in got if want_by.get(l.split()[0]) == l)
+    print(f"golden: {same} of {len(want)} committed cases identical, {bad} differ or are missing")
     return 1 if bad else 0
 
 
