@@ -228,8 +228,7 @@ static void dr_step(oa_app_t *app, uint32_t tick)
     const oa_solution_t *sol = &app->solution;
     if (app->obs_pending != 0u) {
         const oa_gps_obs_t *obs = &app->last_obs;
-        const oa_nav_hist_t *h = &app->nav.hist[obs->obs_tick % OA_DELAY_BUFFER_SAMPLES];
-        if (oa_dr_fix(&app->dr, obs, h->distance_m, sol->distance_sigma_m) == OA_OK) {
+        if (oa_dr_fix(&app->dr, obs, oa_nav_distance_at(&app->nav, obs->obs_tick), sol->distance_sigma_m) == OA_OK) {
             app->dr_have_alt = (obs->have & OA_OBS_HAVE_ALT) != 0u ? 1u : 0u;
             app->dr_alt_m = obs->alt_m;
             app->dr_satellites = obs->satellites;
@@ -268,9 +267,7 @@ static oa_q32_t small_sin(oa_q32_t x, uint32_t *flags)
 /* The vehicle filter is coasting: no GPS speed for two epochs. */
 static bool vehicle_coasting(const oa_app_t *app)
 {
-    const oa_nav_t *nav = &app->nav;
-    const uint32_t coast_ticks = 2u * nav->cfg.sample_rate_hz / nav->cfg.gps_rate_hz;
-    return nav->have_gps && nav->tick - nav->last_gps_tick > coast_ticks;
+    return oa_nav_gps_lost(&app->nav);
 }
 
 #if OA_WITH_VKF_PITCH
@@ -281,7 +278,7 @@ static bool vehicle_coasting(const oa_app_t *app)
 static void vehicle_pitch_sample(oa_app_t *app, oa_q32_t rate_rad_s, uint32_t *fl)
 {
     const int64_t rate_hz = app->cfg.nav.sample_rate_hz;
-    const uint32_t tick = app->nav.tick;
+    const uint32_t tick = oa_nav_tick(&app->nav);
     app->gyro_angle_hist_rad[tick % OA_DELAY_BUFFER_SAMPLES] = app->gyro_angle_rad; /* before this sample */
     const oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, fl);
     oa_nav_grade(&app->nav, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), tick);
@@ -295,7 +292,7 @@ static void vehicle_pitch_sample(oa_app_t *app, oa_q32_t rate_rad_s, uint32_t *f
  * the current one. */
 static oa_q32_t gyro_angle_at(oa_app_t *app, uint32_t obs_tick)
 {
-    const uint32_t tick = app->nav.tick;
+    const uint32_t tick = oa_nav_tick(&app->nav);
     if (obs_tick <= tick && tick - obs_tick < OA_DELAY_BUFFER_SAMPLES) {
         return obs_tick == tick ? app->gyro_angle_rad : app->gyro_angle_hist_rad[obs_tick % OA_DELAY_BUFFER_SAMPLES];
     }
@@ -323,7 +320,7 @@ static void vehicle_pitch_after_epoch(oa_app_t *app, uint32_t obs_tick, bool hav
     }
     oa_q32_t pitch0, gyro_bias;
     const uint32_t filter_tick = oa_nav_vehicle_pitch(&app->nav, &pitch0, &gyro_bias);
-    const uint32_t tick = app->nav.tick;
+    const uint32_t tick = oa_nav_tick(&app->nav);
     if (filter_tick != obs_tick || obs_tick > tick) {
         return;
     }
@@ -341,11 +338,11 @@ static void vehicle_pitch_after_epoch(oa_app_t *app, uint32_t obs_tick, bool hav
 static void coast_grade(oa_app_t *app)
 {
     oa_nav_t *nav = &app->nav;
-    if (nav->cfg.strategy != OA_STRATEGY_VEHICLE || app->pitch_mode != 0u) {
+    if (app->cfg.nav.strategy != OA_STRATEGY_VEHICLE || app->pitch_mode != 0u) {
         return; /* with a gyro the filter's own pitch is the grade (vehicle_pitch_sample) */
     }
     if (!vehicle_coasting(app)) {
-        app->coast_grade_mps2 = nav->grade_accel_mps2; /* the GPS grade, set at each epoch */
+        app->coast_grade_mps2 = oa_nav_grade_accel(nav); /* the GPS grade, set at each epoch */
         return;
     }
     uint32_t *fl = &app->grade.flags;
@@ -354,8 +351,8 @@ static void coast_grade(oa_app_t *app)
         app->coast_grade_mps2 = decay != 0 ? oa_q32_sub(app->coast_grade_mps2, decay, fl) : 0;
     }
     const oa_q32_t term = app->coast_grade_mps2;
-    if (term != nav->grade_accel_mps2) {
-        oa_nav_grade(nav, term, nav->tick);
+    if (term != oa_nav_grade_accel(nav)) {
+        oa_nav_grade(nav, term, oa_nav_tick(nav));
     }
 }
 
@@ -408,7 +405,7 @@ static void gyro_step(oa_app_t *app, uint32_t index)
 #endif
     app->pitch_rad = oa_q32_add(app->pitch_rad, oa_q32_div_int(rate, app->cfg.nav.sample_rate_hz, fl), fl);
     oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, fl);
-    oa_nav_grade(&app->nav, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), app->nav.tick);
+    oa_nav_grade(&app->nav, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), oa_nav_tick(&app->nav));
 }
 
 /* Integrate one sample and emit its outputs. */

@@ -28,6 +28,12 @@
  *                 road profile (oneaxis --vehicle car|ultralight); the output speed is clamped
  *                 at 0 unless reversing is allowed (the state is not)
  * Every strategy seeds the speed from the first GPS epoch (not counted as a reset).
+ *
+ * Files: oa_nav.c integrates and dispatches; each strategy is its own file pair named after it
+ * (oa_nav_window, oa_nav_open_loop, oa_nav_limit, oa_nav_rls, oa_nav_vehicle), as are the gate
+ * (oa_nav_gate), zero-velocity updates (oa_nav_zupt) and the grade term (oa_nav_grade), each
+ * owning its state (a sub-struct below); oa_nav_strategy.h is the interface between them.
+ * Callers read the navigator through the functions and getters here, not its fields.
  */
 #ifndef OA_NAV_H
 #define OA_NAV_H
@@ -39,6 +45,15 @@
 #include "oa_err.h"
 #include "oa_fix.h"
 #include "oa_ls.h"
+#include "oa_nav_strategy.h"
+#include "oa_nav_gate.h"
+#include "oa_nav_grade.h"
+#include "oa_nav_limit.h"
+#include "oa_nav_open_loop.h"
+#include "oa_nav_rls.h"
+#include "oa_nav_vehicle.h"
+#include "oa_nav_window.h"
+#include "oa_nav_zupt.h"
 #include "oa_rls.h"
 #include "oa_solution.h"
 #include "oa_vkf.h"
@@ -94,14 +109,27 @@ typedef struct {
 } oa_nav_config_t;
 
 /* One tick of INS history. A(tick) is not stored: A(now) minus the samples since is exact. */
-typedef struct {
+struct oa_nav_hist {
     oa_q32_t speed_mps;    /* speed at this tick */
     oa_q32_t distance_m;   /* distance at this tick */
     oa_q32_t accel_mps2;   /* the measured sample taken at this tick (valid once integrated) */
-} oa_nav_hist_t;
+};
+
+/* What the navigator counted (each only ever rises). */
+typedef struct {
+    uint32_t epochs;             /* GPS speeds taken */
+    uint32_t resets;             /* limit breaches (the limit family's re-seeds) */
+    uint32_t rejected_old;       /* GPS speeds older than the delay buffer */
+    uint32_t rejected_future;    /* GPS speeds valid after the current tick */
+    uint32_t rejected_order;     /* GPS speeds not after the previous one */
+    uint32_t ls_failures;        /* LS solves that returned an error (singular, range) */
+    uint32_t rejected_gate;      /* GPS speeds outside the innovation gate */
+    uint32_t gate_overrides;     /* gated speeds taken after gate_max_rejects in a row */
+    uint32_t zupt_updates;       /* samples at which the speed was set to 0 (stationary) */
+} oa_nav_counters_t;
 
 /* The caller-owned navigator. */
-typedef struct {
+struct oa_nav {
     oa_nav_config_t cfg;
     oa_ls_t ls;
 #if OA_WITH_RLS
@@ -111,7 +139,7 @@ typedef struct {
     oa_vkf_t vkf;
 #endif
     oa_nav_hist_t hist[OA_DELAY_BUFFER_SAMPLES];
-    uint32_t tick;               /* samples integrated */
+    /* 64-bit fields first, then 32-bit, then the small ones: no padding between them */
     oa_q32_t speed_mps;
     oa_q32_t distance_m;
     oa_q32_t accel_sum;          /* A(tick) */
@@ -119,37 +147,28 @@ typedef struct {
     oa_q32_t bias_mps2;          /* b at bias_ref_tick */
     oa_q32_t bias_rate_mps3;
     oa_q32_t scale_err;          /* k: corrected = (a - b)(1 - k) (vehicle; 0 for the thesis') */
-    uint32_t bias_ref_tick;      /* t_b */
-    oa_q32_t first_bias_mps2;    /* learning phase: the first window's bias and rate */
-    oa_q32_t first_bias_rate_mps3;
-    uint8_t biases_learned;      /* 0, 1, 2 window biases seen (open-loop and limit family) */
-    bool have_bias;
-    bool have_gps;
-    uint32_t last_obs_tick;
-    uint32_t last_gps_tick;      /* tick (now) when the last GPS speed was used */
-    oa_q32_t gps_speed_mps;
-    uint16_t epochs_since_solve;
+    oa_q32_t gps_speed_mps;      /* the last GPS speed taken */
     oa_q32_t speed_sigma_mps;
     oa_q32_t distance_sigma_m;
     oa_q32_t bias_sigma_mps2;
-    uint32_t resets;
-    uint32_t epochs;
+    oa_q32_t sigma0_mps;         /* speed sigma at the last correction (sigma model) */
+    oa_nav_epoch_t epoch;        /* the GPS speed oa_nav_gps is applying (its gate and strategy read it) */
+    oa_nav_grade_t grade;        /* g sin(grade) taken out of every sample (oa_nav_grade.h) */
+    oa_nav_open_loop_t open_loop;
+    oa_nav_gate_t gate;
+    uint32_t tick;               /* samples integrated */
+    uint32_t bias_ref_tick;      /* t_b */
+    uint32_t last_obs_tick;      /* obs_tick of the last GPS speed taken */
+    uint32_t last_gps_tick;      /* tick (now) when the last GPS speed was used */
+    uint32_t coast_ticks;        /* ticks since the tick the last correction was valid at */
     uint32_t status_epoch;       /* RESET / GPS_REJECTED of the last epoch */
     uint32_t sticky;             /* SATURATED / COV_REINIT until oa_nav_clear_flags */
     uint32_t fix_flags;          /* OA_FIX_* raised by the navigator itself */
-    uint32_t rejected_old;       /* GPS speeds older than the delay buffer */
-    uint32_t rejected_future;    /* GPS speeds valid after the current tick */
-    uint32_t rejected_order;     /* GPS speeds not after the previous one */
-    uint32_t ls_failures;        /* LS solves that returned an error (singular, range) */
-    uint32_t rejected_gate;      /* GPS speeds outside the innovation gate */
-    uint32_t gate_overrides;     /* gated speeds taken after gate_max_rejects in a row */
-    uint8_t gate_run;            /* gated in a row so far, agreeing with each other */
-    oa_q32_t gate_gps_mps;       /* the last gated GPS speed */
-    oa_q32_t sigma0_mps;         /* speed sigma at the last correction (sigma model) */
-    uint32_t coast_ticks;        /* ticks since the tick that correction was valid at */
-    uint32_t zupt_updates;       /* samples at which the speed was set to 0 (stationary) */
-    oa_q32_t grade_accel_mps2;   /* g sin(grade) taken out of every sample (oa_nav_grade); 0 = off */
-} oa_nav_t;
+    oa_nav_counters_t counters;
+    oa_nav_window_t window;
+    bool have_bias;
+    bool have_gps;
+};
 
 /* Thesis baseline: window, 3 s, limit 1 m/s, gain 0.15/s, 2 states, OA_SAMPLE_RATE_HZ,
  * RLS lambda and GPS sigma from oa_config.h. */
@@ -172,33 +191,9 @@ void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2);
  * counter and OA_STATUS_GPS_REJECTED. */
 oa_err_t oa_nav_gps(oa_nav_t *nav, oa_q32_t gps_speed_mps, uint32_t obs_tick);
 
-/* A new gravity-along-the-road term (oa_grade: g sin(grade), m/s^2), valid from obs_tick
- * on: subtracted from every later sample, and from the buffered samples since obs_tick
- * (which were integrated with the previous term), whose speeds and distances are then
- * re-integrated, so the LS sums and the INS history see the corrected acceleration. Never
- * called, the navigator is the thesis' (term 0). obs_tick outside the buffer or after now
- * only sets the term for later samples. */
-void oa_nav_grade(oa_nav_t *nav, oa_q32_t grade_accel_mps2, uint32_t obs_tick);
+/* The grade term (oa_nav_grade, g sin(grade) out of every sample): oa_nav_grade.h. */
 
-#if OA_WITH_VKF_PITCH
-/* The vehicle filter's pitch (its cfg.vkf.pitch_on): the raw gyro angle (rad, Q32) at the
- * obs_tick of the next oa_nav_gps, which propagates the filter's pitch by it. */
-void oa_nav_vehicle_gyro_angle(oa_nav_t *nav, oa_q32_t gyro_angle_rad);
-
-/* The GPS grade of the epoch just taken by oa_nav_gps as a measurement of the filter's pitch
- * (oa_vkf_grade). */
-oa_err_t oa_nav_vehicle_grade(oa_nav_t *nav, oa_q32_t sin_grade, oa_q32_t speed_mps, bool from_alt);
-
-/* The filter's pitch (rad) and gyro bias (rad/s) at its last observation's tick, the tick. */
-uint32_t oa_nav_vehicle_pitch(const oa_nav_t *nav, oa_q32_t *pitch_rad, oa_q32_t *gyro_bias_rad_s);
-#endif
-
-/* Zero-velocity update (zupt = 1): after each sample, when the last second's samples
- * (sample_rate_hz of them) spread by at most zupt_accel_sigma_mps2 and the vehicle is slow
- * (the last GPS speed, or while coasting the INS speed, at most zupt_speed_mps), the speed
- * is an observation of 0 with zupt_sigma_mps: speed := 0 at this tick (the distance stays),
- * the speed sigma := zupt_sigma_mps; counted in zupt_updates. Also works through an outage;
- * not before the first GPS speed (a quiet sensor at a steady speed looks the same). */
+/* Zero-velocity updates (zupt = 1): oa_nav_zupt.h. */
 
 /* Speed sigma (sigma model on, accel_noise_mps2 > 0): after a correction of 1 sigma s0 valid
  * k ticks ago, sigma^2 = s0^2 + (bias_sigma k/rate)^2 + accel_noise^2 k/rate^2 (the bias error
@@ -215,6 +210,46 @@ void oa_nav_solution(const oa_nav_t *nav, oa_solution_t *out);
 
 /* Clear the sticky flags (SATURATED, COV_REINIT) once an output has reported them. */
 void oa_nav_clear_flags(oa_nav_t *nav);
+
+/* For the navigator's own files (oa_nav_strategy.h): the history entry of a tick still in the
+ * delay buffer. */
+static inline oa_nav_hist_t *oa_nav_hist_at(oa_nav_t *nav, uint32_t tick)
+{
+    return &nav->hist[tick % OA_DELAY_BUFFER_SAMPLES];
+}
+
+/* Samples integrated so far: the current tick. */
+static inline uint32_t oa_nav_tick(const oa_nav_t *nav)
+{
+    return nav->tick;
+}
+
+/* The INS distance at `tick`, m: tick must still be in the delay buffer (less than
+ * OA_DELAY_BUFFER_SAMPLES before now, e.g. the obs_tick of an epoch just taken). */
+static inline oa_q32_t oa_nav_distance_at(const oa_nav_t *nav, uint32_t tick)
+{
+    return nav->hist[tick % OA_DELAY_BUFFER_SAMPLES].distance_m;
+}
+
+/* GPS was there and no speed has been taken for two GPS epochs: the navigator coasts on the
+ * INS (before the first GPS speed: false, there is nothing to coast from). */
+static inline bool oa_nav_gps_lost(const oa_nav_t *nav)
+{
+    const uint32_t coast_ticks = 2u * nav->cfg.sample_rate_hz / nav->cfg.gps_rate_hz;
+    return nav->have_gps && nav->tick - nav->last_gps_tick > coast_ticks;
+}
+
+/* The navigator's counters. */
+static inline const oa_nav_counters_t *oa_nav_counters(const oa_nav_t *nav)
+{
+    return &nav->counters;
+}
+
+/* The g sin(grade) term the samples are corrected by (oa_nav_grade), m/s^2; 0 = off. */
+static inline oa_q32_t oa_nav_grade_accel(const oa_nav_t *nav)
+{
+    return nav->grade.accel_mps2;
+}
 
 /* "window", "open-loop", "limit", "limit-nudge", "limit-relearn", "rls", "vehicle"; "?" if unknown. */
 const char *oa_nav_strategy_name(oa_strategy_t s);
