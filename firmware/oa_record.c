@@ -107,3 +107,30 @@ oa_err_t oa_record_pps(oa_record_t *rec, uint32_t tick, char *buf, size_t cap, s
     line[n - 1u] = '\n'; /* no fields: the prefix's trailing space ends the line */
     return emit(rec, line, n, buf, cap, len);
 }
+
+oa_err_t oa_record_uart(oa_record_t *rec, uint32_t rx_tick, const uint8_t *bytes, size_t n, char *buf, size_t cap,
+                        size_t *len)
+{
+    static const char hex[] = "0123456789abcdef";
+    char prefix[32];
+    *len = 0;
+    if (bytes == NULL || n == 0u || n > OA_RECORD_UART_MAX) {
+        rec->rejected_bad_line++;
+        return OA_ERR_SYNTAX;
+    }
+    size_t p = put_prefix(rec, prefix, rx_tick, 'U');
+    size_t total = p + 2u * n + 1u;
+    if (total > cap) {
+        rec->rejected_no_room++;
+        return OA_ERR_FULL;
+    }
+    memcpy(buf, prefix, p);
+    for (size_t i = 0; i < n; i++) {
+        buf[p + 2u * i] = hex[bytes[i] >> 4];
+        buf[p + 2u * i + 1u] = hex[bytes[i] & 0x0fu];
+    }
+    buf[total - 1u] = '\n';
+    *len = total;
+    rec->lines_written++;
+    return OA_OK;
+}

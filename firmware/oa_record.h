@@ -21,6 +21,11 @@
 /* Longest line oa_record writes: "18446744073709551615 N " + an NMEA line + LF. */
 #define OA_RECORD_LINE_MAX (24u + OA_NMEA_LINE_MAX + 1u)
 
+/* Bytes in one U record (the log format's limit), and the longest such line: prefix, two hex
+ * digits a byte, LF. */
+#define OA_RECORD_UART_MAX 256u
+#define OA_RECORD_UART_LINE_MAX (24u + 2u * OA_RECORD_UART_MAX + 1u)
+
 typedef struct {
     uint32_t sample_rate_hz; /* 1..1000000; the time stamp is tick * (1e6 / rate) us */
 } oa_record_config_t;
@@ -49,6 +54,14 @@ oa_err_t oa_record_adc(oa_record_t *rec, uint32_t index, uint16_t code, char *bu
  * counted) for an empty line, one longer than OA_NMEA_LINE_MAX, or a non-printable byte. */
 oa_err_t oa_record_nmea(oa_record_t *rec, uint32_t rx_tick, const char *line, size_t line_len, char *buf,
                         size_t cap, size_t *len);
+
+/* One raw UART record "<t_us> U <hex pairs>", stamped rx_tick * period: 1..OA_RECORD_UART_MAX
+ * bytes exactly as received (CR, LF, NUL, 8-bit: anything), for what is not a clean NMEA line,
+ * so a replay feeds the core the very bytes the board's UART gave it. Written straight into
+ * buf (no scratch copy: the line is up to OA_RECORD_UART_LINE_MAX bytes). OA_ERR_SYNTAX (and
+ * counted as a bad line) for 0 or more than OA_RECORD_UART_MAX bytes; OA_ERR_FULL if cap is short. */
+oa_err_t oa_record_uart(oa_record_t *rec, uint32_t rx_tick, const uint8_t *bytes, size_t n, char *buf, size_t cap,
+                        size_t *len);
 
 /* One PPS record "<t_us> P", stamped tick * period (the samples processed before the edge). */
 oa_err_t oa_record_pps(oa_record_t *rec, uint32_t tick, char *buf, size_t cap, size_t *len);

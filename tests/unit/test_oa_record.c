@@ -120,6 +120,36 @@ static void test_bad_nmea_rejected_and_counted(void **state)
     assert_true(len <= OA_RECORD_LINE_MAX);
 }
 
+/* U records: any bytes (CR CR LF, NUL, 8-bit), hex, whole or nothing, 1..OA_RECORD_UART_MAX. */
+static void test_uart_line(void **state)
+{
+    (void)state;
+    oa_record_t rec;
+    char buf[OA_RECORD_UART_LINE_MAX];
+    size_t len = 0;
+    init10(&rec);
+    static const uint8_t crcrlf[] = {'*', '7', '0', '\r', '\r', '\n', 0x00, 0xff};
+    assert_int_equal(oa_record_uart(&rec, 3, crcrlf, sizeof crcrlf, buf, sizeof buf, &len), OA_OK);
+    const char *want = "300000 U 2a37300d0d0a00ff\n";
+    assert_int_equal(len, strlen(want));
+    assert_memory_equal(buf, want, len);
+    uint8_t big[OA_RECORD_UART_MAX + 1u];
+    memset(big, 0xab, sizeof big);
+    assert_int_equal(oa_record_uart(&rec, 1, big, 0, buf, sizeof buf, &len), OA_ERR_SYNTAX);
+    assert_int_equal(oa_record_uart(&rec, 1, big, sizeof big, buf, sizeof buf, &len), OA_ERR_SYNTAX);
+    assert_int_equal(rec.rejected_bad_line, 2);
+    /* the longest, at the largest stamp, fits OA_RECORD_UART_LINE_MAX; one byte less of room: nothing */
+    assert_int_equal(oa_record_uart(&rec, UINT32_MAX, big, OA_RECORD_UART_MAX, buf, sizeof buf, &len), OA_OK);
+    assert_true(len <= OA_RECORD_UART_LINE_MAX);
+    size_t whole = len;
+    memset(buf, 'x', sizeof buf);
+    assert_int_equal(oa_record_uart(&rec, UINT32_MAX, big, OA_RECORD_UART_MAX, buf, whole - 1u, &len), OA_ERR_FULL);
+    assert_int_equal(len, 0);
+    assert_int_equal(buf[0], 'x');
+    assert_int_equal(rec.rejected_no_room, 1);
+    assert_int_equal(rec.lines_written, 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -129,6 +159,7 @@ int main(void)
         cmocka_unit_test(test_pps_line),
         cmocka_unit_test(test_whole_line_or_nothing),
         cmocka_unit_test(test_bad_nmea_rejected_and_counted),
+        cmocka_unit_test(test_uart_line),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
