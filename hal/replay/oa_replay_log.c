@@ -280,6 +280,9 @@ static int parse_record(oa_replay_log_t *log, char *s, oa_replay_rec_t *rec, uin
         rec->text_len = sp ? (size_t)(sp - p) : strlen(p);
         rec->value = sp ? sp + 1 : p + rec->text_len;
         rec->value_len = strlen(rec->value);
+        if (rec->text_len == 6 && memcmp(p, "source", 6) == 0 && strncmp(rec->value, "oneaxis-run", 11) == 0) {
+            log->live_record = 1;
+        }
         break;
     }
     default:
@@ -307,7 +310,8 @@ int oa_replay_log_next(oa_replay_log_t *log, oa_replay_rec_t *rec)
             log->pos = log->len;
             log->rejects.truncated++;
             set_error(log, "truncated last line (no line feed): the log was cut off");
-            if (!log->lenient) {
+            /* a live record is cut wherever the power went: what came before it is whole */
+            if (!log->lenient && !log->live_record) {
                 return -1;
             }
             continue;

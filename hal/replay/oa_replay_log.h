@@ -63,6 +63,8 @@ typedef struct {
     uint64_t last_t_us;
     int lenient;
     uint32_t records;
+    int live_record;    /* an "M source oneaxis-run" record was read: a field recording, whose
+                         * cut last line (kill -9, the ignition off) is counted, not an error */
     oa_replay_log_rejects_t rejects;
     char error[320];    /* "FILE:LINE: problem" of the last error */
 } oa_replay_log_t;

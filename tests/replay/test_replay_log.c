@@ -117,6 +117,24 @@ static void test_lenient_counts_and_keeps_the_rest(void **state)
     oa_replay_log_close(&log);
 }
 
+/* A live record (oneaxis run --record says "M source oneaxis-run") cut mid-line by kill -9 or
+ * the ignition: strict mode keeps every whole record, counts the cut one, and ends without an
+ * error. Other logs still stop there (test_errors_name_the_line). */
+static void test_live_record_cut_tail_is_counted(void **state)
+{
+    (void)state;
+    oa_replay_log_t log;
+    const char *cut = "#oneaxis-log 1\n0 M source oneaxis-run\n0 A 0 1\n100000 A 1 2\n200000 A 2";
+    assert_int_equal(read_all(cut, 0, &log), 3);
+    assert_int_equal(log.rejects.truncated, 1);
+    assert_int_equal(oa_replay_log_rejected(&log), 1);
+    oa_replay_log_close(&log);
+    /* only the last line: a bad record inside a live record is still an error */
+    expect_error("#oneaxis-log 1\n0 M source oneaxis-run\n0 A 0\n100000 A 1 2\n", "mem.log:3:", "malformed A");
+    /* another source is not a live record */
+    expect_error("#oneaxis-log 1\n0 M source nmea-csv x\n0 A 0 1\n100 A 1", "mem.log:4:", "truncated last line");
+}
+
 static void test_missing_file(void **state)
 {
     (void)state;
@@ -239,6 +257,7 @@ int main(void)
         cmocka_unit_test(test_each_record_type),
         cmocka_unit_test(test_bad_records_named_by_line),
         cmocka_unit_test(test_lenient_counts_and_keeps_the_rest),
+        cmocka_unit_test(test_live_record_cut_tail_is_counted),
         cmocka_unit_test(test_missing_file),
         cmocka_unit_test(test_clock_order_and_outage),
         cmocka_unit_test(test_record_roundtrip),

@@ -171,7 +171,7 @@ static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_r
     }
     if (r->rejected_total > 0) {
         printf("  %-28s %u (malformed %u, unknown type %u, time backwards %u, truncated %u)\n",
-               "skipped records (--lenient)", r->rejected_total, r->rejects.malformed, r->rejects.unknown_type,
+               o->lenient ? "skipped records (--lenient)" : "skipped records (cut record)", r->rejected_total, r->rejects.malformed, r->rejects.unknown_type,
                r->rejects.time_backwards, r->rejects.truncated);
     }
     if (r->bad_meta > 0) {
