@@ -27,6 +27,7 @@
 #include "oa_linux_iio.h"
 #include "oa_linux_timer.h"
 #include "oa_linux_uart.h"
+#include "lib_recorder.h"
 
 #if ONEAXIS_HAVE_OA_APP
 #include "oa_app.h"
@@ -42,8 +43,8 @@ int oa_cmd_run(int argc, char **argv);
 
 static const char run_usage[] =
     "usage: oneaxis run --uart DEV [--baud N] --adc IIO_PATH [--can IFACE] [--pps CHIP:LINE]\n"
-    "                   [--led CHIP:LINE] [--record FILE] [--nmea-out FILE] [--seconds S]\n"
-    "                   [--dead-reckon] [--vehicle car|ultralight|thesis]\n"
+    "                   [--led CHIP:LINE] [--record FILE [--record-max-mb MB] [--record-rotate-s S]]\n"
+    "                   [--nmea-out FILE] [--seconds S] [--dead-reckon] [--vehicle car|ultralight|thesis]\n"
     "\n"
     "  --vehicle V       the estimator: the vehicle filter tuned for a car (default) or an\n"
     "                    ultralight, or the thesis' baseline (window LS every 3 s)\n"
@@ -53,17 +54,28 @@ static const char run_usage[] =
     "  --can IFACE       send the CAN frames on this SocketCAN interface (absent/down: counted, retried)\n"
     "  --pps CHIP:LINE   GPS PPS as a GPIO input (rising edges, kernel-timestamped)\n"
     "  --led CHIP:LINE   status LED as a GPIO output\n"
-    "  --record FILE     raw record of every input received (replayable: oneaxis replay FILE)\n"
+    "  --record FILE     raw record of every input received (replayable: oneaxis replay FILE); on disk\n"
+    "                    within 1 s, an existing FILE is renamed aside (FILE.<UTC>), SIGHUP reopens it\n"
+    "  --record-max-mb MB   rotate the record before it exceeds MB megabytes (1e6 bytes; 0.001 ..)\n"
+    "  --record-rotate-s S  rotate the record every S seconds (1 ..)\n"
     "  --nmea-out FILE   the core's serial output (default: stdout)\n"
     "  --seconds S       stop after S seconds (default: run until SIGINT/SIGTERM)\n"
     "  --dead-reckon     while GPS is out, the dead-reckoned position as $INGGA/$INGST on the output\n";
 
 static volatile sig_atomic_t run_stop;
+static volatile sig_atomic_t run_hup;
 
 static void run_on_signal(int sig)
 {
     (void)sig;
     run_stop = 1;
+}
+
+/* SIGHUP: logrotate has moved the record; the loop reopens it (the process goes on). */
+static void run_on_hup(int sig)
+{
+    (void)sig;
+    run_hup = 1;
 }
 
 typedef struct {
@@ -74,6 +86,8 @@ typedef struct {
     const char *pps_spec;
     const char *led_spec;
     const char *record_path;
+    double record_max_mb;    /* --record-max-mb: 0 = no size rotation */
+    double record_rotate_s;  /* --record-rotate-s: 0 = no age rotation */
     const char *nmea_out_path;
     double seconds;
     int dead_reckon;
@@ -90,16 +104,20 @@ typedef struct {
     oa_linux_gpio_t led;
     int have_can, have_pps, have_led;
     FILE *out;
-    FILE *record;
+    int recording;
+    oa_recorder_t recorder;
     uint32_t samples;      /* ADC samples handed to the core (its clock) */
     uint32_t adc_failures; /* timer ticks with no usable conversion (see iio counters) */
     uint32_t pps_edges;
     uint32_t serial_bytes;
     uint32_t can_frames;
-    uint32_t record_failures;
-    char line[OA_NMEA_LINE_MAX + 2]; /* one NMEA line being received, for the record */
-    size_t line_len;
-    int line_overflow;
+    uint32_t record_failures; /* records that could not be encoded (never expected) */
+    uint32_t record_n, record_u;  /* N and U records written */
+    /* the bytes since the last LF, for the record: a clean line becomes an N record, anything
+     * else (CR CR LF, NUL, 8-bit, no CR, longer than a U record) U records of exactly those bytes */
+    uint8_t pend[OA_RECORD_UART_MAX];
+    size_t pend_len;
+    int pend_spilled; /* part of this line already went out as a U record */
 #if RUN_HAVE_RECORD
     oa_record_t rec;
 #endif
@@ -156,6 +174,16 @@ static int parse_opts(int argc, char **argv, run_opts_t *o)
             o->led_spec = v;
         } else if (strcmp(a, "--record") == 0) {
             o->record_path = v;
+        } else if (strcmp(a, "--record-max-mb") == 0 || strcmp(a, "--record-rotate-s") == 0) {
+            int mb = strcmp(a, "--record-max-mb") == 0;
+            char *end = NULL;
+            double x = strtod(v, &end);
+            double lo = mb ? 0.001 : 1.0;
+            if (*end != '\0' || !(x >= lo) || x > 1e6) {
+                fprintf(stderr, "oneaxis run: %s %s must be a number from %g to 1e6\n", a, v, lo);
+                return -1;
+            }
+            *(mb ? &o->record_max_mb : &o->record_rotate_s) = x;
         } else if (strcmp(a, "--nmea-out") == 0) {
             o->nmea_out_path = v;
         } else if (strcmp(a, "--seconds") == 0) {
@@ -172,6 +200,10 @@ static int parse_opts(int argc, char **argv, run_opts_t *o)
     }
     if (o->uart_path == NULL || o->adc_path == NULL) {
         fprintf(stderr, "oneaxis run: --uart and --adc are required\n%s", run_usage);
+        return -1;
+    }
+    if (o->record_path == NULL && (o->record_max_mb > 0.0 || o->record_rotate_s > 0.0)) {
+        fprintf(stderr, "oneaxis run: --record-max-mb and --record-rotate-s rotate --record FILE, which is not given\n");
         return -1;
     }
 #if !RUN_HAVE_RECORD
@@ -219,11 +251,31 @@ static void run_set_led(void *vctx, int on)
 }
 
 /* ---- the raw record: inputs exactly as received ---- */
-static __attribute__((unused)) void record_write(run_ctx_t *c, const char *buf, size_t len)
+static void record_write(run_ctx_t *c, const char *buf, size_t len)
 {
-    if (fwrite(buf, 1, len, c->record) != len) {
-        c->record_failures++;
+    oa_recorder_add(&c->recorder, buf, len, mono_s());
+}
+
+/* The first lines of every record file: the header, and that it is a live record stamped at
+ * the samples taken so far (so rotated files follow each other in time), which lets the
+ * replay count a last line cut by the power going off instead of refusing the file. */
+static size_t record_preamble(void *vctx, char *buf, size_t cap)
+{
+#if RUN_HAVE_RECORD
+    run_ctx_t *c = vctx;
+    size_t hlen = 0;
+    if (oa_record_header(&c->rec, buf, cap, &hlen) != OA_OK) {
+        return 0;
     }
+    int n = snprintf(buf + hlen, cap - hlen, "%llu M source oneaxis-run\n",
+                     (unsigned long long)c->samples * c->rec.sample_period_us);
+    return n > 0 && (size_t)n < cap - hlen ? hlen + (size_t)n : hlen;
+#else
+    (void)vctx;
+    (void)buf;
+    (void)cap;
+    return 0;
+#endif
 }
 
 static void record_adc(run_ctx_t *c, uint32_t index, uint16_t code)
@@ -231,8 +283,13 @@ static void record_adc(run_ctx_t *c, uint32_t index, uint16_t code)
 #if RUN_HAVE_RECORD
     char buf[OA_RECORD_LINE_MAX];
     size_t len = 0;
-    if (c->record != NULL && oa_record_adc(&c->rec, index, code, buf, sizeof buf, &len) == OA_OK) {
+    if (!c->recording) {
+        return;
+    }
+    if (oa_record_adc(&c->rec, index, code, buf, sizeof buf, &len) == OA_OK) {
         record_write(c, buf, len);
+    } else {
+        c->record_failures++;
     }
 #else
     (void)c;
@@ -247,50 +304,87 @@ static void record_pps(run_ctx_t *c)
 #if RUN_HAVE_RECORD
     char buf[OA_RECORD_LINE_MAX];
     size_t len = 0;
-    if (c->record != NULL && oa_record_pps(&c->rec, c->samples, buf, sizeof buf, &len) == OA_OK) {
+    if (!c->recording) {
+        return;
+    }
+    if (oa_record_pps(&c->rec, c->samples, buf, sizeof buf, &len) == OA_OK) {
         record_write(c, buf, len);
+    } else {
+        c->record_failures++;
     }
 #else
     (void)c;
 #endif
 }
 
-/* The record keeps whole NMEA lines, stamped like the core stamps them: with the number
- * of samples taken before the LF arrived. */
-static void record_byte(run_ctx_t *c, uint8_t byte)
+/* The bytes pending since the last LF as one U record, stamped with the samples taken so far:
+ * the core got them before the next sample, and the replay feeds them before its A record. */
+static void record_uart(run_ctx_t *c)
 {
-    if (c->record == NULL) {
+#if RUN_HAVE_RECORD
+    char buf[OA_RECORD_UART_LINE_MAX];
+    size_t len = 0;
+    if (c->pend_len == 0) {
         return;
     }
-    if (byte == '\n') {
-        size_t len = c->line_len;
-        if (len > 0 && c->line[len - 1] == '\r') {
-            len--;
+    if (oa_record_uart(&c->rec, c->samples, c->pend, c->pend_len, buf, sizeof buf, &len) == OA_OK) {
+        record_write(c, buf, len);
+        c->record_u++;
+    } else {
+        c->record_failures++;
+    }
+#endif
+    c->pend_len = 0;
+}
+
+/* A line that replays as an N record gives the core these very bytes: printable text of
+ * 1..OA_NMEA_LINE_MAX characters, then exactly CR LF (the replay adds CR LF to an N line). */
+static int record_line_is_clean(const uint8_t *b, size_t n)
+{
+    if (n < 3 || n - 2 > OA_NMEA_LINE_MAX || b[n - 2] != '\r' || b[n - 1] != '\n') {
+        return 0;
+    }
+    for (size_t i = 0; i + 2 < n; i++) {
+        if (b[i] < 0x20u || b[i] > 0x7eu) {
+            return 0;
         }
+    }
+    return 1;
+}
+
+/* Every received byte goes into the record, in order, stamped as the core stamps lines: with
+ * the number of samples taken before the LF that ends them. */
+static void record_byte(run_ctx_t *c, uint8_t byte)
+{
+    if (!c->recording) {
+        return;
+    }
+    c->pend[c->pend_len++] = byte;
+    if (byte == '\n') {
 #if RUN_HAVE_RECORD
         char buf[OA_RECORD_LINE_MAX];
         size_t out = 0;
-        if (!c->line_overflow && len > 0 &&
-            oa_record_nmea(&c->rec, c->samples, c->line, len, buf, sizeof buf, &out) == OA_OK) {
+        if (!c->pend_spilled && record_line_is_clean(c->pend, c->pend_len) &&
+            oa_record_nmea(&c->rec, c->samples, (const char *)c->pend, c->pend_len - 2u, buf, sizeof buf, &out) ==
+                OA_OK) {
             record_write(c, buf, out);
-        } else if (len > 0 || c->line_overflow) {
-            c->record_failures++;
+            c->record_n++;
+            c->pend_len = 0;
         }
 #endif
-        c->line_len = 0;
-        c->line_overflow = 0;
+        record_uart(c);
+        c->pend_spilled = 0;
         return;
     }
-    if (c->line_len < sizeof c->line) {
-        c->line[c->line_len++] = (char)byte;
-    } else {
-        c->line_overflow = 1;
+    if (c->pend_len == sizeof c->pend) {
+        record_uart(c); /* a long run of bytes without LF: out in pieces, nothing held back */
+        c->pend_spilled = 1;
     }
 }
 
 static int open_all(run_ctx_t *c, const run_opts_t *o)
 {
-    char err[224];
+    char err[512];
     oa_linux_uart_config_t ucfg;
     oa_linux_uart_default_config(&ucfg);
     ucfg.baud = o->baud;
@@ -346,20 +440,23 @@ static int open_all(run_ctx_t *c, const run_opts_t *o)
         return -1;
     }
     if (o->record_path != NULL) {
-        if ((c->record = fopen(o->record_path, "w")) == NULL) {
-            fprintf(stderr, "oneaxis run: cannot write --record %s (%s)\n", o->record_path, strerror(errno));
-            return -1;
-        }
 #if RUN_HAVE_RECORD
         oa_record_config_t rcfg;
         oa_record_default_config(&rcfg);
         oa_record_init(&c->rec, &rcfg);
-        char hdr[32];
-        size_t hlen = 0;
-        if (oa_record_header(&c->rec, hdr, sizeof hdr, &hlen) == OA_OK) {
-            record_write(c, hdr, hlen);
-        }
 #endif
+        oa_recorder_config_t fcfg = {
+            .path = o->record_path,
+            .max_bytes = (uint64_t)(o->record_max_mb * 1e6),
+            .rotate_s = o->record_rotate_s,
+            .preamble = record_preamble,
+            .preamble_ctx = c,
+        };
+        if (oa_recorder_open(&c->recorder, &fcfg, mono_s(), err, sizeof err) != 0) {
+            fprintf(stderr, "oneaxis run: %s\n", err);
+            return -1;
+        }
+        c->recording = 1;
     }
     return 0;
 }
@@ -381,8 +478,9 @@ static void close_all(run_ctx_t *c)
     if (c->out != NULL && c->out != stdout) {
         fclose(c->out);
     }
-    if (c->record != NULL) {
-        fclose(c->record);
+    if (c->recording) {
+        record_uart(c); /* bytes after the last LF: the core got them too */
+        oa_recorder_close(&c->recorder, mono_s());
     }
 }
 
@@ -412,8 +510,14 @@ static void print_summary(const run_ctx_t *c, double wall_s)
         fprintf(stderr, "run: led line=%s state=%d set_failures=%u\n", c->led.spec, c->led.led_state,
                 c->led.count.set_failures);
     }
-    if (c->record != NULL) {
-        fprintf(stderr, "run: record failures=%u\n", c->record_failures);
+    if (c->recording) {
+        const oa_recorder_counters_t *r = &c->recorder.count;
+        fprintf(stderr,
+                "run: record failures=%u path=%s files=%u rotations=%u reopens=%u hups=%u kept=%u records=%u n=%u u=%u "
+                "bytes=%llu dropped=%u write_failures=%u syncs=%u sync_failures=%u sync_max_ms=%u\n",
+                c->record_failures + r->dropped, c->recorder.cfg.path, r->files, r->rotations, r->reopens, r->hups,
+                r->kept, r->records, c->record_n, c->record_u, (unsigned long long)r->bytes, r->dropped,
+                r->write_failures, r->syncs, r->sync_failures, r->sync_max_ms);
     }
 }
 
@@ -446,6 +550,15 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
     oa_app_start(app);
     double start = mono_s();
     while (!run_stop && (o->seconds <= 0.0 || mono_s() - start < o->seconds)) {
+        if (run_hup) {
+            run_hup = 0;
+            if (c->recording) {
+                oa_recorder_reopen(&c->recorder, mono_s());
+            }
+        }
+        if (c->recording) {
+            oa_recorder_tick(&c->recorder, mono_s()); /* written every 100 ms, on disk every 0.8 s */
+        }
         struct pollfd pfd[4];
         int n = 0;
         pfd[n++] = (struct pollfd){.fd = oa_linux_timer_fd(&c->timer), .events = POLLIN, .revents = 0};
@@ -544,6 +657,8 @@ int oa_cmd_run(int argc, char **argv)
     sa.sa_handler = run_on_signal;
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    sa.sa_handler = run_on_hup;
+    sigaction(SIGHUP, &sa, NULL);
     signal(SIGPIPE, SIG_IGN);
     static run_ctx_t c;
     memset(&c, 0, sizeof c);
