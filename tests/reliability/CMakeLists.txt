@@ -82,3 +82,18 @@ add_test(NAME reliability.gps_speed
   COMMAND ${OA_REL_GLITCH} --work ${OA_REL_WORK}/gps-speed --case pgrmv-huge --case rmc-fast --case spike)
 set_tests_properties(reliability.gps_time reliability.gps_speed PROPERTIES FIXTURES_REQUIRED reliability_clean
   LABELS reliability TIMEOUT 120 PASS_REGULAR_EXPRESSION "gps-glitch: 3 passed, 0 failed")
+
+# Issue 14 item 9: the logger keeps what it recorded. `oneaxis run --record` live on a pty
+# (run_record.py): kill -9 at seeded random moments and every byte prefix of the records
+# replay strictly to their last whole record; SIGHUP after a rename starts a new file;
+# --record-max-mb / --record-rotate-s rotate; CR CR LF and garbage lines replay to the live
+# core's counts and serial bytes. Needs the firmware core (oneaxis run).
+if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
+  foreach(case kill9 sighup rotate crcrlf garbage)
+    add_test(NAME reliability.run_record.${case}
+      COMMAND ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/run_record.py --oneaxis $<TARGET_FILE:oneaxis>
+              --work ${OA_REL_WORK}/run-record --case ${case})
+    set_tests_properties(reliability.run_record.${case} PROPERTIES LABELS "reliability;linux" TIMEOUT 120
+      PASS_REGULAR_EXPRESSION "run-record: 1 passed, 0 failed")
+  endforeach()
+endif()
