@@ -241,6 +241,90 @@ size_t oa_sentence_encode_dr_gst(oa_sentence_t *enc, const oa_sentence_dr_t *dr,
     return finish(enc, buf, p);
 }
 
+static bool nav_args_ok(oa_sentence_t *enc, const oa_sentence_nav_t *nav, const char *buf, size_t cap)
+{
+    if (nav == NULL || buf == NULL || cap < OA_SENTENCE_BUF_SIZE) {
+        count_one(&enc->rejected_calls);
+        return false;
+    }
+    return true;
+}
+
+/* The mode a sentence can claim: no position is no solution, whatever the caller said. */
+static char nav_mode(const oa_sentence_nav_t *nav)
+{
+    if (!nav->have_pos || (nav->mode != 'A' && nav->mode != 'E')) {
+        return 'N';
+    }
+    return nav->mode;
+}
+
+/* |speed| x num / den, in units of 0.01, clamped to 0..999999 (9999.99) and counted. */
+static char *put_speed(oa_sentence_t *enc, char *p, oa_q32_t speed_mps, int64_t num, int64_t den)
+{
+    uint32_t fl = 0, status = 0;
+    oa_q32_t v = oa_q32_div_int(oa_q32_mul_int(oa_q32_abs(speed_mps), num, &fl), den, &fl);
+    int64_t f = fl != 0u ? 999999 : to_field(enc, v, 2u, 0, 999999, &status);
+    if (fl != 0u) {
+        count_one(&enc->clamped_fields);
+    }
+    return put_fixed(p, f, 2u);
+}
+
+static char *put_course(oa_sentence_t *enc, char *p, const oa_sentence_nav_t *nav)
+{
+    uint32_t status = 0;
+    if (nav->have_course) {
+        p = put_fixed(p, to_field(enc, nav->course_deg, 1u, 0, 3600, &status), 1u);
+    }
+    return p;
+}
+
+size_t oa_sentence_encode_rmc(oa_sentence_t *enc, const oa_sentence_nav_t *nav, char *buf, size_t cap)
+{
+    if (enc == NULL || !nav_args_ok(enc, nav, buf, cap)) {
+        return 0;
+    }
+    char mode = nav_mode(nav);
+    char *p = put_text(buf, "$INRMC,");
+    p = put_utc(enc, p, nav->utc_ms);
+    p = put_text(p, mode == 'N' ? ",V," : ",A,");
+    if (nav->have_pos) {
+        p = put_angle(enc, p, nav->lat_ndeg, 90, 2u, 'N', 'S');
+        *p++ = ',';
+        p = put_angle(enc, p, nav->lon_ndeg, 180, 3u, 'E', 'W');
+    } else {
+        p = put_text(p, ",,,");
+    }
+    *p++ = ',';
+    p = put_speed(enc, p, nav->speed_mps, 900, 463); /* knots: x 3600 / 1852 */
+    *p++ = ',';
+    p = put_course(enc, p, nav);
+    *p++ = ',';
+    if (nav->date_ddmmyy <= 311299u) {
+        p = put_uint(p, nav->date_ddmmyy, 6u);
+    }
+    p = put_text(p, ",,,");
+    *p++ = mode;
+    return finish(enc, buf, p);
+}
+
+size_t oa_sentence_encode_vtg(oa_sentence_t *enc, const oa_sentence_nav_t *nav, char *buf, size_t cap)
+{
+    if (enc == NULL || !nav_args_ok(enc, nav, buf, cap)) {
+        return 0;
+    }
+    char *p = put_text(buf, "$INVTG,");
+    p = put_course(enc, p, nav);
+    p = put_text(p, ",T,,M,");
+    p = put_speed(enc, p, nav->speed_mps, 900, 463);
+    p = put_text(p, ",N,");
+    p = put_speed(enc, p, nav->speed_mps, 18, 5); /* km/h: x 3.6 */
+    p = put_text(p, ",K,");
+    *p++ = nav_mode(nav);
+    return finish(enc, buf, p);
+}
+
 void oa_sentence_default_config(oa_sentence_config_t *cfg)
 {
     if (cfg == NULL) {

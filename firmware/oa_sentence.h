@@ -79,6 +79,28 @@ size_t oa_sentence_encode_dr_gga(oa_sentence_t *enc, const oa_sentence_dr_t *dr,
  * semi-axes and the latitude and longitude errors; the RMS and altitude fields empty. */
 size_t oa_sentence_encode_dr_gst(oa_sentence_t *enc, const oa_sentence_dr_t *dr, char *buf, size_t cap);
 
+/* The corrected solution for a navigation daemon (gpsd) as standard sentences. */
+typedef struct {
+    uint32_t utc_ms;      /* time of day, ms; UINT32_MAX: unknown (empty) */
+    uint32_t date_ddmmyy; /* the receiver's date as ddmmyy; UINT32_MAX: unknown (empty) */
+    bool have_pos;        /* lat/lon hold a position (the dead reckoner's, tied to the last fix) */
+    int64_t lat_ndeg;
+    int64_t lon_ndeg;
+    oa_q32_t speed_mps;   /* the corrected along-track speed; its magnitude is sent */
+    bool have_course;
+    oa_q32_t course_deg;  /* course over ground of the last fix, 0..360 */
+    char mode;            /* 'A' GPS-aided, 'E' dead reckoning (coasting), 'N' no solution */
+} oa_sentence_nav_t;
+
+/* $INRMC,hhmmss.ss,A,ddmm.mmmmm,N,dddmm.mmmmm,E,k.kk,c.c,ddmmyy,,,M*hh: status A with the
+ * mode (NMEA 2.3 field 12) A or E, V with mode N (no position or mode 'N'); speed in knots
+ * (2 decimals, clamped at 9999.99 and counted). Same buffer and return rules as
+ * oa_sentence_encode. */
+size_t oa_sentence_encode_rmc(oa_sentence_t *enc, const oa_sentence_nav_t *nav, char *buf, size_t cap);
+
+/* $INVTG,c.c,T,,M,k.kk,N,k.kk,K,M*hh: course true, speed in knots and km/h, the mode. */
+size_t oa_sentence_encode_vtg(oa_sentence_t *enc, const oa_sentence_nav_t *nav, char *buf, size_t cap);
+
 /* The NMEA checksum: XOR of the bytes strictly between '$' and '*' (data, len bytes). */
 uint8_t oa_sentence_checksum(const char *data, size_t len);
 

@@ -346,6 +346,71 @@ static void test_dr_sentences(void **state)
     assert_int_equal(enc.rejected_calls, refused + 2u);
 }
 
+/* The corrected solution for gpsd: $INRMC / $INVTG fields, knots and km/h, the mode letter,
+ * no position = status V / mode N, widest values inside 82 characters, clamps counted. */
+static void test_nav_sentences(void **state)
+{
+    (void)state;
+    oa_sentence_t enc = make_encoder(2);
+    oa_sentence_nav_t nav;
+    memset(&nav, 0, sizeof nav);
+    nav.utc_ms = 12307000u;
+    nav.date_ddmmyy = 140502u;
+    nav.have_pos = true;
+    nav.lat_ndeg = 23003025833LL;
+    nav.lon_ndeg = 120220683333LL;
+    nav.speed_mps = OA_Q32_FROM_INT(10); /* 19.438 kn, 36 km/h */
+    nav.have_course = true;
+    nav.course_deg = dec(2749, 1);
+    nav.mode = 'A';
+    char buf[OA_SENTENCE_BUF_SIZE];
+    size_t len = oa_sentence_encode_rmc(&enc, &nav, buf, sizeof buf);
+    assert_checksum_valid(buf, len);
+    assert_memory_equal(buf, "$INRMC,032507.00,A,2300.18155,N,12013.24100,E,19.44,274.9,140502,,,A*", strlen("$INRMC,032507.00,A,2300.18155,N,12013.24100,E,19.44,274.9,140502,,,A*"));
+    len = oa_sentence_encode_vtg(&enc, &nav, buf, sizeof buf);
+    assert_checksum_valid(buf, len);
+    assert_memory_equal(buf, "$INVTG,274.9,T,,M,19.44,N,36.00,K,A*", strlen("$INVTG,274.9,T,,M,19.44,N,36.00,K,A*"));
+    /* coasting: dead reckoning; a reversing car's speed is sent as its magnitude */
+    nav.mode = 'E';
+    nav.speed_mps = -OA_Q32_FROM_INT(10);
+    len = oa_sentence_encode_rmc(&enc, &nav, buf, sizeof buf);
+    assert_memory_equal(buf, "$INRMC,032507.00,A,2300.18155,N,12013.24100,E,19.44,274.9,140502,,,E*", strlen("$INRMC,032507.00,A,2300.18155,N,12013.24100,E,19.44,274.9,140502,,,E*"));
+    /* no position yet, no time, no date, no course: status V, mode N, empty fields */
+    memset(&nav, 0, sizeof nav);
+    nav.utc_ms = UINT32_MAX;
+    nav.date_ddmmyy = UINT32_MAX;
+    nav.mode = 'A';
+    len = oa_sentence_encode_rmc(&enc, &nav, buf, sizeof buf);
+    assert_checksum_valid(buf, len);
+    assert_memory_equal(buf, "$INRMC,,V,,,,,0.00,,,,,N*", strlen("$INRMC,,V,,,,,0.00,,,,,N*"));
+    len = oa_sentence_encode_vtg(&enc, &nav, buf, sizeof buf);
+    assert_memory_equal(buf, "$INVTG,,T,,M,0.00,N,0.00,K,N*", strlen("$INVTG,,T,,M,0.00,N,0.00,K,N*"));
+    /* the widest: clamped speed (counted), 359.9 deg, south-west, 23:59:59.99 */
+    uint32_t clamped = enc.clamped_fields;
+    nav.utc_ms = 86399999u;
+    nav.date_ddmmyy = 311299u;
+    nav.have_pos = true;
+    nav.lat_ndeg = -89999999000LL;
+    nav.lon_ndeg = -179999999000LL;
+    nav.speed_mps = OA_Q32_FROM_INT(1000000);
+    nav.have_course = true;
+    nav.course_deg = dec(3599, 1);
+    nav.mode = 'E';
+    len = oa_sentence_encode_rmc(&enc, &nav, buf, sizeof buf);
+    assert_checksum_valid(buf, len);
+    assert_true(len <= 82u);
+    assert_memory_equal(buf, "$INRMC,235959.99,A,8959.99994,S,17959.99994,W,9999.99,359.9,311299,,,E*", strlen("$INRMC,235959.99,A,8959.99994,S,17959.99994,W,9999.99,359.9,311299,,,E*"));
+    assert_int_equal(enc.clamped_fields, clamped + 1u);
+    len = oa_sentence_encode_vtg(&enc, &nav, buf, sizeof buf);
+    assert_true(len <= 82u);
+    assert_memory_equal(buf, "$INVTG,359.9,T,,M,9999.99,N,9999.99,K,E*", strlen("$INVTG,359.9,T,,M,9999.99,N,9999.99,K,E*"));
+    assert_int_equal(enc.clamped_fields, clamped + 3u);
+    uint32_t refused = enc.rejected_calls;
+    assert_int_equal(oa_sentence_encode_rmc(&enc, NULL, buf, sizeof buf), 0);
+    assert_int_equal(oa_sentence_encode_vtg(&enc, &nav, buf, 10), 0);
+    assert_int_equal(enc.rejected_calls, refused + 2u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -360,6 +425,7 @@ int main(void)
         cmocka_unit_test(test_checksum_of_a_published_sentence),
         cmocka_unit_test(test_rate_schedule),
         cmocka_unit_test(test_dr_sentences),
+        cmocka_unit_test(test_nav_sentences),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
