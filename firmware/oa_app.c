@@ -204,6 +204,26 @@ static void send_outputs(oa_app_t *app, uint32_t tick)
     }
 }
 
+/* The status LED: off before the first GPS epoch, solid while GPS-aided, blinking at 1 Hz
+ * (half a second on) while coasting. set_led is called only when the state changes. */
+static void led_step(oa_app_t *app, uint32_t tick)
+{
+    const oa_solution_t *sol = &app->solution;
+    uint32_t half_s = app->cfg.nav.sample_rate_hz > 1u ? app->cfg.nav.sample_rate_hz / 2u : 1u;
+    uint8_t on = 0;
+    if (sol->epochs == 0u) {
+        on = 0;
+    } else if ((sol->status & OA_STATUS_GPS_VALID) != 0u) {
+        on = 1;
+    } else {
+        on = (tick / half_s) % 2u == 0u ? 1u : 0u;
+    }
+    if (on != app->led_state) {
+        app->led_state = on;
+        app->cfg.hal.set_led(app->cfg.hal.ctx, on);
+    }
+}
+
 #if OA_WITH_DR
 /* The dead-reckoned position: each epoch the navigator took becomes the fix (tied to the INS
  * distance at its obs_tick); every sample advances it; while coasting, once a second, it goes
@@ -220,8 +240,9 @@ static void dr_step(oa_app_t *app, uint32_t tick)
             app->dr_satellites = obs->satellites;
         }
     }
-    if (oa_dr_update(&app->dr, sol->distance_m, sol->distance_sigma_m) != OA_OK ||
-        (sol->status & OA_STATUS_COASTING) == 0u || tick % app->cfg.nav.sample_rate_hz != 0u) {
+    if (oa_dr_update(&app->dr, sol->distance_m, sol->distance_sigma_m) != OA_OK || app->cfg.dr_output != 1u ||
+        app->cfg.serial_enabled == 0u || (sol->status & OA_STATUS_COASTING) == 0u ||
+        tick % app->cfg.nav.sample_rate_hz != 0u) {
         return;
     }
     oa_sentence_dr_t pos;
@@ -444,8 +465,11 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
     }
 #endif
     send_outputs(app, tick);
+    if (app->cfg.hal.set_led != NULL) {
+        led_step(app, tick);
+    }
 #if OA_WITH_DR
-    if (app->cfg.dr_output != 0u && app->cfg.serial_enabled != 0u) {
+    if (app->cfg.dr_output != 0u) {
         dr_step(app, tick);
     }
 #endif
@@ -589,6 +613,7 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
 {
     memset(app, 0, sizeof *app);
     app->cfg = *cfg;
+    app->led_state = 2u; /* the first solution sets the LED, whatever it was left at */
     oa_err_t err;
     oa_ring_config_t ring;
     ring.buffer = app->uart_buf;

@@ -117,6 +117,8 @@ typedef struct {
     uint8_t receiver_setup;     /* 1: oa_app_start sends the Garmin set-up sentences (default 1) */
     uint8_t dr_output;          /* 1: while coasting, the dead-reckoned position once a second on
                                  * serial_write as $INGGA (quality 6) and $INGST (its 1 sigma);
+                                 * 2: the dead reckoner runs (app->dr) and prints nothing, for a
+                                 * host that formats the position itself (oneaxis run --gps-pty);
                                  * needs OA_WITH_DR (default 0) */
 } oa_app_config_t;
 
@@ -201,6 +203,7 @@ typedef struct {
 #if OA_WITH_DR
     oa_dr_t dr;                 /* the dead reckoner (dr_output) */
     oa_q32_t dr_alt_m;          /* altitude and satellites of the fix it reckons from */
+    uint8_t led_state;          /* what set_led was last told: 0 off, 1 on, 2 not yet */
     uint8_t dr_have_alt;
     uint8_t dr_satellites;
 #endif
