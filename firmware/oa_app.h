@@ -199,11 +199,11 @@ typedef struct {
     oa_gps_obs_t last_obs;      /* the last epoch closed (for the time of day) */
     uint8_t have_obs;
     uint8_t obs_pending;        /* an epoch was applied since the last sample's solution */
+    uint8_t led_state;          /* what set_led was last told: 0 off, 1 on, 2 not yet */
     oa_solution_t solution;     /* the last sample's solution */
 #if OA_WITH_DR
     oa_dr_t dr;                 /* the dead reckoner (dr_output) */
     oa_q32_t dr_alt_m;          /* altitude and satellites of the fix it reckons from */
-    uint8_t led_state;          /* what set_led was last told: 0 off, 1 on, 2 not yet */
     uint8_t dr_have_alt;
     uint8_t dr_satellites;
 #endif

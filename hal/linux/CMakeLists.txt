@@ -4,7 +4,7 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod)
 add_library(oa_hal_linux STATIC
-  oa_linux_uart.c oa_linux_can.c oa_linux_gpio.c oa_linux_timer.c oa_linux_iio.c)
+  oa_linux_uart.c oa_linux_can.c oa_linux_gpio.c oa_linux_timer.c oa_linux_iio.c oa_linux_pty.c)
 target_include_directories(oa_hal_linux PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(oa_hal_linux PUBLIC oa_core PkgConfig::GPIOD)
 target_compile_definitions(oa_hal_linux PRIVATE _GNU_SOURCE)

@@ -22,9 +22,11 @@
 #include <time.h>
 
 #include "oa_config.h"
+#include "oa_sentence.h"
 #include "oa_linux_can.h"
 #include "oa_linux_gpio.h"
 #include "oa_linux_iio.h"
+#include "oa_linux_pty.h"
 #include "oa_linux_timer.h"
 #include "oa_linux_uart.h"
 #include "lib_recorder.h"
@@ -44,7 +46,8 @@ int oa_cmd_run(int argc, char **argv);
 static const char run_usage[] =
     "usage: oneaxis run --uart DEV [--baud N] --adc IIO_PATH [--can IFACE] [--pps CHIP:LINE]\n"
     "                   [--led CHIP:LINE] [--record FILE [--record-max-mb MB] [--record-rotate-s S]]\n"
-    "                   [--nmea-out FILE] [--seconds S] [--dead-reckon] [--vehicle car|ultralight|thesis]\n"
+    "                   [--gps-pty PATH] [--nmea-out FILE] [--seconds S] [--dead-reckon]\n"
+    "                   [--vehicle car|ultralight|thesis]\n"
     "\n"
     "  --vehicle V       the estimator: the vehicle filter tuned for a car (default) or an\n"
     "                    ultralight, or the thesis' baseline (window LS every 3 s)\n"
@@ -53,7 +56,9 @@ static const char run_usage[] =
     "  --adc IIO_PATH    the accelerometer channel, e.g. /sys/bus/iio/devices/iio:device0/in_voltage0_raw\n"
     "  --can IFACE       send the CAN frames on this SocketCAN interface (absent/down: counted, retried)\n"
     "  --pps CHIP:LINE   GPS PPS as a GPIO input (rising edges, kernel-timestamped)\n"
-    "  --led CHIP:LINE   status LED as a GPIO output\n"
+    "  --led CHIP:LINE   status LED as a GPIO output: solid = GPS-aided, blinking = coasting\n"
+    "  --gps-pty PATH    a pty for gpsd (PATH -> /dev/pts/N; gpsd -b PATH): every receiver line,\n"
+    "                    and once a second the corrected solution as $INRMC/$INVTG\n"
     "  --record FILE     raw record of every input received (replayable: oneaxis replay FILE); on disk\n"
     "                    within 1 s, an existing FILE is renamed aside (FILE.<UTC>), SIGHUP reopens it\n"
     "  --record-max-mb MB   rotate the record before it exceeds MB megabytes (1e6 bytes; 0.001 ..)\n"
@@ -89,6 +94,7 @@ typedef struct {
     double record_max_mb;    /* --record-max-mb: 0 = no size rotation */
     double record_rotate_s;  /* --record-rotate-s: 0 = no age rotation */
     const char *nmea_out_path;
+    const char *gps_pty_path; /* --gps-pty: the symlink gpsd opens */
     double seconds;
     int dead_reckon;
     oa_vehicle_t vehicle;   /* --vehicle: the estimator profile (default car) */
@@ -117,7 +123,18 @@ typedef struct {
      * else (CR CR LF, NUL, 8-bit, no CR, longer than a U record) U records of exactly those bytes */
     uint8_t pend[OA_RECORD_UART_MAX];
     size_t pend_len;
-    int pend_spilled; /* part of this line already went out as a U record */
+    int pend_spilled; /* part of this line already went out (a U record, to the pty) */
+    /* --gps-pty: the receiver's bytes and $INRMC/$INVTG for gpsd */
+    int have_gpspty;
+    oa_linux_pty_t gpspty;
+    oa_sentence_t nav_enc;
+    char nav_buf[4 * OA_SENTENCE_BUF_SIZE]; /* ours, waiting for the receiver's line to end */
+    size_t nav_len;
+    uint32_t rmc_date;     /* ddmmyy of the receiver's last valid RMC; UINT32_MAX none yet */
+    uint32_t nav_sentences, nav_coasting, nav_dropped;
+#if ONEAXIS_HAVE_OA_APP
+    oa_app_t *app;
+#endif
 #if RUN_HAVE_RECORD
     oa_record_t rec;
 #endif
@@ -184,6 +201,8 @@ static int parse_opts(int argc, char **argv, run_opts_t *o)
                 return -1;
             }
             *(mb ? &o->record_max_mb : &o->record_rotate_s) = x;
+        } else if (strcmp(a, "--gps-pty") == 0) {
+            o->gps_pty_path = v;
         } else if (strcmp(a, "--nmea-out") == 0) {
             o->nmea_out_path = v;
         } else if (strcmp(a, "--seconds") == 0) {
@@ -324,7 +343,7 @@ static void record_uart(run_ctx_t *c)
 #if RUN_HAVE_RECORD
     char buf[OA_RECORD_UART_LINE_MAX];
     size_t len = 0;
-    if (c->pend_len == 0) {
+    if (c->pend_len == 0 || !c->recording) {
         return;
     }
     if (oa_record_uart(&c->rec, c->samples, c->pend, c->pend_len, buf, sizeof buf, &len) == OA_OK) {
@@ -333,8 +352,9 @@ static void record_uart(run_ctx_t *c)
     } else {
         c->record_failures++;
     }
+#else
+    (void)c;
 #endif
-    c->pend_len = 0;
 }
 
 /* A line that replays as an N record gives the core these very bytes: printable text of
@@ -352,35 +372,146 @@ static int record_line_is_clean(const uint8_t *b, size_t n)
     return 1;
 }
 
-/* Every received byte goes into the record, in order, stamped as the core stamps lines: with
- * the number of samples taken before the LF that ends them. */
-static void record_byte(run_ctx_t *c, uint8_t byte)
+/* The receiver's date (ddmmyy) from a clean RMC line with a valid checksum, for $INRMC. */
+static void note_rmc_date(run_ctx_t *c, const uint8_t *b, size_t n)
 {
-    if (!c->recording) {
+    if (n < 12 || b[0] != '$' || memcmp(b + 3, "RMC,", 4) != 0) {
         return;
     }
-    c->pend[c->pend_len++] = byte;
-    if (byte == '\n') {
+    const uint8_t *star = memchr(b, '*', n);
+    if (star == NULL || (size_t)(star - b) + 3u > n) {
+        return;
+    }
+    char hex[3] = {(char)star[1], (char)star[2], '\0'};
+    char *end = NULL;
+    unsigned long given = strtoul(hex, &end, 16);
+    if (*end != '\0' || given != oa_sentence_checksum((const char *)b + 1, (size_t)(star - b) - 1u)) {
+        return;
+    }
+    /* field 9 (from 0 at "$..RMC") is ddmmyy */
+    const uint8_t *f = b;
+    for (int k = 0; k < 9 && f != NULL; k++) {
+        f = memchr(f, ',', (size_t)(star - f));
+        f = f != NULL ? f + 1 : NULL;
+    }
+    if (f == NULL || star - f < 6) {
+        return;
+    }
+    uint32_t date = 0;
+    for (int i = 0; i < 6; i++) {
+        if (f[i] < '0' || f[i] > '9') {
+            return;
+        }
+        date = date * 10u + (uint32_t)(f[i] - '0');
+    }
+    if (f[6] == ',' || f + 6 == star) {
+        c->rmc_date = date;
+    }
+}
+
+static void gps_pty_flush_nav(run_ctx_t *c);
+
+/* The pending bytes are complete (a line up to its LF, or 256 bytes without one): into the
+ * record, then to the gpsd pty, in the order received. */
+static void chunk_out(run_ctx_t *c, int line_end)
+{
 #if RUN_HAVE_RECORD
-        char buf[OA_RECORD_LINE_MAX];
-        size_t out = 0;
-        if (!c->pend_spilled && record_line_is_clean(c->pend, c->pend_len) &&
+    char buf[OA_RECORD_LINE_MAX];
+    size_t out = 0;
+    int clean = line_end && !c->pend_spilled && record_line_is_clean(c->pend, c->pend_len);
+    if (c->recording) {
+        if (clean &&
             oa_record_nmea(&c->rec, c->samples, (const char *)c->pend, c->pend_len - 2u, buf, sizeof buf, &out) ==
                 OA_OK) {
             record_write(c, buf, out);
             c->record_n++;
-            c->pend_len = 0;
+        } else {
+            record_uart(c);
         }
-#endif
-        record_uart(c);
-        c->pend_spilled = 0;
-        return;
     }
-    if (c->pend_len == sizeof c->pend) {
-        record_uart(c); /* a long run of bytes without LF: out in pieces, nothing held back */
-        c->pend_spilled = 1;
+#else
+    int clean = 0;
+#endif
+    if (c->have_gpspty) {
+        oa_linux_pty_write(&c->gpspty, c->pend, c->pend_len);
+        if (clean) {
+            note_rmc_date(c, c->pend, c->pend_len - 2u);
+        }
+    }
+    c->pend_len = 0;
+    c->pend_spilled = !line_end;
+    if (line_end && c->have_gpspty) {
+        gps_pty_flush_nav(c); /* our sentences go between the receiver's lines, never inside one */
     }
 }
+
+/* Every received byte goes into the record and to the gpsd pty, in order; the record stamps
+ * it as the core stamps lines: with the number of samples taken before the LF that ends it. */
+static void rx_byte(run_ctx_t *c, uint8_t byte)
+{
+    if (!c->recording && !c->have_gpspty) {
+        return;
+    }
+    c->pend[c->pend_len++] = byte;
+    if (byte == '\n') {
+        chunk_out(c, 1);
+    } else if (c->pend_len == sizeof c->pend) {
+        chunk_out(c, 0); /* a long run of bytes without LF: out in pieces, nothing held back */
+    }
+}
+
+/* ---- gpsd beside oneaxis: the corrected solution as $INRMC / $INVTG once a second ---- */
+static void gps_pty_flush_nav(run_ctx_t *c)
+{
+    if (c->nav_len > 0 && !c->pend_spilled) {
+        oa_linux_pty_write(&c->gpspty, (const uint8_t *)c->nav_buf, c->nav_len);
+        c->nav_len = 0;
+    }
+}
+
+#if ONEAXIS_HAVE_OA_APP
+static void run_on_solution(void *vctx, const oa_solution_t *sol, const struct oa_gps_obs *gps)
+{
+    run_ctx_t *c = vctx;
+    (void)gps;
+    if (c->app == NULL || sol->tick == 0u || (sol->tick - 1u) % OA_SAMPLE_RATE_HZ != 0u) {
+        return;
+    }
+    oa_sentence_nav_t nav;
+    memset(&nav, 0, sizeof nav);
+    nav.utc_ms = sol->utc_ms;
+    nav.date_ddmmyy = c->rmc_date;
+#if OA_WITH_DR
+    nav.have_pos = c->app->dr.have_fix;
+    nav.lat_ndeg = c->app->dr.lat_ndeg;
+    nav.lon_ndeg = c->app->dr.lon_ndeg;
+    nav.have_course = c->app->dr.have_course;
+    nav.course_deg = c->app->dr.course_deg;
+#endif
+    nav.speed_mps = sol->speed_mps;
+    nav.mode = (sol->status & OA_STATUS_GPS_VALID) != 0u ? 'A' : sol->epochs > 0u ? 'E' : 'N';
+    char buf[OA_SENTENCE_BUF_SIZE];
+    size_t n = oa_sentence_encode_rmc(&c->nav_enc, &nav, buf, sizeof buf);
+    size_t m = 0;
+    if (n > 0 && n + c->nav_len <= sizeof c->nav_buf) {
+        memcpy(c->nav_buf + c->nav_len, buf, n);
+        c->nav_len += n;
+        m++;
+    }
+    n = oa_sentence_encode_vtg(&c->nav_enc, &nav, buf, sizeof buf);
+    if (n > 0 && n + c->nav_len <= sizeof c->nav_buf) {
+        memcpy(c->nav_buf + c->nav_len, buf, n);
+        c->nav_len += n;
+        m++;
+    }
+    c->nav_sentences += (uint32_t)m;
+    c->nav_coasting += nav.mode == 'E' ? (uint32_t)m : 0u;
+    if (m < 2) {
+        c->nav_dropped += 2u - (uint32_t)m; /* a receiver line without LF for over two seconds */
+    }
+    gps_pty_flush_nav(c);
+}
+#endif
 
 static int open_all(run_ctx_t *c, const run_opts_t *o)
 {
@@ -434,6 +565,17 @@ static int open_all(run_ctx_t *c, const run_opts_t *o)
         }
         c->have_led = 1;
     }
+    if (o->gps_pty_path != NULL) {
+        if (oa_linux_pty_open(&c->gpspty, o->gps_pty_path, err, sizeof err) != OA_OK) {
+            fprintf(stderr, "oneaxis run: %s\n", err);
+            return -1;
+        }
+        c->have_gpspty = 1;
+        c->rmc_date = UINT32_MAX;
+        oa_sentence_config_t scfg;
+        oa_sentence_default_config(&scfg);
+        (void)oa_sentence_init(&c->nav_enc, &scfg);
+    }
     c->out = stdout;
     if (o->nmea_out_path != NULL && (c->out = fopen(o->nmea_out_path, "w")) == NULL) {
         fprintf(stderr, "oneaxis run: cannot write --nmea-out %s (%s)\n", o->nmea_out_path, strerror(errno));
@@ -461,6 +603,18 @@ static int open_all(run_ctx_t *c, const run_opts_t *o)
     return 0;
 }
 
+/* The bytes after the last LF (the core got them too) into the record and the pty, and the
+ * record flushed, synced and closed: before the summary, so it counts them. Idempotent. */
+static void run_finish_streams(run_ctx_t *c)
+{
+    if (c->pend_len > 0) {
+        chunk_out(c, 0);
+    }
+    if (c->recording && c->recorder.fd >= 0) {
+        oa_recorder_close(&c->recorder, mono_s());
+    }
+}
+
 static void close_all(run_ctx_t *c)
 {
     oa_linux_uart_close(&c->uart);
@@ -478,9 +632,9 @@ static void close_all(run_ctx_t *c)
     if (c->out != NULL && c->out != stdout) {
         fclose(c->out);
     }
-    if (c->recording) {
-        record_uart(c); /* bytes after the last LF: the core got them too */
-        oa_recorder_close(&c->recorder, mono_s());
+    run_finish_streams(c);
+    if (c->have_gpspty) {
+        oa_linux_pty_close(&c->gpspty);
     }
 }
 
@@ -509,6 +663,14 @@ static void print_summary(const run_ctx_t *c, double wall_s)
     if (c->have_led) {
         fprintf(stderr, "run: led line=%s state=%d set_failures=%u\n", c->led.spec, c->led.led_state,
                 c->led.count.set_failures);
+    }
+    if (c->have_gpspty) {
+        const oa_linux_pty_counters_t *g = &c->gpspty.count;
+        fprintf(stderr,
+                "run: gps_pty link=%s slave=%s tx_bytes=%u sentences=%u coasting=%u dropped_bytes=%u overflows=%u "
+                "rx_bytes=%u write_failures=%u nav_dropped=%u\n",
+                c->gpspty.link, c->gpspty.slave_name, g->tx_bytes, c->nav_sentences, c->nav_coasting,
+                g->dropped_bytes, g->overflows, g->rx_bytes, g->write_failures, c->nav_dropped);
     }
     if (c->recording) {
         const oa_recorder_counters_t *r = &c->recorder.count;
@@ -540,6 +702,12 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
     cfg.hal.can_send = c->have_can ? run_can_send : NULL;
     cfg.hal.set_led = c->have_led ? run_set_led : NULL;
     cfg.dr_output = o->dead_reckon ? 1u : 0u;
+    if (c->have_gpspty) {
+        cfg.hal.on_solution = run_on_solution;
+        if (!o->dead_reckon) {
+            cfg.dr_output = 2u; /* the reckoner runs for $INRMC, the serial output stays as it was */
+        }
+    }
     oa_app_vehicle_config(&cfg, o->vehicle);
     oa_app_t *app = calloc(1, sizeof *app);
     if (app == NULL || oa_app_init(app, &cfg) != OA_OK) {
@@ -547,6 +715,7 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
         free(app);
         return 1;
     }
+    c->app = app;
     oa_app_start(app);
     double start = mono_s();
     while (!run_stop && (o->seconds <= 0.0 || mono_s() - start < o->seconds)) {
@@ -559,10 +728,10 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
         if (c->recording) {
             oa_recorder_tick(&c->recorder, mono_s()); /* written every 100 ms, on disk every 0.8 s */
         }
-        struct pollfd pfd[4];
+        struct pollfd pfd[5];
         int n = 0;
         pfd[n++] = (struct pollfd){.fd = oa_linux_timer_fd(&c->timer), .events = POLLIN, .revents = 0};
-        int uart_slot = -1, pps_slot = -1, can_slot = -1;
+        int uart_slot = -1, pps_slot = -1, can_slot = -1, pty_slot = -1;
         if (oa_linux_uart_fd(&c->uart) >= 0) {
             uart_slot = n;
             pfd[n++] = (struct pollfd){.fd = oa_linux_uart_fd(&c->uart), .events = POLLIN, .revents = 0};
@@ -575,6 +744,10 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
             can_slot = n;
             pfd[n++] = (struct pollfd){.fd = oa_linux_can_fd(&c->can), .events = POLLIN, .revents = 0};
         }
+        if (c->have_gpspty) {
+            pty_slot = n;
+            pfd[n++] = (struct pollfd){.fd = oa_linux_pty_fd(&c->gpspty), .events = POLLIN, .revents = 0};
+        }
         /* 100 ms at most, so a vanished UART is retried even when nothing else happens. */
         int ready = poll(pfd, (nfds_t)n, 100);
         if (ready < 0) {
@@ -585,7 +758,7 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
             int got = oa_linux_uart_read(&c->uart, buf, sizeof buf);
             for (int i = 0; i < got; i++) {
                 oa_app_isr_uart_rx(app, buf[i]);
-                record_byte(c, buf[i]);
+                rx_byte(c, buf[i]);
             }
             /* Bytes before the next sample: the core's timing rule (oa_app.h). */
             run_poll_core(app);
@@ -597,6 +770,9 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
                 record_pps(c);
                 oa_app_isr_pps(app);
             }
+        }
+        if (pty_slot >= 0 && pfd[pty_slot].revents != 0) {
+            oa_linux_pty_drain(&c->gpspty); /* gpsd's probes: not for the core's receiver */
         }
         if (can_slot >= 0 && pfd[can_slot].revents != 0) {
             oa_linux_can_poll(&c->can);
@@ -625,7 +801,9 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
             "sentences_rejected=%u can_send_failures=%u\n",
             k->samples, k->epochs, k->pps_marks, k->uart_overruns, k->adc_overruns, k->lines_rejected,
             k->sentences_rejected, k->can_send_failures);
+    run_finish_streams(c);
     print_summary(c, mono_s() - start);
+    c->app = NULL;
     free(app);
     return 0;
 }
@@ -637,7 +815,7 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
     (void)run_gps_write;
     (void)run_can_send;
     (void)run_set_led;
-    (void)record_byte;
+    (void)rx_byte;
     (void)record_adc;
     print_summary(c, 0.0);
     fprintf(stderr, "oneaxis run: this build has no firmware core to run (firmware/oa_app.c is missing)\n");
