@@ -87,9 +87,10 @@ set_tests_properties(reliability.gps_time reliability.gps_speed PROPERTIES FIXTU
 # (run_record.py): kill -9 at seeded random moments and every byte prefix of the records
 # replay strictly to their last whole record; SIGHUP after a rename starts a new file;
 # --record-max-mb / --record-rotate-s rotate; CR CR LF and garbage lines replay to the live
-# core's counts and serial bytes. Needs the firmware core (oneaxis run).
+# core's counts and serial bytes; a file size limit (a full disk) loses nothing once lifted.
+# Needs the firmware core (oneaxis run).
 if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
-  foreach(case kill9 sighup rotate crcrlf garbage)
+  foreach(case kill9 sighup rotate crcrlf garbage diskfull)
     add_test(NAME reliability.run_record.${case}
       COMMAND ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/run_record.py --oneaxis $<TARGET_FILE:oneaxis>
               --work ${OA_REL_WORK}/run-record --case ${case})

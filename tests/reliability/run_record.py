@@ -26,6 +26,10 @@ Cases:
   crcrlf    every line ends in CR CR LF: the replay of the record counts what the live
             core counted (epochs, lines and sentences rejected, samples) and gives the
             same $POAX bytes; record failures=0.
+  diskfull  the record's file size limited to 500 bytes (RLIMIT_FSIZE, SIGXFSZ ignored: a
+            full disk's EFBIG) for 1.5 s, then lifted (prlimit): one message when writes
+            fail, one when they work again, write_failures > 0, dropped=0, and the record
+            replays strictly with every sample 0..n-1: nothing lost, the cut line completed.
   garbage   valid epochs between seeded garbage: non-printable lines (NUL, 0xFF, ESC),
             bare CR, LF-only lines, 300-byte runs without LF, '!' lines, empty lines; the
             same comparison as crcrlf.
@@ -43,7 +47,7 @@ import sys
 import time
 import tty
 
-CASES = ["kill9", "sighup", "rotate", "crcrlf", "garbage"]
+CASES = ["kill9", "sighup", "rotate", "crcrlf", "garbage", "diskfull"]
 
 
 class Fail(Exception):
@@ -117,11 +121,11 @@ class Live:
             f.write("%d\n" % code)
         os.replace(tmp, os.path.join(self.iio, "in_voltage0_raw"))
 
-    def start(self):
+    def start(self, preexec=None):
         cmd = [self.oneaxis, "run", "--uart", os.ttyname(self.slave), "--baud", "4800", "--adc",
                os.path.join(self.iio, "in_voltage0_raw"), "--record", self.rec, "--nmea-out", self.nmea] + self.extra
         self.errf = open(self.err, "w")
-        self.proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=self.errf)
+        self.proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=self.errf, preexec_fn=preexec)
         for _ in range(100):  # the record exists once every device is open
             if os.path.exists(self.rec) or self.proc.poll() is not None:
                 break
@@ -147,10 +151,10 @@ class Live:
             pass
 
     def feed(self, drive, seconds, ending=b"\r\n", garbage=None, stop=None):
-        """An epoch every 0.5 s, a new ADC code every 100 ms, for `seconds` or until stop()."""
-        t0 = time.monotonic()
+        """An epoch every 5 steps, a new ADC code every step; a step is 100 ms (at least: a loaded
+        machine stretches it, the content stays the same), `seconds` x 10 steps."""
         k = 0
-        while time.monotonic() - t0 < seconds and (stop is None or not stop()):
+        while k < int(round(seconds * 10)) and (stop is None or not stop()):
             if k % 5 == 0:
                 e = drive.epochs[(k // 5) % len(drive.epochs)]
                 for line in e:
@@ -367,6 +371,37 @@ def case_garbage(a, drive, rng):
             return b"\r\n\n"
         return b""
     return compare_live_replay(a, "garbage", drive, b"\r\n", garbage)
+
+
+def case_diskfull(a, drive, rng):
+    import resource
+    live = Live(a.oneaxis, a.work, "diskfull")
+
+    def limit():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # ignored survives exec: EFBIG instead
+        resource.setrlimit(resource.RLIMIT_FSIZE, (500, resource.RLIM_INFINITY))
+    live.start(limit)
+    live.feed(drive, 1.5)
+    size_full = os.path.getsize(live.rec)
+    check(size_full <= 500, "the limit did not hold: %d bytes" % size_full)
+    resource.prlimit(live.proc.pid, resource.RLIMIT_FSIZE, (resource.RLIM_INFINITY, resource.RLIM_INFINITY))
+    live.feed(drive, 1.5)
+    rc = live.stop(signal.SIGTERM)
+    s, text = live.summary()
+    check(rc == 0, "exit %d" % rc)
+    rec = s["record"]
+    check(int(rec["write_failures"]) > 0 and rec["dropped"] == "0" and rec["failures"] == "0",
+          "record counters: %s" % rec)
+    check(text.count("bytes held in memory, retried") == 1 and text.count(": writing again") == 1,
+          "one message when writes fail and one when they work again:\n" + text)
+    j = replay(a.oneaxis, live.rec)
+    idx = a_indices(live.rec)
+    check(j["rejected_records"] == 0, "a cut line is left in the record")
+    check(idx == list(range(len(idx))) and len(idx) == int(s["wall"]["samples"]),
+          "samples lost: %d in the record, %s taken" % (len(idx), s["wall"]["samples"]))
+    return "the file held at %d bytes (EFBIG) for 1.5 s, then %d bytes: %s failed writes, 0 dropped, all %d " \
+           "samples in a record that replays strictly" % (size_full, os.path.getsize(live.rec),
+                                                         rec["write_failures"], len(idx))
 
 
 def main():

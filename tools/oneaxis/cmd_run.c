@@ -278,7 +278,7 @@ static void record_write(run_ctx_t *c, const char *buf, size_t len)
 /* The first lines of every record file: the header, and that it is a live record stamped at
  * the samples taken so far (so rotated files follow each other in time), which lets the
  * replay count a last line cut by the power going off instead of refusing the file. */
-static size_t record_preamble(void *vctx, char *buf, size_t cap)
+static size_t record_preamble(void *vctx, char *buf, size_t cap, uint64_t first_t_us)
 {
 #if RUN_HAVE_RECORD
     run_ctx_t *c = vctx;
@@ -286,13 +286,15 @@ static size_t record_preamble(void *vctx, char *buf, size_t cap)
     if (oa_record_header(&c->rec, buf, cap, &hlen) != OA_OK) {
         return 0;
     }
+    uint64_t t_us = (uint64_t)c->samples * c->rec.sample_period_us;
     int n = snprintf(buf + hlen, cap - hlen, "%llu M source oneaxis-run\n",
-                     (unsigned long long)c->samples * c->rec.sample_period_us);
+                     (unsigned long long)(first_t_us < t_us ? first_t_us : t_us));
     return n > 0 && (size_t)n < cap - hlen ? hlen + (size_t)n : hlen;
 #else
     (void)vctx;
     (void)buf;
     (void)cap;
+    (void)first_t_us;
     return 0;
 #endif
 }

@@ -180,8 +180,16 @@ static int start_file(oa_recorder_t *r, double now_s, char *err, size_t errlen)
     if (r->regular) {
         sync_dir_of(path);
     }
+    /* records a failed write left in the buffer go into this file: the first one's stamp */
+    uint64_t first_t_us = UINT64_MAX;
+    if (r->len > 0 && r->buf[0] >= '0' && r->buf[0] <= '9') {
+        first_t_us = 0;
+        for (size_t i = 0; i < r->len && i < 20u && r->buf[i] >= '0' && r->buf[i] <= '9'; i++) {
+            first_t_us = first_t_us * 10u + (uint64_t)(r->buf[i] - '0');
+        }
+    }
     char pre[OA_RECORDER_PREAMBLE_MAX];
-    size_t plen = r->cfg.preamble ? r->cfg.preamble(r->cfg.preamble_ctx, pre, sizeof pre) : 0;
+    size_t plen = r->cfg.preamble ? r->cfg.preamble(r->cfg.preamble_ctx, pre, sizeof pre, first_t_us) : 0;
     if (plen > sizeof pre) {
         plen = 0;
     }

@@ -31,8 +31,10 @@
 #define OA_RECORDER_WRITE_S 0.1 /* buffered records reach the kernel at least this often */
 #define OA_RECORDER_SYNC_S 0.8  /* ... and the disk at least this often (<= 1 s lost) */
 
-/* Writes the first lines of a new file into buf (cap bytes); returns their length. */
-typedef size_t (*oa_recorder_preamble_fn)(void *ctx, char *buf, size_t cap);
+/* Writes the first lines of a new file into buf (cap bytes); returns their length. first_t_us
+ * is the time stamp of the first record still buffered for the file (UINT64_MAX: none), so a
+ * stamped preamble line can stay at or before it (time stamps never decrease). */
+typedef size_t (*oa_recorder_preamble_fn)(void *ctx, char *buf, size_t cap, uint64_t first_t_us);
 
 typedef struct {
     const char *path;
