@@ -27,7 +27,7 @@ Cases:
             core counted (epochs, lines and sentences rejected, samples) and gives the
             same $POAX bytes; record failures=0.
   diskfull  the record's file size limited to 500 bytes (RLIMIT_FSIZE, SIGXFSZ ignored: a
-            full disk's EFBIG) for 1.5 s, then lifted (prlimit): one message when writes
+            full disk's EFBIG) until a second after it is full, then lifted (prlimit): one message when writes
             fail, one when they work again, write_failures > 0, dropped=0, and the record
             replays strictly with every sample 0..n-1: nothing lost, the cut line completed.
   garbage   valid epochs between seeded garbage: non-printable lines (NUL, 0xFF, ESC),
@@ -381,9 +381,10 @@ def case_diskfull(a, drive, rng):
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # ignored survives exec: EFBIG instead
         resource.setrlimit(resource.RLIMIT_FSIZE, (500, resource.RLIM_INFINITY))
     live.start(limit)
-    live.feed(drive, 1.5)
+    live.feed(drive, 10.0, stop=lambda: os.path.getsize(live.rec) >= 500)  # until the "disk" is full
+    live.feed(drive, 1.0)  # ... and a second more of records held in memory
     size_full = os.path.getsize(live.rec)
-    check(size_full <= 500, "the limit did not hold: %d bytes" % size_full)
+    check(size_full == 500, "the limit did not hold or was never reached: %d bytes" % size_full)
     resource.prlimit(live.proc.pid, resource.RLIMIT_FSIZE, (resource.RLIM_INFINITY, resource.RLIM_INFINITY))
     live.feed(drive, 1.5)
     rc = live.stop(signal.SIGTERM)
@@ -399,7 +400,7 @@ def case_diskfull(a, drive, rng):
     check(j["rejected_records"] == 0, "a cut line is left in the record")
     check(idx == list(range(len(idx))) and len(idx) == int(s["wall"]["samples"]),
           "samples lost: %d in the record, %s taken" % (len(idx), s["wall"]["samples"]))
-    return "the file held at %d bytes (EFBIG) for 1.5 s, then %d bytes: %s failed writes, 0 dropped, all %d " \
+    return "the file held at %d bytes (EFBIG) for a second, then %d bytes: %s failed writes, 0 dropped, all %d " \
            "samples in a record that replays strictly" % (size_full, os.path.getsize(live.rec),
                                                          rec["write_failures"], len(idx))
 
