@@ -601,6 +601,9 @@ static int open_all(run_ctx_t *c, const run_opts_t *o)
             return -1;
         }
         c->recording = 1;
+        if ((fcfg.max_bytes > 0 || fcfg.rotate_s > 0.0) && !c->recorder.regular) {
+            fprintf(stderr, "oneaxis run: --record %s is not a regular file: it is not rotated\n", o->record_path);
+        }
     }
     return 0;
 }
