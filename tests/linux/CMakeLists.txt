@@ -23,8 +23,20 @@ add_test(NAME linux.run.bad_pps COMMAND ${run_cmd} --uart /dev/ptmx --adc /dev/n
 set_tests_properties(linux.run.bad_pps PROPERTIES PASS_REGULAR_EXPRESSION "gpio: bad line 'gpiochip0' \\(want CHIP:LINE")
 add_test(NAME linux.replay.realtime_needs_can COMMAND $<TARGET_FILE:oneaxis> replay /dev/null --realtime)
 set_tests_properties(linux.replay.realtime_needs_can PROPERTIES PASS_REGULAR_EXPRESSION "--realtime paces --can")
+add_test(NAME linux.run.bad_record_max COMMAND ${run_cmd} --uart /dev/ptmx --adc /dev/null --record x.rec
+         --record-max-mb 0)
+set_tests_properties(linux.run.bad_record_max PROPERTIES
+  PASS_REGULAR_EXPRESSION "--record-max-mb 0 must be a number from 0.001 to 1e6")
+add_test(NAME linux.run.rotate_needs_record COMMAND ${run_cmd} --uart /dev/ptmx --adc /dev/null --record-rotate-s 60)
+set_tests_properties(linux.run.rotate_needs_record PROPERTIES
+  PASS_REGULAR_EXPRESSION "rotate --record FILE, which is not given")
+add_test(NAME linux.run.gps_pty_not_a_link COMMAND ${run_cmd} --uart /dev/ptmx --adc /dev/null
+         --gps-pty ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
+set_tests_properties(linux.run.gps_pty_not_a_link PROPERTIES
+  PASS_REGULAR_EXPRESSION "gps-pty: .*CMakeLists.txt exists and is not a symlink; not replaced")
 set_tests_properties(linux.run.needs_uart_adc linux.run.bad_baud linux.run.absent_uart linux.run.bad_pps
-  linux.replay.realtime_needs_can PROPERTIES LABELS linux)
+  linux.replay.realtime_needs_can linux.run.bad_record_max linux.run.rotate_needs_record linux.run.gps_pty_not_a_link
+  PROPERTIES LABELS linux)
 
 # The live loop end to end on this machine (pty + IIO file tree + timerfd), and its record
 # replayed to the same output. Needs the firmware core.
