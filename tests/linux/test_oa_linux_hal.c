@@ -24,6 +24,7 @@
 #include "oa_linux_can.h"
 #include "oa_linux_gpio.h"
 #include "oa_linux_iio.h"
+#include "oa_linux_pty.h"
 #include "oa_linux_timer.h"
 #include "oa_linux_uart.h"
 
@@ -341,6 +342,69 @@ static void test_can_absent_interface(void **state)
     assert_int_equal(oa_linux_can_open_config(&can, "", &cfg, err, sizeof err), OA_ERR_INVAL);
 }
 
+/* The gpsd pty: the link names the slave, bytes written come out there untouched (CR CR LF,
+ * NUL, 0xFF), a reader's writes are drained and counted, a full queue drops the oldest and
+ * keeps the newest line, a stale link is replaced, a regular file is not, close removes it. */
+static void test_gps_pty(void **state)
+{
+    (void)state;
+    char link[128], err[256], target[64];
+    snprintf(link, sizeof link, "%s/gpsdlink", tmpdir);
+    assert_int_equal(symlink("/dev/pts/nonexistent", link), 0); /* an earlier run's */
+    oa_linux_pty_t pty;
+    assert_int_equal(oa_linux_pty_open(&pty, link, err, sizeof err), OA_OK);
+    ssize_t n = readlink(link, target, sizeof target - 1);
+    assert_true(n > 0);
+    target[n] = '\0';
+    assert_string_equal(target, pty.slave_name);
+    int reader = open(link, O_RDWR | O_NOCTTY | O_NONBLOCK);
+    assert_true(reader >= 0);
+    static const uint8_t line[] = "$GPRMC,1*00\r\r\n\x00\xff$INVTG,,T*00\r\n";
+    oa_linux_pty_write(&pty, line, sizeof line - 1u);
+    uint8_t buf[8192];
+    sleep_ms(20);
+    assert_int_equal(read(reader, buf, sizeof buf), (ssize_t)(sizeof line - 1u));
+    assert_memory_equal(buf, line, sizeof line - 1u);
+    /* the reader writes (gpsd's probe): drained, counted, never passed on */
+    assert_int_equal(write(reader, "PROBE", 5), 5);
+    sleep_ms(20);
+    oa_linux_pty_drain(&pty);
+    assert_int_equal(pty.count.rx_bytes, 5);
+    /* nobody reads: 200 kB written, the queue overflows, the oldest go, the newest line comes */
+    char big[100];
+    memset(big, 'x', sizeof big);
+    big[sizeof big - 1u] = '\n';
+    for (int i = 0; i < 2000; i++) {
+        oa_linux_pty_write(&pty, (const uint8_t *)big, sizeof big);
+    }
+    static const uint8_t last[] = "$LAST*00\r\n";
+    oa_linux_pty_write(&pty, last, sizeof last - 1u);
+    assert_true(pty.count.overflows > 0);
+    assert_true(pty.count.dropped_bytes > 0);
+    assert_int_equal(pty.count.tx_bytes, (sizeof line - 1u) + 2000u * sizeof big + (sizeof last - 1u));
+    size_t got = 0;
+    for (int i = 0; i < 200; i++) {
+        ssize_t r = read(reader, buf + (got < 4096 ? got : 0), 4096);
+        if (r <= 0) {
+            break;
+        }
+        got += (size_t)r;
+    }
+    /* what was read ends with the newest line, and it plus what was dropped is all of it */
+    assert_true(got > 0);
+    assert_int_equal(got + pty.count.dropped_bytes, pty.count.tx_bytes - (sizeof line - 1u));
+    (void)close(reader);
+    oa_linux_pty_close(&pty);
+    struct stat st;
+    assert_int_equal(lstat(link, &st), -1); /* removed */
+    /* a regular file at the path is not replaced */
+    write_file(tmpdir, "gpsdlink", "not a link\n");
+    assert_int_equal(oa_linux_pty_open(&pty, link, err, sizeof err), OA_ERR_INVAL);
+    assert_non_null(strstr(err, "exists and is not a symlink"));
+    assert_int_equal(lstat(link, &st), 0);
+    assert_true(S_ISREG(st.st_mode));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -352,6 +416,7 @@ int main(void)
         cmocka_unit_test(test_timer_ticks),
         cmocka_unit_test(test_gpio_specs),
         cmocka_unit_test(test_can_absent_interface),
+        cmocka_unit_test(test_gps_pty),
     };
     return cmocka_run_group_tests(tests, setup_dir, teardown_dir);
 }
