@@ -256,7 +256,7 @@ void oa_recorder_tick(oa_recorder_t *r, double now_s)
         }
         return;
     }
-    if (r->cfg.rotate_s > 0.0 && r->regular && now_s - r->file_opened_s >= r->cfg.rotate_s) {
+    if (r->cfg.rotate_s > 0.0 && r->regular && r->file_records > 0 && now_s - r->file_opened_s >= r->cfg.rotate_s) {
         rotate(r, now_s);
         return;
     }
