@@ -125,6 +125,10 @@ def main():
     print(text.strip())
     if rc != 0 or "gps_pty" not in summ:
         fail("oneaxis run exit %d, no gps_pty summary" % rc)
+    fed_bytes = sum(len(l) + 2 for l in fed)
+    if int(summ["uart"]["rx_bytes"]) != fed_bytes:
+        fail("oneaxis received %s of the %d bytes fed to the receiver pty %s (lost before oneaxis)" %
+             (summ["uart"]["rx_bytes"], fed_bytes, summ["uart"]["path"]))
     if os.path.lexists(link):
         fail("%s left behind after the run" % link)
 

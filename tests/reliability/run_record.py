@@ -94,6 +94,18 @@ class Drive:
                     self.epochs[-1].append(parts[2])
 
 
+def openpty_usable(held):
+    """os.openpty, but not /dev/pts/0: on the build machine something outside the project makes
+    reads of that one return EOF about a second after it is created (bytes written to its master
+    are never read: seen without oneaxis or gpsd running), which would look like lost bytes. The
+    pairs skipped are kept open in `held` so no later pty (the run's --gps-pty) gets that number."""
+    while True:
+        m, s = os.openpty()
+        if os.ttyname(s) != "/dev/pts/0":
+            return m, s
+        held.append((m, s))
+
+
 class Live:
     """One `oneaxis run` with its pty and IIO tree."""
 
@@ -105,7 +117,8 @@ class Live:
         self.set_code(2048)
         with open(os.path.join(self.iio, "in_voltage_scale"), "w") as f:
             f.write("1.220703125\n")
-        self.master, self.slave = os.openpty()
+        self.held = []
+        self.master, self.slave = openpty_usable(self.held)
         tty.setraw(self.slave)  # no CR->LF, no echo, before the first byte (run sets raw too)
         os.set_blocking(self.master, False)
         self.rec = os.path.join(self.dir, "run.rec")
@@ -171,6 +184,9 @@ class Live:
         self.errf.close()
         os.close(self.master)
         os.close(self.slave)
+        for m, s in self.held:
+            os.close(m)
+            os.close(s)
         return rc
 
     def summary(self):
