@@ -132,6 +132,7 @@ typedef struct {
     size_t nav_len;
     uint32_t rmc_date;     /* ddmmyy of the receiver's last valid RMC; UINT32_MAX none yet */
     uint32_t nav_sentences, nav_coasting, nav_dropped;
+    uint32_t nav_last_s;   /* UTC second of the last $INRMC; UINT32_MAX none yet */
 #if ONEAXIS_HAVE_OA_APP
     oa_app_t *app;
 #endif
@@ -476,7 +477,21 @@ static void run_on_solution(void *vctx, const oa_solution_t *sol, const struct o
 {
     run_ctx_t *c = vctx;
     (void)gps;
-    if (c->app == NULL || sol->tick == 0u || (sol->tick - 1u) % OA_SAMPLE_RATE_HZ != 0u) {
+    if (c->app == NULL || sol->tick == 0u) {
+        return;
+    }
+    /* Once a second: at the first sample of each new UTC second, so gpsd sees times that only
+     * go forward (the core's clock can step back a few tenths when an epoch re-anchors it; a
+     * step back of more than 10 s, or midnight, is a new time line). Without UTC: every 10th. */
+    if (sol->utc_ms < 86400000u) {
+        uint32_t sec = sol->utc_ms / 1000u;
+        uint32_t last = c->nav_last_s;
+        int newer = last == UINT32_MAX || sec > last || sec + 10u < last;
+        if (!newer) {
+            return;
+        }
+        c->nav_last_s = sec;
+    } else if ((sol->tick - 1u) % OA_SAMPLE_RATE_HZ != 0u) {
         return;
     }
     oa_sentence_nav_t nav;
@@ -574,6 +589,7 @@ static int open_all(run_ctx_t *c, const run_opts_t *o)
         }
         c->have_gpspty = 1;
         c->rmc_date = UINT32_MAX;
+        c->nav_last_s = UINT32_MAX;
         oa_sentence_config_t scfg;
         oa_sentence_default_config(&scfg);
         (void)oa_sentence_init(&c->nav_enc, &scfg);
