@@ -214,4 +214,7 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except (rr.Fail, subprocess.SubprocessError, OSError) as e:
+        fail("%s: %s" % (type(e).__name__, e))
