@@ -117,6 +117,8 @@ typedef struct {
     uint8_t receiver_setup;     /* 1: oa_app_start sends the Garmin set-up sentences (default 1) */
     uint8_t dr_output;          /* 1: while coasting, the dead-reckoned position once a second on
                                  * serial_write as $INGGA (quality 6) and $INGST (its 1 sigma);
+                                 * 2: the dead reckoner runs (app->dr) and prints nothing, for a
+                                 * host that formats the position itself (oneaxis run --gps-pty);
                                  * needs OA_WITH_DR (default 0) */
 } oa_app_config_t;
 
@@ -196,6 +198,7 @@ typedef struct {
     oa_gps_obs_t last_obs;      /* the last epoch closed (for the time of day) */
     uint8_t have_obs;
     uint8_t obs_pending;        /* an epoch was applied since the last sample's solution */
+    uint8_t led_state;          /* what set_led was last told: 0 off, 1 on, 2 not yet */
     oa_solution_t solution;     /* the last sample's solution */
 #if OA_WITH_DR
     oa_dr_t dr;                 /* the dead reckoner (dr_output) */

@@ -145,3 +145,18 @@ add_test(NAME reliability.log_reader
           --work ${OA_REL_WORK}/log-reader --clean ${OA_REL_CLEAN})
 set_tests_properties(reliability.log_reader PROPERTIES FIXTURES_REQUIRED reliability_clean LABELS reliability
   TIMEOUT 300 PASS_REGULAR_EXPRESSION "log-reader: 9 passed, 0 failed")
+# Issue 14 item 9: the logger keeps what it recorded. `oneaxis run --record` live on a pty
+# (run_record.py): kill -9 at seeded random moments and every byte prefix of the records
+# replay strictly to their last whole record; SIGHUP after a rename starts a new file;
+# --record-max-mb / --record-rotate-s rotate; CR CR LF and garbage lines replay to the live
+# core's counts and serial bytes; a file size limit (a full disk) loses nothing once lifted.
+# Needs the firmware core (oneaxis run).
+if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
+  foreach(case kill9 sighup rotate crcrlf garbage diskfull)
+    add_test(NAME reliability.run_record.${case}
+      COMMAND ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/run_record.py --oneaxis $<TARGET_FILE:oneaxis>
+              --work ${OA_REL_WORK}/run-record --case ${case})
+    set_tests_properties(reliability.run_record.${case} PROPERTIES LABELS "reliability;linux" TIMEOUT 120
+      PASS_REGULAR_EXPRESSION "run-record: 1 passed, 0 failed")
+  endforeach()
+endif()
