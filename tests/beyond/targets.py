@@ -118,29 +118,64 @@ def main():
     print(f"targets printed: {len(printed)}")
 
 
+def truth_bias_span(path, from_s, to_s):
+    """The simulated total bias (T records' third value, m/s^2) at from_s and its span over
+    [from_s, to_s): what no estimator sees through an outage."""
+    vals = []
+    with open(path) as f:
+        for line in f:
+            parts = line.split()
+            if len(parts) == 5 and parts[1] == "T":
+                t_s = int(parts[0]) / 1e6
+                if from_s <= t_s < to_s:
+                    vals.append(float(parts[4]))
+    return (vals[0], min(vals), max(vals)) if vals else (float("nan"),) * 3
+
+
+def missed(value, goal, why):
+    """The by= and why= of a missed target (value above a <= goal)."""
+    return f" by={value - goal:.3f} why=\"{why}\""
+
+
 def vehicle_targets(a):
     """Issue 13's simulated targets for the default estimator (the vehicle filter), nothing else
     given but the gyro where the target says so. Benchmarks: printed, met or not (the filter is
     tuned on the real drives, docs/estimation.md; these are checks)."""
     hw = sim(a, "v_highway_gyro.log", "car-highway", "--gyro")
     with_gps = replay(a, hw, "--gyro")
-    target("vehicle_car_highway_gyro_speed_rms", f"{with_gps['v_err_rms_mps']:.3f}", "<=0.10",
-           with_gps["v_err_rms_mps"] <= 0.10, "default estimator, --gyro, GPS throughout")
+    b0, blo, bhi = truth_bias_span(hw, 310.0, 370.0)  # a minute without a tilt step
+    wander = (f"the simulator's bias wanders {bhi - blo:.2f} m/s^2 within a minute without a tilt step "
+              f"(310-370 s: {blo:.2f}..{bhi:.2f}, T records), which the filter's long-memory bias, tuned on "
+              "the real drives' steady sensors, follows late")
+    v = with_gps["v_err_rms_mps"]
+    target("vehicle_car_highway_gyro_speed_rms", f"{v:.3f}", "<=0.10", v <= 0.10,
+           "default estimator, --gyro, GPS throughout" + ("" if v <= 0.10 else missed(v, 0.10, wander)))
     hwo = sim(a, "v_highway_gyro_outage.log", "car-highway", "--gyro", "--outage", "310:370")
     out = replay(a, hwo, "--gyro")
-    target("vehicle_car_highway_gyro_outage60_speed_max", f"{out['outage_v_err_max_mps']:.3f}", "<=1.0",
-           out["outage_v_err_max_mps"] <= 1.0, "default estimator, --gyro, outage 310-370 s")
+    b0, blo, bhi = truth_bias_span(hwo, 310.0, 370.0)
+    v = out["outage_v_err_max_mps"]
+    target("vehicle_car_highway_gyro_outage60_speed_max", f"{v:.3f}", "<=1.0", v <= 1.0,
+           "default estimator, --gyro, outage 310-370 s" +
+           ("" if v <= 1.0 else missed(v, 1.0, f"the simulated bias moves from {b0:.2f} over {blo:.2f}..{bhi:.2f} "
+                                              "m/s^2 inside the outage (T records): no GPS, nothing to see it by")))
     nog = replay(a, hwo)
     best_thesis = min((replay(a, hwo, "--strategy", st)["outage_v_err_max_mps"], st) for st in STRATEGIES)
     target("vehicle_car_highway_outage60_speed_max_nogyro", f"{nog['outage_v_err_max_mps']:.3f}",
            f"<={best_thesis[0]:.3f}(best thesis strategy, {best_thesis[1]})",
            nog["outage_v_err_max_mps"] <= best_thesis[0], "default estimator, no gyro")
     demo = replay(a, sim(a, "v_demo.log", "car-highway", "--gyro", "--seed", "1"), "--gyro")
-    target("vehicle_demo_gyro_speed_err_max", f"{demo['v_err_max_mps']:.3f}", "<=2.0",
-           demo["v_err_max_mps"] <= 2.0, "the demo's drive with its simulated gyro, GPS throughout")
+    v = demo["v_err_max_mps"]
+    target("vehicle_demo_gyro_speed_err_max", f"{v:.3f}", "<=2.0", v <= 2.0,
+           "the demo's drive with its simulated gyro, GPS throughout" +
+           ("" if v <= 2.0 else missed(v, 2.0, "see docs/estimation.md")))
     ul = replay(a, sim(a, "v_ultralight_outage.log", "ultralight", "--outage", "60:90"), "--vehicle", "ultralight")
-    target("vehicle_ultralight_outage30_speed_max", f"{ul['outage_v_err_max_mps']:.3f}", "<=1.0",
-           ul["outage_v_err_max_mps"] <= 1.0, "--vehicle ultralight, outage 60-90 s")
+    ulog = sim(a, "v_ultralight_outage.log", "ultralight", "--outage", "60:90")
+    b0, blo, bhi = truth_bias_span(ulog, 60.0, 90.0)
+    v = ul["outage_v_err_max_mps"]
+    target("vehicle_ultralight_outage30_speed_max", f"{v:.3f}", "<=1.0", v <= 1.0,
+           "--vehicle ultralight, outage 60-90 s" +
+           ("" if v <= 1.0 else missed(v, 1.0, f"the simulated flight's bias spans {blo:.2f}..{bhi:.2f} m/s^2 "
+                                              "inside the outage (T records; the thesis' flight drifts 0.008 m/s^3)")))
 
 
 # Vehicle profiles: one configuration per vehicle class, fixed here, in cmd_tables.c (beyond 9)
