@@ -11,8 +11,7 @@ want=${1:-all}
 build_pkgs=(cmake gcc g++ make pkg-config git gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi)
 test_pkgs=(libcmocka-dev libeigen3-dev libgpiod-dev can-utils busybox-static cpio socat kmod iproute2
   qemu-system-arm qemu-system-x86 python3 python3-numpy python3-matplotlib python3-canmatrix
-  python3-can python3-nmea2 gpsd-clients clang libclang-rt-14-dev gcovr cppcheck clang-tidy valgrind time)
-  python3-can python3-nmea2 gpsd gpsd-clients clang libclang-rt-14-dev gcovr cppcheck clang-tidy valgrind)
+  python3-can python3-nmea2 gpsd gpsd-clients clang libclang-rt-14-dev gcovr cppcheck clang-tidy valgrind time)
 
 case "$want" in
   build) pkgs=("${build_pkgs[@]}") ;;
