@@ -256,7 +256,7 @@ static void predict(oa_vkf_t *vkf, uint32_t n, oa_q32_t d_accel_sum, uint32_t *f
     speed_row(vkf, n, resid, e0, fl);
     /* F = I + E, E non-zero in row 0 (e0) and, with the pitch, at (th, w) = -T. Rows 0 and th of
      * F P, then F P F^T: its column 0 and th are those rows again (P symmetric); the rest stays. */
-    int64_t r0[NS];
+    int64_t r0[NS] = {0};
     for (uint32_t j = 0; j < ns; j++) {
         r0[j] = fp_entry(vkf, OA_VKF_V, e0, j, ns, fl);
     }
@@ -307,12 +307,20 @@ static void predict(oa_vkf_t *vkf, uint32_t n, oa_q32_t d_accel_sum, uint32_t *f
 /* The state of index i. */
 static oa_q32_t *state(oa_vkf_t *vkf, uint32_t i)
 {
+    switch (i) {
+    case OA_VKF_V:
+        return &vkf->speed_mps;
+    case OA_VKF_B:
+        return &vkf->bias_mps2;
 #if OA_WITH_VKF_PITCH
-    oa_q32_t *const x[NS] = {&vkf->speed_mps, &vkf->bias_mps2, &vkf->scale_err, &vkf->pitch_rad, &vkf->gyro_bias_rad_s};
-#else
-    oa_q32_t *const x[NS] = {&vkf->speed_mps, &vkf->bias_mps2, &vkf->scale_err};
+    case OA_VKF_TH:
+        return &vkf->pitch_rad;
+    case OA_VKF_W:
+        return &vkf->gyro_bias_rad_s;
 #endif
-    return x[i];
+    default:
+        return &vkf->scale_err;
+    }
 }
 
 /* A measurement z of state m with variance r (Q48): x += P H^T y / S, P -= P H^T H P / S. */
@@ -491,7 +499,7 @@ oa_q32_t oa_vkf_coast_sigma(const oa_vkf_t *vkf, uint32_t n_ticks, oa_q32_t dv_m
     oa_q32_t e0[NS];
     speed_row(vkf, n_ticks, 0, e0, flags);
     e0[OA_VKF_K] = oa_q32_neg(oa_q32_div(dv_mps, one_minus_k, flags), flags);
-    int64_t r0[NS];
+    int64_t r0[NS] = {0};
     for (uint32_t j = 0; j < ns; j++) {
         r0[j] = fp_entry(vkf, OA_VKF_V, e0, j, ns, flags);
     }
