@@ -12,3 +12,8 @@ set_tests_properties(static.cppcheck static.clang_tidy static.clang_tidy_stm32 s
 set_tests_properties(static.image_no_heap PROPERTIES RESOURCE_LOCK cross-cortex-m3 DEPENDS cross.cortex-m3.core)
 # clang-tidy is the long one: it takes both cores (run-clang-tidy -j 2)
 set_tests_properties(static.clang_tidy PROPERTIES PROCESSORS 2)
+# The README's main command (tools/demo.sh) builds the host-release preset: -O2 with -Werror
+# sees warnings the Debug tree does not (format truncation), so the suite builds it too.
+add_test(NAME static.host_release_build
+  COMMAND sh -c "cd '${CMAKE_SOURCE_DIR}' && cmake --preset host-release > '${CMAKE_BINARY_DIR}/host-release-build.log' 2>&1 && cmake --build --preset host-release --target oneaxis -j2 >> '${CMAKE_BINARY_DIR}/host-release-build.log' 2>&1 || { cat '${CMAKE_BINARY_DIR}/host-release-build.log'; exit 1; }")
+set_tests_properties(static.host_release_build PROPERTIES LABELS static TIMEOUT 600 PROCESSORS 2)

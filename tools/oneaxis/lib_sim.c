@@ -267,7 +267,8 @@ static void sim_date_ddmmyy(char *out, size_t cap, long days)
             }
         }
     }
-    snprintf(out, cap, "%02d%02d%02d", d, m, y % 100);
+    /* d 1..31, m 1..12, y % 100 0..99: six digits; unsigned and bounded so the compiler sees it */
+    snprintf(out, cap, "%02u%02u%02u", (unsigned)d % 100u, (unsigned)m % 100u, (unsigned)(y % 100));
 }
 
 static void write_epoch(const scenario_t *sc, const oa_sim_options_t *opt, sim_rng_t *rng, FILE *out,
