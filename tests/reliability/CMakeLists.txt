@@ -152,7 +152,7 @@ set_tests_properties(reliability.log_reader PROPERTIES FIXTURES_REQUIRED reliabi
 # core's counts and serial bytes; a file size limit (a full disk) loses nothing once lifted.
 # Needs the firmware core (oneaxis run).
 if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
-  foreach(case kill9 sighup rotate crcrlf garbage diskfull)
+  foreach(case kill9 sighup rotate crcrlf garbage diskfull diskfull_exit)
     add_test(NAME reliability.run_record.${case}
       COMMAND ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/run_record.py --oneaxis $<TARGET_FILE:oneaxis>
               --work ${OA_REL_WORK}/run-record --case ${case})

@@ -47,7 +47,7 @@ import sys
 import time
 import tty
 
-CASES = ["kill9", "sighup", "rotate", "crcrlf", "garbage", "diskfull"]
+CASES = ["kill9", "sighup", "rotate", "crcrlf", "garbage", "diskfull", "diskfull_exit"]
 
 
 class Fail(Exception):
@@ -419,6 +419,24 @@ def case_diskfull(a, drive, rng):
     return "the file held at %d bytes (EFBIG) for a second, then %d bytes: %s failed writes, 0 dropped, all %d " \
            "samples in a record that replays strictly" % (size_full, os.path.getsize(live.rec),
                                                          rec["write_failures"], len(idx))
+
+
+def case_diskfull_exit(a, drive, rng):
+    """The disk stays full until the run ends: what is still held in memory is lost, and must be
+    counted as dropped and said (issue 14's repeat attack: /dev/full gave dropped=0)."""
+    live = Live(a.oneaxis, a.work, "diskfull_exit")
+    live.rec = "/dev/full"  # every write fails with ENOSPC, to the end (a size limit would cut stderr too)
+    live.start()
+    live.feed(drive, 2.5)
+    rc = live.stop(signal.SIGTERM)
+    s, text = live.summary()
+    check(rc == 0, "exit %d" % rc)
+    rec = s["record"]
+    check(int(rec["write_failures"]) > 0 and int(rec["dropped"]) > 0,
+          "records held at exit not counted as dropped: %s" % rec)
+    check("could not be written before exit" in text, "no message for the records lost at exit:\n" + text)
+    return "--record /dev/full: %s failed writes, %s records dropped at exit and said" % (
+        rec["write_failures"], rec["dropped"])
 
 
 def main():

@@ -287,4 +287,16 @@ void oa_recorder_reopen(oa_recorder_t *r, double now_s)
 void oa_recorder_close(oa_recorder_t *r, double now_s)
 {
     finish_file(r, now_s);
+    if (r->len > 0) {
+        /* still held in memory (the writes kept failing): lost at exit, so counted and said */
+        uint32_t lost = 0;
+        for (size_t i = 0; i < r->len; i++) {
+            lost += r->buf[i] == '\n';
+        }
+        lost += r->buf[r->len - 1] != '\n';
+        r->count.dropped += lost;
+        fprintf(stderr, "oneaxis: record: %u record(s) held in memory could not be written before exit: lost\n",
+                (unsigned)lost);
+        r->len = 0;
+    }
 }
