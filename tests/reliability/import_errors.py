@@ -198,6 +198,27 @@ def case_gnss_csv_huge(c, d):
     return f"exit 1: {err.strip().splitlines()[-1]}"
 
 
+def case_gnss_csv_nan_row(c, d):
+    """A --gnss-csv row with nan, inf, text or nothing in a selected column is left out and counted
+    in the summary line (the repeat attack of issue 14: dropped silently, summary as clean)."""
+    gnss, csv = os.path.join(d, "gnss.csv"), os.path.join(d, "accel.csv")
+    gnss_rows(gnss, [1000.0 + 0.25 * i for i in range(240)])
+    with open(gnss) as f:
+        rows = f.read().split("\n")
+    rows[41] = "1010.00,39.7,-105.1,1600.0,nan,1.0,0.0"
+    rows[42] = "1010.25,39.7,-105.1,,1.0,1.0,0.0"
+    rows[43] = "1010.50,39.7,-105.1,1600.0,abc,1.0,0.0"
+    with open(gnss, "w") as f:
+        f.write("\n".join(rows))
+    accel_csv(csv, [1000.0 + i / 50.0 for i in range(3000)])
+    rc, err = c.run("import", "nmea-csv", "--gnss-csv", gnss, "--accel", csv, "-o", os.path.join(d, "nanrow.log"))
+    expect(rc == 0, f"exit {rc}: {err.strip()[-300:]}")
+    expect(f"3 rows skipped: no number in a selected column, the first at {gnss}:42" in err,
+           f"bad rows not counted: {err.strip()}")
+    c.replay(os.path.join(d, "nanrow.log"))
+    return err.strip().splitlines()[0][16:]
+
+
 def case_gnss_csv_coarse(c, d):
     gnss, csv = os.path.join(d, "gnss.csv"), os.path.join(d, "accel.csv")
     gnss_rows(gnss, [1e17 + 16.0 * i for i in range(20)])
@@ -537,6 +558,7 @@ def case_shape_py2(c, d):
 CASES = {
     "accel-span": case_accel_span, "accel-gap": case_accel_gap, "gnss-csv-far": case_gnss_csv_far,
     "gnss-csv-before": case_gnss_csv_before, "gnss-csv-huge": case_gnss_csv_huge,
+    "gnss-csv-nan-row": case_gnss_csv_nan_row,
     "gnss-csv-coarse": case_gnss_csv_coarse, "bad-date": case_bad_date, "bad-checksum": case_bad_checksum,
     "utc-malformed": case_utc_malformed, "long-line": case_long_line,
     "binary-line": case_binary_line, "unreadable": case_unreadable, "epoch-overrun": case_epoch_overrun, "cr-only": case_cr_only, "nmea-days": case_nmea_days,

@@ -910,7 +910,7 @@ static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, nmea_c
  * consumer receiver is added (velocity 0.1 m/s per horizontal axis, 0.15 up, as the
  * simulator's receiver at 3x; position 2 m, height 3 m). */
 static int add_gnss_csv(lines_t *l, const nmea_csv_opts_t *o, double t0, unsigned *epochs, unsigned *gaps,
-                        unsigned *before)
+                        unsigned *before, unsigned *bad_rows, size_t *first_bad_line)
 {
     csv_t g;
     if (csv_load(&g, o->gnss_csv, o->time_col, o->gnss_cols, o->time_offset_s) != 0) {
@@ -980,6 +980,8 @@ static int add_gnss_csv(lines_t *l, const nmea_csv_opts_t *o, double t0, unsigne
         }
         (*epochs)++;
     }
+    *bad_rows = g.skipped; /* rows without a number in a selected column: left out, counted */
+    *first_bad_line = g.first_skipped_line;
     csv_free(&g);
     return 0;
 }
@@ -1024,8 +1026,10 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
              o->sensor.adc_bits, o->sensor.vref_v, o->sensor.zero_v, o->sensor.asf_mps2_per_v, o->accel_csv,
              o->accel_col);
     nmea_counts_t nc = {0};
-    unsigned kept = 0, gaps = 0, gnss_before = 0;
-    int rc = o->nmea ? add_nmea_file(&l, o, t0, &nc) : add_gnss_csv(&l, o, t0, &kept, &gaps, &gnss_before);
+    unsigned kept = 0, gaps = 0, gnss_before = 0, gnss_bad = 0;
+    size_t gnss_first_bad = 0;
+    int rc = o->nmea ? add_nmea_file(&l, o, t0, &nc)
+                     : add_gnss_csv(&l, o, t0, &kept, &gaps, &gnss_before, &gnss_bad, &gnss_first_bad);
     if (o->nmea) {
         kept = nc.kept;
     }
@@ -1094,7 +1098,12 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
                     "skipped; %u stamped 1 s or more after their epoch)", nc.raw_lines, nc.not_accepted, nc.skipped,
                     nc.too_long, OA_REPLAY_NMEA_MAX, nc.cut_at_cr, nc.too_late, nc.overrun);
         } else {
-            fprintf(stderr, "%u seconds without a solution, %u before the log)", gaps, gnss_before);
+            fprintf(stderr, "%u seconds without a solution, %u before the log", gaps, gnss_before);
+            if (gnss_bad > 0) {
+                fprintf(stderr, "; %u rows skipped: no number in a selected column, the first at %s:%zu", gnss_bad,
+                        o->gnss_csv, gnss_first_bad);
+            }
+            fputc(')', stderr);
         }
         fprintf(stderr, ", %u samples from %zu accelerometer rows (%u skipped, %u interpolated, %u clamped at the ADC "
                 "rails; %u gap%s over %.0f s left out (%u samples))", index - gap_samples, acc.n, acc.skipped, interp,
