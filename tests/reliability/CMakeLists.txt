@@ -100,12 +100,12 @@ add_test(NAME reliability.import_nmea_csv
           --case gnss-csv-far --case gnss-csv-before --case gnss-csv-huge --case gnss-csv-nan-row --case gnss-csv-coarse
           --case bad-date
           --case bad-checksum --case utc-malformed --case long-line --case binary-line --case unreadable
-          --case epoch-overrun --case cr-only --case nmea-days)
+          --case epoch-overrun --case cr-only --case nmea-days --case utc-glitch)
 add_test(NAME reliability.import_comma2k19
   COMMAND ${OA_REL_IMPORT} --work ${OA_REL_WORK}/import-comma --case imu-far --case imu-backwards
           --case gnss-before-t0 --case accel-nan --case gnss-nan --case can-gyro-nan --case shape-3d --case shape-py2)
 set_tests_properties(reliability.import_nmea_csv PROPERTIES LABELS reliability TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "import-errors: 16 passed, 0 failed")
+  PASS_REGULAR_EXPRESSION "import-errors: 17 passed, 0 failed")
 set_tests_properties(reliability.import_comma2k19 PROPERTIES LABELS reliability TIMEOUT 300
   PASS_REGULAR_EXPRESSION "import-errors: 8 passed, 0 failed")
 # Issue 14 item 3: a day of driving fits every output, and 0x300 says SATURATED wherever $POAX does

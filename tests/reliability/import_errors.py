@@ -385,8 +385,9 @@ def case_nmea_days(c, d):
     csv = os.path.join(d, "accel.csv")
     accel_csv(csv, [i / 50.0 for i in range(3000)])
     lines = []
-    for k in range(8):
-        body = "GPGGA,%s,3238.9148,N,10822.4466,W,2,08,1.1,1577.4,M,-24.6,M,," % ("130000" if k % 2 else "000000")
+    for k in range(10):
+        # each time twice: a jump is taken once the next time confirms it (the core's rule)
+        body = "GPGGA,%s,3238.9148,N,10822.4466,W,2,08,1.1,1577.4,M,-24.6,M,," % ("130000" if (k // 2) % 2 else "000000")
         lines.append("$%s*%s" % (body, checksum(body)))
     path = os.path.join(d, "days.nmea")
     with open(path, "w") as f:
@@ -395,10 +396,38 @@ def case_nmea_days(c, d):
     expect(rc == 0, f"exit {rc}: {err.strip()[-300:]}")
     recs = read_log(os.path.join(d, "days.log"))
     last = max(r[0] for r in recs)
-    # day 0 00:00, 13:00, day 1 00:00, 13:00 (37 h + 2 s) are in; day 2 00:00 (48 h + 2 s) is not
-    expect(last <= 172800e6 and len([r for r in recs if r[1] == "N"]) == 4, f"last stamp {last} us")
-    expect("4 after the log's 2 days skipped" in err, f"not counted: {err.strip()}")
-    return f"4 lines kept (last at {last / 3.6e9:.1f} h), 4 counted"
+    # day 0 00:00, 13:00, day 1 00:00, 13:00 (37 h + 2 s) are in; day 2 00:00 (48 h + 2 s) is not;
+    # each jump's first line waits until the second confirms it, then moves to its time (0 held)
+    expect(last <= 172800e6 and len([r for r in recs if r[1] == "N"]) == 8, f"last stamp {last} us")
+    expect("2 after the log's 2 days skipped" in err and "0 times held" in err, f"not counted: {err.strip()}")
+    return f"8 lines kept (last at {last / 3.6e9:.1f} h), 2 counted after 2 days, every jump confirmed"
+
+
+def case_utc_glitch(c, d):
+    """One checksum-valid sentence whose time jumps (23:59:59 in a capture at 12:00) must cost its
+    own time, not shift the rest of the import a day (the repeat attack of issue 14)."""
+    csv = os.path.join(d, "accel.csv")
+    accel_csv(csv, [i / 50.0 for i in range(3000)])
+    lines = []
+    for k in range(12):
+        for body in ("GPRMC,1200%02d,A,3238.9148,N,10822.4466,W,10.0,90.0,150502,,,A" % k,
+                     "GPGGA,1200%02d,3238.9148,N,10822.4466,W,1,08,1.1,1577.4,M,-24.6,M,," % k):
+            lines.append("$%s*%s" % (body, checksum(body)))
+        if k == 3:
+            body = "GPGGA,235959,3238.9148,N,10822.4466,W,1,08,1.1,1577.4,M,-24.6,M,,"
+            lines.append("$%s*%s" % (body, checksum(body)))
+    path = os.path.join(d, "glitch.nmea")
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    rc, err = nmea_import(c, d, path, csv, "glitch.log")
+    expect(rc == 0, f"exit {rc}: {err.strip()[-300:]}")
+    recs = [r for r in read_log(os.path.join(d, "glitch.log")) if r[1] == "N"]
+    stamps = [r[0] for r in recs]
+    expect(len(recs) == 25 and stamps == sorted(stamps) and stamps[-1] < 14e6,
+           f"lines moved: {len(recs)} lines, last at {stamps[-1] if stamps else None} us")
+    expect("1 times held" in err, f"the glitch not counted: {err.strip()}")
+    c.replay(os.path.join(d, "glitch.log"))
+    return f"25 lines in file order, the last at {stamps[-1] / 1e6:.3f} s; the glitch's time held, counted"
 
 
 # ---------------------------------------------------------------- comma2k19
@@ -558,7 +587,7 @@ def case_shape_py2(c, d):
 CASES = {
     "accel-span": case_accel_span, "accel-gap": case_accel_gap, "gnss-csv-far": case_gnss_csv_far,
     "gnss-csv-before": case_gnss_csv_before, "gnss-csv-huge": case_gnss_csv_huge,
-    "gnss-csv-nan-row": case_gnss_csv_nan_row,
+    "gnss-csv-nan-row": case_gnss_csv_nan_row, "utc-glitch": case_utc_glitch,
     "gnss-csv-coarse": case_gnss_csv_coarse, "bad-date": case_bad_date, "bad-checksum": case_bad_checksum,
     "utc-malformed": case_utc_malformed, "long-line": case_long_line,
     "binary-line": case_binary_line, "unreadable": case_unreadable, "epoch-overrun": case_epoch_overrun, "cr-only": case_cr_only, "nmea-days": case_nmea_days,

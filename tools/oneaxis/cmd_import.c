@@ -36,6 +36,10 @@ static const char usage[] =
     "[--receive-delay S] [--gps-latency-ms N] -o OUT";
 
 #define RATE_HZ 10
+/* An NMEA time more than this from the last one taken waits for the next to confirm it (the
+ * core's rule, oa_align): a receiver steps 1 s, and may skip one. */
+#define IMPORT_UTC_STEP_S 2.5
+
 /* The longest log one import writes: 2 days (a day of driving fits; 1.7 M samples: 245 MB
  * peak with a gyro while the lines are sorted). A longer recording is split and imported in
  * parts. */
@@ -796,6 +800,7 @@ typedef struct {
     unsigned cut_at_cr;    /* text after a CR inside the line, dropped with it */
     unsigned too_late;     /* stamped more than IMPORT_MAX_SPAN_S into the log: skipped */
     unsigned overrun;      /* the 1000th and later line of one epoch: stamped a second or more after it */
+    unsigned time_held;    /* times that jumped and were not confirmed by the next: not taken */
 } nmea_counts_t;
 
 /* Raw NMEA lines: each at its epoch's UTC plus the receive delay, 1 ms apart within it. */
@@ -809,6 +814,10 @@ static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, nmea_c
     char buf[512];
     size_t len, whole;
     double utc0 = NAN, epoch_utc = NAN, prev_utc = NAN, day = 0;
+    double pending_utc = NAN, pending_day = 0; /* a jumped time waiting for the next to confirm it */
+    size_t pending_from = 0;                   /* ... and the first line it and those after it wrote */
+    int confirmed = 0;
+    double confirmed_utc = NAN;
     unsigned within = 0;
     while ((whole = read_line(fn, buf, sizeof buf, &len)) != SIZE_MAX) {
         /* the line ends at its first CR (CR LF endings); text after a CR is counted */
@@ -845,12 +854,62 @@ static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, nmea_c
         }
         double u;
         if (accepted && nmea_utc(sentence, &u) == 0) {
-            if (!isnan(prev_utc) && u + day < prev_utc - 43200.0) {
-                day += 86400.0; /* midnight */
+            /* the core's rule (issue 14 item 1): a time that jumps from the last one (more than
+             * IMPORT_UTC_STEP_S either way, a midnight included) is taken only once the next time
+             * confirms it, and then the lines since it move to it; a lone glitch stays in the
+             * epoch it came in, and costs that line's time, not the rest of the import */
+            const double cand_day = (!isnan(prev_utc) && u + day < prev_utc - 43200.0) ? day + 86400.0 : day;
+            const double cu = u + cand_day;
+            int take = isnan(prev_utc) || fabs(cu - prev_utc) <= IMPORT_UTC_STEP_S;
+            if (!take && !isnan(pending_utc) && fabs(cu - pending_utc) <= IMPORT_UTC_STEP_S &&
+                cand_day == pending_day) {
+                take = 1; /* the jump confirmed: a receiver that skipped seconds, or a midnight */
             }
-            u += day;
+            confirmed = take && !isnan(pending_utc) && !isnan(prev_utc) && fabs(cu - prev_utc) > IMPORT_UTC_STEP_S;
+            if (!isnan(pending_utc) && !confirmed && (take || fabs(cu - pending_utc) > IMPORT_UTC_STEP_S)) {
+                c->time_held++; /* the last jump was a glitch: its lines stay where they came */
+            }
+            if (!take) {
+                if (isnan(pending_utc) || fabs(cu - pending_utc) > IMPORT_UTC_STEP_S) {
+                    pending_from = l->n;
+                }
+                pending_utc = cu;
+                pending_day = cand_day;
+                u = NAN;
+            } else {
+                confirmed_utc = pending_utc;
+                pending_utc = NAN;
+                day = cand_day;
+                u = cu;
+            }
+        } else {
+            u = NAN;
+        }
+        if (!isnan(u)) {
             if (isnan(utc0)) {
                 utc0 = u;
+            }
+            if (confirmed) {
+                /* the lines since the jump belong to its time: stamped as that epoch's first */
+                const double t_new = (o->utc_time ? confirmed_utc : confirmed_utc - utc0) - t0 + o->delay_s;
+                within = 0;
+                size_t kept_to = pending_from;
+                for (size_t k = pending_from; k < l->n; k++) {
+                    double tk = t_new + 0.001 * within;
+                    if (tk < 0 || tk > IMPORT_MAX_SPAN_S) {
+                        /* moved before the log or past its 2 days: skipped as such a line is */
+                        *(tk < 0 ? &c->skipped : &c->too_late) += 1;
+                        c->kept--;
+                        free(l->v[k].text);
+                        continue;
+                    }
+                    within++;
+                    l->v[k].t_us = (uint64_t)llround(tk * 1e6);
+                    l->v[kept_to++] = l->v[k];
+                }
+                l->n = kept_to;
+                epoch_utc = confirmed_utc;
+                confirmed = 0;
             }
             if (u != epoch_utc) {
                 within = 0;
@@ -889,6 +948,9 @@ static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, nmea_c
             c->raw_lines++;
         }
         c->kept++;
+    }
+    if (!isnan(pending_utc)) {
+        c->time_held++; /* a jump at the end that nothing confirmed */
     }
     int read_error = ferror(fn);
     fclose(fn);
@@ -1095,8 +1157,9 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
         if (o->nmea) {
             fprintf(stderr, "%u as raw U bytes: not printable; %u failed the line check: kept, no time taken from "
                     "them; %u skipped; %u longer than %d characters skipped; %u cut at a CR; %u after the log's 2 days "
-                    "skipped; %u stamped 1 s or more after their epoch)", nc.raw_lines, nc.not_accepted, nc.skipped,
-                    nc.too_long, OA_REPLAY_NMEA_MAX, nc.cut_at_cr, nc.too_late, nc.overrun);
+                    "skipped; %u stamped 1 s or more after their epoch; %u times held: a jump the next time did not "
+                    "confirm)", nc.raw_lines, nc.not_accepted, nc.skipped, nc.too_long, OA_REPLAY_NMEA_MAX, nc.cut_at_cr,
+                    nc.too_late, nc.overrun, nc.time_held);
         } else {
             fprintf(stderr, "%u seconds without a solution, %u before the log", gaps, gnss_before);
             if (gnss_bad > 0) {
