@@ -8,10 +8,13 @@
 set -euo pipefail
 
 want=${1:-all}
-build_pkgs=(cmake gcc g++ make pkg-config git gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi)
+# libsystemd-dev: sd_notify in `oneaxis run` (optional at configure: without it the installed
+# systemd unit is Type=simple with no watchdog, and CMake says so).
+build_pkgs=(cmake gcc g++ make pkg-config git gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi
+  libsystemd-dev)
 test_pkgs=(libcmocka-dev libeigen3-dev libgpiod-dev can-utils busybox-static cpio socat kmod iproute2
   qemu-system-arm qemu-system-x86 python3 python3-numpy python3-matplotlib python3-canmatrix
-  python3-can python3-nmea2 gpsd gpsd-clients clang libclang-rt-14-dev gcovr cppcheck clang-tidy valgrind time)
+  python3-can python3-nmea2 gpsd gpsd-clients clang libclang-rt-14-dev gcovr cppcheck clang-tidy valgrind time man-db)
 
 case "$want" in
   build) pkgs=("${build_pkgs[@]}") ;;

@@ -19,3 +19,8 @@ endforeach()
 target_link_libraries(oneaxis PRIVATE ${ONEAXIS_TOOL_LIBS})
 target_compile_options(oneaxis PRIVATE -Wall -Wextra -Werror)
 target_compile_definitions(oneaxis PRIVATE ONEAXIS_VERSION="${PROJECT_VERSION}")
+# lib_notify.c: sd_notify for `oneaxis run` when libsystemd was found (tools/CMakeLists.txt).
+target_compile_definitions(oneaxis PRIVATE ONEAXIS_HAVE_SYSTEMD=${ONEAXIS_HAVE_SYSTEMD})
+if(ONEAXIS_HAVE_SYSTEMD)
+  target_link_libraries(oneaxis PRIVATE PkgConfig::SYSTEMD)
+endif()

@@ -29,6 +29,7 @@
 #include "oa_linux_pty.h"
 #include "oa_linux_timer.h"
 #include "oa_linux_uart.h"
+#include "lib_notify.h"
 #include "lib_recorder.h"
 
 #if ONEAXIS_HAVE_OA_APP
@@ -738,6 +739,11 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
     }
     c->app = app;
     oa_app_start(app);
+    /* Under systemd (Type=notify): READY=1 after the first pass, WATCHDOG=1 while sampling. */
+    oa_notify_t notify;
+    oa_notify_init(&notify);
+    char status[384];
+    snprintf(status, sizeof status, "running: uart %s, adc %s", o->uart_path, o->adc_path);
     double start = mono_s();
     while (!run_stop && (o->seconds <= 0.0 || mono_s() - start < o->seconds)) {
         if (run_hup) {
@@ -812,7 +818,9 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
             }
         }
         run_poll_core(app);
+        oa_notify_loop(&notify, mono_s(), (uint64_t)c->samples + c->adc_failures, status);
     }
+    oa_notify_stopping(&notify);
     /* The open GPS epoch is closed and applied, as at the end of a replay. */
     oa_app_flush(app);
     run_poll_core(app);
@@ -824,6 +832,10 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
             k->sentences_rejected, k->can_send_failures);
     run_finish_streams(c);
     print_summary(c, mono_s() - start);
+    if (notify.active) {
+        fprintf(stderr, "run: notify ready=%d watchdog_interval_ms=%llu watchdogs=%u failures=%u\n", notify.ready,
+                (unsigned long long)(notify.interval_us / 1000u), notify.watchdogs, notify.failures);
+    }
     c->app = NULL;
     free(app);
     return 0;
