@@ -17,6 +17,7 @@ if(NOT ONEAXIS_WITH_SYSTEMD STREQUAL "OFF")
     set(ONEAXIS_HAVE_SYSTEMD 1)
   endif()
 endif()
+set_property(GLOBAL PROPERTY ONEAXIS_HAVE_SYSTEMD ${ONEAXIS_HAVE_SYSTEMD}) # tests/install reads it
 if(ONEAXIS_HAVE_SYSTEMD)
   message(STATUS "oneaxis run: sd_notify readiness and watchdog (libsystemd ${SYSTEMD_VERSION}); unit Type=notify")
 else()
