@@ -54,7 +54,7 @@ mode == "commands" {
     if (inlist && match($0, /^  [a-z0-9]+ +/)) {
         name = $1
         sub(/^  [a-z0-9]+ +/, "")
-        print ".TP"
+        print ".TP 10"
         print "\\fB" esc(name) "\\fR"
         print esc($0)
     }
