@@ -19,3 +19,9 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
   set_tests_properties(install.run_notify PROPERTIES LABELS "install;linux" TIMEOUT 90
     PASS_REGULAR_EXPRESSION "run-notify: 3 passed, 0 failed")
 endif()
+# The man page generator (tools/dist/mkman.sh, usage2man.awk) on awkward help texts of a
+# stand-in binary: nothing lost or taken as roff, and its errors name the binary.
+add_test(NAME install.man_generator COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/man_generator.py
+         --source ${CMAKE_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/man_generator)
+set_tests_properties(install.man_generator PROPERTIES LABELS install TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "man-generator: OK")

@@ -25,6 +25,8 @@ Checked:
   example   the example's ONEAXIS_ARGS (sourced by sh, as systemd reads it) is accepted by the
             installed `oneaxis run`: with its UART swapped for an absent device, the run stops
             at opening that device, not at an option.
+  staged    DESTDIR=WORK/stage --prefix /usr (a package's install): the same files under
+            stage/usr, and the unit says /usr/bin/oneaxis and /etc/default/oneaxis.
 Prints "install-tree: ..." lines and exits 0, or "install-tree: FAIL ..." and 1.
 """
 import argparse
@@ -201,6 +203,23 @@ def check_example(a, prefix):
           "(it stops at opening the UART: %s)" % (len(args), err.strip().splitlines()[0]))
 
 
+def check_staged(a):
+    """A package's install: DESTDIR=STAGE --prefix /usr. The files land under STAGE/usr and the
+    unit names the paths of the installed system: /usr/bin/oneaxis, /etc/default/oneaxis."""
+    stage = os.path.join(a.work, "stage")
+    run([a.cmake, "--install", a.build, "--prefix", "/usr"], env=dict(os.environ, DESTDIR=stage))
+    found = sorted(os.path.relpath(os.path.join(d, f), stage) for d, _, fs in os.walk(stage) for f in fs)
+    want = ["usr/" + f for f in EXPECTED]
+    if found != want:
+        fail("DESTDIR=%s --prefix /usr installed %s" % (stage, found))
+    text = read(os.path.join(stage, "usr/lib/systemd/system/oneaxis.service"))
+    for line in ("ExecStart=/usr/bin/oneaxis run $ONEAXIS_ARGS", "EnvironmentFile=/etc/default/oneaxis"):
+        if not re.search(r"^%s$" % re.escape(line), text, re.M):
+            fail("DESTDIR=STAGE --prefix /usr: the unit has no '%s'" % line)
+    print("install-tree staged: DESTDIR=STAGE --prefix /usr: %d files under STAGE/usr, the unit runs "
+          "/usr/bin/oneaxis with /etc/default/oneaxis" % len(found))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", required=True)
@@ -220,6 +239,7 @@ def main():
     check_dbc(a, prefix, candump)
     check_unit(a, prefix)
     check_example(a, prefix)
+    check_staged(a)
     print("install-tree: installed tree OK")
     return 0
 
