@@ -8,6 +8,7 @@
  */
 #include "oa_sentence.h"
 
+#include "oa_checksum.h"
 #include "oa_fix.h"
 
 /* Field limits, in units of the field's last decimal. */
@@ -137,7 +138,7 @@ static char *put_utc(oa_sentence_t *enc, char *p, uint32_t utc_ms)
 static size_t finish(oa_sentence_t *enc, char *buf, char *p)
 {
     size_t len = (size_t)(p - buf);
-    uint8_t sum = oa_sentence_checksum(buf + 1, len - 1u);
+    uint8_t sum = oa_checksum_nmea(buf + 1, len - 1u);
     p[0] = '*';
     p[1] = hex_digits[sum >> 4];
     p[2] = hex_digits[sum & 0xFu];
@@ -360,18 +361,6 @@ bool oa_sentence_due(const oa_sentence_t *enc, uint32_t tick)
     /* (tick * rate) mod R == ((tick mod R) * rate) mod R: 32-bit, no overflow (rate <= R) */
     uint32_t phase = ((tick % OA_SAMPLE_RATE_HZ) * enc->cfg.rate_hz) % OA_SAMPLE_RATE_HZ;
     return phase < enc->cfg.rate_hz;
-}
-
-uint8_t oa_sentence_checksum(const char *data, size_t len)
-{
-    uint8_t sum = 0;
-    if (data == NULL) {
-        return 0;
-    }
-    for (size_t i = 0; i < len; i++) {
-        sum ^= (uint8_t)data[i];
-    }
-    return sum;
 }
 
 size_t oa_sentence_encode(oa_sentence_t *enc, const oa_solution_t *sol, char *buf, size_t cap)

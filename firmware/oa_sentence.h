@@ -101,7 +101,4 @@ size_t oa_sentence_encode_rmc(oa_sentence_t *enc, const oa_sentence_nav_t *nav, 
 /* $INVTG,c.c,T,,M,k.kk,N,k.kk,K,M*hh: course true, speed in knots and km/h, the mode. */
 size_t oa_sentence_encode_vtg(oa_sentence_t *enc, const oa_sentence_nav_t *nav, char *buf, size_t cap);
 
-/* The NMEA checksum: XOR of the bytes strictly between '$' and '*' (data, len bytes). */
-uint8_t oa_sentence_checksum(const char *data, size_t len);
-
 #endif /* OA_SENTENCE_H */

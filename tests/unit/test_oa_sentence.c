@@ -9,6 +9,7 @@
 
 #include <cmocka.h>
 
+#include "oa_checksum.h"
 #include "oa_fix.h"
 #include "oa_sentence.h"
 
@@ -246,8 +247,8 @@ static void test_checksum_of_a_published_sentence(void **state)
     (void)state;
     /* the NMEA 0183 example GGA sentence, checksum 47 */
     const char *gga = "GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,";
-    assert_int_equal(oa_sentence_checksum(gga, strlen(gga)), 0x47);
-    assert_int_equal(oa_sentence_checksum(NULL, 3), 0);
+    assert_int_equal(oa_checksum_nmea(gga, strlen(gga)), 0x47);
+    assert_int_equal(oa_checksum_nmea(NULL, 3), 0);
 }
 
 static void test_rate_schedule(void **state)

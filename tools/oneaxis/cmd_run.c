@@ -21,6 +21,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "oa_checksum.h"
 #include "oa_config.h"
 #include "oa_sentence.h"
 #include "oa_linux_can.h"
@@ -388,7 +389,7 @@ static void note_rmc_date(run_ctx_t *c, const uint8_t *b, size_t n)
     char hex[3] = {(char)star[1], (char)star[2], '\0'};
     char *end = NULL;
     unsigned long given = strtoul(hex, &end, 16);
-    if (*end != '\0' || given != oa_sentence_checksum((const char *)b + 1, (size_t)(star - b) - 1u)) {
+    if (*end != '\0' || given != oa_checksum_nmea((const char *)b + 1, (size_t)(star - b) - 1u)) {
         return;
     }
     /* field 9 (from 0 at "$..RMC") is ddmmyy */
