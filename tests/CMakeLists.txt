@@ -11,7 +11,7 @@ file(GLOB ONEAXIS_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/
 foreach(src ${ONEAXIS_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE oa_drivers oa_core PkgConfig::CMOCKA m)
+  target_link_libraries(${name} PRIVATE oa_app PkgConfig::CMOCKA m)
   target_compile_options(${name} PRIVATE -Wall -Wextra -Werror)
   add_test(NAME unit.${name} COMMAND ${name})
   set_tests_properties(unit.${name} PROPERTIES LABELS unit)

@@ -59,7 +59,9 @@ else()
 endif()
 set(STM32_CORE_OPTIONS OA_UART_RING_SIZE=256 OA_ADC_RING_SIZE=8 OA_LS_WINDOW_MAX_S=10
   OA_WITH_DR=0 OA_WITH_LATENCY_EST=0 OA_WITH_ASF_EST=0 OA_WITH_VKF_PITCH=0)
-target_compile_definitions(oa_core PUBLIC ${STM32_CORE_OPTIONS} OA_WITH_VKF=${STM32_WITH_VKF}
+# On oa_base, the layer that holds oa_config.h: every library above it (core, drivers, app)
+# and the images inherit them.
+target_compile_definitions(oa_base PUBLIC ${STM32_CORE_OPTIONS} OA_WITH_VKF=${STM32_WITH_VKF}
   OA_WITH_GRADE=${STM32_WITH_VKF} OA_WITH_RLS=${STM32_WITH_RLS})
 
 # -Os still runs the second instruction-scheduling pass, whose reordering lengthens register
@@ -73,7 +75,7 @@ set(STM32_PYTHON /usr/bin/python3)
 foreach(variant oneaxis oneaxis-hil)
   add_executable(${variant}.elf ${STM32_DIR}/main.c ${STM32_BOARD_SOURCES})
   target_include_directories(${variant}.elf PRIVATE ${STM32_DIR})
-  target_link_libraries(${variant}.elf PRIVATE oa_drivers oa_core)
+  target_link_libraries(${variant}.elf PRIVATE oa_app)
   target_compile_options(${variant}.elf PRIVATE ${ONEAXIS_FIRMWARE_WARNINGS} -ffreestanding
     -fcallgraph-info=su ${STM32_SIZE_FLAGS})
   if(variant STREQUAL "oneaxis-hil")
@@ -91,6 +93,7 @@ foreach(variant oneaxis oneaxis-hil)
     VERBATIM)
 endforeach()
 
-# Call graphs of the core too, so the worst-case stack covers every frame.
-target_compile_options(oa_core PRIVATE -fcallgraph-info=su)
-target_compile_options(oa_drivers PRIVATE -fcallgraph-info=su)
+# Call graphs of every firmware library too, so the worst-case stack covers every frame.
+foreach(lib oa_base oa_core oa_drivers oa_app)
+  target_compile_options(${lib} PRIVATE -fcallgraph-info=su)
+endforeach()

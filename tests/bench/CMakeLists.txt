@@ -13,7 +13,7 @@ add_executable(bench_fixed_double ${CMAKE_CURRENT_SOURCE_DIR}/fixed_vs_double.cp
   ${REF_DIR}/ref_nav.cpp ${REF_DIR}/ref_vkf.cpp ${REF_DIR}/scenario.cpp)
 target_include_directories(bench_fixed_double PRIVATE ${REF_DIR})
 set_target_properties(bench_fixed_double PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
-target_link_libraries(bench_fixed_double PRIVATE oa_core oa_drivers Eigen3::Eigen)
+target_link_libraries(bench_fixed_double PRIVATE oa_app Eigen3::Eigen)
 target_compile_options(bench_fixed_double PRIVATE -Wall -Wextra -Werror)
 
 add_test(NAME bench.quick

@@ -10,7 +10,7 @@ add_test(NAME conformance.genivi
 add_test(NAME conformance.garmin_setup_pynmea2
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/garmin_pynmea2.py $<TARGET_FILE:garmin_setup_dump>)
 add_executable(garmin_setup_dump ${CMAKE_CURRENT_SOURCE_DIR}/garmin_setup_dump.c)
-target_link_libraries(garmin_setup_dump PRIVATE oa_drivers oa_core)
+target_link_libraries(garmin_setup_dump PRIVATE oa_app)
 set_tests_properties(conformance.gpsd conformance.genivi conformance.garmin_setup_pynmea2 PROPERTIES LABELS conformance TIMEOUT 120)
 add_test(NAME conformance.nmea_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/nmea_cli.sh $<TARGET_FILE:oneaxis> ${ONEAXIS_SHARED_DATA})
 set_tests_properties(conformance.nmea_cli PROPERTIES LABELS conformance TIMEOUT 60)

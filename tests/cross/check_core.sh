@@ -8,7 +8,7 @@ src=$1 preset=$2
 cd "$src"
 cmake --workflow --preset "$preset" >"build/$preset.log" 2>&1 || { cat "build/$preset.log"; exit 1; }
 bin="build/$preset"
-libs=$(find "$bin" -name 'liboa_core.a' -o -name 'liboa_drivers.a' | sort)
+libs=$(find "$bin" -name 'liboa_base.a' -o -name 'liboa_core.a' -o -name 'liboa_drivers.a' -o -name 'liboa_app.a' | sort)
 [ -n "$libs" ] || { echo "no core libraries built under $bin"; exit 1; }
 status=0
 for lib in $libs; do

@@ -19,7 +19,7 @@ set(QEMU_ELF_DIR ${CMAKE_SOURCE_DIR}/build/cortex-m3/hal/stm32f2)
 # run of the serial output; host_ref (same calls as the replay) adds the full-precision
 # solution after every sample, which the HIL image reports in its acks.
 add_executable(qemu_host_ref host_ref.c)
-target_link_libraries(qemu_host_ref PRIVATE oa_drivers oa_core)
+target_link_libraries(qemu_host_ref PRIVATE oa_app)
 target_compile_options(qemu_host_ref PRIVATE -Wall -Wextra -Werror)
 
 add_test(NAME qemu.image

@@ -29,7 +29,7 @@ for img in oneaxis oneaxis-hil; do
 done
 for cpu in cortex-m3 cortex-m0; do
   [ -d "$src/build/$cpu" ] || { echo "footprint: build/$cpu not built (cross.$cpu.core builds it)"; continue; }
-  libs=$(find "$src/build/$cpu" -name 'liboa_core.a' -o -name 'liboa_drivers.a' | sort)
+  libs=$(find "$src/build/$cpu" -name 'liboa_base.a' -o -name 'liboa_core.a' -o -name 'liboa_drivers.a' -o -name 'liboa_app.a' | sort)
   if [ -n "$libs" ]; then
     arm-none-eabi-size -t $libs | tail -1 | awk -v p="$cpu" '{print "footprint: "p" core+drivers (all objects, before gc): text="$1" data="$2" bss="$3}'
   fi

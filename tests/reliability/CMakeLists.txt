@@ -72,7 +72,7 @@ set_tests_properties(reliability.simulate_fault PROPERTIES LABELS reliability
 #                                                epochs, the speed error, the counters in JSON/summary
 foreach(name gps_time gps_speed nmea_meaning)
   add_executable(test_rel_${name} ${CMAKE_CURRENT_SOURCE_DIR}/test_rel_${name}.c)
-  target_link_libraries(test_rel_${name} PRIVATE oa_drivers oa_core PkgConfig::CMOCKA m)
+  target_link_libraries(test_rel_${name} PRIVATE oa_app PkgConfig::CMOCKA m)
   target_compile_options(test_rel_${name} PRIVATE -Wall -Wextra -Werror)
   add_test(NAME reliability.${name}_unit COMMAND test_rel_${name})
   set_tests_properties(reliability.${name}_unit PROPERTIES LABELS reliability)

@@ -232,7 +232,7 @@ def parse_footprint(text, image):
 
 def board_defines(src):
     """The -D options the board build compiles the core with (hal/stm32f2/CMakeLists.txt sets
-    them on oa_core), read from build/cortex-m3's compile_commands.json, not restated here."""
+    them on oa_base), read from build/cortex-m3's compile_commands.json, not restated here."""
     with open(os.path.join(src, "build", "cortex-m3", "compile_commands.json")) as f:
         for entry in json.load(f):
             if entry["file"].endswith(os.path.join("firmware", "oa_app.c")):
@@ -283,14 +283,14 @@ def footprint(args, host, work, fig, seconds):
             "<= 8192", core_linked <= 8192)
     for cpu in ("cortex-m3", "cortex-m0"):
         libs = sorted(os.path.join(dp, n) for dp, _, fs in os.walk(os.path.join(src, "build", cpu))
-                      for n in fs if n in ("liboa_core.a", "liboa_drivers.a"))
+                      for n in fs if n in ("liboa_base.a", "liboa_core.a", "liboa_drivers.a", "liboa_app.a"))
         if not libs:
             raise BenchError("no core libraries under build/%s" % cpu)
         tot = run(["arm-none-eabi-size", "-t"] + libs).stdout.strip().splitlines()[-1].split()
         text, data, bss = int(tot[0]), int(tot[1]), int(tot[2])
         short = cpu.replace("cortex-", "")
         fig.add("fp.core_all.%s.flash" % short, "Footprint", "core + drivers, all objects (%s): flash" % short.upper(),
-                text + data, "B", "arm-none-eabi-size -t liboa_core.a liboa_drivers.a (build/%s, before --gc-sections)"
+                text + data, "B", "arm-none-eabi-size -t liboa_base.a liboa_core.a liboa_drivers.a liboa_app.a (build/%s, before --gc-sections)"
                 % cpu, "<= 8192", text + data <= 8192)
         app = sizeof_app(src, work, cpu)
         fig.add("fp.core_ram.%s" % short, "Footprint", "core RAM (%s): the oa_app_t handle + static data" %

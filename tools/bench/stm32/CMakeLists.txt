@@ -6,7 +6,7 @@ set(STM32_DIR ${CMAKE_SOURCE_DIR}/hal/stm32f2)
 add_executable(oneaxis-bench.elf ${CMAKE_CURRENT_SOURCE_DIR}/bench_main.c
   ${STM32_DIR}/startup.c ${STM32_DIR}/stm32_board.c ${STM32_DIR}/stm32_tim.c)
 target_include_directories(oneaxis-bench.elf PRIVATE ${STM32_DIR})
-target_link_libraries(oneaxis-bench.elf PRIVATE oa_drivers oa_core)
+target_link_libraries(oneaxis-bench.elf PRIVATE oa_app)
 target_compile_options(oneaxis-bench.elf PRIVATE ${ONEAXIS_FIRMWARE_WARNINGS} -ffreestanding)
 # Two app handles (~10 KB) and a 4 KB stack: the bench is not held to the board's budget.
 target_link_options(oneaxis-bench.elf PRIVATE -T${STM32_DIR}/stm32f205rf.ld -nostartfiles
