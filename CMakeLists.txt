@@ -17,6 +17,12 @@ set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# The one Python interpreter of the build, the tests and the `oneaxis` command's helpers:
+# Debian's, which has the python3-* packages tools/deps.sh installs (a pyenv or venv python3
+# on PATH would lack them). Used as ${ONEAXIS_PYTHON} by every CMake file, passed to shell
+# scripts as the environment variable ONEAXIS_PYTHON, compiled into tools/oneaxis/lib_py.c.
+set(ONEAXIS_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter for scripts and tests")
+
 # Warnings that every line of firmware/ and drivers/ must pass, host and target alike.
 set(ONEAXIS_FIRMWARE_WARNINGS -Wall -Wextra -Wconversion -Wshadow -Wdouble-promotion
     -Wundef -Wstrict-prototypes -Wmissing-prototypes -Werror)
