@@ -1,4 +1,4 @@
-# Static checks (label "static"): cppcheck and clang-tidy clean on firmware/, drivers/, hal/;
+# Static checks (label "static"): cppcheck and clang-tidy clean on firmware/, drivers/, hal/; the layers;
 # the STM32 image heap-free; the integer-only / libc house rules. tests/static/static_checks.sh.
 set(oa_static ${CMAKE_CURRENT_SOURCE_DIR}/static_checks.sh)
 add_test(NAME static.cppcheck COMMAND ${oa_static} cppcheck ${CMAKE_SOURCE_DIR})
@@ -12,3 +12,13 @@ set_tests_properties(static.cppcheck static.clang_tidy static.clang_tidy_stm32 s
 set_tests_properties(static.image_no_heap PROPERTIES RESOURCE_LOCK cross-cortex-m3 DEPENDS cross.cortex-m3.core)
 # clang-tidy is the long one: it takes both cores (run-clang-tidy -j 2)
 set_tests_properties(static.clang_tidy PROPERTIES PROCESSORS 2)
+set_property(TEST static.clang_tidy APPEND PROPERTY ENVIRONMENT ONEAXIS_PYTHON=${ONEAXIS_PYTHON})
+
+# The layers of docs/architecture.md (tests/static/layers.py): no include of a higher layer
+# in firmware/ drivers/ hal/ tools/, no cycle in the oa_* library graph (cmake --graphviz of a
+# fresh configure); and the checker's own self-test, which plants violations in a copy.
+add_test(NAME static.layers COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers.py
+  ${CMAKE_SOURCE_DIR} --cmake-graph)
+add_test(NAME static.layers_self_test COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers.py
+  --self-test ${CMAKE_SOURCE_DIR})
+set_tests_properties(static.layers static.layers_self_test PROPERTIES LABELS static TIMEOUT 120)
