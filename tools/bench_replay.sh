@@ -7,10 +7,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake --preset host-release >/dev/null
 cmake --build --preset host-release -j2 >/dev/null
+py=$(sed -n 's/^ONEAXIS_PYTHON:FILEPATH=//p' build/host-release/CMakeCache.txt) # the build's interpreter (CMake ONEAXIS_PYTHON)
 cli=build/host-release/tools/oneaxis/oneaxis
 log=build/host-release/bench-1h.log
 "$cli" simulate --scenario car-highway --seconds 3600 --no-truth -o "$log"
-for i in 1 2 3 4 5; do "$cli" replay "$log" --json --quiet; done | /usr/bin/python3 -c '
+for i in 1 2 3 4 5; do "$cli" replay "$log" --json --quiet; done | "$py" -c '
 import json, sys
 runs = [json.loads(l) for l in sys.stdin]
 b = min(runs, key=lambda j: j["cpu_s"])

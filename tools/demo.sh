@@ -11,6 +11,7 @@ cd "$(dirname "$0")/.."
 tools/deps.sh demo
 cmake --preset host-release >/dev/null
 cmake --build --preset host-release -j2 >/dev/null
+py=$(sed -n 's/^ONEAXIS_PYTHON:FILEPATH=//p' build/host-release/CMakeCache.txt) # the build's interpreter (CMake ONEAXIS_PYTHON)
 cli=build/host-release/tools/oneaxis/oneaxis
 out=build/demo
 mkdir -p "$out"
@@ -20,7 +21,7 @@ mkdir -p "$out"
 # the thesis' two remedies for the tilt steps, for the plot
 "$cli" replay "$out/car-highway.log" --quiet --strategy limit-nudge --limit 1 --csv "$out/car-highway-nudge.csv" >/dev/null
 "$cli" replay "$out/car-highway.log" --quiet --strategy limit-relearn --limit 1 --csv "$out/car-highway-relearn.csv" >/dev/null
-/usr/bin/python3 tools/plot_replay.py -o "$out" --prefix car-highway --title "car-highway (simulated)" \
+"$py" tools/plot_replay.py -o "$out" --prefix car-highway --title "car-highway (simulated)" \
   "default=$out/car-highway-default.csv" "limit-nudge=$out/car-highway-nudge.csv" \
   "limit-relearn=$out/car-highway-relearn.csv"
 echo "demo: log, CSVs, serial output, candump and plots are in $out/"

@@ -69,8 +69,6 @@ target_compile_definitions(oa_base PUBLIC ${STM32_CORE_OPTIONS} OA_WITH_VKF=${ST
 # On the core (the bench image links the same library), the drivers and both images.
 set(STM32_SIZE_FLAGS -fno-schedule-insns2)
 
-find_package(Python3 COMPONENTS Interpreter)
-set(STM32_PYTHON /usr/bin/python3)
 
 foreach(variant oneaxis oneaxis-hil)
   add_executable(${variant}.elf ${STM32_DIR}/main.c ${STM32_BOARD_SOURCES})
@@ -87,7 +85,7 @@ foreach(variant oneaxis oneaxis-hil)
   set_target_properties(${variant}.elf PROPERTIES LINK_DEPENDS ${STM32_LDSCRIPT})
   add_custom_command(TARGET ${variant}.elf POST_BUILD
     COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${variant}.elf> ${CMAKE_CURRENT_BINARY_DIR}/${variant}.bin
-    COMMAND ${STM32_PYTHON} ${STM32_DIR}/tools/footprint.py --size arm-none-eabi-size
+    COMMAND ${ONEAXIS_PYTHON} ${STM32_DIR}/tools/footprint.py --size arm-none-eabi-size
       --elf $<TARGET_FILE:${variant}.elf> --objdir ${CMAKE_BINARY_DIR}
       --out ${CMAKE_CURRENT_BINARY_DIR}/${variant}.footprint.txt
     VERBATIM)

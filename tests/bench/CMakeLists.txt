@@ -17,7 +17,7 @@ target_link_libraries(bench_fixed_double PRIVATE oa_app Eigen3::Eigen)
 target_compile_options(bench_fixed_double PRIVATE -Wall -Wextra -Werror)
 
 add_test(NAME bench.quick
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_bench.py $<TARGET_FILE:oneaxis>
+  COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_bench.py $<TARGET_FILE:oneaxis>
           ${CMAKE_CURRENT_BINARY_DIR}/quick)
 # It builds and runs the cortex-m3/m0 trees: never beside the other users of those trees.
 set_tests_properties(bench.quick PROPERTIES LABELS bench TIMEOUT 240

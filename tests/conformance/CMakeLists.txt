@@ -2,13 +2,13 @@
 # `oneaxis nmea --json`) against gpsd's regression output and GENIVI's converted drives.
 # A missing Python module or data folder is a failure, not a skip.
 add_test(NAME conformance.gpsd
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/gpsd_compare.py $<TARGET_FILE:oneaxis>
+  COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/gpsd_compare.py $<TARGET_FILE:oneaxis>
           ${ONEAXIS_SHARED_DATA}/gpsd 96)
 add_test(NAME conformance.genivi
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/genivi_compare.py $<TARGET_FILE:oneaxis>
+  COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/genivi_compare.py $<TARGET_FILE:oneaxis>
           ${ONEAXIS_SHARED_DATA}/genivi-nmea)
 add_test(NAME conformance.garmin_setup_pynmea2
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/garmin_pynmea2.py $<TARGET_FILE:garmin_setup_dump>)
+  COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/garmin_pynmea2.py $<TARGET_FILE:garmin_setup_dump>)
 add_executable(garmin_setup_dump ${CMAKE_CURRENT_SOURCE_DIR}/garmin_setup_dump.c)
 target_link_libraries(garmin_setup_dump PRIVATE oa_app)
 set_tests_properties(conformance.gpsd conformance.genivi conformance.garmin_setup_pynmea2 PROPERTIES LABELS conformance TIMEOUT 120)
@@ -18,3 +18,4 @@ add_executable(nmea_bench ${CMAKE_CURRENT_SOURCE_DIR}/nmea_bench.c)
 target_link_libraries(nmea_bench PRIVATE oa_core)
 add_test(NAME conformance.nmea_bench COMMAND nmea_bench ${ONEAXIS_SHARED_DATA}/genivi-nmea/20100403_Z205_Switzerland.txt)
 set_tests_properties(conformance.nmea_bench PROPERTIES LABELS "conformance;bench" TIMEOUT 60)
+set_property(TEST conformance.nmea_cli APPEND PROPERTY ENVIRONMENT ONEAXIS_PYTHON=${ONEAXIS_PYTHON})

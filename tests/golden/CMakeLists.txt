@@ -4,7 +4,7 @@
 # outputs.sha256. A deliberate output change updates that file in the same commit (see the
 # script's header for the command). About 15 s.
 add_test(NAME golden.outputs
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/golden_outputs.py --cli $<TARGET_FILE:oneaxis>
+         COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/golden_outputs.py --cli $<TARGET_FILE:oneaxis>
                  --data ${ONEAXIS_SHARED_DATA} --work ${CMAKE_CURRENT_BINARY_DIR}/work
                  --check ${CMAKE_CURRENT_SOURCE_DIR}/outputs.sha256)
 set_tests_properties(golden.outputs PROPERTIES LABELS "golden;replay")

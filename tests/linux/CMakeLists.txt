@@ -47,7 +47,7 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
   # gpsd beside oneaxis (issue 15 item 3): Debian's gpsd reads run --gps-pty, gpspipe -w -r
   # shows the receiver's lines unchanged and TPV reports with oneaxis' speed (run_gpsd.py).
   # gpsd missing is a failure (tools/deps.sh test installs it), not a skip.
-  add_test(NAME linux.run.gpsd COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_gpsd.py
+  add_test(NAME linux.run.gpsd COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_gpsd.py
            --oneaxis $<TARGET_FILE:oneaxis> --work ${CMAKE_CURRENT_BINARY_DIR}/run_gpsd)
   set_tests_properties(linux.run.gpsd PROPERTIES LABELS linux TIMEOUT 90 PASS_REGULAR_EXPRESSION "run-gpsd: gpsd")
 endif()

@@ -47,12 +47,16 @@ set_tests_properties(qemu.hil.bad-records PROPERTIES LABELS qemu FIXTURES_REQUIR
 
 # The budget check itself: a budget below the image must fail.
 add_test(NAME qemu.footprint.over-budget
-  COMMAND sh -c "/usr/bin/python3 '${CMAKE_SOURCE_DIR}/hal/stm32f2/tools/footprint.py' --elf '${QEMU_ELF_DIR}/oneaxis.elf' --objdir '${CMAKE_SOURCE_DIR}/build/cortex-m3' --budget-flash 16384 --budget-ram 4096 > over-budget.txt; rc=$?; grep 'FAIL' over-budget.txt; grep -q 'FAIL flash [0-9]* > budget 16384' over-budget.txt && grep -q 'FAIL ram [0-9]* > budget 4096' over-budget.txt && [ $rc -eq 1 ]"
+  COMMAND sh -c "${ONEAXIS_PYTHON} '${CMAKE_SOURCE_DIR}/hal/stm32f2/tools/footprint.py' --elf '${QEMU_ELF_DIR}/oneaxis.elf' --objdir '${CMAKE_SOURCE_DIR}/build/cortex-m3' --budget-flash 16384 --budget-ram 4096 > over-budget.txt; rc=$?; grep 'FAIL' over-budget.txt; grep -q 'FAIL flash [0-9]* > budget 16384' over-budget.txt && grep -q 'FAIL ram [0-9]* > budget 4096' over-budget.txt && [ $rc -eq 1 ]"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(qemu.footprint.over-budget PROPERTIES LABELS "qemu;footprint" FIXTURES_REQUIRED qemu_image
   RESOURCE_LOCK cross-cortex-m3 TIMEOUT 60)
 
 add_test(NAME qemu.adc
-  COMMAND /usr/bin/python3 ${QEMU_DIR}/qemu_run.py --elf ${QEMU_ELF_DIR}/oneaxis.elf --mode adc
+  COMMAND ${ONEAXIS_PYTHON} ${QEMU_DIR}/qemu_run.py --elf ${QEMU_ELF_DIR}/oneaxis.elf --mode adc
     --samples 600 --out ${QEMU_WORK}/adc.qemu.out --timeout 60)
 set_tests_properties(qemu.adc PROPERTIES LABELS qemu FIXTURES_REQUIRED qemu_image TIMEOUT 90)
+
+# The shell scripts above run Python helpers with the build's interpreter.
+set_property(TEST qemu.footprint qemu.hil.car-level qemu.hil.car-highway qemu.hil.bad-records
+  APPEND PROPERTY ENVIRONMENT ONEAXIS_PYTHON=${ONEAXIS_PYTHON})

@@ -5,6 +5,7 @@
 # and the size of the Cortex-M0 core beside them.
 # Usage: check_footprint.sh SOURCE_DIR
 set -euo pipefail
+: "${ONEAXIS_PYTHON:?the Python interpreter of the build (ctest sets it from the CMake variable ONEAXIS_PYTHON)}"
 src=$1
 doc=$src/docs/firmware.md
 budget=$(grep -oE 'Budget: \*\*flash [0-9]+ bytes, RAM [0-9]+ bytes\*\*' "$doc" | head -1) ||
@@ -24,7 +25,7 @@ for img in oneaxis oneaxis-hil; do
   else
     echo "footprint: $img.elf: no float helper, no heap symbol"
   fi
-  /usr/bin/python3 "$src/hal/stm32f2/tools/footprint.py" --elf "$elf" --objdir "$src/build/cortex-m3" \
+  "$ONEAXIS_PYTHON" "$src/hal/stm32f2/tools/footprint.py" --elf "$elf" --objdir "$src/build/cortex-m3" \
     --budget-flash "$flash" --budget-ram "$ram" --check-stack || status=1
 done
 for cpu in cortex-m3 cortex-m0; do

@@ -7,6 +7,7 @@
 # With BAD_RECORDS > 0, that many malformed HIL records are mixed into the feed: the board
 # must count them, exit 1, and still produce exactly the host's results.
 set -euo pipefail
+: "${ONEAXIS_PYTHON:?the Python interpreter of the build (ctest sets it from the CMake variable ONEAXIS_PYTHON)}"
 scenario=$1 elf=$2 work=$3 oneaxis=$4 host_ref=$5 seconds=${6:-120} bad=${7:-0}
 here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$work"
@@ -18,7 +19,7 @@ log=$work/$name.log
 "$host_ref" "$log" "$work/$name.host.sol" "$work/$name.host_ref.out"
 # host_ref must be the replay (same calls, same output) for its solutions to stand for it
 cmp "$work/$name.replay.out" "$work/$name.host_ref.out"
-/usr/bin/python3 "$here/qemu_run.py" --elf "$elf" --mode hil --events "$log" \
+"$ONEAXIS_PYTHON" "$here/qemu_run.py" --elf "$elf" --mode hil --events "$log" \
   --out "$work/$name.qemu.out" --costs "$work/$name.costs" --solutions "$work/$name.qemu.sol" --inject-bad "$bad" --timeout 90
-/usr/bin/python3 "$here/compare_outputs.py" "$work/$name.replay.out" "$work/$name.qemu.out" \
+"$ONEAXIS_PYTHON" "$here/compare_outputs.py" "$work/$name.replay.out" "$work/$name.qemu.out" \
   --min-sentences "$(grep -c '^[0-9]* A ' "$log")" --solutions "$work/$name.host.sol" "$work/$name.qemu.sol"

@@ -7,7 +7,6 @@
 #   reliability.fault_cli    bad options/files, same seed same bytes
 #   reliability.asan         oneaxis built with ASan+UBSan in its own tree, every scenario run on it
 # Debian's python3 has pynmea2, canmatrix and python-can (tools/deps.sh); missing ones fail.
-set(OA_REL_PY /usr/bin/python3)
 set(OA_REL_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(OA_REL_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/scenarios.py)
 set(OA_REL_CLEAN ${OA_REL_WORK}/car-highway.log)
@@ -16,21 +15,21 @@ add_test(NAME reliability.simulate
   COMMAND sh -c "mkdir -p '${OA_REL_WORK}' && '$<TARGET_FILE:oneaxis>' simulate --scenario car-highway --seed 1 -o '${OA_REL_CLEAN}'")
 set_tests_properties(reliability.simulate PROPERTIES FIXTURES_SETUP reliability_clean LABELS reliability)
 
-execute_process(COMMAND ${OA_REL_PY} ${OA_REL_SCRIPT} --list OUTPUT_VARIABLE oa_rel_names
+execute_process(COMMAND ${ONEAXIS_PYTHON} ${OA_REL_SCRIPT} --list OUTPUT_VARIABLE oa_rel_names
                 RESULT_VARIABLE oa_rel_rc OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(NOT oa_rel_rc EQUAL 0)
-  message(FATAL_ERROR "tests/reliability/scenarios.py --list failed (needs /usr/bin/python3 with pynmea2: tools/deps.sh)")
+  message(FATAL_ERROR "tests/reliability/scenarios.py --list failed (needs ${ONEAXIS_PYTHON} with pynmea2: tools/deps.sh)")
 endif()
 string(REPLACE "\n" ";" oa_rel_names "${oa_rel_names}")
 foreach(name ${oa_rel_names})
   add_test(NAME reliability.${name}
-    COMMAND ${OA_REL_PY} ${OA_REL_SCRIPT} --oneaxis $<TARGET_FILE:oneaxis> --work ${OA_REL_WORK} --scenario ${name})
+    COMMAND ${ONEAXIS_PYTHON} ${OA_REL_SCRIPT} --oneaxis $<TARGET_FILE:oneaxis> --work ${OA_REL_WORK} --scenario ${name})
   set_tests_properties(reliability.${name} PROPERTIES FIXTURES_REQUIRED reliability_clean LABELS reliability
     TIMEOUT 120 PASS_REGULAR_EXPRESSION "reliability: 1 passed, 0 failed")
 endforeach()
 
 add_test(NAME reliability.fault_log
-  COMMAND ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_fault_log.py --oneaxis $<TARGET_FILE:oneaxis>
+  COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_fault_log.py --oneaxis $<TARGET_FILE:oneaxis>
           --work ${OA_REL_WORK}/fault-log ${OA_REL_CLEAN})
 add_test(NAME reliability.fault_cli
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.sh $<TARGET_FILE:oneaxis> ${OA_REL_CLEAN} ${OA_REL_WORK}/cli)
@@ -47,7 +46,7 @@ if(NOT ONEAXIS_SANITIZE)
         -DONEAXIS_TESTS=OFF -DONEAXIS_SANITIZE=ON -DONEAXIS_SHARED_DIR='${ONEAXIS_SHARED_DIR}' >'${OA_REL_ASAN}.log'
       '${CMAKE_COMMAND}' --build '${OA_REL_ASAN}' --target oneaxis -j2 >>'${OA_REL_ASAN}.log'
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-        '${OA_REL_PY}' '${OA_REL_SCRIPT}' --oneaxis '${OA_REL_ASAN}/tools/oneaxis/oneaxis' --work '${OA_REL_WORK}/asan'")
+        '${ONEAXIS_PYTHON}' '${OA_REL_SCRIPT}' --oneaxis '${OA_REL_ASAN}/tools/oneaxis/oneaxis' --work '${OA_REL_WORK}/asan'")
   set_tests_properties(reliability.asan PROPERTIES LABELS "reliability;asan" TIMEOUT 300
     PASS_REGULAR_EXPRESSION "reliability: [0-9]+ passed, 0 failed")
 endif()
@@ -77,7 +76,7 @@ foreach(name gps_time gps_speed nmea_meaning)
   add_test(NAME reliability.${name}_unit COMMAND test_rel_${name})
   set_tests_properties(reliability.${name}_unit PROPERTIES LABELS reliability)
 endforeach()
-set(OA_REL_GLITCH ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/gps_glitch.py --oneaxis $<TARGET_FILE:oneaxis>
+set(OA_REL_GLITCH ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/gps_glitch.py --oneaxis $<TARGET_FILE:oneaxis>
     --clean ${OA_REL_CLEAN})
 add_test(NAME reliability.gps_time
   COMMAND ${OA_REL_GLITCH} --work ${OA_REL_WORK}/gps-time --case utc-ahead --case gga-midnight --case utc-back)
@@ -90,7 +89,7 @@ set_tests_properties(reliability.gps_time reliability.gps_speed PROPERTIES FIXTU
 # a skip counted in the import's summary line (import_errors.py: 23 cases on copies of the real
 # comma2k19 minute and Garmin capture). --limits: each import under RLIMIT_AS 1 GiB and
 # RLIMIT_CPU 60 s, so a runaway import fails its case (not under ASan, whose shadow needs more).
-set(OA_REL_IMPORT ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/import_errors.py --oneaxis $<TARGET_FILE:oneaxis>
+set(OA_REL_IMPORT ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/import_errors.py --oneaxis $<TARGET_FILE:oneaxis>
     --data ${ONEAXIS_SHARED_DATA})
 if(NOT ONEAXIS_SANITIZE)
   list(APPEND OA_REL_IMPORT --limits)
@@ -114,7 +113,7 @@ set_tests_properties(reliability.import_comma2k19 PROPERTIES LABELS reliability 
 #                               to 24 h inside their signals); a log whose speed passes $POAX's
 #                               999.999 m/s (every saturated sentence saturated on 0x300 too)
 add_test(NAME reliability.outputs_range
-  COMMAND ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/outputs_range.py --oneaxis $<TARGET_FILE:oneaxis>
+  COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/outputs_range.py --oneaxis $<TARGET_FILE:oneaxis>
           --work ${OA_REL_WORK}/outputs-range)
 set_tests_properties(reliability.outputs_range PROPERTIES LABELS reliability TIMEOUT 180
   PASS_REGULAR_EXPRESSION "outputs-range: 2 passed, 0 failed")
@@ -123,7 +122,7 @@ set_tests_properties(reliability.outputs_range PROPERTIES LABELS reliability TIM
 # --epochs` and gpsdecode on GGA quality 0-9, RMC modes, impossible dates, the leap second,
 # speed fields out of range and a CR-only last line
 add_test(NAME reliability.nmea_meaning
-  COMMAND ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/nmea_meaning.py --oneaxis $<TARGET_FILE:oneaxis>
+  COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/nmea_meaning.py --oneaxis $<TARGET_FILE:oneaxis>
           --work ${OA_REL_WORK}/nmea-meaning)
 set_tests_properties(reliability.nmea_meaning PROPERTIES LABELS reliability TIMEOUT 120
   PASS_REGULAR_EXPRESSION "nmea-meaning: 5 passed, 0 failed")
@@ -131,7 +130,7 @@ set_tests_properties(reliability.nmea_meaning PROPERTIES LABELS reliability TIME
 # (--start-utc 23:58:00 replays with 0 sentences rejected; --seconds 86400 has no time >= 240000
 # and replays with 0 rejected, within 100 m of the truth).
 add_test(NAME reliability.sim_midnight
-  COMMAND ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/sim_midnight.py --oneaxis $<TARGET_FILE:oneaxis>
+  COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sim_midnight.py --oneaxis $<TARGET_FILE:oneaxis>
           --work ${OA_REL_WORK}/sim-midnight --day)
 set_tests_properties(reliability.sim_midnight PROPERTIES LABELS reliability TIMEOUT 180
   PASS_REGULAR_EXPRESSION "sim-midnight: passed")
@@ -141,7 +140,7 @@ set_tests_properties(reliability.sim_midnight PROPERTIES LABELS reliability TIME
 # endless input (peak RSS of a 10x longer log within +20 MB; a 2 GB sparse file, a header
 # followed by zeros, /dev/zero: refused with bounded reading and memory). tests/reliability/log_reader.py
 add_test(NAME reliability.log_reader
-  COMMAND ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/log_reader.py --oneaxis $<TARGET_FILE:oneaxis>
+  COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/log_reader.py --oneaxis $<TARGET_FILE:oneaxis>
           --work ${OA_REL_WORK}/log-reader --clean ${OA_REL_CLEAN})
 set_tests_properties(reliability.log_reader PROPERTIES FIXTURES_REQUIRED reliability_clean LABELS reliability
   TIMEOUT 300 PASS_REGULAR_EXPRESSION "log-reader: 9 passed, 0 failed")
@@ -154,7 +153,7 @@ set_tests_properties(reliability.log_reader PROPERTIES FIXTURES_REQUIRED reliabi
 if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
   foreach(case kill9 sighup rotate crcrlf garbage diskfull)
     add_test(NAME reliability.run_record.${case}
-      COMMAND ${OA_REL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/run_record.py --oneaxis $<TARGET_FILE:oneaxis>
+      COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_record.py --oneaxis $<TARGET_FILE:oneaxis>
               --work ${OA_REL_WORK}/run-record --case ${case})
     set_tests_properties(reliability.run_record.${case} PROPERTIES LABELS "reliability;linux" TIMEOUT 120
       PASS_REGULAR_EXPRESSION "run-record: 1 passed, 0 failed")

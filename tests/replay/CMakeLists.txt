@@ -1,6 +1,5 @@
 # End-to-end replay tests (docs/replay.md): the log reader, the simulator and importers
 # against real tools (pynmea2, numpy), and whole replays through the firmware core.
-set(ONEAXIS_PY /usr/bin/python3)
 set(ONEAXIS_CLI $<TARGET_FILE:oneaxis>)
 
 add_executable(test_replay_log test_replay_log.c)
@@ -9,7 +8,7 @@ target_compile_options(test_replay_log PRIVATE -Wall -Wextra -Werror)
 add_test(NAME replay.log_reader COMMAND test_replay_log)
 set(ONEAXIS_REPLAY_TESTS replay.log_reader)
 
-set(CHECK ${ONEAXIS_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_replay.py --cli ${ONEAXIS_CLI}
+set(CHECK ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_replay.py --cli ${ONEAXIS_CLI}
     --data ${ONEAXIS_SHARED_DATA} --work ${CMAKE_CURRENT_BINARY_DIR})
 foreach(t simulate_deterministic simulate_nmea simulate_physics import_comma2k19 import_nmea_csv import_rtklib_car import_phone_csv cli_errors)
   add_test(NAME replay.${t} COMMAND ${CHECK} ${t})

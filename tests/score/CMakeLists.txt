@@ -5,7 +5,7 @@
 #                     -0.5 m/s in any outage, no outage error beyond 3 sigma of the core's own
 #                     sigma. Label "score", apart from the rest (`ctest -L score`; `-LE score`
 #                     leaves it out): it is what the new default estimator must pass.
-set(SCORE /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_score.py --cli $<TARGET_FILE:oneaxis>
+set(SCORE ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_score.py --cli $<TARGET_FILE:oneaxis>
     --data ${ONEAXIS_SHARED_DATA} --work ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME score.json COMMAND ${SCORE} json)
 set_tests_properties(score.json PROPERTIES LABELS replay)

@@ -31,7 +31,8 @@ cppcheck)
 tidy-host)
   need run-clang-tidy; need clang-tidy
   [ -f "$host/compile_commands.json" ] || { echo "static: no $host/compile_commands.json" >&2; exit 1; }
-  files=$(/usr/bin/python3 -c "import json,sys; print(len({e['file'] for e in json.load(open(sys.argv[1])) if any(d in e['file'] for d in ('/firmware/','/drivers/','/hal/'))}))" "$host/compile_commands.json")
+  : "${ONEAXIS_PYTHON:?the Python interpreter of the build (ctest sets it from the CMake variable ONEAXIS_PYTHON)}"
+  files=$("$ONEAXIS_PYTHON" -c "import json,sys; print(len({e['file'] for e in json.load(open(sys.argv[1])) if any(d in e['file'] for d in ('/firmware/','/drivers/','/hal/'))}))" "$host/compile_commands.json")
   out=$(run-clang-tidy -p "$host" -j 2 -quiet "$src/(firmware|drivers|hal)/" 2>&1) && rc=0 || rc=$?
   findings=$(printf '%s\n' "$out" | sed 's/\x1b\[[0-9;]*m//g' | grep -E '^/.*: (warning|error): ' | sort -u || true)
   [ -n "$findings" ] && printf '%s\n' "$findings"

@@ -17,6 +17,6 @@ add_executable(stm32_bxcan_timing_cli bxcan_timing_cli.c ${STM32_HAL_DIR}/bxcan_
 target_include_directories(stm32_bxcan_timing_cli PRIVATE ${STM32_HAL_DIR})
 target_link_libraries(stm32_bxcan_timing_cli PRIVATE oa_core)
 add_test(NAME stm32.can_timing_vs_can_utils
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_can_timing.py
+  COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_can_timing.py
     $<TARGET_FILE:stm32_bxcan_timing_cli> ${CAN_CALC_BIT_TIMING})
 set_tests_properties(stm32.can_timing_vs_can_utils PROPERTIES LABELS stm32)

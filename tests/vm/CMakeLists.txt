@@ -42,18 +42,18 @@ set_tests_properties(vm.boot PROPERTIES LABELS vm FIXTURES_SETUP vm FIXTURES_REQ
 set(vm_checks can.tools can.hal.send can.hal.errors can.hal.downup can.hal.absent can.hal.appears can.hal.enobufs
   gpio.pps gpio.led)
 foreach(check ${vm_checks})
-  add_test(NAME vm.${check} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_vm.py
+  add_test(NAME vm.${check} COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_vm.py
            ${ONEAXIS_VM_OUT}/console.txt ${check})
   set_tests_properties(vm.${check} PROPERTIES LABELS vm FIXTURES_REQUIRED vm)
 endforeach()
 
-add_test(NAME vm.can.encoded COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_vm.py
+add_test(NAME vm.can.encoded COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_vm.py
          ${ONEAXIS_VM_OUT}/console.txt can.encoded ${vm_data}/frames.log ${vm_data}/frames.jsonl
          ${CMAKE_SOURCE_DIR}/docs/can/oneaxis.dbc ${CMAKE_SOURCE_DIR}/tests/output/can_decode.py)
 set_tests_properties(vm.can.encoded PROPERTIES LABELS vm FIXTURES_REQUIRED vm)
 
 foreach(check ${vm_core_checks})
-  add_test(NAME vm.${check} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_vm.py
+  add_test(NAME vm.${check} COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_vm.py
            ${ONEAXIS_VM_OUT}/console.txt ${check} $<TARGET_FILE:oneaxis>
            ${CMAKE_SOURCE_DIR}/docs/can/oneaxis.dbc ${CMAKE_SOURCE_DIR}/tests/output/can_decode.py
            ${CMAKE_SOURCE_DIR}/tests/output/nmea_check.py)

@@ -263,7 +263,7 @@ def footprint(args, host, work, fig, seconds):
     tool = os.path.join(src, "hal", "stm32f2", "tools", "footprint.py")
     img = {}
     for image in ("oneaxis.elf",):
-        r = run(["/usr/bin/python3", tool, "--elf", os.path.join(m3, "hal", "stm32f2", image), "--objdir", m3,
+        r = run([sys.executable, tool, "--elf", os.path.join(m3, "hal", "stm32f2", image), "--objdir", m3,
                  "--check-stack"])
         with open(os.path.join(work, "footprint-%s.txt" % image), "w") as f:
             f.write(r.stdout)
@@ -304,7 +304,7 @@ def footprint(args, host, work, fig, seconds):
     hil = os.path.join(m3, "hal", "stm32f2", "oneaxis-hil.elf")
     log = os.path.join(work, "hil.log")
     run([host["oneaxis"], "simulate", "--scenario", "car-highway", "--seconds", str(seconds), "-o", log])
-    r = run(["/usr/bin/python3", os.path.join(src, "tests", "qemu", "qemu_run.py"), "--elf", hil, "--mode", "hil",
+    r = run([sys.executable, os.path.join(src, "tests", "qemu", "qemu_run.py"), "--elf", hil, "--mode", "hil",
              "--events", log, "--out", os.path.join(work, "hil.qemu.out"), "--timeout", str(30 + seconds)],
             timeout=60 + seconds)
     end = None
