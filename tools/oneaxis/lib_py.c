@@ -1,7 +1,7 @@
 /*
  * lib_py.c - where the command finds its Python helpers: the source tree it was built from
- * and the interpreter that runs them (Debian's, which has the python3-* packages
- * tools/deps.sh installs; a pyenv or venv python3 on PATH would lack them).
+ * and the interpreter that runs them (the build's ONEAXIS_PYTHON: Debian's, which has the
+ * python3-* packages tools/deps.sh installs; a pyenv or venv python3 on PATH would lack them).
  */
 #include "lib_py.h"
 
@@ -9,7 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-const char oa_python[] = "/usr/bin/python3";
+/* The build's interpreter (the CMake variable ONEAXIS_PYTHON, tools/oneaxis/CMakeLists.txt). */
+const char oa_python[] = ONEAXIS_PYTHON;
 
 int oa_source_dir(char *out, size_t cap)
 {
