@@ -10,9 +10,3 @@ target_link_libraries(oa_hal_linux PUBLIC oa_core PkgConfig::GPIOD)
 target_compile_definitions(oa_hal_linux PRIVATE _GNU_SOURCE)
 target_compile_options(oa_hal_linux PRIVATE -Wall -Wextra -Wconversion -Wshadow -Wundef
   -Wstrict-prototypes -Wmissing-prototypes -Werror)
-# oneaxis run drives oa_app; until firmware/oa_app.c exists it says so instead of running.
-if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
-  target_compile_definitions(oa_hal_linux PUBLIC ONEAXIS_HAVE_OA_APP=1)
-else()
-  target_compile_definitions(oa_hal_linux PUBLIC ONEAXIS_HAVE_OA_APP=0)
-endif()

@@ -129,7 +129,6 @@ static void observe_meta(run_ctx_t *c, const oa_replay_rec_t *r)
     }
 }
 
-#if ONEAXIS_HAVE_OA_APP
 /* Metres between a dead-reckoned position (nano-degrees) and a reference (degrees) on the
  * local sphere the simulator and oa_dr use; cos_lat scales longitude. */
 static double dr_error_m(int64_t lat_ndeg, int64_t lon_ndeg, double lat, double lon, double cos_lat)
@@ -176,7 +175,6 @@ static void check_dr_gps(run_ctx_t *c, const oa_replay_rec_t *r)
     }
     c->dr_gps_within2 += err <= 2.0 * sigma;
 }
-#endif
 
 /* The inputs as the board's raw-record output would send them (same encoder). */
 static void record_input(run_ctx_t *c, const oa_replay_rec_t *r)
@@ -197,7 +195,6 @@ static void record_input(run_ctx_t *c, const oa_replay_rec_t *r)
     }
 }
 
-#if ONEAXIS_HAVE_OA_APP
 /* The dead-reckoned position of the sample just processed against the truth of the same
  * sample (the figures' pairing): the simulator's fix geometry, a straight drive from its
  * origin along its course, on the same local sphere. Only inside outages. */
@@ -229,7 +226,6 @@ static void check_dr(run_ctx_t *c, const oa_replay_rec_t *r)
     c->dr_compared++;
     c->dr_within2 += err <= 2.0 * sigma;
 }
-#endif
 
 static void observe(void *vctx, const oa_replay_rec_t *r)
 {
@@ -244,29 +240,23 @@ static void observe(void *vctx, const oa_replay_rec_t *r)
         break;
     case OA_REC_TRUTH:
         oa_fom_add_truth(c->fom, r->t_us, r->speed_mps, r->distance_m, r->bias_mps2);
-#if ONEAXIS_HAVE_OA_APP
         check_dr(c, r);
-#endif
         break;
     case OA_REC_REF:
         oa_fom_add_ref(c->fom, r->t_us, r->speed_mps);
         break;
-#if ONEAXIS_HAVE_OA_APP
     case OA_REC_NMEA:
         check_dr_gps(c, r);
         break;
-#endif
     case OA_REC_META:
         observe_meta(c, r);
         break;
-#if ONEAXIS_HAVE_OA_APP
     case OA_REC_GYRO:
         /* the gyro's record interrupt, just before its sample's ADC interrupt */
         if (c->app != NULL && r->nbytes == OA_GYRO_RECORD_BYTES) {
             oa_app_isr_gyro(c->app, r->bytes, r->index);
         }
         break;
-#endif
     default:
         break;
     }
