@@ -32,15 +32,8 @@
 #include "oa_linux_uart.h"
 #include "lib_recorder.h"
 
-#if ONEAXIS_HAVE_OA_APP
 #include "oa_app.h"
-#endif
-#if __has_include("oa_record.h")
 #include "oa_record.h"
-#define RUN_HAVE_RECORD 1
-#else
-#define RUN_HAVE_RECORD 0
-#endif
 
 int oa_cmd_run(int argc, char **argv);
 
@@ -134,12 +127,8 @@ typedef struct {
     uint32_t rmc_date;     /* ddmmyy of the receiver's last valid RMC; UINT32_MAX none yet */
     uint32_t nav_sentences, nav_coasting, nav_dropped;
     uint32_t nav_last_s;   /* UTC second of the last $INRMC; UINT32_MAX none yet */
-#if ONEAXIS_HAVE_OA_APP
     oa_app_t *app;
-#endif
-#if RUN_HAVE_RECORD
     oa_record_t rec;
-#endif
 } run_ctx_t;
 
 static int parse_opts(int argc, char **argv, run_opts_t *o)
@@ -227,12 +216,6 @@ static int parse_opts(int argc, char **argv, run_opts_t *o)
         fprintf(stderr, "oneaxis run: --record-max-mb and --record-rotate-s rotate --record FILE, which is not given\n");
         return -1;
     }
-#if !RUN_HAVE_RECORD
-    if (o->record_path != NULL) {
-        fprintf(stderr, "oneaxis run: --record needs firmware/oa_record, which this build lacks\n");
-        return -1;
-    }
-#endif
     return 0;
 }
 
@@ -282,7 +265,6 @@ static void record_write(run_ctx_t *c, const char *buf, size_t len)
  * replay count a last line cut by the power going off instead of refusing the file. */
 static size_t record_preamble(void *vctx, char *buf, size_t cap, uint64_t first_t_us)
 {
-#if RUN_HAVE_RECORD
     run_ctx_t *c = vctx;
     size_t hlen = 0;
     if (oa_record_header(&c->rec, buf, cap, &hlen) != OA_OK) {
@@ -292,18 +274,10 @@ static size_t record_preamble(void *vctx, char *buf, size_t cap, uint64_t first_
     int n = snprintf(buf + hlen, cap - hlen, "%llu M source oneaxis-run\n",
                      (unsigned long long)(first_t_us < t_us ? first_t_us : t_us));
     return n > 0 && (size_t)n < cap - hlen ? hlen + (size_t)n : hlen;
-#else
-    (void)vctx;
-    (void)buf;
-    (void)cap;
-    (void)first_t_us;
-    return 0;
-#endif
 }
 
 static void record_adc(run_ctx_t *c, uint32_t index, uint16_t code)
 {
-#if RUN_HAVE_RECORD
     char buf[OA_RECORD_LINE_MAX];
     size_t len = 0;
     if (!c->recording) {
@@ -314,17 +288,11 @@ static void record_adc(run_ctx_t *c, uint32_t index, uint16_t code)
     } else {
         c->record_failures++;
     }
-#else
-    (void)c;
-    (void)index;
-    (void)code;
-#endif
 }
 
 /* A PPS edge, stamped with the samples taken before it (as the core's raw record does). */
 static void record_pps(run_ctx_t *c)
 {
-#if RUN_HAVE_RECORD
     char buf[OA_RECORD_LINE_MAX];
     size_t len = 0;
     if (!c->recording) {
@@ -335,16 +303,12 @@ static void record_pps(run_ctx_t *c)
     } else {
         c->record_failures++;
     }
-#else
-    (void)c;
-#endif
 }
 
 /* The bytes pending since the last LF as one U record, stamped with the samples taken so far:
  * the core got them before the next sample, and the replay feeds them before its A record. */
 static void record_uart(run_ctx_t *c)
 {
-#if RUN_HAVE_RECORD
     char buf[OA_RECORD_UART_LINE_MAX];
     size_t len = 0;
     if (c->pend_len == 0 || !c->recording) {
@@ -356,9 +320,6 @@ static void record_uart(run_ctx_t *c)
     } else {
         c->record_failures++;
     }
-#else
-    (void)c;
-#endif
 }
 
 /* A line that replays as an N record gives the core these very bytes: printable text of
@@ -419,7 +380,6 @@ static void gps_pty_flush_nav(run_ctx_t *c);
  * record, then to the gpsd pty, in the order received. */
 static void chunk_out(run_ctx_t *c, int line_end)
 {
-#if RUN_HAVE_RECORD
     char buf[OA_RECORD_LINE_MAX];
     size_t out = 0;
     int clean = line_end && !c->pend_spilled && record_line_is_clean(c->pend, c->pend_len);
@@ -433,9 +393,6 @@ static void chunk_out(run_ctx_t *c, int line_end)
             record_uart(c);
         }
     }
-#else
-    int clean = 0;
-#endif
     if (c->have_gpspty) {
         oa_linux_pty_write(&c->gpspty, c->pend, c->pend_len);
         if (clean) {
@@ -473,7 +430,6 @@ static void gps_pty_flush_nav(run_ctx_t *c)
     }
 }
 
-#if ONEAXIS_HAVE_OA_APP
 static void run_on_solution(void *vctx, const oa_solution_t *sol, const struct oa_gps_obs *gps)
 {
     run_ctx_t *c = vctx;
@@ -529,7 +485,6 @@ static void run_on_solution(void *vctx, const oa_solution_t *sol, const struct o
     }
     gps_pty_flush_nav(c);
 }
-#endif
 
 static int open_all(run_ctx_t *c, const run_opts_t *o)
 {
@@ -601,11 +556,9 @@ static int open_all(run_ctx_t *c, const run_opts_t *o)
         return -1;
     }
     if (o->record_path != NULL) {
-#if RUN_HAVE_RECORD
         oa_record_config_t rcfg;
         oa_record_default_config(&rcfg);
         oa_record_init(&c->rec, &rcfg);
-#endif
         oa_recorder_config_t fcfg = {
             .path = o->record_path,
             .max_bytes = (uint64_t)(o->record_max_mb * 1e6),
@@ -705,7 +658,6 @@ static void print_summary(const run_ctx_t *c, double wall_s)
     }
 }
 
-#if ONEAXIS_HAVE_OA_APP
 /* Drain the core: poll until it reports no more work, bounded so a stuck core cannot hang
  * the loop (the next tick polls again). */
 static void run_poll_core(oa_app_t *app)
@@ -829,21 +781,6 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
     free(app);
     return 0;
 }
-#else
-static int run_loop(run_ctx_t *c, const run_opts_t *o)
-{
-    (void)o;
-    (void)run_serial_write;
-    (void)run_gps_write;
-    (void)run_can_send;
-    (void)run_set_led;
-    (void)rx_byte;
-    (void)record_adc;
-    print_summary(c, 0.0);
-    fprintf(stderr, "oneaxis run: this build has no firmware core to run (firmware/oa_app.c is missing)\n");
-    return 1;
-}
-#endif
 
 int oa_cmd_run(int argc, char **argv)
 {
