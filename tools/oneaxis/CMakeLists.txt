@@ -1,21 +1,9 @@
 # The `oneaxis` host command. Each sub-command is one file cmd_<name>.c defining
-# `int oa_cmd_<name>(int argc, char **argv)`; main.c lists the ones that exist.
+# `int oa_cmd_<name>(int argc, char **argv)`; main.c lists every one.
 file(GLOB ONEAXIS_CMD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.c)
 file(GLOB ONEAXIS_TOOL_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib_*.c)
 add_executable(oneaxis ${CMAKE_CURRENT_SOURCE_DIR}/main.c ${ONEAXIS_CMD_SOURCES} ${ONEAXIS_TOOL_LIB_SOURCES})
-foreach(src ${ONEAXIS_CMD_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  string(REPLACE "cmd_" "" name ${name})
-  string(TOUPPER ${name} upper)
-  target_compile_definitions(oneaxis PRIVATE ONEAXIS_HAVE_CMD_${upper}=1)
-endforeach()
 target_include_directories(oneaxis PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-set(ONEAXIS_TOOL_LIBS oa_app m)
-foreach(halib oa_hal_replay oa_hal_linux)
-  if(TARGET ${halib})
-    list(PREPEND ONEAXIS_TOOL_LIBS ${halib})
-  endif()
-endforeach()
-target_link_libraries(oneaxis PRIVATE ${ONEAXIS_TOOL_LIBS})
+target_link_libraries(oneaxis PRIVATE oa_hal_replay oa_hal_linux oa_app m)
 target_compile_options(oneaxis PRIVATE -Wall -Wextra -Werror)
 target_compile_definitions(oneaxis PRIVATE ONEAXIS_VERSION="${PROJECT_VERSION}" ONEAXIS_PYTHON="${ONEAXIS_PYTHON}")

@@ -13,35 +13,17 @@ struct oa_cmd {
     const char *summary;
 };
 
-/* Each sub-command lives in cmd_<name>.c; the build defines ONEAXIS_HAVE_CMD_<NAME>. */
+/* Each sub-command lives in cmd_<name>.c (all of them built, listed here). */
 #define OA_CMD_DECL(name) int oa_cmd_##name(int argc, char **argv);
-#ifdef ONEAXIS_HAVE_CMD_SIMULATE
 OA_CMD_DECL(simulate)
-#endif
-#ifdef ONEAXIS_HAVE_CMD_REPLAY
 OA_CMD_DECL(replay)
-#endif
-#ifdef ONEAXIS_HAVE_CMD_TABLES
 OA_CMD_DECL(tables)
-#endif
-#ifdef ONEAXIS_HAVE_CMD_NMEA
 OA_CMD_DECL(nmea)
-#endif
-#ifdef ONEAXIS_HAVE_CMD_IMPORT
 OA_CMD_DECL(import)
-#endif
-#ifdef ONEAXIS_HAVE_CMD_SCORE
 OA_CMD_DECL(score)
-#endif
-#ifdef ONEAXIS_HAVE_CMD_BENCH
 OA_CMD_DECL(bench)
-#endif
-#ifdef ONEAXIS_HAVE_CMD_RUN
 OA_CMD_DECL(run)
-#endif
-#ifdef ONEAXIS_HAVE_CMD_FAULT
 OA_CMD_DECL(fault)
-#endif
 
 static int cmd_version(int argc, char **argv)
 {
@@ -52,33 +34,15 @@ static int cmd_version(int argc, char **argv)
 }
 
 static const struct oa_cmd commands[] = {
-#ifdef ONEAXIS_HAVE_CMD_SIMULATE
     {"simulate", oa_cmd_simulate, "make a drive with known truth: --scenario NAME [--seconds S] [--seed N] -o FILE"},
-#endif
-#ifdef ONEAXIS_HAVE_CMD_REPLAY
     {"replay", oa_cmd_replay, "replay a log through the firmware core: FILE [--strategy S] [--json] ..."},
-#endif
-#ifdef ONEAXIS_HAVE_CMD_TABLES
     {"tables", oa_cmd_tables, "reproduce the thesis' tables beside its own figures"},
-#endif
-#ifdef ONEAXIS_HAVE_CMD_NMEA
     {"nmea", oa_cmd_nmea, "show what the firmware makes of an NMEA file: FILE [--json]"},
-#endif
-#ifdef ONEAXIS_HAVE_CMD_SCORE
     {"score", oa_cmd_score, "the real-drive scorecard: GPS withheld over outage sets, against the reference speed"},
-#endif
-#ifdef ONEAXIS_HAVE_CMD_IMPORT
     {"import", oa_cmd_import, "convert logger output into the replay log format"},
-#endif
-#ifdef ONEAXIS_HAVE_CMD_BENCH
     {"bench", oa_cmd_bench, "measure speed and memory, printed with how they were measured"},
-#endif
-#ifdef ONEAXIS_HAVE_CMD_RUN
     {"run", oa_cmd_run, "run the core live on a Linux board: --uart DEV --adc IIO_PATH [--can IFACE] ..."},
-#endif
-#ifdef ONEAXIS_HAVE_CMD_FAULT
     {"fault", oa_cmd_fault, "inject faults into a log: --kind KIND[:AT[:SECONDS]] ... IN OUT"},
-#endif
     {"version", cmd_version, "print the version"},
 };
 
