@@ -9,7 +9,8 @@
  * all drive the same three kinds of call:
  *   - oa_app_isr_*: from interrupt context (or the replay's virtual clock); they only move
  *     data into a ring and count overruns, nothing else;
- *   - oa_app_poll: from the main loop; bounded work per call (see OA_APP_POLL_BUDGET);
+ *   - oa_app_poll: from the main loop; bounded work per call (at most OA_UART_RING_SIZE
+ *     bytes and one sample, see oa_app_poll below);
  *   - the oa_app_hal_t callbacks: how the core reaches the outside (write bytes, send a frame).
  *
  * Timing rule (docs/timing.md): the core's clock is the sample index. An NMEA line is
