@@ -24,12 +24,14 @@
 #include "stm32f2_regs.h"
 
 #include "oa_app.h"
+#include "oa_ring.h"
 
 #ifndef OA_BOARD_HIL
 #define OA_BOARD_HIL 0
 #endif
 
-/* USART3 receive ring (HIL records / bench commands): ISR producer, main-loop consumer. */
+/* USART3 receive ring (HIL records / bench commands): ISR producer, main-loop consumer; an
+ * oa_ring, whose push and pop carry the dmb the ISR-to-main handover needs (oa_ring.h). */
 #define HIL_RING_SIZE 256u
 
 static oa_app_t app;
@@ -39,9 +41,8 @@ static stm32_adc_port_t adc_port;
 static stm32_bxcan_port_t can_port;
 static hil_feed_t hil;
 
-static volatile uint32_t hil_head, hil_tail;
-static uint8_t hil_ring[HIL_RING_SIZE];
-static uint32_t hil_ring_overruns;
+static oa_ring_t hil_ring;
+static uint8_t hil_ring_buf[HIL_RING_SIZE];
 
 static volatile uint32_t tick_count;      /* TIM2 updates */
 static volatile uint32_t adc_samples;     /* samples handed to the app (ADC or HIL) */
@@ -110,13 +111,7 @@ static void gps_sink(void *ctx, uint8_t byte)
 static void hil_sink(void *ctx, uint8_t byte)
 {
     (void)ctx;
-    uint32_t head = hil_head;
-    if (head - hil_tail >= HIL_RING_SIZE) {
-        hil_ring_overruns++;
-        return;
-    }
-    hil_ring[head % HIL_RING_SIZE] = byte;
-    hil_head = head + 1u;
+    (void)oa_ring_push(&hil_ring, &byte); /* full: dropped and counted in its overruns */
 }
 
 /* --- the app's HAL callbacks --- */
@@ -181,7 +176,7 @@ static void hil_line(const char *text)
 static uint32_t loss_count(void)
 {
     const oa_app_counters_t *c = oa_app_counters(&app);
-    return gps_port.rx_overruns + hil_port.rx_overruns + hil_ring_overruns + hil.rejected +
+    return gps_port.rx_overruns + hil_port.rx_overruns + oa_ring_overruns(&hil_ring) + hil.rejected +
            out_port.tx_timeouts + gps_port.tx_timeouts + stm32_stray_irqs + c->uart_overruns + c->adc_overruns;
 }
 
@@ -201,7 +196,7 @@ __attribute__((noinline)) static void report_and_stop(void)
     const oa_app_counters_t *counters = oa_app_counters(&app);
     const uint64_t values[END_FIELDS] = {
         adc_samples, tick_count, emu_time_cycles, gps_port.rx_bytes, out_port.tx_bytes, hil.records,
-        hil.rejected, gps_port.rx_overruns + hil_port.rx_overruns + hil_ring_overruns,
+        hil.rejected, gps_port.rx_overruns + hil_port.rx_overruns + oa_ring_overruns(&hil_ring),
         out_port.tx_timeouts + gps_port.tx_timeouts, adc_port.missed, can_failures, stm32_stray_irqs,
         counters->samples, counters->epochs, counters->uart_overruns, counters->adc_overruns,
         counters->lines_rejected, board_stack_high_water(), board_stack_size(), poll_cost_max,
@@ -297,9 +292,8 @@ static void hil_ack(uint32_t index, uint32_t cost)
 static bool hil_service(void)
 {
     bool busy = false;
-    while (!hil_pending && hil_tail != hil_head) {
-        uint8_t byte = hil_ring[hil_tail % HIL_RING_SIZE];
-        hil_tail = hil_tail + 1u;
+    uint8_t byte;
+    while (!hil_pending && oa_ring_pop(&hil_ring, &byte) == OA_OK) {
         busy = true;
         hil_feed_kind_t kind = hil_feed_push(&hil, byte, &hil_record);
         if (kind == HIL_FEED_END) {
@@ -357,6 +351,8 @@ int main(void)
     hil_feed_config_t hcfg;
     hil_feed_default_config(&hcfg);
     (void)hil_feed_init(&hil, &hcfg);
+    oa_ring_config_t rcfg = {.buffer = hil_ring_buf, .elem_size = 1u, .capacity = HIL_RING_SIZE};
+    (void)oa_ring_init(&hil_ring, &rcfg); /* a constant, valid config (256: a power of two) */
 
     stm32_usart_config_t ucfg;
     stm32_usart_default_config(&ucfg);
