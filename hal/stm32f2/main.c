@@ -43,6 +43,8 @@ static hil_feed_t hil;
 
 static oa_ring_t hil_ring;
 static uint8_t hil_ring_buf[HIL_RING_SIZE];
+/* in flash, not on main's frame (main never returns: its frame is stack for good) */
+static const oa_ring_config_t hil_ring_cfg = {.buffer = hil_ring_buf, .elem_size = 1u, .capacity = HIL_RING_SIZE};
 
 static volatile uint32_t tick_count;      /* TIM2 updates */
 static volatile uint32_t adc_samples;     /* samples handed to the app (ADC or HIL) */
@@ -351,8 +353,7 @@ int main(void)
     hil_feed_config_t hcfg;
     hil_feed_default_config(&hcfg);
     (void)hil_feed_init(&hil, &hcfg);
-    oa_ring_config_t rcfg = {.buffer = hil_ring_buf, .elem_size = 1u, .capacity = HIL_RING_SIZE};
-    (void)oa_ring_init(&hil_ring, &rcfg); /* a constant, valid config (256: a power of two) */
+    (void)oa_ring_init(&hil_ring, &hil_ring_cfg); /* constant and valid (256: a power of two) */
 
     stm32_usart_config_t ucfg;
     stm32_usart_default_config(&ucfg);
