@@ -1,5 +1,5 @@
 # tools/bench/stm32: oneaxis-bench.elf, the Cortex-M3 cost bench (bench_main.c), built in the
-# cortex-m3 tree beside the production images. It links the same oa_core / oa_drivers
+# cortex-m3 tree beside the production images. It links the same oa_app (core, drivers, base)
 # (same flags, same OA_UART_RING_SIZE as the board) and the board's start-up, clock probe
 # and timer code from hal/stm32f2, unchanged; it is never flashed.
 set(STM32_DIR ${CMAKE_SOURCE_DIR}/hal/stm32f2)
