@@ -22,3 +22,9 @@ add_test(NAME static.layers COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR
 add_test(NAME static.layers_self_test COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers.py
   --self-test ${CMAKE_SOURCE_DIR})
 set_tests_properties(static.layers static.layers_self_test PROPERTIES LABELS static TIMEOUT 120)
+
+# The README's main command (tools/demo.sh) builds the host-release preset: -O2 with -Werror
+# sees warnings the Debug tree does not (format truncation), so the suite builds it too.
+add_test(NAME static.host_release_build
+  COMMAND sh -c "cd '${CMAKE_SOURCE_DIR}' && cmake --preset host-release > '${CMAKE_BINARY_DIR}/host-release-build.log' 2>&1 && cmake --build --preset host-release --target oneaxis -j2 >> '${CMAKE_BINARY_DIR}/host-release-build.log' 2>&1 || { cat '${CMAKE_BINARY_DIR}/host-release-build.log'; exit 1; }")
+set_tests_properties(static.host_release_build PROPERTIES LABELS static TIMEOUT 600 PROCESSORS 2)
