@@ -25,10 +25,6 @@ else()
                  "the installed unit is Type=simple with no watchdog")
 endif()
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/oneaxis/CMakeLists.txt)
-  add_subdirectory(oneaxis)
-  # cmake --install: the binary, man page, DBC, systemd unit, example arguments (tools/dist).
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dist/CMakeLists.txt)
-    add_subdirectory(dist)
-  endif()
-endif()
+add_subdirectory(oneaxis)
+# cmake --install: the binary, man page, DBC, systemd unit, example arguments (tools/dist).
+add_subdirectory(dist)

@@ -5,6 +5,7 @@
 # and the size of the Cortex-M0 core beside them.
 # Usage: check_footprint.sh SOURCE_DIR
 set -euo pipefail
+: "${ONEAXIS_PYTHON:?the Python interpreter of the build (ctest sets it from the CMake variable ONEAXIS_PYTHON)}"
 src=$1
 doc=$src/docs/firmware.md
 budget=$(grep -oE 'Budget: \*\*flash [0-9]+ bytes, RAM [0-9]+ bytes\*\*' "$doc" | head -1) ||
@@ -24,12 +25,12 @@ for img in oneaxis oneaxis-hil; do
   else
     echo "footprint: $img.elf: no float helper, no heap symbol"
   fi
-  /usr/bin/python3 "$src/hal/stm32f2/tools/footprint.py" --elf "$elf" --objdir "$src/build/cortex-m3" \
+  "$ONEAXIS_PYTHON" "$src/hal/stm32f2/tools/footprint.py" --elf "$elf" --objdir "$src/build/cortex-m3" \
     --budget-flash "$flash" --budget-ram "$ram" --check-stack || status=1
 done
 for cpu in cortex-m3 cortex-m0; do
   [ -d "$src/build/$cpu" ] || { echo "footprint: build/$cpu not built (cross.$cpu.core builds it)"; continue; }
-  libs=$(find "$src/build/$cpu" -name 'liboa_core.a' -o -name 'liboa_drivers.a' | sort)
+  libs=$(find "$src/build/$cpu" -name 'liboa_base.a' -o -name 'liboa_core.a' -o -name 'liboa_drivers.a' -o -name 'liboa_app.a' | sort)
   if [ -n "$libs" ]; then
     arm-none-eabi-size -t $libs | tail -1 | awk -v p="$cpu" '{print "footprint: "p" core+drivers (all objects, before gc): text="$1" data="$2" bss="$3}'
   fi
