@@ -23,9 +23,17 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "lib_args.h"
 #include "lib_py.h"
 #include "oa_line.h"
 #include "oa_nmea.h"
+
+const oa_opt_t oa_opts_bench[] = {
+    {"--json", NULL, "the measurements as JSON", NULL},
+    {"--quick", NULL, "shorter runs (less precise)", NULL},
+    {"--help", NULL, "this help", NULL},
+    {NULL, NULL, NULL, NULL},
+};
 
 int oa_cmd_bench(int argc, char **argv);
 
@@ -115,7 +123,7 @@ int oa_cmd_bench(int argc, char **argv)
             return parse_stdin();
         }
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            printf("usage: %s\n", usage);
+            oa_args_help(stdout, usage, oa_opts_bench);
             return 0;
         }
         if (strcmp(argv[i], "--json") != 0 && strcmp(argv[i], "--quick") != 0) {

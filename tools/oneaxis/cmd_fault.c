@@ -7,6 +7,16 @@
 #include "lib_args.h"
 #include "lib_fault.h"
 
+const oa_opt_t oa_opts_fault[] = {
+    {"--kind", "KIND[:AT[:SECONDS]]", "the fault, at AT s for SECONDS (repeatable; --list for the kinds)", NULL},
+    {"--at", "S", "the default AT for the --kind without one", NULL},
+    {"--seconds", "S", "the default SECONDS for the --kind without one", NULL},
+    {"--seed", "N", "the seed for the random faults", NULL},
+    {"--list", NULL, "list the kinds with their defaults", NULL},
+    {"--help", NULL, "this help", NULL},
+    {NULL, NULL, NULL, NULL},
+};
+
 int oa_cmd_fault(int argc, char **argv);
 
 #define FAULT_MAX_KINDS 16
@@ -28,7 +38,7 @@ int oa_cmd_fault(int argc, char **argv)
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            printf("usage: %s\n", usage);
+            oa_args_help(stdout, usage, oa_opts_fault);
             return 0;
         } else if (strcmp(a, "--list") == 0) {
             for (int k = 0; k < OA_FAULT_KIND_COUNT; k++) {

@@ -1185,13 +1185,43 @@ static int parse_unit(const char *v, const char *const *names, const double *fac
     return -1;
 }
 
+const oa_opt_t oa_opts_import[] = {
+    {"-o", "OUT", "the log to write ('-': standard output)", NULL},
+    {"--nmea", "FILE", "the receiver's NMEA", NULL},
+    {"--gnss-csv", "CSV", "GNSS solutions as CSV instead of NMEA", NULL},
+    {"--gnss-cols", "LAT,LON,H,VN,VE,VU", "the --gnss-csv columns", NULL},
+    {"--gps-noise", "SEED", "add receiver-like noise to --gnss-csv", NULL},
+    {"--date", "DDMMYY", "the RMC date for --gnss-csv", NULL},
+    {"--accel", "CSV", "the accelerometer CSV", NULL},
+    {"--accel-col", "C", "its column", NULL},
+    {"--accel-sign", "1|-1", "its sign", NULL},
+    {"--units", "g|mps2|volts", "its units", NULL},
+    {"--sensor-asf", "ASF", "the sensor's scale factor, m/s^2 per volt", NULL},
+    {"--sensor-zero-v", "V", "its zero-g output, volts", NULL},
+    {"--adc-bits", "N", "the ADC's bits, 8..16", NULL},
+    {"--gyro", "CSV", "a gyro CSV", NULL},
+    {"--gyro-col", "C", "its column", NULL},
+    {"--gyro-sign", "1|-1", "its sign", NULL},
+    {"--gyro-units", "dps|rads", "its units", NULL},
+    {"--ref", "CSV", "a reference speed CSV", NULL},
+    {"--ref-col", "C[,C...]", "its column(s)", NULL},
+    {"--ref-units", "mps|kmh", "its units", NULL},
+    {"--time-col", "C", "the time column of the CSVs", NULL},
+    {"--time-offset", "S", "added to the CSVs' times", NULL},
+    {"--time", "relative|utc", "what the CSV times are", NULL},
+    {"--receive-delay", "S", "the NMEA's delay after its fix, 0..10", NULL},
+    {"--gps-latency-ms", "N", "the receiver's latency, 0..10000", NULL},
+    {"--help", NULL, "this help", NULL},
+    {NULL, NULL, NULL, NULL},
+};
+
 int oa_cmd_import(int argc, char **argv)
 {
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
         if (argc < 2) {
             return oa_arg_fail("import", usage, "which importer: comma2k19 or nmea-csv");
         }
-        printf("usage: %s\n", usage);
+        oa_args_help(stdout, usage, oa_opts_import);
         return 0;
     }
     static const char *const value_opts[] = {

@@ -17,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "lib_args.h"
 #include "oa_align.h"
 #include "oa_line.h"
 #include "oa_nmea.h"
@@ -31,12 +32,22 @@ typedef struct {
     unsigned long line_no;
 } printer_t;
 
+const oa_opt_t oa_opts_nmea[] = {
+    {"--json", NULL, "one JSON object per line (class sentence|reject|epoch|counters)", NULL},
+    {"--epochs", NULL, "also print the GPS epochs the alignment closes (no sample clock: ticks are 0)", NULL},
+    {"--help", NULL, "this help", NULL},
+    {NULL, NULL, NULL, NULL},
+};
+
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: oneaxis nmea FILE [--json] [--epochs]\n"
-               "  print every NMEA sentence of FILE as the firmware parses it, then its counters\n"
-               "  --json    one JSON object per line (class sentence|reject|epoch|counters)\n"
-               "  --epochs  also print the GPS epochs the alignment closes (no sample clock: ticks are 0)\n");
+    if (f == stdout) {
+        oa_args_help(f, "oneaxis nmea FILE [--json] [--epochs]\n"
+                        "  print every NMEA sentence of FILE ('-': standard input) as the firmware parses it, then its "
+                        "counters", oa_opts_nmea);
+        return;
+    }
+    fprintf(f, "usage: oneaxis nmea FILE [--json] [--epochs]   (oneaxis nmea --help: the options)\n");
 }
 
 static void begin(printer_t *p, const char *cls)

@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -15,10 +16,26 @@
 
 int oa_cmd_replay(int argc, char **argv);
 
-static const char usage[] =
-    "oneaxis replay FILE [--vehicle car|ultralight] [--strategy window|open-loop|limit|limit-nudge|limit-relearn|rls] [--window S] [--window-slide] [--bias-rate] "
-    "[--limit MPS] [--gain K] [--lambda L] [--process-noise MPS2[:WALK]] [--jump-sigmas K] [--grade off|auto|up|alt] [--gate K] [--gps-speed-max MPS] [--gps-accel-max MPS2] [--sigma-noise MPS2] [--gyro] [--gyro-deadband DPS] [--close-on-velocity] [--zupt] [--latency-est report|use] [--asf ASF] [--asf-est report|use] [--dead-reckon] [--outage FROM:TO]... [--csv OUT] [--json] [--quiet] [--lenient] "
-    "[--nmea-out FILE] [--candump FILE] [--record FILE] [--record-raw FILE] [--can IFACE [--realtime]]";
+/* where the summary goes: standard output, or standard error when an output file is "-" */
+static FILE *sum_out;
+
+static const char usage[] = "oneaxis replay FILE [OPTIONS]   (oneaxis replay --help: one line per option)";
+
+extern const oa_opt_t oa_run_opts_help[];
+const oa_opt_t oa_opts_replay[] = {
+    {NULL, NULL, NULL, oa_run_opts_help},
+    {"--csv", "OUT", "every sample's figures of merit as CSV", NULL},
+    {"--json", NULL, "the summary as one JSON object", NULL},
+    {"--quiet", NULL, "no progress bar", NULL},
+    {"--nmea-out", "FILE", "the core's serial output ($POAX, NMEA)", NULL},
+    {"--candump", "FILE", "the CAN frames in candump -L format", NULL},
+    {"--record", "FILE", "a raw record of the inputs the core was given", NULL},
+    {"--record-raw", "FILE", "the core's own raw-record serial output", NULL},
+    {"--can", "IFACE", "also send the CAN frames on this SocketCAN interface", NULL},
+    {"--realtime", NULL, "pace --can to the log's own time stamps", NULL},
+    {"--help", NULL, "this help", NULL},
+    {NULL, NULL, NULL, NULL},
+};
 
 /* --can: every frame also goes out on a SocketCAN interface (hal/linux); with --realtime
  * paced to the log's own time stamps, so a bus sees the board's timing. */
@@ -57,44 +74,44 @@ static int replay_can_sink(void *ctx, const oa_can_frame_t *frame, uint64_t t_us
  * nan), so the line always parses */
 static void jd(const char *key, double v, int prec)
 {
-    printf(", \"%s\": ", key);
+    fprintf(sum_out, ", \"%s\": ", key);
     if (isfinite(v)) {
-        printf("%.*f", prec, v);
+        fprintf(sum_out, "%.*f", prec, v);
     } else {
-        fputs("null", stdout);
+        fputs("null", sum_out);
     }
 }
 
 static void ju(const char *key, unsigned long long v)
 {
-    printf(", \"%s\": %llu", key, v);
+    fprintf(sum_out, ", \"%s\": %llu", key, v);
 }
 
 static void jb(const char *key, int v)
 {
-    printf(", \"%s\": %s", key, v ? "true" : "false");
+    fprintf(sum_out, ", \"%s\": %s", key, v ? "true" : "false");
 }
 
 static void js(const char *key, const char *v)
 {
-    printf(", \"%s\": \"%s\"", key, v);
+    fprintf(sum_out, ", \"%s\": \"%s\"", key, v);
 }
 
 static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_result_t *r)
 {
     const oa_fom_result_t *f = &r->fom;
-    printf("{\"file\": \"");
+    fprintf(sum_out, "{\"file\": \"");
     for (const char *p = path; *p; p++) {
         if (*p == '"' || *p == '\\') {
-            putchar('\\');
-            putchar(*p);
+            fputc('\\', sum_out);
+            fputc(*p, sum_out);
         } else if ((unsigned char)*p < 0x20u) {
-            printf("\\u%04x", (unsigned)(unsigned char)*p); /* a control byte in a file name */
+            fprintf(sum_out, "\\u%04x", (unsigned)(unsigned char)*p); /* a control byte in a file name */
         } else {
-            putchar(*p);
+            fputc(*p, sum_out);
         }
     }
-    putchar('"');
+    fputc('"', sum_out);
     js("strategy", r->strategy ? r->strategy : "?");
     ju("samples", f->samples);
     ju("epochs", f->epochs);
@@ -142,10 +159,10 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
             jd("latency_est_s", r->latency_est_s, 1);
             jb("latency_est_frozen", r->latency_est_done);
             jb("latency_est_indistinct", r->latency_est_indistinct);
-            printf(", \"latency_est_depth_permille\": %d", r->latency_est_depth_permille);
+            fprintf(sum_out, ", \"latency_est_depth_permille\": %d", r->latency_est_depth_permille);
             ju("latency_est_pairs", r->latency_est_pairs);
         } else {
-            printf(", \"latency_est_s\": null");
+            fprintf(sum_out, ", \"latency_est_s\": null");
         }
     }
     if (o->asf_est != 0) {
@@ -157,7 +174,7 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
         if (r->asf_est_from_s >= 0) {
             jd("asf_est_from_s", r->asf_est_from_s, 1);
         } else {
-            printf(", \"asf_est_from_s\": null");
+            fprintf(sum_out, ", \"asf_est_from_s\": null");
         }
         jd("asf_est_k", r->asf_est_k_last, 5);
         ju("asf_est_updates", r->asf_est_updates);
@@ -165,7 +182,7 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
         ju("asf_est_bias_jumps", r->asf_est_bias_jumps);
     }
     jd("eval_from_s", f->eval_from_s, 1);
-    printf(", \"core\": {\"samples\": %u", r->core.samples);
+    fprintf(sum_out, ", \"core\": {\"samples\": %u", r->core.samples);
     ju("epochs", r->core.epochs);
     ju("epochs_no_fix", r->core.epochs_no_fix);
     ju("gps_rejected", r->core.gps_rejected);
@@ -179,7 +196,7 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
     ju("uart_overruns", r->core.uart_overruns);
     ju("adc_overruns", r->core.adc_overruns);
     ju("pps_marks", r->core.pps_marks);
-    putchar('}');
+    fputc('}', sum_out);
     ju("nmea_lines", r->stats.nmea_lines);
     ju("nmea_dropped", r->stats.nmea_dropped);
     ju("gyro_records", r->stats.gyro_records);
@@ -191,81 +208,112 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
     jd("log_s", r->log_s, 1);
     jd("wall_s", r->wall_s, 6);
     jd("cpu_s", r->cpu_s, 6);
-    printf("}\n");
+    fprintf(sum_out, "}\n");
+}
+
+/* Why a replay has no figures (NULL: it has them). */
+static const char *no_figures(const oa_run_result_t *r, char *buf, size_t cap)
+{
+    const oa_fom_result_t *f = &r->fom;
+    if (f->have_figures) {
+        return NULL;
+    }
+    if (f->samples == 0) {
+        if (r->rejected_total > 0) {
+            snprintf(buf, cap, "no figures: every sample was rejected (%u records skipped)", r->rejected_total);
+        } else {
+            snprintf(buf, cap, "no figures: the log has no accelerometer samples");
+        }
+    } else if (f->epochs == 0) {
+        snprintf(buf, cap, "no figures: no GPS epoch was applied (%u NMEA lines, %u dropped by outages, %u epochs "
+                 "without fix)", r->stats.nmea_lines, r->stats.nmea_dropped, r->core.epochs_no_fix);
+    } else {
+        snprintf(buf, cap, "no figures: the bias never converged (%u GPS epochs applied over %.1f s)", f->epochs,
+                 r->log_s);
+    }
+    return buf;
 }
 
 static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_result_t *r)
 {
     const oa_fom_result_t *f = &r->fom;
-    printf("replay %s  (strategy %s%s, grade %s)\n", path, r->strategy ? r->strategy : "?",
+    fprintf(sum_out, "replay %s  (strategy %s%s, grade %s)\n", path, r->strategy ? r->strategy : "?",
            o->strategy == NULL ? ", the default" : "", r->grade ? r->grade : "?");
-    printf("  %-28s %u (%.1f s of log)\n", "samples", f->samples, r->log_s);
-    printf("  %-28s %u applied, %u NMEA lines, %u dropped by outages\n", "GPS epochs", f->epochs,
+    fprintf(sum_out, "  %-28s %u (%.1f s of log)\n", "samples", f->samples, r->log_s);
+    fprintf(sum_out, "  %-28s %u applied, %u NMEA lines, %u dropped by outages\n", "GPS epochs", f->epochs,
            r->stats.nmea_lines, r->stats.nmea_dropped);
-    printf("  %-28s from %.1f s (first GPS epoch applied and bias estimated)\n", "figures", f->eval_from_s);
-    printf("  %-28s %.3f m/s\n", "velocity RSS vs GPS", f->v_rss_mps);
-    printf("  %-28s %.3f m\n", "position RSS vs GPS", f->pos_rss_m);
-    printf("  %-28s %u\n", "resets", f->resets);
+    char why[200];
+    if (no_figures(r, why, sizeof why) != NULL) {
+        fprintf(sum_out, "  %-28s none (%s)\n", "figures", why + strlen("no figures: "));
+    } else {
+        fprintf(sum_out, "  %-28s from %.1f s (first GPS epoch applied and bias estimated)\n", "figures",
+                f->eval_from_s);
+        fprintf(sum_out, "  %-28s %.3f m/s\n", "velocity RSS vs GPS", f->v_rss_mps);
+        fprintf(sum_out, "  %-28s %.3f m\n", "position RSS vs GPS", f->pos_rss_m);
+    }
+    fprintf(sum_out, "  %-28s %u\n", "resets", f->resets);
     if (o->gate_sigmas > 0) {
-        printf("  %-28s %u rejected by the %.0f-sigma gate, %u taken after a run\n", "innovation gate",
+        fprintf(sum_out, "  %-28s %u rejected by the %.0f-sigma gate, %u taken after a run\n", "innovation gate",
                r->gate_rejected, o->gate_sigmas, r->gate_overrides);
     }
-    printf("  %-28s %.3f m/s^2 mean, %.3f RMS\n", "bias", f->bias_mean, f->bias_rms);
+    if (f->have_figures) {
+        fprintf(sum_out, "  %-28s %.3f m/s^2 mean, %.3f RMS\n", "bias", f->bias_mean, f->bias_rms);
+    }
     if (f->have_truth || f->have_ref) {
         const char *against = f->have_truth ? "truth" : "reference";
-        printf("  %-28s RMS %.3f, max %.3f m/s (vs %s)\n", "speed error", f->v_err_rms_mps, f->v_err_max_mps,
+        fprintf(sum_out, "  %-28s RMS %.3f, max %.3f m/s (vs %s)\n", "speed error", f->v_err_rms_mps, f->v_err_max_mps,
                against);
-        printf("  %-28s max %.2f m (vs %s)\n", "distance error", f->pos_err_max_m, against);
+        fprintf(sum_out, "  %-28s max %.2f m (vs %s)\n", "distance error", f->pos_err_max_m, against);
         if (f->unevaluated > 0) {
-            printf("  %-28s %u (no %s record within %u samples)\n", "samples not compared", f->unevaluated, against,
+            fprintf(sum_out, "  %-28s %u (no %s record within %u samples)\n", "samples not compared", f->unevaluated, against,
                    (unsigned)OA_FOM_PENDING_MAX);
         }
         if (f->have_outage) {
-            printf("  %-28s speed RMS %.3f, max %.3f m/s; distance growth max %.2f m\n", "in GPS outages",
+            fprintf(sum_out, "  %-28s speed RMS %.3f, max %.3f m/s; distance growth max %.2f m\n", "in GPS outages",
                    f->outage_v_err_rms_mps, f->outage_v_err_max_mps, f->outage_pos_err_max_m);
         }
     }
     if (o->asf_est != 0) {
         if (isnan(r->asf_est)) {
-            printf("  %-28s not reportable (k %.4f; %u excited epochs, %u low excitation, %u bias jumps)\n",
+            fprintf(sum_out, "  %-28s not reportable (k %.4f; %u excited epochs, %u low excitation, %u bias jumps)\n",
                    "scale factor estimate", r->asf_est_k_last, r->asf_est_updates, r->asf_est_low_excitation,
                    r->asf_est_bias_jumps);
         } else {
-            printf("  %-28s %.4f +- %.4f m/s^2/V (assumed %.4f; %u excited epochs, %u low excitation, %u bias "
+            fprintf(sum_out, "  %-28s %.4f +- %.4f m/s^2/V (assumed %.4f; %u excited epochs, %u low excitation, %u bias "
                    "jumps%s)\n", "scale factor estimate", r->asf_est, r->asf_est_sigma, r->asf_assumed,
                    r->asf_est_updates, r->asf_est_low_excitation, r->asf_est_bias_jumps,
                    o->asf_est == 2 ? "; used" : "");
         }
     }
     if (r->rejected_total > 0) {
-        printf("  %-28s %u (malformed %u, unknown type %u, time backwards %u, truncated %u)\n",
+        fprintf(sum_out, "  %-28s %u (malformed %u, unknown type %u, time backwards %u, truncated %u)\n",
                o->lenient ? "skipped records (--lenient)" : "skipped records (cut record)", r->rejected_total, r->rejects.malformed, r->rejects.unknown_type,
                r->rejects.time_backwards, r->rejects.truncated);
     }
     if (r->bad_meta > 0) {
-        printf("  %-28s %u (not evaluated as outages)\n", "unreadable M outage records", r->bad_meta);
+        fprintf(sum_out, "  %-28s %u (not evaluated as outages)\n", "unreadable M outage records", r->bad_meta);
     }
     if (r->stats.gyro_records > 0) {
-        printf("  %-28s %u read, %u decoded by the core (pitch compensation %s)\n", "gyro records",
+        fprintf(sum_out, "  %-28s %u read, %u decoded by the core (pitch compensation %s)\n", "gyro records",
                r->stats.gyro_records, r->gyro_used, o->gyro ? "on, --gyro" : "off");
     }
-    printf("  %-28s %u epochs closed (%u without fix), %u GPS speeds refused, %u lines and %u sentences "
+    fprintf(sum_out, "  %-28s %u epochs closed (%u without fix), %u GPS speeds refused, %u lines and %u sentences "
            "rejected, %u ignored, overruns %u UART / %u ADC\n",
            "core counted", r->core.epochs, r->core.epochs_no_fix, r->core.gps_rejected, r->core.lines_rejected,
            r->core.sentences_rejected, r->core.sentences_ignored, r->core.uart_overruns, r->core.adc_overruns);
-    printf("  %-28s %u UTC seconds held (step back or unconfirmed jump), %u speeds over the maximum, "
+    fprintf(sum_out, "  %-28s %u UTC seconds held (step back or unconfirmed jump), %u speeds over the maximum, "
            "%u epochs over the acceleration limit, %u fixes not from GNSS (GGA quality 6-9, RMC mode E/M/N/S/V)\n",
            "GPS refused as implausible", r->align.epochs_time_refused, r->align.speed_over_max,
            r->align.accel_over_max, r->align.fix_not_gnss);
-    printf("  %-28s %u CAN frames, %llu serial bytes\n", "outputs", r->can_frames,
+    fprintf(sum_out, "  %-28s %u CAN frames, %llu serial bytes\n", "outputs", r->can_frames,
            (unsigned long long)r->serial_bytes);
-    printf("  %-28s %.3f s wall, %.3f s CPU (%.0fx real time on CPU time)\n", "replay took", r->wall_s, r->cpu_s,
+    fprintf(sum_out, "  %-28s %.3f s wall, %.3f s CPU (%.0fx real time on CPU time)\n", "replay took", r->wall_s, r->cpu_s,
            r->cpu_s > 0 ? r->log_s / r->cpu_s : 0.0);
 }
 
 static FILE *open_out(const char *path, const char *what)
 {
-    FILE *f = fopen(path, "w");
+    FILE *f = oa_open(path, "w");
     if (f == NULL) {
         fprintf(stderr, "oneaxis replay: cannot write %s '%s': ", what, path);
         perror(NULL);
@@ -278,13 +326,14 @@ int oa_cmd_replay(int argc, char **argv)
     oa_run_opts_t o;
     const char *path = NULL, *csv = NULL, *nmea_out = NULL, *candump = NULL, *record = NULL, *can_if = NULL, *v;
     const char *record_raw = NULL;
-    int json = 0, quiet = 0, realtime = 0, used;
+    int json = 0, quiet = 0, realtime = 0, used, summary_to_stderr = 0;
+    sum_out = stdout;
     static replay_can_t live;
     oa_run_default_opts(&o);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            printf("usage: %s\n", usage);
+            oa_args_help(stdout, "oneaxis replay FILE [OPTIONS]   (FILE '-': standard input)", oa_opts_replay);
             return 0;
         } else if (strcmp(a, "--json") == 0) {
             json = 1;
@@ -327,13 +376,54 @@ int oa_cmd_replay(int argc, char **argv)
     if (path == NULL) {
         return oa_arg_fail("replay", usage, "no log file given");
     }
-    FILE *probe = fopen(path, "rb");
-    if (probe == NULL) {
-        /* a missing file is a usage slip as often as not: say so, with the hint */
-        fprintf(stderr, "oneaxis replay: %s: %s\nusage: %s\n", path, strerror(errno), usage);
-        return 1;
+    char *stdin_log = NULL;
+    size_t stdin_len = 0;
+    if (oa_is_std(path)) {
+        /* the log from standard input, read whole (the reader wants it in memory or a file) */
+        size_t cap = 0;
+        for (;;) {
+            if (stdin_len + 65536 > cap) {
+                char *p = realloc(stdin_log, cap = cap * 2 + 65536);
+                if (p == NULL) {
+                    free(stdin_log);
+                    fprintf(stderr, "oneaxis replay: standard input: out of memory\n");
+                    return 1;
+                }
+                stdin_log = p;
+            }
+            size_t got = fread(stdin_log + stdin_len, 1, cap - stdin_len, stdin);
+            stdin_len += got;
+            if (got == 0) {
+                break;
+            }
+        }
+        if (ferror(stdin)) {
+            fprintf(stderr, "oneaxis replay: standard input: read error\n");
+            free(stdin_log);
+            return 1;
+        }
+    } else {
+        FILE *probe = fopen(path, "rb");
+        if (probe == NULL) {
+            /* a missing file is a usage slip as often as not: say so, with the hint */
+            fprintf(stderr, "oneaxis replay: %s: %s\nusage: %s\n", path, strerror(errno), usage);
+            return 1;
+        }
+        fclose(probe);
     }
-    fclose(probe);
+    {
+        /* one of the outputs may be standard output; the summary then goes to standard error */
+        const char *outs_named[5] = {csv, nmea_out, candump, record, record_raw};
+        int n_std = 0;
+        for (int k = 0; k < 5; k++) {
+            n_std += oa_is_std(outs_named[k]);
+        }
+        if (n_std > 1) {
+            free(stdin_log);
+            return oa_arg_fail("replay", usage, "only one output can be '-' (standard output)");
+        }
+        summary_to_stderr = n_std == 1;
+    }
     if (record_raw != NULL) {
         /* the core's own raw-record output: it goes out on the serial line, so that is the file */
         if (nmea_out != NULL) {
@@ -376,7 +466,12 @@ int oa_cmd_replay(int argc, char **argv)
     char err[400];
     int run_rc = OA_RUN_OK, fom_live = 0;
     if (rc == 0) {
-        run_rc = oa_run_replay_file(path, &o, &res, csv ? &fom : NULL, err, sizeof err);
+        if (stdin_log != NULL || oa_is_std(path)) {
+            run_rc = oa_run_replay_mem("standard input", stdin_log ? stdin_log : "", stdin_len, &o, &res,
+                                       csv ? &fom : NULL, err, sizeof err);
+        } else {
+            run_rc = oa_run_replay_file(path, &o, &res, csv ? &fom : NULL, err, sizeof err);
+        }
         fom_live = csv != NULL;
         if (run_rc != OA_RUN_OK) {
             /* no summary: a partial replay must not look like a whole one */
@@ -389,7 +484,7 @@ int oa_cmd_replay(int argc, char **argv)
     }
     if (rc == 0 && csv) {
         FILE *f = open_out(csv, "--csv");
-        if (f == NULL || oa_fom_write_csv(&fom, f) != 0 || fclose(f) != 0) {
+        if (f == NULL || oa_fom_write_csv(&fom, f) != 0 || oa_close(f) != 0) {
             fprintf(stderr, "oneaxis replay: write error on '%s'\n", csv);
             rc = 1;
         }
@@ -399,7 +494,7 @@ int oa_cmd_replay(int argc, char **argv)
     }
     FILE *outs[3] = {o.nmea_out, o.candump, o.record_out};
     for (int k = 0; k < 3; k++) {
-        if (outs[k] != NULL && fclose(outs[k]) != 0) {
+        if (outs[k] != NULL && oa_close(outs[k]) != 0) {
             fprintf(stderr, "oneaxis replay: write error on an output file\n");
             rc = rc ? rc : 1;
         }
@@ -412,11 +507,26 @@ int oa_cmd_replay(int argc, char **argv)
         oa_linux_can_close(&live.can);
     }
     if (rc == 0) {
+        if (summary_to_stderr) {
+            sum_out = stderr;
+        }
         if (json) {
             print_json(path, &o, &res);
         } else {
             print_table(path, &o, &res);
         }
+        /* exit 0 only when the replay did what was asked: figures, and every CAN frame sent */
+        char why[200];
+        if (no_figures(&res, why, sizeof why) != NULL) {
+            fprintf(stderr, "oneaxis replay: %s: %s\n", path, why);
+            rc = 1;
+        }
+        if (can_if != NULL && live.can.count.failures > 0) {
+            fprintf(stderr, "oneaxis replay: --can %s: %u CAN frames not sent (%u sent; the interface is absent or "
+                    "down)\n", can_if, live.can.count.failures, live.can.count.sent);
+            rc = 1;
+        }
     }
+    free(stdin_log);
     return rc;
 }

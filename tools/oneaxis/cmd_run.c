@@ -21,6 +21,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "lib_args.h"
 #include "oa_config.h"
 #include "oa_sentence.h"
 #include "oa_linux_can.h"
@@ -44,28 +45,27 @@
 int oa_cmd_run(int argc, char **argv);
 
 static const char run_usage[] =
-    "usage: oneaxis run --uart DEV [--baud N] --adc IIO_PATH [--can IFACE] [--pps CHIP:LINE]\n"
-    "                   [--led CHIP:LINE] [--record FILE [--record-max-mb MB] [--record-rotate-s S]]\n"
-    "                   [--gps-pty PATH] [--nmea-out FILE] [--seconds S] [--dead-reckon]\n"
-    "                   [--vehicle car|ultralight|thesis]\n"
-    "\n"
-    "  --vehicle V       the estimator: the vehicle filter tuned for a car (default) or an\n"
-    "                    ultralight, or the thesis' baseline (window LS every 3 s)\n"
-    "  --uart DEV        GPS receiver's serial port (raw 8N1)\n"
-    "  --baud N          its rate (default 4800)\n"
-    "  --adc IIO_PATH    the accelerometer channel, e.g. /sys/bus/iio/devices/iio:device0/in_voltage0_raw\n"
-    "  --can IFACE       send the CAN frames on this SocketCAN interface (absent/down: counted, retried)\n"
-    "  --pps CHIP:LINE   GPS PPS as a GPIO input (rising edges, kernel-timestamped)\n"
-    "  --led CHIP:LINE   status LED as a GPIO output: solid = GPS-aided, blinking = coasting\n"
-    "  --gps-pty PATH    a pty for gpsd (PATH -> /dev/pts/N; gpsd -b PATH): every receiver line,\n"
-    "                    and once a second the corrected solution as $INRMC/$INVTG\n"
-    "  --record FILE     raw record of every input received (replayable: oneaxis replay FILE); on disk\n"
-    "                    within 1 s, an existing FILE is renamed aside (FILE.<UTC>), SIGHUP reopens it\n"
-    "  --record-max-mb MB   rotate the record before it exceeds MB megabytes (1e6 bytes; 0.001 ..)\n"
-    "  --record-rotate-s S  rotate the record every S seconds (1 ..)\n"
-    "  --nmea-out FILE   the core's serial output (default: stdout)\n"
-    "  --seconds S       stop after S seconds (default: run until SIGINT/SIGTERM)\n"
-    "  --dead-reckon     while GPS is out, the dead-reckoned position as $INGGA/$INGST on the output\n";
+    "usage: oneaxis run --uart DEV --adc IIO_PATH [OPTIONS]   (oneaxis run --help: one line per option)\n";
+
+/* run's options, one line each in --help (and the --opt=value check in main.c) */
+const oa_opt_t oa_opts_run[] = {
+    {"--uart", "DEV", "GPS receiver's serial port (raw 8N1; required)", NULL},
+    {"--baud", "N", "its rate (default 4800)", NULL},
+    {"--adc", "IIO_PATH", "the accelerometer channel, e.g. /sys/bus/iio/devices/iio:device0/in_voltage0_raw (required)", NULL},
+    {"--vehicle", "car|ultralight|thesis", "the vehicle filter for a car (default) or an ultralight, or the thesis' window LS", NULL},
+    {"--can", "IFACE", "send the CAN frames on this SocketCAN interface (absent/down: counted, retried)", NULL},
+    {"--pps", "CHIP:LINE", "GPS PPS as a GPIO input (rising edges, kernel-timestamped)", NULL},
+    {"--led", "CHIP:LINE", "status LED as a GPIO output: solid = GPS-aided, blinking = coasting", NULL},
+    {"--gps-pty", "PATH", "a pty for gpsd: every receiver line, and the corrected solution as $INRMC/$INVTG", NULL},
+    {"--record", "FILE", "raw record of every input (replayable); an existing FILE is renamed aside, SIGHUP reopens", NULL},
+    {"--record-max-mb", "MB", "rotate the record before it exceeds MB megabytes (1e6 bytes; 0.001 ..)", NULL},
+    {"--record-rotate-s", "S", "rotate the record every S seconds (1 ..)", NULL},
+    {"--nmea-out", "FILE", "the core's serial output (default and '-': standard output)", NULL},
+    {"--seconds", "S", "stop after S seconds (default: run until SIGINT/SIGTERM)", NULL},
+    {"--dead-reckon", NULL, "while GPS is out, the dead-reckoned position as $INGGA/$INGST on the output", NULL},
+    {"--help", NULL, "this help", NULL},
+    {NULL, NULL, NULL, NULL},
+};
 
 static volatile sig_atomic_t run_stop;
 static volatile sig_atomic_t run_hup;
@@ -149,7 +149,7 @@ static int parse_opts(int argc, char **argv, run_opts_t *o)
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            fputs(run_usage, stdout);
+            oa_args_help(stdout, "oneaxis run --uart DEV --adc IIO_PATH [OPTIONS]", oa_opts_run);
             return 1;
         }
         if (strcmp(a, "--dead-reckon") == 0) {
@@ -595,7 +595,7 @@ static int open_all(run_ctx_t *c, const run_opts_t *o)
         (void)oa_sentence_init(&c->nav_enc, &scfg);
     }
     c->out = stdout;
-    if (o->nmea_out_path != NULL && (c->out = fopen(o->nmea_out_path, "w")) == NULL) {
+    if (o->nmea_out_path != NULL && (c->out = oa_open(o->nmea_out_path, "w")) == NULL) {
         fprintf(stderr, "oneaxis run: cannot write --nmea-out %s (%s)\n", o->nmea_out_path, strerror(errno));
         return -1;
     }
@@ -824,9 +824,17 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
             k->sentences_rejected, k->can_send_failures);
     run_finish_streams(c);
     print_summary(c, mono_s() - start);
+    int rc = 0;
+    if (k->samples == 0 && c->iio.count.reads > 0) {
+        /* exit 0 only when the job was done: not when the ADC gave nothing the core could use */
+        fprintf(stderr, "oneaxis run: %s: no accelerometer sample accepted (%u reads, %u rejected as out of "
+                "range, %u failed)\n", c->iio.path, c->iio.count.reads, c->iio.count.rejected,
+                c->iio.count.read_failures);
+        rc = 1;
+    }
     c->app = NULL;
     free(app);
-    return 0;
+    return rc;
 }
 #else
 static int run_loop(run_ctx_t *c, const run_opts_t *o)

@@ -25,6 +25,17 @@
 #include "lib_py.h"
 #include "lib_replay.h"
 
+extern const oa_opt_t oa_run_opts_help[];
+const oa_opt_t oa_opts_score[] = {
+    {"--json", NULL, "the scorecard as JSON", NULL},
+    {"--markdown", NULL, "the scorecard as Markdown", NULL},
+    {"--out", "DIR", "also write each drive's figures into DIR", NULL},
+    {"--data", "DIR", "the shared data folder (default: ONEAXIS_DATA or /work/shared/data)", NULL},
+    {NULL, NULL, NULL, oa_run_opts_help},
+    {"--help", NULL, "this help", NULL},
+    {NULL, NULL, NULL, NULL},
+};
+
 int oa_cmd_score(int argc, char **argv);
 int oa_cmd_import(int argc, char **argv);
 
@@ -821,7 +832,7 @@ int oa_cmd_score(int argc, char **argv)
         const char *a = argv[i];
         int from = i;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            printf("usage: %s\n", usage);
+            oa_args_help(stdout, usage, oa_opts_score);
             return 0;
         } else if (strcmp(a, "--json") == 0) {
             json = 1;

@@ -19,6 +19,27 @@ static int sim_write(void *opt, FILE *f)
     return oa_sim_write(opt, f);
 }
 
+const oa_opt_t oa_opts_simulate[] = {
+    {"--scenario", "NAME", "car-level|car-tilt|car-highway|car-hilly|ultralight (required)", NULL},
+    {"-o", "FILE", "the log to write (also --output; '-' is standard output)", NULL},
+    {"--seconds", "S", "the drive's length, 1..86400", NULL},
+    {"--skip", "S", "start this far into the scenario, 0..86400", NULL},
+    {"--seed", "N", "the noise seed (default 1)", NULL},
+    {"--outage", "FROM:TO", "a GPS outage from FROM to TO seconds (repeatable)", NULL},
+    {"--no-truth", NULL, "leave out the T (truth) records", NULL},
+    {"--gyro", NULL, "write G (gyro) records", NULL},
+    {"--pps", NULL, "write P (PPS) records", NULL},
+    {"--spikes", "N", "a speed spike every N-th fix, 2..3600", NULL},
+    {"--bias-wander", "SIGMA[:TAU]", "a Gauss-Markov bias wander, SIGMA m/s^2 0..2, TAU s", NULL},
+    {"--asf-true", "X", "the sensor's true scale factor, m/s^2 per volt 3..5", NULL},
+    {"--start-utc", "HH:MM:SS", "the first fix's UTC time", NULL},
+    {"--gyro-noise", "DPS", "gyro noise, deg/s 0..10", NULL},
+    {"--gyro-bias", "DPS", "gyro bias, deg/s -10..10", NULL},
+    {"--fault", "KIND[:AT[:SECONDS]]", "inject a fault (oneaxis fault --list; repeatable)", NULL},
+    {"--help", NULL, "this help", NULL},
+    {NULL, NULL, NULL, NULL},
+};
+
 int oa_cmd_simulate(int argc, char **argv)
 {
     const char *scenario = NULL, *outfile = NULL;
@@ -34,7 +55,7 @@ int oa_cmd_simulate(int argc, char **argv)
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            printf("usage: %s\n", usage);
+            oa_args_help(stdout, usage, oa_opts_simulate);
             return 0;
         } else if (strcmp(a, "--scenario") == 0) {
             if ((scenario = oa_arg_value(argc, argv, &i, "simulate", usage)) == NULL) {

@@ -472,6 +472,14 @@ static int import_comma(const char *data_dir, char *path, size_t cap)
     return 0;
 }
 
+const oa_opt_t oa_opts_tables[] = {
+    {"--markdown", NULL, "the tables as Markdown", NULL},
+    {"--only", "TEXT", "only the tables whose title contains TEXT", NULL},
+    {"--data", "DIR", "the shared data folder (default: ONEAXIS_DATA or /work/shared/data)", NULL},
+    {"--help", NULL, "this help", NULL},
+    {NULL, NULL, NULL, NULL},
+};
+
 int oa_cmd_tables(int argc, char **argv)
 {
     int md = 0;
@@ -479,7 +487,7 @@ int oa_cmd_tables(int argc, char **argv)
     const char *data_dir = oa_shared_data();
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            printf("usage: %s\n", usage);
+            oa_args_help(stdout, usage, oa_opts_tables);
             return 0;
         } else if (strcmp(argv[i], "--markdown") == 0) {
             md = 1;

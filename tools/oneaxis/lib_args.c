@@ -6,6 +6,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 int oa_arg_double(const char *s, double *out)
 {
@@ -84,4 +85,125 @@ const char *oa_arg_value(int argc, char **argv, int *i, const char *cmd, const c
     }
     (*i)++;
     return argv[*i];
+}
+
+static const oa_opt_t *find_opt(const oa_opt_t *opts, const char *name, size_t len)
+{
+    for (; opts != NULL && (opts->name != NULL || opts->more != NULL); opts++) {
+        if (opts->name == NULL) {
+            const oa_opt_t *hit = find_opt(opts->more, name, len);
+            if (hit != NULL) {
+                return hit;
+            }
+        } else if (strlen(opts->name) == len && strncmp(opts->name, name, len) == 0) {
+            return opts;
+        }
+    }
+    return NULL;
+}
+
+static void help_lines(FILE *out, const oa_opt_t *opts)
+{
+    for (; opts != NULL && (opts->name != NULL || opts->more != NULL); opts++) {
+        if (opts->name == NULL) {
+            help_lines(out, opts->more);
+            continue;
+        }
+        char left[64];
+        snprintf(left, sizeof left, "%s%s%s", opts->name, opts->arg ? " " : "", opts->arg ? opts->arg : "");
+        if (strlen(left) > 24) {
+            fprintf(out, "  %s\n  %-24s %s\n", left, "", opts->help);
+        } else {
+            fprintf(out, "  %-24s %s\n", left, opts->help);
+        }
+    }
+}
+
+void oa_args_help(FILE *out, const char *usage, const oa_opt_t *opts)
+{
+    fprintf(out, "usage: %s\n", usage);
+    if (opts != NULL) {
+        fprintf(out, "\noptions (--opt=value is --opt value; -- ends the options; a FILE of '-' is standard "
+                     "input or output):\n");
+        help_lines(out, opts);
+    }
+}
+
+int oa_args_normalize(const char *cmd, const oa_opt_t *opts, int *argc, char ***argv)
+{
+    int n = *argc;
+    char **in = *argv;
+    char **out = calloc((size_t)n * 2 + 1, sizeof *out);
+    if (out == NULL) {
+        fprintf(stderr, "oneaxis %s: out of memory\n", cmd);
+        return 2;
+    }
+    int k = 0, ended = 0;
+    for (int i = 0; i < n; i++) {
+        char *a = in[i];
+        if (i == 0) {
+            out[k++] = a;
+        } else if (ended) {
+            if (a[0] == '-' && a[1] != '\0') {
+                size_t len = strlen(a) + 3;
+                char *p = malloc(len);
+                if (p == NULL) {
+                    fprintf(stderr, "oneaxis %s: out of memory\n", cmd);
+                    return 2;
+                }
+                snprintf(p, len, "./%s", a);
+                a = p;
+            }
+            out[k++] = a;
+        } else if (strcmp(a, "--") == 0) {
+            ended = 1;
+        } else if (a[0] == '-' && a[1] == '-' && strchr(a, '=') != NULL) {
+            char *eq = strchr(a, '=');
+            size_t len = (size_t)(eq - a);
+            const oa_opt_t *o = find_opt(opts, a, len);
+            if (o != NULL && o->arg == NULL) {
+                fprintf(stderr, "oneaxis %s: option %.*s takes no value (not '%s')\n", cmd, (int)len, a, a);
+                return 2;
+            }
+            char *name = malloc(len + 1);
+            if (name == NULL) {
+                fprintf(stderr, "oneaxis %s: out of memory\n", cmd);
+                return 2;
+            }
+            memcpy(name, a, len);
+            name[len] = '\0';
+            out[k++] = name;
+            out[k++] = eq + 1;
+        } else {
+            out[k++] = a;
+        }
+    }
+    out[k] = NULL;
+    *argc = k;
+    *argv = out;
+    return 0;
+}
+
+int oa_is_std(const char *path)
+{
+    return path != NULL && strcmp(path, "-") == 0;
+}
+
+FILE *oa_open(const char *path, const char *mode)
+{
+    if (oa_is_std(path)) {
+        return mode[0] == 'r' ? stdin : stdout;
+    }
+    return fopen(path, mode);
+}
+
+int oa_close(FILE *f)
+{
+    if (f == stdin) {
+        return 0;
+    }
+    if (f == stdout) {
+        return fflush(f);
+    }
+    return fclose(f);
 }

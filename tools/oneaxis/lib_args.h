@@ -6,6 +6,7 @@
 #define LIB_ARGS_H
 
 #include <stdint.h>
+#include <stdio.h>
 
 /* Parse a finite double; 0 or -1. */
 int oa_arg_double(const char *s, double *out);
@@ -24,5 +25,40 @@ int oa_arg_fail(const char *cmd, const char *usage, const char *fmt, ...) __attr
 
 /* The value of option argv[*i] (advancing *i), or NULL after printing the error. */
 const char *oa_arg_value(int argc, char **argv, int *i, const char *cmd, const char *usage);
+
+/*
+ * One option of a command, for its --help and the shared argument conventions. A table is an
+ * array ended by an all-NULL entry; an entry with only `more` set stands for that table's
+ * entries (replay and score share the core's options this way). `arg` is the value's name
+ * (NULL: a flag, which takes no value). A later option table with units and ranges can grow
+ * from this one: parsing and help already go through it.
+ */
+typedef struct oa_opt {
+    const char *name; /* "--json", "-o" */
+    const char *arg;  /* "FILE", or NULL for a flag */
+    const char *help; /* one short line */
+    const struct oa_opt *more;
+} oa_opt_t;
+
+/* "usage: USAGE" then one line per option of OPTS (and its `more` tables) to OUT. */
+void oa_args_help(FILE *out, const char *usage, const oa_opt_t *opts);
+
+/*
+ * The conventions every command gets from main.c before it sees its arguments:
+ * "--opt=value" becomes "--opt" "value" (a flag of OPTS given a value is an error), and "--"
+ * ends the options: it is dropped and a later argument that starts with '-' (other than "-"
+ * itself, standard input/output) is passed on as "./ARG", the same file, so no command takes it
+ * for an option. OPTS may be NULL (no flag check). Returns 0, or 2 after printing the error.
+ */
+int oa_args_normalize(const char *cmd, const oa_opt_t *opts, int *argc, char ***argv);
+
+/* Open PATH for MODE, "-" meaning standard input (a read mode) or standard output. */
+FILE *oa_open(const char *path, const char *mode);
+
+/* Close what oa_open gave (standard streams are flushed, not closed); 0 or EOF. */
+int oa_close(FILE *f);
+
+/* Whether PATH is "-" (standard input/output). */
+int oa_is_std(const char *path);
 
 #endif /* LIB_ARGS_H */

@@ -416,6 +416,7 @@ void oa_fom_finish(const oa_fom_t *f, oa_fom_result_t *r)
         return;
     }
     r->eval_from_s = f->eval_from_s;
+    r->have_figures = f->started;
     if (f->gps_n > 0) {
         r->v_rss_mps = sqrt(f->gps_sv / (double)f->gps_n);
         r->pos_rss_m = sqrt(f->gps_sp / (double)f->gps_n);

@@ -146,6 +146,7 @@ typedef struct {
      * |speed error| is within 1 and 2 of the core's speed sigmas */
     double sigma1_cover, sigma2_cover;
     uint32_t unevaluated;              /* samples not compared: their truth or reference record was out of reach */
+    int have_figures;                  /* 0: none (no sample, no GPS epoch applied, or the bias never converged) */
 } oa_fom_result_t;
 
 void oa_fom_init(oa_fom_t *f, double sample_rate_hz);

@@ -142,3 +142,33 @@ int oa_run_parse_option(int argc, char **argv, int *i, oa_run_opts_t *o, const c
     }
     return 1;
 }
+
+/* The core's options, shared by replay's and score's --help (one line each). */
+const oa_opt_t oa_run_opts_help[] = {
+    {"--vehicle", "car|ultralight", "the vehicle filter tuned for this vehicle (default: the thesis' window LS)", NULL},
+    {"--strategy", "S", "window|open-loop|limit|limit-nudge|limit-relearn|rls (default window)", NULL},
+    {"--window", "S", "the LS window, seconds 1..60", NULL},
+    {"--window-slide", NULL, "solve every epoch over the last window, not every window", NULL},
+    {"--bias-rate", NULL, "the three-state [V0, b, bdot] model (thesis 3.1.4, window strategies)", NULL},
+    {"--limit", "MPS", "the limit strategies' speed limit, m/s in (0, 100]", NULL},
+    {"--gain", "K", "the nudge gain, 0..1", NULL},
+    {"--lambda", "L", "the RLS forgetting factor, (0.5, 1]", NULL},
+    {"--process-noise", "MPS2[:WALK]", "the RLS as a Kalman filter: sample noise and bias walk, each 0..8", NULL},
+    {"--jump-sigmas", "K", "a GPS speed this many sigmas off is a jump, 1..20", NULL},
+    {"--grade", "off|auto|up|alt", "road grade compensation", NULL},
+    {"--gate", "K", "reject a GPS speed this many sigmas off, 1..20", NULL},
+    {"--gps-speed-max", "MPS", "reject GPS speeds above this, m/s 1..1000", NULL},
+    {"--gps-accel-max", "MPS2", "reject GPS speed steps above this, m/s^2 1..1000", NULL},
+    {"--sigma-noise", "MPS2", "the accelerometer noise the core assumes, m/s^2 (0, 10]", NULL},
+    {"--gyro", NULL, "use the log's gyro records (pitch states)", NULL},
+    {"--gyro-deadband", "DPS", "gyro deadband, deg/s 0..10", NULL},
+    {"--close-on-velocity", NULL, "close a window on the GPS velocity, not only its speed", NULL},
+    {"--zupt", NULL, "zero-velocity updates while standing", NULL},
+    {"--latency-est", "report|use", "estimate the GPS latency, and report or use it", NULL},
+    {"--asf", "ASF", "the scale factor the core assumes, m/s^2 per volt 3..5", NULL},
+    {"--asf-est", "report|use", "estimate the scale factor, and report or use it", NULL},
+    {"--dead-reckon", NULL, "while GPS is out, the dead-reckoned position as $INGGA/$INGST", NULL},
+    {"--outage", "FROM:TO", "withhold GPS from FROM to TO seconds (repeatable)", NULL},
+    {"--lenient", NULL, "skip bad log lines (counted) instead of stopping at the first", NULL},
+    {NULL, NULL, NULL, NULL},
+};

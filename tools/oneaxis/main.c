@@ -5,42 +5,54 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "lib_args.h"
+
 typedef int (*oa_cmd_fn)(int argc, char **argv);
 
 struct oa_cmd {
     const char *name;
     oa_cmd_fn fn;
     const char *summary;
+    const oa_opt_t *opts; /* its options (--help, and the --opt=value check), or NULL */
 };
 
 /* Each sub-command lives in cmd_<name>.c; the build defines ONEAXIS_HAVE_CMD_<NAME>. */
 #define OA_CMD_DECL(name) int oa_cmd_##name(int argc, char **argv);
 #ifdef ONEAXIS_HAVE_CMD_SIMULATE
 OA_CMD_DECL(simulate)
+extern const oa_opt_t oa_opts_simulate[];
 #endif
 #ifdef ONEAXIS_HAVE_CMD_REPLAY
 OA_CMD_DECL(replay)
+extern const oa_opt_t oa_opts_replay[];
 #endif
 #ifdef ONEAXIS_HAVE_CMD_TABLES
 OA_CMD_DECL(tables)
+extern const oa_opt_t oa_opts_tables[];
 #endif
 #ifdef ONEAXIS_HAVE_CMD_NMEA
 OA_CMD_DECL(nmea)
+extern const oa_opt_t oa_opts_nmea[];
 #endif
 #ifdef ONEAXIS_HAVE_CMD_IMPORT
 OA_CMD_DECL(import)
+extern const oa_opt_t oa_opts_import[];
 #endif
 #ifdef ONEAXIS_HAVE_CMD_SCORE
 OA_CMD_DECL(score)
+extern const oa_opt_t oa_opts_score[];
 #endif
 #ifdef ONEAXIS_HAVE_CMD_BENCH
 OA_CMD_DECL(bench)
+extern const oa_opt_t oa_opts_bench[];
 #endif
 #ifdef ONEAXIS_HAVE_CMD_RUN
 OA_CMD_DECL(run)
+extern const oa_opt_t oa_opts_run[];
 #endif
 #ifdef ONEAXIS_HAVE_CMD_FAULT
 OA_CMD_DECL(fault)
+extern const oa_opt_t oa_opts_fault[];
 #endif
 
 static int cmd_version(int argc, char **argv)
@@ -53,33 +65,33 @@ static int cmd_version(int argc, char **argv)
 
 static const struct oa_cmd commands[] = {
 #ifdef ONEAXIS_HAVE_CMD_SIMULATE
-    {"simulate", oa_cmd_simulate, "make a drive with known truth: --scenario NAME [--seconds S] [--seed N] -o FILE"},
+    {"simulate", oa_cmd_simulate, "make a drive with known truth: --scenario NAME [--seconds S] [--seed N] -o FILE", oa_opts_simulate},
 #endif
 #ifdef ONEAXIS_HAVE_CMD_REPLAY
-    {"replay", oa_cmd_replay, "replay a log through the firmware core: FILE [--strategy S] [--json] ..."},
+    {"replay", oa_cmd_replay, "replay a log through the firmware core: FILE [--strategy S] [--json] ...", oa_opts_replay},
 #endif
 #ifdef ONEAXIS_HAVE_CMD_TABLES
-    {"tables", oa_cmd_tables, "reproduce the thesis' tables beside its own figures"},
+    {"tables", oa_cmd_tables, "reproduce the thesis' tables beside its own figures", oa_opts_tables},
 #endif
 #ifdef ONEAXIS_HAVE_CMD_NMEA
-    {"nmea", oa_cmd_nmea, "show what the firmware makes of an NMEA file: FILE [--json]"},
+    {"nmea", oa_cmd_nmea, "show what the firmware makes of an NMEA file: FILE [--json]", oa_opts_nmea},
 #endif
 #ifdef ONEAXIS_HAVE_CMD_SCORE
-    {"score", oa_cmd_score, "the real-drive scorecard: GPS withheld over outage sets, against the reference speed"},
+    {"score", oa_cmd_score, "the real-drive scorecard: GPS withheld over outage sets, against the reference speed", oa_opts_score},
 #endif
 #ifdef ONEAXIS_HAVE_CMD_IMPORT
-    {"import", oa_cmd_import, "convert logger output into the replay log format"},
+    {"import", oa_cmd_import, "convert logger output into the replay log format", oa_opts_import},
 #endif
 #ifdef ONEAXIS_HAVE_CMD_BENCH
-    {"bench", oa_cmd_bench, "measure speed and memory, printed with how they were measured"},
+    {"bench", oa_cmd_bench, "measure speed and memory, printed with how they were measured", oa_opts_bench},
 #endif
 #ifdef ONEAXIS_HAVE_CMD_RUN
-    {"run", oa_cmd_run, "run the core live on a Linux board: --uart DEV --adc IIO_PATH [--can IFACE] ..."},
+    {"run", oa_cmd_run, "run the core live on a Linux board: --uart DEV --adc IIO_PATH [--can IFACE] ...", oa_opts_run},
 #endif
 #ifdef ONEAXIS_HAVE_CMD_FAULT
-    {"fault", oa_cmd_fault, "inject faults into a log: --kind KIND[:AT[:SECONDS]] ... IN OUT"},
+    {"fault", oa_cmd_fault, "inject faults into a log: --kind KIND[:AT[:SECONDS]] ... IN OUT", oa_opts_fault},
 #endif
-    {"version", cmd_version, "print the version"},
+    {"version", cmd_version, "print the version", NULL},
 };
 
 static void usage(FILE *out)
@@ -101,7 +113,12 @@ int main(int argc, char **argv)
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
         if (strcmp(argv[1], commands[i].name) == 0) {
-            return commands[i].fn(argc - 1, argv + 1);
+            int n = argc - 1;
+            char **args = argv + 1;
+            if (oa_args_normalize(commands[i].name, commands[i].opts, &n, &args) != 0) {
+                return 2;
+            }
+            return commands[i].fn(n, args);
         }
     }
     fprintf(stderr, "oneaxis: unknown command '%s'\n", argv[1]);
