@@ -20,8 +20,12 @@ import pynmea2
 ASF, VREF, ZERO_G = 3.92, 5.0, 2.5
 
 
-def run(cli, *args, check=True):
+def run(cli, *args, check=True, no_figures_ok=False):
+    """no_figures_ok: a replay whose bias never converged exits 1 with "no figures: ..." on stderr
+    (and its outputs written); accept that where the test looks at the outputs, not the figures."""
     p = subprocess.run([cli, *args], capture_output=True, text=True)
+    if no_figures_ok and p.returncode == 1 and "no figures: " in p.stderr:
+        return p
     if check and p.returncode != 0:
         sys.exit(f"FAIL: oneaxis {' '.join(args)} -> {p.returncode}\n{p.stderr}")
     return p
@@ -239,8 +243,8 @@ def import_nmea_csv(a):
     U = [bytes.fromhex(r) for _, typ, r in read_log(path2) if typ == "U"]
     expect(len(U) == 1 and U[0] == raw[k].rstrip(b"\r") + b"\r\n", f"noisy line not kept as raw bytes: {U}")
     # the core's line reader meets the noise and counts it; the other lines are used
-    j = replay_json(a, path2)
-    j0 = replay_json(a, path)
+    j = replay_json(a, path2, no_figures_ok=True)  # 60 s: the bias has not converged
+    j0 = replay_json(a, path, no_figures_ok=True)
     expect(j["core"]["lines_rejected"] == 1 and j0["core"]["lines_rejected"] == 0, f"core counters {j['core']}")
     expect(j["core"]["epochs"] == j0["core"]["epochs"], "the noisy line cost an epoch")
     print(f"a line with binary noise became one U record of {len(U[0])} bytes; the core rejected and counted "
@@ -425,8 +429,8 @@ TRUTH_KEYS = ["v_err_rms_mps", "v_err_max_mps", "pos_err_max_m"]
 OUTAGE_KEYS = ["outage_v_err_max_mps", "outage_pos_err_max_m", "outage_v_err_rms_mps"]
 
 
-def replay_json(a, path, *opts):
-    p = run(a.cli, "replay", path, "--json", "--quiet", *opts)
+def replay_json(a, path, *opts, no_figures_ok=False):
+    p = run(a.cli, "replay", path, "--json", "--quiet", *opts, no_figures_ok=no_figures_ok)
     return json.loads(p.stdout)
 
 
@@ -639,7 +643,7 @@ def vehicle(a):
         for rep in range(2):
             csv_p, ser, dump = (os.path.join(a.work, f"vehicle_{name}_{rep}.{x}") for x in ("csv", "nmea", "candump"))
             run(a.cli, "replay", path, "--quiet", "--vehicle", "car", "--csv", csv_p, "--nmea-out", ser, "--candump", dump,
-                *replay_opts)
+                *replay_opts, no_figures_ok=True)  # the car filter on the ultralight: its bias may not converge
             outs.append(tuple(open(p, "rb").read() for p in (csv_p, ser, dump)))
         expect(outs[0] == outs[1], f"{name}: two replays of the same log differ")
         lines = outs[0][0].decode().splitlines()

@@ -29,11 +29,8 @@ int oa_cmd_import(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis import comma2k19 DIR [--gps-latency-ms N] -o OUT\n"
-    "       oneaxis import nmea-csv (--nmea FILE | --gnss-csv CSV [--gnss-cols LAT,LON,H,VN,VE,VU] [--gps-noise SEED] "
-    "[--date DDMMYY]) --accel CSV [--accel-col C] [--accel-sign 1|-1] [--units g|mps2|volts] [--sensor-asf ASF] "
-    "[--sensor-zero-v V] [--adc-bits N] [--gyro CSV [--gyro-col C] [--gyro-sign 1|-1] [--gyro-units dps|rads]] "
-    "[--ref CSV [--ref-col C[,C...]] [--ref-units mps|kmh]] [--time-col C] [--time-offset S] [--time relative|utc] "
-    "[--receive-delay S] [--gps-latency-ms N] -o OUT";
+    "       oneaxis import nmea-csv (--nmea FILE | --gnss-csv CSV) --accel CSV [OPTIONS] -o OUT   (oneaxis import "
+    "--help: one line per option)";
 
 #define RATE_HZ 10
 /* The longest log one import writes: 2 days (a day of driving fits; 1.7 M samples: 245 MB
@@ -563,7 +560,7 @@ static int csv_load(csv_t *c, const char *path, const char *time_spec, const cha
 {
     memset(c, 0, sizeof *c);
     c->path = path;
-    FILE *f = fopen(path, "r");
+    FILE *f = oa_open(path, "r");
     if (f == NULL) {
         fprintf(stderr, "oneaxis import: %s: %s\nusage: %s\n", path, strerror(errno), usage);
         return -1;
@@ -575,7 +572,7 @@ static int csv_load(csv_t *c, const char *path, const char *time_spec, const cha
     for (char *tok = strtok_r(specs, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save)) {
         if (nspec == CSV_MAX_COLS) {
             fprintf(stderr, "oneaxis import: %s: at most %d columns in '%s'\n", path, CSV_MAX_COLS, col_specs);
-            fclose(f);
+            oa_close(f);
             return -1;
         }
         spec[nspec++] = tok;
@@ -666,7 +663,7 @@ static int csv_load(csv_t *c, const char *path, const char *time_spec, const cha
         fprintf(stderr, "oneaxis import: %s: read error: %s\n", path, strerror(errno));
         goto fail;
     }
-    fclose(f);
+    oa_close(f);
     if (c->n < 2) {
         fprintf(stderr, "oneaxis import: %s: fewer than two rows with a time and %s\n", path, col_specs);
         free(c->t), free(c->v);
@@ -674,7 +671,7 @@ static int csv_load(csv_t *c, const char *path, const char *time_spec, const cha
     }
     return 0;
 fail:
-    fclose(f);
+    oa_close(f);
     free(c->t), free(c->v);
     return -1;
 }
@@ -801,7 +798,7 @@ typedef struct {
 /* Raw NMEA lines: each at its epoch's UTC plus the receive delay, 1 ms apart within it. */
 static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, nmea_counts_t *c)
 {
-    FILE *fn = fopen(o->nmea, "r");
+    FILE *fn = oa_open(o->nmea, "r");
     if (fn == NULL) {
         fprintf(stderr, "oneaxis import: %s: %s\nusage: %s\n", o->nmea, strerror(errno), usage);
         return -1;
@@ -891,7 +888,7 @@ static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, nmea_c
         c->kept++;
     }
     int read_error = ferror(fn);
-    fclose(fn);
+    oa_close(fn);
     if (read_error) {
         fprintf(stderr, "oneaxis import: %s: read error: %s\n", o->nmea, strerror(errno));
         return -1;
@@ -988,7 +985,17 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
 {
     /* every input readable before any is parsed, GPS first: the first missing one is named */
     const char *inputs[] = {o->nmea ? o->nmea : o->gnss_csv, o->accel_csv, o->gyro_csv, o->ref_csv};
+    int n_std = 0;
     for (size_t k = 0; k < sizeof inputs / sizeof inputs[0]; k++) {
+        n_std += oa_is_std(inputs[k]);
+    }
+    if (n_std > 1) {
+        return oa_arg_fail("import", usage, "only one input can be '-' (standard input)");
+    }
+    for (size_t k = 0; k < sizeof inputs / sizeof inputs[0]; k++) {
+        if (oa_is_std(inputs[k])) {
+            continue; /* standard input: read once, where it is parsed */
+        }
         FILE *probe = inputs[k] ? fopen(inputs[k], "r") : NULL;
         if (inputs[k] != NULL && probe == NULL) {
             fprintf(stderr, "oneaxis import: %s: %s\nusage: %s\n", inputs[k], strerror(errno), usage);

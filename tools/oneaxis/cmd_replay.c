@@ -244,7 +244,7 @@ static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_r
            r->stats.nmea_lines, r->stats.nmea_dropped);
     char why[200];
     if (no_figures(r, why, sizeof why) != NULL) {
-        fprintf(sum_out, "  %-28s none (%s)\n", "figures", why + strlen("no figures: "));
+        fprintf(sum_out, "  %-28s none: %s\n", "figures", why + strlen("no figures: "));
     } else {
         fprintf(sum_out, "  %-28s from %.1f s (first GPS epoch applied and bias estimated)\n", "figures",
                 f->eval_from_s);
@@ -259,7 +259,7 @@ static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_r
     if (f->have_figures) {
         fprintf(sum_out, "  %-28s %.3f m/s^2 mean, %.3f RMS\n", "bias", f->bias_mean, f->bias_rms);
     }
-    if (f->have_truth || f->have_ref) {
+    if (f->have_figures && (f->have_truth || f->have_ref)) {
         const char *against = f->have_truth ? "truth" : "reference";
         fprintf(sum_out, "  %-28s RMS %.3f, max %.3f m/s (vs %s)\n", "speed error", f->v_err_rms_mps, f->v_err_max_mps,
                against);
@@ -380,26 +380,7 @@ int oa_cmd_replay(int argc, char **argv)
     size_t stdin_len = 0;
     if (oa_is_std(path)) {
         /* the log from standard input, read whole (the reader wants it in memory or a file) */
-        size_t cap = 0;
-        for (;;) {
-            if (stdin_len + 65536 > cap) {
-                char *p = realloc(stdin_log, cap = cap * 2 + 65536);
-                if (p == NULL) {
-                    free(stdin_log);
-                    fprintf(stderr, "oneaxis replay: standard input: out of memory\n");
-                    return 1;
-                }
-                stdin_log = p;
-            }
-            size_t got = fread(stdin_log + stdin_len, 1, cap - stdin_len, stdin);
-            stdin_len += got;
-            if (got == 0) {
-                break;
-            }
-        }
-        if (ferror(stdin)) {
-            fprintf(stderr, "oneaxis replay: standard input: read error\n");
-            free(stdin_log);
+        if (oa_read_all(path, &stdin_log, &stdin_len, "replay") != 0) {
             return 1;
         }
     } else {

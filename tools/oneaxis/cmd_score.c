@@ -40,8 +40,8 @@ int oa_cmd_score(int argc, char **argv);
 int oa_cmd_import(int argc, char **argv);
 
 static const char usage[] =
-    "oneaxis score [--json | --markdown] [--out DIR] [--data DIR] [LOG...] [replay options: --vehicle car|ultralight, --strategy S, --window S, "
-    "... as oneaxis replay, but not --outage or --gyro]";
+    "oneaxis score [--json | --markdown] [--out DIR] [--data DIR] [LOG...] [replay's core options, not --outage "
+    "or --gyro]   (oneaxis score --help: one line per option)";
 
 #define MAX_OUTAGES 256
 #define LEARN_S 25.0          /* no outage starts earlier: the core's GPS-aided learning time (a one-minute
@@ -96,23 +96,9 @@ static int load_drive(drive_t *d, const char *path, const char *name, double asf
     memset(d, 0, sizeof *d);
     d->name = name;
     d->latency_s = 2.0;
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        fprintf(stderr, "oneaxis score: %s: %s\n", path, strerror(errno));
+    if (oa_read_all(path, &d->data, &d->len, "score") != 0) {
         return -1;
     }
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    d->data = malloc((size_t)n + 1);
-    if (d->data == NULL || fread(d->data, 1, (size_t)n, f) != (size_t)n) {
-        fprintf(stderr, "oneaxis score: %s: cannot read\n", path);
-        fclose(f);
-        return -1;
-    }
-    fclose(f);
-    d->len = (size_t)n;
-    d->data[n] = '\0';
     /* a light scan: the replay's own reader checks the format when the log is replayed */
     for (char *line = d->data; line < d->data + d->len;) {
         char *end = strchr(line, '\n');
@@ -372,8 +358,11 @@ static int score_outage(const drive_t *d, const oa_run_opts_t *base, int gyro, c
     oa_run_result_t res;
     oa_fom_t fom;
     char err[400];
+    static unsigned replays_done;
+    oa_progress("score", "%s, outage at %.0f s, %u replays done", d->name, o->from_s, replays_done++);
     int rc = oa_run_replay_mem(d->name, d->data, d->len, &opt, &res, &fom, err, sizeof err);
     if (rc != OA_RUN_OK) {
+        oa_progress_done();
         fprintf(stderr, "oneaxis score: %s\n", err);
         oa_fom_free(&fom);
         return rc;
@@ -866,6 +855,11 @@ int oa_cmd_score(int argc, char **argv)
     if (json && md) {
         return oa_arg_fail("score", usage, "--json or --markdown, not both");
     }
+    for (size_t k = 0, n_std = 0; k < n_logs; k++) {
+        if ((n_std += oa_is_std(logs[k])) > 1) {
+            return oa_arg_fail("score", usage, "only one LOG can be '-' (standard input)");
+        }
+    }
     if (out_dir != NULL && mkdir(out_dir, 0777) != 0 && errno != EEXIST) {
         fprintf(stderr, "oneaxis score: cannot make --out '%s': %s\n", out_dir, strerror(errno));
         return 1;
@@ -876,6 +870,7 @@ int oa_cmd_score(int argc, char **argv)
     size_t ne = 0;
     int rc = 0;
     o.progress = 0;
+    oa_progress("score", "starting");
     if (n_logs == 0) {
         /* every real drive of the shared data with a reference speed */
         static const struct {
@@ -907,6 +902,7 @@ int oa_cmd_score(int argc, char **argv)
         }
         rc = score_drive(logs[k], name, &o, es, &ne, out_dir != NULL);
     }
+    oa_progress_done();
     clock_gettime(CLOCK_MONOTONIC, &t1);
     double wall_s = (double)(t1.tv_sec - t0.tv_sec) + (double)(t1.tv_nsec - t0.tv_nsec) / 1e9;
     if (rc == 0) {

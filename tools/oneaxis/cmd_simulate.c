@@ -11,8 +11,7 @@
 int oa_cmd_simulate(int argc, char **argv);
 
 static const char usage[] =
-    "oneaxis simulate --scenario car-level|car-tilt|car-highway|car-hilly|ultralight [--seconds S] [--skip S] [--seed N] "
-    "[--outage FROM:TO]... [--no-truth] [--gyro] [--pps] [--spikes N] [--bias-wander SIGMA[:TAU]] [--asf-true X] [--start-utc HH:MM:SS] [--gyro-noise DPS] [--gyro-bias DPS] [--fault KIND[:AT[:SECONDS]]]... -o FILE";
+    "oneaxis simulate --scenario NAME [OPTIONS] -o FILE   (oneaxis simulate --help: one line per option)";
 
 static int sim_write(void *opt, FILE *f)
 {

@@ -505,6 +505,7 @@ int oa_cmd_tables(int argc, char **argv)
     }
     const char *last = NULL;
     int failures = 0, ran = 0;
+    oa_progress("tables", "starting");
     static const extras_t none = {NULL, 0, 0, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
     const size_t n_thesis = sizeof rows / sizeof rows[0];
     const size_t n_beyond = sizeof beyond_rows / sizeof beyond_rows[0];
@@ -530,7 +531,10 @@ int oa_cmd_tables(int argc, char **argv)
         }
         oa_run_result_t res;
         char err[400];
-        if (run_row(row, x, &res, err, sizeof err) != 0) {
+        oa_progress("tables", "%s: %s (row %zu of %zu)", row->section, row->label, r + 1, n_thesis + n_beyond);
+        int row_rc = run_row(row, x, &res, err, sizeof err);
+        oa_progress_done();
+        if (row_rc != 0) {
             fprintf(stderr, "oneaxis tables: %s: %s\n", row->label, err);
             failures++;
             continue;

@@ -1,4 +1,5 @@
 /* lib_args.c - option parsing helpers for the oneaxis sub-commands. */
+#define _POSIX_C_SOURCE 200809L
 #include "lib_args.h"
 
 #include <errno.h>
@@ -6,6 +7,8 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <time.h>
+#include <unistd.h>
 #include <string.h>
 
 int oa_arg_double(const char *s, double *out)
@@ -111,7 +114,7 @@ static void help_lines(FILE *out, const oa_opt_t *opts)
         }
         char left[64];
         snprintf(left, sizeof left, "%s%s%s", opts->name, opts->arg ? " " : "", opts->arg ? opts->arg : "");
-        if (strlen(left) > 24) {
+        if (strlen(left) > 23) {
             fprintf(out, "  %s\n  %-24s %s\n", left, "", opts->help);
         } else {
             fprintf(out, "  %-24s %s\n", left, opts->help);
@@ -206,4 +209,85 @@ int oa_close(FILE *f)
         return fflush(f);
     }
     return fclose(f);
+}
+
+int oa_read_all(const char *path, char **data, size_t *len, const char *cmd)
+{
+    const char *name = oa_is_std(path) ? "standard input" : path;
+    FILE *f = oa_open(path, "rb");
+    if (f == NULL) {
+        fprintf(stderr, "oneaxis %s: %s: %s\n", cmd, path, strerror(errno));
+        return -1;
+    }
+    char *buf = NULL;
+    size_t n = 0, cap = 0;
+    for (;;) {
+        if (n + 65537 > cap) {
+            cap = cap * 2 + 65537;
+            char *p = realloc(buf, cap);
+            if (p == NULL) {
+                fprintf(stderr, "oneaxis %s: %s: out of memory\n", cmd, name);
+                free(buf);
+                oa_close(f);
+                return -1;
+            }
+            buf = p;
+        }
+        size_t got = fread(buf + n, 1, cap - n - 1, f);
+        n += got;
+        if (got == 0) {
+            break;
+        }
+    }
+    if (ferror(f)) {
+        fprintf(stderr, "oneaxis %s: %s: cannot read (%s)\n", cmd, name, strerror(errno));
+        free(buf);
+        oa_close(f);
+        return -1;
+    }
+    oa_close(f);
+    buf[n] = '\0';
+    *data = buf;
+    *len = n;
+    return 0;
+}
+
+static int progress_state; /* 0: not started, 1: on a terminal, -1: off */
+static int progress_shown;
+static double progress_t0, progress_after_s;
+
+static double mono_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + (double)t.tv_nsec / 1e9;
+}
+
+void oa_progress(const char *cmd, const char *fmt, ...)
+{
+    if (progress_state == 0) {
+        const char *after = getenv("ONEAXIS_PROGRESS_AFTER_S");
+        progress_after_s = after != NULL ? atof(after) : 1.0;
+        progress_t0 = mono_now();
+        progress_state = isatty(2) ? 1 : -1;
+    }
+    if (progress_state < 0 || mono_now() - progress_t0 < progress_after_s) {
+        return;
+    }
+    va_list ap;
+    fprintf(stderr, "\r\033[Koneaxis %s: ", cmd);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fflush(stderr);
+    progress_shown = 1;
+}
+
+void oa_progress_done(void)
+{
+    if (progress_shown) {
+        fputs("\r\033[K", stderr);
+        fflush(stderr);
+        progress_shown = 0;
+    }
 }

@@ -61,4 +61,16 @@ int oa_close(FILE *f);
 /* Whether PATH is "-" (standard input/output). */
 int oa_is_std(const char *path);
 
+/* The whole of PATH ("-": standard input) in a malloc'd buffer with a NUL after its *len bytes;
+ * 0, or -1 after "oneaxis CMD: PATH: reason" on stderr. */
+int oa_read_all(const char *path, char **data, size_t *len, const char *cmd);
+
+/*
+ * A one-line progress note on stderr ("oneaxis CMD: ..."), redrawn in place: only when stderr
+ * is a terminal and the job has run ONEAXIS_PROGRESS_AFTER_S seconds (default 1) since the
+ * first call; never in a pipe, a file or a test. oa_progress_done() clears the line.
+ */
+void oa_progress(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+void oa_progress_done(void);
+
 #endif /* LIB_ARGS_H */

@@ -145,8 +145,8 @@ int oa_run_parse_option(int argc, char **argv, int *i, oa_run_opts_t *o, const c
 
 /* The core's options, shared by replay's and score's --help (one line each). */
 const oa_opt_t oa_run_opts_help[] = {
-    {"--vehicle", "car|ultralight", "the vehicle filter tuned for this vehicle (default: the thesis' window LS)", NULL},
-    {"--strategy", "S", "window|open-loop|limit|limit-nudge|limit-relearn|rls (default window)", NULL},
+    {"--vehicle", "car|ultralight", "the vehicle filter's tuning (default car; excludes --strategy)", NULL},
+    {"--strategy", "S", "the thesis' estimator: window|open-loop|limit|limit-nudge|limit-relearn|rls", NULL},
     {"--window", "S", "the LS window, seconds 1..60", NULL},
     {"--window-slide", NULL, "solve every epoch over the last window, not every window", NULL},
     {"--bias-rate", NULL, "the three-state [V0, b, bdot] model (thesis 3.1.4, window strategies)", NULL},
@@ -155,7 +155,7 @@ const oa_opt_t oa_run_opts_help[] = {
     {"--lambda", "L", "the RLS forgetting factor, (0.5, 1]", NULL},
     {"--process-noise", "MPS2[:WALK]", "the RLS as a Kalman filter: sample noise and bias walk, each 0..8", NULL},
     {"--jump-sigmas", "K", "a GPS speed this many sigmas off is a jump, 1..20", NULL},
-    {"--grade", "off|auto|up|alt", "road grade compensation", NULL},
+    {"--grade", "off|auto|up|alt", "road grade from GPS taken out of the acceleration (default off)", NULL},
     {"--gate", "K", "reject a GPS speed this many sigmas off, 1..20", NULL},
     {"--gps-speed-max", "MPS", "reject GPS speeds above this, m/s 1..1000", NULL},
     {"--gps-accel-max", "MPS2", "reject GPS speed steps above this, m/s^2 1..1000", NULL},
