@@ -11,7 +11,7 @@ set(ONEAXIS_REPLAY_TESTS replay.log_reader)
 
 set(CHECK ${ONEAXIS_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_replay.py --cli ${ONEAXIS_CLI}
     --data ${ONEAXIS_SHARED_DATA} --work ${CMAKE_CURRENT_BINARY_DIR})
-foreach(t simulate_deterministic simulate_nmea simulate_physics import_comma2k19 import_nmea_csv import_rtklib_car import_phone_csv cli_errors)
+foreach(t simulate_deterministic simulate_nmea simulate_physics import_comma2k19 import_nmea_csv import_rtklib_car import_phone_csv cli_errors cli_conventions)
   add_test(NAME replay.${t} COMMAND ${CHECK} ${t})
   list(APPEND ONEAXIS_REPLAY_TESTS replay.${t})
 endforeach()

@@ -10,6 +10,7 @@ import argparse
 import json
 import math
 import os
+import shutil
 import re
 import subprocess
 import sys
@@ -731,6 +732,93 @@ def progress_bar(a):
     piped = run(a.cli, "replay", path)
     expect("replay [" not in piped.stderr, "a bar on a pipe")
     print(f"progress bar on a terminal ({tty.count('%')} updates), none with --quiet or on a pipe")
+
+
+def _untimed(text):
+    """A replay's JSON or table without its wall and CPU times (the only run-to-run difference)."""
+    text = re.sub(r'"(wall_s|cpu_s)": [0-9.e+-]+', "", text)
+    return "\n".join(l for l in text.splitlines() if "replay took" not in l)
+
+
+def cli_conventions(a):
+    """Issue 15 item 5: --opt=value and -- for every command, '-' as standard input/output for
+    files, exit 1 with one line when a replay has no figures or its CAN frames were not sent,
+    --help with one line per option, progress only on a terminal."""
+    log = sim(a, "conv.log", "car-highway", "--seconds", "120")
+    base = run(a.cli, "replay", log, "--json", "--quiet", "--window", "5", "--strategy", "window").stdout
+    # --opt=value is --opt value; a flag given a value is refused
+    eq = run(a.cli, "replay", log, "--json", "--quiet", "--window=5", "--strategy=window").stdout
+    expect(_untimed(eq) == _untimed(base), "--window=5 --strategy=window differs from --window 5 --strategy window")
+    for cmd in (("replay", log, "--json=1"), ("nmea", "x.nmea", "--epochs=yes"), ("simulate", "--no-truth=0")):
+        p = run(a.cli, *cmd, check=False)
+        expect(p.returncode == 2 and "takes no value" in p.stderr and p.stdout == "",
+               f"oneaxis {' '.join(cmd)}: exit {p.returncode}, {p.stderr!r}")
+    p1 = run(a.cli, "simulate", "--scenario=car-level", "--seconds=20", "--seed=3", "-o", "-").stdout
+    p2 = run(a.cli, "simulate", "--scenario", "car-level", "--seconds", "20", "--seed", "3", "-o", "-").stdout
+    expect(p1 == p2 and p1.startswith("#oneaxis-log 1\n"), "simulate --opt=value or -o - differs")
+    # -- ends the options: a file whose name starts with '-'
+    odd = os.path.join(a.work, "-odd.log")
+    shutil.copy(log, odd)
+    p = subprocess.run([a.cli, "replay", "--json", "--quiet", "--window", "5", "--strategy", "window", "--",
+                        "-odd.log"], capture_output=True, text=True, cwd=a.work)
+    expect(p.returncode == 0 and _untimed(p.stdout.replace("./-odd.log", log)) == _untimed(base),
+           f"replay -- -odd.log: exit {p.returncode} {p.stderr!r}")
+    p = run(a.cli, "replay", log, "--", "--json", check=False)
+    expect(p.returncode == 2 and "one log file only" in p.stderr, f"after --, --json is a file: {p.stderr!r}")
+    # '-': the log from standard input, each output to standard output (the summary then on stderr)
+    data = open(log, "rb").read()
+    p = subprocess.run([a.cli, "replay", "-", "--json", "--quiet", "--window", "5", "--strategy", "window"],
+                       input=data, capture_output=True)
+    expect(p.returncode == 0 and _untimed(p.stdout.decode().replace('"file": "-"', '"file": "%s"' % log))
+           == _untimed(base), f"replay - (stdin): exit {p.returncode} {p.stderr[-300:]!r}")
+    for opt in ("--csv", "--nmea-out", "--candump", "--record"):
+        f = os.path.join(a.work, "conv.out")
+        run(a.cli, "replay", log, "--quiet", opt, f)
+        p = subprocess.run([a.cli, "replay", log, "--quiet", "--json", opt, "-"], capture_output=True)
+        expect(p.returncode == 0 and p.stdout == open(f, "rb").read() and b'"samples"' in p.stderr,
+               f"replay {opt} -: stdout is not the file, or the summary is not on stderr ({p.returncode})")
+    p = run(a.cli, "replay", log, "--csv", "-", "--nmea-out", "-", check=False)
+    expect(p.returncode == 2 and "only one output can be '-'" in p.stderr, f"two '-' outputs: {p.stderr!r}")
+    if os.path.exists(os.path.join(a.work, "-")):
+        os.remove(os.path.join(a.work, "-"))
+    subprocess.run([a.cli, "replay", log, "--quiet", "--csv", "-"], capture_output=True, cwd=a.work)
+    expect(not os.path.exists(os.path.join(a.work, "-")), "--csv - made a file named '-'")
+    # no figures: exit 1, one line that says why, and no 0.000 figures in the summary
+    short = sim(a, "conv_short.log", "car-level", "--seconds", "5")
+    p = run(a.cli, "replay", short, "--quiet", check=False)
+    lines = p.stderr.strip().splitlines()
+    expect(p.returncode == 1 and len(lines) == 1 and "no figures: the bias never converged" in lines[0]
+           and short in lines[0], f"short replay: exit {p.returncode}, stderr {p.stderr!r}")
+    expect("figures                      none: the bias never converged" in p.stdout and "RSS" not in p.stdout
+           and "0.000 m/s" not in p.stdout, f"short replay printed figures: {p.stdout!r}")
+    bad = os.path.join(a.work, "conv_bad.log")
+    with open(bad, "w") as f:
+        f.write("#oneaxis-log 1\n1000 A zz\n2000 A qq\n")
+    p = run(a.cli, "replay", bad, "--quiet", "--lenient", check=False)
+    expect(p.returncode == 1 and "no figures: no accelerometer sample could be read (2 bad records" in p.stderr,
+           f"every record bad: exit {p.returncode} {p.stderr!r}")
+    # --can on an interface that is not there: the frames are counted as failures, exit 1
+    p = run(a.cli, "replay", log, "--quiet", "--can", "oanosuch0", check=False)
+    expect(p.returncode == 1 and "--can oanosuch0:" in p.stderr and "CAN frames not sent" in p.stderr,
+           f"--can absent: exit {p.returncode} {p.stderr[-300:]!r}")
+    # --help: one line per option, every command
+    for cmd, opts in (("replay", ("--csv OUT", "--strategy S", "--outage FROM:TO", "--can IFACE")),
+                      ("score", ("--json", "--out DIR", "--window S")), ("simulate", ("--scenario NAME", "-o FILE")),
+                      ("tables", ("--only TEXT",)), ("nmea", ("--epochs",)), ("import", ("--accel CSV",)),
+                      ("bench", ("--quick",)), ("run", ("--uart DEV", "--seconds S")), ("fault", ("--kind",))):
+        p = run(a.cli, cmd, "--help")
+        long = [l for l in p.stdout.splitlines() if len(l) > 120]
+        expect(p.returncode == 0 and not long, f"{cmd} --help: lines over 120 characters: {long}")
+        for o in opts:
+            expect(any(l.startswith("  " + o) for l in p.stdout.splitlines()), f"{cmd} --help has no line for {o}")
+    # progress: on a terminal only (ONEAXIS_PROGRESS_AFTER_S=0: no wait)
+    os.environ["ONEAXIS_PROGRESS_AFTER_S"] = "0"
+    rc, tty = _on_tty([a.cli, "tables", "--only", "4.1", "--data", a.data])
+    expect(rc == 0 and "oneaxis tables: " in tty and "row " in tty, f"tables: no progress on a terminal: {tty[-300:]!r}")
+    p = run(a.cli, "tables", "--only", "4.1", "--data", a.data)
+    expect("oneaxis tables: " not in p.stderr, "tables: progress on a pipe")
+    del os.environ["ONEAXIS_PROGRESS_AFTER_S"]
+    print("--opt=value, --, '-' in and out, no-figures and --can exits, --help per option, progress on a tty: ok")
 
 
 def main():

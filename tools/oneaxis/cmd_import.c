@@ -29,8 +29,8 @@ int oa_cmd_import(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis import comma2k19 DIR [--gps-latency-ms N] -o OUT\n"
-    "       oneaxis import nmea-csv (--nmea FILE | --gnss-csv CSV) --accel CSV [OPTIONS] -o OUT   (oneaxis import "
-    "--help: one line per option)";
+    "       oneaxis import nmea-csv (--nmea FILE | --gnss-csv CSV) --accel CSV [OPTIONS] -o OUT\n"
+    "       (oneaxis import --help: one line per option)";
 
 #define RATE_HZ 10
 /* The longest log one import writes: 2 days (a day of driving fits; 1.7 M samples: 245 MB

@@ -220,7 +220,7 @@ static const char *no_figures(const oa_run_result_t *r, char *buf, size_t cap)
     }
     if (f->samples == 0) {
         if (r->rejected_total > 0) {
-            snprintf(buf, cap, "no figures: every sample was rejected (%u records skipped)", r->rejected_total);
+            snprintf(buf, cap, "no figures: no accelerometer sample could be read (%u bad records skipped)", r->rejected_total);
         } else {
             snprintf(buf, cap, "no figures: the log has no accelerometer samples");
         }

@@ -40,8 +40,7 @@ int oa_cmd_score(int argc, char **argv);
 int oa_cmd_import(int argc, char **argv);
 
 static const char usage[] =
-    "oneaxis score [--json | --markdown] [--out DIR] [--data DIR] [LOG...] [replay's core options, not --outage "
-    "or --gyro]   (oneaxis score --help: one line per option)";
+    "oneaxis score [--json | --markdown] [--out DIR] [--data DIR] [LOG...] [core options but --outage, --gyro]";
 
 #define MAX_OUTAGES 256
 #define LEARN_S 25.0          /* no outage starts earlier: the core's GPS-aided learning time (a one-minute
