@@ -783,6 +783,27 @@ def cli_conventions(a):
         os.remove(os.path.join(a.work, "-"))
     subprocess.run([a.cli, "replay", log, "--quiet", "--csv", "-"], capture_output=True, cwd=a.work)
     expect(not os.path.exists(os.path.join(a.work, "-")), "--csv - made a file named '-'")
+    # import: one input from standard input, the log to standard output; score: a LOG of '-'
+    nmea, acc = os.path.join(a.data, "gpsd", "garmin15x.log"), os.path.join(a.work, "conv_accel.csv")
+    with open(acc, "w") as f:
+        f.write("time_s,accel_mps2\n" + "".join(f"{i / 50:.4f},{0.5 * math.sin(0.006 * i) - 0.2:.5f}\n"
+                                                 for i in range(3000)))
+    imp = os.path.join(a.work, "conv_imp.log")
+    run(a.cli, "import", "nmea-csv", "--nmea", nmea, "--accel", acc, "-o", imp)
+    with open(nmea, "rb") as f:
+        p = subprocess.run([a.cli, "import", "nmea-csv", "--nmea", "-", "--accel=" + acc, "-o", "-"], stdin=f,
+                           capture_output=True)
+    body = lambda b: [l for l in b.decode().splitlines() if " M source " not in l]
+    expect(p.returncode == 0 and body(p.stdout) == body(open(imp, "rb").read()), f"import --nmea -: {p.stderr!r}")
+    p = run(a.cli, "import", "nmea-csv", "--nmea", "-", "--accel", "-", "-o", "x", check=False)
+    expect(p.returncode == 2 and "only one input can be '-'" in p.stderr, f"import, two '-' inputs: {p.stderr!r}")
+    comma = os.path.join(a.work, "conv_comma.log")
+    run(a.cli, "import", "comma2k19", os.path.join(a.data, "comma2k19-rav4"), "-o", comma)
+    s1 = run(a.cli, "score", comma, "--json").stdout
+    with open(comma, "rb") as f:
+        s2 = subprocess.run([a.cli, "score", "-", "--json"], stdin=f, capture_output=True, text=True)
+    norm = lambda t, name: re.sub(r'"wall_s": [0-9.]+', "", t).replace('"%s"' % name, '"LOG"')
+    expect(s2.returncode == 0 and norm(s2.stdout, "-") == norm(s1, "conv_comma"), f"score -: {s2.stderr[-300:]!r}")
     # no figures: exit 1, one line that says why, and no 0.000 figures in the summary
     short = sim(a, "conv_short.log", "car-level", "--seconds", "5")
     p = run(a.cli, "replay", short, "--quiet", check=False)
