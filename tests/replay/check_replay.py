@@ -21,12 +21,8 @@ import pynmea2
 ASF, VREF, ZERO_G = 3.92, 5.0, 2.5
 
 
-def run(cli, *args, check=True, no_figures_ok=False):
-    """no_figures_ok: a replay whose bias never converged exits 1 with "no figures: ..." on stderr
-    (and its outputs written); accept that where the test looks at the outputs, not the figures."""
+def run(cli, *args, check=True):
     p = subprocess.run([cli, *args], capture_output=True, text=True)
-    if no_figures_ok and p.returncode == 1 and "no figures: " in p.stderr:
-        return p
     if check and p.returncode != 0:
         sys.exit(f"FAIL: oneaxis {' '.join(args)} -> {p.returncode}\n{p.stderr}")
     return p
@@ -244,8 +240,8 @@ def import_nmea_csv(a):
     U = [bytes.fromhex(r) for _, typ, r in read_log(path2) if typ == "U"]
     expect(len(U) == 1 and U[0] == raw[k].rstrip(b"\r") + b"\r\n", f"noisy line not kept as raw bytes: {U}")
     # the core's line reader meets the noise and counts it; the other lines are used
-    j = replay_json(a, path2, no_figures_ok=True)  # 60 s: the bias has not converged
-    j0 = replay_json(a, path, no_figures_ok=True)
+    j = replay_json(a, path2)
+    j0 = replay_json(a, path)
     expect(j["core"]["lines_rejected"] == 1 and j0["core"]["lines_rejected"] == 0, f"core counters {j['core']}")
     expect(j["core"]["epochs"] == j0["core"]["epochs"], "the noisy line cost an epoch")
     print(f"a line with binary noise became one U record of {len(U[0])} bytes; the core rejected and counted "
@@ -430,8 +426,8 @@ TRUTH_KEYS = ["v_err_rms_mps", "v_err_max_mps", "pos_err_max_m"]
 OUTAGE_KEYS = ["outage_v_err_max_mps", "outage_pos_err_max_m", "outage_v_err_rms_mps"]
 
 
-def replay_json(a, path, *opts, no_figures_ok=False):
-    p = run(a.cli, "replay", path, "--json", "--quiet", *opts, no_figures_ok=no_figures_ok)
+def replay_json(a, path, *opts):
+    p = run(a.cli, "replay", path, "--json", "--quiet", *opts)
     return json.loads(p.stdout)
 
 
@@ -644,7 +640,7 @@ def vehicle(a):
         for rep in range(2):
             csv_p, ser, dump = (os.path.join(a.work, f"vehicle_{name}_{rep}.{x}") for x in ("csv", "nmea", "candump"))
             run(a.cli, "replay", path, "--quiet", "--vehicle", "car", "--csv", csv_p, "--nmea-out", ser, "--candump", dump,
-                *replay_opts, no_figures_ok=True)  # the car filter on the ultralight: its bias may not converge
+                *replay_opts)
             outs.append(tuple(open(p, "rb").read() for p in (csv_p, ser, dump)))
         expect(outs[0] == outs[1], f"{name}: two replays of the same log differ")
         lines = outs[0][0].decode().splitlines()
@@ -804,11 +800,12 @@ def cli_conventions(a):
         s2 = subprocess.run([a.cli, "score", "-", "--json"], stdin=f, capture_output=True, text=True)
     norm = lambda t, name: re.sub(r'"wall_s": [0-9.]+', "", t).replace('"%s"' % name, '"LOG"')
     expect(s2.returncode == 0 and norm(s2.stdout, "-") == norm(s1, "conv_comma"), f"score -: {s2.stderr[-300:]!r}")
-    # no figures: exit 1, one line that says why, and no 0.000 figures in the summary
+    # no figures: one line that says why, and no 0.000 figures in the summary; exit 1 when no
+    # sample could be read, 0 when the replay ran but had no GPS epoch or the bias never converged
     short = sim(a, "conv_short.log", "car-level", "--seconds", "5")
     p = run(a.cli, "replay", short, "--quiet", check=False)
     lines = p.stderr.strip().splitlines()
-    expect(p.returncode == 1 and len(lines) == 1 and "no figures: the bias never converged" in lines[0]
+    expect(p.returncode == 0 and len(lines) == 1 and "no figures: the bias never converged" in lines[0]
            and short in lines[0], f"short replay: exit {p.returncode}, stderr {p.stderr!r}")
     expect("figures                      none: the bias never converged" in p.stdout and "RSS" not in p.stdout
            and "0.000 m/s" not in p.stdout, f"short replay printed figures: {p.stdout!r}")
@@ -839,6 +836,11 @@ def cli_conventions(a):
     p = run(a.cli, "tables", "--only", "4.1", "--data", a.data)
     expect("oneaxis tables: " not in p.stderr, "tables: progress on a pipe")
     del os.environ["ONEAXIS_PROGRESS_AFTER_S"]
+    gpsless = os.path.join(a.work, "conv_nogps.log")
+    with open(log) as f, open(gpsless, "w") as g:
+        g.writelines(l for l in f if " N " not in l)
+    p = run(a.cli, "replay", gpsless, "--quiet", check=False)
+    expect(p.returncode == 0 and "no figures: no GPS epoch was applied" in p.stderr, f"no GPS: {p.returncode} {p.stderr!r}")
     print("--opt=value, --, '-' in and out, no-figures and --can exits, --help per option, progress on a tty: ok")
 
 

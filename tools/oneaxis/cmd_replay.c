@@ -496,11 +496,17 @@ int oa_cmd_replay(int argc, char **argv)
         } else {
             print_table(path, &o, &res);
         }
-        /* exit 0 only when the replay did what was asked: figures, and every CAN frame sent */
+        /* exit 0 only when the replay did what was asked: not when every sample was rejected
+         * (bad records skipped and none read; a cut last line alone is a cut record, not a
+         * rejection), and not with CAN frames unsent. Without GPS epochs, or with a bias that
+         * never converged (a short, cut or quiet drive), there are no figures: said here and in
+         * the summary, but the replay ran and wrote its outputs, so exit 0 (docs/replay.md). */
         char why[200];
         if (no_figures(&res, why, sizeof why) != NULL) {
             fprintf(stderr, "oneaxis replay: %s: %s\n", path, why);
-            rc = 1;
+            if (res.fom.samples == 0 && res.rejected_total > res.rejects.truncated) {
+                rc = 1;
+            }
         }
         if (can_if != NULL && live.can.count.failures > 0) {
             fprintf(stderr, "oneaxis replay: --can %s: %u CAN frames not sent (%u sent; the interface is absent or "
