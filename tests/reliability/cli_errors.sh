@@ -36,5 +36,12 @@ expect 1 "not a oneaxis log" --kind outage "$work/bad.log" "$work/x.log"
 n=$((n + 2))
 cmp -s "$work/a.log" "$work/b.log" || { echo "FAIL: same seed, different output"; fail=$((fail + 1)); }
 ! cmp -s "$work/a.log" "$work/c.log" || { echo "FAIL: other seed, same output"; fail=$((fail + 1)); }
+# the CLI conventions (issue 15): --opt=value is --opt value; '-' is standard input and output
+"$bin" fault --kind=corrupt --seed=3 "$clean" "$work/d.log" 2>/dev/null
+"$bin" fault --kind corrupt --seed 3 - - <"$clean" >"$work/e.log" 2>/dev/null
+n=$((n + 2))
+cmp -s "$work/a.log" "$work/d.log" || { echo "FAIL: --kind=corrupt --seed=3 differs from --kind corrupt --seed 3"; fail=$((fail + 1)); }
+cmp -s "$work/a.log" "$work/e.log" || { echo "FAIL: fault - - differs from fault IN OUT"; fail=$((fail + 1)); }
+expect 2 "takes no value" --list=1
 echo "fault-cli: $n checks, $fail failed"
 [ $fail -eq 0 ]

@@ -825,11 +825,11 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
     run_finish_streams(c);
     print_summary(c, mono_s() - start);
     int rc = 0;
-    if (k->samples == 0 && c->iio.count.reads > 0) {
+    if (k->samples == 0 && c->iio.count.rejected + c->iio.count.read_failures > 0) {
         /* exit 0 only when the job was done: not when the ADC gave nothing the core could use */
-        fprintf(stderr, "oneaxis run: %s: no accelerometer sample accepted (%u reads, %u rejected as out of "
-                "range, %u failed)\n", c->iio.path, c->iio.count.reads, c->iio.count.rejected,
-                c->iio.count.read_failures);
+        fprintf(stderr, "oneaxis run: %s: no accelerometer sample accepted (%u values rejected: not an integer "
+                "or outside the ADC's 0..%u; %u reads failed)\n", c->iio.path, c->iio.count.rejected,
+                (unsigned)c->iio.cfg.code_max, c->iio.count.read_failures);
         rc = 1;
     }
     c->app = NULL;
