@@ -38,7 +38,9 @@ set_tests_properties(linux.run.gps_pty_not_a_link PROPERTIES
 add_test(NAME linux.run.all_samples_rejected COMMAND sh -c
   "d=$1; mkdir -p \"$d\"; echo 40000 > \"$d/in_voltage0_raw\"; if \"$0\" run --uart /dev/ptmx --adc \"$d/in_voltage0_raw\" --seconds 1 >/dev/null 2>\"$d/err\"; then echo 'run: exit 0'; exit 1; fi; cat \"$d/err\"; grep -q 'in_voltage0_raw: no accelerometer sample accepted' \"$d/err\""
   $<TARGET_FILE:oneaxis> ${CMAKE_CURRENT_BINARY_DIR}/all_rejected)
-set_tests_properties(linux.run.needs_uart_adc linux.run.bad_baud linux.run.absent_uart linux.run.bad_pps linux.run.all_samples_rejected
+add_test(NAME linux.run.record_not_stdout COMMAND ${run_cmd} --uart /dev/ptmx --adc /dev/null --record -)
+set_tests_properties(linux.run.record_not_stdout PROPERTIES PASS_REGULAR_EXPRESSION "--record -: the record is renamed aside")
+set_tests_properties(linux.run.needs_uart_adc linux.run.bad_baud linux.run.absent_uart linux.run.bad_pps linux.run.all_samples_rejected linux.run.record_not_stdout
   linux.replay.realtime_needs_can linux.run.bad_record_max linux.run.rotate_needs_record linux.run.gps_pty_not_a_link
   PROPERTIES LABELS linux)
 

@@ -773,6 +773,8 @@ def cli_conventions(a):
         p = subprocess.run([a.cli, "replay", log, "--quiet", "--json", opt, "-"], capture_output=True)
         expect(p.returncode == 0 and p.stdout == open(f, "rb").read() and b'"samples"' in p.stderr,
                f"replay {opt} -: stdout is not the file, or the summary is not on stderr ({p.returncode})")
+    p = run(a.cli, "score", "--out", "-", check=False)
+    expect(p.returncode == 2 and "--out wants a folder" in p.stderr, f"score --out -: {p.stderr!r}")
     p = run(a.cli, "replay", log, "--csv", "-", "--nmea-out", "-", check=False)
     expect(p.returncode == 2 and "only one output can be '-'" in p.stderr, f"two '-' outputs: {p.stderr!r}")
     if os.path.exists(os.path.join(a.work, "-")):

@@ -563,16 +563,31 @@ def main():
     drive_s = 60 if args.quick else 3600
     t0 = time.perf_counter()
     fig = Figures()
+    tty = sys.stderr.isatty()  # progress only on a terminal, never in a pipe or a test
+
+    def step(k, what):
+        if tty:
+            sys.stderr.write("\r\033[Koneaxis bench: %s (step %d of 6, %.0f s)" % (what, k, time.perf_counter() - t0))
+            sys.stderr.flush()
+
     try:
+        step(1, "building the trees")
         host = build_trees(args, work)
+        step(2, "Cortex-M3 instructions under QEMU")
         m3_cost(args, host, work, fig, drive_s)
+        step(3, "footprint")
         footprint(args, host, work, fig, 30 if args.quick else 120)
+        step(4, "host throughput")
         host_throughput(args, host, work, fig, drive_s, 1 if args.quick else 5)
+        step(5, "NMEA parsing vs gpsd")
         nmea_vs_gpsd(args, host, work, fig, 1 if args.quick else 5)
+        step(6, "fixed vs double")
         fixed_vs_double(args, host, work, fig, 120 if args.quick else 3610, 1 if args.quick else 7)
     except (BenchError, subprocess.TimeoutExpired) as e:
-        sys.stderr.write("oneaxis bench: %s\n" % e)
+        sys.stderr.write("%soneaxis bench: %s\n" % ("\r\033[K" if tty else "", e))
         return 1
+    if tty:
+        sys.stderr.write("\r\033[K")
     result = {"mode": mode, "machine": machine_info(), "seconds": round(time.perf_counter() - t0, 1),
               "cycles_per_instruction": CYCLES_PER_INSTRUCTION, "figures": fig.rows}
     with open(os.path.join(work, "bench.json"), "w") as f:

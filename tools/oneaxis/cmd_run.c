@@ -222,6 +222,11 @@ static int parse_opts(int argc, char **argv, run_opts_t *o)
         fprintf(stderr, "oneaxis run: --uart and --adc are required\n%s", run_usage);
         return -1;
     }
+    if (o->record_path != NULL && strcmp(o->record_path, "-") == 0) {
+        fprintf(stderr, "oneaxis run: --record -: the record is renamed aside, rotated and reopened, so it must be "
+                "a file (the serial output is --nmea-out, standard output by default)\n");
+        return -1;
+    }
     if (o->record_path == NULL && (o->record_max_mb > 0.0 || o->record_rotate_s > 0.0)) {
         fprintf(stderr, "oneaxis run: --record-max-mb and --record-rotate-s rotate --record FILE, which is not given\n");
         return -1;

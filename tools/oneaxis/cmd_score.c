@@ -859,6 +859,9 @@ int oa_cmd_score(int argc, char **argv)
             return oa_arg_fail("score", usage, "only one LOG can be '-' (standard input)");
         }
     }
+    if (oa_is_std(out_dir)) {
+        return oa_arg_fail("score", usage, "--out wants a folder for the plots and CSVs, not '-'");
+    }
     if (out_dir != NULL && mkdir(out_dir, 0777) != 0 && errno != EEXIST) {
         fprintf(stderr, "oneaxis score: cannot make --out '%s': %s\n", out_dir, strerror(errno));
         return 1;
