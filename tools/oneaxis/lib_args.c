@@ -132,6 +132,9 @@ void oa_args_help(FILE *out, const char *usage, const oa_opt_t *opts)
     }
 }
 
+/* the normalized argument vector: kept for the process's life, reachable (no leak report) */
+static char **normalized_argv;
+
 int oa_args_normalize(const char *cmd, const oa_opt_t *opts, int *argc, char ***argv)
 {
     int n = *argc;
@@ -141,6 +144,7 @@ int oa_args_normalize(const char *cmd, const oa_opt_t *opts, int *argc, char ***
         fprintf(stderr, "oneaxis %s: out of memory\n", cmd);
         return 2;
     }
+    normalized_argv = out;
     int k = 0, ended = 0;
     for (int i = 0; i < n; i++) {
         char *a = in[i];
