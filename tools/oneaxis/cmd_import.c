@@ -29,11 +29,8 @@ int oa_cmd_import(int argc, char **argv);
 
 static const char usage[] =
     "oneaxis import comma2k19 DIR [--gps-latency-ms N] -o OUT\n"
-    "       oneaxis import nmea-csv (--nmea FILE | --gnss-csv CSV [--gnss-cols LAT,LON,H,VN,VE,VU] [--gps-noise SEED] "
-    "[--date DDMMYY]) --accel CSV [--accel-col C] [--accel-sign 1|-1] [--units g|mps2|volts] [--sensor-asf ASF] "
-    "[--sensor-zero-v V] [--adc-bits N] [--gyro CSV [--gyro-col C] [--gyro-sign 1|-1] [--gyro-units dps|rads]] "
-    "[--ref CSV [--ref-col C[,C...]] [--ref-units mps|kmh]] [--time-col C] [--time-offset S] [--time relative|utc] "
-    "[--receive-delay S] [--gps-latency-ms N] -o OUT";
+    "       oneaxis import nmea-csv (--nmea FILE | --gnss-csv CSV) --accel CSV [OPTIONS] -o OUT\n"
+    "       (oneaxis import --help: one line per option)";
 
 #define RATE_HZ 10
 /* An NMEA time more than this from the last one taken waits for the next to confirm it (the
@@ -567,7 +564,7 @@ static int csv_load(csv_t *c, const char *path, const char *time_spec, const cha
 {
     memset(c, 0, sizeof *c);
     c->path = path;
-    FILE *f = fopen(path, "r");
+    FILE *f = oa_open(path, "r");
     if (f == NULL) {
         fprintf(stderr, "oneaxis import: %s: %s\nusage: %s\n", path, strerror(errno), usage);
         return -1;
@@ -579,7 +576,7 @@ static int csv_load(csv_t *c, const char *path, const char *time_spec, const cha
     for (char *tok = strtok_r(specs, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save)) {
         if (nspec == CSV_MAX_COLS) {
             fprintf(stderr, "oneaxis import: %s: at most %d columns in '%s'\n", path, CSV_MAX_COLS, col_specs);
-            fclose(f);
+            oa_close(f);
             return -1;
         }
         spec[nspec++] = tok;
@@ -670,7 +667,7 @@ static int csv_load(csv_t *c, const char *path, const char *time_spec, const cha
         fprintf(stderr, "oneaxis import: %s: read error: %s\n", path, strerror(errno));
         goto fail;
     }
-    fclose(f);
+    oa_close(f);
     if (c->n < 2) {
         fprintf(stderr, "oneaxis import: %s: fewer than two rows with a time and %s\n", path, col_specs);
         free(c->t), free(c->v);
@@ -678,7 +675,7 @@ static int csv_load(csv_t *c, const char *path, const char *time_spec, const cha
     }
     return 0;
 fail:
-    fclose(f);
+    oa_close(f);
     free(c->t), free(c->v);
     return -1;
 }
@@ -806,7 +803,7 @@ typedef struct {
 /* Raw NMEA lines: each at its epoch's UTC plus the receive delay, 1 ms apart within it. */
 static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, nmea_counts_t *c)
 {
-    FILE *fn = fopen(o->nmea, "r");
+    FILE *fn = oa_open(o->nmea, "r");
     if (fn == NULL) {
         fprintf(stderr, "oneaxis import: %s: %s\nusage: %s\n", o->nmea, strerror(errno), usage);
         return -1;
@@ -953,7 +950,7 @@ static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, nmea_c
         c->time_held++; /* a jump at the end that nothing confirmed */
     }
     int read_error = ferror(fn);
-    fclose(fn);
+    oa_close(fn);
     if (read_error) {
         fprintf(stderr, "oneaxis import: %s: read error: %s\n", o->nmea, strerror(errno));
         return -1;
@@ -1052,7 +1049,17 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
 {
     /* every input readable before any is parsed, GPS first: the first missing one is named */
     const char *inputs[] = {o->nmea ? o->nmea : o->gnss_csv, o->accel_csv, o->gyro_csv, o->ref_csv};
+    int n_std = 0;
     for (size_t k = 0; k < sizeof inputs / sizeof inputs[0]; k++) {
+        n_std += oa_is_std(inputs[k]);
+    }
+    if (n_std > 1) {
+        return oa_arg_fail("import", usage, "only one input can be '-' (standard input)");
+    }
+    for (size_t k = 0; k < sizeof inputs / sizeof inputs[0]; k++) {
+        if (oa_is_std(inputs[k])) {
+            continue; /* standard input: read once, where it is parsed */
+        }
         FILE *probe = inputs[k] ? fopen(inputs[k], "r") : NULL;
         if (inputs[k] != NULL && probe == NULL) {
             fprintf(stderr, "oneaxis import: %s: %s\nusage: %s\n", inputs[k], strerror(errno), usage);
@@ -1257,13 +1264,43 @@ static int parse_unit(const char *v, const char *const *names, const double *fac
     return -1;
 }
 
+const oa_opt_t oa_opts_import[] = {
+    {"-o", "OUT", "the log to write ('-': standard output)", NULL},
+    {"--nmea", "FILE", "the receiver's NMEA", NULL},
+    {"--gnss-csv", "CSV", "GNSS solutions as CSV instead of NMEA", NULL},
+    {"--gnss-cols", "LAT,LON,H,VN,VE,VU", "the --gnss-csv columns", NULL},
+    {"--gps-noise", "SEED", "add receiver-like noise to --gnss-csv", NULL},
+    {"--date", "DDMMYY", "the RMC date for --gnss-csv", NULL},
+    {"--accel", "CSV", "the accelerometer CSV", NULL},
+    {"--accel-col", "C", "its column", NULL},
+    {"--accel-sign", "1|-1", "its sign", NULL},
+    {"--units", "g|mps2|volts", "its units", NULL},
+    {"--sensor-asf", "ASF", "the sensor's scale factor, m/s^2 per volt", NULL},
+    {"--sensor-zero-v", "V", "its zero-g output, volts", NULL},
+    {"--adc-bits", "N", "the ADC's bits, 8..16", NULL},
+    {"--gyro", "CSV", "a gyro CSV", NULL},
+    {"--gyro-col", "C", "its column", NULL},
+    {"--gyro-sign", "1|-1", "its sign", NULL},
+    {"--gyro-units", "dps|rads", "its units", NULL},
+    {"--ref", "CSV", "a reference speed CSV", NULL},
+    {"--ref-col", "C[,C...]", "its column(s)", NULL},
+    {"--ref-units", "mps|kmh", "its units", NULL},
+    {"--time-col", "C", "the time column of the CSVs", NULL},
+    {"--time-offset", "S", "added to the CSVs' times", NULL},
+    {"--time", "relative|utc", "what the CSV times are", NULL},
+    {"--receive-delay", "S", "the NMEA's delay after its fix, 0..10", NULL},
+    {"--gps-latency-ms", "N", "the receiver's latency, 0..10000", NULL},
+    {"--help", NULL, "this help", NULL},
+    {NULL, NULL, NULL, NULL},
+};
+
 int oa_cmd_import(int argc, char **argv)
 {
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
         if (argc < 2) {
             return oa_arg_fail("import", usage, "which importer: comma2k19 or nmea-csv");
         }
-        printf("usage: %s\n", usage);
+        oa_args_help(stdout, usage, oa_opts_import);
         return 0;
     }
     static const char *const value_opts[] = {
