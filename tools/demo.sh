@@ -15,13 +15,16 @@ py=$(sed -n 's/^ONEAXIS_PYTHON:FILEPATH=//p' build/host-release/CMakeCache.txt) 
 cli=build/host-release/tools/oneaxis/oneaxis
 out=build/demo
 mkdir -p "$out"
-"$cli" simulate --scenario car-highway --seed 1 -o "$out/car-highway.log"
+"$cli" simulate --scenario car-highway --seed 1 --gyro -o "$out/car-highway.log" # with its pitch-rate gyro
 "$cli" replay "$out/car-highway.log" --csv "$out/car-highway-default.csv" \
   --nmea-out "$out/car-highway.nmea" --candump "$out/car-highway.candump"
+# the same drive with its gyro: the vehicle filter then estimates the pitch and the gyro's bias too
+echo "demo: with the gyro (--gyro):"
+"$cli" replay "$out/car-highway.log" --gyro --csv "$out/car-highway-gyro.csv" | grep -E "speed error|distance error"
 # the thesis' two remedies for the tilt steps, for the plot
 "$cli" replay "$out/car-highway.log" --quiet --strategy limit-nudge --limit 1 --csv "$out/car-highway-nudge.csv" >/dev/null
 "$cli" replay "$out/car-highway.log" --quiet --strategy limit-relearn --limit 1 --csv "$out/car-highway-relearn.csv" >/dev/null
 "$py" tools/plot_replay.py -o "$out" --prefix car-highway --title "car-highway (simulated)" \
-  "default=$out/car-highway-default.csv" "limit-nudge=$out/car-highway-nudge.csv" \
+  "default=$out/car-highway-default.csv" "default+gyro=$out/car-highway-gyro.csv" "limit-nudge=$out/car-highway-nudge.csv" \
   "limit-relearn=$out/car-highway-relearn.csv"
 echo "demo: log, CSVs, serial output, candump and plots are in $out/"
