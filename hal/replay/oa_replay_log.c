@@ -87,6 +87,12 @@ static int parse_double(const char **p, double *out)
     if (!((c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.')) {
         return -1;
     }
+    /* decimal only: strtod also reads hex (0x10 = 16) */
+    for (const char *q = *p; *q != ' ' && *q != '\0'; q++) {
+        if (!((*q >= '0' && *q <= '9') || *q == '-' || *q == '+' || *q == '.' || *q == 'e' || *q == 'E')) {
+            return -1;
+        }
+    }
     errno = 0;
     double v = strtod(*p, &end);
     if (end == *p || errno != 0 || (*end != ' ' && *end != '\0') || v != v || v > OA_REPLAY_VALUE_MAX ||
@@ -204,7 +210,8 @@ static int check_header(oa_replay_log_t *log)
     }
     const char *v = h + sizeof header_prefix - 1;
     uint64_t version = 0;
-    if (parse_u64(&v, 1000000u, &version) != 0) {
+    if ((v[0] == '0' && v[1] >= '0' && v[1] <= '9') || parse_u64(&v, 1000000u, &version) != 0) {
+        /* the header is exactly "#oneaxis-log 1": no leading zeros */
         set_error(log, "bad version in the header line");
         return -1;
     }

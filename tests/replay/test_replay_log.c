@@ -114,6 +114,10 @@ static void test_issue14_bad_input(void **state)
     expect_error("#oneaxis-log 1\n0 T 1 nan 0\n", "mem.log:2:", "malformed T record");
     expect_error("#oneaxis-log 1\n0 R 1e300\n", "mem.log:2:", "malformed R record");
     expect_error("#oneaxis-log 1\n0 T  1 2 3\n", "mem.log:2:", "malformed T record");
+    /* the repeat attack: hex read by strtod, a version with leading zeros */
+    expect_error("#oneaxis-log 1\n0 T 0x10 0 0\n", "mem.log:2:", "malformed T record");
+    expect_error("#oneaxis-log 1\n0 R 0x10\n", "mem.log:2:", "malformed R record");
+    expect_error("#oneaxis-log 01\n0 A 0 1\n", "mem.log:1:", "bad version");
     /* a NUL inside a record (strlen-based parsing once stopped there and took "0 A 0 1") */
     static const char nul[] = "#oneaxis-log 1\n0 A 0 1\0garbage\n";
     oa_replay_log_t log;
