@@ -192,13 +192,14 @@ static void merge(oa_align_t *al, const oa_nmea_sentence_t *s)
         }
         if (r->status != 0) {
             o->have |= OA_OBS_HAVE_FIX;
-            bool not_gnss = not_gnss_mode(r->mode);
+            /* NMEA 4.1's navigational status V: the receiver says the fix is not valid */
+            bool not_gnss = not_gnss_mode(r->mode) || r->nav_status == 'V';
             if (r->status == 'A' && !not_gnss) {
                 al->any_said_valid = true;
             } else {
                 al->rmc_said_invalid = true;
                 if (r->status == 'A') {
-                    count(&al->counters.fix_not_gnss); /* 'A' with mode E, M, N, S or V */
+                    count(&al->counters.fix_not_gnss); /* 'A' with mode E, M, N, S or V, or status V */
                 }
             }
         }

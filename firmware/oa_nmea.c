@@ -430,6 +430,7 @@ static bool parse_rmc(ctx_t *c, const fields_t *f, oa_nmea_rmc_t *r)
     }
     parse_unused_char(c, f, 10, "EW", &magvar_dir);
     parse_unused_char(c, f, 11, "ADEFMNPRSV", &r->mode);
+    parse_unused_char(c, f, 12, "SCUV", &r->nav_status);
     if (magvar_dir == 0) {
         r->magvar_deg.present = false; /* a variation without its direction has no sign */
         r->magvar_deg.value = 0;

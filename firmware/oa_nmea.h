@@ -88,6 +88,7 @@ typedef struct {
     oa_nmea_date_t date;
     oa_nmea_dec_t magvar_deg; /* east positive */
     char mode;              /* NMEA 2.3 mode: 'A','D','E','N',...; 0 absent */
+    char nav_status;        /* NMEA 4.1 navigational status: 'S' safe, 'C' caution, 'U' unsafe, 'V' not valid; 0 absent */
 } oa_nmea_rmc_t;
 
 /* VTG: course and speed over ground (NMEA 2.x "x,T,x,M,x,N,x,K" and the older 4-field form). */

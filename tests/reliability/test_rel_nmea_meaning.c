@@ -79,6 +79,19 @@ static void test_rmc_mode_not_gnss_is_no_fix(void **state)
         assert_int_equal(obs.fix_valid, gnss);
     }
     assert_int_equal(oa_align_counters(&align)->fix_not_gnss, 5);
+    /* NMEA 4.1: mode A but navigational status V (not valid) is no fix either; S is a fix */
+    const char stat[] = "SV";
+    for (unsigned i = 0; i < 2u; i++) {
+        char body[120];
+        snprintf(body, sizeof body, "GPRMC,1201%02u.00,A,2259.8473,N,12013.1988,E,038.9,63.0,170626,,,A,%c", 2u * i,
+                 stat[i]);
+        (void)feed(body, 400u + 20u * i, &obs);
+        snprintf(body, sizeof body, "GPRMC,1201%02u.00,A,2259.8473,N,12013.1988,E,038.9,63.0,170626,,,A",
+                 2u * i + 1u);
+        assert_int_equal(feed(body, 400u + 20u * i + 10u, &obs), 1);
+        assert_int_equal(obs.fix_valid, stat[i] == 'S');
+    }
+    assert_int_equal(oa_align_counters(&align)->fix_not_gnss, 6);
 }
 
 static void test_impossible_dates_refused(void **state)
