@@ -163,7 +163,7 @@ static void merge(oa_align_t *al, const oa_nmea_sentence_t *s)
         }
         if (g->quality >= 0) {
             o->have |= OA_OBS_HAVE_FIX;
-            if (g->quality >= 1 && g->quality <= 5) { /* GPS, DGPS, PPS, RTK fixed, RTK float */
+            if (g->quality >= 1 && g->quality <= 5) { /* GPS, DGPS, PPS, RTK fixed, RTK with floating ambiguities */
                 al->any_said_valid = true;
             } else {
                 /* 6 dead reckoning, 7 manual, 8 simulator, 9 (gpsd: no fix): a position, not a
