@@ -284,6 +284,13 @@ static oa_q32_t small_sin(oa_q32_t x, uint32_t *flags)
     return oa_q32_sub(x, oa_q32_div_int(x3, 6, flags), flags);
 }
 
+/* g sin(the app's pitch) handed to the navigator as the grade term from from_tick on. */
+static void grade_from_pitch(oa_app_t *app, uint32_t from_tick, uint32_t *fl)
+{
+    const oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, fl);
+    oa_nav_grade(&app->nav, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), from_tick);
+}
+
 #if OA_WITH_VKF
 /* The vehicle filter is coasting: no GPS speed for two epochs. */
 static bool vehicle_coasting(const oa_app_t *app)
@@ -301,8 +308,7 @@ static void vehicle_pitch_sample(oa_app_t *app, oa_q32_t rate_rad_s, uint32_t *f
     const int64_t rate_hz = app->cfg.nav.sample_rate_hz;
     const uint32_t tick = oa_nav_tick(&app->nav);
     app->gyro_angle_hist_rad[tick % OA_DELAY_BUFFER_SAMPLES] = app->gyro_angle_rad; /* before this sample */
-    const oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, fl);
-    oa_nav_grade(&app->nav, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), tick);
+    grade_from_pitch(app, tick, fl);
     oa_q32_t pitch0, gyro_bias;
     (void)oa_nav_vehicle_pitch(&app->nav, &pitch0, &gyro_bias);
     app->gyro_angle_rad = oa_q32_add(app->gyro_angle_rad, oa_q32_div_int(rate_rad_s, rate_hz, fl), fl);
@@ -348,8 +354,7 @@ static void vehicle_pitch_after_epoch(oa_app_t *app, uint32_t obs_tick, bool hav
     const oa_q32_t turned = oa_q32_sub(app->gyro_angle_rad, gyro_angle_at(app, obs_tick), fl);
     const oa_q32_t drift = oa_q32_div_int(oa_q32_mul_int(gyro_bias, tick - obs_tick, fl), app->cfg.nav.sample_rate_hz, fl);
     app->pitch_rad = oa_q32_sub(oa_q32_add(pitch0, turned, fl), drift, fl);
-    const oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, fl);
-    oa_nav_grade(&app->nav, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), obs_tick);
+    grade_from_pitch(app, obs_tick, fl);
 }
 #endif /* OA_WITH_VKF_PITCH */
 
@@ -425,8 +430,7 @@ static void gyro_step(oa_app_t *app, uint32_t index)
     }
 #endif
     app->pitch_rad = oa_q32_add(app->pitch_rad, oa_q32_div_int(rate, app->cfg.nav.sample_rate_hz, fl), fl);
-    oa_q32_t g = oa_q32_from_decimal(OA_GRAVITY_UMPS2, 6, fl);
-    oa_nav_grade(&app->nav, oa_q32_mul(g, small_sin(app->pitch_rad, fl), fl), oa_nav_tick(&app->nav));
+    grade_from_pitch(app, oa_nav_tick(&app->nav), fl);
 }
 
 /* Integrate one sample and emit its outputs. */
