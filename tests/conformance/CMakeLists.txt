@@ -19,3 +19,15 @@ target_link_libraries(nmea_bench PRIVATE oa_core)
 add_test(NAME conformance.nmea_bench COMMAND nmea_bench ${ONEAXIS_SHARED_DATA}/genivi-nmea/20100403_Z205_Switzerland.txt)
 set_tests_properties(conformance.nmea_bench PROPERTIES LABELS "conformance;bench" TIMEOUT 60)
 set_property(TEST conformance.nmea_cli APPEND PROPERTY ENVIRONMENT ONEAXIS_PYTHON=${ONEAXIS_PYTHON})
+
+# conformance.nmea_results (issue 16 item 2): every parse result of the input path, in full,
+# against the results recorded with main's parsers before the lean-core rewrite
+# (nmea_results.expected): the fuzz corpora event by event, the real receivers' logs and
+# 350 000 generated sentences as one hash each. Regenerate only when a result is meant to
+# change: nmea_results.sh --update (say why in the commit).
+add_executable(nmea_results_dump ${CMAKE_CURRENT_SOURCE_DIR}/nmea_results_dump.c)
+target_link_libraries(nmea_results_dump PRIVATE oa_core)
+add_test(NAME conformance.nmea_results
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/nmea_results.sh $<TARGET_FILE:nmea_results_dump> ${CMAKE_SOURCE_DIR}
+          ${ONEAXIS_SHARED_DATA} ${CMAKE_CURRENT_BINARY_DIR}/nmea_results.out)
+set_tests_properties(conformance.nmea_results PROPERTIES LABELS conformance TIMEOUT 120)
