@@ -26,13 +26,19 @@ enum {
     MAX_FIELDS = 40 /* bounds the field walk; a 96-byte line has at most 47 commas */
 };
 
-/* 10^scale for a field's scale (at most OA_NMEA_FIELD_DIGITS_MAX = 15 digits, so <= 10^15):
- * a short loop where a table of 19 int64 took 152 bytes of flash; it runs at most twice per
- * coordinate or speed field. */
+/* 10^0 .. 10^9 as 32 bits (40 bytes): the scales the fast paths take; larger ones (at most
+ * OA_NMEA_FIELD_DIGITS_MAX = 15 digits) multiply on in pow10_of. */
+static const uint32_t pow10_u32[10] = {1u, 10u, 100u, 1000u, 10000u, 100000u, 1000000u, 10000000u,
+                                       100000000u, 1000000000u};
+
+/* 10^scale, scale <= 18 (a field has at most 15 digits, so at most 10^15). */
 static int64_t pow10_of(uint8_t scale)
 {
-    int64_t p = 1;
-    for (uint8_t i = 0; i < scale && i < 18u; i++) {
+    if (scale <= 9u) {
+        return pow10_u32[scale];
+    }
+    int64_t p = pow10_u32[9];
+    for (uint8_t i = 9; i < scale && i < 18u; i++) {
         p *= 10;
     }
     return p;
@@ -83,50 +89,58 @@ static bool parse_dec(ctx_t *c, const fields_t *f, uint8_t i, bool allow_sign, o
     if (i >= f->count || f->len[i] == 0u) {
         return true;
     }
+    const uint8_t field = (uint8_t)(i + 1u);
     const char *p = f->start[i];
-    uint8_t n = f->len[i];
-    uint8_t k = 0;
+    const char *const end = p + f->len[i];
     bool negative = false;
     if (p[0] == '-' || p[0] == '+') {
         if (!allow_sign) {
-            return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
+            return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, field);
         }
         negative = p[0] == '-';
-        k = 1;
+        p++;
     }
-    int64_t value = 0;
-    uint8_t digits = 0;
-    uint8_t scale = 0;
-    uint8_t int_digits = 0; /* before the dot, from the first non-zero one */
-    bool dot = false;
-    for (; k < n; k++) {
-        char ch = p[k];
-        if (ch == '.' && !dot) {
-            dot = true;
-        } else if (is_digit(ch)) {
-            if (digits >= c->max_digits) {
+    /* the first nine digits in 32 bits (at most 999 999 999 < 2^32: every coordinate, time
+     * and speed a receiver writes), the rest (up to max_digits <= 15, so below 10^15 < 2^50)
+     * in 64: the M3 multiplies 32 bits in one instruction, 64 in three. Counters are
+     * unsigned ints, not uint8_t: no masking per digit. */
+    const unsigned max_digits = c->max_digits;
+    uint32_t lo = 0;
+    uint64_t wide = 0;
+    unsigned digits = 0;
+    unsigned dot_at = UINT8_MAX; /* digits before the '.'; UINT8_MAX: no dot (fields are < 256 bytes) */
+    for (; p < end; p++) {
+        const uint32_t d = (uint32_t)(uint8_t)*p - (uint32_t)'0'; /* wraps above 9 for anything else */
+        if (d <= 9u) {
+            if (digits >= max_digits) {
                 /* stop before the accumulator could grow past 10^18 */
-                return fail(c, OA_NMEA_REJ_TOO_MANY_DIGITS, (uint8_t)(i + 1u));
+                return fail(c, OA_NMEA_REJ_TOO_MANY_DIGITS, field);
+            }
+            if (digits < 9u) {
+                lo = lo * 10u + d;
+            } else {
+                wide = (digits == 9u ? (uint64_t)lo : wide) * 10u + d;
             }
             digits++;
-            value = value * 10 + (ch - '0');
-            if (dot) {
-                scale++;
-            } else if (value != 0) {
-                int_digits++;
-            }
+        } else if (*p == '.' && dot_at == UINT8_MAX) {
+            dot_at = digits;
         } else {
-            return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
+            return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, field);
         }
     }
     if (digits == 0u) {
-        return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 1u));
+        return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, field);
     }
-    if (c->int_digits_max != 0u && int_digits > c->int_digits_max) {
-        return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
+    const unsigned scale = dot_at == UINT8_MAX ? 0u : digits - dot_at;
+    const uint64_t value = digits <= 9u ? (uint64_t)lo : wide;
+    /* more than int_digits_max integer digits (leading zeros aside) is an integer part of at
+     * least 10^max, that is value >= 10^(max + scale); value < 10^15, so from 15 on never */
+    if (c->int_digits_max != 0u && c->int_digits_max + scale < 15u &&
+        value >= (uint64_t)pow10_of((uint8_t)(c->int_digits_max + scale))) {
+        return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, field);
     }
-    out->value = negative ? -value : value;
-    out->scale = scale;
+    out->value = negative ? -(int64_t)value : (int64_t)value;
+    out->scale = (uint8_t)scale;
     out->present = true;
     return true;
 }
@@ -262,7 +276,7 @@ static bool parse_date(ctx_t *c, const fields_t *f, uint8_t i, oa_nmea_date_t *o
 static bool parse_angle(ctx_t *c, const fields_t *f, uint8_t i, bool longitude, oa_nmea_angle_t *out)
 {
     /* the two kinds differ only in their limit and letters: one copy of the code */
-    const uint64_t max_deg = longitude ? 180u : 90u;
+    const uint32_t max_deg = longitude ? 180u : 90u;
     const char pos = longitude ? 'E' : 'N';
     const char neg = longitude ? 'W' : 'S';
     oa_nmea_dec_t d;
@@ -279,19 +293,46 @@ static bool parse_angle(ctx_t *c, const fields_t *f, uint8_t i, bool longitude, 
     if (hemi == 0) {
         return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 2u));
     }
-    /* value >= 0 (no sign accepted): unsigned arithmetic, and an unsigned division, the one
-     * library division the image keeps anyway (__aeabi_uldivmod) */
-    const uint64_t unit = (uint64_t)pow10_of(d.scale);
-    const uint64_t value = (uint64_t)d.value;
-    const uint64_t deg = value / (100u * unit);
-    const uint64_t min_scaled = value - deg * 100u * unit; /* minutes * 10^scale */
-    if (min_scaled >= 60u * unit || deg > max_deg || (deg == max_deg && min_scaled != 0u)) {
-        return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
+    int64_t ndeg;
+    if (d.scale <= 7u && (uint64_t)d.value <= UINT32_MAX) {
+        /* what receivers write (ddmm.mmmmm is 9 digits, dddmm.mmmmm 10 below 2^32): 32 bits and
+         * the M3's UDIV throughout. 100 * 10^scale <= 10^9 and 60 * 10^scale < 2^32. */
+        const uint32_t unit = pow10_u32[d.scale];
+        const uint32_t value = (uint32_t)d.value;
+        const uint32_t deg = value / (100u * unit);
+        const uint32_t min_scaled = value - deg * 100u * unit; /* minutes * 10^scale */
+        if (min_scaled >= 60u * unit || deg > max_deg || (deg == max_deg && min_scaled != 0u)) {
+            return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
+        }
+        /* minutes * 1e9 / (60 * 10^scale) is minutes * 10^(9 - scale) / 60, the same rational,
+         * so the same rounding; that numerator is below 60 * 10^9 < 2^36: divided by 60 as two
+         * 16-bit digits (hi < 2^20, then (rem << 16 | low half) < 60 * 2^16), never a 64-bit
+         * library division */
+        const uint64_t num = (uint64_t)min_scaled * pow10_u32[9u - d.scale];
+        const uint32_t hi = (uint32_t)(num >> 16);
+        const uint32_t q_hi = hi / 60u;
+        const uint32_t t = ((hi - q_hi * 60u) << 16) | ((uint32_t)num & 0xFFFFu);
+        const uint32_t q_lo = t / 60u;
+        uint32_t frac_ndeg = (q_hi << 16) + q_lo; /* < 10^9 */
+        if (2u * (t - q_lo * 60u) >= 60u) {
+            frac_ndeg++; /* to nearest, halves up: as oa_i128_div64 rounds */
+        }
+        ndeg = (int64_t)((uint64_t)deg * 1000000000u) + (int64_t)frac_ndeg;
+    } else {
+        /* longer fields (up to 15 digits): 64 and 128 bits, one rounding */
+        const uint64_t unit = (uint64_t)pow10_of(d.scale);
+        const uint64_t value = (uint64_t)d.value;
+        const uint64_t deg = value / (100u * unit);
+        const uint64_t min_scaled = value - deg * 100u * unit; /* minutes * 10^scale */
+        if (min_scaled >= 60u * unit || deg > max_deg || (deg == max_deg && min_scaled != 0u)) {
+            return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
+        }
+        uint32_t flags = 0;
+        /* minutes * 1e9 / 60 needs more than 64 bits at 15 digits: 128-bit, one rounding */
+        int64_t frac_ndeg =
+            oa_i128_div64(oa_i128_mul64((int64_t)min_scaled, 1000000000LL), (int64_t)(60u * unit), &flags);
+        ndeg = (int64_t)((uint32_t)deg * UINT64_C(1000000000)) + frac_ndeg; /* deg <= 180 here */
     }
-    uint32_t flags = 0;
-    /* minutes * 1e9 / 60 needs more than 64 bits at 15 digits: 128-bit, one rounding */
-    int64_t frac_ndeg = oa_i128_div64(oa_i128_mul64((int64_t)min_scaled, 1000000000LL), (int64_t)(60u * unit), &flags);
-    int64_t ndeg = (int64_t)((uint32_t)deg * UINT64_C(1000000000)) + frac_ndeg; /* deg <= 180 here */
     out->ndeg = hemi == neg ? -ndeg : ndeg;
     out->present = true;
     return true;
@@ -444,6 +485,7 @@ static bool parse_vtg(ctx_t *c, const fields_t *f, oa_nmea_vtg_t *v)
 {
     bool tagged = f->count > 1u && f->len[1] == 1u && f->start[1][0] == 'T';
     if (!tagged) {
+        v->mode = 0; /* the 1.5 form has none */
         return parse_rows(c, f, ROWS(vtg_plain_rows), v);
     }
     if (f->count < 8u) {
@@ -472,6 +514,19 @@ static bool parse_gsa(ctx_t *c, const fields_t *f, oa_nmea_gsa_t *g)
         }
     }
     return parse_rows(c, f, ROWS(gsa_tail_rows), g);
+}
+
+/* The first ',', '*' or NUL of s[i..len), or len. Every byte above ',' (digits, letters,
+ * '.', '-') takes one compare. */
+static size_t field_end(const char *s, size_t i, size_t len)
+{
+    for (; i < len; i++) {
+        const uint8_t ch = (uint8_t)s[i];
+        if (ch <= (uint8_t)',' && (ch == (uint8_t)',' || ch == (uint8_t)'*' || ch == 0u)) {
+            break;
+        }
+    }
+    return i;
 }
 
 static bool is_address_char(char ch)
@@ -539,40 +594,33 @@ oa_err_t oa_nmea_parse(oa_nmea_t *parser, const char *sentence, size_t len, oa_n
 {
     ctx_t c = {parser->max_digits, OA_NMEA_REJ_NONE, 0, 0, 0};
     fields_t f;
-    memset(out, 0, sizeof *out);
+    /* no memset of the ~130-byte result here: every parser writes each member of its struct
+     * (absent fields included), a failure clears the whole result below */
+    out->type = OA_NMEA_NONE;
+    out->talker[0] = 0;
+    out->talker[1] = 0;
+    out->talker[2] = 0;
     f.count = 0;
 
-    size_t end = 0;
-    while (end < len && sentence[end] != '*' && sentence[end] != '\0') {
-        end++;
-    }
-    size_t addr_end = 1;
-    while (addr_end < end && sentence[addr_end] != ',') {
-        addr_end++;
-    }
+    /* one pass: the address, then each field, each ending at ',' or where the data ends (the
+     * first '*' or NUL, or len) */
+    size_t stop = field_end(sentence, 1, len);
     bool ok;
     if (len < 2u || sentence[0] != '$') {
         ok = fail(&c, OA_NMEA_REJ_BAD_ADDRESS, 0);
     } else {
-        ok = parse_address(&c, sentence + 1, addr_end - 1u, out);
+        ok = parse_address(&c, sentence + 1, stop - 1u, out);
     }
-    if (ok) {
-        size_t pos = addr_end;
-        while (pos < end) { /* pos sits on a ',' */
-            size_t start = pos + 1u;
-            size_t stop = start;
-            while (stop < end && sentence[stop] != ',') {
-                stop++;
-            }
-            if (f.count >= MAX_FIELDS || stop - start > 255u) {
-                ok = fail(&c, OA_NMEA_REJ_FIELD_SYNTAX, f.count);
-                break;
-            }
-            f.start[f.count] = sentence + start;
-            f.len[f.count] = (uint8_t)(stop - start);
-            f.count++;
-            pos = stop;
+    while (ok && stop < len && sentence[stop] == ',') {
+        const size_t start = stop + 1u;
+        stop = field_end(sentence, start, len);
+        if (f.count >= MAX_FIELDS || stop - start > 255u) {
+            ok = fail(&c, OA_NMEA_REJ_FIELD_SYNTAX, f.count);
+            break;
         }
+        f.start[f.count] = sentence + start;
+        f.len[f.count] = (uint8_t)(stop - start);
+        f.count++;
     }
     if (ok) {
         static const uint8_t min_fields[OA_NMEA_TYPE_COUNT] = {

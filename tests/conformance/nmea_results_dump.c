@@ -337,7 +337,7 @@ static size_t gen_field(char *out, size_t cap)
         digits = 4u + next_u32() % 7u; /* the common lengths: ddmm.mmmm, hhmmss.ss */
     }
     unsigned dot = next_u32() % (digits + 2u); /* digits + 1: no dot */
-    unsigned zeros = (next_u32() % 4u == 0u) ? next_u32() % 4u : 0u;
+    unsigned zeros = (next_u32() % 4u == 0u) ? next_u32() % 13u : 0u; /* up to 12: past the 9-digit mark */
     for (unsigned k = 0; k <= digits && n + 2u < cap; k++) {
         if (k == dot) {
             out[n++] = '.';
