@@ -134,11 +134,24 @@ static void take_sentence(oa_app_t *app, const char *line, size_t len)
 static uint32_t drain_uart(oa_app_t *app)
 {
     uint32_t bytes = 0;
-    uint8_t byte;
-    /* bounded by the ring size: what the ISR adds meanwhile waits for the next poll */
-    while (bytes < OA_UART_RING_SIZE && oa_ring_pop(&app->uart_ring, &byte) == OA_OK) {
-        bytes++;
-        oa_line_event_t ev = oa_line_feed(&app->line, byte);
+    /* the bytes in place, a contiguous span at a time (issue 16: no copy or call per byte),
+     * each run up to the next line event; bounded by the ring size: what the ISR adds
+     * meanwhile waits for the next poll */
+    while (bytes < OA_UART_RING_SIZE) {
+        const void *span = NULL;
+        uint32_t avail = oa_ring_peek(&app->uart_ring, &span);
+        if (avail == 0u) {
+            break;
+        }
+        if (avail > OA_UART_RING_SIZE - bytes) {
+            avail = OA_UART_RING_SIZE - bytes;
+        }
+        oa_line_event_t ev = OA_LINE_MORE;
+        size_t used = oa_line_feed_bytes(&app->line, (const uint8_t *)span, avail, &ev);
+        /* handed back before the sentence is worked on: the line reader holds its own copy,
+         * and the ISR gets the slots for what arrives meanwhile */
+        oa_ring_release(&app->uart_ring, (uint32_t)used);
+        bytes += (uint32_t)used;
         if (ev == OA_LINE_SENTENCE) {
             size_t len = 0;
             const char *line = oa_line_sentence(&app->line, &len);

@@ -115,10 +115,9 @@ oa_err_t oa_line_init(oa_line_t *reader, const oa_line_config_t *cfg)
     return OA_OK;
 }
 
-oa_line_event_t oa_line_feed(oa_line_t *r, uint8_t byte)
+/* One byte through the state machine; the caller counts it and clears ready_len. */
+static oa_line_event_t step(oa_line_t *r, uint8_t byte)
 {
-    count(&r->counters.bytes);
-    r->ready_len = 0;
     switch (r->state) {
     case ST_HUNT:
     case ST_DISCARD:
@@ -191,6 +190,58 @@ oa_line_event_t oa_line_feed(oa_line_t *r, uint8_t byte)
     r->given = (uint8_t)((r->given << 4) | (uint8_t)v);
     r->hex_digits++;
     return OA_LINE_MORE;
+}
+
+oa_line_event_t oa_line_feed(oa_line_t *r, uint8_t byte)
+{
+    count(&r->counters.bytes);
+    r->ready_len = 0;
+    return step(r, byte);
+}
+
+size_t oa_line_feed_bytes(oa_line_t *r, const uint8_t *bytes, size_t n, oa_line_event_t *event)
+{
+    oa_line_event_t ev = OA_LINE_MORE;
+    size_t k = 0;
+    if (n != 0u) {
+        r->ready_len = 0;
+    }
+    while (k < n) {
+        if (r->state == ST_BODY) {
+            /* the body of a sentence, most of every byte: what step() does to a printable byte
+             * other than '$' and '*' while the line has room (store it, XOR it, stay in the
+             * body), without its dispatch; any other byte leaves the loop for step() */
+            size_t room = (size_t)r->max_len - r->len; /* len <= max_len always */
+            size_t stop = n - k < room ? n : k + room;
+            char *dst = r->buffer + r->len;
+            const char *const first = dst;
+            uint8_t sum = r->checksum;
+            while (k < stop) {
+                const uint8_t b = bytes[k];
+                if ((uint8_t)(b - 0x20u) > 0x5Eu || b == (uint8_t)'$' || b == (uint8_t)'*') {
+                    break;
+                }
+                *dst++ = (char)b;
+                sum ^= b;
+                k++;
+            }
+            r->len = (uint16_t)(r->len + (size_t)(dst - first));
+            r->checksum = sum;
+            if (k == n) {
+                break;
+            }
+        }
+        ev = step(r, bytes[k]);
+        k++;
+        if (ev != OA_LINE_MORE) {
+            break;
+        }
+    }
+    /* the byte counter once per call, saturating as count() does */
+    uint32_t room = UINT32_MAX - r->counters.bytes;
+    r->counters.bytes += k < room ? (uint32_t)k : room;
+    *event = ev;
+    return k;
 }
 
 oa_line_event_t oa_line_end(oa_line_t *r)

@@ -83,6 +83,13 @@ oa_err_t oa_line_init(oa_line_t *reader, const oa_line_config_t *cfg);
 /* Feed one byte. After OA_LINE_SENTENCE the sentence stays readable until the next call. */
 oa_line_event_t oa_line_feed(oa_line_t *reader, uint8_t byte);
 
+/* Feed up to n bytes, exactly as n calls of oa_line_feed would, stopping after the first byte
+ * that completes or rejects a line: returns the bytes consumed (n if none did) and the last
+ * byte's event in *event (OA_LINE_MORE when all n were consumed without one). The caller
+ * handles the event and feeds the rest. A sentence's body is copied and checksummed in one
+ * tight loop, and the byte counter is added to once per call (issue 16). */
+size_t oa_line_feed_bytes(oa_line_t *reader, const uint8_t *bytes, size_t n, oa_line_event_t *event);
+
 /* The end of the input (a file's end; a stream has none): a line still being read is
  * discarded and counted, OA_LINE_REJ_BARE_CR when its CR was the last byte (a CR-only line
  * end), OA_LINE_REJ_TRUNCATED when it had no line end at all; OA_LINE_REJECTED then, else

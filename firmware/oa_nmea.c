@@ -293,46 +293,45 @@ static bool parse_angle(ctx_t *c, const fields_t *f, uint8_t i, bool longitude, 
     if (hemi == 0) {
         return fail(c, OA_NMEA_REJ_FIELD_SYNTAX, (uint8_t)(i + 2u));
     }
-    int64_t ndeg;
-    if (d.scale <= 7u && (uint64_t)d.value <= UINT32_MAX) {
-        /* what receivers write (ddmm.mmmmm is 9 digits, dddmm.mmmmm 10 below 2^32): 32 bits and
-         * the M3's UDIV throughout. 100 * 10^scale <= 10^9 and 60 * 10^scale < 2^32. */
-        const uint32_t unit = pow10_u32[d.scale];
-        const uint32_t value = (uint32_t)d.value;
-        const uint32_t deg = value / (100u * unit);
-        const uint32_t min_scaled = value - deg * 100u * unit; /* minutes * 10^scale */
-        if (min_scaled >= 60u * unit || deg > max_deg || (deg == max_deg && min_scaled != 0u)) {
-            return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
-        }
-        /* minutes * 1e9 / (60 * 10^scale) is minutes * 10^(9 - scale) / 60, the same rational,
-         * so the same rounding; that numerator is below 60 * 10^9 < 2^36: divided by 60 as two
-         * 16-bit digits (hi < 2^20, then (rem << 16 | low half) < 60 * 2^16), never a 64-bit
-         * library division */
-        const uint64_t num = (uint64_t)min_scaled * pow10_u32[9u - d.scale];
-        const uint32_t hi = (uint32_t)(num >> 16);
-        const uint32_t q_hi = hi / 60u;
-        const uint32_t t = ((hi - q_hi * 60u) << 16) | ((uint32_t)num & 0xFFFFu);
-        const uint32_t q_lo = t / 60u;
-        uint32_t frac_ndeg = (q_hi << 16) + q_lo; /* < 10^9 */
-        if (2u * (t - q_lo * 60u) >= 60u) {
-            frac_ndeg++; /* to nearest, halves up: as oa_i128_div64 rounds */
-        }
-        ndeg = (int64_t)((uint64_t)deg * 1000000000u) + (int64_t)frac_ndeg;
+    /* value = ip * 10^scale + frac, ip = (d)ddmm the integer part. 32 bits and the M3's UDIV
+     * for what receivers write (up to 9 digits); a 10..15-digit field splits in 64 bits. */
+    const unsigned scale = d.scale;
+    const uint64_t unit = (uint64_t)pow10_of((uint8_t)scale);
+    uint64_t ip, frac;
+    if ((uint64_t)d.value <= UINT32_MAX && scale <= 9u) {
+        ip = (uint32_t)d.value / (uint32_t)unit;
+        frac = (uint32_t)d.value - (uint32_t)ip * (uint32_t)unit;
     } else {
-        /* longer fields (up to 15 digits): 64 and 128 bits, one rounding */
-        const uint64_t unit = (uint64_t)pow10_of(d.scale);
-        const uint64_t value = (uint64_t)d.value;
-        const uint64_t deg = value / (100u * unit);
-        const uint64_t min_scaled = value - deg * 100u * unit; /* minutes * 10^scale */
-        if (min_scaled >= 60u * unit || deg > max_deg || (deg == max_deg && min_scaled != 0u)) {
-            return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
-        }
-        uint32_t flags = 0;
-        /* minutes * 1e9 / 60 needs more than 64 bits at 15 digits: 128-bit, one rounding */
-        int64_t frac_ndeg =
-            oa_i128_div64(oa_i128_mul64((int64_t)min_scaled, 1000000000LL), (int64_t)(60u * unit), &flags);
-        ndeg = (int64_t)((uint32_t)deg * UINT64_C(1000000000)) + frac_ndeg; /* deg <= 180 here */
+        ip = (uint64_t)d.value / unit;
+        frac = (uint64_t)d.value - ip * unit;
     }
+    /* degrees above the limit (ip >= 100 * (max + 1)), minutes of 60 and more, or anything past
+     * exactly 90 / 180 degrees: ip < 18 100 from here on, 32 bits */
+    if (ip >= 100u * (max_deg + 1u)) {
+        return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
+    }
+    const uint32_t deg = (uint32_t)ip / 100u;
+    const uint32_t mm = (uint32_t)ip - deg * 100u;
+    if (mm >= 60u || (deg == max_deg && (mm != 0u || frac != 0u))) {
+        return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
+    }
+    /* the minutes in ndeg, (mm * 10^scale + frac) * 10^9 / (60 * 10^scale) rounded to nearest,
+     * halves up (as oa_i128_div64 did it). Up to 9 fraction digits that is (mm * 10^9 + F) / 60
+     * with F = frac * 10^(9 - scale) < 10^9, and 10^9 = 60 * 16 666 666 + 40, so
+     * mm * 16 666 666 + (40 * mm + F) / 60: one 32-bit division (40 * mm + F < 2^31). More
+     * fraction digits (rare): the same fraction over 60 * 10^(scale - 9), in 64 bits. */
+    uint32_t frac_ndeg;
+    if (scale <= 9u) {
+        const uint32_t t = 40u * mm + (uint32_t)frac * pow10_u32[9u - scale];
+        const uint32_t q = t / 60u;
+        frac_ndeg = mm * 16666666u + q + (2u * (t - q * 60u) >= 60u ? 1u : 0u);
+    } else {
+        const uint64_t den = 60u * (uint64_t)pow10_of((uint8_t)(scale - 9u));
+        const uint64_t num = mm * unit + frac;
+        const uint64_t q = num / den;
+        frac_ndeg = (uint32_t)q + (2u * (num - q * den) >= den ? 1u : 0u);
+    }
+    const int64_t ndeg = (int64_t)((uint64_t)deg * 1000000000u) + (int64_t)frac_ndeg;
     out->ndeg = hemi == neg ? -ndeg : ndeg;
     out->present = true;
     return true;

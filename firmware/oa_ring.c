@@ -96,6 +96,25 @@ oa_err_t oa_ring_pop(oa_ring_t *ring, void *elem)
     return OA_OK;
 }
 
+uint32_t oa_ring_peek(oa_ring_t *ring, const void **elems)
+{
+    uint32_t tail = load_relaxed(&ring->tail);
+    uint32_t head = load_acquire(&ring->head); /* the producer's copies-in are visible */
+    uint32_t queued = head - tail;
+    uint32_t slot = tail & ring->mask;
+    uint32_t to_end = ring->mask + 1u - slot; /* slots from tail to the buffer's end */
+    *elems = ring->buffer + (size_t)slot * ring->elem_size;
+    return queued < to_end ? queued : to_end;
+}
+
+void oa_ring_release(oa_ring_t *ring, uint32_t n)
+{
+    uint32_t tail = load_relaxed(&ring->tail);
+    uint32_t queued = load_acquire(&ring->head) - tail;
+    /* the slots were read in place before this store hands them back */
+    store_release(&ring->tail, tail + (n < queued ? n : queued));
+}
+
 uint32_t oa_ring_count(const oa_ring_t *ring)
 {
     uint32_t tail = load_acquire(&ring->tail);

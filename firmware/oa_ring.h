@@ -56,6 +56,16 @@ oa_err_t oa_ring_push(oa_ring_t *ring, const void *elem);
 /* Consumer (main loop): copy the oldest element out. OA_ERR_EMPTY when there is none. */
 oa_err_t oa_ring_pop(oa_ring_t *ring, void *elem);
 
+/* Consumer (main loop), without copying: the oldest queued elements that lie contiguously
+ * in the buffer (up to its end; the rest follows from the start on the next call). Returns
+ * their count (0 when empty) and points *elems at the first. They stay the consumer's, never
+ * overwritten by the producer, until oa_ring_release hands them back: read them in place. */
+uint32_t oa_ring_peek(oa_ring_t *ring, const void **elems);
+
+/* Consumer: hand back the first n elements of the last peek (consumed). n is held at what is
+ * queued, so a too large n can never move tail past head. */
+void oa_ring_release(oa_ring_t *ring, uint32_t n);
+
 /* Elements queued now (a snapshot; the producer may add more meanwhile). */
 uint32_t oa_ring_count(const oa_ring_t *ring);
 

@@ -5,7 +5,9 @@
  *
  * For each input file, under two policies (the default; checksum optional), the bytes go
  * through oa_line byte by byte, every sentence through oa_nmea_parse and every parsed one
- * through oa_align. Each event is one line of text: the line reader's outcome (reject reason), the
+ * through oa_align; then again through oa_line_feed_bytes in runs of varying length (up to
+ * 7, 70 and 700 bytes), which must give the same events (checked here: a difference is a
+ * line of its own in the output, so the diff fails). Each event is one line of text: the line reader's outcome (reject reason), the
  * parser's (reject reason and field, or every member of the parsed struct) and every closed
  * epoch (every member of oa_gps_obs_t), then the three modules' counters.
  *   --full FILE...   print every event (the fuzz corpora: small, diffable)
@@ -272,34 +274,75 @@ static void counters_dump(const path_t *p)
          ac->accel_resyncs, ac->fix_not_gnss);
 }
 
-static void run_file(const char *path, const char *name)
+/* One pass over the file: byte by byte (chunked 0), or through oa_line_feed_bytes in runs of
+ * 1..chunked bytes varying with the position (the UART ring's spans). */
+static void run_pass(const unsigned char *data, size_t n, const char *name, int policy, size_t chunked)
 {
-    size_t n = 0;
-    unsigned char *data = read_file(path, &n);
-    for (int policy = 0; policy < 2; policy++) {
-        hash_reset();
-        path_t p;
-        path_init(&p, policy);
-        emit("== %s policy=%s bytes=%zu\n", name, policy ? "no_checksum_ok" : "default", n);
-        for (size_t i = 0; i < n; i++) {
+    path_t p;
+    path_init(&p, policy);
+    emit("== %s policy=%s bytes=%zu\n", name, policy ? "no_checksum_ok" : "default", n);
+    size_t i = 0;
+    while (i < n) {
+        if (chunked == 0u) {
             oa_line_event_t ev = oa_line_feed(&p.reader, data[i]);
             if (ev != OA_LINE_MORE) {
                 on_event(&p, ev, i);
             }
+            i++;
+            continue;
         }
-        oa_line_event_t ev = oa_line_end(&p.reader);
-        if (ev != OA_LINE_MORE) {
-            on_event(&p, ev, n);
+        size_t run = 1u + (i * 2654435761u >> 7) % chunked;
+        run = run < n - i ? run : n - i;
+        while (run > 0u) {
+            oa_line_event_t ev = OA_LINE_MORE;
+            size_t used = oa_line_feed_bytes(&p.reader, data + i, run, &ev);
+            if (used == 0u || used > run || (ev == OA_LINE_MORE && used != run)) {
+                printf("== %s: oa_line_feed_bytes consumed %zu of %zu\n", name, used, run);
+                exit(1);
+            }
+            i += used;
+            run -= used;
+            if (ev != OA_LINE_MORE) {
+                on_event(&p, ev, i - 1u);
+            }
         }
-        oa_gps_obs_t obs;
-        if (oa_align_flush(&p.align, &obs) == 1) {
-            obs_dump(&obs);
-        }
-        counters_dump(&p);
-        if (!full_mode) {
+    }
+    oa_line_event_t ev = oa_line_end(&p.reader);
+    if (ev != OA_LINE_MORE) {
+        on_event(&p, ev, n);
+    }
+    oa_gps_obs_t obs;
+    if (oa_align_flush(&p.align, &obs) == 1) {
+        obs_dump(&obs);
+    }
+    counters_dump(&p);
+}
+
+static void run_file(const char *path, const char *name)
+{
+    size_t n = 0;
+    unsigned char *data = read_file(path, &n);
+    const int full = full_mode;
+    for (int policy = 0; policy < 2; policy++) {
+        hash_reset();
+        run_pass(data, n, name, policy, 0);
+        const uint64_t byte_hash = hash;
+        const unsigned long byte_events = events;
+        if (!full) {
             printf("== %s policy=%s bytes=%zu events=%lu fnv=%016" PRIx64 "\n", name,
                    policy ? "no_checksum_ok" : "default", n, events, hash);
         }
+        /* the span path must tell exactly the same story: compared here, not recorded */
+        full_mode = 0;
+        for (size_t chunked = 7u; chunked <= 700u; chunked *= 10u) {
+            hash_reset();
+            run_pass(data, n, name, policy, chunked);
+            if (hash != byte_hash || events != byte_events) {
+                printf("== %s policy=%d: oa_line_feed_bytes in runs of up to %zu differs from oa_line_feed\n", name,
+                       policy, chunked);
+            }
+        }
+        full_mode = full;
     }
     free(data);
 }

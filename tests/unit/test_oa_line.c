@@ -314,6 +314,97 @@ static void test_reject_names(void **state)
     assert_string_equal(oa_line_reject_name(OA_LINE_REJ_COUNT), "unknown");
 }
 
+/* oa_line_feed_bytes (issue 16) against oa_line_feed on streams that hit every way out of its
+ * body loop (an overlong line ending exactly at max_len and one byte past it, '$' and '*' in
+ * a body, bad hex, CR alone, NUL, 8-bit bytes, AIS, junk between lines), each cut at every
+ * split point: the same events in the same order, the same sentences, the same counters. */
+typedef struct {
+    char log[4096];
+    size_t len;
+} events_t;
+
+static void log_event(events_t *e, const oa_line_t *r, oa_line_event_t ev, size_t at)
+{
+    int n;
+    if (ev == OA_LINE_SENTENCE) {
+        size_t len = 0;
+        const char *text = oa_line_sentence(r, &len);
+        n = snprintf(e->log + e->len, sizeof e->log - e->len, "%zu S %s\n", at, text);
+    } else {
+        n = snprintf(e->log + e->len, sizeof e->log - e->len, "%zu R %s\n", at,
+                     oa_line_reject_name(oa_line_last_reject(r)));
+    }
+    e->len += (size_t)n < sizeof e->log - e->len ? (size_t)n : 0u;
+}
+
+static void test_feed_bytes_matches_feed(void **state)
+{
+    (void)state;
+    char longest[OA_NMEA_LINE_MAX + 8];
+    /* '$' + 90 'A' + "*hh": 94 bytes; then one with max_len bytes exactly, one a byte longer */
+    memset(longest, 'A', sizeof longest);
+    longest[0] = '$';
+    static char stream[2048];
+    size_t n = 0;
+    const char *parts[] = {GOOD1, "\r\n", "junk\r\n", GOOD2, "\n", "$GPX*ZZ\r\n", "$GP$GPA*41\r\n",
+                           "$GPA\rB\n", "!AIVDM,1*00\r\n", "$GP\x01GGA*00\r\n", "$GP\xC3GGA\n", "$GPGGA,1*3F*3F\n"};
+    for (size_t i = 0; i < sizeof parts / sizeof parts[0]; i++) {
+        size_t l = strlen(parts[i]);
+        memcpy(stream + n, parts[i], l);
+        n += l;
+    }
+    for (size_t extra = 0; extra < 3u; extra++) {
+        size_t body = OA_NMEA_LINE_MAX - 3u - 1u + extra; /* '$' + body + "*hh" = max_len + extra */
+        uint8_t sum = 0;
+        memcpy(stream + n, longest, body + 1u);
+        for (size_t k = 1; k <= body; k++) {
+            sum ^= (uint8_t)'A';
+        }
+        n += body + 1u;
+        n += (size_t)snprintf(stream + n, sizeof stream - n, "*%02X\r\n", sum);
+    }
+    stream[n++] = '\0';
+    memcpy(stream + n, GOOD2 "\r\n$GPGGA,12", sizeof GOOD2 + 11u);
+    n += sizeof GOOD2 + 11u;
+
+    for (int policy = 0; policy < 2; policy++) {
+        static events_t want, have;
+        memset(&want, 0, sizeof want);
+        setup_reader(policy != 0);
+        for (size_t i = 0; i < n; i++) {
+            oa_line_event_t ev = oa_line_feed(&reader, (uint8_t)stream[i]);
+            if (ev != OA_LINE_MORE) {
+                log_event(&want, &reader, ev, i);
+            }
+        }
+        oa_line_counters_t want_counters = *oa_line_counters(&reader);
+        assert_true(want_counters.sentences >= 3u);
+        assert_int_equal(want_counters.rejected[OA_LINE_REJ_OVERLONG], 2);
+        for (size_t cut = 0; cut <= n; cut++) {
+            memset(&have, 0, sizeof have);
+            setup_reader(policy != 0);
+            size_t i = 0;
+            while (i < n) {
+                size_t end = i < cut ? cut : n; /* two calls' worth of input, split at cut */
+                oa_line_event_t ev = OA_LINE_MORE;
+                size_t used = oa_line_feed_bytes(&reader, (const uint8_t *)stream + i, end - i, &ev);
+                assert_true(used >= 1u && used <= end - i);
+                i += used;
+                if (ev != OA_LINE_MORE) {
+                    log_event(&have, &reader, ev, i - 1u);
+                } else {
+                    assert_int_equal(i, end);
+                }
+            }
+            assert_string_equal(have.log, want.log);
+            assert_memory_equal(oa_line_counters(&reader), &want_counters, sizeof want_counters);
+        }
+    }
+    oa_line_event_t ev = OA_LINE_SENTENCE;
+    assert_int_equal(oa_line_feed_bytes(&reader, (const uint8_t *)"", 0, &ev), 0);
+    assert_int_equal(ev, OA_LINE_MORE);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -333,6 +424,7 @@ int main(void)
         cmocka_unit_test(test_split_anywhere),
         cmocka_unit_test(test_uart_overrun),
         cmocka_unit_test(test_reject_names),
+        cmocka_unit_test(test_feed_bytes_matches_feed),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <string.h>
 #include <cmocka.h>
 
@@ -106,10 +107,44 @@ static void test_absent_speeds_convert_to_zero(void **state)
     assert_int_equal(flags, 0);
 }
 
+/* The coordinate conversion's two roundings (issue 16 rewrite: up to 9 fraction digits in 32
+ * bits, more in 64), each at an exact half nano-degree, which rounds up; and the edges. */
+static int64_t gga_lat_ndeg(const char *lat)
+{
+    char s[128];
+    snprintf(s, sizeof s, "$GPGGA,123519,%s,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", lat);
+    oa_nmea_sentence_t out;
+    assert_int_equal(oa_nmea_parse(&parser, s, strlen(s), &out), OA_OK);
+    assert_true(out.u.gga.lat.present);
+    return out.u.gga.lat.ndeg;
+}
+
+static void test_angle_halves_round_up(void **state)
+{
+    (void)state;
+    setup_parser();
+    /* 3e-8 minute = 0.5 ndeg (9 fraction digits), 3.00e-8 in 10 digits: 0.5 again */
+    assert_int_equal(gga_lat_ndeg("0.000000030"), 1);
+    assert_int_equal(gga_lat_ndeg("0.0000000300"), 1);
+    assert_int_equal(gga_lat_ndeg("0.000000029"), 0);  /* 0.483 */
+    assert_int_equal(gga_lat_ndeg("0.0000000299"), 0); /* 0.498 */
+    /* 1.5 ndeg = 9e-8 minute: up to 2 */
+    assert_int_equal(gga_lat_ndeg("0.000000090"), 2);
+    /* 48 deg 07.038 min, 59.999999999 min (9 digits) and 89 deg 59.9999999999999 min (15) */
+    assert_int_equal(gga_lat_ndeg("4807.038"), INT64_C(48117300000));
+    assert_int_equal(gga_lat_ndeg("4859.999999999"), INT64_C(48999999999) + 1); /* 999 999 999.98 */
+    assert_int_equal(gga_lat_ndeg("8959.9999999999"), INT64_C(90000000000));
+    assert_int_equal(gga_lat_ndeg("9000.0000"), INT64_C(90000000000));
+    expect_reject("$GPGGA,123519,9000.0001,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", OA_NMEA_REJ_OUT_OF_RANGE, 2);
+    expect_reject("$GPGGA,123519,4860.0,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", OA_NMEA_REJ_OUT_OF_RANGE, 2);
+    expect_reject("$GPGGA,123519,9100,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", OA_NMEA_REJ_OUT_OF_RANGE, 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_more_rejections),
+        cmocka_unit_test(test_angle_halves_round_up),
         cmocka_unit_test(test_rmc_magvar_without_direction_has_no_sign),
         cmocka_unit_test(test_absent_speeds_convert_to_zero),
     };

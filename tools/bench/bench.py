@@ -171,7 +171,7 @@ def m3_cost(args, host, work, fig, seconds):
             statistics.median(app), "instr", how, "<= 20000", statistics.median(app) <= 20000)
     fig.add("m3.epoch.max", "Cortex-M3 cost", "GPS epoch, worst case over the drive", max(app), "instr", how,
             "<= 20000", max(app) <= 20000)
-    fig.add("m3.epoch_line.median", "Cortex-M3 cost", "  line assembly (oa_line_feed, all bytes), median",
+    fig.add("m3.epoch_line.median", "Cortex-M3 cost", "  line assembly (oa_line_feed_bytes, all bytes), median",
             statistics.median(e["line"] for e in ep), "instr", how)
     types = {}
     for e in ep:

@@ -230,14 +230,18 @@ static void split_sentence(const char *text, size_t len)
     epoch.estimator += since(t0);
 }
 
-/* Line assembly is timed byte by byte around oa_line_feed only, so a sentence completed by
- * its LF is parsed outside the assembly figure. */
+/* Line assembly is timed around oa_line_feed_bytes only, one call per run of bytes up to a
+ * line event (as oa_app.c's drain_uart feeds it), so a sentence completed by its LF is parsed
+ * outside the assembly figure. */
 static void split_bytes(const uint8_t *bytes, uint32_t len)
 {
-    for (uint32_t i = 0; i < len; i++) {
+    uint32_t done = 0;
+    while (done < len) {
+        oa_line_event_t ev = OA_LINE_MORE;
         uint32_t t0 = now();
-        oa_line_event_t ev = oa_line_feed(&split.line, bytes[i]);
+        size_t used = oa_line_feed_bytes(&split.line, bytes + done, len - done, &ev);
         epoch.line_asm += since(t0);
+        done += (uint32_t)used;
         if (ev == OA_LINE_SENTENCE) {
             size_t slen = 0;
             const char *text = oa_line_sentence(&split.line, &slen);
