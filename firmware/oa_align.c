@@ -221,11 +221,14 @@ static void merge(oa_align_t *al, const oa_nmea_sentence_t *s)
     case OA_NMEA_PGRMV: {
         const oa_nmea_pgrmv_t *v = &s->u.pgrmv;
         if (v->east_mps.present && v->north_mps.present) {
-            if (!set_speed(al, oa_nmea_pgrmv_speed_q32(v, flags), 3, OA_OBS_SPEED_PGRMV)) {
+            /* each component converted once, for the speed and the vector */
+            const oa_q32_t east = oa_nmea_dec_q32(v->east_mps, flags);
+            const oa_q32_t north = oa_nmea_dec_q32(v->north_mps, flags);
+            if (!set_speed(al, oa_nmea_horizontal_speed_q32(east, north, flags), 3, OA_OBS_SPEED_PGRMV)) {
                 break; /* one vector: with an implausible speed none of it (the grade's up) is used */
             }
-            o->vel_east_mps = oa_nmea_dec_q32(v->east_mps, flags);
-            o->vel_north_mps = oa_nmea_dec_q32(v->north_mps, flags);
+            o->vel_east_mps = east;
+            o->vel_north_mps = north;
             o->have |= OA_OBS_HAVE_VEL_EN;
         }
         if (v->up_mps.present) {

@@ -164,14 +164,15 @@ int32_t oa_q32_to_q(oa_q32_t a, unsigned frac_bits, uint32_t *flags)
     return (int32_t)v;
 }
 
-uint32_t oa_isqrt64(uint64_t v)
+/* floor(sqrt(v)), and v - root^2 in *rem. Bounded: 32 iterations. */
+static uint32_t isqrt_rem(uint64_t v, uint64_t *rem)
 {
     uint64_t root = 0;
     uint64_t bit = (uint64_t)1 << 62;
     while (bit > v) {
         bit >>= 2;
     }
-    while (bit != 0) { /* at most 32 iterations */
+    while (bit != 0) { /* at most 32 iterations; v - root^2 stays in v */
         if (v >= root + bit) {
             v -= root + bit;
             root = (root >> 1) + bit;
@@ -180,10 +181,20 @@ uint32_t oa_isqrt64(uint64_t v)
         }
         bit >>= 2;
     }
+    *rem = v;
     return (uint32_t)root;
 }
 
-oa_q32_t oa_q32_sqrt(oa_q32_t a, uint32_t *flags)
+uint32_t oa_isqrt64(uint64_t v)
+{
+    uint64_t rem;
+    return isqrt_rem(v, &rem);
+}
+
+/* The square root as it has always been computed (the outputs depend on its last bit): two
+ * Newton steps. oa_q32_sqrt below gives the same number and calls this only where the
+ * cheaper way cannot tell the last bit. */
+static oa_q32_t sqrt_newton(oa_q32_t a, uint32_t *flags)
 {
     if (a < 0) {
         if (flags != 0) {
@@ -206,6 +217,47 @@ oa_q32_t oa_q32_sqrt(oa_q32_t a, uint32_t *flags)
         r = (int64_t)(((uint64_t)r + (uint64_t)q + 1u) >> 1);
     }
     return r;
+}
+
+/* sqrt_newton's number for every a, at a fraction of its cost (issue 16: two 128-bit divisions
+ * were 4 218 of the 5 273 instructions of an epoch's alignment). Below 1.0 it is
+ * floor(sqrt(a * 2^32)) = f. Above, its first step from isqrt64(a) << 16 (below the root by less
+ * than 2^16) overshoots by less than 2^15 / isqrt64(a) <= 1/2, so with the roundings it lands at
+ * r1 = f + d, d in 0..2; the second, r2 = (r1 + round(N / r1) + 1) / 2 with N = a * 2^32, is
+ * f + 1 exactly when 2N >= (2(f + 1 - d) - 1) * r1, that is 2 * (N - f^2) >= f + d - 2d^2, and f
+ * otherwise (never f + 2 or f - 1). So 2 * rem >= f gives f + 1 and 2 * rem < f - 64 gives f for
+ * any d up to 5; only in between (64 values in about 2f: one in 10^10 at road speeds) does d
+ * matter, and sqrt_newton itself answers. test_oa_fix compares the two on random values and on
+ * values built next to each threshold. */
+oa_q32_t oa_q32_sqrt(oa_q32_t a, uint32_t *flags)
+{
+    if (a < 0) {
+        return sqrt_newton(a, flags); /* flagged, 0 */
+    }
+    uint64_t rem = 0;
+    /* floor(sqrt(a * 2^32)): isqrt64(a) and its remainder, then the 16 root bits of the zero low
+     * word digit by digit (a root bit set when (rem << 2) >= (root << 2 | 1)); rem <= 2 * root
+     * throughout, root < 2^48 and rem < 2^49 at the end: 64 bits suffice */
+    uint64_t f = isqrt_rem((uint64_t)a, &rem);
+    for (unsigned k = 0; k < 16u; k++) {
+        const uint64_t trial = (f << 2) | 1u;
+        rem <<= 2;
+        f <<= 1;
+        if (rem >= trial) {
+            rem -= trial;
+            f |= 1u;
+        }
+    }
+    if (a < OA_Q32_ONE) {
+        return (oa_q32_t)f;
+    }
+    if (2u * rem >= f) {
+        return (oa_q32_t)(f + 1u);
+    }
+    if (2u * rem + 64u < f) {
+        return (oa_q32_t)f;
+    }
+    return sqrt_newton(a, flags);
 }
 
 /* ---- 128-bit ---- */

@@ -682,7 +682,25 @@ oa_q32_t oa_nmea_dec_q32(oa_nmea_dec_t d, uint32_t *flags)
     if (!d.present) {
         return 0;
     }
-    return oa_q32_from_decimal(d.value, d.scale, flags);
+    const uint64_t mag = d.value < 0 ? 0u - (uint64_t)d.value : (uint64_t)d.value;
+    if (mag > INT32_MAX || d.scale > 4u) {
+        return oa_q32_from_decimal(d.value, d.scale, flags); /* 128 bits, same rounding */
+    }
+    /* |value| * 2^32 / 10^scale in 32-bit steps (what fields of speed, course and altitude
+     * hold: below 2^31, at most 4 decimals): |value| = q * den + r, then r * 2^32 / den as two
+     * 16-bit digits (r < den <= 10^4 < 2^16, so each partial dividend fits 32 bits), rounded
+     * to nearest with halves away from zero as oa_q32_from_decimal; |value| < 2^31 keeps the
+     * result below 2^63, never saturated */
+    const uint32_t den = pow10_u32[d.scale];
+    const uint32_t m = (uint32_t)mag;
+    const uint32_t q = m / den;
+    const uint32_t r = m - q * den;
+    const uint32_t hi = (r << 16) / den;
+    const uint32_t r1 = (r << 16) - hi * den;
+    const uint32_t lo = (r1 << 16) / den;
+    const uint32_t r2 = (r1 << 16) - lo * den;
+    const uint64_t res = ((uint64_t)q << 32) + ((hi << 16) | lo) + (2u * r2 >= den ? 1u : 0u);
+    return d.value < 0 ? -(oa_q32_t)res : (oa_q32_t)res;
 }
 
 oa_q32_t oa_nmea_knots_to_mps_q32(oa_nmea_dec_t knots, uint32_t *flags)
@@ -705,10 +723,15 @@ oa_q32_t oa_nmea_kmh_to_mps_q32(oa_nmea_dec_t kmh, uint32_t *flags)
     return oa_i128_div64(num, 36 * pow10_of(kmh.scale), flags);
 }
 
+oa_q32_t oa_nmea_horizontal_speed_q32(oa_q32_t east_mps, oa_q32_t north_mps, uint32_t *flags)
+{
+    oa_q32_t sq = oa_q32_add(oa_q32_mul(east_mps, east_mps, flags), oa_q32_mul(north_mps, north_mps, flags), flags);
+    return oa_q32_sqrt(sq, flags);
+}
+
 oa_q32_t oa_nmea_pgrmv_speed_q32(const oa_nmea_pgrmv_t *v, uint32_t *flags)
 {
     oa_q32_t east = oa_nmea_dec_q32(v->east_mps, flags);
     oa_q32_t north = oa_nmea_dec_q32(v->north_mps, flags);
-    oa_q32_t sq = oa_q32_add(oa_q32_mul(east, east, flags), oa_q32_mul(north, north, flags), flags);
-    return oa_q32_sqrt(sq, flags);
+    return oa_nmea_horizontal_speed_q32(east, north, flags);
 }

@@ -202,4 +202,8 @@ oa_q32_t oa_nmea_kmh_to_mps_q32(oa_nmea_dec_t kmh, uint32_t *flags);
 /* PGRMV horizontal speed sqrt(E^2 + N^2), m/s Q32. */
 oa_q32_t oa_nmea_pgrmv_speed_q32(const oa_nmea_pgrmv_t *v, uint32_t *flags);
 
+/* The same from east and north already in Q32 (oa_nmea_dec_q32 of the fields): oa_align
+ * converts them once for both the speed and the vector. */
+oa_q32_t oa_nmea_horizontal_speed_q32(oa_q32_t east_mps, oa_q32_t north_mps, uint32_t *flags);
+
 #endif /* OA_NMEA_H */

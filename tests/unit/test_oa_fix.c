@@ -114,6 +114,110 @@ static void test_sqrt(void **state)
     assert_int_equal(oa_isqrt64(99), 9);
 }
 
+/* The square root as oa_fix computed it before issue 16 (two Newton steps on the 128-bit
+ * radicand, from the public helpers): the digit-by-digit oa_q32_sqrt must give its number,
+ * last bit included, since the outputs depend on it. */
+static oa_q32_t sqrt_before(oa_q32_t a, uint32_t *flags)
+{
+    if (a < 0) {
+        *flags |= OA_FIX_SATURATED;
+        return 0;
+    }
+    if (a < OA_Q32_ONE) {
+        return (oa_q32_t)oa_isqrt64((uint64_t)a << 32);
+    }
+    oa_i128_t radicand;
+    radicand.hi = a >> 32;
+    radicand.lo = (uint64_t)a << 32;
+    int64_t r = (int64_t)((uint64_t)oa_isqrt64((uint64_t)a) << 16);
+    for (unsigned i = 0; i < 2u; i++) {
+        int64_t q = oa_i128_div64(radicand, r, flags);
+        r = (int64_t)(((uint64_t)r + (uint64_t)q + 1u) >> 1);
+    }
+    return r;
+}
+
+static uint64_t rng_state = 0x2545F4914F6CDD1DULL;
+static uint64_t rng64(void)
+{
+    rng_state ^= rng_state << 13;
+    rng_state ^= rng_state >> 7;
+    rng_state ^= rng_state << 17;
+    return rng_state;
+}
+
+static void expect_sqrt_same(oa_q32_t a, unsigned *checked)
+{
+    uint32_t f_new = 0, f_old = 0;
+    oa_q32_t got = oa_q32_sqrt(a, &f_new);
+    oa_q32_t want = sqrt_before(a, &f_old);
+    if (got != want || f_new != f_old) {
+        print_message("oa_q32_sqrt(%lld) = %lld flags %u, before %lld flags %u\n", (long long)a, (long long)got,
+                      f_new, (long long)want, f_old);
+        fail();
+    }
+    (*checked)++;
+}
+
+static void test_sqrt_same_as_before(void **state)
+{
+    (void)state;
+    unsigned checked = 0;
+    for (oa_q32_t a = 0; a < (1 << 16); a++) { /* every small one */
+        expect_sqrt_same(a, &checked);
+    }
+    for (int64_t k = -70000; k < 70000; k++) { /* both sides of 1.0, where the method changes */
+        expect_sqrt_same(OA_Q32_ONE + k, &checked);
+    }
+    /* a = 2^34 m^2 + m: root f = 2^33 m, remainder 2^32 m, so 2 * rem == f exactly, the threshold
+     * between f and f + 1 */
+    for (int64_t m = 1; m < 20000; m++) {
+        const int64_t a = ((int64_t)1 << 34) * m * m + m;
+        for (int64_t k = -2; k <= 2; k++) {
+            expect_sqrt_same(a + k, &checked);
+        }
+    }
+    /* inside the window where the Newton result depends on its first step: 2 * rem == f - j,
+     * j = 1..70. With f = 2^33 m + h and rem = (f - j) / 2, a = (f^2 + rem) / 2^32 is an integer
+     * when h^2 + (h - j) / 2 == 0 mod 2^32; h = j + 2u gives 4u^2 + 4ju + j^2 + u == 0, whose
+     * derivative is odd, so u lifts bit by bit (Hensel), one solution per j */
+    unsigned window = 0;
+    for (uint32_t j = 1; j <= 70u; j++) {
+        uint32_t u = 0;
+        for (unsigned b = 0; b < 32u; b++) {
+            const uint32_t g = 4u * u * u + 4u * j * u + j * j + u; /* mod 2^32 */
+            if (((g >> b) & 1u) != 0u) {
+                u |= 1u << b;
+            }
+        }
+        const uint64_t h = (uint64_t)j + 2u * (uint64_t)u;
+        for (uint64_t m = 1; m < 3000u; m++) {
+            const unsigned __int128 f = ((unsigned __int128)m << 33) + h;
+            const unsigned __int128 n = f * f + (f - j) / 2u;
+            if ((n & 0xFFFFFFFFu) != 0u || (n >> 32) >= ((unsigned __int128)1 << 63)) {
+                continue;
+            }
+            expect_sqrt_same((oa_q32_t)(n >> 32), &checked);
+            window++;
+        }
+    }
+    assert_true(window > 100000u);
+    for (int64_t s = 65536; s < 65536 + 2000; s++) { /* just below perfect squares: the first step's worst start */
+        expect_sqrt_same(s * s - 1, &checked);
+        expect_sqrt_same(s * s, &checked);
+    }
+    /* random, log-uniform over 0 .. 2^63 - 1, and the road speeds' range (1..100 m/s squared) */
+    for (unsigned i = 0; i < 500000u; i++) {
+        const uint64_t r = rng64();
+        expect_sqrt_same((oa_q32_t)(r >> (1u + (unsigned)(rng64() % 63u))), &checked);
+        expect_sqrt_same((oa_q32_t)(OA_Q32_ONE + (int64_t)(r % (uint64_t)OA_Q32_FROM_INT(10000))), &checked);
+    }
+    expect_sqrt_same(OA_Q32_MAX, &checked);
+    expect_sqrt_same(-1, &checked);
+    expect_sqrt_same(OA_Q32_MIN, &checked);
+    print_message("oa_q32_sqrt: %u values, each the same as before (value and flags)\n", checked);
+}
+
 static void test_i128(void **state)
 {
     (void)state;
@@ -257,6 +361,7 @@ int main(void)
         cmocka_unit_test(test_clamp_abs),
         cmocka_unit_test(test_i128_mul_i64),
         cmocka_unit_test(test_i128_div128),
+        cmocka_unit_test(test_sqrt_same_as_before),
         cmocka_unit_test(test_i128_bit_length),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
