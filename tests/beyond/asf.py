@@ -8,12 +8,13 @@ calibration), each printed as
 with the velocity error of the thesis strategies with the nominal 3.92 beside the same run
 with the estimate used, and on comma2k19 the Table 4.1 sweep (assumed Asf 3.60..4.10,
 velocity error vs the car's CAN speed). The test asserts only that every case ran and
-printed: the figures are measurements, not tuned asserts."""
+printed; with --figures it writes them as JSON for the regression limits (beyond.limits,
+tests/score/limits.json)."""
 import argparse
 import os
 import sys
 
-from beyond_lib import printed, replay, run, target
+from beyond_lib import printed, save_figures, replay, run, target
 
 SWEEP = ["3.60", "3.65", "3.70", "3.75", "3.80", "3.85", "3.88", "3.90", "3.92", "3.94", "4.00", "4.05", "4.10"]
 
@@ -29,8 +30,11 @@ def main():
     ap.add_argument("--cli", required=True)
     ap.add_argument("--data", required=True)
     ap.add_argument("--work", required=True)
+    ap.add_argument("--figures", help="also write the targets as JSON here (the regression limits read it)")
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
+    if a.figures and os.path.exists(a.figures):
+        os.remove(a.figures)  # a failed run leaves none: never yesterday's figures
 
     # simulated: the estimate against the part's true Asf, and what using it changes
     for scen, strategies in (("car-highway", ("window", "limit-relearn")), ("car-level", ("window", "open-loop"))):
@@ -78,6 +82,7 @@ def main():
         used = need(replay(a, comma, "--strategy", s, "--asf-est", "use"), "v_err_rms_mps", comma)
         target(f"asf_use_comma2k19_{s.replace('-', '_')}_v_err_rms", f"{used:.3f}",
                f"<{errs[SWEEP.index('3.92')]:.3f}(nominal 3.92)", used < errs[SWEEP.index('3.92')], f"strategy={s}")
+    save_figures(a.figures)
     print(f"targets printed: {len(printed)}")
 
 

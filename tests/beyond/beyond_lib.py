@@ -2,13 +2,15 @@
 (a failing command ends the test with its stderr), replaying a log to its JSON, simulating a
 drive into the work directory, and printing one measured target as
     target name=... value=... goal=... met=yes|no [detail]
-(the count of printed targets is what the ctests assert)."""
+(the count of printed targets is what the ctests assert). save_figures() writes every printed
+target as JSON for the regression limits (tests/score/check_limits.py, tests/score/limits.json)."""
 import json
 import os
 import subprocess
 import sys
 
 printed = []
+records = []
 
 
 def run(*args):
@@ -34,3 +36,12 @@ def target(name, value, goal, met, detail=""):
         line += f" {detail}"
     print(line, flush=True)
     printed.append(name)
+    records.append({"name": name, "value": value, "goal": goal, "met": bool(met), "detail": detail})
+
+
+def save_figures(path):
+    """Every target printed so far, as a JSON list (name, value, goal, met, detail)."""
+    if path:
+        with open(path + ".tmp", "w") as f:
+            json.dump(records, f, indent=1)
+        os.replace(path + ".tmp", path)

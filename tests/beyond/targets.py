@@ -4,13 +4,14 @@ minute), replayed through the firmware core with `oneaxis replay --json`, and pr
     target name=... value=... goal=... met=yes|no [detail]
 "ours" is the best of the six thesis strategies with the beyond-the-thesis features switched
 on (gyro pitch compensation where the log has G records, else road grade from GPS); the
-thesis' own figure is the best of the six without them, from the same run. The test asserts only that every case ran and printed:
-the figures are measurements, not timed or tuned asserts."""
+thesis' own figure is the best of the six without them, from the same run. This test asserts only that every case ran and
+printed; with --figures it also writes them as JSON, which beyond.limits holds to the regression limits of
+tests/score/limits.json (a target met today must stay met; every figure within today's value plus a margin)."""
 import argparse
 import os
 import sys
 
-from beyond_lib import printed, replay, run, sim, target
+from beyond_lib import printed, save_figures, replay, run, sim, target
 
 STRATEGIES = ["window", "open-loop", "limit", "limit-nudge", "limit-relearn", "rls"]
 
@@ -31,8 +32,11 @@ def main():
     ap.add_argument("--cli", required=True)
     ap.add_argument("--data", required=True)
     ap.add_argument("--work", required=True)
+    ap.add_argument("--figures", help="also write the targets as JSON here (the regression limits read it)")
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
+    if a.figures and os.path.exists(a.figures):
+        os.remove(a.figures)  # a failed run leaves none: never yesterday's figures
 
     hw = sim(a, "highway.log", "car-highway", "--gyro")
     v, s = best(a, hw, "v_err_rms_mps", "off", "--gyro")
@@ -115,6 +119,7 @@ def main():
 
     profiles(a)
     vehicle_targets(a)
+    save_figures(a.figures)
     print(f"targets printed: {len(printed)}")
 
 

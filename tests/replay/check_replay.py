@@ -18,6 +18,11 @@ import sys
 import numpy as np
 import pynmea2
 
+# the regression limits of the accuracy figures (tests/score/limits.json, issue 17 item 5)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "score"))
+import check_limits  # noqa: E402
+LIMITS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "score", "limits.json")
+
 ASF, VREF, ZERO_G = 3.92, 5.0, 2.5
 
 
@@ -450,10 +455,14 @@ def car_highway(a):
         expect(k in j, f"JSON lacks {k}")
     expect(j["samples"] == 4000, f"samples {j['samples']}")
     expect(380 <= j["epochs"] <= 400, f"epochs {j['epochs']}")
-    # loose: the tilt steps (2.5 m/s^2) cost every strategy transients of several m/s
-    expect(j["v_err_rms_mps"] < 5.0, "speed error against truth above 5 m/s RMS")
+    # the tilt steps (2.5 m/s^2) cost every strategy transients of several m/s: what the default
+    # reaches today is the regression limit (limits.json), no longer a loose 5 m/s
     ol = replay_json(a, path, "--strategy", "open-loop")
     show("car-highway open-loop", ol)
+    ok = check_limits.check_value(LIMITS, "replay:car_highway_default_v_err_rms", j["v_err_rms_mps"])
+    ok &= check_limits.check_value(LIMITS, "replay:car_highway_default_v_err_max", j["v_err_max_mps"])
+    ok &= check_limits.check_value(LIMITS, "replay:car_highway_open_loop_v_err_rms", ol["v_err_rms_mps"])
+    expect(ok, "car-highway: a speed error beyond its regression limit (tests/score/limits.json)")
     expect(j["v_err_rms_mps"] < ol["v_err_rms_mps"], "the default strategy does no better than open loop")
     table = run(a.cli, "replay", path, "--quiet").stdout
     expect("velocity RSS vs GPS" in table and "speed error" in table, "summary table incomplete")

@@ -7,6 +7,8 @@ json:        the scorecard runs on both drives within 60 s; its JSON has every k
 robustness:  issue 13 item 4's assert (robustness, not accuracy): in every outage of every
              drive entry, no car speed below -0.5 m/s and no speed error beyond 3 sigma of the
              core's own sigma. Prints every outage that breaks it.
+The json check leaves the default scorecard in WORK/score.json and its text form (the target
+lines) in WORK/score.txt: score.limits holds them to tests/score/limits.json without a second run.
 """
 import argparse
 import json
@@ -39,7 +41,17 @@ def finite(v):
     return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
 
+def save(a, name, text):
+    path = os.path.join(a.work, name)
+    with open(path + ".tmp", "w") as f:
+        f.write(text)
+    os.replace(path + ".tmp", path)
+
+
 def check_json(a):
+    for name in ("score.json", "score.txt"):  # a failed run leaves none for score.limits
+        if os.path.exists(os.path.join(a.work, name)):
+            os.remove(os.path.join(a.work, name))
     out, wall = score(a, "--json")
     j = json.loads(out)
     entries = [(d["name"], d["gyro"]) for d in j["drives"]]
@@ -73,6 +85,8 @@ def check_json(a):
         fail(f"the scorecard took {wall:.1f} s (issue 13: <= 60 s)")
     plots = os.path.join(a.work, "plots")
     text, wall = score(a, "--out", plots)
+    save(a, "score.json", out)
+    save(a, "score.txt", text)
     targets = [l for l in text.splitlines() if l.startswith("target name=")]
     print("\n".join(targets))
     if len(targets) != 9:
