@@ -11,6 +11,19 @@ set(ONEAXIS_TARGET "host" CACHE STRING "host, cortex-m3 or cortex-m0")
 set_property(CACHE ONEAXIS_TARGET PROPERTY STRINGS host cortex-m3 cortex-m0)
 option(ONEAXIS_TESTS "Build the host test suite" ON)
 option(ONEAXIS_SANITIZE "Build host code with ASan and UBSan" OFF)
+# The board's options header (firmware/oa_config.h reads it first, through OA_OPTIONS_FILE):
+# the STM32 board's for cortex-m3, none (the defaults of oa_config.h and the modules) elsewhere.
+# The host-board preset sets it on a host build, to run the unit tests with the image's options.
+if(ONEAXIS_TARGET STREQUAL "cortex-m3")
+  set(ONEAXIS_OPTIONS_DEFAULT ${CMAKE_SOURCE_DIR}/hal/stm32f2/oa_board_options.h)
+else()
+  set(ONEAXIS_OPTIONS_DEFAULT "")
+endif()
+set(ONEAXIS_OPTIONS_HEADER "${ONEAXIS_OPTIONS_DEFAULT}" CACHE FILEPATH
+  "Options header read first by oa_config.h (empty: the defaults)")
+if(ONEAXIS_OPTIONS_HEADER AND NOT EXISTS "${ONEAXIS_OPTIONS_HEADER}")
+  message(FATAL_ERROR "ONEAXIS_OPTIONS_HEADER: no file ${ONEAXIS_OPTIONS_HEADER}")
+endif()
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)

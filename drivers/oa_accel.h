@@ -14,6 +14,13 @@
 #include "oa_config.h"
 #include "oa_fix.h"
 
+/* Tuning of this module (moved here from oa_config.h, issue 17): each has a default that a
+ * -D or the board's options header (OA_OPTIONS_FILE, read by oa_config.h above) overrides. */
+/* Accelerometer scale factor Asf, micro-(m/s^2 per volt): 3.92 m/s^2/V (2.5 V/g). */
+#ifndef OA_ASF_UMPS2_PER_V
+#define OA_ASF_UMPS2_PER_V 3920000
+#endif
+
 /* Part and ADC parameters, in integer micro-units so a config file needs no float. */
 typedef struct {
     uint8_t adc_bits;          /* ADC resolution, 8..16 (DAQCard-500 and STM32 ADC: 12) */

@@ -14,6 +14,11 @@ list(REMOVE_ITEM ONEAXIS_CORE_SOURCES ${ONEAXIS_BASE_SOURCES} ${ONEAXIS_APP_SOUR
 
 add_library(oa_base STATIC ${ONEAXIS_BASE_SOURCES})
 target_include_directories(oa_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The board's options header (ONEAXIS_OPTIONS_HEADER, top-level CMakeLists.txt): on oa_base,
+# the layer of oa_config.h, so every library above it, the images and the tests inherit it.
+if(ONEAXIS_OPTIONS_HEADER)
+  target_compile_definitions(oa_base PUBLIC "OA_OPTIONS_FILE=\"${ONEAXIS_OPTIONS_HEADER}\"")
+endif()
 
 add_library(oa_core STATIC ${ONEAXIS_CORE_SOURCES})
 target_link_libraries(oa_core PUBLIC oa_base)

@@ -41,6 +41,34 @@
 #include "oa_fix.h"
 #include "oa_nmea.h"
 
+/* Tuning of this module (moved here from oa_config.h, issue 17): each has a default that a
+ * -D or the board's options header (OA_OPTIONS_FILE, read by oa_config.h above) overrides. */
+/* Receiver velocity latency, ms (thesis 4.1 reads 2 s off its plot). */
+#ifndef OA_GPS_LATENCY_MS
+#define OA_GPS_LATENCY_MS 2000
+#endif
+
+/* GPS plausibility (oa_align, issue 14). A UTC second more than this many seconds ahead of
+ * the time the sample clock says has passed since the last epoch (or any step back) is held,
+ * not taken, until the next second confirms it: one bad time costs one epoch, a real step
+ * (receiver reset, a corrected clock) costs one epoch too. 2 s: the 1 Hz receiver's own
+ * step plus a second of jitter in when its lines arrive. */
+#ifndef OA_GPS_UTC_SLACK_S
+#define OA_GPS_UTC_SLACK_S 2
+#endif
+
+/* GPS plausibility (oa_align): the largest horizontal (and PGRMV vertical) speed taken, mm/s,
+ * and the largest speed change per second between two epochs taken, mm/s^2. 100 m/s is
+ * 360 km/h, above any car or ultralight this board is for (an ultralight's never-exceed
+ * speed is near 60 m/s); 15 m/s^2 is 1.5 g, above a car's emergency stop (~10 m/s^2) and
+ * an ultralight's horizontal manoeuvres, below a 20 m/s multipath spike in one second. */
+#ifndef OA_GPS_SPEED_MAX_MMPS
+#define OA_GPS_SPEED_MAX_MMPS 100000
+#endif
+#ifndef OA_GPS_ACCEL_MAX_MMPS2
+#define OA_GPS_ACCEL_MAX_MMPS2 15000
+#endif
+
 /* Bits of oa_gps_obs_t.have. */
 enum {
     OA_OBS_HAVE_SPEED = 1u << 0,  /* speed_mps */

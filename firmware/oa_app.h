@@ -45,6 +45,17 @@
 #include "oa_sentence.h"
 #include "oa_solution.h"
 
+/* Tuning of this module (moved here from oa_config.h, issue 17): each has a default that a
+ * -D or the board's options header (OA_OPTIONS_FILE, read by oa_config.h above) overrides. */
+/* Longest sample gap the app fills by holding the last acceleration, samples (10 s). */
+#ifndef OA_APP_GAP_FILL_MAX
+#define OA_APP_GAP_FILL_MAX 100
+#endif
+/* The scratch buffer takes each raw record line the app writes (oa_record_nmea: an NMEA line
+ * with its prefix); a smaller one would drop every recorded line as too long, silently. */
+_Static_assert(OA_APP_OUT_BUF_SIZE >= OA_RECORD_LINE_MAX,
+               "OA_APP_OUT_BUF_SIZE must hold OA_RECORD_LINE_MAX (24 + OA_NMEA_LINE_MAX + 1) bytes");
+
 struct oa_gps_obs; /* oa_align.h: one GPS epoch's velocity observation */
 
 /* One gyro record as its interrupt received it, with the sample index it belongs to. */

@@ -30,6 +30,46 @@
 #include "oa_err.h"
 #include "oa_fix.h"
 
+/* Tuning of this module (moved here from oa_config.h, issue 17): each has a default that a
+ * -D or the board's options header (OA_OPTIONS_FILE, read by oa_config.h above) overrides. */
+/* Memory of k, epochs (P / lambda with lambda = 1 - 1/memory). */
+#ifndef OA_ASF_MEMORY_EPOCHS
+#define OA_ASF_MEMORY_EPOCHS 300
+#endif
+/* 1 sigma of the per-epoch residual dz - u, mm/s (GPS speed noise of two epochs plus one
+ * second of sample noise; docs/estimation.md). */
+#ifndef OA_ASF_RESID_SIGMA_MMPS
+#define OA_ASF_RESID_SIGMA_MMPS 50
+#endif
+/* Prior 1 sigma of k (per mille) and of the bias (mm/s^2); bias random walk per epoch (mm/s^2). */
+#ifndef OA_ASF_INIT_SIGMA_K_PERMILLE
+#define OA_ASF_INIT_SIGMA_K_PERMILLE 100
+#endif
+#ifndef OA_ASF_INIT_SIGMA_BIAS_MMPS2
+#define OA_ASF_INIT_SIGMA_BIAS_MMPS2 1000
+#endif
+#ifndef OA_ASF_BIAS_WALK_MMPS2
+#define OA_ASF_BIAS_WALK_MMPS2 20
+#endif
+/* GPS speed change per second below which an epoch says nothing of k, mm/s^2. */
+#ifndef OA_ASF_EXCITATION_MIN_MMPS2
+#define OA_ASF_EXCITATION_MIN_MMPS2 200
+#endif
+/* Bias-jump gate, innovation sigmas; excited epochs and sigma of k (per mille) to report k;
+ * epochs farther apart than this (ticks) start a new pair. */
+#ifndef OA_ASF_GATE_SIGMAS
+#define OA_ASF_GATE_SIGMAS 5
+#endif
+#ifndef OA_ASF_MIN_UPDATES
+#define OA_ASF_MIN_UPDATES 20
+#endif
+#ifndef OA_ASF_REPORT_SIGMA_MAX_PERMILLE
+#define OA_ASF_REPORT_SIGMA_MAX_PERMILLE 50
+#endif
+#ifndef OA_ASF_MAX_GAP_TICKS
+#define OA_ASF_MAX_GAP_TICKS 30
+#endif
+
 /* Settings (oa_asf_default_config fills them from oa_config.h). */
 typedef struct {
     uint8_t sample_rate_hz;     /* samples per second, 1..100 */

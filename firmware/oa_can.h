@@ -32,6 +32,35 @@
 #include "oa_err.h"
 #include "oa_solution.h"
 
+/* Tuning of this module (moved here from oa_config.h, issue 17): each has a default that a
+ * -D or the board's options header (OA_OPTIONS_FILE, read by oa_config.h above) overrides. */
+/* First 11-bit CAN identifier of the output messages; they use base .. base+4. */
+#ifndef OA_CAN_BASE_ID
+#define OA_CAN_BASE_ID 0x300
+#endif
+
+/* Send J1939 PGN 65256 (Vehicle Direction/Speed) as well (0: off). */
+#ifndef OA_CAN_J1939_ENABLE
+#define OA_CAN_J1939_ENABLE 0
+#endif
+
+/* J1939 source address of this node (0..253) and the priority of its PGN 65256 frame. */
+#ifndef OA_CAN_J1939_SOURCE_ADDRESS
+#define OA_CAN_J1939_SOURCE_ADDRESS 0x80
+#endif
+#ifndef OA_CAN_J1939_PRIORITY
+#define OA_CAN_J1939_PRIORITY 6
+#endif
+#if OA_CAN_BASE_ID < 0 || OA_CAN_BASE_ID + 4 > 0x7FF
+#error "OA_CAN_BASE_ID .. OA_CAN_BASE_ID + 4 must be 11-bit identifiers (0..0x7FF)"
+#endif
+#if OA_CAN_J1939_SOURCE_ADDRESS < 0 || OA_CAN_J1939_SOURCE_ADDRESS > 253
+#error "OA_CAN_J1939_SOURCE_ADDRESS must be 0..253 (254 is the null address, 255 global)"
+#endif
+#if OA_CAN_J1939_PRIORITY < 0 || OA_CAN_J1939_PRIORITY > 7
+#error "OA_CAN_J1939_PRIORITY must be 0..7 (3 bits)"
+#endif
+
 /* A CAN frame as the encoders produce it and a HAL sends it. */
 typedef struct {
     uint32_t id;      /* 11-bit standard or 29-bit extended identifier */

@@ -22,6 +22,24 @@
 #include "oa_err.h"
 #include "oa_fix.h"
 
+/* Tuning of this module (moved here from oa_config.h, issue 17): each has a default that a
+ * -D or the board's options header (OA_OPTIONS_FILE, read by oa_config.h above) overrides. */
+/* Road grade from GPS: the smoother's shift (gain 2^-shift per epoch), the 3-D speed below
+ * which the grade is held (mm/s), the steepest plausible grade as sin x 1000, and the longest
+ * epoch gap for an altitude rate. */
+#ifndef OA_GRADE_SMOOTHING_SHIFT
+#define OA_GRADE_SMOOTHING_SHIFT 2
+#endif
+#ifndef OA_GRADE_MIN_SPEED_MMPS
+#define OA_GRADE_MIN_SPEED_MMPS 2000
+#endif
+#ifndef OA_GRADE_MAX_SIN_PERMILLE
+#define OA_GRADE_MAX_SIN_PERMILLE 300
+#endif
+#ifndef OA_GRADE_MAX_ALT_GAP_MS
+#define OA_GRADE_MAX_ALT_GAP_MS 2500
+#endif
+
 /* Where the vertical velocity comes from. */
 typedef enum {
     OA_GRADE_OFF,      /* no grade removal (the thesis' path) */

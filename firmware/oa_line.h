@@ -20,6 +20,13 @@
 #include "oa_config.h"
 #include "oa_err.h"
 
+/* Tuning of this module (moved here from oa_config.h, issue 17): each has a default that a
+ * -D or the board's options header (OA_OPTIONS_FILE, read by oa_config.h above) overrides. */
+/* Accept sentences without "*hh" checksum (0: reject and count). */
+#ifndef OA_NMEA_ALLOW_NO_CHECKSUM
+#define OA_NMEA_ALLOW_NO_CHECKSUM 0
+#endif
+
 /* Why a line was discarded; each has its own counter. */
 typedef enum {
     OA_LINE_REJ_NONE = 0,

@@ -27,6 +27,31 @@
 #include "oa_err.h"
 #include "oa_fix.h"
 
+/* Tuning of this module (moved here from oa_config.h, issue 17): each has a default that a
+ * -D or the board's options header (OA_OPTIONS_FILE, read by oa_config.h above) overrides. */
+/* Batch LS: longest span of one solve, ticks; older observations are left out. Bounds the
+ * integer moments (sum of k^4 < 2^46) so every product of the solver fits in 128 bits. */
+#ifndef OA_LS_SPAN_MAX_TICKS
+#define OA_LS_SPAN_MAX_TICKS 1023
+#endif
+
+/* Batch LS: iteration bound and convergence threshold |x_hat| <= eps, Q32 LSBs (thesis 3.1.2). */
+#ifndef OA_LS_MAX_ITERATIONS
+#define OA_LS_MAX_ITERATIONS 8
+#endif
+#ifndef OA_LS_EPSILON_Q32
+#define OA_LS_EPSILON_Q32 4
+#endif
+#if OA_LS_SPAN_MAX_TICKS > 1023
+#error "OA_LS_SPAN_MAX_TICKS above 1023 overflows the solver's 128-bit moments (sum of k^4 < 2^46)"
+#endif
+#if OA_LS_WINDOW_MAX_S * OA_SAMPLE_RATE_HZ > OA_LS_SPAN_MAX_TICKS
+#error "OA_LS_WINDOW_MAX_S at OA_SAMPLE_RATE_HZ is longer than one solve's span (OA_LS_SPAN_MAX_TICKS)"
+#endif
+#if OA_LS_MAX_ITERATIONS < 1
+#error "OA_LS_MAX_ITERATIONS must be at least 1"
+#endif
+
 /* Solver settings. */
 typedef struct {
     uint8_t states;          /* 2: [V0, b]; 3: [V0, b, bdot] */

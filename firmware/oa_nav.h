@@ -58,6 +58,53 @@
 #include "oa_solution.h"
 #include "oa_vkf.h"
 
+/* Tuning of this module (moved here from oa_config.h, issue 17): each has a default that a
+ * -D or the board's options header (OA_OPTIONS_FILE, read by oa_config.h above) overrides. */
+/* Default batch-LS window, s (thesis 4.3 picks 3 s). */
+#ifndef OA_LS_WINDOW_DEFAULT_S
+#define OA_LS_WINDOW_DEFAULT_S 3
+#endif
+#if OA_LS_WINDOW_DEFAULT_S < 1 || OA_LS_WINDOW_DEFAULT_S > OA_LS_WINDOW_MAX_S
+#error "OA_LS_WINDOW_DEFAULT_S must be 1..OA_LS_WINDOW_MAX_S (oa_nav_init would refuse the default)"
+#endif
+
+/* Navigation defaults: velocity-difference limit (mm/s) and bias nudge gain (per mille, 1/s). */
+#ifndef OA_NAV_LIMIT_MMPS
+#define OA_NAV_LIMIT_MMPS 1000
+#endif
+#ifndef OA_NAV_NUDGE_GAIN_PERMILLE
+#define OA_NAV_NUDGE_GAIN_PERMILLE 150
+#endif
+
+/* Navigation: bias 1 sigma above which BIAS_UNCONVERGED stays set, mm/s^2. */
+#ifndef OA_NAV_BIAS_SIGMA_MAX_MMPS2
+#define OA_NAV_BIAS_SIGMA_MAX_MMPS2 100
+#endif
+
+/* Innovation gate (oa_nav, off by default): a GPS speed whose difference from the INS speed
+ * at its tick passes gate_sigmas x sqrt(speed sigma^2 + GPS sigma^2), and the floor (mm/s),
+ * is rejected; after OA_NAV_GATE_MAX_REJECTS in a row the next one is taken, so a real
+ * change the estimator missed cannot lock GPS out. */
+#ifndef OA_NAV_GATE_FLOOR_MMPS
+#define OA_NAV_GATE_FLOOR_MMPS 2000
+#endif
+#ifndef OA_NAV_GATE_MAX_REJECTS
+#define OA_NAV_GATE_MAX_REJECTS 1
+#endif
+
+/* Zero-velocity updates (oa_nav, off by default): stationary when the samples of the last
+ * second spread by at most this much (mm/s^2, 1 sigma) and the last GPS speed (or, coasting,
+ * the INS speed) is at most OA_NAV_ZUPT_SPEED_MMPS; the speed is then 0 with this sigma. */
+#ifndef OA_NAV_ZUPT_ACCEL_SIGMA_MMPS2
+#define OA_NAV_ZUPT_ACCEL_SIGMA_MMPS2 50
+#endif
+#ifndef OA_NAV_ZUPT_SPEED_MMPS
+#define OA_NAV_ZUPT_SPEED_MMPS 300
+#endif
+#ifndef OA_NAV_ZUPT_SIGMA_MMPS
+#define OA_NAV_ZUPT_SIGMA_MMPS 20
+#endif
+
 typedef enum {
     OA_STRATEGY_WINDOW,
     OA_STRATEGY_OPEN_LOOP,

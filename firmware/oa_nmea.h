@@ -28,6 +28,13 @@
 #include "oa_err.h"
 #include "oa_fix.h"
 
+/* Tuning of this module (moved here from oa_config.h, issue 17): each has a default that a
+ * -D or the board's options header (OA_OPTIONS_FILE, read by oa_config.h above) overrides. */
+/* Longest numeric NMEA field, digits including leading zeros (10^15 fits int64 with room). */
+#ifndef OA_NMEA_FIELD_DIGITS_MAX
+#define OA_NMEA_FIELD_DIGITS_MAX 15
+#endif
+
 /* A decimal number as written: value / 10^scale. */
 typedef struct {
     int64_t value;

@@ -30,6 +30,26 @@
 #include "oa_err.h"
 #include "oa_fix.h"
 
+/* Tuning of this module (moved here from oa_config.h, issue 17): each has a default that a
+ * -D or the board's options header (OA_OPTIONS_FILE, read by oa_config.h above) overrides. */
+/* RLS: forgetting factor lambda, parts per million (0.8: a memory of ~5 epochs, so a 2.5 m/s^2 tilt step is tracked within seconds; docs/estimation.md compares 0.5-0.99). */
+#ifndef OA_RLS_LAMBDA_PPM
+#define OA_RLS_LAMBDA_PPM 800000
+#endif
+
+/* RLS: GPS velocity 1 sigma, mm/s (r = sigma^2, default (0.05 m/s)^2). */
+#ifndef OA_RLS_GPS_SIGMA_MMPS
+#define OA_RLS_GPS_SIGMA_MMPS 50
+#endif
+
+/* RLS: initial 1 sigma of speed (mm/s) and bias (mm/s^2). */
+#ifndef OA_RLS_INIT_SPEED_SIGMA_MMPS
+#define OA_RLS_INIT_SPEED_SIGMA_MMPS 1000
+#endif
+#ifndef OA_RLS_INIT_BIAS_SIGMA_MMPS2
+#define OA_RLS_INIT_BIAS_SIGMA_MMPS2 1000
+#endif
+
 /* Fraction bits of the covariance entries. */
 #define OA_RLS_COV_FRAC 56
 

@@ -28,6 +28,13 @@
 #include "oa_err.h"
 #include "oa_fix.h"
 
+/* Tuning of this module (moved here from oa_config.h, issue 17): each has a default that a
+ * -D or the board's options header (OA_OPTIONS_FILE, read by oa_config.h above) overrides. */
+/* Consecutive ADC codes at a rail (0 or full scale) before the sampler calls the sensor stuck. */
+#ifndef OA_SAMPLER_STUCK_SAMPLES
+#define OA_SAMPLER_STUCK_SAMPLES 10
+#endif
+
 /* What the ADC ISR pushes into the ring (the ring's element). */
 typedef struct {
     uint16_t code;  /* raw ADC code */

@@ -21,6 +21,24 @@
 #include "oa_err.h"
 #include "oa_solution.h"
 
+/* Tuning of this module (moved here from oa_config.h, issue 17): each has a default that a
+ * -D or the board's options header (OA_OPTIONS_FILE, read by oa_config.h above) overrides. */
+/* Output sentence ($POAX) rate, Hz, 1..OA_SAMPLE_RATE_HZ (docs/output.md). */
+#ifndef OA_SENTENCE_RATE_HZ
+#define OA_SENTENCE_RATE_HZ 10
+#endif
+
+/* Decimals of the sentence's distance field, 1..3 (2: centimetres). */
+#ifndef OA_SENTENCE_DISTANCE_DECIMALS
+#define OA_SENTENCE_DISTANCE_DECIMALS 2
+#endif
+#if OA_SENTENCE_RATE_HZ < 1 || OA_SENTENCE_RATE_HZ > OA_SAMPLE_RATE_HZ
+#error "OA_SENTENCE_RATE_HZ must be 1..OA_SAMPLE_RATE_HZ (at most one sentence per sample)"
+#endif
+#if OA_SENTENCE_DISTANCE_DECIMALS < 1 || OA_SENTENCE_DISTANCE_DECIMALS > 3
+#error "OA_SENTENCE_DISTANCE_DECIMALS must be 1..3"
+#endif
+
 /* Longest sentence this encoder writes, "$" to LF inclusive (every field at its widest). */
 #define OA_SENTENCE_MAX_LEN 79u
 

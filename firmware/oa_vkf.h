@@ -53,6 +53,116 @@
 #include "oa_err.h"
 #include "oa_fix.h"
 
+/* Tuning of this module (moved here from oa_config.h, issue 17): each has a default that a
+ * -D or the board's options header (OA_OPTIONS_FILE, read by oa_config.h above) overrides. */
+/* The vehicle filter (oa_vkf), the default estimator: GPS speed sigma (mm/s), initial
+ * sigmas of speed (mm/s), bias (mm/s^2) and scale error (ppm), the white acceleration noise of
+ * a sample (mm/s^2: vibration and the GPS grade's error), the random walks of bias
+ * (um/s^2 per sqrt(s)) and scale error (ppm per sqrt(s)), and the physical bounds of bias
+ * (mm/s^2: a MEMS offset plus a mount pitched 10 degrees) and scale error (ppm). Tuned on the
+ * real drives (docs/estimation.md). */
+#ifndef OA_VKF_GPS_SIGMA_MMPS
+#define OA_VKF_GPS_SIGMA_MMPS 200
+#endif
+#ifndef OA_VKF_INIT_SPEED_SIGMA_MMPS
+#define OA_VKF_INIT_SPEED_SIGMA_MMPS 1000
+#endif
+#ifndef OA_VKF_INIT_BIAS_SIGMA_MMPS2
+#define OA_VKF_INIT_BIAS_SIGMA_MMPS2 1000
+#endif
+#ifndef OA_VKF_INIT_SCALE_SIGMA_PPM
+#define OA_VKF_INIT_SCALE_SIGMA_PPM 50000
+#endif
+#ifndef OA_VKF_ACCEL_NOISE_MMPS2
+#define OA_VKF_ACCEL_NOISE_MMPS2 950
+#endif
+#ifndef OA_VKF_BIAS_WALK_UMPS2
+#define OA_VKF_BIAS_WALK_UMPS2 3000
+#endif
+#ifndef OA_VKF_SCALE_WALK_PPM
+#define OA_VKF_SCALE_WALK_PPM 1000
+#endif
+#ifndef OA_VKF_BIAS_MAX_MMPS2
+#define OA_VKF_BIAS_MAX_MMPS2 3000
+#endif
+/* The ultralight profile: bias bound and initial sigma (mm/s^2), and a faster bias walk (um/s^2
+ * per sqrt(s)): the thesis' flight showed its bias drifting 0.008 m/s^3 (Table 4.4). */
+#ifndef OA_VKF_ULTRALIGHT_BIAS_MAX_MMPS2
+#define OA_VKF_ULTRALIGHT_BIAS_MAX_MMPS2 8000
+#endif
+#ifndef OA_VKF_ULTRALIGHT_INIT_BIAS_SIGMA_MMPS2
+#define OA_VKF_ULTRALIGHT_INIT_BIAS_SIGMA_MMPS2 4000
+#endif
+#ifndef OA_VKF_ULTRALIGHT_BIAS_WALK_UMPS2
+#define OA_VKF_ULTRALIGHT_BIAS_WALK_UMPS2 30000
+#endif
+#ifndef OA_VKF_JUMP_SIGMAS
+#define OA_VKF_JUMP_SIGMAS 3
+#endif
+#ifndef OA_VKF_SCALE_MAX_PPM
+#define OA_VKF_SCALE_MAX_PPM 300000
+#endif
+/* Through an outage the vehicle filter's grade term decays to a level road with this time
+ * constant (s x 10; holding a hill's grade is worse than assuming level), and the speed sigma
+ * grows with this unknown grade (g sin(grade) 1 sigma, mm/s^2). */
+#ifndef OA_VKF_GRADE_DECAY_DS
+#define OA_VKF_GRADE_DECAY_DS 50
+#endif
+#ifndef OA_VKF_COAST_GRADE_SIGMA_MMPS2
+#define OA_VKF_COAST_GRADE_SIGMA_MMPS2 300
+#endif
+#if OA_VKF_GRADE_DECAY_DS < 1
+#error "OA_VKF_GRADE_DECAY_DS must be at least 1 (0.1 s)"
+#endif
+
+/* The vehicle filter's pitch states (a pitch-rate gyro, gyro_pitch on): the pitch and the gyro's
+ * bias join the filter (oa_vkf_t below), the gyro propagates the pitch and the GPS grade measures it.
+ * Initial sigmas of pitch (urad) and gyro bias (urad/s), their random walks (urad per sqrt(s):
+ * the gyro's angle noise and the body pitching it sees; urad/s per sqrt(s): the bias wander),
+ * the gyro bias bound (urad/s), the vertical velocity's 1 sigma for PGRMV up and for the GGA
+ * altitude rate (mm/s; the grade's sigma is it over the speed, at least 10 m/s), and the gate on
+ * a grade innovation (sigmas). Tuned on the real drives (docs/estimation.md). */
+#ifndef OA_VKF_INIT_PITCH_SIGMA_URAD
+#define OA_VKF_INIT_PITCH_SIGMA_URAD 50000
+#endif
+#ifndef OA_VKF_INIT_GYRO_BIAS_SIGMA_URADPS
+#define OA_VKF_INIT_GYRO_BIAS_SIGMA_URADPS 5000
+#endif
+#ifndef OA_VKF_PITCH_WALK_URAD
+#define OA_VKF_PITCH_WALK_URAD 10000
+#endif
+#ifndef OA_VKF_GYRO_BIAS_WALK_URADPS
+#define OA_VKF_GYRO_BIAS_WALK_URADPS 200
+#endif
+#ifndef OA_VKF_GYRO_BIAS_MAX_URADPS
+#define OA_VKF_GYRO_BIAS_MAX_URADPS 20000
+#endif
+#ifndef OA_VKF_GRADE_UP_SIGMA_MMPS
+#define OA_VKF_GRADE_UP_SIGMA_MMPS 50
+#endif
+#ifndef OA_VKF_GRADE_ALT_SIGMA_MMPS
+#define OA_VKF_GRADE_ALT_SIGMA_MMPS 1000
+#endif
+/* Standing still (the GPS speed below OA_VKF_STILL_SPEED_MMPS at both ends of an epoch): the
+ * pitch did not change, so the gyro's raw rate over the epoch is its bias, 1 sigma
+ * OA_VKF_STILL_RATE_SIGMA_URADPS (an idling engine's shake; a zero-rate update). */
+#ifndef OA_VKF_STILL_SPEED_MMPS
+#define OA_VKF_STILL_SPEED_MMPS 200
+#endif
+#ifndef OA_VKF_STILL_RATE_SIGMA_URADPS
+#define OA_VKF_STILL_RATE_SIGMA_URADPS 5000
+#endif
+/* With a gyro, the speed sigma through an outage still grows by an acceleration the gyro cannot
+ * see (mm/s^2, 1 sigma, in place of OA_VKF_COAST_GRADE_SIGMA_MMPS2): a turn's yaw leaking into a
+ * pitch axis mounted a degree off (rtklib-car's gyro: 2.5 %, so 90 degrees of turn tilt it 2.3
+ * degrees, 0.38 m/s^2) and the body's squat that the GPS grade never measured. */
+#ifndef OA_VKF_GYRO_UNSEEN_MMPS2
+#define OA_VKF_GYRO_UNSEEN_MMPS2 400
+#endif
+#ifndef OA_VKF_GRADE_GATE_SIGMAS
+#define OA_VKF_GRADE_GATE_SIGMAS 5
+#endif
+
 /* Fraction bits of the covariance entries. */
 #define OA_VKF_COV_FRAC 48
 

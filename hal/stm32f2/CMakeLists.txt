@@ -24,45 +24,14 @@ set(STM32_LDSCRIPT ${STM32_DIR}/stm32f205rf.ld)
 # computes from the call graphs (it fails the build's check otherwise).
 set(STM32_STACK_SIZE 2560 CACHE STRING "Main stack bytes of the STM32 image")
 
-# Board-level core options (oa_config.h), to fit the 8 KB RAM budget with the vehicle filter in:
-# - the vehicle filter (OA_WITH_VKF, STM32_WITH_VKF below; 0 builds it out for a smaller part);
-# - the GPS byte ring holds 256 bytes = 267 ms at 9600 baud, far more than the main loop's
-#   longest pass (an LS epoch, ~1.5 ms at 120 MHz), instead of 1024;
-# - the sample ring holds 8 samples (0.8 s at 10 Hz) instead of 32: the main loop takes a sample
-#   every pass and its longest pass is that ~1.5 ms epoch, so one slot is ever in use (the HIL
-#   image pushes one and polls until idle); 192 B of RAM;
-# - LS windows up to 10 s instead of 60 (thesis and board default: 3 s): the epoch ring (24 B
-#   per epoch) holds 11 epochs, 1.2 KB less (240 B less than the former 20 s). A solve uses only
-#   the newest window's epochs, so results equal the host's for any window the board accepts
-#   (oa_nav_init refuses a longer one: OA_ERR_INVAL).
-# - no scale-factor estimator (OA_WITH_ASF_EST 0): its history and state (680 B RAM, 2 KB
-#   flash) do not fit; oa_app_init refuses asf_est != 0 on the board (docs/firmware.md).
-# OA_DELAY_BUFFER_SAMPLES stays at the host's 64: an epoch is applied when the next second's
-# first sentence closes it, 10 ticks after it opened, so its GPS speed is latency (20) + 10 =
-# 30 ticks old, and 40 after one skipped second; 32 would reject that one where the host
-# accepts it (docs/firmware.md).
-# - the vehicle filter and the GPS grade it needs (STM32_WITH_VKF: OA_WITH_VKF, OA_WITH_GRADE),
-#   the board's default; the thesis' RLS strategy (OA_WITH_RLS 0) is built out to make room
-#   for them (2.5 KB; the other five thesis strategies stay). -DSTM32_WITH_VKF=0 builds the
-#   filter and grade out and RLS back in (the thesis' baseline is then the board's default).
-#   (RLS on the board: -DSTM32_WITH_VKF=0.)
-# - no pitch states in the vehicle filter (OA_WITH_VKF_PITCH 0): the board has no gyro input
-#   (hal/stm32f2 feeds no G records), and the raw-angle history is 512 B of RAM; oa_app_init
-#   refuses gyro_pitch with the vehicle filter on it.
-if(NOT DEFINED STM32_WITH_VKF)
-  set(STM32_WITH_VKF 1)
+# The board's core options (ring sizes, the longest LS window, the features built in or out)
+# are in oa_board_options.h here, which oa_config.h reads first: the top-level CMakeLists.txt
+# points ONEAXIS_OPTIONS_HEADER at it for cortex-m3. One knob stays a CMake variable:
+# -DSTM32_WITH_VKF=0 builds the vehicle filter and the GPS grade out and the thesis' RLS
+# strategy back in (oa_board_options.h derives OA_WITH_GRADE and OA_WITH_RLS from OA_WITH_VKF).
+if(DEFINED STM32_WITH_VKF AND NOT STM32_WITH_VKF)
+  target_compile_definitions(oa_base PUBLIC OA_WITH_VKF=0)
 endif()
-if(STM32_WITH_VKF)
-  set(STM32_WITH_RLS 0)
-else()
-  set(STM32_WITH_RLS 1)
-endif()
-set(STM32_CORE_OPTIONS OA_UART_RING_SIZE=256 OA_ADC_RING_SIZE=8 OA_LS_WINDOW_MAX_S=10
-  OA_WITH_DR=0 OA_WITH_LATENCY_EST=0 OA_WITH_ASF_EST=0 OA_WITH_VKF_PITCH=0)
-# On oa_base, the layer that holds oa_config.h: every library above it (core, drivers, app)
-# and the images inherit them.
-target_compile_definitions(oa_base PUBLIC ${STM32_CORE_OPTIONS} OA_WITH_VKF=${STM32_WITH_VKF}
-  OA_WITH_GRADE=${STM32_WITH_VKF} OA_WITH_RLS=${STM32_WITH_RLS})
 
 # -Os still runs the second instruction-scheduling pass, whose reordering lengthens register
 # lifetimes (more spills) for a pipeline with little to hide on the M3: ~60 B of the image.

@@ -6,6 +6,7 @@
 
 extern "C" {
 #include "oa_config.h"
+#include "oa_vkf.h" /* the filter's tuning defaults (OA_VKF_*) */
 }
 
 namespace ref {

@@ -45,7 +45,7 @@ tidy-stm32)
          hal/stm32f2/stm32_bxcan.c hal/stm32f2/stm32_iwdg.c hal/stm32f2/stm32_tim.c hal/stm32f2/stm32_usart.c)
   out=$(clang-tidy -quiet "${files[@]}" -- --target=thumbv7m-none-eabi -ffreestanding -nostdinc \
         -isystem "$(clang -print-resource-dir)/include" -std=c11 -Ihal/stm32f2 -Ifirmware -Idrivers \
-        -DOA_UART_RING_SIZE=256 2>&1) && rc=0 || rc=$?
+        -DOA_OPTIONS_FILE='"oa_board_options.h"' 2>&1) && rc=0 || rc=$?
   findings=$(printf '%s\n' "$out" | sed 's/\x1b\[[0-9;]*m//g' | grep -E ': (warning|error): ' | sort -u || true)
   [ -n "$findings" ] && printf '%s\n' "$findings"
   echo "clang-tidy stm32f2 (thumbv7m): files=${#files[@]} findings=$(printf '%s' "$findings" | grep -c . || true) rc=$rc"
