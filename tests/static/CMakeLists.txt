@@ -28,3 +28,10 @@ set_tests_properties(static.layers static.layers_self_test PROPERTIES LABELS sta
 add_test(NAME static.host_release_build
   COMMAND sh -c "cd '${CMAKE_SOURCE_DIR}' && cmake --preset host-release > '${CMAKE_BINARY_DIR}/host-release-build.log' 2>&1 && cmake --build --preset host-release --target oneaxis -j2 >> '${CMAKE_BINARY_DIR}/host-release-build.log' 2>&1 || { cat '${CMAKE_BINARY_DIR}/host-release-build.log'; exit 1; }")
 set_tests_properties(static.host_release_build PROPERTIES LABELS static TIMEOUT 600 PROCESSORS 2)
+
+# The options' compile-time checks (tests/static/options_checks.py): each bad value or
+# combination of oa_config.h's and the module headers' options fails the compile with the
+# option's name; the host defaults and the STM32 board's options header compile.
+add_test(NAME static.options_checks COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/options_checks.py
+  ${CMAKE_SOURCE_DIR} ${CMAKE_C_COMPILER})
+set_tests_properties(static.options_checks PROPERTIES LABELS static TIMEOUT 120)
