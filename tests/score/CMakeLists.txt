@@ -18,3 +18,8 @@ add_test(NAME score.limits COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}
 set_tests_properties(score.limits PROPERTIES LABELS "replay;limits" FIXTURES_REQUIRED score_figures)
 add_test(NAME score.robustness COMMAND ${SCORE} robustness)
 set_tests_properties(score.robustness PROPERTIES LABELS score)
+# The limits checker's own verdicts (a figure beyond its limit, a met target lost, a figure gone
+# or new: fail; better: pass with "improved"), on figures rebuilt from limits.json. Under 1 s.
+add_test(NAME limits.self_test COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_limits.py
+  --limits ${CMAKE_CURRENT_SOURCE_DIR}/limits.json --self-test)
+set_tests_properties(limits.self_test PROPERTIES LABELS "limits")

@@ -28,13 +28,17 @@ that improved it. Loosening a limit is the same command and needs its reason in 
 Usage:
   check_limits.py --limits limits.json --source beyond --figures FILE [--update]
   check_limits.py --limits limits.json --source score --score-dir DIR [--update]
+  check_limits.py --limits limits.json --self-test    (test limits.self_test: the checker
+        given today's figures passes, and fails each planted regression)
 """
 import argparse
 import json
 import math
 import os
 import re
+import subprocess
 import sys
+import tempfile
 
 TARGET_RE = re.compile(r"^target name=(\S+) value=(\S+) goal=(.*?) met=(yes|no)(?: |$)")
 SCORE_SUMMARY_KEYS = (("worst_mps", "lower"), ("median_mps", "lower"), ("within_2sigma", "higher"))
@@ -210,14 +214,85 @@ def save(path, entries):
     os.replace(path + ".tmp", path)
 
 
+def self_test(limits_path):
+    """Today's beyond figures rebuilt from the limits file pass; each planted change gets its
+    verdict (a figure worse than its limit, a met target lost, a figure gone, a new figure: fail;
+    a better figure: pass, 'improved')."""
+    lim = load(limits_path)
+    recs = {}
+    for fig, e in lim.items():
+        if not fig.startswith("beyond:"):
+            continue
+        name = fig.split(":", 1)[1]
+        base, _, end = name.rpartition(".")
+        if end in ("lo", "hi") and base:
+            r = recs.setdefault(base, {"name": base, "value": ["", ""], "goal": e["target"], "met": e["met"]})
+            r["value"][0 if end == "lo" else 1] = str(e["today"])
+        else:
+            recs[name] = {"name": name, "value": str(e["today"]), "goal": e["target"], "met": e["met"]}
+    for r in recs.values():
+        if isinstance(r["value"], list):
+            r["value"] = "..".join(r["value"])
+    met_lower = next(n for n, r in sorted(recs.items()) if r["met"] and r["goal"].startswith("<=")
+                     and lim["beyond:" + n]["better"] == "lower")
+    missed_lower = next(n for n, r in sorted(recs.items()) if not r["met"] and lim["beyond:" + n]["better"] == "lower")
+    higher = next(n for n, r in sorted(recs.items()) if lim.get("beyond:" + n, {}).get("better") == "higher")
+
+    def bump(name, factor=None, met=None, to=None):
+        out = {k: dict(v) for k, v in recs.items()}
+        if factor is not None:
+            out[name]["value"] = "%.6f" % (float(out[name]["value"]) * factor)
+        if to is not None:
+            out[name]["value"] = to
+        if met is not None:
+            out[name]["met"] = met
+        return out
+
+    lim_limit = {n: lim["beyond:" + n]["limit"] for n in (met_lower, missed_lower, higher)}
+    cases = [
+        ("today's figures", recs, True, None),
+        ("%s worse than its limit" % missed_lower, bump(missed_lower, to="%.6f" % (lim_limit[missed_lower] * 1.01 + 0.001)),
+         False, "REGRESSED"),
+        ("%s met target lost (value within the margin)" % met_lower, bump(met_lower, met=False), False, "LOST"),
+        ("%s below its limit" % higher, bump(higher, to="%.6f" % (lim_limit[higher] - 0.005)), False, "REGRESSED"),
+        ("%s better" % missed_lower, bump(missed_lower, factor=0.5), True, "improved"),
+        ("%s gone" % missed_lower, {k: v for k, v in recs.items() if k != missed_lower}, False, "no longer gives"),
+        ("a new figure", dict(recs, new_fig={"name": "new_fig", "value": "1.0", "goal": "report", "met": True}),
+         False, "no limit"),
+    ]
+    ok = True
+    with tempfile.TemporaryDirectory(prefix="oa-limits-self-") as tmp:
+        for what, figs, want_pass, want_text in cases:
+            path = os.path.join(tmp, "figures.json")
+            with open(path, "w") as f:
+                json.dump(list(figs.values()), f)
+            p = subprocess.run([sys.executable, os.path.abspath(__file__), "--limits", limits_path, "--source", "beyond",
+                                "--figures", path], capture_output=True, text=True)
+            passed = p.returncode == 0
+            good = passed == want_pass and (want_text is None or want_text in p.stdout)
+            print("limits: self-test: %-70s %s (%s)" % (what, "as expected" if good else "WRONG",
+                                                       "passes" if passed else "fails"))
+            if not good:
+                print(p.stdout[-2000:] + p.stderr[-2000:])
+            ok &= good
+    if not ok:
+        sys.exit("FAIL: the limits checker gave a wrong verdict")
+    print("limits: self-test OK")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--limits", required=True)
-    ap.add_argument("--source", required=True, choices=["beyond", "asf", "score"])
+    ap.add_argument("--source", choices=["beyond", "asf", "score"])
+    ap.add_argument("--self-test", action="store_true")
     ap.add_argument("--figures", help="beyond/asf: the JSON the targets script wrote")
     ap.add_argument("--score-dir", help="score: the folder with score.json and score.txt")
     ap.add_argument("--update", action="store_true", help="rewrite this source's limits from this run")
     a = ap.parse_args()
+    if a.self_test:
+        return self_test(a.limits)
+    if a.source is None:
+        ap.error("--source is required")
     if a.source == "score":
         figs = score_figures(a.score_dir)
     else:
