@@ -158,11 +158,19 @@ def main():
     moving[[0, -1]] = False
     x = (G * np.sin(grade))[moving]
     y = (meas - tb - dvdt)[moving]
-    slope, icpt = (np.polyfit(x, y, 1) if np.ptp(x) > 0.05 else (float("nan"), float(np.mean(y))))
-    out["accel_slope"] = float(slope)
-    out["accel_mean"] = float(np.mean(y - (x if np.ptp(x) > 0.05 else 0.0)))
-    out["accel_sd"] = float(np.std(y - (slope * x + icpt if np.ptp(x) > 0.05 else np.mean(y))))
-    out["grade_range"] = float(np.ptp(x))
+    if len(x) < 10:  # no moving samples with GPS velocity: nothing to measure (the C test fails it)
+        out["accel_slope"] = out["accel_mean"] = out["accel_sd"] = out["grade_range"] = float("nan")
+    elif np.ptp(x) > 0.05:
+        slope, icpt = np.polyfit(x, y, 1)
+        out["accel_slope"] = float(slope)
+        out["accel_mean"] = float(np.mean(y - x))
+        out["accel_sd"] = float(np.std(y - (slope * x + icpt)))
+        out["grade_range"] = float(np.ptp(x))
+    else:
+        out["accel_slope"] = float("nan")
+        out["accel_mean"] = float(np.mean(y))
+        out["accel_sd"] = float(np.std(y))
+        out["grade_range"] = float(np.ptp(x))
     for k, v in out.items():
         print(k, repr(float(v)))
 

@@ -397,12 +397,30 @@ static void options_measured(void **state)
     check_scenario(&o, 1, 0.1);
 }
 
+/* A receiver with a long latency (the log format allows up to 60 s): every second still has
+ * its fix, received latency later (the simulator once held at most 8 fixes in flight and
+ * stopped making fixes for good when a ninth was due). */
+static void long_latency(void **state)
+{
+    (void)state;
+    oa_sim_options_t o;
+    assert_int_equal(oa_sim_default_options(&o, "car-level"), 0);
+    o.gps_latency_s = 9.0;
+    check_scenario(&o, 0, 0.1);
+    o.gps_latency_s = 60.5; /* beyond what the log can say (M gps_latency_ms 0..60000) */
+    FILE *devnull = fopen("/dev/null", "w");
+    assert_int_equal(oa_sim_write(&o, devnull), -1);
+    o.gps_latency_s = -0.1;
+    assert_int_equal(oa_sim_write(&o, devnull), -1);
+    fclose(devnull);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(determinism),        cmocka_unit_test(cut_log), cmocka_unit_test(fix_sentences),
         cmocka_unit_test(rng),                cmocka_unit_test(scenarios_measured),
-        cmocka_unit_test(options_measured),
+        cmocka_unit_test(options_measured),   cmocka_unit_test(long_latency),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -17,6 +17,8 @@
 #define SIM_PI 3.14159265358979323846
 #define SIM_RATE_HZ 10
 #define SIM_SUBSTEPS 100 /* truth steps per sample: 1 kHz */
+#define SIM_LATENCY_MAX_S 60.0 /* the longest receiver latency a log can say (M gps_latency_ms 0..60000) */
+#define SIM_FIXES_IN_FLIGHT 64 /* fixes made but not yet received: one a second for the latency, and spare */
 
 const char *const oa_sim_scenarios[] = {"car-level", "car-tilt", "car-highway", "car-hilly", "ultralight", NULL};
 
@@ -365,7 +367,7 @@ int oa_sim_fix_sentences(const oa_sim_fix_t *fix, char s[3][OA_SIM_SENTENCE_MAX]
 int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
 {
     const scenario_t *sc = find_scenario(opt->scenario);
-    if (sc == NULL || opt->seconds <= 0.0) {
+    if (sc == NULL || opt->seconds <= 0.0 || !(opt->gps_latency_s >= 0.0 && opt->gps_latency_s <= SIM_LATENCY_MAX_S)) {
         return -1;
     }
     sim_rng_t rng, gps_rng, gyro_rng, bias_rng;
@@ -399,7 +401,7 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
     /* the receiver's fixes, pending until their sentences are received latency later */
     int next_fix = 0;
     int pending = 0;
-    truth_t fixes[8];
+    truth_t fixes[SIM_FIXES_IN_FLIGHT];
     for (uint32_t i = 0; i < nsamples; i++) {
         double t = i * dt;
         /* a fix's sentences arrive latency after it, just before the sample of that time */
@@ -408,7 +410,7 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
             memmove(fixes, fixes + 1, (size_t)(pending - 1) * sizeof fixes[0]);
             pending--;
         }
-        if (next_fix == (int)i / SIM_RATE_HZ && i % SIM_RATE_HZ == 0 && pending < 8) {
+        if (next_fix == (int)i / SIM_RATE_HZ && i % SIM_RATE_HZ == 0 && pending < SIM_FIXES_IN_FLIGHT) {
             fixes[pending].t = t;
             fixes[pending].speed = v;
             fixes[pending].dist = d;

@@ -26,7 +26,8 @@ typedef struct {
     int n_outages;
     double accel_noise_mps2;  /* white noise of the sensor, 1 sigma */
     double gps_vel_noise_mps; /* per-axis velocity noise of the receiver, 1 sigma */
-    double gps_latency_s;     /* velocity in a sentence received at t is the truth at t - latency */
+    double gps_latency_s;     /* velocity in a sentence received at t is the truth at t - latency; 0..60 s
+                               * (what M gps_latency_ms can say): oa_sim_write refuses others */
     double asf_true;          /* the part's true scale factor, m/s^2 per volt (3.92 nominal) */
     int write_truth;          /* T records */
     int write_gyro;           /* G records: the pitch-rate gyro's record before each sample */
