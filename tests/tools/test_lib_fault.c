@@ -720,6 +720,69 @@ static void reader(void **state)
     oa_fault_log_free(log);
 }
 
+/* A log of a 16-bit part: the rail is 2^16 - 1 (M accel adc_bits=16). A drive that starts just
+ * after midnight: time-back moves its UTC before midnight and its RMC date a day back. */
+static void rail_bits_and_day_back(void **state)
+{
+    (void)state;
+    const char *text = "#oneaxis-log 1\n0 M accel adc_bits=16 vref_v=5 zero_g_v=2.5 asf=3.9200\n"
+                       "0 A 0 30000\n100000 A 1 30001\n200000 A 2 30002\n";
+    oa_fault_log_t *log = oa_fault_log_parse(text, strlen(text), "16bit");
+    assert_non_null(log);
+    oa_fault_t f = {OA_FAULT_ADC_RAIL, 0.1, 0.1};
+    oa_fault_stats_t st;
+    memset(&st, 0, sizeof st);
+    oa_fault_apply(log, &f, 1, &st);
+    size_t len;
+    char *out = oa_fault_log_text(log, &len);
+    const char *want = "#oneaxis-log 1\n0 M accel adc_bits=16 vref_v=5 zero_g_v=2.5 asf=3.9200\n"
+                       "0 A 0 30000\n100000 A 1 65535\n200000 A 2 30002\n";
+    assert_int_equal(len, strlen(want));
+    assert_memory_equal(out, want, len);
+    assert_int_equal(st.adc_railed, 1);
+    free(out);
+    oa_fault_log_free(log);
+
+    oa_sim_options_t o;
+    assert_int_equal(oa_sim_default_options(&o, "car-level"), 0);
+    o.seconds = 20;
+    o.start_utc_s = 3.0; /* 00:00:03 on 14 May 2002 */
+    char *buf = NULL;
+    size_t blen = 0;
+    FILE *m = open_memstream(&buf, &blen);
+    assert_int_equal(oa_sim_write(&o, m), 0);
+    fclose(m);
+    recs_t in = split(buf, blen);
+    log = oa_fault_log_parse(buf, blen, "midnight");
+    assert_int_equal(oa_fault_parse("time-back:0:10", &f), 0);
+    memset(&st, 0, sizeof st);
+    oa_fault_apply(log, &f, 1, &st);
+    out = oa_fault_log_text(log, &len);
+    recs_t res = split(out, len);
+    assert_int_equal(res.n, in.n);
+    size_t before_midnight = 0;
+    for (size_t i = 0; i < in.n; i++) {
+        if (!is(&in.r[i], "RMC")) {
+            continue;
+        }
+        char din[16], dout[16];
+        field(in.r[i].body, 9, din, sizeof din);
+        field(res.r[i].body, 9, dout, sizeof dout);
+        assert_true(checksum_ok(res.r[i].body));
+        long u = utc_of(&in.r[i]);
+        assert_int_equal(utc_of(&res.r[i]), (u - 10 + 86400) % 86400);
+        assert_string_equal(din, "140502");
+        assert_string_equal(dout, u < 10 ? "130502" : "140502");
+        before_midnight += u < 10;
+    }
+    assert_true(before_midnight > 0);
+    free(res.r);
+    free(in.r);
+    free(out);
+    free(buf);
+    oa_fault_log_free(log);
+}
+
 static int write_base(void *ctx, FILE *f)
 {
     (void)ctx;
@@ -761,7 +824,7 @@ int main(void)
         cmocka_unit_test(spike),        cmocka_unit_test(time_back), cmocka_unit_test(midnight),
         cmocka_unit_test(adc_gap_dup_rail), cmocka_unit_test(corrupt), cmocka_unit_test(drop_lf),
         cmocka_unit_test(overrun),      cmocka_unit_test(parse_and_defaults), cmocka_unit_test(reader),
-        cmocka_unit_test(filter),
+        cmocka_unit_test(filter),       cmocka_unit_test(rail_bits_and_day_back),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

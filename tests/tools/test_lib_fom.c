@@ -168,6 +168,29 @@ static void against_gps(void **state)
     oa_fom_free(&f);
 }
 
+/* An epoch observed further back than the ring of OA_FOM_RING samples has no sample to be
+ * compared with (one-pass, bounded memory); one inside is compared. Speed 10 + 0.001 tick. */
+static void epoch_ring(void **state)
+{
+    (void)state;
+    oa_fom_t f;
+    oa_fom_result_t r;
+    oa_fom_init(&f, 10.0);
+    oa_fom_stream(&f);
+    const uint32_t n = OA_FOM_RING + 1000u;
+    for (uint32_t i = 0; i < n; i++) {
+        oa_fom_sample_t s = sample(i, 10.0 + 0.001 * i, i, 0.25, 1, 1);
+        oa_fom_add_sample(&f, &s);
+    }
+    oa_fom_add_epoch(&f, 500u, 0.0);            /* n - 500 > OA_FOM_RING samples ago: not compared */
+    oa_fom_add_epoch(&f, n - 10u, 10.0);         /* compared: error 0.001 (n - 10) */
+    oa_fom_finish(&f, &r);
+    assert_int_equal(r.epochs, 2);
+    NEAR(r.v_rss_mps, 0.001 * (n - 10u), 1e-9);
+    NEAR(r.pos_rss_m, 0.0, 1e-12);                 /* one epoch: no distance yet */
+    oa_fom_free(&f);
+}
+
 /* The figures start at the first sample with an epoch and a bias; the outage figures at the
  * first epoch. Samples 0-1 no epoch (not compared at all), 2-4 an epoch but no bias (outage
  * figures only), 5.. both. The outage 3..6 starts before the figures: its distance growth is
@@ -488,7 +511,7 @@ static void numpy_reference(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(hand_worked),  cmocka_unit_test(against_gps),   cmocka_unit_test(start_rules),
+        cmocka_unit_test(hand_worked),  cmocka_unit_test(against_gps),   cmocka_unit_test(epoch_ring),   cmocka_unit_test(start_rules),
         cmocka_unit_test(reference_speed), cmocka_unit_test(numpy_truth), cmocka_unit_test(numpy_reference),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
