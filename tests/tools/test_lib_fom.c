@@ -191,6 +191,33 @@ static void epoch_ring(void **state)
     oa_fom_free(&f);
 }
 
+/* A reference that stays away longer than OA_FOM_PENDING_MAX samples: the oldest waiting samples
+ * are given up and counted (unevaluated), the rest compared when it comes. A record at 0 s and
+ * one at 7000 s (10 -> 17 m/s), 70 000 samples at 10.5 + 0.0001 i m/s in between: the reference at
+ * sample i (0.1 i s) is 10 + 0.0001 i, so every compared error is the offset 0.5. */
+static void reference_late(void **state)
+{
+    (void)state;
+    oa_fom_t f;
+    oa_fom_result_t r;
+    oa_fom_init(&f, 10.0);
+    oa_fom_stream(&f);
+    const uint32_t n = 70000u;
+    oa_fom_add_ref(&f, 0u, 10.0);
+    for (uint32_t i = 0; i < n; i++) {
+        oa_fom_sample_t s = sample(i, 10.5 + 0.0001 * i, i, 1.0, 1, 1);
+        oa_fom_add_sample(&f, &s);
+    }
+    oa_fom_add_ref(&f, (uint64_t)n * 100000u, 17.0);
+    oa_fom_finish(&f, &r);
+    assert_int_equal(r.have_ref, 1);
+    assert_int_equal(r.unevaluated, n - OA_FOM_PENDING_MAX);
+    NEAR(r.v_err_rms_mps, 0.5, 1e-9);
+    NEAR(r.v_err_max_mps, 0.5, 1e-9);
+    NEAR(r.sigma1_cover, 1.0, 1e-12);
+    oa_fom_free(&f);
+}
+
 /* The figures start at the first sample with an epoch and a bias; the outage figures at the
  * first epoch. Samples 0-1 no epoch (not compared at all), 2-4 an epoch but no bias (outage
  * figures only), 5.. both. The outage 3..6 starts before the figures: its distance growth is
@@ -511,7 +538,7 @@ static void numpy_reference(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(hand_worked),  cmocka_unit_test(against_gps),   cmocka_unit_test(epoch_ring),   cmocka_unit_test(start_rules),
+        cmocka_unit_test(hand_worked),  cmocka_unit_test(against_gps),   cmocka_unit_test(epoch_ring),   cmocka_unit_test(reference_late),   cmocka_unit_test(start_rules),
         cmocka_unit_test(reference_speed), cmocka_unit_test(numpy_truth), cmocka_unit_test(numpy_reference),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
