@@ -620,6 +620,20 @@ static void drop_lf(void **state)
     print_message("drop-lf: %zu of %zu lines lost their CR LF (expected %.1f +- %.1f)\n", lost, lines, np, sd);
     assert_true(lost > 0 && fabs((double)lost - np) < 5.0 * sd);
     assert_int_equal(st.uart_bytes_hit, 2 * lost);
+    /* the seed picks the lines: the same again for seed 3, others for seed 4 */
+    oa_fault_stats_t st2;
+    recs_t again = inject("drop-lf:0:40", 3, &st2), other = inject("drop-lf:0:40", 4, &st2);
+    assert_int_equal(again.n, out.n);
+    for (size_t i = 0; i < out.n; i++) {
+        assert_true(same(&again.r[i], &out.r[i]));
+    }
+    int differs = other.n != out.n;
+    for (size_t i = 0; i < out.n && !differs; i++) {
+        differs = !same(&other.r[i], &out.r[i]);
+    }
+    assert_true(differs);
+    free(again.r);
+    free(other.r);
     free(out.r);
 }
 
