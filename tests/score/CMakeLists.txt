@@ -10,9 +10,9 @@ set(SCORE ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_score.py --cli $<T
 add_test(NAME score.json COMMAND ${SCORE} json)
 set_tests_properties(score.json PROPERTIES LABELS replay FIXTURES_SETUP score_figures)
 # score.limits (issue 17 item 5): the real-drive targets and the scorecard's summaries (worst,
-# median, within 2 sigma per drive and outage set) held to limits.json; it reads what score.json
-# left in its work folder (a ctest fixture), no second scorecard run. check_limits.py says how
-# to tighten a limit.
+# median, p90, distance worst and median, within 2 sigma per drive and outage set) held to
+# limits.json; it reads what score.json left in its work folder (a ctest fixture), no second
+# scorecard run. check_limits.py says how to tighten a limit.
 add_test(NAME score.limits COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_limits.py
   --limits ${CMAKE_CURRENT_SOURCE_DIR}/limits.json --source score --score-dir ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(score.limits PROPERTIES LABELS "replay;limits" FIXTURES_REQUIRED score_figures)

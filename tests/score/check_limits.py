@@ -6,7 +6,9 @@ The figures come from runs the suite already does, never a run of its own:
   beyond   tests/beyond/targets.py --figures FILE (test beyond.targets): the simulated targets
   asf      tests/beyond/asf.py --figures FILE (test beyond.asf): the scale-factor targets
   score    tests/score/check_score.py json (test score.json) leaves WORK/score.json and
-           WORK/score.txt: the real-drive target lines and the scorecard's summaries
+           WORK/score.txt: the real-drive target lines and the scorecard's summaries (per drive
+           entry and outage set: worst, median, p90 speed error; worst, median distance error;
+           within 2 sigma)
   replay   tests/replay/check_replay.py car_highway checks its own figures with check_value()
 
 The limits live in tests/score/limits.json, one figure a line:
@@ -41,7 +43,8 @@ import sys
 import tempfile
 
 TARGET_RE = re.compile(r"^target name=(\S+) value=(\S+) goal=(.*?) met=(yes|no)(?: |$)")
-SCORE_SUMMARY_KEYS = (("worst_mps", "lower"), ("median_mps", "lower"), ("within_2sigma", "higher"))
+SCORE_SUMMARY_KEYS = (("worst_mps", "lower"), ("median_mps", "lower"), ("p90_mps", "lower"), ("pos_worst_m", "lower"),
+                      ("pos_median_m", "lower"), ("within_2sigma", "higher"))
 
 
 # ---- the figures of a run ----------------------------------------------------------------------
@@ -98,7 +101,8 @@ def score_figures(score_dir):
         tag = f"{d['name']}_{'gyro' if d['gyro'] else 'nogyro'}"
         for set_name, summ in sorted(d["summary"].items()):
             for key, better in SCORE_SUMMARY_KEYS:
-                figs[f"score:{tag}_{set_name}_{key}"] = (float(summ[key]), better, "report", True)
+                v = summ.get(key)
+                figs[f"score:{tag}_{set_name}_{key}"] = ("null" if v is None else float(v), better, "report", True)
     return figs
 
 
