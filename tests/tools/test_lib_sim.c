@@ -415,12 +415,57 @@ static void long_latency(void **state)
     fclose(devnull);
 }
 
+/* The PPS edges and the gyro records, decoded here: a P record at each whole second the receiver
+ * has a fix (none in an outage), just before that second's sample; a G record before each sample,
+ * int16 big-endian 0.01 deg/s, status 0, the XOR of the three bytes. On the level road with no
+ * noise and a drift of 0.5 deg/s every record reads 50. */
+static void pps_and_gyro(void **state)
+{
+    (void)state;
+    oa_sim_options_t o;
+    assert_int_equal(oa_sim_default_options(&o, "car-level"), 0);
+    o.write_pps = 1;
+    o.write_gyro = 1;
+    o.gyro_noise_dps = 0.0;
+    o.gyro_bias_dps = 0.5;
+    o.outages[0] = (oa_sim_interval_t){30.0, 40.0};
+    o.n_outages = 1;
+    size_t len;
+    char *text = sim_text(&o, &len);
+    lines_t p = of_type(text, len, 'P'), g = of_type(text, len, 'G'), a = of_type(text, len, 'A');
+    assert_int_equal(p.n, 86 - 10);
+    for (size_t i = 0; i < p.n; i++) {
+        unsigned long long t = strtoull(p.line[i], NULL, 10);
+        assert_true(t % 1000000ull == 0 && !(t >= 30000000ull && t < 40000000ull));
+        /* the next record is the A record of that stamp (a G record first when there is one) */
+        char *next = p.line[i] + strlen(p.line[i]) + 1;
+        assert_true(strtoull(next, NULL, 10) == t);
+    }
+    assert_int_equal(g.n, a.n);
+    for (size_t i = 0; i < g.n; i++) {
+        unsigned long long t, ta;
+        unsigned idx, idx_a, code, b[4];
+        assert_int_equal(sscanf(g.line[i], "%llu G %u %2x%2x%2x%2x", &t, &idx, &b[0], &b[1], &b[2], &b[3]), 6);
+        assert_int_equal(sscanf(a.line[i], "%llu A %u %u", &ta, &idx_a, &code), 3);
+        assert_true(t == ta && idx == idx_a);
+        assert_int_equal(b[3], b[0] ^ b[1] ^ b[2]);
+        assert_int_equal(b[2], 0);
+        int16_t rate = (int16_t)(uint16_t)((b[0] << 8) | b[1]);
+        assert_int_equal(rate, 50);
+    }
+    lines_free(&p);
+    lines_free(&g);
+    lines_free(&a);
+    free(text);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(determinism),        cmocka_unit_test(cut_log), cmocka_unit_test(fix_sentences),
         cmocka_unit_test(rng),                cmocka_unit_test(scenarios_measured),
         cmocka_unit_test(options_measured),   cmocka_unit_test(long_latency),
+        cmocka_unit_test(pps_and_gyro),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
