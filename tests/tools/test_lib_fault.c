@@ -797,6 +797,33 @@ static void rail_bits_and_day_back(void **state)
     oa_fault_log_free(log);
 }
 
+/* Proprietary sentences are not the standard ones their last letters spell: Garmin's $PGRMC
+ * (configuration) is no RMC, so fix-lost, spike and time-back leave it alone. */
+static void proprietary_kept(void **state)
+{
+    (void)state;
+    const char *text = "#oneaxis-log 1\n0 A 0 2048\n"
+                       "1000000 N $PGRMC,A,218.8,100,6378137.000,298.257223563,0.000,0.000,0.000,A,3,1,1,4,30*4D\n"
+                       "1008000 N $GPRMC,000001,A,2259.8000,N,12013.1000,E,010.0,063.0,140502,003.1,W*64\n";
+    const char *kinds[] = {"fix-lost:0:5", "spike:0", "time-back:0:1"};
+    for (size_t k = 0; k < 3; k++) {
+        oa_fault_log_t *log = oa_fault_log_parse(text, strlen(text), "pgrmc");
+        assert_non_null(log);
+        oa_fault_t f;
+        assert_int_equal(oa_fault_parse(kinds[k], &f), 0);
+        oa_fault_stats_t st;
+        memset(&st, 0, sizeof st);
+        oa_fault_apply(log, &f, 1, &st);
+        size_t len;
+        char *out = oa_fault_log_text(log, &len);
+        assert_non_null(strstr(out, "1000000 N $PGRMC,A,218.8,100,6378137.000,298.257223563,0.000,0.000,0.000,A,3,1,1,4,30*4D\n"));
+        assert_int_equal(st.nmea_rewritten, 1); /* the RMC only */
+        assert_null(strstr(out, "$GPRMC,000001,A,2259.8000,N,12013.1000,E,010.0,063.0,140502,003.1,W*64"));
+        free(out);
+        oa_fault_log_free(log);
+    }
+}
+
 static int write_base(void *ctx, FILE *f)
 {
     (void)ctx;
@@ -839,6 +866,7 @@ int main(void)
         cmocka_unit_test(adc_gap_dup_rail), cmocka_unit_test(corrupt), cmocka_unit_test(drop_lf),
         cmocka_unit_test(overrun),      cmocka_unit_test(parse_and_defaults), cmocka_unit_test(reader),
         cmocka_unit_test(filter),       cmocka_unit_test(rail_bits_and_day_back),
+        cmocka_unit_test(proprietary_kept),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -295,7 +295,9 @@ static int sentence_is(const char *s, const char *type3)
     if (strncmp(s + 1, "PGRMV", 5) == 0) {
         return strcmp(type3, "RMV") == 0;
     }
-    return strlen(s) > 6 && strncmp(s + 3, type3, 3) == 0 && s[6] == ',';
+    /* a standard sentence: two talker letters, then the type; 'P' starts a proprietary address
+     * (Garmin's $PGRMC is its configuration, not an RMC) */
+    return s[1] != 'P' && strlen(s) > 6 && strncmp(s + 3, type3, 3) == 0 && s[6] == ',';
 }
 
 /* Split "$....*hh" into at most max fields (the '$' part is field 0); returns the count. */
