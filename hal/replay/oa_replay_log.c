@@ -6,6 +6,7 @@
 #include "oa_replay_log.h"
 
 #include <errno.h>
+#include <float.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -30,12 +31,14 @@ static int parse_u64(const char **p, uint64_t max, uint64_t *out)
 {
     const char *s = *p;
     uint64_t v = 0;
+    /* v * 10 + d <= max, tested without a division a digit (a replay reads ~4 of these a record) */
+    const uint64_t max_tens = max / 10u, max_units = max % 10u;
     if (*s < '0' || *s > '9') {
         return -1;
     }
     while (*s >= '0' && *s <= '9') {
         uint64_t d = (uint64_t)(*s - '0');
-        if (v > (max - d) / 10u) {
+        if (v > max_tens || (v == max_tens && d > max_units)) {
             return -1;
         }
         v = v * 10u + d;
@@ -77,6 +80,49 @@ static int parse_hex(const char *s, uint8_t *out, size_t cap, size_t *n)
     return 0;
 }
 
+/* Powers of ten that are exact doubles (10^22 is the last below 2^53 * 2^22). */
+static const double pow10_exact[16] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                       1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+
+/* The fast exact path of parse_double: "[+-]digits[.digits]" with at most 15 digits in all,
+ * ended by a space or the end. The digits make an integer m < 10^15 < 2^53 and 10^k (k <= 15)
+ * is exact, so m / 10^k is one correctly rounded IEEE division of two exact values: the double
+ * nearest the decimal, which is what glibc's strtod (correctly rounded) returns, -0 included.
+ * 1 and *out set, or 0 when the text is anything else (an exponent, more digits, no digit, a
+ * stray byte): the caller's strtod path then decides, so what is accepted or refused and every
+ * value stored are strtod's. This path exists for cost: the simulator's T records are ~12
+ * strtod calls' worth of a replay's reading (issue 16: strtod 80 M of 116 M instructions). */
+static int parse_decimal_fast(const char **p, double *out)
+{
+    const char *s = *p;
+    int neg = 0;
+    if (*s == '-' || *s == '+') {
+        neg = *s == '-';
+        s++;
+    }
+    uint64_t m = 0;
+    unsigned digits = 0, frac = 0;
+    while (*s >= '0' && *s <= '9') {
+        m = m * 10u + (uint64_t)(*s++ - '0');
+        digits++;
+    }
+    if (*s == '.') {
+        s++;
+        while (*s >= '0' && *s <= '9') {
+            m = m * 10u + (uint64_t)(*s++ - '0');
+            digits++;
+            frac++;
+        }
+    }
+    if (digits == 0 || digits > 15 || (*s != ' ' && *s != '\0')) {
+        return 0; /* past 15 digits m may have wrapped (unsigned: defined) and is not used */
+    }
+    double v = (double)m / pow10_exact[frac];
+    *out = neg ? -v : v;
+    *p = s;
+    return 1;
+}
+
 /* A decimal number of at most OA_REPLAY_VALUE_MAX in magnitude followed by a space or the
  * end; advances *p. Not inf or nan (strtod's words), not after white space: a T inf would
  * make every figure inf and the replay's JSON invalid. */
@@ -84,6 +130,18 @@ static int parse_double(const char **p, double *out)
 {
     char *end;
     const char c = **p;
+    double fast;
+#if FLT_EVAL_METHOD == 0 /* the division in double, not in a wider type rounded twice */
+    if (parse_decimal_fast(p, &fast)) {
+        if (fast > OA_REPLAY_VALUE_MAX || fast < -OA_REPLAY_VALUE_MAX) {
+            return -1;
+        }
+        *out = fast;
+        return 0;
+    }
+#else
+    (void)fast;
+#endif
     if (!((c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.')) {
         return -1;
     }
@@ -411,7 +469,20 @@ static int parse_record(oa_replay_log_t *log, char *s, oa_replay_rec_t *rec, uin
  * another control byte. Its 1-based column, or 0. */
 static size_t control_byte(const char *s, size_t n)
 {
-    for (size_t i = 0; i < n; i++) {
+    /* eight bytes at a time while none of them can be one (the usual case: every line of a
+     * valid log is scanned), then byte by byte for the column: a byte below 0x20 sets its
+     * high bit in w - 0x20.. (where its own high bit is clear), a 0x7f is a zero of w ^ 0x7f.. */
+    const uint64_t ones = 0x0101010101010101ull, highs = 0x8080808080808080ull;
+    size_t i = 0;
+    for (; i + 8u <= n; i += 8u) {
+        uint64_t w;
+        memcpy(&w, s + i, sizeof w);
+        const uint64_t del = w ^ (0x7fu * ones);
+        if ((((w - 0x20u * ones) & ~w) | ((del - ones) & ~del)) & highs) {
+            break;
+        }
+    }
+    for (; i < n; i++) {
         unsigned char c = (unsigned char)s[i];
         if (c < 0x20u || c == 0x7fu) {
             return i + 1;

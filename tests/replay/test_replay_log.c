@@ -323,6 +323,70 @@ static void test_record_roundtrip(void **state)
     oa_replay_log_close(&log);
 }
 
+/* The reader's fast decimal path (digits -> integer / 10^k) against strtod, bit for bit, on
+ * every form a T or R value takes: the simulator's %.4f, few and many digits (16 and more go
+ * to strtod), signs, -0, leading zeros, "5." and ".5", exponents; and what strtod refuses
+ * stays refused. The values are the same doubles, so every figure of a replay is too. */
+static void test_decimal_fast_path_is_strtod(void **state)
+{
+    (void)state;
+    static const char *const fixed[] = {"0", "-0", "+0", "-0.0000", "0.0000", "5.", ".5", "-.5", "+.5", "007.250",
+                                        "123456789012345", "1234567890123456", "0.1", "0.3", "2.675", "1e3",
+                                        "-1.5E-3", "999999999.9999", "1000000000", "-1000000000", "0.000000000000001",
+                                        "0.0000000000000001", "33.3333", "1.0000000000000002"};
+    char text[256];
+    uint64_t rng = 0x2545F4914F6CDD1Dull;
+    for (unsigned i = 0; i < 20000u + sizeof fixed / sizeof fixed[0]; i++) {
+        char num[64];
+        if (i < sizeof fixed / sizeof fixed[0]) {
+            snprintf(num, sizeof num, "%s", fixed[i]);
+        } else {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            /* 1..18 digits with the point anywhere (or none), either sign */
+            unsigned nd = 1u + (unsigned)(rng % 18u), point = (unsigned)((rng >> 8) % (nd + 2u));
+            size_t k = 0;
+            if ((rng >> 16) & 1u) {
+                num[k++] = '-';
+            }
+            uint64_t d = rng >> 20;
+            for (unsigned j = 0; j < nd; j++) {
+                if (j == point) {
+                    num[k++] = '.';
+                }
+                num[k++] = (char)('0' + (int)(d % 10u));
+                d = d / 10u + (uint64_t)j * 7u;
+            }
+            num[k] = '\0';
+        }
+        char *end;
+        double want = strtod(num, &end);
+        int ok = *end == '\0' && end != num && want <= 1e9 && want >= -1e9;
+        snprintf(text, sizeof text, "#oneaxis-log 1\n0 T %s 0 %s\n0 R %s\n", num, num, num);
+        oa_replay_log_t log;
+        oa_replay_rec_t rec;
+        assert_int_equal(oa_replay_log_open_mem(&log, "mem.log", text, strlen(text), 0), 0);
+        int rc = oa_replay_log_next(&log, &rec);
+        if (!ok) {
+            if (rc != -1) {
+                fail_msg("'%s' read as %.17g, strtod refuses it or it is beyond 1e9", num, rec.speed_mps);
+            }
+            oa_replay_log_close(&log);
+            continue;
+        }
+        assert_int_equal(rc, 1);
+        if (memcmp(&rec.speed_mps, &want, sizeof want) != 0 || memcmp(&rec.bias_mps2, &want, sizeof want) != 0) {
+            fail_msg("'%s': the reader %.17g, strtod %.17g", num, rec.speed_mps, want);
+        }
+        assert_int_equal(oa_replay_log_next(&log, &rec), 1);
+        if (memcmp(&rec.speed_mps, &want, sizeof want) != 0) {
+            fail_msg("R '%s': the reader %.17g, strtod %.17g", num, rec.speed_mps, want);
+        }
+        oa_replay_log_close(&log);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -336,6 +400,7 @@ int main(void)
         cmocka_unit_test(test_missing_file),
         cmocka_unit_test(test_clock_order_and_outage),
         cmocka_unit_test(test_record_roundtrip),
+        cmocka_unit_test(test_decimal_fast_path_is_strtod),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
