@@ -5,7 +5,7 @@
 
 #include <string.h>
 
-static const char hex_digits[] = "0123456789ABCDEF";
+#include "oa_checksum.h"
 
 void oa_garmin_default_config(oa_garmin_config_t *cfg)
 {
@@ -25,18 +25,11 @@ oa_err_t oa_garmin_sentence(const char *body, char *buf, size_t size, size_t *le
     if (buf == NULL || need + 1u > size) {
         return OA_ERR_FULL;
     }
-    uint8_t sum = 0;
-    for (size_t i = 0; i < body_len; i++) {
-        sum ^= (uint8_t)body[i];
-    }
     buf[0] = '$';
     memcpy(buf + 1, body, body_len);
-    buf[body_len + 1u] = '*';
-    buf[body_len + 2u] = hex_digits[sum >> 4];
-    buf[body_len + 3u] = hex_digits[sum & 0x0Fu];
-    buf[body_len + 4u] = '\r';
-    buf[body_len + 5u] = '\n';
-    buf[need] = '\0';
+    /* the checksum, CR LF and the NUL: the one sentence finisher (base), which cannot refuse
+     * here (the '$' is written and size was checked) */
+    (void)oa_checksum_finish(buf, body_len + 1u, size, true);
     return OA_OK;
 }
 

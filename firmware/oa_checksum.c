@@ -14,3 +14,24 @@ uint8_t oa_checksum_nmea(const char *data, size_t len)
     }
     return sum;
 }
+
+size_t oa_checksum_finish(char *buf, size_t len, size_t cap, bool crlf)
+{
+    static const char hex_digits[] = "0123456789ABCDEF";
+    const size_t total = len + (crlf ? 5u : 3u);
+    /* total < cap leaves the NUL its byte (len indexes a buffer of cap bytes: no wrap) */
+    if (buf == NULL || len == 0u || total >= cap || buf[0] != '$') {
+        return 0;
+    }
+    const uint8_t sum = oa_checksum_nmea(buf + 1, len - 1u);
+    char *p = buf + len;
+    *p++ = '*';
+    *p++ = hex_digits[sum >> 4];
+    *p++ = hex_digits[sum & 0x0Fu];
+    if (crlf) {
+        *p++ = '\r';
+        *p++ = '\n';
+    }
+    *p = '\0';
+    return total;
+}

@@ -22,6 +22,7 @@
 #include "lib_args.h"
 #include "lib_npy.h"
 #include "lib_sim.h"
+#include "oa_checksum.h"
 #include "oa_line.h"
 #include "oa_replay_log.h"
 
@@ -407,18 +408,18 @@ static int comma_body(const char *dir, const char *pl, double latency_ms, const 
         uint64_t t_us = (uint64_t)llround(dt * 1e6);
         snprintf(s, sizeof s, "$GPGGA,%02d%02d%02d.00,%s,%s,1,10,0.9,%.1f,M,-32.0,M,,", tm.tm_hour, tm.tm_min,
                  tm.tm_sec, lat, lon, g[4]);
-        oa_sim_nmea_finish(s, sizeof s);
+        (void)oa_checksum_finish(s, strlen(s), sizeof s, false);
         add_line(&l, t_us, "N %s", s);
         snprintf(s, sizeof s, "$GPRMC,%02d%02d%02d.00,A,%s,%s,%.2f,%.1f,%02d%02d%02d,,,A", tm.tm_hour, tm.tm_min,
                  tm.tm_sec, lat, lon, speed / 0.514444, fmod(g[5] + 360.0, 360.0), tm.tm_mday, tm.tm_mon + 1,
                  tm.tm_year % 100);
-        oa_sim_nmea_finish(s, sizeof s);
+        (void)oa_checksum_finish(s, strlen(s), sizeof s, false);
         add_line(&l, t_us + 2000u, "N %s", s);
         /* Garmin-style east/north velocity from speed and bearing; the up field stays empty: the
          * u-blox stream has no vertical velocity, and a 0.00 would claim a level road (the
          * core's grade then falls back to the GGA altitude rate) */
         snprintf(s, sizeof s, "$PGRMV,%.2f,%.2f,", speed * sin(bearing), speed * cos(bearing));
-        oa_sim_nmea_finish(s, sizeof s);
+        (void)oa_checksum_finish(s, strlen(s), sizeof s, false);
         add_line(&l, t_us + 4000u, "N %s", s);
         epochs++;
     }

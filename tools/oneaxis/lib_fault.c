@@ -12,6 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "oa_checksum.h"
+
 #define FAULT_UART_BYTES_PER_S 480.0 /* 4800 baud, 8N1: what --seconds means for an overrun */
 #define FAULT_SPIKE_MPS 20.0
 #define FAULT_KNOTS_PER_MPS (3600.0 / 1852.0)
@@ -334,11 +336,7 @@ static void join_fields(char **body, char fields[][32], int n)
         memcpy(out + len, fields[i], l);
         len += l;
     }
-    unsigned char sum = 0;
-    for (size_t i = 1; i < len; i++) {
-        sum ^= (unsigned char)out[i];
-    }
-    snprintf(out + len, sizeof out - len, "*%02X", sum);
+    (void)oa_checksum_finish(out, len, sizeof out, false); /* room for it was kept above */
     char *copy = strdup(out);
     if (copy != NULL) {
         *body = copy; /* the caller frees the original with the old list */

@@ -13,6 +13,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "oa_checksum.h"
+
 #define SIM_G 9.80665
 #define SIM_PI 3.14159265358979323846
 #define SIM_RATE_HZ 10
@@ -208,19 +210,11 @@ int oa_sim_default_options(oa_sim_options_t *opt, const char *scenario)
 }
 
 /* ---- NMEA ---- */
-unsigned oa_sim_nmea_checksum(const char *body)
+/* a sentence of s[k] ends in "*HH" from the base's one sentence finisher (oa_checksum.h);
+ * OA_SIM_SENTENCE_MAX holds the longest with room to spare */
+static void finish(char *sentence, size_t cap)
 {
-    unsigned c = 0;
-    for (; *body != '\0' && *body != '*'; body++) {
-        c ^= (unsigned char)*body;
-    }
-    return c;
-}
-
-void oa_sim_nmea_finish(char *sentence, size_t cap)
-{
-    size_t n = strlen(sentence);
-    snprintf(sentence + n, cap - n, "*%02X", oa_sim_nmea_checksum(sentence + 1));
+    (void)oa_checksum_finish(sentence, strlen(sentence), cap, false);
 }
 
 static void fmt_latlon(char *buf, size_t cap, double deg, int lon)
@@ -346,19 +340,19 @@ int oa_sim_fix_sentences(const oa_sim_fix_t *fix, char s[3][OA_SIM_SENTENCE_MAX]
     } else {
         snprintf(s[0], cap, "$GPGGA,%02d%02d%02d,,,,,0,00,,,M,,M,,", hh, mm, ss);
     }
-    oa_sim_nmea_finish(s[0], cap);
+    finish(s[0], cap);
     if (fix->valid) {
         snprintf(s[1], cap, "$GPRMC,%02d%02d%02d,A,%s,%s,%05.1f,%05.1f,%s,003.1,W", hh, mm, ss, lat, lon,
                  gspeed / 0.514444, gcourse, fix->date_ddmmyy);
     } else {
         snprintf(s[1], cap, "$GPRMC,%02d%02d%02d,V,,,,,,,%s,003.1,W", hh, mm, ss, fix->date_ddmmyy);
     }
-    oa_sim_nmea_finish(s[1], cap);
+    finish(s[1], cap);
     if (!fix->valid) {
         return 2;
     }
     snprintf(s[2], cap, "$PGRMV,%.1f,%.1f,%.1f", fix->ve_mps, fix->vn_mps, fix->vu_mps);
-    oa_sim_nmea_finish(s[2], cap);
+    finish(s[2], cap);
     return 3;
 }
 

@@ -79,10 +79,5 @@ typedef struct {
 int oa_sim_fix_sentences(const oa_sim_fix_t *fix, char s[3][OA_SIM_SENTENCE_MAX]);
 extern const uint32_t oa_sim_fix_offsets_us[3];
 
-/* NMEA checksum of the characters between '$' and '*' (exposed for the importers). */
-unsigned oa_sim_nmea_checksum(const char *body);
-
-/* Append "*hh" to a sentence "$...". */
-void oa_sim_nmea_finish(char *sentence, size_t cap);
 
 #endif /* LIB_SIM_H */
