@@ -150,9 +150,63 @@ static void test_uart_line(void **state)
     assert_int_equal(rec.lines_written, 2);
 }
 
+/* The explicit-time lines the host's writers use (tools/oneaxis/lib_log): exact text, the hex
+ * spellings, the format's limits (N up to 160 characters, U 1..256 bytes), whole or nothing. */
+static void test_explicit_time_lines(void **state)
+{
+    (void)state;
+    char buf[OA_RECORD_UART_LINE_MAX + 8];
+    size_t n = oa_record_line_adc(18446744073709551615ull, 7, 4095, buf, sizeof buf);
+    assert_int_equal(n, strlen("18446744073709551615 A 7 4095\n"));
+    assert_memory_equal(buf, "18446744073709551615 A 7 4095\n", n);
+    const uint8_t gyro[OA_RECORD_GYRO_BYTES] = {0xff, 0x9c, 0x00, 0x63};
+    n = oa_record_line_gyro(100000, 1, gyro, OA_RECORD_HEX_UPPER, buf, sizeof buf);
+    assert_memory_equal(buf, "100000 G 1 FF9C0063\n", n);
+    n = oa_record_line_gyro(100000, 1, gyro, OA_RECORD_HEX_LOWER, buf, sizeof buf);
+    assert_memory_equal(buf, "100000 G 1 ff9c0063\n", n);
+    const uint8_t raw[3] = {0x00, 0x0d, 0xab};
+    n = oa_record_line_uart(5, raw, 3, OA_RECORD_HEX_UPPER, buf, sizeof buf);
+    assert_memory_equal(buf, "5 U 000DAB\n", n);
+    assert_int_equal(n, strlen("5 U 000DAB\n"));
+    assert_int_equal(oa_record_line_uart(5, raw, 0, OA_RECORD_HEX_LOWER, buf, sizeof buf), 0);
+    uint8_t big[OA_RECORD_UART_MAX + 1];
+    memset(big, 0x41, sizeof big);
+    assert_int_equal(oa_record_line_uart(5, big, OA_RECORD_UART_MAX, OA_RECORD_HEX_LOWER, buf, sizeof buf),
+                     4u + 2u * OA_RECORD_UART_MAX + 1u);
+    assert_int_equal(oa_record_line_uart(5, big, OA_RECORD_UART_MAX + 1u, OA_RECORD_HEX_LOWER, buf, sizeof buf), 0);
+    n = oa_record_line_pps(2000000, buf, sizeof buf);
+    assert_memory_equal(buf, "2000000 P\n", n);
+    assert_int_equal(n, 10);
+    n = oa_record_line_prefix(42, 'T', buf, sizeof buf);
+    assert_memory_equal(buf, "42 T ", n);
+    assert_int_equal(n, 5);
+
+    /* N: the format's 160 characters (longer than the board's own lines), printable only */
+    char s[OA_RECORD_NMEA_MAX + 2];
+    memset(s, 'x', sizeof s);
+    s[0] = '$';
+    assert_int_equal(oa_record_line_nmea(9, s, OA_RECORD_NMEA_MAX, buf, sizeof buf), 4u + OA_RECORD_NMEA_MAX + 1u);
+    assert_int_equal(buf[4u + OA_RECORD_NMEA_MAX], '\n');
+    assert_int_equal(oa_record_line_nmea(9, s, OA_RECORD_NMEA_MAX + 1u, buf, sizeof buf), 0);
+    s[3] = '\r';
+    assert_int_equal(oa_record_line_nmea(9, s, 10, buf, sizeof buf), 0);
+    assert_int_equal(oa_record_line_nmea(9, s, 0, buf, sizeof buf), 0);
+    assert_int_equal(oa_record_line_nmea(9, "$A", 2, NULL, 64), 0);
+
+    /* whole or nothing: one byte short writes nothing */
+    memset(buf, '#', sizeof buf);
+    assert_int_equal(oa_record_line_nmea(9, "$AB", 3, buf, 7), 0); /* "9 N $AB\n" is 8 */
+    assert_int_equal(buf[0], '#');
+    assert_int_equal(oa_record_line_nmea(9, "$AB", 3, buf, 8), 8);
+    assert_int_equal(oa_record_line_adc(0, 0, 0, buf, 5), 0);
+    assert_int_equal(oa_record_line_adc(0, 0, 0, buf, 8), 8);
+    assert_int_equal(oa_record_line_pps(0, buf, 3), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_explicit_time_lines),
         cmocka_unit_test(test_config_range),
         cmocka_unit_test(test_header_and_adc_lines),
         cmocka_unit_test(test_nmea_line),

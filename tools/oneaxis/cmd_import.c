@@ -20,6 +20,7 @@
 #include <time.h>
 
 #include "lib_args.h"
+#include "lib_log.h"
 #include "lib_npy.h"
 #include "lib_sim.h"
 #include "oa_checksum.h"
@@ -81,7 +82,7 @@ static unsigned accel_code(const sensor_t *m, double mps2, unsigned *clamped)
 typedef struct {
     uint64_t t_us;
     uint32_t seq; /* input order, to keep ties stable */
-    char *text;   /* the record after the time stamp */
+    char *text;   /* the whole record line, LF included: lib_log's */
 } line_t;
 
 typedef struct {
@@ -89,19 +90,13 @@ typedef struct {
     size_t n, cap;
 } lines_t;
 
-static void add_line(lines_t *l, uint64_t t_us, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void add_line(lines_t *l, uint64_t t_us, const char *fmt, ...)
+/* One record line from the log writer (lib_log.h), len bytes, stamped t_us. A line the writer
+ * refused (len 0: a field outside the format) is a bug here, and is said, not left out. */
+static void add_rec(lines_t *l, uint64_t t_us, const char *line, size_t len)
 {
-    /* the longest record: a U of 162 bytes (a 160-character line and CR LF), 2 + 324
-     * characters; a longer one would be a bug here, and is said, not cut silently */
-    char buf[512];
-    va_list ap;
-    va_start(ap, fmt);
-    int n = vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    if (n < 0 || (size_t)n >= sizeof buf) {
-        fprintf(stderr, "oneaxis import: internal error: a record of %d characters (at most %zu)\n", n,
-                sizeof buf - 1);
+    if (len == 0) {
+        fprintf(stderr, "oneaxis import: internal error: a record outside the log format (docs/log-format.md) at "
+                        "%llu us\n", (unsigned long long)t_us);
         exit(1);
     }
     if (l->n == l->cap) {
@@ -114,7 +109,11 @@ static void add_line(lines_t *l, uint64_t t_us, const char *fmt, ...)
     }
     l->v[l->n].t_us = t_us;
     l->v[l->n].seq = (uint32_t)l->n;
-    l->v[l->n].text = strdup(buf);
+    l->v[l->n].text = strdup(line);
+    if (l->v[l->n].text == NULL) {
+        fprintf(stderr, "oneaxis import: out of memory\n");
+        exit(1);
+    }
     l->n++;
 }
 
@@ -139,13 +138,14 @@ static int write_lines(lines_t *l, const char *header_comment, const char *outpa
         free(l->v);
         return 1;
     }
-    fprintf(out, "#oneaxis-log 1\n# %s\n", header_comment);
+    char head[OA_LOG_LINE_MAX];
+    int bad = oa_log_put(out, head, oa_log_header(head, header_comment), "oneaxis import") != 0;
     for (size_t i = 0; i < l->n; i++) {
-        fprintf(out, "%llu %s\n", (unsigned long long)l->v[i].t_us, l->v[i].text);
+        fputs(l->v[i].text, out);
         free(l->v[i].text);
     }
     free(l->v);
-    int bad = ferror(out);
+    bad |= ferror(out);
     if (out != stdout) {
         bad |= fclose(out) != 0;
     }
@@ -170,8 +170,11 @@ static void add_gyro(lines_t *l, uint64_t t_us, uint32_t index, double rate_dps,
     } else {
         raw = lround(x);
     }
-    unsigned u = (unsigned)(raw & 0xffff), b0 = u >> 8, b1 = u & 0xffu;
-    add_line(l, t_us, "G %u %02X%02X00%02X", (unsigned)index, b0, b1, b0 ^ b1);
+    unsigned u = (unsigned)(raw & 0xffff);
+    const uint8_t rec[OA_RECORD_GYRO_BYTES] = {(uint8_t)(u >> 8), (uint8_t)(u & 0xffu), 0u,
+                                               (uint8_t)((u >> 8) ^ (u & 0xffu))};
+    char line[OA_LOG_LINE_MAX];
+    add_rec(l, t_us, line, oa_log_gyro(line, t_us, index, rec, OA_RECORD_HEX_UPPER));
 }
 
 /* ---- comma2k19 ---- */
@@ -322,11 +325,12 @@ static int comma_body(const char *dir, const char *pl, double latency_ms, const 
         }
     }
     lines_t l = {0};
-    add_line(&l, 0, "M source comma2k19 %s", dir);
-    add_line(&l, 0, "M sample_rate_hz %d", RATE_HZ);
-    add_line(&l, 0, "M gps_latency_ms %.0f", latency_ms);
-    add_line(&l, 0, "M accel adc_bits=12 vref_v=5 zero_g_v=2.5 asf=3.92 (forward axis, 104 Hz averaged to 10 Hz)");
-    add_line(&l, 0, "M reference CAN speed (processed_log/CAN/speed)");
+    char line[OA_LOG_LINE_MAX]; /* one record from the log writer, copied by add_rec */
+    add_rec(&l, 0, line, oa_log_meta(line, 0, "source comma2k19 %s", dir));
+    add_rec(&l, 0, line, oa_log_meta(line, 0, "sample_rate_hz %d", RATE_HZ));
+    add_rec(&l, 0, line, oa_log_meta(line, 0, "gps_latency_ms %.0f", latency_ms));
+    add_rec(&l, 0, line, oa_log_meta(line, 0, "accel adc_bits=12 vref_v=5 zero_g_v=2.5 asf=3.92 (forward axis, 104 Hz averaged to 10 Hz)"));
+    add_rec(&l, 0, line, oa_log_meta(line, 0, "reference CAN speed (processed_log/CAN/speed)"));
     /* accelerometer: the mean of each 0.1 s bin, stamped at the bin's end (when the board's
      * averaging ADC would deliver it) */
     size_t j = 0;
@@ -373,8 +377,8 @@ static int comma_body(const char *dir, const char *pl, double latency_ms, const 
         if (have_gyro && n_pitch > 0) {
             add_gyro(&l, (uint64_t)llround((bin + 0.1) * 1e6), index, sum_pitch / n_pitch * 180.0 / PI, &clamped);
         }
-        add_line(&l, (uint64_t)llround((bin + 0.1) * 1e6), "A %u %u", (unsigned)index,
-                 accel_code(&board_sensor, sum / n, &clamped));
+        const uint64_t t_bin_us = (uint64_t)llround((bin + 0.1) * 1e6);
+        add_rec(&l, t_bin_us, line, oa_log_adc(line, t_bin_us, index, accel_code(&board_sensor, sum / n, &clamped)));
         index = (uint32_t)llround((bin + 0.1) * RATE_HZ);
     }
     /* GNSS: one fix per UTC second (u-blox at 10 Hz; keep the one on the second). A row the
@@ -409,18 +413,18 @@ static int comma_body(const char *dir, const char *pl, double latency_ms, const 
         snprintf(s, sizeof s, "$GPGGA,%02d%02d%02d.00,%s,%s,1,10,0.9,%.1f,M,-32.0,M,,", tm.tm_hour, tm.tm_min,
                  tm.tm_sec, lat, lon, g[4]);
         (void)oa_checksum_finish(s, strlen(s), sizeof s, false);
-        add_line(&l, t_us, "N %s", s);
+        add_rec(&l, t_us, line, oa_log_nmea(line, t_us, s));
         snprintf(s, sizeof s, "$GPRMC,%02d%02d%02d.00,A,%s,%s,%.2f,%.1f,%02d%02d%02d,,,A", tm.tm_hour, tm.tm_min,
                  tm.tm_sec, lat, lon, speed / 0.514444, fmod(g[5] + 360.0, 360.0), tm.tm_mday, tm.tm_mon + 1,
                  tm.tm_year % 100);
         (void)oa_checksum_finish(s, strlen(s), sizeof s, false);
-        add_line(&l, t_us + 2000u, "N %s", s);
+        add_rec(&l, t_us + 2000u, line, oa_log_nmea(line, t_us + 2000u, s));
         /* Garmin-style east/north velocity from speed and bearing; the up field stays empty: the
          * u-blox stream has no vertical velocity, and a 0.00 would claim a level road (the
          * core's grade then falls back to the GGA altitude rate) */
         snprintf(s, sizeof s, "$PGRMV,%.2f,%.2f,", speed * sin(bearing), speed * cos(bearing));
         (void)oa_checksum_finish(s, strlen(s), sizeof s, false);
-        add_line(&l, t_us + 4000u, "N %s", s);
+        add_rec(&l, t_us + 4000u, line, oa_log_nmea(line, t_us + 4000u, s));
         epochs++;
     }
     /* CAN speed: a reference, so a NaN, a speed beyond 500 m/s or a time outside the log is
@@ -429,7 +433,8 @@ static int comma_body(const char *dir, const char *pl, double latency_ms, const 
     for (size_t i = 0; i < ct.rows; i++) {
         double t = ct.data[i] - t0, v = cv.data[i * cv.cols];
         if (t >= 0 && t <= IMPORT_MAX_SPAN_S && isfinite(v) && fabs(v) <= 500.0) {
-            add_line(&l, (uint64_t)llround(t * 1e6), "R %.4f", v);
+            const uint64_t t_ref_us = (uint64_t)llround(t * 1e6);
+            add_rec(&l, t_ref_us, line, oa_log_ref(line, t_ref_us, v));
             cans++;
         } else {
             can_bad++;
@@ -810,6 +815,7 @@ static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, nmea_c
         return -1;
     }
     char buf[512];
+    char line[OA_LOG_LINE_MAX]; /* one record from the log writer, copied by add_rec */
     size_t len, whole;
     double utc0 = NAN, epoch_utc = NAN, prev_utc = NAN, day = 0;
     double pending_utc = NAN, pending_day = 0; /* a jumped time waiting for the next to confirm it */
@@ -931,18 +937,17 @@ static int add_nmea_file(lines_t *l, const nmea_csv_opts_t *o, double t0, nmea_c
             c->too_late++; /* days of midnights (or a file of many days): beyond what one import covers */
             continue;
         }
+        const uint64_t t_line_us = (uint64_t)llround(t * 1e6);
         if (printable) {
-            add_line(l, (uint64_t)llround(t * 1e6), "N %s", buf);
+            add_rec(l, t_line_us, line, oa_log_nmea(line, t_line_us, buf));
         } else {
             /* binary noise in a line: kept as the raw bytes it was (U record: the whole line, a
              * NUL too, and CR LF), so the core's line reader meets it as the board's would */
-            char hex[2 * (OA_REPLAY_NMEA_MAX + 2) + 1];
-            size_t k = 0;
-            for (size_t b = 0; b < len; b++) {
-                k += (size_t)snprintf(hex + k, sizeof hex - k, "%02x", (unsigned char)buf[b]);
-            }
-            snprintf(hex + k, sizeof hex - k, "0d0a");
-            add_line(l, (uint64_t)llround(t * 1e6), "U %s", hex);
+            uint8_t raw[OA_REPLAY_NMEA_MAX + 2];
+            memcpy(raw, buf, len); /* len <= OA_REPLAY_NMEA_MAX: longer lines were dropped above */
+            raw[len] = '\r';
+            raw[len + 1] = '\n';
+            add_rec(l, t_line_us, line, oa_log_uart(line, t_line_us, raw, len + 2, OA_RECORD_HEX_LOWER));
             c->raw_lines++;
         }
         c->kept++;
@@ -1035,8 +1040,10 @@ static int add_gnss_csv(lines_t *l, const nmea_csv_opts_t *o, double t0, unsigne
         oa_sim_fix_t fix = {utc, 1, x[0], x[1], x[2], 10, x[4], x[3], x[5], o->date_ddmmyy};
         char s[3][OA_SIM_SENTENCE_MAX];
         int n = oa_sim_fix_sentences(&fix, s);
+        char line[OA_LOG_LINE_MAX];
         for (int k = 0; k < n; k++) {
-            add_line(l, (uint64_t)llround(t_log * 1e6) + oa_sim_fix_offsets_us[k], "N %s", s[k]);
+            const uint64_t t_k_us = (uint64_t)llround(t_log * 1e6) + oa_sim_fix_offsets_us[k];
+            add_rec(l, t_k_us, line, oa_log_nmea(line, t_k_us, s[k]));
         }
         (*epochs)++;
     }
@@ -1087,14 +1094,15 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
     }
     const double t0 = acc.t[0]; /* log time 0: the first accelerometer row */
     lines_t l = {0};
-    add_line(&l, 0, "M source nmea-csv %s + %s", o->nmea ? o->nmea : o->gnss_csv, o->accel_csv);
-    add_line(&l, 0, "M sample_rate_hz %d", RATE_HZ);
+    char line[OA_LOG_LINE_MAX]; /* one record from the log writer, copied by add_rec */
+    add_rec(&l, 0, line, oa_log_meta(line, 0, "source nmea-csv %s + %s", o->nmea ? o->nmea : o->gnss_csv, o->accel_csv));
+    add_rec(&l, 0, line, oa_log_meta(line, 0, "sample_rate_hz %d", RATE_HZ));
     if (o->have_latency) {
-        add_line(&l, 0, "M gps_latency_ms %.0f", o->latency_ms);
+        add_rec(&l, 0, line, oa_log_meta(line, 0, "gps_latency_ms %.0f", o->latency_ms));
     }
-    add_line(&l, 0, "M accel adc_bits=%d vref_v=%g zero_g_v=%g asf=%.4f (%s, column %s, 0.1 s bin means)",
+    add_rec(&l, 0, line, oa_log_meta(line, 0, "accel adc_bits=%d vref_v=%g zero_g_v=%g asf=%.4f (%s, column %s, 0.1 s bin means)",
              o->sensor.adc_bits, o->sensor.vref_v, o->sensor.zero_v, o->sensor.asf_mps2_per_v, o->accel_csv,
-             o->accel_col);
+             o->accel_col));
     nmea_counts_t nc = {0};
     unsigned kept = 0, gaps = 0, gnss_before = 0, gnss_bad = 0;
     size_t gnss_first_bad = 0;
@@ -1138,8 +1146,8 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
             }
         }
         double v = a * o->accel_scale;
-        add_line(&l, t_us, "A %u %u", (unsigned)index,
-                 o->volts ? volts_code(&o->sensor, v, &clamped) : accel_code(&o->sensor, v, &clamped));
+        add_rec(&l, t_us, line,
+                oa_log_adc(line, t_us, index, o->volts ? volts_code(&o->sensor, v, &clamped) : accel_code(&o->sensor, v, &clamped)));
     }
     unsigned refs = 0, ref_before = 0, ref_bad = 0;
     for (size_t i = 0; rc == 0 && o->ref_csv && i < ref.n; i++) {
@@ -1157,7 +1165,8 @@ static int import_nmea_csv(const nmea_csv_opts_t *o)
             ref_bad++; /* not a vehicle's speed (or inf): an "R inf" would stop the replay */
             continue;
         }
-        add_line(&l, (uint64_t)llround((ref.t[i] - t0) * 1e6), "R %.4f", speed);
+        const uint64_t t_ref_us = (uint64_t)llround((ref.t[i] - t0) * 1e6);
+        add_rec(&l, t_ref_us, line, oa_log_ref(line, t_ref_us, speed));
         refs++;
     }
     if (rc == 0) {

@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "lib_log.h"
 #include "oa_checksum.h"
 
 #define SIM_G 9.80665
@@ -265,8 +266,8 @@ static void sim_date_ddmmyy(char *out, size_t cap, long days)
     snprintf(out, cap, "%02u%02u%02u", (unsigned)d % 100u, (unsigned)m % 100u, (unsigned)(y % 100));
 }
 
-static void write_epoch(const scenario_t *sc, const oa_sim_options_t *opt, sim_rng_t *rng, FILE *out,
-                        double fix_t, const truth_t *tr, double rx_t)
+static int write_epoch(const scenario_t *sc, const oa_sim_options_t *opt, sim_rng_t *rng, FILE *out,
+                       double fix_t, const truth_t *tr, double rx_t)
 {
     if (rx_t < opt->skip_s) {
         /* before the log starts: the receiver's noise stream still advances, so a cut log
@@ -275,7 +276,7 @@ static void write_epoch(const scenario_t *sc, const oa_sim_options_t *opt, sim_r
             (void)oa_sim_rng_gauss(rng);
         }
         (void)oa_sim_rng_next(rng);
-        return;
+        return 0;
     }
     int valid = !in_outage(opt, rx_t);
     /* UTC of the fix: seconds of day, wrapped at midnight, and the date of its day (a
@@ -316,9 +317,12 @@ static void write_epoch(const scenario_t *sc, const oa_sim_options_t *opt, sim_r
     char s[3][OA_SIM_SENTENCE_MAX];
     int n = oa_sim_fix_sentences(&fix, s);
     uint64_t t_us = (uint64_t)llround((rx_t - opt->skip_s) * 1e6);
+    char line[OA_LOG_LINE_MAX];
+    int bad = 0;
     for (int k = 0; k < n; k++) {
-        fprintf(out, "%llu N %s\n", (unsigned long long)(t_us + oa_sim_fix_offsets_us[k]), s[k]);
+        bad |= oa_log_put(out, line, oa_log_nmea(line, t_us + oa_sim_fix_offsets_us[k], s[k]), "oneaxis simulate");
     }
+    return bad;
 }
 
 /* a Garmin GPS 25 sends GGA, RMC, then PGRMV, a few ms apart at 38400 baud */
@@ -375,18 +379,29 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
     double d_skip = 0.0; /* truth distance at the log's start */
     const double tau_s = sc->airborne ? 2.0 : 0.6;
 
-    fprintf(out, "#oneaxis-log 1\n");
-    fprintf(out, "# simulated by oneaxis simulate (tools/oneaxis/lib_sim.c)\n");
-    fprintf(out, "0 M scenario %s\n0 M seed %llu\n0 M seconds %g\n0 M skip_s %g\n0 M sample_rate_hz %d\n", sc->name,
-            (unsigned long long)opt->seed, opt->seconds, opt->skip_s, SIM_RATE_HZ);
-    fprintf(out, "0 M gps_latency_ms %ld\n0 M accel adc_bits=12 vref_v=5 zero_g_v=2.5 asf=%.4f\n",
-            lround(opt->gps_latency_s * 1000.0), opt->asf_true);
+    /* every line through the one writer (lib_log, oa_record); a refused one is said on stderr
+     * and fails the write */
+    char line[OA_LOG_LINE_MAX];
+    const char *who = "oneaxis simulate";
+    int bad = 0;
+    bad |= oa_log_put(out, line, oa_log_header(line, "simulated by oneaxis simulate (tools/oneaxis/lib_sim.c)"), who);
+    bad |= oa_log_put(out, line, oa_log_meta(line, 0, "scenario %s", sc->name), who);
+    bad |= oa_log_put(out, line, oa_log_meta(line, 0, "seed %llu", (unsigned long long)opt->seed), who);
+    bad |= oa_log_put(out, line, oa_log_meta(line, 0, "seconds %g", opt->seconds), who);
+    bad |= oa_log_put(out, line, oa_log_meta(line, 0, "skip_s %g", opt->skip_s), who);
+    bad |= oa_log_put(out, line, oa_log_meta(line, 0, "sample_rate_hz %d", SIM_RATE_HZ), who);
+    bad |= oa_log_put(out, line, oa_log_meta(line, 0, "gps_latency_ms %ld", lround(opt->gps_latency_s * 1000.0)), who);
+    bad |= oa_log_put(out, line, oa_log_meta(line, 0, "accel adc_bits=12 vref_v=5 zero_g_v=2.5 asf=%.4f", opt->asf_true),
+                      who);
+    bad |= oa_log_put(out, line, oa_log_meta(line, 0, "bias_wander %.4f %.1f", opt->bias_wander_mps2,
+                                             opt->bias_wander_tau_s), who);
     /* where the drive starts and its (constant) course: truth positions for oa_dr's check */
-    fprintf(out, "0 M bias_wander %.4f %.1f\n", opt->bias_wander_mps2, opt->bias_wander_tau_s);
-    fprintf(out, "0 M origin %.6f %.6f %.1f\n", sc->lat_deg, sc->lon_deg, sc->course_deg);
+    bad |= oa_log_put(out, line, oa_log_meta(line, 0, "origin %.6f %.6f %.1f", sc->lat_deg, sc->lon_deg,
+                                             sc->course_deg), who);
     for (int i = 0; i < opt->n_outages; i++) {
-        fprintf(out, "0 M outage %llu %llu\n", (unsigned long long)llround(opt->outages[i].from_s * 1e6),
-                (unsigned long long)llround(opt->outages[i].to_s * 1e6));
+        bad |= oa_log_put(out, line, oa_log_meta(line, 0, "outage %llu %llu",
+                                                 (unsigned long long)llround(opt->outages[i].from_s * 1e6),
+                                                 (unsigned long long)llround(opt->outages[i].to_s * 1e6)), who);
     }
 
     double v = sc->v0_mps, d = 0.0, a = 0.0, gust = 0.0;
@@ -398,7 +413,7 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
         double t = i * dt;
         /* a fix's sentences arrive latency after it, just before the sample of that time */
         while (pending > 0 && fixes[0].t + opt->gps_latency_s - 0.05 <= t) {
-            write_epoch(sc, opt, &gps_rng, out, fixes[0].t, &fixes[0], fixes[0].t + opt->gps_latency_s - 0.05);
+            bad |= write_epoch(sc, opt, &gps_rng, out, fixes[0].t, &fixes[0], fixes[0].t + opt->gps_latency_s - 0.05);
             memmove(fixes, fixes + 1, (size_t)(pending - 1) * sizeof fixes[0]);
             pending--;
         }
@@ -433,7 +448,7 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
         if (opt->write_pps && logged && i % SIM_RATE_HZ == 0 && !in_outage(opt, t)) {
             /* the pulse of second t, just after the sentences of the fix 2 s before it and
              * just before the sample of t; a receiver without a fix sends none */
-            fprintf(out, "%llu P\n", (unsigned long long)t_us);
+            bad |= oa_log_put(out, line, oa_log_pps(line, t_us), who);
         }
         if (opt->write_gyro) {
             /* the thesis' Andrew gyro, read before each sample: int16 big-endian pitch rate in
@@ -445,16 +460,16 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
             long raw = lround(rate_dps * 100.0);
             raw = raw > 32767 ? 32767 : raw < -32768 ? -32768 : raw;
             unsigned u = (unsigned)(raw & 0xffff);
-            unsigned b0 = u >> 8, b1 = u & 0xffu, b2 = 0;
+            const uint8_t rec[OA_RECORD_GYRO_BYTES] = {(uint8_t)(u >> 8), (uint8_t)(u & 0xffu), 0u,
+                                                       (uint8_t)((u >> 8) ^ (u & 0xffu))};
             if (logged) {
-                fprintf(out, "%llu G %u %02X%02X%02X%02X\n", (unsigned long long)t_us, (unsigned)li, b0, b1, b2,
-                        b0 ^ b1 ^ b2);
+                bad |= oa_log_put(out, line, oa_log_gyro(line, t_us, li, rec, OA_RECORD_HEX_UPPER), who);
             }
         }
         if (logged) {
-            fprintf(out, "%llu A %u %u\n", (unsigned long long)t_us, (unsigned)li, code);
+            bad |= oa_log_put(out, line, oa_log_adc(line, t_us, li, code), who);
             if (opt->write_truth) {
-                fprintf(out, "%llu T %.4f %.4f %.4f\n", (unsigned long long)t_us, v, d - d_skip, bias);
+                bad |= oa_log_put(out, line, oa_log_truth(line, t_us, v, d - d_skip, bias), who);
             }
         }
         /* truth to the next sample */
@@ -477,5 +492,5 @@ int oa_sim_write(const oa_sim_options_t *opt, FILE *out)
             }
         }
     }
-    return ferror(out) ? -1 : 0;
+    return bad || ferror(out) ? -1 : 0;
 }
