@@ -100,6 +100,8 @@ int oa_replay_run(oa_replay_log_t *log, const oa_replay_config_t *cfg, const oa_
         case OA_REC_META:
             st->meta_records++;
             break;
+        case OA_REC_COMMENT:
+            break; /* only with keep_comments, which a replay does not set */
         case OA_REC_PPS:
             st->pps_records++;
             if (sink->pps != NULL) {

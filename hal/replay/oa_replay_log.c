@@ -538,7 +538,23 @@ int oa_replay_log_next(oa_replay_log_t *log, oa_replay_rec_t *rec)
             s[--n] = '\0';
         }
         if (n > 0 && s[0] == '#') {
-            continue;
+            if (!log->keep_comments) {
+                continue;
+            }
+            if (full > OA_REPLAY_LINE_MAX) {
+                /* kept, a comment must be whole: cut, the rewritten log would say something else */
+                set_error(log, "a comment line longer than %d bytes: a tool that keeps comments cannot keep it",
+                          OA_REPLAY_LINE_MAX);
+                return -1;
+            }
+            memset(rec, 0, offsetof(oa_replay_rec_t, bytes));
+            rec->nbytes = 0;
+            rec->type = OA_REC_COMMENT;
+            rec->line = log->line;
+            rec->t_us = log->last_t_us;
+            rec->text = rec->record = s;
+            rec->text_len = rec->record_len = n;
+            return 1;
         }
         if (n == 0) {
             continue; /* a blank line */
@@ -567,6 +583,8 @@ int oa_replay_log_next(oa_replay_log_t *log, oa_replay_rec_t *rec)
         }
         log->last_t_us = rec->t_us;
         log->records++;
+        rec->record = s;
+        rec->record_len = n;
         return 1;
     }
 }

@@ -33,7 +33,8 @@ typedef enum {
     OA_REC_TRUTH = 'T', /* simulator truth: speed, distance, bias */
     OA_REC_REF = 'R',   /* reference speed (e.g. the car's CAN speed) */
     OA_REC_META = 'M',  /* key and value describing the log */
-    OA_REC_PPS = 'P'    /* a PPS rising edge of the GPS receiver (no fields) */
+    OA_REC_PPS = 'P',   /* a PPS rising edge of the GPS receiver (no fields) */
+    OA_REC_COMMENT = '#' /* a comment line, only when the log's keep_comments is set (text: the line) */
 } oa_rec_type_t;
 
 typedef struct {
@@ -51,6 +52,10 @@ typedef struct {
     double speed_mps;              /* T, R */
     double distance_m;             /* T */
     double bias_mps2;              /* T */
+    const char *record;            /* the whole line as read, without CR LF (not NUL-terminated), for
+                                    * a writer that passes records through (the fault injector);
+                                    * valid until the next call */
+    size_t record_len;
 } oa_replay_rec_t;
 
 /* Counters of what lenient mode skipped (strict mode stops at the first). */
@@ -77,6 +82,8 @@ typedef struct {
     uint32_t records;
     int live_record;    /* an "M source oneaxis-run" record was read: a field recording, whose
                          * cut last line (kill -9, the ignition off) is counted, not an error */
+    int keep_comments;  /* set after opening: comment lines are records (OA_REC_COMMENT) instead of
+                         * skipped, for a tool that rewrites a log and keeps its comments */
     oa_replay_log_rejects_t rejects;
     char error[320];    /* "FILE:LINE: problem" of the last error */
 } oa_replay_log_t;

@@ -29,6 +29,15 @@ expect 2 "unsigned integer" --kind corrupt --seed x "$clean" "$work/x.log"
 expect 1 "No such file" --kind outage "$work/missing.log" "$work/x.log"
 printf 'not a log\n' >"$work/bad.log"
 expect 1 "not a oneaxis log" --kind outage "$work/bad.log" "$work/x.log"
+# the log is read by the replay's own reader: its errors, named by file and line
+printf '#oneaxis-log 1\n0 A 0 1\n5 Q x\n' >"$work/q.log"
+expect 1 "q.log:3: unknown record type 'Q'" --kind outage "$work/q.log" "$work/x.log"
+printf '#oneaxis-log 1\n0 A 0 x\n' >"$work/m.log"
+expect 1 "m.log:2: malformed A record" --kind outage "$work/m.log" "$work/x.log"
+printf '#oneaxis-log 1\n9 A 0 1\n5 A 1 1\n' >"$work/b.log"
+expect 1 "b.log:3: time goes backwards" --kind outage "$work/b.log" "$work/x.log"
+printf '#oneaxis-log 1\n0 A 0 1\n9 A 1 2' >"$work/t.log"
+expect 1 "t.log:3: truncated last line" --kind outage "$work/t.log" "$work/x.log"
 # deterministic: same seed same bytes, another seed other bytes
 "$bin" fault --kind corrupt --seed 3 "$clean" "$work/a.log" 2>/dev/null
 "$bin" fault --kind corrupt --seed 3 "$clean" "$work/b.log" 2>/dev/null

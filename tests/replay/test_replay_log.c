@@ -387,6 +387,50 @@ static void test_decimal_fast_path_is_strtod(void **state)
     }
 }
 
+/* keep_comments (the fault injector's mode): comments come out as records, in file order, and
+ * every record carries its whole line as read (CR LF stripped) for a writer that passes it on;
+ * a comment too long to keep whole is an error, not a cut comment. */
+static void test_keep_comments_and_whole_lines(void **state)
+{
+    (void)state;
+    const char *text = "#oneaxis-log 1\n# made by hand\r\n0 M accel adc_bits=10\n\n5 A 0 17\r\n# after\n7 P\n";
+    oa_replay_log_t log;
+    oa_replay_rec_t rec;
+    assert_int_equal(oa_replay_log_open_mem(&log, "mem.log", text, strlen(text), 0), 0);
+    log.keep_comments = 1;
+    static const struct {
+        int type;
+        const char *line;
+    } want[] = {{OA_REC_COMMENT, "# made by hand"}, {OA_REC_META, "0 M accel adc_bits=10"},
+                {OA_REC_ADC, "5 A 0 17"},         {OA_REC_COMMENT, "# after"},
+                {OA_REC_PPS, "7 P"}};
+    for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
+        assert_int_equal(oa_replay_log_next(&log, &rec), 1);
+        assert_int_equal(rec.type, want[i].type);
+        assert_int_equal(rec.record_len, strlen(want[i].line));
+        assert_memory_equal(rec.record, want[i].line, rec.record_len);
+    }
+    assert_int_equal(oa_replay_log_next(&log, &rec), 0);
+    assert_int_equal(log.records, 3); /* comments are not records of the log */
+    oa_replay_log_close(&log);
+
+    /* without it (a replay) the same log has no comment records */
+    assert_int_equal(read_all(text, 0, &log), 3);
+    oa_replay_log_close(&log);
+
+    static char big[OA_REPLAY_LINE_MAX + 64];
+    memset(big, 'c', sizeof big);
+    memcpy(big, "#oneaxis-log 1\n#", 16);
+    memcpy(big + sizeof big - 10, "\n0 A 0 1\n", 10); /* the NUL included */
+    assert_int_equal(read_all(big, 0, &log), 1);      /* skipped when comments are not kept */
+    oa_replay_log_close(&log);
+    assert_int_equal(oa_replay_log_open_mem(&log, "mem.log", big, strlen(big), 0), 0);
+    log.keep_comments = 1;
+    assert_int_equal(oa_replay_log_next(&log, &rec), -1);
+    assert_non_null(strstr(log.error, "mem.log:2: a comment line longer than 4096 bytes"));
+    oa_replay_log_close(&log);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -401,6 +445,7 @@ int main(void)
         cmocka_unit_test(test_clock_order_and_outage),
         cmocka_unit_test(test_record_roundtrip),
         cmocka_unit_test(test_decimal_fast_path_is_strtod),
+        cmocka_unit_test(test_keep_comments_and_whole_lines),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -3,6 +3,9 @@
  * a few MB), each fault is one pass that builds a new record list, and the result is an
  * ordinary version-1 log: faults the receiver makes stay NMEA (N records, re-checksummed),
  * faults the UART makes become raw bytes (U records), faults the ADC makes change A records.
+ * The log is read by the one reader (hal/replay/oa_replay_log, strict, comments kept) and every
+ * new line is made by the one writer (lib_log / oa_record); untouched records and comments
+ * pass through as read.
  */
 #define _POSIX_C_SOURCE 200809L /* open_memstream, strdup */
 
@@ -12,7 +15,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "lib_log.h"
 #include "oa_checksum.h"
+#include "oa_replay_log.h"
 
 #define FAULT_UART_BYTES_PER_S 480.0 /* 4800 baud, 8N1: what --seconds means for an overrun */
 #define FAULT_SPIKE_MPS 20.0
@@ -25,7 +30,8 @@
 typedef struct {
     uint64_t t_us;
     char type;   /* record type letter, or 0 for a comment / header line kept verbatim */
-    char *body;  /* fields after "<t_us> <type> " (or the whole line for type 0) */
+    char *line;  /* the whole line without its LF: as read, or as lib_log wrote it */
+    char *body;  /* into line: the fields after "<t_us> <type> " (the whole line for type 0) */
 } fault_rec_t;
 
 struct oa_fault_log {
@@ -99,7 +105,9 @@ void oa_fault_resolve(oa_fault_t *f, double log_s)
 
 /* ---- the record list ---- */
 
-static int push(oa_fault_log_t *log, uint64_t t_us, char type, const char *body, size_t len)
+/* Keep a line (len bytes, no LF) of this type and time; its body is what follows the
+ * "<t_us> <type> " prefix (nothing for a record without fields, the line for a comment). */
+static int push(oa_fault_log_t *log, uint64_t t_us, char type, const char *line, size_t len)
 {
     if (log->n == log->cap) {
         size_t cap = log->cap ? log->cap * 2 : 4096;
@@ -114,13 +122,31 @@ static int push(oa_fault_log_t *log, uint64_t t_us, char type, const char *body,
     if (copy == NULL) {
         return -1;
     }
-    memcpy(copy, body, len);
+    memcpy(copy, line, len);
     copy[len] = '\0';
+    size_t body = 0;
+    if (type != 0) {
+        const char *sp = memchr(copy, ' ', len);             /* after the time stamp */
+        body = sp != NULL ? (size_t)(sp - copy) + 2u : len; /* past the type letter */
+        body = body < len ? body + 1u : len;                 /* past its space, if fields follow */
+    }
     log->recs[log->n].t_us = t_us;
     log->recs[log->n].type = type;
-    log->recs[log->n].body = copy;
+    log->recs[log->n].line = copy;
+    log->recs[log->n].body = copy + body;
     log->n++;
     return 0;
+}
+
+/* Keep a line lib_log wrote (len bytes with its LF; 0: refused, an internal error). */
+static int push_new(oa_fault_log_t *log, uint64_t t_us, char type, const char *line, size_t len)
+{
+    if (len == 0) {
+        fprintf(stderr, "oneaxis fault: internal error: a record outside the log format (docs/log-format.md) at "
+                        "%llu us\n", (unsigned long long)t_us);
+        return -1;
+    }
+    return push(log, t_us, type, line, len - 1u);
 }
 
 void oa_fault_log_free(oa_fault_log_t *log)
@@ -129,7 +155,7 @@ void oa_fault_log_free(oa_fault_log_t *log)
         return;
     }
     for (size_t i = 0; i < log->n; i++) {
-        free(log->recs[i].body);
+        free(log->recs[i].line);
     }
     free(log->recs);
     free(log);
@@ -142,57 +168,35 @@ oa_fault_log_t *oa_fault_log_parse(const char *text, size_t len, const char *nam
         return NULL;
     }
     log->adc_bits = 12;
-    size_t pos = 0, lineno = 0;
-    while (pos < len) {
-        const char *line = text + pos;
-        const char *nl = memchr(line, '\n', len - pos);
-        size_t l = nl != NULL ? (size_t)(nl - line) : len - pos;
-        pos += l + 1;
-        lineno++;
-        if (l > 0 && line[l - 1] == '\r') {
-            l--;
-        }
-        if (lineno == 1 && (l != 14 || memcmp(line, "#oneaxis-log 1", 14) != 0)) {
-            fprintf(stderr, "%s:1: not a oneaxis log: the first line must be '#oneaxis-log 1'\n", name);
-            oa_fault_log_free(log);
-            return NULL;
-        }
-        if (l == 0) {
-            continue;
-        }
-        if (line[0] == '#') {
-            if (push(log, 0, 0, line, l) != 0) {
-                oa_fault_log_free(log);
-                return NULL;
-            }
-            continue;
-        }
-        uint64_t t = 0;
-        size_t i = 0;
-        while (i < l && line[i] >= '0' && line[i] <= '9' && t < UINT64_MAX / 10) {
-            t = t * 10 + (uint64_t)(line[i] - '0');
-            i++;
-        }
-        if (i == 0 || i + 2 > l || line[i] != ' ' || (i + 2 < l && line[i + 2] != ' ')) {
-            fprintf(stderr, "%s:%zu: not a record '<t_us> <type> <fields>'\n", name, lineno);
-            oa_fault_log_free(log);
-            return NULL;
-        }
-        char type = line[i + 1];
-        size_t body = i + 2 < l ? i + 3 : l;
-        if (type == 'M' && l - body > 14 && memcmp(line + body, "accel adc_bits=", 15) == 0) {
-            unsigned bits = (unsigned)strtoul(line + body + 15, NULL, 10);
+    oa_replay_log_t in;
+    if (oa_replay_log_open_mem(&in, name, text, len, 0) != 0) {
+        fprintf(stderr, "%s\n", in.error);
+        oa_fault_log_free(log);
+        return NULL;
+    }
+    in.keep_comments = 1;
+    char head[OA_LOG_LINE_MAX];
+    size_t hl = oa_log_header(head, NULL);
+    int rc = push_new(log, 0, 0, head, hl);
+    oa_replay_rec_t rec;
+    while (rc == 0 && (rc = oa_replay_log_next(&in, &rec)) == 1) {
+        if (rec.type == OA_REC_META && rec.text_len == 5 && memcmp(rec.text, "accel", 5) == 0 &&
+            strncmp(rec.value, "adc_bits=", 9) == 0) {
+            unsigned bits = (unsigned)strtoul(rec.value + 9, NULL, 10);
             if (bits >= 8 && bits <= 16) {
                 log->adc_bits = bits;
             }
         }
-        if (push(log, t, type, line + body, l - body) != 0) {
-            oa_fault_log_free(log);
-            return NULL;
-        }
+        const char type = rec.type == OA_REC_COMMENT ? 0 : (char)rec.type;
+        rc = push(log, rec.t_us, type, rec.record, rec.record_len) == 0 ? 0 : -2;
     }
-    if (lineno == 0) {
-        fprintf(stderr, "%s:1: not a oneaxis log: empty file\n", name);
+    if (rc == -1) {
+        fprintf(stderr, "%s\n", in.error); /* the reader's: file, line and reason */
+    } else if (rc == -2) {
+        fprintf(stderr, "%s: out of memory\n", name);
+    }
+    oa_replay_log_close(&in);
+    if (rc != 0) {
         oa_fault_log_free(log);
         return NULL;
     }
@@ -236,11 +240,8 @@ double oa_fault_log_seconds(const oa_fault_log_t *log)
 
 static void write_rec(FILE *out, const fault_rec_t *r)
 {
-    if (r->type == 0) {
-        fprintf(out, "%s\n", r->body);
-    } else {
-        fprintf(out, "%llu %c %s\n", (unsigned long long)r->t_us, r->type, r->body);
-    }
+    fputs(r->line, out);
+    fputc('\n', out);
 }
 
 int oa_fault_log_write(const oa_fault_log_t *log, FILE *out, oa_fault_stats_t *stats)
@@ -494,11 +495,8 @@ static int push_u(oa_fault_log_t *log, uint64_t t_us, const unsigned char *bytes
 {
     while (len > 0) {
         size_t chunk = len < FAULT_U_MAX ? len : FAULT_U_MAX;
-        char hex[2 * FAULT_U_MAX + 1];
-        for (size_t i = 0; i < chunk; i++) {
-            snprintf(hex + 2 * i, 3, "%02X", bytes[i]);
-        }
-        if (push(log, t_us, 'U', hex, 2 * chunk) != 0) {
+        char line[OA_LOG_LINE_MAX];
+        if (push_new(log, t_us, 'U', line, oa_log_uart(line, t_us, bytes, chunk, OA_RECORD_HEX_UPPER)) != 0) {
             return -1;
         }
         bytes += chunk;
@@ -558,10 +556,10 @@ void oa_fault_apply(oa_fault_log_t *log, const oa_fault_t *fault_in, uint64_t se
         if (!outage_noted && r.type != 0 &&
             (f.kind == OA_FAULT_OUTAGE || f.kind == OA_FAULT_FIX_LOST || f.kind == OA_FAULT_RECEIVER_RESET)) {
             double to = f.at_s + f.seconds + (f.kind == OA_FAULT_RECEIVER_RESET ? FAULT_RESET_NOFIX_S : 0.0);
-            char meta[80];
-            int ml = snprintf(meta, sizeof meta, "outage %llu %llu", (unsigned long long)llround(f.at_s * 1e6),
-                              (unsigned long long)llround(to * 1e6));
-            push(&next, r.t_us, 'M', meta, (size_t)ml);
+            char meta[OA_LOG_LINE_MAX];
+            push_new(&next, r.t_us, 'M', meta,
+                     oa_log_meta(meta, r.t_us, "outage %llu %llu", (unsigned long long)llround(f.at_s * 1e6),
+                                 (unsigned long long)llround(to * 1e6)));
             outage_noted = 1;
         }
         int keep = 1;
@@ -642,16 +640,15 @@ void oa_fault_apply(oa_fault_log_t *log, const oa_fault_t *fault_in, uint64_t se
             break;
         case OA_FAULT_ADC_DUP:
             if (r.type == 'A' && in_window(r.t_us, f.at_s, f.seconds)) {
-                push(&next, r.t_us, r.type, r.body, strlen(r.body));
+                push(&next, r.t_us, r.type, r.line, strlen(r.line));
                 stats->adc_duplicated++;
             }
             break;
         case OA_FAULT_ADC_RAIL:
             if (r.type == 'A' && in_window(r.t_us, f.at_s, f.seconds)) {
-                char body[40];
-                unsigned long index = strtoul(r.body, NULL, 10);
-                int bl = snprintf(body, sizeof body, "%lu %u", index, (unsigned)rail);
-                if (push(&next, r.t_us, 'A', body, (size_t)bl) != 0) {
+                char line[OA_LOG_LINE_MAX];
+                uint32_t index = (uint32_t)strtoul(r.body, NULL, 10); /* the reader took it as 0..2^32-1 */
+                if (push_new(&next, r.t_us, 'A', line, oa_log_adc(line, r.t_us, index, rail)) != 0) {
                     return;
                 }
                 stats->adc_railed++;
@@ -662,7 +659,11 @@ void oa_fault_apply(oa_fault_log_t *log, const oa_fault_t *fault_in, uint64_t se
             break;
         }
         if (keep) {
-            if (push(&next, r.t_us, r.type, r.body, strlen(r.body)) != 0) {
+            char line[OA_LOG_LINE_MAX];
+            /* untouched: the line as read; a rewritten sentence: a new N line from the writer */
+            int rc = r.body == log->recs[i].body ? push(&next, r.t_us, r.type, r.line, strlen(r.line))
+                                                 : push_new(&next, r.t_us, 'N', line, oa_log_nmea(line, r.t_us, r.body));
+            if (rc != 0) {
                 return;
             }
         }
@@ -671,7 +672,7 @@ void oa_fault_apply(oa_fault_log_t *log, const oa_fault_t *fault_in, uint64_t se
         }
     }
     for (size_t i = 0; i < log->n; i++) {
-        free(log->recs[i].body);
+        free(log->recs[i].line);
     }
     free(log->recs);
     *log = next;
