@@ -28,3 +28,11 @@ set_tests_properties(static.layers static.layers_self_test PROPERTIES LABELS sta
 add_test(NAME static.host_release_build
   COMMAND sh -c "cd '${CMAKE_SOURCE_DIR}' && cmake --preset host-release > '${CMAKE_BINARY_DIR}/host-release-build.log' 2>&1 && cmake --build --preset host-release --target oneaxis -j2 >> '${CMAKE_BINARY_DIR}/host-release-build.log' 2>&1 || { cat '${CMAKE_BINARY_DIR}/host-release-build.log'; exit 1; }")
 set_tests_properties(static.host_release_build PROPERTIES LABELS static TIMEOUT 600 PROCESSORS 2)
+
+# Issue 15 item 1: each package set of tools/deps.sh (build, demo, test) against what its presets'
+# configure finds (find_package, pkg_check_modules, find_program, ... resolved to their Debian
+# packages by dpkg -S), with a planted fault (the build set without libgpiod-dev) that must be caught.
+add_test(NAME static.deps_lists COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/deps_lists.py
+  ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/deps_lists)
+set_tests_properties(static.deps_lists PROPERTIES LABELS static TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "deps-lists: .* OK")
