@@ -48,7 +48,10 @@ GYRO_VARIANT = ("gyro", ["--gyro", "--outage", "100:160", "--dead-reckon", "--ga
 def run(cmd, cwd, stdout=None):
     p = subprocess.run(cmd, cwd=cwd, stdout=stdout if stdout is not None else subprocess.PIPE,
                        stderr=subprocess.PIPE, text=True)
-    if p.returncode != 0:
+    # exit 3: a replay that ran and wrote its outputs but has no figures (the bias never
+    # converged: the ultralight with an outage in 86 s), said in one line; its outputs count
+    no_figures = p.returncode == 3 and "replay" in cmd[1:2] and "no figures: " in p.stderr
+    if p.returncode != 0 and not no_figures:
         sys.exit(f"golden: {' '.join(cmd)} exited {p.returncode}: {p.stderr.strip()[-400:]}")
     return p.stdout
 

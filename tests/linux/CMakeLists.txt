@@ -15,7 +15,7 @@ set(run_cmd $<TARGET_FILE:oneaxis> run)
 add_test(NAME linux.run.needs_uart_adc COMMAND ${run_cmd} --baud 4800)
 set_tests_properties(linux.run.needs_uart_adc PROPERTIES PASS_REGULAR_EXPRESSION "--uart and --adc are required")
 add_test(NAME linux.run.bad_baud COMMAND ${run_cmd} --uart /dev/null --adc /dev/null --baud 12345)
-set_tests_properties(linux.run.bad_baud PROPERTIES PASS_REGULAR_EXPRESSION "--baud 12345 is not a standard rate")
+set_tests_properties(linux.run.bad_baud PROPERTIES PASS_REGULAR_EXPRESSION "--baud 12345: not a standard rate")
 add_test(NAME linux.run.absent_uart COMMAND ${run_cmd} --uart /dev/oneaxis-no-such-tty --adc /dev/null)
 set_tests_properties(linux.run.absent_uart PROPERTIES
   PASS_REGULAR_EXPRESSION "uart: cannot open /dev/oneaxis-no-such-tty \\(No such file or directory\\)")
@@ -26,7 +26,7 @@ set_tests_properties(linux.replay.realtime_needs_can PROPERTIES PASS_REGULAR_EXP
 add_test(NAME linux.run.bad_record_max COMMAND ${run_cmd} --uart /dev/ptmx --adc /dev/null --record x.rec
          --record-max-mb 0)
 set_tests_properties(linux.run.bad_record_max PROPERTIES
-  PASS_REGULAR_EXPRESSION "--record-max-mb 0 must be a number from 0.001 to 1e6")
+  PASS_REGULAR_EXPRESSION "--record-max-mb 0: below 0.001 MB")
 add_test(NAME linux.run.rotate_needs_record COMMAND ${run_cmd} --uart /dev/ptmx --adc /dev/null --record-rotate-s 60)
 set_tests_properties(linux.run.rotate_needs_record PROPERTIES
   PASS_REGULAR_EXPRESSION "rotate --record FILE, which is not given")

@@ -50,7 +50,15 @@ wait "$run_pid"
 run_pid=
 exec 3>&-
 cat "$work/run.err"
-"$oneaxis" replay "$work/run.rec" --quiet --json --nmea-out "$work/replay.nmea" > "$work/replay.json"
+# exit 3: the few seconds of record have no figures (the bias has not converged yet), said in
+# one line; the serial output is what is compared here
+rc=0
+"$oneaxis" replay "$work/run.rec" --quiet --json --nmea-out "$work/replay.nmea" > "$work/replay.json" 2> "$work/replay.err" || rc=$?
+cat "$work/replay.err" >&2
+if [ "$rc" -ne 0 ] && ! { [ "$rc" -eq 3 ] && grep -q 'no figures: ' "$work/replay.err"; }; then
+    echo "run_pty: FAIL: the replay of the record exited $rc" >&2
+    exit 1
+fi
 cat "$work/replay.json"
 live=$(grep -c '^\$POAX,' "$work/run.nmea" || true)
 [ "$live" -gt 0 ] || { echo "run_pty: FAIL: the live run wrote no \$POAX sentence" >&2; exit 1; }

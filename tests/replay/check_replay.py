@@ -387,12 +387,19 @@ def cli_errors(a):
     cases = [
         (("replay",), 2, "no log file given"),
         (("replay", "x.log", "--strategy", "fastest"), 2, "unknown strategy 'fastest'"),
-        (("replay", "x.log", "--window", "0"), 2, "--window wants seconds"),
-        (("replay", "x.log", "--outage", "30:10"), 2, "--outage wants FROM:TO"),
-        (("replay", "x.log", "--lambda", "0.4"), 2, "--lambda wants a forgetting factor"),
-        (("replay", "x.log", "--process-noise", "0.1:-1"), 2, "--process-noise wants MPS2[:WALK]"),
-        (("replay", "x.log", "--process-noise", "0.1x"), 2, "--process-noise wants MPS2[:WALK]"),
-        (("replay", "x.log", "--gyro-deadband", "-1"), 2, "--gyro-deadband wants deg/s"),
+        (("replay", "x.log", "--window", "0"), 2, "--window 0: below 1 s (1..60 s)"),
+        (("replay", "x.log", "--window", "61"), 2, "--window 61: above 60 s (1..60 s)"),
+        (("replay", "x.log", "--window", "5s"), 2, "--window 5s: not a number (1..60 s)"),
+        (("replay", "x.log", "--limit", "0"), 2, "--limit 0: not above 0 m/s ((0, 100] m/s)"),
+        (("replay", "x.log", "--grade", "steep"), 2, "--grade steep: unknown grade 'steep' (one of off|auto|up|alt)"),
+        (("replay", "x.log", "--win", "5"), 2, "unknown option '--win'"),
+        (("replay", "x.log", "--gyro-dead", "1"), 2, "unknown option '--gyro-dead' (--gyro-deadband? names are not "
+         "abbreviated)"),
+        (("replay", "x.log", "--outage", "30:10"), 2, "--outage 30:10: wants FROM:TO"),
+        (("replay", "x.log", "--lambda", "0.4"), 2, "--lambda 0.4: not above 0.5 ((0.5, 1])"),
+        (("replay", "x.log", "--process-noise", "0.1:-1"), 2, "--process-noise 0.1:-1: wants MPS2[:WALK]"),
+        (("replay", "x.log", "--process-noise", "0.1x"), 2, "--process-noise 0.1x: wants MPS2[:WALK]"),
+        (("replay", "x.log", "--gyro-deadband", "-1"), 2, "--gyro-deadband -1: below 0 deg/s (0..10 deg/s)"),
         (("simulate", "--scenario", "car-level", "--bias-wander", "0.1:x", "-o", "/dev/null"), 2,
          "--bias-wander wants SIGMA[:TAU]"),
         (("simulate", "--scenario", "car-level", "--bias-wander", "0.1:0.1", "-o", "/dev/null"), 2,
@@ -803,11 +810,12 @@ def cli_conventions(a):
     norm = lambda t, name: re.sub(r'"wall_s": [0-9.]+', "", t).replace('"%s"' % name, '"LOG"')
     expect(s2.returncode == 0 and norm(s2.stdout, "-") == norm(s1, "conv_comma"), f"score -: {s2.stderr[-300:]!r}")
     # no figures: one line that says why, and no 0.000 figures in the summary; exit 1 when no
-    # sample could be read, 0 when the replay ran but had no GPS epoch or the bias never converged
+    # sample could be read, 3 when the replay ran (its outputs written) but had no GPS epoch or
+    # the bias never converged (issue 15: exit 0 only when the job did what was asked)
     short = sim(a, "conv_short.log", "car-level", "--seconds", "5")
     p = run(a.cli, "replay", short, "--quiet", check=False)
     lines = p.stderr.strip().splitlines()
-    expect(p.returncode == 0 and len(lines) == 1 and "no figures: the bias never converged" in lines[0]
+    expect(p.returncode == 3 and len(lines) == 1 and "no figures: the bias never converged" in lines[0]
            and short in lines[0], f"short replay: exit {p.returncode}, stderr {p.stderr!r}")
     expect("figures                      none: the bias never converged" in p.stdout and "RSS" not in p.stdout
            and "0.000 m/s" not in p.stdout, f"short replay printed figures: {p.stdout!r}")
@@ -842,7 +850,14 @@ def cli_conventions(a):
     with open(log) as f, open(gpsless, "w") as g:
         g.writelines(l for l in f if " N " not in l)
     p = run(a.cli, "replay", gpsless, "--quiet", check=False)
-    expect(p.returncode == 0 and "no figures: no GPS epoch was applied" in p.stderr, f"no GPS: {p.returncode} {p.stderr!r}")
+    lines = p.stderr.strip().splitlines()
+    expect(p.returncode == 3 and len(lines) == 1 and "no figures: no GPS epoch was applied" in lines[0],
+           f"no GPS: {p.returncode} {p.stderr!r}")
+    # the outputs of a replay without figures are written all the same (exit 3 is not a failure to run)
+    nm = os.path.join(a.work, "conv_short.nmea")
+    p = run(a.cli, "replay", short, "--quiet", "--json", "--nmea-out", nm, check=False)
+    expect(p.returncode == 3 and os.path.getsize(nm) > 0 and '"samples": ' in p.stdout,
+           f"short replay with --nmea-out: exit {p.returncode}, {os.path.getsize(nm)} bytes")
     print("--opt=value, --, '-' in and out, no-figures and --can exits, --help per option, progress on a tty: ok")
 
 

@@ -294,7 +294,9 @@ def check_run_live(lines, rc, oneaxis, dbc, decoder, nmea_check):
         out = os.path.join(d, "replayed.log")
         res = subprocess.run([oneaxis, "replay", rec, "--quiet", "--json", "--candump", out],
                              capture_output=True, text=True)
-        need(res.returncode == 0, "the record does not replay: %s" % res.stderr)
+        # exit 3: the guest's few seconds have no figures (one line); the record replays all the same
+        need(res.returncode == 0 or (res.returncode == 3 and "no figures: " in res.stderr),
+             "the record does not replay: %s" % res.stderr)
         js = json.loads(res.stdout)
         replayed = [l for l in open(out).read().splitlines() if l]
     rec_lines = between(lines, "--- record", "--- candump")

@@ -11,6 +11,7 @@
 #include <time.h>
 
 #include "lib_args.h"
+#include "lib_opts.h"
 #include "lib_replay.h"
 #include "oa_linux_can.h"
 
@@ -19,23 +20,38 @@ int oa_cmd_replay(int argc, char **argv);
 /* where the summary goes: standard output, or standard error when an output file is "-" */
 static FILE *sum_out;
 
+/* The exit status of a replay that ran and wrote its outputs but has no figures (no GPS epoch
+ * applied, or the bias never converged): not 0, since the figures were asked for, and not 1
+ * (a log problem, nothing trustworthy written). */
+#define OA_REPLAY_EXIT_NO_FIGURES 3
+
 static const char usage[] = "oneaxis replay FILE [OPTIONS]   (oneaxis replay --help: one line per option)";
 
-extern const oa_opt_t oa_run_opts_help[];
-const oa_opt_t oa_opts_replay[] = {
-    {NULL, NULL, NULL, oa_run_opts_help},
-    {"--csv", "OUT", "every sample's figures of merit as CSV", NULL},
-    {"--json", NULL, "the summary as one JSON object", NULL},
-    {"--quiet", NULL, "no progress bar", NULL},
-    {"--nmea-out", "FILE", "the core's serial output ($POAX, NMEA)", NULL},
-    {"--candump", "FILE", "the CAN frames in candump -L format", NULL},
-    {"--record", "FILE", "a raw record of the inputs the core was given", NULL},
-    {"--record-raw", "FILE", "the core's own raw-record serial output", NULL},
-    {"--can", "IFACE", "also send the CAN frames on this SocketCAN interface", NULL},
-    {"--realtime", NULL, "pace --can to the log's own time stamps", NULL},
-    {"--help", NULL, "this help", NULL},
-    {NULL, NULL, NULL, NULL},
+/* replay's own options; the core's (oa_core_opts) come first, one table for replay, score and run */
+enum { K_CSV = 200, K_JSON, K_QUIET, K_NMEA_OUT, K_CANDUMP, K_RECORD, K_RECORD_RAW, K_CAN, K_REALTIME, K_HELP, K_H };
+#define R OA_IN_REPLAY
+const oa_optdef_t oa_opts_replay[] = {
+    {NULL, OA_OPTK_FLAG, NULL, NULL, 0, 0, 0, NULL, NULL, NULL, 0, 0, oa_core_opts},
+    {"--csv", OA_OPTK_TEXT, "OUT", "", 0, 0, 0, NULL, NULL, "every sample's figures of merit as CSV", K_CSV, R, NULL},
+    {"--json", OA_OPTK_FLAG, NULL, "", 0, 0, 0, NULL, NULL, "the summary as one JSON object", K_JSON, R, NULL},
+    {"--quiet", OA_OPTK_FLAG, NULL, "", 0, 0, 0, NULL, NULL, "no progress bar", K_QUIET, R, NULL},
+    {"--nmea-out", OA_OPTK_TEXT, "FILE", "", 0, 0, 0, NULL, NULL, "the core's serial output ($POAX, NMEA)", K_NMEA_OUT,
+     R, NULL},
+    {"--candump", OA_OPTK_TEXT, "FILE", "", 0, 0, 0, NULL, NULL, "the CAN frames in candump -L format", K_CANDUMP, R,
+     NULL},
+    {"--record", OA_OPTK_TEXT, "FILE", "", 0, 0, 0, NULL, NULL, "a raw record of the inputs the core was given",
+     K_RECORD, R, NULL},
+    {"--record-raw", OA_OPTK_TEXT, "FILE", "", 0, 0, 0, NULL, NULL, "the core's own raw-record serial output",
+     K_RECORD_RAW, R, NULL},
+    {"--can", OA_OPTK_TEXT, "IFACE", "", 0, 0, 0, NULL, NULL, "also send the CAN frames on this SocketCAN interface",
+     K_CAN, R, NULL},
+    {"--realtime", OA_OPTK_FLAG, NULL, "", 0, 0, 0, NULL, NULL, "pace --can to the log's own time stamps", K_REALTIME,
+     R, NULL},
+    {"--help", OA_OPTK_FLAG, NULL, "", 0, 0, 0, NULL, NULL, "this help", K_HELP, R, NULL},
+    {"-h", OA_OPTK_FLAG, NULL, "", 0, 0, 0, NULL, NULL, "this help", K_H, R | OA_IN_UNLISTED, NULL},
+    {NULL, OA_OPTK_FLAG, NULL, NULL, 0, 0, 0, NULL, NULL, NULL, 0, 0, NULL},
 };
+#undef R
 
 /* --can: every frame also goes out on a SocketCAN interface (hal/linux); with --realtime
  * paced to the log's own time stamps, so a bus sees the board's timing. */
@@ -321,58 +337,80 @@ static FILE *open_out(const char *path, const char *what)
     return f;
 }
 
+/* What replay's options set: the core's into o, replay's own here. */
+typedef struct {
+    oa_run_opts_t o;
+    const char *csv, *nmea_out, *candump, *record, *record_raw, *can_if;
+    int json, quiet, realtime, help;
+} replay_args_t;
+
+static int replay_apply(void *ctx, const oa_optdef_t *d, const char *v, double num, oa_optsrc_t src, char *err,
+                        size_t errcap)
+{
+    replay_args_t *r = ctx;
+    (void)src;
+    switch (d->key) {
+    case K_CSV:
+        r->csv = v;
+        return 0;
+    case K_JSON:
+        r->json = 1;
+        return 0;
+    case K_QUIET:
+        r->quiet = 1;
+        return 0;
+    case K_NMEA_OUT:
+        r->nmea_out = v;
+        return 0;
+    case K_CANDUMP:
+        r->candump = v;
+        return 0;
+    case K_RECORD:
+        r->record = v;
+        return 0;
+    case K_RECORD_RAW:
+        r->record_raw = v;
+        return 0;
+    case K_CAN:
+        r->can_if = v;
+        return 0;
+    case K_REALTIME:
+        r->realtime = 1;
+        return 0;
+    case K_HELP:
+    case K_H:
+        r->help = 1;
+        return 0;
+    default:
+        return oa_run_apply_core(&r->o, d, v, num, err, errcap) < 0 ? -1 : 0;
+    }
+}
+
 int oa_cmd_replay(int argc, char **argv)
 {
-    oa_run_opts_t o;
-    const char *path = NULL, *csv = NULL, *nmea_out = NULL, *candump = NULL, *record = NULL, *can_if = NULL, *v;
-    const char *record_raw = NULL;
-    int json = 0, quiet = 0, realtime = 0, used, summary_to_stderr = 0;
+    static replay_args_t ra;
+    memset(&ra, 0, sizeof ra);
+    oa_run_default_opts(&ra.o);
+    const char *operands[8];
+    size_t n_operands = 0;
+    if (oa_opts_parse("replay", usage, oa_opts_replay, OA_IN_REPLAY, argc, argv, replay_apply, &ra, operands, 8,
+                      &n_operands) != 0) {
+        return 2;
+    }
+    if (ra.help) {
+        oa_opts_help(stdout, "oneaxis replay FILE [OPTIONS]   (FILE '-': standard input)", oa_opts_replay,
+                     OA_IN_REPLAY);
+        return 0;
+    }
+    if (n_operands > 1) {
+        return oa_arg_fail("replay", usage, "one log file only ('%s' and '%s')", operands[0], operands[1]);
+    }
+    oa_run_opts_t o = ra.o;
+    const char *path = n_operands > 0 ? operands[0] : NULL, *csv = ra.csv, *nmea_out = ra.nmea_out;
+    const char *candump = ra.candump, *record = ra.record, *can_if = ra.can_if, *record_raw = ra.record_raw;
+    int json = ra.json, quiet = ra.quiet, realtime = ra.realtime, summary_to_stderr = 0;
     sum_out = stdout;
     static replay_can_t live;
-    oa_run_default_opts(&o);
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            oa_args_help(stdout, "oneaxis replay FILE [OPTIONS]   (FILE '-': standard input)", oa_opts_replay);
-            return 0;
-        } else if (strcmp(a, "--json") == 0) {
-            json = 1;
-        } else if (strcmp(a, "--quiet") == 0) {
-            quiet = 1;
-        } else if ((used = oa_run_parse_option(argc, argv, &i, &o, "replay", usage)) != 0) {
-            if (used < 0) {
-                return 2;
-            }
-        } else if (strcmp(a, "--realtime") == 0) {
-            realtime = 1;
-        } else if (strcmp(a, "--can") == 0) {
-            if ((can_if = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
-                return 2;
-            }
-        } else if (strcmp(a, "--csv") == 0 || strcmp(a, "--nmea-out") == 0 || strcmp(a, "--candump") == 0 ||
-                   strcmp(a, "--record") == 0 || strcmp(a, "--record-raw") == 0) {
-            if ((v = oa_arg_value(argc, argv, &i, "replay", usage)) == NULL) {
-                return 2;
-            }
-            if (strcmp(a, "--csv") == 0) {
-                csv = v;
-            } else if (strcmp(a, "--nmea-out") == 0) {
-                nmea_out = v;
-            } else if (strcmp(a, "--candump") == 0) {
-                candump = v;
-            } else if (strcmp(a, "--record-raw") == 0) {
-                record_raw = v;
-            } else {
-                record = v;
-            }
-        } else if (a[0] == '-' && a[1] != '\0') {
-            return oa_arg_fail("replay", usage, "unknown option '%s'", a);
-        } else if (path == NULL) {
-            path = a;
-        } else {
-            return oa_arg_fail("replay", usage, "one log file only ('%s' and '%s')", path, a);
-        }
-    }
     if (path == NULL) {
         return oa_arg_fail("replay", usage, "no log file given");
     }
@@ -498,15 +536,14 @@ int oa_cmd_replay(int argc, char **argv)
         }
         /* exit 0 only when the replay did what was asked: not when every sample was rejected
          * (bad records skipped and none read; a cut last line alone is a cut record, not a
-         * rejection), and not with CAN frames unsent. Without GPS epochs, or with a bias that
-         * never converged (a short, cut or quiet drive), there are no figures: said here and in
-         * the summary, but the replay ran and wrote its outputs, so exit 0 (docs/replay.md). */
+         * rejection: exit 1), and not with CAN frames unsent (1). Without GPS epochs, or with a
+         * bias that never converged (a short, cut or quiet drive), there are no figures: said
+         * here in one line and in the summary, exit 3 (OA_REPLAY_EXIT_NO_FIGURES): the replay
+         * ran and wrote its outputs, which a caller that wants only those can take (docs/replay.md). */
         char why[200];
         if (no_figures(&res, why, sizeof why) != NULL) {
             fprintf(stderr, "oneaxis replay: %s: %s\n", path, why);
-            if (res.fom.samples == 0 && res.rejected_total > res.rejects.truncated) {
-                rc = 1;
-            }
+            rc = res.fom.samples == 0 && res.rejected_total > res.rejects.truncated ? 1 : OA_REPLAY_EXIT_NO_FIGURES;
         }
         if (can_if != NULL && live.can.count.failures > 0) {
             fprintf(stderr, "oneaxis replay: --can %s: %u CAN frames not sent (%u sent; the interface is absent or "

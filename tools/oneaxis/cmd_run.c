@@ -22,6 +22,8 @@
 #include <time.h>
 
 #include "lib_args.h"
+#include "lib_opts.h"
+#include "lib_replay.h"
 #include "oa_checksum.h"
 #include "oa_config.h"
 #include "oa_sentence.h"
@@ -39,28 +41,89 @@
 
 int oa_cmd_run(int argc, char **argv);
 
-static const char run_usage[] =
-    "usage: oneaxis run --uart DEV --adc IIO_PATH [OPTIONS]   (oneaxis run --help: one line per option)\n";
+static const char run_usage[] = "oneaxis run --uart DEV --adc IIO_PATH [OPTIONS]   (oneaxis run --help: one line per option)";
 
-/* run's options, one line each in --help (and the --opt=value check in main.c) */
-const oa_opt_t oa_opts_run[] = {
-    {"--uart", "DEV", "GPS receiver's serial port (raw 8N1; required)", NULL},
-    {"--baud", "N", "its rate (default 4800)", NULL},
-    {"--adc", "IIO_PATH", "the accelerometer channel, e.g. /sys/bus/iio/devices/iio:device0/in_voltage0_raw", NULL},
-    {"--vehicle", "car|ultralight|thesis", "the vehicle filter for a car (default) or an ultralight, or the thesis' window LS", NULL},
-    {"--can", "IFACE", "send the CAN frames on this SocketCAN interface (absent/down: counted, retried)", NULL},
-    {"--pps", "CHIP:LINE", "GPS PPS as a GPIO input (rising edges, kernel-timestamped)", NULL},
-    {"--led", "CHIP:LINE", "status LED as a GPIO output: solid = GPS-aided, blinking = coasting", NULL},
-    {"--gps-pty", "PATH", "a pty for gpsd: every receiver line, and the corrected solution as $INRMC/$INVTG", NULL},
-    {"--record", "FILE", "raw record of every input (replayable); an old FILE is renamed aside", NULL},
-    {"--record-max-mb", "MB", "rotate the record before it exceeds MB megabytes (1e6 bytes; 0.001 ..)", NULL},
-    {"--record-rotate-s", "S", "rotate the record every S seconds (1 ..)", NULL},
-    {"--nmea-out", "FILE", "the core's serial output (default and '-': standard output)", NULL},
-    {"--seconds", "S", "stop after S seconds (default: run until SIGINT/SIGTERM)", NULL},
-    {"--dead-reckon", NULL, "while GPS is out, the dead-reckoned position as $INGGA/$INGST on the output", NULL},
-    {"--help", NULL, "this help", NULL},
-    {NULL, NULL, NULL, NULL},
+/* The receiver profiles (--receiver): what a board's receiver is like. The velocity sentences
+ * are what the core's aligner takes, best first (firmware/oa_align.h: $PGRMV, else RMC, else
+ * VTG); only a Garmin sends $PGRMV, so --close-on-velocity is a Garmin's alone, and only a
+ * Garmin is sent the set-up ($PGRMO/$PGRMC1, drivers/oa_garmin) at start: another receiver
+ * would take $PGRM sentences as noise at best. The latencies: the Garmin's is the thesis' and
+ * the image's (OA_GPS_LATENCY_MS); the u-blox M8's 150 ms is what comma2k19's recording shows
+ * (docs/log-format.md, import comma2k19); 400 ms is a consumer receiver's (docs/log-format.md). */
+typedef struct {
+    const char *name;
+    uint32_t latency_ms;
+    uint32_t baud;           /* its factory rate */
+    int setup;               /* send the Garmin set-up sentences at start */
+    const char *velocity;    /* the sentences that carry its velocity, in the aligner's order */
+} run_receiver_t;
+
+static const run_receiver_t run_receivers[] = {
+    {"garmin", OA_GPS_LATENCY_MS, 4800, 1, "$PGRMV (east/north/up), else RMC, else VTG"},
+    {"ublox", 150, 9600, 0, "RMC, else VTG (no $PGRMV)"},
+    {"generic", 400, 4800, 0, "RMC, else VTG"},
 };
+
+/* run's own keys (the core's are below 100, lib_runopts.c) */
+enum {
+    K_CONFIG = 100, K_PRINT_CONFIG, K_UART, K_BAUD, K_RECEIVER, K_LATENCY_S, K_ADC, K_ADC_BITS, K_ADC_SCALE_MV,
+    K_ADC_OFFSET_V, K_CAN, K_PPS, K_LED, K_GPS_PTY, K_RECORD, K_RECORD_MAX_MB, K_RECORD_ROTATE_S, K_NMEA_OUT,
+    K_SECONDS, K_HELP, K_H, K_MAX
+};
+
+#define RC (OA_IN_RUN | OA_IN_CONFIG) /* run's, and a key of its --config file */
+#define STR_(x) #x
+#define STR(x) STR_(x)
+/* run's options, then the core's (oa_core_opts, shared with replay and score) */
+const oa_optdef_t oa_opts_run[] = {
+    {"--config", OA_OPTK_TEXT, "FILE", "", 0, 0, 0, NULL, NULL,
+     "key = value lines, the keys these long options without --; '#' comments; the command line overrides it",
+     K_CONFIG, OA_IN_RUN, NULL},
+    {"--print-config", OA_OPTK_FLAG, NULL, "", 0, 0, 0, NULL, NULL,
+     "print the configuration in force, each key with where it came from, as --config reads it; and exit",
+     K_PRINT_CONFIG, OA_IN_RUN, NULL},
+    {"--uart", OA_OPTK_TEXT, "DEV", "", 0, 0, 0, NULL, NULL, "GPS receiver's serial port (raw 8N1; required)", K_UART,
+     RC, NULL},
+    {"--baud", OA_OPTK_CUSTOM, "N", "", 0, 0, 0, NULL, "the receiver's: garmin 4800, ublox 9600, generic 4800",
+     "its rate, a standard one 1200..921600", K_BAUD, RC, NULL},
+    {"--receiver", OA_OPTK_CHOICE, "garmin|ublox|generic", "", 0, 0, 0, "garmin|ublox|generic", "garmin",
+     "the receiver: its latency, velocity sentences, rate; only garmin is sent the set-up $PGRMO/$PGRMC1",
+     K_RECEIVER, RC, NULL},
+    {"--latency-s", OA_OPTK_NUMBER, "S", "s", 0, 4, 0, NULL,
+     "the receiver's: garmin " STR(OA_GPS_LATENCY_MS) " ms (OA_GPS_LATENCY_MS), ublox 0.15, generic 0.4",
+     "the receiver's velocity latency", K_LATENCY_S, RC, NULL},
+    {"--adc", OA_OPTK_TEXT, "IIO_PATH", "", 0, 0, 0, NULL, NULL,
+     "the accelerometer channel, e.g. /sys/bus/iio/devices/iio:device0/in_voltage0_raw (required)", K_ADC, RC, NULL},
+    {"--adc-bits", OA_OPTK_NUMBER, "N", "bits", 8, 16, 0, NULL, "12, the image's (oa_accel)",
+     "the ADC's resolution: values above 2^N-1 are rejected", K_ADC_BITS, RC, NULL},
+    {"--adc-scale-mv", OA_OPTK_NUMBER, "MV", "mV per code", 0, 1000, 1, NULL,
+     "the channel's in_voltageN_scale, else 5 V / 2^bits, the image's", "the ADC's scale", K_ADC_SCALE_MV, RC, NULL},
+    {"--adc-offset-v", OA_OPTK_NUMBER, "V", "V", 0, 10, 0, NULL, "2.5 V, the image's (oa_accel)",
+     "the accelerometer's output at 0 g", K_ADC_OFFSET_V, RC, NULL},
+    {"--can", OA_OPTK_TEXT, "IFACE", "", 0, 0, 0, NULL, NULL,
+     "send the CAN frames on this SocketCAN interface (absent/down: counted, retried)", K_CAN, RC, NULL},
+    {"--pps", OA_OPTK_TEXT, "CHIP:LINE", "", 0, 0, 0, NULL, NULL, "GPS PPS as a GPIO input (rising edges, kernel-timestamped)",
+     K_PPS, RC, NULL},
+    {"--led", OA_OPTK_TEXT, "CHIP:LINE", "", 0, 0, 0, NULL, NULL,
+     "status LED as a GPIO output: solid = GPS-aided, blinking = coasting", K_LED, RC, NULL},
+    {"--gps-pty", OA_OPTK_TEXT, "PATH", "", 0, 0, 0, NULL, NULL,
+     "a pty for gpsd: every receiver line, and the corrected solution as $INRMC/$INVTG", K_GPS_PTY, RC, NULL},
+    {"--record", OA_OPTK_TEXT, "FILE", "", 0, 0, 0, NULL, NULL,
+     "raw record of every input (replayable); an old FILE is renamed aside", K_RECORD, RC, NULL},
+    {"--record-max-mb", OA_OPTK_NUMBER, "MB", "MB", 0.001, 1e6, 0, NULL, "no size rotation",
+     "rotate the record before it exceeds MB megabytes (1e6 bytes)", K_RECORD_MAX_MB, RC, NULL},
+    {"--record-rotate-s", OA_OPTK_NUMBER, "S", "s", 1, 1e6, 0, NULL, "no age rotation", "rotate the record every S seconds",
+     K_RECORD_ROTATE_S, RC, NULL},
+    {"--nmea-out", OA_OPTK_TEXT, "FILE", "", 0, 0, 0, NULL, NULL,
+     "the core's serial output (default and '-': standard output)", K_NMEA_OUT, RC, NULL},
+    {"--seconds", OA_OPTK_NUMBER, "S", "s", 0, 1e9, 1, NULL, "until SIGINT/SIGTERM", "stop after S seconds", K_SECONDS,
+     RC, NULL},
+    {NULL, OA_OPTK_FLAG, NULL, NULL, 0, 0, 0, NULL, NULL, NULL, 0, 0, oa_core_opts},
+    {"--help", OA_OPTK_FLAG, NULL, "", 0, 0, 0, NULL, NULL, "this help", K_HELP, OA_IN_RUN, NULL},
+    {"-h", OA_OPTK_FLAG, NULL, "", 0, 0, 0, NULL, NULL, "this help", K_H, OA_IN_RUN | OA_IN_UNLISTED, NULL},
+    {NULL, OA_OPTK_FLAG, NULL, NULL, 0, 0, 0, NULL, NULL, NULL, 0, 0, NULL},
+};
+#undef RC
 
 static volatile sig_atomic_t run_stop;
 static volatile sig_atomic_t run_hup;
@@ -78,9 +141,17 @@ static void run_on_hup(int sig)
     run_hup = 1;
 }
 
+/* Where each option's value came from (--print-config), by key. */
+typedef struct {
+    int set;
+    oa_optsrc_t src;
+    unsigned line;         /* its line in the --config file */
+    char value[256];       /* as given */
+} run_seen_t;
+
 typedef struct {
     const char *uart_path;
-    uint32_t baud;
+    uint32_t baud;           /* 0: the receiver's */
     const char *adc_path;
     const char *can_ifname;
     const char *pps_spec;
@@ -91,14 +162,26 @@ typedef struct {
     const char *nmea_out_path;
     const char *gps_pty_path; /* --gps-pty: the symlink gpsd opens */
     double seconds;
-    int dead_reckon;
-    oa_vehicle_t vehicle;   /* --vehicle: the estimator profile (default car) */
+    const run_receiver_t *receiver;
+    double latency_s;        /* < 0: the receiver's */
+    unsigned adc_bits;
+    double adc_scale_mv;     /* 0: the channel's scale, else the image's 5 V / 2^bits */
+    double adc_offset_v;     /* < 0: the image's (oa_accel) */
+    oa_run_opts_t core;      /* the core's options, as replay takes them */
+    const char *config_path;
+    int print_config, help;
+    run_seen_t seen[K_MAX];
+    unsigned cfg_line;       /* the --config line being applied */
+    char strings[K_MAX][256]; /* the values the options point into (a file's lines do not stay) */
 } run_opts_t;
 
 /* Everything the loop owns, so the HAL callbacks reach it through one ctx. */
 typedef struct {
     oa_linux_uart_t uart;
     oa_linux_iio_t iio;
+    oa_accel_config_t accel;   /* the ADC and accelerometer as the options and the channel say */
+    int accel_scale_from;      /* 0 the image's, 1 the channel's _scale, 2 --adc-scale-mv */
+    uint32_t adc_over_max;     /* values above the ADC's 2^bits-1 (in iio's rejected) */
     oa_linux_timer_t timer;
     oa_linux_can_t can;
     oa_linux_gpio_t pps;
@@ -132,85 +215,225 @@ typedef struct {
     oa_record_t rec;
 } run_ctx_t;
 
+/* The first pass: only --config and --help (every option is checked, nothing applied). */
+static int run_pass1(void *ctx, const oa_optdef_t *d, const char *v, double num, oa_optsrc_t src, char *err,
+                     size_t errcap)
+{
+    run_opts_t *o = ctx;
+    (void)num, (void)src, (void)err, (void)errcap;
+    if (d->key == K_CONFIG) {
+        o->config_path = v;
+    } else if (d->key == K_HELP || d->key == K_H) {
+        o->help = 1;
+    }
+    return 0;
+}
+
+/* A checked value from the --config file, then from the command line (which so overrides it). */
+static int run_apply(void *ctx, const oa_optdef_t *d, const char *value, double num, oa_optsrc_t src, char *err,
+                     size_t errcap)
+{
+    run_opts_t *o = ctx;
+    if (d->key == K_CONFIG || d->key == K_HELP || d->key == K_H) {
+        return 0; /* the first pass took them */
+    }
+    if (d->key <= 0 || d->key >= K_MAX || strlen(value) >= sizeof o->strings[0]) {
+        snprintf(err, errcap, "a value over %zu characters", sizeof o->strings[0] - 1);
+        return -1;
+    }
+    /* the value as kept: a file's line buffer is reused, and text options point at it */
+    char *v = o->strings[d->key]; /* one slot per key: a later key never overwrites another's */
+    snprintf(v, sizeof o->strings[0], "%s", value);
+    run_seen_t *seen = &o->seen[d->key];
+    seen->set = 1;
+    seen->src = src;
+    seen->line = src == OA_SRC_FILE ? o->cfg_line : 0u;
+    snprintf(seen->value, sizeof seen->value, "%s", value);
+    switch (d->key) {
+    case K_PRINT_CONFIG:
+        o->print_config = num != 0.0;
+        return 0;
+    case K_UART:
+        o->uart_path = v;
+        return 0;
+    case K_BAUD: {
+        char *end = NULL;
+        unsigned long b = strtoul(v, &end, 10);
+        if (v[0] < '0' || v[0] > '9' || *end != '\0' || b > 4000000ul || oa_linux_uart_speed((uint32_t)b) == 0) {
+            snprintf(err, errcap, "not a standard rate (1200..921600)");
+            return -1;
+        }
+        o->baud = (uint32_t)b;
+        return 0;
+    }
+    case K_RECEIVER:
+        for (size_t i = 0; i < sizeof run_receivers / sizeof run_receivers[0]; i++) {
+            if (strcmp(v, run_receivers[i].name) == 0) {
+                o->receiver = &run_receivers[i];
+            }
+        }
+        return 0;
+    case K_LATENCY_S:
+        o->latency_s = num;
+        return 0;
+    case K_ADC:
+        o->adc_path = v;
+        return 0;
+    case K_ADC_BITS:
+        if (num != (double)(unsigned)num) {
+            snprintf(err, errcap, "a whole number of bits 8..16");
+            return -1;
+        }
+        o->adc_bits = (unsigned)num;
+        return 0;
+    case K_ADC_SCALE_MV:
+        o->adc_scale_mv = num;
+        return 0;
+    case K_ADC_OFFSET_V:
+        o->adc_offset_v = num;
+        return 0;
+    case K_CAN:
+        o->can_ifname = v;
+        return 0;
+    case K_PPS:
+        o->pps_spec = v;
+        return 0;
+    case K_LED:
+        o->led_spec = v;
+        return 0;
+    case K_GPS_PTY:
+        o->gps_pty_path = v;
+        return 0;
+    case K_RECORD:
+        o->record_path = v;
+        return 0;
+    case K_RECORD_MAX_MB:
+        o->record_max_mb = num;
+        return 0;
+    case K_RECORD_ROTATE_S:
+        o->record_rotate_s = num;
+        return 0;
+    case K_NMEA_OUT:
+        o->nmea_out_path = v;
+        return 0;
+    case K_SECONDS:
+        o->seconds = num;
+        return 0;
+    default:
+        return oa_run_apply_core(&o->core, d, v, num, err, errcap) < 0 ? -1 : 0;
+    }
+}
+
+/* --print-config: one "key = value" line per option run takes, and where it came from; a key
+ * not given is a comment with its default, so the output read back by --config is the same
+ * configuration (an explicit default could differ: --window 3 selects the thesis' window LS). */
+typedef struct {
+    const run_opts_t *o;
+    FILE *out;
+} print_ctx_t;
+
+static void print_key(void *vctx, const oa_optdef_t *d)
+{
+    print_ctx_t *p = vctx;
+    const run_opts_t *o = p->o;
+    if ((d->where & OA_IN_CONFIG) == 0u || d->name[1] != '-') {
+        return;
+    }
+    const char *key = d->name + 2;
+    char line[400], where[320];
+    const run_seen_t *seen = d->key > 0 && d->key < K_MAX ? &o->seen[d->key] : NULL;
+    if (seen != NULL && seen->set) {
+        snprintf(line, sizeof line, "%s = %s", key, seen->value);
+        if (seen->src == OA_SRC_FILE) {
+            snprintf(where, sizeof where, "file %s:%u", o->config_path, seen->line);
+        } else {
+            snprintf(where, sizeof where, "command line");
+        }
+    } else {
+        /* what is in force without it */
+        char val[64] = "";
+        if (d->key == K_RECEIVER) {
+            snprintf(val, sizeof val, "%s", o->receiver->name);
+        } else if (d->key == K_LATENCY_S) {
+            snprintf(val, sizeof val, "%g", (double)o->receiver->latency_ms / 1000.0);
+        } else if (d->key == K_BAUD) {
+            snprintf(val, sizeof val, "%u", (unsigned)o->receiver->baud);
+        } else if (d->key == K_ADC_BITS) {
+            snprintf(val, sizeof val, "%u", o->adc_bits);
+        }
+        if (d->kind == OA_OPTK_FLAG) {
+            snprintf(val, sizeof val, "no");
+        }
+        snprintf(line, sizeof line, "# %s = %s", key, val);
+        if (d->key == K_LATENCY_S || d->key == K_BAUD) {
+            snprintf(where, sizeof where, "default: receiver %s", o->receiver->name);
+        } else if (d->key == K_UART || d->key == K_ADC) {
+            snprintf(where, sizeof where, "not set (required)");
+        } else if (d->dflt != NULL) {
+            snprintf(where, sizeof where, "default: %s", d->dflt);
+        } else {
+            snprintf(where, sizeof where, d->kind == OA_OPTK_FLAG || d->kind == OA_OPTK_CHOICE ? "default" : "not set");
+        }
+    }
+    fprintf(p->out, "%-44s # %s\n", line, where);
+}
+
+static void print_config(const run_opts_t *o, FILE *out)
+{
+    fprintf(out, "# oneaxis run: the configuration in force (oneaxis run --config FILE reads this back).\n"
+                 "# key = value; a commented key was not given and has the default shown. Receiver %s: velocity "
+                 "from %s;\n# Garmin set-up ($PGRMO/$PGRMC1) %s.\n",
+            o->receiver->name, o->receiver->velocity, o->receiver->setup ? "sent at start" : "not sent");
+    print_ctx_t p = {o, out};
+    oa_opts_each(oa_opts_run, OA_IN_RUN, print_key, &p);
+}
+
+/* 0: run; 1: done (--help, --print-config), exit 0; -1: refused (the message is out), exit 2. */
 static int parse_opts(int argc, char **argv, run_opts_t *o)
 {
     memset(o, 0, sizeof *o);
-    o->baud = 4800;
-    o->vehicle = OA_VEHICLE_CAR;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            oa_args_help(stdout, "oneaxis run --uart DEV --adc IIO_PATH [OPTIONS]", oa_opts_run);
-            return 1;
-        }
-        if (strcmp(a, "--dead-reckon") == 0) {
-            o->dead_reckon = 1;
-            continue;
-        }
-        if (i + 1 >= argc) {
-            fprintf(stderr, "oneaxis run: %s needs a value (or is unknown)\n%s", a, run_usage);
-            return -1;
-        }
-        const char *v = argv[++i];
-        if (strcmp(a, "--uart") == 0) {
-            o->uart_path = v;
-        } else if (strcmp(a, "--vehicle") == 0) {
-            if (strcmp(v, "car") == 0) {
-                o->vehicle = OA_VEHICLE_CAR;
-            } else if (strcmp(v, "ultralight") == 0) {
-                o->vehicle = OA_VEHICLE_ULTRALIGHT;
-            } else if (strcmp(v, "thesis") == 0) {
-                o->vehicle = OA_VEHICLE_THESIS;
-            } else {
-                fprintf(stderr, "oneaxis run: --vehicle %s: car, ultralight or thesis\n%s", v, run_usage);
-                return -1;
-            }
-        } else if (strcmp(a, "--baud") == 0) {
-            char *end = NULL;
-            unsigned long b = strtoul(v, &end, 10);
-            if (*end != '\0' || oa_linux_uart_speed((uint32_t)b) == 0) {
-                fprintf(stderr, "oneaxis run: --baud %s is not a standard rate (1200..921600)\n", v);
-                return -1;
-            }
-            o->baud = (uint32_t)b;
-        } else if (strcmp(a, "--adc") == 0) {
-            o->adc_path = v;
-        } else if (strcmp(a, "--can") == 0) {
-            o->can_ifname = v;
-        } else if (strcmp(a, "--pps") == 0) {
-            o->pps_spec = v;
-        } else if (strcmp(a, "--led") == 0) {
-            o->led_spec = v;
-        } else if (strcmp(a, "--record") == 0) {
-            o->record_path = v;
-        } else if (strcmp(a, "--record-max-mb") == 0 || strcmp(a, "--record-rotate-s") == 0) {
-            int mb = strcmp(a, "--record-max-mb") == 0;
-            char *end = NULL;
-            double x = strtod(v, &end);
-            double lo = mb ? 0.001 : 1.0;
-            if (*end != '\0' || !(x >= lo) || x > 1e6) {
-                fprintf(stderr, "oneaxis run: %s %s must be a number from %g to 1e6\n", a, v, lo);
-                return -1;
-            }
-            *(mb ? &o->record_max_mb : &o->record_rotate_s) = x;
-        } else if (strcmp(a, "--gps-pty") == 0) {
-            o->gps_pty_path = v;
-        } else if (strcmp(a, "--nmea-out") == 0) {
-            o->nmea_out_path = v;
-        } else if (strcmp(a, "--seconds") == 0) {
-            char *end = NULL;
-            o->seconds = strtod(v, &end);
-            if (*end != '\0' || !(o->seconds > 0.0)) {
-                fprintf(stderr, "oneaxis run: --seconds %s must be a positive number\n", v);
-                return -1;
-            }
-        } else {
-            fprintf(stderr, "oneaxis run: unknown option %s\n%s", a, run_usage);
+    o->receiver = &run_receivers[0];
+    o->latency_s = -1.0;
+    o->adc_bits = 12;
+    o->adc_offset_v = -1.0;
+    oa_run_default_opts(&o->core);
+    const char *operands[4];
+    size_t n_operands = 0;
+    if (oa_opts_parse("run", run_usage, oa_opts_run, OA_IN_RUN, argc, argv, run_pass1, o, operands, 4,
+                      &n_operands) != 0) {
+        return -1;
+    }
+    if (o->help) {
+        oa_opts_help(stdout, "oneaxis run --uart DEV --adc IIO_PATH [OPTIONS]   (or with --config FILE)", oa_opts_run,
+                     OA_IN_RUN);
+        return 1;
+    }
+    if (n_operands > 0) {
+        fprintf(stderr, "oneaxis run: '%s': run takes options only\nusage: %s\n", operands[0], run_usage);
+        return -1;
+    }
+    if (o->config_path != NULL) {
+        int rc = oa_opts_config("run", o->config_path, oa_opts_run, OA_IN_RUN, run_apply, o, &o->cfg_line);
+        if (rc != 0) {
             return -1;
         }
     }
+    if (oa_opts_parse("run", run_usage, oa_opts_run, OA_IN_RUN, argc, argv, run_apply, o, operands, 4,
+                      &n_operands) != 0) {
+        return -1;
+    }
+    if (o->core.close_on_velocity && strcmp(o->receiver->name, "garmin") != 0) {
+        fprintf(stderr, "oneaxis run: --close-on-velocity closes an epoch on its $PGRMV, which a %s receiver does "
+                "not send (its velocity: %s)\n", o->receiver->name, o->receiver->velocity);
+        return -1;
+    }
+    if (o->print_config) {
+        print_config(o, stdout);
+        return 1;
+    }
     if (o->uart_path == NULL || o->adc_path == NULL) {
-        fprintf(stderr, "oneaxis run: --uart and --adc are required\n%s", run_usage);
+        fprintf(stderr, "oneaxis run: --uart and --adc are required (on the command line or in --config)\nusage: %s\n",
+                run_usage);
         return -1;
     }
     if (o->record_path != NULL && strcmp(o->record_path, "-") == 0) {
@@ -221,6 +444,9 @@ static int parse_opts(int argc, char **argv, run_opts_t *o)
     if (o->record_path == NULL && (o->record_max_mb > 0.0 || o->record_rotate_s > 0.0)) {
         fprintf(stderr, "oneaxis run: --record-max-mb and --record-rotate-s rotate --record FILE, which is not given\n");
         return -1;
+    }
+    if (o->baud == 0u) {
+        o->baud = o->receiver->baud;
     }
     return 0;
 }
@@ -492,6 +718,44 @@ static void run_on_solution(void *vctx, const oa_solution_t *sol, const struct o
     gps_pty_flush_nav(c);
 }
 
+/* The accelerometer's converter for the core: --adc-bits, the scale (--adc-scale-mv, else the
+ * channel's own in_voltageN_scale, else the image's 5 V full scale) and --adc-offset-v. A
+ * channel scale that is the image's full scale within the file's decimal rounding (one
+ * nanovolt per code, as scale_nv holds it) keeps the image's exact figure, so a board with the default part gives
+ * the same numbers as a replay of its record. */
+static int run_accel_config(run_ctx_t *c, const run_opts_t *o)
+{
+    oa_accel_config_t *a = &c->accel;
+    oa_accel_default_config(a);
+    a->adc_bits = (uint8_t)o->adc_bits;
+    const double codes = (double)(1u << o->adc_bits);
+    if (o->adc_scale_mv > 0.0) {
+        a->vref_uv = (int32_t)(o->adc_scale_mv * codes * 1000.0 + 0.5);
+        c->accel_scale_from = 2;
+    } else if (c->iio.scale_nv > 0) {
+        double fs_uv = (double)c->iio.scale_nv * codes / 1000.0;
+        double slack_uv = codes / 1000.0 + 1.0; /* scale_nv is whole nanovolts: up to 1 nV per code off */
+        if (fs_uv - (double)a->vref_uv > slack_uv || (double)a->vref_uv - fs_uv > slack_uv) {
+            a->vref_uv = (int32_t)(fs_uv + 0.5);
+        }
+        c->accel_scale_from = 1;
+    }
+    if (o->adc_offset_v >= 0.0) {
+        a->zero_g_uv = (int32_t)(o->adc_offset_v * 1e6 + 0.5);
+    }
+    if (o->core.have_asf) {
+        a->asf_umps2_per_v = (int32_t)(o->core.asf * 1e6 + 0.5);
+    }
+    if (a->vref_uv <= 0 || a->vref_uv > 100000000 || a->zero_g_uv >= a->vref_uv) {
+        fprintf(stderr, "oneaxis run: --adc %s: full scale %.6f V (%s) with 0 g at %.6f V: the 0 g output must be "
+                "inside the ADC's range (--adc-bits, --adc-scale-mv, --adc-offset-v)\n", o->adc_path,
+                (double)a->vref_uv / 1e6, c->accel_scale_from == 2 ? "--adc-scale-mv" :
+                c->accel_scale_from == 1 ? "the channel's scale" : "the image's", (double)a->zero_g_uv / 1e6);
+        return -1;
+    }
+    return 0;
+}
+
 static int open_all(run_ctx_t *c, const run_opts_t *o)
 {
     char err[512];
@@ -504,8 +768,12 @@ static int open_all(run_ctx_t *c, const run_opts_t *o)
     }
     oa_linux_iio_config_t icfg;
     oa_linux_iio_default_config(&icfg);
+    icfg.code_max = (1u << o->adc_bits) - 1u;
     if (oa_linux_iio_open(&c->iio, o->adc_path, &icfg, err, sizeof err) != OA_OK) {
         fprintf(stderr, "oneaxis run: %s\n", err);
+        return -1;
+    }
+    if (run_accel_config(c, o) != 0) {
         return -1;
     }
     oa_linux_timer_config_t tcfg;
@@ -624,8 +892,12 @@ static void print_summary(const run_ctx_t *c, double wall_s)
 {
     fprintf(stderr, "run: wall_s=%.1f samples=%u missed_ticks=%llu adc_failures=%u serial_bytes=%u\n", wall_s,
             c->samples, (unsigned long long)c->timer.missed, c->adc_failures, c->serial_bytes);
-    fprintf(stderr, "run: adc path=%s reads=%u read_failures=%u rejected=%u scale_nv=%lld\n", c->iio.path,
-            c->iio.count.reads, c->iio.count.read_failures, c->iio.count.rejected, (long long)c->iio.scale_nv);
+    fprintf(stderr, "run: adc path=%s reads=%u read_failures=%u rejected=%u over_max=%u scale_nv=%lld bits=%u "
+            "full_scale_uv=%ld scale_from=%s zero_g_uv=%ld\n", c->iio.path, c->iio.count.reads,
+            c->iio.count.read_failures, c->iio.count.rejected, c->adc_over_max, (long long)c->iio.scale_nv,
+            (unsigned)c->accel.adc_bits, (long)c->accel.vref_uv,
+            c->accel_scale_from == 2 ? "option" : c->accel_scale_from == 1 ? "channel" : "image",
+            (long)c->accel.zero_g_uv);
     fprintf(stderr, "run: uart path=%s rx_bytes=%u tx_bytes=%u tx_failures=%u vanished=%u reopens=%u\n",
             c->uart.path[0] ? c->uart.path : "-", c->uart.count.rx_bytes, c->uart.count.tx_bytes,
             c->uart.count.tx_failures, c->uart.count.vanished, c->uart.count.reopens);
@@ -675,20 +947,26 @@ static void run_poll_core(oa_app_t *app)
 static int run_loop(run_ctx_t *c, const run_opts_t *o)
 {
     oa_app_config_t cfg;
-    oa_app_default_config(&cfg);
+    char err[256];
+    /* the core as a replay configures it for the same options (lib_replay.c), then the board's parts */
+    if (oa_run_core_config(&o->core, &cfg, err, sizeof err) != OA_RUN_OK) {
+        fprintf(stderr, "oneaxis run: %s\n", err);
+        return 2;
+    }
+    cfg.align.latency_ms = o->latency_s >= 0.0 ? (uint32_t)(o->latency_s * 1000.0 + 0.5) : o->receiver->latency_ms;
+    cfg.receiver_setup = o->receiver->setup ? 1u : 0u;
+    cfg.accel = c->accel;
     cfg.hal.ctx = c;
     cfg.hal.serial_write = run_serial_write;
     cfg.hal.gps_write = run_gps_write;
     cfg.hal.can_send = c->have_can ? run_can_send : NULL;
     cfg.hal.set_led = c->have_led ? run_set_led : NULL;
-    cfg.dr_output = o->dead_reckon ? 1u : 0u;
     if (c->have_gpspty) {
         cfg.hal.on_solution = run_on_solution;
-        if (!o->dead_reckon) {
+        if (!o->core.dead_reckon) {
             cfg.dr_output = 2u; /* the reckoner runs for $INRMC, the serial output stays as it was */
         }
     }
-    oa_app_vehicle_config(&cfg, o->vehicle);
     oa_app_t *app = calloc(1, sizeof *app);
     if (app == NULL || oa_app_init(app, &cfg) != OA_OK) {
         fprintf(stderr, "oneaxis run: the core refused its configuration\n");
@@ -766,12 +1044,18 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
             uint64_t ticks = oa_linux_timer_read(&c->timer);
             if (ticks > 0) {
                 uint16_t code = 0;
-                if (oa_linux_iio_read(&c->iio, &code) == OA_OK) {
+                oa_err_t e = oa_linux_iio_read(&c->iio, &code);
+                if (e == OA_OK) {
                     oa_app_isr_adc(app, code, c->samples);
                     record_adc(c, c->samples, code);
                     c->samples++;
                 } else {
                     c->adc_failures++;
+                    if (e == OA_ERR_RANGE && c->adc_over_max++ == 0u) {
+                        /* said once, as it happens; counted in the summary's rejected */
+                        fprintf(stderr, "oneaxis run: %s: a value outside 0..%u (%u-bit ADC, --adc-bits): rejected "
+                                "and counted\n", c->iio.path, (unsigned)c->iio.cfg.code_max, (unsigned)o->adc_bits);
+                    }
                 }
             }
         }
@@ -798,8 +1082,9 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
     if (k->samples == 0 && c->iio.count.rejected + c->iio.count.read_failures > 0) {
         /* exit 0 only when the job was done: not when the ADC gave nothing the core could use */
         fprintf(stderr, "oneaxis run: %s: no accelerometer sample accepted (%u values rejected: not an integer "
-                "or outside the ADC's 0..%u; %u reads failed)\n", c->iio.path, c->iio.count.rejected,
-                (unsigned)c->iio.cfg.code_max, c->iio.count.read_failures);
+                "or outside the ADC's 0..%u; %u reads failed)%s\n", c->iio.path, c->iio.count.rejected,
+                (unsigned)c->iio.cfg.code_max, c->iio.count.read_failures,
+                c->adc_over_max > 0u ? "; a wider ADC than --adc-bits says? (e.g. --adc-bits 16)" : "");
         rc = 1;
     }
     c->app = NULL;

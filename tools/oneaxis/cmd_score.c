@@ -22,19 +22,24 @@
 #include <unistd.h>
 
 #include "lib_args.h"
+#include "lib_opts.h"
 #include "lib_py.h"
 #include "lib_replay.h"
 
-extern const oa_opt_t oa_run_opts_help[];
-const oa_opt_t oa_opts_score[] = {
-    {"--json", NULL, "the scorecard as JSON", NULL},
-    {"--markdown", NULL, "the scorecard as Markdown", NULL},
-    {"--out", "DIR", "also write each drive's figures into DIR", NULL},
-    {"--data", "DIR", "the shared data folder (default: ONEAXIS_DATA or /work/shared/data)", NULL},
-    {NULL, NULL, NULL, oa_run_opts_help},
-    {"--help", NULL, "this help", NULL},
-    {NULL, NULL, NULL, NULL},
+/* score's own options, then the core's (oa_core_opts: one table for replay, score and run);
+ * score parses them with oa_run_parse_option, the help comes from the table */
+#define S OA_IN_SCORE
+const oa_optdef_t oa_opts_score[] = {
+    {"--json", OA_OPTK_FLAG, NULL, "", 0, 0, 0, NULL, NULL, "the scorecard as JSON", 0, S, NULL},
+    {"--markdown", OA_OPTK_FLAG, NULL, "", 0, 0, 0, NULL, NULL, "the scorecard as Markdown", 0, S, NULL},
+    {"--out", OA_OPTK_TEXT, "DIR", "", 0, 0, 0, NULL, NULL, "also write each drive's figures into DIR", 0, S, NULL},
+    {"--data", OA_OPTK_TEXT, "DIR", "", 0, 0, 0, NULL, NULL,
+     "the shared data folder (default: ONEAXIS_DATA or /work/shared/data)", 0, S, NULL},
+    {NULL, OA_OPTK_FLAG, NULL, NULL, 0, 0, 0, NULL, NULL, NULL, 0, 0, oa_core_opts},
+    {"--help", OA_OPTK_FLAG, NULL, "", 0, 0, 0, NULL, NULL, "this help", 0, S, NULL},
+    {NULL, OA_OPTK_FLAG, NULL, NULL, 0, 0, 0, NULL, NULL, NULL, 0, 0, NULL},
 };
+#undef S
 
 int oa_cmd_score(int argc, char **argv);
 int oa_cmd_import(int argc, char **argv);
@@ -820,7 +825,7 @@ int oa_cmd_score(int argc, char **argv)
         const char *a = argv[i];
         int from = i;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            oa_args_help(stdout, usage, oa_opts_score);
+            oa_opts_help(stdout, usage, oa_opts_score, OA_IN_SCORE);
             return 0;
         } else if (strcmp(a, "--json") == 0) {
             json = 1;

@@ -1,6 +1,7 @@
 /* lib_args.c - option parsing helpers for the oneaxis sub-commands. */
 #define _POSIX_C_SOURCE 200809L
 #include "lib_args.h"
+#include "lib_opts.h"
 
 #include <errno.h>
 #include <math.h>
@@ -135,7 +136,7 @@ void oa_args_help(FILE *out, const char *usage, const oa_opt_t *opts)
 /* the normalized argument vector: kept for the process's life, reachable (no leak report) */
 static char **normalized_argv;
 
-int oa_args_normalize(const char *cmd, const oa_opt_t *opts, int *argc, char ***argv)
+int oa_args_normalize(const char *cmd, const oa_opt_t *opts, const oa_optdef_t *defs, int *argc, char ***argv)
 {
     int n = *argc;
     char **in = *argv;
@@ -168,7 +169,7 @@ int oa_args_normalize(const char *cmd, const oa_opt_t *opts, int *argc, char ***
             char *eq = strchr(a, '=');
             size_t len = (size_t)(eq - a);
             const oa_opt_t *o = find_opt(opts, a, len);
-            if (o != NULL && o->arg == NULL) {
+            if ((o != NULL && o->arg == NULL) || (defs != NULL && oa_opts_is_flag(defs, a, len) == 1)) {
                 fprintf(stderr, "oneaxis %s: option %.*s takes no value (not '%s')\n", cmd, (int)len, a, a);
                 return 2;
             }

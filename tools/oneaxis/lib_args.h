@@ -30,8 +30,8 @@ const char *oa_arg_value(int argc, char **argv, int *i, const char *cmd, const c
  * One option of a command, for its --help and the shared argument conventions. A table is an
  * array ended by an all-NULL entry; an entry with only `more` set stands for that table's
  * entries (replay and score share the core's options this way). `arg` is the value's name
- * (NULL: a flag, which takes no value). A later option table with units and ranges can grow
- * from this one: parsing and help already go through it.
+ * (NULL: a flag, which takes no value). The commands that configure the core (replay, score,
+ * run) have the full option table of lib_opts.h instead, with units, ranges and defaults.
  */
 typedef struct oa_opt {
     const char *name; /* "--json", "-o" */
@@ -48,9 +48,10 @@ void oa_args_help(FILE *out, const char *usage, const oa_opt_t *opts);
  * "--opt=value" becomes "--opt" "value" (a flag of OPTS given a value is an error), and "--"
  * ends the options: it is dropped and a later argument that starts with '-' (other than "-"
  * itself, standard input/output) is passed on as "./ARG", the same file, so no command takes it
- * for an option. OPTS may be NULL (no flag check). Returns 0, or 2 after printing the error.
+ * for an option. OPTS (or DEFS, an option table of lib_opts.h) may be NULL (no flag check). Returns 0, or 2 after printing the error.
  */
-int oa_args_normalize(const char *cmd, const oa_opt_t *opts, int *argc, char ***argv);
+struct oa_optdef;
+int oa_args_normalize(const char *cmd, const oa_opt_t *opts, const struct oa_optdef *defs, int *argc, char ***argv);
 
 /* Open PATH for MODE, "-" meaning standard input (a read mode) or standard output. */
 FILE *oa_open(const char *path, const char *mode);

@@ -26,6 +26,8 @@ int oa_run_vehicle_from_name(const char *name, oa_vehicle_t *out)
         *out = OA_VEHICLE_CAR;
     } else if (strcmp(name, "ultralight") == 0) {
         *out = OA_VEHICLE_ULTRALIGHT;
+    } else if (strcmp(name, "thesis") == 0) {
+        *out = OA_VEHICLE_THESIS;
     } else {
         return -1;
     }
@@ -368,13 +370,12 @@ static void hal_solution(void *vctx, const oa_solution_t *sol, const struct oa_g
     }
 }
 
-static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errcap)
+int oa_run_core_config(const oa_run_opts_t *o, oa_app_config_t *cfg, char *err, size_t errcap)
 {
-    const oa_run_opts_t *o = c->opts;
     oa_app_default_config(cfg);
     oa_vehicle_t vehicle = OA_VEHICLE_CAR;
     if (o->vehicle != NULL && oa_run_vehicle_from_name(o->vehicle, &vehicle) != 0) {
-        snprintf(err, errcap, "unknown vehicle '%s' (car|ultralight)", o->vehicle);
+        snprintf(err, errcap, "unknown vehicle '%s' (car|ultralight|thesis)", o->vehicle);
         return OA_RUN_BAD_OPTION;
     }
     if (o->strategy != NULL && o->vehicle != NULL) {
@@ -479,6 +480,15 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
     if (o->core_record_raw) {
         cfg->record_raw = 1;
         cfg->serial_enabled = 0; /* the serial line carries the recording alone */
+    }
+    return OA_RUN_OK;
+}
+
+static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errcap)
+{
+    int rc = oa_run_core_config(c->opts, cfg, err, errcap);
+    if (rc != OA_RUN_OK) {
+        return rc;
     }
     cfg->hal.ctx = c;
     cfg->hal.serial_write = hal_serial;

@@ -10,6 +10,7 @@
 #include <stdio.h>
 
 #include "lib_fom.h"
+#include "lib_opts.h"
 #include "oa_app.h"
 #include "oa_replay.h"
 
@@ -116,8 +117,22 @@ int oa_run_replay_file(const char *path, const oa_run_opts_t *o, oa_run_result_t
 int oa_run_replay_mem(const char *name, const char *data, size_t len, const oa_run_opts_t *o, oa_run_result_t *res,
                       oa_fom_t *fom, char *err, size_t errcap);
 
-/* "car" / "ultralight" -> *out; -1 if unknown. */
+/* "car" / "ultralight" / "thesis" -> *out; -1 if unknown. */
 int oa_run_vehicle_from_name(const char *name, oa_vehicle_t *out);
+
+/* The core's options (lib_runopts.c): one table for replay, score and run (lib_opts.h). */
+extern const oa_optdef_t oa_core_opts[];
+
+/* A checked value of one of oa_core_opts into o: 1 when it is one of them, 0 when it is not
+ * (another table's key), -1 with the reason in err. num is the number (a flag: 1, or 0 for
+ * "no" in a configuration file). */
+int oa_run_apply_core(oa_run_opts_t *o, const oa_optdef_t *d, const char *value, double num, char *err,
+                      size_t errcap);
+
+/* The core's configuration for o, as a replay sets it up (oa_app_default_config, the profile,
+ * then every option), without the HAL: OA_RUN_OK, or OA_RUN_BAD_OPTION with the reason in err.
+ * `oneaxis run` configures its core with it too, so an option means the same live. */
+int oa_run_core_config(const oa_run_opts_t *o, oa_app_config_t *cfg, char *err, size_t errcap);
 
 /* One option of argv at *i that configures the core (--strategy, --window, --gyro, --outage,
  * ... as docs/replay.md lists them), parsed into o, *i advanced past its value: 1 when taken,
