@@ -13,7 +13,10 @@ printed = []
 
 def run(*args):
     p = subprocess.run(args, capture_output=True, text=True)
-    if p.returncode != 0:
+    # exit 3: a replay that ran but has no figures (the 120 s ultralight's bias never converges),
+    # said in one line; its counters and outputs are what these checks read
+    no_figures = p.returncode == 3 and args[1:2] == ("replay",) and "no figures: " in p.stderr
+    if p.returncode != 0 and not no_figures:
         sys.exit(f"FAIL: {' '.join(args)}: exit {p.returncode}\n{p.stderr}")
     return p.stdout
 

@@ -40,7 +40,8 @@ import sys
 
 TIMING_KEYS = ("wall_s", "cpu_s")
 EXPECTED = ["bin/oneaxis", "lib/systemd/system/oneaxis.service", "share/man/man1/oneaxis.1",
-            "share/oneaxis/examples/oneaxis.default", "share/oneaxis/oneaxis.dbc"]
+            "share/oneaxis/examples/oneaxis.conf", "share/oneaxis/examples/oneaxis.default",
+            "share/oneaxis/oneaxis.dbc"]
 
 
 def fail(msg):
@@ -201,6 +202,16 @@ def check_example(a, prefix):
         fail("oneaxis run with the example's ONEAXIS_ARGS: exit %d: %s" % (p.returncode, err[:400]))
     print("install-tree example: %d arguments of ONEAXIS_ARGS accepted by the installed oneaxis run "
           "(it stops at opening the UART: %s)" % (len(args), err.strip().splitlines()[0]))
+    # the example configuration file: every key taken by the installed binary, shown as in force
+    conf = os.path.join(prefix, "share/oneaxis/examples/oneaxis.conf")
+    p = subprocess.run([os.path.join(prefix, "bin/oneaxis"), "run", "--config", conf, "--print-config"],
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=30, cwd=a.work)
+    keys = [l.split("=")[0].strip() for l in open(conf) if "=" in l and not l.lstrip().startswith("#")]
+    shown = [l for l in p.stdout.decode().splitlines() if ("# file %s:" % conf) in l]
+    if p.returncode != 0 or len(shown) != len(keys) or not keys:
+        fail("oneaxis run --config %s --print-config: exit %d, %d of %d keys from the file: %s" % (
+            conf, p.returncode, len(shown), len(keys), p.stderr.decode()[:400]))
+    print("install-tree example config: %d keys read by the installed oneaxis run --config" % len(keys))
 
 
 def check_staged(a):

@@ -50,6 +50,16 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
   add_test(NAME linux.run.pty_record_replays COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_pty.sh
            $<TARGET_FILE:oneaxis> ${CMAKE_CURRENT_BINARY_DIR}/run_pty)
   set_tests_properties(linux.run.pty_record_replays PROPERTIES LABELS linux TIMEOUT 60)
+  # run's option layer (issue 15 item 2, tests/linux/run_options.py): the option table (one help
+  # line per option, --opt=value, the range messages), --config with --print-config (sources,
+  # round trip, FILE:LINE errors), the receiver profiles on a pty (only garmin is sent the
+  # $PGRMO/$PGRMC1 set-up), the ADC's bits and scale (a 16-bit IIO channel).
+  foreach(c table config receivers adc)
+    add_test(NAME linux.run.options_${c} COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_options.py
+             --oneaxis $<TARGET_FILE:oneaxis> --work ${CMAKE_CURRENT_BINARY_DIR}/run_options_${c} ${c})
+    set_tests_properties(linux.run.options_${c} PROPERTIES LABELS "linux;cli" TIMEOUT 120
+      PASS_REGULAR_EXPRESSION "run-options: 1 passed, 0 failed")
+  endforeach()
   # gpsd beside oneaxis (issue 15 item 3): Debian's gpsd reads run --gps-pty, gpspipe -w -r
   # shows the receiver's lines unchanged and TPV reports with oneaxis' speed (run_gpsd.py).
   # gpsd missing is a failure (tools/deps.sh test installs it), not a skip.

@@ -94,7 +94,9 @@ class Ctx:
     def replay(self, log):
         p = subprocess.run([self.bin, "replay", log, "--json", "--quiet"], stdout=subprocess.PIPE,
                            stderr=subprocess.PIPE, text=True)
-        expect(p.returncode == 0, f"replay of {os.path.basename(log)}: exit {p.returncode}: {p.stderr.strip()[-300:]}")
+        # exit 3: the import replays but has no figures (a long gap: the bias never converges)
+        ok = p.returncode == 0 or (p.returncode == 3 and "no figures: " in p.stderr)
+        expect(ok, f"replay of {os.path.basename(log)}: exit {p.returncode}: {p.stderr.strip()[-300:]}")
         return json.loads(p.stdout)
 
 

@@ -37,7 +37,10 @@ def nmea(body):
 
 def run(cmd):
     r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    if r.returncode != 0:
+    # exit 3: a replay without figures (the saturating drive's bias never converges): its
+    # outputs, which are what is checked here, are written all the same
+    no_figures = r.returncode == 3 and cmd[1:2] == ["replay"] and "no figures: " in r.stderr
+    if r.returncode != 0 and not no_figures:
         raise RuntimeError("%s: exit %d\n%s%s" % (" ".join(cmd), r.returncode, r.stdout, r.stderr))
     return r.stdout
 

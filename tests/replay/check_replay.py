@@ -23,7 +23,11 @@ ASF, VREF, ZERO_G = 3.92, 5.0, 2.5
 
 def run(cli, *args, check=True):
     p = subprocess.run([cli, *args], capture_output=True, text=True)
-    if check and p.returncode != 0:
+    # exit 3: a replay that ran and wrote its outputs but has no figures (a short or noisy drive,
+    # the 120 s ultralight), in one line; the checks here read its outputs and counters
+    # (cli_conventions checks the status itself, with check=False)
+    no_figures = p.returncode == 3 and args[:1] == ("replay",) and "no figures: " in p.stderr
+    if check and p.returncode != 0 and not no_figures:
         sys.exit(f"FAIL: oneaxis {' '.join(args)} -> {p.returncode}\n{p.stderr}")
     return p
 

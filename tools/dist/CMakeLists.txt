@@ -4,6 +4,7 @@
 #   share/oneaxis/oneaxis.dbc                  the CAN database (docs/can/oneaxis.dbc)
 #   lib/systemd/system/oneaxis.service         `oneaxis run` as a service (Type=notify with libsystemd)
 #   share/oneaxis/examples/oneaxis.default     the example ONEAXIS_ARGS file the unit reads
+#   share/oneaxis/examples/oneaxis.conf        an example `oneaxis run --config` file
 include(GNUInstallDirs)
 
 # The man page: from `oneaxis --help` and `oneaxis COMMAND --help` at build time (mkman.sh).
@@ -21,7 +22,8 @@ set(ONEAXIS_SYSTEMD_UNITDIR "lib/systemd/system" CACHE STRING
 install(TARGETS oneaxis RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${ONEAXIS_MAN} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(FILES ${CMAKE_SOURCE_DIR}/docs/can/oneaxis.dbc DESTINATION ${CMAKE_INSTALL_DATADIR}/oneaxis)
-install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/oneaxis.default DESTINATION ${CMAKE_INSTALL_DATADIR}/oneaxis/examples)
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/oneaxis.default ${CMAKE_CURRENT_SOURCE_DIR}/oneaxis.conf
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/oneaxis/examples)
 # The unit is written at install time, for the prefix installed to (install_unit.cmake).
 install(CODE "
 set(ONEAXIS_UNIT_IN \"${CMAKE_CURRENT_SOURCE_DIR}/oneaxis.service.in\")

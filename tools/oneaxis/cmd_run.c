@@ -388,7 +388,8 @@ static void print_config(const run_opts_t *o, FILE *out)
     oa_opts_each(oa_opts_run, OA_IN_RUN, print_key, &p);
 }
 
-/* 0: run; 1: done (--help, --print-config), exit 0; -1: refused (the message is out), exit 2. */
+/* 0: run; 1: done (--help, --print-config), exit 0; -1: refused (the message is out), exit 2;
+ * -2: the --config file cannot be read, exit 1. */
 static int parse_opts(int argc, char **argv, run_opts_t *o)
 {
     memset(o, 0, sizeof *o);
@@ -415,7 +416,7 @@ static int parse_opts(int argc, char **argv, run_opts_t *o)
     if (o->config_path != NULL) {
         int rc = oa_opts_config("run", o->config_path, oa_opts_run, OA_IN_RUN, run_apply, o, &o->cfg_line);
         if (rc != 0) {
-            return -1;
+            return rc == 1 ? -2 : -1; /* 1: the file cannot be read (exit 1), 2: a bad line (exit 2) */
         }
     }
     if (oa_opts_parse("run", run_usage, oa_opts_run, OA_IN_RUN, argc, argv, run_apply, o, operands, 4,
@@ -747,10 +748,22 @@ static int run_accel_config(run_ctx_t *c, const run_opts_t *o)
         a->asf_umps2_per_v = (int32_t)(o->core.asf * 1e6 + 0.5);
     }
     if (a->vref_uv <= 0 || a->vref_uv > 100000000 || a->zero_g_uv >= a->vref_uv) {
-        fprintf(stderr, "oneaxis run: --adc %s: full scale %.6f V (%s) with 0 g at %.6f V: the 0 g output must be "
-                "inside the ADC's range (--adc-bits, --adc-scale-mv, --adc-offset-v)\n", o->adc_path,
+        /* a channel's scale that gives the image's full scale at another resolution: say which */
+        char hint[96] = "";
+        oa_accel_config_t img;
+        oa_accel_default_config(&img);
+        for (unsigned b = 8; b <= 16 && c->accel_scale_from == 1; b++) {
+            double fs = (double)c->iio.scale_nv * (double)(1u << b) / 1000.0;
+            if (b != o->adc_bits && fs > (double)img.vref_uv * 0.99 && fs < (double)img.vref_uv * 1.01) {
+                snprintf(hint, sizeof hint, "; the channel's scale gives %.1f V at %u bits: --adc-bits %u?", fs / 1e6, b,
+                         b);
+            }
+        }
+        fprintf(stderr, "oneaxis run: --adc %s: full scale %.6f V (%s, %u bits) with 0 g at %.6f V: the 0 g output "
+                "must be inside the ADC's range (--adc-bits, --adc-scale-mv, --adc-offset-v)%s\n", o->adc_path,
                 (double)a->vref_uv / 1e6, c->accel_scale_from == 2 ? "--adc-scale-mv" :
-                c->accel_scale_from == 1 ? "the channel's scale" : "the image's", (double)a->zero_g_uv / 1e6);
+                c->accel_scale_from == 1 ? "the channel's scale" : "the image's", o->adc_bits,
+                (double)a->zero_g_uv / 1e6, hint);
         return -1;
     }
     return 0;
@@ -1094,10 +1107,10 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
 
 int oa_cmd_run(int argc, char **argv)
 {
-    run_opts_t o;
+    static run_opts_t o; /* about 70 KB with the values as given (print-config) */
     int p = parse_opts(argc, argv, &o);
     if (p != 0) {
-        return p > 0 ? 0 : 2;
+        return p > 0 ? 0 : p == -2 ? 1 : 2;
     }
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
