@@ -36,3 +36,10 @@ add_test(NAME static.deps_lists COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE
   ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/deps_lists)
 set_tests_properties(static.deps_lists PROPERTIES LABELS static TIMEOUT 300
   PASS_REGULAR_EXPRESSION "deps-lists: .* OK")
+
+# The options' compile-time checks (tests/static/options_checks.py): each bad value or
+# combination of oa_config.h's and the module headers' options fails the compile with the
+# option's name; the host defaults and the STM32 board's options header compile.
+add_test(NAME static.options_checks COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/options_checks.py
+  ${CMAKE_SOURCE_DIR} ${CMAKE_C_COMPILER})
+set_tests_properties(static.options_checks PROPERTIES LABELS static TIMEOUT 120)
