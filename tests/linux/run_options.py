@@ -18,7 +18,8 @@ Cases (each prints "run-options: CASE: ..." and the script "run-options: N passe
              command-line-only key, a flag not yes/no), exit 2, nothing run.
   receivers  the live loop on a pty (tests/reliability/run_record.py's harness) for each
              --receiver: garmin writes the set-up ($PGRMO, $PGRMC1) to the receiver, ublox and
-             generic write nothing to it; --print-config shows each one's latency and rate;
+             generic write nothing to it; a ublox or generic record carries its latency as
+             `0 M gps_latency_ms N` and replays; --print-config shows each one's latency and rate;
              --close-on-velocity is refused for a receiver without $PGRMV.
   adc        a 16-bit IIO channel taken for 12 bits: its scale file makes the run refuse at start
              with one line naming --adc-bits 16; without one every value is rejected, said once
@@ -198,16 +199,24 @@ def pty_run(a, receiver):
     for m, s in live.held:
         os.close(m)
         os.close(s)
-    return rc, sent, open(live.err).read()
+    return rc, sent, open(live.err).read(), live.rec
 
 
 def case_receivers(a):
     os.makedirs(a.work, exist_ok=True)
     seen = {}
     for receiver in (None, "garmin", "ublox", "generic"):
-        rc, sent, err = pty_run(a, receiver)
+        rc, sent, err, rec = pty_run(a, receiver)
         name = receiver or "default"
         expect(rc == 0, "%s: run exit %d: %s" % (name, rc, err[-300:]))
+        # the record says the latency it ran with when it is not the image's, and replays with it
+        head = open(rec).read().splitlines()[:3]
+        lat = {"ublox": 150, "generic": 400}.get(receiver)
+        want = ["0 M gps_latency_ms %d" % lat] if lat else []
+        expect([l for l in head if " M gps_latency_ms " in l] == want, "%s: record head %r" % (name, head))
+        p = run(a, "replay", rec, "--quiet", "--json")
+        expect(p.returncode in (0, 3) and '"samples": ' in p.stdout, "%s: replay of the record: exit %d %s" % (
+            name, p.returncode, p.stderr[-300:]))
         setup = b"$PGRMO," in sent and b"$PGRMC1," in sent
         if receiver in (None, "garmin"):
             expect(setup, "%s: no Garmin set-up written to the receiver (%r)" % (name, sent[:200]))

@@ -2,8 +2,8 @@
 # mkman.sh ONEAXIS VERSION OUT - the oneaxis(1) man page, generated at build time from the
 # program's own usage text: `oneaxis --help` (the commands) and `oneaxis COMMAND --help` for
 # each of them, turned into man(7) by usage2man.awk. So the page cannot drift from the binary.
-# (Issue 15 asks for it from the option table; there is none yet, so it is the usage strings:
-# a command whose --help lists "  --opt VALUE  help" lines gets one entry per option.)
+# replay, score and run print their --help from their option table (tools/oneaxis/lib_opts.h),
+# so their entries are the table's; every command's "  --opt VALUE  help" lines get one entry each.
 # Needs only sh and awk (POSIX; Debian's mawk), nothing the build does not already have.
 set -eu
 bin=${1:?usage: mkman.sh ONEAXIS VERSION OUT}

@@ -164,6 +164,7 @@ typedef struct {
     double seconds;
     const run_receiver_t *receiver;
     double latency_s;        /* < 0: the receiver's */
+    uint32_t latency_ms;     /* in force: --latency-s, else the receiver's */
     unsigned adc_bits;
     double adc_scale_mv;     /* 0: the channel's scale, else the image's 5 V / 2^bits */
     double adc_offset_v;     /* < 0: the image's (oa_accel) */
@@ -179,6 +180,7 @@ typedef struct {
 typedef struct {
     oa_linux_uart_t uart;
     oa_linux_iio_t iio;
+    uint32_t latency_ms;       /* the receiver's velocity latency the core is given */
     oa_accel_config_t accel;   /* the ADC and accelerometer as the options and the channel say */
     int accel_scale_from;      /* 0 the image's, 1 the channel's _scale, 2 --adc-scale-mv */
     uint32_t adc_over_max;     /* values above the ADC's 2^bits-1 (in iio's rejected) */
@@ -449,6 +451,7 @@ static int parse_opts(int argc, char **argv, run_opts_t *o)
     if (o->baud == 0u) {
         o->baud = o->receiver->baud;
     }
+    o->latency_ms = o->latency_s >= 0.0 ? (uint32_t)(o->latency_s * 1000.0 + 0.5) : o->receiver->latency_ms;
     return 0;
 }
 
@@ -504,9 +507,19 @@ static size_t record_preamble(void *vctx, char *buf, size_t cap, uint64_t first_
         return 0;
     }
     uint64_t t_us = (uint64_t)c->samples * c->rec.sample_period_us;
-    int n = snprintf(buf + hlen, cap - hlen, "%llu M source oneaxis-run\n",
+    /* a receiver latency other than the image's (--receiver, --latency-s) goes into every file
+     * at time 0, where the replay takes it as the board's configuration (docs/log-format.md),
+     * so a record replays with the latency it ran with; the default adds nothing */
+    int m = 0;
+    if (c->latency_ms != OA_GPS_LATENCY_MS) {
+        m = snprintf(buf + hlen, cap - hlen, "0 M gps_latency_ms %u\n", (unsigned)c->latency_ms);
+        if (m < 0 || (size_t)m >= cap - hlen) {
+            return 0;
+        }
+    }
+    int n = snprintf(buf + hlen + (size_t)m, cap - hlen - (size_t)m, "%llu M source oneaxis-run\n",
                      (unsigned long long)(first_t_us < t_us ? first_t_us : t_us));
-    return n > 0 && (size_t)n < cap - hlen ? hlen + (size_t)n : hlen;
+    return n > 0 && (size_t)n < cap - hlen - (size_t)m ? hlen + (size_t)m + (size_t)n : hlen + (size_t)m;
 }
 
 static void record_adc(run_ctx_t *c, uint32_t index, uint16_t code)
@@ -771,6 +784,7 @@ static int run_accel_config(run_ctx_t *c, const run_opts_t *o)
 
 static int open_all(run_ctx_t *c, const run_opts_t *o)
 {
+    c->latency_ms = o->latency_ms;
     char err[512];
     oa_linux_uart_config_t ucfg;
     oa_linux_uart_default_config(&ucfg);
@@ -966,7 +980,7 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
         fprintf(stderr, "oneaxis run: %s\n", err);
         return 2;
     }
-    cfg.align.latency_ms = o->latency_s >= 0.0 ? (uint32_t)(o->latency_s * 1000.0 + 0.5) : o->receiver->latency_ms;
+    cfg.align.latency_ms = o->latency_ms;
     cfg.receiver_setup = o->receiver->setup ? 1u : 0u;
     cfg.accel = c->accel;
     cfg.hal.ctx = c;
