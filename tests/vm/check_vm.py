@@ -232,7 +232,8 @@ def check_replay_can(lines, rc, oneaxis, dbc, decoder, nmea_check):
 
 
 def check_replay_realtime(lines, rc, oneaxis, dbc, decoder, nmea_check):
-    need(rc == 0, "oneaxis replay --realtime failed rc=%d" % rc)
+    # exit 3: sim3.log's 3 s have no figures (one 'no figures' line); the frames are what is checked
+    need(rc == 0 or (rc == 3 and any("no figures: " in l for l in lines)), "oneaxis replay --realtime failed rc=%d" % rc)
     expected = dump_lines(between(lines, "--- expected", "--- candump"))
     capture = dump_lines(after(lines, "--- candump"))
     need(len(expected) > 0 and strip_time(capture) == strip_time(expected), "capture differs from --candump")
