@@ -15,7 +15,7 @@ set(run_cmd $<TARGET_FILE:oneaxis> run)
 add_test(NAME linux.run.needs_uart_adc COMMAND ${run_cmd} --baud 4800)
 set_tests_properties(linux.run.needs_uart_adc PROPERTIES PASS_REGULAR_EXPRESSION "--uart and --adc are required")
 add_test(NAME linux.run.bad_baud COMMAND ${run_cmd} --uart /dev/null --adc /dev/null --baud 12345)
-set_tests_properties(linux.run.bad_baud PROPERTIES PASS_REGULAR_EXPRESSION "--baud 12345 is not a standard rate")
+set_tests_properties(linux.run.bad_baud PROPERTIES PASS_REGULAR_EXPRESSION "--baud 12345: not a standard rate")
 add_test(NAME linux.run.absent_uart COMMAND ${run_cmd} --uart /dev/oneaxis-no-such-tty --adc /dev/null)
 set_tests_properties(linux.run.absent_uart PROPERTIES
   PASS_REGULAR_EXPRESSION "uart: cannot open /dev/oneaxis-no-such-tty \\(No such file or directory\\)")
@@ -26,7 +26,7 @@ set_tests_properties(linux.replay.realtime_needs_can PROPERTIES PASS_REGULAR_EXP
 add_test(NAME linux.run.bad_record_max COMMAND ${run_cmd} --uart /dev/ptmx --adc /dev/null --record x.rec
          --record-max-mb 0)
 set_tests_properties(linux.run.bad_record_max PROPERTIES
-  PASS_REGULAR_EXPRESSION "--record-max-mb 0 must be a number from 0.001 to 1e6")
+  PASS_REGULAR_EXPRESSION "--record-max-mb 0: below 0.001 MB")
 add_test(NAME linux.run.rotate_needs_record COMMAND ${run_cmd} --uart /dev/ptmx --adc /dev/null --record-rotate-s 60)
 set_tests_properties(linux.run.rotate_needs_record PROPERTIES
   PASS_REGULAR_EXPRESSION "rotate --record FILE, which is not given")
@@ -50,6 +50,16 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/oa_app.c)
   add_test(NAME linux.run.pty_record_replays COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_pty.sh
            $<TARGET_FILE:oneaxis> ${CMAKE_CURRENT_BINARY_DIR}/run_pty)
   set_tests_properties(linux.run.pty_record_replays PROPERTIES LABELS linux TIMEOUT 60)
+  # run's option layer (issue 15 item 2, tests/linux/run_options.py): the option table (one help
+  # line per option, --opt=value, the range messages), --config with --print-config (sources,
+  # round trip, FILE:LINE errors), the receiver profiles on a pty (only garmin is sent the
+  # $PGRMO/$PGRMC1 set-up), the ADC's bits and scale (a 16-bit IIO channel).
+  foreach(c table config receivers adc)
+    add_test(NAME linux.run.options_${c} COMMAND ${ONEAXIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_options.py
+             --oneaxis $<TARGET_FILE:oneaxis> --work ${CMAKE_CURRENT_BINARY_DIR}/run_options_${c} ${c})
+    set_tests_properties(linux.run.options_${c} PROPERTIES LABELS "linux;cli" TIMEOUT 120
+      PASS_REGULAR_EXPRESSION "run-options: 1 passed, 0 failed")
+  endforeach()
   # gpsd beside oneaxis (issue 15 item 3): Debian's gpsd reads run --gps-pty, gpspipe -w -r
   # shows the receiver's lines unchanged and TPV reports with oneaxis' speed (run_gpsd.py).
   # gpsd missing is a failure (tools/deps.sh test installs it), not a skip.
