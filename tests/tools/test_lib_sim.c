@@ -20,6 +20,7 @@
 #include <cmocka.h>
 
 #include "lib_sim.h"
+#include "oa_checksum.h"
 
 #ifndef ONEAXIS_PYTHON
 #error "ONEAXIS_PYTHON: the interpreter with numpy and pynmea2 (tests/tools/CMakeLists.txt)"
@@ -207,7 +208,7 @@ static void fix_sentences(void **state)
         snprintf(tail, sizeof tail, "*%02X", xor_of(want[k] + 1, n - 1));
         assert_memory_equal(s[k], want[k], n);
         assert_string_equal(s[k] + n, tail);
-        assert_int_equal(oa_sim_nmea_checksum(want[k] + 1), xor_of(want[k] + 1, n - 1));
+        assert_int_equal(oa_checksum_nmea(want[k] + 1, n - 1), xor_of(want[k] + 1, n - 1));
     }
     /* no fix: GGA and RMC with empty fields, no PGRMV */
     fix.valid = 0;
@@ -226,9 +227,10 @@ static void fix_sentences(void **state)
     /* the offsets of a GPS 25 at 38400 baud: GGA, then RMC and PGRMV a few ms later */
     assert_true(oa_sim_fix_offsets_us[0] == 0 && oa_sim_fix_offsets_us[0] < oa_sim_fix_offsets_us[1] &&
                 oa_sim_fix_offsets_us[1] < oa_sim_fix_offsets_us[2] && oa_sim_fix_offsets_us[2] < 100000u);
-    /* oa_sim_nmea_finish appends the checksum of what is between '$' and the end */
+    /* oa_checksum_finish (the one finisher the simulator uses) appends the checksum of what is
+     * between '$' and the end */
     char line[OA_SIM_SENTENCE_MAX] = "$GPXYZ,1,2";
-    oa_sim_nmea_finish(line, sizeof line);
+    assert_int_equal(oa_checksum_finish(line, strlen(line), sizeof line, false), 13);
     char want_line[32];
     snprintf(want_line, sizeof want_line, "$GPXYZ,1,2*%02X", xor_of("GPXYZ,1,2", 9));
     assert_string_equal(line, want_line);
