@@ -7,6 +7,7 @@ python-can's candump reader for the CAN log. Figures are printed; asserts are on
 on agreement between two computations, and on loose physical bounds.
 """
 import argparse
+import glob
 import json
 import math
 import os
@@ -630,11 +631,14 @@ def comma2k19_outage(a):
 
 
 def _config_define(name):
-    """A #define of firmware/oa_config.h (the bound the firmware itself uses, not a copy)."""
-    hdr = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "firmware", "oa_config.h")
-    m = re.search(r"#define %s (-?\d+)" % name, open(hdr).read())
-    expect(m is not None, f"{name} not in firmware/oa_config.h")
-    return int(m.group(1))
+    """A #define of the firmware's headers (the bound the firmware itself uses, not a copy):
+    shared options live in firmware/oa_config.h, a module's own tuning in its header."""
+    fw = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "firmware")
+    for hdr in sorted(glob.glob(os.path.join(fw, "*.h"))):
+        m = re.search(r"#define %s \(?(-?\d+)" % name, open(hdr).read())
+        if m:
+            return int(m.group(1))
+    expect(False, f"{name} not #defined in any firmware/*.h")
 
 
 def vehicle(a):
