@@ -7,6 +7,7 @@ python-can's candump reader for the CAN log. Figures are printed; asserts are on
 on agreement between two computations, and on loose physical bounds.
 """
 import argparse
+import glob
 import json
 import math
 import os
@@ -18,12 +19,21 @@ import sys
 import numpy as np
 import pynmea2
 
+# the regression limits of the accuracy figures (tests/score/limits.json, issue 17 item 5)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "score"))
+import check_limits  # noqa: E402
+LIMITS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "score", "limits.json")
+
 ASF, VREF, ZERO_G = 3.92, 5.0, 2.5
 
 
 def run(cli, *args, check=True):
     p = subprocess.run([cli, *args], capture_output=True, text=True)
-    if check and p.returncode != 0:
+    # exit 3: a replay that ran and wrote its outputs but has no figures (a short or noisy drive,
+    # the 120 s ultralight), in one line; the checks here read its outputs and counters
+    # (cli_conventions checks the status itself, with check=False)
+    no_figures = p.returncode == 3 and args[:1] == ("replay",) and "no figures: " in p.stderr
+    if check and p.returncode != 0 and not no_figures:
         sys.exit(f"FAIL: oneaxis {' '.join(args)} -> {p.returncode}\n{p.stderr}")
     return p
 
@@ -387,12 +397,19 @@ def cli_errors(a):
     cases = [
         (("replay",), 2, "no log file given"),
         (("replay", "x.log", "--strategy", "fastest"), 2, "unknown strategy 'fastest'"),
-        (("replay", "x.log", "--window", "0"), 2, "--window wants seconds"),
-        (("replay", "x.log", "--outage", "30:10"), 2, "--outage wants FROM:TO"),
-        (("replay", "x.log", "--lambda", "0.4"), 2, "--lambda wants a forgetting factor"),
-        (("replay", "x.log", "--process-noise", "0.1:-1"), 2, "--process-noise wants MPS2[:WALK]"),
-        (("replay", "x.log", "--process-noise", "0.1x"), 2, "--process-noise wants MPS2[:WALK]"),
-        (("replay", "x.log", "--gyro-deadband", "-1"), 2, "--gyro-deadband wants deg/s"),
+        (("replay", "x.log", "--window", "0"), 2, "--window 0: below 1 s (1..60 s)"),
+        (("replay", "x.log", "--window", "61"), 2, "--window 61: above 60 s (1..60 s)"),
+        (("replay", "x.log", "--window", "5s"), 2, "--window 5s: not a number (1..60 s)"),
+        (("replay", "x.log", "--limit", "0"), 2, "--limit 0: not above 0 m/s ((0, 100] m/s)"),
+        (("replay", "x.log", "--grade", "steep"), 2, "--grade steep: unknown grade 'steep' (one of off|auto|up|alt)"),
+        (("replay", "x.log", "--win", "5"), 2, "unknown option '--win'"),
+        (("replay", "x.log", "--gyro-dead", "1"), 2, "unknown option '--gyro-dead' (--gyro-deadband? names are not "
+         "abbreviated)"),
+        (("replay", "x.log", "--outage", "30:10"), 2, "--outage 30:10: wants FROM:TO"),
+        (("replay", "x.log", "--lambda", "0.4"), 2, "--lambda 0.4: not above 0.5 ((0.5, 1])"),
+        (("replay", "x.log", "--process-noise", "0.1:-1"), 2, "--process-noise 0.1:-1: wants MPS2[:WALK]"),
+        (("replay", "x.log", "--process-noise", "0.1x"), 2, "--process-noise 0.1x: wants MPS2[:WALK]"),
+        (("replay", "x.log", "--gyro-deadband", "-1"), 2, "--gyro-deadband -1: below 0 deg/s (0..10 deg/s)"),
         (("simulate", "--scenario", "car-level", "--bias-wander", "0.1:x", "-o", "/dev/null"), 2,
          "--bias-wander wants SIGMA[:TAU]"),
         (("simulate", "--scenario", "car-level", "--bias-wander", "0.1:0.1", "-o", "/dev/null"), 2,
@@ -450,10 +467,14 @@ def car_highway(a):
         expect(k in j, f"JSON lacks {k}")
     expect(j["samples"] == 4000, f"samples {j['samples']}")
     expect(380 <= j["epochs"] <= 400, f"epochs {j['epochs']}")
-    # loose: the tilt steps (2.5 m/s^2) cost every strategy transients of several m/s
-    expect(j["v_err_rms_mps"] < 5.0, "speed error against truth above 5 m/s RMS")
+    # the tilt steps (2.5 m/s^2) cost every strategy transients of several m/s: what the default
+    # reaches today is the regression limit (limits.json), no longer a loose 5 m/s
     ol = replay_json(a, path, "--strategy", "open-loop")
     show("car-highway open-loop", ol)
+    ok = check_limits.check_value(LIMITS, "replay:car_highway_default_v_err_rms", j["v_err_rms_mps"])
+    ok &= check_limits.check_value(LIMITS, "replay:car_highway_default_v_err_max", j["v_err_max_mps"])
+    ok &= check_limits.check_value(LIMITS, "replay:car_highway_open_loop_v_err_rms", ol["v_err_rms_mps"])
+    expect(ok, "car-highway: a speed error beyond its regression limit (tests/score/limits.json)")
     expect(j["v_err_rms_mps"] < ol["v_err_rms_mps"], "the default strategy does no better than open loop")
     table = run(a.cli, "replay", path, "--quiet").stdout
     expect("velocity RSS vs GPS" in table and "speed error" in table, "summary table incomplete")
@@ -610,11 +631,14 @@ def comma2k19_outage(a):
 
 
 def _config_define(name):
-    """A #define of firmware/oa_config.h (the bound the firmware itself uses, not a copy)."""
-    hdr = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "firmware", "oa_config.h")
-    m = re.search(r"#define %s (-?\d+)" % name, open(hdr).read())
-    expect(m is not None, f"{name} not in firmware/oa_config.h")
-    return int(m.group(1))
+    """A #define of the firmware's headers (the bound the firmware itself uses, not a copy):
+    shared options live in firmware/oa_config.h, a module's own tuning in its header."""
+    fw = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "firmware")
+    for hdr in sorted(glob.glob(os.path.join(fw, "*.h"))):
+        m = re.search(r"#define %s \(?(-?\d+)" % name, open(hdr).read())
+        if m:
+            return int(m.group(1))
+    expect(False, f"{name} not #defined in any firmware/*.h")
 
 
 def vehicle(a):
@@ -803,11 +827,12 @@ def cli_conventions(a):
     norm = lambda t, name: re.sub(r'"wall_s": [0-9.]+', "", t).replace('"%s"' % name, '"LOG"')
     expect(s2.returncode == 0 and norm(s2.stdout, "-") == norm(s1, "conv_comma"), f"score -: {s2.stderr[-300:]!r}")
     # no figures: one line that says why, and no 0.000 figures in the summary; exit 1 when no
-    # sample could be read, 0 when the replay ran but had no GPS epoch or the bias never converged
+    # sample could be read, 3 when the replay ran (its outputs written) but had no GPS epoch or
+    # the bias never converged (issue 15: exit 0 only when the job did what was asked)
     short = sim(a, "conv_short.log", "car-level", "--seconds", "5")
     p = run(a.cli, "replay", short, "--quiet", check=False)
     lines = p.stderr.strip().splitlines()
-    expect(p.returncode == 0 and len(lines) == 1 and "no figures: the bias never converged" in lines[0]
+    expect(p.returncode == 3 and len(lines) == 1 and "no figures: the bias never converged" in lines[0]
            and short in lines[0], f"short replay: exit {p.returncode}, stderr {p.stderr!r}")
     expect("figures                      none: the bias never converged" in p.stdout and "RSS" not in p.stdout
            and "0.000 m/s" not in p.stdout, f"short replay printed figures: {p.stdout!r}")
@@ -842,7 +867,14 @@ def cli_conventions(a):
     with open(log) as f, open(gpsless, "w") as g:
         g.writelines(l for l in f if " N " not in l)
     p = run(a.cli, "replay", gpsless, "--quiet", check=False)
-    expect(p.returncode == 0 and "no figures: no GPS epoch was applied" in p.stderr, f"no GPS: {p.returncode} {p.stderr!r}")
+    lines = p.stderr.strip().splitlines()
+    expect(p.returncode == 3 and len(lines) == 1 and "no figures: no GPS epoch was applied" in lines[0],
+           f"no GPS: {p.returncode} {p.stderr!r}")
+    # the outputs of a replay without figures are written all the same (exit 3 is not a failure to run)
+    nm = os.path.join(a.work, "conv_short.nmea")
+    p = run(a.cli, "replay", short, "--quiet", "--json", "--nmea-out", nm, check=False)
+    expect(p.returncode == 3 and os.path.getsize(nm) > 0 and '"samples": ' in p.stdout,
+           f"short replay with --nmea-out: exit {p.returncode}, {os.path.getsize(nm)} bytes")
     print("--opt=value, --, '-' in and out, no-figures and --can exits, --help per option, progress on a tty: ok")
 
 

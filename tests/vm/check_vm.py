@@ -232,7 +232,8 @@ def check_replay_can(lines, rc, oneaxis, dbc, decoder, nmea_check):
 
 
 def check_replay_realtime(lines, rc, oneaxis, dbc, decoder, nmea_check):
-    need(rc == 0, "oneaxis replay --realtime failed rc=%d" % rc)
+    # exit 3: sim3.log's 3 s have no figures (one 'no figures' line); the frames are what is checked
+    need(rc == 0 or (rc == 3 and any("no figures: " in l for l in lines)), "oneaxis replay --realtime failed rc=%d" % rc)
     expected = dump_lines(between(lines, "--- expected", "--- candump"))
     capture = dump_lines(after(lines, "--- candump"))
     need(len(expected) > 0 and strip_time(capture) == strip_time(expected), "capture differs from --candump")
@@ -294,7 +295,9 @@ def check_run_live(lines, rc, oneaxis, dbc, decoder, nmea_check):
         out = os.path.join(d, "replayed.log")
         res = subprocess.run([oneaxis, "replay", rec, "--quiet", "--json", "--candump", out],
                              capture_output=True, text=True)
-        need(res.returncode == 0, "the record does not replay: %s" % res.stderr)
+        # exit 3: the guest's few seconds have no figures (one line); the record replays all the same
+        need(res.returncode == 0 or (res.returncode == 3 and "no figures: " in res.stderr),
+             "the record does not replay: %s" % res.stderr)
         js = json.loads(res.stdout)
         replayed = [l for l in open(out).read().splitlines() if l]
     rec_lines = between(lines, "--- record", "--- candump")
