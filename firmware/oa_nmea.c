@@ -703,24 +703,24 @@ oa_q32_t oa_nmea_dec_q32(oa_nmea_dec_t d, uint32_t *flags)
     return d.value < 0 ? -(oa_q32_t)res : (oa_q32_t)res;
 }
 
-oa_q32_t oa_nmea_knots_to_mps_q32(oa_nmea_dec_t knots, uint32_t *flags)
+/* value * mul / (den * 10^scale) in Q32: value <= 10^15 so value * mul (mul <= 463) fits int64,
+ * and the Q32 scaling goes through 128 bits so the only rounding is the final division */
+static oa_q32_t dec_ratio_q32(oa_nmea_dec_t d, int64_t mul, int64_t den, uint32_t *flags)
 {
-    if (!knots.present) {
+    if (!d.present) {
         return 0;
     }
-    /* 1852/3600 = 463/900; value <= 10^15 so value * 463 fits int64, and the Q32 scaling
-     * goes through 128 bits so the only rounding is the final division */
-    oa_i128_t num = oa_i128_mul64(knots.value * 463, OA_Q32_ONE);
-    return oa_i128_div64(num, 900 * pow10_of(knots.scale), flags);
+    return oa_i128_div64(oa_i128_mul64(d.value * mul, OA_Q32_ONE), den * pow10_of(d.scale), flags);
+}
+
+oa_q32_t oa_nmea_knots_to_mps_q32(oa_nmea_dec_t knots, uint32_t *flags)
+{
+    return dec_ratio_q32(knots, 463, 900, flags); /* 1852/3600 = 463/900 m/s per knot */
 }
 
 oa_q32_t oa_nmea_kmh_to_mps_q32(oa_nmea_dec_t kmh, uint32_t *flags)
 {
-    if (!kmh.present) {
-        return 0;
-    }
-    oa_i128_t num = oa_i128_mul64(kmh.value * 10, OA_Q32_ONE);
-    return oa_i128_div64(num, 36 * pow10_of(kmh.scale), flags);
+    return dec_ratio_q32(kmh, 10, 36, flags); /* 1/3.6 */
 }
 
 oa_q32_t oa_nmea_horizontal_speed_q32(oa_q32_t east_mps, oa_q32_t north_mps, uint32_t *flags)
