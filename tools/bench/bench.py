@@ -27,6 +27,7 @@ import os
 import platform
 import re
 import resource
+import shlex
 import shutil
 import statistics
 import subprocess
@@ -236,8 +237,9 @@ def board_defines(src):
     with open(os.path.join(src, "build", "cortex-m3", "compile_commands.json")) as f:
         for entry in json.load(f):
             if entry["file"].endswith(os.path.join("firmware", "oa_app.c")):
-                cmd = entry.get("command") or " ".join(entry.get("arguments", []))
-                return [t for t in cmd.split() if t.startswith("-D")]
+                # shlex: the options header arrives as -DOA_OPTIONS_FILE=\"path\" (shell quoting)
+                args = shlex.split(entry["command"]) if "command" in entry else entry.get("arguments", [])
+                return [t for t in args if t.startswith("-D")]
     raise BenchError("build/cortex-m3/compile_commands.json has no firmware/oa_app.c")
 
 

@@ -93,8 +93,11 @@ static int parse_stdin(void)
     unsigned long lines = 0, parsed = 0, ignored = 0, rejected = 0;
     struct timespec t0, t1;
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t0);
-    for (size_t i = 0; i < len; i++) {
-        if (oa_line_feed(&reader, data[i]) == OA_LINE_SENTENCE) {
+    /* as the board's drain_uart: runs of bytes up to each line event (oa_line_feed_bytes) */
+    for (size_t i = 0; i < len;) {
+        oa_line_event_t ev = OA_LINE_MORE;
+        i += oa_line_feed_bytes(&reader, data + i, len - i, &ev);
+        if (ev == OA_LINE_SENTENCE) {
             size_t slen = 0;
             const char *s = oa_line_sentence(&reader, &slen);
             oa_nmea_sentence_t out;
