@@ -141,12 +141,37 @@ oa_q32_t oa_q32_from_decimal_any(int64_t value, uint8_t scale, uint32_t *flags)
     return oa_i128_div64(num, pow10_i64(scale), flags);
 }
 
+static const uint32_t pow10_u32[10] = {1u, 10u, 100u, 1000u, 10000u, 100000u, 1000000u, 10000000u,
+                                       100000000u, 1000000000u};
+
+bool oa_q32_to_decimal_split(oa_q32_t a, uint8_t scale, uint32_t *int_part, uint32_t *frac_part)
+{
+    /* |a| = I + F / 2^32, so |a| x 10^s rounded = I x 10^s + floor((F x 10^s + 2^31) / 2^32):
+     * the fraction's product fits 64 bits (F < 2^32, 10^s < 2^30) and the integer part is
+     * never multiplied here, so |a| up to 2^31 (INT64_MIN's magnitude too) stays exact. */
+    uint32_t p = pow10_u32[scale > 9u ? 9u : scale];
+    uint64_t mag = uabs64(a);
+    uint32_t whole = (uint32_t)(mag >> 32);
+    uint32_t frac = (uint32_t)(((uint64_t)(uint32_t)mag * p + 0x80000000u) >> 32);
+    if (frac >= p) { /* the fraction rounded up to a whole unit: 9.9995 at 3 decimals is 10.000 */
+        frac = 0;
+        whole++; /* <= 2^31: no wrap */
+    }
+    *int_part = whole;
+    *frac_part = frac;
+    return a < 0 && (whole | frac) != 0u;
+}
+
 int64_t oa_q32_to_decimal(oa_q32_t a, uint8_t scale, uint32_t *flags)
 {
     if (scale > 9u) {
         return sat_flag(a < 0, flags);
     }
-    return oa_i128_shr_round(oa_i128_mul64(a, pow10_i64(scale)), OA_Q32_FRAC, flags);
+    uint32_t whole, frac;
+    bool neg = oa_q32_to_decimal_split(a, scale, &whole, &frac);
+    /* <= 2^31 x 10^9 + 10^9 < 2^61: one 32x32 -> 64 product, never saturates */
+    int64_t v = (int64_t)((uint64_t)whole * pow10_u32[scale] + frac);
+    return neg ? -v : v;
 }
 
 int32_t oa_q32_to_q(oa_q32_t a, unsigned frac_bits, uint32_t *flags)

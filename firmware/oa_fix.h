@@ -95,8 +95,16 @@ __attribute__((always_inline)) static inline oa_q32_t oa_q32_from_decimal(int64_
     return oa_q32_from_decimal_any(value, scale, flags);
 }
 
-/* Round a Q32 to a decimal fixed-point integer value * 10^scale (scale 0..9), saturated. */
+/* Round a Q32 to a decimal fixed-point integer value * 10^scale (scale 0..9), to nearest with
+ * ties away from zero. Exact; |result| < 2^61 for every input, so only a scale above 9
+ * saturates (and flags). */
 int64_t oa_q32_to_decimal(oa_q32_t a, uint8_t scale, uint32_t *flags);
+
+/* The same rounding split for printing: |a| rounded to 10^-scale (scale 0..9; above: 9) is
+ * *int_part + *frac_part / 10^scale with *frac_part < 10^scale; returns true when a is negative
+ * and the rounded value is not zero (the sign a printer writes). Two 32x32 -> 64 products, no
+ * division: what the output encoders call per field. */
+bool oa_q32_to_decimal_split(oa_q32_t a, uint8_t scale, uint32_t *int_part, uint32_t *frac_part);
 
 /* Narrow Q32 to a Q(31-f).f int32 (f <= 32), rounded and saturated: wire formats. */
 int32_t oa_q32_to_q(oa_q32_t a, unsigned frac_bits, uint32_t *flags);

@@ -1,28 +1,37 @@
 /*
- * oa_sentence.c - the $POAX output sentence, formatted with integers only.
+ * oa_sentence.c - the $POAX output sentence (and the $IN* sentences for gpsd), formatted with
+ * integers only.
  *
- * Each number goes Q32 -> decimal integer (oa_q32_to_decimal: one rounding, exact) ->
- * clamp to the field's width -> digits. The width limits below are what makes
- * OA_SENTENCE_MAX_LEN a bound and not a hope; test_oa_sentence.c writes every field at
- * its widest and checks the length.
+ * Each number goes Q32 -> integer and fraction digits (oa_q32_to_decimal_split: one rounding,
+ * exact, two 32x32 -> 64 products and no division) -> clamp to the field's width -> digits
+ * written straight into the caller's buffer, the NMEA checksum accumulated as they are
+ * written (no second pass). The width limits below are what makes OA_SENTENCE_MAX_LEN a
+ * bound and not a hope: every encoder checks the caller's capacity once, against that bound,
+ * and no field or character needs a check of its own. test_oa_sentence.c writes every field
+ * at its widest and checks the length, and compares every encoder byte for byte with the
+ * implementation this one replaced (tests/unit/ref_sentence_v1.h) over a sweep of values.
  */
 #include "oa_sentence.h"
 
-#include "oa_checksum.h"
 #include "oa_fix.h"
 
-/* Field limits, in units of the field's last decimal. */
+/* Field limits: the largest magnitude each field prints, as integer part and fraction digits. */
 #define SPEED_DECIMALS 3u
-#define SPEED_LIMIT 999999    /* +-999.999 m/s */
+#define SPEED_MAX_INT 999u        /* +-999.999 m/s */
 #define BIAS_DECIMALS 4u
-#define BIAS_LIMIT 999999     /* +-99.9999 m/s^2 */
+#define BIAS_MAX_INT 99u          /* +-99.9999 m/s^2 */
 #define SIGMA_DECIMALS 3u
-#define SIGMA_LIMIT 999999    /* 0 .. 999.999 m/s */
-#define DISTANCE_INT_LIMIT 9999999 /* +-9 999 999.x m: 7 integer digits */
-#if SPEED_LIMIT != BIAS_LIMIT || SPEED_LIMIT != SIGMA_LIMIT
-#error "oa_sentence_encode's field loop takes one limit for speed, bias and sigma"
-#endif
+#define SIGMA_MAX_INT 999u        /* 0 .. 999.999 m/s */
+#define DISTANCE_MAX_INT 9999999u /* +-9 999 999.x m: 7 integer digits */
 #define MS_PER_DAY 86400000u
+
+/* The widest $POAX, field by field ("," after each but the last): the sum is the bound the
+ * single capacity check of oa_sentence_encode rests on. */
+#define POAX_WIDEST                                                                               \
+    (6u /* "$POAX," */ + 9u /* hhmmss.ss */ + 1u + 8u /* -999.999 */ + 1u + 12u /* -9999999.999 */ + \
+     1u + 8u /* -99.9999 */ + 1u + 7u /* 999.999 */ + 1u + 8u /* status, 8 hex digits */ + 1u +    \
+     10u /* resets, a uint32_t */ + 5u /* "*hh\r\n" */)
+_Static_assert(POAX_WIDEST <= OA_SENTENCE_MAX_LEN, "a $POAX at its widest must fit OA_SENTENCE_MAX_LEN");
 
 /* Counters stop at UINT32_MAX rather than wrap back to small numbers. */
 static void count_one(uint32_t *counter)
@@ -32,134 +41,166 @@ static void count_one(uint32_t *counter)
     }
 }
 
-/* The formatters write through a bare cursor and return it advanced: every encoder checks
- * cap >= OA_SENTENCE_BUF_SIZE once, and every field is clamped to its width, so no sentence
- * can pass OA_SENTENCE_MAX_LEN ($INGGA at its widest is 69, $INGST 63;
- * test_oa_sentence.c writes every field at its widest) and no character needs a bounds
- * check of its own. */
+/* The output cursor: where the next character goes, and the XOR of every character written
+ * after the '$' (the NMEA checksum, so finish needs no pass over the sentence). The helpers
+ * copy both into locals and store them back once: a store through a char pointer may alias
+ * the struct, which would otherwise reload them after every character. */
+typedef struct {
+    char *p;
+    uint32_t sum;
+} out_t;
 
-/* Unsigned decimal, at least min_digits (<= 10) digits, zero-padded. Every number of these
- * sentences fits 32 bits, where the M3 divides in hardware (no 64-bit library division). */
-static char *put_uint(char *p, uint32_t v, unsigned min_digits)
+static void put_char(out_t *o, char c)
 {
-    char digits[10];
-    unsigned n = 0;
-    do {
-        digits[n] = (char)('0' + (char)(v % 10u));
+    *o->p++ = c;
+    o->sum ^= (uint8_t)c;
+}
+
+static void put_text(out_t *o, const char *text)
+{
+    char *p = o->p;
+    uint32_t sum = o->sum;
+    for (; *text != '\0'; text++) { /* string literals of this file: at most 7 characters */
+        *p++ = *text;
+        sum ^= (uint8_t)*text;
+    }
+    o->p = p;
+    o->sum = sum;
+}
+
+/* v as exactly n (1..10) decimal digits, zero-padded (the high digits of a v of more than n
+ * digits are dropped: callers pass n >= v's digit count), written last digit first. */
+static void put_digits(out_t *o, uint32_t v, unsigned n)
+{
+    char *first = o->p;
+    char *q = first + n;
+    uint32_t sum = o->sum;
+    o->p = q;
+    while (q != first) { /* n iterations */
+        char c = (char)('0' + (char)(v % 10u));
+        *--q = c;
+        sum ^= (uint8_t)c;
         v /= 10u;
+    }
+    o->sum = sum;
+}
+
+/* Unsigned decimal, at least min_digits digits, zero-padded. Every number of these sentences
+ * fits 32 bits, where the M3 divides in hardware (no 64-bit library division). */
+static void put_uint(out_t *o, uint32_t v, unsigned min_digits)
+{
+    unsigned n = 1;
+    for (uint32_t rest = v / 10u; rest != 0u; rest /= 10u) { /* at most 9 iterations */
         n++;
-    } while (v != 0u); /* at most 10 digits */
-    while (n < min_digits && n < sizeof digits) {
-        digits[n] = '0';
-        n++;
     }
-    while (n > 0u) {
-        n--;
-        *p++ = digits[n];
-    }
-    return p;
+    put_digits(o, v, n > min_digits ? n : min_digits);
 }
 
-static uint32_t pow10_u32(unsigned decimals)
-{
-    uint32_t p = 1u;
-    for (unsigned i = 0; i < decimals && i < 9u; i++) {
-        p *= 10u;
-    }
-    return p;
-}
+/* A rounded, clamped decimal field: |value| = whole + frac / 10^decimals. */
+typedef struct {
+    uint32_t whole;
+    uint32_t frac;
+    uint8_t decimals;
+    bool neg;
+} field_t;
 
-/* A decimal integer value/10^decimals as "[-]int.frac" (decimals 1..4; the callers' clamps
- * keep the integer part below 10^7 and so inside 32 bits). */
-static char *put_fixed(char *p, int64_t value, unsigned decimals)
+/* Round q to decimals and clamp its magnitude to max_whole.max_frac; a non_negative field
+ * clamps a negative value to 0. A clamp sets OA_STATUS_SATURATED in *status and counts. */
+static field_t to_field(oa_sentence_t *enc, oa_q32_t q, uint8_t decimals, uint32_t max_whole, uint32_t max_frac,
+                        bool non_negative, uint32_t *status)
 {
-    uint64_t mag = value < 0 ? (uint64_t)0 - (uint64_t)value : (uint64_t)value;
-    uint32_t scale = pow10_u32(decimals);
-    if (value < 0) {
-        *p++ = '-';
+    field_t f;
+    f.decimals = decimals;
+    f.neg = oa_q32_to_decimal_split(q, decimals, &f.whole, &f.frac);
+    bool clamped = false;
+    if (f.neg && non_negative) {
+        f.whole = 0;
+        f.frac = 0;
+        f.neg = false;
+        clamped = true;
+    } else if (f.whole > max_whole || (f.whole == max_whole && f.frac > max_frac)) {
+        f.whole = max_whole; /* the sign stays: -hi for a signed field */
+        f.frac = max_frac;
+        clamped = true;
     }
-    uint32_t whole = (uint32_t)(mag / scale); /* one division: the remainder from it */
-    p = put_uint(p, whole, 1u);
-    *p++ = '.';
-    return put_uint(p, (uint32_t)(mag - (uint64_t)whole * scale), decimals);
-}
-
-/* Round q to decimals and clamp to [lo, hi] (in units of the last decimal). */
-static int64_t to_field(oa_sentence_t *enc, oa_q32_t q, uint8_t decimals, int64_t lo, int64_t hi,
-                        uint32_t *status)
-{
-    uint32_t fix_flags = 0;
-    int64_t v = oa_q32_to_decimal(q, decimals, &fix_flags);
-    if (fix_flags != 0u || v > hi || v < lo) {
-        if (fix_flags != 0u) {
-            v = q < 0 ? lo : hi;
-        } else {
-            v = v > hi ? hi : lo;
-        }
+    if (clamped) {
         *status |= OA_STATUS_SATURATED;
         count_one(&enc->clamped_fields);
     }
-    return v;
+    return f;
+}
+
+/* "[-]int.frac", the fraction exactly f->decimals digits. */
+static void put_field(out_t *o, const field_t *f)
+{
+    if (f->neg) {
+        put_char(o, '-');
+    }
+    put_uint(o, f->whole, 1u);
+    put_char(o, '.');
+    put_digits(o, f->frac, f->decimals);
 }
 
 /* Upper-case hex, at least two digits (status fits 8 bits today, 32 tomorrow). */
 static const char hex_digits[] = "0123456789ABCDEF";
 
-static char *put_hex(char *p, uint32_t v)
+static void put_hex(out_t *o, uint32_t v)
 {
     unsigned digits = 8u;
     while (digits > 2u && ((v >> (4u * (digits - 1u))) & 0xFu) == 0u) {
         digits--;
     }
     for (unsigned i = digits; i > 0u; i--) {
-        *p++ = hex_digits[(v >> (4u * (i - 1u))) & 0xFu];
+        put_char(o, hex_digits[(v >> (4u * (i - 1u))) & 0xFu]);
     }
-    return p;
 }
 
 /* UTC as hhmmss.ss, truncated to 0.01 s so 23:59:59.995 never prints as 24:00:00.00;
  * unknown (UINT32_MAX) or not a time of day (counted): empty. */
-static char *put_utc(oa_sentence_t *enc, char *p, uint32_t utc_ms)
+static void put_utc(oa_sentence_t *enc, out_t *o, uint32_t utc_ms)
 {
     if (utc_ms < MS_PER_DAY) {
         uint32_t utc_s = utc_ms / 1000u;
-        p = put_uint(p, utc_s / 3600u, 2u);
-        p = put_uint(p, (utc_s / 60u) % 60u, 2u);
-        p = put_uint(p, utc_s % 60u, 2u);
-        *p++ = '.';
-        p = put_uint(p, (utc_ms % 1000u) / 10u, 2u);
+        uint32_t utc_min = utc_s / 60u;
+        /* hhmmss as one 6-digit number: one digit loop instead of three */
+        put_digits(o, (utc_min / 60u) * 10000u + (utc_min % 60u) * 100u + utc_s % 60u, 6u);
+        put_char(o, '.');
+        put_digits(o, (utc_ms % 1000u) / 10u, 2u);
     } else if (utc_ms != UINT32_MAX) {
         count_one(&enc->bad_utc);
     }
-    return p;
 }
 
-/* "*hh\r\n" and the NUL after what buf holds from its '$' up to p; the length written. */
-static size_t finish(oa_sentence_t *enc, char *buf, char *p)
+/* "*hh\r\n" and the NUL after what o holds from buf's '$'; the length written. */
+static size_t finish(oa_sentence_t *enc, const char *buf, out_t *o)
 {
-    size_t len = (size_t)(p - buf);
-    uint8_t sum = oa_checksum_nmea(buf + 1, len - 1u);
+    char *p = o->p;
+    uint32_t sum = o->sum;
     p[0] = '*';
-    p[1] = hex_digits[sum >> 4];
+    p[1] = hex_digits[(sum >> 4) & 0xFu];
     p[2] = hex_digits[sum & 0xFu];
     p[3] = '\r';
     p[4] = '\n';
     p[5] = '\0';
     count_one(&enc->sentences);
-    return len + 5u;
+    return (size_t)(p - buf) + 5u;
 }
 
-static char *put_text(char *p, const char *text)
+/* The cursor at buf, past the '$' (which the checksum leaves out), then the rest of the
+ * sentence's address and its first comma. */
+static out_t start(char *buf, const char *address_and_comma)
 {
-    for (; *text != '\0'; text++) {
-        *p++ = *text;
-    }
-    return p;
+    out_t o;
+    buf[0] = '$';
+    o.p = buf + 1;
+    o.sum = 0;
+    put_text(&o, address_and_comma);
+    return o;
 }
 
 /* An angle in nano-degrees as [d]ddmm.mmmmm,H (deg_digits 2 or 3), clamped to +-limit deg. */
-static char *put_angle(oa_sentence_t *enc, char *p, int64_t ndeg, int64_t limit_deg, unsigned deg_digits,
-                       char pos, char neg)
+static void put_angle(oa_sentence_t *enc, out_t *o, int64_t ndeg, int64_t limit_deg, unsigned deg_digits, char pos,
+                      char neg)
 {
     const int64_t ndeg_per_deg = 1000000000;
     const int64_t limit = limit_deg * ndeg_per_deg;
@@ -168,26 +209,22 @@ static char *put_angle(oa_sentence_t *enc, char *p, int64_t ndeg, int64_t limit_
         count_one(&enc->clamped_fields);
     }
     uint64_t mag = ndeg < 0 ? (uint64_t)0 - (uint64_t)ndeg : (uint64_t)ndeg;
-    uint32_t deg = (uint32_t)(mag / (uint64_t)ndeg_per_deg);
-    /* minutes x 1e5, rounded: frac x 60e5 / 1e9 (frac < 1e9, so the product < 6e15) */
-    uint64_t frac = mag % (uint64_t)ndeg_per_deg;
-    uint32_t min_e5 = (uint32_t)((frac * 6000000u + 500000000u) / 1000000000u);
+    /* 32-bit divisions only (64-bit ones are library calls on the M3): 1e9 = 2^9 x 1953125
+     * and mag <= 180e9, so floor(mag / 1e9) = floor((mag >> 9) / 1953125) with mag >> 9 < 2^29 */
+    uint32_t deg = (uint32_t)(mag >> 9) / 1953125u;
+    uint32_t frac = (uint32_t)(mag - (uint64_t)deg * (uint64_t)ndeg_per_deg); /* < 1e9 */
+    /* minutes x 1e5, rounded: (frac x 60e5 + 5e8) / 1e9 = (frac x 3 + 250) / 500, < 2^32 */
+    uint32_t min_e5 = (frac * 3u + 250u) / 500u;
     if (min_e5 >= 6000000u) { /* 59.999995' rounds up to the next degree */
         min_e5 -= 6000000u;
         deg++;
     }
-    p = put_uint(p, deg, deg_digits);
-    p = put_uint(p, min_e5 / 100000u, 2u);
-    *p++ = '.';
-    p = put_uint(p, min_e5 % 100000u, 5u);
-    *p++ = ',';
-    /* not a ternary: it would promote both chars to int and narrow back (clang-tidy) */
-    if (ndeg < 0) {
-        *p++ = neg;
-    } else {
-        *p++ = pos;
-    }
-    return p;
+    put_digits(o, deg, deg_digits);
+    put_digits(o, min_e5 / 100000u, 2u);
+    put_char(o, '.');
+    put_digits(o, min_e5 % 100000u, 5u);
+    put_char(o, ',');
+    put_char(o, ndeg < 0 ? neg : pos);
 }
 
 static bool dr_args_ok(oa_sentence_t *enc, const oa_sentence_dr_t *dr, const char *buf, size_t cap)
@@ -205,20 +242,21 @@ size_t oa_sentence_encode_dr_gga(oa_sentence_t *enc, const oa_sentence_dr_t *dr,
         return 0;
     }
     uint32_t status = 0;
-    char *p = put_text(buf, "$INGGA,");
-    p = put_utc(enc, p, dr->utc_ms);
-    *p++ = ',';
-    p = put_angle(enc, p, dr->lat_ndeg, 90, 2u, 'N', 'S');
-    *p++ = ',';
-    p = put_angle(enc, p, dr->lon_ndeg, 180, 3u, 'E', 'W');
-    p = put_text(p, ",6,");
-    p = put_uint(p, dr->satellites > 99u ? 99u : dr->satellites, 2u);
-    p = put_text(p, ",,");
+    out_t o = start(buf, "INGGA,");
+    put_utc(enc, &o, dr->utc_ms);
+    put_char(&o, ',');
+    put_angle(enc, &o, dr->lat_ndeg, 90, 2u, 'N', 'S');
+    put_char(&o, ',');
+    put_angle(enc, &o, dr->lon_ndeg, 180, 3u, 'E', 'W');
+    put_text(&o, ",6,");
+    put_digits(&o, dr->satellites > 99u ? 99u : dr->satellites, 2u);
+    put_text(&o, ",,");
     if (dr->have_alt) {
-        p = put_fixed(p, to_field(enc, dr->alt_m, 1u, -99999, 99999, &status), 1u);
+        field_t alt = to_field(enc, dr->alt_m, 1u, 9999u, 9u, false, &status); /* +-9999.9 m */
+        put_field(&o, &alt);
     }
-    p = put_text(p, ",M,,M,,");
-    return finish(enc, buf, p);
+    put_text(&o, ",M,,M,,");
+    return finish(enc, buf, &o);
 }
 
 size_t oa_sentence_encode_dr_gst(oa_sentence_t *enc, const oa_sentence_dr_t *dr, char *buf, size_t cap)
@@ -227,19 +265,19 @@ size_t oa_sentence_encode_dr_gst(oa_sentence_t *enc, const oa_sentence_dr_t *dr,
         return 0;
     }
     uint32_t status = 0;
-    int64_t sigma = to_field(enc, dr->sigma_m, 1u, 0, 999999, &status);
-    char *p = put_text(buf, "$INGST,");
-    p = put_utc(enc, p, dr->utc_ms);
-    p = put_text(p, ",,");
+    field_t sigma = to_field(enc, dr->sigma_m, 1u, 99999u, 9u, true, &status); /* 0..99999.9 m */
+    out_t o = start(buf, "INGST,");
+    put_utc(enc, &o, dr->utc_ms);
+    put_text(&o, ",,");
     for (unsigned i = 0; i < 5u; i++) {
         if (i == 2u) {
-            p = put_text(p, "0.0"); /* orientation of the (circular) error ellipse */
+            put_text(&o, "0.0"); /* orientation of the (circular) error ellipse */
         } else {
-            p = put_fixed(p, sigma, 1u);
+            put_field(&o, &sigma);
         }
-        *p++ = ',';
+        put_char(&o, ',');
     }
-    return finish(enc, buf, p);
+    return finish(enc, buf, &o);
 }
 
 static bool nav_args_ok(oa_sentence_t *enc, const oa_sentence_nav_t *nav, const char *buf, size_t cap)
@@ -260,25 +298,30 @@ static char nav_mode(const oa_sentence_nav_t *nav)
     return nav->mode;
 }
 
-/* |speed| x num / den, in units of 0.01, clamped to 0..999999 (9999.99) and counted. */
-static char *put_speed(oa_sentence_t *enc, char *p, oa_q32_t speed_mps, int64_t num, int64_t den)
+/* |speed| x num / den, in units of 0.01, clamped to 0..9999.99 and counted. The product and
+ * its rounded quotient stay on the 128-bit helpers: that first rounding is part of what these
+ * sentences have always printed, and they go out at 1 Hz, outside the sample step. */
+static void put_speed(oa_sentence_t *enc, out_t *o, oa_q32_t speed_mps, int64_t num, int64_t den)
 {
     uint32_t fl = 0, status = 0;
     oa_q32_t v = oa_q32_div_int(oa_q32_mul_int(oa_q32_abs(speed_mps), num, &fl), den, &fl);
-    int64_t f = fl != 0u ? 999999 : to_field(enc, v, 2u, 0, 999999, &status);
+    field_t f;
     if (fl != 0u) {
+        f = (field_t){.whole = 9999u, .frac = 99u, .decimals = 2u, .neg = false};
         count_one(&enc->clamped_fields);
+    } else {
+        f = to_field(enc, v, 2u, 9999u, 99u, true, &status);
     }
-    return put_fixed(p, f, 2u);
+    put_field(o, &f);
 }
 
-static char *put_course(oa_sentence_t *enc, char *p, const oa_sentence_nav_t *nav)
+static void put_course(oa_sentence_t *enc, out_t *o, const oa_sentence_nav_t *nav)
 {
     uint32_t status = 0;
     if (nav->have_course) {
-        p = put_fixed(p, to_field(enc, nav->course_deg, 1u, 0, 3600, &status), 1u);
+        field_t f = to_field(enc, nav->course_deg, 1u, 360u, 0u, true, &status); /* 0..360.0 */
+        put_field(o, &f);
     }
-    return p;
 }
 
 size_t oa_sentence_encode_rmc(oa_sentence_t *enc, const oa_sentence_nav_t *nav, char *buf, size_t cap)
@@ -287,27 +330,27 @@ size_t oa_sentence_encode_rmc(oa_sentence_t *enc, const oa_sentence_nav_t *nav, 
         return 0;
     }
     char mode = nav_mode(nav);
-    char *p = put_text(buf, "$INRMC,");
-    p = put_utc(enc, p, nav->utc_ms);
-    p = put_text(p, mode == 'N' ? ",V," : ",A,");
+    out_t o = start(buf, "INRMC,");
+    put_utc(enc, &o, nav->utc_ms);
+    put_text(&o, mode == 'N' ? ",V," : ",A,");
     if (nav->have_pos) {
-        p = put_angle(enc, p, nav->lat_ndeg, 90, 2u, 'N', 'S');
-        *p++ = ',';
-        p = put_angle(enc, p, nav->lon_ndeg, 180, 3u, 'E', 'W');
+        put_angle(enc, &o, nav->lat_ndeg, 90, 2u, 'N', 'S');
+        put_char(&o, ',');
+        put_angle(enc, &o, nav->lon_ndeg, 180, 3u, 'E', 'W');
     } else {
-        p = put_text(p, ",,,");
+        put_text(&o, ",,,");
     }
-    *p++ = ',';
-    p = put_speed(enc, p, nav->speed_mps, 900, 463); /* knots: x 3600 / 1852 */
-    *p++ = ',';
-    p = put_course(enc, p, nav);
-    *p++ = ',';
+    put_char(&o, ',');
+    put_speed(enc, &o, nav->speed_mps, 900, 463); /* knots: x 3600 / 1852 */
+    put_char(&o, ',');
+    put_course(enc, &o, nav);
+    put_char(&o, ',');
     if (nav->date_ddmmyy <= 311299u) {
-        p = put_uint(p, nav->date_ddmmyy, 6u);
+        put_digits(&o, nav->date_ddmmyy, 6u);
     }
-    p = put_text(p, ",,,");
-    *p++ = mode;
-    return finish(enc, buf, p);
+    put_text(&o, ",,,");
+    put_char(&o, mode);
+    return finish(enc, buf, &o);
 }
 
 size_t oa_sentence_encode_vtg(oa_sentence_t *enc, const oa_sentence_nav_t *nav, char *buf, size_t cap)
@@ -315,15 +358,15 @@ size_t oa_sentence_encode_vtg(oa_sentence_t *enc, const oa_sentence_nav_t *nav, 
     if (enc == NULL || !nav_args_ok(enc, nav, buf, cap)) {
         return 0;
     }
-    char *p = put_text(buf, "$INVTG,");
-    p = put_course(enc, p, nav);
-    p = put_text(p, ",T,,M,");
-    p = put_speed(enc, p, nav->speed_mps, 900, 463);
-    p = put_text(p, ",N,");
-    p = put_speed(enc, p, nav->speed_mps, 18, 5); /* km/h: x 3.6 */
-    p = put_text(p, ",K,");
-    *p++ = nav_mode(nav);
-    return finish(enc, buf, p);
+    out_t o = start(buf, "INVTG,");
+    put_course(enc, &o, nav);
+    put_text(&o, ",T,,M,");
+    put_speed(enc, &o, nav->speed_mps, 900, 463);
+    put_text(&o, ",N,");
+    put_speed(enc, &o, nav->speed_mps, 18, 5); /* km/h: x 3.6 */
+    put_text(&o, ",K,");
+    put_char(&o, nav_mode(nav));
+    return finish(enc, buf, &o);
 }
 
 void oa_sentence_default_config(oa_sentence_config_t *cfg)
@@ -373,28 +416,28 @@ size_t oa_sentence_encode(oa_sentence_t *enc, const oa_solution_t *sol, char *bu
         return 0;
     }
     uint32_t status = sol->status;
-    char *p = put_text(buf, "$POAX,");
-    p = put_utc(enc, p, sol->utc_ms);
+    out_t o = start(buf, "POAX,");
+    put_utc(enc, &o, sol->utc_ms);
 
-    /* speed, distance, bias, speed sigma: one loop, so the 64-bit arguments are set up once.
-     * Bias and its sigma mean nothing before the first GPS epoch: empty, not 0. */
+    /* speed, distance, bias, speed sigma: one loop, so the arguments are set up once. Bias
+     * and its sigma mean nothing before the first GPS epoch: empty, not 0. */
     const oa_q32_t values[4] = {sol->speed_mps, sol->distance_m, sol->bias_mps2, sol->speed_sigma_mps};
     const uint8_t decimals[4] = {SPEED_DECIMALS, enc->cfg.distance_decimals, BIAS_DECIMALS, SIGMA_DECIMALS};
-    int64_t distance_unit = (int64_t)pow10_u32(enc->cfg.distance_decimals);
-    for (unsigned i = 0; i < 4u; i++) {
-        *p++ = ',';
-        if (i >= 2u && sol->epochs == 0u) {
-            continue;
+    const uint32_t max_whole[4] = {SPEED_MAX_INT, DISTANCE_MAX_INT, BIAS_MAX_INT, SIGMA_MAX_INT};
+    unsigned fields = sol->epochs == 0u ? 2u : 4u;
+    for (unsigned i = 0; i < fields; i++) {
+        put_char(&o, ',');
+        /* every field's largest fraction is all nines: 10^decimals - 1 */
+        uint32_t max_frac = 9u;
+        for (unsigned d = 1u; d < decimals[i]; d++) { /* decimals <= 4 */
+            max_frac = max_frac * 10u + 9u;
         }
-        /* SPEED_LIMIT, BIAS_LIMIT and SIGMA_LIMIT are the same 6 digits */
-        int64_t hi = i == 1u ? DISTANCE_INT_LIMIT * distance_unit + (distance_unit - 1) : SPEED_LIMIT;
-        int64_t lo = i == 3u ? 0 : -hi;
-        p = put_fixed(p, to_field(enc, values[i], decimals[i], lo, hi, &status), decimals[i]);
+        field_t f = to_field(enc, values[i], decimals[i], max_whole[i], max_frac, i == 3u, &status);
+        put_field(&o, &f);
     }
-
-    *p++ = ',';
-    p = put_hex(p, status);
-    *p++ = ',';
-    p = put_uint(p, sol->resets, 1u);
-    return finish(enc, buf, p);
+    put_text(&o, fields == 2u ? ",,," : ",");
+    put_hex(&o, status);
+    put_char(&o, ',');
+    put_uint(&o, sol->resets, 1u);
+    return finish(enc, buf, &o);
 }

@@ -14,7 +14,8 @@ import sys
 # Every key the table of docs/performance.md shows (parse.* keys come from the log's types).
 REQUIRED = [
     "m3.sample_step.median", "m3.sample_step.max", "m3.sample_nav.median", "m3.sample_outputs.median",
-    "m3.sample_outputs.max", "m3.epoch.median", "m3.epoch.max", "m3.epoch_line.median", "m3.parse.GGA.median",
+    "m3.sample_outputs.max", "m3.sample_poax.median", "m3.sample_can.median", "m3.sample_can.max",
+    "m3.epoch.median", "m3.epoch.max", "m3.epoch_line.median", "m3.parse.GGA.median",
     "m3.parse.RMC.median", "m3.parse.PGRMV.median", "m3.epoch_align.median", "m3.estimator.median",
     "m3.estimator.max", "m3.estimator.solves", "m3.instr_per_s.mean", "m3.instr_per_s.max",
     "m3.load_16mhz.mean", "m3.load_16mhz.max", "m3.load_120mhz.mean", "m3.load_120mhz.max",

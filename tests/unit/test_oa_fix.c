@@ -6,6 +6,7 @@
 #include <cmocka.h>
 
 #include "oa_fix.h"
+#include "pack_values.h"
 
 static void test_add_saturates_and_flags(void **state)
 {
@@ -245,6 +246,43 @@ static void test_i128_bit_length(void **state)
     assert_int_equal(oa_i128_bit_length(from_native((__int128)1 << 100)), 101);
 }
 
+/* oa_q32_to_decimal and its split (the output encoders' per-field conversion, 32x32 -> 64
+ * products only) against the exact rational |a| x 10^s / 2^32 rounded half away from zero in
+ * the host's 128-bit integers, over the edges (ties of every scale, carries, INT64_MIN, the
+ * format's limits) and a random spread of every magnitude, for every scale 0..9. */
+static void test_decimal_split_exact_sweep(void **state)
+{
+    (void)state;
+    static oa_q32_t values[4000];
+    size_t n = pack_values_fill(values, sizeof values / sizeof values[0], 2500u, 0xF1Du);
+    assert_true(n > 3000u);
+    for (size_t i = 0; i < n; i++) {
+        oa_q32_t a = values[i];
+        unsigned __int128 mag = a < 0 ? (unsigned __int128)(-(__int128)a) : (unsigned __int128)a;
+        uint64_t p = 1;
+        for (uint8_t scale = 0; scale <= 9u; scale++, p *= 10u) {
+            unsigned __int128 want = (mag * p + ((unsigned __int128)1 << 31)) >> 32;
+            uint32_t flags = 0;
+            int64_t got = oa_q32_to_decimal(a, scale, &flags);
+            int64_t want_signed = a < 0 ? -(int64_t)want : (int64_t)want;
+            if (got != want_signed || flags != 0u) {
+                print_error("value #%zu scale %u: got %lld want %lld flags %u\n", i, scale, (long long)got,
+                            (long long)want_signed, flags);
+                fail();
+            }
+            uint32_t whole = 0, frac = 0;
+            bool neg = oa_q32_to_decimal_split(a, scale, &whole, &frac);
+            assert_true(frac < p);
+            assert_true((unsigned __int128)whole * p + frac == want);
+            assert_int_equal(neg, a < 0 && want != 0u);
+        }
+    }
+    /* a scale above 9 saturates and flags, as it always did */
+    uint32_t flags = 0;
+    assert_int_equal(oa_q32_to_decimal(-OA_Q32_ONE, 10u, &flags), OA_Q32_MIN);
+    assert_int_equal(flags, OA_FIX_SATURATED);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -252,6 +290,7 @@ int main(void)
         cmocka_unit_test(test_mul_rounds_to_nearest),
         cmocka_unit_test(test_div),
         cmocka_unit_test(test_decimal),
+        cmocka_unit_test(test_decimal_split_exact_sweep),
         cmocka_unit_test(test_sqrt),
         cmocka_unit_test(test_i128),
         cmocka_unit_test(test_clamp_abs),

@@ -12,6 +12,8 @@
 #include "oa_checksum.h"
 #include "oa_fix.h"
 #include "oa_sentence.h"
+#include "pack_values.h"
+#include "ref_sentence_v1.h"
 
 static oa_q32_t dec(int64_t value, uint8_t scale)
 {
@@ -412,6 +414,204 @@ static void test_nav_sentences(void **state)
     assert_int_equal(enc.rejected_calls, refused + 2u);
 }
 
+/* ---- byte-identical to the encoder this one replaced (tests/unit/ref_sentence_v1.h) ---- */
+
+#define SWEEP_CAP 3000u
+#define SWEEP_RANDOM 1500u
+static oa_q32_t sweep[SWEEP_CAP];
+
+static size_t sweep_values(void)
+{
+    size_t n = pack_values_fill(sweep, SWEEP_CAP, SWEEP_RANDOM, 0x0A5E17u);
+    assert_true(n > SWEEP_RANDOM + 500u); /* the edges are there too */
+    assert_true(n < SWEEP_CAP);
+    return n;
+}
+
+/* Both buffers are filled with the same pattern first and compared whole: the new encoder
+ * writes what the old one wrote, the same length, and nothing else. */
+static void assert_same_output(const char *what, size_t index, size_t len_new, const char *buf_new, size_t len_old,
+                               const char *buf_old)
+{
+    if (len_new != len_old || memcmp(buf_new, buf_old, OA_SENTENCE_BUF_SIZE) != 0) {
+        print_error("%s #%zu differs:\n  new %zu: %.*s  old %zu: %.*s\n", what, index, len_new, (int)len_new, buf_new,
+                    len_old, (int)len_old, buf_old);
+        fail();
+    }
+}
+
+static void assert_same_counters(const oa_sentence_t *a, const oa_sentence_t *b)
+{
+    assert_int_equal(a->sentences, b->sentences);
+    assert_int_equal(a->clamped_fields, b->clamped_fields);
+    assert_int_equal(a->bad_utc, b->bad_utc);
+    assert_int_equal(a->rejected_calls, b->rejected_calls);
+}
+
+static const uint32_t utc_cases[] = {0u, 1u, 9u, 10u, 999u, 45296789u, 86399990u, 86399999u, 86400000u, 4000000000u,
+                                     UINT32_MAX};
+#define N_UTC (sizeof utc_cases / sizeof utc_cases[0])
+
+/* $POAX over every sweep value in every numeric field (alone, and mixed with others), each
+ * distance decimals 1..3, before and after the first epoch, statuses of 1..8 hex digits,
+ * resets up to UINT32_MAX, every kind of UTC. */
+static void test_poax_matches_v1_sweep(void **state)
+{
+    (void)state;
+    size_t n = sweep_values();
+    uint64_t rnd = 0x50A7u;
+    size_t compared = 0;
+    for (uint8_t decimals = 1; decimals <= 3u; decimals++) {
+        oa_sentence_t enc_new = make_encoder(decimals);
+        oa_sentence_t enc_old = make_encoder(decimals);
+        for (size_t i = 0; i < n; i++) {
+            for (unsigned mix = 0; mix < 2u; mix++) {
+                oa_solution_t sol;
+                memset(&sol, 0, sizeof sol);
+                sol.speed_mps = sweep[i];
+                sol.distance_m = mix == 0u ? sweep[i] : sweep[(i * 7u + 1u) % n];
+                sol.bias_mps2 = mix == 0u ? sweep[i] : sweep[(i * 13u + 2u) % n];
+                sol.speed_sigma_mps = mix == 0u ? sweep[i] : sweep[(i * 31u + 3u) % n];
+                sol.utc_ms = utc_cases[(i + mix) % N_UTC];
+                uint64_t r = pack_values_next(&rnd);
+                sol.status = (uint32_t)r >> (unsigned)((r >> 32) % 32u);
+                sol.resets = (i % 5u) == 0u ? UINT32_MAX : (uint32_t)(r >> 40) >> (unsigned)(i % 24u);
+                sol.epochs = (i % 3u) == 0u ? 0u : (uint32_t)i;
+                char buf_new[OA_SENTENCE_BUF_SIZE], buf_old[OA_SENTENCE_BUF_SIZE];
+                memset(buf_new, 0x5A, sizeof buf_new);
+                memset(buf_old, 0x5A, sizeof buf_old);
+                size_t len_new = oa_sentence_encode(&enc_new, &sol, buf_new, sizeof buf_new);
+                size_t len_old = v1_sentence_encode(&enc_old, &sol, buf_old, sizeof buf_old);
+                assert_true(len_new > 0u && len_new <= OA_SENTENCE_MAX_LEN);
+                assert_same_output("$POAX", i, len_new, buf_new, len_old, buf_old);
+                assert_checksum_valid(buf_new, len_new);
+                compared++;
+            }
+        }
+        assert_same_counters(&enc_new, &enc_old);
+        assert_true(enc_new.clamped_fields > 1000u); /* the limits were crossed, not only approached */
+    }
+    assert_int_equal(compared, 3u * 2u * n);
+}
+
+/* Angles in nano-degrees: the poles, the antimeridian and beyond, the 59.999995' carry, and a
+ * random spread over +-200 degrees. */
+static int64_t sweep_ndeg(size_t i, uint64_t *rnd)
+{
+    static const int64_t edges[] = {0, 1, -1, 999999999, 1000000000, 59999999, 89999999000LL, 89999999999LL,
+                                    90000000000LL, 90000000001LL, 179999999999LL, 180000000000LL,
+                                    180000000001LL, 33999999940LL, 70999999995LL, 70999999991LL, INT64_MAX,
+                                    INT64_MIN + 1};
+    size_t n_edges = sizeof edges / sizeof edges[0];
+    if (i < 2u * n_edges) {
+        return (i % 2u) == 0u ? edges[i / 2u] : -edges[i / 2u];
+    }
+    uint64_t r = pack_values_next(rnd);
+    int64_t v = (int64_t)(r % 400000000001ULL) - 200000000000LL;
+    return v;
+}
+
+static void test_dr_sentences_match_v1_sweep(void **state)
+{
+    (void)state;
+    size_t n = sweep_values();
+    uint64_t rnd = 0xD3u;
+    oa_sentence_t enc_new = make_encoder(2);
+    oa_sentence_t enc_old = make_encoder(2);
+    for (size_t i = 0; i < n; i++) {
+        oa_sentence_dr_t dr;
+        memset(&dr, 0, sizeof dr);
+        dr.utc_ms = utc_cases[i % N_UTC];
+        dr.lat_ndeg = sweep_ndeg(i, &rnd);
+        dr.lon_ndeg = sweep_ndeg(n - 1u - i, &rnd);
+        dr.sigma_m = sweep[i];
+        dr.alt_m = sweep[(i * 7u + 5u) % n];
+        dr.have_alt = (i % 4u) != 0u;
+        dr.satellites = (uint8_t)(i % 256u);
+        char buf_new[OA_SENTENCE_BUF_SIZE], buf_old[OA_SENTENCE_BUF_SIZE];
+        memset(buf_new, 0x5A, sizeof buf_new);
+        memset(buf_old, 0x5A, sizeof buf_old);
+        size_t len_new = oa_sentence_encode_dr_gga(&enc_new, &dr, buf_new, sizeof buf_new);
+        size_t len_old = v1_sentence_encode_dr_gga(&enc_old, &dr, buf_old, sizeof buf_old);
+        assert_same_output("$INGGA", i, len_new, buf_new, len_old, buf_old);
+        memset(buf_new, 0x5A, sizeof buf_new);
+        memset(buf_old, 0x5A, sizeof buf_old);
+        len_new = oa_sentence_encode_dr_gst(&enc_new, &dr, buf_new, sizeof buf_new);
+        len_old = v1_sentence_encode_dr_gst(&enc_old, &dr, buf_old, sizeof buf_old);
+        assert_same_output("$INGST", i, len_new, buf_new, len_old, buf_old);
+        assert_true(len_new <= 82u);
+    }
+    assert_same_counters(&enc_new, &enc_old);
+    assert_int_equal(enc_new.sentences, 2u * n);
+}
+
+static void test_nav_sentences_match_v1_sweep(void **state)
+{
+    (void)state;
+    size_t n = sweep_values();
+    uint64_t rnd = 0x4A7u;
+    static const uint32_t dates[] = {0u, 10100u, 140502u, 311299u, 311300u, 999999u, UINT32_MAX};
+    static const char modes[] = {'A', 'E', 'N', 'X', '\0'};
+    oa_sentence_t enc_new = make_encoder(2);
+    oa_sentence_t enc_old = make_encoder(2);
+    for (size_t i = 0; i < n; i++) {
+        oa_sentence_nav_t nav;
+        memset(&nav, 0, sizeof nav);
+        nav.utc_ms = utc_cases[(i * 3u) % N_UTC];
+        nav.date_ddmmyy = dates[i % (sizeof dates / sizeof dates[0])];
+        nav.have_pos = (i % 5u) != 0u;
+        nav.lat_ndeg = sweep_ndeg(i, &rnd);
+        nav.lon_ndeg = sweep_ndeg(i / 2u, &rnd);
+        nav.speed_mps = sweep[i];
+        nav.have_course = (i % 7u) != 0u;
+        nav.course_deg = sweep[(i * 11u + 3u) % n];
+        nav.mode = modes[i % sizeof modes];
+        char buf_new[OA_SENTENCE_BUF_SIZE], buf_old[OA_SENTENCE_BUF_SIZE];
+        memset(buf_new, 0x5A, sizeof buf_new);
+        memset(buf_old, 0x5A, sizeof buf_old);
+        size_t len_new = oa_sentence_encode_rmc(&enc_new, &nav, buf_new, sizeof buf_new);
+        size_t len_old = v1_sentence_encode_rmc(&enc_old, &nav, buf_old, sizeof buf_old);
+        assert_same_output("$INRMC", i, len_new, buf_new, len_old, buf_old);
+        memset(buf_new, 0x5A, sizeof buf_new);
+        memset(buf_old, 0x5A, sizeof buf_old);
+        len_new = oa_sentence_encode_vtg(&enc_new, &nav, buf_new, sizeof buf_new);
+        len_old = v1_sentence_encode_vtg(&enc_old, &nav, buf_old, sizeof buf_old);
+        assert_same_output("$INVTG", i, len_new, buf_new, len_old, buf_old);
+    }
+    assert_same_counters(&enc_new, &enc_old);
+    assert_int_equal(enc_new.sentences, 2u * n);
+}
+
+/* An independent check of the numbers themselves (not only "as before"): every $POAX speed
+ * field is the exact rational |q| x 1000 / 2^32 rounded half away from zero, computed here with
+ * the host's 128-bit integers and printed by snprintf. */
+static void test_poax_speed_is_exact_rounding(void **state)
+{
+    (void)state;
+    size_t n = sweep_values();
+    oa_sentence_t enc = make_encoder(2);
+    for (size_t i = 0; i < n; i++) {
+        oa_solution_t sol = base_solution();
+        sol.speed_mps = sweep[i];
+        char buf[OA_SENTENCE_BUF_SIZE];
+        size_t len = oa_sentence_encode(&enc, &sol, buf, sizeof buf);
+        assert_true(len > 0u);
+        unsigned __int128 mag = sweep[i] < 0 ? (unsigned __int128)(-(__int128)sweep[i]) : (unsigned __int128)sweep[i];
+        unsigned __int128 milli = (mag * 1000u + ((unsigned __int128)1 << 31)) >> 32;
+        bool neg = sweep[i] < 0 && milli != 0u;
+        if (milli > 999999u) {
+            milli = 999999u; /* the field's clamp */
+        }
+        char want[32];
+        snprintf(want, sizeof want, ",%s%u.%03u,", neg ? "-" : "", (unsigned)(milli / 1000u), (unsigned)(milli % 1000u));
+        const char *field = buf + strlen("$POAX,123456.78");
+        if (strncmp(field, want, strlen(want)) != 0) {
+            print_error("value #%zu: %s wanted %s\n", i, buf, want);
+            fail();
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -427,6 +627,10 @@ int main(void)
         cmocka_unit_test(test_rate_schedule),
         cmocka_unit_test(test_dr_sentences),
         cmocka_unit_test(test_nav_sentences),
+        cmocka_unit_test(test_poax_matches_v1_sweep),
+        cmocka_unit_test(test_dr_sentences_match_v1_sweep),
+        cmocka_unit_test(test_nav_sentences_match_v1_sweep),
+        cmocka_unit_test(test_poax_speed_is_exact_rounding),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

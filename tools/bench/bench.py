@@ -139,7 +139,7 @@ def m3_cost(args, host, work, fig, seconds):
             end = dict(kv.split("=") for kv in line.split()[1:])
         elif line.startswith("S "):
             p = line.split()
-            samples.append((int(p[1]), int(p[2]), int(p[3]), int(p[4])))
+            samples.append((int(p[1]), int(p[2]), int(p[3]), int(p[4]), int(p[5]) if len(p) > 5 else 0))
         elif line.startswith("E "):
             p = line.split()
             parses = [tuple(x.split("=")) for x in p[7:]]
@@ -164,6 +164,17 @@ def m3_cost(args, host, work, fig, seconds):
     fig.add("m3.sample_outputs.median", "Cortex-M3 cost", "  of which output packing ($POAX + CAN), median",
             statistics.median(out), "instr", how)
     fig.add("m3.sample_outputs.max", "Cortex-M3 cost", "  output packing, max (1 Hz CAN frames)", max(out), "instr", how)
+    # the $POAX share: the timer is read once more between the sentence and the CAN frames
+    poax = [s[4] for s in samples if s[4] > 0]
+    can = [s[3] - s[4] for s in samples if s[4] > 0]
+    if poax:
+        how_split = how + "; the timer also read between oa_sentence_encode and the first oa_can_pack_*"
+        fig.add("m3.sample_poax.median", "Cortex-M3 cost", "    $POAX (oa_sentence_encode), median",
+                statistics.median(poax), "instr", how_split)
+        fig.add("m3.sample_can.median", "Cortex-M3 cost", "    CAN frames, median (10 Hz: OA_Motion + OA_Distance)",
+                statistics.median(can), "instr", how_split)
+        fig.add("m3.sample_can.max", "Cortex-M3 cost", "    CAN frames, max (1 Hz: + Estimator, Aiding, Diag)",
+                max(can), "instr", how_split)
     three = [e for e in epochs if e["lines"] == 3]
     ep = three if three else epochs
     app = [e["app"] for e in ep]
@@ -191,7 +202,7 @@ def m3_cost(args, host, work, fig, seconds):
             "epochs", how)
     # CPU load: instructions per second of drive, the average second and the worst one.
     per_second = {}
-    for tick, app_cost, _, _ in samples:
+    for tick, app_cost, _, _, _ in samples:
         per_second[tick // 10] = per_second.get(tick // 10, 0) + app_cost
     for e in epochs:
         per_second[e["tick"] // 10] = per_second.get(e["tick"] // 10, 0) + e["app"]

@@ -264,7 +264,8 @@ static void pack(oa_err_t packed, const oa_can_frame_t *frame)
 }
 
 /* One sample through the split handle: sampler + navigation, then output packing. */
-static void split_sample(uint16_t code, uint32_t index, uint32_t *nav_cost, uint32_t *out_cost)
+static void split_sample(uint16_t code, uint32_t index, uint32_t *nav_cost, uint32_t *out_cost,
+                         uint32_t *poax_cost)
 {
     oa_adc_record_t rec;
     rec.index = index;
@@ -274,6 +275,7 @@ static void split_sample(uint16_t code, uint32_t index, uint32_t *nav_cost, uint
     if (oa_sampler_take(&split.sampler, &rec, &sample) != OA_OK) {
         *nav_cost = since(t0);
         *out_cost = 0;
+        *poax_cost = 0;
         return;
     }
     uint32_t tick = split.counters.samples;
@@ -300,6 +302,9 @@ static void split_sample(uint16_t code, uint32_t index, uint32_t *nav_cost, uint
             split.solution.status |= OA_STATUS_SATURATED;
         }
     }
+    /* the sentence's share, read on the way (the timer read adds the same few instructions to
+     * the total as every since() does; the calibration takes one of them off) */
+    *poax_cost = since(t0);
     oa_can_frame_t frame;
     pack(oa_can_pack_motion(&split.can, sol, &frame), &frame);
     pack(oa_can_pack_distance(&split.can, sol, &frame), &frame);
@@ -395,8 +400,8 @@ static void run_sample(uint16_t code, uint32_t index)
     flush_epoch();
     oa_app_isr_adc(&app, code, index);
     uint32_t app_cost = app_poll_all();
-    uint32_t nav_cost = 0, out_cost = 0;
-    split_sample(code, index, &nav_cost, &out_cost);
+    uint32_t nav_cost = 0, out_cost = 0, poax_cost = 0;
+    split_sample(code, index, &nav_cost, &out_cost, &poax_cost);
     if (!same_solution(oa_app_solution(&app), &split.solution)) {
         mismatches++;
     }
@@ -406,6 +411,7 @@ static void run_sample(uint16_t code, uint32_t index)
     put_num(&o, app_cost);
     put_num(&o, nav_cost);
     put_num(&o, out_cost);
+    put_num(&o, poax_cost);
     line_end(&o);
     samples_done++;
 }
