@@ -3,9 +3,12 @@
  *
  * A signal is Q32 -> integer raw value (one exact rounding: oa_q32_to_decimal for the
  * decimal factors, a 128-bit product and quotient for J1939's 1/256 km/h) -> clamp to the
- * signal's raw range -> bits. Clamping marks the frame's Saturated bit; nothing wraps.
- * The bit positions here and the SG_ lines of the DBC are checked against each other by
- * tests/output (canmatrix decodes what this file packs).
+ * signal's raw range -> shifted and masked into the frame's 64 bits, kept as two 32-bit words
+ * (bytes 0..3 and 4..7, Intel order) and stored once; the CRC-8 by table. Clamping marks the
+ * frame's Saturated bit; nothing wraps. The bit positions here and the SG_ lines of the DBC
+ * are checked against each other by tests/output (canmatrix decodes what this file packs);
+ * test_oa_can.c compares every frame byte for byte with the bit-by-bit packer this one
+ * replaced (tests/unit/ref_can_v1.h) over a sweep of signal values.
  */
 #include "oa_can.h"
 
@@ -23,9 +26,11 @@
 #define COUNTER_SIZE 4u
 #define CRC_BYTE 7u
 
-/* One frame being packed. */
+/* One frame being packed: its 64 data bits as two words, w[0] = bytes 0..3, w[1] = bytes 4..7,
+ * each little-endian (bit n of the frame is bit n % 32 of w[n / 32]). */
 typedef struct {
     oa_can_frame_t *frame;
+    uint32_t w[2];
     bool saturated;
 } packer_t;
 
@@ -37,16 +42,19 @@ static void count_one(uint32_t *counter)
     }
 }
 
-static void put_bits(uint8_t *data, unsigned start, unsigned size, uint64_t raw)
+/* raw (already masked to size bits, size 1..32) at bit start: a shift into the word it starts
+ * in and, when it straddles bit 32, the rest into the upper word. Every row below ends at or
+ * before bit 48, where the common tail starts (the DBC's layout, which tests/output decodes). */
+static void put_raw(packer_t *p, unsigned start, unsigned size, uint32_t raw)
 {
-    for (unsigned i = 0; i < size && i < 64u; i++) {
-        unsigned bit = start + i;
-        if (bit >= 64u) {
-            break;
+    unsigned shift = start % 32u;
+    if (start < 32u) {
+        p->w[0] |= raw << shift;
+        if (shift + size > 32u) {
+            p->w[1] |= raw >> (32u - shift); /* shift > 0 here: size <= 32 */
         }
-        if (((raw >> i) & 1u) != 0u) {
-            data[bit / 8u] = (uint8_t)(data[bit / 8u] | (1u << (bit % 8u)));
-        }
+    } else {
+        p->w[1] |= raw << shift;
     }
 }
 
@@ -79,8 +87,9 @@ static void put_signal(packer_t *p, unsigned start, unsigned size, bool is_signe
         v = lo;
         p->saturated = true;
     }
-    uint64_t mask = ((uint64_t)1 << size) - 1u;
-    put_bits(p->frame->data, start, size, (uint64_t)v & mask);
+    /* two's complement in the low size bits: the clamped v fits 32 bits */
+    uint32_t mask = size >= 32u ? UINT32_MAX : (((uint32_t)1 << size) - 1u);
+    put_raw(p, start, size, (uint32_t)(uint64_t)v & mask);
 }
 
 /* Every row of a frame, in order: a Q32 physical value rounded once to 10^-decimals per bit
@@ -123,11 +132,22 @@ static bool begin(oa_can_t *can, const void *input, oa_can_frame_t *frame, packe
         count_one(&can->rejected_calls);
         return false;
     }
-    *frame = (oa_can_frame_t){0};
+    *frame = (oa_can_frame_t){0}; /* the padding too: a frame is the same bytes every time */
     frame->dlc = 8;
     p->frame = frame;
+    p->w[0] = 0;
+    p->w[1] = 0;
     p->saturated = false;
     return true;
+}
+
+/* The two words into data[0..7], low byte first. */
+static void store_words(uint8_t *data, const uint32_t w[2])
+{
+    for (unsigned i = 0; i < 4u; i++) {
+        data[i] = (uint8_t)(w[0] >> (8u * i));
+        data[4u + i] = (uint8_t)(w[1] >> (8u * i));
+    }
 }
 
 /* Saturated bit, counter, CRC: the last step before a frame leaves. */
@@ -136,9 +156,12 @@ static void finish(oa_can_t *can, oa_can_msg_t msg, packer_t *p)
     oa_can_frame_t *frame = p->frame;
     frame->id = (uint32_t)can->cfg.base_id + (uint32_t)msg;
     frame->extended = 0;
-    put_bits(frame->data, SATURATED_BIT, 1u, p->saturated ? 1u : 0u);
-    put_bits(frame->data, COUNTER_BIT, COUNTER_SIZE, can->counter[msg]);
+    if (p->saturated) {
+        p->w[1] |= 1u << (SATURATED_BIT - 32u);
+    }
+    p->w[1] |= (uint32_t)(can->counter[msg] & ((1u << COUNTER_SIZE) - 1u)) << (COUNTER_BIT - 32u);
     can->counter[msg] = (uint8_t)((can->counter[msg] + 1u) & 0x0Fu);
+    store_words(frame->data, p->w); /* byte 7 is 0 until the CRC below */
     frame->data[CRC_BYTE] = oa_can_crc8_j1850(frame->data, CRC_BYTE);
     count_one(&can->frames_packed);
     if (p->saturated) {
@@ -244,7 +267,7 @@ oa_err_t oa_can_pack_motion(oa_can_t *can, const oa_solution_t *sol, oa_can_fram
     if (p.saturated) {
         status |= OA_STATUS_SATURATED;
     }
-    put_bits(frame->data, 40u, 8u, status);
+    put_raw(&p, 40u, 8u, status);
     finish(can, OA_CAN_MSG_MOTION, &p);
     return OA_OK;
 }
@@ -293,7 +316,7 @@ oa_err_t oa_can_pack_j1939_vds(oa_can_t *can, const oa_solution_t *sol, oa_can_f
     frame->id = ((uint32_t)can->cfg.j1939_priority << 26) | ((uint32_t)OA_CAN_J1939_PGN_VDS << 8) |
                 can->cfg.j1939_source_address;
     frame->extended = 1;
-    /* four little-endian 16-bit words, byte-aligned: stored directly, not bit by bit */
+    /* four little-endian 16-bit words, byte-aligned: stored directly */
     const uint16_t words[4] = {OA_CAN_J1939_NOT_AVAILABLE, /* SPN 165 compass bearing */
                                (uint16_t)raw,              /* SPN 517 nav. speed (<= 0xFAFF) */
                                OA_CAN_J1939_NOT_AVAILABLE, /* SPN 583 pitch */
@@ -309,18 +332,53 @@ oa_err_t oa_can_pack_j1939_vds(oa_can_t *can, const oa_solution_t *sol, oa_can_f
     return OA_OK;
 }
 
+#if OA_CAN_CRC8_TABLE_ENTRIES == 256
+/* crc8_table[i]: the register i after 8 shifts through the polynomial 0x1D. */
+static const uint8_t crc8_table[256] = {
+    0x00u, 0x1Du, 0x3Au, 0x27u, 0x74u, 0x69u, 0x4Eu, 0x53u, 0xE8u, 0xF5u, 0xD2u, 0xCFu,
+    0x9Cu, 0x81u, 0xA6u, 0xBBu, 0xCDu, 0xD0u, 0xF7u, 0xEAu, 0xB9u, 0xA4u, 0x83u, 0x9Eu,
+    0x25u, 0x38u, 0x1Fu, 0x02u, 0x51u, 0x4Cu, 0x6Bu, 0x76u, 0x87u, 0x9Au, 0xBDu, 0xA0u,
+    0xF3u, 0xEEu, 0xC9u, 0xD4u, 0x6Fu, 0x72u, 0x55u, 0x48u, 0x1Bu, 0x06u, 0x21u, 0x3Cu,
+    0x4Au, 0x57u, 0x70u, 0x6Du, 0x3Eu, 0x23u, 0x04u, 0x19u, 0xA2u, 0xBFu, 0x98u, 0x85u,
+    0xD6u, 0xCBu, 0xECu, 0xF1u, 0x13u, 0x0Eu, 0x29u, 0x34u, 0x67u, 0x7Au, 0x5Du, 0x40u,
+    0xFBu, 0xE6u, 0xC1u, 0xDCu, 0x8Fu, 0x92u, 0xB5u, 0xA8u, 0xDEu, 0xC3u, 0xE4u, 0xF9u,
+    0xAAu, 0xB7u, 0x90u, 0x8Du, 0x36u, 0x2Bu, 0x0Cu, 0x11u, 0x42u, 0x5Fu, 0x78u, 0x65u,
+    0x94u, 0x89u, 0xAEu, 0xB3u, 0xE0u, 0xFDu, 0xDAu, 0xC7u, 0x7Cu, 0x61u, 0x46u, 0x5Bu,
+    0x08u, 0x15u, 0x32u, 0x2Fu, 0x59u, 0x44u, 0x63u, 0x7Eu, 0x2Du, 0x30u, 0x17u, 0x0Au,
+    0xB1u, 0xACu, 0x8Bu, 0x96u, 0xC5u, 0xD8u, 0xFFu, 0xE2u, 0x26u, 0x3Bu, 0x1Cu, 0x01u,
+    0x52u, 0x4Fu, 0x68u, 0x75u, 0xCEu, 0xD3u, 0xF4u, 0xE9u, 0xBAu, 0xA7u, 0x80u, 0x9Du,
+    0xEBu, 0xF6u, 0xD1u, 0xCCu, 0x9Fu, 0x82u, 0xA5u, 0xB8u, 0x03u, 0x1Eu, 0x39u, 0x24u,
+    0x77u, 0x6Au, 0x4Du, 0x50u, 0xA1u, 0xBCu, 0x9Bu, 0x86u, 0xD5u, 0xC8u, 0xEFu, 0xF2u,
+    0x49u, 0x54u, 0x73u, 0x6Eu, 0x3Du, 0x20u, 0x07u, 0x1Au, 0x6Cu, 0x71u, 0x56u, 0x4Bu,
+    0x18u, 0x05u, 0x22u, 0x3Fu, 0x84u, 0x99u, 0xBEu, 0xA3u, 0xF0u, 0xEDu, 0xCAu, 0xD7u,
+    0x35u, 0x28u, 0x0Fu, 0x12u, 0x41u, 0x5Cu, 0x7Bu, 0x66u, 0xDDu, 0xC0u, 0xE7u, 0xFAu,
+    0xA9u, 0xB4u, 0x93u, 0x8Eu, 0xF8u, 0xE5u, 0xC2u, 0xDFu, 0x8Cu, 0x91u, 0xB6u, 0xABu,
+    0x10u, 0x0Du, 0x2Au, 0x37u, 0x64u, 0x79u, 0x5Eu, 0x43u, 0xB2u, 0xAFu, 0x88u, 0x95u,
+    0xC6u, 0xDBu, 0xFCu, 0xE1u, 0x5Au, 0x47u, 0x60u, 0x7Du, 0x2Eu, 0x33u, 0x14u, 0x09u,
+    0x7Fu, 0x62u, 0x45u, 0x58u, 0x0Bu, 0x16u, 0x31u, 0x2Cu, 0x97u, 0x8Au, 0xADu, 0xB0u,
+    0xE3u, 0xFEu, 0xD9u, 0xC4u,
+};
+#else
+/* crc8_nibble[n]: the register n << 4 after 4 shifts through the polynomial 0x1D, so a byte
+ * is two steps: crc = (crc << 4) ^ crc8_nibble[crc >> 4], twice. */
+static const uint8_t crc8_nibble[16] = {0x00u, 0x1Du, 0x3Au, 0x27u, 0x74u, 0x69u, 0x4Eu, 0x53u,
+                                        0xE8u, 0xF5u, 0xD2u, 0xCFu, 0x9Cu, 0x81u, 0xA6u, 0xBBu};
+#endif
+
 uint8_t oa_can_crc8_j1850(const uint8_t *data, size_t len)
 {
-    uint8_t crc = 0xFFu;
+    uint32_t crc = 0xFFu;
     if (data == NULL) {
         return (uint8_t)(crc ^ 0xFFu);
     }
     for (size_t i = 0; i < len; i++) {
+#if OA_CAN_CRC8_TABLE_ENTRIES == 256
+        crc = crc8_table[(crc ^ data[i]) & 0xFFu];
+#else
         crc ^= data[i];
-        for (unsigned b = 0; b < 8u; b++) {
-            unsigned shifted = (unsigned)crc << 1;
-            crc = (uint8_t)(((crc & 0x80u) != 0u ? shifted ^ 0x1Du : shifted) & 0xFFu);
-        }
+        crc = ((crc << 4) & 0xF0u) ^ crc8_nibble[(crc >> 4) & 0x0Fu];
+        crc = ((crc << 4) & 0xF0u) ^ crc8_nibble[(crc >> 4) & 0x0Fu];
+#endif
     }
     return (uint8_t)(crc ^ 0xFFu);
 }

@@ -167,11 +167,12 @@ int64_t oa_q32_to_decimal(oa_q32_t a, uint8_t scale, uint32_t *flags)
     if (scale > 9u) {
         return sat_flag(a < 0, flags);
     }
-    uint32_t whole, frac;
-    bool neg = oa_q32_to_decimal_split(a, scale, &whole, &frac);
-    /* <= 2^31 x 10^9 + 10^9 < 2^61: one 32x32 -> 64 product, never saturates */
-    int64_t v = (int64_t)((uint64_t)whole * pow10_u32[scale] + frac);
-    return neg ? -v : v;
+    /* as in the split, but the fraction's carry needs no test here: I x 10^s plus the rounded
+     * fraction product is the whole value (<= 2^31 x 10^9 + 10^9 < 2^61, never saturates) */
+    uint32_t p = pow10_u32[scale];
+    uint64_t mag = uabs64(a);
+    uint64_t v = (uint64_t)(uint32_t)(mag >> 32) * p + (((uint64_t)(uint32_t)mag * p + 0x80000000u) >> 32);
+    return a < 0 ? -(int64_t)v : (int64_t)v;
 }
 
 int32_t oa_q32_to_q(oa_q32_t a, unsigned frac_bits, uint32_t *flags)

@@ -21,6 +21,8 @@ static int64_t v1_q32_to_decimal(oa_q32_t a, uint8_t scale, uint32_t *flags)
     }
     return oa_i128_shr_round(oa_i128_mul64(a, p), OA_Q32_FRAC, flags);
 }
+static uint8_t v1_can_crc8_j1850(const uint8_t *data, size_t len);
+
 #define v1_STD_ID_MAX 0x7FFu
 #define v1_J1939_SA_MAX 253u
 #define v1_J1939_PRIORITY_MAX 7u

@@ -11,6 +11,8 @@
 
 #include "oa_can.h"
 #include "oa_fix.h"
+#include "pack_values.h"
+#include "ref_can_v1.h"
 
 static oa_q32_t dec(int64_t value, uint8_t scale)
 {
@@ -382,10 +384,127 @@ static void test_j1939_vds(void **state)
     assert_int_equal(can.rejected_calls, 1);
 }
 
+/* ---- byte-identical to the bit-by-bit packer this one replaced (tests/unit/ref_can_v1.h) ---- */
+
+static void assert_same_frame(const char *what, size_t index, const oa_can_frame_t *a, const oa_can_frame_t *b)
+{
+    if (a->id != b->id || a->extended != b->extended || a->dlc != b->dlc || memcmp(a->data, b->data, 8) != 0) {
+        print_error("%s #%zu differs: new id %x ext %u dlc %u %02x%02x%02x%02x%02x%02x%02x%02x, "
+                    "old id %x ext %u dlc %u %02x%02x%02x%02x%02x%02x%02x%02x\n",
+                    what, index, (unsigned)a->id, a->extended, a->dlc, a->data[0], a->data[1], a->data[2], a->data[3],
+                    a->data[4], a->data[5], a->data[6], a->data[7], (unsigned)b->id, b->extended, b->dlc, b->data[0],
+                    b->data[1], b->data[2], b->data[3], b->data[4], b->data[5], b->data[6], b->data[7]);
+        fail();
+    }
+}
+
+/* A 32-bit counter value: the edges of every field width (8, 11, 12, 16, 17 bits) and beyond,
+ * or random at a random magnitude. */
+static uint32_t sweep_count(size_t i, uint64_t *rnd)
+{
+    static const uint32_t edges[] = {0u, 1u, 254u, 255u, 256u, 2047u, 2048u, 4095u, 4096u, 65535u, 65536u,
+                                     131071u, 131072u, UINT32_MAX - 1u, UINT32_MAX};
+    size_t n = sizeof edges / sizeof edges[0];
+    if (i % 3u == 0u) {
+        return edges[(i / 3u) % n];
+    }
+    uint64_t r = pack_values_next(rnd);
+    return (uint32_t)r >> (unsigned)((r >> 32) % 32u);
+}
+
+/* Every frame kind over ~2 600 signal values (each Q32 signal alone at the value, and mixed
+ * with others), counters at every width's edges, status words of every size, with the base
+ * identifier and J1939 on: frames, rolling counters and the packer's counts all equal. */
+static void test_frames_match_v1_sweep(void **state)
+{
+    (void)state;
+    static oa_q32_t v[3000];
+    size_t n = pack_values_fill(v, sizeof v / sizeof v[0], 1500u, 0xCA1u);
+    assert_true(n > 2000u);
+    oa_can_config_t cfg;
+    oa_can_default_config(&cfg);
+    cfg.base_id = 0x120;
+    cfg.j1939 = true;
+    cfg.j1939_source_address = 0x1C;
+    oa_can_t can_new, can_old;
+    assert_int_equal(oa_can_init(&can_new, &cfg), OA_OK);
+    assert_int_equal(oa_can_init(&can_old, &cfg), OA_OK);
+    uint64_t rnd = 0xF00Du;
+    size_t frames = 0;
+    for (size_t i = 0; i < n; i++) {
+        for (unsigned mix = 0; mix < 2u; mix++) {
+            oa_solution_t sol = zero_solution();
+            size_t k = mix == 0u ? 0u : 1u;
+            sol.speed_mps = v[i];
+            sol.accel_mps2 = v[(i + k * 17u) % n];
+            sol.distance_m = v[(i + k * 101u) % n];
+            sol.distance_sigma_m = v[(i + k * 211u) % n];
+            sol.bias_mps2 = v[(i + k * 307u) % n];
+            sol.speed_sigma_mps = v[(i + k * 401u) % n];
+            sol.gps_speed_mps = v[(i + k * 503u) % n];
+            sol.bias_rate_mps3 = v[(i + k * 601u) % n];
+            sol.resets = sweep_count(i + mix, &rnd);
+            sol.epochs = sweep_count(i + 2u * mix + 1u, &rnd);
+            sol.status = sweep_count(i + 3u * mix + 2u, &rnd);
+            oa_can_diag_t diag = {sweep_count(i, &rnd), sweep_count(i + 1u, &rnd), sweep_count(i + 2u, &rnd),
+                                  sweep_count(i + 4u, &rnd), sweep_count(i + 5u, &rnd)};
+            oa_can_frame_t a, b;
+            memset(&a, 0xA5, sizeof a);
+            memset(&b, 0x5A, sizeof b);
+#define SAME(call_new, call_old, what)                                                                                 \
+    do {                                                                                                               \
+        assert_int_equal(call_new, call_old);                                                                          \
+        assert_same_frame(what, i, &a, &b);                                                                            \
+        frames++;                                                                                                      \
+    } while (0)
+            SAME(oa_can_pack_motion(&can_new, &sol, &a), v1_can_pack_motion(&can_old, &sol, &b), "OA_Motion");
+            SAME(oa_can_pack_distance(&can_new, &sol, &a), v1_can_pack_distance(&can_old, &sol, &b), "OA_Distance");
+            SAME(oa_can_pack_estimator(&can_new, &sol, &a), v1_can_pack_estimator(&can_old, &sol, &b),
+                 "OA_Estimator");
+            SAME(oa_can_pack_aiding(&can_new, &sol, &a), v1_can_pack_aiding(&can_old, &sol, &b), "OA_Aiding");
+            SAME(oa_can_pack_diag(&can_new, &diag, &a), v1_can_pack_diag(&can_old, &diag, &b), "OA_Diag");
+            SAME(oa_can_pack_j1939_vds(&can_new, &sol, &a), v1_can_pack_j1939_vds(&can_old, &sol, &b), "J1939 VDS");
+#undef SAME
+        }
+    }
+    assert_int_equal(frames, 6u * 2u * n);
+    assert_memory_equal(can_new.counter, can_old.counter, sizeof can_new.counter);
+    assert_int_equal(can_new.frames_packed, can_old.frames_packed);
+    assert_int_equal(can_new.saturated_frames, can_old.saturated_frames);
+    assert_int_equal(can_new.rejected_calls, can_old.rejected_calls);
+    assert_true(can_new.saturated_frames > n); /* the ranges were crossed, not only approached */
+}
+
+/* The table CRC against the bitwise one over every length 0..64 of random bytes, and every
+ * single byte value (each table entry reached). */
+static void test_crc8_table_matches_bitwise(void **state)
+{
+    (void)state;
+    uint64_t rnd = 0xC8Cu;
+    uint8_t data[64];
+    for (unsigned round = 0; round < 200u; round++) {
+        for (size_t i = 0; i < sizeof data; i++) {
+            data[i] = (uint8_t)pack_values_next(&rnd);
+        }
+        for (size_t len = 0; len <= sizeof data; len++) {
+            assert_int_equal(oa_can_crc8_j1850(data, len), v1_can_crc8_j1850(data, len));
+        }
+    }
+    for (unsigned b0 = 0; b0 < 256u; b0++) {
+        for (unsigned b1 = 0; b1 < 256u; b1 += 17u) {
+            uint8_t two[2] = {(uint8_t)b0, (uint8_t)b1};
+            assert_int_equal(oa_can_crc8_j1850(two, 2), v1_can_crc8_j1850(two, 2));
+        }
+    }
+    assert_int_equal(oa_can_crc8_j1850(NULL, 3), v1_can_crc8_j1850(NULL, 3));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_crc8_j1850_check_values),
+        cmocka_unit_test(test_frames_match_v1_sweep),
+        cmocka_unit_test(test_crc8_table_matches_bitwise),
         cmocka_unit_test(test_config),
         cmocka_unit_test(test_counter_wraps_and_is_per_message),
         cmocka_unit_test(test_crc_detects_corruption),
