@@ -85,16 +85,6 @@
 #define OA_ASF_HISTORY_TICKS OA_DELAY_BUFFER_SAMPLES
 #endif
 
-/* The CAN frames' CRC-8 table: 16 entries (two lookups per byte, 16 B of flash) or 256 (one
- * lookup, 256 B). The same CRC either way; 16 by default because flash, not the ~35
- * instructions a frame it costs, is what the board runs short of (docs/performance.md). */
-#ifndef OA_CAN_CRC8_TABLE_ENTRIES
-#define OA_CAN_CRC8_TABLE_ENTRIES 16
-#endif
-#if OA_CAN_CRC8_TABLE_ENTRIES != 16 && OA_CAN_CRC8_TABLE_ENTRIES != 256
-#error "OA_CAN_CRC8_TABLE_ENTRIES must be 16 or 256"
-#endif
-
 /* The app's output scratch buffer, bytes: one $POAX sentence or one raw record line. */
 #ifndef OA_APP_OUT_BUF_SIZE
 #define OA_APP_OUT_BUF_SIZE 192
