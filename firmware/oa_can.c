@@ -4,7 +4,7 @@
  * A signal is Q32 -> integer raw value (one exact rounding: oa_q32_to_decimal for the
  * decimal factors, a 128-bit product and quotient for J1939's 1/256 km/h) -> clamp to the
  * signal's raw range -> shifted and masked into the frame's 64 bits, kept as two 32-bit words
- * (bytes 0..3 and 4..7, Intel order) and stored once; the CRC-8 by table. Clamping marks the
+ * (bytes 0..3 and 4..7, Intel order) and stored once; the CRC-8 by table (OA_CAN_CRC8_TABLE_BYTES). Clamping marks the
  * frame's Saturated bit; nothing wraps. The bit positions here and the SG_ lines of the DBC
  * are checked against each other by tests/output (canmatrix decodes what this file packs);
  * test_oa_can.c compares every frame byte for byte with the bit-by-bit packer this one
@@ -78,8 +78,10 @@ typedef struct {
 /* Clamp v into the raw range of a size-bit signal (signed or not) and place it. */
 static void put_signal(packer_t *p, unsigned start, unsigned size, bool is_signed, int64_t v)
 {
-    int64_t hi = is_signed ? ((int64_t)1 << (size - 1u)) - 1 : ((int64_t)1 << size) - 1;
-    int64_t lo = is_signed ? -((int64_t)1 << (size - 1u)) : 0;
+    /* the range from 32-bit shifts (size 1..32), widened once: no 64-bit variable shifts */
+    uint32_t mask = UINT32_MAX >> (32u - size);
+    int64_t hi = is_signed ? (int64_t)(mask >> 1) : (int64_t)mask;
+    int64_t lo = is_signed ? -hi - 1 : 0;
     if (v > hi) {
         v = hi;
         p->saturated = true;
@@ -88,7 +90,6 @@ static void put_signal(packer_t *p, unsigned start, unsigned size, bool is_signe
         p->saturated = true;
     }
     /* two's complement in the low size bits: the clamped v fits 32 bits */
-    uint32_t mask = size >= 32u ? UINT32_MAX : (((uint32_t)1 << size) - 1u);
     put_raw(p, start, size, (uint32_t)(uint64_t)v & mask);
 }
 
@@ -141,13 +142,19 @@ static bool begin(oa_can_t *can, const void *input, oa_can_frame_t *frame, packe
     return true;
 }
 
-/* The two words into data[0..7], low byte first. */
+/* The two words into data[0..7], low byte first: on a little-endian target that is the words'
+ * own bytes (two stores; the M3 stores unaligned words), elsewhere byte by byte. */
 static void store_words(uint8_t *data, const uint32_t w[2])
 {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    __builtin_memcpy(data, &w[0], 4u); /* __builtin_: inlined even under -ffreestanding */
+    __builtin_memcpy(data + 4, &w[1], 4u);
+#else
     for (unsigned i = 0; i < 4u; i++) {
         data[i] = (uint8_t)(w[0] >> (8u * i));
         data[4u + i] = (uint8_t)(w[1] >> (8u * i));
     }
+#endif
 }
 
 /* Saturated bit, counter, CRC: the last step before a frame leaves. */
@@ -332,7 +339,7 @@ oa_err_t oa_can_pack_j1939_vds(oa_can_t *can, const oa_solution_t *sol, oa_can_f
     return OA_OK;
 }
 
-#if OA_CAN_CRC8_TABLE_ENTRIES == 256
+#if OA_CAN_CRC8_TABLE_BYTES == 256
 /* crc8_table[i]: the register i after 8 shifts through the polynomial 0x1D. */
 static const uint8_t crc8_table[256] = {
     0x00u, 0x1Du, 0x3Au, 0x27u, 0x74u, 0x69u, 0x4Eu, 0x53u, 0xE8u, 0xF5u, 0xD2u, 0xCFu,
@@ -359,10 +366,13 @@ static const uint8_t crc8_table[256] = {
     0xE3u, 0xFEu, 0xD9u, 0xC4u,
 };
 #else
-/* crc8_nibble[n]: the register n << 4 after 4 shifts through the polynomial 0x1D, so a byte
- * is two steps: crc = (crc << 4) ^ crc8_nibble[crc >> 4], twice. */
-static const uint8_t crc8_nibble[16] = {0x00u, 0x1Du, 0x3Au, 0x27u, 0x74u, 0x69u, 0x4Eu, 0x53u,
-                                        0xE8u, 0xF5u, 0xD2u, 0xCFu, 0x9Cu, 0x81u, 0xA6u, 0xBBu};
+/* The 256-entry table split by linearity: crc8(x) = crc8_low[x & 0xF] ^ crc8_high[x >> 4], where
+ * crc8_low[n] is the register n and crc8_high[n] the register n << 4, each after 8 shifts
+ * through the polynomial 0x1D. One step a byte from 32 B (two independent lookups). */
+static const uint8_t crc8_low[16] = {0x00u, 0x1Du, 0x3Au, 0x27u, 0x74u, 0x69u, 0x4Eu, 0x53u,
+                                     0xE8u, 0xF5u, 0xD2u, 0xCFu, 0x9Cu, 0x81u, 0xA6u, 0xBBu};
+static const uint8_t crc8_high[16] = {0x00u, 0xCDu, 0x87u, 0x4Au, 0x13u, 0xDEu, 0x94u, 0x59u,
+                                      0x26u, 0xEBu, 0xA1u, 0x6Cu, 0x35u, 0xF8u, 0xB2u, 0x7Fu};
 #endif
 
 uint8_t oa_can_crc8_j1850(const uint8_t *data, size_t len)
@@ -372,12 +382,11 @@ uint8_t oa_can_crc8_j1850(const uint8_t *data, size_t len)
         return (uint8_t)(crc ^ 0xFFu);
     }
     for (size_t i = 0; i < len; i++) {
-#if OA_CAN_CRC8_TABLE_ENTRIES == 256
-        crc = crc8_table[(crc ^ data[i]) & 0xFFu];
+        uint32_t x = (crc ^ data[i]) & 0xFFu;
+#if OA_CAN_CRC8_TABLE_BYTES == 256
+        crc = crc8_table[x];
 #else
-        crc ^= data[i];
-        crc = ((crc << 4) & 0xF0u) ^ crc8_nibble[(crc >> 4) & 0x0Fu];
-        crc = ((crc << 4) & 0xF0u) ^ crc8_nibble[(crc >> 4) & 0x0Fu];
+        crc = (uint32_t)crc8_low[x & 0x0Fu] ^ crc8_high[x >> 4];
 #endif
     }
     return (uint8_t)(crc ^ 0xFFu);

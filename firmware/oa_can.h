@@ -61,14 +61,15 @@
 #error "OA_CAN_J1939_PRIORITY must be 0..7 (3 bits)"
 #endif
 
-/* The frames' CRC-8 table: 16 entries (two lookups a byte, 16 B of flash) or 256 (one lookup,
- * 256 B); the same CRC either way. 16 by default: the 256 table saves 63 instructions a frame
- * (oneaxis bench) and costs 224 B more, and flash is what the board image runs short of. */
-#ifndef OA_CAN_CRC8_TABLE_ENTRIES
-#define OA_CAN_CRC8_TABLE_ENTRIES 16
+/* The frames' CRC-8 table, bytes of flash: 32 (two 16-entry tables, the 256 one split by
+ * linearity: two lookups a byte) or 256 (one lookup); the same CRC either way. 32 by default:
+ * oneaxis bench measured 16 B (one nibble table, two dependent steps a byte), 32 B and 256 B,
+ * docs/output.md; flash is what the board image runs short of. */
+#ifndef OA_CAN_CRC8_TABLE_BYTES
+#define OA_CAN_CRC8_TABLE_BYTES 32
 #endif
-#if OA_CAN_CRC8_TABLE_ENTRIES != 16 && OA_CAN_CRC8_TABLE_ENTRIES != 256
-#error "OA_CAN_CRC8_TABLE_ENTRIES must be 16 or 256"
+#if OA_CAN_CRC8_TABLE_BYTES != 32 && OA_CAN_CRC8_TABLE_BYTES != 256
+#error "OA_CAN_CRC8_TABLE_BYTES must be 32 or 256"
 #endif
 
 /* A CAN frame as the encoders produce it and a HAL sends it. */

@@ -68,32 +68,53 @@ static void put_text(out_t *o, const char *text)
     o->sum = sum;
 }
 
-/* v as exactly n (1..10) decimal digits, zero-padded (the high digits of a v of more than n
- * digits are dropped: callers pass n >= v's digit count), written last digit first. */
-static void put_digits(out_t *o, uint32_t v, unsigned n)
+/* v's low n decimal digits, zero-padded, into end - n .. end - 1, last digit first; returns
+ * their XOR for the checksum. */
+static uint32_t digits_back(char *end, uint32_t v, unsigned n)
 {
-    char *first = o->p;
-    char *q = first + n;
-    uint32_t sum = o->sum;
-    o->p = q;
-    while (q != first) { /* n iterations */
-        char c = (char)('0' + (char)(v % 10u));
-        *--q = c;
-        sum ^= (uint8_t)c;
-        v /= 10u;
+    uint32_t sum = 0;
+    for (; n > 0u; n--) { /* n <= 10 */
+        uint32_t next = v / 10u;
+        uint32_t c = (uint32_t)'0' + (v - next * 10u);
+        *--end = (char)c;
+        sum ^= c;
+        v = next;
     }
-    o->sum = sum;
+    return sum;
 }
 
-/* Unsigned decimal, at least min_digits digits, zero-padded. Every number of these sentences
- * fits 32 bits, where the M3 divides in hardware (no 64-bit library division). */
-static void put_uint(out_t *o, uint32_t v, unsigned min_digits)
+/* [lead][-]whole[.frac]: whole in at least min_digits digits (zero-padded), frac in exactly
+ * decimals digits (none, and no '.', for 0); lead '\0' for none. Every number of these
+ * sentences goes through here: the cursor and the checksum stay in registers for the whole
+ * number, and only its digit count is computed before the digits are written into place. */
+static void put_number(out_t *o, char lead, bool neg, uint32_t whole, unsigned min_digits, uint32_t frac,
+                       unsigned decimals)
 {
+    char *p = o->p;
+    uint32_t sum = o->sum;
+    if (lead != '\0') {
+        *p++ = lead;
+        sum ^= (uint8_t)lead;
+    }
+    if (neg) {
+        *p++ = '-';
+        sum ^= (uint8_t)'-';
+    }
     unsigned n = 1;
-    for (uint32_t rest = v / 10u; rest != 0u; rest /= 10u) { /* at most 9 iterations */
+    for (uint32_t rest = whole / 10u; rest != 0u; rest /= 10u) { /* at most 9 iterations */
         n++;
     }
-    put_digits(o, v, n > min_digits ? n : min_digits);
+    n = n > min_digits ? n : min_digits;
+    p += n;
+    sum ^= digits_back(p, whole, n);
+    if (decimals != 0u) {
+        *p++ = '.';
+        sum ^= (uint8_t)'.';
+        p += decimals;
+        sum ^= digits_back(p, frac, decimals);
+    }
+    o->p = p;
+    o->sum = sum;
 }
 
 /* A rounded, clamped decimal field: |value| = whole + frac / 10^decimals. */
@@ -104,55 +125,62 @@ typedef struct {
     bool neg;
 } field_t;
 
-/* Round q to decimals and clamp its magnitude to max_whole.max_frac; a non_negative field
- * clamps a negative value to 0. A clamp sets OA_STATUS_SATURATED in *status and counts. */
-static field_t to_field(oa_sentence_t *enc, oa_q32_t q, uint8_t decimals, uint32_t max_whole, uint32_t max_frac,
-                        bool non_negative, uint32_t *status)
+/* A field's largest fraction when it is all nines (10^decimals - 1): what to_field computes
+ * only when it clamps. */
+#define ALL_NINES UINT32_MAX
+
+/* Round q to decimals into *f, its magnitude clamped to max_whole.max_frac; a non_negative
+ * field clamps a negative value to 0. A clamp sets OA_STATUS_SATURATED in *status and counts. */
+static void to_field(oa_sentence_t *enc, oa_q32_t q, uint8_t decimals, uint32_t max_whole, uint32_t max_frac,
+                     bool non_negative, uint32_t *status, field_t *f)
 {
-    field_t f;
-    f.decimals = decimals;
-    f.neg = oa_q32_to_decimal_split(q, decimals, &f.whole, &f.frac);
-    bool clamped = false;
-    if (f.neg && non_negative) {
-        f.whole = 0;
-        f.frac = 0;
-        f.neg = false;
-        clamped = true;
-    } else if (f.whole > max_whole || (f.whole == max_whole && f.frac > max_frac)) {
-        f.whole = max_whole; /* the sign stays: -hi for a signed field */
-        f.frac = max_frac;
-        clamped = true;
+    f->decimals = decimals;
+    f->neg = oa_q32_to_decimal_split(q, decimals, &f->whole, &f->frac);
+    if (f->neg && non_negative) {
+        f->whole = 0;
+        f->frac = 0;
+        f->neg = false;
+    } else if (f->whole > max_whole || (f->whole == max_whole && f->frac > max_frac)) {
+        f->whole = max_whole; /* the sign stays: -hi for a signed field */
+        if (max_frac == ALL_NINES) {
+            max_frac = 9u;
+            for (unsigned d = 1u; d < decimals; d++) { /* decimals <= 4 */
+                max_frac = max_frac * 10u + 9u;
+            }
+        }
+        f->frac = max_frac;
+    } else {
+        return;
     }
-    if (clamped) {
-        *status |= OA_STATUS_SATURATED;
-        count_one(&enc->clamped_fields);
-    }
-    return f;
+    *status |= OA_STATUS_SATURATED;
+    count_one(&enc->clamped_fields);
 }
 
-/* "[-]int.frac", the fraction exactly f->decimals digits. */
-static void put_field(out_t *o, const field_t *f)
+/* ",[-]int.frac" or "[-]int.frac" (lead '\0'), the fraction exactly f->decimals digits. */
+static void put_field(out_t *o, char lead, const field_t *f)
 {
-    if (f->neg) {
-        put_char(o, '-');
-    }
-    put_uint(o, f->whole, 1u);
-    put_char(o, '.');
-    put_digits(o, f->frac, f->decimals);
+    put_number(o, lead, f->neg, f->whole, 1u, f->frac, f->decimals);
 }
 
-/* Upper-case hex, at least two digits (status fits 8 bits today, 32 tomorrow). */
+/* ",hh..": upper-case hex, at least two digits (status fits 8 bits today, 32 tomorrow). */
 static const char hex_digits[] = "0123456789ABCDEF";
 
-static void put_hex(out_t *o, uint32_t v)
+static void put_hex(out_t *o, char lead, uint32_t v)
 {
-    unsigned digits = 8u;
-    while (digits > 2u && ((v >> (4u * (digits - 1u))) & 0xFu) == 0u) {
-        digits--;
+    unsigned n = 2u;
+    while (n < 8u && (v >> (4u * n)) != 0u) {
+        n++;
     }
-    for (unsigned i = digits; i > 0u; i--) {
-        put_char(o, hex_digits[(v >> (4u * (i - 1u))) & 0xFu]);
+    char *p = o->p;
+    uint32_t sum = o->sum ^ (uint8_t)lead;
+    *p++ = lead;
+    for (unsigned i = n; i > 0u; i--) {
+        char c = hex_digits[(v >> (4u * (i - 1u))) & 0xFu];
+        *p++ = c;
+        sum ^= (uint8_t)c;
     }
+    o->p = p;
+    o->sum = sum;
 }
 
 /* UTC as hhmmss.ss, truncated to 0.01 s so 23:59:59.995 never prints as 24:00:00.00;
@@ -162,10 +190,9 @@ static void put_utc(oa_sentence_t *enc, out_t *o, uint32_t utc_ms)
     if (utc_ms < MS_PER_DAY) {
         uint32_t utc_s = utc_ms / 1000u;
         uint32_t utc_min = utc_s / 60u;
-        /* hhmmss as one 6-digit number: one digit loop instead of three */
-        put_digits(o, (utc_min / 60u) * 10000u + (utc_min % 60u) * 100u + utc_s % 60u, 6u);
-        put_char(o, '.');
-        put_digits(o, (utc_ms % 1000u) / 10u, 2u);
+        /* hhmmss as one 6-digit number and the hundredths as its fraction: one call */
+        put_number(o, '\0', false, (utc_min / 60u) * 10000u + (utc_min % 60u) * 100u + utc_s % 60u, 6u,
+                   (utc_ms % 1000u) / 10u, 2u);
     } else if (utc_ms != UINT32_MAX) {
         count_one(&enc->bad_utc);
     }
@@ -219,10 +246,8 @@ static void put_angle(oa_sentence_t *enc, out_t *o, int64_t ndeg, int64_t limit_
         min_e5 -= 6000000u;
         deg++;
     }
-    put_digits(o, deg, deg_digits);
-    put_digits(o, min_e5 / 100000u, 2u);
-    put_char(o, '.');
-    put_digits(o, min_e5 % 100000u, 5u);
+    /* [d]ddmm as one number (deg <= 180: <= 18059), the minutes' 5 decimals as its fraction */
+    put_number(o, '\0', false, deg * 100u + min_e5 / 100000u, deg_digits + 2u, min_e5 % 100000u, 5u);
     put_char(o, ',');
     put_char(o, ndeg < 0 ? neg : pos);
 }
@@ -249,11 +274,12 @@ size_t oa_sentence_encode_dr_gga(oa_sentence_t *enc, const oa_sentence_dr_t *dr,
     put_char(&o, ',');
     put_angle(enc, &o, dr->lon_ndeg, 180, 3u, 'E', 'W');
     put_text(&o, ",6,");
-    put_digits(&o, dr->satellites > 99u ? 99u : dr->satellites, 2u);
+    put_number(&o, '\0', false, dr->satellites > 99u ? 99u : dr->satellites, 2u, 0u, 0u);
     put_text(&o, ",,");
     if (dr->have_alt) {
-        field_t alt = to_field(enc, dr->alt_m, 1u, 9999u, 9u, false, &status); /* +-9999.9 m */
-        put_field(&o, &alt);
+        field_t alt;
+        to_field(enc, dr->alt_m, 1u, 9999u, 9u, false, &status, &alt); /* +-9999.9 m */
+        put_field(&o, '\0', &alt);
     }
     put_text(&o, ",M,,M,,");
     return finish(enc, buf, &o);
@@ -265,7 +291,8 @@ size_t oa_sentence_encode_dr_gst(oa_sentence_t *enc, const oa_sentence_dr_t *dr,
         return 0;
     }
     uint32_t status = 0;
-    field_t sigma = to_field(enc, dr->sigma_m, 1u, 99999u, 9u, true, &status); /* 0..99999.9 m */
+    field_t sigma;
+    to_field(enc, dr->sigma_m, 1u, 99999u, 9u, true, &status, &sigma); /* 0..99999.9 m */
     out_t o = start(buf, "INGST,");
     put_utc(enc, &o, dr->utc_ms);
     put_text(&o, ",,");
@@ -273,7 +300,7 @@ size_t oa_sentence_encode_dr_gst(oa_sentence_t *enc, const oa_sentence_dr_t *dr,
         if (i == 2u) {
             put_text(&o, "0.0"); /* orientation of the (circular) error ellipse */
         } else {
-            put_field(&o, &sigma);
+            put_field(&o, '\0', &sigma);
         }
         put_char(&o, ',');
     }
@@ -310,17 +337,18 @@ static void put_speed(oa_sentence_t *enc, out_t *o, oa_q32_t speed_mps, int64_t 
         f = (field_t){.whole = 9999u, .frac = 99u, .decimals = 2u, .neg = false};
         count_one(&enc->clamped_fields);
     } else {
-        f = to_field(enc, v, 2u, 9999u, 99u, true, &status);
+        to_field(enc, v, 2u, 9999u, 99u, true, &status, &f);
     }
-    put_field(o, &f);
+    put_field(o, '\0', &f);
 }
 
 static void put_course(oa_sentence_t *enc, out_t *o, const oa_sentence_nav_t *nav)
 {
     uint32_t status = 0;
     if (nav->have_course) {
-        field_t f = to_field(enc, nav->course_deg, 1u, 360u, 0u, true, &status); /* 0..360.0 */
-        put_field(o, &f);
+        field_t f;
+        to_field(enc, nav->course_deg, 1u, 360u, 0u, true, &status, &f); /* 0..360.0 */
+        put_field(o, '\0', &f);
     }
 }
 
@@ -346,7 +374,7 @@ size_t oa_sentence_encode_rmc(oa_sentence_t *enc, const oa_sentence_nav_t *nav, 
     put_course(enc, &o, nav);
     put_char(&o, ',');
     if (nav->date_ddmmyy <= 311299u) {
-        put_digits(&o, nav->date_ddmmyy, 6u);
+        put_number(&o, '\0', false, nav->date_ddmmyy, 6u, 0u, 0u);
     }
     put_text(&o, ",,,");
     put_char(&o, mode);
@@ -426,18 +454,14 @@ size_t oa_sentence_encode(oa_sentence_t *enc, const oa_solution_t *sol, char *bu
     const uint32_t max_whole[4] = {SPEED_MAX_INT, DISTANCE_MAX_INT, BIAS_MAX_INT, SIGMA_MAX_INT};
     unsigned fields = sol->epochs == 0u ? 2u : 4u;
     for (unsigned i = 0; i < fields; i++) {
-        put_char(&o, ',');
-        /* every field's largest fraction is all nines: 10^decimals - 1 */
-        uint32_t max_frac = 9u;
-        for (unsigned d = 1u; d < decimals[i]; d++) { /* decimals <= 4 */
-            max_frac = max_frac * 10u + 9u;
-        }
-        field_t f = to_field(enc, values[i], decimals[i], max_whole[i], max_frac, i == 3u, &status);
-        put_field(&o, &f);
+        field_t f;
+        to_field(enc, values[i], decimals[i], max_whole[i], ALL_NINES, i == 3u, &status, &f);
+        put_field(&o, ',', &f);
     }
-    put_text(&o, fields == 2u ? ",,," : ",");
-    put_hex(&o, status);
-    put_char(&o, ',');
-    put_uint(&o, sol->resets, 1u);
+    if (fields == 2u) {
+        put_text(&o, ",,");
+    }
+    put_hex(&o, ',', status);
+    put_number(&o, ',', false, sol->resets, 1u, 0u, 0u);
     return finish(enc, buf, &o);
 }

@@ -17,12 +17,12 @@ foreach(src ${ONEAXIS_UNIT_TESTS})
   set_tests_properties(unit.${name} PROPERTIES LABELS unit)
 endforeach()
 
-# test_oa_can once more, over oa_can.c built with the other CRC-8 table (OA_CAN_CRC8_TABLE_ENTRIES
-# 256; the default 16 is the one in oa_core): both tables must give the bitwise CRC and the same
+# test_oa_can once more, over oa_can.c built with the other CRC-8 table (OA_CAN_CRC8_TABLE_BYTES
+# 256; the default 32 is the one in oa_core): both tables must give the bitwise CRC and the same
 # frames. oa_can.c's object comes first, so oa_core's copy is never pulled from the archive.
 add_executable(test_oa_can_crc256 ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_oa_can.c
   ${CMAKE_SOURCE_DIR}/firmware/oa_can.c)
-target_compile_definitions(test_oa_can_crc256 PRIVATE OA_CAN_CRC8_TABLE_ENTRIES=256)
+target_compile_definitions(test_oa_can_crc256 PRIVATE OA_CAN_CRC8_TABLE_BYTES=256)
 target_link_libraries(test_oa_can_crc256 PRIVATE oa_base PkgConfig::CMOCKA m)
 target_compile_options(test_oa_can_crc256 PRIVATE -Wall -Wextra -Werror)
 add_test(NAME unit.test_oa_can_crc256 COMMAND test_oa_can_crc256)

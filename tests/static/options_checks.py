@@ -36,7 +36,7 @@ BAD = [
     (["OA_CAN_BASE_ID=0x7FE"], "OA_CAN_BASE_ID .. OA_CAN_BASE_ID + 4"),
     (["OA_CAN_J1939_SOURCE_ADDRESS=254"], "OA_CAN_J1939_SOURCE_ADDRESS must be 0..253"),
     (["OA_CAN_J1939_PRIORITY=8"], "OA_CAN_J1939_PRIORITY must be 0..7"),
-    (["OA_CAN_CRC8_TABLE_ENTRIES=64"], "OA_CAN_CRC8_TABLE_ENTRIES must be 16 or 256"),
+    (["OA_CAN_CRC8_TABLE_BYTES=16"], "OA_CAN_CRC8_TABLE_BYTES must be 32 or 256"),
     (["OA_APP_OUT_BUF_SIZE=64"], "OA_APP_OUT_BUF_SIZE must hold OA_RECORD_LINE_MAX"),
     (["OA_VKF_GRADE_DECAY_DS=0"], "OA_VKF_GRADE_DECAY_DS must be at least 1"),
 ]
@@ -49,7 +49,7 @@ def main():
     good = [("host defaults", []),
             ("STM32 board options", ['OA_OPTIONS_FILE="%s"' % board]),
             ("STM32 board, vehicle filter out", ['OA_OPTIONS_FILE="%s"' % board, "OA_WITH_VKF=0"]),
-            ("the 256-entry CAN CRC table", ["OA_CAN_CRC8_TABLE_ENTRIES=256"])]
+            ("the 256-entry CAN CRC table", ["OA_CAN_CRC8_TABLE_BYTES=256"])]
     failures = 0
     with tempfile.TemporaryDirectory() as tmp:
         tu = os.path.join(tmp, "options.c")

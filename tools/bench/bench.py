@@ -27,6 +27,7 @@ import os
 import platform
 import re
 import resource
+import shlex
 import shutil
 import statistics
 import subprocess
@@ -248,7 +249,9 @@ def board_defines(src):
         for entry in json.load(f):
             if entry["file"].endswith(os.path.join("firmware", "oa_app.c")):
                 cmd = entry.get("command") or " ".join(entry.get("arguments", []))
-                return [t for t in cmd.split() if t.startswith("-D")]
+                # shlex, not split(): -DOA_OPTIONS_FILE=\"...\" is shell-quoted in the command
+                return [t for t in (shlex.split(cmd) if "command" in entry else entry["arguments"])
+                        if t.startswith("-D")]
     raise BenchError("build/cortex-m3/compile_commands.json has no firmware/oa_app.c")
 
 
