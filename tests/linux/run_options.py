@@ -97,6 +97,7 @@ def case_table(a):
         (("--adc-bit", "16"), "unknown option '--adc-bit' (--adc-bits? names are not abbreviated)"),
         (("--gyro",), "unknown option '--gyro'"),
         (("--receiver",), "option --receiver needs a value"),
+        (("--vehicle", "car", "--strategy", "rls"), "--vehicle and --strategy exclude each other"),
     ]
     for args, msg in bad:
         p = run(a, "run", "--uart", "/dev/null", "--adc", "/dev/null", *args)

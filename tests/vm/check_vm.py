@@ -302,15 +302,16 @@ def check_run_live(lines, rc, oneaxis, dbc, decoder, nmea_check):
         replayed = [l for l in open(out).read().splitlines() if l]
     rec_lines = between(lines, "--- record", "--- candump")
     n_records = sum(1 for l in rec_lines if " N " in l)
-    # The log format has no PPS record, so the replay closes epochs without the PPS marks the
-    # live core had: it must see every input and make as many frames, not the same values.
+    # The record holds the PPS edges as P records (oa_record_pps), which the replay feeds to
+    # oa_app_isr_pps: it must see every input and make as many frames; how many of them are the
+    # same values is reported (all of them, when this was written).
     need(js["samples"] == samples and js["nmea_lines"] == n_records and js["can_frames"] == len(capture),
          "record replay: %d samples, %d NMEA lines, %d frames; live: %d samples, %d lines recorded, %d frames" % (
              js["samples"], js["nmea_lines"], js["can_frames"], samples, n_records, len(capture)))
     same = next((i for i, (a, b) in enumerate(zip(strip_time(replayed), strip_time(capture))) if a != b), len(capture))
     return ("%d samples, %d PPS edges, UART vanished and came back, %d CAN frames (%s), %d sentences (%s); "
             "the --record replays on the host: %d samples, %d NMEA lines, %d frames (identical up to frame %d; "
-            "the record has no PPS marks)") % (
+            "the PPS marks replayed from its P records)") % (
         samples, pulses, len(capture), can_summary, len(nmea), nmea_summary, js["samples"], js["nmea_lines"],
         len(replayed), same)
 

@@ -430,6 +430,15 @@ static int parse_opts(int argc, char **argv, run_opts_t *o)
                 "not send (its velocity: %s)\n", o->receiver->name, o->receiver->velocity);
         return -1;
     }
+    {
+        /* the core's options together (--vehicle with --strategy, ...), refused before anything opens */
+        static oa_app_config_t probe;
+        char err[256];
+        if (oa_run_core_config(&o->core, &probe, err, sizeof err) != OA_RUN_OK) {
+            fprintf(stderr, "oneaxis run: %s\nusage: %s\n", err, run_usage);
+            return -1;
+        }
+    }
     if (o->print_config) {
         print_config(o, stdout);
         return 1;
