@@ -26,7 +26,8 @@ Cases (each prints "run-options: CASE: ..." and the script "run-options: N passe
              as it happens, and the run exits 1 with the hint; with --adc-bits 16 the samples
              are taken; the channel's own in_voltage_scale sets the full scale (2.56 V here),
              --adc-scale-mv overrides it, the image's default part (5 V / 4096) keeps its exact
-             figure; a 0 g output outside the range is refused with one line.
+             figure; a non-default converter's record says so (M adc_bits, adc_vref_uv,
+             adc_zero_g_uv) and replays to the live output byte for byte; a 0 g output outside the range is refused with one line.
 """
 import argparse
 import os
@@ -279,6 +280,37 @@ def case_adc(a):
     # (the HAL keeps the scale as whole nanovolts per code: 39062 of 39062.5, so 2559967 uV, 13 ppm low)
     expect(p.returncode == 0 and abs(int(adc["full_scale_uv"]) - 2560000) <= 66 and adc["zero_g_uv"] == "1280000",
            "2.56 V channel: exit %d %s %r" % (p.returncode, adc, p.stderr[-300:]))
+    # its record says the converter (M adc_bits, adc_vref_uv, adc_zero_g_uv) and replays to the
+    # live serial output byte for byte; without those keys the replay's differs
+    d = os.path.join(a.work, "adc16-256")
+    p, adc = iio_run(a, "adc16-256", 30000, "0.0390625", "--adc-bits", "16", "--adc-offset-v", "1.28",
+                     "--record", os.path.join(a.work, "adc16-256.rec"), seconds="2")
+    rec = os.path.join(a.work, "adc16-256.rec")
+    live_out = os.path.join(d, "out.nmea")
+    head = open(rec).read().splitlines()[:4]
+    expect(head[1:] == ["0 M adc_bits 16", "0 M adc_vref_uv %s" % adc["full_scale_uv"], "0 M adc_zero_g_uv 1280000"],
+           "record head: %r" % head)
+    rep = os.path.join(a.work, "adc16-256.replay.nmea")
+    p = run(a, "replay", rec, "--quiet", "--nmea-out", rep)
+    expect(p.returncode in (0, 3) and open(rep, "rb").read() == open(live_out, "rb").read(),
+           "the 16-bit record does not replay to the live output (exit %d)" % p.returncode)
+    bare = os.path.join(a.work, "adc16-256.bare.rec")
+    with open(rec) as f, open(bare, "w") as g:
+        g.writelines(l for l in f if " M adc_" not in l)
+    p = run(a, "replay", bare, "--quiet", "--nmea-out", rep)
+    expect(open(rep, "rb").read() != open(live_out, "rb").read(), "the M adc keys change nothing")
+    # the replay's checks of those keys: range, time 0, one value
+    for body, msg in (("0 M adc_bits 20\n", ":2: M adc_bits '20': the ADC's resolution must be a whole number of "
+                       "bits 8..16"),
+                      ("0 M adc_vref_uv 5V\n", ":2: M adc_vref_uv '5V': the ADC's full scale must be"),
+                      ("0 A 0 2048\n100000 M adc_bits 16\n", ":3: M adc_bits 16: it configures the core, so it must "
+                       "be at time 0"),
+                      ("0 M adc_bits 16\n0 M adc_bits 14\n", ":3: M adc_bits 14 contradicts 16 at line 2")):
+        bad = os.path.join(a.work, "adc-meta.log")
+        with open(bad, "w") as f:
+            f.write("#oneaxis-log 1\n" + body + "200000 A 2 2048\n")
+        p = run(a, "replay", bad, "--quiet")
+        expect(p.returncode == 1 and (bad + msg) in p.stderr, "M keys %r: exit %d %r" % (body, p.returncode, p.stderr))
     # --adc-scale-mv overrides the channel's
     p, adc = iio_run(a, "adc-opt", 2000, "0.0390625", "--adc-scale-mv", "1.5")
     expect(p.returncode == 0 and adc["full_scale_uv"] == "6144000" and adc["scale_from"] == "option",

@@ -526,6 +526,18 @@ static size_t record_preamble(void *vctx, char *buf, size_t cap, uint64_t first_
             return 0;
         }
     }
+    /* likewise a converter other than the image's (--adc-bits, the scale, --adc-offset-v) */
+    oa_accel_config_t img;
+    oa_accel_default_config(&img);
+    if (c->accel.adc_bits != img.adc_bits || c->accel.vref_uv != img.vref_uv || c->accel.zero_g_uv != img.zero_g_uv) {
+        int k = snprintf(buf + hlen + (size_t)m, cap - hlen - (size_t)m,
+                         "0 M adc_bits %u\n0 M adc_vref_uv %ld\n0 M adc_zero_g_uv %ld\n", (unsigned)c->accel.adc_bits,
+                         (long)c->accel.vref_uv, (long)c->accel.zero_g_uv);
+        if (k < 0 || (size_t)k >= cap - hlen - (size_t)m) {
+            return 0;
+        }
+        m += k;
+    }
     int n = snprintf(buf + hlen + (size_t)m, cap - hlen - (size_t)m, "%llu M source oneaxis-run\n",
                      (unsigned long long)(first_t_us < t_us ? first_t_us : t_us));
     return n > 0 && (size_t)n < cap - hlen - (size_t)m ? hlen + (size_t)m + (size_t)n : hlen + (size_t)m;

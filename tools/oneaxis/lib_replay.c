@@ -90,6 +90,7 @@ typedef struct {
      * that reaches it (A G N U P), as a board is configured for its parts before it runs */
     oa_app_config_t *cfg;
     meta_num_t meta_latency, meta_rate;
+    meta_num_t meta_adc[3];   /* M adc_bits, adc_vref_uv, adc_zero_g_uv (adc_meta) */
     int failed;                    /* a record the replay refuses (err says why): the run stops */
     int bad_config;                /* ... because the core refused the configuration */
     char *err;
@@ -500,10 +501,61 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
 /* The two M keys that configure the core (docs/log-format.md): a decimal integer within
  * [lo, hi] at time 0, before the first record that reaches the core, given once (again only
  * with the same value). Anything else is an error naming the file and line, never ignored. */
+/* The ADC's M keys (`oneaxis run --record` on a board whose converter is not the image's:
+ * --adc-bits, the scale, --adc-offset-v), each a decimal integer in its range, under the same
+ * rules as the two above. */
+static const struct {
+    const char *key;
+    long lo, hi;
+    const char *what;
+} adc_meta[3] = {
+    {"adc_bits", 8, 16, "the ADC's resolution must be a whole number of bits 8..16"},
+    {"adc_vref_uv", 1, 100000000, "the ADC's full scale must be a whole number of microvolts 1..100000000"},
+    {"adc_zero_g_uv", 0, 100000000, "the 0 g output must be a whole number of microvolts 0..100000000"},
+};
+
+static int take_adc_meta(run_ctx_t *c, const oa_replay_log_t *log, const oa_replay_rec_t *r, size_t k)
+{
+    const char *key = adc_meta[k].key;
+    if (c->app != NULL || r->t_us != 0) {
+        snprintf(c->err, c->errcap, "%s:%u: M %s %s: it configures the core, so it must be at time 0 before the "
+                 "first A, G, N, U or P record", log->path, (unsigned)r->line, key, r->value);
+        return -1;
+    }
+    const char *v = r->value;
+    long n = 0;
+    int digits = 0;
+    while (*v >= '0' && *v <= '9' && n <= 1000000000L) {
+        n = n * 10 + (*v++ - '0');
+        digits++;
+    }
+    if (digits == 0 || *v != '\0' || n < adc_meta[k].lo || n > adc_meta[k].hi) {
+        snprintf(c->err, c->errcap, "%s:%u: M %s '%s': %s", log->path, (unsigned)r->line, key, r->value,
+                 adc_meta[k].what);
+        return -1;
+    }
+    meta_num_t *m = &c->meta_adc[k];
+    if (m->value >= 0 && m->value != n) {
+        snprintf(c->err, c->errcap, "%s:%u: M %s %ld contradicts %ld at line %u", log->path, (unsigned)r->line,
+                 key, n, m->value, (unsigned)m->line);
+        return -1;
+    }
+    if (m->value < 0) {
+        m->value = n;
+        m->line = r->line;
+    }
+    return 0;
+}
+
 static int take_config_meta(run_ctx_t *c, const oa_replay_log_t *log, const oa_replay_rec_t *r)
 {
     const int is_latency = r->text_len == 14 && memcmp(r->text, "gps_latency_ms", 14) == 0;
     const int is_rate = r->text_len == 14 && memcmp(r->text, "sample_rate_hz", 14) == 0;
+    for (size_t k = 0; k < 3; k++) {
+        if (r->text_len == strlen(adc_meta[k].key) && memcmp(r->text, adc_meta[k].key, r->text_len) == 0) {
+            return take_adc_meta(c, log, r, k);
+        }
+    }
     if (!is_latency && !is_rate) {
         return 0;
     }
@@ -556,6 +608,16 @@ static int start_core(run_ctx_t *c)
     if (c->meta_rate.value > 0) {
         cfg->nav.sample_rate_hz = (uint8_t)c->meta_rate.value;
         c->fom->sample_rate_hz = (double)c->meta_rate.value;
+    }
+    /* the converter a live record was made with (oneaxis run --adc-bits, its scale and offset) */
+    if (c->meta_adc[0].value >= 0) {
+        cfg->accel.adc_bits = (uint8_t)c->meta_adc[0].value;
+    }
+    if (c->meta_adc[1].value >= 0) {
+        cfg->accel.vref_uv = (int32_t)c->meta_adc[1].value;
+    }
+    if (c->meta_adc[2].value >= 0) {
+        cfg->accel.zero_g_uv = (int32_t)c->meta_adc[2].value;
     }
     c->latency_us = (double)cfg->align.latency_ms * 1000.0;
     c->app = calloc(1, sizeof *c->app);
@@ -633,6 +695,7 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     res->grade = oa_grade_source_name(cfg.grade.source);
     c.cfg = &cfg;
     c.meta_latency.value = c.meta_rate.value = -1;
+    c.meta_adc[0].value = c.meta_adc[1].value = c.meta_adc[2].value = -1;
     c.err = err;
     c.errcap = errcap;
     res->asf_est_from_s = -1.0;
