@@ -430,6 +430,15 @@ static int parse_opts(int argc, char **argv, run_opts_t *o)
                 "not send (its velocity: %s)\n", o->receiver->name, o->receiver->velocity);
         return -1;
     }
+    {
+        /* the core's options together (--vehicle with --strategy, ...), refused before anything opens */
+        static oa_app_config_t probe;
+        char err[256];
+        if (oa_run_core_config(&o->core, &probe, err, sizeof err) != OA_RUN_OK) {
+            fprintf(stderr, "oneaxis run: %s\nusage: %s\n", err, run_usage);
+            return -1;
+        }
+    }
     if (o->print_config) {
         print_config(o, stdout);
         return 1;
@@ -516,6 +525,18 @@ static size_t record_preamble(void *vctx, char *buf, size_t cap, uint64_t first_
         if (m < 0 || (size_t)m >= cap - hlen) {
             return 0;
         }
+    }
+    /* likewise a converter other than the image's (--adc-bits, the scale, --adc-offset-v) */
+    oa_accel_config_t img;
+    oa_accel_default_config(&img);
+    if (c->accel.adc_bits != img.adc_bits || c->accel.vref_uv != img.vref_uv || c->accel.zero_g_uv != img.zero_g_uv) {
+        int k = snprintf(buf + hlen + (size_t)m, cap - hlen - (size_t)m,
+                         "0 M adc_bits %u\n0 M adc_vref_uv %ld\n0 M adc_zero_g_uv %ld\n", (unsigned)c->accel.adc_bits,
+                         (long)c->accel.vref_uv, (long)c->accel.zero_g_uv);
+        if (k < 0 || (size_t)k >= cap - hlen - (size_t)m) {
+            return 0;
+        }
+        m += k;
     }
     int n = snprintf(buf + hlen + (size_t)m, cap - hlen - (size_t)m, "%llu M source oneaxis-run\n",
                      (unsigned long long)(first_t_us < t_us ? first_t_us : t_us));
