@@ -61,6 +61,17 @@
 #error "OA_CAN_J1939_PRIORITY must be 0..7 (3 bits)"
 #endif
 
+/* The frames' CRC-8 table, bytes of flash: 32 (two 16-entry tables, the 256 one split by
+ * linearity: two lookups a byte) or 256 (one lookup); the same CRC either way. 32 by default:
+ * oneaxis bench measured 16 B (one nibble table, two dependent steps a byte), 32 B and 256 B,
+ * docs/output.md; flash is what the board image runs short of. */
+#ifndef OA_CAN_CRC8_TABLE_BYTES
+#define OA_CAN_CRC8_TABLE_BYTES 32
+#endif
+#if OA_CAN_CRC8_TABLE_BYTES != 32 && OA_CAN_CRC8_TABLE_BYTES != 256
+#error "OA_CAN_CRC8_TABLE_BYTES must be 32 or 256"
+#endif
+
 /* A CAN frame as the encoders produce it and a HAL sends it. */
 typedef struct {
     uint32_t id;      /* 11-bit standard or 29-bit extended identifier */
