@@ -42,10 +42,11 @@ static uint32_t n_states(const oa_vkf_t *vkf)
 /* Off-diagonal shrink steps (by 1/8 each) before the covariance is re-initialised. */
 #define CORR_REPAIR_STEPS 16u
 
-/* Q32 x Q48 -> Q48 (f a Jacobian entry, p a covariance entry). */
+/* Q32 x Q48 -> Q48 (f a Jacobian entry, p a covariance entry): the Q32 product's rounding and
+ * saturation exactly (oa_q32_mul is that shift of the 128-bit product, without building it). */
 static int64_t mul_q32_cov(oa_q32_t f, int64_t p, uint32_t *flags)
 {
-    return oa_i128_shr_round(oa_i128_mul64(f, p), OA_Q32_FRAC, flags);
+    return oa_q32_mul(f, p, flags);
 }
 
 /* a b / s, all Q48 -> Q48. */
