@@ -18,6 +18,8 @@ REQUIRED = [
     "m3.parse.RMC.median", "m3.parse.PGRMV.median", "m3.epoch_align.median", "m3.estimator.median",
     "m3.estimator.max", "m3.estimator.solves", "m3.instr_per_s.mean", "m3.instr_per_s.max",
     "m3.load_16mhz.mean", "m3.load_16mhz.max", "m3.load_120mhz.mean", "m3.load_120mhz.max",
+    "m3.window_ls.median", "m3.window_ls.max", "m3.window_ls.solves",
+    "fp.sizeof_app.m3", "fp.sizeof_app.m0", "fp.sizeof_app.host",
     "fp.image.flash", "fp.image.ram", "fp.core_linked.m3.flash", "fp.core_all.m3.flash", "fp.core_all.m0.flash",
     "fp.core_ram.m3", "fp.core_ram.m0", "fp.stack.worst", "fp.stack.measured", "fp.image.poll_cost_max",
     "host.replay.wall_s", "host.replay.x_realtime", "host.replay.cpu_s", "host.replay.x_realtime_wall", "host.callgrind.total_instr",

@@ -213,6 +213,46 @@ def m3_cost(args, host, work, fig, seconds):
     return head, end
 
 
+# The thesis' window LS (oa_app_vehicle_config OA_VEHICLE_THESIS, oa_app.h's enum order) on the
+# same drive: the default profile above runs the vehicle filter, which never solves.
+OA_VEHICLE_THESIS = 2
+
+
+def m3_window_ls(args, host, work, fig):
+    src = args.source
+    elf = os.path.join(src, "build", "cortex-m3", "tools", "bench", "stm32", "oneaxis-bench.elf")
+    wdir = os.path.join(work, "window")
+    os.makedirs(wdir, exist_ok=True)
+    feedmod.convert(os.path.join(work, "drive.log"), os.path.join(wdir, "bench.feed"), profile=OA_VEHICLE_THESIS)
+    r = run(qemu_cmd(elf), cwd=wdir, timeout=QEMU_TIMEOUT_S + 10)
+    text = r.stdout + r.stderr
+    with open(os.path.join(wdir, "bench.qemu.out"), "w") as f:
+        f.write(text)
+    est, end = [], None
+    for line in text.splitlines():
+        if line.startswith("E "):
+            est.append(int(line.split()[6]))
+        elif line.startswith("#END"):
+            end = dict(kv.split("=") for kv in line.split()[1:])
+    if end is None or not est:
+        raise BenchError("oneaxis-bench.elf (thesis profile) printed no complete run (see %s/bench.qemu.out)" % wdir)
+    if int(end["mismatches"]) != 0:
+        raise BenchError("oneaxis-bench.elf (thesis profile): the timed split differs from oa_app at %s samples" %
+                         end["mismatches"])
+    # a solve epoch costs tens of times a plain one (the window strategy solves every 3 s)
+    plain = statistics.median(est)
+    solves = [x for x in est if x > 5 * plain]
+    how = ("oneaxis-bench.elf as [1], the feed headed by a P record: oa_app_vehicle_config(OA_VEHICLE_THESIS), "
+           "window LS every 3 s, 2 states; oa_nav_gps of the epochs costing over 5x the median (the solves)")
+    if solves:
+        fig.add("m3.window_ls.median", "Cortex-M3 cost", "thesis window strategy: epoch with an LS solve, median",
+                statistics.median(solves), "instr", how, "<= 10000", statistics.median(solves) <= 10000)
+        fig.add("m3.window_ls.max", "Cortex-M3 cost", "thesis window strategy: epoch with an LS solve, max",
+                max(solves), "instr", how)
+    fig.add("m3.window_ls.solves", "Cortex-M3 cost", "thesis window strategy: epochs with a solve (of %d)" % len(est),
+            len(solves), "epochs", how)
+
+
 # ---------------------------------------------------------------- 2. Footprint
 
 def parse_footprint(text, image):
@@ -242,14 +282,15 @@ def board_defines(src):
 
 
 def sizeof_app(src, work, cpu):
-    """sizeof(oa_app_t) as the target compiler lays it out: a probe object's symbol size."""
+    """sizeof(oa_app_t) as the target compiler lays it out: a probe object's symbol size (cpu
+    "host": the host gcc with the core's defaults, no board options)."""
     probe = os.path.join(work, "sizeof_probe.c")
     with open(probe, "w") as f:
         f.write('#include "oa_app.h"\nchar oa_bench_sizeof_app[sizeof(oa_app_t)];\n')
     obj = os.path.join(work, "sizeof_probe_%s.o" % cpu)
-    run(["arm-none-eabi-gcc", "-mcpu=%s" % cpu, "-mthumb", "-Os"] + board_defines(src) +
-        ["-I", os.path.join(src, "firmware"), "-I", os.path.join(src, "drivers"), "-c", probe, "-o", obj])
-    out = run(["arm-none-eabi-nm", "-S", obj]).stdout
+    cc = ["gcc", "-O2"] if cpu == "host" else ["arm-none-eabi-gcc", "-mcpu=%s" % cpu, "-mthumb", "-Os"] + board_defines(src)
+    run(cc + ["-I", os.path.join(src, "firmware"), "-I", os.path.join(src, "drivers"), "-c", probe, "-o", obj])
+    out = run(["nm" if cpu == "host" else "arm-none-eabi-nm", "-S", obj]).stdout
     for line in out.splitlines():
         p = line.split()
         if p[-1] == "oa_bench_sizeof_app":
@@ -293,10 +334,15 @@ def footprint(args, host, work, fig, seconds):
                 text + data, "B", "arm-none-eabi-size -t liboa_base.a liboa_core.a liboa_drivers.a liboa_app.a (build/%s, before --gc-sections)"
                 % cpu, "<= 8192", text + data <= 8192)
         app = sizeof_app(src, work, cpu)
+        fig.add("fp.sizeof_app.%s" % short, "Footprint", "sizeof(oa_app_t), board options (%s)" % short.upper(), app, "B",
+                "nm -S of a probe object (char[sizeof(oa_app_t)]) from arm-none-eabi-gcc -mcpu=%s with the board's "
+                "core options from build/cortex-m3" % cpu, "<= 2500", app <= 2500)
         fig.add("fp.core_ram.%s" % short, "Footprint", "core RAM (%s): the oa_app_t handle + static data" %
                 short.upper(), app + data + bss, "B",
                 "sizeof(oa_app_t) from arm-none-eabi-gcc -mcpu=%s (nm -S of a probe object) with the board's core "
                 "options (%s, from build/cortex-m3) + the libraries' .data/.bss" % (cpu, " ".join(board_defines(src))), "<= 1024", app + data + bss <= 1024)
+    fig.add("fp.sizeof_app.host", "Footprint", "sizeof(oa_app_t), host defaults (x86-64)", sizeof_app(src, work, "host"),
+            "B", "nm -S of the same probe object from the host gcc -O2, oa_config.h's defaults (every option on)")
     fig.add("fp.stack.worst", "Footprint", "worst-case stack (call graphs, nested IRQs)", img["stack_worst"], "B",
             "footprint.py: -fstack-usage + -fcallgraph-info=su, deepest chain from main + each handler + exception "
             "frames, of .stack=%d" % img["stack_size"])
@@ -575,6 +621,7 @@ def main():
         host = build_trees(args, work)
         step(2, "Cortex-M3 instructions under QEMU")
         m3_cost(args, host, work, fig, drive_s)
+        m3_window_ls(args, host, work, fig)
         step(3, "footprint")
         footprint(args, host, work, fig, 30 if args.quick else 120)
         step(4, "host throughput")

@@ -6,15 +6,18 @@ file order, which is the app's timing rule):
   A <index> <code>   -> b'A' + u32 index (LE) + u16 code (LE)
   N <sentence>       -> b'N' + u8 len + bytes   (the image appends CR LF)
   U <hex pairs>      -> b'U' + u8 len + bytes   (split into parts of at most 255)
-and a final b'Z'. Usage: feed.py LOG FEED
+and a final b'Z'; with profile (an oa_vehicle_t number) the feed starts with b'P' + u8 profile,
+which the image applies with oa_app_vehicle_config. Usage: feed.py LOG FEED
 """
 import struct
 import sys
 
 
-def convert(log_path, feed_path):
+def convert(log_path, feed_path, profile=None):
     counts = {"A": 0, "N": 0, "U": 0}
     with open(log_path, "r", encoding="ascii") as log, open(feed_path, "wb") as out:
+        if profile is not None:
+            out.write(b"P" + bytes([profile]))
         first = log.readline().rstrip("\r\n")
         if first != "#oneaxis-log 1":
             sys.exit("%s: not a oneaxis log v1 (first line %r)" % (log_path, first))

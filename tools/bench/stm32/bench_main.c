@@ -9,6 +9,9 @@
  *   'N' u8 len, len bytes          one NMEA line (CR LF appended here, as a receiver sends it)
  *   'U' u8 len, len bytes          raw UART bytes
  *   'Z'                            end
+ * optionally preceded by 'P' u8 profile (an oa_vehicle_t applied with oa_app_vehicle_config to
+ * both handles; without it they run oa_app_default_config), so one image benches the default
+ * filter and the thesis' window LS.
  * Two oa_app handles with the same configuration see the same input:
  *   app   through its own entry points and oa_app_poll (what a board runs): the totals;
  *   split through its module handles, one timed call per section, in oa_app.c's order: the
@@ -66,6 +69,8 @@ static uint8_t feed_buf[FEED_CHUNK];
 static uint32_t feed_len, feed_pos;
 static bool feed_eof;
 
+static int32_t feed_pushback = -1; /* a first byte read ahead that was not a 'P' record */
+
 static bool feed_open(void)
 {
     static const char name[] = "bench.feed";
@@ -77,6 +82,11 @@ static bool feed_open(void)
 /* Next byte of the feed; false at its end (a truncated feed ends the run too). */
 static bool feed_byte(uint8_t *byte)
 {
+    if (feed_pushback >= 0) {
+        *byte = (uint8_t)feed_pushback;
+        feed_pushback = -1;
+        return true;
+    }
     if (feed_pos == feed_len) {
         if (feed_eof) {
             return false;
@@ -453,6 +463,14 @@ static oa_err_t init_apps(void)
 {
     oa_app_config_t cfg;
     oa_app_default_config(&cfg);
+    uint8_t kind = 0, profile = 0;
+    if (feed_byte(&kind)) {
+        if (kind == 'P' && feed_byte(&profile)) {
+            oa_app_vehicle_config(&cfg, (oa_vehicle_t)profile);
+        } else {
+            feed_pushback = kind;
+        }
+    }
     cfg.hal.serial_write = hal_serial_write;
     cfg.hal.can_send = hal_can_send;
     oa_err_t err = oa_app_init(&app, &cfg);
@@ -470,7 +488,7 @@ int main(void)
     uint32_t t0 = now();
     calib = now() - t0;
 
-    if (init_apps() != OA_OK || !feed_open()) {
+    if (!feed_open() || init_apps() != OA_OK) {
         out_str("#ERROR init or bench.feed\n");
         board_fault_stop(2u);
     }
