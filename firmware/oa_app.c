@@ -78,8 +78,8 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
 #endif
     oa_q32_t speed_mps = obs->speed_mps;
     /* the thesis' gyro path replaces the GPS grade; the vehicle filter keeps it while GPS is up */
-    const bool grade_on = OA_WITH_GRADE && app->cfg.grade.source != OA_GRADE_OFF &&
-                          (app->cfg.gyro_pitch == 0u || app->cfg.nav.strategy == OA_STRATEGY_VEHICLE);
+    const bool grade_on = OA_WITH_GRADE && app->grade.cfg.source != OA_GRADE_OFF &&
+                          (app->cfg.gyro_pitch == 0u || app->nav.cfg.strategy == OA_STRATEGY_VEHICLE);
     if (grade_on) {
         speed_mps = oa_grade_speed_3d(&app->grade, obs, &app->grade.flags);
     }
@@ -179,7 +179,7 @@ static uint32_t utc_of_tick(const oa_app_t *app, uint32_t tick)
     }
     /* the fix's time belongs to its obs_tick (receive_tick less the receiver's latency), not
      * to the tick its sentence arrived at, which is the latency later */
-    uint32_t ms_per_tick = 1000u / app->cfg.nav.sample_rate_hz;
+    uint32_t ms_per_tick = 1000u / app->nav.cfg.sample_rate_hz;
     uint32_t since = tick >= app->last_obs.obs_tick ? tick - app->last_obs.obs_tick : 0u;
     uint32_t ms = (uint32_t)(((uint64_t)app->last_obs.utc_ms + (uint64_t)since * ms_per_tick) % 86400000u);
     return ms;
@@ -202,10 +202,10 @@ static void send_outputs(oa_app_t *app, uint32_t tick)
         oa_can_frame_t frame;
         can_out(app, oa_can_pack_motion(&app->can, sol, &frame), &frame);
         can_out(app, oa_can_pack_distance(&app->can, sol, &frame), &frame);
-        if (app->cfg.can.j1939) {
+        if (app->can.cfg.j1939) {
             can_out(app, oa_can_pack_j1939_vds(&app->can, sol, &frame), &frame);
         }
-        if (tick % app->cfg.nav.sample_rate_hz == 0u) {
+        if (tick % app->nav.cfg.sample_rate_hz == 0u) {
             oa_can_diag_t diag;
             diag.rejected_lines = app->counters.lines_rejected + app->counters.sentences_rejected;
             diag.ring_overruns = app->counters.uart_overruns + app->counters.adc_overruns;
@@ -224,7 +224,7 @@ static void send_outputs(oa_app_t *app, uint32_t tick)
 static void led_step(oa_app_t *app, uint32_t tick)
 {
     const oa_solution_t *sol = &app->solution;
-    uint32_t half_s = app->cfg.nav.sample_rate_hz > 1u ? app->cfg.nav.sample_rate_hz / 2u : 1u;
+    uint32_t half_s = app->nav.cfg.sample_rate_hz > 1u ? app->nav.cfg.sample_rate_hz / 2u : 1u;
     uint8_t on = 0;
     if (sol->epochs == 0u) {
         on = 0;
@@ -256,7 +256,7 @@ static void dr_step(oa_app_t *app, uint32_t tick)
     }
     if (oa_dr_update(&app->dr, sol->distance_m, sol->distance_sigma_m) != OA_OK || app->cfg.dr_output != 1u ||
         app->cfg.serial_enabled == 0u || (sol->status & OA_STATUS_COASTING) == 0u ||
-        tick % app->cfg.nav.sample_rate_hz != 0u) {
+        tick % app->nav.cfg.sample_rate_hz != 0u) {
         return;
     }
     oa_sentence_dr_t pos;
@@ -305,7 +305,7 @@ static bool vehicle_coasting(const oa_app_t *app)
  * buffered tick lets the filter propagate its pitch to an epoch's (past) obs tick. */
 static void vehicle_pitch_sample(oa_app_t *app, oa_q32_t rate_rad_s, uint32_t *fl)
 {
-    const int64_t rate_hz = app->cfg.nav.sample_rate_hz;
+    const int64_t rate_hz = app->nav.cfg.sample_rate_hz;
     const uint32_t tick = oa_nav_tick(&app->nav);
     app->gyro_angle_hist_rad[tick % OA_DELAY_BUFFER_SAMPLES] = app->gyro_angle_rad; /* before this sample */
     grade_from_pitch(app, tick, fl);
@@ -352,7 +352,7 @@ static void vehicle_pitch_after_epoch(oa_app_t *app, uint32_t obs_tick, bool hav
         return;
     }
     const oa_q32_t turned = oa_q32_sub(app->gyro_angle_rad, gyro_angle_at(app, obs_tick), fl);
-    const oa_q32_t drift = oa_q32_div_int(oa_q32_mul_int(gyro_bias, tick - obs_tick, fl), app->cfg.nav.sample_rate_hz, fl);
+    const oa_q32_t drift = oa_q32_div_int(oa_q32_mul_int(gyro_bias, tick - obs_tick, fl), app->nav.cfg.sample_rate_hz, fl);
     app->pitch_rad = oa_q32_sub(oa_q32_add(pitch0, turned, fl), drift, fl);
     grade_from_pitch(app, obs_tick, fl);
 }
@@ -364,7 +364,7 @@ static void vehicle_pitch_after_epoch(oa_app_t *app, uint32_t obs_tick, bool hav
 static void coast_grade(oa_app_t *app)
 {
     oa_nav_t *nav = &app->nav;
-    if (app->cfg.nav.strategy != OA_STRATEGY_VEHICLE || app->pitch_mode != 0u) {
+    if (app->nav.cfg.strategy != OA_STRATEGY_VEHICLE || app->pitch_mode != 0u) {
         return; /* with a gyro the filter's own pitch is the grade (vehicle_pitch_sample) */
     }
     if (!vehicle_coasting(app)) {
@@ -429,7 +429,7 @@ static void gyro_step(oa_app_t *app, uint32_t index)
         return;
     }
 #endif
-    app->pitch_rad = oa_q32_add(app->pitch_rad, oa_q32_div_int(rate, app->cfg.nav.sample_rate_hz, fl), fl);
+    app->pitch_rad = oa_q32_add(app->pitch_rad, oa_q32_div_int(rate, app->nav.cfg.sample_rate_hz, fl), fl);
     grade_from_pitch(app, oa_nav_tick(&app->nav), fl);
 }
 
@@ -546,22 +546,23 @@ static int accel_at_rail(const void *part, uint16_t code)
     return oa_accel_at_rail((const oa_accel_t *)part, code);
 }
 
-static oa_err_t init_sampler(oa_app_t *app)
+static oa_err_t init_sampler(oa_app_t *app, const oa_app_config_t *app_cfg)
 {
-    oa_sampler_config_t cfg = app->cfg.sampler;
+    oa_sampler_config_t cfg = app_cfg->sampler;
     cfg.part = &app->accel;
     cfg.to_mps2 = accel_to_mps2;
     cfg.at_rail = accel_at_rail;
     return oa_sampler_init(&app->sampler, &cfg);
 }
 
-static oa_err_t init_grade(oa_app_t *app)
+static oa_err_t init_grade(oa_app_t *app, const oa_app_config_t *cfg)
 {
 #if OA_WITH_GRADE
-    return oa_grade_init(&app->grade, &app->cfg.grade);
+    return oa_grade_init(&app->grade, &cfg->grade);
 #else
     /* built without the GPS grade (OA_WITH_GRADE 0): only its flag word is used (by the gyro) */
-    return app->cfg.grade.source == OA_GRADE_OFF ? OA_OK : OA_ERR_INVAL;
+    (void)app;
+    return cfg->grade.source == OA_GRADE_OFF ? OA_OK : OA_ERR_INVAL;
 #endif
 }
 
@@ -634,7 +635,22 @@ void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle)
 oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
 {
     memset(app, 0, sizeof *app);
-    app->cfg = *cfg;
+    oa_app_settings_t *own = &app->cfg;
+    own->hal = cfg->hal;
+    own->gyro_deadband_rad_s = cfg->gyro_deadband_rad_s;
+    own->coast_grade_decay_ticks = cfg->coast_grade_decay_ticks;
+    own->garmin = cfg->garmin;
+    own->latency_est = cfg->latency_est;
+    own->asf_est = cfg->asf_est;
+    own->gyro_pitch = cfg->gyro_pitch;
+    own->vehicle = cfg->vehicle;
+    own->serial_enabled = cfg->serial_enabled;
+    own->can_enabled = cfg->can_enabled;
+    own->record_raw = cfg->record_raw;
+    own->receiver_setup = cfg->receiver_setup;
+    own->dr_output = cfg->dr_output;
+    /* the navigator's settings as given, but for what a gyro on the vehicle filter changes */
+    oa_nav_config_t nav = cfg->nav;
     app->led_state = 2u; /* the first solution sets the LED, whatever it was left at */
     oa_err_t err;
     oa_ring_config_t ring;
@@ -696,9 +712,9 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
             return OA_ERR_INVAL; /* built without the pitch states (OA_WITH_VKF_PITCH 0) */
         }
         app->pitch_mode = 1;
-        app->cfg.nav.vkf.pitch_on = 1;
+        nav.vkf.pitch_on = 1;
         uint32_t flags = 0;
-        app->cfg.nav.coast_grade_sigma_mps2 = oa_q32_from_decimal(OA_VKF_GYRO_UNSEEN_MMPS2, 3, &flags);
+        nav.coast_grade_sigma_mps2 = oa_q32_from_decimal(OA_VKF_GYRO_UNSEEN_MMPS2, 3, &flags);
     }
 #endif
 
@@ -715,8 +731,8 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     align.sample_rate_hz = cfg->nav.sample_rate_hz;
     if ((err = oa_line_init(&app->line, &line)) != OA_OK || (err = oa_nmea_init(&app->nmea, &cfg->nmea)) != OA_OK ||
         (err = oa_align_init(&app->align, &align)) != OA_OK || (err = oa_accel_init(&app->accel, &cfg->accel)) != OA_OK ||
-        (err = init_sampler(app)) != OA_OK ||
-        (err = oa_nav_init(&app->nav, &app->cfg.nav)) != OA_OK || (err = init_grade(app)) != OA_OK ||
+        (err = init_sampler(app, cfg)) != OA_OK ||
+        (err = oa_nav_init(&app->nav, &nav)) != OA_OK || (err = init_grade(app, cfg)) != OA_OK ||
         (err = oa_sentence_init(&app->sentence, &cfg->sentence)) != OA_OK ||
         (err = oa_can_init(&app->can, &cfg->can)) != OA_OK || (err = oa_record_init(&app->record, &rec)) != OA_OK) {
         return err;

@@ -134,6 +134,26 @@ typedef struct {
                                  * needs OA_WITH_DR (default 0) */
 } oa_app_config_t;
 
+/* What the app itself reads after oa_app_init: the HAL and its own switches, copied from
+ * oa_app_config_t. The modules' settings stay only in the modules (app->nav.cfg,
+ * app->grade.cfg, app->can.cfg, ...): the handle used to hold a second full copy of
+ * oa_app_config_t (464 B with the board's options, 608 B with every feature). */
+typedef struct {
+    oa_app_hal_t hal;
+    oa_q32_t gyro_deadband_rad_s;      /* as oa_app_config_t */
+    oa_q32_t coast_grade_decay_ticks;  /* as oa_app_config_t */
+    oa_garmin_config_t garmin;         /* for oa_app_start */
+    uint8_t latency_est;
+    uint8_t asf_est;
+    uint8_t gyro_pitch;
+    uint8_t vehicle;
+    uint8_t serial_enabled;
+    uint8_t can_enabled;
+    uint8_t record_raw;
+    uint8_t receiver_setup;
+    uint8_t dr_output;
+} oa_app_settings_t;
+
 /* What the app counted: input it refused and outputs that failed. Never reset. */
 typedef struct {
     uint32_t uart_overruns;     /* bytes dropped: byte ring full, or a UART hardware overrun */
@@ -160,7 +180,7 @@ typedef struct {
 
 /* The application. Caller-owned; every buffer is inside, nothing is allocated. */
 typedef struct {
-    oa_app_config_t cfg;
+    oa_app_settings_t cfg;      /* the app's own settings (the modules keep theirs) */
     /* interrupt side: rings and a PPS count, nothing else is touched from an ISR */
     oa_ring_t uart_ring;
     oa_ring_t adc_ring;

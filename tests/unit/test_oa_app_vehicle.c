@@ -138,7 +138,7 @@ static void test_vehicle_app_is_deterministic_and_bounded(void **state)
     trace_t first, second, again, other;
     init_car(&app_a, &first);
     assert_int_equal(app_a.nav.cfg.strategy, OA_STRATEGY_VEHICLE);
-    assert_int_equal(app_a.cfg.grade.source, OA_GRADE_AUTO);
+    assert_int_equal(app_a.grade.cfg.source, OA_GRADE_AUTO);
     run_drive(&app_a, -0.6, 0.05);
     const uint32_t vkf_updates = app_a.nav.vkf.updates;
     init_car(&app_b, &second);

@@ -227,7 +227,7 @@ static void split_sentence(const char *text, size_t len)
     }
     /* as oa_app.c's apply_epoch: the GPS grade (the default vehicle filter's) around the
      * navigator's update, timed with it */
-    const bool grade_on = OA_WITH_GRADE && split.cfg.grade.source != OA_GRADE_OFF;
+    const bool grade_on = OA_WITH_GRADE && split.grade.cfg.source != OA_GRADE_OFF;
     t0 = now();
     oa_q32_t speed_mps = closed.speed_mps;
     if (grade_on) {
@@ -261,7 +261,7 @@ static uint32_t utc_of_tick(const oa_app_t *a, uint32_t tick)
     if (a->have_obs == 0u || a->last_obs.utc_ms >= 86400000u) {
         return UINT32_MAX;
     }
-    uint32_t ms_per_tick = 1000u / a->cfg.nav.sample_rate_hz;
+    uint32_t ms_per_tick = 1000u / a->nav.cfg.sample_rate_hz;
     uint32_t ticks = tick >= a->last_obs.receive_tick ? tick - a->last_obs.receive_tick : 0u;
     return (uint32_t)(((uint64_t)a->last_obs.utc_ms + (uint64_t)ticks * ms_per_tick) % 86400000u);
 }
@@ -313,10 +313,10 @@ static void split_sample(uint16_t code, uint32_t index, uint32_t *nav_cost, uint
     oa_can_frame_t frame;
     pack(oa_can_pack_motion(&split.can, sol, &frame), &frame);
     pack(oa_can_pack_distance(&split.can, sol, &frame), &frame);
-    if (split.cfg.can.j1939) {
+    if (split.can.cfg.j1939) {
         pack(oa_can_pack_j1939_vds(&split.can, sol, &frame), &frame);
     }
-    if (tick % split.cfg.nav.sample_rate_hz == 0u) {
+    if (tick % split.nav.cfg.sample_rate_hz == 0u) {
         oa_can_diag_t diag;
         memset(&diag, 0, sizeof diag);
         diag.sample_gaps = oa_sampler_counters(&split.sampler)->missing;
