@@ -737,6 +737,21 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
         (err = oa_can_init(&app->can, &cfg->can)) != OA_OK || (err = oa_record_init(&app->record, &rec)) != OA_OK) {
         return err;
     }
+    /* the delay history (oa_nav.h; the gyro angle and scale-factor histories are as long) must
+     * hold an epoch's velocity tick until the epoch is applied, one epoch after it opened */
+    const uint32_t epoch_ticks = (uint32_t)nav.sample_rate_hz / nav.gps_rate_hz;
+    if (app->align.latency_ticks + epoch_ticks >= OA_DELAY_BUFFER_SAMPLES) {
+        app->init_refused = "align.latency_ms: the latency plus one epoch is beyond the INS delay history "
+                            "(OA_DELAY_BUFFER_SAMPLES ticks)";
+        return OA_ERR_INVAL;
+    }
+#if OA_WITH_LATENCY_EST
+    if (cfg->latency_est != 0u && cfg->latency.max_lag_ticks + 2u * epoch_ticks >= OA_DELAY_BUFFER_SAMPLES) {
+        app->init_refused = "latency.max_lag_ticks: the widest lag plus two epochs is beyond the INS delay "
+                            "history (OA_DELAY_BUFFER_SAMPLES ticks)";
+        return OA_ERR_INVAL;
+    }
+#endif
     oa_nav_solution(&app->nav, &app->solution);
     app->solution.utc_ms = UINT32_MAX;
     return OA_OK;

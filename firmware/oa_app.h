@@ -241,6 +241,8 @@ typedef struct {
     oa_app_counters_t counters;
     uint32_t input_faults_seen; /* sum of the input counters at the last solution (wraps: only compared) */
     char out_buf[OA_APP_OUT_BUF_SIZE];
+    const char *init_refused;   /* after a failed oa_app_init, the setting it refused and why, when
+                                 * the app itself checked it (NULL: a module's own refusal) */
 } oa_app_t;
 
 /* Defaults: the thesis' baseline (oa_app_vehicle_config OA_VEHICLE_THESIS: window LS every
@@ -253,7 +255,12 @@ void oa_app_default_config(oa_app_config_t *cfg);
  * (window LS every 3 s, no grade, the linear sigma), which a --strategy starts from. */
 void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle);
 
-/* Check cfg and initialise every module. Returns the first module's error (OA_ERR_INVAL). */
+/* Check cfg and initialise every module. Returns the first module's error (OA_ERR_INVAL).
+ * The app checks that the navigator's delay history (OA_DELAY_BUFFER_SAMPLES ticks) reaches
+ * back to every GPS speed before it is applied: latency + one epoch (an epoch closes when the
+ * next one opens), and with latency_est the estimator's widest lag + two epochs (its pair and
+ * the wait); a configuration beyond it would have every epoch rejected_old. It is refused with
+ * OA_ERR_INVAL and app->init_refused naming the setting. */
 oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg);
 
 /* Start-up output: the receiver set-up sentences (gps_write), the ready sentence

@@ -264,6 +264,37 @@ static void test_invalid_config(void **state)
     }
 }
 
+/* The delay history must reach back to each GPS speed until its epoch is applied (latency +
+ * one epoch; with the latency estimator its widest lag + two epochs): the last setting that
+ * fits is taken, the first beyond is refused, naming the field. */
+static void test_delay_history_checked(void **state)
+{
+    (void)state;
+    static oa_app_t app;
+    oa_app_config_t cfg;
+    const uint32_t epoch = OA_SAMPLE_RATE_HZ / OA_GPS_RATE_HZ;
+    const uint32_t fits_ticks = OA_DELAY_BUFFER_SAMPLES - 1u - epoch; /* latency + epoch < buffer */
+    oa_app_default_config(&cfg);
+    cfg.align.latency_ms = fits_ticks * 1000u / OA_SAMPLE_RATE_HZ;
+    assert_int_equal(oa_app_init(&app, &cfg), OA_OK);
+    assert_null(app.init_refused);
+    cfg.align.latency_ms = (fits_ticks + 1u) * 1000u / OA_SAMPLE_RATE_HZ;
+    assert_int_equal(oa_app_init(&app, &cfg), OA_ERR_INVAL);
+    assert_non_null(app.init_refused);
+    assert_non_null(strstr(app.init_refused, "align.latency_ms"));
+#if OA_WITH_LATENCY_EST
+    if (OA_DELAY_BUFFER_SAMPLES - 1u - 2u * epoch < OA_LATENCY_LAGS_MAX - 1u) {
+        oa_app_default_config(&cfg);
+        cfg.latency_est = 1;
+        cfg.latency.max_lag_ticks = (uint8_t)(OA_DELAY_BUFFER_SAMPLES - 1u - 2u * epoch);
+        assert_int_equal(oa_app_init(&app, &cfg), OA_OK);
+        cfg.latency.max_lag_ticks++;
+        assert_int_equal(oa_app_init(&app, &cfg), OA_ERR_INVAL);
+        assert_non_null(strstr(app.init_refused, "latency.max_lag_ticks"));
+    }
+#endif
+}
+
 /* Gyro pitch compensation: 1 deg/s for 10 s is a 10 deg pitch; the navigator takes
  * g sin(10 deg) out of the samples (small-angle sine: within 1e-4 m/s^2); a bad record is
  * counted and the rate held; off, the records are drained and nothing is taken out. */
@@ -406,6 +437,7 @@ int main(void)
         cmocka_unit_test(test_can_failure_counted),
         cmocka_unit_test(test_pps_closes_epoch),
         cmocka_unit_test(test_invalid_config),
+        cmocka_unit_test(test_delay_history_checked),
         cmocka_unit_test(test_gyro_pitch),
         cmocka_unit_test(test_gyro_deadband),
         cmocka_unit_test(test_dead_reckoned_position_out),

@@ -691,7 +691,9 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
     oa_app_vehicle_config(&cfg, o->vehicle);
     oa_app_t *app = calloc(1, sizeof *app);
     if (app == NULL || oa_app_init(app, &cfg) != OA_OK) {
-        fprintf(stderr, "oneaxis run: the core refused its configuration\n");
+        fprintf(stderr, "oneaxis run: the core refused its configuration%s%s\n",
+                app != NULL && app->init_refused != NULL ? ": " : "",
+                app != NULL && app->init_refused != NULL ? app->init_refused : "");
         free(app);
         return 1;
     }

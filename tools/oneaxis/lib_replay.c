@@ -550,7 +550,9 @@ static int start_core(run_ctx_t *c)
     c->latency_us = (double)cfg->align.latency_ms * 1000.0;
     c->app = calloc(1, sizeof *c->app);
     if (c->app == NULL || oa_app_init(c->app, cfg) != OA_OK) {
-        if (c->meta_latency.value >= 0 || c->meta_rate.value >= 0) {
+        if (c->app != NULL && c->app->init_refused != NULL) {
+            snprintf(c->err, c->errcap, "the core refused its configuration: %s", c->app->init_refused);
+        } else if (c->meta_latency.value >= 0 || c->meta_rate.value >= 0) {
             snprintf(c->err, c->errcap, "the core refused its configuration (with the log's M gps_latency_ms %ld, "
                      "sample_rate_hz %ld; -1: not given)", c->meta_latency.value, c->meta_rate.value);
         } else {
