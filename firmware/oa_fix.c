@@ -86,19 +86,7 @@ oa_q32_t oa_q32_sub(oa_q32_t a, oa_q32_t b, uint32_t *flags)
 
 oa_q32_t oa_q32_mul(oa_q32_t a, oa_q32_t b, uint32_t *flags)
 {
-    /* oa_i128_shr_round(oa_i128_mul64(a, b), 32) without the 128-bit detour (the most called
-     * operation of the filters): |a b| / 2^32 is the middle 64 bits of the magnitude's
-     * product, rounded by bit 31 (ties away from zero), saturated when bits 96.. are set */
-    uint64_t hi, lo;
-    umul64(uabs64(a), uabs64(b), &hi, &lo);
-    uint64_t mag = (hi << 32) | (lo >> 32);
-    const uint64_t round_bit = (lo >> 31) & 1u;
-    uint64_t over = hi >> 32;
-    mag += round_bit;
-    if (mag < round_bit) {
-        over = 1u;
-    }
-    return from_mag((a < 0) != (b < 0), over, mag, flags);
+    return oa_i128_shr_round(oa_i128_mul64(a, b), OA_Q32_FRAC, flags);
 }
 
 oa_q32_t oa_q32_div(oa_q32_t a, oa_q32_t b, uint32_t *flags)
@@ -118,11 +106,11 @@ oa_q32_t oa_q32_div_int(oa_q32_t a, int64_t k, uint32_t *flags)
 {
     const uint64_t mk = uabs64(k);
     if (mk == 0u || mk > 0xFFFFu) {
-        return oa_i128_div64(oa_i128_from_i64(a), k, flags);
+        return oa_i128_div128(oa_i128_from_i64(a), oa_i128_from_i64(k), flags); /* as oa_i128_div64 */
     }
     /* The common divisor is small (the sample rate, 2 rate, a count of ticks): |a| / k as a
      * 32-bit word and two 16-bit digits, three 32/32 divisions (UDIV on the M3), where the
-     * general path costs a 64-bit division call. Exact: each remainder is below k < 2^16, so
+     * general path costs the 128-bit long division. Exact: each remainder is below k < 2^16, so
      * every partial dividend fits 32 bits; the same quotient, remainder and rounding as
      * oa_i128_div64, so the same result bit for bit. */
     const uint32_t d = (uint32_t)mk;
@@ -372,7 +360,7 @@ __attribute__((always_inline)) static inline void words_shl(const uint32_t *w, u
 }
 
 /* u / v for unsigned 128-bit u and v != 0 as words, least significant first: the low 64 bits
- * of the quotient (the callers have checked it fits), and u % v into r[4]. Bounded: at most 4
+ * of the quotient (the callers have checked it fits), and u % v into r[4] (r may be u). Bounded: at most 4
  * quotient words of at most 4 word steps each. */
 static uint64_t words_divmod(const uint32_t u[4], const uint32_t v[4], uint32_t r[4])
 {
@@ -383,9 +371,8 @@ static uint64_t words_divmod(const uint32_t u[4], const uint32_t v[4], uint32_t 
     while (n > 1u && v[n - 1u] == 0u) {
         n--;
     }
-    r[0] = r[1] = r[2] = r[3] = 0u;
     if (m < n) { /* u < v */
-        for (unsigned i = 0; i < m; i++) {
+        for (unsigned i = 0; i < 4u; i++) {
             r[i] = u[i];
         }
         return 0u;
@@ -395,6 +382,7 @@ static uint64_t words_divmod(const uint32_t u[4], const uint32_t v[4], uint32_t 
     uint32_t vn[5], un[5];
     words_shl(v, n, s, vn);
     words_shl(u, m, s, un);
+    r[0] = r[1] = r[2] = r[3] = 0u; /* u is not read after this: r may be u */
     uint64_t q = 0u; /* the quotient words above the low two are 0 (callers checked), so they shift out */
     for (unsigned j = m - n + 1u; j > 0u; j--) {
         const unsigned jj = j - 1u;
@@ -448,44 +436,10 @@ static uint64_t words_divmod(const uint32_t u[4], const uint32_t v[4], uint32_t 
 
 int64_t oa_i128_div64(oa_i128_t a, int64_t d, uint32_t *flags)
 {
-    bool neg_a = oa_i128_is_neg(a);
-    if (d == 0) {
-        if (flags != 0) {
-            *flags |= OA_FIX_DIV_ZERO | OA_FIX_SATURATED;
-        }
-        return neg_a ? OA_Q32_MIN : OA_Q32_MAX;
-    }
-    bool neg = neg_a != (d < 0);
-    uint64_t n_hi, n_lo;
-    uabs128(a, &n_hi, &n_lo);
-    uint64_t div = uabs64(d);
-    /* quotient >= 2^64 cannot fit: saturate early */
-    if (n_hi >= div) {
-        return sat_flag(neg, flags);
-    }
-    /* n_hi < div guarantees a 64-bit quotient */
-    uint64_t rem;
-    uint64_t q;
-    if (n_hi == 0u && (n_lo >> 32) == 0u && (div >> 32) == 0u) {
-        q = (uint32_t)n_lo / (uint32_t)div; /* one UDIV */
-        rem = n_lo - q * div;
-    } else {
-        /* long division on 32-bit words (words_divmod), not 64 shift-subtract steps */
-        const uint32_t num[4] = {(uint32_t)n_lo, (uint32_t)(n_lo >> 32), (uint32_t)n_hi, (uint32_t)(n_hi >> 32)};
-        const uint32_t den[4] = {(uint32_t)div, (uint32_t)(div >> 32), 0u, 0u};
-        uint32_t r[4];
-        q = words_divmod(num, den, r);
-        rem = ((uint64_t)r[1] << 32) | r[0];
-    }
-    /* round to nearest, ties away from zero: remainder >= div/2 */
-    uint64_t half_up = div - rem; /* rem >= div - rem  <=>  2*rem >= div, without overflow */
-    if (rem >= half_up) {
-        if (q == UINT64_MAX) {
-            return sat_flag(neg, flags);
-        }
-        q++;
-    }
-    return from_mag(neg, 0, q, flags);
+    /* the same rule as a 128-bit divisor (rounded to nearest, ties away from zero, saturated
+     * and flagged, d == 0 flagged), through the one long division: no second copy of it in
+     * the image (the board's flash budget); the small divisors of oa_q32_div_int never get here */
+    return oa_i128_div128(a, oa_i128_from_i64(d), flags);
 }
 
 /* Unsigned 128-bit values as four 32-bit words, least significant first, for the long
@@ -602,7 +556,7 @@ int64_t oa_i128_div128(oa_i128_t a, oa_i128_t d, uint32_t *flags)
     }
     bool neg = neg_a != oa_i128_is_neg(d);
     /* the magnitudes as four 32-bit words, least significant first */
-    uint32_t num[4], div[4], rem[4];
+    uint32_t num[4], div[4]; /* num becomes the remainder, div the rounding threshold d - rem */
     words_abs(a, num);
     words_abs(d, div);
     /* the quotient is below 2^s (s = bits(num) - bits(d) + 1): s > 64 cannot fit int64 */
@@ -612,12 +566,11 @@ int64_t oa_i128_div128(oa_i128_t a, oa_i128_t d, uint32_t *flags)
     if (s > 64u) {
         return sat_flag(neg, flags);
     }
-    uint64_t q = words_divmod(num, div, rem);
-    /* round: 2*rem >= d  <=>  rem >= d - rem */
-    uint32_t half[4] = {div[0], div[1], div[2], div[3]};
-    words_sub(half, rem);
+    uint64_t q = words_divmod(num, div, num);
+    /* round: 2*rem >= d  <=>  rem >= d - rem (in place: d is not needed after) */
+    words_sub(div, num);
     uint64_t q_hi = 0; /* 1 when rounding carries q past 2^64 - 1 (then it saturates) */
-    if (words_ge(rem, half)) {
+    if (words_ge(num, div)) {
         q++;
         q_hi = q == 0u ? 1u : 0u;
     }

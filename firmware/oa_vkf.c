@@ -42,8 +42,8 @@ static uint32_t n_states(const oa_vkf_t *vkf)
 /* Off-diagonal shrink steps (by 1/8 each) before the covariance is re-initialised. */
 #define CORR_REPAIR_STEPS 16u
 
-/* Q32 x Q48 -> Q48 (f a Jacobian entry, p a covariance entry): the Q32 product's rounding and
- * saturation exactly (oa_q32_mul is that shift of the 128-bit product, without building it). */
+/* Q32 x Q48 -> Q48 (f a Jacobian entry, p a covariance entry): exactly the Q32 product's
+ * rounding and saturation, so one helper serves both (a faster oa_q32_mul speeds both). */
 static int64_t mul_q32_cov(oa_q32_t f, int64_t p, uint32_t *flags)
 {
     return oa_q32_mul(f, p, flags);
