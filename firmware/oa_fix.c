@@ -571,8 +571,8 @@ int64_t oa_i128_div128(oa_i128_t a, oa_i128_t d, uint32_t *flags)
     words_sub(div, num);
     uint64_t q_hi = 0; /* 1 when rounding carries q past 2^64 - 1 (then it saturates) */
     if (words_ge(num, div)) {
+        q_hi = q == UINT64_MAX ? 1u : 0u; /* q + 1 carries out */
         q++;
-        q_hi = q == 0u ? 1u : 0u;
     }
     return from_mag(neg, q_hi, q, flags);
 }

@@ -27,6 +27,7 @@ import os
 import platform
 import re
 import resource
+import shlex
 import shutil
 import statistics
 import subprocess
@@ -277,7 +278,8 @@ def board_defines(src):
         for entry in json.load(f):
             if entry["file"].endswith(os.path.join("firmware", "oa_app.c")):
                 cmd = entry.get("command") or " ".join(entry.get("arguments", []))
-                return [t for t in cmd.split() if t.startswith("-D")]
+                # shlex: the options header is a quoted string define (-DOA_OPTIONS_FILE=\"...\")
+                return [t for t in shlex.split(cmd) if t.startswith("-D")]
     raise BenchError("build/cortex-m3/compile_commands.json has no firmware/oa_app.c")
 
 
