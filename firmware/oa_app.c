@@ -741,14 +741,13 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
      * hold an epoch's velocity tick until the epoch is applied, one epoch after it opened */
     const uint32_t epoch_ticks = (uint32_t)nav.sample_rate_hz / nav.gps_rate_hz;
     if (app->align.latency_ticks + epoch_ticks >= OA_DELAY_BUFFER_SAMPLES) {
-        app->init_refused = "align.latency_ms: the latency plus one epoch is beyond the INS delay history "
-                            "(OA_DELAY_BUFFER_SAMPLES ticks)";
+        /* short: the board's flash holds every byte of it */
+        app->init_refused = "align.latency_ms: + 1 epoch > OA_DELAY_BUFFER_SAMPLES";
         return OA_ERR_INVAL;
     }
 #if OA_WITH_LATENCY_EST
     if (cfg->latency_est != 0u && cfg->latency.max_lag_ticks + 2u * epoch_ticks >= OA_DELAY_BUFFER_SAMPLES) {
-        app->init_refused = "latency.max_lag_ticks: the widest lag plus two epochs is beyond the INS delay "
-                            "history (OA_DELAY_BUFFER_SAMPLES ticks)";
+        app->init_refused = "latency.max_lag_ticks: + 2 epochs > OA_DELAY_BUFFER_SAMPLES";
         return OA_ERR_INVAL;
     }
 #endif
