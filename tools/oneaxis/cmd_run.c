@@ -22,6 +22,7 @@
 #include <time.h>
 
 #include "lib_args.h"
+#include "lib_log.h"
 #include "oa_checksum.h"
 #include "oa_config.h"
 #include "oa_sentence.h"
@@ -277,9 +278,13 @@ static size_t record_preamble(void *vctx, char *buf, size_t cap, uint64_t first_
         return 0;
     }
     uint64_t t_us = (uint64_t)c->samples * c->rec.sample_period_us;
-    int n = snprintf(buf + hlen, cap - hlen, "%llu M source oneaxis-run\n",
-                     (unsigned long long)(first_t_us < t_us ? first_t_us : t_us));
-    return n > 0 && (size_t)n < cap - hlen ? hlen + (size_t)n : hlen;
+    char line[OA_LOG_LINE_MAX];
+    size_t n = oa_log_meta(line, first_t_us < t_us ? first_t_us : t_us, "source oneaxis-run");
+    if (n == 0 || n > cap - hlen) {
+        return hlen;
+    }
+    memcpy(buf + hlen, line, n);
+    return hlen + n;
 }
 
 static void record_adc(run_ctx_t *c, uint32_t index, uint16_t code)

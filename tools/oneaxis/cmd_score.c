@@ -24,6 +24,7 @@
 #include "lib_args.h"
 #include "lib_py.h"
 #include "lib_replay.h"
+#include "oa_replay_log.h"
 
 extern const oa_opt_t oa_run_opts_help[];
 const oa_opt_t oa_opts_score[] = {
@@ -98,55 +99,60 @@ static int load_drive(drive_t *d, const char *path, const char *name, double asf
     if (oa_read_all(path, &d->data, &d->len, "score") != 0) {
         return -1;
     }
-    /* a light scan: the replay's own reader checks the format when the log is replayed */
-    for (char *line = d->data; line < d->data + d->len;) {
-        char *end = strchr(line, '\n');
-        size_t ll = end ? (size_t)(end - line) : strlen(line);
-        char buf[300];
-        snprintf(buf, sizeof buf, "%.*s", (int)(ll < sizeof buf - 1 ? ll : sizeof buf - 1), line);
-        line += ll + 1;
-        unsigned long long t_us;
-        char type;
-        int off = 0;
-        if (buf[0] == '#' || sscanf(buf, "%llu %c %n", &t_us, &type, &off) < 2) {
-            continue;
-        }
-        const char *rest = buf + off;
-        double t = (double)t_us / 1e6;
-        unsigned idx, code;
-        long ms;
-        if (type == 'A' && sscanf(rest, "%u %u", &idx, &code) == 2) {
+    /* the replay's own reader, lenient as the replay of the scores is not: what it skips here
+     * the replay reports */
+    oa_replay_log_t log;
+    if (oa_replay_log_open_mem(&log, path, d->data, d->len, 1) != 0) {
+        fprintf(stderr, "oneaxis score: %s\n", log.error);
+        return -1;
+    }
+    oa_replay_rec_t rec;
+    int rc;
+    while ((rc = oa_replay_log_next(&log, &rec)) == 1) {
+        const double t = (double)rec.t_us / 1e6;
+        if (rec.type == OA_REC_ADC) {
             d->a_t = grow(d->a_t, d->n_a, sizeof *d->a_t);
             d->a_mps2 = grow(d->a_mps2, d->n_a, sizeof *d->a_mps2);
             d->a_t[d->n_a] = t;
-            d->a_mps2[d->n_a] = ((double)code * 5.0 / 4096.0 - 2.5) * asf;
+            d->a_mps2[d->n_a] = ((double)rec.code * 5.0 / 4096.0 - 2.5) * asf;
             d->n_a++;
-        } else if (type == 'R') {
+        } else if (rec.type == OA_REC_REF) {
             d->n_ref++;
-        } else if (type == 'G') {
+        } else if (rec.type == OA_REC_GYRO) {
             d->n_gyro++;
-        } else if (type == 'M' && sscanf(rest, "gps_latency_ms %ld", &ms) == 1) {
-            d->latency_s = (double)ms / 1000.0;
-        } else if (type == 'N' && strncmp(rest, "$PGRMV,", 7) == 0) {
+        } else if (rec.type == OA_REC_META && rec.text_len == 14 && memcmp(rec.text, "gps_latency_ms", 14) == 0) {
+            char *end;
+            long ms = strtol(rec.value, &end, 10);
+            if (end != rec.value) {
+                d->latency_s = (double)ms / 1000.0;
+            }
+        } else if (rec.type == OA_REC_NMEA && strncmp(rec.text, "$PGRMV,", 7) == 0) {
+            /* rec.text runs to the end of the line, NUL-terminated there */
             double e, nn, u = 0.0; /* an empty up field (no vertical velocity): the horizontal speed */
-            if (sscanf(rest + 7, "%lf,%lf,%lf", &e, &nn, &u) >= 2) {
+            if (sscanf(rec.text + 7, "%lf,%lf,%lf", &e, &nn, &u) >= 2) {
                 d->gps = grow(d->gps, d->n_gps, sizeof *d->gps);
                 d->gps[d->n_gps++] = (tv_t){t - d->latency_s, sqrt(e * e + nn * nn + u * u)};
             }
-        } else if (type == 'N' && strncmp(rest + 3, "RMC,", 4) == 0) {
+        } else if (rec.type == OA_REC_NMEA && rec.text_len > 7 && strncmp(rec.text + 3, "RMC,", 4) == 0) {
             /* $xxRMC,time,A,lat,N,lon,E,knots,course */
-            const char *p = rest;
+            const char *p = rec.text;
             for (int k = 0; k < 7 && p; k++) {
                 p = strchr(p, ',');
                 p = p ? p + 1 : NULL;
             }
             double kn, course;
-            if (p && strstr(rest, ",A,") && sscanf(p, "%lf,%lf", &kn, &course) == 2) {
+            if (p && strstr(rec.text, ",A,") && sscanf(p, "%lf,%lf", &kn, &course) == 2) {
                 d->rmc = grow(d->rmc, d->n_rmc, sizeof *d->rmc);
                 d->rmc[d->n_rmc++] = (rmc_t){t, kn * 0.514444, course};
             }
         }
     }
+    if (rc < 0) {
+        fprintf(stderr, "oneaxis score: %s\n", log.error);
+        oa_replay_log_close(&log);
+        return -1;
+    }
+    oa_replay_log_close(&log);
     if (d->n_ref == 0) {
         fprintf(stderr, "oneaxis score: %s: no R records (score compares with the log's reference speed)\n", path);
         return -1;
