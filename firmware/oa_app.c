@@ -6,6 +6,8 @@
 
 #include <string.h>
 
+#include "oa_input.h"
+
 /* ---- private helpers ---- */
 
 #if OA_WITH_VKF_PITCH
@@ -702,19 +704,14 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     }
 #endif
 
-    oa_line_config_t line = cfg->line;
-    line.buffer = app->line_buf;
-    line.buffer_size = sizeof app->line_buf;
-    if (line.max_len > OA_NMEA_LINE_MAX) {
-        return OA_ERR_INVAL;
-    }
     oa_record_config_t rec;
     oa_record_default_config(&rec);
     rec.sample_rate_hz = cfg->nav.sample_rate_hz;
-    oa_align_config_t align = cfg->align;
-    align.sample_rate_hz = cfg->nav.sample_rate_hz;
-    if ((err = oa_line_init(&app->line, &line)) != OA_OK || (err = oa_nmea_init(&app->nmea, &cfg->nmea)) != OA_OK ||
-        (err = oa_align_init(&app->align, &align)) != OA_OK || (err = oa_accel_init(&app->accel, &cfg->accel)) != OA_OK ||
+    /* the input chain as every tool sets it up (oa_input); a max_len beyond the app's line
+     * buffer (OA_NMEA_LINE_MAX + 1) is refused by the reader's own check */
+    const oa_input_t input = {&app->line, app->line_buf, sizeof app->line_buf, &app->nmea, &app->align};
+    if ((err = oa_input_init(&input, &cfg->line, &cfg->nmea, &cfg->align, cfg->nav.sample_rate_hz)) != OA_OK ||
+        (err = oa_accel_init(&app->accel, &cfg->accel)) != OA_OK ||
         (err = init_sampler(app)) != OA_OK ||
         (err = oa_nav_init(&app->nav, &app->cfg.nav)) != OA_OK || (err = init_grade(app)) != OA_OK ||
         (err = oa_sentence_init(&app->sentence, &cfg->sentence)) != OA_OK ||

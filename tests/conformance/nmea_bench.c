@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include "oa_align.h"
+#include "oa_input.h"
 #include "oa_line.h"
 #include "oa_nmea.h"
 #include "oa_ring.h"
@@ -34,19 +35,11 @@ int main(int argc, char **argv)
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     for (int r = 0; r < reps; r++) {
-        oa_line_config_t lcfg;
         oa_line_t reader;
-        oa_line_default_config(&lcfg);
-        lcfg.buffer = buf;
-        lcfg.buffer_size = sizeof buf;
-        oa_nmea_config_t ncfg;
         oa_nmea_t parser;
-        oa_nmea_default_config(&ncfg);
-        oa_align_config_t acfg;
         oa_align_t align;
-        oa_align_default_config(&acfg);
-        if (oa_line_init(&reader, &lcfg) != OA_OK || oa_nmea_init(&parser, &ncfg) != OA_OK ||
-            oa_align_init(&align, &acfg) != OA_OK) {
+        const oa_input_t chain = {&reader, buf, sizeof buf, &parser, &align}; /* the core's set-up */
+        if (oa_input_init(&chain, NULL, NULL, NULL, 0) != OA_OK) {
             return 1;
         }
         oa_gps_obs_t obs;

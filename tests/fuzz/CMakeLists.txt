@@ -6,14 +6,15 @@
 find_program(ONEAXIS_CLANG NAMES clang-14 clang REQUIRED)
 set(fuzz_src ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_nmea.c
     ${CMAKE_SOURCE_DIR}/firmware/oa_line.c ${CMAKE_SOURCE_DIR}/firmware/oa_nmea.c
-    ${CMAKE_SOURCE_DIR}/firmware/oa_align.c ${CMAKE_SOURCE_DIR}/firmware/oa_fix.c)
+    ${CMAKE_SOURCE_DIR}/firmware/oa_align.c ${CMAKE_SOURCE_DIR}/firmware/oa_fix.c
+    ${CMAKE_SOURCE_DIR}/firmware/oa_input.c)
 set(fuzz_bin ${CMAKE_CURRENT_BINARY_DIR}/fuzz_nmea)
 add_custom_command(OUTPUT ${fuzz_bin}
   COMMAND ${ONEAXIS_CLANG} -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined
           -fno-sanitize-recover=undefined -I${CMAKE_SOURCE_DIR}/firmware ${fuzz_src} -o ${fuzz_bin}
   DEPENDS ${fuzz_src} ${CMAKE_SOURCE_DIR}/firmware/oa_line.h ${CMAKE_SOURCE_DIR}/firmware/oa_nmea.h
           ${CMAKE_SOURCE_DIR}/firmware/oa_align.h ${CMAKE_SOURCE_DIR}/firmware/oa_fix.h
-          ${CMAKE_SOURCE_DIR}/firmware/oa_config.h
+          ${CMAKE_SOURCE_DIR}/firmware/oa_config.h ${CMAKE_SOURCE_DIR}/firmware/oa_input.h
   COMMENT "clang libFuzzer: fuzz_nmea")
 add_custom_target(fuzz_nmea ALL DEPENDS ${fuzz_bin})
 set(scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch-corpus)

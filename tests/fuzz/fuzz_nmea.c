@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "oa_align.h"
+#include "oa_input.h"
 #include "oa_line.h"
 #include "oa_nmea.h"
 
@@ -35,21 +36,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     oa_line_config_t lcfg;
     oa_line_t reader;
     oa_line_default_config(&lcfg);
-    lcfg.buffer = buf;
-    lcfg.buffer_size = sizeof buf;
     lcfg.allow_no_checksum = (data[0] & 1u) != 0;
     if ((data[0] & 2u) != 0) {
         lcfg.max_len = 40;
     }
-    oa_nmea_config_t ncfg;
     oa_nmea_t parser;
-    oa_nmea_default_config(&ncfg);
-    oa_align_config_t acfg;
     oa_align_t align;
-    oa_align_default_config(&acfg);
-    CHECK(oa_line_init(&reader, &lcfg) == OA_OK);
-    CHECK(oa_nmea_init(&parser, &ncfg) == OA_OK);
-    CHECK(oa_align_init(&align, &acfg) == OA_OK);
+    /* the core's set-up (oa_input), with the reader's options the first byte picks */
+    const oa_input_t chain = {&reader, buf, sizeof buf, &parser, &align};
+    CHECK(oa_input_init(&chain, &lcfg, NULL, NULL, 0) == OA_OK);
 
     uint32_t tick = 0, epochs = 0, events = 0;
     oa_gps_obs_t obs;

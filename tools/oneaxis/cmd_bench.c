@@ -26,6 +26,7 @@
 #include "lib_args.h"
 #include "lib_py.h"
 #include "oa_line.h"
+#include "oa_input.h"
 #include "oa_nmea.h"
 
 const oa_opt_t oa_opts_bench[] = {
@@ -77,15 +78,11 @@ static int parse_stdin(void)
         return 1;
     }
     static char line_buf[OA_NMEA_LINE_MAX + 1];
-    oa_line_config_t lcfg;
-    oa_line_default_config(&lcfg);
-    lcfg.buffer = line_buf;
-    lcfg.buffer_size = sizeof line_buf;
     oa_line_t reader;
-    oa_nmea_config_t ncfg;
-    oa_nmea_default_config(&ncfg);
     oa_nmea_t parser;
-    if (oa_line_init(&reader, &lcfg) != OA_OK || oa_nmea_init(&parser, &ncfg) != OA_OK) {
+    /* reader and parser as the core sets them up (oa_input); no alignment in this figure */
+    const oa_input_t chain = {&reader, line_buf, sizeof line_buf, &parser, NULL};
+    if (oa_input_init(&chain, NULL, NULL, NULL, 0) != OA_OK) {
         fprintf(stderr, "oneaxis bench: init failed\n");
         free(data);
         return 1;

@@ -25,6 +25,7 @@
 #include "lib_sim.h"
 #include "oa_checksum.h"
 #include "oa_line.h"
+#include "oa_input.h"
 #include "oa_replay_log.h"
 
 int oa_cmd_import(int argc, char **argv);
@@ -746,12 +747,9 @@ typedef struct {
 static int core_accepts(const char *line, size_t len, const char **sentence)
 {
     static char buf[OA_NMEA_LINE_MAX + 1];
-    oa_line_config_t cfg;
     oa_line_t reader;
-    oa_line_default_config(&cfg);
-    cfg.buffer = buf;
-    cfg.buffer_size = sizeof buf;
-    if (oa_line_init(&reader, &cfg) != OA_OK) {
+    const oa_input_t chain = {&reader, buf, sizeof buf, NULL, NULL}; /* the front of the core's chain */
+    if (oa_input_init(&chain, NULL, NULL, NULL, 0) != OA_OK) {
         return 0;
     }
     for (size_t i = 0; i < len; i++) {

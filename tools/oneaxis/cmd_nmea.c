@@ -19,6 +19,7 @@
 
 #include "lib_args.h"
 #include "oa_align.h"
+#include "oa_input.h"
 #include "oa_line.h"
 #include "oa_nmea.h"
 
@@ -357,19 +358,12 @@ int oa_cmd_nmea(int argc, char **argv)
     }
 
     static char line_buf[OA_NMEA_LINE_MAX + 1];
-    oa_line_config_t lcfg;
     oa_line_t reader;
-    oa_line_default_config(&lcfg);
-    lcfg.buffer = line_buf;
-    lcfg.buffer_size = sizeof line_buf;
-    oa_nmea_config_t ncfg;
     oa_nmea_t parser;
-    oa_nmea_default_config(&ncfg);
-    oa_align_config_t acfg;
     oa_align_t align;
-    oa_align_default_config(&acfg);
-    if (oa_line_init(&reader, &lcfg) != OA_OK || oa_nmea_init(&parser, &ncfg) != OA_OK ||
-        oa_align_init(&align, &acfg) != OA_OK) {
+    /* the board's chain with the board's defaults (oa_input: as the core sets it up) */
+    const oa_input_t chain = {&reader, line_buf, sizeof line_buf, &parser, &align};
+    if (oa_input_init(&chain, NULL, NULL, NULL, 0) != OA_OK) {
         fprintf(stderr, "oneaxis nmea: firmware configuration rejected\n");
         return 1;
     }

@@ -14,6 +14,7 @@
 
 #include "oa_align.h"
 #include "oa_dr.h"
+#include "oa_input.h"
 #include "oa_nav.h"
 #include "oa_nmea.h"
 #include "oa_record.h"
@@ -627,9 +628,9 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     c.errcap = errcap;
     res->asf_est_from_s = -1.0;
     {
-        oa_nmea_config_t ncfg;
-        oa_nmea_default_config(&ncfg);
-        (void)oa_nmea_init(&c.nmea, &ncfg);
+        /* the replay's own look at the sentences: the core's parser, set up as the core does */
+        const oa_input_t chain = {NULL, NULL, 0, &c.nmea, NULL};
+        (void)oa_input_init(&chain, NULL, NULL, NULL, 0); /* the defaults: nothing to refuse */
     }
     oa_replay_sink_t sink = {&c, sink_adc, sink_uart, sink_poll, observe, sink_pps, before_record};
     oa_replay_config_t rcfg;
