@@ -718,38 +718,35 @@ out:
     return rc;
 }
 
+/* The replay of a log just opened (open_rc: its open's result): the run, or the open's error
+ * with empty results. Closes the log either way. */
+static int run_opened(oa_replay_log_t *log, int open_rc, const oa_run_opts_t *o, oa_run_result_t *res, oa_fom_t *fom,
+                      char *err, size_t errcap)
+{
+    int rc = OA_RUN_LOG_ERROR;
+    if (open_rc != 0) {
+        snprintf(err, errcap, "%s", log->error);
+        if (fom != NULL) {
+            oa_fom_init(fom, 10.0);
+        }
+        memset(res, 0, sizeof *res);
+    } else {
+        rc = run(log, o, res, fom, err, errcap);
+    }
+    oa_replay_log_close(log);
+    return rc;
+}
+
 int oa_run_replay_file(const char *path, const oa_run_opts_t *o, oa_run_result_t *res, oa_fom_t *fom, char *err,
                        size_t errcap)
 {
     oa_replay_log_t log;
-    if (oa_replay_log_open(&log, path, o->lenient) != 0) {
-        snprintf(err, errcap, "%s", log.error);
-        if (fom != NULL) {
-            oa_fom_init(fom, 10.0);
-        }
-        oa_replay_log_close(&log);
-        memset(res, 0, sizeof *res);
-        return OA_RUN_LOG_ERROR;
-    }
-    int rc = run(&log, o, res, fom, err, errcap);
-    oa_replay_log_close(&log);
-    return rc;
+    return run_opened(&log, oa_replay_log_open(&log, path, o->lenient), o, res, fom, err, errcap);
 }
 
 int oa_run_replay_mem(const char *name, const char *data, size_t len, const oa_run_opts_t *o, oa_run_result_t *res,
                       oa_fom_t *fom, char *err, size_t errcap)
 {
     oa_replay_log_t log;
-    if (oa_replay_log_open_mem(&log, name, data, len, o->lenient) != 0) {
-        snprintf(err, errcap, "%s", log.error);
-        if (fom != NULL) {
-            oa_fom_init(fom, 10.0);
-        }
-        oa_replay_log_close(&log);
-        memset(res, 0, sizeof *res);
-        return OA_RUN_LOG_ERROR;
-    }
-    int rc = run(&log, o, res, fom, err, errcap);
-    oa_replay_log_close(&log);
-    return rc;
+    return run_opened(&log, oa_replay_log_open_mem(&log, name, data, len, o->lenient), o, res, fom, err, errcap);
 }
