@@ -1,12 +1,14 @@
 #!/usr/bin/python3
 """Checks of `oneaxis score` on the real drives of the shared data (docs/real-drives.md).
 
-json:        the scorecard runs on both drives within 60 s; its JSON has every key of issue 13
+json:        the scorecard runs on both drives (its wall time printed as a benchmark); its JSON has every key of issue 13
              with a finite value; the text form prints the target lines; --out writes a plot
              per drive.
 robustness:  issue 13 item 4's assert (robustness, not accuracy): in every outage of every
              drive entry, no car speed below -0.5 m/s and no speed error beyond 3 sigma of the
              core's own sigma. Prints every outage that breaks it.
+The json check leaves the default scorecard in WORK/score.json and its text form (the target
+lines) in WORK/score.txt: score.limits holds them to tests/score/limits.json without a second run.
 """
 import argparse
 import json
@@ -39,7 +41,17 @@ def finite(v):
     return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
 
+def save(a, name, text):
+    path = os.path.join(a.work, name)
+    with open(path + ".tmp", "w") as f:
+        f.write(text)
+    os.replace(path + ".tmp", path)
+
+
 def check_json(a):
+    for name in ("score.json", "score.txt"):  # a failed run leaves none for score.limits
+        if os.path.exists(os.path.join(a.work, name)):
+            os.remove(os.path.join(a.work, name))
     out, wall = score(a, "--json")
     j = json.loads(out)
     entries = [(d["name"], d["gyro"]) for d in j["drives"]]
@@ -68,11 +80,15 @@ def check_json(a):
         print(f"{tag}: {len(d['outages'])} outages; natural worst {d['summary']['natural']['worst_mps']:.2f} median "
               f"{d['summary']['natural']['median_mps']:.2f} m/s (floor {d['summary']['natural']['floor_median_mps']:.2f}, "
               f"LS {d['summary']['natural']['baseline_median_mps']:.2f})")
-    print(f"score --json: {wall:.1f} s wall")
-    if wall > 60.0:
-        fail(f"the scorecard took {wall:.1f} s (issue 13: <= 60 s)")
+    # A benchmark, not an assert (house rule: no timed asserts; the suite shares 2 cores and a
+    # loaded run took 109 s): printed against issue 13's 60 s so a slowdown is seen, never failed.
+    print(f"benchmark: score --json took {wall:.1f} s wall clock (issue 13's goal <= 60 s: "
+          f"{'met' if wall <= 60.0 else 'not met on this run'}; measured around the subprocess, "
+          f"on however loaded the machine is)")
     plots = os.path.join(a.work, "plots")
     text, wall = score(a, "--out", plots)
+    save(a, "score.json", out)
+    save(a, "score.txt", text)
     targets = [l for l in text.splitlines() if l.startswith("target name=")]
     print("\n".join(targets))
     if len(targets) != 9:
