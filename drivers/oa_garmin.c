@@ -26,7 +26,7 @@ oa_err_t oa_garmin_sentence(const char *body, char *buf, size_t size, size_t *le
         return OA_ERR_FULL;
     }
     buf[0] = '$';
-    memcpy(buf + 1, body, body_len);
+    memcpy(buf + 1, body, body_len + 1u); /* its NUL too: the finisher writes over it */
     /* the checksum, CR LF and the NUL: the one sentence finisher (base), which cannot refuse
      * here (the '$' is written and size was checked) */
     (void)oa_checksum_finish(buf, body_len + 1u, size, true);

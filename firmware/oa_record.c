@@ -151,7 +151,7 @@ size_t oa_record_line_gyro(uint64_t t_us, uint32_t index, const uint8_t bytes[OA
     n += put_u64(line + n, index);
     line[n++] = ' ';
     put_hex(line + n, bytes, OA_RECORD_GYRO_BYTES, hex);
-    n += 2u * OA_RECORD_GYRO_BYTES;
+    n += (size_t)2u * OA_RECORD_GYRO_BYTES;
     line[n++] = '\n';
     return copy_out(line, n, buf, cap);
 }
@@ -191,7 +191,8 @@ size_t oa_record_line_pps(uint64_t t_us, char *buf, size_t cap)
 size_t oa_record_line_prefix(uint64_t t_us, char type, char *buf, size_t cap)
 {
     char line[24];
-    return copy_out(line, put_prefix(line, t_us, type), buf, cap);
+    const size_t n = put_prefix(line, t_us, type);
+    return copy_out(line, n, buf, cap);
 }
 
 /* ---- the core's recorder: the tick clock and the counters ---- */
