@@ -431,6 +431,15 @@ static int parse_opts(int argc, char **argv, run_opts_t *o)
                 "not send (its velocity: %s)\n", o->receiver->name, o->receiver->velocity);
         return -1;
     }
+    {
+        /* the core's options together (--vehicle with --strategy, ...), refused before anything opens */
+        static oa_app_config_t probe;
+        char err[256];
+        if (oa_run_core_config(&o->core, &probe, err, sizeof err) != OA_RUN_OK) {
+            fprintf(stderr, "oneaxis run: %s\nusage: %s\n", err, run_usage);
+            return -1;
+        }
+    }
     if (o->print_config) {
         print_config(o, stdout);
         return 1;
@@ -520,6 +529,21 @@ static size_t record_preamble(void *vctx, char *buf, size_t cap, uint64_t first_
             return 0;
         }
         memcpy(buf + hlen, line, m);
+    }
+    /* likewise a converter other than the image's (--adc-bits, the scale, --adc-offset-v) */
+    oa_accel_config_t img;
+    oa_accel_default_config(&img);
+    if (c->accel.adc_bits != img.adc_bits || c->accel.vref_uv != img.vref_uv || c->accel.zero_g_uv != img.zero_g_uv) {
+        static const char *const keys[3] = {"adc_bits", "adc_vref_uv", "adc_zero_g_uv"};
+        const long values[3] = {(long)c->accel.adc_bits, (long)c->accel.vref_uv, (long)c->accel.zero_g_uv};
+        for (int i = 0; i < 3; i++) {
+            size_t k = oa_log_meta(line, 0, "%s %ld", keys[i], values[i]);
+            if (k == 0 || k > cap - hlen - m) {
+                return 0;
+            }
+            memcpy(buf + hlen + m, line, k);
+            m += k;
+        }
     }
     size_t n = oa_log_meta(line, first_t_us < t_us ? first_t_us : t_us, "source oneaxis-run");
     if (n == 0 || n > cap - hlen - m) {
