@@ -14,6 +14,7 @@
 
 #include "oa_align.h"
 #include "oa_dr.h"
+#include "oa_input.h"
 #include "oa_nav.h"
 #include "oa_nmea.h"
 #include "oa_record.h"
@@ -702,9 +703,9 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     c.errcap = errcap;
     res->asf_est_from_s = -1.0;
     {
-        oa_nmea_config_t ncfg;
-        oa_nmea_default_config(&ncfg);
-        (void)oa_nmea_init(&c.nmea, &ncfg);
+        /* the replay's own look at the sentences: the core's parser, set up as the core does */
+        const oa_input_t chain = {NULL, NULL, 0, &c.nmea, NULL};
+        (void)oa_input_init(&chain, NULL, NULL, NULL, 0); /* the defaults: nothing to refuse */
     }
     oa_replay_sink_t sink = {&c, sink_adc, sink_uart, sink_poll, observe, sink_pps, before_record};
     oa_replay_config_t rcfg;
@@ -792,38 +793,35 @@ out:
     return rc;
 }
 
+/* The replay of a log just opened (open_rc: its open's result): the run, or the open's error
+ * with empty results. Closes the log either way. */
+static int run_opened(oa_replay_log_t *log, int open_rc, const oa_run_opts_t *o, oa_run_result_t *res, oa_fom_t *fom,
+                      char *err, size_t errcap)
+{
+    int rc = OA_RUN_LOG_ERROR;
+    if (open_rc != 0) {
+        snprintf(err, errcap, "%s", log->error);
+        if (fom != NULL) {
+            oa_fom_init(fom, 10.0);
+        }
+        memset(res, 0, sizeof *res);
+    } else {
+        rc = run(log, o, res, fom, err, errcap);
+    }
+    oa_replay_log_close(log);
+    return rc;
+}
+
 int oa_run_replay_file(const char *path, const oa_run_opts_t *o, oa_run_result_t *res, oa_fom_t *fom, char *err,
                        size_t errcap)
 {
     oa_replay_log_t log;
-    if (oa_replay_log_open(&log, path, o->lenient) != 0) {
-        snprintf(err, errcap, "%s", log.error);
-        if (fom != NULL) {
-            oa_fom_init(fom, 10.0);
-        }
-        oa_replay_log_close(&log);
-        memset(res, 0, sizeof *res);
-        return OA_RUN_LOG_ERROR;
-    }
-    int rc = run(&log, o, res, fom, err, errcap);
-    oa_replay_log_close(&log);
-    return rc;
+    return run_opened(&log, oa_replay_log_open(&log, path, o->lenient), o, res, fom, err, errcap);
 }
 
 int oa_run_replay_mem(const char *name, const char *data, size_t len, const oa_run_opts_t *o, oa_run_result_t *res,
                       oa_fom_t *fom, char *err, size_t errcap)
 {
     oa_replay_log_t log;
-    if (oa_replay_log_open_mem(&log, name, data, len, o->lenient) != 0) {
-        snprintf(err, errcap, "%s", log.error);
-        if (fom != NULL) {
-            oa_fom_init(fom, 10.0);
-        }
-        oa_replay_log_close(&log);
-        memset(res, 0, sizeof *res);
-        return OA_RUN_LOG_ERROR;
-    }
-    int rc = run(&log, o, res, fom, err, errcap);
-    oa_replay_log_close(&log);
-    return rc;
+    return run_opened(&log, oa_replay_log_open_mem(&log, name, data, len, o->lenient), o, res, fom, err, errcap);
 }
