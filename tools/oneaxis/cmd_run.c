@@ -22,6 +22,7 @@
 #include <time.h>
 
 #include "lib_args.h"
+#include "lib_log.h"
 #include "lib_opts.h"
 #include "lib_replay.h"
 #include "oa_checksum.h"
@@ -518,29 +519,38 @@ static size_t record_preamble(void *vctx, char *buf, size_t cap, uint64_t first_
     uint64_t t_us = (uint64_t)c->samples * c->rec.sample_period_us;
     /* a receiver latency other than the image's (--receiver, --latency-s) goes into every file
      * at time 0, where the replay takes it as the board's configuration (docs/log-format.md),
-     * so a record replays with the latency it ran with; the default adds nothing */
-    int m = 0;
+     * so a record replays with the latency it ran with; the default adds nothing. Both lines
+     * from the one log writer (lib_log). */
+    char line[OA_LOG_LINE_MAX];
+    size_t m = 0;
     if (c->latency_ms != OA_GPS_LATENCY_MS) {
-        m = snprintf(buf + hlen, cap - hlen, "0 M gps_latency_ms %u\n", (unsigned)c->latency_ms);
-        if (m < 0 || (size_t)m >= cap - hlen) {
+        m = oa_log_meta(line, 0, "gps_latency_ms %u", (unsigned)c->latency_ms);
+        if (m == 0 || m > cap - hlen) {
             return 0;
         }
+        memcpy(buf + hlen, line, m);
     }
     /* likewise a converter other than the image's (--adc-bits, the scale, --adc-offset-v) */
     oa_accel_config_t img;
     oa_accel_default_config(&img);
     if (c->accel.adc_bits != img.adc_bits || c->accel.vref_uv != img.vref_uv || c->accel.zero_g_uv != img.zero_g_uv) {
-        int k = snprintf(buf + hlen + (size_t)m, cap - hlen - (size_t)m,
-                         "0 M adc_bits %u\n0 M adc_vref_uv %ld\n0 M adc_zero_g_uv %ld\n", (unsigned)c->accel.adc_bits,
-                         (long)c->accel.vref_uv, (long)c->accel.zero_g_uv);
-        if (k < 0 || (size_t)k >= cap - hlen - (size_t)m) {
-            return 0;
+        static const char *const keys[3] = {"adc_bits", "adc_vref_uv", "adc_zero_g_uv"};
+        const long values[3] = {(long)c->accel.adc_bits, (long)c->accel.vref_uv, (long)c->accel.zero_g_uv};
+        for (int i = 0; i < 3; i++) {
+            size_t k = oa_log_meta(line, 0, "%s %ld", keys[i], values[i]);
+            if (k == 0 || k > cap - hlen - m) {
+                return 0;
+            }
+            memcpy(buf + hlen + m, line, k);
+            m += k;
         }
-        m += k;
     }
-    int n = snprintf(buf + hlen + (size_t)m, cap - hlen - (size_t)m, "%llu M source oneaxis-run\n",
-                     (unsigned long long)(first_t_us < t_us ? first_t_us : t_us));
-    return n > 0 && (size_t)n < cap - hlen - (size_t)m ? hlen + (size_t)m + (size_t)n : hlen + (size_t)m;
+    size_t n = oa_log_meta(line, first_t_us < t_us ? first_t_us : t_us, "source oneaxis-run");
+    if (n == 0 || n > cap - hlen - m) {
+        return hlen + m;
+    }
+    memcpy(buf + hlen + m, line, n);
+    return hlen + m + n;
 }
 
 static void record_adc(run_ctx_t *c, uint32_t index, uint16_t code)
@@ -1017,7 +1027,9 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
     }
     oa_app_t *app = calloc(1, sizeof *app);
     if (app == NULL || oa_app_init(app, &cfg) != OA_OK) {
-        fprintf(stderr, "oneaxis run: the core refused its configuration\n");
+        fprintf(stderr, "oneaxis run: the core refused its configuration%s%s\n",
+                app != NULL && app->init_refused != NULL ? ": " : "",
+                app != NULL && app->init_refused != NULL ? app->init_refused : "");
         free(app);
         return 1;
     }
