@@ -8,14 +8,26 @@ set(ONEAXIS_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared CACHE PATH "The shared/ fol
 set(ONEAXIS_SHARED_DATA ${ONEAXIS_SHARED_DIR}/data)
 
 file(GLOB ONEAXIS_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c)
+# `cmake --build ... --target unit_tests` builds these and nothing else (the host-board preset).
+add_custom_target(unit_tests)
 foreach(src ${ONEAXIS_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
+  add_dependencies(unit_tests ${name})
   target_link_libraries(${name} PRIVATE oa_app PkgConfig::CMOCKA m)
   target_compile_options(${name} PRIVATE -Wall -Wextra -Werror)
   add_test(NAME unit.${name} COMMAND ${name})
   set_tests_properties(unit.${name} PROPERTIES LABELS unit)
 endforeach()
+
+# The same unit tests built with the STM32 board's options header (the host-board preset: only
+# the unit_tests target is built, in build/host-board), so they run with the image's sizes and
+# features. Not in the host-board tree itself (it would run itself).
+if(NOT ONEAXIS_OPTIONS_HEADER)
+  add_test(NAME unit.host_board
+    COMMAND sh -c "cd '${CMAKE_SOURCE_DIR}' && log='${CMAKE_BINARY_DIR}/host-board.log' && { cmake --preset host-board && cmake --build --preset host-board -j2 && ctest --preset host-board; } > \"$log\" 2>&1 && tail -3 \"$log\" || { tail -60 \"$log\"; exit 1; }")
+  set_tests_properties(unit.host_board PROPERTIES LABELS board TIMEOUT 900 PROCESSORS 2)
+endif()
 
 file(GLOB ONEAXIS_TEST_SUITES CONFIGURE_DEPENDS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${ONEAXIS_TEST_SUITES})

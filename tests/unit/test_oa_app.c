@@ -167,7 +167,7 @@ static void test_constant_speed_learns_bias(void **state)
 static void test_bad_input_is_counted_and_nothing_lost(void **state)
 {
     (void)state;
-    init_app(OA_STRATEGY_RLS);
+    init_app(OA_WITH_RLS ? OA_STRATEGY_RLS : OA_STRATEGY_WINDOW); /* RLS: built out on the board */
     uint32_t index = 0;
     feed_epoch(100, 500);
     feed_sample(2048, index++);
@@ -246,18 +246,38 @@ static void test_invalid_config(void **state)
         case 0: cfg.gyro.nrad_per_lsb = 0; break;
         case 1: cfg.latency_est = 3; break;
         case 2: cfg.asf_est = 3; break;
+#if OA_WITH_LATENCY_EST
         case 3: cfg.latency.epochs = 1; break;
+#else
+        case 3: cfg.latency_est = 1; break; /* built out (the board's options): refused */
+#endif
+#if OA_WITH_DR
         case 4: cfg.dr.fix_sigma_m = 0; break;
+#else
+        case 4: cfg.dr_output = 1; break; /* built out (the board's options): refused */
+#endif
+#if OA_WITH_ASF_EST
         case 5: cfg.asf.gate_sigmas = 0; break;
+#else
+        case 5: cfg.asf_est = 1; break; /* built out (the board's options): refused */
+#endif
         case 6: cfg.line.max_len = 5; break;
         case 7: cfg.nmea.max_digits = 0; break;
         case 8: cfg.align.latency_ms = 60001; break;
         case 9: cfg.accel.adc_bits = 7; break;
+#if OA_WITH_RLS
         case 10: cfg.nav.rls_jump_sigmas = 21; break;
+#else
+        case 10: cfg.nav.strategy = OA_STRATEGY_RLS; break; /* built out (the board): refused */
+#endif
         case 11: cfg.grade.smoothing_shift = 7; break;
         case 12: cfg.sentence.rate_hz = 0; break;
         case 13: cfg.can.j1939_priority = 8; break;
+#if OA_WITH_RLS
         case 14: cfg.nav.rls_accel_noise_mps2 = -1; break;
+#else
+        case 14: cfg.nav.gate_sigmas = 21; break;
+#endif
         default: cfg.nav.sample_rate_hz = 0; break;
         }
         assert_int_equal(oa_app_init(&app, &cfg), OA_ERR_INVAL);
@@ -344,6 +364,7 @@ static void test_gyro_deadband(void **state)
  * one $INGGA (quality 6, the fix's 8 satellites and 12.0 m) and one $INGST a second, the
  * position advancing along the course (also in the first seconds, before an epoch was used:
  * that is coasting too). */
+#if OA_WITH_DR /* built out on the STM32 board (test_oa_app_led checks the refusal) */
 static void test_dead_reckoned_position_out(void **state)
 {
     (void)state;
@@ -396,6 +417,7 @@ static void test_dead_reckoned_position_out(void **state)
     /* 8 m/s north for 2 s or more past the fix at 59.000 min: beyond 59.008 */
     assert_true(last_north_min > 59.008);
 }
+#endif
 
 int main(void)
 {
@@ -408,7 +430,9 @@ int main(void)
         cmocka_unit_test(test_invalid_config),
         cmocka_unit_test(test_gyro_pitch),
         cmocka_unit_test(test_gyro_deadband),
+#if OA_WITH_DR
         cmocka_unit_test(test_dead_reckoned_position_out),
+#endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -22,6 +22,7 @@
 
 static oa_app_t app;
 
+#if OA_WITH_ASF_EST
 /* GGA + PGRMV of one second, the speed all north (PGRMV is m/s with 2 decimals). */
 static void feed_epoch(uint32_t second, double speed_mps)
 {
@@ -112,13 +113,34 @@ static void test_mode_out_of_range(void **state)
     cfg.asf.memory_epochs = 1; /* the estimator's own config is checked through the app */
     assert_int_equal(oa_app_init(&app, &cfg), OA_ERR_INVAL);
 }
+#else
+/* Built without the estimator (OA_WITH_ASF_EST 0, the STM32 board's options; the host-board
+ * preset runs this): the default (off) starts, every other mode is refused. */
+static void test_built_out_refuses_every_mode(void **state)
+{
+    (void)state;
+    oa_app_config_t cfg;
+    oa_app_default_config(&cfg);
+    assert_int_equal(cfg.asf_est, 0);
+    assert_int_equal(oa_app_init(&app, &cfg), OA_OK);
+    for (uint8_t mode = 1; mode <= 3; mode++) {
+        oa_app_default_config(&cfg);
+        cfg.asf_est = mode;
+        assert_int_equal(oa_app_init(&app, &cfg), OA_ERR_INVAL);
+    }
+}
+#endif
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+#if OA_WITH_ASF_EST
         cmocka_unit_test(test_off_is_idle),
         cmocka_unit_test(test_report_and_use_estimate_the_same_k),
         cmocka_unit_test(test_mode_out_of_range),
+#else
+        cmocka_unit_test(test_built_out_refuses_every_mode),
+#endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -59,7 +59,13 @@ static void test_led_shows_the_state(void **state)
     cfg.hal.set_led = cap_led;
     cfg.hal.on_solution = cap_solution;
     cfg.hal.serial_write = cap_serial;
+#if OA_WITH_DR
     cfg.dr_output = 2;
+#else
+    cfg.dr_output = 2; /* built without the dead reckoner (the board's options): refused */
+    assert_int_equal(oa_app_init(&app, &cfg), OA_ERR_INVAL);
+    cfg.dr_output = 0;
+#endif
     assert_int_equal(oa_app_init(&app, &cfg), OA_OK);
     oa_app_start(&app);
     for (uint32_t i = 0; i < SAMPLES; i++) {
@@ -92,9 +98,11 @@ static void test_led_shows_the_state(void **state)
     assert_int_equal(led[SAMPLES - 1], 1); /* aided again at the end */
     /* called only on changes: far fewer calls than samples */
     assert_true(led_calls < 40u);
+#if OA_WITH_DR
     /* dr_output 2: the position was reckoned, nothing of it printed */
     assert_true(app.dr.have_fix);
     assert_true(app.dr.fixes > 10u);
+#endif
     assert_null(strstr(serial, "$INGGA"));
     assert_null(strstr(serial, "$INGST"));
 }

@@ -158,7 +158,9 @@ static void test_edges_of_q_ranges(void **state)
         assert_int_equal(res.bias_rate_mps3, 2 * RATE * 999);
         /* N of the first step passes 2^126 / adj here: the scaled steps still converge */
         assert_true(res.converged);
+#if OA_LS_EPOCHS_MAX >= 61 /* the host's 60 s ring; the board's 11 epochs solve in fewer steps */
         assert_true(res.iterations > 2);
+#endif
     }
 }
 

@@ -117,13 +117,21 @@ static void test_init_rejects_bad_config(void **state)
     bad = good;
     bad.bias_rate_state = 2;
     assert_int_equal(oa_nav_init(&nav, &bad), OA_ERR_INVAL);
+#if OA_WITH_RLS /* built out (the board): its settings are not read, the strategy is refused */
     bad = good;
     bad.rls_lambda = OA_Q32_ONE * 2;
     assert_int_equal(oa_nav_init(&nav, &bad), OA_ERR_INVAL);
+#else
+    bad = good;
+    bad.strategy = OA_STRATEGY_RLS;
+    assert_int_equal(oa_nav_init(&nav, &bad), OA_ERR_INVAL);
+#endif
+#if OA_LS_WINDOW_MAX_S * 100 > OA_LS_SPAN_MAX_TICKS /* not on the board: 10 s at 100 Hz fits */
     bad = good;
     bad.sample_rate_hz = 100; /* 60 s at 100 Hz spans 6000 ticks: past the LS bound */
     bad.window_s = OA_LS_WINDOW_MAX_S;
     assert_int_equal(oa_nav_init(&nav, &bad), OA_ERR_INVAL);
+#endif
     bad = good;
     bad.window_s = OA_LS_WINDOW_MAX_S;
     assert_int_equal(oa_nav_init(&nav, &bad), OA_OK);
@@ -295,6 +303,7 @@ static void test_limit_relearn_reestimates(void **state)
     assert_true(fabs(q32d(sol.speed_mps) - 20.0) < 1e-3);
 }
 
+#if OA_WITH_RLS /* built out on the STM32 board (test_oa_rls checks the refusal) */
 static void test_rls_converges(void **state)
 {
     (void)state;
@@ -309,6 +318,7 @@ static void test_rls_converges(void **state)
     assert_false(sol.status & OA_STATUS_COV_REINIT);
     assert_true(sol.speed_sigma_mps > 0 && sol.speed_sigma_mps < mm(50));
 }
+#endif
 
 static void test_three_state_window_learns_rate(void **state)
 {
@@ -614,7 +624,9 @@ int main(void)
         cmocka_unit_test(test_limit_resets_only_beyond_the_limit),
         cmocka_unit_test(test_limit_nudge_moves_bias),
         cmocka_unit_test(test_limit_relearn_reestimates),
+#if OA_WITH_RLS
         cmocka_unit_test(test_rls_converges),
+#endif
         cmocka_unit_test(test_three_state_window_learns_rate),
         cmocka_unit_test(test_sliding_window_solves_every_epoch),
         cmocka_unit_test(test_saturation_is_flagged_until_cleared),

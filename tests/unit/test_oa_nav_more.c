@@ -87,6 +87,7 @@ static void test_coasting_two_epochs_after_the_last(void **state)
     assert_true(status_now() & OA_STATUS_GPS_VALID);
 }
 
+#if OA_WITH_RLS /* built out on the STM32 board (test_oa_rls checks the refusal) */
 static void test_rls_saturation_reinitialises_covariance(void **state)
 {
     (void)state;
@@ -105,6 +106,7 @@ static void test_rls_saturation_reinitialises_covariance(void **state)
     oa_nav_clear_flags(&nav);
     assert_false(status_now() & (OA_STATUS_COV_REINIT | OA_STATUS_SATURATED));
 }
+#endif
 
 static void test_speed_saturation_is_flagged(void **state)
 {
@@ -127,7 +129,9 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bias_unconverged_until_first_window),
         cmocka_unit_test(test_coasting_two_epochs_after_the_last),
+#if OA_WITH_RLS
         cmocka_unit_test(test_rls_saturation_reinitialises_covariance),
+#endif
         cmocka_unit_test(test_speed_saturation_is_flagged),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

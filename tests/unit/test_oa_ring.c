@@ -83,11 +83,13 @@ static void test_struct_elements(void **state)
     oa_ring_t ring;
     oa_ring_config_t cfg = {buf, sizeof(rec_t), OA_ADC_RING_SIZE};
     assert_int_equal(oa_ring_init(&ring, &cfg), OA_OK);
-    for (uint32_t i = 0; i < 20; i++) {
+    /* 20 records, or a full ring where it is smaller (the board's 8) */
+    const uint32_t n = OA_ADC_RING_SIZE < 20u ? OA_ADC_RING_SIZE : 20u;
+    for (uint32_t i = 0; i < n; i++) {
         rec_t r = {(uint16_t)(1000 + i), i};
         assert_int_equal(oa_ring_push(&ring, &r), OA_OK);
     }
-    for (uint32_t i = 0; i < 20; i++) {
+    for (uint32_t i = 0; i < n; i++) {
         rec_t r;
         assert_int_equal(oa_ring_pop(&ring, &r), OA_OK);
         assert_int_equal(r.code, 1000 + i);

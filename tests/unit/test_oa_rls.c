@@ -11,11 +11,13 @@
 #include <math.h>
 #include <cmocka.h>
 
+#include "oa_nav.h"
 #include "oa_rls.h"
 
 #define RATE 10
 #define Q32 4294967296.0
 
+#if OA_WITH_RLS
 static double q32d(oa_q32_t v)
 {
     return (double)v / Q32;
@@ -348,9 +350,25 @@ static void test_bias_jump_detection(void **state)
     assert_int_equal(oa_rls_init(&rls, &bad), OA_OK); /* the edges themselves are fine */
 }
 
+#else
+/* Built without RLS (OA_WITH_RLS 0, the STM32 board's options; the host-board preset runs
+ * this): the navigator refuses the strategy, and takes the others. */
+static void test_built_out_strategy_refused(void **state)
+{
+    (void)state;
+    oa_nav_config_t cfg;
+    static oa_nav_t nav;
+    oa_nav_default_config(&cfg);
+    assert_int_equal(oa_nav_init(&nav, &cfg), OA_OK);
+    cfg.strategy = OA_STRATEGY_RLS;
+    assert_int_equal(oa_nav_init(&nav, &cfg), OA_ERR_INVAL);
+}
+#endif
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+#if OA_WITH_RLS
         cmocka_unit_test(test_default_config_and_init),
         cmocka_unit_test(test_first_epoch_and_order),
         cmocka_unit_test(test_ten_hours_stays_positive_definite),
@@ -359,6 +377,9 @@ int main(void)
         cmocka_unit_test(test_edges_of_q_ranges),
         cmocka_unit_test(test_process_noise_is_a_kalman_filter),
         cmocka_unit_test(test_bias_jump_detection),
+#else
+        cmocka_unit_test(test_built_out_strategy_refused),
+#endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

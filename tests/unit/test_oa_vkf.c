@@ -439,18 +439,20 @@ static void test_sigma_getters_match_p(void **state)
         assert_sigma_of(oa_vkf_cov(&vkf, 1, 1), oa_vkf_bias_sigma(&vkf));
         assert_sigma_of(oa_vkf_cov(&vkf, 2, 2), oa_vkf_scale_sigma(&vkf));
     }
-    /* the getters on hand-set P (the stored upper triangle: P00 p[0], P11 p[5], P22 p[9]): zero
-     * and negative give 0, the largest gives 181 m/s */
+    /* the getters on hand-set P (the stored upper triangle, row by row: P00 p[0], P11 p[5],
+     * P22 p[9] with the pitch states, p[3] and p[5] without): zero and negative give 0, the
+     * largest gives 181 m/s */
+#define P_DIAG(i) ((i) * OA_VKF_STORED - (i) * ((i) - 1) / 2)
     vkf.p[0] = 0;
     assert_int_equal(oa_vkf_speed_sigma(&vkf), 0);
     vkf.p[0] = -5;
     assert_int_equal(oa_vkf_speed_sigma(&vkf), 0);
-    vkf.p[5] = INT64_MAX;
+    vkf.p[P_DIAG(1)] = INT64_MAX;
     assert_sigma_of(oa_vkf_cov(&vkf, 1, 1), oa_vkf_bias_sigma(&vkf));
     assert_true(fabs(q32d(oa_vkf_bias_sigma(&vkf)) - 181.02) < 0.01);
-    vkf.p[9] = ((int64_t)1 << 47) - 1;
+    vkf.p[P_DIAG(2)] = ((int64_t)1 << 47) - 1;
     assert_sigma_of(oa_vkf_cov(&vkf, 2, 2), oa_vkf_scale_sigma(&vkf));
-    vkf.p[9] = (int64_t)1 << 47;
+    vkf.p[P_DIAG(2)] = (int64_t)1 << 47;
     assert_sigma_of(oa_vkf_cov(&vkf, 2, 2), oa_vkf_scale_sigma(&vkf));
 }
 
@@ -462,6 +464,7 @@ static void test_sigma_getters_match_p(void **state)
  * keep the speed within 3 sigma through 30 s outages. */
 #define W_TRUE 0.002 /* rad/s, 0.11 deg/s: a MEMS gyro's bias */
 #define PI_D 3.14159265358979323846
+#if OA_WITH_VKF_PITCH
 static double road_pitch_rad(double t_s)
 {
     return 0.05 * sin(2.0 * PI_D * t_s / 100.0);
@@ -563,6 +566,22 @@ static void test_pitch_config_checked(void **state)
     assert_int_equal(oa_vkf_init(&vkf, &cfg), OA_OK);
     assert_true(oa_vkf_pitch_sigma(&vkf) > 0);
 }
+#else
+/* Built without the pitch states (OA_WITH_VKF_PITCH 0, the STM32 board's options; the
+ * host-board preset runs this): pitch_on is refused, the 3-state filter still runs. */
+static void test_pitch_built_out_is_refused(void **state)
+{
+    (void)state;
+    oa_vkf_config_t cfg;
+    oa_vkf_t vkf;
+    oa_vkf_default_config(&cfg);
+    assert_int_equal(cfg.pitch_on, 0);
+    assert_int_equal(oa_vkf_init(&vkf, &cfg), OA_OK);
+    assert_int_equal(OA_VKF_STORED, 3);
+    cfg.pitch_on = 1;
+    assert_int_equal(oa_vkf_init(&vkf, &cfg), OA_ERR_INVAL);
+}
+#endif
 
 int main(void)
 {
@@ -575,8 +594,12 @@ int main(void)
         cmocka_unit_test(test_cov_positive_over_ten_hours_and_outages),
         cmocka_unit_test(test_saturation_reinitialises),
         cmocka_unit_test(test_sigma_getters_match_p),
+#if OA_WITH_VKF_PITCH
         cmocka_unit_test(test_pitch_states_learn_gyro_bias_and_coast),
         cmocka_unit_test(test_pitch_config_checked),
+#else
+        cmocka_unit_test(test_pitch_built_out_is_refused),
+#endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
