@@ -66,11 +66,11 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
         return;
     }
 #if OA_WITH_LATENCY_EST
-    if (app->cfg.latency_est != 0u) {
+    if (app->cfg.latency_est != OA_LATENCY_EST_OFF) {
         bool done = false;
         (void)oa_latency_epoch(&app->latency, &app->nav, obs->receive_tick, obs->speed_mps);
         uint8_t ticks = oa_latency_ticks(&app->latency, &done);
-        if (done && app->cfg.latency_est == 2u && app->latency_applied == 0u) {
+        if (done && app->cfg.latency_est == OA_LATENCY_EST_USE && app->latency_applied == 0u) {
             oa_align_set_latency_ticks(&app->align, ticks); /* from the next epoch on */
             app->latency_applied = 1;
         }
@@ -79,7 +79,7 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
     oa_q32_t speed_mps = obs->speed_mps;
     /* the thesis' gyro path replaces the GPS grade; the vehicle filter keeps it while GPS is up */
     const bool grade_on = OA_WITH_GRADE && app->cfg.grade.source != OA_GRADE_OFF &&
-                          (app->cfg.gyro_pitch == 0u || app->cfg.nav.strategy == OA_STRATEGY_VEHICLE);
+                          (app->cfg.gyro_pitch == OA_GYRO_OFF || app->cfg.nav.strategy == OA_STRATEGY_VEHICLE);
     if (grade_on) {
         speed_mps = oa_grade_speed_3d(&app->grade, obs, &app->grade.flags);
     }
@@ -93,7 +93,7 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
         return;
     }
 #if OA_WITH_ASF_EST
-    if (app->cfg.asf_est != 0u) {
+    if (app->cfg.asf_est != OA_ASF_EST_OFF) {
         (void)oa_asf_epoch(&app->asf, obs->obs_tick, speed_mps); /* refusals are counted in it */
     }
 #endif
@@ -254,7 +254,7 @@ static void dr_step(oa_app_t *app, uint32_t tick)
             app->dr_satellites = obs->satellites;
         }
     }
-    if (oa_dr_update(&app->dr, sol->distance_m, sol->distance_sigma_m) != OA_OK || app->cfg.dr_output != 1u ||
+    if (oa_dr_update(&app->dr, sol->distance_m, sol->distance_sigma_m) != OA_OK || app->cfg.dr_output != OA_DR_OUTPUT_NMEA ||
         app->cfg.serial_enabled == 0u || (sol->status & OA_STATUS_COASTING) == 0u ||
         tick % app->cfg.nav.sample_rate_hz != 0u) {
         return;
@@ -412,7 +412,7 @@ static void gyro_step(oa_app_t *app, uint32_t index)
             have = true;
         }
     }
-    if (app->cfg.gyro_pitch == 0u) {
+    if (app->cfg.gyro_pitch == OA_GYRO_OFF) {
         return; /* records drained so the ring never overruns, nothing else */
     }
     if (!have) {
@@ -438,10 +438,10 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
 {
     uint32_t tick = app->counters.samples;
 #if OA_WITH_ASF_EST
-    if (app->cfg.asf_est != 0u) {
+    if (app->cfg.asf_est != OA_ASF_EST_OFF) {
         /* the estimator sums the raw sample, so its own correction never feeds back */
         oa_asf_sample(&app->asf, accel_mps2);
-        if (app->cfg.asf_est == 2u) {
+        if (app->cfg.asf_est == OA_ASF_EST_USE) {
             accel_mps2 = oa_asf_correct(&app->asf, accel_mps2, &app->asf.flags);
         }
     }
@@ -491,7 +491,7 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
         led_step(app, tick);
     }
 #if OA_WITH_DR
-    if (app->cfg.dr_output != 0u) {
+    if (app->cfg.dr_output != OA_DR_OUTPUT_OFF) {
         dr_step(app, tick);
     }
 #endif
@@ -584,18 +584,18 @@ void oa_app_default_config(oa_app_config_t *cfg)
     oa_latency_default_config(&cfg->latency);
     oa_dr_default_config(&cfg->dr);
 
-    cfg->latency_est = 0;
-    cfg->asf_est = 0;
+    cfg->latency_est = OA_LATENCY_EST_OFF;
+    cfg->asf_est = OA_ASF_EST_OFF;
 #if OA_WITH_ASF_EST
     oa_asf_default_config(&cfg->asf);
 #endif
-    cfg->gyro_pitch = 0;
+    cfg->gyro_pitch = OA_GYRO_OFF;
     cfg->gyro_deadband_rad_s = 0;
     cfg->serial_enabled = 1;
     cfg->can_enabled = 1;
     cfg->record_raw = 0;
     cfg->receiver_setup = 1;
-    cfg->dr_output = 0;
+    cfg->dr_output = OA_DR_OUTPUT_OFF;
     oa_app_vehicle_config(cfg, (OA_WITH_VKF && OA_WITH_GRADE) ? OA_VEHICLE_CAR : OA_VEHICLE_THESIS);
 }
 
@@ -604,7 +604,7 @@ void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle)
     uint32_t flags = 0;
     oa_nav_config_t thesis;
     oa_nav_default_config(&thesis);
-    cfg->vehicle = (uint8_t)vehicle;
+    cfg->vehicle = vehicle;
     cfg->nav.strategy = thesis.strategy;
     cfg->nav.accel_noise_mps2 = thesis.accel_noise_mps2;
     cfg->grade.source = OA_GRADE_OFF;
@@ -660,7 +660,8 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
         return err;
     }
     /* asf_est: 0..2, only 0 where the estimator is compiled out (OA_WITH_ASF_EST 0) */
-    if (cfg->latency_est > 2u || cfg->asf_est > (OA_WITH_ASF_EST ? 2u : 0u)) {
+    if ((unsigned)cfg->latency_est > (unsigned)OA_LATENCY_EST_USE ||
+        (unsigned)cfg->asf_est > (unsigned)(OA_WITH_ASF_EST ? OA_ASF_EST_USE : OA_ASF_EST_OFF)) {
         return OA_ERR_INVAL;
     }
 #if OA_WITH_LATENCY_EST
@@ -668,7 +669,7 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
         return err;
     }
 #else
-    if (cfg->latency_est != 0u) {
+    if (cfg->latency_est != OA_LATENCY_EST_OFF) {
         return OA_ERR_INVAL; /* built without the latency estimator (OA_WITH_LATENCY_EST 0) */
     }
 #endif
@@ -677,7 +678,7 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
         return err;
     }
 #else
-    if (cfg->dr_output != 0u) {
+    if (cfg->dr_output != OA_DR_OUTPUT_OFF) {
         return OA_ERR_INVAL; /* built without the dead reckoner (OA_WITH_DR 0) */
     }
 #endif
@@ -691,7 +692,7 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
 
 #if OA_WITH_VKF
     /* the vehicle filter with a gyro estimates its pitch and the gyro's bias (oa_vkf.h) */
-    if (cfg->nav.strategy == OA_STRATEGY_VEHICLE && cfg->gyro_pitch != 0u) {
+    if (cfg->nav.strategy == OA_STRATEGY_VEHICLE && cfg->gyro_pitch != OA_GYRO_OFF) {
         if (!OA_WITH_VKF_PITCH) {
             return OA_ERR_INVAL; /* built without the pitch states (OA_WITH_VKF_PITCH 0) */
         }

@@ -91,6 +91,34 @@ typedef enum {
     OA_VEHICLE_THESIS
 } oa_vehicle_t;
 
+/* The modes of the app's optional estimators and outputs (oa_app_config_t). The numbers are
+ * the ones the fields had as plain 0/1/2 (a log, a test or a script may still hold them). Plain
+ * on/off switches stay uint8_t 0/1: a bool would turn a bad 2 into true, hiding it from
+ * oa_app_init's range check. */
+typedef enum {
+    OA_LATENCY_EST_OFF = 0,    /* the GPS latency is not estimated (default) */
+    OA_LATENCY_EST_REPORT = 1, /* estimated (oa_latency) and reported */
+    OA_LATENCY_EST_USE = 2     /* and, once frozen, used for the epochs after */
+} oa_latency_est_t;
+
+typedef enum {
+    OA_ASF_EST_OFF = 0,    /* the scale-factor error is not estimated (default) */
+    OA_ASF_EST_REPORT = 1, /* k estimated (oa_asf) and reported */
+    OA_ASF_EST_USE = 2     /* and every sample corrected (oa_asf_correct) once k is reportable */
+} oa_asf_est_t;
+
+typedef enum {
+    OA_GYRO_OFF = 0,  /* the gyro's records are drained and not used (default) */
+    OA_GYRO_PITCH = 1 /* its pitch integrated, g sin(pitch) taken out of every sample */
+} oa_gyro_mode_t;
+
+typedef enum {
+    OA_DR_OUTPUT_OFF = 0,   /* no dead reckoning (default) */
+    OA_DR_OUTPUT_NMEA = 1,  /* coasting, $INGGA (quality 6) and $INGST once a second on serial_write */
+    OA_DR_OUTPUT_SILENT = 2 /* the dead reckoner runs (app->dr) and prints nothing: a host formats
+                             * the position itself (oneaxis run --gps-pty) */
+} oa_dr_output_t;
+
 /* Everything configurable at run time, with defaults from oa_app_default_config. */
 typedef struct {
     oa_app_hal_t hal;
@@ -107,31 +135,26 @@ typedef struct {
     oa_gyro_config_t gyro;      /* the pitch-rate gyro part */
     oa_latency_config_t latency;
     oa_dr_config_t dr;          /* dead-reckoned position (used with dr_output) */
-    uint8_t latency_est;        /* 0: off; 1: estimate the GPS latency (oa_latency) and report it;
-                                 * 2: and, once frozen, use it for the epochs after (default 0) */
-    uint8_t asf_est;            /* 0: off; 1: estimate the scale-factor error k (oa_asf) and report
-                                 * it; 2: and correct every sample (oa_asf_correct) before
-                                 * the navigator once k is reportable (default 0; not with
-                                 * OA_WITH_ASF_EST 0: oa_app_init refuses 1 and 2) */
+    /* The enums in pairs and the 0/1 switches in fours: 8 bytes each, no padding added to the
+     * uint8_t fields they replaced. */
+    oa_latency_est_t latency_est; /* OA_LATENCY_EST_*; not OFF needs OA_WITH_LATENCY_EST */
+    oa_asf_est_t asf_est;       /* OA_ASF_EST_*; not OFF needs OA_WITH_ASF_EST (oa_app_init
+                                 * refuses REPORT and USE without it) */
 #if OA_WITH_ASF_EST
     oa_asf_config_t asf;        /* its settings (sample rate from nav) */
 #endif
-    uint8_t gyro_pitch;         /* 1: integrate the gyro's pitch and take g sin(pitch) out of
-                                 * every sample (replaces the GPS grade while on; default 0) */
+    oa_gyro_mode_t gyro_pitch;  /* OA_GYRO_PITCH: integrate the gyro's pitch and take g sin(pitch)
+                                 * out of every sample (replaces the GPS grade while on) */
+    oa_dr_output_t dr_output;   /* OA_DR_OUTPUT_*; not OFF needs OA_WITH_DR */
     oa_q32_t gyro_deadband_rad_s; /* rates within +-this integrate as zero, so the pitch does not
                                  * random-walk on the gyro's noise on a level road; 0: off (default) */
     oa_q32_t coast_grade_decay_ticks; /* vehicle: the grade term decays to level through an outage
                                  * with this time constant, in ticks (Q32; 0: held) */
-    uint8_t vehicle;            /* oa_vehicle_t: the profile last applied by oa_app_vehicle_config */
+    oa_vehicle_t vehicle;       /* the profile last applied by oa_app_vehicle_config */
     uint8_t serial_enabled;     /* 1: send the $POAX sentence (default 1) */
     uint8_t can_enabled;        /* 1: send CAN frames (default 1) */
     uint8_t record_raw;         /* 1: stream raw input records on serial_write (default 0) */
     uint8_t receiver_setup;     /* 1: oa_app_start sends the Garmin set-up sentences (default 1) */
-    uint8_t dr_output;          /* 1: while coasting, the dead-reckoned position once a second on
-                                 * serial_write as $INGGA (quality 6) and $INGST (its 1 sigma);
-                                 * 2: the dead reckoner runs (app->dr) and prints nothing, for a
-                                 * host that formats the position itself (oneaxis run --gps-pty);
-                                 * needs OA_WITH_DR (default 0) */
 } oa_app_config_t;
 
 /* What the app counted: input it refused and outputs that failed. Never reset. */

@@ -154,7 +154,7 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
         jd("outage_dr_vs_gps_sigma_at_max_m", r->dr_gps_sigma_at_max_m, 2);
         jd("outage_dr_vs_gps_within_2sigma", r->dr_gps_within_2sigma, 3);
     }
-    if (o->latency_est != 0) {
+    if (o->latency_est != OA_LATENCY_EST_OFF) {
         if (r->latency_est_s >= 0) {
             jd("latency_est_s", r->latency_est_s, 1);
             jb("latency_est_frozen", r->latency_est_done);
@@ -165,9 +165,9 @@ static void print_json(const char *path, const oa_run_opts_t *o, const oa_run_re
             fprintf(sum_out, ", \"latency_est_s\": null");
         }
     }
-    if (o->asf_est != 0) {
+    if (o->asf_est != OA_ASF_EST_OFF) {
         /* null until k is reportable (enough excited epochs, sigma small enough) */
-        js("asf_est_mode", o->asf_est == 2 ? "use" : "report");
+        js("asf_est_mode", o->asf_est == OA_ASF_EST_USE ? "use" : "report");
         jd("asf_assumed", r->asf_assumed, 4);
         jd("asf_est", r->asf_est, 4);          /* NaN: null */
         jd("asf_est_sigma", r->asf_est_sigma, 4);
@@ -273,7 +273,7 @@ static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_r
                    f->outage_v_err_rms_mps, f->outage_v_err_max_mps, f->outage_pos_err_max_m);
         }
     }
-    if (o->asf_est != 0) {
+    if (o->asf_est != OA_ASF_EST_OFF) {
         if (isnan(r->asf_est)) {
             fprintf(sum_out, "  %-28s not reportable (k %.4f; %u excited epochs, %u low excitation, %u bias jumps)\n",
                    "scale factor estimate", r->asf_est_k_last, r->asf_est_updates, r->asf_est_low_excitation,
@@ -282,7 +282,7 @@ static void print_table(const char *path, const oa_run_opts_t *o, const oa_run_r
             fprintf(sum_out, "  %-28s %.4f +- %.4f m/s^2/V (assumed %.4f; %u excited epochs, %u low excitation, %u bias "
                    "jumps%s)\n", "scale factor estimate", r->asf_est, r->asf_est_sigma, r->asf_assumed,
                    r->asf_est_updates, r->asf_est_low_excitation, r->asf_est_bias_jumps,
-                   o->asf_est == 2 ? "; used" : "");
+                   o->asf_est == OA_ASF_EST_USE ? "; used" : "");
         }
     }
     if (r->rejected_total > 0) {

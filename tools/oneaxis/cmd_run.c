@@ -681,11 +681,11 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
     cfg.hal.gps_write = run_gps_write;
     cfg.hal.can_send = c->have_can ? run_can_send : NULL;
     cfg.hal.set_led = c->have_led ? run_set_led : NULL;
-    cfg.dr_output = o->dead_reckon ? 1u : 0u;
+    cfg.dr_output = o->dead_reckon ? OA_DR_OUTPUT_NMEA : OA_DR_OUTPUT_OFF;
     if (c->have_gpspty) {
         cfg.hal.on_solution = run_on_solution;
         if (!o->dead_reckon) {
-            cfg.dr_output = 2u; /* the reckoner runs for $INRMC, the serial output stays as it was */
+            cfg.dr_output = OA_DR_OUTPUT_SILENT; /* the reckoner runs for $INRMC, the serial output stays as it was */
         }
     }
     oa_app_vehicle_config(&cfg, o->vehicle);

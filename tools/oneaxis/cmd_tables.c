@@ -49,14 +49,14 @@ typedef struct {
     int gyro;                          /* simulate --gyro and replay --gyro */
     int zupt;                          /* replay --zupt */
     double skip_s;                     /* 0: car-level/car-tilt not cut at the gear change; -1: cut (default) */
-    int latency_est;                   /* replay --latency-est: 0 off, 1 report, 2 use */
+    int latency_est;                   /* replay --latency-est: oa_latency_est_t */
     double lambda;                     /* replay --lambda, 0: the core's default */
     double gyro_deadband_dps;          /* replay --gyro-deadband, 0: off */
     int steps_only;                    /* simulate --bias-wander 0: the thesis' bias model (jumps, no drift) */
     double process_noise_mps2;         /* replay --process-noise, 0: plain RLS */
     int close_on_velocity;             /* replay --close-on-velocity */
     double asf_true;                   /* simulate --asf-true, 0: the nominal 3.92 */
-    int asf_est;                       /* replay --asf-est: 0 off, 1 report, 2 use */
+    int asf_est;                       /* replay --asf-est: oa_asf_est_t */
     double jump_sigmas;                /* replay --jump-sigmas, 0: off */
     int window_slide;                  /* replay --window-slide */
     double gps_accel_max_mps2;         /* replay --gps-accel-max, 0: the core's default (15 m/s^2) */
@@ -219,36 +219,36 @@ static const beyond_row_t beyond_rows[] = {
     YROW("hilly 310-370 out, window + gyro", "car-hilly", "window", 1, 310, 370),
     YROW("hilly 310-370 out, rls", "car-hilly", "rls", 0, 310, 370),
     YROW("hilly 310-370 out, rls + gyro", "car-hilly", "rls", 1, 310, 370),
-    LROW("car-level, assumed", "car-level", "window", 1),
-    LROW("car-level, estimate used", "car-level", "window", 2),
-    LROW("car-highway, assumed", "car-highway", "window", 1),
-    LROW("car-highway, estimate used", "car-highway", "window", 2),
-    LROW("ultralight, assumed", "ultralight", "window", 1),
-    LROW("ultralight, estimate used", "ultralight", "window", 2),
-    AROW("highway 3.72, window, nominal 3.92", "car-highway", "window", 3.72, 1),
-    AROW("highway 3.72, window, estimate used", "car-highway", "window", 3.72, 2),
-    AROW("highway 3.72, limit-relearn, nominal 3.92", "car-highway", "limit-relearn", 3.72, 1),
-    AROW("highway 3.72, limit-relearn, estimate used", "car-highway", "limit-relearn", 3.72, 2),
-    AROW("highway 3.92, window, nominal 3.92", "car-highway", "window", 3.92, 1),
-    AROW("highway 3.92, window, estimate used", "car-highway", "window", 3.92, 2),
-    AROW("highway 3.92, limit-relearn, nominal 3.92", "car-highway", "limit-relearn", 3.92, 1),
-    AROW("highway 3.92, limit-relearn, estimate used", "car-highway", "limit-relearn", 3.92, 2),
-    AROW("highway 4.12, window, nominal 3.92", "car-highway", "window", 4.12, 1),
-    AROW("highway 4.12, window, estimate used", "car-highway", "window", 4.12, 2),
-    AROW("highway 4.12, limit-relearn, nominal 3.92", "car-highway", "limit-relearn", 4.12, 1),
-    AROW("highway 4.12, limit-relearn, estimate used", "car-highway", "limit-relearn", 4.12, 2),
-    AROW("level 3.72, window, nominal 3.92", "car-level", "window", 3.72, 1),
-    AROW("level 3.72, window, estimate used", "car-level", "window", 3.72, 2),
-    AROW("level 3.72, open-loop, nominal 3.92", "car-level", "open-loop", 3.72, 1),
-    AROW("level 3.72, open-loop, estimate used", "car-level", "open-loop", 3.72, 2),
-    AROW("level 3.92, window, nominal 3.92", "car-level", "window", 3.92, 1),
-    AROW("level 3.92, window, estimate used", "car-level", "window", 3.92, 2),
-    AROW("level 3.92, open-loop, nominal 3.92", "car-level", "open-loop", 3.92, 1),
-    AROW("level 3.92, open-loop, estimate used", "car-level", "open-loop", 3.92, 2),
-    AROW("level 4.12, window, nominal 3.92", "car-level", "window", 4.12, 1),
-    AROW("level 4.12, window, estimate used", "car-level", "window", 4.12, 2),
-    AROW("level 4.12, open-loop, nominal 3.92", "car-level", "open-loop", 4.12, 1),
-    AROW("level 4.12, open-loop, estimate used", "car-level", "open-loop", 4.12, 2),
+    LROW("car-level, assumed", "car-level", "window", OA_LATENCY_EST_REPORT),
+    LROW("car-level, estimate used", "car-level", "window", OA_LATENCY_EST_USE),
+    LROW("car-highway, assumed", "car-highway", "window", OA_LATENCY_EST_REPORT),
+    LROW("car-highway, estimate used", "car-highway", "window", OA_LATENCY_EST_USE),
+    LROW("ultralight, assumed", "ultralight", "window", OA_LATENCY_EST_REPORT),
+    LROW("ultralight, estimate used", "ultralight", "window", OA_LATENCY_EST_USE),
+    AROW("highway 3.72, window, nominal 3.92", "car-highway", "window", 3.72, OA_ASF_EST_REPORT),
+    AROW("highway 3.72, window, estimate used", "car-highway", "window", 3.72, OA_ASF_EST_USE),
+    AROW("highway 3.72, limit-relearn, nominal 3.92", "car-highway", "limit-relearn", 3.72, OA_ASF_EST_REPORT),
+    AROW("highway 3.72, limit-relearn, estimate used", "car-highway", "limit-relearn", 3.72, OA_ASF_EST_USE),
+    AROW("highway 3.92, window, nominal 3.92", "car-highway", "window", 3.92, OA_ASF_EST_REPORT),
+    AROW("highway 3.92, window, estimate used", "car-highway", "window", 3.92, OA_ASF_EST_USE),
+    AROW("highway 3.92, limit-relearn, nominal 3.92", "car-highway", "limit-relearn", 3.92, OA_ASF_EST_REPORT),
+    AROW("highway 3.92, limit-relearn, estimate used", "car-highway", "limit-relearn", 3.92, OA_ASF_EST_USE),
+    AROW("highway 4.12, window, nominal 3.92", "car-highway", "window", 4.12, OA_ASF_EST_REPORT),
+    AROW("highway 4.12, window, estimate used", "car-highway", "window", 4.12, OA_ASF_EST_USE),
+    AROW("highway 4.12, limit-relearn, nominal 3.92", "car-highway", "limit-relearn", 4.12, OA_ASF_EST_REPORT),
+    AROW("highway 4.12, limit-relearn, estimate used", "car-highway", "limit-relearn", 4.12, OA_ASF_EST_USE),
+    AROW("level 3.72, window, nominal 3.92", "car-level", "window", 3.72, OA_ASF_EST_REPORT),
+    AROW("level 3.72, window, estimate used", "car-level", "window", 3.72, OA_ASF_EST_USE),
+    AROW("level 3.72, open-loop, nominal 3.92", "car-level", "open-loop", 3.72, OA_ASF_EST_REPORT),
+    AROW("level 3.72, open-loop, estimate used", "car-level", "open-loop", 3.72, OA_ASF_EST_USE),
+    AROW("level 3.92, window, nominal 3.92", "car-level", "window", 3.92, OA_ASF_EST_REPORT),
+    AROW("level 3.92, window, estimate used", "car-level", "window", 3.92, OA_ASF_EST_USE),
+    AROW("level 3.92, open-loop, nominal 3.92", "car-level", "open-loop", 3.92, OA_ASF_EST_REPORT),
+    AROW("level 3.92, open-loop, estimate used", "car-level", "open-loop", 3.92, OA_ASF_EST_USE),
+    AROW("level 4.12, window, nominal 3.92", "car-level", "window", 4.12, OA_ASF_EST_REPORT),
+    AROW("level 4.12, window, estimate used", "car-level", "window", 4.12, OA_ASF_EST_USE),
+    AROW("level 4.12, open-loop, nominal 3.92", "car-level", "open-loop", 4.12, OA_ASF_EST_REPORT),
+    AROW("level 4.12, open-loop, estimate used", "car-level", "open-loop", 4.12, OA_ASF_EST_USE),
     KROW("open-loop, Asf 3.60", "open-loop", 3.60, 0, 0.9),
     KROW("open-loop, Asf 3.65", "open-loop", 3.65, 0, 0.84),
     KROW("open-loop, Asf 3.70", "open-loop", 3.70, 0, 0.79),
@@ -593,7 +593,7 @@ int oa_cmd_tables(int argc, char **argv)
             printf(md ? " %s |" : " %-18s", c);
         }
         if (row->cols & COL_ASF) {
-            if (x->asf_est == 0) {
+            if (x->asf_est == OA_ASF_EST_OFF) {
                 snprintf(c, sizeof c, "-");
             } else if (isnan(res.asf_est)) {
                 snprintf(c, sizeof c, "n/r (k %.3f)", res.asf_est_k_last);
@@ -601,7 +601,7 @@ int oa_cmd_tables(int argc, char **argv)
                 snprintf(c, sizeof c, "%.3f +- %.3f", res.asf_est, res.asf_est_sigma);
             }
             printf(md ? " %s |" : " %-18s", c);
-            if (x->asf_est == 0) {
+            if (x->asf_est == OA_ASF_EST_OFF) {
                 snprintf(c, sizeof c, "-");
             } else {
                 snprintf(c, sizeof c, "%u/%u/%u", res.asf_est_updates, res.asf_est_low_excitation,

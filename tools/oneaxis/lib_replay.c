@@ -353,7 +353,7 @@ static void hal_solution(void *vctx, const oa_solution_t *sol, const struct oa_g
     if (gps != NULL) {
         oa_fom_add_epoch(c->fom, gps->obs_tick, s.gps_speed_mps);
 #if OA_WITH_ASF_EST
-        if (c->opts->asf_est != 0 && c->res->asf_est_from_s < 0 && oa_asf_estimate(&c->app->asf, NULL, NULL)) {
+        if (c->opts->asf_est != OA_ASF_EST_OFF && c->res->asf_est_from_s < 0 && oa_asf_estimate(&c->app->asf, NULL, NULL)) {
             c->res->asf_est_from_s = (double)c->adc_t_us / 1e6; /* "use" corrects from here on */
         }
 #endif
@@ -403,7 +403,7 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
         return OA_RUN_BAD_OPTION;
     }
     cfg->nav.gate_sigmas = (uint8_t)lround(o->gate_sigmas);
-    cfg->gyro_pitch = o->gyro ? 1u : 0u;
+    cfg->gyro_pitch = o->gyro ? OA_GYRO_PITCH : OA_GYRO_OFF;
     cfg->align.close_on_velocity = o->close_on_velocity ? 1u : 0u;
     /* the plausibility limits: oa_align_init checks their range (1..1000), 0 keeps the default */
     if (o->gps_speed_max_mps != 0.0) {
@@ -419,13 +419,13 @@ static int setup_core(run_ctx_t *c, oa_app_config_t *cfg, char *err, size_t errc
     }
     cfg->gyro_deadband_rad_s = (oa_q32_t)llround(o->gyro_deadband_dps * 3.14159265358979323846 / 180.0 * 4294967296.0);
     cfg->nav.zupt = o->zupt ? 1u : 0u;
-    cfg->latency_est = (uint8_t)o->latency_est;
-    if (o->asf_est < 0 || o->asf_est > 2) {
+    cfg->latency_est = (oa_latency_est_t)o->latency_est;
+    if (o->asf_est < OA_ASF_EST_OFF || o->asf_est > OA_ASF_EST_USE) {
         snprintf(err, errcap, "--asf-est must be report|use");
         return OA_RUN_BAD_OPTION;
     }
-    cfg->asf_est = (uint8_t)o->asf_est;
-    cfg->dr_output = o->dead_reckon ? 1u : 0u;
+    cfg->asf_est = (oa_asf_est_t)o->asf_est;
+    cfg->dr_output = o->dead_reckon ? OA_DR_OUTPUT_NMEA : OA_DR_OUTPUT_OFF;
     if (o->sigma_noise_mps2 < 0.0 || o->sigma_noise_mps2 > 10.0) {
         snprintf(err, errcap, "--sigma-noise must be 0..10 m/s^2");
         return OA_RUN_BAD_OPTION;
@@ -676,7 +676,7 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
         res->dr_gps_within_2sigma = (double)c.dr_gps_within2 / (double)res->dr_gps_fixes;
     }
     res->latency_est_s = -1.0;
-    if (o->latency_est != 0 && c.app->latency.pairs >= 2u) {
+    if (o->latency_est != OA_LATENCY_EST_OFF && c.app->latency.pairs >= 2u) {
         bool done = false;
         res->latency_est_s = (double)oa_latency_ticks(&c.app->latency, &done) / (double)cfg.nav.sample_rate_hz;
         res->latency_est_done = done;
@@ -688,7 +688,7 @@ static int run(oa_replay_log_t *log, const oa_run_opts_t *o, oa_run_result_t *re
     res->asf_est = NAN;
     res->asf_est_sigma = NAN;
 #if OA_WITH_ASF_EST
-    if (o->asf_est != 0) {
+    if (o->asf_est != OA_ASF_EST_OFF) {
         oa_q32_t k = 0, sigma = 0;
         bool ok = oa_asf_estimate(&c.app->asf, &k, &sigma);
         res->asf_est_k_last = (double)k / 4294967296.0;

@@ -35,8 +35,8 @@ typedef struct {
     int close_on_velocity;    /* an epoch closes on its PGRMV (oa_align close_on_velocity) */
     double gyro_deadband_dps; /* gyro rates within +-this integrate as zero; 0: off */
     int zupt;                 /* zero-velocity updates */
-    int latency_est;          /* 0 off, 1 estimate the GPS latency and report it, 2 and use it */
-    int asf_est;              /* 0 off, 1 estimate the scale factor (oa_asf) and report it, 2 and use it */
+    int latency_est;          /* oa_latency_est_t: OFF, REPORT (estimate the GPS latency), USE it */
+    int asf_est;              /* oa_asf_est_t: OFF, REPORT (estimate the scale factor, oa_asf), USE it */
     int dead_reckon;          /* a dead-reckoned position (oa_dr), checked against "M origin" truth */
     double eval_from_s;       /* figures from this time on (0: from the first applied epoch) */
     oa_replay_interval_t outages[OA_RUN_MAX_OUTAGES]; /* GPS ignored in these (bytes dropped) */

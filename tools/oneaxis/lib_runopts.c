@@ -58,7 +58,7 @@ int oa_run_parse_option(int argc, char **argv, int *i, oa_run_opts_t *o, const c
             if (strcmp(v, "report") != 0 && strcmp(v, "use") != 0) {
                 return -oa_arg_fail(cmd, usage, "--latency-est wants report|use, not '%s'", v);
             }
-            o->latency_est = strcmp(v, "use") == 0 ? 2 : 1;
+            o->latency_est = strcmp(v, "use") == 0 ? OA_LATENCY_EST_USE : OA_LATENCY_EST_REPORT;
         } else if (strcmp(a, "--gps-speed-max") == 0) {
             if (oa_arg_double(v, &o->gps_speed_max_mps) != 0 || o->gps_speed_max_mps < 1.0 ||
                 o->gps_speed_max_mps > 1000.0) {
@@ -79,7 +79,7 @@ int oa_run_parse_option(int argc, char **argv, int *i, oa_run_opts_t *o, const c
             if (strcmp(v, "report") != 0 && strcmp(v, "use") != 0) {
                 return -oa_arg_fail(cmd, usage, "--asf-est wants report|use, not '%s'", v);
             }
-            o->asf_est = strcmp(v, "use") == 0 ? 2 : 1;
+            o->asf_est = strcmp(v, "use") == 0 ? OA_ASF_EST_USE : OA_ASF_EST_REPORT;
         } else if (strcmp(a, "--gate") == 0) {
             if (oa_arg_double(v, &o->gate_sigmas) != 0 || o->gate_sigmas < 1.0 || o->gate_sigmas > 20.0) {
                 return -oa_arg_fail(cmd, usage, "--gate wants sigmas 1..20, not '%s'", v);
