@@ -11,10 +11,27 @@ void oa_accel_default_config(oa_accel_config_t *cfg)
     cfg->asf_umps2_per_v = OA_ASF_UMPS2_PER_V;
 }
 
+static oa_err_t check(const oa_accel_config_t *cfg, oa_init_error_t *why)
+{
+    OA_CHECK_MIN(why, "oa_accel", cfg, adc_bits, 8u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_accel", cfg, adc_bits, 16u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_ABOVE(why, "oa_accel", cfg, vref_uv, 0, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_ABOVE(why, "oa_accel", cfg, asf_umps2_per_v, 0, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_accel", cfg, zero_g_uv, 0, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_accel", cfg, zero_g_uv, cfg->vref_uv, "vref_uv", OA_INIT_VALUE_INT);
+    return OA_OK;
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_accel_check_config(const oa_accel_config_t *cfg, oa_init_error_t *why)
+{
+    return check(cfg, why);
+}
+#endif
+
 oa_err_t oa_accel_init(oa_accel_t *acc, const oa_accel_config_t *cfg)
 {
-    if (cfg->adc_bits < 8u || cfg->adc_bits > 16u || cfg->vref_uv <= 0 || cfg->asf_umps2_per_v <= 0 ||
-        cfg->zero_g_uv < 0 || cfg->zero_g_uv > cfg->vref_uv) {
+    if (check(cfg, NULL) != OA_OK) {
         return OA_ERR_INVAL;
     }
     uint32_t flags = 0;

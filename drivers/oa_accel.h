@@ -44,6 +44,11 @@ void oa_accel_default_config(oa_accel_config_t *cfg);
 /* Check cfg and prepare acc. OA_ERR_INVAL for bits outside 8..16 or a non-positive vref/Asf. */
 oa_err_t oa_accel_init(oa_accel_t *acc, const oa_accel_config_t *cfg);
 
+#if OA_WITH_INIT_DETAIL
+/* The checks of oa_accel_init on cfg alone, naming the first field refused in why (oa_err.h). */
+oa_err_t oa_accel_check_config(const oa_accel_config_t *cfg, oa_init_error_t *why);
+#endif
+
 /* Volts for an ADC code (codes above full scale saturate to full scale and flag). */
 oa_q32_t oa_accel_volts(const oa_accel_t *acc, uint16_t code, uint32_t *flags);
 

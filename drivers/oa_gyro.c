@@ -11,9 +11,22 @@ void oa_gyro_default_config(oa_gyro_config_t *cfg)
     cfg->zero_lsb = 0;
 }
 
+static oa_err_t check(const oa_gyro_config_t *cfg, oa_init_error_t *why)
+{
+    OA_CHECK_ABOVE(why, "oa_gyro", cfg, nrad_per_lsb, 0, NULL, OA_INIT_VALUE_INT);
+    return OA_OK;
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_gyro_check_config(const oa_gyro_config_t *cfg, oa_init_error_t *why)
+{
+    return check(cfg, why);
+}
+#endif
+
 oa_err_t oa_gyro_init(oa_gyro_t *gyro, const oa_gyro_config_t *cfg)
 {
-    if (cfg->nrad_per_lsb <= 0) {
+    if (check(cfg, NULL) != OA_OK) {
         return OA_ERR_INVAL;
     }
     uint32_t flags = 0;

@@ -42,6 +42,11 @@ void oa_gyro_default_config(oa_gyro_config_t *cfg);
 /* Check cfg (a positive scale) and reset the counters. OA_ERR_INVAL otherwise. */
 oa_err_t oa_gyro_init(oa_gyro_t *gyro, const oa_gyro_config_t *cfg);
 
+#if OA_WITH_INIT_DETAIL
+/* The checks of oa_gyro_init on cfg alone, naming the first field refused in why (oa_err.h). */
+oa_err_t oa_gyro_check_config(const oa_gyro_config_t *cfg, oa_init_error_t *why);
+#endif
+
 /* One record -> pitch rate, rad/s, positive nose up. OA_ERR_CHECKSUM (bad_check) or
  * OA_ERR_IO (bad_status) leave *rate untouched. */
 oa_err_t oa_gyro_decode(oa_gyro_t *gyro, const uint8_t rec[OA_GYRO_RECORD_BYTES], oa_q32_t *rate_rad_s,

@@ -25,14 +25,32 @@ void oa_align_default_config(oa_align_config_t *cfg)
     cfg->accel_max_mps2 = OA_Q32_FROM_INT(OA_GPS_ACCEL_MAX_MMPS2) / 1000;
 }
 
+/* The limits' ranges keep the acceleration test's products inside 64 bits and refuse a zero
+ * that would refuse every speed. */
+static oa_err_t check(const oa_align_config_t *cfg, oa_init_error_t *why)
+{
+    OA_CHECK_MIN(why, "oa_align", cfg, sample_rate_hz, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_align", cfg, sample_rate_hz, 1000u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_align", cfg, latency_ms, 60000u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_align", cfg, utc_slack_s, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_align", cfg, utc_slack_s, 3600u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_align", cfg, speed_max_mps, OA_Q32_ONE, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_align", cfg, speed_max_mps, OA_Q32_FROM_INT(1000), NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MIN(why, "oa_align", cfg, accel_max_mps2, OA_Q32_ONE, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_align", cfg, accel_max_mps2, OA_Q32_FROM_INT(1000), NULL, OA_INIT_VALUE_Q32);
+    return OA_OK;
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_align_check_config(const oa_align_config_t *cfg, oa_init_error_t *why)
+{
+    return check(cfg, why);
+}
+#endif
+
 oa_err_t oa_align_init(oa_align_t *align, const oa_align_config_t *cfg)
 {
-    /* the limits' ranges keep the acceleration test's products inside 64 bits and refuse a
-     * zero that would refuse every speed; (x - lo) > (hi - lo) unsigned is lo <= x <= hi */
-    if (align == NULL || cfg == NULL || cfg->sample_rate_hz < 1u || cfg->sample_rate_hz > 1000u ||
-        cfg->latency_ms > 60000u || cfg->utc_slack_s - 1u > 3599u ||
-        (uint64_t)(cfg->speed_max_mps - OA_Q32_ONE) > (uint64_t)OA_Q32_FROM_INT(999) ||
-        (uint64_t)(cfg->accel_max_mps2 - OA_Q32_ONE) > (uint64_t)OA_Q32_FROM_INT(999)) {
+    if (align == NULL || cfg == NULL || check(cfg, NULL) != OA_OK) {
         return OA_ERR_INVAL;
     }
     memset(align, 0, sizeof *align);

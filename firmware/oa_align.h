@@ -177,6 +177,11 @@ void oa_align_default_config(oa_align_config_t *cfg);
  * outside 1..3600, speed_max_mps outside 1..1000 m/s or accel_max_mps2 outside 1..1000 m/s^2. */
 oa_err_t oa_align_init(oa_align_t *align, const oa_align_config_t *cfg);
 
+#if OA_WITH_INIT_DETAIL
+/* The checks of oa_align_init on cfg alone, naming the first field refused in why (oa_err.h). */
+oa_err_t oa_align_check_config(const oa_align_config_t *cfg, oa_init_error_t *why);
+#endif
+
 /* Add one parsed sentence completed at tick (the sample count: never decreasing). Returns 1 when it closed the previous epoch
  * (written to *closed), 0 when merged or ignored-and-counted, OA_ERR_RANGE when its time
  * was held (a step back or a jump ahead, counted), OA_ERR_EMPTY for an untimed sentence with

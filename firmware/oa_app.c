@@ -546,14 +546,30 @@ static int accel_at_rail(const void *part, uint16_t code)
     return oa_accel_at_rail((const oa_accel_t *)part, code);
 }
 
+/* The sampler's settings: the app's, with the accelerometer as its converter. */
+static void sampler_config(oa_app_t *app, oa_sampler_config_t *cfg)
+{
+    *cfg = app->cfg.sampler;
+    cfg->part = &app->accel;
+    cfg->to_mps2 = accel_to_mps2;
+    cfg->at_rail = accel_at_rail;
+}
+
 static oa_err_t init_sampler(oa_app_t *app)
 {
-    oa_sampler_config_t cfg = app->cfg.sampler;
-    cfg.part = &app->accel;
-    cfg.to_mps2 = accel_to_mps2;
-    cfg.at_rail = accel_at_rail;
+    oa_sampler_config_t cfg;
+    sampler_config(app, &cfg);
     return oa_sampler_init(&app->sampler, &cfg);
 }
+
+#if OA_WITH_INIT_DETAIL
+static oa_err_t check_sampler(oa_app_t *app, oa_init_error_t *why)
+{
+    oa_sampler_config_t cfg;
+    sampler_config(app, &cfg);
+    return oa_sampler_check_config(&cfg, why);
+}
+#endif
 
 static oa_err_t init_grade(oa_app_t *app)
 {
@@ -564,6 +580,21 @@ static oa_err_t init_grade(oa_app_t *app)
     return app->cfg.grade.source == OA_GRADE_OFF ? OA_OK : OA_ERR_INVAL;
 #endif
 }
+
+#if OA_WITH_INIT_DETAIL
+static oa_err_t check_grade(const oa_app_t *app, oa_init_error_t *why)
+{
+#if OA_WITH_GRADE
+    return oa_grade_check_config(&app->cfg.grade, why);
+#else
+    if (app->cfg.grade.source != OA_GRADE_OFF) {
+        OA_REFUSE(why, "oa_grade", "source", "built out", "OA_WITH_GRADE 0", app->cfg.grade.source, 0,
+                  OA_INIT_VALUE_NONE);
+    }
+    return OA_OK;
+#endif
+}
+#endif
 
 /* ---- public ---- */
 
@@ -631,7 +662,35 @@ void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle)
 #endif
 }
 
-oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
+#if OA_WITH_INIT_DETAIL
+/* A module's init refused its settings: its check on the same settings names the field; where
+ * the check finds nothing (a reason only the init sees, e.g. a value that rounds to 0 in its
+ * fixed point) at least the module is named. */
+static oa_err_t explain(oa_err_t err, oa_err_t checked, oa_init_error_t *why, const char *module)
+{
+    if (checked == OA_OK) {
+        (void)oa_init_refuse(why, module, NULL, "refused", NULL, err, 0, OA_INIT_VALUE_NONE);
+    }
+    return err;
+}
+/* Init one module; on a refusal, with why, run its check for the detail. */
+#define INIT_MODULE(call, check_call, module)                                                     \
+    do {                                                                                          \
+        if ((err = (call)) != OA_OK) {                                                            \
+            return why != NULL ? explain(err, (check_call), why, (module)) : err;                 \
+        }                                                                                         \
+    } while (0)
+#else
+#define INIT_MODULE(call, check_call, module)                                                     \
+    do {                                                                                          \
+        if ((err = (call)) != OA_OK) {                                                            \
+            return err;                                                                           \
+        }                                                                                         \
+    } while (0)
+#endif
+
+/* oa_app_init with the detail of a refusal in why (NULL: none wanted). */
+static oa_err_t app_init(oa_app_t *app, const oa_app_config_t *cfg, oa_init_error_t *why)
 {
     memset(app, 0, sizeof *app);
     app->cfg = *cfg;
@@ -656,45 +715,43 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     if ((err = oa_ring_init(&app->gyro_ring, &ring)) != OA_OK) {
         return err;
     }
-    if ((err = oa_gyro_init(&app->gyro, &cfg->gyro)) != OA_OK) {
-        return err;
+    INIT_MODULE(oa_gyro_init(&app->gyro, &cfg->gyro), oa_gyro_check_config(&cfg->gyro, why), "oa_gyro");
+    OA_CHECK_MAX(why, "oa_app", cfg, latency_est, OA_LATENCY_EST_USE, "OA_LATENCY_EST_USE", OA_INIT_VALUE_INT);
+#if OA_WITH_ASF_EST
+    OA_CHECK_MAX(why, "oa_app", cfg, asf_est, OA_ASF_EST_USE, "OA_ASF_EST_USE", OA_INIT_VALUE_INT);
+#else
+    if (cfg->asf_est != OA_ASF_EST_OFF) {
+        OA_REFUSE(why, "oa_app", "asf_est", "built out", "OA_WITH_ASF_EST 0", cfg->asf_est, 0, OA_INIT_VALUE_NONE);
     }
-    /* asf_est: 0..2, only 0 where the estimator is compiled out (OA_WITH_ASF_EST 0) */
-    if ((unsigned)cfg->latency_est > (unsigned)OA_LATENCY_EST_USE ||
-        (unsigned)cfg->asf_est > (unsigned)(OA_WITH_ASF_EST ? OA_ASF_EST_USE : OA_ASF_EST_OFF)) {
-        return OA_ERR_INVAL;
-    }
+#endif
 #if OA_WITH_LATENCY_EST
-    if ((err = oa_latency_init(&app->latency, &cfg->latency)) != OA_OK) {
-        return err;
-    }
+    INIT_MODULE(oa_latency_init(&app->latency, &cfg->latency), oa_latency_check_config(&cfg->latency, why),
+                "oa_latency");
 #else
     if (cfg->latency_est != OA_LATENCY_EST_OFF) {
-        return OA_ERR_INVAL; /* built without the latency estimator (OA_WITH_LATENCY_EST 0) */
+        OA_REFUSE(why, "oa_app", "latency_est", "built out", "OA_WITH_LATENCY_EST 0", cfg->latency_est, 0,
+                  OA_INIT_VALUE_NONE);
     }
 #endif
 #if OA_WITH_DR
-    if ((err = oa_dr_init(&app->dr, &cfg->dr)) != OA_OK) {
-        return err;
-    }
+    INIT_MODULE(oa_dr_init(&app->dr, &cfg->dr), oa_dr_check_config(&cfg->dr, why), "oa_dr");
 #else
     if (cfg->dr_output != OA_DR_OUTPUT_OFF) {
-        return OA_ERR_INVAL; /* built without the dead reckoner (OA_WITH_DR 0) */
+        OA_REFUSE(why, "oa_app", "dr_output", "built out", "OA_WITH_DR 0", cfg->dr_output, 0, OA_INIT_VALUE_NONE);
     }
 #endif
 #if OA_WITH_ASF_EST
     oa_asf_config_t asf = cfg->asf;
     asf.sample_rate_hz = cfg->nav.sample_rate_hz;
-    if ((err = oa_asf_init(&app->asf, &asf)) != OA_OK) {
-        return err;
-    }
+    INIT_MODULE(oa_asf_init(&app->asf, &asf), oa_asf_check_config(&asf, why), "oa_asf");
 #endif
 
 #if OA_WITH_VKF
     /* the vehicle filter with a gyro estimates its pitch and the gyro's bias (oa_vkf.h) */
     if (cfg->nav.strategy == OA_STRATEGY_VEHICLE && cfg->gyro_pitch != OA_GYRO_OFF) {
         if (!OA_WITH_VKF_PITCH) {
-            return OA_ERR_INVAL; /* built without the pitch states (OA_WITH_VKF_PITCH 0) */
+            OA_REFUSE(why, "oa_app", "gyro_pitch", "built out with the vehicle filter", "OA_WITH_VKF_PITCH 0",
+                      cfg->gyro_pitch, 0, OA_INIT_VALUE_NONE);
         }
         app->pitch_mode = 1;
         app->cfg.nav.vkf.pitch_on = 1;
@@ -707,25 +764,46 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     line.buffer = app->line_buf;
     line.buffer_size = sizeof app->line_buf;
     if (line.max_len > OA_NMEA_LINE_MAX) {
-        return OA_ERR_INVAL;
+        OA_REFUSE(why, "oa_line", "max_len", "above", "OA_NMEA_LINE_MAX (the app's line buffer)", line.max_len,
+                  OA_NMEA_LINE_MAX, OA_INIT_VALUE_INT);
     }
     oa_record_config_t rec;
     oa_record_default_config(&rec);
     rec.sample_rate_hz = cfg->nav.sample_rate_hz;
     oa_align_config_t align = cfg->align;
     align.sample_rate_hz = cfg->nav.sample_rate_hz;
-    if ((err = oa_line_init(&app->line, &line)) != OA_OK || (err = oa_nmea_init(&app->nmea, &cfg->nmea)) != OA_OK ||
-        (err = oa_align_init(&app->align, &align)) != OA_OK || (err = oa_accel_init(&app->accel, &cfg->accel)) != OA_OK ||
-        (err = init_sampler(app)) != OA_OK ||
-        (err = oa_nav_init(&app->nav, &app->cfg.nav)) != OA_OK || (err = init_grade(app)) != OA_OK ||
-        (err = oa_sentence_init(&app->sentence, &cfg->sentence)) != OA_OK ||
-        (err = oa_can_init(&app->can, &cfg->can)) != OA_OK || (err = oa_record_init(&app->record, &rec)) != OA_OK) {
-        return err;
+    INIT_MODULE(oa_line_init(&app->line, &line), oa_line_check_config(&line, why), "oa_line");
+    INIT_MODULE(oa_nmea_init(&app->nmea, &cfg->nmea), oa_nmea_check_config(&cfg->nmea, why), "oa_nmea");
+    INIT_MODULE(oa_align_init(&app->align, &align), oa_align_check_config(&align, why), "oa_align");
+    INIT_MODULE(oa_accel_init(&app->accel, &cfg->accel), oa_accel_check_config(&cfg->accel, why), "oa_accel");
+    INIT_MODULE(init_sampler(app), check_sampler(app, why), "oa_sampler");
+    INIT_MODULE(oa_nav_init(&app->nav, &app->cfg.nav), oa_nav_check_config(&app->cfg.nav, why), "oa_nav");
+    INIT_MODULE(init_grade(app), check_grade(app, why), "oa_grade");
+    INIT_MODULE(oa_sentence_init(&app->sentence, &cfg->sentence), oa_sentence_check_config(&cfg->sentence, why),
+                "oa_sentence");
+    INIT_MODULE(oa_can_init(&app->can, &cfg->can), oa_can_check_config(&cfg->can, why), "oa_can");
+    if ((err = oa_record_init(&app->record, &rec)) != OA_OK) {
+        return err; /* unreachable: its rate is the navigator's, checked above */
     }
     oa_nav_solution(&app->nav, &app->solution);
     app->solution.utc_ms = UINT32_MAX;
     return OA_OK;
 }
+
+oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
+{
+    return app_init(app, cfg, NULL);
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_app_init_detail(oa_app_t *app, const oa_app_config_t *cfg, oa_init_error_t *why)
+{
+    if (why != NULL) {
+        *why = (oa_init_error_t){0};
+    }
+    return app_init(app, cfg, why);
+}
+#endif
 
 void oa_app_start(oa_app_t *app)
 {

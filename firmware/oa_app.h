@@ -259,6 +259,13 @@ void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle);
 /* Check cfg and initialise every module. Returns the first module's error (OA_ERR_INVAL). */
 oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg);
 
+#if OA_WITH_INIT_DETAIL
+/* oa_app_init, and on a refusal why says which module and field refused, with the value and
+ * the limit where they are numbers (oa_init_error_t, oa_err.h): e.g. oa_nav.window_s 25 above
+ * OA_LS_WINDOW_MAX_S 20. why is cleared first; on OA_OK its module stays NULL. */
+oa_err_t oa_app_init_detail(oa_app_t *app, const oa_app_config_t *cfg, oa_init_error_t *why);
+#endif
+
 /* Start-up output: the receiver set-up sentences (gps_write), the ready sentence
  * ($POAXR,READY, serial_write) and, with record_raw, the log header after it. Call once the
  * UARTs are on. */

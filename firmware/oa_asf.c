@@ -22,16 +22,41 @@ void oa_asf_default_config(oa_asf_config_t *cfg)
     cfg->report_sigma_max = oa_q32_from_decimal(OA_ASF_REPORT_SIGMA_MAX_PERMILLE, 3, &flags);
 }
 
-oa_err_t oa_asf_init(oa_asf_t *asf, const oa_asf_config_t *cfg)
+static oa_err_t check(const oa_asf_config_t *cfg, oa_init_error_t *why)
 {
     /* a prior sigma above 2^15 would square beyond the Q32 range */
     const oa_q32_t sigma_max = OA_Q32_FROM_INT(32768);
-    if (cfg->sample_rate_hz == 0u || cfg->sample_rate_hz > 100u || cfg->gate_sigmas == 0u ||
-        cfg->gate_sigmas > 20u || cfg->max_gap_ticks == 0u || cfg->memory_epochs < 2u ||
-        cfg->resid_sigma_mps <= 0 || cfg->resid_sigma_mps > sigma_max || cfg->init_sigma_k <= 0 ||
-        cfg->init_sigma_k > sigma_max || cfg->init_sigma_bias_mps2 <= 0 || cfg->init_sigma_bias_mps2 > sigma_max ||
-        cfg->bias_walk_mps2 < 0 || cfg->bias_walk_mps2 > sigma_max || cfg->excitation_min_mps2 < 0 ||
-        cfg->report_sigma_max <= 0) {
+    const char *const sigma_max_name = "2^15";
+    OA_CHECK_MIN(why, "oa_asf", cfg, sample_rate_hz, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_asf", cfg, sample_rate_hz, 100u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_asf", cfg, gate_sigmas, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_asf", cfg, gate_sigmas, 20u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_asf", cfg, max_gap_ticks, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_asf", cfg, memory_epochs, 2u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_ABOVE(why, "oa_asf", cfg, resid_sigma_mps, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_asf", cfg, resid_sigma_mps, sigma_max, sigma_max_name, OA_INIT_VALUE_Q32);
+    OA_CHECK_ABOVE(why, "oa_asf", cfg, init_sigma_k, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_asf", cfg, init_sigma_k, sigma_max, sigma_max_name, OA_INIT_VALUE_Q32);
+    OA_CHECK_ABOVE(why, "oa_asf", cfg, init_sigma_bias_mps2, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_asf", cfg, init_sigma_bias_mps2, sigma_max, sigma_max_name, OA_INIT_VALUE_Q32);
+    OA_CHECK_MIN(why, "oa_asf", cfg, bias_walk_mps2, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_asf", cfg, bias_walk_mps2, sigma_max, sigma_max_name, OA_INIT_VALUE_Q32);
+    OA_CHECK_MIN(why, "oa_asf", cfg, excitation_min_mps2, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_ABOVE(why, "oa_asf", cfg, report_sigma_max, 0, NULL, OA_INIT_VALUE_Q32);
+    (void)sigma_max_name;
+    return OA_OK;
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_asf_check_config(const oa_asf_config_t *cfg, oa_init_error_t *why)
+{
+    return check(cfg, why);
+}
+#endif
+
+oa_err_t oa_asf_init(oa_asf_t *asf, const oa_asf_config_t *cfg)
+{
+    if (check(cfg, NULL) != OA_OK) {
         return OA_ERR_INVAL;
     }
     memset(asf, 0, sizeof *asf);

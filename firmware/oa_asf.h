@@ -115,6 +115,11 @@ void oa_asf_default_config(oa_asf_config_t *cfg);
  * value out of range (see oa_asf_config_t). */
 oa_err_t oa_asf_init(oa_asf_t *asf, const oa_asf_config_t *cfg);
 
+#if OA_WITH_INIT_DETAIL
+/* The checks of oa_asf_init on cfg alone, naming the first field refused in why (oa_err.h). */
+oa_err_t oa_asf_check_config(const oa_asf_config_t *cfg, oa_init_error_t *why);
+#endif
+
 /* One measured sample (m/s^2, bias and scale error included, before any correction);
  * advances the tick. At UINT32_MAX ticks the tick holds and SATURATED is flagged. */
 void oa_asf_sample(oa_asf_t *asf, oa_q32_t accel_mps2);

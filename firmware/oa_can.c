@@ -208,13 +208,26 @@ void oa_can_default_config(oa_can_config_t *cfg)
     cfg->j1939_priority = OA_CAN_J1939_PRIORITY;
 }
 
+static oa_err_t check(const oa_can_config_t *cfg, oa_init_error_t *why)
+{
+    /* the messages use base_id .. base_id + OA_CAN_MSG_COUNT - 1, all 11-bit */
+    OA_CHECK_MAX(why, "oa_can", cfg, base_id, STD_ID_MAX + 1u - (uint32_t)OA_CAN_MSG_COUNT,
+                 "0x7FF - (OA_CAN_MSG_COUNT - 1)", OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_can", cfg, j1939_source_address, J1939_SA_MAX, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_can", cfg, j1939_priority, J1939_PRIORITY_MAX, NULL, OA_INIT_VALUE_INT);
+    return OA_OK;
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_can_check_config(const oa_can_config_t *cfg, oa_init_error_t *why)
+{
+    return check(cfg, why);
+}
+#endif
+
 oa_err_t oa_can_init(oa_can_t *can, const oa_can_config_t *cfg)
 {
-    if (can == NULL || cfg == NULL) {
-        return OA_ERR_INVAL;
-    }
-    if ((uint32_t)cfg->base_id + (uint32_t)OA_CAN_MSG_COUNT - 1u > STD_ID_MAX ||
-        cfg->j1939_source_address > J1939_SA_MAX || cfg->j1939_priority > J1939_PRIORITY_MAX) {
+    if (can == NULL || cfg == NULL || check(cfg, NULL) != OA_OK) {
         return OA_ERR_INVAL;
     }
     *can = (oa_can_t){0};

@@ -118,6 +118,11 @@ void oa_can_default_config(oa_can_config_t *cfg);
  * address above 253, a priority above 7 or a NULL argument (can is then left untouched). */
 oa_err_t oa_can_init(oa_can_t *can, const oa_can_config_t *cfg);
 
+#if OA_WITH_INIT_DETAIL
+/* The checks of oa_can_init on cfg alone, naming the first field refused in why (oa_err.h). */
+oa_err_t oa_can_check_config(const oa_can_config_t *cfg, oa_init_error_t *why);
+#endif
+
 /* The identifier of message msg (base_id + msg); 0 for an unknown msg. */
 uint32_t oa_can_id(const oa_can_t *can, oa_can_msg_t msg);
 

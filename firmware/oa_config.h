@@ -139,6 +139,13 @@
 #define OA_WITH_ASF_EST 1
 #endif
 
+/* Init errors that name the module and field (oa_init_error_t, oa_err.h; oa_app_init_detail):
+ * compiled in by default; a board with no console to print them builds them out (the field
+ * names are about 2 KiB of strings) and its inits return the bare OA_ERR_INVAL. */
+#ifndef OA_WITH_INIT_DETAIL
+#define OA_WITH_INIT_DETAIL 1
+#endif
+
 /* ---- Checks: a bad value or combination stops the build, naming the option -------------- */
 
 #if OA_SAMPLE_RATE_HZ < 1 || OA_SAMPLE_RATE_HZ > 100
@@ -174,7 +181,7 @@
 #if (OA_WITH_VKF != 0 && OA_WITH_VKF != 1) || (OA_WITH_VKF_PITCH != 0 && OA_WITH_VKF_PITCH != 1) || \
     (OA_WITH_GRADE != 0 && OA_WITH_GRADE != 1) || (OA_WITH_RLS != 0 && OA_WITH_RLS != 1) || \
     (OA_WITH_LATENCY_EST != 0 && OA_WITH_LATENCY_EST != 1) || (OA_WITH_DR != 0 && OA_WITH_DR != 1) || \
-    (OA_WITH_ASF_EST != 0 && OA_WITH_ASF_EST != 1)
+    (OA_WITH_ASF_EST != 0 && OA_WITH_ASF_EST != 1) || (OA_WITH_INIT_DETAIL != 0 && OA_WITH_INIT_DETAIL != 1)
 #error "every OA_WITH_* is 0 or 1"
 #endif
 #if OA_WITH_VKF_PITCH && !OA_WITH_VKF

@@ -12,9 +12,24 @@ void oa_dr_default_config(oa_dr_config_t *cfg)
     cfg->min_course_speed_mps = OA_Q32_FROM_INT(2);
 }
 
+static oa_err_t check(const oa_dr_config_t *cfg, oa_init_error_t *why)
+{
+    OA_CHECK_ABOVE(why, "oa_dr", cfg, fix_sigma_m, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MIN(why, "oa_dr", cfg, course_sigma_deg, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_ABOVE(why, "oa_dr", cfg, min_course_speed_mps, 0, NULL, OA_INIT_VALUE_Q32);
+    return OA_OK;
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_dr_check_config(const oa_dr_config_t *cfg, oa_init_error_t *why)
+{
+    return check(cfg, why);
+}
+#endif
+
 oa_err_t oa_dr_init(oa_dr_t *dr, const oa_dr_config_t *cfg)
 {
-    if (cfg->fix_sigma_m <= 0 || cfg->course_sigma_deg < 0 || cfg->min_course_speed_mps <= 0) {
+    if (check(cfg, NULL) != OA_OK) {
         return OA_ERR_INVAL;
     }
     memset(dr, 0, sizeof *dr);

@@ -49,6 +49,11 @@ void oa_dr_default_config(oa_dr_config_t *cfg);
 /* Check cfg and reset. OA_ERR_INVAL for a non-positive fix sigma or speed, negative course sigma. */
 oa_err_t oa_dr_init(oa_dr_t *dr, const oa_dr_config_t *cfg);
 
+#if OA_WITH_INIT_DETAIL
+/* The checks of oa_dr_init on cfg alone, naming the first field refused in why (oa_err.h). */
+oa_err_t oa_dr_check_config(const oa_dr_config_t *cfg, oa_init_error_t *why);
+#endif
+
 /* An accepted epoch; distance_at_obs_m is the INS distance at its obs_tick. OA_ERR_EMPTY
  * (nothing changed) without a valid position. */
 oa_err_t oa_dr_fix(oa_dr_t *dr, const oa_gps_obs_t *obs, oa_q32_t distance_at_obs_m, oa_q32_t distance_sigma_m);

@@ -19,10 +19,29 @@ void oa_grade_default_config(oa_grade_config_t *cfg)
     cfg->max_alt_gap_ms = OA_GRADE_MAX_ALT_GAP_MS;
 }
 
+static oa_err_t check(const oa_grade_config_t *cfg, oa_init_error_t *why)
+{
+    if ((unsigned)cfg->source >= SOURCE_COUNT) {
+        OA_REFUSE(why, "oa_grade", "source", "not below", "the source count", (unsigned)cfg->source, SOURCE_COUNT,
+                  OA_INIT_VALUE_INT);
+    }
+    OA_CHECK_MAX(why, "oa_grade", cfg, smoothing_shift, 6u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_ABOVE(why, "oa_grade", cfg, min_speed_mps, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_ABOVE(why, "oa_grade", cfg, max_sin, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_grade", cfg, max_sin, OA_Q32_ONE, NULL, OA_INIT_VALUE_Q32);
+    return OA_OK;
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_grade_check_config(const oa_grade_config_t *cfg, oa_init_error_t *why)
+{
+    return check(cfg, why);
+}
+#endif
+
 oa_err_t oa_grade_init(oa_grade_t *grade, const oa_grade_config_t *cfg)
 {
-    if ((unsigned)cfg->source >= SOURCE_COUNT || cfg->smoothing_shift > 6u || cfg->min_speed_mps <= 0 ||
-        cfg->max_sin <= 0 || cfg->max_sin > OA_Q32_ONE) {
+    if (check(cfg, NULL) != OA_OK) {
         return OA_ERR_INVAL;
     }
     memset(grade, 0, sizeof *grade);

@@ -89,6 +89,11 @@ void oa_grade_default_config(oa_grade_config_t *cfg);
  * max_sin not positive, max_sin above 1. */
 oa_err_t oa_grade_init(oa_grade_t *grade, const oa_grade_config_t *cfg);
 
+#if OA_WITH_INIT_DETAIL
+/* The checks of oa_grade_init on cfg alone, naming the first field refused in why (oa_err.h). */
+oa_err_t oa_grade_check_config(const oa_grade_config_t *cfg, oa_init_error_t *why);
+#endif
+
 /* One GPS epoch with a valid fix. OA_OK when the grade moved; OA_ERR_EMPTY when it was
  * held (too slow, no vertical velocity: counted); OA_ERR_RANGE for an implausible grade
  * (counted, held). speed_mps is the horizontal speed. */

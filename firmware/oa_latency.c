@@ -14,10 +14,25 @@ void oa_latency_default_config(oa_latency_config_t *cfg)
     cfg->max_epochs = 240;
 }
 
+static oa_err_t check(const oa_latency_config_t *cfg, oa_init_error_t *why)
+{
+    OA_CHECK_BELOW(why, "oa_latency", cfg, max_lag_ticks, OA_LATENCY_LAGS_MAX, "OA_LATENCY_LAGS_MAX", OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_latency", cfg, epochs, 2u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_latency", cfg, max_gap_ticks, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_latency", cfg, max_epochs, cfg->epochs, "epochs", OA_INIT_VALUE_INT);
+    return OA_OK;
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_latency_check_config(const oa_latency_config_t *cfg, oa_init_error_t *why)
+{
+    return check(cfg, why);
+}
+#endif
+
 oa_err_t oa_latency_init(oa_latency_t *lat, const oa_latency_config_t *cfg)
 {
-    if (cfg->max_lag_ticks >= OA_LATENCY_LAGS_MAX || cfg->epochs < 2u || cfg->max_gap_ticks == 0u ||
-        cfg->max_epochs < cfg->epochs) {
+    if (check(cfg, NULL) != OA_OK) {
         return OA_ERR_INVAL;
     }
     memset(lat, 0, sizeof *lat);

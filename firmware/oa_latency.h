@@ -61,6 +61,11 @@ void oa_latency_default_config(oa_latency_config_t *cfg);
 /* Check cfg and reset. OA_ERR_INVAL: max lag >= OA_LATENCY_LAGS_MAX, epochs < 2, gap 0. */
 oa_err_t oa_latency_init(oa_latency_t *lat, const oa_latency_config_t *cfg);
 
+#if OA_WITH_INIT_DETAIL
+/* The checks of oa_latency_init on cfg alone, naming the first field refused in why (oa_err.h). */
+oa_err_t oa_latency_check_config(const oa_latency_config_t *cfg, oa_init_error_t *why);
+#endif
+
 /* One GPS epoch's speed as received at receive_tick (the nav has integrated up to at least
  * that tick). OA_OK when it was used, OA_ERR_EMPTY when it only started a pair or the
  * estimate is frozen, OA_ERR_RANGE when the pair was skipped (counted). */

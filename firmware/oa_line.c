@@ -99,10 +99,27 @@ void oa_line_default_config(oa_line_config_t *cfg)
     cfg->allow_no_checksum = OA_NMEA_ALLOW_NO_CHECKSUM != 0;
 }
 
+static oa_err_t check(const oa_line_config_t *cfg, oa_init_error_t *why)
+{
+    if (cfg->buffer == NULL) {
+        OA_REFUSE(why, "oa_line", "buffer", "missing", NULL, 0, 0, OA_INIT_VALUE_NONE);
+    }
+    OA_CHECK_MIN(why, "oa_line", cfg, max_len, 6u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_line", cfg, max_len, 4096u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_line", cfg, buffer_size, (size_t)cfg->max_len + 1u, "max_len + 1", OA_INIT_VALUE_INT);
+    return OA_OK;
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_line_check_config(const oa_line_config_t *cfg, oa_init_error_t *why)
+{
+    return check(cfg, why);
+}
+#endif
+
 oa_err_t oa_line_init(oa_line_t *reader, const oa_line_config_t *cfg)
 {
-    if (reader == NULL || cfg == NULL || cfg->buffer == NULL || cfg->max_len < 6u ||
-        cfg->max_len > 4096u || cfg->buffer_size < (size_t)cfg->max_len + 1u) {
+    if (reader == NULL || cfg == NULL || check(cfg, NULL) != OA_OK) {
         return OA_ERR_INVAL;
     }
     memset(reader, 0, sizeof *reader);

@@ -87,6 +87,11 @@ void oa_line_default_config(oa_line_config_t *cfg);
  * or above 4096, or a buffer shorter than max_len + 1. */
 oa_err_t oa_line_init(oa_line_t *reader, const oa_line_config_t *cfg);
 
+#if OA_WITH_INIT_DETAIL
+/* The checks of oa_line_init on cfg alone, naming the first field refused in why (oa_err.h). */
+oa_err_t oa_line_check_config(const oa_line_config_t *cfg, oa_init_error_t *why);
+#endif
+
 /* Feed one byte. After OA_LINE_SENTENCE the sentence stays readable until the next call. */
 oa_line_event_t oa_line_feed(oa_line_t *reader, uint8_t byte);
 

@@ -15,11 +15,28 @@ void oa_ls_default_config(oa_ls_config_t *cfg)
     cfg->epsilon = OA_LS_EPSILON_Q32;
 }
 
+static oa_err_t check(const oa_ls_config_t *cfg, oa_init_error_t *why)
+{
+    OA_CHECK_MIN(why, "oa_ls", cfg, states, 2u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_ls", cfg, states, 3u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_ls", cfg, sample_rate_hz, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_ls", cfg, sample_rate_hz, 100u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_ls", cfg, max_iterations, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_ls", cfg, max_iterations, OA_LS_MAX_ITERATIONS, "OA_LS_MAX_ITERATIONS", OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_ls", cfg, epsilon, 0, NULL, OA_INIT_VALUE_Q32);
+    return OA_OK;
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_ls_check_config(const oa_ls_config_t *cfg, oa_init_error_t *why)
+{
+    return check(cfg, why);
+}
+#endif
+
 oa_err_t oa_ls_init(oa_ls_t *ls, const oa_ls_config_t *cfg)
 {
-    if ((cfg->states != 2u && cfg->states != 3u) || cfg->sample_rate_hz == 0u ||
-        cfg->sample_rate_hz > 100u || cfg->max_iterations == 0u ||
-        cfg->max_iterations > OA_LS_MAX_ITERATIONS || cfg->epsilon < 0) {
+    if (check(cfg, NULL) != OA_OK) {
         return OA_ERR_INVAL;
     }
     memset(ls, 0, sizeof(*ls));

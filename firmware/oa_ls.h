@@ -101,6 +101,11 @@ void oa_ls_default_config(oa_ls_config_t *cfg);
 /* Check cfg and empty ls. OA_ERR_INVAL for states not 2/3, rate 0 or > 100, iterations 0 or too many, epsilon < 0. */
 oa_err_t oa_ls_init(oa_ls_t *ls, const oa_ls_config_t *cfg);
 
+#if OA_WITH_INIT_DETAIL
+/* The checks of oa_ls_init on cfg alone, naming the first field refused in why (oa_err.h). */
+oa_err_t oa_ls_check_config(const oa_ls_config_t *cfg, oa_init_error_t *why);
+#endif
+
 /* Forget every stored observation (counters stay). */
 void oa_ls_clear(oa_ls_t *ls);
 

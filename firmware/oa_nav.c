@@ -44,22 +44,62 @@ void oa_nav_default_config(oa_nav_config_t *cfg)
     cfg->coast_grade_sigma_mps2 = oa_q32_from_decimal(OA_VKF_COAST_GRADE_SIGMA_MMPS2, 3, &flags);
 }
 
-oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
+static oa_err_t check(const oa_nav_config_t *cfg, oa_init_error_t *why)
 {
-    if ((unsigned)cfg->strategy >= OA_STRATEGY_ALL_COUNT || cfg->sample_rate_hz == 0u ||
-        cfg->sample_rate_hz > 100u || cfg->window_s == 0u || cfg->window_s > OA_LS_WINDOW_MAX_S ||
-        cfg->gps_rate_hz == 0u || cfg->gps_rate_hz > cfg->sample_rate_hz ||
-        cfg->limit_mps <= 0 || cfg->nudge_gain < 0 ||
-        cfg->bias_rate_state > 1u || cfg->bias_sigma_max_mps2 <= 0 || cfg->gate_sigmas > 20u ||
-        cfg->gate_floor_mps <= 0 || cfg->gate_max_rejects == 0u || cfg->accel_noise_mps2 < 0 ||
-        cfg->zupt > 1u || cfg->zupt_accel_sigma_mps2 <= 0 || cfg->zupt_speed_mps <= 0 || cfg->zupt_sigma_mps <= 0 ||
-        cfg->allow_reverse > 1u || cfg->coast_grade_sigma_mps2 < 0) {
-        return OA_ERR_INVAL;
+    if ((unsigned)cfg->strategy >= OA_STRATEGY_ALL_COUNT) {
+        OA_REFUSE(why, "oa_nav", "strategy", "not below", "OA_STRATEGY_ALL_COUNT", (unsigned)cfg->strategy,
+                  OA_STRATEGY_ALL_COUNT, OA_INIT_VALUE_INT);
     }
+    OA_CHECK_MIN(why, "oa_nav", cfg, sample_rate_hz, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_nav", cfg, sample_rate_hz, 100u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_nav", cfg, window_s, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_nav", cfg, window_s, OA_LS_WINDOW_MAX_S, "OA_LS_WINDOW_MAX_S", OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_nav", cfg, gps_rate_hz, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_nav", cfg, gps_rate_hz, cfg->sample_rate_hz, "sample_rate_hz", OA_INIT_VALUE_INT);
+    OA_CHECK_ABOVE(why, "oa_nav", cfg, limit_mps, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MIN(why, "oa_nav", cfg, nudge_gain, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_nav", cfg, bias_rate_state, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_ABOVE(why, "oa_nav", cfg, bias_sigma_max_mps2, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_nav", cfg, gate_sigmas, 20u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_ABOVE(why, "oa_nav", cfg, gate_floor_mps, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MIN(why, "oa_nav", cfg, gate_max_rejects, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_nav", cfg, accel_noise_mps2, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_nav", cfg, zupt, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_ABOVE(why, "oa_nav", cfg, zupt_accel_sigma_mps2, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_ABOVE(why, "oa_nav", cfg, zupt_speed_mps, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_ABOVE(why, "oa_nav", cfg, zupt_sigma_mps, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_nav", cfg, allow_reverse, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_nav", cfg, coast_grade_sigma_mps2, 0, NULL, OA_INIT_VALUE_Q32);
     /* the LS ring must hold a whole window plus its shared boundary epoch, and the window's
      * span must fit the solver's exact-integer bound */
-    if ((unsigned)cfg->window_s * cfg->gps_rate_hz + 1u > OA_LS_EPOCHS_MAX ||
-        (unsigned)cfg->window_s * cfg->sample_rate_hz > OA_LS_SPAN_MAX_TICKS) {
+    if ((unsigned)cfg->window_s * cfg->gps_rate_hz + 1u > OA_LS_EPOCHS_MAX) {
+        OA_REFUSE(why, "oa_nav", "window_s", "x gps_rate_hz + 1 epochs above", "OA_LS_EPOCHS_MAX", cfg->window_s,
+                  OA_LS_EPOCHS_MAX, OA_INIT_VALUE_INT);
+    }
+    if ((unsigned)cfg->window_s * cfg->sample_rate_hz > OA_LS_SPAN_MAX_TICKS) {
+        OA_REFUSE(why, "oa_nav", "window_s", "x sample_rate_hz ticks above", "OA_LS_SPAN_MAX_TICKS", cfg->window_s,
+                  OA_LS_SPAN_MAX_TICKS, OA_INIT_VALUE_INT);
+    }
+    return OA_OK;
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_nav_check_config(const oa_nav_config_t *cfg, oa_init_error_t *why)
+{
+    oa_err_t err = check(cfg, why);
+    if (err == OA_OK) {
+        err = oa_nav_rls_check(cfg, why);
+    }
+    if (err == OA_OK) {
+        err = oa_nav_vehicle_check(cfg, why);
+    }
+    return err;
+}
+#endif
+
+oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg)
+{
+    if (check(cfg, NULL) != OA_OK) {
         return OA_ERR_INVAL;
     }
     memset(nav, 0, sizeof(*nav));

@@ -226,6 +226,12 @@ void oa_nav_default_config(oa_nav_config_t *cfg);
  * OA_LS_SPAN_MAX_TICKS samples, rate, limit <= 0, ...). */
 oa_err_t oa_nav_init(oa_nav_t *nav, const oa_nav_config_t *cfg);
 
+#if OA_WITH_INIT_DETAIL
+/* The checks of oa_nav_init on cfg alone, naming the first field refused in why (oa_err.h). The filter settings
+ * a strategy uses are checked as its filter's (oa_rls, oa_vkf), as oa_nav_init does. */
+oa_err_t oa_nav_check_config(const oa_nav_config_t *cfg, oa_init_error_t *why);
+#endif
+
 /* Integrate one measured acceleration sample (m/s^2, bias included); advances the tick. */
 void oa_nav_sample(oa_nav_t *nav, oa_q32_t accel_mps2);
 

@@ -11,6 +11,14 @@
 
 #include "oa_nav.h"
 
+#if OA_WITH_INIT_DETAIL
+/* What oa_nav_rls_init / oa_nav_vehicle_init would refuse in cfg, named in why: the filter's
+ * own settings (oa_rls, oa_vkf), or the strategy where the filter is built out. For
+ * oa_nav_check_config. */
+oa_err_t oa_nav_rls_check(const oa_nav_config_t *cfg, oa_init_error_t *why);
+oa_err_t oa_nav_vehicle_check(const oa_nav_config_t *cfg, oa_init_error_t *why);
+#endif
+
 /* A recursive filter's epoch: its speed at obs_tick re-seeds the history forward with its bias
  * (a scale error is set by the caller first), and its sigmas become the navigator's; the bias
  * counts as learned after 2 updates; cov_reinit raises COV_REINIT until oa_nav_clear_flags. */

@@ -6,6 +6,22 @@
 #include "oa_nav.h"
 #include "oa_nav_filter.h"
 
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_nav_vehicle_check(const oa_nav_config_t *cfg, oa_init_error_t *why)
+{
+#if OA_WITH_VKF
+    oa_vkf_config_t vkf_cfg = cfg->vkf;
+    vkf_cfg.sample_rate_hz = cfg->sample_rate_hz;
+    return oa_vkf_check_config(&vkf_cfg, why);
+#else
+    if (cfg->strategy == OA_STRATEGY_VEHICLE) {
+        OA_REFUSE(why, "oa_nav", "strategy", "built out", "OA_WITH_VKF 0", cfg->strategy, 0, OA_INIT_VALUE_NONE);
+    }
+    return OA_OK;
+#endif
+}
+#endif
+
 oa_err_t oa_nav_vehicle_init(oa_nav_t *nav)
 {
 #if OA_WITH_VKF

@@ -525,9 +525,23 @@ void oa_nmea_default_config(oa_nmea_config_t *cfg)
     cfg->max_digits = OA_NMEA_FIELD_DIGITS_MAX;
 }
 
+static oa_err_t check(const oa_nmea_config_t *cfg, oa_init_error_t *why)
+{
+    OA_CHECK_MIN(why, "oa_nmea", cfg, max_digits, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_nmea", cfg, max_digits, 15u, NULL, OA_INIT_VALUE_INT);
+    return OA_OK;
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_nmea_check_config(const oa_nmea_config_t *cfg, oa_init_error_t *why)
+{
+    return check(cfg, why);
+}
+#endif
+
 oa_err_t oa_nmea_init(oa_nmea_t *parser, const oa_nmea_config_t *cfg)
 {
-    if (parser == NULL || cfg == NULL || cfg->max_digits < 1u || cfg->max_digits > 15u) {
+    if (parser == NULL || cfg == NULL || check(cfg, NULL) != OA_OK) {
         return OA_ERR_INVAL;
     }
     memset(parser, 0, sizeof *parser);

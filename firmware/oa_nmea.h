@@ -182,6 +182,11 @@ void oa_nmea_default_config(oa_nmea_config_t *cfg);
  * every intermediate product of the conversions inside int64). */
 oa_err_t oa_nmea_init(oa_nmea_t *parser, const oa_nmea_config_t *cfg);
 
+#if OA_WITH_INIT_DETAIL
+/* The checks of oa_nmea_init on cfg alone, naming the first field refused in why (oa_err.h). */
+oa_err_t oa_nmea_check_config(const oa_nmea_config_t *cfg, oa_init_error_t *why);
+#endif
+
 /* Parse one sentence of len bytes ('$' .. optional "*hh"; the checksum is oa_line's job).
  * OA_OK and *out filled; OA_ERR_UNSUPPORTED for an unhandled type; OA_ERR_SYNTAX for a
  * malformed one (reason in oa_nmea_last_reject). On error *out is cleared, never half-set. */

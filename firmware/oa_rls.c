@@ -63,16 +63,38 @@ static void cov_init(oa_rls_t *rls, uint32_t *flags)
     rls->p11 = qcov_square_of_q32(rls->cfg.init_bias_sigma_mps2, flags);
 }
 
-oa_err_t oa_rls_init(oa_rls_t *rls, const oa_rls_config_t *cfg)
+static oa_err_t check(const oa_rls_config_t *cfg, oa_init_error_t *why)
 {
     /* sigmas up to 8 keep sigma^2 (and the first propagation) inside the Q8.56 range */
     const oa_q32_t sigma_max = OA_Q32_FROM_INT(8);
-    if (cfg->sample_rate_hz == 0u || cfg->sample_rate_hz > 100u || cfg->lambda <= OA_Q32_ONE / 2 ||
-        cfg->lambda > OA_Q32_ONE || cfg->gps_sigma_mps <= 0 || cfg->gps_sigma_mps > sigma_max ||
-        cfg->init_speed_sigma_mps <= 0 || cfg->init_speed_sigma_mps > sigma_max ||
-        cfg->init_bias_sigma_mps2 <= 0 || cfg->init_bias_sigma_mps2 > sigma_max || cfg->accel_noise_mps2 < 0 ||
-        cfg->accel_noise_mps2 > sigma_max || cfg->bias_walk_mps2 < 0 || cfg->bias_walk_mps2 > sigma_max ||
-        cfg->jump_sigmas > 20u) {
+    OA_CHECK_MIN(why, "oa_rls", cfg, sample_rate_hz, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_rls", cfg, sample_rate_hz, 100u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_ABOVE(why, "oa_rls", cfg, lambda, OA_Q32_ONE / 2, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_rls", cfg, lambda, OA_Q32_ONE, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_ABOVE(why, "oa_rls", cfg, gps_sigma_mps, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_rls", cfg, gps_sigma_mps, sigma_max, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_ABOVE(why, "oa_rls", cfg, init_speed_sigma_mps, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_rls", cfg, init_speed_sigma_mps, sigma_max, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_ABOVE(why, "oa_rls", cfg, init_bias_sigma_mps2, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_rls", cfg, init_bias_sigma_mps2, sigma_max, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MIN(why, "oa_rls", cfg, accel_noise_mps2, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_rls", cfg, accel_noise_mps2, sigma_max, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MIN(why, "oa_rls", cfg, bias_walk_mps2, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_rls", cfg, bias_walk_mps2, sigma_max, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_rls", cfg, jump_sigmas, 20u, NULL, OA_INIT_VALUE_INT);
+    return OA_OK;
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_rls_check_config(const oa_rls_config_t *cfg, oa_init_error_t *why)
+{
+    return check(cfg, why);
+}
+#endif
+
+oa_err_t oa_rls_init(oa_rls_t *rls, const oa_rls_config_t *cfg)
+{
+    if (check(cfg, NULL) != OA_OK) {
         return OA_ERR_INVAL;
     }
     memset(rls, 0, sizeof(*rls));

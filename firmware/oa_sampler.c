@@ -18,10 +18,28 @@ void oa_sampler_default_config(oa_sampler_config_t *cfg)
     cfg->stuck_samples = OA_SAMPLER_STUCK_SAMPLES;
 }
 
+static oa_err_t check(const oa_sampler_config_t *cfg, oa_init_error_t *why)
+{
+    if (cfg->to_mps2 == NULL) {
+        OA_REFUSE(why, "oa_sampler", "to_mps2", "missing", NULL, 0, 0, OA_INIT_VALUE_NONE);
+    }
+    if (cfg->at_rail == NULL) {
+        OA_REFUSE(why, "oa_sampler", "at_rail", "missing", NULL, 0, 0, OA_INIT_VALUE_NONE);
+    }
+    OA_CHECK_MIN(why, "oa_sampler", cfg, stuck_samples, 1u, NULL, OA_INIT_VALUE_INT);
+    return OA_OK;
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_sampler_check_config(const oa_sampler_config_t *cfg, oa_init_error_t *why)
+{
+    return check(cfg, why);
+}
+#endif
+
 oa_err_t oa_sampler_init(oa_sampler_t *sampler, const oa_sampler_config_t *cfg)
 {
-    if (sampler == NULL || cfg == NULL || cfg->to_mps2 == NULL || cfg->at_rail == NULL ||
-        cfg->stuck_samples == 0u) {
+    if (sampler == NULL || cfg == NULL || check(cfg, NULL) != OA_OK) {
         return OA_ERR_INVAL;
     }
     memset(sampler, 0, sizeof *sampler);

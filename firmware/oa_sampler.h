@@ -94,6 +94,11 @@ void oa_sampler_default_config(oa_sampler_config_t *cfg);
 /* Check cfg and reset. OA_ERR_INVAL: a NULL callback or stuck_samples 0. */
 oa_err_t oa_sampler_init(oa_sampler_t *sampler, const oa_sampler_config_t *cfg);
 
+#if OA_WITH_INIT_DETAIL
+/* The checks of oa_sampler_init on cfg alone, naming the first field refused in why (oa_err.h). */
+oa_err_t oa_sampler_check_config(const oa_sampler_config_t *cfg, oa_init_error_t *why);
+#endif
+
 /* Take one record. OA_OK with *out filled (flags say gap / rail / stuck); OA_ERR_RANGE for a
  * duplicate or stale index: dropped, counted, *out untouched. The first record sets the
  * expected index. */

@@ -335,13 +335,25 @@ void oa_sentence_default_config(oa_sentence_config_t *cfg)
     cfg->distance_decimals = OA_SENTENCE_DISTANCE_DECIMALS;
 }
 
+static oa_err_t check(const oa_sentence_config_t *cfg, oa_init_error_t *why)
+{
+    OA_CHECK_MIN(why, "oa_sentence", cfg, rate_hz, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_sentence", cfg, rate_hz, OA_SAMPLE_RATE_HZ, "OA_SAMPLE_RATE_HZ", OA_INIT_VALUE_INT);
+    OA_CHECK_MIN(why, "oa_sentence", cfg, distance_decimals, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_sentence", cfg, distance_decimals, 3u, NULL, OA_INIT_VALUE_INT);
+    return OA_OK;
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_sentence_check_config(const oa_sentence_config_t *cfg, oa_init_error_t *why)
+{
+    return check(cfg, why);
+}
+#endif
+
 oa_err_t oa_sentence_init(oa_sentence_t *enc, const oa_sentence_config_t *cfg)
 {
-    if (enc == NULL || cfg == NULL) {
-        return OA_ERR_INVAL;
-    }
-    if (cfg->rate_hz < 1u || cfg->rate_hz > OA_SAMPLE_RATE_HZ || cfg->distance_decimals < 1u ||
-        cfg->distance_decimals > 3u) {
+    if (enc == NULL || cfg == NULL || check(cfg, NULL) != OA_OK) {
         return OA_ERR_INVAL;
     }
     enc->cfg = *cfg;

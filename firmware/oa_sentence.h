@@ -67,6 +67,11 @@ void oa_sentence_default_config(oa_sentence_config_t *cfg);
  * decimals outside 1..3, or a NULL argument (enc is then left untouched). */
 oa_err_t oa_sentence_init(oa_sentence_t *enc, const oa_sentence_config_t *cfg);
 
+#if OA_WITH_INIT_DETAIL
+/* The checks of oa_sentence_init on cfg alone, naming the first field refused in why (oa_err.h). */
+oa_err_t oa_sentence_check_config(const oa_sentence_config_t *cfg, oa_init_error_t *why);
+#endif
+
 /* true when the sample with index tick should carry a sentence at the configured rate.
  * Spreads rate_hz sentences evenly over each OA_SAMPLE_RATE_HZ ticks (tick 0 always). */
 bool oa_sentence_due(const oa_sentence_t *enc, uint32_t tick);

@@ -115,36 +115,75 @@ static void cov_init(oa_vkf_t *vkf, uint32_t *flags)
 #endif
 }
 
-oa_err_t oa_vkf_init(oa_vkf_t *vkf, const oa_vkf_config_t *cfg)
+static oa_err_t check(const oa_vkf_config_t *cfg, oa_init_error_t *why)
 {
     /* sigmas up to 8 keep sigma^2 and a first propagation far inside the Q16.48 range */
     const oa_q32_t sigma_max = OA_Q32_FROM_INT(8);
-    if (cfg->sample_rate_hz == 0u || cfg->sample_rate_hz > 100u || cfg->gps_sigma_mps <= 0 ||
-        cfg->gps_sigma_mps > sigma_max || cfg->init_speed_sigma_mps <= 0 || cfg->init_speed_sigma_mps > sigma_max ||
-        cfg->init_bias_sigma_mps2 <= 0 || cfg->init_bias_sigma_mps2 > sigma_max || cfg->init_scale_sigma < 0 ||
-        cfg->init_scale_sigma > OA_Q32_ONE || cfg->accel_noise_mps2 < 0 || cfg->accel_noise_mps2 > sigma_max ||
-        cfg->bias_walk_mps2 < 0 || cfg->bias_walk_mps2 > OA_Q32_ONE || cfg->scale_walk < 0 ||
-        cfg->scale_walk > OA_Q32_ONE || cfg->bias_max_mps2 <= 0 || cfg->bias_max_mps2 > sigma_max ||
-        cfg->scale_max < 0 || cfg->scale_max > OA_Q32_ONE / 2 || cfg->jump_sigmas > 20u || cfg->pitch_on > 1u) {
-        return OA_ERR_INVAL;
-    }
+    OA_CHECK_MIN(why, "oa_vkf", cfg, sample_rate_hz, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_vkf", cfg, sample_rate_hz, 100u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_ABOVE(why, "oa_vkf", cfg, gps_sigma_mps, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_vkf", cfg, gps_sigma_mps, sigma_max, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_ABOVE(why, "oa_vkf", cfg, init_speed_sigma_mps, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_vkf", cfg, init_speed_sigma_mps, sigma_max, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_ABOVE(why, "oa_vkf", cfg, init_bias_sigma_mps2, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_vkf", cfg, init_bias_sigma_mps2, sigma_max, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MIN(why, "oa_vkf", cfg, init_scale_sigma, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_vkf", cfg, init_scale_sigma, OA_Q32_ONE, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MIN(why, "oa_vkf", cfg, accel_noise_mps2, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_vkf", cfg, accel_noise_mps2, sigma_max, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MIN(why, "oa_vkf", cfg, bias_walk_mps2, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_vkf", cfg, bias_walk_mps2, OA_Q32_ONE, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MIN(why, "oa_vkf", cfg, scale_walk, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_vkf", cfg, scale_walk, OA_Q32_ONE, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_ABOVE(why, "oa_vkf", cfg, bias_max_mps2, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_vkf", cfg, bias_max_mps2, sigma_max, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MIN(why, "oa_vkf", cfg, scale_max, 0, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_vkf", cfg, scale_max, OA_Q32_ONE / 2, NULL, OA_INIT_VALUE_Q32);
+    OA_CHECK_MAX(why, "oa_vkf", cfg, jump_sigmas, 20u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_vkf", cfg, pitch_on, 1u, NULL, OA_INIT_VALUE_INT);
 #if OA_WITH_VKF_PITCH
-    if (cfg->pitch_on != 0u &&
-        (cfg->init_pitch_sigma_rad <= 0 || cfg->init_pitch_sigma_rad > OA_Q32_ONE ||
-         cfg->init_gyro_bias_sigma_rad_s <= 0 || cfg->init_gyro_bias_sigma_rad_s > OA_Q32_ONE ||
-         cfg->pitch_walk_rad < 0 || cfg->pitch_walk_rad > OA_Q32_ONE || cfg->gyro_bias_walk_rad_s < 0 ||
-         cfg->gyro_bias_walk_rad_s > OA_Q32_ONE || cfg->gyro_bias_max_rad_s <= 0 ||
-         cfg->gyro_bias_max_rad_s > OA_Q32_ONE || cfg->grade_up_sigma_mps <= 0 || cfg->grade_up_sigma_mps > sigma_max ||
-         cfg->grade_alt_sigma_mps <= 0 || cfg->grade_alt_sigma_mps > sigma_max || cfg->grade_gate_sigmas < 1u ||
-         cfg->grade_gate_sigmas > 20u || cfg->still_speed_mps < 0 || cfg->still_speed_mps > sigma_max ||
-         cfg->still_rate_sigma_rad_s <= 0 || cfg->still_rate_sigma_rad_s > OA_Q32_ONE)) {
-        return OA_ERR_INVAL;
+    if (cfg->pitch_on != 0u) {
+        OA_CHECK_ABOVE(why, "oa_vkf", cfg, init_pitch_sigma_rad, 0, NULL, OA_INIT_VALUE_Q32);
+        OA_CHECK_MAX(why, "oa_vkf", cfg, init_pitch_sigma_rad, OA_Q32_ONE, NULL, OA_INIT_VALUE_Q32);
+        OA_CHECK_ABOVE(why, "oa_vkf", cfg, init_gyro_bias_sigma_rad_s, 0, NULL, OA_INIT_VALUE_Q32);
+        OA_CHECK_MAX(why, "oa_vkf", cfg, init_gyro_bias_sigma_rad_s, OA_Q32_ONE, NULL, OA_INIT_VALUE_Q32);
+        OA_CHECK_MIN(why, "oa_vkf", cfg, pitch_walk_rad, 0, NULL, OA_INIT_VALUE_Q32);
+        OA_CHECK_MAX(why, "oa_vkf", cfg, pitch_walk_rad, OA_Q32_ONE, NULL, OA_INIT_VALUE_Q32);
+        OA_CHECK_MIN(why, "oa_vkf", cfg, gyro_bias_walk_rad_s, 0, NULL, OA_INIT_VALUE_Q32);
+        OA_CHECK_MAX(why, "oa_vkf", cfg, gyro_bias_walk_rad_s, OA_Q32_ONE, NULL, OA_INIT_VALUE_Q32);
+        OA_CHECK_ABOVE(why, "oa_vkf", cfg, gyro_bias_max_rad_s, 0, NULL, OA_INIT_VALUE_Q32);
+        OA_CHECK_MAX(why, "oa_vkf", cfg, gyro_bias_max_rad_s, OA_Q32_ONE, NULL, OA_INIT_VALUE_Q32);
+        OA_CHECK_ABOVE(why, "oa_vkf", cfg, grade_up_sigma_mps, 0, NULL, OA_INIT_VALUE_Q32);
+        OA_CHECK_MAX(why, "oa_vkf", cfg, grade_up_sigma_mps, sigma_max, NULL, OA_INIT_VALUE_Q32);
+        OA_CHECK_ABOVE(why, "oa_vkf", cfg, grade_alt_sigma_mps, 0, NULL, OA_INIT_VALUE_Q32);
+        OA_CHECK_MAX(why, "oa_vkf", cfg, grade_alt_sigma_mps, sigma_max, NULL, OA_INIT_VALUE_Q32);
+        OA_CHECK_MIN(why, "oa_vkf", cfg, grade_gate_sigmas, 1u, NULL, OA_INIT_VALUE_INT);
+        OA_CHECK_MAX(why, "oa_vkf", cfg, grade_gate_sigmas, 20u, NULL, OA_INIT_VALUE_INT);
+        OA_CHECK_MIN(why, "oa_vkf", cfg, still_speed_mps, 0, NULL, OA_INIT_VALUE_Q32);
+        OA_CHECK_MAX(why, "oa_vkf", cfg, still_speed_mps, sigma_max, NULL, OA_INIT_VALUE_Q32);
+        OA_CHECK_ABOVE(why, "oa_vkf", cfg, still_rate_sigma_rad_s, 0, NULL, OA_INIT_VALUE_Q32);
+        OA_CHECK_MAX(why, "oa_vkf", cfg, still_rate_sigma_rad_s, OA_Q32_ONE, NULL, OA_INIT_VALUE_Q32);
     }
 #else
     if (cfg->pitch_on != 0u) {
-        return OA_ERR_INVAL; /* built without the pitch states */
+        OA_REFUSE(why, "oa_vkf", "pitch_on", "built out", "OA_WITH_VKF_PITCH 0", 0, 0, OA_INIT_VALUE_NONE);
     }
 #endif
+    return OA_OK;
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_vkf_check_config(const oa_vkf_config_t *cfg, oa_init_error_t *why)
+{
+    return check(cfg, why);
+}
+#endif
+
+oa_err_t oa_vkf_init(oa_vkf_t *vkf, const oa_vkf_config_t *cfg)
+{
+    if (check(cfg, NULL) != OA_OK) {
+        return OA_ERR_INVAL;
+    }
     memset(vkf, 0, sizeof(*vkf));
     vkf->cfg = *cfg;
     uint32_t flags = 0;

@@ -252,6 +252,11 @@ void oa_vkf_default_config(oa_vkf_config_t *cfg);
 /* Check cfg and reset vkf (no observation yet). OA_ERR_INVAL for a value out of range. */
 oa_err_t oa_vkf_init(oa_vkf_t *vkf, const oa_vkf_config_t *cfg);
 
+#if OA_WITH_INIT_DETAIL
+/* The checks of oa_vkf_init on cfg alone, naming the first field refused in why (oa_err.h). */
+oa_err_t oa_vkf_check_config(const oa_vkf_config_t *cfg, oa_init_error_t *why);
+#endif
+
 /* Use one GPS speed valid at `tick`, with A(tick). The first call sets V = z, b = k = 0 and
  * the initial P. A tick not after the last one: OA_ERR_INVAL, counted in rejected_order. */
 oa_err_t oa_vkf_update(oa_vkf_t *vkf, uint32_t tick, oa_q32_t accel_sum, oa_q32_t gps_speed_mps);

@@ -59,6 +59,12 @@
 #define OA_WITH_VKF_PITCH 0
 #endif
 
+/* No init-error detail (oa_init_error_t): the board has no console to print it, and the module
+ * and field names would not fit the flash left; its inits return the bare OA_ERR_INVAL. */
+#ifndef OA_WITH_INIT_DETAIL
+#define OA_WITH_INIT_DETAIL 0
+#endif
+
 /* The vehicle filter and the GPS grade it needs, the board's default estimator; the thesis' RLS
  * strategy is built out to make room for them (2.5 KB; the other five thesis strategies stay).
  * OA_WITH_VKF 0 (cmake -DSTM32_WITH_VKF=0, which passes -DOA_WITH_VKF=0) builds the filter and

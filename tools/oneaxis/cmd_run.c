@@ -22,6 +22,7 @@
 #include <time.h>
 
 #include "lib_args.h"
+#include "lib_init_error.h"
 #include "oa_checksum.h"
 #include "oa_config.h"
 #include "oa_sentence.h"
@@ -690,8 +691,15 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
     }
     oa_app_vehicle_config(&cfg, o->vehicle);
     oa_app_t *app = calloc(1, sizeof *app);
-    if (app == NULL || oa_app_init(app, &cfg) != OA_OK) {
-        fprintf(stderr, "oneaxis run: the core refused its configuration\n");
+    oa_init_error_t why = {0};
+#if OA_WITH_INIT_DETAIL
+    const oa_err_t init_err = app == NULL ? OA_ERR_INVAL : oa_app_init_detail(app, &cfg, &why);
+#else
+    const oa_err_t init_err = app == NULL ? OA_ERR_INVAL : oa_app_init(app, &cfg);
+#endif
+    if (init_err != OA_OK) {
+        char detail[160];
+        fprintf(stderr, "oneaxis run: configuration refused: %s\n", oa_init_error_text(&why, detail, sizeof detail));
         free(app);
         return 1;
     }

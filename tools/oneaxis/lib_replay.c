@@ -5,6 +5,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "lib_replay.h"
+#include "lib_init_error.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -549,12 +550,20 @@ static int start_core(run_ctx_t *c)
     }
     c->latency_us = (double)cfg->align.latency_ms * 1000.0;
     c->app = calloc(1, sizeof *c->app);
-    if (c->app == NULL || oa_app_init(c->app, cfg) != OA_OK) {
+    oa_init_error_t why = {0};
+#if OA_WITH_INIT_DETAIL
+    const oa_err_t init_err = c->app == NULL ? OA_ERR_INVAL : oa_app_init_detail(c->app, cfg, &why);
+#else
+    const oa_err_t init_err = c->app == NULL ? OA_ERR_INVAL : oa_app_init(c->app, cfg);
+#endif
+    if (init_err != OA_OK) {
+        char detail[160];
+        (void)oa_init_error_text(&why, detail, sizeof detail);
         if (c->meta_latency.value >= 0 || c->meta_rate.value >= 0) {
-            snprintf(c->err, c->errcap, "the core refused its configuration (with the log's M gps_latency_ms %ld, "
-                     "sample_rate_hz %ld; -1: not given)", c->meta_latency.value, c->meta_rate.value);
+            snprintf(c->err, c->errcap, "configuration refused: %s (with the log's M gps_latency_ms %ld, "
+                     "sample_rate_hz %ld; -1: not given)", detail, c->meta_latency.value, c->meta_rate.value);
         } else {
-            snprintf(c->err, c->errcap, "the core refused its configuration");
+            snprintf(c->err, c->errcap, "configuration refused: %s", detail);
         }
         free(c->app);
         c->app = NULL;
