@@ -24,6 +24,9 @@
 /* The board's options, first (lwgps: lwgps_opts.h). Quoted so that a path with a directory in
  * it works: -DOA_OPTIONS_FILE="\"/path/oa_board_options.h\"". */
 #ifdef OA_OPTIONS_FILE
+/* cppcheck tries OA_OPTIONS_FILE defined with no value ("no header"); CMake always gives it a
+ * path (firmware/CMakeLists.txt), and a compiler fails loudly on an empty one. */
+/* cppcheck-suppress preprocessorErrorDirective */
 #include OA_OPTIONS_FILE
 #endif
 
