@@ -60,7 +60,8 @@
 #endif
 
 /* No init-error detail (oa_init_error_t): the board has no console to print it, and the module
- * and field names would not fit the flash left; its inits return the bare OA_ERR_INVAL. */
+ * and field names and their fills would not fit (measured: oneaxis.elf 36 740 B of flash with
+ * them, 31 872 B without, 32 768 B budget); its inits return the bare OA_ERR_INVAL. */
 #ifndef OA_WITH_INIT_DETAIL
 #define OA_WITH_INIT_DETAIL 0
 #endif
