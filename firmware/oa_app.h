@@ -157,6 +157,26 @@ typedef struct {
     uint8_t receiver_setup;     /* 1: oa_app_start sends the Garmin set-up sentences (default 1) */
 } oa_app_config_t;
 
+/* What the app itself reads after oa_app_init: the HAL and its own switches, copied from
+ * oa_app_config_t. The modules' settings stay only in the modules (app->nav.cfg,
+ * app->grade.cfg, app->can.cfg, ...): the handle used to hold a second full copy of
+ * oa_app_config_t (464 B with the board's options, 608 B with every feature). */
+typedef struct {
+    oa_app_hal_t hal;
+    oa_q32_t gyro_deadband_rad_s;      /* as oa_app_config_t */
+    oa_q32_t coast_grade_decay_ticks;  /* as oa_app_config_t */
+    oa_garmin_config_t garmin;         /* for oa_app_start */
+    uint8_t latency_est;
+    uint8_t asf_est;
+    uint8_t gyro_pitch;
+    uint8_t vehicle;
+    uint8_t serial_enabled;
+    uint8_t can_enabled;
+    uint8_t record_raw;
+    uint8_t receiver_setup;
+    uint8_t dr_output;
+} oa_app_settings_t;
+
 /* What the app counted: input it refused and outputs that failed. Never reset. */
 typedef struct {
     uint32_t uart_overruns;     /* bytes dropped: byte ring full, or a UART hardware overrun */
@@ -183,7 +203,7 @@ typedef struct {
 
 /* The application. Caller-owned; every buffer is inside, nothing is allocated. */
 typedef struct {
-    oa_app_config_t cfg;
+    oa_app_settings_t cfg;      /* the app's own settings (the modules keep theirs) */
     /* interrupt side: rings and a PPS count, nothing else is touched from an ISR */
     oa_ring_t uart_ring;
     oa_ring_t adc_ring;
@@ -244,6 +264,8 @@ typedef struct {
     oa_app_counters_t counters;
     uint32_t input_faults_seen; /* sum of the input counters at the last solution (wraps: only compared) */
     char out_buf[OA_APP_OUT_BUF_SIZE];
+    const char *init_refused;   /* after a failed oa_app_init, the setting it refused and why, when
+                                 * the app itself checked it (NULL: a module's own refusal) */
 } oa_app_t;
 
 /* Defaults: the thesis' baseline (oa_app_vehicle_config OA_VEHICLE_THESIS: window LS every
@@ -256,7 +278,12 @@ void oa_app_default_config(oa_app_config_t *cfg);
  * (window LS every 3 s, no grade, the linear sigma), which a --strategy starts from. */
 void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle);
 
-/* Check cfg and initialise every module. Returns the first module's error (OA_ERR_INVAL). */
+/* Check cfg and initialise every module. Returns the first module's error (OA_ERR_INVAL).
+ * The app checks that the navigator's delay history (OA_DELAY_BUFFER_SAMPLES ticks) reaches
+ * back to every GPS speed before it is applied: latency + one epoch (an epoch closes when the
+ * next one opens), and with latency_est the estimator's widest lag + two epochs (its pair and
+ * the wait); a configuration beyond it would have every epoch rejected_old. It is refused with
+ * OA_ERR_INVAL and app->init_refused naming the setting. */
 oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg);
 
 #if OA_WITH_INIT_DETAIL

@@ -49,7 +49,8 @@ static named_t bad_field(int i, oa_app_config_t *c)
     case 19: c->gyro.nrad_per_lsb = 0; return (named_t){"oa_gyro", "nrad_per_lsb"};
     case 20: c->sampler.stuck_samples = 0; return (named_t){"oa_sampler", "stuck_samples"};
     case 21: c->line.max_len = 5; return (named_t){"oa_line", "max_len"};
-    case 22: c->line.max_len = OA_NMEA_LINE_MAX + 1; return (named_t){"oa_line", "max_len"};
+    /* longer than the app's line buffer: the reader's own check names its buffer */
+    case 22: c->line.max_len = OA_NMEA_LINE_MAX + 1; return (named_t){"oa_line", "buffer_size"};
     case 23: c->nmea.max_digits = 0; return (named_t){"oa_nmea", "max_digits"};
     case 24: c->nmea.max_digits = 16; return (named_t){"oa_nmea", "max_digits"};
     case 25: c->align.latency_ms = 60001; return (named_t){"oa_align", "latency_ms"};
