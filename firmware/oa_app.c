@@ -68,11 +68,11 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
         return;
     }
 #if OA_WITH_LATENCY_EST
-    if (app->cfg.latency_est != 0u) {
+    if (app->cfg.latency_est != OA_LATENCY_EST_OFF) {
         bool done = false;
         (void)oa_latency_epoch(&app->latency, &app->nav, obs->receive_tick, obs->speed_mps);
         uint8_t ticks = oa_latency_ticks(&app->latency, &done);
-        if (done && app->cfg.latency_est == 2u && app->latency_applied == 0u) {
+        if (done && app->cfg.latency_est == OA_LATENCY_EST_USE && app->latency_applied == 0u) {
             oa_align_set_latency_ticks(&app->align, ticks); /* from the next epoch on */
             app->latency_applied = 1;
         }
@@ -81,7 +81,7 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
     oa_q32_t speed_mps = obs->speed_mps;
     /* the thesis' gyro path replaces the GPS grade; the vehicle filter keeps it while GPS is up */
     const bool grade_on = OA_WITH_GRADE && app->grade.cfg.source != OA_GRADE_OFF &&
-                          (app->cfg.gyro_pitch == 0u || app->nav.cfg.strategy == OA_STRATEGY_VEHICLE);
+                          (app->cfg.gyro_pitch == OA_GYRO_OFF || app->nav.cfg.strategy == OA_STRATEGY_VEHICLE);
     if (grade_on) {
         speed_mps = oa_grade_speed_3d(&app->grade, obs, &app->grade.flags);
     }
@@ -95,7 +95,7 @@ static void apply_epoch(oa_app_t *app, const oa_gps_obs_t *obs)
         return;
     }
 #if OA_WITH_ASF_EST
-    if (app->cfg.asf_est != 0u) {
+    if (app->cfg.asf_est != OA_ASF_EST_OFF) {
         (void)oa_asf_epoch(&app->asf, obs->obs_tick, speed_mps); /* refusals are counted in it */
     }
 #endif
@@ -269,7 +269,7 @@ static void dr_step(oa_app_t *app, uint32_t tick)
             app->dr_satellites = obs->satellites;
         }
     }
-    if (oa_dr_update(&app->dr, sol->distance_m, sol->distance_sigma_m) != OA_OK || app->cfg.dr_output != 1u ||
+    if (oa_dr_update(&app->dr, sol->distance_m, sol->distance_sigma_m) != OA_OK || app->cfg.dr_output != OA_DR_OUTPUT_NMEA ||
         app->cfg.serial_enabled == 0u || (sol->status & OA_STATUS_COASTING) == 0u ||
         tick % app->nav.cfg.sample_rate_hz != 0u) {
         return;
@@ -427,7 +427,7 @@ static void gyro_step(oa_app_t *app, uint32_t index)
             have = true;
         }
     }
-    if (app->cfg.gyro_pitch == 0u) {
+    if (app->cfg.gyro_pitch == OA_GYRO_OFF) {
         return; /* records drained so the ring never overruns, nothing else */
     }
     if (!have) {
@@ -453,10 +453,10 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
 {
     uint32_t tick = app->counters.samples;
 #if OA_WITH_ASF_EST
-    if (app->cfg.asf_est != 0u) {
+    if (app->cfg.asf_est != OA_ASF_EST_OFF) {
         /* the estimator sums the raw sample, so its own correction never feeds back */
         oa_asf_sample(&app->asf, accel_mps2);
-        if (app->cfg.asf_est == 2u) {
+        if (app->cfg.asf_est == OA_ASF_EST_USE) {
             accel_mps2 = oa_asf_correct(&app->asf, accel_mps2, &app->asf.flags);
         }
     }
@@ -506,7 +506,7 @@ static void step(oa_app_t *app, oa_q32_t accel_mps2, uint8_t sample_flags)
         led_step(app, tick);
     }
 #if OA_WITH_DR
-    if (app->cfg.dr_output != 0u) {
+    if (app->cfg.dr_output != OA_DR_OUTPUT_OFF) {
         dr_step(app, tick);
     }
 #endif
@@ -561,14 +561,61 @@ static int accel_at_rail(const void *part, uint16_t code)
     return oa_accel_at_rail((const oa_accel_t *)part, code);
 }
 
+/* The sampler's settings: the app's, with the accelerometer as its converter. */
+static void sampler_config(oa_app_t *app, const oa_app_config_t *app_cfg, oa_sampler_config_t *cfg)
+{
+    *cfg = app_cfg->sampler;
+    cfg->part = &app->accel;
+    cfg->to_mps2 = accel_to_mps2;
+    cfg->at_rail = accel_at_rail;
+}
+
 static oa_err_t init_sampler(oa_app_t *app, const oa_app_config_t *app_cfg)
 {
-    oa_sampler_config_t cfg = app_cfg->sampler;
-    cfg.part = &app->accel;
-    cfg.to_mps2 = accel_to_mps2;
-    cfg.at_rail = accel_at_rail;
+    oa_sampler_config_t cfg;
+    sampler_config(app, app_cfg, &cfg);
     return oa_sampler_init(&app->sampler, &cfg);
 }
+
+#if OA_WITH_INIT_DETAIL
+static oa_err_t check_sampler(oa_app_t *app, const oa_app_config_t *app_cfg, oa_init_error_t *why)
+{
+    oa_sampler_config_t cfg;
+    sampler_config(app, app_cfg, &cfg);
+    return oa_sampler_check_config(&cfg, why);
+}
+
+static oa_err_t check_grade(const oa_app_config_t *cfg, oa_init_error_t *why)
+{
+#if OA_WITH_GRADE
+    return oa_grade_check_config(&cfg->grade, why);
+#else
+    if (cfg->grade.source != OA_GRADE_OFF) {
+        OA_REFUSE(why, "oa_grade", "source", "built out", "OA_WITH_GRADE 0", cfg->grade.source, 0,
+                  OA_INIT_VALUE_NONE);
+    }
+    return OA_OK;
+#endif
+}
+
+/* The input chain's modules, checked on the settings oa_input_init gives them. */
+static oa_err_t check_input(oa_app_t *app, const oa_app_config_t *cfg, oa_init_error_t *why)
+{
+    oa_line_config_t line = cfg->line;
+    line.buffer = app->line_buf;
+    line.buffer_size = sizeof app->line_buf;
+    oa_align_config_t align = cfg->align;
+    align.sample_rate_hz = cfg->nav.sample_rate_hz;
+    oa_err_t err = oa_line_check_config(&line, why);
+    if (err == OA_OK) {
+        err = oa_nmea_check_config(&cfg->nmea, why);
+    }
+    if (err == OA_OK) {
+        err = oa_align_check_config(&align, why);
+    }
+    return err;
+}
+#endif
 
 static oa_err_t init_grade(oa_app_t *app, const oa_app_config_t *cfg)
 {
@@ -600,18 +647,18 @@ void oa_app_default_config(oa_app_config_t *cfg)
     oa_latency_default_config(&cfg->latency);
     oa_dr_default_config(&cfg->dr);
 
-    cfg->latency_est = 0;
-    cfg->asf_est = 0;
+    cfg->latency_est = OA_LATENCY_EST_OFF;
+    cfg->asf_est = OA_ASF_EST_OFF;
 #if OA_WITH_ASF_EST
     oa_asf_default_config(&cfg->asf);
 #endif
-    cfg->gyro_pitch = 0;
+    cfg->gyro_pitch = OA_GYRO_OFF;
     cfg->gyro_deadband_rad_s = 0;
     cfg->serial_enabled = 1;
     cfg->can_enabled = 1;
     cfg->record_raw = 0;
     cfg->receiver_setup = 1;
-    cfg->dr_output = 0;
+    cfg->dr_output = OA_DR_OUTPUT_OFF;
     oa_app_vehicle_config(cfg, (OA_WITH_VKF && OA_WITH_GRADE) ? OA_VEHICLE_CAR : OA_VEHICLE_THESIS);
 }
 
@@ -620,7 +667,7 @@ void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle)
     uint32_t flags = 0;
     oa_nav_config_t thesis;
     oa_nav_default_config(&thesis);
-    cfg->vehicle = (uint8_t)vehicle;
+    cfg->vehicle = vehicle;
     cfg->nav.strategy = thesis.strategy;
     cfg->nav.accel_noise_mps2 = thesis.accel_noise_mps2;
     cfg->grade.source = OA_GRADE_OFF;
@@ -647,7 +694,35 @@ void oa_app_vehicle_config(oa_app_config_t *cfg, oa_vehicle_t vehicle)
 #endif
 }
 
-oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
+#if OA_WITH_INIT_DETAIL
+/* A module's init refused its settings: its check on the same settings names the field; where
+ * the check finds nothing (a reason only the init sees, e.g. a value that rounds to 0 in its
+ * fixed point) at least the module is named. */
+static oa_err_t explain(oa_err_t err, oa_err_t checked, oa_init_error_t *why, const char *module)
+{
+    if (checked == OA_OK) {
+        (void)oa_init_refuse(why, module, NULL, "refused", NULL, err, 0, OA_INIT_VALUE_NONE);
+    }
+    return err;
+}
+/* Init one module; on a refusal, with why, run its check for the detail. */
+#define INIT_MODULE(call, check_call, module)                                                     \
+    do {                                                                                          \
+        if ((err = (call)) != OA_OK) {                                                            \
+            return why != NULL ? explain(err, (check_call), why, (module)) : err;                 \
+        }                                                                                         \
+    } while (0)
+#else
+#define INIT_MODULE(call, check_call, module)                                                     \
+    do {                                                                                          \
+        if ((err = (call)) != OA_OK) {                                                            \
+            return err;                                                                           \
+        }                                                                                         \
+    } while (0)
+#endif
+
+/* oa_app_init with the detail of a refusal in why (NULL: none wanted). */
+static oa_err_t app_init(oa_app_t *app, const oa_app_config_t *cfg, oa_init_error_t *why)
 {
     memset(app, 0, sizeof *app);
     oa_app_settings_t *own = &app->cfg;
@@ -655,15 +730,15 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     own->gyro_deadband_rad_s = cfg->gyro_deadband_rad_s;
     own->coast_grade_decay_ticks = cfg->coast_grade_decay_ticks;
     own->garmin = cfg->garmin;
-    own->latency_est = cfg->latency_est;
-    own->asf_est = cfg->asf_est;
-    own->gyro_pitch = cfg->gyro_pitch;
-    own->vehicle = cfg->vehicle;
+    own->latency_est = (uint8_t)cfg->latency_est;
+    own->asf_est = (uint8_t)cfg->asf_est;
+    own->gyro_pitch = (uint8_t)cfg->gyro_pitch;
+    own->vehicle = (uint8_t)cfg->vehicle;
     own->serial_enabled = cfg->serial_enabled;
     own->can_enabled = cfg->can_enabled;
     own->record_raw = cfg->record_raw;
     own->receiver_setup = cfg->receiver_setup;
-    own->dr_output = cfg->dr_output;
+    own->dr_output = (uint8_t)cfg->dr_output;
     /* the navigator's settings as given, but for what a gyro on the vehicle filter changes */
     oa_nav_config_t nav = cfg->nav;
     app->led_state = 2u; /* the first solution sets the LED, whatever it was left at */
@@ -687,44 +762,43 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     if ((err = oa_ring_init(&app->gyro_ring, &ring)) != OA_OK) {
         return err;
     }
-    if ((err = oa_gyro_init(&app->gyro, &cfg->gyro)) != OA_OK) {
-        return err;
-    }
-    /* asf_est: 0..2, only 0 where the estimator is compiled out (OA_WITH_ASF_EST 0) */
-    if (cfg->latency_est > 2u || cfg->asf_est > (OA_WITH_ASF_EST ? 2u : 0u)) {
-        return OA_ERR_INVAL;
-    }
-#if OA_WITH_LATENCY_EST
-    if ((err = oa_latency_init(&app->latency, &cfg->latency)) != OA_OK) {
-        return err;
-    }
+    INIT_MODULE(oa_gyro_init(&app->gyro, &cfg->gyro), oa_gyro_check_config(&cfg->gyro, why), "oa_gyro");
+    OA_CHECK_MAX(why, "oa_app", cfg, latency_est, OA_LATENCY_EST_USE, "OA_LATENCY_EST_USE", OA_INIT_VALUE_INT);
+#if OA_WITH_ASF_EST
+    OA_CHECK_MAX(why, "oa_app", cfg, asf_est, OA_ASF_EST_USE, "OA_ASF_EST_USE", OA_INIT_VALUE_INT);
 #else
-    if (cfg->latency_est != 0u) {
-        return OA_ERR_INVAL; /* built without the latency estimator (OA_WITH_LATENCY_EST 0) */
+    if (cfg->asf_est != OA_ASF_EST_OFF) {
+        OA_REFUSE(why, "oa_app", "asf_est", "built out", "OA_WITH_ASF_EST 0", cfg->asf_est, 0, OA_INIT_VALUE_NONE);
+    }
+#endif
+#if OA_WITH_LATENCY_EST
+    INIT_MODULE(oa_latency_init(&app->latency, &cfg->latency), oa_latency_check_config(&cfg->latency, why),
+                "oa_latency");
+#else
+    if (cfg->latency_est != OA_LATENCY_EST_OFF) {
+        OA_REFUSE(why, "oa_app", "latency_est", "built out", "OA_WITH_LATENCY_EST 0", cfg->latency_est, 0,
+                  OA_INIT_VALUE_NONE);
     }
 #endif
 #if OA_WITH_DR
-    if ((err = oa_dr_init(&app->dr, &cfg->dr)) != OA_OK) {
-        return err;
-    }
+    INIT_MODULE(oa_dr_init(&app->dr, &cfg->dr), oa_dr_check_config(&cfg->dr, why), "oa_dr");
 #else
-    if (cfg->dr_output != 0u) {
-        return OA_ERR_INVAL; /* built without the dead reckoner (OA_WITH_DR 0) */
+    if (cfg->dr_output != OA_DR_OUTPUT_OFF) {
+        OA_REFUSE(why, "oa_app", "dr_output", "built out", "OA_WITH_DR 0", cfg->dr_output, 0, OA_INIT_VALUE_NONE);
     }
 #endif
 #if OA_WITH_ASF_EST
     oa_asf_config_t asf = cfg->asf;
     asf.sample_rate_hz = cfg->nav.sample_rate_hz;
-    if ((err = oa_asf_init(&app->asf, &asf)) != OA_OK) {
-        return err;
-    }
+    INIT_MODULE(oa_asf_init(&app->asf, &asf), oa_asf_check_config(&asf, why), "oa_asf");
 #endif
 
 #if OA_WITH_VKF
     /* the vehicle filter with a gyro estimates its pitch and the gyro's bias (oa_vkf.h) */
-    if (cfg->nav.strategy == OA_STRATEGY_VEHICLE && cfg->gyro_pitch != 0u) {
+    if (cfg->nav.strategy == OA_STRATEGY_VEHICLE && cfg->gyro_pitch != OA_GYRO_OFF) {
         if (!OA_WITH_VKF_PITCH) {
-            return OA_ERR_INVAL; /* built without the pitch states (OA_WITH_VKF_PITCH 0) */
+            OA_REFUSE(why, "oa_app", "gyro_pitch", "built out with the vehicle filter", "OA_WITH_VKF_PITCH 0",
+                      cfg->gyro_pitch, 0, OA_INIT_VALUE_NONE);
         }
         app->pitch_mode = 1;
         nav.vkf.pitch_on = 1;
@@ -739,13 +813,17 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     /* the input chain as every tool sets it up (oa_input); a max_len beyond the app's line
      * buffer (OA_NMEA_LINE_MAX + 1) is refused by the reader's own check */
     const oa_input_t input = {&app->line, app->line_buf, sizeof app->line_buf, &app->nmea, &app->align};
-    if ((err = oa_input_init(&input, &cfg->line, &cfg->nmea, &cfg->align, cfg->nav.sample_rate_hz)) != OA_OK ||
-        (err = oa_accel_init(&app->accel, &cfg->accel)) != OA_OK ||
-        (err = init_sampler(app, cfg)) != OA_OK ||
-        (err = oa_nav_init(&app->nav, &nav)) != OA_OK || (err = init_grade(app, cfg)) != OA_OK ||
-        (err = oa_sentence_init(&app->sentence, &cfg->sentence)) != OA_OK ||
-        (err = oa_can_init(&app->can, &cfg->can)) != OA_OK || (err = oa_record_init(&app->record, &rec)) != OA_OK) {
-        return err;
+    INIT_MODULE(oa_input_init(&input, &cfg->line, &cfg->nmea, &cfg->align, cfg->nav.sample_rate_hz),
+                check_input(app, cfg, why), "oa_input");
+    INIT_MODULE(oa_accel_init(&app->accel, &cfg->accel), oa_accel_check_config(&cfg->accel, why), "oa_accel");
+    INIT_MODULE(init_sampler(app, cfg), check_sampler(app, cfg, why), "oa_sampler");
+    INIT_MODULE(oa_nav_init(&app->nav, &nav), oa_nav_check_config(&nav, why), "oa_nav");
+    INIT_MODULE(init_grade(app, cfg), check_grade(cfg, why), "oa_grade");
+    INIT_MODULE(oa_sentence_init(&app->sentence, &cfg->sentence), oa_sentence_check_config(&cfg->sentence, why),
+                "oa_sentence");
+    INIT_MODULE(oa_can_init(&app->can, &cfg->can), oa_can_check_config(&cfg->can, why), "oa_can");
+    if ((err = oa_record_init(&app->record, &rec)) != OA_OK) {
+        return err; /* unreachable: its rate is the navigator's, checked above */
     }
     /* the delay history (oa_nav.h; the gyro angle and scale-factor histories are as long) must
      * hold an epoch's velocity tick until the epoch is applied, one epoch after it opened */
@@ -753,18 +831,35 @@ oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
     if (app->align.latency_ticks + epoch_ticks >= OA_DELAY_BUFFER_SAMPLES) {
         /* short: the board's flash holds every byte of it */
         app->init_refused = "align.latency_ms: + 1 epoch > OA_DELAY_BUFFER_SAMPLES";
-        return OA_ERR_INVAL;
+        OA_REFUSE(why, "oa_align", "latency_ms", "in ticks + 1 epoch not below", "OA_DELAY_BUFFER_SAMPLES",
+                  app->align.latency_ticks + epoch_ticks, OA_DELAY_BUFFER_SAMPLES, OA_INIT_VALUE_INT);
     }
 #if OA_WITH_LATENCY_EST
-    if (cfg->latency_est != 0u && cfg->latency.max_lag_ticks + 2u * epoch_ticks >= OA_DELAY_BUFFER_SAMPLES) {
+    if (cfg->latency_est != OA_LATENCY_EST_OFF && cfg->latency.max_lag_ticks + 2u * epoch_ticks >= OA_DELAY_BUFFER_SAMPLES) {
         app->init_refused = "latency.max_lag_ticks: + 2 epochs > OA_DELAY_BUFFER_SAMPLES";
-        return OA_ERR_INVAL;
+        OA_REFUSE(why, "oa_latency", "max_lag_ticks", "+ 2 epochs not below", "OA_DELAY_BUFFER_SAMPLES",
+                  cfg->latency.max_lag_ticks + 2u * epoch_ticks, OA_DELAY_BUFFER_SAMPLES, OA_INIT_VALUE_INT);
     }
 #endif
     oa_nav_solution(&app->nav, &app->solution);
     app->solution.utc_ms = UINT32_MAX;
     return OA_OK;
 }
+
+oa_err_t oa_app_init(oa_app_t *app, const oa_app_config_t *cfg)
+{
+    return app_init(app, cfg, NULL);
+}
+
+#if OA_WITH_INIT_DETAIL
+oa_err_t oa_app_init_detail(oa_app_t *app, const oa_app_config_t *cfg, oa_init_error_t *why)
+{
+    if (why != NULL) {
+        *why = (oa_init_error_t){0};
+    }
+    return app_init(app, cfg, why);
+}
+#endif
 
 void oa_app_start(oa_app_t *app)
 {

@@ -22,6 +22,7 @@
 #include <time.h>
 
 #include "lib_args.h"
+#include "lib_init_error.h"
 #include "lib_log.h"
 #include "lib_opts.h"
 #include "lib_replay.h"
@@ -1022,14 +1023,19 @@ static int run_loop(run_ctx_t *c, const run_opts_t *o)
     if (c->have_gpspty) {
         cfg.hal.on_solution = run_on_solution;
         if (!o->core.dead_reckon) {
-            cfg.dr_output = 2u; /* the reckoner runs for $INRMC, the serial output stays as it was */
+            cfg.dr_output = OA_DR_OUTPUT_SILENT; /* the reckoner runs for $INRMC, the serial output stays as it was */
         }
     }
     oa_app_t *app = calloc(1, sizeof *app);
-    if (app == NULL || oa_app_init(app, &cfg) != OA_OK) {
-        fprintf(stderr, "oneaxis run: the core refused its configuration%s%s\n",
-                app != NULL && app->init_refused != NULL ? ": " : "",
-                app != NULL && app->init_refused != NULL ? app->init_refused : "");
+    oa_init_error_t why = {0};
+#if OA_WITH_INIT_DETAIL
+    const oa_err_t init_err = app == NULL ? OA_ERR_INVAL : oa_app_init_detail(app, &cfg, &why);
+#else
+    const oa_err_t init_err = app == NULL ? OA_ERR_INVAL : oa_app_init(app, &cfg);
+#endif
+    if (init_err != OA_OK) {
+        char detail[160];
+        fprintf(stderr, "oneaxis run: configuration refused: %s\n", oa_init_error_text(&why, detail, sizeof detail));
         free(app);
         return 1;
     }

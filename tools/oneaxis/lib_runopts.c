@@ -181,14 +181,14 @@ int oa_run_apply_core(oa_run_opts_t *o, const oa_optdef_t *d, const char *v, dou
         o->zupt = on;
         break;
     case K_LATENCY_EST:
-        o->latency_est = strcmp(v, "use") == 0 ? 2 : 1;
+        o->latency_est = strcmp(v, "use") == 0 ? OA_LATENCY_EST_USE : OA_LATENCY_EST_REPORT;
         break;
     case K_ASF:
         o->asf = num; /* the scale factor the core assumes (Table 4.1 sweep), m/s^2 per volt */
         o->have_asf = 1;
         break;
     case K_ASF_EST:
-        o->asf_est = strcmp(v, "use") == 0 ? 2 : 1;
+        o->asf_est = strcmp(v, "use") == 0 ? OA_ASF_EST_USE : OA_ASF_EST_REPORT;
         break;
     case K_DEAD_RECKON:
         o->dead_reckon = on;
