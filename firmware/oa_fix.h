@@ -100,6 +100,9 @@ __attribute__((always_inline)) static inline oa_q32_t oa_q32_from_decimal(int64_
  * saturates (and flags). */
 int64_t oa_q32_to_decimal(oa_q32_t a, uint8_t scale, uint32_t *flags);
 
+/* 10^0 .. 10^9 (40 bytes, one table for the decimal conversions here and the NMEA parsers). */
+extern const uint32_t oa_pow10_u32[10];
+
 /* The same rounding split for printing: |a| rounded to 10^-scale (scale 0..9; above: 9) is
  * *int_part + *frac_part / 10^scale with *frac_part < 10^scale; returns true when a is negative
  * and the rounded value is not zero (the sign a printer writes). Two 32x32 -> 64 products, no

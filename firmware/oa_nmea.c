@@ -26,18 +26,13 @@ enum {
     MAX_FIELDS = 40 /* bounds the field walk; a 96-byte line has at most 47 commas */
 };
 
-/* 10^0 .. 10^9 as 32 bits (40 bytes): the scales the fast paths take; larger ones (at most
- * OA_NMEA_FIELD_DIGITS_MAX = 15 digits) multiply on in pow10_of. */
-static const uint32_t pow10_u32[10] = {1u, 10u, 100u, 1000u, 10000u, 100000u, 1000000u, 10000000u,
-                                       100000000u, 1000000000u};
-
 /* 10^scale, scale <= 18 (a field has at most 15 digits, so at most 10^15). */
 static int64_t pow10_of(uint8_t scale)
 {
     if (scale <= 9u) {
-        return pow10_u32[scale];
+        return oa_pow10_u32[scale];
     }
-    int64_t p = pow10_u32[9];
+    int64_t p = oa_pow10_u32[9];
     for (uint8_t i = 9; i < scale && i < 18u; i++) {
         p *= 10;
     }
@@ -322,7 +317,7 @@ static bool parse_angle(ctx_t *c, const fields_t *f, uint8_t i, bool longitude, 
      * fraction digits (rare): the same fraction over 60 * 10^(scale - 9), in 64 bits. */
     uint32_t frac_ndeg;
     if (scale <= 9u) {
-        const uint32_t t = 40u * mm + (uint32_t)frac * pow10_u32[9u - scale];
+        const uint32_t t = 40u * mm + (uint32_t)frac * oa_pow10_u32[9u - scale];
         const uint32_t q = t / 60u;
         frac_ndeg = mm * 16666666u + q + (2u * (t - q * 60u) >= 60u ? 1u : 0u);
     } else {
@@ -696,25 +691,9 @@ oa_q32_t oa_nmea_dec_q32(oa_nmea_dec_t d, uint32_t *flags)
     if (!d.present) {
         return 0;
     }
-    const uint64_t mag = d.value < 0 ? 0u - (uint64_t)d.value : (uint64_t)d.value;
-    if (mag > INT32_MAX || d.scale > 4u) {
-        return oa_q32_from_decimal(d.value, d.scale, flags); /* 128 bits, same rounding */
-    }
-    /* |value| * 2^32 / 10^scale in 32-bit steps (what fields of speed, course and altitude
-     * hold: below 2^31, at most 4 decimals): |value| = q * den + r, then r * 2^32 / den as two
-     * 16-bit digits (r < den <= 10^4 < 2^16, so each partial dividend fits 32 bits), rounded
-     * to nearest with halves away from zero as oa_q32_from_decimal; |value| < 2^31 keeps the
-     * result below 2^63, never saturated */
-    const uint32_t den = pow10_u32[d.scale];
-    const uint32_t m = (uint32_t)mag;
-    const uint32_t q = m / den;
-    const uint32_t r = m - q * den;
-    const uint32_t hi = (r << 16) / den;
-    const uint32_t r1 = (r << 16) - hi * den;
-    const uint32_t lo = (r1 << 16) / den;
-    const uint32_t r2 = (r1 << 16) - lo * den;
-    const uint64_t res = ((uint64_t)q << 32) + ((hi << 16) | lo) + (2u * r2 >= den ? 1u : 0u);
-    return d.value < 0 ? -(oa_q32_t)res : (oa_q32_t)res;
+    /* 128 bits, the one rounding rule (a 32-bit path for short fields measured ~100 B more
+     * flash than the board budget had) */
+    return oa_q32_from_decimal(d.value, d.scale, flags);
 }
 
 /* value * mul / (den * 10^scale) in Q32: value <= 10^15 so value * mul (mul <= 463) fits int64,
