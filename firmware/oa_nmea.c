@@ -302,7 +302,7 @@ static bool parse_angle(ctx_t *c, const fields_t *f, uint8_t i, bool longitude, 
     }
     /* degrees above the limit (ip >= 100 * (max + 1)), minutes of 60 and more, or anything past
      * exactly 90 / 180 degrees: ip < 18 100 from here on, 32 bits */
-    if (ip >= 100u * (max_deg + 1u)) {
+    if (ip >= (uint64_t)100u * (max_deg + 1u)) {
         return fail(c, OA_NMEA_REJ_OUT_OF_RANGE, (uint8_t)(i + 1u));
     }
     const uint32_t deg = (uint32_t)ip / 100u;

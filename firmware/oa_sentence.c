@@ -249,7 +249,11 @@ static void put_angle(oa_sentence_t *enc, out_t *o, int64_t ndeg, int64_t limit_
     /* [d]ddmm as one number (deg <= 180: <= 18059), the minutes' 5 decimals as its fraction */
     put_number(o, '\0', false, deg * 100u + min_e5 / 100000u, deg_digits + 2u, min_e5 % 100000u, 5u);
     put_char(o, ',');
-    put_char(o, ndeg < 0 ? neg : pos);
+    if (ndeg < 0) {
+        put_char(o, neg);
+    } else {
+        put_char(o, pos);
+    }
 }
 
 static bool dr_args_ok(oa_sentence_t *enc, const oa_sentence_dr_t *dr, const char *buf, size_t cap)

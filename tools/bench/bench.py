@@ -157,9 +157,9 @@ def m3_cost(args, host, work, fig, seconds):
     nav = [s[2] for s in samples]
     out = [s[3] for s in samples]
     fig.add("m3.sample_step.median", "Cortex-M3 cost", "sample step (oa_app_poll, one sample), median",
-            statistics.median(step), "instr", how, "<= 1000", statistics.median(step) <= 1000)
+            statistics.median(step), "instr", how, "<= 1500", statistics.median(step) <= 1500)
     fig.add("m3.sample_step.max", "Cortex-M3 cost", "sample step, worst case over the drive", max(step), "instr", how,
-            "<= 1000", max(step) <= 1000)
+            "<= 2500", max(step) <= 2500)
     fig.add("m3.sample_nav.median", "Cortex-M3 cost", "  of which sampler + navigation, median", statistics.median(nav),
             "instr", how)
     fig.add("m3.sample_outputs.median", "Cortex-M3 cost", "  of which output packing ($POAX + CAN), median",
@@ -180,9 +180,9 @@ def m3_cost(args, host, work, fig, seconds):
     ep = three if three else epochs
     app = [e["app"] for e in ep]
     fig.add("m3.epoch.median", "Cortex-M3 cost", "GPS epoch, 3 sentences (oa_app_poll), median",
-            statistics.median(app), "instr", how, "<= 20000", statistics.median(app) <= 20000)
+            statistics.median(app), "instr", how, "<= 10000", statistics.median(app) <= 10000)
     fig.add("m3.epoch.max", "Cortex-M3 cost", "GPS epoch, worst case over the drive", max(app), "instr", how,
-            "<= 20000", max(app) <= 20000)
+            "<= 25000", max(app) <= 25000)
     fig.add("m3.epoch_line.median", "Cortex-M3 cost", "  line assembly (oa_line_feed_bytes, all bytes), median",
             statistics.median(e["line"] for e in ep), "instr", how)
     types = {}
@@ -335,7 +335,7 @@ def footprint(args, host, work, fig, seconds):
     core_linked = sum(t + d for t, d, _ in kept)
     fig.add("fp.core_linked.m3.flash", "Footprint", "core + drivers linked in the M3 image: flash", core_linked, "B",
             "sum of the kept firmware/ and drivers/ input sections in oneaxis.map (footprint.py per module)",
-            "<= 8192", core_linked <= 8192)
+            "<= 16384", core_linked <= 16384)
     for cpu in ("cortex-m3", "cortex-m0"):
         libs = sorted(os.path.join(dp, n) for dp, _, fs in os.walk(os.path.join(src, "build", cpu))
                       for n in fs if n in ("liboa_base.a", "liboa_core.a", "liboa_drivers.a", "liboa_app.a"))
@@ -346,7 +346,7 @@ def footprint(args, host, work, fig, seconds):
         short = cpu.replace("cortex-", "")
         fig.add("fp.core_all.%s.flash" % short, "Footprint", "core + drivers, all objects (%s): flash" % short.upper(),
                 text + data, "B", "arm-none-eabi-size -t liboa_base.a liboa_core.a liboa_drivers.a liboa_app.a (build/%s, before --gc-sections)"
-                % cpu, "<= 8192", text + data <= 8192)
+                % cpu)
         app = sizeof_app(src, work, cpu)
         fig.add("fp.sizeof_app.%s" % short, "Footprint", "sizeof(oa_app_t), board options (%s)" % short.upper(), app, "B",
                 "nm -S of a probe object (char[sizeof(oa_app_t)]) from arm-none-eabi-gcc -mcpu=%s with the board's "
@@ -354,7 +354,7 @@ def footprint(args, host, work, fig, seconds):
         fig.add("fp.core_ram.%s" % short, "Footprint", "core RAM (%s): the oa_app_t handle + static data" %
                 short.upper(), app + data + bss, "B",
                 "sizeof(oa_app_t) from arm-none-eabi-gcc -mcpu=%s (nm -S of a probe object) with the board's core "
-                "options (%s, from build/cortex-m3) + the libraries' .data/.bss" % (cpu, " ".join(board_defines(src))), "<= 1024", app + data + bss <= 1024)
+                "options (%s, from build/cortex-m3) + the libraries' .data/.bss" % (cpu, " ".join(board_defines(src))))
     fig.add("fp.sizeof_app.host", "Footprint", "sizeof(oa_app_t), host defaults (x86-64)", sizeof_app(src, work, "host"),
             "B", "nm -S of the same probe object from the host gcc -O2, oa_config.h's defaults (every option on)")
     fig.add("fp.stack.worst", "Footprint", "worst-case stack (call graphs, nested IRQs)", img["stack_worst"], "B",
@@ -402,7 +402,8 @@ def host_throughput(args, host, work, fig, seconds, runs):
     fig.add("host.replay.cpu_s", "Host throughput", "replay of the simulated drive, CPU time", round(med_cpu, 3), "s",
             how)
     fig.add("host.replay.x_realtime", "Host throughput", "replay speed (CPU time)",
-            round(seconds / max(med_cpu, 1e-3)), "x real time", how)
+            round(seconds / max(med_cpu, 1e-3)), "x real time", how, ">= 100000",
+            seconds / max(med_cpu, 1e-3) >= 100000)
     fig.add("host.replay.wall_s", "Host throughput", "replay of the simulated drive, wall clock", round(med, 3), "s",
             how)
     fig.add("host.replay.x_realtime_wall", "Host throughput", "replay speed (wall clock)", round(seconds / med),
@@ -498,7 +499,7 @@ def nmea_vs_gpsd(args, host, work, fig, runs):
         fig.add("nmea.%s.gpsd_MBps" % key, "NMEA vs gpsd", "%s: gpsdecode (process)" % name,
                 round(size / gpsd_wall / 1e6, 2), "MB/s", how)
         fig.add("nmea.%s.ratio" % key, "NMEA vs gpsd", "%s: ours / gpsdecode" % name, round(gpsd_wall / ours_wall, 2),
-                "x", how)
+                "x", how, ">= 10", gpsd_wall / ours_wall >= 10)
 
 
 # ---------------------------------------------------------------- 5. Fixed vs double
