@@ -117,9 +117,18 @@
 
 /* The thesis' RLS strategy (oa_rls, strategy rls): compiled in by default; the board image,
  * whose default is the vehicle filter, builds it out for the flash budget (hal/stm32f2) and
- * oa_nav_init then refuses the strategy. The other thesis strategies stay on the board. */
+ * oa_nav_init then refuses the strategy. The LS strategies have their own switch (OA_WITH_LS_STRATEGIES). */
 #ifndef OA_WITH_RLS
 #define OA_WITH_RLS 1
+#endif
+
+/* The thesis' LS strategies (window, open-loop, limit, limit-nudge, limit-relearn: the LS solve
+ * of oa_ls and oa_nav_window/open_loop/limit): compiled in by default; the board image, whose
+ * default is the vehicle filter, builds them out for the flash budget (their solve is ~3 KB)
+ * and oa_nav_init then refuses those strategies. The LS epoch ring stays: every strategy feeds
+ * it, so what the navigator accepts is the same with or without them. */
+#ifndef OA_WITH_LS_STRATEGIES
+#define OA_WITH_LS_STRATEGIES 1
 #endif
 
 /* GPS latency estimation (oa_latency inside oa_app, latency_est): compiled in by default; a
@@ -185,8 +194,12 @@
 #if (OA_WITH_VKF != 0 && OA_WITH_VKF != 1) || (OA_WITH_VKF_PITCH != 0 && OA_WITH_VKF_PITCH != 1) || \
     (OA_WITH_GRADE != 0 && OA_WITH_GRADE != 1) || (OA_WITH_RLS != 0 && OA_WITH_RLS != 1) || \
     (OA_WITH_LATENCY_EST != 0 && OA_WITH_LATENCY_EST != 1) || (OA_WITH_DR != 0 && OA_WITH_DR != 1) || \
-    (OA_WITH_ASF_EST != 0 && OA_WITH_ASF_EST != 1) || (OA_WITH_INIT_DETAIL != 0 && OA_WITH_INIT_DETAIL != 1)
+    (OA_WITH_ASF_EST != 0 && OA_WITH_ASF_EST != 1) || (OA_WITH_INIT_DETAIL != 0 && OA_WITH_INIT_DETAIL != 1) || \
+    (OA_WITH_LS_STRATEGIES != 0 && OA_WITH_LS_STRATEGIES != 1)
 #error "every OA_WITH_* is 0 or 1"
+#endif
+#if !OA_WITH_LS_STRATEGIES && !OA_WITH_VKF && !OA_WITH_RLS
+#error "OA_WITH_LS_STRATEGIES 0 needs OA_WITH_VKF or OA_WITH_RLS (no strategy would be left)"
 #endif
 #if OA_WITH_VKF_PITCH && !OA_WITH_VKF
 #error "OA_WITH_VKF_PITCH needs OA_WITH_VKF (the pitch states are the vehicle filter's)"

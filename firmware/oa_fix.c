@@ -384,6 +384,134 @@ int64_t oa_i128_to_i64(oa_i128_t a, uint32_t *flags)
     return from_mag(neg, hi, lo, flags);
 }
 
+/* ---- exact long division on 32-bit words ----
+ *
+ * Why not shift-subtract: one quotient bit per step on 128-bit values costs about 100
+ * instructions a bit on the M3 (oa_i128_div128 measured 6 782 a call), and the M3 has a
+ * 32/32 UDIV that gives 16 quotient bits at a time. Knuth's algorithm D (TAOCP 4.3.1) on
+ * 32-bit words, with its 64/32 trial division done as two 32/16 UDIV steps (Hacker's Delight
+ * 9-3, divlu): every step is exact integer arithmetic, so quotient and remainder are the
+ * same integers the shift-subtract loop produced, and so is every rounded result. */
+
+/* (u1 * 2^32 + u0) / v for v with bit 31 set and u1 < v: the 32-bit quotient, and the
+ * remainder into *r. */
+static uint32_t divlu_norm(uint32_t u1, uint32_t u0, uint32_t v, uint32_t *r)
+{
+    const uint32_t b = 65536u;
+    const uint32_t vn1 = v >> 16, vn0 = v & 0xFFFFu;
+    const uint32_t un1 = u0 >> 16, un0 = u0 & 0xFFFFu;
+    /* each digit's estimate from the top 16 bits of v is at most 2 too large (v is
+     * normalised); the tests bring it down, at most two rounds each */
+    uint32_t q1 = u1 / vn1;
+    uint32_t rhat = u1 - q1 * vn1;
+    while (q1 >= b || q1 * vn0 > b * rhat + un1) {
+        q1--;
+        rhat += vn1;
+        if (rhat >= b) {
+            break;
+        }
+    }
+    const uint32_t un21 = u1 * b + un1 - q1 * v; /* modulo 2^32: the true value is below v */
+    uint32_t q0 = un21 / vn1;
+    rhat = un21 - q0 * vn1;
+    while (q0 >= b || q0 * vn0 > b * rhat + un0) {
+        q0--;
+        rhat += vn1;
+        if (rhat >= b) {
+            break;
+        }
+    }
+    *r = un21 * b + un0 - q0 * v;
+    return q1 * b + q0;
+}
+
+/* out[0 .. len] = w[0 .. len-1] << s for s in 0..31: one word more (len >= 1). Inlined: no
+ * frame under the solver's deepest chain (the board's stack budget). */
+__attribute__((always_inline)) static inline void words_shl(const uint32_t *w, unsigned len, unsigned s, uint32_t *out)
+{
+    uint32_t carry = 0u;
+    for (unsigned i = 0; i < len; i++) {
+        out[i] = (w[i] << s) | carry;
+        carry = s == 0u ? 0u : w[i] >> (32u - s);
+    }
+    out[len] = carry;
+}
+
+/* u / v for unsigned 128-bit u and v != 0 as words, least significant first: the low 64 bits
+ * of the quotient (the callers have checked it fits), and u % v into r[4] (r may be u). Bounded: at most 4
+ * quotient words of at most 4 word steps each. */
+static uint64_t words_divmod(const uint32_t u[4], const uint32_t v[4], uint32_t r[4])
+{
+    unsigned m = 4u, n = 4u; /* significant words of u and v */
+    while (m > 0u && u[m - 1u] == 0u) {
+        m--;
+    }
+    while (n > 1u && v[n - 1u] == 0u) {
+        n--;
+    }
+    if (m < n) { /* u < v */
+        for (unsigned i = 0; i < 4u; i++) {
+            r[i] = u[i];
+        }
+        return 0u;
+    }
+    /* normalise: shift both left until v's top word has bit 31 set (un gets one more word) */
+    const unsigned s = (unsigned)__builtin_clz(v[n - 1u]);
+    uint32_t vn[5], un[5];
+    words_shl(v, n, s, vn);
+    words_shl(u, m, s, un);
+    r[0] = r[1] = r[2] = r[3] = 0u; /* u is not read after this: r may be u */
+    uint64_t q = 0u; /* the quotient words above the low two are 0 (callers checked), so they shift out */
+    for (unsigned j = m - n + 1u; j > 0u; j--) {
+        const unsigned jj = j - 1u;
+        /* estimate the quotient word from the top two words over v's top word; it is at
+         * most 2 too large, and the test on the next word catches almost every excess */
+        uint32_t qhat;
+        uint64_t rhat;
+        if (un[jj + n] >= vn[n - 1u]) { /* only equality is possible: the estimate is b - 1 */
+            qhat = UINT32_MAX;
+            rhat = (uint64_t)un[jj + n - 1u] + vn[n - 1u];
+        } else {
+            uint32_t r32;
+            qhat = divlu_norm(un[jj + n], un[jj + n - 1u], vn[n - 1u], &r32);
+            rhat = r32;
+        }
+        /* (a one-word divisor's estimate is exact: nothing to test) */
+        while (n > 1u && (rhat >> 32) == 0u &&
+               (uint64_t)qhat * vn[n - 2u] > ((rhat << 32) | un[jj + n - 2u])) {
+            qhat--;
+            rhat += vn[n - 1u];
+        }
+        /* un[jj .. jj+n] -= qhat * vn */
+        uint32_t carry = 0u, borrow = 0u;
+        for (unsigned i = 0; i < n; i++) {
+            const uint64_t p = (uint64_t)qhat * vn[i] + carry;
+            carry = (uint32_t)(p >> 32);
+            const uint64_t t = (uint64_t)un[i + jj] - (uint32_t)p - borrow;
+            un[i + jj] = (uint32_t)t;
+            borrow = (uint32_t)(t >> 63); /* it wrapped: 1 borrowed */
+        }
+        const uint64_t t = (uint64_t)un[jj + n] - carry - borrow;
+        un[jj + n] = (uint32_t)t;
+        if ((t >> 63) != 0u) { /* qhat was still one too large (rare): add v back */
+            qhat--;
+            uint32_t c = 0u;
+            for (unsigned i = 0; i < n; i++) {
+                const uint64_t sum = (uint64_t)un[i + jj] + vn[i] + c;
+                un[i + jj] = (uint32_t)sum;
+                c = (uint32_t)(sum >> 32);
+            }
+            un[jj + n] += c;
+        }
+        q = (q << 32) | qhat;
+    }
+    /* the remainder is un[0 .. n-1] shifted back */
+    for (unsigned i = 0; i < n; i++) {
+        r[i] = s == 0u ? un[i] : (un[i] >> s) | (un[i + 1u] << (32u - s));
+    }
+    return q;
+}
+
 int64_t oa_i128_div64(oa_i128_t a, int64_t d, uint32_t *flags)
 {
     /* the same rule as a 128-bit divisor (rounded to nearest, ties away from zero, saturated
@@ -516,30 +644,11 @@ int64_t oa_i128_div128(oa_i128_t a, oa_i128_t d, uint32_t *flags)
     if (s > 64u) {
         return sat_flag(neg, flags);
     }
-    /* restoring division started where it can first produce a 1: rem = num >> s holds the
-     * dividend's top bits(d) - 1 bits (below d), and only the s bits under them are brought
-     * down one by one, so q < 2^s fits 64 bits. A word-at-a-time long division (Knuth D on
-     * the M3's UDIV) measured 3-4x fewer instructions per call but ~900 B more flash, which
-     * the board's 32 KB budget did not have once the input-chain work landed. */
-    uint32_t rem[4];
-    uint64_t q = 0;
-    words_shr(num, s, rem);
-    for (unsigned i = s; i > 0u; i--) {
-        const unsigned bit = i - 1u;
-        for (unsigned k = 4u; k > 1u; k--) { /* rem <<= 1 (rem < d <= 2^127: nothing lost) */
-            rem[k - 1u] = (rem[k - 1u] << 1) | (rem[k - 2u] >> 31);
-        }
-        rem[0] = (rem[0] << 1) | ((num[bit / 32u] >> (bit % 32u)) & 1u);
-        q <<= 1;
-        if (words_ge(rem, div)) {
-            words_sub(rem, div);
-            q |= 1u;
-        }
-    }
+    uint64_t q = words_divmod(num, div, num);
     /* round: 2*rem >= d  <=>  rem >= d - rem (in place: d is not needed after) */
-    words_sub(div, rem);
+    words_sub(div, num);
     uint64_t q_hi = 0; /* 1 when rounding carries q past 2^64 - 1 (then it saturates) */
-    if (words_ge(rem, div)) {
+    if (words_ge(num, div)) {
         q_hi = q == UINT64_MAX ? 1u : 0u; /* q + 1 carries out */
         q++;
     }

@@ -15,7 +15,9 @@ void oa_nav_default_config(oa_nav_config_t *cfg)
     uint32_t flags = 0;
     oa_rls_config_t rls;
     oa_rls_default_config(&rls);
-    cfg->strategy = OA_STRATEGY_WINDOW;
+    /* the thesis' window; a build without the LS strategies starts from the vehicle filter (or,
+     * without it, RLS: oa_config.h refuses a build with none of them) */
+    cfg->strategy = OA_WITH_LS_STRATEGIES ? OA_STRATEGY_WINDOW : (OA_WITH_VKF ? OA_STRATEGY_VEHICLE : OA_STRATEGY_RLS);
     cfg->sample_rate_hz = OA_SAMPLE_RATE_HZ;
     cfg->window_s = OA_LS_WINDOW_DEFAULT_S;
     cfg->limit_mps = oa_q32_from_decimal(OA_NAV_LIMIT_MMPS, 3, &flags);
@@ -50,6 +52,12 @@ static oa_err_t check(const oa_nav_config_t *cfg, oa_init_error_t *why)
         OA_REFUSE(why, "oa_nav", "strategy", "not below", "OA_STRATEGY_ALL_COUNT", (unsigned)cfg->strategy,
                   OA_STRATEGY_ALL_COUNT, OA_INIT_VALUE_INT);
     }
+#if !OA_WITH_LS_STRATEGIES
+    if (cfg->strategy <= OA_STRATEGY_LIMIT_RELEARN) { /* window .. limit-relearn: the LS strategies */
+        OA_REFUSE(why, "oa_nav", "strategy", "built out", "OA_WITH_LS_STRATEGIES 0", cfg->strategy, 0,
+                  OA_INIT_VALUE_NONE);
+    }
+#endif
     OA_CHECK_MIN(why, "oa_nav", cfg, sample_rate_hz, 1u, NULL, OA_INIT_VALUE_INT);
     OA_CHECK_MAX(why, "oa_nav", cfg, sample_rate_hz, 100u, NULL, OA_INIT_VALUE_INT);
     OA_CHECK_MIN(why, "oa_nav", cfg, window_s, 1u, NULL, OA_INIT_VALUE_INT);
@@ -268,11 +276,13 @@ void oa_nav_reseed_from_gps(oa_nav_t *nav, uint32_t obs_tick, oa_q32_t gps_speed
  * strategy). hal/stm32f2/tools/footprint.py follows this indirect call to every *_gps_update
  * for the worst-case stack. */
 static oa_err_t (*const gps_updates[OA_STRATEGY_ALL_COUNT])(oa_nav_t *nav, const oa_nav_epoch_t *ep) = {
+#if OA_WITH_LS_STRATEGIES
     [OA_STRATEGY_WINDOW] = oa_nav_window_gps_update,
     [OA_STRATEGY_OPEN_LOOP] = oa_nav_open_loop_gps_update,
     [OA_STRATEGY_LIMIT] = oa_nav_limit_gps_update,
     [OA_STRATEGY_LIMIT_NUDGE] = oa_nav_limit_gps_update,
     [OA_STRATEGY_LIMIT_RELEARN] = oa_nav_limit_gps_update,
+#endif
 #if OA_WITH_RLS
     [OA_STRATEGY_RLS] = oa_nav_rls_gps_update,
 #endif

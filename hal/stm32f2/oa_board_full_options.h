@@ -19,6 +19,7 @@
 #define OA_WITH_ASF_EST 1
 #define OA_WITH_VKF_PITCH 1
 #define OA_WITH_RLS 1
+#define OA_WITH_LS_STRATEGIES 1
 #include "oa_board_options.h"
 
 #endif /* OA_BOARD_FULL_OPTIONS_H */

@@ -67,7 +67,7 @@
 #endif
 
 /* The vehicle filter and the GPS grade it needs, the board's default estimator; the thesis' RLS
- * strategy is built out to make room for them (2.5 KB; the other five thesis strategies stay).
+ * strategy is built out to make room for them (2.5 KB; the LS strategies go too, below).
  * OA_WITH_VKF 0 (cmake -DSTM32_WITH_VKF=0, which passes -DOA_WITH_VKF=0) builds the filter and
  * the grade out and RLS back in: the thesis' baseline is then the board's default. */
 #ifndef OA_WITH_VKF
@@ -81,6 +81,19 @@
 #define OA_WITH_RLS 0
 #else
 #define OA_WITH_RLS 1
+#endif
+#endif
+
+
+/* The thesis' LS strategies (window, open-loop, limit*) are built out beside RLS when the
+ * vehicle filter is in: the board runs the vehicle filter, and the ~3 KB of the LS solve pay
+ * for the exact word-at-a-time division (oa_fix) that the vehicle filter and the alignment
+ * spend most of an epoch in. The thesis is reproduced by the host's replay (every strategy). */
+#ifndef OA_WITH_LS_STRATEGIES
+#if OA_WITH_VKF
+#define OA_WITH_LS_STRATEGIES 0
+#else
+#define OA_WITH_LS_STRATEGIES 1
 #endif
 #endif
 

@@ -50,8 +50,14 @@ def main():
     result = json.loads(r.stdout)
     figures = {f["key"]: f for f in result["figures"]}
     problems = []
+    # the board image may build the thesis' LS strategies out (OA_WITH_LS_STRATEGIES 0): then the
+    # bench says so with zero solves and has no solve cost to print
+    built_out = figures.get("m3.window_ls.solves", {}).get("value") == 0 and \
+        "OA_WITH_LS_STRATEGIES 0" in figures.get("m3.window_ls.solves", {}).get("method", "")
     for key in REQUIRED:
         f = figures.get(key)
+        if f is None and built_out and key in ("m3.window_ls.median", "m3.window_ls.max"):
+            continue
         if f is None:
             problems.append("%s: not printed" % key)
             continue

@@ -14,9 +14,11 @@ bld=$work/build
 cmake -S "$src" -B "$bld" -DCMAKE_BUILD_TYPE=Debug -DONEAXIS_TARGET=host -DONEAXIS_TESTS=ON \
   -DCMAKE_C_FLAGS="--coverage -O0" -DCMAKE_CXX_FLAGS="--coverage -O0" -DCMAKE_EXE_LINKER_FLAGS="--coverage" \
   -DONEAXIS_SHARED_DIR="$src/../shared" >"$work/configure.log" 2>&1 || { tail -20 "$work/configure.log"; exit 1; }
-units=$(cd "$src/tests/unit" && ls test_*.c | sed 's/\.c$//')
+# every unit test (the unit_tests target: tests/unit and its variants) and the tools' library
+# tests, so that `ctest -L unit` below finds each one it lists built
+tools=$(cd "$src/tests/tools" && ls test_*.c | sed 's/\.c$//')
 # shellcheck disable=SC2086
-cmake --build "$bld" -j2 --target oneaxis $units >"$work/build.log" 2>&1 || { tail -20 "$work/build.log"; exit 1; }
+cmake --build "$bld" -j2 --target oneaxis unit_tests $tools >"$work/build.log" 2>&1 || { tail -20 "$work/build.log"; exit 1; }
 find "$bld" -name '*.gcda' -delete
 (cd "$bld" && ctest -L unit -j2 --output-on-failure >"$work/unit.log" 2>&1) || { tail -30 "$work/unit.log"; exit 1; }
 tool=$bld/tools/oneaxis/oneaxis

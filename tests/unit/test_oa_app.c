@@ -12,6 +12,10 @@
 #include "app_feed.h"
 #include "oa_app.h"
 
+#if !OA_WITH_LS_STRATEGIES /* the board's options: the LS-strategy cases are not registered */
+#pragma GCC diagnostic ignored "-Wunused-function"
+#endif
+
 typedef struct {
     char serial[65536];
     size_t serial_len;
@@ -453,15 +457,29 @@ static void test_dead_reckoned_position_out(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_start_sends_setup_and_ready),
+#endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_constant_speed_learns_bias),
+#endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_bad_input_is_counted_and_nothing_lost),
+#endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_can_failure_counted),
+#endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_pps_closes_epoch),
+#endif
         cmocka_unit_test(test_invalid_config),
         cmocka_unit_test(test_delay_history_checked),
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_gyro_pitch),
+#endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_gyro_deadband),
+#endif
 #if OA_WITH_DR
         cmocka_unit_test(test_dead_reckoned_position_out),
 #endif

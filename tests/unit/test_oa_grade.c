@@ -12,6 +12,10 @@
 #include "oa_grade.h"
 #include "oa_nav.h"
 
+#if !OA_WITH_LS_STRATEGIES /* the board's options: the LS-strategy cases are not registered */
+#pragma GCC diagnostic ignored "-Wunused-function"
+#endif
+
 #define Q32 4294967296.0
 #define G 9.80665
 #define PI 3.14159265358979323846
@@ -232,7 +236,9 @@ int main(void)
         cmocka_unit_test(test_smoothing_converges),
         cmocka_unit_test(test_slow_and_steep_held),
         cmocka_unit_test(test_altitude_rate),
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_nav_learns_sensor_not_hill),
+#endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

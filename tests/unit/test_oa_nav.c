@@ -10,6 +10,10 @@
 
 #include "oa_nav.h"
 
+#if !OA_WITH_LS_STRATEGIES /* the board's options: the LS-strategy cases are not registered */
+#pragma GCC diagnostic ignored "-Wunused-function"
+#endif
+
 #define RATE 10
 #define LATENCY 20
 #define MAX_TICKS 4000
@@ -610,36 +614,90 @@ static void test_getters(void **state)
     assert_int_equal(oa_nav_grade_accel(&nav), mm(150));
 }
 
+#if !OA_WITH_LS_STRATEGIES
+/* Built without the thesis' LS strategies (the board): each is refused at init, the default
+ * is the vehicle filter, and that default initialises. */
+static void test_ls_strategies_built_out(void **state)
+{
+    (void)state;
+    oa_nav_config_t cfg;
+    oa_nav_default_config(&cfg);
+    assert_int_equal(cfg.strategy, OA_WITH_VKF ? OA_STRATEGY_VEHICLE : OA_STRATEGY_RLS);
+    assert_int_equal(oa_nav_init(&nav, &cfg), OA_OK);
+    const oa_strategy_t ls[] = {OA_STRATEGY_WINDOW, OA_STRATEGY_OPEN_LOOP, OA_STRATEGY_LIMIT,
+                                OA_STRATEGY_LIMIT_NUDGE, OA_STRATEGY_LIMIT_RELEARN};
+    for (unsigned i = 0; i < sizeof ls / sizeof ls[0]; i++) {
+        cfg.strategy = ls[i];
+        assert_int_equal(oa_nav_init(&nav, &cfg), OA_ERR_INVAL);
+    }
+}
+#endif
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
+#if !OA_WITH_LS_STRATEGIES
+        cmocka_unit_test(test_ls_strategies_built_out),
+#endif
         cmocka_unit_test(test_default_config),
+#endif
         cmocka_unit_test(test_init_rejects_bad_config),
         cmocka_unit_test(test_strategy_names),
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_integration_rectangle_and_trapezoid),
+#endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_gps_rejections_change_nothing),
+#endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_first_gps_seeds_speed_through_the_delay),
+#endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_window_learns_bias),
+#endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_open_loop_mean_of_first_two),
+#endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_limit_resets_only_beyond_the_limit),
+#endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_limit_nudge_moves_bias),
+#endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_limit_relearn_reestimates),
+#endif
 #if OA_WITH_RLS
         cmocka_unit_test(test_rls_converges),
 #endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_three_state_window_learns_rate),
+#endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_sliding_window_solves_every_epoch),
+#endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_saturation_is_flagged_until_cleared),
+#endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_edges_of_q_ranges),
+#endif
         cmocka_unit_test(test_gate_rejects_spike),
         cmocka_unit_test(test_gate_off_takes_spike),
         cmocka_unit_test(test_gate_takes_lasting_step),
         cmocka_unit_test(test_gate_never_takes_a_spike_by_override),
         cmocka_unit_test(test_gate_bad_config),
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_sigma_model_grows_as_rss),
+#endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_zupt_holds_rest),
+#endif
         cmocka_unit_test(test_zupt_not_when_moving_or_vibrating),
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_getters),
+#endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -14,6 +14,10 @@
 
 #include "oa_nav.h"
 
+#if !OA_WITH_LS_STRATEGIES /* the board's options: the LS-strategy cases are not registered */
+#pragma GCC diagnostic ignored "-Wunused-function"
+#endif
+
 #define LATENCY_TICKS 20
 
 static oa_nav_t nav;
@@ -127,12 +131,18 @@ static void test_speed_saturation_is_flagged(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_bias_unconverged_until_first_window),
+#endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_coasting_two_epochs_after_the_last),
+#endif
 #if OA_WITH_RLS
         cmocka_unit_test(test_rls_saturation_reinitialises_covariance),
 #endif
+#if OA_WITH_LS_STRATEGIES /* the thesis' LS strategies: built out on the board */
         cmocka_unit_test(test_speed_saturation_is_flagged),
+#endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -198,7 +198,7 @@ def m3_cost(args, host, work, fig, seconds):
     solves = [x for x in est if x > 10 * statistics.median(est)] or est
     fig.add("m3.estimator.median", "Cortex-M3 cost", "  estimator update (oa_nav_gps), median", statistics.median(est),
             "instr", how)
-    fig.add("m3.estimator.max", "Cortex-M3 cost", "  estimator update, max (window LS solve)", max(est), "instr", how)
+    fig.add("m3.estimator.max", "Cortex-M3 cost", "  estimator update, max", max(est), "instr", how)
     fig.add("m3.estimator.solves", "Cortex-M3 cost", "  epochs with an LS solve (of %d)" % len(ep), len(solves),
             "epochs", how)
     # CPU load: instructions per second of drive, the average second and the worst one.
@@ -261,6 +261,9 @@ def m3_window_ls(args, host, work, fig):
                 statistics.median(solves), "instr", how, "<= 10000", statistics.median(solves) <= 10000)
         fig.add("m3.window_ls.max", "Cortex-M3 cost", "thesis window strategy: epoch with an LS solve, max",
                 max(solves), "instr", how)
+    else:
+        how += ("; no solve: the board image builds the thesis' LS strategies out (OA_WITH_LS_STRATEGIES 0, "
+                "hal/stm32f2/oa_board_options.h), so the thesis profile is refused and the feed runs the default")
     fig.add("m3.window_ls.solves", "Cortex-M3 cost", "thesis window strategy: epochs with a solve (of %d)" % len(est),
             len(solves), "epochs", how)
 
