@@ -764,6 +764,13 @@ static oa_err_t app_init(oa_app_t *app, const oa_app_config_t *cfg, oa_init_erro
     }
     INIT_MODULE(oa_gyro_init(&app->gyro, &cfg->gyro), oa_gyro_check_config(&cfg->gyro, why), "oa_gyro");
     OA_CHECK_MAX(why, "oa_app", cfg, latency_est, OA_LATENCY_EST_USE, "OA_LATENCY_EST_USE", OA_INIT_VALUE_INT);
+    /* the app's own modes and switches: a 2 in a 0/1 switch is refused, not taken as on */
+    OA_CHECK_MAX(why, "oa_app", cfg, dr_output, OA_DR_OUTPUT_SILENT, "OA_DR_OUTPUT_SILENT", OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_app", cfg, gyro_pitch, OA_GYRO_PITCH, "OA_GYRO_PITCH", OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_app", cfg, serial_enabled, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_app", cfg, can_enabled, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_app", cfg, record_raw, 1u, NULL, OA_INIT_VALUE_INT);
+    OA_CHECK_MAX(why, "oa_app", cfg, receiver_setup, 1u, NULL, OA_INIT_VALUE_INT);
 #if OA_WITH_ASF_EST
     OA_CHECK_MAX(why, "oa_app", cfg, asf_est, OA_ASF_EST_USE, "OA_ASF_EST_USE", OA_INIT_VALUE_INT);
 #else

@@ -109,6 +109,13 @@ static named_t bad_field(int i, oa_app_config_t *c)
 #else
     case 52: c->nav.zupt_speed_mps = -1; return (named_t){"oa_nav", "zupt_speed_mps"};
 #endif
+    /* the app's own modes and 0/1 switches */
+    case 53: c->dr_output = (oa_dr_output_t)3; return (named_t){"oa_app", "dr_output"};
+    case 54: c->gyro_pitch = (oa_gyro_mode_t)2; return (named_t){"oa_app", "gyro_pitch"};
+    case 55: c->serial_enabled = 2; return (named_t){"oa_app", "serial_enabled"};
+    case 56: c->can_enabled = 2; return (named_t){"oa_app", "can_enabled"};
+    case 57: c->record_raw = 2; return (named_t){"oa_app", "record_raw"};
+    case 58: c->receiver_setup = 2; return (named_t){"oa_app", "receiver_setup"};
     default: return (named_t){NULL, NULL};
     }
 }
@@ -138,7 +145,7 @@ static void test_every_bad_field_is_named(void **state)
         assert_non_null(why.rule);
 #endif
     }
-    assert_int_equal(cases, 53);
+    assert_int_equal(cases, 59);
 }
 
 #if OA_WITH_INIT_DETAIL
